@@ -1,0 +1,357 @@
+//! Task networks: ordered and unordered task lists, nested.
+//!
+//! [`Network`] is the tree users and generated code build. The search keeps the tasks
+//! still to do as an [`Agenda`]: a persistent list shared between search nodes, so that a
+//! node costs the tasks it changed, not a copy of the whole network.
+
+use std::rc::Rc;
+
+use smallvec::SmallVec;
+
+use crate::symbol::Sym;
+use crate::task::{Task, TaskDef};
+
+/// A task network: a task, or ordered / unordered lists of networks.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Network {
+    /// One task.
+    Task(Task),
+    /// Each child before the next.
+    Ordered(Vec<Network>),
+    /// The children in any order (any child with no predecessor may go next; their tasks
+    /// may interleave).
+    Unordered(Vec<Network>),
+}
+
+impl Network {
+    /// The empty network.
+    pub const fn empty() -> Self {
+        Network::Ordered(Vec::new())
+    }
+
+    /// Every task of the network, depth first.
+    pub fn tasks(&self) -> Vec<&Task> {
+        let mut out = Vec::new();
+        self.collect(&mut out);
+        out
+    }
+
+    fn collect<'a>(&'a self, out: &mut Vec<&'a Task>) {
+        match self {
+            Network::Task(t) => out.push(t),
+            Network::Ordered(c) | Network::Unordered(c) => c.iter().for_each(|n| n.collect(out)),
+        }
+    }
+}
+
+/// Builds a [`Network`]; the generated code of methods writes subtasks with it.
+#[derive(Debug)]
+pub struct NetworkBuilder {
+    /// Open lists: (unordered?, children).
+    open: Vec<(bool, Vec<Network>)>,
+}
+
+impl Default for NetworkBuilder {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl NetworkBuilder {
+    /// A builder whose top level is ordered.
+    pub fn new() -> Self {
+        Self { open: vec![(false, Vec::new())] }
+    }
+
+    fn top(&mut self) -> &mut Vec<Network> {
+        if self.open.is_empty() {
+            self.open.push((false, Vec::new()));
+        }
+        let last = self.open.len() - 1;
+        &mut self.open[last].1
+    }
+
+    /// Appends the task `def(args)` to the current list.
+    pub fn task(&mut self, def: &'static TaskDef, args: &[Sym]) -> &mut Self {
+        self.top().push(Network::Task(Task::new(def, args)));
+        self
+    }
+
+    /// Appends a network to the current list.
+    pub fn network(&mut self, network: Network) -> &mut Self {
+        self.top().push(network);
+        self
+    }
+
+    /// Appends an ordered list built by `f`.
+    pub fn ordered(&mut self, f: impl FnOnce(&mut Self)) -> &mut Self {
+        self.nested(false, f)
+    }
+
+    /// Appends an unordered list built by `f`.
+    pub fn unordered(&mut self, f: impl FnOnce(&mut Self)) -> &mut Self {
+        self.nested(true, f)
+    }
+
+    fn nested(&mut self, unordered: bool, f: impl FnOnce(&mut Self)) -> &mut Self {
+        self.open.push((unordered, Vec::new()));
+        f(self);
+        if let Some((unordered, children)) = self.open.pop() {
+            let net = if unordered { Network::Unordered(children) } else { Network::Ordered(children) };
+            self.top().push(net);
+        }
+        self
+    }
+
+    /// The network built so far, leaving the builder empty.
+    pub fn take(&mut self) -> Network {
+        while self.open.len() > 1 {
+            if let Some((unordered, children)) = self.open.pop() {
+                let net = if unordered { Network::Unordered(children) } else { Network::Ordered(children) };
+                self.top().push(net);
+            }
+        }
+        let (_, mut children) = self.open.pop().unwrap_or_default();
+        self.open.push((false, Vec::new()));
+        if children.len() == 1 {
+            children.pop().unwrap_or_else(Network::empty)
+        } else {
+            Network::Ordered(children)
+        }
+    }
+}
+
+/// Where a task sits in an [`Agenda`]: the child taken at each unordered group.
+pub(crate) type Route = SmallVec<[u16; 4]>;
+
+/// The tasks still to do, as a persistent list.
+///
+/// Invariant: no unordered group is empty and no group has an empty child, so the head of
+/// a non-empty agenda always leads to a task.
+#[derive(Clone, Default)]
+pub(crate) struct Agenda(Option<Rc<Cell>>);
+
+struct Cell {
+    head: Item,
+    tail: Agenda,
+}
+
+enum Item {
+    Task(Task),
+    Unordered(Rc<[Agenda]>),
+}
+
+impl Agenda {
+    pub(crate) fn is_empty(&self) -> bool {
+        self.0.is_none()
+    }
+
+    fn cons(head: Item, tail: Agenda) -> Agenda {
+        Agenda(Some(Rc::new(Cell { head, tail })))
+    }
+
+    /// The agenda for `network` followed by `tail`.
+    pub(crate) fn from_network(network: &Network, tail: Agenda) -> Agenda {
+        match network {
+            Network::Task(t) => Agenda::cons(Item::Task(t.clone()), tail),
+            Network::Ordered(children) => {
+                children.iter().rev().fold(tail, |acc, child| Agenda::from_network(child, acc))
+            }
+            Network::Unordered(children) => {
+                let mut kids: Vec<Agenda> = children
+                    .iter()
+                    .map(|c| Agenda::from_network(c, Agenda::default()))
+                    .filter(|a| !a.is_empty())
+                    .collect();
+                match kids.len() {
+                    0 => tail,
+                    1 => kids.pop().map_or(tail.clone(), |k| k.concat(&tail)),
+                    _ => Agenda::cons(Item::Unordered(kids.into()), tail),
+                }
+            }
+        }
+    }
+
+    /// `self` followed by `tail` (copies the cells of `self`).
+    fn concat(&self, tail: &Agenda) -> Agenda {
+        if tail.is_empty() {
+            return self.clone();
+        }
+        let mut items = Vec::new();
+        let mut cur = &self.0;
+        while let Some(cell) = cur {
+            items.push(match &cell.head {
+                Item::Task(t) => Item::Task(t.clone()),
+                Item::Unordered(k) => Item::Unordered(k.clone()),
+            });
+            cur = &cell.tail.0;
+        }
+        items.into_iter().rev().fold(tail.clone(), |acc, item| Agenda::cons(item, acc))
+    }
+
+    /// The tasks that may go next (those with no predecessor), with their routes.
+    pub(crate) fn candidates(&self, out: &mut Vec<(Task, Route)>) {
+        let mut route = Route::new();
+        self.collect_candidates(&mut route, out, usize::MAX);
+    }
+
+    /// The first task that may go next.
+    pub(crate) fn first_candidate(&self) -> Option<(Task, Route)> {
+        let mut out = Vec::with_capacity(1);
+        self.collect_candidates(&mut Route::new(), &mut out, 1);
+        out.pop()
+    }
+
+    fn collect_candidates(&self, route: &mut Route, out: &mut Vec<(Task, Route)>, max: usize) {
+        let Some(cell) = &self.0 else { return };
+        match &cell.head {
+            Item::Task(t) => out.push((t.clone(), route.clone())),
+            Item::Unordered(children) => {
+                for (i, child) in children.iter().enumerate() {
+                    if out.len() >= max {
+                        return;
+                    }
+                    route.push(i as u16);
+                    child.collect_candidates(route, out, max);
+                    route.pop();
+                }
+            }
+        }
+    }
+
+    /// The agenda with the task at `route` replaced by `replacement` (which then comes
+    /// before everything the task came before).
+    pub(crate) fn replace(&self, route: &[u16], replacement: &Agenda) -> Agenda {
+        let Some(cell) = &self.0 else { return replacement.clone() };
+        match (route.split_first(), &cell.head) {
+            (None, _) => replacement.concat(&cell.tail),
+            (Some((&i, rest)), Item::Unordered(children)) => {
+                let i = usize::from(i);
+                let mut kids: Vec<Agenda> = children.to_vec();
+                let Some(child) = kids.get(i) else { return self.clone() };
+                let new_child = child.replace(rest, replacement);
+                if new_child.is_empty() {
+                    kids.remove(i);
+                } else {
+                    kids[i] = new_child;
+                }
+                match kids.len() {
+                    0 => cell.tail.clone(),
+                    1 => kids[0].concat(&cell.tail),
+                    _ => Agenda::cons(Item::Unordered(kids.into()), cell.tail.clone()),
+                }
+            }
+            // A route deeper than the agenda: routes come from `candidates`, so this is
+            // unreachable; leave the agenda unchanged rather than panic.
+            (Some(_), Item::Task(_)) => self.clone(),
+        }
+    }
+
+    /// Number of tasks in the agenda.
+    #[cfg(test)]
+    pub(crate) fn len(&self) -> usize {
+        let mut n = 0;
+        let mut cur = &self.0;
+        while let Some(cell) = cur {
+            n += match &cell.head {
+                Item::Task(_) => 1,
+                Item::Unordered(k) => k.iter().map(Agenda::len).sum(),
+            };
+            cur = &cell.tail.0;
+        }
+        n
+    }
+}
+
+impl Drop for Agenda {
+    // Long lists would otherwise drop recursively, one stack frame per cell.
+    fn drop(&mut self) {
+        let mut cur = self.0.take();
+        while let Some(rc) = cur {
+            match Rc::try_unwrap(rc) {
+                Ok(mut cell) => cur = cell.tail.0.take(),
+                Err(_) => break,
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::task::{MethodDef, TaskBody};
+
+    static A: TaskDef =
+        TaskDef { name: "a", params: &[], body: TaskBody::Method(MethodDef { decompositions: &[] }) };
+
+    fn t(i: u32) -> Network {
+        Network::Task(Task::new(&A, &[Sym(i)]))
+    }
+
+    fn names(list: &[(Task, Route)]) -> Vec<u32> {
+        list.iter().map(|(t, _)| t.args[0].0).collect()
+    }
+
+    fn cands(a: &Agenda) -> Vec<(Task, Route)> {
+        let mut out = Vec::new();
+        a.candidates(&mut out);
+        out
+    }
+
+    #[test]
+    fn ordered_offers_only_its_first_task() {
+        let a = Agenda::from_network(&Network::Ordered(vec![t(1), t(2)]), Agenda::default());
+        assert_eq!(names(&cands(&a)), vec![1]);
+        assert_eq!(a.len(), 2);
+    }
+
+    #[test]
+    fn unordered_offers_every_first_task_and_keeps_order_inside() {
+        let net =
+            Network::Ordered(vec![Network::Unordered(vec![Network::Ordered(vec![t(1), t(2)]), t(3)]), t(4)]);
+        let a = Agenda::from_network(&net, Agenda::default());
+        let c = cands(&a);
+        assert_eq!(names(&c), vec![1, 3]);
+        // Do 3 first: then 1 is the only candidate, then 2, then 4.
+        let a = a.replace(&c[1].1, &Agenda::default());
+        let c = cands(&a);
+        assert_eq!(names(&c), vec![1]);
+        let a = a.replace(&c[0].1, &Agenda::default());
+        assert_eq!(names(&cands(&a)), vec![2]);
+        let a = a.replace(&cands(&a)[0].1, &Agenda::default());
+        assert_eq!(names(&cands(&a)), vec![4]);
+        let a = a.replace(&cands(&a)[0].1, &Agenda::default());
+        assert!(a.is_empty());
+    }
+
+    #[test]
+    fn replacement_takes_the_place_of_the_task() {
+        let net = Network::Unordered(vec![t(1), t(2)]);
+        let a = Agenda::from_network(&net, Agenda::default());
+        let sub = Agenda::from_network(&Network::Ordered(vec![t(10), t(11)]), Agenda::default());
+        let c = cands(&a);
+        let a2 = a.replace(&c[0].1, &sub);
+        assert_eq!(names(&cands(&a2)), vec![10, 2]);
+        // The original agenda is untouched (persistence).
+        assert_eq!(names(&cands(&a)), vec![1, 2]);
+        assert_eq!(a2.len(), 3);
+    }
+
+    #[test]
+    fn builder_nests() {
+        let mut b = NetworkBuilder::new();
+        b.task(&A, &[Sym(1)]).unordered(|b| {
+            b.task(&A, &[Sym(2)]).task(&A, &[Sym(3)]);
+        });
+        let net = b.take();
+        assert_eq!(net, Network::Ordered(vec![t(1), Network::Unordered(vec![t(2), t(3)])]));
+        assert_eq!(b.take(), Network::empty());
+    }
+
+    #[test]
+    fn long_agendas_drop_without_overflow() {
+        let net = Network::Ordered((0..200_000).map(t).collect());
+        let a = Agenda::from_network(&net, Agenda::default());
+        assert_eq!(a.len(), 200_000);
+    }
+}

@@ -1,0 +1,120 @@
+//! Plans and search statistics.
+
+use std::fmt;
+use std::time::Duration;
+
+use crate::path_planner::Motion;
+use crate::symbol::Objects;
+use crate::task::{Args, DisplayTask};
+
+/// One primitive action of a plan, with the motions its geometry required.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Step<Path> {
+    /// The operator.
+    pub name: &'static str,
+    /// Its arguments.
+    pub args: Args,
+    /// The step's cost: the operator's cost plus its motions' costs.
+    pub cost: f64,
+    /// The motion to the pose satisfying the attitude preconditions, if any.
+    pub approach: Option<Motion<Path>>,
+    /// The motion while the action runs (behaviour preconditions), if any.
+    pub behaviour: Option<Motion<Path>>,
+}
+
+impl<Path> Step<Path> {
+    /// The step as `(name arg ...)`, with object names.
+    pub fn display<'a>(&'a self, objects: &'a Objects) -> impl fmt::Display + 'a {
+        DisplayTask { name: self.name, args: &self.args, objects }
+    }
+
+    /// Distance travelled during the step.
+    pub fn length(&self) -> f64 {
+        self.approach.iter().chain(&self.behaviour).map(|m| m.length).sum()
+    }
+
+    /// Duration of the step's motions.
+    pub fn duration(&self) -> f64 {
+        self.approach.iter().chain(&self.behaviour).map(|m| m.duration).sum()
+    }
+}
+
+/// A plan: the primitive actions in order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan<Path> {
+    /// The actions.
+    pub steps: Vec<Step<Path>>,
+}
+
+impl<Path> Plan<Path> {
+    /// Number of actions.
+    pub fn len(&self) -> usize {
+        self.steps.len()
+    }
+
+    /// Whether the plan has no action.
+    pub fn is_empty(&self) -> bool {
+        self.steps.is_empty()
+    }
+
+    /// Sum of the steps' costs.
+    pub fn cost(&self) -> f64 {
+        self.steps.iter().map(|s| s.cost).sum()
+    }
+
+    /// Total distance travelled.
+    pub fn length(&self) -> f64 {
+        self.steps.iter().map(Step::length).sum()
+    }
+
+    /// One `(name arg ...)` per line.
+    pub fn display<'a>(&'a self, objects: &'a Objects) -> impl fmt::Display + 'a {
+        DisplayPlan { plan: self, objects }
+    }
+}
+
+struct DisplayPlan<'a, Path> {
+    plan: &'a Plan<Path>,
+    objects: &'a Objects,
+}
+
+impl<Path> fmt::Display for DisplayPlan<'_, Path> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for step in &self.plan.steps {
+            writeln!(f, "{}", step.display(self.objects))?;
+        }
+        Ok(())
+    }
+}
+
+/// What a search did.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Stats {
+    /// Search nodes created: (state, task list) pairs expanded.
+    pub nodes: u64,
+    /// Nodes abandoned after every alternative failed.
+    pub backtracks: u64,
+    /// Attitude requests sent to the path planner.
+    pub attitude_requests: u64,
+    /// Behaviour requests sent.
+    pub behaviour_requests: u64,
+    /// Information requests sent.
+    pub information_requests: u64,
+    /// Requests the path planner refused.
+    pub impossible: u64,
+    /// Plans found (more than one when improving).
+    pub plans_found: u64,
+    /// Deepest node reached.
+    pub max_depth: usize,
+    /// Most nodes held on the search stack at once.
+    pub peak_stack: usize,
+    /// Wall time of the search.
+    pub elapsed: Duration,
+}
+
+impl Stats {
+    /// Planning requests sent (attitude and behaviour).
+    pub fn planning_requests(&self) -> u64 {
+        self.attitude_requests + self.behaviour_requests
+    }
+}

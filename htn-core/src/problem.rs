@@ -1,0 +1,183 @@
+//! Domains and problems: what the planner is given.
+
+use crate::error::ProblemError;
+use crate::network::Network;
+use crate::schema::{ObjectType, PredId, Schema};
+use crate::state::{MAX_ARITY, State};
+use crate::symbol::{Objects, Sym};
+use crate::task::{Task, TaskDef};
+
+/// A compiled domain: its vocabulary and its tasks.
+///
+/// The domain language writes one as a `static`; the tasks' code lives in their
+/// [`TaskDef`]s, so the domain is only needed to check and load problems.
+#[derive(Debug)]
+pub struct Domain {
+    /// Types and predicates.
+    pub schema: &'static Schema,
+    /// Every operator and method, for lookups by name (problem files, messages).
+    pub tasks: &'static [&'static TaskDef],
+}
+
+impl Domain {
+    /// The task called `name`.
+    pub fn task(&self, name: &str) -> Option<&'static TaskDef> {
+        self.tasks.iter().copied().find(|t| t.name == name)
+    }
+}
+
+/// A planning problem: objects, initial state and the task network to accomplish.
+#[derive(Clone, Debug)]
+pub struct Problem {
+    /// The domain's vocabulary.
+    pub schema: &'static Schema,
+    /// The objects.
+    pub objects: Objects,
+    /// The initial state.
+    pub state: State,
+    /// The tasks to accomplish.
+    pub tasks: Network,
+}
+
+/// Builds a [`Problem`], checking every name, arity and type as it goes.
+#[derive(Debug)]
+pub struct ProblemBuilder {
+    schema: &'static Schema,
+    objects: Objects,
+    state: State,
+    tasks: Vec<Network>,
+    unordered: bool,
+}
+
+fn names<'a>(it: impl Iterator<Item = &'a str>) -> String {
+    it.collect::<Vec<_>>().join(", ")
+}
+
+impl ProblemBuilder {
+    /// A problem over `schema`, with no object yet.
+    pub fn new(schema: &'static Schema) -> Result<Self, ProblemError> {
+        if let Some(p) = schema.predicates.iter().find(|p| p.arity() > MAX_ARITY) {
+            return Err(ProblemError::ArityTooLarge { name: p.name.to_owned(), arity: p.arity() });
+        }
+        let state = State::new(schema).ok_or(ProblemError::TooManyObjects)?;
+        Ok(Self { schema, objects: Objects::new(), state, tasks: Vec::new(), unordered: false })
+    }
+
+    /// Declares an object of type `ty`.
+    pub fn object(&mut self, name: &str, ty: ObjectType) -> Result<Sym, ProblemError> {
+        self.objects.add(name, ty)
+    }
+
+    /// Declares an object of the type called `ty`.
+    pub fn object_named(&mut self, name: &str, ty: &str) -> Result<Sym, ProblemError> {
+        let t = self.schema.type_named(ty).ok_or_else(|| ProblemError::UnknownType {
+            name: ty.to_owned(),
+            known: names(self.schema.types.iter().map(|t| t.name)),
+        })?;
+        self.object(name, t)
+    }
+
+    /// The object called `name`.
+    pub fn sym(&self, name: &str) -> Result<Sym, ProblemError> {
+        self.objects.get(name).ok_or_else(|| ProblemError::UnknownObject { name: name.to_owned() })
+    }
+
+    fn check_args(&self, name: &str, params: &[ObjectType], args: &[Sym]) -> Result<(), ProblemError> {
+        if params.len() != args.len() {
+            return Err(ProblemError::Arity {
+                name: name.to_owned(),
+                expected: params.len(),
+                found: args.len(),
+            });
+        }
+        for (i, (&expected, &arg)) in params.iter().zip(args).enumerate() {
+            let found = self
+                .objects
+                .type_of(arg)
+                .ok_or_else(|| ProblemError::UnknownObject { name: format!("#{}", arg.0) })?;
+            if !self.schema.is_subtype(found, expected) {
+                return Err(ProblemError::WrongType {
+                    name: name.to_owned(),
+                    position: i + 1,
+                    expected: self.schema.type_name(expected).to_owned(),
+                    object: self.objects.name(arg).to_owned(),
+                    found: self.schema.type_name(found).to_owned(),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Adds the initial fact `pred(args)`.
+    pub fn fact(&mut self, pred: PredId, args: &[Sym]) -> Result<(), ProblemError> {
+        let decl =
+            self.schema.predicates.get(pred.index()).ok_or_else(|| ProblemError::UnknownPredicate {
+                name: format!("#{}", pred.0),
+                known: names(self.schema.predicates.iter().map(|p| p.name)),
+            })?;
+        self.check_args(decl.name, decl.params, args)?;
+        self.state.add(pred, args);
+        Ok(())
+    }
+
+    /// Adds the initial fact `name(args...)`, by names.
+    pub fn fact_named(&mut self, name: &str, args: &[&str]) -> Result<(), ProblemError> {
+        let pred = self.schema.predicate_named(name).ok_or_else(|| ProblemError::UnknownPredicate {
+            name: name.to_owned(),
+            known: names(self.schema.predicates.iter().map(|p| p.name)),
+        })?;
+        let syms = args.iter().map(|a| self.sym(a)).collect::<Result<Vec<_>, _>>()?;
+        self.fact(pred, &syms)
+    }
+
+    /// Checks `def(args)` and makes it a task.
+    pub fn make_task(&self, def: &'static TaskDef, args: &[Sym]) -> Result<Task, ProblemError> {
+        self.check_args(def.name, def.params, args)?;
+        Ok(Task::new(def, args))
+    }
+
+    /// Appends the task `def(args)` to the problem's task network.
+    pub fn task(&mut self, def: &'static TaskDef, args: &[Sym]) -> Result<(), ProblemError> {
+        let task = self.make_task(def, args)?;
+        self.tasks.push(Network::Task(task));
+        Ok(())
+    }
+
+    /// Appends the task called `name` of `domain`, by names.
+    pub fn task_named(&mut self, domain: &Domain, name: &str, args: &[&str]) -> Result<(), ProblemError> {
+        let def = domain.task(name).ok_or_else(|| ProblemError::UnknownTask {
+            name: name.to_owned(),
+            known: names(domain.tasks.iter().map(|t| t.name)),
+        })?;
+        let syms = args.iter().map(|a| self.sym(a)).collect::<Result<Vec<_>, _>>()?;
+        self.task(def, &syms)
+    }
+
+    /// Appends a whole network (its tasks are checked).
+    pub fn network(&mut self, network: Network) -> Result<(), ProblemError> {
+        for t in network.tasks() {
+            self.check_args(t.def.name, t.def.params, &t.args)?;
+        }
+        self.tasks.push(network);
+        Ok(())
+    }
+
+    /// Makes the top-level tasks unordered (they are ordered by default).
+    pub fn unordered(&mut self, unordered: bool) -> &mut Self {
+        self.unordered = unordered;
+        self
+    }
+
+    /// The objects declared so far.
+    pub fn objects(&self) -> &Objects {
+        &self.objects
+    }
+
+    /// The problem.
+    pub fn build(mut self) -> Problem {
+        self.state.commit();
+        let tasks =
+            if self.unordered { Network::Unordered(self.tasks) } else { Network::Ordered(self.tasks) };
+        Problem { schema: self.schema, objects: self.objects, state: self.state, tasks }
+    }
+}

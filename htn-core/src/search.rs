@@ -1,0 +1,564 @@
+//! The search: the seed's depth-first HTN decomposition with geometric preconditions.
+//!
+//! A node is (state, task list). Expanding it takes a task with no predecessor; an
+//! operator unifies its symbolic preconditions and, for each binding, sends the attitude
+//! request, then the behaviour request, then applies its effects; a method, for each
+//! decomposition in order and each binding of its precondition, replaces the task by
+//! its subtasks. Backtracking restores the symbolic state (undo trail), the geometric
+//! state (one per node) and the task list (persistent).
+
+use std::fmt;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use smallvec::SmallVec;
+use thiserror::Error;
+
+use crate::network::{Agenda, NetworkBuilder, Route};
+use crate::path_planner::{Impossible, Motion, PathPlanner};
+use crate::plan::{Plan, Stats, Step};
+use crate::problem::Problem;
+use crate::request::{
+    ActionRef, AttitudeRequest, BehaviourRequest, Constraints, InformationRequest, RequestKind,
+};
+use crate::state::{Checkpoint, State};
+use crate::symbol::{Objects, Sym};
+use crate::task::{Bindings, Effects, Task, TaskBody};
+
+/// How the decompositions of a method are tried.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum MethodSemantics {
+    /// Every decomposition, in order, backtracking into the next when one fails below
+    /// (the seed's algorithm).
+    #[default]
+    AllInOrder,
+    /// Only the first decomposition whose precondition holds (SHOP2's if-then-else).
+    FirstApplicable,
+}
+
+/// Limits and options of a search. Every search is bounded: the defaults stop it after
+/// ten million nodes or one minute.
+#[derive(Clone, Debug)]
+pub struct SearchConfig {
+    /// Stop after creating this many nodes.
+    pub node_limit: u64,
+    /// Stop after this much wall time.
+    pub time_limit: Duration,
+    /// Stop when this flag becomes true (checked every few hundred nodes).
+    pub cancel: Option<Arc<AtomicBool>>,
+    /// How method decompositions are tried.
+    pub methods: MethodSemantics,
+    /// After the first plan, keep searching for cheaper ones (depth-first branch and
+    /// bound on plan cost) until the space is exhausted or a limit is hit; the best plan
+    /// found is returned. Costs must be non-negative.
+    pub improve: bool,
+}
+
+impl Default for SearchConfig {
+    fn default() -> Self {
+        Self {
+            node_limit: 10_000_000,
+            time_limit: Duration::from_secs(60),
+            cancel: None,
+            methods: MethodSemantics::default(),
+            improve: false,
+        }
+    }
+}
+
+/// A plan found by the search.
+#[derive(Clone, Debug)]
+pub struct Solution<Path> {
+    /// The plan (the cheapest found, when improving).
+    pub plan: Plan<Path>,
+    /// What the search did.
+    pub stats: Stats,
+    /// When improving: whether the search space was exhausted, so no cheaper plan exists
+    /// in the domain's decompositions. Always true without improvement.
+    pub complete: bool,
+}
+
+/// Why a search stopped without a plan.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum FailureKind {
+    /// Every decomposition was tried: the task network has no plan.
+    NoPlan,
+    /// The node limit was reached.
+    NodeLimit(u64),
+    /// The time limit was reached.
+    TimeLimit(Duration),
+    /// The cancel flag was raised.
+    Cancelled,
+}
+
+/// What stopped the search at its deepest point.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Blocker {
+    /// No binding satisfied the operator's symbolic preconditions, or no decomposition's
+    /// precondition held for the method (`decomposition`: the last one tried).
+    Preconditions {
+        /// The label of the last decomposition tried, for a method.
+        decomposition: Option<&'static str>,
+    },
+    /// The path planner refused a request.
+    Geometry {
+        /// Which request.
+        request: RequestKind,
+        /// Its reason.
+        reason: Impossible,
+    },
+}
+
+/// The deepest point the search reached and what blocked it there.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DeadEnd {
+    /// Depth of the node (number of decompositions and actions above it).
+    pub depth: usize,
+    /// The task that could not go on, with object names: `(photo r1 a)`.
+    pub task: String,
+    /// Why.
+    pub blocker: Blocker,
+    /// How many actions the partial plan had there.
+    pub actions_done: usize,
+}
+
+impl fmt::Display for DeadEnd {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "deepest point: task {} at depth {} after {} action(s): ",
+            self.task, self.depth, self.actions_done
+        )?;
+        match &self.blocker {
+            Blocker::Preconditions { decomposition: Some(d) } => {
+                write!(
+                    f,
+                    "no decomposition applies (preconditions of `{d}` and those before it never matched)"
+                )
+            }
+            Blocker::Preconditions { decomposition: None } => {
+                write!(f, "its preconditions never matched the state")
+            }
+            Blocker::Geometry { request, reason } => {
+                write!(f, "the path planner refused the {request} request: {reason}")
+            }
+        }
+    }
+}
+
+/// A search that ended without a plan.
+#[derive(Clone, Debug, Error)]
+pub struct Failure {
+    /// Why it stopped.
+    pub kind: FailureKind,
+    /// What it did.
+    pub stats: Stats,
+    /// The deepest point reached, and why it went no further.
+    pub dead_end: Option<DeadEnd>,
+}
+
+impl fmt::Display for Failure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match &self.kind {
+            FailureKind::NoPlan => write!(f, "no plan exists for the task network")?,
+            FailureKind::NodeLimit(n) => write!(
+                f,
+                "node limit reached ({n} nodes) before a plan was found; raise `SearchConfig::node_limit`"
+            )?,
+            FailureKind::TimeLimit(t) => write!(
+                f,
+                "time limit reached ({t:?}) before a plan was found; raise `SearchConfig::time_limit`"
+            )?,
+            FailureKind::Cancelled => write!(f, "search cancelled")?,
+        }
+        if let Some(d) = &self.dead_end {
+            write!(f, "; {d}")?;
+        }
+        Ok(())
+    }
+}
+
+/// The HTN planner, generic over its path planner (statically dispatched).
+#[derive(Debug)]
+pub struct Planner<P: PathPlanner> {
+    /// The path planner answering geometric requests.
+    pub path_planner: P,
+    /// Limits and options.
+    pub config: SearchConfig,
+}
+
+/// Where a node stands in the enumeration of its alternatives.
+#[derive(Default)]
+struct Cursor {
+    candidates: Vec<(Task, Route)>,
+    all_candidates: bool,
+    cand: usize,
+    decomp: usize,
+    bindings: Bindings,
+    order: Vec<u32>,
+    next: usize,
+    loaded: bool,
+    applicable: bool,
+}
+
+impl Cursor {
+    fn reset(&mut self, agenda: &Agenda) {
+        self.candidates.clear();
+        self.candidates.extend(agenda.first_candidate());
+        self.all_candidates = false;
+        self.cand = 0;
+        self.decomp = 0;
+        self.order.clear();
+        self.next = 0;
+        self.loaded = false;
+        self.applicable = false;
+    }
+}
+
+struct Frame<G> {
+    checkpoint: Checkpoint,
+    geometry: G,
+    agenda: Agenda,
+    plan_len: usize,
+    cost: f64,
+    cursor: Cursor,
+}
+
+/// One alternative of a node: candidate task, decomposition, binding.
+struct Alternative {
+    cand: usize,
+    decomp: usize,
+    binding: usize,
+}
+
+/// The mutable context of one search.
+struct Search<'a, P: PathPlanner> {
+    planner: &'a mut P,
+    config: &'a SearchConfig,
+    objects: &'a Objects,
+    state: State,
+    stats: Stats,
+    steps: Vec<Step<P::Path>>,
+    spare: Vec<Cursor>,
+    dead_end: Option<(usize, Task, Blocker, usize)>,
+}
+
+impl<P: PathPlanner> Planner<P> {
+    /// A planner with the default limits.
+    pub fn new(path_planner: P) -> Self {
+        Self { path_planner, config: SearchConfig::default() }
+    }
+
+    /// The same planner with `config`.
+    pub fn with_config(mut self, config: SearchConfig) -> Self {
+        self.config = config;
+        self
+    }
+
+    /// Plans `problem` from the geometric state `geometry`.
+    pub fn plan(&mut self, problem: &Problem, geometry: P::Geometry) -> Result<Solution<P::Path>, Failure> {
+        let search = Search {
+            planner: &mut self.path_planner,
+            config: &self.config,
+            objects: &problem.objects,
+            state: problem.state.clone(),
+            stats: Stats::default(),
+            steps: Vec::new(),
+            spare: Vec::new(),
+            dead_end: None,
+        };
+        search.run(Agenda::from_network(&problem.tasks, Agenda::default()), geometry)
+    }
+}
+
+impl<P: PathPlanner> Search<'_, P> {
+    fn new_cursor(&mut self, agenda: &Agenda) -> Cursor {
+        let mut c = self.spare.pop().unwrap_or_default();
+        c.reset(agenda);
+        c
+    }
+
+    fn note_dead_end(&mut self, depth: usize, task: &Task, blocker: Blocker, actions: usize) {
+        if self.dead_end.as_ref().is_none_or(|d| depth > d.0) {
+            self.dead_end = Some((depth, task.clone(), blocker, actions));
+        }
+    }
+
+    fn stop_reason(&self, started: Instant) -> Option<FailureKind> {
+        if self.stats.nodes >= self.config.node_limit {
+            return Some(FailureKind::NodeLimit(self.config.node_limit));
+        }
+        if started.elapsed() >= self.config.time_limit {
+            return Some(FailureKind::TimeLimit(self.config.time_limit));
+        }
+        if self.config.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed)) {
+            return Some(FailureKind::Cancelled);
+        }
+        None
+    }
+
+    fn finish(
+        mut self,
+        started: Instant,
+        best: Option<Plan<P::Path>>,
+        stop: Option<FailureKind>,
+    ) -> Result<Solution<P::Path>, Failure> {
+        self.stats.elapsed = started.elapsed();
+        match best {
+            Some(plan) => Ok(Solution { plan, stats: self.stats, complete: stop.is_none() }),
+            None => Err(Failure {
+                kind: stop.unwrap_or(FailureKind::NoPlan),
+                stats: self.stats,
+                dead_end: self.dead_end.map(|(depth, task, blocker, actions_done)| DeadEnd {
+                    depth,
+                    task: task.display(self.objects).to_string(),
+                    blocker,
+                    actions_done,
+                }),
+            }),
+        }
+    }
+
+    fn run(mut self, agenda: Agenda, geometry: P::Geometry) -> Result<Solution<P::Path>, Failure> {
+        let started = Instant::now();
+        let mut frames: Vec<Frame<P::Geometry>> = Vec::new();
+        let cursor = self.new_cursor(&agenda);
+        frames.push(Frame {
+            checkpoint: self.state.checkpoint(),
+            geometry,
+            agenda,
+            plan_len: 0,
+            cost: 0.0,
+            cursor,
+        });
+        self.stats.nodes = 1;
+        let mut best: Option<Plan<P::Path>> = None;
+        let mut best_cost = f64::INFINITY;
+        let mut effects = Effects::default();
+        let mut iterations: u64 = 0;
+
+        while let Some(top) = frames.len().checked_sub(1) {
+            iterations += 1;
+            if iterations % 256 == 0 || self.stats.nodes >= self.config.node_limit {
+                if let Some(stop) = self.stop_reason(started) {
+                    return self.finish(started, best, Some(stop));
+                }
+            }
+            if frames[top].agenda.is_empty() {
+                let frame = &frames[top];
+                self.stats.plans_found += 1;
+                let plan = Plan { steps: self.steps[..frame.plan_len].to_vec() };
+                if !self.config.improve {
+                    return self.finish(started, Some(plan), None);
+                }
+                best_cost = frame.cost;
+                best = Some(plan);
+                self.pop(&mut frames);
+                continue;
+            }
+            self.state.undo_to(frames[top].checkpoint);
+            let depth = top;
+            let Some(alt) = self.next_alternative(&mut frames[top], depth) else {
+                self.stats.backtracks += 1;
+                self.pop(&mut frames);
+                continue;
+            };
+            let frame = &frames[top];
+            let (task, route) = &frame.cursor.candidates[alt.cand];
+            let binding: SmallVec<[Sym; 16]> = SmallVec::from_slice(frame.cursor.bindings.get(alt.binding));
+            let child = match &task.def.body {
+                TaskBody::Operator(op) => {
+                    let action = ActionRef { name: task.def.name, args: task.args.clone() };
+                    let agent = op.agent.and_then(|i| binding.get(i).copied()).unwrap_or(Sym::NONE);
+                    let mut approach: Option<Motion<P::Path>> = None;
+                    let mut moved: Option<P::Geometry> = None;
+                    let mut blocked = None;
+                    if let Some(attitude) = op.attitude {
+                        let mut constraints = Constraints::new();
+                        attitude(&binding, &mut constraints);
+                        let mut then = Constraints::new();
+                        if let Some(behaviour) = op.behaviour {
+                            behaviour(&binding, &mut then);
+                        }
+                        let request = AttitudeRequest { agent, action: action.clone(), constraints, then };
+                        self.stats.attitude_requests += 1;
+                        match self.planner.attitude(&frame.geometry, &request) {
+                            Ok(done) => {
+                                approach = Some(done.motion);
+                                moved = Some(done.geometry);
+                            }
+                            Err(reason) => {
+                                blocked = Some(Blocker::Geometry { request: RequestKind::Attitude, reason })
+                            }
+                        }
+                    }
+                    let mut during: Option<Motion<P::Path>> = None;
+                    if let (None, Some(behaviour)) = (&blocked, op.behaviour) {
+                        let mut constraints = Constraints::new();
+                        behaviour(&binding, &mut constraints);
+                        let request = BehaviourRequest { agent, action, constraints };
+                        self.stats.behaviour_requests += 1;
+                        match self.planner.behaviour(moved.as_ref().unwrap_or(&frame.geometry), &request) {
+                            Ok(done) => {
+                                during = Some(done.motion);
+                                moved = Some(done.geometry);
+                            }
+                            Err(reason) => {
+                                blocked = Some(Blocker::Geometry { request: RequestKind::Behaviour, reason })
+                            }
+                        }
+                    }
+                    if let Some(blocker) = blocked {
+                        self.stats.impossible += 1;
+                        let (task, plan_len) = (task.clone(), frame.plan_len);
+                        self.note_dead_end(depth, &task, blocker, plan_len);
+                        continue;
+                    }
+                    let cost = (op.cost)(&binding)
+                        + approach.as_ref().map_or(0.0, |m| m.cost)
+                        + during.as_ref().map_or(0.0, |m| m.cost);
+                    let total = frame.cost + cost;
+                    if self.config.improve && total >= best_cost {
+                        continue;
+                    }
+                    effects.clear();
+                    (op.effects)(&binding, &mut effects);
+                    effects.apply(&mut self.state);
+                    self.steps.truncate(frame.plan_len);
+                    self.steps.push(Step {
+                        name: task.def.name,
+                        args: task.args.clone(),
+                        cost,
+                        approach,
+                        behaviour: during,
+                    });
+                    Frame {
+                        checkpoint: self.state.checkpoint(),
+                        geometry: moved.unwrap_or_else(|| frame.geometry.clone()),
+                        agenda: frame.agenda.replace(route, &Agenda::default()),
+                        plan_len: self.steps.len(),
+                        cost: total,
+                        cursor: Cursor::default(),
+                    }
+                }
+                TaskBody::Method(m) => {
+                    let mut builder = NetworkBuilder::new();
+                    (m.decompositions[alt.decomp].subtasks)(&binding, &mut builder);
+                    let subtasks = Agenda::from_network(&builder.take(), Agenda::default());
+                    Frame {
+                        checkpoint: frame.checkpoint,
+                        geometry: frame.geometry.clone(),
+                        agenda: frame.agenda.replace(route, &subtasks),
+                        plan_len: frame.plan_len,
+                        cost: frame.cost,
+                        cursor: Cursor::default(),
+                    }
+                }
+            };
+            let mut child = child;
+            child.cursor = self.new_cursor(&child.agenda);
+            frames.push(child);
+            self.stats.nodes += 1;
+            self.stats.max_depth = self.stats.max_depth.max(frames.len() - 1);
+            self.stats.peak_stack = self.stats.peak_stack.max(frames.len());
+        }
+        self.finish(started, best, None)
+    }
+
+    fn pop(&mut self, frames: &mut Vec<Frame<P::Geometry>>) {
+        if let Some(frame) = frames.pop() {
+            self.spare.push(frame.cursor);
+        }
+    }
+
+    /// The next alternative of `frame`, loading bindings as candidates and
+    /// decompositions are reached. The state must be the frame's.
+    fn next_alternative(&mut self, frame: &mut Frame<P::Geometry>, depth: usize) -> Option<Alternative> {
+        loop {
+            let c = &mut frame.cursor;
+            if c.loaded {
+                if c.next < c.bindings.len() {
+                    let binding = c.order.get(c.next).map_or(c.next, |&i| i as usize);
+                    c.next += 1;
+                    return Some(Alternative { cand: c.cand, decomp: c.decomp, binding });
+                }
+                c.loaded = false;
+                let more_decompositions = match &c.candidates[c.cand].0.def.body {
+                    TaskBody::Method(m) => {
+                        c.decomp + 1 < m.decompositions.len()
+                            && !(self.config.methods == MethodSemantics::FirstApplicable && c.applicable)
+                    }
+                    TaskBody::Operator(_) => false,
+                };
+                if more_decompositions {
+                    c.decomp += 1;
+                } else {
+                    c.cand += 1;
+                    c.decomp = 0;
+                    c.applicable = false;
+                    if c.cand >= c.candidates.len() && !c.all_candidates {
+                        c.all_candidates = true;
+                        c.candidates.clear();
+                        frame.agenda.candidates(&mut c.candidates);
+                    }
+                    if c.cand >= c.candidates.len() {
+                        return None;
+                    }
+                }
+            }
+            self.load(frame, depth);
+        }
+    }
+
+    /// Loads the bindings of the cursor's (candidate, decomposition).
+    fn load(&mut self, frame: &mut Frame<P::Geometry>, depth: usize) {
+        let c = &mut frame.cursor;
+        let Some((task, _)) = c.candidates.get(c.cand) else {
+            c.loaded = true;
+            c.bindings.reset(0);
+            return;
+        };
+        c.order.clear();
+        c.next = 0;
+        c.loaded = true;
+        let mut last_decomposition = true;
+        let mut label = None;
+        match &task.def.body {
+            TaskBody::Operator(op) => {
+                c.bindings.reset(op.variables);
+                (op.bindings)(&task.args, &self.state, &mut c.bindings);
+            }
+            TaskBody::Method(m) => match m.decompositions.get(c.decomp) {
+                None => c.bindings.reset(0),
+                Some(d) => {
+                    last_decomposition = c.decomp + 1 >= m.decompositions.len();
+                    label = Some(d.label);
+                    c.bindings.reset(d.variables);
+                    (d.bindings)(&task.args, &self.state, &mut c.bindings);
+                    if let Some(order_by) = d.order_by.filter(|_| c.bindings.len() > 1) {
+                        let mut keyed: Vec<(f64, u32)> = (0..c.bindings.len())
+                            .map(|i| {
+                                let request = InformationRequest { quantity: order_by(c.bindings.get(i)) };
+                                self.stats.information_requests += 1;
+                                let key = self
+                                    .planner
+                                    .information(&frame.geometry, &request)
+                                    .unwrap_or(f64::INFINITY);
+                                (key, i as u32)
+                            })
+                            .collect();
+                        keyed.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                        c.order.extend(keyed.into_iter().map(|(_, i)| i));
+                    }
+                }
+            },
+        }
+        if !c.bindings.is_empty() {
+            c.applicable = true;
+        } else if last_decomposition && !c.applicable {
+            let task = task.clone();
+            self.note_dead_end(depth, &task, Blocker::Preconditions { decomposition: label }, frame.plan_len);
+        }
+    }
+}

@@ -1,0 +1,308 @@
+//! The symbolic state: facts indexed by predicate and by argument position, with an undo
+//! trail so that backtracking costs what the node changed, not a copy of the state.
+
+use std::collections::BTreeSet;
+
+use rustc_hash::{FxHashMap, FxHashSet};
+
+use crate::schema::{PredId, Schema};
+use crate::symbol::Sym;
+
+/// The largest arity a predicate may have.
+pub const MAX_ARITY: usize = 6;
+
+/// A ground atom's arguments, padded with [`Sym::NONE`] up to [`MAX_ARITY`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Fact(pub [Sym; MAX_ARITY]);
+
+impl Fact {
+    /// The fact with these arguments (at most [`MAX_ARITY`]; extra ones are ignored, and
+    /// schemas with larger arities are refused when a [`State`] is made).
+    #[inline]
+    pub fn new(args: &[Sym]) -> Self {
+        let mut slots = [Sym::NONE; MAX_ARITY];
+        let n = args.len().min(MAX_ARITY);
+        slots[..n].copy_from_slice(&args[..n]);
+        Fact(slots)
+    }
+
+    /// Argument `i`.
+    #[inline]
+    pub fn arg(&self, i: usize) -> Sym {
+        self.0[i]
+    }
+}
+
+/// One change recorded on the trail.
+#[derive(Clone, Copy, Debug)]
+enum Change {
+    Added(PredId, Fact),
+    Removed(PredId, Fact),
+}
+
+/// The facts of one predicate.
+#[derive(Clone, Debug, Default)]
+struct Relation {
+    arity: usize,
+    set: FxHashSet<Fact>,
+    /// Sorted, so that iteration order does not depend on the history of the search.
+    ordered: BTreeSet<Fact>,
+    /// For each argument position, the facts with a given value there, sorted.
+    by_arg: Vec<FxHashMap<Sym, Vec<Fact>>>,
+}
+
+impl Relation {
+    fn new(arity: usize) -> Self {
+        Self { arity, by_arg: vec![FxHashMap::default(); arity], ..Self::default() }
+    }
+
+    fn insert(&mut self, fact: Fact) -> bool {
+        if !self.set.insert(fact) {
+            return false;
+        }
+        self.ordered.insert(fact);
+        for (pos, index) in self.by_arg.iter_mut().enumerate() {
+            let bucket = index.entry(fact.0[pos]).or_default();
+            let at = bucket.binary_search(&fact).unwrap_or_else(|at| at);
+            bucket.insert(at, fact);
+        }
+        true
+    }
+
+    fn remove(&mut self, fact: &Fact) -> bool {
+        if !self.set.remove(fact) {
+            return false;
+        }
+        self.ordered.remove(fact);
+        for (pos, index) in self.by_arg.iter_mut().enumerate() {
+            if let Some(bucket) = index.get_mut(&fact.0[pos])
+                && let Ok(at) = bucket.binary_search(fact)
+            {
+                bucket.remove(at);
+            }
+        }
+        true
+    }
+}
+
+/// A point of the trail to come back to with [`State::undo_to`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct Checkpoint(usize);
+
+/// The symbolic state of a problem.
+///
+/// Queries with a bound argument are index lookups ([`State::with_arg`]); a query with
+/// every argument bound is a hash lookup ([`State::holds`]). Every change is recorded on
+/// a trail, so that [`State::undo_to`] restores an earlier state in time proportional to
+/// the changes since.
+#[derive(Clone, Debug)]
+pub struct State {
+    relations: Vec<Relation>,
+    trail: Vec<Change>,
+}
+
+static EMPTY: &[Fact] = &[];
+
+/// The facts a [`State::select`] filters: one index bucket, or the whole relation.
+enum Candidates<'a> {
+    Bucket(std::slice::Iter<'a, Fact>),
+    All(std::collections::btree_set::Iter<'a, Fact>),
+}
+
+impl<'a> Iterator for Candidates<'a> {
+    type Item = &'a Fact;
+
+    #[inline]
+    fn next(&mut self) -> Option<&'a Fact> {
+        match self {
+            Candidates::Bucket(it) => it.next(),
+            Candidates::All(it) => it.next(),
+        }
+    }
+}
+
+impl State {
+    /// An empty state for the predicates of `schema`.
+    ///
+    /// Returns `None` if a predicate has more than [`MAX_ARITY`] arguments.
+    pub fn new(schema: &Schema) -> Option<Self> {
+        let relations = schema
+            .predicates
+            .iter()
+            .map(|p| (p.arity() <= MAX_ARITY).then(|| Relation::new(p.arity())))
+            .collect::<Option<Vec<_>>>()?;
+        Some(Self { relations, trail: Vec::new() })
+    }
+
+    /// Whether the ground atom `pred(args)` holds.
+    #[inline]
+    pub fn holds(&self, pred: PredId, args: &[Sym]) -> bool {
+        self.relations[pred.index()].set.contains(&Fact::new(args))
+    }
+
+    /// Whether `fact` of `pred` holds.
+    #[inline]
+    pub fn holds_fact(&self, pred: PredId, fact: &Fact) -> bool {
+        self.relations[pred.index()].set.contains(fact)
+    }
+
+    /// The facts of `pred` whose argument `pos` is `value`, in sorted order.
+    #[inline]
+    pub fn with_arg(&self, pred: PredId, pos: usize, value: Sym) -> &[Fact] {
+        self.relations[pred.index()]
+            .by_arg
+            .get(pos)
+            .and_then(|index| index.get(&value))
+            .map_or(EMPTY, Vec::as_slice)
+    }
+
+    /// Every fact of `pred`, in sorted order.
+    pub fn facts(&self, pred: PredId) -> impl Iterator<Item = &Fact> + '_ {
+        self.relations[pred.index()].ordered.iter()
+    }
+
+    /// Number of facts of `pred`.
+    pub fn count(&self, pred: PredId) -> usize {
+        self.relations[pred.index()].set.len()
+    }
+
+    /// The facts of `pred` matching `pattern` (`None` = any value), in sorted order.
+    ///
+    /// Uses the smallest index among the bound positions, so generated code can call it
+    /// for any mix of bound and free arguments.
+    pub fn select<'a>(
+        &'a self,
+        pred: PredId,
+        pattern: &'a [Option<Sym>],
+    ) -> impl Iterator<Item = &'a Fact> + 'a {
+        let relation = &self.relations[pred.index()];
+        let smallest = pattern
+            .iter()
+            .enumerate()
+            .filter_map(|(pos, v)| v.map(|v| self.with_arg(pred, pos, v)))
+            .min_by_key(|bucket| bucket.len());
+        let candidates = match smallest {
+            Some(bucket) => Candidates::Bucket(bucket.iter()),
+            None => Candidates::All(relation.ordered.iter()),
+        };
+        candidates
+            .filter(move |fact| pattern.iter().enumerate().all(|(pos, v)| v.is_none_or(|v| fact.0[pos] == v)))
+    }
+
+    /// Makes `pred(args)` true; returns whether it was false before.
+    pub fn add(&mut self, pred: PredId, args: &[Sym]) -> bool {
+        let fact = Fact::new(args);
+        let changed = self.relations[pred.index()].insert(fact);
+        if changed {
+            self.trail.push(Change::Added(pred, fact));
+        }
+        changed
+    }
+
+    /// Makes `pred(args)` false; returns whether it was true before.
+    pub fn remove(&mut self, pred: PredId, args: &[Sym]) -> bool {
+        let fact = Fact::new(args);
+        let changed = self.relations[pred.index()].remove(&fact);
+        if changed {
+            self.trail.push(Change::Removed(pred, fact));
+        }
+        changed
+    }
+
+    /// The current point of the trail.
+    pub fn checkpoint(&self) -> Checkpoint {
+        Checkpoint(self.trail.len())
+    }
+
+    /// Restores the state as it was at `checkpoint`.
+    pub fn undo_to(&mut self, checkpoint: Checkpoint) {
+        while self.trail.len() > checkpoint.0 {
+            match self.trail.pop() {
+                Some(Change::Added(pred, fact)) => {
+                    self.relations[pred.index()].remove(&fact);
+                }
+                Some(Change::Removed(pred, fact)) => {
+                    self.relations[pred.index()].insert(fact);
+                }
+                None => break,
+            }
+        }
+    }
+
+    /// Forgets the trail: the current state becomes the one [`Checkpoint`]s start from.
+    pub fn commit(&mut self) {
+        self.trail.clear();
+    }
+
+    /// Number of changes on the trail (memory held for backtracking).
+    pub fn trail_len(&self) -> usize {
+        self.trail.len()
+    }
+
+    /// Number of predicates.
+    pub fn predicate_count(&self) -> usize {
+        self.relations.len()
+    }
+
+    /// The arity of `pred`.
+    pub fn arity(&self, pred: PredId) -> usize {
+        self.relations[pred.index()].arity
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::schema::{ObjectType, PredicateDecl, TypeDecl};
+
+    const T: ObjectType = ObjectType(0);
+    static SCHEMA: Schema = Schema {
+        name: "s",
+        types: &[TypeDecl { name: "thing", parent: None, concept: None }],
+        predicates: &[
+            PredicateDecl { name: "on", params: &[T, T] },
+            PredicateDecl { name: "clear", params: &[T] },
+        ],
+    };
+    const ON: PredId = PredId(0);
+    const CLEAR: PredId = PredId(1);
+
+    fn s(i: u32) -> Sym {
+        Sym(i)
+    }
+
+    #[test]
+    fn indexed_queries() {
+        let mut st = State::new(&SCHEMA).unwrap();
+        st.add(ON, &[s(1), s(2)]);
+        st.add(ON, &[s(3), s(2)]);
+        st.add(ON, &[s(2), s(4)]);
+        assert!(st.holds(ON, &[s(1), s(2)]));
+        assert!(!st.holds(ON, &[s(2), s(1)]));
+        let below_2: Vec<_> = st.with_arg(ON, 1, s(2)).iter().map(|f| f.arg(0)).collect();
+        assert_eq!(below_2, vec![s(1), s(3)]);
+        let sel: Vec<_> = st.select(ON, &[None, Some(s(4))]).map(|f| f.arg(0)).collect();
+        assert_eq!(sel, vec![s(2)]);
+        assert_eq!(st.select(ON, &[None, None]).count(), 3);
+        assert_eq!(st.select(ON, &[Some(s(1)), Some(s(4))]).count(), 0);
+    }
+
+    #[test]
+    fn undo_restores_exactly() {
+        let mut st = State::new(&SCHEMA).unwrap();
+        st.add(CLEAR, &[s(1)]);
+        st.add(ON, &[s(1), s(2)]);
+        let cp = st.checkpoint();
+        assert!(st.remove(CLEAR, &[s(1)]));
+        assert!(!st.remove(CLEAR, &[s(1)]), "removing an absent fact is no change");
+        st.add(ON, &[s(3), s(1)]);
+        assert!(!st.add(ON, &[s(3), s(1)]), "adding a present fact is no change");
+        st.remove(ON, &[s(1), s(2)]);
+        st.undo_to(cp);
+        assert!(st.holds(CLEAR, &[s(1)]));
+        assert!(st.holds(ON, &[s(1), s(2)]));
+        assert!(!st.holds(ON, &[s(3), s(1)]));
+        assert_eq!(st.with_arg(ON, 1, s(1)), &[] as &[Fact]);
+        assert_eq!(st.trail_len(), cp.0);
+    }
+}

@@ -1,0 +1,316 @@
+//! Tasks and their compiled definitions: operators (primitive) and methods (compound).
+//!
+//! A task carries a `&'static` [`TaskDef`]: the code the domain language generated for
+//! it. The search calls that code directly, with no lookup by name and no trait object;
+//! precondition matching is ordinary Rust over the [`State`]'s indexes.
+
+use std::fmt;
+
+use smallvec::SmallVec;
+
+use crate::network::NetworkBuilder;
+use crate::request::Constraints;
+use crate::schema::{ObjectType, PredId};
+use crate::state::{Fact, State};
+use crate::symbol::{Objects, Sym};
+use crate::vocabulary::Quantity;
+
+/// A task's arguments, inline up to six.
+pub type Args = SmallVec<[Sym; 6]>;
+
+/// A task: its definition and its (ground) arguments.
+#[derive(Clone)]
+pub struct Task {
+    /// What the task is.
+    pub def: &'static TaskDef,
+    /// Its arguments, one per parameter of the definition.
+    pub args: Args,
+}
+
+impl Task {
+    /// The task `def(args)`; arity and types are checked where tasks enter a problem
+    /// ([`ProblemBuilder::task`](crate::problem::ProblemBuilder::task)) and by the
+    /// compiler in generated code.
+    pub fn new(def: &'static TaskDef, args: &[Sym]) -> Self {
+        Self { def, args: Args::from_slice(args) }
+    }
+
+    /// The task with object names, for messages: `(deliver r1 p2)`.
+    pub fn display<'a>(&'a self, objects: &'a Objects) -> impl fmt::Display + 'a {
+        DisplayTask { name: self.def.name, args: &self.args, objects }
+    }
+}
+
+impl fmt::Debug for Task {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}{:?}", self.def.name, self.args.iter().map(|s| s.0).collect::<Vec<_>>())
+    }
+}
+
+impl PartialEq for Task {
+    fn eq(&self, other: &Self) -> bool {
+        std::ptr::eq(self.def, other.def) && self.args == other.args
+    }
+}
+
+pub(crate) struct DisplayTask<'a> {
+    pub(crate) name: &'a str,
+    pub(crate) args: &'a [Sym],
+    pub(crate) objects: &'a Objects,
+}
+
+impl fmt::Display for DisplayTask<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "({}", self.name)?;
+        for &a in self.args {
+            write!(f, " {}", self.objects.name(a))?;
+        }
+        f.write_str(")")
+    }
+}
+
+/// The variable assignments that satisfy a precondition, stored flat.
+///
+/// Each binding lists the task's parameters first, then the variables its precondition
+/// binds, in order of appearance; `stride` is their number.
+#[derive(Clone, Debug, Default)]
+pub struct Bindings {
+    stride: usize,
+    count: usize,
+    syms: Vec<Sym>,
+}
+
+impl Bindings {
+    /// An empty set of bindings of `stride` variables.
+    pub fn new(stride: usize) -> Self {
+        Self { stride, count: 0, syms: Vec::new() }
+    }
+
+    /// Empties the set and sets its stride, keeping the allocation.
+    pub fn reset(&mut self, stride: usize) {
+        self.stride = stride;
+        self.count = 0;
+        self.syms.clear();
+    }
+
+    /// Adds a binding; it is padded with [`Sym::NONE`] or cut to the stride.
+    #[inline]
+    pub fn push(&mut self, binding: &[Sym]) {
+        debug_assert_eq!(binding.len(), self.stride, "binding of the wrong width");
+        let n = binding.len().min(self.stride);
+        self.syms.extend_from_slice(&binding[..n]);
+        self.syms.extend(std::iter::repeat_n(Sym::NONE, self.stride - n));
+        self.count += 1;
+    }
+
+    /// Number of bindings.
+    pub fn len(&self) -> usize {
+        self.count
+    }
+
+    /// Whether there is no binding.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Binding `i`.
+    pub fn get(&self, i: usize) -> &[Sym] {
+        &self.syms[i * self.stride..(i + 1) * self.stride]
+    }
+
+    /// The variables per binding.
+    pub fn stride(&self) -> usize {
+        self.stride
+    }
+}
+
+/// The effects of a ground operator: deletions are applied before additions (PDDL).
+#[derive(Clone, Debug, Default)]
+pub struct Effects {
+    pub(crate) delete: SmallVec<[(PredId, Fact); 4]>,
+    pub(crate) add: SmallVec<[(PredId, Fact); 4]>,
+}
+
+impl Effects {
+    /// Makes `pred(args)` true.
+    #[inline]
+    pub fn add(&mut self, pred: PredId, args: &[Sym]) {
+        self.add.push((pred, Fact::new(args)));
+    }
+
+    /// Makes `pred(args)` false.
+    #[inline]
+    pub fn delete(&mut self, pred: PredId, args: &[Sym]) {
+        self.delete.push((pred, Fact::new(args)));
+    }
+
+    /// Applies the effects to `state` (deletions first).
+    pub fn apply(&self, state: &mut State) {
+        for (pred, fact) in &self.delete {
+            state.remove(*pred, &fact.0[..state.arity(*pred)]);
+        }
+        for (pred, fact) in &self.add {
+            state.add(*pred, &fact.0[..state.arity(*pred)]);
+        }
+    }
+
+    pub(crate) fn clear(&mut self) {
+        self.delete.clear();
+        self.add.clear();
+    }
+}
+
+/// Enumerates the bindings of a precondition: `(task arguments, state, output)`.
+pub type BindingsFn = fn(&[Sym], &State, &mut Bindings);
+/// Writes the constraints of a binding.
+pub type ConstraintsFn = fn(&[Sym], &mut Constraints);
+
+/// The compiled code of an operator.
+#[derive(Debug)]
+pub struct OperatorDef {
+    /// Variables per binding: the parameters, then the precondition's own variables.
+    pub variables: usize,
+    /// Unifies the symbolic preconditions: every binding that satisfies them.
+    pub bindings: BindingsFn,
+    /// Which variable is the robot that moves, if the operator has geometry.
+    pub agent: Option<usize>,
+    /// The attitude preconditions of a binding (the pose the action starts in).
+    pub attitude: Option<ConstraintsFn>,
+    /// The behaviour preconditions of a binding (what holds while it runs).
+    pub behaviour: Option<ConstraintsFn>,
+    /// The add and delete effects of a binding.
+    pub effects: fn(&[Sym], &mut Effects),
+    /// The cost of a binding, not counting motion.
+    pub cost: fn(&[Sym]) -> f64,
+}
+
+/// One decomposition of a method: a precondition and a task network.
+#[derive(Debug)]
+pub struct DecompositionDef {
+    /// The decomposition's label, for messages and explanations.
+    pub label: &'static str,
+    /// Variables per binding: the method's parameters, then the precondition's own.
+    pub variables: usize,
+    /// Every binding satisfying the precondition.
+    pub bindings: BindingsFn,
+    /// The subtasks of a binding.
+    pub subtasks: fn(&[Sym], &mut NetworkBuilder),
+    /// A binding-order hint: bindings are tried by increasing value of this quantity,
+    /// measured by the path planner (e.g. the distance to an objective: nearest first).
+    pub order_by: Option<fn(&[Sym]) -> Quantity>,
+}
+
+/// The compiled code of a method: its decompositions, tried in order.
+#[derive(Debug)]
+pub struct MethodDef {
+    /// The alternatives.
+    pub decompositions: &'static [DecompositionDef],
+}
+
+/// What a task definition does.
+#[derive(Debug)]
+pub enum TaskBody {
+    /// A primitive task.
+    Operator(OperatorDef),
+    /// A compound task.
+    Method(MethodDef),
+}
+
+/// A task definition: header and compiled body.
+#[derive(Debug)]
+pub struct TaskDef {
+    /// The task's name (`"!sample_soil"`, `"get_soil_data"`).
+    pub name: &'static str,
+    /// The type of each parameter.
+    pub params: &'static [ObjectType],
+    /// Operator or method.
+    pub body: TaskBody,
+}
+
+impl TaskDef {
+    /// Whether this is a primitive task.
+    pub const fn is_primitive(&self) -> bool {
+        matches!(self.body, TaskBody::Operator(_))
+    }
+
+    /// The definition of an [`Operator`] type, for a `static`.
+    pub const fn operator<O: Operator>() -> TaskDef {
+        TaskDef {
+            name: O::NAME,
+            params: O::PARAMS,
+            body: TaskBody::Operator(OperatorDef {
+                variables: O::VARIABLES,
+                bindings: O::bindings,
+                agent: O::AGENT,
+                attitude: O::ATTITUDE,
+                behaviour: O::BEHAVIOUR,
+                effects: O::effects,
+                cost: O::cost,
+            }),
+        }
+    }
+
+    /// The definition of a [`Method`] type, for a `static`.
+    pub const fn method<M: Method>() -> TaskDef {
+        TaskDef {
+            name: M::NAME,
+            params: M::PARAMS,
+            body: TaskBody::Method(MethodDef { decompositions: M::DECOMPOSITIONS }),
+        }
+    }
+}
+
+/// A primitive task, written by hand (the domain language writes [`TaskDef`]s directly).
+pub trait Operator {
+    /// The operator's name.
+    const NAME: &'static str;
+    /// The type of each parameter.
+    const PARAMS: &'static [ObjectType];
+    /// Variables per binding (parameters first).
+    const VARIABLES: usize;
+    /// Which variable is the moving robot, if the operator has geometry.
+    const AGENT: Option<usize> = None;
+    /// Attitude preconditions, if any.
+    const ATTITUDE: Option<ConstraintsFn> = None;
+    /// Behaviour preconditions, if any.
+    const BEHAVIOUR: Option<ConstraintsFn> = None;
+
+    /// Pushes every binding of the symbolic preconditions.
+    fn bindings(args: &[Sym], state: &State, out: &mut Bindings);
+
+    /// The effects of a binding.
+    fn effects(binding: &[Sym], effects: &mut Effects);
+
+    /// The cost of a binding, not counting motion.
+    fn cost(_binding: &[Sym]) -> f64 {
+        1.0
+    }
+}
+
+/// A compound task, written by hand.
+pub trait Method {
+    /// The method's name.
+    const NAME: &'static str;
+    /// The type of each parameter.
+    const PARAMS: &'static [ObjectType];
+    /// The decompositions, tried in order.
+    const DECOMPOSITIONS: &'static [DecompositionDef];
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bindings_are_flat_rows() {
+        let mut b = Bindings::new(2);
+        b.push(&[Sym(1), Sym(2)]);
+        b.push(&[Sym(3), Sym(4)]);
+        assert_eq!(b.len(), 2);
+        assert_eq!(b.get(1), &[Sym(3), Sym(4)]);
+        let mut zero = Bindings::new(0);
+        assert!(zero.is_empty());
+        zero.push(&[]);
+        assert_eq!(zero.len(), 1, "a task without variables has one (empty) binding");
+    }
+}

@@ -1,0 +1,239 @@
+//! The common vocabulary of the two planners: concepts, their properties, and the rules
+//! that constrain them (the seed's "vocabulaire commun").
+//!
+//! Values are SI: metres, radians, seconds, metres per second. The domain language
+//! converts units (`90 deg`, `10.0 s`) at compile time.
+
+use std::fmt;
+
+use crate::symbol::Sym;
+
+/// What a geometric object is, for the path planner.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Concept {
+    /// A mobile agent: has a position, a heading, a speed and a maximum speed.
+    Robot,
+    /// A point of interest (an objective, a waypoint): has a position.
+    Place,
+    /// An area (a zone to sweep): has a position (its representative point).
+    Zone,
+}
+
+impl Concept {
+    /// Whether objects of this concept have `property`.
+    pub const fn has(self, property: Property) -> bool {
+        match self {
+            Concept::Robot => true,
+            Concept::Place | Concept::Zone => matches!(property, Property::Position),
+        }
+    }
+
+    /// The concept's name in the domain language.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Concept::Robot => "robot",
+            Concept::Place => "place",
+            Concept::Zone => "zone",
+        }
+    }
+}
+
+/// A property of a concept (`r.pos`, `r.heading`, ...).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Property {
+    /// `pos`: a point in the plane.
+    Position,
+    /// `heading`: an angle, radians, counter-clockwise from +x.
+    Heading,
+    /// `speed`: metres per second.
+    Speed,
+    /// `max_speed`: metres per second.
+    MaxSpeed,
+}
+
+impl Property {
+    /// Every property, in the order the domain language lists them.
+    pub const ALL: [Property; 4] =
+        [Property::Position, Property::Heading, Property::Speed, Property::MaxSpeed];
+
+    /// The property's name in the domain language (`pos`, `heading`, ...).
+    pub const fn name(self) -> &'static str {
+        match self {
+            Property::Position => "pos",
+            Property::Heading => "heading",
+            Property::Speed => "speed",
+            Property::MaxSpeed => "max_speed",
+        }
+    }
+
+    /// The property called `name` in the domain language.
+    pub fn named(name: &str) -> Option<Property> {
+        Property::ALL.into_iter().find(|p| p.name() == name)
+    }
+}
+
+/// A property of one object: `r.heading` once `r` is bound.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct PropertyRef {
+    /// The object.
+    pub object: Sym,
+    /// Its property.
+    pub property: Property,
+}
+
+impl PropertyRef {
+    /// `object.property`.
+    pub const fn new(object: Sym, property: Property) -> Self {
+        Self { object, property }
+    }
+}
+
+/// A closed interval `[min, max]` of a quantity, SI units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Interval {
+    /// Lower bound (may be `-inf`).
+    pub min: f64,
+    /// Upper bound (may be `+inf`).
+    pub max: f64,
+}
+
+impl Interval {
+    /// `[min, max]`.
+    pub const fn new(min: f64, max: f64) -> Self {
+        Self { min, max }
+    }
+
+    /// `[value - tolerance, value + tolerance]`.
+    pub const fn around(value: f64, tolerance: f64) -> Self {
+        Self::new(value - tolerance, value + tolerance)
+    }
+
+    /// `[min, +inf]`.
+    pub const fn at_least(min: f64) -> Self {
+        Self::new(min, f64::INFINITY)
+    }
+
+    /// `[-inf, max]`.
+    pub const fn at_most(max: f64) -> Self {
+        Self::new(f64::NEG_INFINITY, max)
+    }
+
+    /// Whether `value` lies in the interval.
+    pub fn contains(&self, value: f64) -> bool {
+        self.min <= value && value <= self.max
+    }
+
+    /// Whether no value lies in the interval (or a bound is NaN).
+    pub fn is_empty(&self) -> bool {
+        !(self.min <= self.max)
+    }
+
+    /// The intersection of two intervals (possibly empty).
+    pub fn intersect(&self, other: &Interval) -> Interval {
+        Interval::new(self.min.max(other.min), self.max.min(other.max))
+    }
+}
+
+/// A quantity the path planner can measure.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Quantity {
+    /// A property of an object: `r.speed`, `r.heading`.
+    Property(PropertyRef),
+    /// `distance(a.pos, b.pos)`, metres.
+    Distance(PropertyRef, PropertyRef),
+    /// `angle(a.pos, b.pos, a.heading)`: the bearing of `b` seen from `a`, relative to the
+    /// heading, radians in `(-pi, pi]`, counter-clockwise positive (`+90 deg`: on the left).
+    Angle {
+        /// The observer's position.
+        from: PropertyRef,
+        /// The target's position.
+        to: PropertyRef,
+        /// The observer's heading.
+        heading: PropertyRef,
+    },
+    /// The duration of the action (a global property), seconds.
+    Duration,
+}
+
+/// The rule a constraint applies to its quantity.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Rule {
+    /// The quantity lies in the interval (`in 10.0..=20.0`, `>= 10.0`, `== 90 deg`).
+    In(Interval),
+    /// The quantity equals another one within a tolerance (`r.speed == r.max_speed`).
+    Equals(Quantity, f64),
+    /// The quantity stays constant while the action runs (behaviour only).
+    Constant,
+}
+
+/// One geometric precondition: a rule applied to a quantity.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Constraint {
+    /// What is measured.
+    pub quantity: Quantity,
+    /// What must hold of it.
+    pub rule: Rule,
+}
+
+impl Constraint {
+    /// `quantity in interval`.
+    pub const fn within(quantity: Quantity, interval: Interval) -> Self {
+        Self { quantity, rule: Rule::In(interval) }
+    }
+
+    /// `lhs == rhs` within `tolerance`.
+    pub const fn equals(lhs: Quantity, rhs: Quantity, tolerance: f64) -> Self {
+        Self { quantity: lhs, rule: Rule::Equals(rhs, tolerance) }
+    }
+
+    /// `constant(quantity)`.
+    pub const fn constant(quantity: Quantity) -> Self {
+        Self { quantity, rule: Rule::Constant }
+    }
+
+    /// `duration(seconds)`.
+    pub const fn duration(seconds: f64) -> Self {
+        Self::within(Quantity::Duration, Interval::new(seconds, seconds))
+    }
+
+    /// `position(robot) == position(place)`: the robot reaches the place.
+    pub const fn reach(robot: Sym, place: Sym) -> Self {
+        Self::within(
+            Quantity::Distance(
+                PropertyRef::new(robot, Property::Position),
+                PropertyRef::new(place, Property::Position),
+            ),
+            Interval::new(0.0, 0.0),
+        )
+    }
+}
+
+impl fmt::Display for PropertyRef {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "#{}.{}", self.object.0, self.property.name())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn intervals() {
+        let a = Interval::new(10.0, 20.0);
+        assert!(a.contains(10.0) && a.contains(20.0) && !a.contains(20.1));
+        assert!(Interval::new(20.0, 10.0).is_empty());
+        assert!(Interval::new(f64::NAN, 1.0).is_empty());
+        assert!(a.intersect(&Interval::at_least(15.0)).contains(17.0));
+        assert!(a.intersect(&Interval::at_most(5.0)).is_empty());
+    }
+
+    #[test]
+    fn concepts_have_properties() {
+        assert!(Concept::Robot.has(Property::MaxSpeed));
+        assert!(Concept::Zone.has(Property::Position));
+        assert!(!Concept::Place.has(Property::Heading));
+        assert_eq!(Property::named("max_speed"), Some(Property::MaxSpeed));
+        assert_eq!(Property::named("poss"), None);
+    }
+}

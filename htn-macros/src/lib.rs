@@ -1,0 +1,1 @@
+//! The domain language of `htn` (`operator!`, `method!`): filled in by the macros issue.

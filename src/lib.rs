@@ -1,0 +1,6 @@
+//! `htn`: hybrid task-and-path planning for mobile robots (facade over `htn-core`,
+//! `htn-macros` and `geo-planner`).
+
+pub use geo_planner as geo;
+pub use htn_core as core;
+pub use htn_core::*;
