@@ -340,7 +340,7 @@ impl<P: PathPlanner> Search<'_, P> {
 
         while let Some(top) = frames.len().checked_sub(1) {
             iterations += 1;
-            if iterations % 256 == 0 || self.stats.nodes >= self.config.node_limit {
+            if iterations % 256 == 1 || self.stats.nodes >= self.config.node_limit {
                 if let Some(stop) = self.stop_reason(started) {
                     return self.finish(started, best, Some(stop));
                 }

@@ -1,0 +1,185 @@
+//! The hand-written delivery domain: unordered tasks, decompositions tried in order,
+//! backtracking over geometric refusals, limits and explanations.
+
+#[path = "domains/delivery_hand.rs"]
+mod delivery_hand;
+mod support;
+
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
+use delivery_hand::*;
+use htn::prelude::*;
+use htn::{Blocker, FailureKind, ImpossibleKind, MethodSemantics, Problem, ProblemError, RequestKind};
+use support::Jumps;
+
+struct World {
+    problem: Problem,
+    geometry: Vec<(Sym, Sym)>,
+    r1: Sym,
+    r2: Sym,
+    c: Sym,
+}
+
+/// r1 (express) and r2 at the depot; p1, p2 at `a`; deliver p1 to `b` and p2 to `c`.
+fn world(unordered: bool, r2_at_a: bool) -> World {
+    let mut b = ProblemBuilder::new(&SCHEMA).unwrap();
+    let r1 = b.object("r1", ROBOT).unwrap();
+    let r2 = b.object("r2", ROBOT).unwrap();
+    let depot = b.object("depot", PLACE).unwrap();
+    let a = b.object("a", PLACE).unwrap();
+    let pb = b.object("b", PLACE).unwrap();
+    let c = b.object("c", PLACE).unwrap();
+    let p1 = b.object("p1", PACKAGE).unwrap();
+    let p2 = b.object("p2", PACKAGE).unwrap();
+    for (pred, args) in [
+        (FREE, vec![r1]),
+        (FREE, vec![r2]),
+        (EXPRESS, vec![r1]),
+        (PACKAGE_AT, vec![p1, a]),
+        (PACKAGE_AT, vec![p2, a]),
+    ] {
+        b.fact(pred, &args).unwrap();
+    }
+    b.task(&DELIVER, &[p1, pb]).unwrap();
+    b.task(&DELIVER, &[p2, c]).unwrap();
+    b.unordered(unordered);
+    let geometry = vec![(r1, depot), (r2, if r2_at_a { a } else { depot })];
+    World { problem: b.build(), geometry, r1, r2, c }
+}
+
+fn refusing_r1_at_c(w: &World) -> Jumps {
+    Jumps { refused: [(w.r1, w.c)].into_iter().collect(), ..Jumps::default() }
+}
+
+fn plan_text(w: &World, solution: &htn::Solution<(Sym, Sym)>) -> String {
+    solution.plan.display(&w.problem.objects).to_string()
+}
+
+#[test]
+fn backtracks_from_a_refused_drop_into_the_next_decomposition() {
+    let w = world(true, false);
+    let mut planner = Planner::new(refusing_r1_at_c(&w));
+    let solution = planner.plan(&w.problem, w.geometry.clone()).expect("a plan");
+    assert_eq!(
+        plan_text(&w, &solution),
+        "(pick r1 p1 a)\n(drop r1 p1 b)\n(pick r2 p2 a)\n(drop r2 p2 c)\n"
+    );
+    // express r1 and carry r1 were both refused at c before carry r2 succeeded.
+    assert_eq!(solution.stats.impossible, 2);
+    assert!(solution.stats.backtracks >= 2);
+    assert_eq!(solution.stats.attitude_requests, 8);
+    assert_eq!(planner.path_planner.requests.iter().filter(|&&r| r == (w.r1, w.c)).count(), 2);
+    // 4 actions, 4 unit moves.
+    assert_eq!(solution.plan.cost(), 8.0);
+    assert_eq!(solution.plan.length(), 4.0);
+}
+
+#[test]
+fn symbolic_only_planning_takes_the_first_decomposition() {
+    let w = world(true, false);
+    let solution = Planner::new(NoGeometry).plan(&w.problem, ()).expect("a plan");
+    assert_eq!(
+        solution.plan.display(&w.problem.objects).to_string(),
+        "(pick r1 p1 a)\n(drop r1 p1 b)\n(pick r1 p2 a)\n(drop r1 p2 c)\n"
+    );
+    assert_eq!(solution.stats.backtracks, 0);
+}
+
+#[test]
+fn ordered_tasks_keep_their_order() {
+    let mut w = world(false, false);
+    // Reverse the two deliveries.
+    if let Network::Ordered(tasks) = &mut w.problem.tasks {
+        tasks.reverse();
+    }
+    let solution = Planner::new(refusing_r1_at_c(&w)).plan(&w.problem, w.geometry.clone()).unwrap();
+    assert_eq!(
+        plan_text(&w, &solution),
+        "(pick r2 p2 a)\n(drop r2 p2 c)\n(pick r1 p1 a)\n(drop r1 p1 b)\n"
+    );
+}
+
+#[test]
+fn first_applicable_semantics_commits_to_express_and_explains_the_failure() {
+    // Ordered: p1 then p2 (unordered, SHOP2 would interleave and let r2 take p2 while r1
+    // is busy, a valid plan).
+    let w = world(false, false);
+    let config = SearchConfig { methods: MethodSemantics::FirstApplicable, ..SearchConfig::default() };
+    let failure = Planner::new(refusing_r1_at_c(&w)).with_config(config).plan(&w.problem, w.geometry.clone()).unwrap_err();
+    assert_eq!(failure.kind, FailureKind::NoPlan);
+    let dead_end = failure.dead_end.clone().expect("an explanation");
+    assert_eq!(dead_end.task, "(drop r1 p2 c)");
+    assert!(matches!(
+        &dead_end.blocker,
+        Blocker::Geometry { request: RequestKind::Attitude, reason } if reason.kind == ImpossibleKind::Unreachable
+    ));
+    let message = failure.to_string();
+    assert!(message.contains("no plan exists"), "{message}");
+    assert!(message.contains("(drop r1 p2 c)") && message.contains("refused"), "{message}");
+}
+
+#[test]
+fn a_symbolic_dead_end_names_the_task_and_decomposition() {
+    let mut w = world(true, false);
+    // Nobody is free: no decomposition of deliver applies.
+    let mut state = w.problem.state.clone();
+    state.remove(FREE, &[w.r1]);
+    state.remove(FREE, &[w.r2]);
+    w.problem.state = state;
+    let failure = Planner::new(NoGeometry).plan(&w.problem, ()).unwrap_err();
+    let dead_end = failure.dead_end.expect("an explanation");
+    assert_eq!(dead_end.task, "(deliver p1 b)");
+    assert_eq!(dead_end.blocker, Blocker::Preconditions { decomposition: Some("carry") });
+}
+
+#[test]
+fn node_limit_stops_the_search() {
+    let w = world(true, false);
+    let config = SearchConfig { node_limit: 3, ..SearchConfig::default() };
+    let failure = Planner::new(refusing_r1_at_c(&w)).with_config(config).plan(&w.problem, w.geometry.clone()).unwrap_err();
+    assert_eq!(failure.kind, FailureKind::NodeLimit(3));
+    assert!(failure.stats.nodes <= 3);
+    assert!(failure.to_string().contains("node_limit"));
+}
+
+#[test]
+fn a_raised_cancel_flag_stops_the_search() {
+    let w = world(true, false);
+    let config = SearchConfig { cancel: Some(Arc::new(AtomicBool::new(true))), ..SearchConfig::default() };
+    let failure = Planner::new(refusing_r1_at_c(&w)).with_config(config).plan(&w.problem, w.geometry.clone()).unwrap_err();
+    assert_eq!(failure.kind, FailureKind::Cancelled);
+}
+
+#[test]
+fn branch_and_bound_finds_a_cheaper_plan() {
+    // r2 starts at `a`: the first plan sends express r1 from the depot twice (cost 8);
+    // r2 picking p1 where it stands saves a move.
+    let w = world(true, true);
+    let first = Planner::new(Jumps::default()).plan(&w.problem, w.geometry.clone()).unwrap();
+    assert_eq!(first.plan.cost(), 8.0);
+    let config = SearchConfig { improve: true, ..SearchConfig::default() };
+    let best = Planner::new(Jumps::default()).with_config(config).plan(&w.problem, w.geometry.clone()).unwrap();
+    assert_eq!(best.plan.cost(), 7.0);
+    assert!(best.complete, "the space is small enough to exhaust");
+    assert!(best.plan.cost() < first.plan.cost(), "{} !< {}", best.plan.cost(), first.plan.cost());
+    assert!(best.stats.plans_found >= 2);
+    assert!(best.plan.steps.iter().any(|s| s.args[0] == w.r2), "{}", best.plan.display(&w.problem.objects));
+}
+
+#[test]
+fn tasks_of_the_wrong_type_are_refused_when_the_problem_is_built() {
+    let mut b = ProblemBuilder::new(&SCHEMA).unwrap();
+    let r1 = b.object("r1", ROBOT).unwrap();
+    let a = b.object("a", PLACE).unwrap();
+    let err = b.task(&DELIVER, &[r1, a]).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "argument 1 of `deliver` must be a `package`, but `r1` is a `robot`"
+    );
+    assert!(matches!(b.task(&DELIVER, &[a]), Err(ProblemError::Arity { expected: 2, found: 1, .. })));
+    assert!(matches!(b.fact_named("flying", &["r1"]), Err(ProblemError::UnknownPredicate { .. })));
+    assert!(matches!(b.fact_named("free", &["r9"]), Err(ProblemError::UnknownObject { .. })));
+    assert!(matches!(b.object("r1", ROBOT), Err(ProblemError::DuplicateObject { .. })));
+    assert!(matches!(b.task_named(&DOMAIN, "fly", &[]), Err(ProblemError::UnknownTask { .. })));
+}

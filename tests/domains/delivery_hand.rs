@@ -1,0 +1,126 @@
+//! A two-robot delivery domain written by hand against `htn-core`'s traits: what the
+//! domain language compiles to.
+//!
+//! Robots carry packages between places. `deliver(p, dest)` has three decompositions:
+//! `already` (nothing to do), `express` (the express robot carries it) and `carry` (any
+//! free robot does). Picking and dropping have an attitude precondition: the robot must
+//! reach the place, which the path planner may refuse.
+
+#![allow(dead_code)]
+
+use htn::prelude::*;
+
+pub const ROBOT: ObjectType = ObjectType(0);
+pub const PLACE: ObjectType = ObjectType(1);
+pub const PACKAGE: ObjectType = ObjectType(2);
+
+pub const PACKAGE_AT: PredId = PredId(0);
+pub const CARRYING: PredId = PredId(1);
+pub const FREE: PredId = PredId(2);
+pub const EXPRESS: PredId = PredId(3);
+
+pub static SCHEMA: Schema = Schema {
+    name: "delivery",
+    types: &[
+        TypeDecl { name: "robot", parent: None, concept: Some(Concept::Robot) },
+        TypeDecl { name: "place", parent: None, concept: Some(Concept::Place) },
+        TypeDecl { name: "package", parent: None, concept: None },
+    ],
+    predicates: &[
+        PredicateDecl { name: "package_at", params: &[PACKAGE, PLACE] },
+        PredicateDecl { name: "carrying", params: &[ROBOT, PACKAGE] },
+        PredicateDecl { name: "free", params: &[ROBOT] },
+        PredicateDecl { name: "express", params: &[ROBOT] },
+    ],
+};
+
+/// `pick(r, p, l)`: `package_at(p, l)`, `free(r)`; attitude: reach `l`.
+pub struct Pick;
+impl Operator for Pick {
+    const NAME: &'static str = "pick";
+    const PARAMS: &'static [ObjectType] = &[ROBOT, PACKAGE, PLACE];
+    const VARIABLES: usize = 3;
+    const AGENT: Option<usize> = Some(0);
+    const ATTITUDE: Option<ConstraintsFn> = Some(|b, out| out.push(Constraint::reach(b[0], b[2])));
+    fn bindings(args: &[Sym], state: &State, out: &mut Bindings) {
+        if state.holds(PACKAGE_AT, &[args[1], args[2]]) && state.holds(FREE, &[args[0]]) {
+            out.push(args);
+        }
+    }
+    fn effects(b: &[Sym], fx: &mut Effects) {
+        fx.delete(PACKAGE_AT, &[b[1], b[2]]);
+        fx.delete(FREE, &[b[0]]);
+        fx.add(CARRYING, &[b[0], b[1]]);
+    }
+}
+pub static PICK: TaskDef = TaskDef::operator::<Pick>();
+
+/// `drop(r, p, l)`: `carrying(r, p)`; attitude: reach `l`.
+pub struct Drop;
+impl Operator for Drop {
+    const NAME: &'static str = "drop";
+    const PARAMS: &'static [ObjectType] = &[ROBOT, PACKAGE, PLACE];
+    const VARIABLES: usize = 3;
+    const AGENT: Option<usize> = Some(0);
+    const ATTITUDE: Option<ConstraintsFn> = Some(|b, out| out.push(Constraint::reach(b[0], b[2])));
+    fn bindings(args: &[Sym], state: &State, out: &mut Bindings) {
+        if state.holds(CARRYING, &[args[0], args[1]]) {
+            out.push(args);
+        }
+    }
+    fn effects(b: &[Sym], fx: &mut Effects) {
+        fx.delete(CARRYING, &[b[0], b[1]]);
+        fx.add(PACKAGE_AT, &[b[1], b[2]]);
+        fx.add(FREE, &[b[0]]);
+    }
+}
+pub static DROP: TaskDef = TaskDef::operator::<Drop>();
+
+// deliver(p, dest); bindings: [p, dest, l, r] for express and carry.
+fn already(args: &[Sym], state: &State, out: &mut Bindings) {
+    if state.holds(PACKAGE_AT, &args[..2]) {
+        out.push(args);
+    }
+}
+fn no_subtasks(_: &[Sym], _: &mut NetworkBuilder) {}
+
+fn express(args: &[Sym], state: &State, out: &mut Bindings) {
+    let (p, dest) = (args[0], args[1]);
+    for at in state.with_arg(PACKAGE_AT, 0, p) {
+        let l = at.arg(1);
+        for e in state.facts(EXPRESS) {
+            let r = e.arg(0);
+            if state.holds(FREE, &[r]) {
+                out.push(&[p, dest, l, r]);
+            }
+        }
+    }
+}
+
+fn carry(args: &[Sym], state: &State, out: &mut Bindings) {
+    let (p, dest) = (args[0], args[1]);
+    for at in state.with_arg(PACKAGE_AT, 0, p) {
+        let l = at.arg(1);
+        for f in state.facts(FREE) {
+            out.push(&[p, dest, l, f.arg(0)]);
+        }
+    }
+}
+
+fn pick_then_drop(b: &[Sym], net: &mut NetworkBuilder) {
+    net.task(&PICK, &[b[3], b[0], b[2]]).task(&DROP, &[b[3], b[0], b[1]]);
+}
+
+pub struct Deliver;
+impl Method for Deliver {
+    const NAME: &'static str = "deliver";
+    const PARAMS: &'static [ObjectType] = &[PACKAGE, PLACE];
+    const DECOMPOSITIONS: &'static [DecompositionDef] = &[
+        DecompositionDef { label: "already", variables: 2, bindings: already, subtasks: no_subtasks, order_by: None },
+        DecompositionDef { label: "express", variables: 4, bindings: express, subtasks: pick_then_drop, order_by: None },
+        DecompositionDef { label: "carry", variables: 4, bindings: carry, subtasks: pick_then_drop, order_by: None },
+    ];
+}
+pub static DELIVER: TaskDef = TaskDef::method::<Deliver>();
+
+pub static DOMAIN: Domain = Domain { schema: &SCHEMA, tasks: &[&PICK, &DROP, &DELIVER] };
