@@ -71,6 +71,7 @@
 pub mod error;
 pub mod network;
 pub mod path_planner;
+pub mod pddl;
 pub mod plan;
 pub mod problem;
 pub mod request;

@@ -1,0 +1,469 @@
+//! The typed syntax tree of a STRIPS + `:typing` domain and problem, and the
+//! checks of a problem against its domain.
+//!
+//! All names are lowercase (PDDL is case-insensitive). Every element carries
+//! the [`Span`] where it starts in the source text.
+
+use std::collections::HashMap;
+
+use super::error::{PddlError, PddlErrorKind, closest};
+
+/// The root type every type descends from.
+pub const OBJECT: &str = "object";
+
+/// A position in the source text: 1-based line and column (columns count
+/// characters; a tab is one column).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
+pub struct Span {
+    /// 1-based line.
+    pub line: u32,
+    /// 1-based column.
+    pub col: u32,
+}
+
+/// A name with its position: a requirement flag, an object, a constant, or a
+/// variable (with its leading `?`).
+#[derive(Debug, Clone, PartialEq, Eq, Hash, Default)]
+pub struct Name {
+    /// The lowercased name.
+    pub name: String,
+    /// Where it starts.
+    pub span: Span,
+}
+
+impl Name {
+    /// Whether this is a variable (`?x`).
+    pub fn is_variable(&self) -> bool {
+        self.name.starts_with('?')
+    }
+}
+
+/// A name with its declared type: a parameter (`?x - rover`), an object or a
+/// constant (`rover0 - rover`). Untyped names have type [`OBJECT`].
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct TypedName {
+    /// The name (variables keep their `?`).
+    pub name: String,
+    /// Its type.
+    pub ty: String,
+    /// Where the name is.
+    pub span: Span,
+    /// Where the type name is (the name's own span when untyped).
+    pub ty_span: Span,
+}
+
+/// A type declaration: `rover - vehicle`; the parent is [`OBJECT`] when omitted.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct TypeDecl {
+    /// The type.
+    pub name: String,
+    /// Its parent type.
+    pub parent: String,
+    /// Where the type name is.
+    pub span: Span,
+}
+
+/// A predicate declaration: `(at ?x - rover ?y - waypoint)`.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct PredicateDecl {
+    /// The predicate.
+    pub name: String,
+    /// Its typed parameters.
+    pub params: Vec<TypedName>,
+    /// Where the declaration's `(` is.
+    pub span: Span,
+}
+
+/// An atom in an action schema; its arguments are variables (`?x`) or domain
+/// constants.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct Atom {
+    /// The predicate.
+    pub predicate: String,
+    /// The arguments.
+    pub args: Vec<Name>,
+    /// Where the atom's `(` is.
+    pub span: Span,
+}
+
+/// A possibly negated atom of a precondition: `(at ?x ?y)` or `(not (at ?x ?y))`.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct Literal {
+    /// `false` for `(not ...)`.
+    pub positive: bool,
+    /// The atom.
+    pub atom: Atom,
+    /// Where the literal starts (the `(not` when negated).
+    pub span: Span,
+}
+
+/// A STRIPS action schema.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct Action {
+    /// The action's name.
+    pub name: String,
+    /// Its typed parameters.
+    pub params: Vec<TypedName>,
+    /// The conjunction of literals that must hold.
+    pub precondition: Vec<Literal>,
+    /// Atoms made true.
+    pub add: Vec<Atom>,
+    /// Atoms made false (applied before the additions).
+    pub del: Vec<Atom>,
+    /// Where the `(:action` is.
+    pub span: Span,
+}
+
+/// A domain: `(define (domain NAME) ...)`.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct Domain {
+    /// The domain's name.
+    pub name: String,
+    /// Requirement flags, e.g. `:typing` (with their colon).
+    pub requirements: Vec<Name>,
+    /// Declared types with their parents.
+    pub types: Vec<TypeDecl>,
+    /// Typed constants.
+    pub constants: Vec<TypedName>,
+    /// Predicate declarations.
+    pub predicates: Vec<PredicateDecl>,
+    /// Action schemas.
+    pub actions: Vec<Action>,
+    /// Where the `(define` is.
+    pub span: Span,
+}
+
+/// A ground atom of a problem's `:init` or `:goal`: `(at rover0 waypoint3)`.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct GroundAtom {
+    /// The predicate.
+    pub predicate: String,
+    /// The objects (or domain constants).
+    pub args: Vec<Name>,
+    /// Where the atom's `(` is.
+    pub span: Span,
+}
+
+/// A possibly negated ground atom of a goal.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct GroundLiteral {
+    /// `false` for `(not ...)`.
+    pub positive: bool,
+    /// The atom.
+    pub atom: GroundAtom,
+    /// Where the literal starts (the `(not` when negated).
+    pub span: Span,
+}
+
+/// A problem: `(define (problem NAME) (:domain D) ...)`.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct Problem {
+    /// The problem's name.
+    pub name: String,
+    /// The domain it is for, as written in `(:domain ...)`.
+    pub domain: Name,
+    /// Requirement flags, when the problem lists any.
+    pub requirements: Vec<Name>,
+    /// Typed objects.
+    pub objects: Vec<TypedName>,
+    /// The initial state.
+    pub init: Vec<GroundAtom>,
+    /// The goal: a conjunction of literals.
+    pub goal: Vec<GroundLiteral>,
+    /// Where the `(define` is.
+    pub span: Span,
+}
+
+impl Domain {
+    /// The predicate declaration named `name`.
+    pub fn predicate(&self, name: &str) -> Option<&PredicateDecl> {
+        self.predicates.iter().find(|p| p.name == name)
+    }
+
+    /// The action schema named `name`.
+    pub fn action(&self, name: &str) -> Option<&Action> {
+        self.actions.iter().find(|a| a.name == name)
+    }
+
+    /// Whether `name` is a known type: [`OBJECT`], a declared type, or a type
+    /// named as some declared type's parent.
+    pub fn has_type(&self, name: &str) -> bool {
+        name == OBJECT || self.types.iter().any(|t| t.name == name || t.parent == name)
+    }
+
+    /// Whether `ty` is `ancestor` or descends from it.
+    pub fn is_subtype(&self, ty: &str, ancestor: &str) -> bool {
+        if ancestor == OBJECT {
+            return true;
+        }
+        let mut cur = ty;
+        // Bounded walk: a cyclic hierarchy cannot loop forever.
+        for _ in 0..=self.types.len() {
+            if cur == ancestor {
+                return true;
+            }
+            match self.types.iter().find(|t| t.name == cur) {
+                Some(t) => cur = &t.parent,
+                None => return false,
+            }
+        }
+        false
+    }
+
+    fn type_names(&self) -> impl Iterator<Item = &str> {
+        std::iter::once(OBJECT).chain(self.types.iter().map(|t| t.name.as_str()))
+    }
+
+    fn unknown_type(&self, name: &str, span: Span) -> PddlError {
+        PddlError::new(
+            span,
+            PddlErrorKind::UnknownType {
+                name: name.to_string(),
+                suggestion: closest(name, self.type_names()),
+            },
+        )
+    }
+
+    fn unknown_predicate(&self, name: &str, span: Span) -> PddlError {
+        PddlError::new(
+            span,
+            PddlErrorKind::UnknownPredicate {
+                name: name.to_string(),
+                suggestion: closest(name, self.predicates.iter().map(|p| p.name.as_str())),
+            },
+        )
+    }
+
+    /// Checks the domain's own consistency and returns the first problem
+    /// found: duplicate types, predicates, actions, constants or parameters;
+    /// unknown types; atoms in actions with an unknown predicate, the wrong
+    /// arity, an unknown variable or constant, or an argument of the wrong type.
+    pub fn check(&self) -> Result<(), PddlError> {
+        match self.check_all().into_iter().next() {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    }
+
+    /// Like [`Domain::check`], but returns every error, in source order.
+    pub fn check_all(&self) -> Vec<PddlError> {
+        let mut errs = Vec::new();
+        let mut seen = HashMap::new();
+        for t in &self.types {
+            if let Some(first) = seen.insert(t.name.as_str(), t.span) {
+                errs.push(duplicate("type", &t.name, t.span, first));
+            }
+        }
+        let mut seen = HashMap::new();
+        for c in &self.constants {
+            if let Some(first) = seen.insert(c.name.as_str(), c.span) {
+                errs.push(duplicate("constant", &c.name, c.span, first));
+            }
+            if !self.has_type(&c.ty) {
+                errs.push(self.unknown_type(&c.ty, c.ty_span));
+            }
+        }
+        let mut seen = HashMap::new();
+        for p in &self.predicates {
+            if let Some(first) = seen.insert(p.name.as_str(), p.span) {
+                errs.push(duplicate("predicate", &p.name, p.span, first));
+            }
+            self.check_params(&p.params, &mut errs);
+        }
+        let mut seen = HashMap::new();
+        for a in &self.actions {
+            if let Some(first) = seen.insert(a.name.as_str(), a.span) {
+                errs.push(duplicate("action", &a.name, a.span, first));
+            }
+            self.check_params(&a.params, &mut errs);
+            let atoms = a.precondition.iter().map(|l| &l.atom).chain(a.add.iter()).chain(a.del.iter());
+            for atom in atoms {
+                self.check_schema_atom(a, atom, &mut errs);
+            }
+        }
+        errs.sort_by_key(|e| e.span);
+        errs
+    }
+
+    fn check_params(&self, params: &[TypedName], errs: &mut Vec<PddlError>) {
+        let mut seen = HashMap::new();
+        for p in params {
+            if let Some(first) = seen.insert(p.name.as_str(), p.span) {
+                errs.push(duplicate("parameter", &p.name, p.span, first));
+            }
+            if !self.has_type(&p.ty) {
+                errs.push(self.unknown_type(&p.ty, p.ty_span));
+            }
+        }
+    }
+
+    fn check_schema_atom(&self, action: &Action, atom: &Atom, errs: &mut Vec<PddlError>) {
+        let Some(decl) = self.predicate(&atom.predicate) else {
+            errs.push(self.unknown_predicate(&atom.predicate, atom.span));
+            return;
+        };
+        if decl.params.len() != atom.args.len() {
+            errs.push(wrong_arity(decl, atom.args.len(), atom.span));
+            return;
+        }
+        for (i, (arg, param)) in atom.args.iter().zip(&decl.params).enumerate() {
+            let ty = if arg.is_variable() {
+                match action.params.iter().find(|p| p.name == arg.name) {
+                    Some(p) => &p.ty,
+                    None => {
+                        errs.push(PddlError::new(
+                            arg.span,
+                            PddlErrorKind::UnknownVariable {
+                                name: arg.name.clone(),
+                                action: action.name.clone(),
+                            },
+                        ));
+                        continue;
+                    }
+                }
+            } else {
+                match self.constants.iter().find(|c| c.name == arg.name) {
+                    Some(c) => &c.ty,
+                    None => {
+                        errs.push(PddlError::new(
+                            arg.span,
+                            PddlErrorKind::UnknownObject {
+                                name: arg.name.clone(),
+                                suggestion: closest(
+                                    &arg.name,
+                                    self.constants.iter().map(|c| c.name.as_str()),
+                                ),
+                            },
+                        ));
+                        continue;
+                    }
+                }
+            };
+            if !self.is_subtype(ty, &param.ty) {
+                errs.push(wrong_type(arg, ty, decl, i, param));
+            }
+        }
+    }
+}
+
+impl Problem {
+    /// The declared type of an object of this problem or a constant of
+    /// `domain`.
+    pub fn object_type<'a>(&'a self, domain: &'a Domain, name: &str) -> Option<&'a str> {
+        self.objects.iter().chain(domain.constants.iter()).find(|o| o.name == name).map(|o| o.ty.as_str())
+    }
+
+    /// Checks the problem against `domain` and returns the first error found
+    /// (in source order): the domain name differs; an object's type is
+    /// unknown; an object is declared twice (or clashes with a constant); an
+    /// atom of `:init` or `:goal` has an unknown predicate, the wrong number
+    /// of arguments, an unknown object, or an object whose type does not fit
+    /// the predicate's parameter.
+    pub fn check(&self, domain: &Domain) -> Result<(), PddlError> {
+        match self.check_all(domain).into_iter().next() {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    }
+
+    /// Like [`Problem::check`], but returns every error, in source order.
+    pub fn check_all(&self, domain: &Domain) -> Vec<PddlError> {
+        let mut errs = Vec::new();
+        if self.domain.name != domain.name {
+            errs.push(PddlError::new(
+                self.domain.span,
+                PddlErrorKind::DomainMismatch {
+                    expected: domain.name.clone(),
+                    found: self.domain.name.clone(),
+                },
+            ));
+        }
+        let mut types: HashMap<&str, (&str, Span)> =
+            domain.constants.iter().map(|c| (c.name.as_str(), (c.ty.as_str(), c.span))).collect();
+        for o in &self.objects {
+            if let Some((_, first)) = types.get(o.name.as_str()) {
+                errs.push(duplicate("object", &o.name, o.span, *first));
+            } else {
+                types.insert(&o.name, (&o.ty, o.span));
+            }
+            if !domain.has_type(&o.ty) {
+                errs.push(domain.unknown_type(&o.ty, o.ty_span));
+            }
+        }
+        let atoms = self.init.iter().chain(self.goal.iter().map(|l| &l.atom));
+        for atom in atoms {
+            let Some(decl) = domain.predicate(&atom.predicate) else {
+                errs.push(domain.unknown_predicate(&atom.predicate, atom.span));
+                continue;
+            };
+            if decl.params.len() != atom.args.len() {
+                errs.push(wrong_arity(decl, atom.args.len(), atom.span));
+                continue;
+            }
+            for (i, (arg, param)) in atom.args.iter().zip(&decl.params).enumerate() {
+                match types.get(arg.name.as_str()) {
+                    None => errs.push(PddlError::new(
+                        arg.span,
+                        PddlErrorKind::UnknownObject {
+                            name: arg.name.clone(),
+                            suggestion: closest(&arg.name, types.keys().copied()),
+                        },
+                    )),
+                    Some((ty, _)) => {
+                        if !domain.is_subtype(ty, &param.ty) {
+                            errs.push(wrong_type(arg, ty, decl, i, param));
+                        }
+                    }
+                }
+            }
+        }
+        errs.sort_by_key(|e| e.span);
+        errs
+    }
+}
+
+fn duplicate(what: &'static str, name: &str, span: Span, first: Span) -> PddlError {
+    PddlError::new(span, PddlErrorKind::Duplicate { what, name: name.to_string(), first })
+}
+
+fn wrong_arity(decl: &PredicateDecl, found: usize, span: Span) -> PddlError {
+    PddlError::new(
+        span,
+        PddlErrorKind::WrongArity { predicate: decl.name.clone(), expected: decl.params.len(), found },
+    )
+}
+
+fn wrong_type(arg: &Name, ty: &str, decl: &PredicateDecl, index: usize, param: &TypedName) -> PddlError {
+    PddlError::new(
+        arg.span,
+        PddlErrorKind::WrongType {
+            name: arg.name.clone(),
+            found: ty.to_string(),
+            predicate: decl.name.clone(),
+            position: index + 1,
+            expected: param.ty.clone(),
+        },
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn decl(name: &str, parent: &str) -> TypeDecl {
+        TypeDecl { name: name.into(), parent: parent.into(), span: Span::default() }
+    }
+
+    #[test]
+    fn subtyping_follows_parents_and_survives_cycles() {
+        let d = Domain {
+            types: vec![decl("rover", "vehicle"), decl("vehicle", OBJECT), decl("a", "b"), decl("b", "a")],
+            ..Domain::default()
+        };
+        assert!(d.is_subtype("rover", "vehicle"));
+        assert!(d.is_subtype("rover", OBJECT));
+        assert!(!d.is_subtype("vehicle", "rover"));
+        assert!(!d.is_subtype("a", "rover"));
+        assert!(d.has_type("vehicle") && !d.has_type("lander"));
+    }
+}

@@ -1,0 +1,63 @@
+//! A reader for PDDL domains and problems: STRIPS with `:typing`.
+//!
+//! Scope: `(:requirements ...)` with `:strips`, `:typing` and
+//! `:negative-preconditions`; `(:types ...)` with parents; `(:constants ...)`;
+//! `(:predicates ...)`; `(:action ...)` whose precondition is a conjunction of
+//! atoms and negated atoms and whose effect is a conjunction of added and
+//! deleted atoms. Problems: `(:domain ...)`, `(:objects ...)`, `(:init ...)`,
+//! and a `(:goal ...)` that is a conjunction of ground literals. Anything
+//! beyond (disjunctions, quantifiers, equality, conditional effects, numeric
+//! fluents, durative actions, metrics...) is reported as
+//! [`PddlErrorKind::Unsupported`] at its position.
+//!
+//! PDDL is case-insensitive: all names are lowercased. Every element of the
+//! tree carries its [`Span`]; every error carries file, line and column and
+//! says what was expected:
+//!
+//! ```text
+//! p01.pddl:12:5: expected `(:objects`, found `(:object` (the sections are ...)
+//! ```
+//!
+//! Parsing checks syntax only; [`Domain::check`] and [`Problem::check`] check
+//! names, arities and types.
+
+mod ast;
+mod error;
+mod parse;
+pub mod sexpr;
+
+use std::path::Path;
+
+pub use ast::{
+    Action, Atom, Domain, GroundAtom, GroundLiteral, Literal, Name, OBJECT, PredicateDecl, Problem, Span,
+    TypeDecl, TypedName,
+};
+pub use error::{PddlError, PddlErrorKind};
+pub use parse::{SUPPORTED_REQUIREMENTS, parse_domain, parse_problem};
+
+fn read(path: &Path) -> Result<String, PddlError> {
+    std::fs::read_to_string(path).map_err(|e| {
+        PddlError::new(Span { line: 1, col: 1 }, PddlErrorKind::Io { message: e.to_string() }).with_file(path)
+    })
+}
+
+/// Reads and parses a domain file, then checks it ([`Domain::check`]);
+/// errors name the file.
+pub fn load_domain(path: impl AsRef<Path>) -> Result<Domain, PddlError> {
+    let path = path.as_ref();
+    let d = parse_domain(&read(path)?).map_err(|e| e.with_file(path))?;
+    d.check().map_err(|e| e.with_file(path))?;
+    Ok(d)
+}
+
+/// Reads and parses a problem file, then checks it against `domain`
+/// ([`Problem::check`]); errors name the file.
+pub fn load_problem(path: impl AsRef<Path>, domain: &Domain) -> Result<Problem, PddlError> {
+    let path = path.as_ref();
+    let p = parse_problem(&read(path)?).map_err(|e| e.with_file(path))?;
+    p.check(domain).map_err(|e| e.with_file(path))?;
+    Ok(p)
+}
+
+#[cfg(test)]
+mod tests;

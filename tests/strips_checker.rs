@@ -1,0 +1,184 @@
+//! Tests of the independent STRIPS plan checker (`tests/common/strips.rs`)
+//! on the IPC-2002 Rovers set, and of the Rovers problem generator's witness
+//! plans (`examples/rover/generate.rs`) against it.
+
+mod common;
+
+// The generator is a module of the rover example; its witness plans are
+// checked here by the independent checker.
+#[path = "../examples/rover/generate.rs"]
+mod generate;
+
+use std::path::PathBuf;
+
+use common::strips::{CheckError, PlanReport, check_plan, check_plan_files};
+use generate::{GeneratorParams, PRESET_LADDER, ROVERS_DOMAIN, generate_with_witness, preset};
+
+/// The shared Rovers set, or `None` with a note when it is absent.
+fn rovers() -> Option<PathBuf> {
+    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/benchmarks/rovers-ipc2002"));
+    if dir.join("domain.pddl").is_file() {
+        Some(dir)
+    } else {
+        eprintln!("note: {} not found; skipping", dir.display());
+        None
+    }
+}
+
+/// An optimal (10-step) plan for p01, derived by hand: rover0 starts at
+/// waypoint3 (rock sample there), the lander is at waypoint0, visible from
+/// every waypoint; soil is sampled at waypoint2 via waypoint1.
+const P01_PLAN: &str = "\
+; hand-written plan for p01
+(sample_rock rover0 rover0store waypoint3)
+(calibrate rover0 camera0 objective1 waypoint3)
+(take_image rover0 waypoint3 objective1 camera0 high_res)
+(communicate_rock_data rover0 general waypoint3 waypoint3 waypoint0)
+(communicate_image_data rover0 general objective1 high_res waypoint3 waypoint0)
+(drop rover0 rover0store)
+(NAVIGATE rover0 waypoint3 waypoint1)   ; case-insensitive
+(navigate rover0 waypoint1 waypoint2)
+(sample_soil rover0 rover0store waypoint2)
+(communicate_soil_data rover0 general waypoint2 waypoint2 waypoint0)
+; cost = 10 (unit cost)
+";
+
+fn check_p01(plan: &str) -> Option<Result<PlanReport, CheckError>> {
+    let dir = rovers()?;
+    Some(check_plan_files(dir.join("domain.pddl"), dir.join("p01.pddl"), plan))
+}
+
+fn p01_err(plan: &str) -> Option<CheckError> {
+    Some(check_p01(plan)?.expect_err("the plan should be rejected"))
+}
+
+#[test]
+fn accepts_the_hand_written_p01_plan() {
+    let Some(r) = check_p01(P01_PLAN) else { return };
+    assert_eq!(r, Ok(PlanReport { steps: 10 }));
+}
+
+#[test]
+fn rejects_a_missing_navigate() {
+    let plan = P01_PLAN.replace("(navigate rover0 waypoint1 waypoint2)\n", "");
+    let Some(e) = p01_err(&plan) else { return };
+    assert_eq!(e.step, Some(8));
+    assert_eq!(e.line, Some(9));
+    assert_eq!(
+        e.message,
+        "step 8 `(sample_soil rover0 rover0store waypoint2)`: precondition `(at rover0 waypoint2)` does not hold"
+    );
+}
+
+#[test]
+fn rejects_a_wrong_argument_type() {
+    let plan = P01_PLAN.replace("(drop rover0 rover0store)", "(drop rover0 waypoint1)");
+    let Some(e) = p01_err(&plan) else { return };
+    assert_eq!(e.step, Some(6));
+    assert_eq!(
+        e.message,
+        "step 6 `(drop rover0 waypoint1)`: argument 2 `waypoint1` is of type `waypoint`, but parameter `?y` of `drop` is of type `store`"
+    );
+}
+
+#[test]
+fn rejects_an_unreached_goal() {
+    let plan = P01_PLAN.replace("(communicate_soil_data rover0 general waypoint2 waypoint2 waypoint0)", "");
+    let Some(e) = p01_err(&plan) else { return };
+    assert_eq!(e.step, None);
+    assert_eq!(e.message, "after step 9: goal `(communicated_soil_data waypoint2)` does not hold");
+}
+
+#[test]
+fn rejects_an_unknown_action_object_and_arity() {
+    let plan = P01_PLAN.replace("(drop rover0 rover0store)", "(empty_store rover0 rover0store)");
+    let Some(e) = p01_err(&plan) else { return };
+    assert_eq!(e.message, "step 6 `(empty_store rover0 rover0store)`: unknown action `empty_store`");
+    let Some(e) = p01_err("(navigate rover0 waypoint3 waypoint9)") else {
+        return;
+    };
+    assert_eq!(e.message, "step 1 `(navigate rover0 waypoint3 waypoint9)`: unknown object `waypoint9`");
+    let Some(e) = p01_err("(navigate rover0 waypoint3)") else {
+        return;
+    };
+    assert!(e.message.ends_with("`navigate` takes 3 argument(s), found 2"), "{e}");
+}
+
+#[test]
+fn rejects_a_navigate_without_can_traverse() {
+    // waypoint3 -> waypoint2 is visible but not traversable for rover0.
+    let Some(e) = p01_err("(navigate rover0 waypoint3 waypoint2)") else {
+        return;
+    };
+    assert_eq!(
+        e.message,
+        "step 1 `(navigate rover0 waypoint3 waypoint2)`: precondition `(can_traverse rover0 waypoint3 waypoint2)` does not hold"
+    );
+    assert_eq!(e.to_string(), format!("line 1: {}", e.message));
+}
+
+const MINI_DOMAIN: &str = "(define (domain d) (:requirements :strips :typing :negative-preconditions)
+  (:types thing)
+  (:predicates (on ?x - thing) (locked))
+  (:action flip :parameters (?x - thing)
+    :precondition (and (not (on ?x)) (not (locked)))
+    :effect (and (on ?x) (locked) (not (locked)))))";
+
+#[test]
+fn negative_preconditions_and_delete_before_add() {
+    let problem = "(define (problem p) (:domain d) (:objects a b - thing) (:init)
+      (:goal (and (on a) (on b) (locked))))";
+    // Delete-then-add: (locked) is both deleted and added, so it holds.
+    let e = check_plan(MINI_DOMAIN, problem, "(flip a)\n(flip b)").unwrap_err();
+    assert_eq!(e.message, "step 2 `(flip b)`: negative precondition `(not (locked))` does not hold");
+    assert_eq!(e.line, Some(2));
+    let problem = problem.replace("(on b) ", "");
+    assert_eq!(check_plan(MINI_DOMAIN, &problem, "(flip a)"), Ok(PlanReport { steps: 1 }));
+}
+
+#[test]
+fn malformed_texts_are_errors_not_panics() {
+    let e = check_plan(MINI_DOMAIN, "(define (problem p)", "").unwrap_err();
+    assert_eq!(e.message, "problem: `(` never closed");
+    let e = check_plan(MINI_DOMAIN, "(define (problem p) (:goal (and)))", "flip a").unwrap_err();
+    assert_eq!(e.message, "step 1 `flip`: expected `(action arg ...)`");
+    assert!(check_plan("", "", "").is_err());
+}
+
+#[test]
+fn generated_witness_plans_are_valid() {
+    let shared = rovers().and_then(|d| std::fs::read_to_string(d.join("domain.pddl")).ok());
+    let mut all: Vec<GeneratorParams> = PRESET_LADDER.iter().map(|&s| preset(s)).collect();
+    all.extend((0..20).map(|seed| GeneratorParams { seed, ..preset(1) }));
+    all.push(GeneratorParams {
+        seed: 3,
+        rovers: 1,
+        waypoints: 3,
+        cameras: 1,
+        objectives: 1,
+        soil_goals: 9,
+        rock_goals: 9,
+        image_goals: 9,
+    });
+    for params in all {
+        let g = generate_with_witness(&params);
+        // Against the embedded copy of the domain and the shared original.
+        for domain in std::iter::once(ROVERS_DOMAIN).chain(shared.as_deref()) {
+            let r =
+                check_plan(domain, &g.problem, &g.witness_plan).unwrap_or_else(|e| panic!("{params:?}: {e}"));
+            assert!(r.steps >= 2 * g.goals);
+        }
+    }
+}
+
+#[test]
+fn a_broken_witness_plan_is_rejected() {
+    let g = generate_with_witness(&preset(1));
+    let plan: Vec<&str> = g.witness_plan.lines().collect();
+    // Dropping the first navigate breaks the plan at or after that step.
+    let i = plan.iter().position(|l| l.starts_with("(navigate")).unwrap();
+    let broken: String =
+        plan.iter().enumerate().filter(|&(k, _)| k != i).map(|(_, l)| format!("{l}\n")).collect();
+    let e = check_plan(ROVERS_DOMAIN, &g.problem, &broken).unwrap_err();
+    assert!(e.step.is_some_and(|s| s > i), "{e}");
+}
