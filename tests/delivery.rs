@@ -10,7 +10,9 @@ use std::sync::atomic::AtomicBool;
 
 use delivery_hand::*;
 use htn::prelude::*;
-use htn::{Blocker, FailureKind, ImpossibleKind, MethodSemantics, Problem, ProblemError, RequestKind};
+use htn::{
+    Blocker, Coupling, FailureKind, ImpossibleKind, MethodSemantics, Problem, ProblemError, RequestKind,
+};
 use support::Jumps;
 
 struct World {
@@ -61,15 +63,13 @@ fn backtracks_from_a_refused_drop_into_the_next_decomposition() {
     let w = world(true, false);
     let mut planner = Planner::new(refusing_r1_at_c(&w));
     let solution = planner.plan(&w.problem, w.geometry.clone()).expect("a plan");
-    assert_eq!(
-        plan_text(&w, &solution),
-        "(pick r1 p1 a)\n(drop r1 p1 b)\n(pick r2 p2 a)\n(drop r2 p2 c)\n"
-    );
-    // express r1 and carry r1 were both refused at c before carry r2 succeeded.
+    assert_eq!(plan_text(&w, &solution), "(pick r1 p1 a)\n(drop r1 p1 b)\n(pick r2 p2 a)\n(drop r2 p2 c)\n");
+    // express r1 and carry r1 were both refused at c before carry r2 succeeded; the
+    // second refusal came from memory (same robot, constraints and poses), not sent.
     assert_eq!(solution.stats.impossible, 2);
     assert!(solution.stats.backtracks >= 2);
-    assert_eq!(solution.stats.attitude_requests, 8);
-    assert_eq!(planner.path_planner.requests.iter().filter(|&&r| r == (w.r1, w.c)).count(), 2);
+    assert_eq!(solution.stats.attitude_requests, 7);
+    assert_eq!(planner.path_planner.requests.iter().filter(|&&r| r == (w.r1, w.c)).count(), 1);
     // 4 actions, 4 unit moves.
     assert_eq!(solution.plan.cost(), 8.0);
     assert_eq!(solution.plan.length(), 4.0);
@@ -94,10 +94,7 @@ fn ordered_tasks_keep_their_order() {
         tasks.reverse();
     }
     let solution = Planner::new(refusing_r1_at_c(&w)).plan(&w.problem, w.geometry.clone()).unwrap();
-    assert_eq!(
-        plan_text(&w, &solution),
-        "(pick r2 p2 a)\n(drop r2 p2 c)\n(pick r1 p1 a)\n(drop r1 p1 b)\n"
-    );
+    assert_eq!(plan_text(&w, &solution), "(pick r2 p2 a)\n(drop r2 p2 c)\n(pick r1 p1 a)\n(drop r1 p1 b)\n");
 }
 
 #[test]
@@ -106,7 +103,10 @@ fn first_applicable_semantics_commits_to_express_and_explains_the_failure() {
     // is busy, a valid plan).
     let w = world(false, false);
     let config = SearchConfig { methods: MethodSemantics::FirstApplicable, ..SearchConfig::default() };
-    let failure = Planner::new(refusing_r1_at_c(&w)).with_config(config).plan(&w.problem, w.geometry.clone()).unwrap_err();
+    let failure = Planner::new(refusing_r1_at_c(&w))
+        .with_config(config)
+        .plan(&w.problem, w.geometry.clone())
+        .unwrap_err();
     assert_eq!(failure.kind, FailureKind::NoPlan);
     let dead_end = failure.dead_end.clone().expect("an explanation");
     assert_eq!(dead_end.task, "(drop r1 p2 c)");
@@ -137,7 +137,10 @@ fn a_symbolic_dead_end_names_the_task_and_decomposition() {
 fn node_limit_stops_the_search() {
     let w = world(true, false);
     let config = SearchConfig { node_limit: 3, ..SearchConfig::default() };
-    let failure = Planner::new(refusing_r1_at_c(&w)).with_config(config).plan(&w.problem, w.geometry.clone()).unwrap_err();
+    let failure = Planner::new(refusing_r1_at_c(&w))
+        .with_config(config)
+        .plan(&w.problem, w.geometry.clone())
+        .unwrap_err();
     assert_eq!(failure.kind, FailureKind::NodeLimit(3));
     assert!(failure.stats.nodes <= 3);
     assert!(failure.to_string().contains("node_limit"));
@@ -147,7 +150,10 @@ fn node_limit_stops_the_search() {
 fn a_raised_cancel_flag_stops_the_search() {
     let w = world(true, false);
     let config = SearchConfig { cancel: Some(Arc::new(AtomicBool::new(true))), ..SearchConfig::default() };
-    let failure = Planner::new(refusing_r1_at_c(&w)).with_config(config).plan(&w.problem, w.geometry.clone()).unwrap_err();
+    let failure = Planner::new(refusing_r1_at_c(&w))
+        .with_config(config)
+        .plan(&w.problem, w.geometry.clone())
+        .unwrap_err();
     assert_eq!(failure.kind, FailureKind::Cancelled);
 }
 
@@ -159,7 +165,8 @@ fn branch_and_bound_finds_a_cheaper_plan() {
     let first = Planner::new(Jumps::default()).plan(&w.problem, w.geometry.clone()).unwrap();
     assert_eq!(first.plan.cost(), 8.0);
     let config = SearchConfig { improve: true, ..SearchConfig::default() };
-    let best = Planner::new(Jumps::default()).with_config(config).plan(&w.problem, w.geometry.clone()).unwrap();
+    let best =
+        Planner::new(Jumps::default()).with_config(config).plan(&w.problem, w.geometry.clone()).unwrap();
     assert_eq!(best.plan.cost(), 7.0);
     assert!(best.complete, "the space is small enough to exhaust");
     assert!(best.plan.cost() < first.plan.cost(), "{} !< {}", best.plan.cost(), first.plan.cost());
@@ -173,13 +180,50 @@ fn tasks_of_the_wrong_type_are_refused_when_the_problem_is_built() {
     let r1 = b.object("r1", ROBOT).unwrap();
     let a = b.object("a", PLACE).unwrap();
     let err = b.task(&DELIVER, &[r1, a]).unwrap_err();
-    assert_eq!(
-        err.to_string(),
-        "argument 1 of `deliver` must be a `package`, but `r1` is a `robot`"
-    );
+    assert_eq!(err.to_string(), "argument 1 of `deliver` must be a `package`, but `r1` is a `robot`");
     assert!(matches!(b.task(&DELIVER, &[a]), Err(ProblemError::Arity { expected: 2, found: 1, .. })));
     assert!(matches!(b.fact_named("flying", &["r1"]), Err(ProblemError::UnknownPredicate { .. })));
     assert!(matches!(b.fact_named("free", &["r9"]), Err(ProblemError::UnknownObject { .. })));
     assert!(matches!(b.object("r1", ROBOT), Err(ProblemError::DuplicateObject { .. })));
     assert!(matches!(b.task_named(&DOMAIN, "fly", &[]), Err(ProblemError::UnknownTask { .. })));
+}
+
+#[test]
+fn the_three_couplings_agree_on_the_plan_and_differ_in_requests() {
+    let w = world(true, false);
+    let mut requests = Vec::new();
+    for coupling in [Coupling::Interleaved, Coupling::HierarchicalWithFeedback, Coupling::Hierarchical] {
+        let mut planner = Planner::new(refusing_r1_at_c(&w)).with_coupling(coupling);
+        let solution = planner.plan(&w.problem, w.geometry.clone()).expect("a plan");
+        assert_eq!(
+            plan_text(&w, &solution),
+            "(pick r1 p1 a)\n(drop r1 p1 b)\n(pick r2 p2 a)\n(drop r2 p2 c)\n",
+            "{coupling:?}"
+        );
+        // Refinement filled in every motion.
+        assert!(solution.plan.steps.iter().all(|s| s.approach.is_some()), "{coupling:?}");
+        assert_eq!(solution.plan.cost(), 8.0, "{coupling:?}");
+        requests.push(solution.stats.attitude_requests);
+    }
+    // The first task plan (express r1 twice) fails at its 4th action.
+    assert!(requests[0] <= requests[1] && requests[1] <= requests[2], "{requests:?}");
+}
+
+#[test]
+fn hierarchical_coupling_reports_the_refinement_failure_when_no_plan_refines() {
+    let w = world(true, false);
+    let mut planner = Jumps::default();
+    planner.refused.extend([(w.r1, w.c), (w.r2, w.c)]);
+    for coupling in [Coupling::Hierarchical, Coupling::HierarchicalWithFeedback, Coupling::Interleaved] {
+        let failure = Planner::new(Jumps { refused: planner.refused.clone(), ..Jumps::default() })
+            .with_coupling(coupling)
+            .plan(&w.problem, w.geometry.clone())
+            .unwrap_err();
+        assert_eq!(failure.kind, FailureKind::NoPlan, "{coupling:?}");
+        let dead_end = failure.dead_end.expect("an explanation");
+        assert!(
+            dead_end.task.starts_with("(drop r") && dead_end.task.ends_with(" p2 c)"),
+            "{coupling:?}: {dead_end}"
+        );
+    }
 }

@@ -72,7 +72,9 @@ impl Operator for Place {
     const PARAMS: &'static [ObjectType] = &[ROW, COL, DIAG, DIAG];
     const VARIABLES: usize = 4;
     fn bindings(args: &[Sym], state: &State, out: &mut Bindings) {
-        if state.holds(FREE_COL, &[args[1]]) && state.holds(FREE_DIAG, &[args[2]]) && state.holds(FREE_DIAG, &[args[3]])
+        if state.holds(FREE_COL, &[args[1]])
+            && state.holds(FREE_DIAG, &[args[2]])
+            && state.holds(FREE_DIAG, &[args[3]])
         {
             out.push(args);
         }
@@ -127,7 +129,9 @@ fn queens(n: usize) -> htn_core::Problem {
 
 fn main() {
     println!("n-queens as an HTN (first solution), trail-based backtracking\n");
-    println!("| n | nodes | backtracks | time (ms) | nodes/s | bytes alloc./node | peak live heap (KiB) | one state copy (bytes) |");
+    println!(
+        "| n | nodes | backtracks | time (ms) | nodes/s | bytes alloc./node | peak live heap (KiB) | one state copy (bytes) |"
+    );
     println!("|---|---|---|---|---|---|---|---|");
     for n in [8, 10, 12, 14, 16, 18, 20] {
         let problem = queens(n);

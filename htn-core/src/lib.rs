@@ -68,8 +68,11 @@
 
 #![warn(missing_docs)]
 
+#[doc(hidden)]
+pub mod dsl;
 pub mod error;
 pub mod network;
+pub mod object;
 pub mod path_planner;
 pub mod pddl;
 pub mod plan;
@@ -84,6 +87,7 @@ pub mod vocabulary;
 
 pub use error::ProblemError;
 pub use network::{Network, NetworkBuilder};
+pub use object::{Atom, HasHeading, HasMaxSpeed, HasPosition, HasSpeed, Object, Robot, TypedTask};
 pub use path_planner::{Answer, Impossible, ImpossibleKind, Motion, NoGeometry, PathPlanner, Satisfied};
 pub use plan::{Plan, Stats, Step};
 pub use problem::{Domain, Problem, ProblemBuilder};
@@ -91,7 +95,9 @@ pub use request::{
     ActionRef, AttitudeRequest, BehaviourRequest, Constraints, InformationRequest, RequestKind,
 };
 pub use schema::{ObjectType, PredId, PredicateDecl, Schema, TypeDecl};
-pub use search::{Blocker, DeadEnd, Failure, FailureKind, MethodSemantics, Planner, SearchConfig, Solution};
+pub use search::{
+    Blocker, Coupling, DeadEnd, Failure, FailureKind, MethodSemantics, Planner, SearchConfig, Solution,
+};
 pub use state::{Fact, State};
 pub use symbol::{Objects, Sym};
 pub use task::{
@@ -102,6 +108,7 @@ pub use vocabulary::{Concept, Constraint, Interval, Property, PropertyRef, Quant
 
 /// Everything a domain module needs, in one import.
 pub mod prelude {
+    pub use crate::object::{Atom, Object, TypedTask};
     pub use crate::{
         Bindings, Concept, Constraint, Constraints, ConstraintsFn, DecompositionDef, Domain, Effects,
         Interval, Method, MethodDef, Network, NetworkBuilder, NoGeometry, ObjectType, Operator, OperatorDef,

@@ -85,7 +85,7 @@ pub type Answer<P> = Result<Satisfied<<P as PathPlanner>::Geometry, <P as PathPl
 /// request (they may cache).
 pub trait PathPlanner {
     /// The geometric state threaded through the search: typically every robot's pose.
-    type Geometry: Clone;
+    type Geometry: Clone + PartialEq;
     /// The description of a motion (waypoints, edges, ...), kept in the plan.
     type Path: Clone + fmt::Debug;
 

@@ -16,7 +16,7 @@ use smallvec::SmallVec;
 use thiserror::Error;
 
 use crate::network::{Agenda, NetworkBuilder, Route};
-use crate::path_planner::{Impossible, Motion, PathPlanner};
+use crate::path_planner::{Impossible, Motion, PathPlanner, Satisfied};
 use crate::plan::{Plan, Stats, Step};
 use crate::problem::Problem;
 use crate::request::{
@@ -24,7 +24,9 @@ use crate::request::{
 };
 use crate::state::{Checkpoint, State};
 use crate::symbol::{Objects, Sym};
+use crate::task::{Args, DisplayTask};
 use crate::task::{Bindings, Effects, Task, TaskBody};
+use crate::vocabulary::hash_constraints;
 
 /// How the decompositions of a method are tried.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -155,7 +157,7 @@ pub struct Failure {
     /// What it did.
     pub stats: Stats,
     /// The deepest point reached, and why it went no further.
-    pub dead_end: Option<DeadEnd>,
+    pub dead_end: Option<Box<DeadEnd>>,
 }
 
 impl fmt::Display for Failure {
@@ -179,6 +181,21 @@ impl fmt::Display for Failure {
     }
 }
 
+/// How the task planner and the path planner are coupled (the seed's three ways).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Coupling {
+    /// Geometric requests are preconditions, sent during the search; a refused request is
+    /// remembered and never sent twice from the same geometric state.
+    #[default]
+    Interleaved,
+    /// A complete task plan with geometry unchecked, then refinement from its first
+    /// action; on a geometric failure the task planner is asked for its next plan.
+    Hierarchical,
+    /// Like [`Coupling::Hierarchical`], but the first action whose geometry is impossible
+    /// is reported and the task search resumes at that action.
+    HierarchicalWithFeedback,
+}
+
 /// The HTN planner, generic over its path planner (statically dispatched).
 #[derive(Debug)]
 pub struct Planner<P: PathPlanner> {
@@ -186,6 +203,8 @@ pub struct Planner<P: PathPlanner> {
     pub path_planner: P,
     /// Limits and options.
     pub config: SearchConfig,
+    /// How the two planners are coupled.
+    pub coupling: Coupling,
 }
 
 /// Where a node stands in the enumeration of its alternatives.
@@ -232,22 +251,56 @@ struct Alternative {
     binding: usize,
 }
 
+/// The geometric requests of one plan step, kept for refinement.
+#[derive(Clone, Debug, Default)]
+struct StepRequests {
+    attitude: Option<AttitudeRequest>,
+    behaviour: Option<BehaviourRequest>,
+}
+
+/// What the depth-first search stopped on.
+enum Next<Path> {
+    /// A plan (its steps; motions filled in only under interleaved coupling).
+    Plan(Vec<Step<Path>>, f64),
+    /// The search space is exhausted.
+    Exhausted,
+    /// A limit was hit.
+    Stopped(FailureKind),
+}
+
+/// A geometric question already refused: same agent, constraints and start geometry.
+struct Refusal<G> {
+    agent: Sym,
+    constraints: Constraints,
+    then: Constraints,
+    geometry: G,
+    reason: Impossible,
+}
+
 /// The mutable context of one search.
 struct Search<'a, P: PathPlanner> {
     planner: &'a mut P,
     config: &'a SearchConfig,
+    coupling: Coupling,
     objects: &'a Objects,
     state: State,
     stats: Stats,
     steps: Vec<Step<P::Path>>,
+    requests: Vec<StepRequests>,
+    frames: Vec<Frame<P::Geometry>>,
     spare: Vec<Cursor>,
-    dead_end: Option<(usize, Task, Blocker, usize)>,
+    effects: Effects,
+    refused: rustc_hash::FxHashMap<u64, Vec<Refusal<P::Geometry>>>,
+    dead_end: Option<(usize, &'static str, Args, Blocker, usize)>,
+    started: Instant,
+    iterations: u64,
+    best_cost: f64,
 }
 
 impl<P: PathPlanner> Planner<P> {
-    /// A planner with the default limits.
+    /// A planner with the default limits and interleaved coupling.
     pub fn new(path_planner: P) -> Self {
-        Self { path_planner, config: SearchConfig::default() }
+        Self { path_planner, config: SearchConfig::default(), coupling: Coupling::default() }
     }
 
     /// The same planner with `config`.
@@ -256,19 +309,47 @@ impl<P: PathPlanner> Planner<P> {
         self
     }
 
+    /// The same planner with `coupling`.
+    pub fn with_coupling(mut self, coupling: Coupling) -> Self {
+        self.coupling = coupling;
+        self
+    }
+
     /// Plans `problem` from the geometric state `geometry`.
     pub fn plan(&mut self, problem: &Problem, geometry: P::Geometry) -> Result<Solution<P::Path>, Failure> {
-        let search = Search {
+        let agenda = Agenda::from_network(&problem.tasks, Agenda::default());
+        let mut search = Search {
             planner: &mut self.path_planner,
             config: &self.config,
+            coupling: self.coupling,
             objects: &problem.objects,
             state: problem.state.clone(),
-            stats: Stats::default(),
+            stats: Stats { nodes: 1, ..Stats::default() },
             steps: Vec::new(),
+            requests: Vec::new(),
+            frames: Vec::new(),
             spare: Vec::new(),
+            effects: Effects::default(),
+            refused: Default::default(),
             dead_end: None,
+            started: Instant::now(),
+            iterations: 0,
+            best_cost: f64::INFINITY,
         };
-        search.run(Agenda::from_network(&problem.tasks, Agenda::default()), geometry)
+        let cursor = search.new_cursor(&agenda);
+        let checkpoint = search.state.checkpoint();
+        search.frames.push(Frame {
+            checkpoint,
+            geometry: geometry.clone(),
+            agenda,
+            plan_len: 0,
+            cost: 0.0,
+            cursor,
+        });
+        match self.coupling {
+            Coupling::Interleaved => search.interleaved(),
+            Coupling::Hierarchical | Coupling::HierarchicalWithFeedback => search.hierarchical(geometry),
+        }
     }
 }
 
@@ -280,16 +361,27 @@ impl<P: PathPlanner> Search<'_, P> {
     }
 
     fn note_dead_end(&mut self, depth: usize, task: &Task, blocker: Blocker, actions: usize) {
+        self.note_dead_end_of(depth, task.def.name, &task.args, blocker, actions);
+    }
+
+    fn note_dead_end_of(
+        &mut self,
+        depth: usize,
+        name: &'static str,
+        args: &[Sym],
+        blocker: Blocker,
+        actions: usize,
+    ) {
         if self.dead_end.as_ref().is_none_or(|d| depth > d.0) {
-            self.dead_end = Some((depth, task.clone(), blocker, actions));
+            self.dead_end = Some((depth, name, Args::from_slice(args), blocker, actions));
         }
     }
 
-    fn stop_reason(&self, started: Instant) -> Option<FailureKind> {
+    fn stop_reason(&self) -> Option<FailureKind> {
         if self.stats.nodes >= self.config.node_limit {
             return Some(FailureKind::NodeLimit(self.config.node_limit));
         }
-        if started.elapsed() >= self.config.time_limit {
+        if self.started.elapsed() >= self.config.time_limit {
             return Some(FailureKind::TimeLimit(self.config.time_limit));
         }
         if self.config.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed)) {
@@ -300,90 +392,214 @@ impl<P: PathPlanner> Search<'_, P> {
 
     fn finish(
         mut self,
-        started: Instant,
         best: Option<Plan<P::Path>>,
         stop: Option<FailureKind>,
     ) -> Result<Solution<P::Path>, Failure> {
-        self.stats.elapsed = started.elapsed();
+        self.stats.elapsed = self.started.elapsed();
         match best {
             Some(plan) => Ok(Solution { plan, stats: self.stats, complete: stop.is_none() }),
             None => Err(Failure {
                 kind: stop.unwrap_or(FailureKind::NoPlan),
                 stats: self.stats,
-                dead_end: self.dead_end.map(|(depth, task, blocker, actions_done)| DeadEnd {
-                    depth,
-                    task: task.display(self.objects).to_string(),
-                    blocker,
-                    actions_done,
+                dead_end: self.dead_end.map(|(depth, name, args, blocker, actions_done)| {
+                    Box::new(DeadEnd {
+                        depth,
+                        task: DisplayTask { name, args: &args, objects: self.objects }.to_string(),
+                        blocker,
+                        actions_done,
+                    })
                 }),
             }),
         }
     }
 
-    fn run(mut self, agenda: Agenda, geometry: P::Geometry) -> Result<Solution<P::Path>, Failure> {
-        let started = Instant::now();
-        let mut frames: Vec<Frame<P::Geometry>> = Vec::new();
-        let cursor = self.new_cursor(&agenda);
-        frames.push(Frame {
-            checkpoint: self.state.checkpoint(),
-            geometry,
-            agenda,
-            plan_len: 0,
-            cost: 0.0,
-            cursor,
-        });
-        self.stats.nodes = 1;
-        let mut best: Option<Plan<P::Path>> = None;
-        let mut best_cost = f64::INFINITY;
-        let mut effects = Effects::default();
-        let mut iterations: u64 = 0;
+    /// Interleaved coupling: geometry checked during the search; with `improve`, branch
+    /// and bound over the plans found.
+    fn interleaved(mut self) -> Result<Solution<P::Path>, Failure> {
+        let mut best = None;
+        loop {
+            match self.next_plan() {
+                Next::Plan(steps, cost) => {
+                    best = Some(Plan { steps });
+                    if !self.config.improve {
+                        return self.finish(best, None);
+                    }
+                    self.best_cost = cost;
+                }
+                Next::Exhausted => return self.finish(best, None),
+                Next::Stopped(kind) => return self.finish(best, Some(kind)),
+            }
+        }
+    }
 
-        while let Some(top) = frames.len().checked_sub(1) {
-            iterations += 1;
-            if iterations % 256 == 1 || self.stats.nodes >= self.config.node_limit {
-                if let Some(stop) = self.stop_reason(started) {
-                    return self.finish(started, best, Some(stop));
+    /// Hierarchical couplings: task plans with geometry unchecked, then refinement.
+    fn hierarchical(mut self, geometry: P::Geometry) -> Result<Solution<P::Path>, Failure> {
+        loop {
+            match self.next_plan() {
+                Next::Plan(mut steps, _) => match self.refine(&mut steps, geometry.clone()) {
+                    Ok(()) => return self.finish(Some(Plan { steps }), None),
+                    Err(failed) => {
+                        if self.coupling == Coupling::HierarchicalWithFeedback {
+                            self.resume_at(failed);
+                        }
+                    }
+                },
+                Next::Exhausted => return self.finish(None, None),
+                Next::Stopped(kind) => return self.finish(None, Some(kind)),
+            }
+        }
+    }
+
+    /// Sends the plan's geometric requests in order, from the first action; fills in the
+    /// motions, or returns the index of the first step whose geometry is impossible.
+    fn refine(&mut self, steps: &mut [Step<P::Path>], mut geometry: P::Geometry) -> Result<(), usize> {
+        for (i, step) in steps.iter_mut().enumerate() {
+            let requests = &self.requests[i];
+            if let Some(request) = &requests.attitude {
+                self.stats.attitude_requests += 1;
+                match self.planner.attitude(&geometry, request) {
+                    Ok(done) => {
+                        step.cost += done.motion.cost;
+                        step.approach = Some(done.motion);
+                        geometry = done.geometry;
+                    }
+                    Err(reason) => return Err(self.refinement_failed(i, RequestKind::Attitude, reason)),
                 }
             }
-            if frames[top].agenda.is_empty() {
-                let frame = &frames[top];
+            if let Some(request) = &self.requests[i].behaviour {
+                self.stats.behaviour_requests += 1;
+                match self.planner.behaviour(&geometry, request) {
+                    Ok(done) => {
+                        step.cost += done.motion.cost;
+                        step.behaviour = Some(done.motion);
+                        geometry = done.geometry;
+                    }
+                    Err(reason) => return Err(self.refinement_failed(i, RequestKind::Behaviour, reason)),
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn refinement_failed(&mut self, step: usize, request: RequestKind, reason: Impossible) -> usize {
+        self.stats.impossible += 1;
+        let depth = self.frames.len();
+        if let Some(s) = self.steps.get(step) {
+            let (name, args) = (s.name, s.args.clone());
+            self.note_dead_end_of(depth, name, &args, Blocker::Geometry { request, reason }, step);
+        }
+        step
+    }
+
+    /// Backtracks the task search to the node that chose step `step`, so that its next
+    /// alternative is tried (the seed's "resume at that operator").
+    fn resume_at(&mut self, step: usize) {
+        let chose_it = (0..self.frames.len().saturating_sub(1))
+            .rev()
+            .find(|&i| self.frames[i].plan_len == step && self.frames[i + 1].plan_len == step + 1);
+        if let Some(i) = chose_it {
+            while self.frames.len() > i + 1 {
+                self.pop();
+            }
+        }
+    }
+
+    fn was_refused(&self, key: u64, request: &AttitudeRequest, geometry: &P::Geometry) -> Option<Impossible> {
+        self.refused
+            .get(&key)?
+            .iter()
+            .find(|r| {
+                r.agent == request.agent
+                    && r.constraints == request.constraints
+                    && r.then == request.then
+                    && &r.geometry == geometry
+            })
+            .map(|r| r.reason.clone())
+    }
+
+    /// Continues the depth-first search to its next plan.
+    fn next_plan(&mut self) -> Next<P::Path> {
+        while let Some(top) = self.frames.len().checked_sub(1) {
+            self.iterations += 1;
+            if (self.iterations % 256 == 1 || self.stats.nodes >= self.config.node_limit)
+                && let Some(stop) = self.stop_reason()
+            {
+                return Next::Stopped(stop);
+            }
+            if self.frames[top].agenda.is_empty() {
                 self.stats.plans_found += 1;
-                let plan = Plan { steps: self.steps[..frame.plan_len].to_vec() };
-                if !self.config.improve {
-                    return self.finish(started, Some(plan), None);
-                }
-                best_cost = frame.cost;
-                best = Some(plan);
-                self.pop(&mut frames);
-                continue;
+                let (plan_len, cost) = (self.frames[top].plan_len, self.frames[top].cost);
+                let steps = self.steps[..plan_len].to_vec();
+                self.pop();
+                return Next::Plan(steps, cost);
             }
-            self.state.undo_to(frames[top].checkpoint);
+            self.state.undo_to(self.frames[top].checkpoint);
             let depth = top;
-            let Some(alt) = self.next_alternative(&mut frames[top], depth) else {
+            let mut frame = match self.frames.pop() {
+                Some(frame) => frame,
+                None => break,
+            };
+            let alternative = self.next_alternative(&mut frame, depth);
+            self.frames.push(frame);
+            let Some(alt) = alternative else {
                 self.stats.backtracks += 1;
-                self.pop(&mut frames);
+                self.pop();
                 continue;
             };
-            let frame = &frames[top];
-            let (task, route) = &frame.cursor.candidates[alt.cand];
-            let binding: SmallVec<[Sym; 16]> = SmallVec::from_slice(frame.cursor.bindings.get(alt.binding));
-            let child = match &task.def.body {
-                TaskBody::Operator(op) => {
-                    let action = ActionRef { name: task.def.name, args: task.args.clone() };
-                    let agent = op.agent.and_then(|i| binding.get(i).copied()).unwrap_or(Sym::NONE);
-                    let mut approach: Option<Motion<P::Path>> = None;
-                    let mut moved: Option<P::Geometry> = None;
+            if let Some(child) = self.expand(top, &alt) {
+                self.frames.push(child);
+                self.stats.nodes += 1;
+                self.stats.max_depth = self.stats.max_depth.max(self.frames.len() - 1);
+                self.stats.peak_stack = self.stats.peak_stack.max(self.frames.len());
+            }
+        }
+        Next::Exhausted
+    }
+
+    /// The child of node `top` for alternative `alt`, or `None` if its geometry is refused
+    /// or it cannot beat the best plan.
+    fn expand(&mut self, top: usize, alt: &Alternative) -> Option<Frame<P::Geometry>> {
+        let frame = &self.frames[top];
+        let (task, route) = frame.cursor.candidates[alt.cand].clone();
+        let binding: SmallVec<[Sym; 16]> = SmallVec::from_slice(frame.cursor.bindings.get(alt.binding));
+        let mut child = match &task.def.body {
+            TaskBody::Method(m) => {
+                let mut builder = NetworkBuilder::new();
+                (m.decompositions[alt.decomp].subtasks)(&binding, &mut builder);
+                let subtasks = Agenda::from_network(&builder.take(), Agenda::default());
+                Frame {
+                    checkpoint: frame.checkpoint,
+                    geometry: frame.geometry.clone(),
+                    agenda: frame.agenda.replace(&route, &subtasks),
+                    plan_len: frame.plan_len,
+                    cost: frame.cost,
+                    cursor: Cursor::default(),
+                }
+            }
+            TaskBody::Operator(op) => {
+                let action = ActionRef { name: task.def.name, args: task.args.clone() };
+                let agent = op.agent.and_then(|i| binding.get(i).copied()).unwrap_or(Sym::NONE);
+                let attitude = op.attitude.map(|write| {
+                    let mut constraints = Constraints::new();
+                    write(&binding, &mut constraints);
+                    let mut then = Constraints::new();
+                    if let Some(behaviour) = op.behaviour {
+                        behaviour(&binding, &mut then);
+                    }
+                    AttitudeRequest { agent, action: action.clone(), constraints, then }
+                });
+                let behaviour = op.behaviour.map(|write| {
+                    let mut constraints = Constraints::new();
+                    write(&binding, &mut constraints);
+                    BehaviourRequest { agent, action, constraints }
+                });
+                let mut approach: Option<Motion<P::Path>> = None;
+                let mut during: Option<Motion<P::Path>> = None;
+                let mut moved: Option<P::Geometry> = None;
+                if self.coupling == Coupling::Interleaved {
                     let mut blocked = None;
-                    if let Some(attitude) = op.attitude {
-                        let mut constraints = Constraints::new();
-                        attitude(&binding, &mut constraints);
-                        let mut then = Constraints::new();
-                        if let Some(behaviour) = op.behaviour {
-                            behaviour(&binding, &mut then);
-                        }
-                        let request = AttitudeRequest { agent, action: action.clone(), constraints, then };
-                        self.stats.attitude_requests += 1;
-                        match self.planner.attitude(&frame.geometry, &request) {
+                    if let Some(request) = &attitude {
+                        match self.send_attitude(top, request) {
                             Ok(done) => {
                                 approach = Some(done.motion);
                                 moved = Some(done.geometry);
@@ -393,13 +609,10 @@ impl<P: PathPlanner> Search<'_, P> {
                             }
                         }
                     }
-                    let mut during: Option<Motion<P::Path>> = None;
-                    if let (None, Some(behaviour)) = (&blocked, op.behaviour) {
-                        let mut constraints = Constraints::new();
-                        behaviour(&binding, &mut constraints);
-                        let request = BehaviourRequest { agent, action, constraints };
+                    if let (None, Some(request)) = (&blocked, &behaviour) {
                         self.stats.behaviour_requests += 1;
-                        match self.planner.behaviour(moved.as_ref().unwrap_or(&frame.geometry), &request) {
+                        let frame = &self.frames[top];
+                        match self.planner.behaviour(moved.as_ref().unwrap_or(&frame.geometry), request) {
                             Ok(done) => {
                                 during = Some(done.motion);
                                 moved = Some(done.geometry);
@@ -411,63 +624,82 @@ impl<P: PathPlanner> Search<'_, P> {
                     }
                     if let Some(blocker) = blocked {
                         self.stats.impossible += 1;
-                        let (task, plan_len) = (task.clone(), frame.plan_len);
-                        self.note_dead_end(depth, &task, blocker, plan_len);
-                        continue;
-                    }
-                    let cost = (op.cost)(&binding)
-                        + approach.as_ref().map_or(0.0, |m| m.cost)
-                        + during.as_ref().map_or(0.0, |m| m.cost);
-                    let total = frame.cost + cost;
-                    if self.config.improve && total >= best_cost {
-                        continue;
-                    }
-                    effects.clear();
-                    (op.effects)(&binding, &mut effects);
-                    effects.apply(&mut self.state);
-                    self.steps.truncate(frame.plan_len);
-                    self.steps.push(Step {
-                        name: task.def.name,
-                        args: task.args.clone(),
-                        cost,
-                        approach,
-                        behaviour: during,
-                    });
-                    Frame {
-                        checkpoint: self.state.checkpoint(),
-                        geometry: moved.unwrap_or_else(|| frame.geometry.clone()),
-                        agenda: frame.agenda.replace(route, &Agenda::default()),
-                        plan_len: self.steps.len(),
-                        cost: total,
-                        cursor: Cursor::default(),
+                        let plan_len = self.frames[top].plan_len;
+                        self.note_dead_end(top, &task, blocker, plan_len);
+                        return None;
                     }
                 }
-                TaskBody::Method(m) => {
-                    let mut builder = NetworkBuilder::new();
-                    (m.decompositions[alt.decomp].subtasks)(&binding, &mut builder);
-                    let subtasks = Agenda::from_network(&builder.take(), Agenda::default());
-                    Frame {
-                        checkpoint: frame.checkpoint,
-                        geometry: frame.geometry.clone(),
-                        agenda: frame.agenda.replace(route, &subtasks),
-                        plan_len: frame.plan_len,
-                        cost: frame.cost,
-                        cursor: Cursor::default(),
-                    }
+                let frame = &self.frames[top];
+                let cost = (op.cost)(&binding)
+                    + approach.as_ref().map_or(0.0, |m| m.cost)
+                    + during.as_ref().map_or(0.0, |m| m.cost);
+                let total = frame.cost + cost;
+                if self.config.improve && total >= self.best_cost {
+                    return None;
                 }
-            };
-            let mut child = child;
-            child.cursor = self.new_cursor(&child.agenda);
-            frames.push(child);
-            self.stats.nodes += 1;
-            self.stats.max_depth = self.stats.max_depth.max(frames.len() - 1);
-            self.stats.peak_stack = self.stats.peak_stack.max(frames.len());
-        }
-        self.finish(started, best, None)
+                self.effects.clear();
+                (op.effects)(&binding, &mut self.effects);
+                self.effects.apply(&mut self.state);
+                self.steps.truncate(frame.plan_len);
+                self.requests.truncate(frame.plan_len);
+                self.steps.push(Step {
+                    name: task.def.name,
+                    args: task.args.clone(),
+                    cost,
+                    approach,
+                    behaviour: during,
+                });
+                self.requests.push(if self.coupling == Coupling::Interleaved {
+                    StepRequests::default()
+                } else {
+                    StepRequests { attitude, behaviour }
+                });
+                Frame {
+                    checkpoint: self.state.checkpoint(),
+                    geometry: moved.unwrap_or_else(|| frame.geometry.clone()),
+                    agenda: frame.agenda.replace(&route, &Agenda::default()),
+                    plan_len: self.steps.len(),
+                    cost: total,
+                    cursor: Cursor::default(),
+                }
+            }
+        };
+        child.cursor = self.new_cursor(&child.agenda);
+        Some(child)
     }
 
-    fn pop(&mut self, frames: &mut Vec<Frame<P::Geometry>>) {
-        if let Some(frame) = frames.pop() {
+    /// Sends an attitude request, unless the same question was refused before.
+    fn send_attitude(
+        &mut self,
+        top: usize,
+        request: &AttitudeRequest,
+    ) -> Result<Satisfied<P::Geometry, P::Path>, Impossible> {
+        let geometry = &self.frames[top].geometry;
+        let key = {
+            use std::hash::{Hash, Hasher};
+            let mut h = rustc_hash::FxHasher::default();
+            request.agent.hash(&mut h);
+            hash_constraints(&request.constraints, &mut h);
+            hash_constraints(&request.then, &mut h);
+            h.finish()
+        };
+        if let Some(reason) = self.was_refused(key, request, geometry) {
+            return Err(reason);
+        }
+        self.stats.attitude_requests += 1;
+        self.planner.attitude(geometry, request).inspect_err(|reason| {
+            self.refused.entry(key).or_default().push(Refusal {
+                agent: request.agent,
+                constraints: request.constraints.clone(),
+                then: request.then.clone(),
+                geometry: geometry.clone(),
+                reason: reason.clone(),
+            });
+        })
+    }
+
+    fn pop(&mut self) {
+        if let Some(frame) = self.frames.pop() {
             self.spare.push(frame.cursor);
         }
     }

@@ -125,7 +125,7 @@ impl Interval {
 
     /// Whether no value lies in the interval (or a bound is NaN).
     pub fn is_empty(&self) -> bool {
-        !(self.min <= self.max)
+        !matches!(self.min.partial_cmp(&self.max), Some(std::cmp::Ordering::Less | std::cmp::Ordering::Equal))
     }
 
     /// The intersection of two intervals (possibly empty).
@@ -211,6 +211,32 @@ impl Constraint {
 impl fmt::Display for PropertyRef {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "#{}.{}", self.object.0, self.property.name())
+    }
+}
+
+/// Hashes constraints by the bits of their numbers, so that identical questions to the
+/// path planner can be recognised (`f64` is not `Hash`).
+pub(crate) fn hash_constraints(constraints: &[Constraint], state: &mut impl std::hash::Hasher) {
+    use std::hash::Hash;
+    fn quantity(q: &Quantity, state: &mut impl std::hash::Hasher) {
+        match q {
+            Quantity::Property(p) => (0u8, p).hash(state),
+            Quantity::Distance(a, b) => (1u8, a, b).hash(state),
+            Quantity::Angle { from, to, heading } => (2u8, from, to, heading).hash(state),
+            Quantity::Duration => 3u8.hash(state),
+        }
+    }
+    constraints.len().hash(state);
+    for c in constraints {
+        quantity(&c.quantity, state);
+        match &c.rule {
+            Rule::In(i) => (0u8, i.min.to_bits(), i.max.to_bits()).hash(state),
+            Rule::Equals(q, tolerance) => {
+                (1u8, tolerance.to_bits()).hash(state);
+                quantity(q, state);
+            }
+            Rule::Constant => 2u8.hash(state),
+        }
     }
 }
 
