@@ -227,3 +227,21 @@ fn hierarchical_coupling_reports_the_refinement_failure_when_no_plan_refines() {
         );
     }
 }
+
+#[test]
+fn every_message_is_logged_counted_and_serialisable() {
+    let w = world(true, false);
+    let logged = htn::Logged::new(refusing_r1_at_c(&w), &w.problem.objects);
+    let mut planner = Planner::new(logged);
+    let solution = planner.plan(&w.problem, w.geometry.clone()).unwrap();
+    let log = &planner.path_planner.log;
+    let counts = log.counts();
+    assert_eq!(counts.attitude, solution.stats.attitude_requests);
+    assert_eq!(counts.impossible, 1, "the second refusal came from the search's memory");
+    let refused = log.messages.iter().find(|m| matches!(m.reply, htn::Reply::Impossible(_))).unwrap();
+    assert_eq!(refused.agent.as_deref(), Some("r1"));
+    assert_eq!(refused.action.as_deref(), Some("(drop r1 p2 c)"));
+    let json = serde_json::to_string(log).unwrap();
+    let back: htn::MessageLog = serde_json::from_str(&json).unwrap();
+    assert_eq!(&back, log);
+}

@@ -4,7 +4,10 @@
 use std::collections::HashSet;
 
 use htn::prelude::*;
-use htn::{Answer, AttitudeRequest, BehaviourRequest, Impossible, ImpossibleKind, InformationRequest, Motion, Satisfied};
+use htn::{
+    Answer, AttitudeRequest, BehaviourRequest, Impossible, ImpossibleKind, InformationRequest, Motion,
+    Satisfied,
+};
 
 /// Robots jump between places at unit cost; `(robot, place)` pairs in `refused` are
 /// unreachable. Geometry: the place of each robot, indexed by the robot's symbol.
@@ -41,7 +44,10 @@ impl PathPlanner for Jumps {
             None => return Err(Impossible::new(ImpossibleKind::Unsupported, "unknown robot")),
         };
         let length = if from == goal { 0.0 } else { 1.0 };
-        Ok(Satisfied { motion: Motion { path: (from, goal), length, duration: length, cost: length }, geometry: next })
+        Ok(Satisfied {
+            motion: Motion { path: (from, goal), length, duration: length, cost: length },
+            geometry: next,
+        })
     }
 
     fn behaviour(&mut self, geometry: &Self::Geometry, _: &BehaviourRequest) -> Answer<Self> {

@@ -71,6 +71,7 @@
 #[doc(hidden)]
 pub mod dsl;
 pub mod error;
+pub mod interface;
 pub mod network;
 pub mod object;
 pub mod path_planner;
@@ -86,6 +87,7 @@ pub mod task;
 pub mod vocabulary;
 
 pub use error::ProblemError;
+pub use interface::{Counts, Logged, Message, MessageLog, Reply};
 pub use network::{Network, NetworkBuilder};
 pub use object::{Atom, HasHeading, HasMaxSpeed, HasPosition, HasSpeed, Object, Robot, TypedTask};
 pub use path_planner::{Answer, Impossible, ImpossibleKind, Motion, NoGeometry, PathPlanner, Satisfied};

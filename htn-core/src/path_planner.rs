@@ -27,7 +27,8 @@ pub struct Satisfied<Geometry, Path> {
 }
 
 /// Why a geometric request cannot be satisfied.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum ImpossibleKind {
     /// The constraints contradict each other: no pose satisfies them all.
     EmptyRegion,
@@ -43,7 +44,7 @@ pub enum ImpossibleKind {
 }
 
 /// A refusal, with a reason a domain author can act on.
-#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub struct Impossible {
     /// The kind of refusal.
     pub kind: ImpossibleKind,

@@ -56,7 +56,8 @@ pub struct InformationRequest {
 }
 
 /// The kinds of request, for counting and logging.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum RequestKind {
     /// [`AttitudeRequest`].
     Attitude,

@@ -9,7 +9,8 @@ use crate::schema::{ObjectType, Schema};
 ///
 /// A `Sym` is a dense index into the problem's [`Objects`]: copying and comparing it is as
 /// cheap as a `u32`, and facts are arrays of them.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(transparent)]
 pub struct Sym(pub u32);
 
 impl Sym {

@@ -9,7 +9,8 @@ use std::fmt;
 use crate::symbol::Sym;
 
 /// What a geometric object is, for the path planner.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Concept {
     /// A mobile agent: has a position, a heading, a speed and a maximum speed.
     Robot,
@@ -39,7 +40,8 @@ impl Concept {
 }
 
 /// A property of a concept (`r.pos`, `r.heading`, ...).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Property {
     /// `pos`: a point in the plane.
     Position,
@@ -73,7 +75,7 @@ impl Property {
 }
 
 /// A property of one object: `r.heading` once `r` is bound.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub struct PropertyRef {
     /// The object.
     pub object: Sym,
@@ -89,7 +91,7 @@ impl PropertyRef {
 }
 
 /// A closed interval `[min, max]` of a quantity, SI units.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Interval {
     /// Lower bound (may be `-inf`).
     pub min: f64,
@@ -135,7 +137,8 @@ impl Interval {
 }
 
 /// A quantity the path planner can measure.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Quantity {
     /// A property of an object: `r.speed`, `r.heading`.
     Property(PropertyRef),
@@ -156,7 +159,8 @@ pub enum Quantity {
 }
 
 /// The rule a constraint applies to its quantity.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Rule {
     /// The quantity lies in the interval (`in 10.0..=20.0`, `>= 10.0`, `== 90 deg`).
     In(Interval),
@@ -167,7 +171,7 @@ pub enum Rule {
 }
 
 /// One geometric precondition: a rule applied to a quantity.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Constraint {
     /// What is measured.
     pub quantity: Quantity,

@@ -116,9 +116,27 @@ impl Method for Deliver {
     const NAME: &'static str = "deliver";
     const PARAMS: &'static [ObjectType] = &[PACKAGE, PLACE];
     const DECOMPOSITIONS: &'static [DecompositionDef] = &[
-        DecompositionDef { label: "already", variables: 2, bindings: already, subtasks: no_subtasks, order_by: None },
-        DecompositionDef { label: "express", variables: 4, bindings: express, subtasks: pick_then_drop, order_by: None },
-        DecompositionDef { label: "carry", variables: 4, bindings: carry, subtasks: pick_then_drop, order_by: None },
+        DecompositionDef {
+            label: "already",
+            variables: 2,
+            bindings: already,
+            subtasks: no_subtasks,
+            order_by: None,
+        },
+        DecompositionDef {
+            label: "express",
+            variables: 4,
+            bindings: express,
+            subtasks: pick_then_drop,
+            order_by: None,
+        },
+        DecompositionDef {
+            label: "carry",
+            variables: 4,
+            bindings: carry,
+            subtasks: pick_then_drop,
+            order_by: None,
+        },
     ];
 }
 pub static DELIVER: TaskDef = TaskDef::method::<Deliver>();

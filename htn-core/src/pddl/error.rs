@@ -180,6 +180,12 @@ pub enum PddlErrorKind {
         /// Where it was first declared.
         first: Span,
     },
+    /// The problem does not fit the compiled HTN domain it is loaded into.
+    #[error("{message}")]
+    Htn {
+        /// What does not fit, from [`ProblemError`](crate::ProblemError).
+        message: String,
+    },
     /// The problem names a different domain.
     #[error("the problem is for domain `{found}` but the domain is `{expected}`")]
     DomainMismatch {

@@ -25,6 +25,7 @@ mod ast;
 mod error;
 mod parse;
 pub mod sexpr;
+mod to_htn;
 
 use std::path::Path;
 
@@ -34,6 +35,7 @@ pub use ast::{
 };
 pub use error::{PddlError, PddlErrorKind};
 pub use parse::{SUPPORTED_REQUIREMENTS, parse_domain, parse_problem};
+pub use to_htn::{Skipped, load_into};
 
 fn read(path: &Path) -> Result<String, PddlError> {
     std::fs::read_to_string(path).map_err(|e| {
