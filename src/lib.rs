@@ -3,4 +3,8 @@
 
 pub use geo_planner as geo;
 pub use htn_core as core;
+pub use htn_core::pddl;
 pub use htn_core::*;
+pub use htn_macros::{domain, method, operator};
+
+pub mod waypoints;

@@ -3,14 +3,17 @@
 //! `operator!` and `method!` compile each precondition into *one* generic function: nested
 //! loops over the [`State`]'s indexes that bind the precondition's variables left to
 //! right, with the typed effects, constraints and subtasks at the innermost point. That
-//! function runs in several passes ([`Pass`]):
+//! function is generic over where it reads facts ([`Source`]) and what it writes at its
+//! innermost point ([`Sink`]):
 //!
-//! - [`Match`]: enumerate the bindings ([`BindingsFn`](crate::task::BindingsFn)); scans
-//!   read the state, the innermost point pushes a binding;
-//! - the replay passes ([`ReplayEffects`], [`ReplayAttitude`], ...): given one binding,
-//!   every scan yields the single fact that binding implies and every test passes, so
-//!   the innermost point runs once with the binding's variables, typed, and writes the
-//!   effects, constraints, subtasks or order key.
+//! - matching (the [`BindingsFn`](crate::task::BindingsFn)): the source is the [`State`]
+//!   (`with_arg` on the first bound argument, `holds_fact` when every argument is bound)
+//!   and the sink the [`Bindings`], which records each binding;
+//! - replaying one binding (effects, attitude, behaviour, subtasks, order key): the source
+//!   is a [`Replay`], whose scans yield the single fact the binding implies and whose
+//!   tests pass, so the innermost point runs once with the binding's variables, typed;
+//!   the sink is [`Effects`], [`Attitude`], [`Behaviour`], a [`NetworkBuilder`] or an
+//!   order key.
 //!
 //! Writing each user token once, in one function, lets rustc check the whole operator
 //! with one set of types and report every mistake once, at the user's span.
@@ -22,6 +25,7 @@ use crate::schema::{ObjectType, PredId};
 use crate::state::{Fact, State};
 use crate::symbol::Sym;
 use crate::task::{Bindings, Effects};
+
 use crate::vocabulary::{Property, PropertyRef, Quantity};
 
 /// What a precondition literal says of one argument position.
@@ -63,8 +67,9 @@ impl<T, A: Iterator<Item = T>, B: Iterator<Item = T>> Iterator for Either<A, B> 
     }
 }
 
-/// One run of a generated precondition function.
-pub trait Pass {
+/// Where a generated precondition function reads facts: the [`State`] when matching,
+/// a [`Replay`] of one binding otherwise.
+pub trait Source {
     /// The facts of `pred` matching `terms`.
     fn scan<'a>(&'a self, pred: PredId, terms: &'a [Term]) -> impl Iterator<Item = Fact> + 'a;
     /// Whether the ground `fact` of `pred` holds (positive literal).
@@ -73,55 +78,11 @@ pub trait Pass {
     fn absent(&self, pred: PredId, fact: &Fact) -> bool;
     /// Whether no fact of `pred` matches `terms` (negative literal with `_`).
     fn none(&self, pred: PredId, terms: &[Term]) -> bool;
-    /// Whether two objects differ (`a != b`).
-    fn differ(&self, a: Sym, b: Sym) -> bool;
-    /// Whether two objects are the same (`a == b`).
-    fn same(&self, a: Sym, b: Sym) -> bool;
-    /// At the innermost point, matching: records the binding.
-    #[inline]
-    fn push(&mut self, _row: &[Sym]) {}
-    /// At the innermost point, replaying the effects.
-    #[inline]
-    fn effects(&mut self) -> Option<&mut Effects> {
-        None
-    }
-    /// At the innermost point, replaying the attitude constraints.
-    #[inline]
-    fn attitude(&mut self) -> Option<&mut Constraints> {
-        None
-    }
-    /// At the innermost point, replaying the behaviour constraints.
-    #[inline]
-    fn behaviour(&mut self) -> Option<&mut Constraints> {
-        None
-    }
-    /// At the innermost point, replaying the subtasks.
-    #[inline]
-    fn subtasks(&mut self) -> Option<&mut NetworkBuilder> {
-        None
-    }
-    /// At the innermost point, replaying the order key.
-    #[inline]
-    fn order_by(&mut self) -> Option<&mut Option<Quantity>> {
-        None
-    }
+    /// Whether two objects are the same (`eq`) or differ (`!eq`).
+    fn compare(&self, a: Sym, b: Sym, eq: bool) -> bool;
 }
 
-/// The matching pass: bindings from the state.
-pub struct Match<'a> {
-    state: &'a State,
-    out: &'a mut Bindings,
-}
-
-impl<'a> Match<'a> {
-    /// Matches against `state`, into `out`.
-    #[inline]
-    pub fn new(state: &'a State, out: &'a mut Bindings) -> Self {
-        Self { state, out }
-    }
-}
-
-impl Pass for Match<'_> {
+impl Source for State {
     #[inline]
     fn scan<'a>(&'a self, pred: PredId, terms: &'a [Term]) -> impl Iterator<Item = Fact> + 'a {
         // The index of the first bound argument, or every fact of the predicate.
@@ -130,20 +91,20 @@ impl Pass for Match<'_> {
             _ => None,
         });
         let facts = match first {
-            Some((pos, s)) => Either::Left(self.state.with_arg(pred, pos, s).iter()),
-            None => Either::Right(self.state.facts(pred)),
+            Some((pos, s)) => Either::Left(self.with_arg(pred, pos, s).iter()),
+            None => Either::Right(self.facts(pred)),
         };
         facts.filter(move |f| matches(f, terms)).copied()
     }
 
     #[inline]
     fn holds(&self, pred: PredId, fact: &Fact) -> bool {
-        self.state.holds_fact(pred, fact)
+        self.holds_fact(pred, fact)
     }
 
     #[inline]
     fn absent(&self, pred: PredId, fact: &Fact) -> bool {
-        !self.state.holds_fact(pred, fact)
+        !self.holds_fact(pred, fact)
     }
 
     #[inline]
@@ -152,18 +113,129 @@ impl Pass for Match<'_> {
     }
 
     #[inline]
-    fn differ(&self, a: Sym, b: Sym) -> bool {
-        a != b
+    fn compare(&self, a: Sym, b: Sym, eq: bool) -> bool {
+        (a == b) == eq
+    }
+}
+
+/// One binding, replayed: every scan yields the single fact the binding implies and
+/// every test passes.
+pub struct Replay<'a> {
+    row: &'a [Sym],
+}
+
+impl<'a> Replay<'a> {
+    /// Replays the binding `row`.
+    #[inline]
+    pub fn new(row: &'a [Sym]) -> Self {
+        Self { row }
+    }
+}
+
+impl Source for Replay<'_> {
+    #[inline]
+    fn scan<'a>(&'a self, _: PredId, terms: &'a [Term]) -> impl Iterator<Item = Fact> + 'a {
+        std::iter::once(implied(self.row, terms))
     }
 
     #[inline]
-    fn same(&self, a: Sym, b: Sym) -> bool {
-        a == b
+    fn holds(&self, _: PredId, _: &Fact) -> bool {
+        true
     }
 
+    #[inline]
+    fn absent(&self, _: PredId, _: &Fact) -> bool {
+        true
+    }
+
+    #[inline]
+    fn none(&self, _: PredId, _: &[Term]) -> bool {
+        true
+    }
+
+    #[inline]
+    fn compare(&self, _: Sym, _: Sym, _: bool) -> bool {
+        true
+    }
+}
+
+/// What a generated precondition function writes at its innermost point.
+pub trait Sink {
+    /// Records a binding (matching).
+    #[inline]
+    fn push(&mut self, _row: &[Sym]) {}
+    /// The effects being replayed.
+    #[inline]
+    fn effects(&mut self) -> Option<&mut Effects> {
+        None
+    }
+    /// The attitude constraints being replayed.
+    #[inline]
+    fn attitude(&mut self) -> Option<&mut Constraints> {
+        None
+    }
+    /// The behaviour constraints being replayed.
+    #[inline]
+    fn behaviour(&mut self) -> Option<&mut Constraints> {
+        None
+    }
+    /// The subtasks being replayed.
+    #[inline]
+    fn subtasks(&mut self) -> Option<&mut NetworkBuilder> {
+        None
+    }
+    /// The order key being replayed.
+    #[inline]
+    fn order_by(&mut self) -> Option<&mut Option<Quantity>> {
+        None
+    }
+}
+
+impl Sink for Bindings {
     #[inline]
     fn push(&mut self, row: &[Sym]) {
-        self.out.push(row);
+        Bindings::push(self, row);
+    }
+}
+
+impl Sink for Effects {
+    #[inline]
+    fn effects(&mut self) -> Option<&mut Effects> {
+        Some(self)
+    }
+}
+
+impl Sink for NetworkBuilder {
+    #[inline]
+    fn subtasks(&mut self) -> Option<&mut NetworkBuilder> {
+        Some(self)
+    }
+}
+
+impl Sink for Option<Quantity> {
+    #[inline]
+    fn order_by(&mut self) -> Option<&mut Option<Quantity>> {
+        Some(self)
+    }
+}
+
+/// The attitude constraints of a binding.
+pub struct Attitude<'a>(pub &'a mut Constraints);
+
+impl Sink for Attitude<'_> {
+    #[inline]
+    fn attitude(&mut self) -> Option<&mut Constraints> {
+        Some(self.0)
+    }
+}
+
+/// The behaviour constraints of a binding.
+pub struct Behaviour<'a>(pub &'a mut Constraints);
+
+impl Sink for Behaviour<'_> {
+    #[inline]
+    fn behaviour(&mut self) -> Option<&mut Constraints> {
+        Some(self.0)
     }
 }
 
@@ -182,80 +254,25 @@ fn implied(row: &[Sym], terms: &[Term]) -> Fact {
     fact
 }
 
-macro_rules! replay {
-    ($(#[$doc:meta])* $name:ident, $out:ty, $method:ident) => {
-        $(#[$doc])*
-        pub struct $name<'a> {
-            row: &'a [Sym],
-            out: &'a mut $out,
-        }
+/// The fact the closure of a literal is first called with, to learn its predicate.
+pub const NO_FACT: Fact = Fact([Sym::NONE; crate::state::MAX_ARITY]);
 
-        impl<'a> $name<'a> {
-            /// Replays the binding `row`, writing into `out`.
-            #[inline]
-            pub fn new(row: &'a [Sym], out: &'a mut $out) -> Self {
-                Self { row, out }
-            }
-        }
-
-        impl Pass for $name<'_> {
-            #[inline]
-            fn scan<'a>(&'a self, _: PredId, terms: &'a [Term]) -> impl Iterator<Item = Fact> + 'a {
-                std::iter::once(implied(self.row, terms))
-            }
-            #[inline]
-            fn holds(&self, _: PredId, _: &Fact) -> bool {
-                true
-            }
-            #[inline]
-            fn absent(&self, _: PredId, _: &Fact) -> bool {
-                true
-            }
-            #[inline]
-            fn none(&self, _: PredId, _: &[Term]) -> bool {
-                true
-            }
-            #[inline]
-            fn differ(&self, _: Sym, _: Sym) -> bool {
-                true
-            }
-            #[inline]
-            fn same(&self, _: Sym, _: Sym) -> bool {
-                true
-            }
-            #[inline]
-            fn $method(&mut self) -> Option<&mut $out> {
-                Some(self.out)
-            }
-        }
-    };
+/// The predicate of a typed atom (names the user's predicate once, checks it is one).
+#[inline(always)]
+pub fn id<A: Atom>(_: &A) -> PredId {
+    A::ID
 }
 
-replay!(
-    /// Replays a binding for its effects.
-    ReplayEffects, Effects, effects
-);
-replay!(
-    /// Replays a binding for its attitude constraints.
-    ReplayAttitude, Constraints, attitude
-);
-replay!(
-    /// Replays a binding for its behaviour constraints.
-    ReplayBehaviour, Constraints, behaviour
-);
-replay!(
-    /// Replays a binding for its subtasks.
-    ReplaySubtasks, NetworkBuilder, subtasks
-);
-replay!(
-    /// Replays a binding for its order key.
-    ReplayOrder, Option<Quantity>, order_by
-);
-
-/// The predicate of the atoms a literal's closure builds (names the predicate once).
+/// The predicate and fact of a typed ground atom.
 #[inline(always)]
-pub fn pred_of<A: Atom, T>(_: &impl Fn(Fact) -> (A, T)) -> PredId {
-    A::ID
+pub fn ground<A: Atom>(atom: &A) -> (PredId, Fact) {
+    (A::ID, atom.fact())
+}
+
+/// The symbols of two objects of one type (`a == b`, `a != b`).
+#[inline(always)]
+pub fn pair<T: Object>(a: T, b: T) -> (Sym, Sym) {
+    (a.sym(), b.sym())
 }
 
 /// `x.sym()`, for any object (trait call: no method lookup on inferred types).

@@ -112,7 +112,7 @@ pub use vocabulary::{Concept, Constraint, Interval, Property, PropertyRef, Quant
 pub mod prelude {
     pub use crate::object::{Atom, Object, TypedTask};
     pub use crate::{
-        Bindings, Concept, Constraint, Constraints, ConstraintsFn, DecompositionDef, Domain, Effects,
+        Bindings, BindingsFn, Concept, Constraint, Constraints, ConstraintsFn, DecompositionDef, Domain, Effects,
         Interval, Method, MethodDef, Network, NetworkBuilder, NoGeometry, ObjectType, Operator, OperatorDef,
         PathPlanner, Planner, PredId, PredicateDecl, ProblemBuilder, Property, PropertyRef, Quantity, Schema,
         SearchConfig, State, Sym, Task, TaskBody, TaskDef, TypeDecl,

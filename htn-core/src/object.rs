@@ -30,6 +30,10 @@ use crate::task::{Args, Effects, Task, TaskDef};
 use crate::vocabulary::Concept;
 
 /// An object type of a domain: a typed handle on a problem's [`Sym`].
+#[diagnostic::on_unimplemented(
+    message = "`{Self}` is not an object type of a domain",
+    label = "expected a type declared in the `types` of `domain!`"
+)]
 pub trait Object: Copy + Eq + Ord + Hash + Debug + 'static {
     /// The type's id in its schema.
     const TYPE: ObjectType;
@@ -47,6 +51,11 @@ pub trait Object: Copy + Eq + Ord + Hash + Debug + 'static {
 }
 
 /// A typed ground atom: a predicate applied to typed objects (`at(r1, w3)`).
+#[diagnostic::on_unimplemented(
+    message = "`{Self}` is not a predicate",
+    label = "expected a predicate declared in the `predicates` of `domain!`",
+    note = "preconditions and effects are predicates; operators and methods go in a method's `tasks`"
+)]
 pub trait Atom: Copy {
     /// The predicate's id in its schema.
     const ID: PredId;
@@ -66,6 +75,11 @@ pub trait Atom: Copy {
 }
 
 /// A typed task: an operator or method applied to typed objects (`deliver(p1, b)`).
+#[diagnostic::on_unimplemented(
+    message = "`{Self}` is not an operator or a method",
+    label = "expected a task defined with `operator!` or `method!`",
+    note = "a method's `tasks` and a domain's `tasks` list operators and methods; predicates go in `pre`, `add` and `del`"
+)]
 pub trait TypedTask {
     /// The task's compiled definition.
     const DEF: &'static TaskDef;

@@ -1,0 +1,32 @@
+//! Plans in the IPC plan format: one `(action arg ...)` per line, navigation expanded.
+#![allow(dead_code)]
+
+use htn::Objects;
+use htn::Plan;
+use htn::Sym;
+use htn::pddl;
+
+/// The plan as IPC text: each motion becomes `(navigate rover from to)` steps before its
+/// action; operators the PDDL domain does not have (bookkeeping) are left out.
+pub fn format(plan: &Plan<Vec<Sym>>, objects: &Objects, domain: &pddl::Domain) -> (String, usize) {
+    let mut out = String::new();
+    let mut count = 0;
+    for step in &plan.steps {
+        for motion in step.approach.iter().chain(&step.behaviour) {
+            for hop in motion.path.windows(2) {
+                out += &format!(
+                    "(navigate {} {} {})\n",
+                    objects.name(step.args[0]),
+                    objects.name(hop[0]),
+                    objects.name(hop[1])
+                );
+                count += 1;
+            }
+        }
+        if domain.action(step.name).is_some() {
+            out += &format!("{}\n", step.display(objects));
+            count += 1;
+        }
+    }
+    (out, count)
+}

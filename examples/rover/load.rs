@@ -1,0 +1,102 @@
+//! Loading an IPC Rovers problem file into the HTN domain and the waypoint planner.
+#![allow(dead_code)]
+
+use std::path::Path;
+
+use anyhow::{Context, Result, bail};
+use htn::pddl::{self, PddlError, PddlErrorKind};
+use htn::prelude::*;
+use htn::waypoints::{Positions, WaypointPlanner};
+use htn::{Network, Problem, TaskDef};
+
+use super::schema::{CAN_TRAVERSE, ROVER, SCHEMA, VISIBLE};
+
+/// Which domain the problem is loaded for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Variant {
+    /// Navigation delegated to the path planner: `at` facts become the rovers' positions.
+    Hybrid,
+    /// Navigation as a recursive method: `at` stays a fact.
+    TaskOnly,
+}
+
+/// A problem ready to plan.
+pub struct Loaded {
+    /// The HTN problem: objects, initial state, one task per goal (unordered).
+    pub problem: Problem,
+    /// Each rover's graph (hybrid).
+    pub planner: WaypointPlanner,
+    /// Each rover's initial waypoint (hybrid).
+    pub positions: Positions,
+    /// Number of goals.
+    pub goals: usize,
+}
+
+/// Loads `path` (checked against the PDDL `domain`) for `variant`; `goal_task` maps a
+/// goal predicate to the task that achieves it.
+pub fn load(
+    domain: &pddl::Domain,
+    path: &Path,
+    variant: Variant,
+    goal_task: fn(&str) -> Option<&'static TaskDef>,
+) -> Result<Loaded> {
+    let parsed = pddl::load_problem(path, domain)?;
+    let skip: &[&str] = if variant == Variant::Hybrid { &["at"] } else { &[] };
+    let (mut builder, skipped) = pddl::load_into(&SCHEMA, &parsed, Some(path), skip)?;
+    let mut tasks = Vec::new();
+    for goal in &parsed.goal {
+        let at = |message: String| PddlError::new(goal.span, PddlErrorKind::Htn { message }).with_file(path);
+        let Some(def) = goal_task(&goal.atom.predicate).filter(|_| goal.positive) else {
+            bail!(at(format!(
+                "goal `{}` is not a Rovers goal: expected communicated_soil_data, communicated_rock_data or communicated_image_data",
+                goal.atom.predicate
+            )));
+        };
+        let args = goal
+            .atom
+            .args
+            .iter()
+            .map(|a| builder.sym(&a.name))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| at(e.to_string()))?;
+        tasks.push(Network::Task(builder.make_task(def, &args).map_err(|e| at(e.to_string()))?));
+    }
+    let goals = tasks.len();
+    builder.network(Network::Unordered(tasks))?;
+    let problem = builder.build();
+
+    let mut planner = WaypointPlanner::new();
+    let mut positions = Vec::new();
+    if variant == Variant::Hybrid {
+        let rovers: Vec<Sym> = problem.objects.of_type(&SCHEMA, ROVER).collect();
+        positions.resize(rovers.len(), Sym::NONE);
+        for &r in &rovers {
+            planner.add_robot(r);
+        }
+        for f in problem.state.facts(CAN_TRAVERSE) {
+            if problem.state.holds(VISIBLE, &[f.arg(1), f.arg(2)]) {
+                planner.add_edge(f.arg(0), f.arg(1), f.arg(2), 1);
+            }
+        }
+        for (_, args) in &skipped.atoms {
+            let (r, w) = (problem.objects.get(&args[0]), problem.objects.get(&args[1]));
+            if let (Some(r), Some(w), Some(i)) = (r, w, r.and_then(|r| planner.robot_index(r))) {
+                let _ = r;
+                positions[i] = w;
+            }
+        }
+        if let Some(i) = positions.iter().position(|&p| p == Sym::NONE) {
+            bail!(
+                "{}: rover `{}` has no `(at ...)` fact in :init",
+                path.display(),
+                problem.objects.name(rovers[i])
+            );
+        }
+    }
+    Ok(Loaded { problem, planner, positions, goals })
+}
+
+/// Reads the PDDL domain file.
+pub fn domain(path: &Path) -> Result<pddl::Domain> {
+    pddl::load_domain(path).with_context(|| format!("reading the Rovers domain {}", path.display()))
+}

@@ -1,0 +1,84 @@
+//! The Rovers vocabulary (IPC-2002 STRIPS), shared by both variants of the domain.
+#![allow(dead_code)]
+
+use htn::prelude::*;
+
+pub const ROVER: ObjectType = ObjectType(0);
+pub const WAYPOINT: ObjectType = ObjectType(1);
+pub const STORE: ObjectType = ObjectType(2);
+pub const CAMERA: ObjectType = ObjectType(3);
+pub const MODE: ObjectType = ObjectType(4);
+pub const LANDER: ObjectType = ObjectType(5);
+pub const OBJECTIVE: ObjectType = ObjectType(6);
+
+pub const AT: PredId = PredId(0);
+pub const AT_LANDER: PredId = PredId(1);
+pub const CAN_TRAVERSE: PredId = PredId(2);
+pub const EQUIPPED_FOR_SOIL_ANALYSIS: PredId = PredId(3);
+pub const EQUIPPED_FOR_ROCK_ANALYSIS: PredId = PredId(4);
+pub const EQUIPPED_FOR_IMAGING: PredId = PredId(5);
+pub const EMPTY: PredId = PredId(6);
+pub const HAVE_ROCK_ANALYSIS: PredId = PredId(7);
+pub const HAVE_SOIL_ANALYSIS: PredId = PredId(8);
+pub const FULL: PredId = PredId(9);
+pub const CALIBRATED: PredId = PredId(10);
+pub const SUPPORTS: PredId = PredId(11);
+pub const AVAILABLE: PredId = PredId(12);
+pub const VISIBLE: PredId = PredId(13);
+pub const HAVE_IMAGE: PredId = PredId(14);
+pub const COMMUNICATED_SOIL_DATA: PredId = PredId(15);
+pub const COMMUNICATED_ROCK_DATA: PredId = PredId(16);
+pub const COMMUNICATED_IMAGE_DATA: PredId = PredId(17);
+pub const AT_SOIL_SAMPLE: PredId = PredId(18);
+pub const AT_ROCK_SAMPLE: PredId = PredId(19);
+pub const VISIBLE_FROM: PredId = PredId(20);
+pub const STORE_OF: PredId = PredId(21);
+pub const CALIBRATION_TARGET: PredId = PredId(22);
+pub const ON_BOARD: PredId = PredId(23);
+pub const CHANNEL_FREE: PredId = PredId(24);
+pub const VISITED: PredId = PredId(25);
+
+const fn p(name: &'static str, params: &'static [ObjectType]) -> PredicateDecl {
+    PredicateDecl { name, params }
+}
+
+pub static SCHEMA: Schema = Schema {
+    name: "rover",
+    types: &[
+        TypeDecl { name: "rover", parent: None, concept: Some(Concept::Robot) },
+        TypeDecl { name: "waypoint", parent: None, concept: Some(Concept::Place) },
+        TypeDecl { name: "store", parent: None, concept: None },
+        TypeDecl { name: "camera", parent: None, concept: None },
+        TypeDecl { name: "mode", parent: None, concept: None },
+        TypeDecl { name: "lander", parent: None, concept: None },
+        TypeDecl { name: "objective", parent: None, concept: None },
+    ],
+    predicates: &[
+        p("at", &[ROVER, WAYPOINT]),
+        p("at_lander", &[LANDER, WAYPOINT]),
+        p("can_traverse", &[ROVER, WAYPOINT, WAYPOINT]),
+        p("equipped_for_soil_analysis", &[ROVER]),
+        p("equipped_for_rock_analysis", &[ROVER]),
+        p("equipped_for_imaging", &[ROVER]),
+        p("empty", &[STORE]),
+        p("have_rock_analysis", &[ROVER, WAYPOINT]),
+        p("have_soil_analysis", &[ROVER, WAYPOINT]),
+        p("full", &[STORE]),
+        p("calibrated", &[CAMERA, ROVER]),
+        p("supports", &[CAMERA, MODE]),
+        p("available", &[ROVER]),
+        p("visible", &[WAYPOINT, WAYPOINT]),
+        p("have_image", &[ROVER, OBJECTIVE, MODE]),
+        p("communicated_soil_data", &[WAYPOINT]),
+        p("communicated_rock_data", &[WAYPOINT]),
+        p("communicated_image_data", &[OBJECTIVE, MODE]),
+        p("at_soil_sample", &[WAYPOINT]),
+        p("at_rock_sample", &[WAYPOINT]),
+        p("visible_from", &[OBJECTIVE, WAYPOINT]),
+        p("store_of", &[STORE, ROVER]),
+        p("calibration_target", &[CAMERA, OBJECTIVE]),
+        p("on_board", &[CAMERA, ROVER]),
+        p("channel_free", &[LANDER]),
+        p("visited", &[ROVER, WAYPOINT]),
+    ],
+};

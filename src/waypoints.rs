@@ -1,0 +1,167 @@
+//! A path planner over named waypoints: each robot traverses its own directed graph
+//! (the IPC Rovers `can_traverse`/`visible` facts), shortest paths by Dijkstra.
+//!
+//! It answers the same requests as the geometric planner, so a domain runs unchanged
+//! on either: an attitude constraint `distance(r.pos, w.pos) == 0` brings robot `r` to
+//! waypoint `w` by the fewest hops (or least total edge weight), and an information
+//! request `distance(r.pos, w.pos)` measures it.
+
+use std::collections::HashMap;
+use std::rc::Rc;
+
+use htn_core::{
+    Answer, AttitudeRequest, BehaviourRequest, Impossible, ImpossibleKind, InformationRequest, Motion,
+    PathPlanner, Property, Quantity, Rule, Satisfied, Sym,
+};
+use rustc_hash::FxHashMap;
+
+/// Shortest-path tree from one source: for each reached waypoint, its parent and cost.
+type Tree = Rc<HashMap<Sym, (Sym, u64)>>;
+
+/// Robots on waypoint graphs.
+#[derive(Debug, Default)]
+pub struct WaypointPlanner {
+    robots: FxHashMap<Sym, usize>,
+    edges: Vec<FxHashMap<Sym, Vec<(Sym, u64)>>>,
+    trees: FxHashMap<(usize, Sym), Tree>,
+    /// Shortest-path trees computed.
+    pub trees_built: u64,
+    /// Queries answered from an existing tree.
+    pub tree_hits: u64,
+}
+
+/// The waypoint of each robot, in the order robots were added.
+pub type Positions = Vec<Sym>;
+
+impl WaypointPlanner {
+    /// A planner with no robot.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Adds a robot; returns its index in [`Positions`].
+    pub fn add_robot(&mut self, robot: Sym) -> usize {
+        let next = self.edges.len();
+        *self.robots.entry(robot).or_insert_with(|| {
+            self.edges.push(FxHashMap::default());
+            next
+        })
+    }
+
+    /// Lets `robot` drive from `from` to `to` at `weight` (1 for hop counts).
+    pub fn add_edge(&mut self, robot: Sym, from: Sym, to: Sym, weight: u64) {
+        let i = self.add_robot(robot);
+        self.edges[i].entry(from).or_default().push((to, weight));
+        self.trees.clear();
+    }
+
+    /// The index of `robot` in [`Positions`].
+    pub fn robot_index(&self, robot: Sym) -> Option<usize> {
+        self.robots.get(&robot).copied()
+    }
+
+    fn tree(&mut self, robot: usize, source: Sym) -> Tree {
+        if let Some(tree) = self.trees.get(&(robot, source)) {
+            self.tree_hits += 1;
+            return tree.clone();
+        }
+        self.trees_built += 1;
+        let edges = &self.edges[robot];
+        let tree: Tree = Rc::new(pathfinding::directed::dijkstra::dijkstra_all(&source, |w| {
+            edges.get(w).map(|out| out.clone()).unwrap_or_default()
+        }));
+        self.trees.insert((robot, source), tree.clone());
+        tree
+    }
+
+    /// The cheapest path of robot `robot` from `from` to `to`, waypoints included, and
+    /// its cost; `None` if unreachable.
+    pub fn shortest_path(&mut self, robot: usize, from: Sym, to: Sym) -> Option<(Vec<Sym>, u64)> {
+        if from == to {
+            return Some((vec![from], 0));
+        }
+        let tree = self.tree(robot, from);
+        let &(_, cost) = tree.get(&to)?;
+        let mut path = vec![to];
+        let mut at = to;
+        while at != from {
+            at = tree.get(&at)?.0;
+            path.push(at);
+        }
+        path.reverse();
+        Some((path, cost))
+    }
+
+    fn reach_goal(&self, request: &AttitudeRequest) -> Result<Sym, Impossible> {
+        let mut goal = None;
+        for c in &request.constraints {
+            match (c.quantity, c.rule) {
+                (Quantity::Distance(a, b), Rule::In(range))
+                    if a.object == request.agent
+                        && a.property == Property::Position
+                        && b.property == Property::Position
+                        && range.contains(0.0) =>
+                {
+                    goal = Some(b.object);
+                }
+                _ => {
+                    return Err(Impossible::new(
+                        ImpossibleKind::Unsupported,
+                        format!("a waypoint planner only reaches waypoints, not {c:?}"),
+                    ));
+                }
+            }
+        }
+        goal.ok_or_else(|| Impossible::new(ImpossibleKind::Unsupported, "no waypoint to reach"))
+    }
+}
+
+impl PathPlanner for WaypointPlanner {
+    type Geometry = Positions;
+    type Path = Vec<Sym>;
+
+    fn attitude(&mut self, geometry: &Positions, request: &AttitudeRequest) -> Answer<Self> {
+        let robot = self
+            .robot_index(request.agent)
+            .ok_or_else(|| Impossible::new(ImpossibleKind::Unsupported, "unknown robot"))?;
+        let goal = self.reach_goal(request)?;
+        let from = *geometry
+            .get(robot)
+            .ok_or_else(|| Impossible::new(ImpossibleKind::Unsupported, "robot without a position"))?;
+        let (path, cost) = self
+            .shortest_path(robot, from, goal)
+            .ok_or_else(|| Impossible::new(ImpossibleKind::Unreachable, "no traversable path"))?;
+        let mut next = geometry.clone();
+        next[robot] = goal;
+        let hops = (path.len() - 1) as f64;
+        Ok(Satisfied {
+            motion: Motion { path, length: cost as f64, duration: hops, cost: hops },
+            geometry: next,
+        })
+    }
+
+    fn behaviour(&mut self, geometry: &Positions, request: &BehaviourRequest) -> Answer<Self> {
+        if !request.constraints.is_empty() {
+            return Err(Impossible::new(ImpossibleKind::Unsupported, "a waypoint planner has no behaviours"));
+        }
+        Ok(Satisfied {
+            motion: Motion { path: Vec::new(), length: 0.0, duration: 0.0, cost: 0.0 },
+            geometry: geometry.clone(),
+        })
+    }
+
+    fn information(&mut self, geometry: &Positions, request: &InformationRequest) -> Result<f64, Impossible> {
+        let Quantity::Distance(a, b) = request.quantity else {
+            return Err(Impossible::new(ImpossibleKind::Unsupported, "only distances are measured"));
+        };
+        let robot = self
+            .robot_index(a.object)
+            .ok_or_else(|| Impossible::new(ImpossibleKind::Unsupported, "unknown robot"))?;
+        let from = *geometry
+            .get(robot)
+            .ok_or_else(|| Impossible::new(ImpossibleKind::Unsupported, "robot without a position"))?;
+        self.shortest_path(robot, from, b.object)
+            .map(|(_, cost)| cost as f64)
+            .ok_or_else(|| Impossible::new(ImpossibleKind::Unreachable, "no traversable path"))
+    }
+}

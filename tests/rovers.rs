@@ -1,0 +1,76 @@
+//! Every IPC-2002 Rovers problem is solved by the hybrid domain and each plan is valid
+//! for the PDDL domain, checked by the independent STRIPS checker.
+
+mod common;
+
+#[path = "../examples/rover/hybrid.rs"]
+mod hybrid;
+#[path = "../examples/rover/ipc.rs"]
+mod ipc;
+#[path = "../examples/rover/load.rs"]
+mod load;
+#[path = "../examples/rover/schema.rs"]
+mod schema;
+
+use std::path::PathBuf;
+
+use common::strips::check_plan_files;
+use htn::Planner;
+
+fn shared() -> PathBuf {
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/benchmarks/rovers-ipc2002"))
+}
+
+#[test]
+fn hybrid_plans_for_all_twenty_problems_validate() {
+    let dir = shared();
+    let domain = load::domain(&dir.join("domain.pddl")).expect("the shared Rovers domain");
+    let mut total = 0;
+    for i in 1..=20 {
+        let path = dir.join(format!("p{i:02}.pddl"));
+        let loaded = load::load(&domain, &path, load::Variant::Hybrid, hybrid::goal_task).unwrap();
+        let mut planner = Planner::new(loaded.planner);
+        let solution = planner
+            .plan(&loaded.problem, loaded.positions.clone())
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let (text, len) = ipc::format(&solution.plan, &loaded.problem.objects, &domain);
+        let report = check_plan_files(dir.join("domain.pddl"), &path, &text)
+            .unwrap_or_else(|e| panic!("{}: invalid plan: {e}\n{text}", path.display()));
+        assert_eq!(report.steps, len);
+        total += len;
+    }
+    assert!(total <= 800, "total plan length {total}");
+}
+
+#[test]
+fn a_broken_hybrid_plan_is_rejected() {
+    let dir = shared();
+    let domain = load::domain(&dir.join("domain.pddl")).unwrap();
+    let path = dir.join("p03.pddl");
+    let loaded = load::load(&domain, &path, load::Variant::Hybrid, hybrid::goal_task).unwrap();
+    let solution = Planner::new(loaded.planner).plan(&loaded.problem, loaded.positions.clone()).unwrap();
+    let (text, _) = ipc::format(&solution.plan, &loaded.problem.objects, &domain);
+    // Drop the first navigate step: the rover is then not where its next action needs it.
+    let broken: String = {
+        let mut lines: Vec<&str> = text.lines().collect();
+        let first_nav = lines.iter().position(|l| l.starts_with("(navigate")).expect("p03 needs to drive");
+        lines.remove(first_nav);
+        lines.join("\n")
+    };
+    let err = check_plan_files(dir.join("domain.pddl"), &path, &broken).unwrap_err();
+    assert!(err.message.contains("does not hold"), "{err}");
+}
+
+#[test]
+fn a_problem_with_an_unknown_goal_names_file_line_and_column() {
+    let dir = shared();
+    let domain = load::domain(&dir.join("domain.pddl")).unwrap();
+    let src = std::fs::read_to_string(dir.join("p01.pddl")).unwrap();
+    let bad = src.replace("(communicated_soil_data waypoint2)", "(communicated_soil_data waypoint9)");
+    let file = std::env::temp_dir().join("htn-rovers-bad-goal.pddl");
+    std::fs::write(&file, bad).unwrap();
+    let err = load::load(&domain, &file, load::Variant::Hybrid, hybrid::goal_task).err().expect("an error");
+    let message = format!("{err:#}");
+    assert!(message.contains("htn-rovers-bad-goal.pddl:"), "{message}");
+    assert!(message.contains("waypoint9"), "{message}");
+}
