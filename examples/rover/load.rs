@@ -40,7 +40,20 @@ pub fn load(
     variant: Variant,
     goal_task: fn(&str) -> Option<&'static TaskDef>,
 ) -> Result<Loaded> {
-    let parsed = pddl::load_problem(path, domain)?;
+    let src = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    load_str(domain, &src, path, variant, goal_task)
+}
+
+/// Like [`load`], from the file's text (`path` names it in errors).
+pub fn load_str(
+    domain: &pddl::Domain,
+    src: &str,
+    path: &Path,
+    variant: Variant,
+    goal_task: fn(&str) -> Option<&'static TaskDef>,
+) -> Result<Loaded> {
+    let parsed = pddl::parse_problem(src).map_err(|e| e.with_file(path))?;
+    parsed.check(domain).map_err(|e| e.with_file(path))?;
     let skip: &[&str] = if variant == Variant::Hybrid { &["at"] } else { &[] };
     let (mut builder, skipped) = pddl::load_into(&SCHEMA, &parsed, Some(path), skip)?;
     let mut tasks = Vec::new();

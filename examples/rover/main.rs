@@ -1,6 +1,14 @@
-//! The main job: IPC-2002 Rovers, hybrid HTN planning.
+//! The main job: the IPC-2002 Rovers problems planned by an HTN whose navigation is
+//! delegated to a path planner (hybrid), compared with navigation as a recursive method
+//! (task-only), then larger generated problems.
 //!
-//! `cargo run --release --example rover -- [PROBLEM.pddl ...] [--out DIR]`
+//! ```text
+//! cargo run --release --example rover -- [PROBLEM.pddl ...] [--variant hybrid|task-only|both] [--out DIR]
+//! ```
+//!
+//! With no problem, all 20 problems of `../shared/benchmarks/rovers-ipc2002/` are planned.
+//! `--out DIR` writes `DIR/<stem>.plan` (hybrid) and `DIR/<stem>.task-only.plan` in the IPC
+//! plan format.
 
 mod generate;
 mod hybrid;
@@ -9,39 +17,205 @@ mod load;
 mod schema;
 
 use std::path::{Path, PathBuf};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
-use anyhow::Result;
-use htn::Planner;
+use anyhow::{Context, Result};
+use clap::{Parser, ValueEnum};
+use htn::{Planner, SearchConfig, pddl};
 
-fn main() -> Result<()> {
-    let shared = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/benchmarks/rovers-ipc2002");
-    let domain = load::domain(&shared.join("domain.pddl"))?;
-    let problems: Vec<PathBuf> = (1..=20).map(|i| shared.join(format!("p{i:02}.pddl"))).collect();
-    let mut total = 0;
-    for path in &problems {
-        let loaded = load::load(&domain, path, load::Variant::Hybrid, hybrid::goal_task)?;
-        let started = Instant::now();
-        let mut planner = Planner::new(loaded.planner);
-        let solution = planner.plan(&loaded.problem, loaded.positions.clone());
-        let secs = started.elapsed().as_secs_f64();
-        match solution {
-            Ok(s) => {
-                let (_, len) = ipc::format(&s.plan, &loaded.problem.objects, &domain);
-                total += len;
-                println!(
-                    "{} goals={} len={} nodes={} req={} {:.2}ms",
-                    path.display(),
-                    loaded.goals,
-                    len,
-                    s.stats.nodes,
-                    s.stats.attitude_requests,
-                    secs * 1e3
-                );
-            }
-            Err(e) => println!("{}: {e}", path.display()),
+use load::Variant;
+
+/// Command line of the rover example.
+#[derive(Parser, Debug)]
+#[command(about = "Plan IPC Rovers problems with the hybrid HTN planner")]
+struct Args {
+    /// Problem files (IPC Rovers STRIPS); default: the 20 shared problems.
+    problems: Vec<PathBuf>,
+    /// Which domain variant(s) to run.
+    #[arg(long, value_enum, default_value_t = Which::Both)]
+    variant: Which,
+    /// Write each plan to DIR/<problem stem>.plan (and .task-only.plan).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// The PDDL domain file.
+    #[arg(long, value_name = "FILE")]
+    domain: Option<PathBuf>,
+    /// Branch-and-bound node budget per problem after the first plan (0: first plan only).
+    #[arg(long, default_value_t = 2_000)]
+    improve_nodes: u64,
+    /// Skip the generated large problems.
+    #[arg(long)]
+    no_scale: bool,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum Which {
+    Hybrid,
+    TaskOnly,
+    Both,
+}
+
+impl Which {
+    fn variants(self) -> Vec<Variant> {
+        match self {
+            Which::Hybrid => vec![Variant::Hybrid],
+            Which::TaskOnly => vec![Variant::TaskOnly],
+            Which::Both => vec![Variant::Hybrid, Variant::TaskOnly],
         }
     }
-    println!("total {total}");
+}
+
+/// The result of one variant on one problem.
+struct Outcome {
+    solved: bool,
+    length: usize,
+    time: Duration,
+    nodes: u64,
+    requests: u64,
+    note: String,
+    plan: Option<String>,
+}
+
+fn shared_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/benchmarks/rovers-ipc2002")
+}
+
+fn run(domain: &pddl::Domain, path: &Path, src: &str, variant: Variant, improve_nodes: u64) -> Result<Outcome> {
+    let started = Instant::now();
+    let outcome = match variant {
+        Variant::Hybrid => {
+            let loaded = load::load_str(domain, src, path, variant, hybrid::goal_task)?;
+            let config = SearchConfig {
+                improve: improve_nodes > 0,
+                node_limit: if improve_nodes > 0 { improve_nodes } else { 1_000_000 },
+                time_limit: Duration::from_secs(20),
+                ..SearchConfig::default()
+            };
+            let mut planner = Planner::new(loaded.planner).with_config(config);
+            match planner.plan(&loaded.problem, loaded.positions.clone()) {
+                Ok(s) => {
+                    let (text, length) = ipc::format(&s.plan, &loaded.problem.objects, domain);
+                    Outcome {
+                        solved: true,
+                        length,
+                        time: started.elapsed(),
+                        nodes: s.stats.nodes,
+                        requests: s.stats.planning_requests(),
+                        note: String::new(),
+                        plan: Some(text),
+                    }
+                }
+                Err(e) => Outcome {
+                    solved: false,
+                    length: 0,
+                    time: started.elapsed(),
+                    nodes: e.stats.nodes,
+                    requests: e.stats.planning_requests(),
+                    note: e.to_string(),
+                    plan: None,
+                },
+            }
+        }
+        Variant::TaskOnly => Outcome {
+            solved: false,
+            length: 0,
+            time: started.elapsed(),
+            nodes: 0,
+            requests: 0,
+            note: "task-only variant not built yet".into(),
+            plan: None,
+        },
+    };
+    Ok(outcome)
+}
+
+fn cell(o: &Outcome) -> String {
+    if o.solved {
+        format!("yes | {} | {:.1} | {} | {}", o.length, o.time.as_secs_f64() * 1e3, o.nodes, o.requests)
+    } else {
+        format!("no | - | {:.1} | {} | {}", o.time.as_secs_f64() * 1e3, o.nodes, o.requests)
+    }
+}
+
+fn main() -> Result<()> {
+    let args = Args::parse();
+    let domain_path = args.domain.clone().unwrap_or_else(|| shared_dir().join("domain.pddl"));
+    let domain = load::domain(&domain_path)?;
+    let problems: Vec<PathBuf> = if args.problems.is_empty() {
+        (1..=20).map(|i| shared_dir().join(format!("p{i:02}.pddl"))).collect()
+    } else {
+        args.problems.clone()
+    };
+    let variants = args.variant.variants();
+    if let Some(dir) = &args.out {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+
+    println!("## IPC-2002 Rovers (STRIPS)\n");
+    let mut header = String::from("| problem | goals |");
+    let mut rule = String::from("|---|---|");
+    for v in &variants {
+        let name = if *v == Variant::Hybrid { "hybrid" } else { "task-only" };
+        header += &format!(" {name} solved | length | ms | nodes | path requests |");
+        rule += "---|---|---|---|---|";
+    }
+    println!("{header}\n{rule}");
+    let mut totals = vec![(0usize, 0usize, Duration::ZERO, 0u64, 0u64); variants.len()];
+    let mut notes = Vec::new();
+    for path in &problems {
+        let src = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+        let goals = pddl::parse_problem(&src).map(|p| p.goal.len()).unwrap_or(0);
+        let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("problem");
+        let mut row = format!("| {stem} | {goals} |");
+        for (i, &variant) in variants.iter().enumerate() {
+            let o = run(&domain, path, &src, variant, args.improve_nodes)?;
+            row += &format!(" {} |", cell(&o));
+            let t = &mut totals[i];
+            t.0 += usize::from(o.solved);
+            t.1 += o.length;
+            t.2 += o.time;
+            t.3 += o.nodes;
+            t.4 += o.requests;
+            if !o.note.is_empty() {
+                notes.push(format!("{stem} ({variant:?}): {}", o.note));
+            }
+            if let (Some(dir), Some(plan)) = (&args.out, &o.plan) {
+                let suffix = if variant == Variant::Hybrid { "plan" } else { "task-only.plan" };
+                let file = dir.join(format!("{stem}.{suffix}"));
+                std::fs::write(&file, plan).with_context(|| format!("writing {}", file.display()))?;
+            }
+        }
+        println!("{row}");
+    }
+    let mut row = format!("| **total** | {} |", problems.len());
+    for t in &totals {
+        row += &format!(" {}/{} | {} | {:.1} | {} | {} |", t.0, problems.len(), t.1, t.2.as_secs_f64() * 1e3, t.3, t.4);
+    }
+    println!("{row}\n");
+    for n in &notes {
+        println!("- {n}");
+    }
+
+    if !args.no_scale && args.problems.is_empty() {
+        println!("\n## Generated problems, several times p20's size (hybrid)\n");
+        println!("| scale | rovers | waypoints | goals | solved | length | ms | nodes |");
+        println!("|---|---|---|---|---|---|---|---|");
+        for scale in [1, 2, 4, 8, 16] {
+            let params = generate::preset(scale);
+            let src = generate::generate(&params);
+            let name = PathBuf::from(format!("generated-x{scale}.pddl"));
+            let goals = pddl::parse_problem(&src).map(|p| p.goal.len()).unwrap_or(0);
+            let o = run(&domain, &name, &src, Variant::Hybrid, 0)?;
+            println!(
+                "| {scale}x | {} | {} | {goals} | {} | {} | {:.1} | {} |",
+                params.rovers,
+                params.waypoints,
+                if o.solved { "yes" } else { "no" },
+                o.length,
+                o.time.as_secs_f64() * 1e3,
+                o.nodes
+            );
+        }
+    }
     Ok(())
 }
