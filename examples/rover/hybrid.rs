@@ -404,7 +404,8 @@ pub static CALIBRATE_CAMERA: TaskDef = {
     }
 };
 
-/// `(shoot r o i m)`: from the nearest waypoint that sees `o`. Binding: [r, o, i, m, p].
+/// `(shoot r o i m)`: calibrate, then take the image from the nearest waypoint that sees
+/// `o` (adjacent, so that no other image interleaves between them). Binding: [r, o, i, m, p].
 pub static SHOOT: TaskDef = {
     static D: [DecompositionDef; 1] = [decomposition(
         "nearest_view",
@@ -415,7 +416,7 @@ pub static SHOOT: TaskDef = {
             }
         },
         |b, net| {
-            net.task(&TAKE_IMAGE, &[b[0], b[4], b[1], b[2], b[3]]);
+            net.task(&CALIBRATE_CAMERA, &[b[0], b[2]]).task(&TAKE_IMAGE, &[b[0], b[4], b[1], b[2], b[3]]);
         },
         Some(|b| distance(b[0], b[4])),
     )];
@@ -480,8 +481,7 @@ pub static GET_IMAGE_DATA: TaskDef = {
                 }
             },
             |b, net| {
-                net.task(&CALIBRATE_CAMERA, &[b[2], b[3]])
-                    .task(&SHOOT, &[b[2], b[0], b[3], b[1]])
+                net.task(&SHOOT, &[b[2], b[0], b[3], b[1]])
                     .task(&SEND_IMAGE_DATA, &[b[2], b[0], b[1]]);
             },
             None,

@@ -41,7 +41,7 @@ struct Args {
     #[arg(long, value_name = "FILE")]
     domain: Option<PathBuf>,
     /// Branch-and-bound node budget per problem after the first plan (0: first plan only).
-    #[arg(long, default_value_t = 2_000)]
+    #[arg(long, default_value_t = 0)]
     improve_nodes: u64,
     /// Skip the generated large problems.
     #[arg(long)]
@@ -89,6 +89,7 @@ fn run(domain: &pddl::Domain, path: &Path, src: &str, variant: Variant, improve_
                 improve: improve_nodes > 0,
                 node_limit: if improve_nodes > 0 { improve_nodes } else { 1_000_000 },
                 time_limit: Duration::from_secs(20),
+                rank_candidates: true,
                 ..SearchConfig::default()
             };
             let mut planner = Planner::new(loaded.planner).with_config(config);

@@ -18,6 +18,8 @@
 //! Writing each user token once, in one function, lets rustc check the whole operator
 //! with one set of types and report every mistake once, at the user's span.
 
+use std::borrow::Borrow;
+
 use crate::network::NetworkBuilder;
 use crate::object::{Atom, HasHeading, HasMaxSpeed, HasPosition, HasSpeed, Object, Robot};
 use crate::request::Constraints;
@@ -71,7 +73,14 @@ impl<T, A: Iterator<Item = T>, B: Iterator<Item = T>> Iterator for Either<A, B> 
 /// a [`Replay`] of one binding otherwise.
 pub trait Source {
     /// The facts of `pred` matching `terms`.
-    fn scan<'a>(&'a self, pred: PredId, terms: &'a [Term]) -> impl Iterator<Item = Fact> + 'a;
+    fn scan<'a>(&'a self, pred: PredId, terms: &'a [Term]) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a;
+    /// The facts of `pred` matching `terms`, where no term is bound or repeated: every
+    /// fact of the predicate.
+    fn scan_all<'a>(&'a self, pred: PredId, terms: &'a [Term]) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a;
+    /// The facts of `pred` matching `terms`, where the only bound term is `value` at
+    /// `pos` and none is repeated: one index bucket, unfiltered.
+    fn scan_by<'a>(&'a self, pred: PredId, pos: usize, value: Sym, terms: &'a [Term])
+    -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a;
     /// Whether the ground `fact` of `pred` holds (positive literal).
     fn holds(&self, pred: PredId, fact: &Fact) -> bool;
     /// Whether the ground `fact` of `pred` does not hold (negative literal).
@@ -84,7 +93,7 @@ pub trait Source {
 
 impl Source for State {
     #[inline]
-    fn scan<'a>(&'a self, pred: PredId, terms: &'a [Term]) -> impl Iterator<Item = Fact> + 'a {
+    fn scan<'a>(&'a self, pred: PredId, terms: &'a [Term]) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
         // The index of the first bound argument, or every fact of the predicate.
         let first = terms.iter().enumerate().find_map(|(pos, t)| match *t {
             Term::Bound(s) => Some((pos, s)),
@@ -94,7 +103,23 @@ impl Source for State {
             Some((pos, s)) => Either::Left(self.with_arg(pred, pos, s).iter()),
             None => Either::Right(self.facts(pred)),
         };
-        facts.filter(move |f| matches(f, terms)).copied()
+        facts.filter(move |f| matches(f, terms))
+    }
+
+    #[inline]
+    fn scan_all<'a>(&'a self, pred: PredId, _: &'a [Term]) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
+        self.facts(pred)
+    }
+
+    #[inline]
+    fn scan_by<'a>(
+        &'a self,
+        pred: PredId,
+        pos: usize,
+        value: Sym,
+        _: &'a [Term],
+    ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
+        self.with_arg(pred, pos, value).iter()
     }
 
     #[inline]
@@ -134,7 +159,17 @@ impl<'a> Replay<'a> {
 
 impl Source for Replay<'_> {
     #[inline]
-    fn scan<'a>(&'a self, _: PredId, terms: &'a [Term]) -> impl Iterator<Item = Fact> + 'a {
+    fn scan<'a>(&'a self, _: PredId, terms: &'a [Term]) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
+        std::iter::once(implied(self.row, terms))
+    }
+
+    #[inline]
+    fn scan_all<'a>(&'a self, _: PredId, terms: &'a [Term]) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
+        std::iter::once(implied(self.row, terms))
+    }
+
+    #[inline]
+    fn scan_by<'a>(&'a self, _: PredId, _: usize, _: Sym, terms: &'a [Term]) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
         std::iter::once(implied(self.row, terms))
     }
 
@@ -255,7 +290,13 @@ fn implied(row: &[Sym], terms: &[Term]) -> Fact {
 }
 
 /// The fact the closure of a literal is first called with, to learn its predicate.
-pub const NO_FACT: Fact = Fact([Sym::NONE; crate::state::MAX_ARITY]);
+pub static NO_FACT: Fact = Fact([Sym::NONE; crate::state::MAX_ARITY]);
+
+/// The fact a scan yields, by reference.
+#[inline(always)]
+pub fn fact<F: Borrow<Fact>>(f: &F) -> &Fact {
+    f.borrow()
+}
 
 /// The predicate of a typed atom (names the user's predicate once, checks it is one).
 #[inline(always)]

@@ -55,6 +55,14 @@ pub struct SearchConfig {
     /// bound on plan cost) until the space is exhausted or a limit is hit; the best plan
     /// found is returned. Costs must be non-negative.
     pub improve: bool,
+    /// Heuristic advice from the path planner: when several tasks may go next, try them
+    /// by increasing "distance", the smallest `order_by` value of the first applicable
+    /// decomposition (nearest objective first) instead of in list order. Costs one
+    /// information request per binding of each candidate, so it applies only while
+    /// there are at most `rank_limit` candidates.
+    pub rank_candidates: bool,
+    /// The largest number of candidates [`SearchConfig::rank_candidates`] ranks.
+    pub rank_limit: usize,
 }
 
 impl Default for SearchConfig {
@@ -65,6 +73,8 @@ impl Default for SearchConfig {
             cancel: None,
             methods: MethodSemantics::default(),
             improve: false,
+            rank_candidates: false,
+            rank_limit: 64,
         }
     }
 }
@@ -336,7 +346,7 @@ impl<P: PathPlanner> Planner<P> {
             iterations: 0,
             best_cost: f64::INFINITY,
         };
-        let cursor = search.new_cursor(&agenda);
+        let cursor = search.new_cursor(&agenda, &geometry);
         let checkpoint = search.state.checkpoint();
         search.frames.push(Frame {
             checkpoint,
@@ -354,10 +364,54 @@ impl<P: PathPlanner> Planner<P> {
 }
 
 impl<P: PathPlanner> Search<'_, P> {
-    fn new_cursor(&mut self, agenda: &Agenda) -> Cursor {
+    fn new_cursor(&mut self, agenda: &Agenda, geometry: &P::Geometry) -> Cursor {
         let mut c = self.spare.pop().unwrap_or_default();
         c.reset(agenda);
+        if self.config.rank_candidates {
+            self.rank(&mut c, agenda, geometry);
+        }
         c
+    }
+
+    /// Orders the cursor's candidates nearest first (see [`SearchConfig::rank_candidates`]).
+    fn rank(&mut self, c: &mut Cursor, agenda: &Agenda, geometry: &P::Geometry) {
+        c.candidates.clear();
+        agenda.candidates(&mut c.candidates);
+        c.all_candidates = true;
+        if c.candidates.len() < 2 || c.candidates.len() > self.config.rank_limit {
+            return;
+        }
+        let mut keyed: Vec<(f64, usize)> = Vec::with_capacity(c.candidates.len());
+        for (i, (task, _)) in c.candidates.iter().enumerate() {
+            let mut key = 0.0;
+            if let TaskBody::Method(m) = &task.def.body {
+                for d in m.decompositions {
+                    c.bindings.reset(d.variables);
+                    (d.bindings)(&task.args, &self.state, &mut c.bindings);
+                    if c.bindings.is_empty() {
+                        continue;
+                    }
+                    if let Some(order_by) = d.order_by {
+                        key = f64::INFINITY;
+                        for b in 0..c.bindings.len() {
+                            let request = InformationRequest { quantity: order_by(c.bindings.get(b)) };
+                            self.stats.information_requests += 1;
+                            if let Ok(v) = self.planner.information(geometry, &request) {
+                                key = f64::min(key, v);
+                            }
+                        }
+                    }
+                    break;
+                }
+            }
+            keyed.push((key, i));
+        }
+        keyed.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut ranked = Vec::with_capacity(c.candidates.len());
+        for (_, i) in keyed {
+            ranked.push(c.candidates[i].clone());
+        }
+        c.candidates = ranked;
     }
 
     fn note_dead_end(&mut self, depth: usize, task: &Task, blocker: Blocker, actions: usize) {
@@ -664,7 +718,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 }
             }
         };
-        child.cursor = self.new_cursor(&child.agenda);
+        child.cursor = self.new_cursor(&child.agenda, &child.geometry);
         Some(child)
     }
 
