@@ -11,6 +11,8 @@ mod ipc;
 mod load;
 #[path = "../examples/rover/schema.rs"]
 mod schema;
+#[path = "../examples/rover/task_only.rs"]
+mod task_only;
 
 use std::path::PathBuf;
 
@@ -22,6 +24,24 @@ fn shared() -> PathBuf {
 }
 
 #[test]
+fn task_only_plans_for_all_twenty_problems_validate() {
+    let dir = shared();
+    let domain = load::domain(&dir.join("domain.pddl")).expect("the shared Rovers domain");
+    for i in 1..=20 {
+        let path = dir.join(format!("p{i:02}.pddl"));
+        let loaded = load::load(&domain, &path, load::Variant::TaskOnly, task_only::goal_task).unwrap();
+        let solution = Planner::new(htn::NoGeometry)
+            .plan(&loaded.problem, ())
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let (text, len) = ipc::format(&solution.plan, &loaded.problem.objects, &domain);
+        assert!(!text.contains("visit"), "bookkeeping operators stay out of IPC plans");
+        let report = check_plan_files(dir.join("domain.pddl"), &path, &text)
+            .unwrap_or_else(|e| panic!("{}: invalid plan: {e}\n{text}", path.display()));
+        assert_eq!(report.steps, len);
+    }
+}
+
+#[test]
 fn hybrid_plans_for_all_twenty_problems_validate() {
     let dir = shared();
     let domain = load::domain(&dir.join("domain.pddl")).expect("the shared Rovers domain");
@@ -29,7 +49,8 @@ fn hybrid_plans_for_all_twenty_problems_validate() {
     for i in 1..=20 {
         let path = dir.join(format!("p{i:02}.pddl"));
         let loaded = load::load(&domain, &path, load::Variant::Hybrid, hybrid::goal_task).unwrap();
-        let mut planner = Planner::new(loaded.planner);
+        let config = htn::SearchConfig { rank_candidates: true, ..Default::default() };
+        let mut planner = Planner::new(loaded.planner).with_config(config);
         let solution = planner
             .plan(&loaded.problem, loaded.positions.clone())
             .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
@@ -39,7 +60,8 @@ fn hybrid_plans_for_all_twenty_problems_validate() {
         assert_eq!(report.steps, len);
         total += len;
     }
-    assert!(total <= 800, "total plan length {total}");
+    // Fast Downward's LAMA-first totals 719 steps on these problems.
+    assert!(total <= 719, "total plan length {total}");
 }
 
 #[test]

@@ -481,8 +481,7 @@ pub static GET_IMAGE_DATA: TaskDef = {
                 }
             },
             |b, net| {
-                net.task(&SHOOT, &[b[2], b[0], b[3], b[1]])
-                    .task(&SEND_IMAGE_DATA, &[b[2], b[0], b[1]]);
+                net.task(&SHOOT, &[b[2], b[0], b[3], b[1]]).task(&SEND_IMAGE_DATA, &[b[2], b[0], b[1]]);
             },
             None,
         ),

@@ -22,7 +22,7 @@ pub enum Variant {
 
 /// A problem ready to plan.
 pub struct Loaded {
-    /// The HTN problem: objects, initial state, one task per goal (unordered).
+    /// The HTN problem: objects, initial state, one task per goal.
     pub problem: Problem,
     /// Each rover's graph (hybrid).
     pub planner: WaypointPlanner,
@@ -75,7 +75,14 @@ pub fn load_str(
         tasks.push(Network::Task(builder.make_task(def, &args).map_err(|e| at(e.to_string()))?));
     }
     let goals = tasks.len();
-    builder.network(Network::Unordered(tasks))?;
+    // The hybrid search may interleave goals (each action carries its own motion); with
+    // navigation as separate tasks, interleaving would let one goal's walk strand
+    // another's, so task-only goals go in order, as SHOP2's IPC domains did.
+    builder.network(if variant == Variant::Hybrid {
+        Network::Unordered(tasks)
+    } else {
+        Network::Ordered(tasks)
+    })?;
     let problem = builder.build();
 
     let mut planner = WaypointPlanner::new();

@@ -15,6 +15,7 @@ mod hybrid;
 mod ipc;
 mod load;
 mod schema;
+mod task_only;
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -80,7 +81,13 @@ fn shared_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/benchmarks/rovers-ipc2002")
 }
 
-fn run(domain: &pddl::Domain, path: &Path, src: &str, variant: Variant, improve_nodes: u64) -> Result<Outcome> {
+fn run(
+    domain: &pddl::Domain,
+    path: &Path,
+    src: &str,
+    variant: Variant,
+    improve_nodes: u64,
+) -> Result<Outcome> {
     let started = Instant::now();
     let outcome = match variant {
         Variant::Hybrid => {
@@ -117,15 +124,37 @@ fn run(domain: &pddl::Domain, path: &Path, src: &str, variant: Variant, improve_
                 },
             }
         }
-        Variant::TaskOnly => Outcome {
-            solved: false,
-            length: 0,
-            time: started.elapsed(),
-            nodes: 0,
-            requests: 0,
-            note: "task-only variant not built yet".into(),
-            plan: None,
-        },
+        Variant::TaskOnly => {
+            let loaded = load::load_str(domain, src, path, variant, task_only::goal_task)?;
+            let config = SearchConfig {
+                node_limit: 2_000_000,
+                time_limit: Duration::from_secs(2),
+                ..SearchConfig::default()
+            };
+            match Planner::new(htn::NoGeometry).with_config(config).plan(&loaded.problem, ()) {
+                Ok(s) => {
+                    let (text, length) = ipc::format(&s.plan, &loaded.problem.objects, domain);
+                    Outcome {
+                        solved: true,
+                        length,
+                        time: started.elapsed(),
+                        nodes: s.stats.nodes,
+                        requests: 0,
+                        note: String::new(),
+                        plan: Some(text),
+                    }
+                }
+                Err(e) => Outcome {
+                    solved: false,
+                    length: 0,
+                    time: started.elapsed(),
+                    nodes: e.stats.nodes,
+                    requests: 0,
+                    note: e.to_string(),
+                    plan: None,
+                },
+            }
+        }
     };
     Ok(outcome)
 }
@@ -190,7 +219,15 @@ fn main() -> Result<()> {
     }
     let mut row = format!("| **total** | {} |", problems.len());
     for t in &totals {
-        row += &format!(" {}/{} | {} | {:.1} | {} | {} |", t.0, problems.len(), t.1, t.2.as_secs_f64() * 1e3, t.3, t.4);
+        row += &format!(
+            " {}/{} | {} | {:.1} | {} | {} |",
+            t.0,
+            problems.len(),
+            t.1,
+            t.2.as_secs_f64() * 1e3,
+            t.3,
+            t.4
+        );
     }
     println!("{row}\n");
     for n in &notes {
