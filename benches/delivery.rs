@@ -6,8 +6,9 @@
 //! interleaved runs, ratio macro / hand: below 1.0 means the macro version is faster),
 //! then the divan benchmarks:
 //!
-//! - `plan`: a whole search (ordered deliveries, the express robot refused at some
-//!   destinations, so the search backtracks through the decompositions);
+//! - `plan`: a whole search on a prepared problem (ordered deliveries, the express
+//!   robot refused at every other destination, so the search backtracks through the
+//!   decompositions);
 //! - `bindings`: precondition matching alone, the `carry` decomposition of `deliver`
 //!   (a scan of `package_at` by package, then of every `free` robot) on a large state.
 
@@ -60,9 +61,12 @@ fn problem(domain: &'static Domain, packages: usize, robots: usize) -> (Problem,
     (problem, geometry, Jumps { refused, ..Jumps::default() })
 }
 
-fn plan_once(domain: &'static Domain, packages: usize, robots: usize) -> usize {
-    let (problem, geometry, jumps) = problem(domain, packages, robots);
-    let solution = Planner::new(jumps).plan(&problem, geometry).expect("a plan");
+type Setup = (Problem, Vec<(Sym, Sym)>, Jumps);
+
+/// One search on a prepared problem (the problem is built outside the timing).
+fn plan_once((problem, geometry, jumps): &Setup) -> usize {
+    let jumps = Jumps { refused: jumps.refused.clone(), ..Jumps::default() };
+    let solution = Planner::new(jumps).plan(problem, geometry.clone()).expect("a plan");
     solution.plan.len()
 }
 
@@ -77,20 +81,28 @@ fn carry_setup(domain: &'static Domain) -> (htn::BindingsFn, usize, Problem, [Sy
     (d.bindings, d.variables, problem, args)
 }
 
-fn match_once(f: htn::BindingsFn, variables: usize, state: &State, args: &[Sym], out: &mut Bindings) -> usize {
+fn match_once(
+    f: htn::BindingsFn,
+    variables: usize,
+    state: &State,
+    args: &[Sym],
+    out: &mut Bindings,
+) -> usize {
     out.reset(variables);
     f(args, state, out);
     out.len()
 }
 
 #[divan::bench(args = [8, 32, 128])]
-fn plan_hand(n: usize) -> usize {
-    plan_once(&hand::DOMAIN, black_box(n), 4)
+fn plan_hand(bencher: divan::Bencher, n: usize) {
+    let setup = problem(&hand::DOMAIN, n, 4);
+    bencher.bench_local(|| plan_once(black_box(&setup)));
 }
 
 #[divan::bench(args = [8, 32, 128])]
-fn plan_macros(n: usize) -> usize {
-    plan_once(&macros::DOMAIN, black_box(n), 4)
+fn plan_macros(bencher: divan::Bencher, n: usize) {
+    let setup = problem(&macros::DOMAIN, n, 4);
+    bencher.bench_local(|| plan_once(black_box(&setup)));
 }
 
 #[divan::bench]
@@ -141,13 +153,9 @@ fn head_to_head(what: &str, reps: u32, mut hand: impl FnMut() -> usize, mut macr
 fn main() {
     println!("delivery: macro-generated vs hand-written domain (median of 31 interleaved rounds)");
     for n in [8, 32, 128] {
-        let reps = if n >= 128 { 3 } else { 20 };
-        head_to_head(
-            &format!("plan, {n} packages, 4 robots"),
-            reps,
-            || plan_once(&hand::DOMAIN, n, 4),
-            || plan_once(&macros::DOMAIN, n, 4),
-        );
+        let reps = if n >= 128 { 5 } else { 40 };
+        let (h, m) = (problem(&hand::DOMAIN, n, 4), problem(&macros::DOMAIN, n, 4));
+        head_to_head(&format!("plan, {n} packages, 4 robots"), reps, || plan_once(&h), || plan_once(&m));
     }
     let (hf, hv, hp, ha) = carry_setup(&hand::DOMAIN);
     let (mf, mv, mp, ma) = carry_setup(&macros::DOMAIN);

@@ -68,7 +68,7 @@ impl WaypointPlanner {
         self.trees_built += 1;
         let edges = &self.edges[robot];
         let tree: Tree = Rc::new(pathfinding::directed::dijkstra::dijkstra_all(&source, |w| {
-            edges.get(w).map(|out| out.clone()).unwrap_or_default()
+            edges.get(w).cloned().unwrap_or_default()
         }));
         self.trees.insert((robot, source), tree.clone());
         tree

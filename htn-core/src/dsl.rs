@@ -73,27 +73,47 @@ impl<T, A: Iterator<Item = T>, B: Iterator<Item = T>> Iterator for Either<A, B> 
 /// a [`Replay`] of one binding otherwise.
 pub trait Source {
     /// The facts of `pred` matching `terms`.
-    fn scan<'a>(&'a self, pred: PredId, terms: &'a [Term]) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a;
+    fn scan<'a>(
+        &'a self,
+        pred: PredId,
+        terms: &'a [Term],
+    ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a;
     /// The facts of `pred` matching `terms`, where no term is bound or repeated: every
     /// fact of the predicate.
-    fn scan_all<'a>(&'a self, pred: PredId, terms: &'a [Term]) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a;
+    fn scan_all<'a>(
+        &'a self,
+        pred: PredId,
+        terms: &'a [Term],
+    ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a;
     /// The facts of `pred` matching `terms`, where the only bound term is `value` at
     /// `pos` and none is repeated: one index bucket, unfiltered.
-    fn scan_by<'a>(&'a self, pred: PredId, pos: usize, value: Sym, terms: &'a [Term])
-    -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a;
+    fn scan_by<'a>(
+        &'a self,
+        pred: PredId,
+        pos: usize,
+        value: Sym,
+        terms: &'a [Term],
+    ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a;
     /// Whether the ground `fact` of `pred` holds (positive literal).
     fn holds(&self, pred: PredId, fact: &Fact) -> bool;
     /// Whether the ground `fact` of `pred` does not hold (negative literal).
     fn absent(&self, pred: PredId, fact: &Fact) -> bool;
     /// Whether no fact of `pred` matches `terms` (negative literal with `_`).
     fn none(&self, pred: PredId, terms: &[Term]) -> bool;
+    /// Whether some fact of `pred` matches `terms` (positive literal binding nothing new,
+    /// with `_`: tested once, not enumerated).
+    fn any(&self, pred: PredId, terms: &[Term]) -> bool;
     /// Whether two objects are the same (`eq`) or differ (`!eq`).
     fn compare(&self, a: Sym, b: Sym, eq: bool) -> bool;
 }
 
 impl Source for State {
     #[inline]
-    fn scan<'a>(&'a self, pred: PredId, terms: &'a [Term]) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
+    fn scan<'a>(
+        &'a self,
+        pred: PredId,
+        terms: &'a [Term],
+    ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
         // The index of the first bound argument, or every fact of the predicate.
         let first = terms.iter().enumerate().find_map(|(pos, t)| match *t {
             Term::Bound(s) => Some((pos, s)),
@@ -107,7 +127,11 @@ impl Source for State {
     }
 
     #[inline]
-    fn scan_all<'a>(&'a self, pred: PredId, _: &'a [Term]) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
+    fn scan_all<'a>(
+        &'a self,
+        pred: PredId,
+        _: &'a [Term],
+    ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
         self.facts(pred)
     }
 
@@ -138,6 +162,11 @@ impl Source for State {
     }
 
     #[inline]
+    fn any(&self, pred: PredId, terms: &[Term]) -> bool {
+        self.scan(pred, terms).next().is_some()
+    }
+
+    #[inline]
     fn compare(&self, a: Sym, b: Sym, eq: bool) -> bool {
         (a == b) == eq
     }
@@ -164,12 +193,22 @@ impl Source for Replay<'_> {
     }
 
     #[inline]
-    fn scan_all<'a>(&'a self, _: PredId, terms: &'a [Term]) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
+    fn scan_all<'a>(
+        &'a self,
+        _: PredId,
+        terms: &'a [Term],
+    ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
         std::iter::once(implied(self.row, terms))
     }
 
     #[inline]
-    fn scan_by<'a>(&'a self, _: PredId, _: usize, _: Sym, terms: &'a [Term]) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
+    fn scan_by<'a>(
+        &'a self,
+        _: PredId,
+        _: usize,
+        _: Sym,
+        terms: &'a [Term],
+    ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
         std::iter::once(implied(self.row, terms))
     }
 
@@ -185,6 +224,11 @@ impl Source for Replay<'_> {
 
     #[inline]
     fn none(&self, _: PredId, _: &[Term]) -> bool {
+        true
+    }
+
+    #[inline]
+    fn any(&self, _: PredId, _: &[Term]) -> bool {
         true
     }
 

@@ -1,0 +1,297 @@
+//! `domain!`: object types, predicates, the schema and the domain's task list.
+
+use proc_macro2::TokenStream;
+use quote::{format_ident, quote, quote_spanned};
+use syn::Ident;
+
+use crate::ast::{Attrs, DomainDef};
+use crate::ctxt::{Errors, closest};
+use crate::expand::runtime;
+
+const CONCEPTS: [(&str, &str); 3] = [("robot", "Robot"), ("place", "Place"), ("zone", "Zone")];
+
+/// `Rover` -> `rover`, `SideSensor` -> `side_sensor`.
+pub fn snake_case(name: &str) -> String {
+    let mut out = String::new();
+    for (i, c) in name.chars().enumerate() {
+        if c.is_uppercase() {
+            if i > 0 && !out.ends_with('_') {
+                out.push('_');
+            }
+            out.extend(c.to_lowercase());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+fn name_of(attrs: &Attrs, ident: &Ident, default: impl FnOnce(&str) -> String) -> String {
+    attrs.name.as_ref().map_or_else(|| default(ident.to_string().trim_start_matches("r#")), |n| n.value())
+}
+
+/// `domain! { ... }`.
+pub fn domain(input: TokenStream) -> TokenStream {
+    let def = match syn::parse2::<DomainDef>(input) {
+        Ok(def) => def,
+        Err(e) => return e.to_compile_error(),
+    };
+    let mut errors = Errors::new();
+    let rt = runtime();
+
+    let mut type_items = Vec::new();
+    let mut type_decls = Vec::new();
+    let mut seen: Vec<(String, &Ident)> = Vec::new();
+    for (i, t) in def.types.iter().enumerate() {
+        let id = u16::try_from(i).unwrap_or(u16::MAX);
+        let name = &t.name;
+        let problem_name = name_of(&t.attrs, name, snake_case);
+        if seen.iter().any(|(_, other)| *other == name) {
+            errors.error(name.span(), format!("type `{name}` is declared twice"));
+        } else if let Some((_, other)) = seen.iter().find(|(n, _)| *n == problem_name) {
+            errors.error(
+                name.span(),
+                format!("types `{other}` and `{name}` are both called `{problem_name}` in problems; rename one with `#[name = \"...\"]`"),
+            );
+        }
+        seen.push((problem_name.clone(), name));
+        let concept = match &t.concept {
+            None => None,
+            Some(c) => match CONCEPTS.iter().find(|(n, _)| *c == n) {
+                Some(&(n, variant)) => Some((n, format_ident!("{}", variant))),
+                None => {
+                    let hint = closest(&c.to_string(), CONCEPTS.iter().map(|(n, _)| *n))
+                        .map(|h| format!(" (did you mean `{h}`?)"))
+                        .unwrap_or_default();
+                    errors.error(
+                        c.span(),
+                        format!("unknown concept `{c}`{hint}; the concepts are `robot`, `place` and `zone` (or none: `{name}`)"),
+                    );
+                    None
+                }
+            },
+        };
+        let concept_tokens = match &concept {
+            Some((_, v)) => quote!(::core::option::Option::Some(__htn::Concept::#v)),
+            None => quote!(::core::option::Option::None),
+        };
+        let impl_span = t.concept.as_ref().map_or(name.span(), Ident::span);
+        let concept_impls = match concept.as_ref().map(|(n, _)| *n) {
+            Some("robot") => quote_spanned! {impl_span=>
+                impl __htn::HasPosition for #name {}
+                impl __htn::HasHeading for #name {}
+                impl __htn::HasSpeed for #name {}
+                impl __htn::HasMaxSpeed for #name {}
+                impl __htn::Robot for #name {}
+            },
+            Some(_) => quote_spanned!(impl_span=> impl __htn::HasPosition for #name {}),
+            None => quote!(),
+        };
+        let docs = &t.attrs.docs;
+        let concept_doc = concept.as_ref().map_or_else(String::new, |(n, _)| format!(" (concept: {n})"));
+        let title = format!(" Object type `{problem_name}`{concept_doc}: a typed object of a problem.");
+        let doc_sep = if docs.is_empty() { quote!() } else { quote!(#[doc = ""]) };
+        // Spanned at the name, so that rustc's "defined here" notes point at it.
+        let struct_item = quote_spanned! {name.span()=>
+            #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
+            pub struct #name(#rt::Sym);
+        };
+        type_items.push(quote! {
+            #(#docs)*
+            #doc_sep
+            #[doc = #title]
+            #struct_item
+
+            const _: () = {
+                use #rt as __htn;
+
+                impl #name {
+                    /// The type's id in the schema.
+                    pub const TYPE: __htn::ObjectType = __htn::ObjectType(#id);
+
+                    /// The object's symbol.
+                    pub const fn sym(self) -> __htn::Sym {
+                        self.0
+                    }
+                }
+
+                impl __htn::Object for #name {
+                    const TYPE: __htn::ObjectType = __htn::ObjectType(#id);
+                    const NAME: &'static str = #problem_name;
+                    const CONCEPT: ::core::option::Option<__htn::Concept> = #concept_tokens;
+
+                    #[inline(always)]
+                    fn from_sym(sym: __htn::Sym) -> Self {
+                        Self(sym)
+                    }
+
+                    #[inline(always)]
+                    fn sym(self) -> __htn::Sym {
+                        self.0
+                    }
+                }
+
+                #concept_impls
+            };
+        });
+        type_decls.push(quote! {
+            #rt::TypeDecl { name: #problem_name, parent: ::core::option::Option::None, concept: {
+                use #rt as __htn;
+                #concept_tokens
+            } }
+        });
+    }
+
+    let mut pred_items = Vec::new();
+    let mut pred_decls = Vec::new();
+    let mut seen_preds: Vec<String> = Vec::new();
+    for (i, p) in def.predicates.iter().enumerate() {
+        let id = u16::try_from(i).unwrap_or(u16::MAX);
+        let name = &p.name;
+        let problem_name = name_of(&p.attrs, name, str::to_owned);
+        if seen_preds.contains(&problem_name) {
+            errors.error(name.span(), format!("predicate `{problem_name}` is declared twice"));
+        }
+        seen_preds.push(problem_name.clone());
+        let n = p.params.len();
+        if n > 6 {
+            errors
+                .error(name.span(), format!("predicate `{name}` has {n} arguments; at most 6 are supported"));
+            continue;
+        }
+        let types = &p.params;
+        let fields: Vec<TokenStream> = (0..n)
+            .map(|i| {
+                let i = syn::Index::from(i);
+                quote!(self.#i)
+            })
+            .collect();
+        let others: Vec<TokenStream> = (0..n)
+            .map(|i| {
+                let i = syn::Index::from(i);
+                quote!(other.#i)
+            })
+            .collect();
+        let params_fn = format_ident!("params{}", n);
+        let signature =
+            types.iter().map(|t| quote!(#t).to_string().replace(' ', "")).collect::<Vec<_>>().join(", ");
+        let title = format!(" Predicate `{problem_name}({signature})`: a typed atom.");
+        let docs = &p.attrs.docs;
+        let doc_sep = if docs.is_empty() { quote!() } else { quote!(#[doc = ""]) };
+        let name_str = name.to_string();
+        let atom_impl = quote_spanned! {name.span()=>
+            impl __htn::Atom for #name {
+                const ID: __htn::PredId = __htn::PredId(#id);
+                const NAME: &'static str = #problem_name;
+                const ARITY: usize = #n;
+
+                #[inline(always)]
+                fn fact(&self) -> __htn::Fact {
+                    __htn::Fact::new(&[#(__htn::dsl::sym(#fields)),*])
+                }
+            }
+        };
+        let struct_item = quote_spanned!(name.span()=> pub struct #name(#(pub #types),*););
+        pred_items.push(quote! {
+            #(#docs)*
+            #doc_sep
+            #[doc = #title]
+            #[allow(non_camel_case_types)]
+            #struct_item
+
+            const _: () = {
+                use #rt as __htn;
+
+                impl ::core::clone::Clone for #name {
+                    #[inline]
+                    fn clone(&self) -> Self {
+                        *self
+                    }
+                }
+                impl ::core::marker::Copy for #name {}
+                impl ::core::cmp::PartialEq for #name {
+                    #[inline]
+                    fn eq(&self, other: &Self) -> bool {
+                        true #(&& __htn::dsl::sym(#fields) == __htn::dsl::sym(#others))*
+                    }
+                }
+                impl ::core::cmp::Eq for #name {}
+                impl ::core::hash::Hash for #name {
+                    fn hash<__H: ::core::hash::Hasher>(&self, state: &mut __H) {
+                        #(::core::hash::Hash::hash(&__htn::dsl::sym(#fields), state);)*
+                    }
+                }
+                impl ::core::fmt::Debug for #name {
+                    fn fmt(&self, f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result {
+                        f.debug_tuple(#name_str)#(.field(&#fields))*.finish()
+                    }
+                }
+
+                impl #name {
+                    /// The predicate's id in the schema.
+                    pub const ID: __htn::PredId = __htn::PredId(#id);
+                }
+
+                #atom_impl
+            };
+        });
+        pred_decls.push(quote! {
+            #rt::PredicateDecl { name: #problem_name, params: &#rt::dsl::#params_fn(&#name) }
+        });
+    }
+
+    // On error, every item is still emitted, so that the code using them compiles and
+    // the macro's errors are the only ones.
+    let errors = errors.finish().err().map(|e| e.to_compile_error());
+
+    let domain_name = def.name.value();
+    let tasks = &def.tasks;
+    let docs = &def.attrs.docs;
+    let schema_doc = format!(" The schema of the `{domain_name}` domain: its object types and predicates.");
+    let domain_doc = format!(" The `{domain_name}` domain: its schema and its tasks.");
+    quote! {
+        #errors
+        #(#type_items)*
+        #(#pred_items)*
+
+        #(#docs)*
+        #[doc = #schema_doc]
+        pub static SCHEMA: #rt::Schema = #rt::Schema {
+            name: #domain_name,
+            types: &[#(#type_decls),*],
+            predicates: &[#(#pred_decls),*],
+        };
+
+        #(#docs)*
+        #[doc = #domain_doc]
+        pub static DOMAIN: #rt::Domain = #rt::Domain {
+            schema: &SCHEMA,
+            tasks: &[#(<#tasks as #rt::TypedTask>::DEF),*],
+        };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn type_names_are_snake_case() {
+        assert_eq!(snake_case("Rover"), "rover");
+        assert_eq!(snake_case("SideSensor"), "side_sensor");
+        assert_eq!(snake_case("already_snake"), "already_snake");
+    }
+
+    #[test]
+    fn unknown_concepts_are_reported() {
+        let out = domain(quote! {
+            name: "d",
+            types: { Rover: robt },
+            predicates: {},
+            tasks: [],
+        })
+        .to_string();
+        assert!(out.contains("unknown concept `robt` (did you mean `robot`?)"), "{out}");
+        assert!(out.contains("pub struct Rover"), "the type is still emitted: {out}");
+    }
+}

@@ -1,0 +1,28 @@
+htn::domain! {
+    name: "ui",
+    types: { Rover: robot, Waypoint: place, Zone: zone, Sensor },
+    predicates: {
+        at(Rover, Waypoint),
+        has(Rover, Sensor),
+        calibrated(Sensor),
+        seen(Rover, Zone),
+    },
+    tasks: [],
+}
+htn::operator! {
+    pub look(r: Rover, z: Zone) {
+        add: [seen(r, z)],
+    }
+
+    pub twice(r: Rover, z: Zone) {
+        add: [look(r, z)],
+    }
+}
+
+htn::method! {
+    pub survey(r: Rover, z: Zone) {
+        once: { tasks: [seen(r, z)] },
+    }
+}
+
+fn main() {}

@@ -1,0 +1,19 @@
+htn::domain! {
+    name: "ui",
+    types: { Rover: robot, Waypoint: place, Zone: zone, Sensor },
+    predicates: {
+        at(Rover, Waypoint),
+        has(Rover, Sensor),
+        calibrated(Sensor),
+        seen(Rover, Zone),
+    },
+    tasks: [],
+}
+
+htn::operator! {
+    pub look(r: Rovr, z: Zone) {
+        add: [seen(r, z)],
+    }
+}
+
+fn main() {}
