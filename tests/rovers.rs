@@ -9,10 +9,14 @@ mod hybrid;
 mod ipc;
 #[path = "../examples/rover/load.rs"]
 mod load;
-#[path = "../examples/rover/schema.rs"]
-mod schema;
+#[path = "domains/rovers_hybrid_hand.rs"]
+mod rovers_hybrid_hand;
+#[path = "domains/rovers_schema_hand.rs"]
+mod rovers_schema_hand;
 #[path = "../examples/rover/task_only.rs"]
 mod task_only;
+#[path = "../examples/rover/vocabulary.rs"]
+mod vocabulary;
 
 use std::path::PathBuf;
 
@@ -95,4 +99,30 @@ fn a_problem_with_an_unknown_goal_names_file_line_and_column() {
     let message = format!("{err:#}");
     assert!(message.contains("htn-rovers-bad-goal.pddl:"), "{message}");
     assert!(message.contains("waypoint9"), "{message}");
+}
+
+#[test]
+fn the_dsl_and_hand_written_hybrid_domains_give_the_same_plans() {
+    let dir = shared();
+    let domain = load::domain(&dir.join("domain.pddl")).unwrap();
+    // The hand-written domain indexes predicates by hand: same order as the DSL's.
+    for (i, p) in vocabulary::SCHEMA.predicates.iter().enumerate() {
+        assert_eq!(rovers_schema_hand::SCHEMA.predicates[i].name, p.name);
+    }
+    for i in 1..=20 {
+        let path = dir.join(format!("p{i:02}.pddl"));
+        let plans: Vec<String> = [hybrid::goal_task as fn(&str) -> _, rovers_hybrid_hand::goal_task]
+            .into_iter()
+            .map(|goal_task| {
+                let loaded = load::load(&domain, &path, load::Variant::Hybrid, goal_task).unwrap();
+                let config = htn::SearchConfig { rank_candidates: true, ..Default::default() };
+                let solution = Planner::new(loaded.planner)
+                    .with_config(config)
+                    .plan(&loaded.problem, loaded.positions.clone())
+                    .unwrap();
+                ipc::format(&solution.plan, &loaded.problem.objects, &domain).0
+            })
+            .collect();
+        assert_eq!(plans[0], plans[1], "{}", path.display());
+    }
 }

@@ -9,7 +9,7 @@ use htn::prelude::*;
 use htn::waypoints::{Positions, WaypointPlanner};
 use htn::{Network, Problem, TaskDef};
 
-use super::schema::{CAN_TRAVERSE, ROVER, SCHEMA, VISIBLE};
+use super::vocabulary::{Rover, SCHEMA, can_traverse, visible};
 
 /// Which domain the problem is loaded for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -88,13 +88,13 @@ pub fn load_str(
     let mut planner = WaypointPlanner::new();
     let mut positions = Vec::new();
     if variant == Variant::Hybrid {
-        let rovers: Vec<Sym> = problem.objects.of_type(&SCHEMA, ROVER).collect();
+        let rovers: Vec<Sym> = problem.objects.of_type(&SCHEMA, <Rover as htn::Object>::TYPE).collect();
         positions.resize(rovers.len(), Sym::NONE);
         for &r in &rovers {
             planner.add_robot(r);
         }
-        for f in problem.state.facts(CAN_TRAVERSE) {
-            if problem.state.holds(VISIBLE, &[f.arg(1), f.arg(2)]) {
+        for f in problem.state.facts(can_traverse::ID) {
+            if problem.state.holds(visible::ID, &[f.arg(1), f.arg(2)]) {
                 planner.add_edge(f.arg(0), f.arg(1), f.arg(2), 1);
             }
         }

@@ -14,8 +14,8 @@ mod generate;
 mod hybrid;
 mod ipc;
 mod load;
-mod schema;
 mod task_only;
+mod vocabulary;
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};

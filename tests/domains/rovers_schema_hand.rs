@@ -1,4 +1,5 @@
-//! The Rovers vocabulary (IPC-2002 STRIPS), shared by both variants of the domain.
+//! The Rovers vocabulary written by hand (ids in the order of `examples/rover/vocabulary.rs`),
+//! for the hand-written baseline of the hybrid domain.
 #![allow(dead_code)]
 
 use htn::prelude::*;
