@@ -637,7 +637,6 @@ pub const ROVERS_DOMAIN: &str = r"(define (domain Rover)
 mod tests {
     use super::*;
     use htn_core::pddl::{Problem, parse_domain, parse_problem};
-    use std::collections::{HashMap, HashSet};
 
     fn parsed(params: &GeneratorParams) -> Problem {
         let domain = parse_domain(ROVERS_DOMAIN).unwrap();
@@ -664,7 +663,7 @@ mod tests {
             assert_eq!(p.goal.len(), params.goals(), "scale {scale}");
             let g = generate_with_witness(&params);
             assert_eq!(g.goals, params.goals());
-            let distinct: HashSet<_> = p.goal.iter().map(|g| &g.atom).collect();
+            let distinct: std::collections::HashSet<_> = p.goal.iter().map(|g| &g.atom).collect();
             assert_eq!(distinct.len(), p.goal.len(), "duplicate goals");
         }
         assert_eq!(preset(8).goals(), 160);
@@ -701,16 +700,17 @@ mod tests {
     fn every_rover_region_is_connected_visible_and_reaches_a_comm_waypoint() {
         for params in [preset(1), preset(4), GeneratorParams { seed: 5, ..preset(2) }] {
             let p = parsed(&params);
-            let visible: HashSet<(&str, &str)> =
+            let visible: std::collections::HashSet<(&str, &str)> =
                 facts(&p, "visible").into_iter().map(|f| (f[0], f[1])).collect();
             let lander = facts(&p, "at_lander")[0][1];
-            let mut adj: HashMap<&str, HashMap<&str, Vec<&str>>> = HashMap::new();
+            let mut adj: std::collections::HashMap<&str, std::collections::HashMap<&str, Vec<&str>>> =
+                std::collections::HashMap::new();
             for f in facts(&p, "can_traverse") {
                 assert!(visible.contains(&(f[1], f[2])), "can_traverse not visible: {f:?}");
                 adj.entry(f[0]).or_default().entry(f[1]).or_default().push(f[2]);
             }
             // `visible` itself is symmetric and connected.
-            let mut seen = HashSet::from(["waypoint0"]);
+            let mut seen = std::collections::HashSet::from(["waypoint0"]);
             let mut stack = vec!["waypoint0"];
             while let Some(u) = stack.pop() {
                 for &(a, b) in &visible {
@@ -724,7 +724,7 @@ mod tests {
             for f in facts(&p, "at") {
                 let (rover, start) = (f[0], f[1]);
                 let g = adj.remove(rover).unwrap_or_default();
-                let mut seen = HashSet::from([start]);
+                let mut seen = std::collections::HashSet::from([start]);
                 let mut stack = vec![start];
                 while let Some(u) = stack.pop() {
                     for &v in g.get(u).into_iter().flatten() {
