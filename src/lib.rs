@@ -7,4 +7,5 @@ pub use htn_core::pddl;
 pub use htn_core::*;
 pub use htn_macros::{domain, method, operator};
 
+pub mod geometric;
 pub mod waypoints;
