@@ -16,7 +16,7 @@ use smallvec::SmallVec;
 use thiserror::Error;
 
 use crate::network::{Agenda, NetworkBuilder, Route};
-use crate::path_planner::{Impossible, Motion, PathPlanner, Satisfied};
+use crate::path_planner::{Impossible, ImpossibleKind, Motion, PathPlanner, Satisfied};
 use crate::plan::{Plan, Stats, Step};
 use crate::problem::Problem;
 use crate::request::{
@@ -63,6 +63,12 @@ pub struct SearchConfig {
     pub rank_candidates: bool,
     /// The largest number of candidates [`SearchConfig::rank_candidates`] ranks.
     pub rank_limit: usize,
+    /// Take the path planner's advice: heuristic (bindings tried in the order of the
+    /// decompositions' `order_by` hints, measured by information requests) and repair
+    /// (a request refused for a reason that does not depend on where the robot is, an
+    /// empty or blocked goal region, is never sent again from any pose). Without it,
+    /// bindings go in state order and refusals are remembered per pose only.
+    pub advice: bool,
 }
 
 impl Default for SearchConfig {
@@ -75,6 +81,7 @@ impl Default for SearchConfig {
             improve: false,
             rank_candidates: false,
             rank_limit: 64,
+            advice: true,
         }
     }
 }
@@ -204,6 +211,12 @@ pub enum Coupling {
     /// Like [`Coupling::Hierarchical`], but the first action whose geometry is impossible
     /// is reported and the task search resumes at that action.
     HierarchicalWithFeedback,
+}
+
+/// Whether a refusal holds wherever the robot starts from (the goal region itself is
+/// empty or blocked), so that the same request from another pose needs no asking.
+fn pose_independent(reason: &Impossible) -> bool {
+    matches!(reason.kind, ImpossibleKind::EmptyRegion | ImpossibleKind::RegionBlocked | ImpossibleKind::Unsupported)
 }
 
 /// The HTN planner, generic over its path planner (statically dispatched).
@@ -367,7 +380,7 @@ impl<P: PathPlanner> Search<'_, P> {
     fn new_cursor(&mut self, agenda: &Agenda, geometry: &P::Geometry) -> Cursor {
         let mut c = self.spare.pop().unwrap_or_default();
         c.reset(agenda);
-        if self.config.rank_candidates {
+        if self.config.rank_candidates && self.config.advice {
             self.rank(&mut c, agenda, geometry);
         }
         c
@@ -566,7 +579,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 r.agent == request.agent
                     && r.constraints == request.constraints
                     && r.then == request.then
-                    && &r.geometry == geometry
+                    && (&r.geometry == geometry || (self.config.advice && pose_independent(&r.reason)))
             })
             .map(|r| r.reason.clone())
     }
@@ -822,7 +835,7 @@ impl<P: PathPlanner> Search<'_, P> {
                     label = Some(d.label);
                     c.bindings.reset(d.variables);
                     (d.bindings)(&task.args, &self.state, &mut c.bindings);
-                    if let Some(order_by) = d.order_by.filter(|_| c.bindings.len() > 1) {
+                    if let Some(order_by) = d.order_by.filter(|_| c.bindings.len() > 1 && self.config.advice) {
                         let mut keyed: Vec<(f64, u32)> = (0..c.bindings.len())
                             .map(|i| {
                                 let request = InformationRequest { quantity: order_by(c.bindings.get(i)) };
