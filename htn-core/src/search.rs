@@ -213,6 +213,15 @@ pub enum Coupling {
     HierarchicalWithFeedback,
 }
 
+/// Object names of a binding, for traces.
+struct DisplaySyms<'a>(&'a [Sym], &'a Objects);
+
+impl fmt::Debug for DisplaySyms<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_list().entries(self.0.iter().map(|&s| self.1.name(s))).finish()
+    }
+}
+
 /// Whether a refusal holds wherever the robot starts from (the goal region itself is
 /// empty or blocked), so that the same request from another pose needs no asking.
 fn pose_independent(reason: &Impossible) -> bool {
@@ -610,6 +619,7 @@ impl<P: PathPlanner> Search<'_, P> {
             self.frames.push(frame);
             let Some(alt) = alternative else {
                 self.stats.backtracks += 1;
+                tracing::debug!(target: "htn", depth, "backtrack: no alternative left");
                 self.pop();
                 continue;
             };
@@ -631,8 +641,17 @@ impl<P: PathPlanner> Search<'_, P> {
         let binding: SmallVec<[Sym; 16]> = SmallVec::from_slice(frame.cursor.bindings.get(alt.binding));
         let mut child = match &task.def.body {
             TaskBody::Method(m) => {
+                let decomposition = &m.decompositions[alt.decomp];
+                tracing::debug!(
+                    target: "htn",
+                    depth = top,
+                    task = %task.display(self.objects),
+                    decomposition = decomposition.label,
+                    binding = ?DisplaySyms(&binding, self.objects),
+                    "decompose"
+                );
                 let mut builder = NetworkBuilder::new();
-                (m.decompositions[alt.decomp].subtasks)(&binding, &mut builder);
+                (decomposition.subtasks)(&binding, &mut builder);
                 let subtasks = Agenda::from_network(&builder.take(), Agenda::default());
                 Frame {
                     checkpoint: frame.checkpoint,
@@ -690,6 +709,7 @@ impl<P: PathPlanner> Search<'_, P> {
                         }
                     }
                     if let Some(blocker) = blocked {
+                        tracing::debug!(target: "htn", depth = top, task = %task.display(self.objects), ?blocker, "refused");
                         self.stats.impossible += 1;
                         let plan_len = self.frames[top].plan_len;
                         self.note_dead_end(top, &task, blocker, plan_len);
@@ -704,6 +724,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 if self.config.improve && total >= self.best_cost {
                     return None;
                 }
+                tracing::debug!(target: "htn", depth = top, action = %task.display(self.objects), cost, "apply");
                 self.effects.clear();
                 (op.effects)(&binding, &mut self.effects);
                 self.effects.apply(&mut self.state);
@@ -754,6 +775,7 @@ impl<P: PathPlanner> Search<'_, P> {
             return Err(reason);
         }
         self.stats.attitude_requests += 1;
+        tracing::trace!(target: "htn", agent = request.agent.0, action = request.action.name, constraints = ?request.constraints, "attitude request");
         self.planner.attitude(geometry, request).inspect_err(|reason| {
             self.refused.entry(key).or_default().push(Refusal {
                 agent: request.agent,

@@ -1,0 +1,236 @@
+//! Planning a mission and reporting the plan: as a table, as data (JSON, for an
+//! executive layer) and as a picture (SVG).
+#![allow(dead_code)]
+
+use std::fmt::Write as _;
+
+use geo_planner::{GeoPlanner, Leg, Path, Pose, RobotState, SvgOptions, to_svg};
+use htn::geometric::{GeometricPlanner, InterfaceError, Poses, Trajectory};
+use htn::{Failure, Logged, MessageLog, Plan, Planner, SearchConfig};
+use nalgebra::Point2;
+use serde::{Deserialize, Serialize};
+
+use super::file::Mission;
+
+/// A pose in a report: metres, degrees, metres per second.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PoseReport {
+    /// x, m.
+    pub x: f64,
+    /// y, m.
+    pub y: f64,
+    /// Heading, degrees counter-clockwise from +x.
+    pub heading_deg: f64,
+    /// Speed, m/s.
+    pub speed: f64,
+}
+
+impl From<RobotState> for PoseReport {
+    fn from(s: RobotState) -> Self {
+        Self {
+            x: s.pose.position.x,
+            y: s.pose.position.y,
+            heading_deg: s.pose.heading.to_degrees(),
+            speed: s.speed,
+        }
+    }
+}
+
+/// A motion in a report.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MotionReport {
+    /// The points driven through, `[x, y]` in metres.
+    pub points: Vec<[f64; 2]>,
+    /// Length, m.
+    pub length: f64,
+    /// Duration, s.
+    pub duration: f64,
+}
+
+/// One action of the plan.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StepReport {
+    /// 1-based position in the plan.
+    pub step: usize,
+    /// The operator.
+    pub action: String,
+    /// Its arguments, by name.
+    pub args: Vec<String>,
+    /// The robot that moves, if the action has geometry.
+    pub robot: Option<String>,
+    /// The robot's state before the action.
+    pub start: Option<PoseReport>,
+    /// The motion to the pose satisfying the attitude preconditions.
+    pub approach: Option<MotionReport>,
+    /// That pose: where the action starts.
+    pub attitude: Option<PoseReport>,
+    /// The motion while the action runs (behaviour preconditions).
+    pub behaviour: Option<MotionReport>,
+    /// The robot's state after the action.
+    pub end: Option<PoseReport>,
+    /// The step's cost (operator cost plus metres driven).
+    pub cost: f64,
+}
+
+/// Totals of a plan.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Totals {
+    /// Number of actions.
+    pub actions: usize,
+    /// Metres driven.
+    pub length: f64,
+    /// Seconds of motion.
+    pub duration: f64,
+    /// Plan cost.
+    pub cost: f64,
+}
+
+/// A plan as data: what `mission.json` holds.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlanReport {
+    /// The mission's name.
+    pub mission: String,
+    /// The actions, in order.
+    pub steps: Vec<StepReport>,
+    /// Totals.
+    pub totals: Totals,
+}
+
+/// A planned mission.
+pub struct Planned {
+    /// The plan.
+    pub plan: Plan<Trajectory>,
+    /// The plan as data.
+    pub report: PlanReport,
+    /// Every message between the planners.
+    pub log: MessageLog,
+    /// The path planner (its graphs, for pictures).
+    pub geo: GeometricPlanner,
+    /// Search statistics.
+    pub stats: htn::Stats,
+}
+
+/// Plans a mission: interleaved coupling, nearest tasks first. The outer error says the
+/// problem and the map disagree; the inner one that there is no plan, and why.
+pub fn plan(mission: &Mission) -> Result<Result<Planned, Box<Failure>>, InterfaceError> {
+    let geo = GeometricPlanner::new(GeoPlanner::new(mission.world.clone()), &mission.problem)?;
+    let start = geo.initial();
+    let config = SearchConfig { rank_candidates: true, ..SearchConfig::default() };
+    let mut planner = Planner::new(Logged::new(geo, &mission.problem.objects)).with_config(config);
+    let solution = match planner.plan(&mission.problem, start.clone()) {
+        Ok(solution) => solution,
+        Err(failure) => return Ok(Err(Box::new(failure))),
+    };
+    let Logged { inner: geo, log, .. } = planner.path_planner;
+    let report = report(mission, &solution.plan, &geo, start);
+    Ok(Ok(Planned { plan: solution.plan, report, log, geo, stats: solution.stats }))
+}
+
+fn motion(t: &htn::Motion<Trajectory>) -> MotionReport {
+    MotionReport {
+        points: t.path.points.iter().map(|p| [p.x, p.y]).collect(),
+        length: t.length,
+        duration: t.duration,
+    }
+}
+
+fn report(
+    mission: &Mission,
+    plan: &Plan<Trajectory>,
+    geo: &GeometricPlanner,
+    mut poses: Poses,
+) -> PlanReport {
+    let objects = &mission.problem.objects;
+    let mut steps = Vec::new();
+    for (i, step) in plan.steps.iter().enumerate() {
+        let robot = step
+            .approach
+            .as_ref()
+            .or(step.behaviour.as_ref())
+            .map(|m| m.path.robot)
+            .or_else(|| step.args.iter().copied().find(|&a| geo.robot_index(a).is_some()));
+        let index = robot.and_then(|r| geo.robot_index(r));
+        let start = index.map(|i| poses[i]);
+        if let Some(i) = index {
+            for m in step.approach.iter().chain(&step.behaviour) {
+                poses[i] = m.path.end;
+            }
+        }
+        steps.push(StepReport {
+            step: i + 1,
+            action: step.name.to_owned(),
+            args: step.args.iter().map(|&a| objects.name(a).to_owned()).collect(),
+            robot: robot.map(|r| objects.name(r).to_owned()),
+            start: start.map(PoseReport::from),
+            approach: step.approach.as_ref().map(motion),
+            attitude: step.approach.as_ref().map(|m| m.path.end.into()),
+            behaviour: step.behaviour.as_ref().map(motion),
+            end: index.map(|i| poses[i].into()),
+            cost: step.cost,
+        });
+    }
+    let totals = Totals {
+        actions: plan.len(),
+        length: plan.length(),
+        duration: plan.steps.iter().map(|s| s.duration()).sum(),
+        cost: plan.cost(),
+    };
+    PlanReport { mission: mission.name.clone(), steps, totals }
+}
+
+fn pose(p: &Option<PoseReport>) -> String {
+    p.map_or_else(|| "-".to_owned(), |p| format!("({:.1}, {:.1}, {:.0}°)", p.x, p.y, p.heading_deg))
+}
+
+/// The plan as a Markdown table with totals.
+pub fn table(report: &PlanReport) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "| step | action | arguments | start pose | end pose | path (m) | duration (s) |");
+    let _ = writeln!(out, "|---|---|---|---|---|---|---|");
+    for s in &report.steps {
+        // `+ 0.0`: the empty sum of f64 is -0.0.
+        let length: f64 = s.approach.iter().chain(&s.behaviour).map(|m| m.length).sum::<f64>() + 0.0;
+        let duration: f64 = s.approach.iter().chain(&s.behaviour).map(|m| m.duration).sum::<f64>() + 0.0;
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} | {} | {:.1} | {:.1} |",
+            s.step,
+            s.action,
+            s.args.join(" "),
+            pose(&s.start),
+            pose(&s.end),
+            length,
+            duration
+        );
+    }
+    let t = &report.totals;
+    let _ =
+        writeln!(out, "| **total** | {} actions | | | | {:.1} | {:.1} |", t.actions, t.length, t.duration);
+    out
+}
+
+fn state(p: &PoseReport) -> Pose {
+    Pose::new(Point2::new(p.x, p.y), p.heading_deg.to_radians())
+}
+
+/// The mission as a picture: the map, the visibility graph (faint), each action's
+/// approach in its own colour, the attitude poses with their headings, the sweep legs.
+pub fn svg(mission: &Mission, planned: &Planned) -> String {
+    let graph = mission.world.robots().first().and_then(|r| planned.geo.geo.graph_for(&r.name).ok());
+    let mut opts =
+        SvgOptions { graph: graph.as_deref(), show_graph: true, width: 900.0, ..SvgOptions::default() };
+    for s in &planned.report.steps {
+        if let Some(m) = &s.approach {
+            opts.paths.push(Path::new(m.points.iter().map(|p| Point2::new(p[0], p[1])).collect()));
+        }
+        if let (Some(a), Some(b), Some(m)) = (&s.attitude, &s.end, &s.behaviour) {
+            let start = RobotState { pose: state(a), speed: a.speed };
+            let end = RobotState { pose: state(b), speed: b.speed };
+            opts.legs.push(Leg { start, end, length: m.length, duration: m.duration });
+        }
+        if let Some(a) = &s.attitude {
+            opts.poses.push((format!("{} {}", s.step, s.action), state(a), 0.8));
+        }
+    }
+    to_svg(&mission.world, &opts)
+}

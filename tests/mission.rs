@@ -1,0 +1,85 @@
+//! The mission example's library side: mission files plan, the plan round-trips as JSON,
+//! an infeasible mission explains itself, and bad mission files say what is wrong.
+
+#[path = "../examples/mission/domain.rs"]
+mod domain;
+#[path = "../examples/mission/file.rs"]
+mod file;
+#[path = "../examples/mission/report.rs"]
+mod report;
+
+use std::path::Path;
+
+fn mission(name: &str) -> file::Mission {
+    file::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/mission").join(name))
+        .expect("a valid mission file")
+}
+
+#[test]
+fn the_seed_mission_plans_every_task_and_round_trips_as_json() {
+    let m = mission("seed.toml");
+    let planned = report::plan(&m).expect("coherent").expect("a plan");
+    let actions: Vec<&str> = planned.report.steps.iter().map(|s| s.action.as_str()).collect();
+    for a in ["photo", "sample", "calibrate", "sweep"] {
+        assert!(actions.contains(&a), "{actions:?}");
+    }
+    assert_eq!(actions.iter().filter(|&&a| a == "photo").count(), 2);
+    let sweep = planned.report.steps.iter().find(|s| s.action == "sweep").unwrap();
+    let leg = sweep.behaviour.as_ref().expect("the sweep's straight leg");
+    assert!((leg.length - 20.0).abs() < 1e-6, "10 s at 2 m/s");
+    // Each step starts where the previous one ended.
+    for w in planned.report.steps.windows(2) {
+        assert_eq!(w[0].end, w[1].start);
+    }
+    let json = serde_json::to_string(&planned.report).unwrap();
+    let back: report::PlanReport = serde_json::from_str(&json).unwrap();
+    assert_eq!(back, planned.report);
+    assert!(report::table(&planned.report).contains("| **total** | 5 actions |"));
+    let svg = report::svg(&m, &planned);
+    assert!(svg.starts_with("<svg") && svg.contains("sweep"));
+}
+
+#[test]
+fn the_search_and_rescue_mission_plans_with_two_rovers() {
+    let planned = report::plan(&mission("search_and_rescue.toml")).unwrap().expect("a plan");
+    let robots: std::collections::BTreeSet<_> =
+        planned.report.steps.iter().filter_map(|s| s.robot.clone()).collect();
+    assert_eq!(robots.len(), 2, "{robots:?}");
+    assert_eq!(planned.report.steps.iter().filter(|s| s.action == "sweep").count(), 3);
+}
+
+#[test]
+fn the_infeasible_mission_says_which_task_and_why() {
+    let failure = report::plan(&mission("infeasible.toml")).unwrap().err().expect("no plan");
+    let dead_end = failure.dead_end.as_ref().expect("an explanation");
+    assert_eq!(dead_end.task, "(photo r1 B)");
+    assert_eq!(dead_end.actions_done, 1, "photo A was planned before");
+    let text = failure.to_string();
+    assert!(text.contains("refused the attitude request") && text.contains("unreachable"), "{text}");
+}
+
+#[test]
+fn bad_mission_files_name_the_mistake() {
+    let seed =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/mission/seed.toml"))
+            .unwrap();
+    let cases = [
+        (
+            seed.replace(r#"["has_drill", "r1", "drill"]"#, r#"["has_drill", "r9", "drill"]"#),
+            "unknown object `r9`",
+        ),
+        (seed.replace(r#"["sample_at", "A"]"#, r#"["sample_at", "Z"]"#), "unknown object `Z`"),
+        (seed.replace(r#"["photo_at", "B"]"#, r#"["take_photo", "B"]"#), "unknown task `take_photo`"),
+        (
+            seed.replace(r#"["photo_at", "B"]"#, r#"["photo_at", "C"]"#),
+            "must be a `objective`, but `C` is a `zone`",
+        ),
+        (seed.replace("[6, 20]", "[33, 20]"), "r1"),
+        (seed.replace("max_speed = 2.0", "max_speed = nan"), "max_speed"),
+    ];
+    for (text, expected) in cases {
+        let err = file::parse(&text).err().expect("an error");
+        let message = format!("{err:#}");
+        assert!(message.contains(expected), "expected `{expected}` in: {message}");
+    }
+}
