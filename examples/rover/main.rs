@@ -14,6 +14,7 @@ mod generate;
 mod hybrid;
 mod ipc;
 mod load;
+mod survey;
 mod task_only;
 mod vocabulary;
 
@@ -47,6 +48,9 @@ struct Args {
     /// Skip the generated large problems.
     #[arg(long)]
     no_scale: bool,
+    /// Skip the seed's comparison on a visibility-graph map.
+    #[arg(long)]
+    no_geometric: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -253,6 +257,56 @@ fn main() -> Result<()> {
                 o.time.as_secs_f64() * 1e3,
                 o.nodes
             );
+        }
+    }
+    if !args.no_geometric && args.problems.is_empty() {
+        seed_comparison()?;
+    }
+    Ok(())
+}
+
+/// The seed's comparison: task-only vs hybrid, one rover, a map with obstacles.
+fn seed_comparison() -> Result<()> {
+    println!("\n## The seed's comparison on a map with polygonal obstacles (one rover)\n");
+    println!("Task-only: depth-first walks over a roadmap of free points (loop marking). Hybrid: the");
+    println!("visibility-graph planner answers \"be at the objective\" (Dijkstra), goals in the same order;");
+    println!("hybrid + advice: the path planner also orders the goals, nearest first.\n");
+    println!("Times are search times; building the visibility graph (once per map) is shown apart, as");
+    println!("building the roadmap is for task-only.\n");
+    println!(
+        "| objectives | task-only ms | task-only m | hybrid ms | hybrid m | hybrid + advice ms | hybrid + advice m | visibility graph ms | distance task-only / hybrid + advice |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|");
+    let limits =
+        SearchConfig { node_limit: 2_000_000, time_limit: Duration::from_secs(5), ..SearchConfig::default() };
+    for n in [2, 4, 8, 16, 32, 64, 128] {
+        let inst = survey::instance(n, 2008 + n as u64);
+        let t = survey::task_only(&inst, &limits);
+        let h = survey::hybrid(&inst, &limits, false);
+        let a = survey::hybrid(&inst, &limits, true);
+        let cell = |o: &survey::Outcome| {
+            if o.solved {
+                format!("{:.1} | {:.0}", o.time.as_secs_f64() * 1e3, o.distance)
+            } else {
+                format!("{:.1} (limit) | -", o.time.as_secs_f64() * 1e3)
+            }
+        };
+        let ratio =
+            if t.solved && a.solved { format!("{:.1}x", t.distance / a.distance) } else { "-".into() };
+        println!(
+            "| {} | {} | {} | {} | {:.1} | {ratio} |",
+            inst.objectives.len(),
+            cell(&t),
+            cell(&h),
+            cell(&a),
+            a.preprocessing.as_secs_f64() * 1e3
+        );
+        if n == 8 && t.solved && a.solved {
+            let dir = Path::new("target/rover");
+            std::fs::create_dir_all(dir)?;
+            let file = dir.join("comparison.svg");
+            std::fs::write(&file, survey::svg(&inst, &a, &t))?;
+            println!("<!-- {} objectives: map written to {} -->", inst.objectives.len(), file.display());
         }
     }
     Ok(())
