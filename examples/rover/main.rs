@@ -279,6 +279,7 @@ fn seed_comparison() -> Result<()> {
     println!("|---|---|---|---|---|---|---|---|---|");
     let limits =
         SearchConfig { node_limit: 2_000_000, time_limit: Duration::from_secs(5), ..SearchConfig::default() };
+    let mut picture = None;
     for n in [2, 4, 8, 16, 32, 64, 128] {
         let inst = survey::instance(n, 2008 + n as u64);
         let t = survey::task_only(&inst, &limits);
@@ -306,8 +307,11 @@ fn seed_comparison() -> Result<()> {
             std::fs::create_dir_all(dir)?;
             let file = dir.join("comparison.svg");
             std::fs::write(&file, survey::svg(&inst, &a, &t))?;
-            println!("<!-- {} objectives: map written to {} -->", inst.objectives.len(), file.display());
+            picture = Some((inst.objectives.len(), file));
         }
+    }
+    if let Some((n, file)) = picture {
+        println!("\nThe {n}-objective map, hybrid + advice (red) and task-only (blue): {}", file.display());
     }
     Ok(())
 }
