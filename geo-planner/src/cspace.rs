@@ -1,0 +1,214 @@
+//! The configuration space of a disk robot: inflated obstacles as convex pieces in a
+//! parry [`Bvh`], with exact segment and point tests against their open interiors.
+
+use crate::error::WorldError;
+use crate::geom::{ConvexPiece, dist_point_segment, orient, to_vec};
+use crate::inflate::{convex_pieces, inflate_convex};
+use crate::world::{World, obstacle_label};
+use parry2d_f64::bounding_volume::Aabb;
+use parry2d_f64::math::Vector;
+use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy, TraversalAction};
+use parry2d_f64::query::Ray;
+
+/// A convex vertex of the configuration-space obstacles that may lie on a shortest path,
+/// with its two neighbours on its polygon (used for the tangent test).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Extremity {
+    pub(crate) p: Vector,
+    pub(crate) prev: Vector,
+    pub(crate) next: Vector,
+}
+
+impl Extremity {
+    /// Is the line through `self.p` towards `q` locally tangent to the obstacle at `p`
+    /// (both neighbours on the same side, or on the line)?
+    #[inline]
+    pub(crate) fn tangent_towards(&self, q: Vector) -> bool {
+        let s1 = orient(self.p, q, self.prev);
+        let s2 = orient(self.p, q, self.next);
+        !((s1 > 0.0 && s2 < 0.0) || (s1 < 0.0 && s2 > 0.0))
+    }
+}
+
+/// Inflated obstacles of one robot radius.
+#[derive(Debug, Clone)]
+pub(crate) struct CSpace {
+    pub(crate) radius: f64,
+    pub(crate) eps: f64,
+    pub(crate) pieces: Vec<ConvexPiece>,
+    pub(crate) piece_obstacle: Vec<usize>,
+    /// Internal diagonals of non-convex obstacles, only when `radius == 0` (they are
+    /// interior to the obstacle although on the boundary of two pieces).
+    pub(crate) diagonals: Vec<(Vector, Vector, usize)>,
+    bvh: Bvh,
+    pub(crate) lo: Vector,
+    pub(crate) hi: Vector,
+    pub(crate) extremities: Vec<Extremity>,
+}
+
+impl CSpace {
+    /// Inflates every obstacle of `world` by `radius` (>= 0).
+    pub(crate) fn build(world: &World, radius: f64, arc_segments: usize) -> Result<Self, WorldError> {
+        let b = world.bounds();
+        let scale = 1.0 + b.min.x.abs().max(b.min.y.abs()).max(b.max.x.abs()).max(b.max.y.abs());
+        let eps = 1e-9 * scale;
+        let mut pieces = Vec::new();
+        let mut piece_obstacle = Vec::new();
+        let mut diagonals = Vec::new();
+        let mut candidates = Vec::new();
+        for (oi, o) in world.obstacles().iter().enumerate() {
+            let ring: Vec<Vector> = o.vertices.iter().map(to_vec).collect();
+            let parts =
+                convex_pieces(&ring).ok_or_else(|| WorldError::Degenerate { item: obstacle_label(o, oi) })?;
+            if radius == 0.0 {
+                // Extremities: convex vertices of the original ring.
+                let n = ring.len();
+                for i in 0..n {
+                    let prev = ring[(i + n - 1) % n];
+                    let next = ring[(i + 1) % n];
+                    if orient(prev, ring[i], next) > 0.0 {
+                        candidates.push(Extremity { p: ring[i], prev, next });
+                    }
+                }
+                if parts.len() > 1 {
+                    let is_edge = |a: Vector, b: Vector| {
+                        (0..n).any(|i| {
+                            let (u, v) = (ring[i], ring[(i + 1) % n]);
+                            (u == a && v == b) || (u == b && v == a)
+                        })
+                    };
+                    for part in &parts {
+                        let m = part.len();
+                        for i in 0..m {
+                            let (a, c) = (part[i], part[(i + 1) % m]);
+                            // Each diagonal appears in two pieces: keep one copy.
+                            if (a.x, a.y) < (c.x, c.y) && !is_edge(a, c) {
+                                diagonals.push((a, c, oi));
+                            }
+                        }
+                    }
+                }
+            }
+            for part in parts {
+                let inflated = inflate_convex(&part, radius, arc_segments);
+                if radius > 0.0 {
+                    let m = inflated.len();
+                    for i in 0..m {
+                        candidates.push(Extremity {
+                            p: inflated[i],
+                            prev: inflated[(i + m - 1) % m],
+                            next: inflated[(i + 1) % m],
+                        });
+                    }
+                }
+                pieces.push(ConvexPiece::new(inflated));
+                piece_obstacle.push(oi);
+            }
+        }
+        let mut leaves: Vec<Aabb> = pieces.iter().map(|p| Aabb::new(p.min, p.max)).collect();
+        for (a, c, _) in &diagonals {
+            leaves.push(Aabb::new(a.min(*c), a.max(*c)));
+        }
+        let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &leaves);
+        let lo = Vector::new(b.min.x + radius, b.min.y + radius);
+        let hi = Vector::new(b.max.x - radius, b.max.y - radius);
+        let mut cs =
+            CSpace { radius, eps, pieces, piece_obstacle, diagonals, bvh, lo, hi, extremities: Vec::new() };
+        cs.extremities =
+            candidates.into_iter().filter(|e| cs.in_bounds(e.p) && cs.obstacle_at(e.p).is_none()).collect();
+        Ok(cs)
+    }
+
+    /// Is `p` inside the bounds shrunk by the radius (with tolerance)?
+    #[inline]
+    pub(crate) fn in_bounds(&self, p: Vector) -> bool {
+        p.x >= self.lo.x - self.eps
+            && p.x <= self.hi.x + self.eps
+            && p.y >= self.lo.y - self.eps
+            && p.y <= self.hi.y + self.eps
+    }
+
+    /// The obstacle whose inflated interior contains `p`, if any.
+    pub(crate) fn obstacle_at(&self, p: Vector) -> Option<usize> {
+        let np = self.pieces.len();
+        let q = Aabb::new(p, p);
+        for leaf in self.bvh.intersect_aabb(&q) {
+            let leaf = leaf as usize;
+            if leaf < np {
+                if self.pieces[leaf].contains(p, self.eps) {
+                    return Some(self.piece_obstacle[leaf]);
+                }
+            } else if let Some((a, c, o)) = self.diagonals.get(leaf - np)
+                && dist_point_segment(p, *a, *c) < self.eps
+                && p.distance(*a) > self.eps
+                && p.distance(*c) > self.eps
+            {
+                return Some(*o);
+            }
+        }
+        None
+    }
+
+    /// Is the point free (in bounds, outside every inflated obstacle)?
+    #[inline]
+    pub(crate) fn point_free(&self, p: Vector) -> bool {
+        self.in_bounds(p) && self.obstacle_at(p).is_none()
+    }
+
+    /// Is the whole segment free? Touching obstacle boundaries is allowed.
+    pub(crate) fn segment_free(&self, a: Vector, b: Vector) -> bool {
+        if !self.in_bounds(a) || !self.in_bounds(b) {
+            return false;
+        }
+        self.segment_clear(a, b)
+    }
+
+    /// Segment test against obstacles only (bounds not checked).
+    pub(crate) fn segment_clear(&self, a: Vector, b: Vector) -> bool {
+        let d = b - a;
+        if d.length_squared() == 0.0 {
+            return self.obstacle_at(a).is_none();
+        }
+        let ray = Ray::new(a, d);
+        let np = self.pieces.len();
+        let eps = self.eps;
+        let mut hit = false;
+        self.bvh.traverse(|node| {
+            if node.cast_ray(&ray, 1.0) > 1.0 {
+                return TraversalAction::Prune;
+            }
+            if let Some(leaf) = node.leaf_data() {
+                let leaf = leaf as usize;
+                let blocked = if leaf < np {
+                    self.pieces[leaf].segment_enters(a, b, eps)
+                } else if let Some((u, v, _)) = self.diagonals.get(leaf - np) {
+                    collinear_overlap(a, b, *u, *v, eps)
+                } else {
+                    false
+                };
+                if blocked {
+                    hit = true;
+                    return TraversalAction::EarlyExit;
+                }
+            }
+            TraversalAction::Continue
+        });
+        !hit
+    }
+}
+
+/// Do segments `ab` and `uv` overlap along a common line over a positive length?
+fn collinear_overlap(a: Vector, b: Vector, u: Vector, v: Vector, eps: f64) -> bool {
+    let d = b - a;
+    let l = d.length();
+    if l == 0.0 {
+        return false;
+    }
+    let dist = |p: Vector| orient(a, b, p).abs() / l;
+    if dist(u) > eps || dist(v) > eps {
+        return false;
+    }
+    let t = |p: Vector| (p - a).dot(d) / l;
+    let (t0, t1) = (t(u).min(t(v)), t(u).max(t(v)));
+    t1.min(l) - t0.max(0.0) > eps
+}

@@ -1,0 +1,216 @@
+//! SVG pictures of a world: bounds, obstacles (raw and inflated), the visibility graph,
+//! paths, legs, robot poses with heading arrows, and labelled places.
+
+use crate::behaviour::Leg;
+use crate::shortest_path::Path;
+use crate::visibility::VisibilityGraph;
+use crate::world::{PlaceShape, Pose, World};
+use nalgebra::Point2;
+use std::fmt::Write;
+
+/// What to draw besides the world itself.
+#[derive(Debug, Clone)]
+pub struct SvgOptions<'a> {
+    /// Picture width in pixels (height follows the aspect ratio).
+    pub width: f64,
+    /// Draw the inflated obstacles and (if `show_graph`) the graph of this graph.
+    pub graph: Option<&'a VisibilityGraph>,
+    /// Draw the visibility graph edges (faint) and vertices.
+    pub show_graph: bool,
+    /// Draw the robots' start poses.
+    pub show_robots: bool,
+    /// Paths to draw (cycling colours).
+    pub paths: Vec<Path>,
+    /// Behaviour legs to draw (dashed).
+    pub legs: Vec<Leg>,
+    /// Extra labelled poses, drawn as disks of the given radius with a heading arrow.
+    pub poses: Vec<(String, Pose, f64)>,
+}
+
+impl Default for SvgOptions<'_> {
+    fn default() -> Self {
+        Self {
+            width: 800.0,
+            graph: None,
+            show_graph: true,
+            show_robots: true,
+            paths: vec![],
+            legs: vec![],
+            poses: vec![],
+        }
+    }
+}
+
+const COLOURS: [&str; 6] = ["#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf"];
+
+struct Frame {
+    s: f64,
+    min: Point2<f64>,
+    max_y: f64,
+    margin: f64,
+}
+
+impl Frame {
+    fn x(&self, x: f64) -> f64 {
+        self.margin + (x - self.min.x) * self.s
+    }
+    fn y(&self, y: f64) -> f64 {
+        self.margin + (self.max_y - y) * self.s
+    }
+    fn pts(&self, pts: &[Point2<f64>]) -> String {
+        let mut out = String::new();
+        for p in pts {
+            let _ = write!(out, "{:.2},{:.2} ", self.x(p.x), self.y(p.y));
+        }
+        out
+    }
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+/// Renders `world` as a standalone SVG document (y axis pointing up, as in the world).
+///
+/// ```
+/// use geo_planner::{World, svg::{to_svg, SvgOptions}};
+/// use nalgebra::Point2;
+/// let w = World::builder(Point2::new(0.0, 0.0), Point2::new(10.0, 10.0))
+///     .rectangle("box", Point2::new(4.0, 4.0), Point2::new(6.0, 6.0))
+///     .build()
+///     .unwrap();
+/// let svg = to_svg(&w, &SvgOptions::default());
+/// assert!(svg.starts_with("<svg") && svg.contains("box"));
+/// ```
+pub fn to_svg(world: &World, opts: &SvgOptions<'_>) -> String {
+    let b = world.bounds();
+    let ext = b.extent();
+    let margin = 20.0;
+    let s = (opts.width.max(50.0) - 2.0 * margin) / ext.x;
+    let height = ext.y * s + 2.0 * margin;
+    let f = Frame { s, min: b.min, max_y: b.max.y, margin };
+    let font = (ext.x.max(ext.y) * s / 60.0).clamp(9.0, 16.0);
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{:.0}" height="{:.0}" viewBox="0 0 {:.0} {:.0}" font-family="sans-serif" font-size="{font:.1}">"##,
+        opts.width, height, opts.width, height
+    );
+    let _ = writeln!(o, r##"<rect width="100%" height="100%" fill="white"/>"##);
+    let _ = writeln!(
+        o,
+        r##"<rect id="bounds" x="{:.2}" y="{:.2}" width="{:.2}" height="{:.2}" fill="#fafafa" stroke="black" stroke-width="1.5"/>"##,
+        f.x(b.min.x),
+        f.y(b.max.y),
+        ext.x * s,
+        ext.y * s
+    );
+    if let Some(g) = opts.graph {
+        let _ = writeln!(
+            o,
+            r##"<g id="inflated" fill="#f4c27a" fill-opacity="0.45" stroke="#e0a040" stroke-width="0.6">"##
+        );
+        for piece in g.inflated_pieces() {
+            let _ = writeln!(o, r##"<polygon points="{}"/>"##, f.pts(&piece));
+        }
+        let _ = writeln!(o, "</g>");
+    }
+    let _ = writeln!(o, r##"<g id="obstacles" fill="#555" stroke="#222" stroke-width="0.8">"##);
+    for (i, ob) in world.obstacles().iter().enumerate() {
+        let name = ob.name.clone().unwrap_or_else(|| format!("#{i}"));
+        let _ = writeln!(
+            o,
+            r##"<polygon points="{}"><title>{}</title></polygon>"##,
+            f.pts(&ob.vertices),
+            escape(&name)
+        );
+    }
+    let _ = writeln!(o, "</g>");
+    if let (Some(g), true) = (opts.graph, opts.show_graph) {
+        let _ =
+            writeln!(o, r##"<g id="visibility" stroke="#3b6fd6" stroke-opacity="0.25" stroke-width="0.5">"##);
+        for (a, c) in g.edges() {
+            let _ = writeln!(
+                o,
+                r##"<line x1="{:.2}" y1="{:.2}" x2="{:.2}" y2="{:.2}"/>"##,
+                f.x(a.x),
+                f.y(a.y),
+                f.x(c.x),
+                f.y(c.y)
+            );
+        }
+        let _ = writeln!(o, "</g>");
+        let _ = writeln!(o, r##"<g id="vertices" fill="#3b6fd6" fill-opacity="0.6">"##);
+        for p in g.nodes() {
+            let _ = writeln!(o, r##"<circle cx="{:.2}" cy="{:.2}" r="1.6"/>"##, f.x(p.x), f.y(p.y));
+        }
+        let _ = writeln!(o, "</g>");
+    }
+    let _ = writeln!(o, r##"<g id="places">"##);
+    for p in world.places() {
+        let rp = p.point();
+        match &p.shape {
+            PlaceShape::Zone(v) => {
+                let _ = writeln!(
+                    o,
+                    r##"<polygon points="{}" fill="#2ca02c" fill-opacity="0.2" stroke="#2ca02c" stroke-width="1"/>"##,
+                    f.pts(v)
+                );
+            }
+            PlaceShape::Point(_) => {}
+        }
+        let (x, y) = (f.x(rp.x), f.y(rp.y));
+        let _ = writeln!(
+            o,
+            r##"<path d="M{:.2},{:.2} l8,8 m0,-8 l-8,8" stroke="#2ca02c" stroke-width="2"/><text x="{:.2}" y="{:.2}" fill="#1a6e1a">{}</text>"##,
+            x - 4.0,
+            y - 4.0,
+            x + 6.0,
+            y - 6.0,
+            escape(&p.name)
+        );
+    }
+    let _ = writeln!(o, "</g>");
+    let _ = writeln!(o, r##"<g id="paths" fill="none" stroke-width="2.2" stroke-linejoin="round">"##);
+    for (i, p) in opts.paths.iter().enumerate() {
+        let _ = writeln!(
+            o,
+            r##"<polyline points="{}" stroke="{}"/>"##,
+            f.pts(&p.waypoints),
+            COLOURS[i % COLOURS.len()]
+        );
+    }
+    for l in &opts.legs {
+        let (a, c) = (l.start.pose.position, l.end.pose.position);
+        let _ = writeln!(
+            o,
+            r##"<line x1="{:.2}" y1="{:.2}" x2="{:.2}" y2="{:.2}" stroke="#9467bd" stroke-dasharray="6,4" stroke-width="2.5"/>"##,
+            f.x(a.x),
+            f.y(a.y),
+            f.x(c.x),
+            f.y(c.y)
+        );
+    }
+    let _ = writeln!(o, "</g>");
+    let mut poses: Vec<(String, Pose, f64)> = Vec::new();
+    if opts.show_robots {
+        poses.extend(world.robots().iter().map(|r| (r.name.clone(), r.start.pose, r.radius)));
+    }
+    poses.extend(opts.poses.iter().cloned());
+    let _ = writeln!(o, r##"<g id="robots">"##);
+    for (name, pose, radius) in &poses {
+        let (x, y) = (f.x(pose.position.x), f.y(pose.position.y));
+        let r = (radius * s).max(3.0);
+        let len = r + 12.0;
+        let (hx, hy) = (x + len * pose.heading.cos(), y - len * pose.heading.sin());
+        let _ = writeln!(
+            o,
+            r##"<circle cx="{x:.2}" cy="{y:.2}" r="{r:.2}" fill="#1f77b4" fill-opacity="0.35" stroke="#1f77b4" stroke-width="1.2"/><line x1="{x:.2}" y1="{y:.2}" x2="{hx:.2}" y2="{hy:.2}" stroke="#0b3d91" stroke-width="2"/><circle cx="{hx:.2}" cy="{hy:.2}" r="2.5" fill="#0b3d91"/><text x="{:.2}" y="{:.2}" fill="#0b3d91">{}</text>"##,
+            x + r + 2.0,
+            y + r + font,
+            escape(name)
+        );
+    }
+    let _ = writeln!(o, "</g>\n</svg>");
+    o
+}
