@@ -48,6 +48,19 @@ fn main() -> Result<ExitCode> {
             return Ok(ExitCode::FAILURE);
         }
     };
+    for a in &planned.advice {
+        println!(
+            "Advice taken: swapping {} and {} (steps {} and {}) saves {:.1} m.",
+            a.actions[0],
+            a.actions[1],
+            a.swapped.0 + 1,
+            a.swapped.1 + 1,
+            a.saves
+        );
+    }
+    if !planned.advice.is_empty() {
+        println!();
+    }
     print!("{}", report::table(&planned.report));
     let s = &planned.stats;
     println!(

@@ -6,6 +6,7 @@ use std::fmt::Write as _;
 
 use geo_planner::{GeoPlanner, Leg, Path, Pose, RobotState, SvgOptions, to_svg};
 use htn::geometric::{GeometricPlanner, InterfaceError, Poses, Trajectory};
+use htn::optimise::swap_adjacent;
 use htn::{Failure, Logged, MessageLog, Plan, Planner, SearchConfig};
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
@@ -108,6 +109,8 @@ pub struct Planned {
     pub geo: GeometricPlanner,
     /// Search statistics.
     pub stats: htn::Stats,
+    /// The optimisation advice taken after the search.
+    pub advice: Vec<htn::optimise::Advice>,
 }
 
 /// Plans a mission: interleaved coupling, nearest tasks first. The outer error says the
@@ -121,9 +124,18 @@ pub fn plan(mission: &Mission) -> Result<Result<Planned, Box<Failure>>, Interfac
         Ok(solution) => solution,
         Err(failure) => return Ok(Err(Box::new(failure))),
     };
+    // Optimisation advice: exchanges of neighbouring actions that shorten the motion.
+    let optimised = swap_adjacent(&mut planner.path_planner, &mission.problem, &solution.plan, &start, 5);
     let Logged { inner: geo, log, .. } = planner.path_planner;
-    let report = report(mission, &solution.plan, &geo, start);
-    Ok(Ok(Planned { plan: solution.plan, report, log, geo, stats: solution.stats }))
+    let report = report(mission, &optimised.plan, &geo, start);
+    Ok(Ok(Planned {
+        plan: optimised.plan,
+        report,
+        log,
+        geo,
+        stats: solution.stats,
+        advice: optimised.advice,
+    }))
 }
 
 fn motion(t: &htn::Motion<Trajectory>) -> MotionReport {

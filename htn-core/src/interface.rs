@@ -7,7 +7,9 @@
 use serde::{Deserialize, Serialize};
 
 use crate::path_planner::{Answer, Impossible, PathPlanner};
-use crate::request::{ActionRef, AttitudeRequest, BehaviourRequest, InformationRequest, RequestKind};
+use crate::request::{
+    ActionRef, AttitudeRequest, BehaviourRequest, InformationRequest, RequestKind, SystemRequest,
+};
 use crate::symbol::{Objects, Sym};
 use crate::task::DisplayTask;
 use crate::vocabulary::Constraint;
@@ -25,6 +27,8 @@ pub enum Reply {
         /// Cost added to the plan.
         cost: f64,
     },
+    /// A system request was taken note of.
+    Noted,
     /// An information request was answered.
     Measured {
         /// The measured value.
@@ -62,6 +66,8 @@ pub struct Counts {
     pub behaviour: u64,
     /// Information requests.
     pub information: u64,
+    /// System requests.
+    pub system: u64,
     /// Requests refused.
     pub impossible: u64,
 }
@@ -92,6 +98,7 @@ impl MessageLog {
                 RequestKind::Attitude => c.attitude += 1,
                 RequestKind::Behaviour => c.behaviour += 1,
                 RequestKind::Information => c.information += 1,
+                RequestKind::System => c.system += 1,
             }
             c.impossible += u64::from(matches!(m.reply, Reply::Impossible(_)));
         }
@@ -208,5 +215,14 @@ impl<P: PathPlanner> PathPlanner for Logged<P> {
         );
         self.record(RequestKind::Information, Sym::NONE, None, &[constraint], &[], reply);
         answer
+    }
+
+    fn system(&mut self, request: &SystemRequest) {
+        self.inner.system(request);
+        let action = match request {
+            SystemRequest::NextStep { action, .. } => Some(action),
+            SystemRequest::Init | SystemRequest::Finalise { .. } => None,
+        };
+        self.record(RequestKind::System, Sym::NONE, action, &[], &[], Reply::Noted);
     }
 }

@@ -74,6 +74,7 @@ pub mod error;
 pub mod interface;
 pub mod network;
 pub mod object;
+pub mod optimise;
 pub mod path_planner;
 pub mod pddl;
 pub mod plan;
@@ -94,7 +95,7 @@ pub use path_planner::{Answer, Impossible, ImpossibleKind, Motion, NoGeometry, P
 pub use plan::{Plan, Stats, Step};
 pub use problem::{Domain, Problem, ProblemBuilder};
 pub use request::{
-    ActionRef, AttitudeRequest, BehaviourRequest, Constraints, InformationRequest, RequestKind,
+    ActionRef, AttitudeRequest, BehaviourRequest, Constraints, InformationRequest, RequestKind, SystemRequest,
 };
 pub use schema::{ObjectType, PredId, PredicateDecl, Schema, TypeDecl};
 pub use search::{
@@ -112,10 +113,10 @@ pub use vocabulary::{Concept, Constraint, Interval, Property, PropertyRef, Quant
 pub mod prelude {
     pub use crate::object::{Atom, Object, TypedTask};
     pub use crate::{
-        Bindings, BindingsFn, Concept, Constraint, Constraints, ConstraintsFn, DecompositionDef, Domain, Effects,
-        Interval, Method, MethodDef, Network, NetworkBuilder, NoGeometry, ObjectType, Operator, OperatorDef,
-        PathPlanner, Planner, PredId, PredicateDecl, ProblemBuilder, Property, PropertyRef, Quantity, Schema,
-        SearchConfig, State, Sym, Task, TaskBody, TaskDef, TypeDecl,
+        Bindings, BindingsFn, Concept, Constraint, Constraints, ConstraintsFn, DecompositionDef, Domain,
+        Effects, Interval, Method, MethodDef, Network, NetworkBuilder, NoGeometry, ObjectType, Operator,
+        OperatorDef, PathPlanner, Planner, PredId, PredicateDecl, ProblemBuilder, Property, PropertyRef,
+        Quantity, Schema, SearchConfig, State, Sym, Task, TaskBody, TaskDef, TypeDecl,
     };
 }
 

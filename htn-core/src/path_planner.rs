@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-use crate::request::{AttitudeRequest, BehaviourRequest, InformationRequest};
+use crate::request::{AttitudeRequest, BehaviourRequest, InformationRequest, SystemRequest};
 
 /// A motion the path planner found: its path, length, duration and cost.
 #[derive(Clone, Debug, PartialEq)]
@@ -102,6 +102,9 @@ pub trait PathPlanner {
         geometry: &Self::Geometry,
         request: &InformationRequest,
     ) -> Result<f64, Impossible>;
+
+    /// Takes note of a system request (search start, plan steps, end). Ignored by default.
+    fn system(&mut self, _request: &SystemRequest) {}
 }
 
 /// A path planner that satisfies every request with an empty motion: lets purely

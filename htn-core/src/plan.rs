@@ -5,12 +5,14 @@ use std::time::Duration;
 
 use crate::path_planner::Motion;
 use crate::symbol::Objects;
-use crate::task::{Args, DisplayTask};
+use crate::task::{Args, DisplayTask, TaskDef};
 
 /// One primitive action of a plan, with the motions its geometry required.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct Step<Path> {
-    /// The operator.
+    /// The operator's definition.
+    pub def: &'static TaskDef,
+    /// The operator's name.
     pub name: &'static str,
     /// Its arguments.
     pub args: Args,
@@ -20,6 +22,16 @@ pub struct Step<Path> {
     pub approach: Option<Motion<Path>>,
     /// The motion while the action runs (behaviour preconditions), if any.
     pub behaviour: Option<Motion<Path>>,
+}
+
+impl<Path: PartialEq> PartialEq for Step<Path> {
+    fn eq(&self, other: &Self) -> bool {
+        std::ptr::eq(self.def, other.def)
+            && self.args == other.args
+            && self.cost == other.cost
+            && self.approach == other.approach
+            && self.behaviour == other.behaviour
+    }
 }
 
 impl<Path> Step<Path> {

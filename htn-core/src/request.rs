@@ -55,6 +55,26 @@ pub struct InformationRequest {
     pub quantity: Quantity,
 }
 
+/// A system request: the interface's bookkeeping with the path planner.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SystemRequest {
+    /// A search starts (the path planner may reset per-search state).
+    Init,
+    /// Step `index` of the plan found is `action`: sent for every step, in order, once a
+    /// plan is found (the path planner may commit or refine its trajectories).
+    NextStep {
+        /// 0-based position in the plan.
+        index: usize,
+        /// The action.
+        action: ActionRef,
+    },
+    /// The search ended; `solved` says whether with a plan.
+    Finalise {
+        /// Whether a plan was found.
+        solved: bool,
+    },
+}
+
 /// The kinds of request, for counting and logging.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -65,6 +85,8 @@ pub enum RequestKind {
     Behaviour,
     /// [`InformationRequest`].
     Information,
+    /// [`SystemRequest`].
+    System,
 }
 
 impl fmt::Display for RequestKind {
@@ -73,6 +95,7 @@ impl fmt::Display for RequestKind {
             RequestKind::Attitude => "attitude",
             RequestKind::Behaviour => "behaviour",
             RequestKind::Information => "information",
+            RequestKind::System => "system",
         })
     }
 }

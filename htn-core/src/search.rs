@@ -20,7 +20,7 @@ use crate::path_planner::{Impossible, ImpossibleKind, Motion, PathPlanner, Satis
 use crate::plan::{Plan, Stats, Step};
 use crate::problem::Problem;
 use crate::request::{
-    ActionRef, AttitudeRequest, BehaviourRequest, Constraints, InformationRequest, RequestKind,
+    ActionRef, AttitudeRequest, BehaviourRequest, Constraints, InformationRequest, RequestKind, SystemRequest,
 };
 use crate::state::{Checkpoint, State};
 use crate::symbol::{Objects, Sym};
@@ -225,7 +225,10 @@ impl fmt::Debug for DisplaySyms<'_> {
 /// Whether a refusal holds wherever the robot starts from (the goal region itself is
 /// empty or blocked), so that the same request from another pose needs no asking.
 fn pose_independent(reason: &Impossible) -> bool {
-    matches!(reason.kind, ImpossibleKind::EmptyRegion | ImpossibleKind::RegionBlocked | ImpossibleKind::Unsupported)
+    matches!(
+        reason.kind,
+        ImpossibleKind::EmptyRegion | ImpossibleKind::RegionBlocked | ImpossibleKind::Unsupported
+    )
 }
 
 /// The HTN planner, generic over its path planner (statically dispatched).
@@ -368,6 +371,7 @@ impl<P: PathPlanner> Planner<P> {
             iterations: 0,
             best_cost: f64::INFINITY,
         };
+        search.planner.system(&SystemRequest::Init);
         let cursor = search.new_cursor(&agenda, &geometry);
         let checkpoint = search.state.checkpoint();
         search.frames.push(Frame {
@@ -472,6 +476,13 @@ impl<P: PathPlanner> Search<'_, P> {
         stop: Option<FailureKind>,
     ) -> Result<Solution<P::Path>, Failure> {
         self.stats.elapsed = self.started.elapsed();
+        if let Some(plan) = &best {
+            for (index, step) in plan.steps.iter().enumerate() {
+                let action = ActionRef { name: step.name, args: step.args.clone() };
+                self.planner.system(&SystemRequest::NextStep { index, action });
+            }
+        }
+        self.planner.system(&SystemRequest::Finalise { solved: best.is_some() });
         match best {
             Some(plan) => Ok(Solution { plan, stats: self.stats, complete: stop.is_none() }),
             None => Err(Failure {
@@ -731,6 +742,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 self.steps.truncate(frame.plan_len);
                 self.requests.truncate(frame.plan_len);
                 self.steps.push(Step {
+                    def: task.def,
                     name: task.def.name,
                     args: task.args.clone(),
                     cost,
@@ -857,7 +869,8 @@ impl<P: PathPlanner> Search<'_, P> {
                     label = Some(d.label);
                     c.bindings.reset(d.variables);
                     (d.bindings)(&task.args, &self.state, &mut c.bindings);
-                    if let Some(order_by) = d.order_by.filter(|_| c.bindings.len() > 1 && self.config.advice) {
+                    if let Some(order_by) = d.order_by.filter(|_| c.bindings.len() > 1 && self.config.advice)
+                    {
                         let mut keyed: Vec<(f64, u32)> = (0..c.bindings.len())
                             .map(|i| {
                                 let request = InformationRequest { quantity: order_by(c.bindings.get(i)) };

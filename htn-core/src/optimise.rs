@@ -1,0 +1,144 @@
+//! Optimisation advice: changes of a plan that the path planner's metrics say are
+//! cheaper, taken only if the plan stays valid.
+//!
+//! The path planner knows what each motion costs; the task planner knows which orders are
+//! valid. [`swap_adjacent`] tries exchanging neighbouring actions: each candidate order is
+//! replayed from the initial state (every precondition re-checked, every geometric
+//! request re-sent from the new poses), and kept if it is valid and cheaper. Each change
+//! kept is reported as an [`Advice`]: "swapping (photo r1 B) and (sample r1 A) saves
+//! 12.4".
+
+use crate::path_planner::{Motion, PathPlanner};
+use crate::plan::{Plan, Step};
+use crate::problem::Problem;
+use crate::request::{ActionRef, AttitudeRequest, BehaviourRequest, Constraints};
+use crate::symbol::Sym;
+use crate::task::{Bindings, DisplayTask, Effects, TaskBody};
+
+/// A change of the plan, and what it saves.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Advice {
+    /// The two actions exchanged (positions in the plan before the change).
+    pub swapped: (usize, usize),
+    /// The actions, with object names: `["(photo r1 B)", "(sample r1 A)"]`.
+    pub actions: [String; 2],
+    /// The plan's cost before minus after.
+    pub saves: f64,
+}
+
+/// A plan after optimisation, with the advice that was taken.
+#[derive(Clone, Debug)]
+pub struct Optimised<Path> {
+    /// The plan (the one given, if no change helped).
+    pub plan: Plan<Path>,
+    /// The changes made, in order.
+    pub advice: Vec<Advice>,
+}
+
+/// Replays `steps` from the problem's initial state: `None` if some precondition or
+/// geometric request fails, else the steps with their new motions and costs.
+fn replay<P: PathPlanner>(
+    planner: &mut P,
+    problem: &Problem,
+    steps: &[Step<P::Path>],
+    geometry: &P::Geometry,
+) -> Option<(Vec<Step<P::Path>>, f64)> {
+    let mut state = problem.state.clone();
+    let mut geometry = geometry.clone();
+    let mut bindings = Bindings::default();
+    let mut effects = Effects::default();
+    let mut out = Vec::with_capacity(steps.len());
+    let mut total = 0.0;
+    for step in steps {
+        let TaskBody::Operator(op) = &step.def.body else { return None };
+        bindings.reset(op.variables);
+        (op.bindings)(&step.args, &state, &mut bindings);
+        if bindings.is_empty() {
+            return None;
+        }
+        let binding: Vec<Sym> = bindings.get(0).to_vec();
+        let agent = op.agent.and_then(|i| binding.get(i).copied()).unwrap_or(Sym::NONE);
+        let action = ActionRef { name: step.name, args: step.args.clone() };
+        let mut approach: Option<Motion<P::Path>> = None;
+        let mut during: Option<Motion<P::Path>> = None;
+        if let Some(write) = op.attitude {
+            let (mut constraints, mut then) = (Constraints::new(), Constraints::new());
+            write(&binding, &mut constraints);
+            if let Some(b) = op.behaviour {
+                b(&binding, &mut then);
+            }
+            let done = planner
+                .attitude(&geometry, &AttitudeRequest { agent, action: action.clone(), constraints, then })
+                .ok()?;
+            geometry = done.geometry;
+            approach = Some(done.motion);
+        }
+        if let Some(write) = op.behaviour {
+            let mut constraints = Constraints::new();
+            write(&binding, &mut constraints);
+            let done = planner.behaviour(&geometry, &BehaviourRequest { agent, action, constraints }).ok()?;
+            geometry = done.geometry;
+            during = Some(done.motion);
+        }
+        effects.clear();
+        (op.effects)(&binding, &mut effects);
+        effects.apply(&mut state);
+        let cost = (op.cost)(&binding)
+            + approach.as_ref().map_or(0.0, |m| m.cost)
+            + during.as_ref().map_or(0.0, |m| m.cost);
+        total += cost;
+        out.push(Step {
+            def: step.def,
+            name: step.name,
+            args: step.args.clone(),
+            cost,
+            approach,
+            behaviour: during,
+        });
+    }
+    Some((out, total))
+}
+
+/// Tries exchanging neighbouring actions, keeping each exchange that leaves the plan
+/// valid and cheaper, for at most `passes` passes over the plan (each pass costs about
+/// one replay, so `n` geometric requests, per pair).
+///
+/// Validity is the actions' own: each precondition must hold where the action now
+/// stands (the task network's ordering is not re-checked, as a plan validator would not).
+pub fn swap_adjacent<P: PathPlanner>(
+    planner: &mut P,
+    problem: &Problem,
+    plan: &Plan<P::Path>,
+    geometry: &P::Geometry,
+    passes: usize,
+) -> Optimised<P::Path> {
+    let mut best = plan.steps.clone();
+    let mut best_cost = plan.cost();
+    let mut advice = Vec::new();
+    for _ in 0..passes {
+        let mut improved = false;
+        for i in 0..best.len().saturating_sub(1) {
+            let mut order = best.clone();
+            order.swap(i, i + 1);
+            if let Some((steps, cost)) = replay(planner, problem, &order, geometry)
+                && cost < best_cost - 1e-9
+            {
+                let name = |s: &Step<P::Path>| {
+                    DisplayTask { name: s.name, args: &s.args, objects: &problem.objects }.to_string()
+                };
+                advice.push(Advice {
+                    swapped: (i, i + 1),
+                    actions: [name(&best[i]), name(&best[i + 1])],
+                    saves: best_cost - cost,
+                });
+                best = steps;
+                best_cost = cost;
+                improved = true;
+            }
+        }
+        if !improved {
+            break;
+        }
+    }
+    Optimised { plan: Plan { steps: best }, advice }
+}
