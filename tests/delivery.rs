@@ -130,7 +130,19 @@ fn a_symbolic_dead_end_names_the_task_and_decomposition() {
     let failure = Planner::new(NoGeometry).plan(&w.problem, ()).unwrap_err();
     let dead_end = failure.dead_end.expect("an explanation");
     assert_eq!(dead_end.task, "(deliver p1 b)");
-    assert_eq!(dead_end.blocker, Blocker::Preconditions { decomposition: Some("carry") });
+    assert_eq!(
+        dead_end.blocker,
+        Blocker::Preconditions {
+            decomposition: Some("carry"),
+            literal: Some("free(r)"),
+            after: Some("package_at(p, l)"),
+        }
+    );
+    assert_eq!(
+        dead_end.to_string(),
+        "deepest point: task (deliver p1 b) at depth 0 after 0 action(s): no decomposition applies: \
+         in `carry`, `free(r)` matched no fact (after `package_at(p, l)`)"
+    );
 }
 
 #[test]

@@ -104,29 +104,8 @@ fn run(
                 ..SearchConfig::default()
             };
             let mut planner = Planner::new(loaded.planner).with_config(config);
-            match planner.plan(&loaded.problem, loaded.positions.clone()) {
-                Ok(s) => {
-                    let (text, length) = ipc::format(&s.plan, &loaded.problem.objects, domain);
-                    Outcome {
-                        solved: true,
-                        length,
-                        time: started.elapsed(),
-                        nodes: s.stats.nodes,
-                        requests: s.stats.planning_requests(),
-                        note: String::new(),
-                        plan: Some(text),
-                    }
-                }
-                Err(e) => Outcome {
-                    solved: false,
-                    length: 0,
-                    time: started.elapsed(),
-                    nodes: e.stats.nodes,
-                    requests: e.stats.planning_requests(),
-                    note: e.to_string(),
-                    plan: None,
-                },
-            }
+            let result = planner.plan(&loaded.problem, loaded.positions.clone());
+            outcome(result, &loaded.problem.objects, domain, started)
         }
         Variant::TaskOnly => {
             let loaded = load::load_str(domain, src, path, variant, task_only::goal_task)?;
@@ -135,32 +114,43 @@ fn run(
                 time_limit: Duration::from_secs(2),
                 ..SearchConfig::default()
             };
-            match Planner::new(htn::NoGeometry).with_config(config).plan(&loaded.problem, ()) {
-                Ok(s) => {
-                    let (text, length) = ipc::format(&s.plan, &loaded.problem.objects, domain);
-                    Outcome {
-                        solved: true,
-                        length,
-                        time: started.elapsed(),
-                        nodes: s.stats.nodes,
-                        requests: 0,
-                        note: String::new(),
-                        plan: Some(text),
-                    }
-                }
-                Err(e) => Outcome {
-                    solved: false,
-                    length: 0,
-                    time: started.elapsed(),
-                    nodes: e.stats.nodes,
-                    requests: 0,
-                    note: e.to_string(),
-                    plan: None,
-                },
-            }
+            let result = Planner::new(htn::NoGeometry).with_config(config).plan(&loaded.problem, ());
+            outcome(result, &loaded.problem.objects, domain, started)
         }
     };
     Ok(outcome)
+}
+
+/// What a search gave, as a table row's worth of figures and the IPC plan.
+fn outcome<Path: ipc::Hops>(
+    result: Result<htn::Solution<Path>, htn::Failure>,
+    objects: &htn::Objects,
+    domain: &pddl::Domain,
+    started: Instant,
+) -> Outcome {
+    match result {
+        Ok(s) => {
+            let (text, length) = ipc::format(&s.plan, objects, domain);
+            Outcome {
+                solved: true,
+                length,
+                time: started.elapsed(),
+                nodes: s.stats.nodes,
+                requests: s.stats.planning_requests(),
+                note: String::new(),
+                plan: Some(text),
+            }
+        }
+        Err(e) => Outcome {
+            solved: false,
+            length: 0,
+            time: started.elapsed(),
+            nodes: e.stats.nodes,
+            requests: e.stats.planning_requests(),
+            note: e.to_string(),
+            plan: None,
+        },
+    }
 }
 
 fn cell(o: &Outcome) -> String {

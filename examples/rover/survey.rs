@@ -199,33 +199,40 @@ pub fn task_only(inst: &Instance, limits: &SearchConfig) -> Outcome {
     let started = Instant::now();
     let result = Planner::new(htn::NoGeometry).with_config(limits.clone()).plan(&problem, ());
     let time = started.elapsed();
-    match result {
-        Ok(s) => {
-            let mut trajectory = vec![inst.points[0].1];
-            for step in s.plan.steps.iter().filter(|s| s.name == "navigate") {
-                let to = problem.objects.name(step.args[2]);
-                if let Some((_, p)) = inst.points.iter().find(|(n, _)| n == to) {
-                    trajectory.push(*p);
-                }
-            }
-            let distance = trajectory.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
-            Outcome {
-                solved: true,
-                distance,
-                time,
-                preprocessing: Duration::ZERO,
-                nodes: s.stats.nodes,
-                trajectory,
-            }
+    let trajectory = |plan: &htn::Plan<()>| {
+        let mut points = vec![inst.points[0].1];
+        for step in plan.steps.iter().filter(|s| s.name == "navigate") {
+            let to = problem.objects.name(step.args[2]);
+            points.extend(inst.points.iter().find(|(n, _)| n == to).map(|(_, p)| *p));
         }
-        Err(e) => Outcome {
-            solved: false,
-            distance: 0.0,
-            time,
-            preprocessing: Duration::ZERO,
-            nodes: e.stats.nodes,
-            trajectory: vec![],
-        },
+        points
+    };
+    Outcome::of(result, time, Duration::ZERO, trajectory)
+}
+
+impl Outcome {
+    /// The outcome of a search: the trajectory (and its length) from a plan, or nothing.
+    fn of<Path>(
+        result: Result<htn::Solution<Path>, htn::Failure>,
+        time: Duration,
+        preprocessing: Duration,
+        trajectory: impl FnOnce(&htn::Plan<Path>) -> Vec<Point2<f64>>,
+    ) -> Outcome {
+        match result {
+            Ok(s) => {
+                let trajectory = trajectory(&s.plan);
+                let distance = trajectory.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
+                Outcome { solved: true, distance, time, preprocessing, nodes: s.stats.nodes, trajectory }
+            }
+            Err(e) => Outcome {
+                solved: false,
+                distance: 0.0,
+                time,
+                preprocessing,
+                nodes: e.stats.nodes,
+                trajectory: vec![],
+            },
+        }
     }
 }
 
@@ -248,30 +255,13 @@ pub fn hybrid(inst: &Instance, limits: &SearchConfig, nearest_first: bool) -> Ou
     let started = Instant::now();
     let result = Planner::new(geo).with_config(config).plan(&problem, start);
     let time = started.elapsed();
-    match result {
-        Ok(s) => {
-            let mut trajectory = vec![inst.points[0].1];
-            for m in s.plan.steps.iter().flat_map(|s| s.approach.iter()) {
-                trajectory.extend(m.path.points.iter().skip(1));
-            }
-            Outcome {
-                solved: true,
-                distance: s.plan.length(),
-                time,
-                preprocessing,
-                nodes: s.stats.nodes,
-                trajectory,
-            }
+    Outcome::of(result, time, preprocessing, |plan| {
+        let mut points = vec![inst.points[0].1];
+        for m in plan.steps.iter().flat_map(|s| s.approach.iter()) {
+            points.extend(m.path.points.iter().skip(1));
         }
-        Err(e) => Outcome {
-            solved: false,
-            distance: 0.0,
-            time,
-            preprocessing,
-            nodes: e.stats.nodes,
-            trajectory: vec![],
-        },
-    }
+        points
+    })
 }
 
 /// The map with both trajectories (hybrid first colour, task-only second).

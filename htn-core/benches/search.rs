@@ -100,6 +100,8 @@ impl Method for Row {
             net.task(&PLACE, b);
         },
         order_by: None,
+        literals: &[],
+        diagnose: None,
     }];
 }
 static ROW_TASK: TaskDef = TaskDef::method::<Row>();

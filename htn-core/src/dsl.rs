@@ -13,12 +13,19 @@
 //!   is a [`Replay`], whose scans yield the single fact the binding implies and whose
 //!   tests pass, so the innermost point runs once with the binding's variables, typed;
 //!   the sink is [`Effects`], [`Attitude`], [`Behaviour`], a [`NetworkBuilder`] or an
-//!   order key.
+//!   order key;
+//! - explaining a precondition without binding (the
+//!   [`DiagnoseFn`](crate::task::DiagnoseFn), run only when the search records a new
+//!   deepest dead end): the source is a [`Probe`] of the state, which matches like the
+//!   state and counts how many leading literals some partial binding satisfied (each
+//!   literal's body calls [`Source::reached`], a no-op for the other sources), and the
+//!   sink [`Discard`].
 //!
 //! Writing each user token once, in one function, lets rustc check the whole operator
 //! with one set of types and report every mistake once, at the user's span.
 
 use std::borrow::Borrow;
+use std::cell::Cell;
 
 use crate::network::NetworkBuilder;
 use crate::object::{Atom, HasHeading, HasMaxSpeed, HasPosition, HasSpeed, Object, Robot};
@@ -105,6 +112,10 @@ pub trait Source {
     fn any(&self, pred: PredId, terms: &[Term]) -> bool;
     /// Whether two objects are the same (`eq`) or differ (`!eq`).
     fn compare(&self, a: Sym, b: Sym, eq: bool) -> bool;
+    /// The first `depth` literals hold together for the current partial binding (called
+    /// on entering each literal's body). A no-op except for a [`Probe`].
+    #[inline(always)]
+    fn reached(&self, _depth: usize) {}
 }
 
 impl Source for State {
@@ -237,6 +248,97 @@ impl Source for Replay<'_> {
         true
     }
 }
+
+/// The state, probed for a precondition that has no binding: matches like the [`State`]
+/// and records how many leading literals some partial binding satisfied (the
+/// [`DiagnoseFn`](crate::task::DiagnoseFn) of generated code). Used only to explain a dead
+/// end; matching itself never goes through it.
+pub struct Probe<'a> {
+    state: &'a State,
+    depth: Cell<usize>,
+}
+
+impl<'a> Probe<'a> {
+    /// Probes `state`.
+    #[inline]
+    pub fn new(state: &'a State) -> Self {
+        Self { state, depth: Cell::new(0) }
+    }
+
+    /// The most leading literals satisfied together so far.
+    #[inline]
+    pub fn depth(&self) -> usize {
+        self.depth.get()
+    }
+}
+
+impl Source for Probe<'_> {
+    #[inline]
+    fn scan<'a>(
+        &'a self,
+        pred: PredId,
+        terms: &'a [Term],
+    ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
+        Source::scan(self.state, pred, terms)
+    }
+
+    #[inline]
+    fn scan_all<'a>(
+        &'a self,
+        pred: PredId,
+        terms: &'a [Term],
+    ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
+        Source::scan_all(self.state, pred, terms)
+    }
+
+    #[inline]
+    fn scan_by<'a>(
+        &'a self,
+        pred: PredId,
+        pos: usize,
+        value: Sym,
+        terms: &'a [Term],
+    ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
+        Source::scan_by(self.state, pred, pos, value, terms)
+    }
+
+    #[inline]
+    fn holds(&self, pred: PredId, fact: &Fact) -> bool {
+        Source::holds(self.state, pred, fact)
+    }
+
+    #[inline]
+    fn absent(&self, pred: PredId, fact: &Fact) -> bool {
+        Source::absent(self.state, pred, fact)
+    }
+
+    #[inline]
+    fn none(&self, pred: PredId, terms: &[Term]) -> bool {
+        Source::none(self.state, pred, terms)
+    }
+
+    #[inline]
+    fn any(&self, pred: PredId, terms: &[Term]) -> bool {
+        Source::any(self.state, pred, terms)
+    }
+
+    #[inline]
+    fn compare(&self, a: Sym, b: Sym, eq: bool) -> bool {
+        (a == b) == eq
+    }
+
+    #[inline]
+    fn reached(&self, depth: usize) {
+        if depth > self.depth.get() {
+            self.depth.set(depth);
+        }
+    }
+}
+
+/// A sink that keeps nothing (probing).
+pub struct Discard;
+
+impl Sink for Discard {}
 
 /// What a generated precondition function writes at its innermost point.
 pub trait Sink {

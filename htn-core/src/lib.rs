@@ -104,8 +104,8 @@ pub use search::{
 pub use state::{Fact, State};
 pub use symbol::{Objects, Sym};
 pub use task::{
-    Args, Bindings, BindingsFn, ConstraintsFn, DecompositionDef, Effects, Method, MethodDef, Operator,
-    OperatorDef, Task, TaskBody, TaskDef,
+    Args, Bindings, BindingsFn, ConstraintsFn, DecompositionDef, DiagnoseFn, Diagnosis, Effects, Method,
+    MethodDef, Operator, OperatorDef, Task, TaskBody, TaskDef,
 };
 pub use vocabulary::{Concept, Constraint, Interval, Property, PropertyRef, Quantity, Rule};
 
@@ -113,10 +113,10 @@ pub use vocabulary::{Concept, Constraint, Interval, Property, PropertyRef, Quant
 pub mod prelude {
     pub use crate::object::{Atom, Object, TypedTask};
     pub use crate::{
-        Bindings, BindingsFn, Concept, Constraint, Constraints, ConstraintsFn, DecompositionDef, Domain,
-        Effects, Interval, Method, MethodDef, Network, NetworkBuilder, NoGeometry, ObjectType, Operator,
-        OperatorDef, PathPlanner, Planner, PredId, PredicateDecl, ProblemBuilder, Property, PropertyRef,
-        Quantity, Schema, SearchConfig, State, Sym, Task, TaskBody, TaskDef, TypeDecl,
+        Bindings, BindingsFn, Concept, Constraint, Constraints, ConstraintsFn, DecompositionDef, DiagnoseFn,
+        Domain, Effects, Interval, Method, MethodDef, Network, NetworkBuilder, NoGeometry, ObjectType,
+        Operator, OperatorDef, PathPlanner, Planner, PredId, PredicateDecl, ProblemBuilder, Property,
+        PropertyRef, Quantity, Schema, SearchConfig, State, Sym, Task, TaskBody, TaskDef, TypeDecl,
     };
 }
 

@@ -25,7 +25,7 @@ use crate::request::{
 use crate::state::{Checkpoint, State};
 use crate::symbol::{Objects, Sym};
 use crate::task::{Args, DisplayTask};
-use crate::task::{Bindings, Effects, Task, TaskBody};
+use crate::task::{Bindings, Diagnosis, Effects, Task, TaskBody};
 use crate::vocabulary::hash_constraints;
 
 /// How the decompositions of a method are tried.
@@ -119,6 +119,11 @@ pub enum Blocker {
     Preconditions {
         /// The label of the last decomposition tried, for a method.
         decomposition: Option<&'static str>,
+        /// The literal of that precondition that no partial binding satisfied, as the
+        /// domain author wrote it (`"has_camera(r, c)"`), when the definition can say.
+        literal: Option<&'static str>,
+        /// The literal before it, the last that still held.
+        after: Option<&'static str>,
     },
     /// The path planner refused a request.
     Geometry {
@@ -150,19 +155,42 @@ impl fmt::Display for DeadEnd {
             self.task, self.depth, self.actions_done
         )?;
         match &self.blocker {
-            Blocker::Preconditions { decomposition: Some(d) } => {
+            Blocker::Preconditions { decomposition: Some(d), literal: Some(literal), after } => {
+                write!(f, "no decomposition applies: in `{d}`, ")?;
+                write_blocking(f, literal, *after)
+            }
+            Blocker::Preconditions { decomposition: None, literal: Some(literal), after } => {
+                f.write_str("its precondition ")?;
+                write_blocking(f, literal, *after)
+            }
+            Blocker::Preconditions { decomposition: Some(d), literal: None, .. } => {
                 write!(
                     f,
                     "no decomposition applies (preconditions of `{d}` and those before it never matched)"
                 )
             }
-            Blocker::Preconditions { decomposition: None } => {
+            Blocker::Preconditions { decomposition: None, literal: None, .. } => {
                 write!(f, "its preconditions never matched the state")
             }
             Blocker::Geometry { request, reason } => {
                 write!(f, "the path planner refused the {request} request: {reason}")
             }
         }
+    }
+}
+
+/// "`literal` matched no fact (after `after`)", worded for the literal's kind.
+fn write_blocking(f: &mut fmt::Formatter<'_>, literal: &str, after: Option<&str>) -> fmt::Result {
+    if literal.contains("==") || literal.contains("!=") {
+        write!(f, "`{literal}` is false")?;
+    } else if literal.starts_with('!') {
+        write!(f, "`{literal}` failed: a matching fact holds")?;
+    } else {
+        write!(f, "`{literal}` matched no fact")?;
+    }
+    match after {
+        Some(after) => write!(f, " (after `{after}`)"),
+        None => Ok(()),
     }
 }
 
@@ -452,9 +480,14 @@ impl<P: PathPlanner> Search<'_, P> {
         blocker: Blocker,
         actions: usize,
     ) {
-        if self.dead_end.as_ref().is_none_or(|d| depth > d.0) {
+        if self.deeper(depth) {
             self.dead_end = Some((depth, name, Args::from_slice(args), blocker, actions));
         }
+    }
+
+    /// Whether a dead end at `depth` would be the deepest so far.
+    fn deeper(&self, depth: usize) -> bool {
+        self.dead_end.as_ref().is_none_or(|d| depth > d.0)
     }
 
     fn stop_reason(&self) -> Option<FailureKind> {
@@ -856,7 +889,6 @@ impl<P: PathPlanner> Search<'_, P> {
         c.next = 0;
         c.loaded = true;
         let mut last_decomposition = true;
-        let mut label = None;
         match &task.def.body {
             TaskBody::Operator(op) => {
                 c.bindings.reset(op.variables);
@@ -866,7 +898,6 @@ impl<P: PathPlanner> Search<'_, P> {
                 None => c.bindings.reset(0),
                 Some(d) => {
                     last_decomposition = c.decomp + 1 >= m.decompositions.len();
-                    label = Some(d.label);
                     c.bindings.reset(d.variables);
                     (d.bindings)(&task.args, &self.state, &mut c.bindings);
                     if let Some(order_by) = d.order_by.filter(|_| c.bindings.len() > 1 && self.config.advice)
@@ -890,9 +921,24 @@ impl<P: PathPlanner> Search<'_, P> {
         }
         if !c.bindings.is_empty() {
             c.applicable = true;
-        } else if last_decomposition && !c.applicable {
-            let task = task.clone();
-            self.note_dead_end(depth, &task, Blocker::Preconditions { decomposition: label }, frame.plan_len);
+        } else if last_decomposition && !c.applicable && self.deeper(depth) {
+            self.note_symbolic_dead_end(depth, task, c.decomp, frame.plan_len);
         }
+    }
+
+    /// Records a new deepest point where `task` (at decomposition `decomp`, for a method)
+    /// has no binding; only now asks which literal blocked, off the matching path.
+    #[cold]
+    #[inline(never)]
+    fn note_symbolic_dead_end(&mut self, depth: usize, task: &Task, decomp: usize, actions: usize) {
+        let (decomposition, literals, diagnose) = match &task.def.body {
+            TaskBody::Operator(op) => (None, op.literals, op.diagnose),
+            TaskBody::Method(m) => match m.decompositions.get(decomp) {
+                Some(d) => (Some(d.label), d.literals, d.diagnose),
+                None => (None, &[][..], None),
+            },
+        };
+        let Diagnosis { literal, after } = Diagnosis::of(literals, diagnose, &task.args, &self.state);
+        self.note_dead_end(depth, task, Blocker::Preconditions { decomposition, literal, after }, actions);
     }
 }

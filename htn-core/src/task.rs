@@ -164,6 +164,40 @@ impl Effects {
 pub type BindingsFn = fn(&[Sym], &State, &mut Bindings);
 /// Writes the constraints of a binding.
 pub type ConstraintsFn = fn(&[Sym], &mut Constraints);
+/// Explains a precondition that has no binding: `(task arguments, state)` to the number
+/// of leading literals some partial binding satisfies together, i.e. the index of the
+/// first literal at which every partial binding fails (the literal count if all match).
+/// Called only when the search records a dead end, never while it matches.
+pub type DiagnoseFn = fn(&[Sym], &State) -> usize;
+
+/// How far a precondition got: the literal that blocked it and the last one that held.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Diagnosis {
+    /// The literal no partial binding satisfied, as the domain author wrote it.
+    pub literal: Option<&'static str>,
+    /// The literal before it, which still held.
+    pub after: Option<&'static str>,
+}
+
+impl Diagnosis {
+    /// Runs `diagnose` and names its literals (nothing if either is missing or every
+    /// literal matched).
+    pub fn of(
+        literals: &'static [&'static str],
+        diagnose: Option<DiagnoseFn>,
+        args: &[Sym],
+        state: &State,
+    ) -> Self {
+        let Some(diagnose) = diagnose else { return Self::default() };
+        let depth = diagnose(args, state);
+        match literals.get(depth) {
+            Some(&literal) => {
+                Self { literal: Some(literal), after: depth.checked_sub(1).map(|i| literals[i]) }
+            }
+            None => Self::default(),
+        }
+    }
+}
 
 /// The compiled code of an operator.
 #[derive(Debug)]
@@ -182,6 +216,11 @@ pub struct OperatorDef {
     pub effects: fn(&[Sym], &mut Effects),
     /// The cost of a binding, not counting motion.
     pub cost: fn(&[Sym]) -> f64,
+    /// The source text of each symbolic precondition literal, in order
+    /// (`"has_camera(r, c)"`, `"!visited(r, mid)"`, `"from != to"`), for explanations.
+    pub literals: &'static [&'static str],
+    /// Which literal blocks the precondition (see [`DiagnoseFn`]), if known.
+    pub diagnose: Option<DiagnoseFn>,
 }
 
 /// One decomposition of a method: a precondition and a task network.
@@ -198,6 +237,10 @@ pub struct DecompositionDef {
     /// A binding-order hint: bindings are tried by increasing value of this quantity,
     /// measured by the path planner (e.g. the distance to an objective: nearest first).
     pub order_by: Option<fn(&[Sym]) -> Quantity>,
+    /// The source text of each precondition literal, in order, for explanations.
+    pub literals: &'static [&'static str],
+    /// Which literal blocks the precondition (see [`DiagnoseFn`]), if known.
+    pub diagnose: Option<DiagnoseFn>,
 }
 
 /// The compiled code of a method: its decompositions, tried in order.
@@ -246,6 +289,8 @@ impl TaskDef {
                 behaviour: O::BEHAVIOUR,
                 effects: O::effects,
                 cost: O::cost,
+                literals: O::LITERALS,
+                diagnose: O::DIAGNOSE,
             }),
         }
     }
@@ -274,6 +319,10 @@ pub trait Operator {
     const ATTITUDE: Option<ConstraintsFn> = None;
     /// Behaviour preconditions, if any.
     const BEHAVIOUR: Option<ConstraintsFn> = None;
+    /// The source text of each precondition literal, for explanations.
+    const LITERALS: &'static [&'static str] = &[];
+    /// Which literal blocks the precondition (see [`DiagnoseFn`]), if known.
+    const DIAGNOSE: Option<DiagnoseFn> = None;
 
     /// Pushes every binding of the symbolic preconditions.
     fn bindings(args: &[Sym], state: &State, out: &mut Bindings);

@@ -254,6 +254,7 @@ fn operator(op: &Operator) -> TokenStream {
         Some(e) => quote!(#e),
     };
     let task_name = task_name(header);
+    let diagnosis = diagnosis(name, &format_ident!("__htn_body"), &pre);
     let def = quote! {
         __htn::TaskDef {
             name: #task_name,
@@ -266,6 +267,7 @@ fn operator(op: &Operator) -> TokenStream {
                 behaviour: #behaviour_fn,
                 effects: |b, fx| #name::__htn_body(b, &__htn::dsl::Replay::new(b), fx),
                 cost: |_| -> f64 { const __COST: f64 = #cost; __COST },
+                #diagnosis
             }),
         }
     };
@@ -327,6 +329,7 @@ fn method(m: &Method) -> TokenStream {
             }
             #order_tokens
         };
+        let diagnosis = diagnosis(name, &fn_name, &pre);
         fns.push(body_fn(header, &fn_name, &pre, innermost));
         let label = d.label.unraw_string();
         let variables = scope.len();
@@ -346,6 +349,7 @@ fn method(m: &Method) -> TokenStream {
                 bindings: |a, s, o| #name::#fn_name(a, s, o),
                 subtasks: |b, n| #name::#fn_name(b, &__htn::dsl::Replay::new(b), n),
                 order_by: #order_fn,
+                #diagnosis
             }
         });
     }
@@ -404,7 +408,45 @@ fn call(path: &syn::Path, paren: Span, args: &[Ident]) -> TokenStream {
     quote!(#path #group)
 }
 
+/// A literal as the domain author wrote it, spacing normalised: `has(r, c)`,
+/// `!visited(r, _)`, `from != to`.
+fn literal_text(lit: &Lit) -> String {
+    match lit {
+        Lit::Compare { lhs, eq, rhs } => format!("{lhs} {} {rhs}", if *eq { "==" } else { "!=" }),
+        Lit::Atom { not, path, terms, .. } => {
+            let args: Vec<String> = terms
+                .iter()
+                .map(|t| match t {
+                    Term::Bound(v) | Term::Bind(v, _) | Term::Same(v, _) => v.to_string(),
+                    Term::Any(_) => "_".to_owned(),
+                })
+                .collect();
+            format!("{}{}({})", if *not { "!" } else { "" }, crate::ast::path_text(path), args.join(", "))
+        }
+    }
+}
+
+/// The `literals` and `diagnose` fields of a definition whose precondition function is
+/// `fn_name`: the texts, and a probe of the state through that same function.
+fn diagnosis(name: &Ident, fn_name: &Ident, pre: &[Lit]) -> TokenStream {
+    let texts = pre.iter().map(literal_text);
+    quote! {
+        literals: &[#(#texts),*],
+        diagnose: ::core::option::Option::Some(|a, s| {
+            let __p = __htn::dsl::Probe::new(s);
+            #name::#fn_name(a, &__p, &mut __htn::dsl::Discard);
+            __p.depth()
+        }),
+    }
+}
+
 fn literal(i: usize, lit: &Lit, inner: TokenStream) -> TokenStream {
+    // Probing counts the literals a partial binding satisfies; a no-op when matching.
+    let depth = i + 1;
+    let inner = quote! {
+        __s.reached(#depth);
+        #inner
+    };
     match lit {
         Lit::Compare { lhs, eq, rhs } => {
             let pair = format_ident!("__c{}", i);
@@ -635,6 +677,15 @@ mod tests {
         assert!(out.contains("variables : 5usize"), "{out}");
         assert!(out.contains("agent : :: core :: option :: Option :: Some (0usize)"), "{out}");
         assert!(out.contains("__fx . delete_atom (package_at (p , l))"), "{out}");
+        // Explanations: the literals as written, and a probe through the same function.
+        assert!(
+            out.contains(
+                r#"literals : & ["package_at(p, l)" , "at(r, w)" , "free(_)" , "!busy(r)" , "near(r, x)"]"#
+            ),
+            "{out}"
+        );
+        assert!(out.contains("__htn :: dsl :: Probe :: new (s)"), "{out}");
+        assert!(out.contains("__s . reached (1usize)") && out.contains("__s . reached (5usize)"), "{out}");
         // The user's paths appear once each (no duplicated diagnostics).
         assert_eq!(out.matches("carrying (").count(), 1, "{out}");
         assert_eq!(out.matches(" Package ").count(), 1, "{out}");

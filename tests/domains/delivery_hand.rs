@@ -34,6 +34,12 @@ pub static SCHEMA: Schema = Schema {
     ],
 };
 
+/// How many leading ground literals hold (the diagnosis of a precondition whose
+/// literals bind nothing new).
+fn leading(holds: &[bool]) -> usize {
+    holds.iter().take_while(|&&h| h).count()
+}
+
 /// `pick(r, p, l)`: `package_at(p, l)`, `free(r)`; attitude: reach `l`.
 pub struct Pick;
 impl Operator for Pick {
@@ -42,6 +48,10 @@ impl Operator for Pick {
     const VARIABLES: usize = 3;
     const AGENT: Option<usize> = Some(0);
     const ATTITUDE: Option<ConstraintsFn> = Some(|b, out| out.push(Constraint::reach(b[0], b[2])));
+    const LITERALS: &'static [&'static str] = &["package_at(p, l)", "free(r)"];
+    const DIAGNOSE: Option<DiagnoseFn> = Some(|args, state| {
+        leading(&[state.holds(PACKAGE_AT, &[args[1], args[2]]), state.holds(FREE, &[args[0]])])
+    });
     fn bindings(args: &[Sym], state: &State, out: &mut Bindings) {
         if state.holds(PACKAGE_AT, &[args[1], args[2]]) && state.holds(FREE, &[args[0]]) {
             out.push(args);
@@ -63,6 +73,9 @@ impl Operator for Drop {
     const VARIABLES: usize = 3;
     const AGENT: Option<usize> = Some(0);
     const ATTITUDE: Option<ConstraintsFn> = Some(|b, out| out.push(Constraint::reach(b[0], b[2])));
+    const LITERALS: &'static [&'static str] = &["carrying(r, p)"];
+    const DIAGNOSE: Option<DiagnoseFn> =
+        Some(|args, state| leading(&[state.holds(CARRYING, &[args[0], args[1]])]));
     fn bindings(args: &[Sym], state: &State, out: &mut Bindings) {
         if state.holds(CARRYING, &[args[0], args[1]]) {
             out.push(args);
@@ -107,6 +120,37 @@ fn carry(args: &[Sym], state: &State, out: &mut Bindings) {
     }
 }
 
+/// The diagnoses (see `DiagnoseFn`): how many leading literals some partial binding
+/// satisfies.
+fn already_depth(args: &[Sym], state: &State) -> usize {
+    leading(&[state.holds(PACKAGE_AT, &args[..2])])
+}
+
+fn express_depth(args: &[Sym], state: &State) -> usize {
+    let mut depth = 0;
+    for _ in state.with_arg(PACKAGE_AT, 0, args[0]) {
+        depth = depth.max(1);
+        for e in state.facts(EXPRESS) {
+            depth = depth.max(2);
+            if state.holds(FREE, &[e.arg(0)]) {
+                return 3;
+            }
+        }
+    }
+    depth
+}
+
+fn carry_depth(args: &[Sym], state: &State) -> usize {
+    let mut depth = 0;
+    for _ in state.with_arg(PACKAGE_AT, 0, args[0]) {
+        depth = depth.max(1);
+        if state.facts(FREE).next().is_some() {
+            return 2;
+        }
+    }
+    depth
+}
+
 fn pick_then_drop(b: &[Sym], net: &mut NetworkBuilder) {
     net.task(&PICK, &[b[3], b[0], b[2]]).task(&DROP, &[b[3], b[0], b[1]]);
 }
@@ -122,6 +166,8 @@ impl Method for Deliver {
             bindings: already,
             subtasks: no_subtasks,
             order_by: None,
+            literals: &["package_at(p, dest)"],
+            diagnose: Some(already_depth),
         },
         DecompositionDef {
             label: "express",
@@ -129,6 +175,8 @@ impl Method for Deliver {
             bindings: express,
             subtasks: pick_then_drop,
             order_by: None,
+            literals: &["package_at(p, l)", "express(r)", "free(r)"],
+            diagnose: Some(express_depth),
         },
         DecompositionDef {
             label: "carry",
@@ -136,6 +184,8 @@ impl Method for Deliver {
             bindings: carry,
             subtasks: pick_then_drop,
             order_by: None,
+            literals: &["package_at(p, l)", "free(r)"],
+            diagnose: Some(carry_depth),
         },
     ];
 }

@@ -50,6 +50,8 @@ const fn op(
             behaviour: None,
             effects,
             cost: unit,
+            literals: &[],
+            diagnose: None,
         }),
     }
 }
@@ -61,7 +63,7 @@ const fn decomposition(
     subtasks: fn(&[Sym], &mut NetworkBuilder),
     order_by: Option<fn(&[Sym]) -> Quantity>,
 ) -> DecompositionDef {
-    DecompositionDef { label, variables, bindings, subtasks, order_by }
+    DecompositionDef { label, variables, bindings, subtasks, order_by, literals: &[], diagnose: None }
 }
 
 fn distance(a: Sym, b: Sym) -> Quantity {
