@@ -106,9 +106,14 @@ htn::method! {
         },
     }
 
-    /// Nothing if calibrated; else at the nearest waypoint that sees the camera's target.
-    pub calibrate_camera(r: Rover, i: Camera) {
+    /// Nothing if calibrated; else where the image will be taken (`p`) if the camera's
+    /// target is visible from there, else at the nearest waypoint that sees the target.
+    pub calibrate_camera(r: Rover, i: Camera, p: Waypoint) {
         already: { pre: [calibrated(i, r)], tasks: [] },
+        at_the_view: {
+            pre: [calibration_target(i, t), visible_from(t, p)],
+            tasks: [calibrate(r, i, t, p)],
+        },
         nearest_target: {
             pre: [calibration_target(i, t), visible_from(t, w)],
             order_by: distance(r.pos, w.pos),
@@ -116,13 +121,19 @@ htn::method! {
         },
     }
 
-    /// Calibrates, then takes the image from the nearest waypoint that sees `o`
-    /// (adjacent in one list, so no other image interleaves between them).
+    /// Calibrates, then takes the image (adjacent in one list, so no other image
+    /// interleaves between them): from the nearest waypoint that sees `o` and from which
+    /// the lander can be reached at once, else from the nearest one that sees `o`.
     pub shoot(r: Rover, o: Objective, i: Camera, m: Mode) {
+        view_in_sight_of_lander: {
+            pre: [visible_from(o, p), at_lander(_, y), visible(p, y)],
+            order_by: distance(r.pos, p.pos),
+            tasks: [calibrate_camera(r, i, p), take_image(r, p, o, i, m)],
+        },
         nearest_view: {
             pre: [visible_from(o, p)],
             order_by: distance(r.pos, p.pos),
-            tasks: [calibrate_camera(r, i), take_image(r, p, o, i, m)],
+            tasks: [calibrate_camera(r, i, p), take_image(r, p, o, i, m)],
         },
     }
 

@@ -369,13 +369,14 @@ get_data!(
     SEND_ROCK_DATA
 );
 
-/// `(calibrate_camera r i)`: nothing if calibrated, else at the nearest waypoint that sees
-/// the camera's target. Binding: [r, i, t, w].
+/// `(calibrate_camera r i p)`: nothing if calibrated; else at `p` (where the image will be
+/// taken) if the camera's target is visible from there; else at the nearest waypoint that
+/// sees the target. Bindings: [r, i, p, t] and [r, i, p, t, w].
 pub static CALIBRATE_CAMERA: TaskDef = {
-    static D: [DecompositionDef; 2] = [
+    static D: [DecompositionDef; 3] = [
         decomposition(
-            "calibrated",
-            2,
+            "already",
+            3,
             |a, s, out| {
                 if s.holds(CALIBRATED, &[a[1], a[0]]) {
                     out.push(a)
@@ -385,46 +386,86 @@ pub static CALIBRATE_CAMERA: TaskDef = {
             None,
         ),
         decomposition(
-            "calibrate",
+            "at_the_view",
             4,
             |a, s, out| {
-                let (r, i) = (a[0], a[1]);
+                let (r, i, p) = (a[0], a[1], a[2]);
                 for ct in s.with_arg(CALIBRATION_TARGET, 0, i) {
                     let t = ct.arg(1);
-                    for vf in s.with_arg(VISIBLE_FROM, 0, t) {
-                        out.push(&[r, i, t, vf.arg(1)]);
+                    if s.holds(VISIBLE_FROM, &[t, p]) {
+                        out.push(&[r, i, p, t]);
                     }
                 }
             },
             |b, net| {
-                net.task(&CALIBRATE, b);
+                net.task(&CALIBRATE, &[b[0], b[1], b[3], b[2]]);
             },
-            Some(|b| distance(b[0], b[3])),
+            None,
+        ),
+        decomposition(
+            "nearest_target",
+            5,
+            |a, s, out| {
+                let (r, i, p) = (a[0], a[1], a[2]);
+                for ct in s.with_arg(CALIBRATION_TARGET, 0, i) {
+                    let t = ct.arg(1);
+                    for vf in s.with_arg(VISIBLE_FROM, 0, t) {
+                        out.push(&[r, i, p, t, vf.arg(1)]);
+                    }
+                }
+            },
+            |b, net| {
+                net.task(&CALIBRATE, &[b[0], b[1], b[3], b[4]]);
+            },
+            Some(|b| distance(b[0], b[4])),
         ),
     ];
     TaskDef {
         name: "calibrate_camera",
-        params: &[ROVER, CAMERA],
+        params: &[ROVER, CAMERA, WAYPOINT],
         body: TaskBody::Method(MethodDef { decompositions: &D }),
     }
 };
 
-/// `(shoot r o i m)`: calibrate, then take the image from the nearest waypoint that sees
-/// `o` (adjacent, so that no other image interleaves between them). Binding: [r, o, i, m, p].
+fn calibrate_then_shoot(b: &[Sym], net: &mut NetworkBuilder) {
+    net.task(&CALIBRATE_CAMERA, &[b[0], b[2], b[4]]).task(&TAKE_IMAGE, &[b[0], b[4], b[1], b[2], b[3]]);
+}
+
+/// `(shoot r o i m)`: calibrate, then take the image (adjacent, so that no other image
+/// interleaves between them), from the nearest waypoint that sees `o` and from which the
+/// lander can be reached at once, else from the nearest one that sees `o`.
+/// Bindings: [r, o, i, m, p, y] and [r, o, i, m, p].
 pub static SHOOT: TaskDef = {
-    static D: [DecompositionDef; 1] = [decomposition(
-        "nearest_view",
-        5,
-        |a, s, out| {
-            for vf in s.with_arg(VISIBLE_FROM, 0, a[1]) {
-                out.push(&[a[0], a[1], a[2], a[3], vf.arg(1)]);
-            }
-        },
-        |b, net| {
-            net.task(&CALIBRATE_CAMERA, &[b[0], b[2]]).task(&TAKE_IMAGE, &[b[0], b[4], b[1], b[2], b[3]]);
-        },
-        Some(|b| distance(b[0], b[4])),
-    )];
+    static D: [DecompositionDef; 2] = [
+        decomposition(
+            "view_in_sight_of_lander",
+            6,
+            |a, s, out| {
+                for vf in s.with_arg(VISIBLE_FROM, 0, a[1]) {
+                    let p = vf.arg(1);
+                    for al in s.facts(AT_LANDER) {
+                        let y = al.arg(1);
+                        if s.holds(VISIBLE, &[p, y]) {
+                            out.push(&[a[0], a[1], a[2], a[3], p, y]);
+                        }
+                    }
+                }
+            },
+            calibrate_then_shoot,
+            Some(|b| distance(b[0], b[4])),
+        ),
+        decomposition(
+            "nearest_view",
+            5,
+            |a, s, out| {
+                for vf in s.with_arg(VISIBLE_FROM, 0, a[1]) {
+                    out.push(&[a[0], a[1], a[2], a[3], vf.arg(1)]);
+                }
+            },
+            calibrate_then_shoot,
+            Some(|b| distance(b[0], b[4])),
+        ),
+    ];
     TaskDef {
         name: "shoot",
         params: &[ROVER, OBJECTIVE, CAMERA, MODE],
