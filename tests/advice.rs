@@ -1,6 +1,7 @@
 //! Optimisation advice (exchanging neighbouring actions when the path planner's metrics
 //! say it is cheaper and the plan stays valid) and system requests in the message log.
 
+use htn::SearchConfig;
 use htn::optimise::swap_adjacent;
 use htn::prelude::*;
 use htn::{
@@ -11,8 +12,8 @@ use htn::{
 htn::domain! {
     name: "line",
     types: { Rover: robot, Spot: place, Key },
-    predicates: { visited(Spot), holds(Rover, Key), locked(Spot, Key) },
-    tasks: [visit, pick],
+    predicates: { visited(Spot), holds(Rover, Key), locked(Spot, Key), candidate(Spot) },
+    tasks: [visit, pick, visit_a_candidate],
 }
 
 htn::operator! {
@@ -30,6 +31,13 @@ htn::operator! {
         attitude: [reach(r, at)],
         del: [locked(p, k)],
         cost: 0,
+    }
+}
+
+htn::method! {
+    /// Visit one candidate spot, nearest first.
+    pub visit_a_candidate(r: Rover) {
+        nearest: { pre: [candidate(p)], order_by: distance(r.pos, p.pos), tasks: [visit(r, p)] },
     }
 }
 
@@ -61,8 +69,15 @@ impl PathPlanner for Line {
         })
     }
 
-    fn information(&mut self, _: &f64, _: &InformationRequest) -> Result<f64, Impossible> {
-        Ok(0.0)
+    fn information(&mut self, x: &f64, request: &InformationRequest) -> Result<f64, Impossible> {
+        // Spots at negative x are across a chasm: unreachable.
+        let Quantity::Distance(_, to) = request.quantity else { return Ok(0.0) };
+        let goal = self.positions[to.object.index()];
+        if goal < 0.0 {
+            Err(Impossible::new(ImpossibleKind::Unreachable, "across the chasm"))
+        } else {
+            Ok((goal - x).abs())
+        }
     }
 }
 
@@ -132,4 +147,48 @@ fn system_requests_frame_every_search_in_the_log() {
     assert_eq!(system[1].action.as_deref(), Some("(visit r ten)"));
     assert_eq!(log.counts().system, 5);
     assert_eq!(log.counts().planning(), 3);
+}
+
+#[test]
+fn bindings_the_path_planner_finds_unreachable_are_never_tried() {
+    let mut b = ProblemBuilder::new(&SCHEMA).unwrap();
+    let r = b.add_object::<Rover>("r").unwrap();
+    let across = b.add_object::<Spot>("across").unwrap();
+    let far = b.add_object::<Spot>("far").unwrap();
+    let near = b.add_object::<Spot>("near").unwrap();
+    for s in [across, far, near] {
+        b.add_fact(candidate(s)).unwrap();
+    }
+    b.add_task(visit_a_candidate(r)).unwrap();
+    let problem = b.build();
+    let mut positions = vec![0.0; 4];
+    positions[across.sym().index()] = -1.0;
+    positions[far.sym().index()] = 8.0;
+    positions[near.sym().index()] = 2.0;
+    let mut planner = Planner::new(Logged::new(Line { positions: positions.clone() }, &problem.objects));
+    let plan = planner.plan(&problem, 0.0).unwrap().plan;
+    assert_eq!(plan.steps[0].display(&problem.objects).to_string(), "(visit r near)");
+    // Without advice, state order: `across` first (refused by the attitude request, but the
+    // line planner here says yes to any reach, so the plan goes across).
+    let config = SearchConfig { advice: false, ..SearchConfig::default() };
+    let naive =
+        Planner::new(Line { positions: positions.clone() }).with_config(config).plan(&problem, 0.0).unwrap();
+    assert_eq!(naive.plan.steps[0].display(&problem.objects).to_string(), "(visit r across)");
+    // Only `across` left: every binding pruned, and the explanation says why.
+    let mut b = ProblemBuilder::new(&SCHEMA).unwrap();
+    let r = b.add_object::<Rover>("r").unwrap();
+    let a1 = b.add_object::<Spot>("a1").unwrap();
+    let a2 = b.add_object::<Spot>("a2").unwrap();
+    b.add_fact(candidate(a1)).unwrap();
+    b.add_fact(candidate(a2)).unwrap();
+    b.add_task(visit_a_candidate(r)).unwrap();
+    let problem = b.build();
+    let failure = Planner::new(Line { positions: vec![0.0, -1.0, -2.0] }).plan(&problem, 0.0).unwrap_err();
+    let text = failure.to_string();
+    assert!(
+        text.contains("(visit_a_candidate r)")
+            && text.contains("information request")
+            && text.contains("across the chasm"),
+        "{text}"
+    );
 }

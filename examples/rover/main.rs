@@ -36,7 +36,8 @@ struct Args {
     /// Which domain variant(s) to run.
     #[arg(long, value_enum, default_value_t = Which::Both)]
     variant: Which,
-    /// Write each plan to DIR/<problem stem>.plan (and .task-only.plan).
+    /// Write each plan to DIR/<problem stem>.plan (and .task-only.plan), and the generated
+    /// problems to DIR/generated-x<scale>.pddl.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// The PDDL domain file.
@@ -75,6 +76,8 @@ struct Outcome {
     solved: bool,
     length: usize,
     time: Duration,
+    /// The search alone (`time` includes loading).
+    search: Duration,
     nodes: u64,
     requests: u64,
     note: String,
@@ -135,6 +138,7 @@ fn outcome<Path: ipc::Hops>(
                 solved: true,
                 length,
                 time: started.elapsed(),
+                search: s.stats.elapsed,
                 nodes: s.stats.nodes,
                 requests: s.stats.planning_requests(),
                 note: String::new(),
@@ -145,6 +149,7 @@ fn outcome<Path: ipc::Hops>(
             solved: false,
             length: 0,
             time: started.elapsed(),
+            search: e.stats.elapsed,
             nodes: e.stats.nodes,
             requests: e.stats.planning_requests(),
             note: e.to_string(),
@@ -162,6 +167,10 @@ fn cell(o: &Outcome) -> String {
 }
 
 fn main() -> Result<()> {
+    tracing_subscriber::fmt()
+        .with_env_filter(tracing_subscriber::EnvFilter::from_default_env())
+        .with_writer(std::io::stderr)
+        .init();
     let args = Args::parse();
     let domain_path = args.domain.clone().unwrap_or_else(|| shared_dir().join("domain.pddl"));
     let domain = load::domain(&domain_path)?;
@@ -230,23 +239,37 @@ fn main() -> Result<()> {
 
     if !args.no_scale && args.problems.is_empty() {
         println!("\n## Generated problems, several times p20's size (hybrid)\n");
-        println!("| scale | rovers | waypoints | goals | solved | length | ms | nodes |");
-        println!("|---|---|---|---|---|---|---|---|");
+        println!(
+            "| scale | rovers | waypoints | goals | solved | length | ms (load + search) | search ms | nodes |"
+        );
+        println!("|---|---|---|---|---|---|---|---|---|");
+        let mut scale_notes = Vec::new();
         for scale in [1, 2, 4, 8, 16] {
             let params = generate::preset(scale);
             let src = generate::generate(&params);
+            if let Some(dir) = &args.out {
+                let file = dir.join(format!("generated-x{scale}.pddl"));
+                std::fs::write(&file, &src).with_context(|| format!("writing {}", file.display()))?;
+            }
             let name = PathBuf::from(format!("generated-x{scale}.pddl"));
             let goals = pddl::parse_problem(&src).map(|p| p.goal.len()).unwrap_or(0);
             let o = run(&domain, &name, &src, Variant::Hybrid, 0)?;
             println!(
-                "| {scale}x | {} | {} | {goals} | {} | {} | {:.1} | {} |",
+                "| {scale}x | {} | {} | {goals} | {} | {} | {:.1} | {:.1} | {} |",
                 params.rovers,
                 params.waypoints,
                 if o.solved { "yes" } else { "no" },
                 o.length,
                 o.time.as_secs_f64() * 1e3,
+                o.search.as_secs_f64() * 1e3,
                 o.nodes
             );
+            if !o.solved {
+                scale_notes.push(format!("generated x{scale}: {}", o.note));
+            }
+        }
+        for n in &scale_notes {
+            println!("\n- {n}");
         }
     }
     if !args.no_geometric && args.problems.is_empty() {

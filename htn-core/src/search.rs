@@ -57,7 +57,8 @@ pub struct SearchConfig {
     pub improve: bool,
     /// Heuristic advice from the path planner: when several tasks may go next, try them
     /// by increasing "distance", the smallest `order_by` value of the first applicable
-    /// decomposition (nearest objective first) instead of in list order. Costs one
+    /// decomposition (nearest objective first) instead of in list order; primitive tasks
+    /// (steps of decompositions under way) first. Costs one
     /// information request per binding of each candidate, so it applies only while
     /// there are at most `rank_limit` candidates.
     pub rank_candidates: bool,
@@ -279,6 +280,9 @@ struct Cursor {
     decomp: usize,
     bindings: Bindings,
     order: Vec<u32>,
+    /// Alternatives to try among the loaded bindings (fewer than them when advice pruned
+    /// some).
+    count: usize,
     next: usize,
     loaded: bool,
     applicable: bool,
@@ -292,6 +296,7 @@ impl Cursor {
         self.cand = 0;
         self.decomp = 0;
         self.order.clear();
+        self.count = 0;
         self.next = 0;
         self.loaded = false;
         self.applicable = false;
@@ -437,8 +442,12 @@ impl<P: PathPlanner> Search<'_, P> {
         }
         let mut keyed: Vec<(f64, usize)> = Vec::with_capacity(c.candidates.len());
         for (i, (task, _)) in c.candidates.iter().enumerate() {
-            let mut key = 0.0;
+            // Primitive candidates go first: they continue decompositions already under
+            // way, and starting another task between two of their steps could take a
+            // resource they rely on (a calibration, an empty store).
+            let mut key = f64::NEG_INFINITY;
             if let TaskBody::Method(m) = &task.def.body {
+                key = 0.0;
                 for d in m.decompositions {
                     c.bindings.reset(d.variables);
                     (d.bindings)(&task.args, &self.state, &mut c.bindings);
@@ -844,7 +853,7 @@ impl<P: PathPlanner> Search<'_, P> {
         loop {
             let c = &mut frame.cursor;
             if c.loaded {
-                if c.next < c.bindings.len() {
+                if c.next < c.count {
                     let binding = c.order.get(c.next).map_or(c.next, |&i| i as usize);
                     c.next += 1;
                     return Some(Alternative { cand: c.cand, decomp: c.decomp, binding });
@@ -889,6 +898,8 @@ impl<P: PathPlanner> Search<'_, P> {
         c.next = 0;
         c.loaded = true;
         let mut last_decomposition = true;
+        let mut ordered = false;
+        let mut pruned: Option<Impossible> = None;
         match &task.def.body {
             TaskBody::Operator(op) => {
                 c.bindings.reset(op.variables);
@@ -902,25 +913,35 @@ impl<P: PathPlanner> Search<'_, P> {
                     (d.bindings)(&task.args, &self.state, &mut c.bindings);
                     if let Some(order_by) = d.order_by.filter(|_| c.bindings.len() > 1 && self.config.advice)
                     {
-                        let mut keyed: Vec<(f64, u32)> = (0..c.bindings.len())
-                            .map(|i| {
-                                let request = InformationRequest { quantity: order_by(c.bindings.get(i)) };
-                                self.stats.information_requests += 1;
-                                let key = self
-                                    .planner
-                                    .information(&frame.geometry, &request)
-                                    .unwrap_or(f64::INFINITY);
-                                (key, i as u32)
-                            })
-                            .collect();
+                        // A binding whose hint the path planner finds unreachable from here
+                        // is pruned: in a static world what is unreachable from the
+                        // current pose stays so from every pose reachable from it.
+                        let mut keyed: Vec<(f64, u32)> = Vec::with_capacity(c.bindings.len());
+                        for i in 0..c.bindings.len() {
+                            let request = InformationRequest { quantity: order_by(c.bindings.get(i)) };
+                            self.stats.information_requests += 1;
+                            match self.planner.information(&frame.geometry, &request) {
+                                Ok(key) => keyed.push((key, i as u32)),
+                                Err(reason) if reason.kind == ImpossibleKind::Unreachable => {
+                                    pruned = Some(reason);
+                                }
+                                Err(_) => keyed.push((f64::INFINITY, i as u32)),
+                            }
+                        }
                         keyed.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
                         c.order.extend(keyed.into_iter().map(|(_, i)| i));
+                        ordered = true;
                     }
                 }
             },
         }
-        if !c.bindings.is_empty() {
+        c.count = if ordered { c.order.len() } else { c.bindings.len() };
+        if c.count > 0 {
             c.applicable = true;
+        } else if let Some(reason) = pruned {
+            let (task, plan_len) = (task.clone(), frame.plan_len);
+            let blocker = Blocker::Geometry { request: RequestKind::Information, reason };
+            self.note_dead_end(depth, &task, blocker, plan_len);
         } else if last_decomposition && !c.applicable && self.deeper(depth) {
             self.note_symbolic_dead_end(depth, task, c.decomp, frame.plan_len);
         }
