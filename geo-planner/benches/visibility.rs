@@ -2,8 +2,9 @@
 //! vertices (`cargo bench -p geo-planner --bench visibility`).
 
 use divan::Bencher;
-use geo_planner::VisibilityGraph;
 use geo_planner::generate::{random_free_points, random_map};
+use geo_planner::{BuildStrategy, VisibilityGraph, World};
+use nalgebra::Point2;
 
 fn main() {
     divan::main();
@@ -23,6 +24,43 @@ fn build_point(bencher: Bencher, n: usize) {
 fn build_disk(bencher: Bencher, n: usize) {
     let world = random_map(42, n);
     bencher.bench(|| VisibilityGraph::build(divan::black_box(&world), 0.3));
+}
+
+/// An adversarial map for segment casts: `m` long thin slats leaning over one another,
+/// so that almost every segment overlaps the bounding boxes of many slats.
+fn comb(m: usize) -> World {
+    let mut b = World::builder(Point2::new(-1.0, -1.0), Point2::new(0.5 * m as f64 + 41.0, 41.0));
+    for i in 0..m {
+        let x = 1.0 + i as f64 * 0.5;
+        b = b.obstacle(
+            format!("s{i}"),
+            vec![
+                Point2::new(x, 1.0),
+                Point2::new(x + 0.3, 1.0),
+                Point2::new(x + 30.0, 39.0),
+                Point2::new(x + 29.7, 39.0),
+            ],
+        );
+    }
+    b.build().expect("valid comb")
+}
+
+const COMB: [usize; 4] = [50, 100, 200, 400];
+
+/// Build on the adversarial comb (4 vertices per slat), point robot, default builder.
+#[divan::bench(args = COMB, sample_count = 3, sample_size = 1)]
+fn build_comb(bencher: Bencher, m: usize) {
+    let world = comb(m);
+    bencher.bench(|| VisibilityGraph::build(divan::black_box(&world), 0.0));
+}
+
+/// The same with the reference all-pairs builder (casts only).
+#[divan::bench(args = COMB, sample_count = 3, sample_size = 1)]
+fn build_comb_all_pairs(bencher: Bencher, m: usize) {
+    let world = comb(m);
+    bencher.bench(|| {
+        VisibilityGraph::build_with_strategy(divan::black_box(&world), 0.0, 16, BuildStrategy::AllPairs)
+    });
 }
 
 /// One shortest-path query between random free points (start and goal joined per query).

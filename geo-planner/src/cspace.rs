@@ -163,6 +163,54 @@ impl CSpace {
         self.segment_clear(a, b)
     }
 
+    /// [`Self::segment_clear`] with a work budget (Bvh nodes visited plus half-planes
+    /// tested), decremented as the cast proceeds: `None` when the budget runs out before
+    /// the answer is known. The answer, when given, is exactly `segment_clear(a, b)`.
+    pub(crate) fn segment_clear_budget(&self, a: Vector, b: Vector, budget: &mut i64) -> Option<bool> {
+        let d = b - a;
+        if d.length_squared() == 0.0 {
+            return Some(self.obstacle_at(a).is_none());
+        }
+        let ray = Ray::new(a, d);
+        let np = self.pieces.len();
+        let eps = self.eps;
+        let mut hit = false;
+        let mut out = false;
+        self.bvh.traverse(|node| {
+            *budget -= 1;
+            if *budget < 0 {
+                out = true;
+                return TraversalAction::EarlyExit;
+            }
+            if node.cast_ray(&ray, 1.0) > 1.0 {
+                return TraversalAction::Prune;
+            }
+            if let Some(leaf) = node.leaf_data() {
+                let leaf = leaf as usize;
+                let blocked = if leaf < np {
+                    *budget -= self.pieces[leaf].planes.len() as i64;
+                    self.pieces[leaf].segment_enters(a, b, eps)
+                } else if let Some((u, v, _)) = self.diagonals.get(leaf - np) {
+                    collinear_overlap(a, b, *u, *v, eps)
+                } else {
+                    false
+                };
+                if blocked {
+                    hit = true;
+                    return TraversalAction::EarlyExit;
+                }
+            }
+            TraversalAction::Continue
+        });
+        if hit {
+            Some(false)
+        } else if out {
+            None
+        } else {
+            Some(true)
+        }
+    }
+
     /// Segment test against obstacles only (bounds not checked).
     pub(crate) fn segment_clear(&self, a: Vector, b: Vector) -> bool {
         let d = b - a;
@@ -198,7 +246,7 @@ impl CSpace {
 }
 
 /// Do segments `ab` and `uv` overlap along a common line over a positive length?
-fn collinear_overlap(a: Vector, b: Vector, u: Vector, v: Vector, eps: f64) -> bool {
+pub(crate) fn collinear_overlap(a: Vector, b: Vector, u: Vector, v: Vector, eps: f64) -> bool {
     let d = b - a;
     let l = d.length();
     if l == 0.0 {

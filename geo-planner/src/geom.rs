@@ -115,7 +115,7 @@ pub(crate) struct ConvexPiece {
     pub(crate) pts: Vec<Vector>,
     /// Per edge `i` (from `pts[i]` to `pts[i+1]`): unit inward normal and offset so that
     /// `n . p - c` is the signed distance to the edge line, positive inside.
-    planes: Vec<(Vector, f64)>,
+    pub(crate) planes: Vec<(Vector, f64)>,
     pub(crate) min: Vector,
     pub(crate) max: Vector,
 }

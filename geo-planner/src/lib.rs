@@ -70,6 +70,7 @@ pub mod planner;
 pub mod polygon;
 pub mod shortest_path;
 pub mod svg;
+mod sweep;
 pub mod visibility;
 pub mod waypoint_graph;
 pub mod world;
@@ -81,7 +82,7 @@ pub use history::HistoryStats;
 pub use planner::{GeoPlanner, Manoeuvre, Motion, Nearest, PlannerConfig};
 pub use shortest_path::{Path, ShortestPathTree};
 pub use svg::{SvgOptions, to_svg};
-pub use visibility::VisibilityGraph;
+pub use visibility::{BuildStrategy, VisibilityGraph};
 pub use world::{
     Bounds, Obstacle, Place, PlaceShape, Pose, Robot, RobotState, World, WorldBuilder, WorldSpec,
 };

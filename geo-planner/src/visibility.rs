@@ -6,19 +6,41 @@ use crate::cspace::CSpace;
 use crate::error::WorldError;
 use crate::geom::{to_point, to_vec};
 use crate::shortest_path::{Cost, Path, SOURCE, ShortestPathTree, TARGET};
+use crate::sweep::{Scratch, SweepData, visible_from};
 use crate::world::World;
 use nalgebra::Point2;
 use parry2d_f64::math::Vector;
 use pathfinding::directed::astar::astar;
 use pathfinding::directed::dijkstra::dijkstra_all;
 
+/// Work units (Bvh nodes plus half-planes) a vertex may spend on segment casts, per
+/// `k log k`, before its remaining pairs go to the rotational sweep.
+const PER_VERTEX_BUDGET: i64 = 4;
+
+/// How [`VisibilityGraph::build_with_strategy`] decides which bitangent pairs see each
+/// other. All strategies give identical graphs; they differ only in cost.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum BuildStrategy {
+    /// Exact `Bvh` segment cast per pair (the reference; O(n³) worst case).
+    AllPairs,
+    /// One rotational sweep per vertex for every pair (O(n² α(n) log n)).
+    Sweep,
+    /// Casts per vertex up to a budget of O(n log n) work, then the sweep (the default;
+    /// worst case O(n² α(n) log n), as fast as the casts on spread-out maps).
+    #[default]
+    Bounded,
+}
+
 /// Reduced visibility graph over the configuration space of a disk of given radius.
 ///
 /// Build cost: every pair of extremity vertices is first filtered by the O(1) bitangent
 /// test (both neighbours of each end on the same side of the supporting line), and only
 /// survivors are checked for collisions with a segment cast through parry's [`Bvh`] of
-/// inflated convex pieces (early exit on the first hit). See the crate README for
-/// measured growth.
+/// inflated convex pieces (early exit on the first hit). Each vertex may spend
+/// O(k log k) work on its casts (`k` = edges of the inflated pieces); past that budget
+/// its remaining pairs are answered by one rotational sweep around it, which bounds the
+/// build by O(n² α(n) log n) on any map while leaving spread-out maps on the casts
+/// ([`BuildStrategy::Bounded`]). See the crate README for measured growth.
 ///
 /// [`Bvh`]: parry2d_f64::partitioning::Bvh
 #[derive(Debug, Clone)]
@@ -26,6 +48,8 @@ pub struct VisibilityGraph {
     pub(crate) cs: CSpace,
     adj: Vec<Vec<(u32, f64)>>,
     edge_count: usize,
+    /// Vertices whose pairs went (partly) to the rotational sweep.
+    swept: usize,
 }
 
 impl VisibilityGraph {
@@ -46,6 +70,32 @@ impl VisibilityGraph {
             });
         }
         let cs = CSpace::build(world, radius, arc_segments)?;
+        Ok(Self::build_bounded(cs, PER_VERTEX_BUDGET))
+    }
+
+    /// Builds the graph with an explicit [`BuildStrategy`]; every strategy yields the
+    /// same vertices and edges. [`VisibilityGraph::build_with`] uses
+    /// [`BuildStrategy::Bounded`].
+    pub fn build_with_strategy(
+        world: &World,
+        radius: f64,
+        arc_segments: usize,
+        strategy: BuildStrategy,
+    ) -> Result<Self, WorldError> {
+        if !radius.is_finite() || radius < 0.0 {
+            return Self::build_with(world, radius, arc_segments);
+        }
+        let cs = CSpace::build(world, radius, arc_segments)?;
+        Ok(match strategy {
+            BuildStrategy::AllPairs => Self::build_all_pairs(cs),
+            BuildStrategy::Sweep => Self::build_bounded(cs, 0),
+            BuildStrategy::Bounded => Self::build_bounded(cs, PER_VERTEX_BUDGET),
+        })
+    }
+
+    /// The reference builder: all pairs, bitangent filter, exact `Bvh` segment cast.
+    /// Worst case O(n³) (a cast may visit O(n) pieces).
+    fn build_all_pairs(cs: CSpace) -> Self {
         let n = cs.extremities.len();
         let mut adj: Vec<Vec<(u32, f64)>> = vec![Vec::new(); n];
         let mut edge_count = 0;
@@ -64,7 +114,70 @@ impl VisibilityGraph {
                 }
             }
         }
-        Ok(Self { cs, adj, edge_count })
+        Self { cs, adj, edge_count, swept: 0 }
+    }
+
+    /// The bounded builder. For each vertex `i`, the pairs `(i, j > i)` passing the
+    /// bitangent filter are cast as in [`Self::build_all_pairs`] while the casts of `i`
+    /// stay within `factor * k log k` units of work (`k` = edges of the pieces plus
+    /// split diagonals); once the budget is spent, the remaining pairs of `i` are
+    /// answered by one rotational sweep around `i` ([`crate::sweep`], O(k α(k) log k)).
+    /// Hence O(n k log k) in the worst case; on spread-out maps no sweep runs at all.
+    fn build_bounded(cs: CSpace, factor: i64) -> Self {
+        let n = cs.extremities.len();
+        let k: usize = cs.pieces.iter().map(|p| p.planes.len()).sum::<usize>() + cs.diagonals.len() + 2;
+        let per_vertex = factor.saturating_mul(k as i64).saturating_mul(i64::from(k.ilog2() + 1));
+        let mut data: Option<SweepData> = None;
+        let mut scratch = Scratch::default();
+        let mut pending: Vec<u32> = Vec::new();
+        let mut targets: Vec<Vector> = Vec::new();
+        let mut clear: Vec<bool> = Vec::new();
+        let mut adj: Vec<Vec<(u32, f64)>> = vec![Vec::new(); n];
+        let mut edge_count = 0;
+        let mut swept_vertices = 0;
+        for i in 0..n {
+            let ei = cs.extremities[i];
+            let mut budget = per_vertex;
+            let mut swept = factor == 0;
+            pending.clear();
+            for j in (i + 1)..n {
+                let ej = cs.extremities[j];
+                if ei.p == ej.p || !ei.tangent_towards(ej.p) || !ej.tangent_towards(ei.p) {
+                    continue;
+                }
+                if !swept {
+                    match cs.segment_clear_budget(ei.p, ej.p, &mut budget) {
+                        Some(true) => {
+                            let d = ei.p.distance(ej.p);
+                            adj[i].push((j as u32, d));
+                            adj[j].push((i as u32, d));
+                            edge_count += 1;
+                            continue;
+                        }
+                        Some(false) => continue,
+                        None => swept = true,
+                    }
+                }
+                pending.push(j as u32);
+            }
+            if pending.is_empty() {
+                continue;
+            }
+            swept_vertices += 1;
+            let data = data.get_or_insert_with(|| SweepData::new(&cs));
+            targets.clear();
+            targets.extend(pending.iter().map(|&j| cs.extremities[j as usize].p));
+            visible_from(&cs, data, ei.p, &targets, &mut clear, &mut scratch);
+            for (&j, &c) in pending.iter().zip(&clear) {
+                if c {
+                    let d = ei.p.distance(cs.extremities[j as usize].p);
+                    adj[i].push((j, d));
+                    adj[j as usize].push((i as u32, d));
+                    edge_count += 1;
+                }
+            }
+        }
+        Self { cs, adj, edge_count, swept: swept_vertices }
     }
 
     /// Robot radius of this graph.
@@ -75,6 +188,14 @@ impl VisibilityGraph {
     /// Number of vertices (extremities).
     pub fn node_count(&self) -> usize {
         self.adj.len()
+    }
+
+    /// Number of vertices whose pairs were (partly) answered by the rotational sweep
+    /// because their segment casts exceeded the per-vertex budget (0 on spread-out maps
+    /// and with [`BuildStrategy::AllPairs`]; every vertex with pairs left for
+    /// [`BuildStrategy::Sweep`]).
+    pub fn swept_vertex_count(&self) -> usize {
+        self.swept
     }
 
     /// Number of undirected edges.
@@ -312,6 +433,30 @@ mod tests {
         assert!(p1.length > expected);
         // Inside: none.
         assert!(g1.shortest_path(&p(5., 5.), &p(8., 5.)).is_none());
+    }
+
+    /// On leaning slats the budget runs out part-way for some vertices (casts first,
+    /// then the sweep), and the graph is still the reference one.
+    #[test]
+    fn budget_switches_to_the_sweep_on_a_comb() {
+        let mut b = World::builder(p(-1., -1.), p(70., 41.));
+        for i in 0..60 {
+            let x = 1.0 + i as f64 * 0.5;
+            b = b
+                .obstacle(format!("s{i}"), vec![p(x, 1.), p(x + 0.3, 1.), p(x + 30., 39.), p(x + 29.7, 39.)]);
+        }
+        let w = b.build().unwrap();
+        for r in [0.0, 0.3] {
+            let reference = VisibilityGraph::build_with_strategy(&w, r, 16, BuildStrategy::AllPairs).unwrap();
+            let g = VisibilityGraph::build(&w, r).unwrap();
+            assert!(g.swept > 0 && g.swept < g.node_count(), "swept {} of {}", g.swept, g.node_count());
+            assert_eq!(reference.swept, 0);
+            assert_eq!(g.adj.len(), reference.adj.len());
+            for (x, y) in g.adj.iter().zip(&reference.adj) {
+                let ids = |l: &Vec<(u32, f64)>| l.iter().map(|e| e.0).collect::<Vec<_>>();
+                assert_eq!(ids(x), ids(y));
+            }
+        }
     }
 
     #[test]
