@@ -74,6 +74,15 @@ impl WaypointPlanner {
         tree
     }
 
+    /// The cost of the cheapest path of robot `robot` from `from` to `to`; `None` if
+    /// unreachable. Cheaper than [`WaypointPlanner::shortest_path`]: no path is built.
+    pub fn distance(&mut self, robot: usize, from: Sym, to: Sym) -> Option<u64> {
+        if from == to {
+            return Some(0);
+        }
+        self.tree(robot, from).get(&to).map(|&(_, cost)| cost)
+    }
+
     /// The cheapest path of robot `robot` from `from` to `to`, waypoints included, and
     /// its cost; `None` if unreachable.
     pub fn shortest_path(&mut self, robot: usize, from: Sym, to: Sym) -> Option<(Vec<Sym>, u64)> {
@@ -160,8 +169,8 @@ impl PathPlanner for WaypointPlanner {
         let from = *geometry
             .get(robot)
             .ok_or_else(|| Impossible::new(ImpossibleKind::Unsupported, "robot without a position"))?;
-        self.shortest_path(robot, from, b.object)
-            .map(|(_, cost)| cost as f64)
+        self.distance(robot, from, b.object)
+            .map(|cost| cost as f64)
             .ok_or_else(|| Impossible::new(ImpossibleKind::Unreachable, "no traversable path"))
     }
 }

@@ -13,7 +13,7 @@ htn::domain! {
     name: "line",
     types: { Rover: robot, Spot: place, Key },
     predicates: { visited(Spot), holds(Rover, Key), locked(Spot, Key), candidate(Spot) },
-    tasks: [visit, pick, visit_a_candidate],
+    tasks: [visit, pick, visit_a_candidate, go],
 }
 
 htn::operator! {
@@ -35,6 +35,11 @@ htn::operator! {
 }
 
 htn::method! {
+    /// Visit `p` (the order hint lets advice rank these tasks).
+    pub go(r: Rover, p: Spot) {
+        drive: { order_by: distance(r.pos, p.pos), tasks: [visit(r, p)] },
+    }
+
     /// Visit one candidate spot, nearest first.
     pub visit_a_candidate(r: Rover) {
         nearest: { pre: [candidate(p)], order_by: distance(r.pos, p.pos), tasks: [visit(r, p)] },
@@ -191,4 +196,34 @@ fn bindings_the_path_planner_finds_unreachable_are_never_tried() {
             && text.contains("across the chasm"),
         "{text}"
     );
+}
+
+#[test]
+fn ranking_orders_unordered_tasks_nearest_first_within_its_window() {
+    let mut b = ProblemBuilder::new(&SCHEMA).unwrap();
+    let r = b.add_object::<Rover>("r").unwrap();
+    let spots: Vec<Spot> = ["far", "near", "mid"].iter().map(|n| b.add_object::<Spot>(n).unwrap()).collect();
+    for &s in &spots {
+        b.add_task(go(r, s)).unwrap();
+    }
+    b.unordered(true);
+    let problem = b.build();
+    let mut positions = vec![0.0; 4];
+    for (s, x) in spots.iter().zip([9.0, 1.0, 5.0]) {
+        positions[s.sym().index()] = x;
+    }
+    let order = |limit: usize| {
+        let config = SearchConfig { rank_candidates: true, rank_limit: limit, ..SearchConfig::default() };
+        let plan = Planner::new(Line { positions: positions.clone() })
+            .with_config(config)
+            .plan(&problem, 0.0)
+            .unwrap()
+            .plan;
+        plan.steps.iter().map(|s| problem.objects.name(s.args[1]).to_owned()).collect::<Vec<_>>()
+    };
+    assert_eq!(order(64), ["near", "mid", "far"]);
+    // A window of two: `near` beats `far`; then `far` and `mid` compete from `near`.
+    assert_eq!(order(2), ["near", "mid", "far"]);
+    // A window of one ranks nothing: list order.
+    assert_eq!(order(1), ["far", "near", "mid"]);
 }

@@ -58,11 +58,11 @@ pub struct SearchConfig {
     /// Heuristic advice from the path planner: when several tasks may go next, try them
     /// by increasing "distance", the smallest `order_by` value of the first applicable
     /// decomposition (nearest objective first) instead of in list order; primitive tasks
-    /// (steps of decompositions under way) first. Costs one
-    /// information request per binding of each candidate, so it applies only while
-    /// there are at most `rank_limit` candidates.
+    /// (steps of decompositions under way) first, and then nothing is measured. Costs one
+    /// information request per binding of each ranked candidate.
     pub rank_candidates: bool,
-    /// The largest number of candidates [`SearchConfig::rank_candidates`] ranks.
+    /// How many candidates, from the head of the list, [`SearchConfig::rank_candidates`]
+    /// ranks at a node (the others follow in list order): bounds its cost per node.
     pub rank_limit: usize,
     /// Take the path planner's advice: heuristic (bindings tried in the order of the
     /// decompositions' `order_by` hints, measured by information requests) and repair
@@ -437,17 +437,24 @@ impl<P: PathPlanner> Search<'_, P> {
         c.candidates.clear();
         agenda.candidates(&mut c.candidates);
         c.all_candidates = true;
-        if c.candidates.len() < 2 || c.candidates.len() > self.config.rank_limit {
+        if c.candidates.len() < 2 {
             return;
         }
+        // Primitive candidates go first, in list order; they continue decompositions
+        // under way, and starting another task between two of their steps could take a
+        // resource they rely on (a calibration, an empty store). The methods' keys only
+        // matter once every primitive failed, so they are not measured then.
+        if c.candidates.iter().any(|(t, _)| t.def.is_primitive()) {
+            c.candidates.sort_by_key(|(t, _)| !t.def.is_primitive());
+            return;
+        }
+        // Nearest first among the first `rank_limit` candidates (a window over the list,
+        // bounding the information requests per node); the others follow in list order.
+        let window = c.candidates.len().min(self.config.rank_limit);
         let mut keyed: Vec<(f64, usize)> = Vec::with_capacity(c.candidates.len());
-        for (i, (task, _)) in c.candidates.iter().enumerate() {
-            // Primitive candidates go first: they continue decompositions already under
-            // way, and starting another task between two of their steps could take a
-            // resource they rely on (a calibration, an empty store).
-            let mut key = f64::NEG_INFINITY;
+        for (i, (task, _)) in c.candidates.iter().enumerate().take(window) {
+            let mut key = 0.0;
             if let TaskBody::Method(m) = &task.def.body {
-                key = 0.0;
                 for d in m.decompositions {
                     c.bindings.reset(d.variables);
                     (d.bindings)(&task.args, &self.state, &mut c.bindings);
@@ -470,6 +477,7 @@ impl<P: PathPlanner> Search<'_, P> {
             keyed.push((key, i));
         }
         keyed.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        keyed.extend((window..c.candidates.len()).map(|i| (f64::INFINITY, i)));
         let mut ranked = Vec::with_capacity(c.candidates.len());
         for (_, i) in keyed {
             ranked.push(c.candidates[i].clone());
