@@ -6,7 +6,7 @@ use syn::Ident;
 
 use crate::ast::{Attrs, DomainDef};
 use crate::ctxt::{Errors, closest};
-use crate::expand::runtime;
+use crate::expand::{runtime, tuple_fields, value_impls};
 
 const CONCEPTS: [(&str, &str); 3] = [("robot", "Robot"), ("place", "Place"), ("zone", "Zone")];
 
@@ -160,25 +160,14 @@ pub fn domain(input: TokenStream) -> TokenStream {
             continue;
         }
         let types = &p.params;
-        let fields: Vec<TokenStream> = (0..n)
-            .map(|i| {
-                let i = syn::Index::from(i);
-                quote!(self.#i)
-            })
-            .collect();
-        let others: Vec<TokenStream> = (0..n)
-            .map(|i| {
-                let i = syn::Index::from(i);
-                quote!(other.#i)
-            })
-            .collect();
+        let fields = tuple_fields("self", n);
         let params_fn = format_ident!("params{}", n);
         let signature =
             types.iter().map(|t| quote!(#t).to_string().replace(' ', "")).collect::<Vec<_>>().join(", ");
         let title = format!(" Predicate `{problem_name}({signature})`: a typed atom.");
         let docs = &p.attrs.docs;
         let doc_sep = if docs.is_empty() { quote!() } else { quote!(#[doc = ""]) };
-        let name_str = name.to_string();
+        let value_impls = value_impls(name, &name.to_string(), n);
         let atom_impl = quote_spanned! {name.span()=>
             impl __htn::Atom for #name {
                 const ID: __htn::PredId = __htn::PredId(#id);
@@ -202,30 +191,7 @@ pub fn domain(input: TokenStream) -> TokenStream {
             const _: () = {
                 use #rt as __htn;
 
-                impl ::core::clone::Clone for #name {
-                    #[inline]
-                    fn clone(&self) -> Self {
-                        *self
-                    }
-                }
-                impl ::core::marker::Copy for #name {}
-                impl ::core::cmp::PartialEq for #name {
-                    #[inline]
-                    fn eq(&self, other: &Self) -> bool {
-                        true #(&& __htn::dsl::sym(#fields) == __htn::dsl::sym(#others))*
-                    }
-                }
-                impl ::core::cmp::Eq for #name {}
-                impl ::core::hash::Hash for #name {
-                    fn hash<__H: ::core::hash::Hasher>(&self, state: &mut __H) {
-                        #(::core::hash::Hash::hash(&__htn::dsl::sym(#fields), state);)*
-                    }
-                }
-                impl ::core::fmt::Debug for #name {
-                    fn fmt(&self, f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result {
-                        f.debug_tuple(#name_str)#(.field(&#fields))*.finish()
-                    }
-                }
+                #value_impls
 
                 impl #name {
                     /// The predicate's id in the schema.

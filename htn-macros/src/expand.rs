@@ -55,6 +55,51 @@ pub fn methods(input: TokenStream) -> TokenStream {
 }
 
 /// The struct of a task and the items every task has; `inner` goes in the const block.
+/// `self.0, self.1, ...` (for `receiver` "self"): the fields of a typed tuple struct.
+pub fn tuple_fields(receiver: &str, n: usize) -> Vec<TokenStream> {
+    let receiver = Ident::new(receiver, Span::call_site());
+    (0..n)
+        .map(|i| {
+            let i = syn::Index::from(i);
+            quote!(#receiver.#i)
+        })
+        .collect()
+}
+
+/// `Clone`, `Copy`, `PartialEq`, `Eq`, `Hash` and `Debug` for a typed tuple struct of `n`
+/// objects (predicates and tasks), comparing and hashing their symbols; `__htn` (the
+/// runtime) must be in scope where they are expanded.
+pub fn value_impls(name: &Ident, name_str: &str, n: usize) -> TokenStream {
+    let fields = tuple_fields("self", n);
+    let others = tuple_fields("other", n);
+    quote! {
+        impl ::core::clone::Clone for #name {
+            #[inline]
+            fn clone(&self) -> Self {
+                *self
+            }
+        }
+        impl ::core::marker::Copy for #name {}
+        impl ::core::cmp::PartialEq for #name {
+            #[inline]
+            fn eq(&self, other: &Self) -> bool {
+                true #(&& __htn::dsl::sym(#fields) == __htn::dsl::sym(#others))*
+            }
+        }
+        impl ::core::cmp::Eq for #name {}
+        impl ::core::hash::Hash for #name {
+            fn hash<__H: ::core::hash::Hasher>(&self, state: &mut __H) {
+                #(::core::hash::Hash::hash(&__htn::dsl::sym(#fields), state);)*
+            }
+        }
+        impl ::core::fmt::Debug for #name {
+            fn fmt(&self, f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result {
+                f.debug_tuple(#name_str)#(.field(&#fields))*.finish()
+            }
+        }
+    }
+}
+
 pub fn task_items(header: &Header, kind: &str, def: TokenStream, inner: TokenStream) -> TokenStream {
     let rt = runtime();
     let name = &header.name;
@@ -73,20 +118,9 @@ pub fn task_items(header: &Header, kind: &str, def: TokenStream, inner: TokenStr
     let title = format!(" The {kind} `{}({signature})`: a typed task.", task_name(header));
     let n = header.params.len();
     let params_fn = format_ident!("params{}", n);
-    let fields: Vec<TokenStream> = (0..n)
-        .map(|i| {
-            let i = syn::Index::from(i);
-            quote!(self.#i)
-        })
-        .collect();
-    let others: Vec<TokenStream> = (0..n)
-        .map(|i| {
-            let i = syn::Index::from(i);
-            quote!(other.#i)
-        })
-        .collect();
+    let fields = tuple_fields("self", n);
     let indices = 0..n;
-    let name_str = name.unraw_string();
+    let value_impls = value_impls(name, &name.unraw_string(), n);
     let struct_item = quote_spanned!(name.span()=> #vis struct #name(#(pub #types),*););
     // Spanned at the name, so that rustc's notes on it point there.
     let typed_task = quote_spanned! {name.span()=>
@@ -110,30 +144,7 @@ pub fn task_items(header: &Header, kind: &str, def: TokenStream, inner: TokenStr
         const _: () = {
             use #rt as __htn;
 
-            impl ::core::clone::Clone for #name {
-                #[inline]
-                fn clone(&self) -> Self {
-                    *self
-                }
-            }
-            impl ::core::marker::Copy for #name {}
-            impl ::core::cmp::PartialEq for #name {
-                #[inline]
-                fn eq(&self, other: &Self) -> bool {
-                    true #(&& __htn::dsl::sym(#fields) == __htn::dsl::sym(#others))*
-                }
-            }
-            impl ::core::cmp::Eq for #name {}
-            impl ::core::hash::Hash for #name {
-                fn hash<__H: ::core::hash::Hasher>(&self, state: &mut __H) {
-                    #(::core::hash::Hash::hash(&__htn::dsl::sym(#fields), state);)*
-                }
-            }
-            impl ::core::fmt::Debug for #name {
-                fn fmt(&self, f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result {
-                    f.debug_tuple(#name_str)#(.field(&#fields))*.finish()
-                }
-            }
+            #value_impls
 
             impl #name {
                 #[doc(hidden)]
