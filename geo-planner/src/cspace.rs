@@ -163,7 +163,7 @@ impl CSpace {
         self.segment_clear(a, b)
     }
 
-    /// [`Self::segment_clear`] with a work budget (Bvh nodes visited plus half-planes
+    /// The segment test ([`Self::segment_clear`]) with a work budget (Bvh nodes visited plus half-planes
     /// tested), decremented as the cast proceeds: `None` when the budget runs out before
     /// the answer is known. The answer, when given, is exactly `segment_clear(a, b)`.
     pub(crate) fn segment_clear_budget(&self, a: Vector, b: Vector, budget: &mut i64) -> Option<bool> {
@@ -213,35 +213,9 @@ impl CSpace {
 
     /// Segment test against obstacles only (bounds not checked).
     pub(crate) fn segment_clear(&self, a: Vector, b: Vector) -> bool {
-        let d = b - a;
-        if d.length_squared() == 0.0 {
-            return self.obstacle_at(a).is_none();
-        }
-        let ray = Ray::new(a, d);
-        let np = self.pieces.len();
-        let eps = self.eps;
-        let mut hit = false;
-        self.bvh.traverse(|node| {
-            if node.cast_ray(&ray, 1.0) > 1.0 {
-                return TraversalAction::Prune;
-            }
-            if let Some(leaf) = node.leaf_data() {
-                let leaf = leaf as usize;
-                let blocked = if leaf < np {
-                    self.pieces[leaf].segment_enters(a, b, eps)
-                } else if let Some((u, v, _)) = self.diagonals.get(leaf - np) {
-                    collinear_overlap(a, b, *u, *v, eps)
-                } else {
-                    false
-                };
-                if blocked {
-                    hit = true;
-                    return TraversalAction::EarlyExit;
-                }
-            }
-            TraversalAction::Continue
-        });
-        !hit
+        // An unbounded budget never runs out, so the answer is always given.
+        let mut unbounded = i64::MAX;
+        self.segment_clear_budget(a, b, &mut unbounded) == Some(true)
     }
 }
 
