@@ -10,57 +10,20 @@ use std::sync::atomic::AtomicBool;
 
 use delivery_hand::*;
 use htn::prelude::*;
-use htn::{
-    Blocker, Coupling, FailureKind, ImpossibleKind, MethodSemantics, Problem, ProblemError, RequestKind,
-};
+use htn::{Blocker, Coupling, FailureKind, ImpossibleKind, MethodSemantics, ProblemError, RequestKind};
 use support::Jumps;
 
-struct World {
-    problem: Problem,
-    geometry: Vec<(Sym, Sym)>,
-    r1: Sym,
-    r2: Sym,
-    c: Sym,
-}
-
-/// r1 (express) and r2 at the depot; p1, p2 at `a`; deliver p1 to `b` and p2 to `c`.
-fn world(unordered: bool, r2_at_a: bool) -> World {
-    let mut b = ProblemBuilder::new(&SCHEMA).unwrap();
-    let r1 = b.object("r1", ROBOT).unwrap();
-    let r2 = b.object("r2", ROBOT).unwrap();
-    let depot = b.object("depot", PLACE).unwrap();
-    let a = b.object("a", PLACE).unwrap();
-    let pb = b.object("b", PLACE).unwrap();
-    let c = b.object("c", PLACE).unwrap();
-    let p1 = b.object("p1", PACKAGE).unwrap();
-    let p2 = b.object("p2", PACKAGE).unwrap();
-    for (pred, args) in [
-        (FREE, vec![r1]),
-        (FREE, vec![r2]),
-        (EXPRESS, vec![r1]),
-        (PACKAGE_AT, vec![p1, a]),
-        (PACKAGE_AT, vec![p2, a]),
-    ] {
-        b.fact(pred, &args).unwrap();
-    }
-    b.task(&DELIVER, &[p1, pb]).unwrap();
-    b.task(&DELIVER, &[p2, c]).unwrap();
-    b.unordered(unordered);
-    let geometry = vec![(r1, depot), (r2, if r2_at_a { a } else { depot })];
-    World { problem: b.build(), geometry, r1, r2, c }
-}
-
-fn refusing_r1_at_c(w: &World) -> Jumps {
+fn refusing_r1_at_c(w: &Scenario) -> Jumps {
     Jumps { refused: [(w.r1, w.c)].into_iter().collect(), ..Jumps::default() }
 }
 
-fn plan_text(w: &World, solution: &htn::Solution<(Sym, Sym)>) -> String {
+fn plan_text(w: &Scenario, solution: &htn::Solution<(Sym, Sym)>) -> String {
     solution.plan.display(&w.problem.objects).to_string()
 }
 
 #[test]
 fn backtracks_from_a_refused_drop_into_the_next_decomposition() {
-    let w = world(true, false);
+    let w = scenario(true, false);
     let mut planner = Planner::new(refusing_r1_at_c(&w));
     let solution = planner.plan(&w.problem, w.geometry.clone()).expect("a plan");
     assert_eq!(plan_text(&w, &solution), "(pick r1 p1 a)\n(drop r1 p1 b)\n(pick r2 p2 a)\n(drop r2 p2 c)\n");
@@ -77,7 +40,7 @@ fn backtracks_from_a_refused_drop_into_the_next_decomposition() {
 
 #[test]
 fn symbolic_only_planning_takes_the_first_decomposition() {
-    let w = world(true, false);
+    let w = scenario(true, false);
     let solution = Planner::new(NoGeometry).plan(&w.problem, ()).expect("a plan");
     assert_eq!(
         solution.plan.display(&w.problem.objects).to_string(),
@@ -88,7 +51,7 @@ fn symbolic_only_planning_takes_the_first_decomposition() {
 
 #[test]
 fn ordered_tasks_keep_their_order() {
-    let mut w = world(false, false);
+    let mut w = scenario(false, false);
     // Reverse the two deliveries.
     if let Network::Ordered(tasks) = &mut w.problem.tasks {
         tasks.reverse();
@@ -101,7 +64,7 @@ fn ordered_tasks_keep_their_order() {
 fn first_applicable_semantics_commits_to_express_and_explains_the_failure() {
     // Ordered: p1 then p2 (unordered, SHOP2 would interleave and let r2 take p2 while r1
     // is busy, a valid plan).
-    let w = world(false, false);
+    let w = scenario(false, false);
     let config = SearchConfig { methods: MethodSemantics::FirstApplicable, ..SearchConfig::default() };
     let failure = Planner::new(refusing_r1_at_c(&w))
         .with_config(config)
@@ -121,7 +84,7 @@ fn first_applicable_semantics_commits_to_express_and_explains_the_failure() {
 
 #[test]
 fn a_symbolic_dead_end_names_the_task_and_decomposition() {
-    let mut w = world(true, false);
+    let mut w = scenario(true, false);
     // Nobody is free: no decomposition of deliver applies.
     let mut state = w.problem.state.clone();
     state.remove(FREE, &[w.r1]);
@@ -147,7 +110,7 @@ fn a_symbolic_dead_end_names_the_task_and_decomposition() {
 
 #[test]
 fn node_limit_stops_the_search() {
-    let w = world(true, false);
+    let w = scenario(true, false);
     let config = SearchConfig { node_limit: 3, ..SearchConfig::default() };
     let failure = Planner::new(refusing_r1_at_c(&w))
         .with_config(config)
@@ -160,7 +123,7 @@ fn node_limit_stops_the_search() {
 
 #[test]
 fn a_raised_cancel_flag_stops_the_search() {
-    let w = world(true, false);
+    let w = scenario(true, false);
     let config = SearchConfig { cancel: Some(Arc::new(AtomicBool::new(true))), ..SearchConfig::default() };
     let failure = Planner::new(refusing_r1_at_c(&w))
         .with_config(config)
@@ -173,7 +136,7 @@ fn a_raised_cancel_flag_stops_the_search() {
 fn branch_and_bound_finds_a_cheaper_plan() {
     // r2 starts at `a`: the first plan sends express r1 from the depot twice (cost 8);
     // r2 picking p1 where it stands saves a move.
-    let w = world(true, true);
+    let w = scenario(true, true);
     let first = Planner::new(Jumps::default()).plan(&w.problem, w.geometry.clone()).unwrap();
     assert_eq!(first.plan.cost(), 8.0);
     let config = SearchConfig { improve: true, ..SearchConfig::default() };
@@ -202,7 +165,7 @@ fn tasks_of_the_wrong_type_are_refused_when_the_problem_is_built() {
 
 #[test]
 fn the_three_couplings_agree_on_the_plan_and_differ_in_requests() {
-    let w = world(true, false);
+    let w = scenario(true, false);
     let mut requests = Vec::new();
     for coupling in [Coupling::Interleaved, Coupling::HierarchicalWithFeedback, Coupling::Hierarchical] {
         let mut planner = Planner::new(refusing_r1_at_c(&w)).with_coupling(coupling);
@@ -223,7 +186,7 @@ fn the_three_couplings_agree_on_the_plan_and_differ_in_requests() {
 
 #[test]
 fn hierarchical_coupling_reports_the_refinement_failure_when_no_plan_refines() {
-    let w = world(true, false);
+    let w = scenario(true, false);
     let mut planner = Jumps::default();
     planner.refused.extend([(w.r1, w.c), (w.r2, w.c)]);
     for coupling in [Coupling::Hierarchical, Coupling::HierarchicalWithFeedback, Coupling::Interleaved] {
@@ -242,7 +205,7 @@ fn hierarchical_coupling_reports_the_refinement_failure_when_no_plan_refines() {
 
 #[test]
 fn every_message_is_logged_counted_and_serialisable() {
-    let w = world(true, false);
+    let w = scenario(true, false);
     let logged = htn::Logged::new(refusing_r1_at_c(&w), &w.problem.objects);
     let mut planner = Planner::new(logged);
     let solution = planner.plan(&w.problem, w.geometry.clone()).unwrap();

@@ -19,33 +19,10 @@ struct World {
     c: Sym,
 }
 
-/// r1 (express) and r2 at the depot; p1, p2 at `a`; deliver p1 to `b` and p2 to `c`:
-/// with the hand-written domain (untyped ids).
+/// The scenario of `tests/delivery.rs`, with the hand-written domain (untyped ids).
 fn hand_world(unordered: bool, r2_at_a: bool) -> World {
-    use hand::*;
-    let mut b = ProblemBuilder::new(&SCHEMA).unwrap();
-    let r1 = b.object("r1", ROBOT).unwrap();
-    let r2 = b.object("r2", ROBOT).unwrap();
-    let depot = b.object("depot", PLACE).unwrap();
-    let a = b.object("a", PLACE).unwrap();
-    let pb = b.object("b", PLACE).unwrap();
-    let c = b.object("c", PLACE).unwrap();
-    let p1 = b.object("p1", PACKAGE).unwrap();
-    let p2 = b.object("p2", PACKAGE).unwrap();
-    for (pred, args) in [
-        (FREE, vec![r1]),
-        (FREE, vec![r2]),
-        (EXPRESS, vec![r1]),
-        (PACKAGE_AT, vec![p1, a]),
-        (PACKAGE_AT, vec![p2, a]),
-    ] {
-        b.fact(pred, &args).unwrap();
-    }
-    b.task(&DELIVER, &[p1, pb]).unwrap();
-    b.task(&DELIVER, &[p2, c]).unwrap();
-    b.unordered(unordered);
-    let geometry = vec![(r1, depot), (r2, if r2_at_a { a } else { depot })];
-    World { problem: b.build(), geometry, r1, c }
+    let w = hand::scenario(unordered, r2_at_a);
+    World { problem: w.problem, geometry: w.geometry, r1: w.r1, c: w.c }
 }
 
 /// The same world with the macro domain, built with its typed items.

@@ -192,3 +192,45 @@ impl Method for Deliver {
 pub static DELIVER: TaskDef = TaskDef::method::<Deliver>();
 
 pub static DOMAIN: Domain = Domain { schema: &SCHEMA, tasks: &[&PICK, &DROP, &DELIVER] };
+
+/// The tests' scenario: r1 (express) and r2 at the depot; p1, p2 at `a`; deliver p1 to `b`
+/// and p2 to `c` (in either order when `unordered`); r2 starts at `a` if `r2_at_a`.
+pub struct Scenario {
+    /// The problem.
+    pub problem: htn::Problem,
+    /// Each robot's place, for a `(robot, place)` test planner.
+    pub geometry: Vec<(Sym, Sym)>,
+    /// The express robot.
+    pub r1: Sym,
+    /// The other robot.
+    pub r2: Sym,
+    /// p2's destination.
+    pub c: Sym,
+}
+
+/// Builds the [`Scenario`].
+pub fn scenario(unordered: bool, r2_at_a: bool) -> Scenario {
+    let mut b = ProblemBuilder::new(&SCHEMA).unwrap();
+    let r1 = b.object("r1", ROBOT).unwrap();
+    let r2 = b.object("r2", ROBOT).unwrap();
+    let depot = b.object("depot", PLACE).unwrap();
+    let a = b.object("a", PLACE).unwrap();
+    let pb = b.object("b", PLACE).unwrap();
+    let c = b.object("c", PLACE).unwrap();
+    let p1 = b.object("p1", PACKAGE).unwrap();
+    let p2 = b.object("p2", PACKAGE).unwrap();
+    for (pred, args) in [
+        (FREE, vec![r1]),
+        (FREE, vec![r2]),
+        (EXPRESS, vec![r1]),
+        (PACKAGE_AT, vec![p1, a]),
+        (PACKAGE_AT, vec![p2, a]),
+    ] {
+        b.fact(pred, &args).unwrap();
+    }
+    b.task(&DELIVER, &[p1, pb]).unwrap();
+    b.task(&DELIVER, &[p2, c]).unwrap();
+    b.unordered(unordered);
+    let geometry = vec![(r1, depot), (r2, if r2_at_a { a } else { depot })];
+    Scenario { problem: b.build(), geometry, r1, r2, c }
+}
