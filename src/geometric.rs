@@ -66,10 +66,10 @@ fn from_geo(e: geo_planner::Impossible) -> Impossible {
     let kind = match e.kind {
         G::InvalidRequest => ImpossibleKind::Unsupported,
         G::RegionEmpty => ImpossibleKind::EmptyRegion,
-        G::RegionBlocked | G::StartBlocked => ImpossibleKind::RegionBlocked,
+        G::RegionBlocked => ImpossibleKind::RegionBlocked,
+        G::StartBlocked => ImpossibleKind::StartBlocked,
         G::Unreachable => ImpossibleKind::Unreachable,
         G::LegBlocked => ImpossibleKind::BehaviourBlocked,
-        _ => ImpossibleKind::Unsupported,
     };
     Impossible::new(kind, e.detail)
 }

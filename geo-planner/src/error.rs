@@ -107,10 +107,10 @@ pub enum WorldError {
     },
 }
 
-/// Why a request cannot be satisfied.
+/// Why a request cannot be satisfied. Exhaustive on purpose: the HTN interface maps each
+/// kind to its own `htn_core::ImpossibleKind`, one to one.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-#[non_exhaustive]
 pub enum ImpossibleKind {
     /// The request is malformed: unknown robot or place, NaN, negative duration...
     InvalidRequest,

@@ -68,6 +68,7 @@
 
 #![warn(missing_docs)]
 
+pub mod contract;
 #[doc(hidden)]
 pub mod dsl;
 pub mod error;
@@ -87,6 +88,7 @@ pub mod symbol;
 pub mod task;
 pub mod vocabulary;
 
+pub use contract::{ConstraintRefusal, ContractError, OperatorForm, Section, UnsupportedConstraint};
 pub use error::ProblemError;
 pub use interface::{Counts, Logged, Message, MessageLog, Reply};
 pub use network::{Network, NetworkBuilder};

@@ -2,6 +2,7 @@
 
 use std::fmt;
 
+use crate::contract::{ConstraintRefusal, OperatorForm};
 use crate::request::{AttitudeRequest, BehaviourRequest, InformationRequest, SystemRequest};
 
 /// A motion the path planner found: its path, length, duration and cost.
@@ -34,6 +35,9 @@ pub enum ImpossibleKind {
     EmptyRegion,
     /// Every pose satisfying the constraints is inside an obstacle or out of bounds.
     RegionBlocked,
+    /// The robot's own pose is in collision or out of bounds, so it cannot move from there
+    /// (another pose may do: this refusal depends on where the robot is).
+    StartBlocked,
     /// The region is free but no collision-free path reaches it.
     Unreachable,
     /// The behaviour (e.g. a straight leg) collides or leaves the map.
@@ -64,6 +68,7 @@ impl fmt::Display for Impossible {
         let kind = match self.kind {
             ImpossibleKind::EmptyRegion => "no pose satisfies the constraints",
             ImpossibleKind::RegionBlocked => "the goal region is blocked",
+            ImpossibleKind::StartBlocked => "the robot's start pose is blocked",
             ImpossibleKind::Unreachable => "unreachable",
             ImpossibleKind::BehaviourBlocked => "the behaviour is blocked",
             ImpossibleKind::Unsupported => "unsupported request",
@@ -89,6 +94,17 @@ pub trait PathPlanner {
     type Geometry: Clone + PartialEq;
     /// The description of a motion (waypoints, edges, ...), kept in the plan.
     type Path: Clone + fmt::Debug;
+
+    /// The planner's name in messages ("the geometric planner").
+    const NAME: &'static str = "this path planner";
+
+    /// The constraints of `form` this planner cannot plan for, each with why and what to
+    /// write instead. Called once per operator by [`contract::check`](crate::contract::check)
+    /// before any search, so that a domain asking for what the planner cannot do is refused
+    /// at initialisation, never in the middle of a search. Accepts everything by default.
+    fn check_operator(&self, _form: &OperatorForm<'_>) -> Vec<ConstraintRefusal> {
+        Vec::new()
+    }
 
     /// Brings the request's agent to a pose satisfying its attitude constraints.
     fn attitude(&mut self, geometry: &Self::Geometry, request: &AttitudeRequest) -> Answer<Self>;

@@ -18,7 +18,7 @@ use thiserror::Error;
 use crate::network::{Agenda, NetworkBuilder, Route};
 use crate::path_planner::{Impossible, ImpossibleKind, Motion, PathPlanner, Satisfied};
 use crate::plan::{Plan, Stats, Step};
-use crate::problem::Problem;
+use crate::problem::{Domain, Problem};
 use crate::request::{
     ActionRef, AttitudeRequest, BehaviourRequest, Constraints, InformationRequest, RequestKind, SystemRequest,
 };
@@ -367,8 +367,20 @@ struct Search<'a, P: PathPlanner> {
 
 impl<P: PathPlanner> Planner<P> {
     /// A planner with the default limits and interleaved coupling.
+    ///
+    /// Prefer [`Planner::for_domain`], which also checks that the path planner can plan
+    /// for every geometric precondition of the domain before any search.
     pub fn new(path_planner: P) -> Self {
         Self { path_planner, config: SearchConfig::default(), coupling: Coupling::default() }
+    }
+
+    /// A planner for `domain`: the path planner is first shown every operator's
+    /// geometric preconditions ([`contract::check`](crate::contract::check)), and a
+    /// constraint it cannot plan for is refused here, named as the author wrote it,
+    /// rather than in the middle of a search.
+    pub fn for_domain(path_planner: P, domain: &Domain) -> Result<Self, crate::contract::ContractError> {
+        crate::contract::check(domain, &path_planner)?;
+        Ok(Self::new(path_planner))
     }
 
     /// The same planner with `config`.

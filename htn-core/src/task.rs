@@ -206,12 +206,21 @@ pub struct OperatorDef {
     pub variables: usize,
     /// Unifies the symbolic preconditions: every binding that satisfies them.
     pub bindings: BindingsFn,
+    /// The type of each variable (parameters first), where known: the path planner's
+    /// domain check reads the concepts of the variables its constraints name.
+    pub variable_types: &'static [ObjectType],
     /// Which variable is the robot that moves, if the operator has geometry.
     pub agent: Option<usize>,
-    /// The attitude preconditions of a binding (the pose the action starts in).
+    /// The attitude preconditions of a binding (the pose the action starts in): one
+    /// [`Constraint`](crate::Constraint) per constraint written, in order.
     pub attitude: Option<ConstraintsFn>,
-    /// The behaviour preconditions of a binding (what holds while it runs).
+    /// The behaviour preconditions of a binding (what holds while it runs), likewise.
     pub behaviour: Option<ConstraintsFn>,
+    /// The source text of each attitude constraint, in order (`"r.speed <= 0.5 m/s"`),
+    /// for messages; may be empty (hand-written operators).
+    pub attitude_text: &'static [&'static str],
+    /// The source text of each behaviour constraint, in order.
+    pub behaviour_text: &'static [&'static str],
     /// The add and delete effects of a binding.
     pub effects: fn(&[Sym], &mut Effects),
     /// The cost of a binding, not counting motion.
@@ -284,9 +293,12 @@ impl TaskDef {
             body: TaskBody::Operator(OperatorDef {
                 variables: O::VARIABLES,
                 bindings: O::bindings,
+                variable_types: O::VARIABLE_TYPES,
                 agent: O::AGENT,
                 attitude: O::ATTITUDE,
                 behaviour: O::BEHAVIOUR,
+                attitude_text: O::ATTITUDE_TEXT,
+                behaviour_text: O::BEHAVIOUR_TEXT,
                 effects: O::effects,
                 cost: O::cost,
                 literals: O::LITERALS,
@@ -313,12 +325,19 @@ pub trait Operator {
     const PARAMS: &'static [ObjectType];
     /// Variables per binding (parameters first).
     const VARIABLES: usize;
+    /// The type of each variable, parameters first (may be left empty: the parameters'
+    /// types are then taken from [`Operator::PARAMS`]).
+    const VARIABLE_TYPES: &'static [ObjectType] = &[];
     /// Which variable is the moving robot, if the operator has geometry.
     const AGENT: Option<usize> = None;
     /// Attitude preconditions, if any.
     const ATTITUDE: Option<ConstraintsFn> = None;
     /// Behaviour preconditions, if any.
     const BEHAVIOUR: Option<ConstraintsFn> = None;
+    /// The source text of each attitude constraint, for messages.
+    const ATTITUDE_TEXT: &'static [&'static str] = &[];
+    /// The source text of each behaviour constraint, for messages.
+    const BEHAVIOUR_TEXT: &'static [&'static str] = &[];
     /// The source text of each precondition literal, for explanations.
     const LITERALS: &'static [&'static str] = &[];
     /// Which literal blocks the precondition (see [`DiagnoseFn`]), if known.

@@ -212,6 +212,112 @@ impl Constraint {
     }
 }
 
+impl Constraint {
+    /// The constraint in the domain language's own syntax, with each object named by
+    /// `name`: `distance(r1.pos, A.pos) in 10..=20 m`, `r1.speed <= 0.5 m/s`,
+    /// `angle(r1.pos, A.pos, r1.heading) == 90 deg +- 5 deg`, `duration(10 s)`.
+    pub fn display_with<F: Fn(Sym) -> String>(&self, name: F) -> impl fmt::Display + use<F> {
+        DisplayConstraint { constraint: *self, name }
+    }
+
+    /// The constraint with the problem's object names (see [`Constraint::display_with`]).
+    pub fn display<'a>(&self, objects: &'a crate::symbol::Objects) -> impl fmt::Display + use<'a> {
+        self.display_with(move |s| objects.name(s).to_owned())
+    }
+}
+
+/// The unit a quantity is written in, and the factor from SI to it.
+fn unit_of(q: &Quantity) -> (&'static str, f64) {
+    match q {
+        Quantity::Property(p) => match p.property {
+            Property::Position => ("", 1.0),
+            Property::Heading => (" deg", 180.0 / std::f64::consts::PI),
+            Property::Speed | Property::MaxSpeed => (" m/s", 1.0),
+        },
+        Quantity::Distance(..) => (" m", 1.0),
+        Quantity::Angle { .. } => (" deg", 180.0 / std::f64::consts::PI),
+        Quantity::Duration => (" s", 1.0),
+    }
+}
+
+/// A number as a person writes it: at most six decimals, no trailing zeros, no `-0`.
+pub(crate) fn number(v: f64) -> String {
+    if !v.is_finite() {
+        return v.to_string();
+    }
+    let s = format!("{v:.6}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" { "0".to_owned() } else { s.to_owned() }
+}
+
+struct DisplayConstraint<F> {
+    constraint: Constraint,
+    name: F,
+}
+
+impl<F: Fn(Sym) -> String> DisplayConstraint<F> {
+    fn property(&self, f: &mut fmt::Formatter<'_>, p: &PropertyRef) -> fmt::Result {
+        write!(f, "{}.{}", (self.name)(p.object), p.property.name())
+    }
+
+    fn quantity(&self, f: &mut fmt::Formatter<'_>, q: &Quantity) -> fmt::Result {
+        match q {
+            Quantity::Property(p) => self.property(f, p),
+            Quantity::Distance(a, b) => {
+                f.write_str("distance(")?;
+                self.property(f, a)?;
+                f.write_str(", ")?;
+                self.property(f, b)?;
+                f.write_str(")")
+            }
+            Quantity::Angle { from, to, heading } => {
+                f.write_str("angle(")?;
+                self.property(f, from)?;
+                f.write_str(", ")?;
+                self.property(f, to)?;
+                f.write_str(", ")?;
+                self.property(f, heading)?;
+                f.write_str(")")
+            }
+            Quantity::Duration => f.write_str("duration"),
+        }
+    }
+}
+
+impl<F: Fn(Sym) -> String> fmt::Display for DisplayConstraint<F> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let c = &self.constraint;
+        let (unit, k) = unit_of(&c.quantity);
+        let v = |x: f64| format!("{}{unit}", number(x * k));
+        match c.rule {
+            Rule::In(i) if c.quantity == Quantity::Duration && i.min == i.max => {
+                write!(f, "duration({})", v(i.min))
+            }
+            Rule::In(i) => {
+                self.quantity(f, &c.quantity)?;
+                match (i.min.is_finite(), i.max.is_finite()) {
+                    _ if i.min == i.max => write!(f, " == {}", v(i.min)),
+                    (true, true) => write!(f, " in {}..={}{unit}", number(i.min * k), number(i.max * k)),
+                    (true, false) => write!(f, " >= {}", v(i.min)),
+                    (false, true) => write!(f, " <= {}", v(i.max)),
+                    (false, false) => f.write_str(" in .."),
+                }
+            }
+            Rule::Equals(other, tolerance) => {
+                self.quantity(f, &c.quantity)?;
+                f.write_str(" == ")?;
+                self.quantity(f, &other)?;
+                if tolerance != 0.0 { write!(f, " +- {}", v(tolerance)) } else { Ok(()) }
+            }
+            Rule::Constant => {
+                f.write_str("constant(")?;
+                self.quantity(f, &c.quantity)?;
+                f.write_str(")")
+            }
+        }
+    }
+}
+
 impl fmt::Display for PropertyRef {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "#{}.{}", self.object.0, self.property.name())
@@ -256,6 +362,32 @@ mod tests {
         assert!(Interval::new(f64::NAN, 1.0).is_empty());
         assert!(a.intersect(&Interval::at_least(15.0)).contains(17.0));
         assert!(a.intersect(&Interval::at_most(5.0)).is_empty());
+    }
+
+    #[test]
+    fn constraints_read_as_written() {
+        let r = PropertyRef::new(Sym(0), Property::Position);
+        let o = PropertyRef::new(Sym(1), Property::Position);
+        let h = PropertyRef::new(Sym(0), Property::Heading);
+        let speed = Quantity::Property(PropertyRef::new(Sym(0), Property::Speed));
+        let names = |s: Sym| ["r1", "A"][s.index()].to_owned();
+        let show = |c: Constraint| c.display_with(names).to_string();
+        assert_eq!(
+            show(Constraint::within(Quantity::Distance(r, o), Interval::new(10.0, 20.0))),
+            "distance(r1.pos, A.pos) in 10..=20 m"
+        );
+        assert_eq!(show(Constraint::within(speed, Interval::at_most(0.5))), "r1.speed <= 0.5 m/s");
+        assert_eq!(show(Constraint::within(speed, Interval::at_least(-0.0))), "r1.speed >= 0 m/s");
+        let bearing = Quantity::Angle { from: r, to: o, heading: h };
+        assert_eq!(
+            show(Constraint::within(bearing, Interval::around(90f64.to_radians(), 5f64.to_radians()))),
+            "angle(r1.pos, A.pos, r1.heading) in 85..=95 deg"
+        );
+        assert_eq!(show(Constraint::duration(10.0)), "duration(10 s)");
+        assert_eq!(show(Constraint::constant(Quantity::Property(h))), "constant(r1.heading)");
+        let max = Quantity::Property(PropertyRef::new(Sym(0), Property::MaxSpeed));
+        assert_eq!(show(Constraint::equals(speed, max, 0.0)), "r1.speed == r1.max_speed");
+        assert_eq!(show(Constraint::reach(Sym(0), Sym(1))), "distance(r1.pos, A.pos) == 0 m");
     }
 
     #[test]

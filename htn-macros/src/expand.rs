@@ -273,9 +273,12 @@ fn operator(op: &Operator) -> TokenStream {
             body: __htn::TaskBody::Operator(__htn::OperatorDef {
                 variables: #variables,
                 bindings: |a, s, o| #name::__htn_body(a, s, o),
+                variable_types: &[],
                 agent: #agent,
                 attitude: #attitude_fn,
                 behaviour: #behaviour_fn,
+                attitude_text: &[],
+                behaviour_text: &[],
                 effects: |b, fx| #name::__htn_body(b, &__htn::dsl::Replay::new(b), fx),
                 cost: |_| -> f64 { const __COST: f64 = #cost; __COST },
                 #diagnosis

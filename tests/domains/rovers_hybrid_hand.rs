@@ -45,9 +45,12 @@ const fn op(
         body: TaskBody::Operator(OperatorDef {
             variables: params.len(),
             bindings,
+            variable_types: params,
             agent: Some(0),
             attitude,
             behaviour: None,
+            attitude_text: &[],
+            behaviour_text: &[],
             effects,
             cost: unit,
             literals: &[],
