@@ -10,8 +10,8 @@ use std::collections::HashMap;
 use std::rc::Rc;
 
 use htn_core::{
-    Answer, AttitudeRequest, BehaviourRequest, Impossible, ImpossibleKind, InformationRequest, Motion,
-    PathPlanner, Property, Quantity, Rule, Satisfied, Sym,
+    Answer, AttitudeRequest, BehaviourRequest, Constraint, ConstraintRefusal, Impossible, ImpossibleKind,
+    InformationRequest, Motion, OperatorForm, PathPlanner, Property, Quantity, Rule, Satisfied, Section, Sym,
 };
 use rustc_hash::FxHashMap;
 
@@ -104,30 +104,75 @@ impl WaypointPlanner {
     fn reach_goal(&self, request: &AttitudeRequest) -> Result<Sym, Impossible> {
         let mut goal = None;
         for c in &request.constraints {
-            match (c.quantity, c.rule) {
-                (Quantity::Distance(a, b), Rule::In(range))
-                    if a.object == request.agent
-                        && a.property == Property::Position
-                        && b.property == Property::Position
-                        && range.contains(0.0) =>
-                {
-                    goal = Some(b.object);
-                }
-                _ => {
-                    return Err(Impossible::new(
-                        ImpossibleKind::Unsupported,
-                        format!("a waypoint planner only reaches waypoints, not {c:?}"),
-                    ));
-                }
+            let waypoint = reach(c, |s| s == request.agent).map_err(|reason| {
+                Impossible::new(
+                    ImpossibleKind::Unsupported,
+                    format!("cannot plan for `{}`: {reason}", c.display_with(|s| format!("#{}", s.0))),
+                )
+            })?;
+            if goal.is_some_and(|g| g != waypoint) {
+                return Err(Impossible::new(
+                    ImpossibleKind::EmptyRegion,
+                    "a robot cannot stand at two waypoints at once",
+                ));
             }
+            goal = Some(waypoint);
         }
         goal.ok_or_else(|| Impossible::new(ImpossibleKind::Unsupported, "no waypoint to reach"))
+    }
+}
+
+/// The waypoint an attitude constraint brings the robot to: the one reading of
+/// constraints that the domain check and the requests share.
+fn reach(c: &Constraint, is_agent: impl Fn(Sym) -> bool) -> Result<Sym, &'static str> {
+    match (c.quantity, c.rule) {
+        (Quantity::Distance(a, b), Rule::In(range))
+            if a.property == Property::Position
+                && b.property == Property::Position
+                && range.contains(0.0) =>
+        {
+            match (is_agent(a.object), is_agent(b.object)) {
+                (true, false) => Ok(b.object),
+                (false, true) => Ok(a.object),
+                _ => Err("a distance must relate the moving robot to a waypoint"),
+            }
+        }
+        (Quantity::Distance(..), Rule::In(_)) => Err(
+            "a waypoint planner puts robots on waypoints: only `reach(r, w)` (`distance(r.pos, w.pos) == 0`) is planned, not other distances",
+        ),
+        _ => Err(
+            "a waypoint planner knows waypoints, not headings, speeds or bearings: only `reach(r, w)` is planned (use the geometric planner)",
+        ),
+    }
+}
+
+/// The duration of a behaviour: the waypoint planner lets an action last, nothing else.
+fn wait(c: &Constraint) -> Result<f64, &'static str> {
+    match (c.quantity, c.rule) {
+        (Quantity::Duration, Rule::In(range)) if !range.is_empty() => Ok(range.min.max(0.0)),
+        _ => Err(
+            "on a waypoint graph an action can only last (`duration(..)`); it has no legs to drive (use the geometric planner)",
+        ),
     }
 }
 
 impl PathPlanner for WaypointPlanner {
     type Geometry = Positions;
     type Path = Vec<Sym>;
+
+    const NAME: &'static str = "the waypoint planner";
+
+    fn check_operator(&self, form: &OperatorForm<'_>) -> Vec<ConstraintRefusal> {
+        let attitude = form.attitude.iter().enumerate().filter_map(|(i, c)| {
+            reach(c, |s| form.is_agent(s)).err().map(|r| ConstraintRefusal::new(Section::Attitude, i, r))
+        });
+        let behaviour = form
+            .behaviour
+            .iter()
+            .enumerate()
+            .filter_map(|(i, c)| wait(c).err().map(|r| ConstraintRefusal::new(Section::Behaviour, i, r)));
+        attitude.chain(behaviour).collect()
+    }
 
     fn attitude(&mut self, geometry: &Positions, request: &AttitudeRequest) -> Answer<Self> {
         let robot = self
@@ -150,11 +195,12 @@ impl PathPlanner for WaypointPlanner {
     }
 
     fn behaviour(&mut self, geometry: &Positions, request: &BehaviourRequest) -> Answer<Self> {
-        if !request.constraints.is_empty() {
-            return Err(Impossible::new(ImpossibleKind::Unsupported, "a waypoint planner has no behaviours"));
+        let mut duration = 0.0_f64;
+        for c in &request.constraints {
+            duration = duration.max(wait(c).map_err(|r| Impossible::new(ImpossibleKind::Unsupported, r))?);
         }
         Ok(Satisfied {
-            motion: Motion { path: Vec::new(), length: 0.0, duration: 0.0, cost: 0.0 },
+            motion: Motion { path: Vec::new(), length: 0.0, duration, cost: 0.0 },
             geometry: geometry.clone(),
         })
     }

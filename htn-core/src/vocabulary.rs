@@ -240,8 +240,9 @@ fn unit_of(q: &Quantity) -> (&'static str, f64) {
     }
 }
 
-/// A number as a person writes it: at most six decimals, no trailing zeros, no `-0`.
-pub(crate) fn number(v: f64) -> String {
+/// A number as a person writes it, for messages: at most six decimals, no trailing
+/// zeros, no `-0` (`number(90.00000000000001) == "90"`, `number(-0.0) == "0"`).
+pub fn number(v: f64) -> String {
     if !v.is_finite() {
         return v.to_string();
     }
