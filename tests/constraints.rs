@@ -337,7 +337,10 @@ fn the_geometric_planner_refuses_at_initialisation_naming_operator_and_constrain
         ]
     );
     let message = e.to_string();
-    assert!(message.starts_with("4 constraints of domain `refused` cannot be planned by the geometric planner"), "{message}");
+    assert!(
+        message.starts_with("4 constraints of domain `refused` cannot be planned by the geometric planner"),
+        "{message}"
+    );
     assert!(message.contains("not to another robot"), "{message}");
     assert!(!message.contains("Sym("), "no debug dump: {message}");
 }

@@ -146,7 +146,8 @@ pub fn run(instance: &Instance, column: Column) -> Result<Run, htn::Failure> {
         node_limit: 5_000_000,
         ..SearchConfig::default()
     };
-    let mut planner = Planner::new(Logged::new(geo, &instance.problem.objects))
+    let mut planner = Planner::for_domain(Logged::new(geo, &instance.problem.objects), &DOMAIN)
+        .expect("the geometric planner plans every constraint of the domain")
         .with_coupling(column.coupling())
         .with_config(config);
     let started = Instant::now();

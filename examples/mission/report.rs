@@ -5,12 +5,13 @@
 use std::fmt::Write as _;
 
 use geo_planner::{GeoPlanner, Leg, Path, Pose, RobotState, SvgOptions, to_svg};
-use htn::geometric::{GeometricPlanner, InterfaceError, Poses, Trajectory};
+use htn::geometric::{GeometricPlanner, Poses, Trajectory};
 use htn::optimise::swap_adjacent;
 use htn::{Failure, Logged, MessageLog, Plan, Planner, SearchConfig};
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
 
+use super::domain::DOMAIN;
 use super::file::Mission;
 
 /// A pose in a report: metres, degrees, metres per second.
@@ -114,12 +115,14 @@ pub struct Planned {
 }
 
 /// Plans a mission: interleaved coupling, nearest tasks first. The outer error says the
-/// problem and the map disagree; the inner one that there is no plan, and why.
-pub fn plan(mission: &Mission) -> Result<Result<Planned, Box<Failure>>, InterfaceError> {
+/// problem and the map disagree, or that the domain asks what the geometric planner
+/// cannot plan; the inner one that there is no plan, and why.
+pub fn plan(mission: &Mission) -> anyhow::Result<Result<Planned, Box<Failure>>> {
     let geo = GeometricPlanner::new(GeoPlanner::new(mission.world.clone()), &mission.problem)?;
     let start = geo.initial();
     let config = SearchConfig { rank_candidates: true, ..SearchConfig::default() };
-    let mut planner = Planner::new(Logged::new(geo, &mission.problem.objects)).with_config(config);
+    let mut planner =
+        Planner::for_domain(Logged::new(geo, &mission.problem.objects), &DOMAIN)?.with_config(config);
     let solution = match planner.plan(&mission.problem, start.clone()) {
         Ok(solution) => solution,
         Err(failure) => return Ok(Err(Box::new(failure))),

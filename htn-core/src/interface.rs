@@ -171,6 +171,15 @@ impl<P: PathPlanner> PathPlanner for Logged<P> {
     type Geometry = P::Geometry;
     type Path = P::Path;
 
+    const NAME: &'static str = P::NAME;
+
+    fn check_operator(
+        &self,
+        form: &crate::contract::OperatorForm<'_>,
+    ) -> Vec<crate::contract::ConstraintRefusal> {
+        self.inner.check_operator(form)
+    }
+
     fn attitude(&mut self, geometry: &Self::Geometry, request: &AttitudeRequest) -> Answer<Self> {
         let answer = self.inner.attitude(geometry, request);
         let reply = reply_of(&answer);
