@@ -170,7 +170,31 @@ pub struct Problem {
     pub init: Vec<GroundAtom>,
     /// The goal: a conjunction of literals.
     pub goal: Vec<GroundLiteral>,
+    /// The plan metric, when the problem gives `(:metric ...)`. It is read
+    /// and kept for the caller; the planner itself does not optimise it.
+    pub metric: Option<Metric>,
     /// Where the `(define` is.
+    pub span: Span,
+}
+
+/// Whether a [`Metric`] is to be made small or large.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Optimization {
+    /// `minimize`
+    Minimize,
+    /// `maximize`
+    Maximize,
+}
+
+/// A problem's `(:metric minimize (total-cost))`.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct Metric {
+    /// Minimise or maximise.
+    pub optimization: Optimization,
+    /// The expression as normalised text (lowercase, single spaces), e.g.
+    /// `(total-cost)` or `(+ (* 2 (fuel-used)) (total-time))`.
+    pub expression: String,
+    /// Where the `(:metric` is.
     pub span: Span,
 }
 
@@ -429,7 +453,12 @@ fn duplicate(what: &'static str, name: &str, span: Span, first: Span) -> PddlErr
 fn wrong_arity(decl: &PredicateDecl, found: usize, span: Span) -> PddlError {
     PddlError::new(
         span,
-        PddlErrorKind::WrongArity { predicate: decl.name.clone(), expected: decl.params.len(), found },
+        PddlErrorKind::WrongArity {
+            predicate: decl.name.clone(),
+            expected: decl.params.len(),
+            found,
+            declared: decl.span,
+        },
     )
 }
 

@@ -64,9 +64,42 @@ pub enum PddlErrorKind {
         /// The operating system's message.
         message: String,
     },
+    /// The file's bytes are not UTF-8 (the span is that of the first bad byte).
+    #[error(
+        "invalid UTF-8: byte 0x{byte:02x} at byte offset {offset} is not UTF-8 text; \
+         save the file as UTF-8 (or plain ASCII)"
+    )]
+    InvalidUtf8 {
+        /// Offset of the first bad byte from the start of the file (after a
+        /// byte order mark, if any).
+        offset: usize,
+        /// Its value.
+        byte: u8,
+    },
     /// A `(` that is never closed (the span is that of the `(`).
     #[error("this `(` is never closed: add the missing `)`")]
     UnclosedParen,
+    /// A `(` that is never closed, found by indentation: a later line that
+    /// starts at its column, like a sibling, is read as its content.
+    #[error(
+        "this `(` is never closed: the `(` at line {}, column {}, indented as its sibling, \
+         is read as its content; add the missing `)` before it",
+        next.line, next.col
+    )]
+    UnclosedBefore {
+        /// Where the sibling-looking list starts.
+        next: Span,
+    },
+    /// Lists nested deeper than the reader allows (the span is that of the
+    /// first `(` past the limit).
+    #[error(
+        "nesting deeper than {limit} levels: flatten the formula (nested `(and` can be \
+         merged into one) or check for runaway parentheses"
+    )]
+    TooDeep {
+        /// The limit, [`MAX_NESTING`](super::sexpr::MAX_NESTING).
+        limit: usize,
+    },
     /// A `)` with no matching `(`.
     #[error("unexpected `)` with no matching `(`: remove it")]
     UnexpectedClose,
@@ -118,7 +151,7 @@ pub enum PddlErrorKind {
         suggestion: Option<String>,
     },
     /// An action name that the domain does not declare.
-    #[error("unknown action `{name}`{}", suggest(suggestion))]
+    #[error("unknown action `{name}`: use an action the domain declares{}", suggest(suggestion))]
     UnknownAction {
         /// The action name.
         name: String,
@@ -126,7 +159,11 @@ pub enum PddlErrorKind {
         suggestion: Option<String>,
     },
     /// An atom with the wrong number of arguments.
-    #[error("`{predicate}` takes {expected} argument(s), found {found}")]
+    #[error(
+        "`{predicate}` takes {expected} argument(s), found {found}: give it {expected} \
+         (it is declared at line {}, column {})",
+        declared.line, declared.col
+    )]
     WrongArity {
         /// The predicate.
         predicate: String,
@@ -134,6 +171,8 @@ pub enum PddlErrorKind {
         expected: usize,
         /// The number of arguments given.
         found: usize,
+        /// Where the predicate is declared.
+        declared: Span,
     },
     /// An object that is neither declared in `(:objects ...)` nor a domain constant.
     #[error("unknown object `{name}`: declare it in `(:objects ...)`{}", suggest(suggestion))]
@@ -153,7 +192,8 @@ pub enum PddlErrorKind {
     },
     /// An argument whose type does not fit the predicate's parameter.
     #[error(
-        "`{name}` is of type `{found}` but argument {position} of `{predicate}` must be of type `{expected}`"
+        "`{name}` is of type `{found}` but argument {position} of `{predicate}` must be of type \
+         `{expected}`: pass an object of type `{expected}` (or of a subtype)"
     )]
     WrongType {
         /// The object, constant or variable.
@@ -187,7 +227,10 @@ pub enum PddlErrorKind {
         message: String,
     },
     /// The problem names a different domain.
-    #[error("the problem is for domain `{found}` but the domain is `{expected}`")]
+    #[error(
+        "the problem is for domain `{found}` but the domain is `{expected}`: load the problem's \
+         own domain, or correct `(:domain ...)`"
+    )]
     DomainMismatch {
         /// The domain's name.
         expected: String,

@@ -5,10 +5,15 @@
 //! `(:predicates ...)`; `(:action ...)` whose precondition is a conjunction of
 //! atoms and negated atoms and whose effect is a conjunction of added and
 //! deleted atoms. Problems: `(:domain ...)`, `(:objects ...)`, `(:init ...)`,
-//! and a `(:goal ...)` that is a conjunction of ground literals. Anything
-//! beyond (disjunctions, quantifiers, equality, conditional effects, numeric
-//! fluents, durative actions, metrics...) is reported as
+//! a `(:goal ...)` that is a conjunction of ground literals, and a
+//! `(:metric ...)`, which is kept in [`Problem::metric`] for the caller.
+//! Anything beyond (disjunctions, quantifiers, equality, conditional effects,
+//! numeric fluents, durative actions...) is reported as
 //! [`PddlErrorKind::Unsupported`] at its position.
+//!
+//! Hostile input is an error, never a crash: files are decoded with
+//! [`decode`] (UTF-8, byte order mark skipped, a bad byte reported at its
+//! line and column) and lists may nest at most [`MAX_NESTING`] deep.
 //!
 //! PDDL is case-insensitive: all names are lowercased. Every element of the
 //! tree carries its [`Span`]; every error carries file, line and column and
@@ -30,15 +35,18 @@ mod to_htn;
 use std::path::Path;
 
 pub use ast::{
-    Action, Atom, Domain, GroundAtom, GroundLiteral, Literal, Name, OBJECT, PredicateDecl, Problem, Span,
-    TypeDecl, TypedName,
+    Action, Atom, Domain, GroundAtom, GroundLiteral, Literal, Metric, Name, OBJECT, Optimization, PredicateDecl,
+    Problem, Span, TypeDecl, TypedName,
 };
 pub use error::{PddlError, PddlErrorKind};
 pub use parse::{SUPPORTED_REQUIREMENTS, parse_domain, parse_problem};
+pub use sexpr::{MAX_NESTING, decode};
 pub use to_htn::{Skipped, load_into};
 
-fn read(path: &Path) -> Result<String, PddlError> {
-    std::fs::read_to_string(path).map_err(|e| {
+/// The bytes of `path`; the text is decoded by the caller with [`decode`], so
+/// that a bad byte is reported at its line and column.
+fn read(path: &Path) -> Result<Vec<u8>, PddlError> {
+    std::fs::read(path).map_err(|e| {
         PddlError::new(Span { line: 1, col: 1 }, PddlErrorKind::Io { message: e.to_string() }).with_file(path)
     })
 }
@@ -47,7 +55,8 @@ fn read(path: &Path) -> Result<String, PddlError> {
 /// errors name the file.
 pub fn load_domain(path: impl AsRef<Path>) -> Result<Domain, PddlError> {
     let path = path.as_ref();
-    let d = parse_domain(&read(path)?).map_err(|e| e.with_file(path))?;
+    let bytes = read(path)?;
+    let d = decode(&bytes).and_then(parse_domain).map_err(|e| e.with_file(path))?;
     d.check().map_err(|e| e.with_file(path))?;
     Ok(d)
 }
@@ -56,7 +65,8 @@ pub fn load_domain(path: impl AsRef<Path>) -> Result<Domain, PddlError> {
 /// ([`Problem::check`]); errors name the file.
 pub fn load_problem(path: impl AsRef<Path>, domain: &Domain) -> Result<Problem, PddlError> {
     let path = path.as_ref();
-    let p = parse_problem(&read(path)?).map_err(|e| e.with_file(path))?;
+    let bytes = read(path)?;
+    let p = decode(&bytes).and_then(parse_problem).map_err(|e| e.with_file(path))?;
     p.check(domain).map_err(|e| e.with_file(path))?;
     Ok(p)
 }

@@ -1,8 +1,8 @@
 //! From s-expressions to the typed syntax tree.
 
 use super::ast::{
-    Action, Atom, Domain, GroundAtom, GroundLiteral, Literal, Name, OBJECT, PredicateDecl, Problem, Span,
-    TypeDecl, TypedName,
+    Action, Atom, Domain, GroundAtom, GroundLiteral, Literal, Metric, Name, OBJECT, Optimization, PredicateDecl,
+    Problem, Span, TypeDecl, TypedName,
 };
 use super::error::{PddlError, PddlErrorKind, closest};
 use super::sexpr::{SExpr, parse_one};
@@ -13,8 +13,30 @@ pub const SUPPORTED_REQUIREMENTS: &[&str] = &[":strips", ":typing", ":negative-p
 const DOMAIN_SECTIONS: &[&str] = &[":requirements", ":types", ":constants", ":predicates", ":action"];
 const UNSUPPORTED_DOMAIN_SECTIONS: &[&str] =
     &[":functions", ":durative-action", ":derived", ":constraints", ":process", ":event"];
-const PROBLEM_SECTIONS: &[&str] = &[":domain", ":requirements", ":objects", ":init", ":goal"];
-const UNSUPPORTED_PROBLEM_SECTIONS: &[&str] = &[":metric", ":constraints", ":length"];
+const PROBLEM_SECTIONS: &[&str] = &[":domain", ":requirements", ":objects", ":init", ":goal", ":metric"];
+const UNSUPPORTED_PROBLEM_SECTIONS: &[&str] = &[":constraints", ":length"];
+/// Requirement flags of PDDL 1.2 to 3.1 that this reader does not handle,
+/// for did-you-mean on misspelt flags.
+const OTHER_REQUIREMENTS: &[&str] = &[
+    ":adl",
+    ":equality",
+    ":existential-preconditions",
+    ":universal-preconditions",
+    ":quantified-preconditions",
+    ":conditional-effects",
+    ":disjunctive-preconditions",
+    ":fluents",
+    ":numeric-fluents",
+    ":object-fluents",
+    ":durative-actions",
+    ":duration-inequalities",
+    ":continuous-effects",
+    ":derived-predicates",
+    ":timed-initial-literals",
+    ":preferences",
+    ":constraints",
+    ":action-costs",
+];
 const UNSUPPORTED_FORMULAS: &[&str] = &[
     "or",
     "imply",
@@ -190,13 +212,14 @@ fn requirements(items: &[SExpr]) -> Result<Vec<Name>> {
             );
         }
         if !SUPPORTED_REQUIREMENTS.contains(&n.name.as_str()) {
-            return err(
-                n.span,
-                PddlErrorKind::Unsupported {
-                    feature: format!("`{}`", n.name),
-                    hint: "supported flags are :strips, :typing and :negative-preconditions".into(),
-                },
-            );
+            let known = SUPPORTED_REQUIREMENTS.iter().chain(OTHER_REQUIREMENTS).copied();
+            let hint = match closest(&n.name, known).filter(|_| !OTHER_REQUIREMENTS.contains(&n.name.as_str())) {
+                Some(s) => format!(
+                    "did you mean `{s}`? supported flags are :strips, :typing and :negative-preconditions"
+                ),
+                None => "supported flags are :strips, :typing and :negative-preconditions".into(),
+            };
+            return err(n.span, PddlErrorKind::Unsupported { feature: format!("`{}`", n.name), hint });
         }
         out.push(n);
     }
@@ -233,6 +256,16 @@ fn atom(e: &SExpr, var: Option<bool>) -> Result<(String, Vec<Name>, Span)> {
     let args = items[1..]
         .iter()
         .map(|a| {
+            if a.as_list().is_some() {
+                let hint = format!(
+                    "arguments are names; if this is the next atom, the `)` of `({}` at line {}, column {} is \
+                     missing",
+                    pred.name,
+                    e.span().line,
+                    e.span().col
+                );
+                return expected(a.span(), what, a.describe(), &hint);
+            }
             let n = name(a, what, var)?;
             if n.name.starts_with(':') {
                 return expected(n.span, what, a.describe(), "");
@@ -244,39 +277,90 @@ fn atom(e: &SExpr, var: Option<bool>) -> Result<(String, Vec<Name>, Span)> {
 }
 
 /// A conjunction of literals: `()`, a literal, or `(and ...)` (nested `and`s
-/// are flattened). Calls `f(positive, atom expression)` for each literal.
-fn conjunction(e: &SExpr, f: &mut dyn FnMut(bool, &SExpr) -> Result<()>) -> Result<()> {
-    reject_unsupported(e)?;
-    let items = list(e, "a formula such as `(and ...)`", "")?;
-    match e.head() {
-        _ if items.is_empty() => Ok(()),
-        Some("and") => items[1..].iter().try_for_each(|c| conjunction(c, f)),
-        Some("not") => {
-            let inner = match &items[1..] {
-                [inner] => inner,
-                _ => {
-                    return expected(
-                        e.span(),
-                        "`(not (predicate ...))`",
-                        e.describe(),
-                        "`not` takes one atom",
+/// are flattened). Calls `f(positive, atom expression, literal span)` for each
+/// literal, in source order; the literal span is that of the `(not` when
+/// negated. Iterative: the nesting is bounded by the reader, but a walk over
+/// it needs no stack frames of its own.
+fn conjunction(e: &SExpr, f: &mut dyn FnMut(bool, &SExpr, Span) -> Result<()>) -> Result<()> {
+    let mut todo: Vec<&SExpr> = vec![e];
+    while let Some(e) = todo.pop() {
+        reject_unsupported(e)?;
+        let items = list(e, "a formula such as `(and ...)`", "")?;
+        match e.head() {
+            _ if items.is_empty() => {}
+            // Reversed, so that popping visits the conjuncts in order.
+            Some("and") => todo.extend(items[1..].iter().rev()),
+            Some("not") => {
+                let inner = match &items[1..] {
+                    [inner] => inner,
+                    _ => {
+                        return expected(
+                            e.span(),
+                            "`(not (predicate ...))`",
+                            e.describe(),
+                            "`not` takes one atom",
+                        );
+                    }
+                };
+                reject_unsupported(inner)?;
+                if matches!(inner.head(), Some("and" | "not")) {
+                    return err(
+                        inner.span(),
+                        PddlErrorKind::Unsupported {
+                            feature: format!("`(not {}`", inner.describe().trim_matches('`')),
+                            hint: "only a single atom may be negated".into(),
+                        },
                     );
                 }
-            };
-            reject_unsupported(inner)?;
-            if matches!(inner.head(), Some("and" | "not")) {
-                return err(
-                    inner.span(),
-                    PddlErrorKind::Unsupported {
-                        feature: format!("`(not {}`", inner.describe().trim_matches('`')),
-                        hint: "only a single atom may be negated".into(),
-                    },
-                );
+                f(false, inner, e.span())?;
             }
-            f(false, inner)
+            _ => f(true, e, e.span())?,
         }
-        _ => f(true, e),
     }
+    Ok(())
+}
+
+/// Renders an expression as normalised text: names separated by single
+/// spaces, lists in parentheses. Recursive, within [`MAX_NESTING`](super::sexpr::MAX_NESTING).
+fn render(e: &SExpr, out: &mut String) {
+    match e {
+        SExpr::Atom { text, .. } => out.push_str(text),
+        SExpr::List { items, .. } => {
+            out.push('(');
+            for (i, item) in items.iter().enumerate() {
+                if i > 0 {
+                    out.push(' ');
+                }
+                render(item, out);
+            }
+            out.push(')');
+        }
+    }
+}
+
+/// `(:metric minimize EXPR)`.
+fn metric(items: &[SExpr], whole: &SExpr) -> Result<Metric> {
+    let what = "`minimize` or `maximize`";
+    let dir = nth(items, 0, whole, what)?;
+    let optimization = match dir.as_atom() {
+        Some("minimize") => Optimization::Minimize,
+        Some("maximize") => Optimization::Maximize,
+        _ => {
+            let hint = dir
+                .as_atom()
+                .and_then(|d| closest(d, ["minimize", "maximize"]))
+                .map(|s| format!("did you mean `{s}`?"))
+                .unwrap_or_else(|| "write `(:metric minimize (total-cost))`".into());
+            return expected(dir.span(), what, dir.describe(), &hint);
+        }
+    };
+    let expr = nth(items, 1, whole, "the expression to optimise, e.g. `(total-cost)`")?;
+    if let Some(extra) = items.get(2) {
+        return expected(extra.span(), "`)`", extra.describe(), "the metric is one expression");
+    }
+    let mut expression = String::new();
+    render(expr, &mut expression);
+    Ok(Metric { optimization, expression, span: whole.span() })
 }
 
 fn action(items: &[SExpr], whole: &SExpr) -> Result<Action> {
@@ -316,16 +400,12 @@ fn action(items: &[SExpr], whole: &SExpr) -> Result<Action> {
                 let ps = list(value, "a parameter list `(?x - type ...)`", "")?;
                 act.params = typed_list(ps, true, "a parameter `?name`")?;
             }
-            ":precondition" => conjunction(value, &mut |positive, e| {
+            ":precondition" => conjunction(value, &mut |positive, e, literal| {
                 let (predicate, args, span) = atom(e, None)?;
-                act.precondition.push(Literal {
-                    positive,
-                    atom: Atom { predicate, args, span },
-                    span: if positive { span } else { span_of_not(value, e) },
-                });
+                act.precondition.push(Literal { positive, atom: Atom { predicate, args, span }, span: literal });
                 Ok(())
             })?,
-            _ => conjunction(value, &mut |positive, e| {
+            _ => conjunction(value, &mut |positive, e, _| {
                 let (predicate, args, span) = atom(e, None)?;
                 let a = Atom { predicate, args, span };
                 if positive {
@@ -339,18 +419,6 @@ fn action(items: &[SExpr], whole: &SExpr) -> Result<Action> {
         i += 2;
     }
     Ok(act)
-}
-
-/// The span of the `(not` around `inner` somewhere inside `root`.
-fn span_of_not(root: &SExpr, inner: &SExpr) -> Span {
-    fn find(e: &SExpr, inner: Span) -> Option<Span> {
-        let items = e.as_list()?;
-        if e.head() == Some("not") && items.get(1).map(SExpr::span) == Some(inner) {
-            return Some(e.span());
-        }
-        items.iter().find_map(|c| find(c, inner))
-    }
-    find(root, inner.span()).unwrap_or(inner.span())
 }
 
 /// Parses a domain from PDDL text (syntax only; see [`Domain::check`]).
@@ -425,7 +493,7 @@ pub fn parse_problem(src: &str) -> Result<Problem> {
                     p.init.push(GroundAtom { predicate, args, span });
                 }
             }
-            _ => {
+            ":goal" => {
                 let goal = nth(items, 0, s, "a goal formula")?;
                 if let Some(extra) = items.get(1) {
                     return expected(
@@ -435,16 +503,14 @@ pub fn parse_problem(src: &str) -> Result<Problem> {
                         "wrap several goals in `(and ...)`",
                     );
                 }
-                conjunction(goal, &mut |positive, e| {
+                conjunction(goal, &mut |positive, e, literal| {
                     let (predicate, args, span) = atom(e, Some(false))?;
-                    p.goal.push(GroundLiteral {
-                        positive,
-                        atom: GroundAtom { predicate, args, span },
-                        span: if positive { span } else { span_of_not(goal, e) },
-                    });
+                    p.goal.push(GroundLiteral { positive, atom: GroundAtom { predicate, args, span }, span: literal });
                     Ok(())
                 })?;
             }
+            // `section` returned a known keyword: the last one is `:metric`.
+            _ => p.metric = Some(metric(items, s)?),
         }
     }
     for (k, shown) in [(":domain", "`(:domain`"), (":init", "`(:init`"), (":goal", "`(:goal`")] {

@@ -3,7 +3,13 @@
 //! PDDL is case-insensitive: every name is lowercased here, so the rest of the
 //! reader compares plain strings. `;` starts a comment that runs to the end of
 //! the line. Every token keeps its [`Span`] (1-based line and column, columns
-//! counted in characters, a tab counting as one column).
+//! counted in characters, a tab counting as one column). A UTF-8 byte order
+//! mark at the start is skipped.
+//!
+//! The reader is iterative and refuses lists nested deeper than
+//! [`MAX_NESTING`], so that the recursive walks over the tree after it (the
+//! derived `Drop`, `Clone` and `PartialEq`, the formula readers) stay within a
+//! small, known stack depth whatever the input.
 
 use super::ast::Span;
 use super::error::{PddlError, PddlErrorKind};
@@ -93,9 +99,40 @@ pub enum Token {
     Name(String),
 }
 
-/// Splits PDDL text into tokens with their positions, dropping whitespace and
-/// `;` comments.
+/// How deeply lists may nest. Real PDDL rarely goes past ten levels; the
+/// limit keeps every recursive walk over the tree (including the drop of the
+/// tree itself) far from a stack overflow, even on a 2 MB thread stack.
+pub const MAX_NESTING: usize = 256;
+
+/// The byte order mark some editors put at the start of a UTF-8 file.
+const BOM: char = '\u{feff}';
+
+/// The text of a PDDL file from its bytes: UTF-8, with a leading byte order
+/// mark skipped.
+///
+/// Errors: [`PddlErrorKind::InvalidUtf8`] at the line and column of the first
+/// byte that is not UTF-8 (its byte offset is in the error).
+pub fn decode(bytes: &[u8]) -> Result<&str, PddlError> {
+    let bytes = bytes.strip_prefix("\u{feff}".as_bytes()).unwrap_or(bytes);
+    std::str::from_utf8(bytes).map_err(|e| {
+        let offset = e.valid_up_to();
+        // The prefix up to the bad byte is valid UTF-8 by definition.
+        let before = std::str::from_utf8(&bytes[..offset]).unwrap_or_default();
+        let line = before.matches('\n').count() + 1;
+        let col = before.rsplit('\n').next().unwrap_or_default().chars().count() + 1;
+        let span = Span { line: saturate(line), col: saturate(col) };
+        PddlError::new(span, PddlErrorKind::InvalidUtf8 { offset, byte: bytes[offset] })
+    })
+}
+
+fn saturate(n: usize) -> u32 {
+    u32::try_from(n).unwrap_or(u32::MAX)
+}
+
+/// Splits PDDL text into tokens with their positions, dropping whitespace,
+/// `;` comments and a leading byte order mark.
 pub fn tokenize(src: &str) -> Vec<(Token, Span)> {
+    let src = src.strip_prefix(BOM).unwrap_or(src);
     let mut tokens = Vec::new();
     let mut line = 1u32;
     let mut col = 1u32;
@@ -123,7 +160,7 @@ pub fn tokenize(src: &str) -> Vec<(Token, Span)> {
                         break;
                     }
                     chars.next();
-                    col += 1;
+                    col = col.saturating_add(1);
                 }
             }
             c if c.is_whitespace() => flush(&mut name, name_start, &mut tokens),
@@ -135,10 +172,10 @@ pub fn tokenize(src: &str) -> Vec<(Token, Span)> {
             }
         }
         if c == '\n' {
-            line += 1;
+            line = line.saturating_add(1);
             col = 1;
         } else {
-            col += 1;
+            col = col.saturating_add(1);
         }
     }
     flush(&mut name, name_start, &mut tokens);
@@ -147,8 +184,10 @@ pub fn tokenize(src: &str) -> Vec<(Token, Span)> {
 
 /// Reads exactly one top-level s-expression (a `(define ...)` form) from `src`.
 ///
-/// Errors: empty input, a `(` never closed, a stray `)`, or anything after
-/// the first complete form.
+/// Errors: empty input, a `(` never closed (pointing, when the indentation
+/// tells, at the list that lacks its `)`), a stray `)`, lists nested deeper
+/// than [`MAX_NESTING`], a quoted string, or anything after the first
+/// complete form.
 pub fn parse_one(src: &str) -> Result<SExpr, PddlError> {
     let tokens = tokenize(src);
     let mut pos = 0;
@@ -192,31 +231,106 @@ fn describe_token(tok: &Token) -> String {
     }
 }
 
+/// A list that may lack its `)`: one of its elements is a list on a later
+/// line at the very column of the list's own `(`, where a sibling would be.
+struct Suspect {
+    /// The suspect list's `(`.
+    open: Span,
+    /// The sibling-looking element's `(`.
+    next: Span,
+    /// Its token index.
+    index: usize,
+}
+
+/// An open list during reading.
+struct Frame {
+    items: Vec<SExpr>,
+    open: Span,
+}
+
 fn parse_expr(tokens: &[(Token, Span)], pos: &mut usize) -> Result<SExpr, PddlError> {
     // Iterative, so deeply nested input cannot overflow the stack.
-    let mut stack: Vec<(Vec<SExpr>, Span)> = Vec::new();
+    let mut stack: Vec<Frame> = Vec::new();
+    let mut suspects: Vec<Suspect> = Vec::new();
     loop {
         let Some((tok, span)) = tokens.get(*pos) else {
-            let open = stack.last().map(|(_, s)| *s).unwrap_or_default();
-            return Err(PddlError::new(open, PddlErrorKind::UnclosedParen));
+            return Err(unclosed(tokens, &stack, &suspects));
         };
+        let index = *pos;
         *pos += 1;
         let done = match tok {
             Token::Open => {
-                stack.push((Vec::new(), *span));
+                if stack.len() >= MAX_NESTING {
+                    return Err(PddlError::new(*span, PddlErrorKind::TooDeep { limit: MAX_NESTING }));
+                }
+                // The root `(define` is left out: its sections are flush
+                // with it by convention.
+                if let [_, .., parent] = stack.as_slice()
+                    && span.line > parent.open.line
+                    && span.col == parent.open.col
+                {
+                    suspects.push(Suspect { open: parent.open, next: *span, index });
+                }
+                stack.push(Frame { items: Vec::new(), open: *span });
                 None
             }
             Token::Close => match stack.pop() {
-                Some((items, open)) => Some(SExpr::List { items, span: open, end: *span }),
+                Some(f) => Some(SExpr::List { items: f.items, span: f.open, end: *span }),
                 None => return Err(PddlError::new(*span, PddlErrorKind::UnexpectedClose)),
             },
+            Token::Name(n) if n.contains('"') => {
+                return Err(PddlError::new(
+                    *span,
+                    PddlErrorKind::Expected {
+                        expected: "a name".into(),
+                        found: format!("`{n}`"),
+                        hint: "PDDL has no quoted strings: write the name without quotes".into(),
+                    },
+                ));
+            }
             Token::Name(n) => Some(SExpr::Atom { text: n.clone(), span: *span }),
         };
         if let Some(expr) = done {
             match stack.last_mut() {
-                Some((items, _)) => items.push(expr),
+                Some(f) => f.items.push(expr),
                 None => return Ok(expr),
             }
+        }
+    }
+}
+
+/// The error for input that ends inside a list.
+///
+/// With every `)` shifted by a missing one, the innermost open list at the
+/// end is usually the root, far from the mistake. So the first suspect list
+/// (see [`Suspect`]) is blamed instead, if closing it right before its
+/// sibling-looking element would leave the rest of the file balanced (never
+/// closing the root before the last token); else the innermost open `(`.
+fn unclosed(tokens: &[(Token, Span)], stack: &[Frame], suspects: &[Suspect]) -> PddlError {
+    // depth[i]: lists open after token i.
+    let mut depth = Vec::with_capacity(tokens.len());
+    let mut d = 0usize;
+    for (t, _) in tokens {
+        match t {
+            Token::Open => d += 1,
+            Token::Close => d = d.saturating_sub(1),
+            Token::Name(_) => {}
+        }
+        depth.push(d);
+    }
+    // min_after[i]: the least depth after any token from i to the one before last.
+    let mut min_after = vec![usize::MAX; tokens.len() + 1];
+    for i in (0..tokens.len().saturating_sub(1)).rev() {
+        min_after[i] = min_after[i + 1].min(depth[i]);
+    }
+    // Inserting `)` before token k lowers every later depth by one; the
+    // root must stay open until the last token.
+    let blamed = suspects.iter().find(|s| min_after[s.index] >= 2);
+    match blamed {
+        Some(s) => PddlError::new(s.open, PddlErrorKind::UnclosedBefore { next: s.next }),
+        None => {
+            let open = stack.last().map(|f| f.open).unwrap_or_default();
+            PddlError::new(open, PddlErrorKind::UnclosedParen)
         }
     }
 }

@@ -139,7 +139,13 @@ fn unknown_predicate() {
 fn wrong_arity() {
     let e = problem_err(&GOOD.replace("(link w1 w2)", "(link w1)"));
     assert_eq!(at(&e), (3, 20));
-    assert_eq!(*e.kind, PddlErrorKind::WrongArity { predicate: "link".into(), expected: 2, found: 1 });
+    assert_eq!(*e.kind, PddlErrorKind::WrongArity {
+            predicate: "link".into(),
+            expected: 2,
+            found: 1,
+            declared: Span { line: 5, col: 46 }
+        }
+    );
 }
 
 #[test]
@@ -203,7 +209,7 @@ fn check_all_reports_every_error_in_order() {
 fn syntax_errors_have_positions() {
     // Unclosed: points at the `(` of `(:init`.
     let e = problem_err("(define (problem p) (:domain mini)\n (:init (at r1 w1)\n (:goal (and)))");
-    assert_eq!((at(&e), &*e.kind), ((1, 1), &PddlErrorKind::UnclosedParen));
+    assert_eq!((at(&e), &*e.kind), ((2, 2), &PddlErrorKind::UnclosedBefore { next: Span { line: 3, col: 2 } }));
     // Missing goal section: at the closing `)` of the define.
     let e = problem_err("(define (problem p) (:domain mini)\n (:init))");
     assert_eq!(at(&e), (2, 9));
@@ -234,7 +240,7 @@ fn unsupported_features_are_named() {
     assert!(e.to_string().contains("unsupported PDDL feature `(=`"), "{e}");
     let e = parse_domain(&DOMAIN.replace("(and (at ?r ?from)", "(or (at ?r ?from)")).unwrap_err();
     assert_eq!(at(&e), (8, 19));
-    let e = problem_err(&GOOD.replace("(ready))", "(ready))\n (:metric minimize (total-cost))"));
+    let e = problem_err(&GOOD.replace("(ready))", "(ready))\n (:constraints (always (ready)))"));
     assert_eq!(at(&e), (4, 2));
     assert!(matches!(*e.kind, PddlErrorKind::Unsupported { .. }));
 }
