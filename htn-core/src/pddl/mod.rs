@@ -51,24 +51,35 @@ fn read(path: &Path) -> Result<Vec<u8>, PddlError> {
     })
 }
 
-/// Reads and parses a domain file, then checks it ([`Domain::check`]);
-/// errors name the file.
-pub fn load_domain(path: impl AsRef<Path>) -> Result<Domain, PddlError> {
-    let path = path.as_ref();
-    let bytes = read(path)?;
-    let d = decode(&bytes).and_then(parse_domain).map_err(|e| e.with_file(path))?;
-    d.check().map_err(|e| e.with_file(path))?;
+/// Decodes ([`decode`]), parses and checks ([`Domain::check`]) the bytes of
+/// a domain file: what [`load_domain`] does after reading the file.
+pub fn domain_from_bytes(bytes: &[u8]) -> Result<Domain, PddlError> {
+    let d = parse_domain(decode(bytes)?)?;
+    d.check()?;
     Ok(d)
 }
 
-/// Reads and parses a problem file, then checks it against `domain`
-/// ([`Problem::check`]); errors name the file.
+/// Decodes ([`decode`]), parses and checks ([`Problem::check`]) the bytes of
+/// a problem file against `domain`: what [`load_problem`] does after reading
+/// the file.
+pub fn problem_from_bytes(bytes: &[u8], domain: &Domain) -> Result<Problem, PddlError> {
+    let p = parse_problem(decode(bytes)?)?;
+    p.check(domain)?;
+    Ok(p)
+}
+
+/// Reads, parses and checks a domain file ([`domain_from_bytes`]); errors
+/// name the file.
+pub fn load_domain(path: impl AsRef<Path>) -> Result<Domain, PddlError> {
+    let path = path.as_ref();
+    domain_from_bytes(&read(path)?).map_err(|e| e.with_file(path))
+}
+
+/// Reads, parses and checks a problem file against `domain`
+/// ([`problem_from_bytes`]); errors name the file.
 pub fn load_problem(path: impl AsRef<Path>, domain: &Domain) -> Result<Problem, PddlError> {
     let path = path.as_ref();
-    let bytes = read(path)?;
-    let p = decode(&bytes).and_then(parse_problem).map_err(|e| e.with_file(path))?;
-    p.check(domain).map_err(|e| e.with_file(path))?;
-    Ok(p)
+    problem_from_bytes(&read(path)?, domain).map_err(|e| e.with_file(path))
 }
 
 #[cfg(test)]

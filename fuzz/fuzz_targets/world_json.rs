@@ -1,0 +1,11 @@
+//! Any text as a JSON world (`geo_planner::World::from_json`): it either
+//! loads or is refused, never panics.
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    if let Ok(text) = std::str::from_utf8(data) {
+        let _ = geo_planner::World::from_json(text);
+    }
+});
