@@ -149,8 +149,18 @@ fn missing_paren_on_any_rovers_init_atom_points_at_it() {
 
 #[test]
 fn missing_paren_in_a_domain_predicate_points_at_it() {
-    let text = ROVERS_DOMAIN.replacen("(at_lander ?x - lander ?y - waypoint)", "(at_lander ?x - lander ?y - waypoint", 1);
-    domain_fails("unclosed-predicate.pddl", text.as_bytes(), (6, 14), &["never closed", "line 7, column 14"], &["add the missing `)`"]);
+    let text = ROVERS_DOMAIN.replacen(
+        "(at_lander ?x - lander ?y - waypoint)",
+        "(at_lander ?x - lander ?y - waypoint",
+        1,
+    );
+    domain_fails(
+        "unclosed-predicate.pddl",
+        text.as_bytes(),
+        (6, 14),
+        &["never closed", "line 7, column 14"],
+        &["add the missing `)`"],
+    );
 }
 
 #[test]
@@ -180,7 +190,13 @@ fn a_utf8_byte_order_mark_is_accepted() {
     assert_eq!(p.span, pddl::Span { line: 1, col: 1 });
     // Positions after a BOM are those an editor shows.
     let broken = PROBLEM.replace("(at rover0 waypoint0)", "(at rover0 waypont0)");
-    problem_fails("bom-bad.pddl", &bom(&broken), (12, 13), &["unknown object `waypont0`"], &["did you mean `waypoint0`?"]);
+    problem_fails(
+        "bom-bad.pddl",
+        &bom(&broken),
+        (12, 13),
+        &["unknown object `waypont0`"],
+        &["did you mean `waypoint0`?"],
+    );
 }
 
 #[test]
@@ -193,13 +209,22 @@ fn metric_is_read_and_kept() {
     assert_eq!(m.span, pddl::Span { line: 19, col: 1 });
     let text = PROBLEM.replace("\t)\n)\n)", "\t)\n)\n(:metric maximize total-time)\n)");
     let p = pddl::problem_from_bytes(text.as_bytes(), &rovers_domain()).unwrap();
-    assert_eq!(p.metric.map(|m| (m.optimization, m.expression)), Some((Optimization::Maximize, "total-time".into())));
+    assert_eq!(
+        p.metric.map(|m| (m.optimization, m.expression)),
+        Some((Optimization::Maximize, "total-time".into()))
+    );
 }
 
 #[test]
 fn misspelt_metric_direction_suggests_the_word() {
     let text = PROBLEM.replace("\t)\n)\n)", "\t)\n)\n(:metric minimise (total-cost))\n)");
-    problem_fails("metric.pddl", text.as_bytes(), (19, 10), &["expected `minimize` or `maximize`", "`minimise`"], &["did you mean `minimize`?"]);
+    problem_fails(
+        "metric.pddl",
+        text.as_bytes(),
+        (19, 10),
+        &["expected `minimize` or `maximize`", "`minimise`"],
+        &["did you mean `minimize`?"],
+    );
 }
 
 #[test]
@@ -209,63 +234,130 @@ fn negated_goals_are_kept_and_bad_ones_named() {
     assert!(!p.goal[0].positive);
     assert_eq!(p.goal[0].span, pddl::Span { line: 16, col: 1 });
     let text = PROBLEM.replace("(communicated_soil_data waypoint1)", "(not (and (at rover0 waypoint0)))");
-    problem_fails("not-and.pddl", text.as_bytes(), (16, 6), &["unsupported PDDL feature `(not (and`"], &["only a single atom may be negated"]);
-    let text = PROBLEM.replace("(communicated_soil_data waypoint1)", "(not (at rover0 waypoint0) (at rover1 waypoint1))");
-    problem_fails("not-two.pddl", text.as_bytes(), (16, 1), &["expected `(not (predicate ...))`"], &["`not` takes one atom"]);
+    problem_fails(
+        "not-and.pddl",
+        text.as_bytes(),
+        (16, 6),
+        &["unsupported PDDL feature `(not (and`"],
+        &["only a single atom may be negated"],
+    );
+    let text = PROBLEM
+        .replace("(communicated_soil_data waypoint1)", "(not (at rover0 waypoint0) (at rover1 waypoint1))");
+    problem_fails(
+        "not-two.pddl",
+        text.as_bytes(),
+        (16, 1),
+        &["expected `(not (predicate ...))`"],
+        &["`not` takes one atom"],
+    );
 }
 
 #[test]
 fn negated_init_atom_says_to_leave_it_out() {
     let text = PROBLEM.replace("(at rover0 waypoint0)", "(not (at rover1 waypoint0))");
-    problem_fails("not-init.pddl", text.as_bytes(), (12, 2), &["expected a ground atom", "`(not`"], &["leave out false ones"]);
+    problem_fails(
+        "not-init.pddl",
+        text.as_bytes(),
+        (12, 2),
+        &["expected a ground atom", "`(not`"],
+        &["leave out false ones"],
+    );
 }
 
 #[test]
 fn unknown_object_in_init_suggests_a_declared_one() {
     let text = PROBLEM.replace("(at rover0 waypoint0)", "(at rover2 waypoint0)");
-    problem_fails("object.pddl", text.as_bytes(), (12, 6), &["unknown object `rover2`"], &["declare it in `(:objects ...)`", "did you mean `rover"]);
+    problem_fails(
+        "object.pddl",
+        text.as_bytes(),
+        (12, 6),
+        &["unknown object `rover2`"],
+        &["declare it in `(:objects ...)`", "did you mean `rover"],
+    );
 }
 
 #[test]
 fn unknown_predicate_suggests_the_declared_one() {
     let text = PROBLEM.replace("(visible waypoint0", "(visble waypoint0");
-    problem_fails("predicate.pddl", text.as_bytes(), (10, 2), &["unknown predicate `visble`"], &["did you mean `visible`?", "declare it"]);
+    problem_fails(
+        "predicate.pddl",
+        text.as_bytes(),
+        (10, 2),
+        &["unknown predicate `visble`"],
+        &["did you mean `visible`?", "declare it"],
+    );
 }
 
 #[test]
 fn wrong_arity_says_how_many_and_where_declared() {
     let text = PROBLEM.replace("(at rover0 waypoint0)", "(at rover0 waypoint0 waypoint1)");
-    problem_fails("arity.pddl", text.as_bytes(), (12, 2), &["`at` takes 2 argument(s), found 3"], &["give it 2", "declared at line 5, column 14"]);
+    problem_fails(
+        "arity.pddl",
+        text.as_bytes(),
+        (12, 2),
+        &["`at` takes 2 argument(s), found 3"],
+        &["give it 2", "declared at line 5, column 14"],
+    );
 }
 
 #[test]
 fn wrong_type_names_both_types() {
     let text = PROBLEM.replace("(at rover0 waypoint0)", "(at waypoint1 waypoint0)");
-    problem_fails("type.pddl", text.as_bytes(), (12, 6), &["`waypoint1` is of type `waypoint`", "argument 1 of `at`", "`rover`"], &["pass an object of type `rover`"]);
+    problem_fails(
+        "type.pddl",
+        text.as_bytes(),
+        (12, 6),
+        &["`waypoint1` is of type `waypoint`", "argument 1 of `at`", "`rover`"],
+        &["pass an object of type `rover`"],
+    );
 }
 
 #[test]
 fn duplicate_object_points_at_both() {
     let text = PROBLEM.replace("rover0 rover1 - Rover", "rover0 rover1 rover0 - Rover");
-    problem_fails("duplicate.pddl", text.as_bytes(), (5, 16), &["duplicate object `rover0`", "first declared at line 5, column 2"], &["remove or rename one"]);
+    problem_fails(
+        "duplicate.pddl",
+        text.as_bytes(),
+        (5, 16),
+        &["duplicate object `rover0`", "first declared at line 5, column 2"],
+        &["remove or rename one"],
+    );
 }
 
 #[test]
 fn unknown_type_suggests_the_declared_one() {
     let text = PROBLEM.replace("- Rover", "- Rovr");
-    problem_fails("unknown-type.pddl", text.as_bytes(), (5, 18), &["unknown type `rovr`"], &["did you mean `rover`?", "declare it in the domain's `(:types ...)`"]);
+    problem_fails(
+        "unknown-type.pddl",
+        text.as_bytes(),
+        (5, 18),
+        &["unknown type `rovr`"],
+        &["did you mean `rover`?", "declare it in the domain's `(:types ...)`"],
+    );
 }
 
 #[test]
 fn empty_file_and_comments_only() {
     problem_fails("empty.pddl", b"", (1, 1), &["expected `(define`", "end of input"], &["the file is empty"]);
-    domain_fails("comments.pddl", b"; nothing here\n;; at all\n", (1, 1), &["expected `(define`"], &["holds only comments"]);
+    domain_fails(
+        "comments.pddl",
+        b"; nothing here\n;; at all\n",
+        (1, 1),
+        &["expected `(define`"],
+        &["holds only comments"],
+    );
 }
 
 #[test]
 fn trailing_garbage_after_the_define() {
     let text = format!("{PROBLEM}  extra");
-    problem_fails("trailing.pddl", text.as_bytes(), (20, 3), &["unexpected `extra` after the end of the `(define ...)` form"], &["a file holds one definition"]);
+    problem_fails(
+        "trailing.pddl",
+        text.as_bytes(),
+        (20, 3),
+        &["unexpected `extra` after the end of the `(define ...)` form"],
+        &["a file holds one definition"],
+    );
     let text = format!("{PROBLEM})");
     problem_fails("stray.pddl", text.as_bytes(), (20, 1), &["unexpected `)`"], &["remove it"]);
 }
@@ -275,54 +367,123 @@ fn a_comment_that_hides_a_paren_is_an_unclosed_paren() {
     // PDDL has only line comments: a `;` hides the rest of its line,
     // including parentheses; the reader then blames the list left open.
     let text = PROBLEM.replace("(at rover0 waypoint0)", "(at rover0 waypoint0 ; the start)");
-    problem_fails("comment.pddl", text.as_bytes(), (12, 2), &["never closed", "line 13, column 2"], &["add the missing `)`"]);
+    problem_fails(
+        "comment.pddl",
+        text.as_bytes(),
+        (12, 2),
+        &["never closed", "line 13, column 2"],
+        &["add the missing `)`"],
+    );
 }
 
 #[test]
 fn quoted_strings_are_refused() {
     let text = PROBLEM.replace("(:domain Rover)", "(:domain \"Rover\")");
-    problem_fails("quoted.pddl", text.as_bytes(), (1, 32), &["expected a name", "`\"rover\"`"], &["PDDL has no quoted strings"]);
+    problem_fails(
+        "quoted.pddl",
+        text.as_bytes(),
+        (1, 32),
+        &["expected a name", "`\"rover\"`"],
+        &["PDDL has no quoted strings"],
+    );
 }
 
 #[test]
 fn misspelt_section_and_requirement_suggest_the_right_one() {
     let text = PROBLEM.replace("(:objects", "(:object");
-    problem_fails("section.pddl", text.as_bytes(), (2, 1), &["expected `(:objects`, found `(:object`"], &["the sections are"]);
+    problem_fails(
+        "section.pddl",
+        text.as_bytes(),
+        (2, 1),
+        &["expected `(:objects`, found `(:object`"],
+        &["the sections are"],
+    );
     let text = ROVERS_DOMAIN.replace("(:requirements :typing)", "(:requirements :typng)");
-    domain_fails("requirement.pddl", text.as_bytes(), (2, 16), &["unsupported PDDL feature `:typng`"], &["did you mean `:typing`?"]);
+    domain_fails(
+        "requirement.pddl",
+        text.as_bytes(),
+        (2, 16),
+        &["unsupported PDDL feature `:typng`"],
+        &["did you mean `:typing`?"],
+    );
 }
 
 #[test]
 fn a_domain_given_as_problem_says_so() {
-    problem_fails("swapped.pddl", ROVERS_DOMAIN.as_bytes(), (1, 10), &["expected `problem`, found `domain`"], &["this is a domain file, not a problem file"]);
+    problem_fails(
+        "swapped.pddl",
+        ROVERS_DOMAIN.as_bytes(),
+        (1, 10),
+        &["expected `problem`, found `domain`"],
+        &["this is a domain file, not a problem file"],
+    );
 }
 
 #[test]
 fn missing_goal_and_repeated_section() {
     let text = PROBLEM.replace("(:goal (and\n(communicated_soil_data waypoint1)\n\t)\n)\n", "");
-    problem_fails("no-goal.pddl", text.as_bytes(), (15, 1), &["expected `(:goal`, found `)`"], &["the section is missing"]);
+    problem_fails(
+        "no-goal.pddl",
+        text.as_bytes(),
+        (15, 1),
+        &["expected `(:goal`, found `)`"],
+        &["the section is missing"],
+    );
     let text = PROBLEM.replace("(:goal", "(:init)\n(:goal");
-    problem_fails("twice.pddl", text.as_bytes(), (15, 1), &["expected each section once"], &["merge the repeated section into the first"]);
+    problem_fails(
+        "twice.pddl",
+        text.as_bytes(),
+        (15, 1),
+        &["expected each section once"],
+        &["merge the repeated section into the first"],
+    );
 }
 
 #[test]
 fn domain_mismatch_and_variables_in_problems() {
     let text = PROBLEM.replace("(:domain Rover)", "(:domain Rovers)");
-    problem_fails("mismatch.pddl", text.as_bytes(), (1, 32), &["the problem is for domain `rovers` but the domain is `rover`"], &["correct `(:domain ...)`"]);
+    problem_fails(
+        "mismatch.pddl",
+        text.as_bytes(),
+        (1, 32),
+        &["the problem is for domain `rovers` but the domain is `rover`"],
+        &["correct `(:domain ...)`"],
+    );
     let text = PROBLEM.replace("(at rover0 waypoint0)", "(at ?r waypoint0)");
-    problem_fails("variable.pddl", text.as_bytes(), (12, 6), &["expected an object name, found `?r`"], &["variables are only allowed in action schemas"]);
+    problem_fails(
+        "variable.pddl",
+        text.as_bytes(),
+        (12, 6),
+        &["expected an object name, found `?r`"],
+        &["variables are only allowed in action schemas"],
+    );
 }
 
 #[test]
 fn unsupported_goal_formula_is_named() {
-    let text = PROBLEM.replace("(communicated_soil_data waypoint1)", "(or (communicated_soil_data waypoint1) (at rover0 waypoint1))");
-    problem_fails("or.pddl", text.as_bytes(), (16, 1), &["unsupported PDDL feature `(or`"], &["STRIPS with :typing"]);
+    let text = PROBLEM.replace(
+        "(communicated_soil_data waypoint1)",
+        "(or (communicated_soil_data waypoint1) (at rover0 waypoint1))",
+    );
+    problem_fails(
+        "or.pddl",
+        text.as_bytes(),
+        (16, 1),
+        &["unsupported PDDL feature `(or`"],
+        &["STRIPS with :typing"],
+    );
 }
 
 #[test]
 fn unknown_variable_in_an_action() {
     let text = ROVERS_DOMAIN.replacen("(visible ?y ?z)", "(visible ?y ?w)", 1);
-    domain_fails("variable.pddl", text.as_bytes(), (37, 29), &["unknown variable `?w` in action `navigate`"], &["add it to `:parameters`"]);
+    domain_fails(
+        "variable.pddl",
+        text.as_bytes(),
+        (37, 29),
+        &["unknown variable `?w` in action `navigate`"],
+        &["add it to `:parameters`"],
+    );
 }
 
 #[test]
@@ -332,7 +493,13 @@ fn a_list_as_an_argument_names_the_atom_that_lacks_its_paren() {
     let text = PROBLEM
         .replace("(visible waypoint0 waypoint1)", "(visible waypoint0 waypoint1")
         .replace("(at rover0 waypoint0)", "(at rover0 waypoint0))");
-    problem_fails("list-arg.pddl", text.as_bytes(), (11, 2), &["expected an object name, found `(at_lander`"], &["the `)` of `(visible` at line 10, column 2 is missing"]);
+    problem_fails(
+        "list-arg.pddl",
+        text.as_bytes(),
+        (11, 2),
+        &["expected an object name, found `(at_lander`"],
+        &["the `)` of `(visible` at line 10, column 2 is missing"],
+    );
 }
 
 #[test]
@@ -340,4 +507,31 @@ fn a_missing_file_names_it() {
     let path = scratch("bad-input-pddl").join("absent.pddl");
     let e = pddl::load_domain(&path).unwrap_err();
     assert!(e.to_string().starts_with(&format!("{}:1:1: cannot read the file", path.display())), "{e}");
+}
+
+#[test]
+fn large_hostile_files_are_checked_in_linear_time() {
+    let start = std::time::Instant::now();
+    // 20,000 objects of similar names and 20,000 atoms naming unknown ones:
+    // comparing every unknown name with every object would take hours.
+    let n = 20_000;
+    let objects: String = (0..n).map(|i| format!(" waypoint{i}")).collect();
+    let init: String = (0..n).map(|i| format!(" (visible waypoint{i} wayp0int{i})")).collect();
+    let text = format!(
+        "(define (problem big) (:domain Rover) (:objects{objects} - Waypoint) (:init{init}) (:goal (and)))"
+    );
+    let p = pddl::parse_problem(&text).unwrap();
+    let errs = p.check_all(&rovers_domain());
+    assert_eq!(errs.len(), n);
+    assert!(errs[0].to_string().contains("did you mean `waypoint0`?"), "{}", errs[0]);
+    // A type chain 3,000 deep, used by 3,000 predicates' atoms.
+    let types: String = (1..3000).map(|i| format!(" t{i} - t{}", i - 1)).collect();
+    let preds: String = (0..3000).map(|i| format!(" (p{i} ?x - t0)")).collect();
+    let effects: String = (0..3000).map(|i| format!(" (p{i} ?x)")).collect();
+    let domain = format!(
+        "(define (domain deep) (:requirements :typing) (:types{types}) (:predicates{preds}) \
+         (:action a :parameters (?x - t2999) :precondition (and) :effect (and{effects})))"
+    );
+    pddl::domain_from_bytes(domain.as_bytes()).expect("a deep but valid hierarchy");
+    assert!(start.elapsed().as_secs() < 60, "took {:?}", start.elapsed());
 }

@@ -38,7 +38,11 @@ fn positioned(e: &PddlError, input: &[u8], what: &str) {
     {
         let line = text.split('\n').nth(e.line() as usize - 1).unwrap_or_default();
         let cols = line.chars().count() + 1;
-        assert!(e.column() >= 1 && e.column() as usize <= cols, "{what}: column {} of {cols}: {msg}", e.column());
+        assert!(
+            e.column() >= 1 && e.column() as usize <= cols,
+            "{what}: column {} of {cols}: {msg}",
+            e.column()
+        );
     }
 }
 
@@ -128,7 +132,12 @@ fn mutate(base: &[u8], rng: &mut Rng) -> Vec<u8> {
                 out.splice(at..at, bytes);
             }
             _ => {
-                let parens: Vec<usize> = out.iter().enumerate().filter(|(_, b)| matches!(b, b'(' | b')')).map(|(i, _)| i).collect();
+                let parens: Vec<usize> = out
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, b)| matches!(b, b'(' | b')'))
+                    .map(|(i, _)| i)
+                    .collect();
                 if !parens.is_empty() {
                     out.remove(parens[rng.below(parens.len())]);
                 }

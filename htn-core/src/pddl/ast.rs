@@ -4,7 +4,7 @@
 //! All names are lowercase (PDDL is case-insensitive). Every element carries
 //! the [`Span`] where it starts in the source text.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 use super::error::{PddlError, PddlErrorKind, closest};
 
@@ -239,23 +239,11 @@ impl Domain {
     }
 
     fn unknown_type(&self, name: &str, span: Span) -> PddlError {
-        PddlError::new(
-            span,
-            PddlErrorKind::UnknownType {
-                name: name.to_string(),
-                suggestion: closest(name, self.type_names()),
-            },
-        )
+        PddlError::new(span, PddlErrorKind::UnknownType { name: name.to_string(), suggestion: None })
     }
 
     fn unknown_predicate(&self, name: &str, span: Span) -> PddlError {
-        PddlError::new(
-            span,
-            PddlErrorKind::UnknownPredicate {
-                name: name.to_string(),
-                suggestion: closest(name, self.predicates.iter().map(|p| p.name.as_str())),
-            },
-        )
+        PddlError::new(span, PddlErrorKind::UnknownPredicate { name: name.to_string(), suggestion: None })
     }
 
     /// Checks the domain's own consistency and returns the first problem
@@ -269,8 +257,10 @@ impl Domain {
         }
     }
 
-    /// Like [`Domain::check`], but returns every error, in source order.
+    /// Like [`Domain::check`], but returns every error, in source order; the
+    /// first [`SUGGESTED_ERRORS`] unknown names get a did-you-mean.
     pub fn check_all(&self) -> Vec<PddlError> {
+        let mut index = Index::new(self);
         let mut errs = Vec::new();
         let mut seen = HashMap::new();
         for t in &self.types {
@@ -283,7 +273,7 @@ impl Domain {
             if let Some(first) = seen.insert(c.name.as_str(), c.span) {
                 errs.push(duplicate("constant", &c.name, c.span, first));
             }
-            if !self.has_type(&c.ty) {
+            if !index.has_type(&c.ty) {
                 errs.push(self.unknown_type(&c.ty, c.ty_span));
             }
         }
@@ -292,37 +282,65 @@ impl Domain {
             if let Some(first) = seen.insert(p.name.as_str(), p.span) {
                 errs.push(duplicate("predicate", &p.name, p.span, first));
             }
-            self.check_params(&p.params, &mut errs);
+            self.check_params(&index, &p.params, &mut errs);
         }
         let mut seen = HashMap::new();
         for a in &self.actions {
             if let Some(first) = seen.insert(a.name.as_str(), a.span) {
                 errs.push(duplicate("action", &a.name, a.span, first));
             }
-            self.check_params(&a.params, &mut errs);
+            self.check_params(&index, &a.params, &mut errs);
             let atoms = a.precondition.iter().map(|l| &l.atom).chain(a.add.iter()).chain(a.del.iter());
             for atom in atoms {
-                self.check_schema_atom(a, atom, &mut errs);
+                self.check_schema_atom(&mut index, a, atom, &mut errs);
             }
         }
         errs.sort_by_key(|e| e.span);
+        let constants: Vec<&str> = self.constants.iter().map(|c| c.name.as_str()).collect();
+        self.suggest(&mut errs, &constants);
         errs
     }
 
-    fn check_params(&self, params: &[TypedName], errs: &mut Vec<PddlError>) {
+    /// Fills in the did-you-mean of the first [`SUGGESTED_ERRORS`] errors
+    /// about unknown names. Only the first ones: comparing every unknown name
+    /// with every known one could take hours on a large hostile file.
+    fn suggest(&self, errs: &mut [PddlError], objects: &[&str]) {
+        for e in errs.iter_mut().take(SUGGESTED_ERRORS) {
+            match &mut *e.kind {
+                PddlErrorKind::UnknownType { name, suggestion } => {
+                    *suggestion = closest(name, self.type_names())
+                }
+                PddlErrorKind::UnknownPredicate { name, suggestion } => {
+                    *suggestion = closest(name, self.predicates.iter().map(|p| p.name.as_str()))
+                }
+                PddlErrorKind::UnknownObject { name, suggestion } => {
+                    *suggestion = closest(name, objects.iter().copied())
+                }
+                _ => {}
+            }
+        }
+    }
+
+    fn check_params(&self, index: &Index, params: &[TypedName], errs: &mut Vec<PddlError>) {
         let mut seen = HashMap::new();
         for p in params {
             if let Some(first) = seen.insert(p.name.as_str(), p.span) {
                 errs.push(duplicate("parameter", &p.name, p.span, first));
             }
-            if !self.has_type(&p.ty) {
+            if !index.has_type(&p.ty) {
                 errs.push(self.unknown_type(&p.ty, p.ty_span));
             }
         }
     }
 
-    fn check_schema_atom(&self, action: &Action, atom: &Atom, errs: &mut Vec<PddlError>) {
-        let Some(decl) = self.predicate(&atom.predicate) else {
+    fn check_schema_atom<'a>(
+        &'a self,
+        index: &mut Index<'a>,
+        action: &'a Action,
+        atom: &'a Atom,
+        errs: &mut Vec<PddlError>,
+    ) {
+        let Some(decl) = index.predicate(&atom.predicate) else {
             errs.push(self.unknown_predicate(&atom.predicate, atom.span));
             return;
         };
@@ -346,24 +364,18 @@ impl Domain {
                     }
                 }
             } else {
-                match self.constants.iter().find(|c| c.name == arg.name) {
-                    Some(c) => &c.ty,
+                match index.constant(&arg.name) {
+                    Some(ty) => ty,
                     None => {
                         errs.push(PddlError::new(
                             arg.span,
-                            PddlErrorKind::UnknownObject {
-                                name: arg.name.clone(),
-                                suggestion: closest(
-                                    &arg.name,
-                                    self.constants.iter().map(|c| c.name.as_str()),
-                                ),
-                            },
+                            PddlErrorKind::UnknownObject { name: arg.name.clone(), suggestion: None },
                         ));
                         continue;
                     }
                 }
             };
-            if !self.is_subtype(ty, &param.ty) {
+            if !index.is_subtype(ty, &param.ty) {
                 errs.push(wrong_type(arg, ty, decl, i, param));
             }
         }
@@ -390,8 +402,10 @@ impl Problem {
         }
     }
 
-    /// Like [`Problem::check`], but returns every error, in source order.
+    /// Like [`Problem::check`], but returns every error, in source order; the
+    /// first [`SUGGESTED_ERRORS`] unknown names get a did-you-mean.
     pub fn check_all(&self, domain: &Domain) -> Vec<PddlError> {
+        let mut index = Index::new(domain);
         let mut errs = Vec::new();
         if self.domain.name != domain.name {
             errs.push(PddlError::new(
@@ -410,13 +424,13 @@ impl Problem {
             } else {
                 types.insert(&o.name, (&o.ty, o.span));
             }
-            if !domain.has_type(&o.ty) {
+            if !index.has_type(&o.ty) {
                 errs.push(domain.unknown_type(&o.ty, o.ty_span));
             }
         }
         let atoms = self.init.iter().chain(self.goal.iter().map(|l| &l.atom));
         for atom in atoms {
-            let Some(decl) = domain.predicate(&atom.predicate) else {
+            let Some(decl) = index.predicate(&atom.predicate) else {
                 errs.push(domain.unknown_predicate(&atom.predicate, atom.span));
                 continue;
             };
@@ -428,13 +442,10 @@ impl Problem {
                 match types.get(arg.name.as_str()) {
                     None => errs.push(PddlError::new(
                         arg.span,
-                        PddlErrorKind::UnknownObject {
-                            name: arg.name.clone(),
-                            suggestion: closest(&arg.name, types.keys().copied()),
-                        },
+                        PddlErrorKind::UnknownObject { name: arg.name.clone(), suggestion: None },
                     )),
                     Some((ty, _)) => {
-                        if !domain.is_subtype(ty, &param.ty) {
+                        if !index.is_subtype(ty, &param.ty) {
                             errs.push(wrong_type(arg, ty, decl, i, param));
                         }
                     }
@@ -442,7 +453,82 @@ impl Problem {
             }
         }
         errs.sort_by_key(|e| e.span);
+        let objects: Vec<&str> = types.keys().copied().collect();
+        domain.suggest(&mut errs, &objects);
         errs
+    }
+}
+
+/// How many errors of a `check_all` get a did-you-mean suggestion.
+pub const SUGGESTED_ERRORS: usize = 16;
+
+/// Lookups for checking many atoms against a domain in linear time: hash
+/// maps instead of the [`Domain`] methods' scans, and remembered answers of
+/// [`Domain::is_subtype`] (a hostile hierarchy may be thousands deep).
+struct Index<'a> {
+    predicates: HashMap<&'a str, &'a PredicateDecl>,
+    constants: HashMap<&'a str, &'a str>,
+    parents: HashMap<&'a str, &'a str>,
+    types: HashSet<&'a str>,
+    subtype: HashMap<(&'a str, &'a str), bool>,
+}
+
+impl<'a> Index<'a> {
+    fn new(d: &'a Domain) -> Self {
+        let mut predicates = HashMap::new();
+        for p in &d.predicates {
+            // The first declaration counts, as in `Domain::predicate`.
+            predicates.entry(p.name.as_str()).or_insert(p);
+        }
+        let mut constants = HashMap::new();
+        for c in &d.constants {
+            constants.entry(c.name.as_str()).or_insert(c.ty.as_str());
+        }
+        let mut parents = HashMap::new();
+        for t in &d.types {
+            parents.entry(t.name.as_str()).or_insert(t.parent.as_str());
+        }
+        let types = std::iter::once(OBJECT)
+            .chain(d.types.iter().flat_map(|t| [t.name.as_str(), t.parent.as_str()]))
+            .collect();
+        Index { predicates, constants, parents, types, subtype: HashMap::new() }
+    }
+
+    fn predicate(&self, name: &str) -> Option<&'a PredicateDecl> {
+        self.predicates.get(name).copied()
+    }
+
+    fn constant(&self, name: &str) -> Option<&'a str> {
+        self.constants.get(name).copied()
+    }
+
+    fn has_type(&self, name: &str) -> bool {
+        self.types.contains(name)
+    }
+
+    /// [`Domain::is_subtype`], remembered.
+    fn is_subtype(&mut self, ty: &'a str, ancestor: &'a str) -> bool {
+        if ancestor == OBJECT {
+            return true;
+        }
+        if let Some(&known) = self.subtype.get(&(ty, ancestor)) {
+            return known;
+        }
+        let mut cur = ty;
+        let mut found = false;
+        // Bounded walk: a cyclic hierarchy cannot loop forever.
+        for _ in 0..=self.parents.len() {
+            if cur == ancestor {
+                found = true;
+                break;
+            }
+            match self.parents.get(cur) {
+                Some(p) => cur = p,
+                None => break,
+            }
+        }
+        self.subtype.insert((ty, ancestor), found);
+        found
     }
 }
 

@@ -250,12 +250,22 @@ fn suggest(s: &Option<String>) -> String {
     }
 }
 
+/// Names longer than this get no suggestion: a typo is in a name someone
+/// typed, and the edit distance costs the product of the two lengths.
+const SUGGEST_MAX_LEN: usize = 64;
+
 /// The candidate closest to `name` by edit distance, if it is close enough to
 /// be a plausible typo (at most a third of the name's length, at least 1).
 pub(crate) fn closest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<String> {
-    let limit = (name.chars().count() / 3).max(1);
+    let len = name.chars().count();
+    if len > SUGGEST_MAX_LEN {
+        return None;
+    }
+    let limit = (len / 3).max(1);
     candidates
         .into_iter()
+        // The distance is at least the difference in length.
+        .filter(|c| c.len().abs_diff(name.len()) <= limit * 4 && c.chars().count().abs_diff(len) <= limit)
         .map(|c| (levenshtein(name, c), c))
         .filter(|(d, _)| *d <= limit)
         .min()

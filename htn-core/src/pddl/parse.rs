@@ -1,8 +1,8 @@
 //! From s-expressions to the typed syntax tree.
 
 use super::ast::{
-    Action, Atom, Domain, GroundAtom, GroundLiteral, Literal, Metric, Name, OBJECT, Optimization, PredicateDecl,
-    Problem, Span, TypeDecl, TypedName,
+    Action, Atom, Domain, GroundAtom, GroundLiteral, Literal, Metric, Name, OBJECT, Optimization,
+    PredicateDecl, Problem, Span, TypeDecl, TypedName,
 };
 use super::error::{PddlError, PddlErrorKind, closest};
 use super::sexpr::{SExpr, parse_one};
@@ -213,12 +213,13 @@ fn requirements(items: &[SExpr]) -> Result<Vec<Name>> {
         }
         if !SUPPORTED_REQUIREMENTS.contains(&n.name.as_str()) {
             let known = SUPPORTED_REQUIREMENTS.iter().chain(OTHER_REQUIREMENTS).copied();
-            let hint = match closest(&n.name, known).filter(|_| !OTHER_REQUIREMENTS.contains(&n.name.as_str())) {
-                Some(s) => format!(
-                    "did you mean `{s}`? supported flags are :strips, :typing and :negative-preconditions"
-                ),
-                None => "supported flags are :strips, :typing and :negative-preconditions".into(),
-            };
+            let hint =
+                match closest(&n.name, known).filter(|_| !OTHER_REQUIREMENTS.contains(&n.name.as_str())) {
+                    Some(s) => format!(
+                        "did you mean `{s}`? supported flags are :strips, :typing and :negative-preconditions"
+                    ),
+                    None => "supported flags are :strips, :typing and :negative-preconditions".into(),
+                };
             return err(n.span, PddlErrorKind::Unsupported { feature: format!("`{}`", n.name), hint });
         }
         out.push(n);
@@ -402,7 +403,11 @@ fn action(items: &[SExpr], whole: &SExpr) -> Result<Action> {
             }
             ":precondition" => conjunction(value, &mut |positive, e, literal| {
                 let (predicate, args, span) = atom(e, None)?;
-                act.precondition.push(Literal { positive, atom: Atom { predicate, args, span }, span: literal });
+                act.precondition.push(Literal {
+                    positive,
+                    atom: Atom { predicate, args, span },
+                    span: literal,
+                });
                 Ok(())
             })?,
             _ => conjunction(value, &mut |positive, e, _| {
@@ -505,7 +510,11 @@ pub fn parse_problem(src: &str) -> Result<Problem> {
                 }
                 conjunction(goal, &mut |positive, e, literal| {
                     let (predicate, args, span) = atom(e, Some(false))?;
-                    p.goal.push(GroundLiteral { positive, atom: GroundAtom { predicate, args, span }, span: literal });
+                    p.goal.push(GroundLiteral {
+                        positive,
+                        atom: GroundAtom { predicate, args, span },
+                        span: literal,
+                    });
                     Ok(())
                 })?;
             }

@@ -139,7 +139,9 @@ fn unknown_predicate() {
 fn wrong_arity() {
     let e = problem_err(&GOOD.replace("(link w1 w2)", "(link w1)"));
     assert_eq!(at(&e), (3, 20));
-    assert_eq!(*e.kind, PddlErrorKind::WrongArity {
+    assert_eq!(
+        *e.kind,
+        PddlErrorKind::WrongArity {
             predicate: "link".into(),
             expected: 2,
             found: 1,
@@ -209,7 +211,10 @@ fn check_all_reports_every_error_in_order() {
 fn syntax_errors_have_positions() {
     // Unclosed: points at the `(` of `(:init`.
     let e = problem_err("(define (problem p) (:domain mini)\n (:init (at r1 w1)\n (:goal (and)))");
-    assert_eq!((at(&e), &*e.kind), ((2, 2), &PddlErrorKind::UnclosedBefore { next: Span { line: 3, col: 2 } }));
+    assert_eq!(
+        (at(&e), &*e.kind),
+        ((2, 2), &PddlErrorKind::UnclosedBefore { next: Span { line: 3, col: 2 } })
+    );
     // Missing goal section: at the closing `)` of the define.
     let e = problem_err("(define (problem p) (:domain mini)\n (:init))");
     assert_eq!(at(&e), (2, 9));
