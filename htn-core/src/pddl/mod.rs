@@ -36,7 +36,7 @@ use std::path::Path;
 
 pub use ast::{
     Action, Atom, Domain, GroundAtom, GroundLiteral, Literal, Metric, Name, OBJECT, Optimization,
-    PredicateDecl, Problem, Span, TypeDecl, TypedName,
+    PredicateDecl, Problem, SUGGESTED_ERRORS, Span, TypeDecl, TypedName,
 };
 pub use error::{PddlError, PddlErrorKind};
 pub use parse::{SUPPORTED_REQUIREMENTS, parse_domain, parse_problem};
