@@ -5,10 +5,15 @@
 //! `(:predicates ...)`; `(:action ...)` whose precondition is a conjunction of
 //! atoms and negated atoms and whose effect is a conjunction of added and
 //! deleted atoms. Problems: `(:domain ...)`, `(:objects ...)`, `(:init ...)`,
-//! and a `(:goal ...)` that is a conjunction of ground literals. Anything
-//! beyond (disjunctions, quantifiers, equality, conditional effects, numeric
-//! fluents, durative actions, metrics...) is reported as
+//! a `(:goal ...)` that is a conjunction of ground literals, and a
+//! `(:metric ...)`, which is kept in [`Problem::metric`] for the caller.
+//! Anything beyond (disjunctions, quantifiers, equality, conditional effects,
+//! numeric fluents, durative actions...) is reported as
 //! [`PddlErrorKind::Unsupported`] at its position.
+//!
+//! Hostile input is an error, never a crash: files are decoded with
+//! [`decode`] (UTF-8, byte order mark skipped, a bad byte reported at its
+//! line and column) and lists may nest at most [`MAX_NESTING`] deep.
 //!
 //! PDDL is case-insensitive: all names are lowercased. Every element of the
 //! tree carries its [`Span`]; every error carries file, line and column and
@@ -30,35 +35,51 @@ mod to_htn;
 use std::path::Path;
 
 pub use ast::{
-    Action, Atom, Domain, GroundAtom, GroundLiteral, Literal, Name, OBJECT, PredicateDecl, Problem, Span,
-    TypeDecl, TypedName,
+    Action, Atom, Domain, GroundAtom, GroundLiteral, Literal, Metric, Name, OBJECT, Optimization,
+    PredicateDecl, Problem, SUGGESTED_ERRORS, Span, TypeDecl, TypedName,
 };
 pub use error::{PddlError, PddlErrorKind};
 pub use parse::{SUPPORTED_REQUIREMENTS, parse_domain, parse_problem};
+pub use sexpr::{MAX_NESTING, decode};
 pub use to_htn::{Skipped, load_into};
 
-fn read(path: &Path) -> Result<String, PddlError> {
-    std::fs::read_to_string(path).map_err(|e| {
+/// The bytes of `path`; the text is decoded by the caller with [`decode`], so
+/// that a bad byte is reported at its line and column.
+fn read(path: &Path) -> Result<Vec<u8>, PddlError> {
+    std::fs::read(path).map_err(|e| {
         PddlError::new(Span { line: 1, col: 1 }, PddlErrorKind::Io { message: e.to_string() }).with_file(path)
     })
 }
 
-/// Reads and parses a domain file, then checks it ([`Domain::check`]);
-/// errors name the file.
-pub fn load_domain(path: impl AsRef<Path>) -> Result<Domain, PddlError> {
-    let path = path.as_ref();
-    let d = parse_domain(&read(path)?).map_err(|e| e.with_file(path))?;
-    d.check().map_err(|e| e.with_file(path))?;
+/// Decodes ([`decode`]), parses and checks ([`Domain::check`]) the bytes of
+/// a domain file: what [`load_domain`] does after reading the file.
+pub fn domain_from_bytes(bytes: &[u8]) -> Result<Domain, PddlError> {
+    let d = parse_domain(decode(bytes)?)?;
+    d.check()?;
     Ok(d)
 }
 
-/// Reads and parses a problem file, then checks it against `domain`
-/// ([`Problem::check`]); errors name the file.
+/// Decodes ([`decode`]), parses and checks ([`Problem::check`]) the bytes of
+/// a problem file against `domain`: what [`load_problem`] does after reading
+/// the file.
+pub fn problem_from_bytes(bytes: &[u8], domain: &Domain) -> Result<Problem, PddlError> {
+    let p = parse_problem(decode(bytes)?)?;
+    p.check(domain)?;
+    Ok(p)
+}
+
+/// Reads, parses and checks a domain file ([`domain_from_bytes`]); errors
+/// name the file.
+pub fn load_domain(path: impl AsRef<Path>) -> Result<Domain, PddlError> {
+    let path = path.as_ref();
+    domain_from_bytes(&read(path)?).map_err(|e| e.with_file(path))
+}
+
+/// Reads, parses and checks a problem file against `domain`
+/// ([`problem_from_bytes`]); errors name the file.
 pub fn load_problem(path: impl AsRef<Path>, domain: &Domain) -> Result<Problem, PddlError> {
     let path = path.as_ref();
-    let p = parse_problem(&read(path)?).map_err(|e| e.with_file(path))?;
-    p.check(domain).map_err(|e| e.with_file(path))?;
-    Ok(p)
+    problem_from_bytes(&read(path)?, domain).map_err(|e| e.with_file(path))
 }
 
 #[cfg(test)]
