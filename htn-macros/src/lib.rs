@@ -108,9 +108,7 @@
 mod ast;
 mod check;
 mod ctxt;
-mod domain;
 mod expand;
-mod fallback;
 mod units;
 
 use proc_macro::TokenStream;
@@ -119,7 +117,7 @@ use proc_macro::TokenStream;
 /// predicates and its tasks; see the `htn` crate for the language.
 #[proc_macro]
 pub fn domain(input: TokenStream) -> TokenStream {
-    domain::domain(input.into()).into()
+    expand::domain(input.into()).into()
 }
 
 /// Defines operators (primitive tasks): typed parameters, symbolic preconditions,

@@ -1,61 +1,13 @@
-//! The checks rustc cannot make: duplicate names, variables used before any parameter or
-//! precondition binds them, properties and units of geometric constraints, and which
-//! section a constraint may appear in. Every error is recorded (see [`Errors`]); the
-//! result is the checked form the expansion works from.
-//!
-//! Names, arities and argument types of predicates, operators, methods and object types
-//! are left to rustc: the expansion writes each as an ordinary Rust item use, once, at
-//! the user's tokens.
+//! Geometric constraints: properties, dimensions and units, and which section each
+//! form belongs to.
 
 use proc_macro2::{Span, TokenStream};
 use syn::Ident;
 
-use crate::ast::{self, Arg, Call, Cmp, Operand, Quantity, Rhs, TaskItem, Value};
+use super::scope::{Scope, bound};
+use crate::ast::{self, Cmp, Operand, Quantity, Rhs, Value};
 use crate::ctxt::{Errors, closest};
 use crate::units::{self, Dim};
-
-/// A variable in scope: its name and its slot in the binding row.
-#[derive(Clone)]
-pub struct Scope {
-    vars: Vec<Ident>,
-}
-
-impl Scope {
-    fn slot(&self, name: &Ident) -> Option<usize> {
-        self.vars.iter().position(|v| v == name)
-    }
-
-    /// Variables per binding.
-    pub fn len(&self) -> usize {
-        self.vars.len()
-    }
-
-    /// The variables, in slot order.
-    pub fn vars(&self) -> &[Ident] {
-        &self.vars
-    }
-
-    fn names(&self) -> String {
-        self.vars.iter().map(|v| format!("`{v}`")).collect::<Vec<_>>().join(", ")
-    }
-}
-
-/// What a literal says of one argument position.
-#[derive(Clone)]
-pub enum Term {
-    Bound(Ident),
-    /// A new variable, first seen here: its slot.
-    Bind(Ident, usize),
-    /// A new variable already bound at an earlier position of this literal.
-    Same(Ident, usize),
-    Any(Span),
-}
-
-/// A checked precondition.
-pub enum Lit {
-    Atom { not: bool, path: syn::Path, paren: Span, terms: Vec<Term> },
-    Compare { lhs: Ident, eq: bool, rhs: Ident },
-}
 
 /// A checked property use: `var.prop`.
 #[derive(Clone)]
@@ -92,7 +44,7 @@ impl Property {
     }
 
     /// Only robots have it.
-    fn robot_only(self) -> bool {
+    pub fn robot_only(self) -> bool {
         self != Property::Position
     }
 }
@@ -106,7 +58,8 @@ pub enum Q {
 }
 
 impl Q {
-    fn props(&self) -> Vec<&Prop> {
+    /// The properties the quantity reads.
+    pub fn props(&self) -> Vec<&Prop> {
         match self {
             Q::Distance(a, b) => vec![a, b],
             Q::Angle { from, to, heading } => vec![from, to, heading],
@@ -134,7 +87,8 @@ pub enum C {
 }
 
 impl C {
-    fn props(&self) -> Vec<&Prop> {
+    /// The properties the constraint reads.
+    pub fn props(&self) -> Vec<&Prop> {
         match self {
             C::Within { q, .. } | C::Around { q, .. } | C::Constant(q) => q.props(),
             C::Equals { q, rhs, .. } => q.props().into_iter().chain(rhs.props()).collect(),
@@ -143,158 +97,11 @@ impl C {
     }
 }
 
-/// A checked subtask list entry.
-pub enum Task {
-    Call { path: syn::Path, paren: Span, args: Vec<Ident> },
-    Ordered(Vec<Task>),
-    Unordered(Vec<Task>),
-}
-
 /// Which section a constraint is in.
 #[derive(Clone, Copy, PartialEq, Eq)]
 pub enum Section {
     Attitude,
     Behaviour,
-}
-
-/// Checks that parameter names are distinct; returns the scope they open.
-pub fn params(errors: &mut Errors, params: &[ast::Param]) -> Scope {
-    let mut vars: Vec<Ident> = Vec::new();
-    for p in params {
-        if vars.contains(&p.name) {
-            errors.error(
-                p.name.span(),
-                format!("parameter `{}` is declared twice; give each parameter its own name", p.name),
-            );
-        }
-        vars.push(p.name.clone());
-    }
-    Scope { vars }
-}
-
-/// Checks a precondition, binding its new variables left to right.
-pub fn preconditions(errors: &mut Errors, scope: &mut Scope, pre: &[ast::Literal]) -> Vec<Lit> {
-    let mut out = Vec::new();
-    for lit in pre {
-        match lit {
-            ast::Literal::Compare { lhs, eq, rhs } => {
-                for v in [lhs, rhs] {
-                    if scope.slot(v).is_none() {
-                        errors.error(
-                            v.span(),
-                            format!(
-                                "`{v}` is not bound here: `==` and `!=` compare variables bound by the parameters or by earlier literals ({})",
-                                scope.names()
-                            ),
-                        );
-                    }
-                }
-                out.push(Lit::Compare { lhs: lhs.clone(), eq: *eq, rhs: rhs.clone() });
-            }
-            ast::Literal::Atom { not, call } => {
-                let mut terms: Vec<Term> = Vec::new();
-                for arg in &call.args {
-                    let term = match arg {
-                        Arg::Any(u) => Term::Any(u.span),
-                        Arg::Var(v) => {
-                            if scope.slot(v).is_some() {
-                                Term::Bound(v.clone())
-                            } else if let Some(pos) =
-                                terms.iter().position(|t| matches!(t, Term::Bind(b, _) if b == v))
-                            {
-                                Term::Same(v.clone(), pos)
-                            } else if not.is_some() {
-                                errors.error(
-                                    v.span(),
-                                    format!("`{v}` is not bound here: a negated literal binds no variable; bind `{v}` in an earlier literal, or write `_` for \"any object\""),
-                                );
-                                Term::Any(v.span())
-                            } else {
-                                let slot = scope.len()
-                                    + terms.iter().filter(|t| matches!(t, Term::Bind(..))).count();
-                                Term::Bind(v.clone(), slot)
-                            }
-                        }
-                    };
-                    terms.push(term);
-                }
-                for t in &terms {
-                    if let Term::Bind(v, _) = t {
-                        scope.vars.push(v.clone());
-                    }
-                }
-                out.push(Lit::Atom {
-                    not: not.is_some(),
-                    path: call.path.clone(),
-                    paren: call.paren.span.join(),
-                    terms,
-                });
-            }
-        }
-    }
-    out
-}
-
-fn bound(errors: &mut Errors, scope: &Scope, v: &Ident, what: &str) -> bool {
-    if scope.slot(v).is_some() {
-        return true;
-    }
-    let hint = closest(
-        &v.to_string(),
-        scope.vars.iter().map(|s| s.to_string()).collect::<Vec<_>>().iter().map(String::as_str),
-    )
-    .map(|c| format!(" (did you mean `{c}`?)"))
-    .unwrap_or_default();
-    errors.error(
-        v.span(),
-        format!(
-            "unbound variable `{v}` in {what}{hint}: no parameter and no earlier precondition binds it (bound here: {})",
-            scope.names()
-        ),
-    );
-    false
-}
-
-/// Checks effect atoms: every argument bound, no `_`.
-pub fn effects(
-    errors: &mut Errors,
-    scope: &Scope,
-    calls: &[Call],
-    section: &str,
-) -> Vec<(syn::Path, Span, Vec<Ident>)> {
-    calls.iter().map(|c| (c.path.clone(), c.paren.span.join(), args(errors, scope, c, section))).collect()
-}
-
-fn args(errors: &mut Errors, scope: &Scope, call: &Call, what: &str) -> Vec<Ident> {
-    call.args
-        .iter()
-        .map(|a| match a {
-            Arg::Var(v) => {
-                bound(errors, scope, v, what);
-                v.clone()
-            }
-            Arg::Any(u) => {
-                errors.error(u.span, format!("`_` is not allowed in {what}: name a bound variable"));
-                Ident::new("_", u.span)
-            }
-        })
-        .collect()
-}
-
-/// Checks a subtask list.
-pub fn tasks(errors: &mut Errors, scope: &Scope, items: &[TaskItem]) -> Vec<Task> {
-    items
-        .iter()
-        .map(|item| match item {
-            TaskItem::Task(call) => Task::Call {
-                path: call.path.clone(),
-                paren: call.paren.span.join(),
-                args: args(errors, scope, call, "subtasks"),
-            },
-            TaskItem::Ordered(items) => Task::Ordered(tasks(errors, scope, items)),
-            TaskItem::Unordered(items) => Task::Unordered(tasks(errors, scope, items)),
-        })
-        .collect()
 }
 
 fn prop(errors: &mut Errors, scope: &Scope, p: &ast::PropRef, what: &str) -> Option<Prop> {
@@ -639,183 +446,4 @@ pub fn order_by(errors: &mut Errors, scope: &Scope, q: &Quantity) -> Option<Q> {
         return None;
     }
     Some(q)
-}
-
-/// Whether the constraints use a robot-only property of `var` (then rustc already
-/// checks that `var` is a robot, through that property).
-pub fn uses_robot_property(constraints: &[C], var: &Ident) -> bool {
-    constraints.iter().flat_map(C::props).any(|p| p.prop.robot_only() && p.var == *var)
-}
-
-/// The agent: named with `agent:`, or the one object whose robot properties
-/// (`heading`, `speed`, `max_speed`) the constraints use, or the first object of the
-/// first `distance` / `angle` / `reach`.
-pub fn agent(
-    errors: &mut Errors,
-    scope: &Scope,
-    explicit: Option<&Ident>,
-    constraints: &[C],
-    span: Span,
-) -> Option<(usize, Ident)> {
-    if let Some(a) = explicit {
-        return bound(errors, scope, a, "`agent:`").then(|| (scope.slot(a).unwrap_or(0), a.clone()));
-    }
-    if constraints.is_empty() {
-        return None;
-    }
-    let mut robots: Vec<&Ident> = Vec::new();
-    for c in constraints {
-        for p in c.props() {
-            if p.prop.robot_only() && !robots.contains(&&p.var) {
-                robots.push(&p.var);
-            }
-        }
-    }
-    let chosen = match robots.as_slice() {
-        [one] => Some((*one).clone()),
-        [] => constraints.iter().find_map(|c| match c {
-            C::Reach { robot, .. } => Some(robot.clone()),
-            C::Within { q, .. } | C::Around { q, .. } | C::Equals { q, .. } | C::Constant(q) => match q {
-                Q::Distance(a, _) => Some(a.var.clone()),
-                Q::Angle { from, .. } => Some(from.var.clone()),
-                Q::Prop(p) => Some(p.var.clone()),
-            },
-            C::Duration(_) => None,
-        }),
-        many => {
-            let names = many.iter().map(|v| format!("`{v}`")).collect::<Vec<_>>().join(", ");
-            errors.error(
-                many[1].span(),
-                format!("several robots appear in the constraints ({names}): name the one that moves with `agent: {}`", many[0]),
-            );
-            return None;
-        }
-    };
-    match chosen {
-        Some(a) => scope.slot(&a).map(|slot| (slot, a)),
-        None => {
-            errors.error(span, "which robot performs this operator? name it with `agent: r`");
-            None
-        }
-    }
-}
-
-/// Checks that decomposition labels are distinct.
-pub fn labels(errors: &mut Errors, labels: &[&Ident]) {
-    for (i, l) in labels.iter().enumerate() {
-        if labels[..i].contains(l) {
-            errors.error(
-                l.span(),
-                format!("decomposition `{l}` is defined twice; give each decomposition its own label"),
-            );
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use quote::quote;
-
-    fn scope(names: &[&str]) -> Scope {
-        Scope { vars: names.iter().map(|n| Ident::new(n, Span::call_site())).collect() }
-    }
-
-    fn messages(errors: Errors) -> Vec<String> {
-        match errors.finish() {
-            Ok(()) => Vec::new(),
-            Err(e) => e.into_iter().map(|e| e.to_string()).collect(),
-        }
-    }
-
-    fn check_constraint(tokens: TokenStream, section: Section) -> (Option<C>, Vec<String>) {
-        let c: ast::Constraint = syn::parse2(tokens).unwrap();
-        let mut errors = Errors::new();
-        let out = constraint(&mut errors, &scope(&["r", "o"]), &c, section);
-        (out, messages(errors))
-    }
-
-    #[test]
-    fn preconditions_bind_left_to_right() {
-        let pre: Vec<ast::Literal> = vec![
-            syn::parse2(quote!(has(r, c))).unwrap(),
-            syn::parse2(quote!(at(c, w, w))).unwrap(),
-            syn::parse2(quote!(!busy(c, _))).unwrap(),
-        ];
-        let mut errors = Errors::new();
-        let mut s = scope(&["r"]);
-        let lits = preconditions(&mut errors, &mut s, &pre);
-        assert!(messages(errors).is_empty());
-        let names: Vec<String> = s.vars().iter().map(|v| v.to_string()).collect();
-        assert_eq!(names, ["r", "c", "w"]);
-        let Lit::Atom { terms, .. } = &lits[1] else { panic!() };
-        assert!(matches!(&terms[..], [Term::Bound(_), Term::Bind(_, 2), Term::Same(_, 1)]));
-    }
-
-    #[test]
-    fn negation_binds_nothing() {
-        let pre: Vec<ast::Literal> = vec![syn::parse2(quote!(!at(r, w))).unwrap()];
-        let mut errors = Errors::new();
-        preconditions(&mut errors, &mut scope(&["r"]), &pre);
-        assert!(messages(errors)[0].contains("negated literal binds no variable"));
-    }
-
-    #[test]
-    fn the_design_cards_constraints_check() {
-        let (c, e) = check_constraint(quote!(distance(r.pos, o.pos) in 10.0..=20.0), Section::Attitude);
-        assert!(e.is_empty(), "{e:?}");
-        assert!(matches!(c, Some(C::Within { lo: Some(Num::Lit(10.0)), hi: Some(Num::Lit(20.0)), .. })));
-        let (c, e) = check_constraint(quote!(angle(r.pos, o.pos, r.heading) == 90 deg), Section::Attitude);
-        assert!(e.is_empty(), "{e:?}");
-        let Some(C::Around { value: Num::Lit(v), tolerance: None, .. }) = c else { panic!() };
-        assert!((v - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
-        let (c, e) = check_constraint(quote!(r.speed == r.max_speed), Section::Attitude);
-        assert!(e.is_empty() && matches!(c, Some(C::Equals { .. })));
-        let (c, e) = check_constraint(quote!(duration(10.0 s)), Section::Behaviour);
-        assert!(e.is_empty() && matches!(c, Some(C::Duration(Num::Lit(10.0)))));
-        let (_, e) =
-            check_constraint(quote!(angle(r.pos, o.pos, r.heading) == 90deg + -1deg), Section::Attitude);
-        assert!(e.is_empty(), "{e:?}");
-    }
-
-    #[test]
-    fn wrong_constraints_are_explained() {
-        let cases = [
-            (
-                quote!(distance(r.pos, 10.0) <= 3.0),
-                Section::Attitude,
-                "must be a position like `o.pos`, found a number",
-            ),
-            (quote!(distance(r.pos, r.speed) <= 3.0), Section::Attitude, "found `r.speed`, a speed"),
-            (quote!(angle(r.pos, o.pos, r.heading) == 90), Section::Attitude, "an angle needs a unit"),
-            (quote!(distance(r.pos, o.pos) in 20.0..=10.0), Section::Attitude, "empty range"),
-            (quote!(distance(r.pos, o.pos) in 10.0..20.0), Section::Attitude, "intervals are closed"),
-            (quote!(r.poss == 1.0), Section::Attitude, "unknown property `poss` (did you mean `pos`?)"),
-            (quote!(duration(10 s)), Section::Attitude, "move it to `behaviour:`"),
-            (quote!(distance(r.pos, o.pos) <= 3.0), Section::Behaviour, "move this to `attitude:`"),
-            (quote!(r.speed == 3 deg), Section::Attitude, "expected a speed"),
-            (quote!(r.speed > 3.0), Section::Attitude, "use `>=`"),
-            (quote!(distance(x.pos, o.pos) <= 3.0), Section::Attitude, "unbound variable `x`"),
-            (quote!(r.speed == 1.0 furlong), Section::Attitude, "unknown unit `furlong`"),
-        ];
-        for (tokens, section, expected) in cases {
-            let text = tokens.to_string();
-            let (c, e) = check_constraint(tokens, section);
-            assert!(c.is_none(), "{text}");
-            assert!(e.iter().any(|m| m.contains(expected)), "{text}: {e:?}");
-        }
-    }
-
-    #[test]
-    fn the_agent_is_the_robot_of_the_constraints() {
-        let mut errors = Errors::new();
-        let s = scope(&["o", "r"]);
-        let c = [
-            check_constraint(quote!(distance(o.pos, r.pos) <= 3.0), Section::Attitude).0.unwrap(),
-            check_constraint(quote!(r.speed == r.max_speed), Section::Attitude).0.unwrap(),
-        ];
-        let (slot, name) = agent(&mut errors, &s, None, &c, Span::call_site()).unwrap();
-        assert_eq!((slot, name.to_string().as_str()), (1, "r"));
-        assert!(agent(&mut errors, &s, None, &[], Span::call_site()).is_none());
-    }
 }

@@ -4,9 +4,10 @@ use proc_macro2::TokenStream;
 use quote::{format_ident, quote, quote_spanned};
 use syn::Ident;
 
+use super::items::{tuple_fields, value_impls};
+use super::runtime;
 use crate::ast::{Attrs, DomainDef};
 use crate::ctxt::{Errors, closest};
-use crate::expand::{runtime, tuple_fields, value_impls};
 
 const CONCEPTS: [(&str, &str); 3] = [("robot", "Robot"), ("place", "Place"), ("zone", "Zone")];
 

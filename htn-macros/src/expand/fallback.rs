@@ -5,9 +5,10 @@
 use proc_macro2::TokenStream;
 use quote::quote;
 
+use super::items::task_items;
+use super::task_name;
 use crate::ast::Header;
 use crate::ctxt::Errors;
-use crate::expand::{task_items, task_name};
 
 /// The items of a task whose body has errors, and the errors.
 pub fn task(header: &Header, kind: &str, errors: Errors) -> TokenStream {

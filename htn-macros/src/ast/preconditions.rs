@@ -1,0 +1,111 @@
+//! Symbolic preconditions, effects and subtasks: predicates or tasks applied to
+//! variables, and comparisons of variables.
+
+use syn::parse::{Parse, ParseStream};
+use syn::punctuated::Punctuated;
+use syn::{Ident, Token, parenthesized, token};
+
+use super::lists::parse_list;
+
+/// A literal's argument: a variable or `_`.
+#[derive(Clone)]
+pub enum Arg {
+    Var(Ident),
+    Any(Token![_]),
+}
+
+impl Parse for Arg {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        if input.peek(Token![_]) {
+            return Ok(Arg::Any(input.parse()?));
+        }
+        if input.peek(Ident) {
+            return Ok(Arg::Var(input.parse()?));
+        }
+        Err(input.error("expected a variable or `_`"))
+    }
+}
+
+/// `path(args)`: a predicate applied to variables, or a task.
+pub struct Call {
+    pub path: syn::Path,
+    pub paren: token::Paren,
+    pub args: Vec<Arg>,
+}
+
+impl Parse for Call {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let path = input.call(syn::Path::parse_mod_style)?;
+        if !input.peek(token::Paren) {
+            return Err(syn::Error::new(
+                input.span(),
+                format!("expected `(` after `{}`: write `{}(x, y)`", path_text(&path), path_text(&path)),
+            ));
+        }
+        let content;
+        let paren = parenthesized!(content in input);
+        let args = Punctuated::<Arg, Token![,]>::parse_terminated(&content)?;
+        Ok(Call { path, paren, args: args.into_iter().collect() })
+    }
+}
+
+/// The path as written, for messages.
+pub fn path_text(path: &syn::Path) -> String {
+    let segs: Vec<String> = path.segments.iter().map(|s| s.ident.to_string()).collect();
+    let lead = if path.leading_colon.is_some() { "::" } else { "" };
+    format!("{lead}{}", segs.join("::"))
+}
+
+/// One precondition.
+pub enum Literal {
+    /// `p(x, y)` or `!p(x, y)`.
+    Atom { not: Option<Token![!]>, call: Call },
+    /// `x == y` or `x != y`.
+    Compare { lhs: Ident, eq: bool, rhs: Ident },
+}
+
+impl Parse for Literal {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        if input.peek(Ident) && (input.peek2(Token![==]) || input.peek2(Token![!=])) {
+            let lhs: Ident = input.parse()?;
+            let eq = if input.peek(Token![==]) {
+                input.parse::<Token![==]>()?;
+                true
+            } else {
+                input.parse::<Token![!=]>()?;
+                false
+            };
+            let rhs: Ident = input.parse()?;
+            return Ok(Literal::Compare { lhs, eq, rhs });
+        }
+        let not: Option<Token![!]> = input.parse()?;
+        Ok(Literal::Atom { not, call: input.parse()? })
+    }
+}
+
+/// A subtask list entry.
+pub enum TaskItem {
+    Task(Call),
+    /// `ordered[..]`.
+    Ordered(Vec<TaskItem>),
+    /// `unordered[..]`.
+    Unordered(Vec<TaskItem>),
+}
+
+impl Parse for TaskItem {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        if input.peek(Ident) && input.peek2(token::Bracket) {
+            let kw: Ident = input.parse()?;
+            let items = parse_list(input, TaskItem::parse)?;
+            return match kw.to_string().as_str() {
+                "ordered" => Ok(TaskItem::Ordered(items)),
+                "unordered" => Ok(TaskItem::Unordered(items)),
+                other => Err(syn::Error::new(
+                    kw.span(),
+                    format!("expected `ordered[..]` or `unordered[..]`, found `{other}[..]`"),
+                )),
+            };
+        }
+        Ok(TaskItem::Task(input.parse()?))
+    }
+}

@@ -1,0 +1,25 @@
+//! The checks rustc cannot make: duplicate names, variables used before any parameter or
+//! precondition binds them, properties and units of geometric constraints, and which
+//! section a constraint may appear in. Every error is recorded (see
+//! [`Errors`](crate::ctxt::Errors)); the result is the checked form the expansion works
+//! from.
+//!
+//! Names, arities and argument types of predicates, operators, methods and object types
+//! are left to rustc: the expansion writes each as an ordinary Rust item use, once, at
+//! the user's tokens.
+
+mod agent;
+mod constraints;
+mod effects;
+mod preconditions;
+mod scope;
+#[cfg(test)]
+mod tests;
+
+pub use agent::{agent, uses_robot_property};
+pub use constraints::{C, Num, Prop, Property, Q, Section, constraint, order_by};
+pub use effects::effects;
+pub use preconditions::{Lit, Task, Term, preconditions, tasks};
+#[cfg(test)]
+pub use scope::Scope;
+pub use scope::{labels, params};

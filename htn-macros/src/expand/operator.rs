@@ -1,0 +1,133 @@
+//! `operator!`: one operator's checked body, compiled to an `OperatorDef`.
+
+use proc_macro2::{Literal as Lit2, TokenStream};
+use quote::{format_ident, quote, quote_spanned};
+
+use super::body::{body_fn, call, path_span};
+use super::constraint::constraint;
+use super::diagnosis::diagnosis;
+use super::items::task_items;
+use super::{fallback, task_name};
+use crate::ast::Operator;
+use crate::check::{self, C, Section};
+use crate::ctxt::Errors;
+
+pub fn operator(op: &Operator) -> TokenStream {
+    let mut errors = Errors::new();
+    let header = &op.header;
+    let mut scope = check::params(&mut errors, &header.params);
+    let body = match &op.body {
+        Ok(body) => body,
+        Err(e) => {
+            errors.push(e.clone());
+            return fallback::task(header, "operator", errors);
+        }
+    };
+    let pre = check::preconditions(&mut errors, &mut scope, &body.pre);
+    let del = check::effects(&mut errors, &scope, &body.del, "effects");
+    let add = check::effects(&mut errors, &scope, &body.add, "effects");
+    let attitude: Vec<C> = body
+        .attitude
+        .iter()
+        .filter_map(|c| check::constraint(&mut errors, &scope, c, Section::Attitude))
+        .collect();
+    let behaviour: Vec<C> = body
+        .behaviour
+        .iter()
+        .filter_map(|c| check::constraint(&mut errors, &scope, c, Section::Behaviour))
+        .collect();
+    let all: Vec<C> = attitude.iter().chain(&behaviour).cloned().collect();
+    let agent = check::agent(&mut errors, &scope, body.agent.as_ref(), &all, header.name.span());
+    if errors.any() {
+        return fallback::task(header, "operator", errors);
+    }
+
+    let name = &header.name;
+    let vars = scope.vars();
+    let del = del.iter().map(|(path, paren, args)| {
+        let c = call(path, *paren, args);
+        quote_spanned!(path_span(path)=> __fx.delete_atom(#c);)
+    });
+    let add = add.iter().map(|(path, paren, args)| {
+        let c = call(path, *paren, args);
+        quote_spanned!(path_span(path)=> __fx.add_atom(#c);)
+    });
+    let attitude_c = attitude.iter().map(constraint);
+    let behaviour_c = behaviour.iter().map(constraint);
+    let agent_check = agent
+        .as_ref()
+        .filter(|(_, a)| !check::uses_robot_property(&all, a))
+        .map(|(_, a)| quote_spanned!(a.span()=> __htn::dsl::agent(#a);));
+    let innermost = quote! {
+        __o.push(&[#(__htn::dsl::sym(#vars)),*]);
+        if let ::core::option::Option::Some(__fx) = __o.effects() {
+            #(#del)*
+            #(#add)*
+        }
+        if let ::core::option::Option::Some(__c) = __o.attitude() {
+            #(__c.push(#attitude_c);)*
+        }
+        if let ::core::option::Option::Some(__c) = __o.behaviour() {
+            #(__c.push(#behaviour_c);)*
+        }
+        #agent_check
+    };
+    let body_fn = body_fn(header, &format_ident!("__htn_body"), &pre, innermost);
+    let variables = scope.len();
+    let agent = match &agent {
+        Some((slot, _)) => quote!(::core::option::Option::Some(#slot)),
+        None => quote!(::core::option::Option::None),
+    };
+    let attitude_fn = if attitude.is_empty() {
+        quote!(::core::option::Option::None)
+    } else {
+        quote!(::core::option::Option::Some(|b, c| #name::__htn_body(b, &__htn::dsl::Replay::new(b), &mut __htn::dsl::Attitude(c))))
+    };
+    let behaviour_fn = if behaviour.is_empty() {
+        quote!(::core::option::Option::None)
+    } else {
+        quote!(::core::option::Option::Some(|b, c| #name::__htn_body(b, &__htn::dsl::Replay::new(b), &mut __htn::dsl::Behaviour(c))))
+    };
+    let cost = match &body.cost {
+        None => quote!(1.0),
+        Some(syn::Expr::Lit(syn::ExprLit { lit: syn::Lit::Int(i), .. })) => {
+            let span = i.span();
+            match i.base10_parse::<f64>() {
+                Ok(v) => {
+                    let mut lit = Lit2::f64_suffixed(v);
+                    lit.set_span(span);
+                    quote!(#lit)
+                }
+                Err(e) => e.to_compile_error(),
+            }
+        }
+        Some(e) => quote!(#e),
+    };
+    let task_name = task_name(header);
+    let diagnosis = diagnosis(name, &format_ident!("__htn_body"), &pre);
+    let def = quote! {
+        __htn::TaskDef {
+            name: #task_name,
+            params: &__PARAMS,
+            body: __htn::TaskBody::Operator(__htn::OperatorDef {
+                variables: #variables,
+                bindings: |a, s, o| #name::__htn_body(a, s, o),
+                variable_types: &[],
+                agent: #agent,
+                attitude: #attitude_fn,
+                behaviour: #behaviour_fn,
+                attitude_text: &[],
+                behaviour_text: &[],
+                effects: |b, fx| #name::__htn_body(b, &__htn::dsl::Replay::new(b), fx),
+                cost: |_| -> f64 { const __COST: f64 = #cost; __COST },
+                #diagnosis
+            }),
+        }
+    };
+    let inner = quote! {
+        impl #name {
+            #body_fn
+        }
+    };
+    task_items(header, "operator", def, inner)
+}
