@@ -467,3 +467,53 @@ fn nullary_predicates_and_operators() {
     assert_eq!(solution.plan.cost(), 0.0);
     assert_eq!(SCHEMA.predicate(daylight::ID).arity(), 0);
 }
+
+#[test]
+fn operators_carry_their_variable_types_and_constraint_texts() {
+    let sw = op(sweep::DEF);
+    // r, o (parameters), then c (bound by `has(r, c)`).
+    assert_eq!(sw.variable_types, &[Rover::TYPE, Zone::TYPE, Sensor::TYPE]);
+    assert_eq!(
+        sw.attitude_text,
+        &[
+            "distance(r.pos, o.pos) in 10.0..=20.0",
+            "angle(r.pos, o.pos, r.heading) == 90 deg",
+            "r.speed == r.max_speed"
+        ]
+    );
+    assert_eq!(sw.behaviour_text, &["duration(10.0 s)", "constant(r.heading)", "constant(r.speed)"]);
+
+    let go = op(goto::DEF);
+    assert_eq!(go.variable_types, &[Rover::TYPE, Waypoint::TYPE, Waypoint::TYPE], "`from` is a waypoint");
+    assert_eq!(
+        go.attitude_text,
+        &[
+            "reach(r, w)",
+            "r.heading == 1.5 rad +- 5 deg",
+            "r.speed in ..=10 km/h",
+            "distance(r.pos, w.pos) in 0.5 m.."
+        ]
+    );
+    assert_eq!(go.behaviour_text, &["duration({ super::SETTLE })", "r.speed <= 2.0"]);
+    let visit = op(visit_other::DEF);
+    assert_eq!(
+        visit.variable_types,
+        &[Rover::TYPE, Waypoint::TYPE, Rover::TYPE, Waypoint::TYPE, Sensor::TYPE],
+        "r, here, s, w, c"
+    );
+    assert_eq!(op(dawn::DEF).variable_types, &[]);
+
+    // One constraint per text, in order: `reach` too.
+    let mut b = ProblemBuilder::new(&SCHEMA).unwrap();
+    let r = b.add_object::<Rover>("r").unwrap();
+    let [w, from] = ["w", "from"].map(|n| b.add_object::<Waypoint>(n).unwrap());
+    let row = [r.sym(), w.sym(), from.sym()];
+    for (def, texts) in [(sw, sw.attitude_text), (go, go.attitude_text)] {
+        let mut c = Constraints::new();
+        (def.attitude.unwrap())(&row, &mut c);
+        assert_eq!(c.len(), texts.len());
+    }
+    let mut c = Constraints::new();
+    (go.behaviour.unwrap())(&row, &mut c);
+    assert_eq!(c.len(), go.behaviour_text.len());
+}

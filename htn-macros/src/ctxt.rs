@@ -38,6 +38,13 @@ impl Errors {
         }
     }
 
+    /// Records every error of `other`, after these.
+    pub fn extend(&mut self, other: Errors) {
+        if let Some(e) = other.first {
+            self.push(e);
+        }
+    }
+
     /// Whether an error was recorded.
     pub fn any(&self) -> bool {
         self.first.is_some()

@@ -95,8 +95,11 @@
 //!
 //! # How it is built
 //!
-//! Parse (`ast`: the typed syntax tree) -> check (`check`, accumulating errors as
-//! `ctxt::Errors`; `units`) -> expand (`expand`, `domain`; `fallback` items on error).
+//! Parse (`ast/`: items, lists with error recovery, preconditions, constraints, values,
+//! the author's text) -> check (`check/`: scope, preconditions, effects, constraints,
+//! agent; errors accumulate in `ctxt::Errors`; `units`) -> expand (`expand/`: operator,
+//! method, domain, body, constraint, diagnosis, variables; `fallback` items on error).
+//! Data flows one way: each stage reads the previous stage's output only.
 //! Each operator or decomposition compiles to one generic precondition function
 //! (nested loops over the state's indexes: `with_arg` on the first bound argument,
 //! `holds` when every argument is bound) that `htn_core::dsl` runs either to enumerate

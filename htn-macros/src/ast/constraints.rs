@@ -255,3 +255,20 @@ impl Parse for Constraint {
         Ok(Constraint::Compare { lhs, op, op_span, rhs, tolerance })
     }
 }
+
+/// A constraint and its text as the author wrote it (`r.speed in ..=10 km/h`), for
+/// messages that name it.
+#[derive(Clone)]
+pub struct Written {
+    pub constraint: Constraint,
+    pub text: String,
+}
+
+impl Parse for Written {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let start = input.cursor();
+        let constraint: Constraint = input.parse()?;
+        let tokens = super::text::tokens_between(start, input.cursor());
+        Ok(Written { constraint, text: super::text::written(&tokens) })
+    }
+}

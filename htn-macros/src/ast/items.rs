@@ -1,14 +1,15 @@
 //! The items of the language: `operator!` and `method!` definitions (header and body),
 //! and `domain!`'s types and predicates.
 
-use proc_macro2::TokenStream;
+use proc_macro2::{TokenStream, TokenTree};
 use syn::ext::IdentExt;
+use syn::parse::discouraged::Speculative;
 use syn::parse::{Parse, ParseStream};
 use syn::punctuated::Punctuated;
 use syn::{Attribute, Ident, LitStr, Token, Type, Visibility, braced, parenthesized, token};
 
-use super::constraints::{Constraint, Quantity, parse_quantity};
-use super::lists::{parse_braced, parse_entries, parse_list};
+use super::constraints::{Quantity, Written, parse_quantity};
+use super::lists::{Syntax, parse_braced, parse_entries, parse_list, parse_separated};
 use super::preconditions::{Call, Literal, TaskItem};
 
 /// Doc comments and `#[name = "..."]` on an item.
@@ -90,38 +91,65 @@ impl Parse for Header {
 pub struct OperatorBody {
     pub agent: Option<Ident>,
     pub pre: Vec<Literal>,
-    pub attitude: Vec<Constraint>,
-    pub behaviour: Vec<Constraint>,
+    pub attitude: Vec<Written>,
+    pub behaviour: Vec<Written>,
     pub del: Vec<Call>,
     pub add: Vec<Call>,
     pub cost: Option<syn::Expr>,
 }
 
-impl Parse for OperatorBody {
-    fn parse(input: ParseStream) -> syn::Result<Self> {
+impl OperatorBody {
+    fn parse(tokens: TokenStream, syntax: &mut Syntax) -> Self {
         let mut body = OperatorBody::default();
         let keys = ["agent", "pre", "attitude", "behaviour", "del", "add", "cost"];
-        parse_entries(input, "operator", &keys, |key, input| {
+        parse_entries(tokens, syntax, "operator", &keys, |key, input, syntax| {
             match key.to_string().as_str() {
                 "agent" => body.agent = Some(input.parse()?),
-                "pre" => body.pre = parse_list(input, Literal::parse)?,
-                "attitude" => body.attitude = parse_list(input, Constraint::parse)?,
-                "behaviour" => body.behaviour = parse_list(input, Constraint::parse)?,
-                "del" => body.del = parse_list(input, Call::parse)?,
-                "add" => body.add = parse_list(input, Call::parse)?,
+                "pre" => body.pre = parse_list(input, syntax, |i, _| i.parse())?,
+                "attitude" => body.attitude = parse_list(input, syntax, |i, _| i.parse())?,
+                "behaviour" => body.behaviour = parse_list(input, syntax, |i, _| i.parse())?,
+                "del" => body.del = parse_list(input, syntax, |i, _| i.parse())?,
+                "add" => body.add = parse_list(input, syntax, |i, _| i.parse())?,
                 _ => body.cost = Some(input.parse()?),
             }
             Ok(())
-        })?;
-        Ok(body)
+        });
+        body
+    }
+}
+
+/// The predicates of literals `pre`, for the fallback (see [`Syntax::lost_names`]).
+fn literal_names(pre: &[Literal]) -> impl Iterator<Item = &syn::Path> {
+    pre.iter().filter_map(|l| match l {
+        Literal::Atom { call, .. } => Some(&call.path),
+        Literal::Compare { .. } => None,
+    })
+}
+
+/// The tasks of a network, nested ones included.
+fn task_names<'a>(items: &'a [TaskItem], out: &mut Vec<&'a syn::Path>) {
+    for item in items {
+        match item {
+            TaskItem::Task(call) => out.push(&call.path),
+            TaskItem::Ordered(inner) | TaskItem::Unordered(inner) => task_names(inner, out),
+        }
+    }
+}
+
+impl OperatorBody {
+    /// The predicates the body names.
+    pub fn names(&self) -> Vec<&syn::Path> {
+        literal_names(&self.pre).chain(self.del.iter().chain(&self.add).map(|c| &c.path)).collect()
     }
 }
 
 /// One operator definition.
 pub struct Operator {
     pub header: Header,
-    /// The body; a syntax error here still lets the header's items be emitted.
-    pub body: syn::Result<OperatorBody>,
+    /// The body as far as it parsed: with syntax errors, the header's items are still
+    /// emitted (and the whole body, if no entry was lost).
+    pub body: OperatorBody,
+    pub syntax: Syntax,
 }
 
 /// One labelled decomposition of a method.
@@ -132,8 +160,8 @@ pub struct Decomposition {
     pub tasks: Vec<TaskItem>,
 }
 
-impl Parse for Decomposition {
-    fn parse(input: ParseStream) -> syn::Result<Self> {
+impl Decomposition {
+    fn parse(input: ParseStream, syntax: &mut Syntax) -> syn::Result<Self> {
         let label = input.call(Ident::parse_any)?;
         input.parse::<Token![:]>()?;
         if !input.peek(token::Brace) {
@@ -144,68 +172,121 @@ impl Parse for Decomposition {
         let content;
         braced!(content in input);
         let mut d = Decomposition { label, pre: Vec::new(), order_by: None, tasks: Vec::new() };
-        parse_entries(&content, "decomposition", &["pre", "order_by", "tasks"], |key, input| {
+        let keys = ["pre", "order_by", "tasks"];
+        parse_entries(content.parse()?, syntax, "decomposition", &keys, |key, input, syntax| {
             match key.to_string().as_str() {
-                "pre" => d.pre = parse_list(input, Literal::parse)?,
+                "pre" => d.pre = parse_list(input, syntax, |i, _| i.parse())?,
                 "order_by" => d.order_by = Some(parse_quantity(input)?),
-                _ => d.tasks = parse_list(input, TaskItem::parse)?,
+                _ => d.tasks = parse_list(input, syntax, TaskItem::parse)?,
             }
             Ok(())
-        })?;
+        });
         Ok(d)
+    }
+}
+
+impl Decomposition {
+    /// The predicates and tasks the decomposition names.
+    pub fn names(&self) -> Vec<&syn::Path> {
+        let mut out: Vec<&syn::Path> = literal_names(&self.pre).collect();
+        task_names(&self.tasks, &mut out);
+        out
     }
 }
 
 /// One method definition.
 pub struct Method {
     pub header: Header,
-    pub body: syn::Result<Vec<Decomposition>>,
+    /// The decompositions as far as they parsed (see [`Operator::body`]).
+    pub body: Vec<Decomposition>,
+    pub syntax: Syntax,
 }
 
-/// Parses `header { body }` definitions until the input ends.
-fn parse_definitions<B>(
+/// Parses `header { body }` definitions until the input ends. A syntax error in a body
+/// is recorded with its definition; a header without a body, or tokens that are no
+/// definition, are recorded in `syntax` and skipped up to the next definition; so the
+/// other definitions still compile.
+fn parse_definitions<B: Default>(
     input: ParseStream,
-    body: fn(ParseStream) -> syn::Result<B>,
-) -> syn::Result<Vec<(Header, syn::Result<B>)>> {
+    syntax: &mut Syntax,
+    body: fn(TokenStream, &mut Syntax) -> B,
+) -> syn::Result<Vec<(Header, B, Syntax)>> {
     let mut out = Vec::new();
+    // Bounded: every round parses a definition or skips at least one token.
     while !input.is_empty() {
-        let header: Header = input.parse()?;
+        // On a fork, so that a broken header leaves no half-parsed group behind.
+        let fork = input.fork();
+        let header = match fork.parse::<Header>() {
+            Ok(header) => {
+                input.advance_to(&fork);
+                header
+            }
+            Err(e) => {
+                if input.peek(Token![,]) || input.peek(Token![;]) {
+                    syntax
+                        .lost(input.error("definitions follow each other with nothing between: remove this"));
+                } else {
+                    syntax.lost(e);
+                }
+                let first: TokenTree = input.parse()?;
+                skip_to_definition(input, syntax, TokenStream::from(first))?;
+                continue;
+            }
+        };
+        let mut own = Syntax::default();
         if !input.peek(token::Brace) {
-            return Err(input.error(format!("expected the body of `{}`: `{{ ... }}`", header.name)));
+            own.lost(input.error(format!("expected the body of `{}`: `{{ ... }}`", header.name)));
+            skip_to_definition(input, &mut own, TokenStream::new())?;
+            out.push((header, B::default(), own));
+            continue;
         }
         let content;
         braced!(content in input);
-        let parsed = body(&content);
-        // Skip what the body parser left, so the next definition still parses.
-        if parsed.is_err() {
-            content.parse::<TokenStream>()?;
-        }
-        out.push((header, parsed));
+        let parsed = body(content.parse()?, &mut own);
+        out.push((header, parsed, own));
     }
     Ok(out)
 }
 
-/// The input of `operator!`.
-pub struct Operators(pub Vec<Operator>);
+/// Skips tokens (after `skipped`) up to the next `header { .. }` or the end.
+fn skip_to_definition(input: ParseStream, syntax: &mut Syntax, mut skipped: TokenStream) -> syn::Result<()> {
+    while !input.is_empty() {
+        let fork = input.fork();
+        if fork.parse::<Header>().is_ok() && fork.peek(token::Brace) {
+            break;
+        }
+        let tt: TokenTree = input.parse()?;
+        skipped.extend([tt]);
+    }
+    syntax.skipped(skipped);
+    Ok(())
+}
+
+/// The input of `operator!`: its definitions, and the errors outside any of them.
+pub struct Operators(pub Vec<Operator>, pub Syntax);
 
 impl Parse for Operators {
     fn parse(input: ParseStream) -> syn::Result<Self> {
-        let defs = parse_definitions(input, OperatorBody::parse)?;
-        Ok(Operators(defs.into_iter().map(|(header, body)| Operator { header, body }).collect()))
+        let mut syntax = Syntax::default();
+        let defs = parse_definitions(input, &mut syntax, OperatorBody::parse)?;
+        let defs = defs.into_iter().map(|(header, body, syntax)| Operator { header, body, syntax }).collect();
+        Ok(Operators(defs, syntax))
     }
 }
 
-/// The input of `method!`.
-pub struct Methods(pub Vec<Method>);
+/// The input of `method!`: its definitions, and the errors outside any of them.
+pub struct Methods(pub Vec<Method>, pub Syntax);
 
-fn parse_decompositions(input: ParseStream) -> syn::Result<Vec<Decomposition>> {
-    Ok(Punctuated::<Decomposition, Token![,]>::parse_terminated(input)?.into_iter().collect())
+fn parse_decompositions(tokens: TokenStream, syntax: &mut Syntax) -> Vec<Decomposition> {
+    parse_separated(tokens, syntax, Decomposition::parse)
 }
 
 impl Parse for Methods {
     fn parse(input: ParseStream) -> syn::Result<Self> {
-        let defs = parse_definitions(input, parse_decompositions)?;
-        Ok(Methods(defs.into_iter().map(|(header, body)| Method { header, body }).collect()))
+        let mut syntax = Syntax::default();
+        let defs = parse_definitions(input, &mut syntax, parse_decompositions)?;
+        let defs = defs.into_iter().map(|(header, body, syntax)| Method { header, body, syntax }).collect();
+        Ok(Methods(defs, syntax))
     }
 }
 
@@ -248,13 +329,14 @@ impl Parse for PredicateDef {
     }
 }
 
-/// The input of `domain!`.
+/// The input of `domain!`: what parsed, and the syntax errors.
 pub struct DomainDef {
     pub attrs: Attrs,
     pub name: LitStr,
     pub types: Vec<TypeDef>,
     pub predicates: Vec<PredicateDef>,
     pub tasks: Vec<syn::Path>,
+    pub syntax: Syntax,
 }
 
 impl Parse for DomainDef {
@@ -268,17 +350,22 @@ impl Parse for DomainDef {
         let mut predicates = Vec::new();
         let mut tasks = Vec::new();
         let start = input.span();
-        parse_entries(input, "domain", &["name", "types", "predicates", "tasks"], |key, input| {
+        let mut syntax = Syntax::default();
+        let keys = ["name", "types", "predicates", "tasks"];
+        parse_entries(input.parse()?, &mut syntax, "domain", &keys, |key, input, syntax| {
             match key.to_string().as_str() {
                 "name" => name = Some(input.parse::<LitStr>()?),
-                "types" => types = parse_braced(input)?,
-                "predicates" => predicates = parse_braced(input)?,
-                _ => tasks = parse_list(input, |i| i.call(syn::Path::parse_mod_style))?,
+                "types" => types = parse_braced(input, syntax, |i, _| i.parse())?,
+                "predicates" => predicates = parse_braced(input, syntax, |i, _| i.parse())?,
+                _ => tasks = parse_list(input, syntax, |i, _| i.call(syn::Path::parse_mod_style))?,
             }
             Ok(())
-        })?;
-        let name =
-            name.ok_or_else(|| syn::Error::new(start, "the domain needs a name: `name: \"delivery\",`"))?;
-        Ok(DomainDef { attrs, name, types, predicates, tasks })
+        });
+        let name = match name {
+            Some(name) => name,
+            None if syntax.errors.any() => LitStr::new("", start),
+            None => return Err(syn::Error::new(start, "the domain needs a name: `name: \"delivery\",`")),
+        };
+        Ok(DomainDef { attrs, name, types, predicates, tasks, syntax })
     }
 }

@@ -9,9 +9,11 @@ mod constraints;
 mod items;
 mod lists;
 mod preconditions;
+mod text;
 mod values;
 
-pub use constraints::{Cmp, Constraint, Operand, PropRef, Quantity, Rhs};
+pub use constraints::{Cmp, Constraint, Operand, PropRef, Quantity, Rhs, Written};
 pub use items::{Attrs, DomainDef, Header, Method, Methods, Operator, Operators, Param};
+pub use lists::Syntax;
 pub use preconditions::{Arg, Call, Literal, TaskItem, path_text};
 pub use values::Value;

@@ -5,7 +5,7 @@ use syn::parse::{Parse, ParseStream};
 use syn::punctuated::Punctuated;
 use syn::{Ident, Token, parenthesized, token};
 
-use super::lists::parse_list;
+use super::lists::{Syntax, parse_list};
 
 /// A literal's argument: a variable or `_`.
 #[derive(Clone)]
@@ -92,11 +92,12 @@ pub enum TaskItem {
     Unordered(Vec<TaskItem>),
 }
 
-impl Parse for TaskItem {
-    fn parse(input: ParseStream) -> syn::Result<Self> {
+impl TaskItem {
+    /// Parses a subtask or a nested `ordered[..]` / `unordered[..]` list.
+    pub fn parse(input: ParseStream, syntax: &mut Syntax) -> syn::Result<Self> {
         if input.peek(Ident) && input.peek2(token::Bracket) {
             let kw: Ident = input.parse()?;
-            let items = parse_list(input, TaskItem::parse)?;
+            let items = parse_list(input, syntax, TaskItem::parse)?;
             return match kw.to_string().as_str() {
                 "ordered" => Ok(TaskItem::Ordered(items)),
                 "unordered" => Ok(TaskItem::Unordered(items)),

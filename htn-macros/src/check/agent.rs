@@ -65,3 +65,24 @@ pub fn agent(
         }
     }
 }
+
+/// Checks that each behaviour constraint is on the agent's own motion.
+pub fn own_motion(errors: &mut Errors, agent: &Ident, behaviour: &[C]) {
+    for c in behaviour {
+        let q = match c {
+            C::Constant(q) | C::Within { q, .. } | C::Around { q, .. } | C::Equals { q, .. } => q,
+            C::Duration(_) | C::Reach { .. } => continue,
+        };
+        if let Q::Prop(p) = q
+            && p.var != *agent
+        {
+            errors.error(
+                p.span,
+                format!(
+                    "`behaviour:` constrains the motion of the agent `{agent}`, not of `{}`: a path planner drives the agent only",
+                    p.var
+                ),
+            );
+        }
+    }
+}

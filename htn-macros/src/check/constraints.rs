@@ -168,7 +168,18 @@ fn quantity(errors: &mut Errors, scope: &Scope, q: &Quantity) -> Option<(Q, Dim)
             }
             let a = position(errors, scope, &args[0], "distance", "first", Dim::Position);
             let b = position(errors, scope, &args[1], "distance", "second", Dim::Position);
-            Some((Q::Distance(a?, b?), Dim::Length))
+            let (a, b) = (a?, b?);
+            if a.var == b.var {
+                errors.error(
+                    b.span,
+                    format!(
+                        "`distance({v}.pos, {v}.pos)` is always 0: measure between two objects",
+                        v = a.var
+                    ),
+                );
+                return None;
+            }
+            Some((Q::Distance(a, b), Dim::Length))
         }
         Quantity::Angle { kw, args } => {
             if args.len() != 3 {
@@ -192,6 +203,16 @@ fn quantity(errors: &mut Errors, scope: &Scope, q: &Quantity) -> Option<(Q, Dim)
                         "`angle` measures the bearing of the target from the observer's own heading: write `angle({o}.pos, {t}.pos, {o}.heading)`",
                         o = from.var,
                         t = to.var
+                    ),
+                );
+                return None;
+            }
+            if to.var == from.var {
+                errors.error(
+                    to.span,
+                    format!(
+                        "`{v}` has no bearing from itself: `angle` measures the bearing of another object",
+                        v = to.var
                     ),
                 );
                 return None;
@@ -290,11 +311,19 @@ pub fn constraint(errors: &mut Errors, scope: &Scope, c: &ast::Constraint, secti
                 );
                 return None;
             }
-            let (q, dim) = quantity(errors, scope, q)?;
+            let written = q;
+            let (q, dim) = quantity(errors, scope, written)?;
             if dim == Dim::Position {
                 errors.error(
                     q.props()[0].span,
                     "a position cannot stay constant while the robot drives; constrain `heading` or `speed`",
+                );
+                return None;
+            }
+            if !matches!(&q, Q::Prop(p) if matches!(p.prop, Property::Heading | Property::Speed)) {
+                errors.error(
+                    written.span(),
+                    "`constant(..)` holds the agent's own `heading` or `speed` while the action runs (what a path planner can hold): write `constant(r.heading)` or `constant(r.speed)`",
                 );
                 return None;
             }
@@ -315,6 +344,7 @@ pub fn constraint(errors: &mut Errors, scope: &Scope, c: &ast::Constraint, secti
         ast::Constraint::In { lhs, range } => {
             let (q, dim) = quantity(errors, scope, lhs)?;
             let q = attitude_only(errors, q, section, lhs.span())?;
+            motion_only(errors, &q, section)?;
             scalar(errors, &q, dim)?;
             if let Some(span) = range.exclusive {
                 errors.error(
@@ -324,13 +354,20 @@ pub fn constraint(errors: &mut Errors, scope: &Scope, c: &ast::Constraint, secti
                 return None;
             }
             let lo = match &range.lo {
-                Some(v) => Some(value(errors, v, dim)?),
+                Some(v) => Some(bound_value(errors, v, dim)?),
                 None => None,
             };
             let hi = match &range.hi {
-                Some(v) => Some(value(errors, v, dim)?),
+                Some(v) => Some(bound_value(errors, v, dim)?),
                 None => None,
             };
+            if let (Some(Num::Lit(a)), Some(Num::Lit(b))) = (&lo, &hi)
+                && dim == Dim::Angle
+                && b - a > FULL_TURN
+            {
+                errors.error_between(range.spans.0, range.spans.1, WIDER_THAN_A_TURN);
+                return None;
+            }
             if let (Some(Num::Lit(a)), Some(Num::Lit(b))) = (&lo, &hi)
                 && a > b
             {
@@ -346,6 +383,7 @@ pub fn constraint(errors: &mut Errors, scope: &Scope, c: &ast::Constraint, secti
         ast::Constraint::Compare { lhs, op, op_span, rhs, tolerance } => {
             let (q, dim) = quantity(errors, scope, lhs)?;
             let q = attitude_only(errors, q, section, lhs.span())?;
+            motion_only(errors, &q, section)?;
             if let Cmp::Other(o) = op {
                 let better = match *o {
                     ">" => "`>=`",
@@ -361,7 +399,7 @@ pub fn constraint(errors: &mut Errors, scope: &Scope, c: &ast::Constraint, secti
             scalar(errors, &q, dim)?;
             match rhs {
                 Rhs::Value(v) => {
-                    let v = value(errors, v, dim)?;
+                    let v = bound_value(errors, v, dim)?;
                     let tol = match tolerance {
                         Some((span, t)) if *op != Cmp::Eq => {
                             errors.error(*span, "a tolerance `+- t` goes with `==` only");
@@ -371,6 +409,13 @@ pub fn constraint(errors: &mut Errors, scope: &Scope, c: &ast::Constraint, secti
                         Some((_, t)) => Some(tolerance_value(errors, t, dim)?),
                         None => None,
                     };
+                    if let (Some(Num::Lit(t)), Some((_, written))) = (&tol, tolerance)
+                        && dim == Dim::Angle
+                        && 2.0 * t > FULL_TURN
+                    {
+                        errors.error(written.span(), WIDER_THAN_A_TURN);
+                        return None;
+                    }
                     Some(match op {
                         Cmp::Eq => C::Around { q, value: v, tolerance: tol },
                         Cmp::Ge => C::Within { q, lo: Some(v), hi: None },
@@ -398,6 +443,51 @@ pub fn constraint(errors: &mut Errors, scope: &Scope, c: &ast::Constraint, secti
                 }
             }
         }
+    }
+}
+
+/// 360 degrees, and a little more (rounding of `deg`).
+const FULL_TURN: f64 = 2.0 * std::f64::consts::PI * (1.0 + 1e-9);
+
+const WIDER_THAN_A_TURN: &str = "this range of angles is wider than 360 deg: every direction lies in it; narrow it, or drop the constraint";
+
+/// A bound of a quantity: a speed bound is at least 0 (a speed is a magnitude).
+fn bound_value(errors: &mut Errors, v: &Value, dim: Dim) -> Option<Num> {
+    let n = value(errors, v, dim)?;
+    if let Num::Lit(x) = n
+        && dim == Dim::Speed
+        && x < 0.0
+    {
+        errors.error(v.span(), "a speed is at least 0: a negative speed bound means nothing");
+        return None;
+    }
+    Some(n)
+}
+
+/// In `behaviour:`, comparisons are on the agent's own motion: `speed`, `heading`.
+fn motion_only(errors: &mut Errors, q: &Q, section: Section) -> Option<()> {
+    if let (Section::Behaviour, Q::Prop(p)) = (section, q)
+        && p.prop == Property::MaxSpeed
+    {
+        errors.error(
+            p.span,
+            format!("`{}.max_speed` does not change while the action runs: `behaviour:` compares the agent's own `speed` or `heading`", p.var),
+        );
+        return None;
+    }
+    Some(())
+}
+
+/// Checks that a behaviour gives its duration at most once.
+pub fn durations(errors: &mut Errors, behaviour: &[ast::Written]) {
+    let mut kws = behaviour.iter().filter_map(|w| match &w.constraint {
+        ast::Constraint::Duration { kw, .. } => Some(kw),
+        _ => None,
+    });
+    kws.next();
+    for kw in kws {
+        errors
+            .error(kw.span(), "`duration(..)` is given twice in this behaviour: an action has one duration");
     }
 }
 

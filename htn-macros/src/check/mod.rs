@@ -16,8 +16,8 @@ mod scope;
 #[cfg(test)]
 mod tests;
 
-pub use agent::{agent, uses_robot_property};
-pub use constraints::{C, Num, Prop, Property, Q, Section, constraint, order_by};
+pub use agent::{agent, own_motion, uses_robot_property};
+pub use constraints::{C, Num, Prop, Property, Q, Section, constraint, durations, order_by};
 pub use effects::effects;
 pub use preconditions::{Lit, Task, Term, preconditions, tasks};
 #[cfg(test)]

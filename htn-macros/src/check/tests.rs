@@ -87,6 +87,21 @@ fn wrong_constraints_are_explained() {
         (quote!(r.speed > 3.0), Section::Attitude, "use `>=`"),
         (quote!(distance(x.pos, o.pos) <= 3.0), Section::Attitude, "unbound variable `x`"),
         (quote!(r.speed == 1.0 furlong), Section::Attitude, "unknown unit `furlong`"),
+        (quote!(constant(r.pos)), Section::Behaviour, "a position cannot stay constant"),
+        (
+            quote!(constant(distance(r.pos, o.pos))),
+            Section::Behaviour,
+            "the agent's own `heading` or `speed`",
+        ),
+        (quote!(constant(r.max_speed)), Section::Behaviour, "the agent's own `heading` or `speed`"),
+        (quote!(r.max_speed <= 2.0), Section::Behaviour, "does not change while the action runs"),
+        (quote!(duration(-1 s)), Section::Behaviour, "at least 0"),
+        (quote!(r.speed <= -1.0), Section::Attitude, "a speed is at least 0"),
+        (quote!(r.speed in -1.0..=2.0), Section::Behaviour, "a speed is at least 0"),
+        (quote!(distance(r.pos, r.pos) <= 3.0), Section::Attitude, "is always 0"),
+        (quote!(angle(r.pos, r.pos, r.heading) == 0 deg), Section::Attitude, "no bearing from itself"),
+        (quote!(r.heading in -200 deg..=200 deg), Section::Attitude, "wider than 360 deg"),
+        (quote!(angle(r.pos, o.pos, r.heading) == 0 deg +- 190 deg), Section::Attitude, "wider than 360 deg"),
     ];
     for (tokens, section, expected) in cases {
         let text = tokens.to_string();

@@ -5,12 +5,25 @@ use proc_macro2::{Delimiter, Group, Span, TokenStream};
 use quote::{format_ident, quote, quote_spanned};
 use syn::Ident;
 
+use super::variables;
 use crate::ast::Header;
 use crate::check::{Lit, Term};
 
 /// The generic precondition function of an operator or decomposition.
-pub fn body_fn(header: &Header, fn_name: &Ident, pre: &[Lit], innermost: TokenStream) -> TokenStream {
+/// With `typed`, it also returns its variables' types (see [`super::variables`]).
+pub fn body_fn(
+    header: &Header,
+    fn_name: &Ident,
+    pre: &[Lit],
+    innermost: TokenStream,
+    typed: bool,
+) -> TokenStream {
     let params = header.params.iter().map(|p| &p.name);
+    let (ret, prologue, epilogue) = if typed {
+        (variables::return_type(), variables::prologue(), variables::epilogue())
+    } else {
+        (TokenStream::new(), TokenStream::new(), TokenStream::new())
+    };
     let mut code = innermost;
     for (i, lit) in pre.iter().enumerate().rev() {
         code = literal(i, lit, code);
@@ -23,9 +36,11 @@ pub fn body_fn(header: &Header, fn_name: &Ident, pre: &[Lit], innermost: TokenSt
             __args: &[__htn::Sym],
             __s: &__S,
             __o: &mut __O,
-        ) {
+        ) #ret {
             let Self(#(#params),*) = Self::__htn_decode(__args);
+            #prologue
             #code
+            #epilogue
         }
     }
 }

@@ -7,7 +7,10 @@ use syn::Ident;
 use super::items::{tuple_fields, value_impls};
 use super::runtime;
 use crate::ast::{Attrs, DomainDef};
-use crate::ctxt::{Errors, closest};
+use crate::ctxt::closest;
+
+/// The most arguments a predicate may have (`htn_core::MAX_ARITY`).
+const MAX_ARITY: usize = 6;
 
 const CONCEPTS: [(&str, &str); 3] = [("robot", "Robot"), ("place", "Place"), ("zone", "Zone")];
 
@@ -33,22 +36,25 @@ fn name_of(attrs: &Attrs, ident: &Ident, default: impl FnOnce(&str) -> String) -
 
 /// `domain! { ... }`.
 pub fn domain(input: TokenStream) -> TokenStream {
-    let def = match syn::parse2::<DomainDef>(input) {
+    let mut def = match syn::parse2::<DomainDef>(input) {
         Ok(def) => def,
         Err(e) => return e.to_compile_error(),
     };
-    let mut errors = Errors::new();
+    // Whatever parsed is emitted, so that the code using it compiles.
+    let mut errors = std::mem::take(&mut def.syntax.errors);
     let rt = runtime();
 
     let mut type_items = Vec::new();
     let mut type_decls = Vec::new();
     let mut seen: Vec<(String, &Ident)> = Vec::new();
-    for (i, t) in def.types.iter().enumerate() {
-        let id = u16::try_from(i).unwrap_or(u16::MAX);
+    for t in &def.types {
+        let id = u16::try_from(type_decls.len()).unwrap_or(u16::MAX);
         let name = &t.name;
         let problem_name = name_of(&t.attrs, name, snake_case);
         if seen.iter().any(|(_, other)| *other == name) {
+            // The first declaration stands: a second struct would only repeat the error.
             errors.error(name.span(), format!("type `{name}` is declared twice"));
+            continue;
         } else if let Some((_, other)) = seen.iter().find(|(n, _)| *n == problem_name) {
             errors.error(
                 name.span(),
@@ -68,7 +74,10 @@ pub fn domain(input: TokenStream) -> TokenStream {
                         c.span(),
                         format!("unknown concept `{c}`{hint}; the concepts are `robot`, `place` and `zone` (or none: `{name}`)"),
                     );
-                    None
+                    // Emitted as the concept meant (else a robot, which has every
+                    // property), so the type's uses raise no second error.
+                    let meant = closest(&c.to_string(), CONCEPTS.iter().map(|(n, _)| *n)).unwrap_or("robot");
+                    CONCEPTS.iter().find(|(n, _)| *n == meant).map(|&(n, v)| (n, format_ident!("{}", v)))
                 }
             },
         };
@@ -146,19 +155,27 @@ pub fn domain(input: TokenStream) -> TokenStream {
     let mut pred_items = Vec::new();
     let mut pred_decls = Vec::new();
     let mut seen_preds: Vec<String> = Vec::new();
-    for (i, p) in def.predicates.iter().enumerate() {
-        let id = u16::try_from(i).unwrap_or(u16::MAX);
+    let mut seen_idents: Vec<&Ident> = Vec::new();
+    for p in &def.predicates {
+        let id = u16::try_from(pred_decls.len()).unwrap_or(u16::MAX);
         let name = &p.name;
         let problem_name = name_of(&p.attrs, name, str::to_owned);
         if seen_preds.contains(&problem_name) {
             errors.error(name.span(), format!("predicate `{problem_name}` is declared twice"));
+            if seen_idents.contains(&name) {
+                continue;
+            }
         }
         seen_preds.push(problem_name.clone());
+        seen_idents.push(name);
         let n = p.params.len();
-        if n > 6 {
-            errors
-                .error(name.span(), format!("predicate `{name}` has {n} arguments; at most 6 are supported"));
-            continue;
+        // Still emitted (facts keep their first arguments), so its uses compile.
+        let supported = n <= MAX_ARITY;
+        if !supported {
+            errors.error(
+                name.span(),
+                format!("predicate `{name}` has {n} arguments; at most {MAX_ARITY} are supported"),
+            );
         }
         let types = &p.params;
         let fields = tuple_fields("self", n);
@@ -202,8 +219,9 @@ pub fn domain(input: TokenStream) -> TokenStream {
                 #atom_impl
             };
         });
+        let params = if supported { quote!(&#rt::dsl::#params_fn(&#name)) } else { quote!(&[]) };
         pred_decls.push(quote! {
-            #rt::PredicateDecl { name: #problem_name, params: &#rt::dsl::#params_fn(&#name) }
+            #rt::PredicateDecl { name: #problem_name, params: #params }
         });
     }
 

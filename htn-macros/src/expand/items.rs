@@ -24,7 +24,8 @@ pub fn tuple_fields(receiver: &str, n: usize) -> Vec<TokenStream> {
 /// runtime) must be in scope where they are expanded.
 pub fn value_impls(name: &Ident, name_str: &str, n: usize) -> TokenStream {
     let fields = tuple_fields("self", n);
-    let others = tuple_fields("other", n);
+    // `__`-names: a task or predicate may be called `other`, `state` or `f`.
+    let others = tuple_fields("__other", n);
     quote! {
         impl ::core::clone::Clone for #name {
             #[inline]
@@ -35,19 +36,19 @@ pub fn value_impls(name: &Ident, name_str: &str, n: usize) -> TokenStream {
         impl ::core::marker::Copy for #name {}
         impl ::core::cmp::PartialEq for #name {
             #[inline]
-            fn eq(&self, other: &Self) -> bool {
+            fn eq(&self, __other: &Self) -> bool {
                 true #(&& __htn::dsl::sym(#fields) == __htn::dsl::sym(#others))*
             }
         }
         impl ::core::cmp::Eq for #name {}
         impl ::core::hash::Hash for #name {
-            fn hash<__H: ::core::hash::Hasher>(&self, state: &mut __H) {
-                #(::core::hash::Hash::hash(&__htn::dsl::sym(#fields), state);)*
+            fn hash<__H: ::core::hash::Hasher>(&self, __state: &mut __H) {
+                #(::core::hash::Hash::hash(&__htn::dsl::sym(#fields), __state);)*
             }
         }
         impl ::core::fmt::Debug for #name {
-            fn fmt(&self, f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result {
-                f.debug_tuple(#name_str)#(.field(&#fields))*.finish()
+            fn fmt(&self, __f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result {
+                __f.debug_tuple(#name_str)#(.field(&#fields))*.finish()
             }
         }
     }

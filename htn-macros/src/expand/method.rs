@@ -7,22 +7,22 @@ use super::body::{body_fn, call, path_span};
 use super::constraint::quantity;
 use super::diagnosis::diagnosis;
 use super::items::task_items;
-use super::{Unraw, fallback, task_name};
+use super::{Unraw, fallback, task_name, with_errors};
 use crate::ast::Method;
 use crate::check::{self, Task};
 use crate::ctxt::Errors;
 
-pub fn method(m: &Method) -> TokenStream {
+pub fn method(m: Method) -> TokenStream {
     let mut errors = Errors::new();
     let header = &m.header;
     let scope0 = check::params(&mut errors, &header.params);
-    let decompositions = match &m.body {
-        Ok(d) => d,
-        Err(e) => {
-            errors.push(e.clone());
-            return fallback::task(header, "method", errors);
-        }
-    };
+    let decompositions = &m.body;
+    let names: Vec<&syn::Path> =
+        decompositions.iter().flat_map(|d| d.names()).chain(&m.syntax.lost_names).collect();
+    if m.syntax.incomplete {
+        errors.extend(m.syntax.errors);
+        return fallback::task(header, "method", errors, &names);
+    }
     check::labels(&mut errors, &decompositions.iter().map(|d| &d.label).collect::<Vec<_>>());
     if decompositions.is_empty() {
         errors.error(
@@ -63,7 +63,7 @@ pub fn method(m: &Method) -> TokenStream {
             #order_tokens
         };
         let diagnosis = diagnosis(name, &fn_name, &pre);
-        fns.push(body_fn(header, &fn_name, &pre, innermost));
+        fns.push(body_fn(header, &fn_name, &pre, innermost, false));
         let label = d.label.unraw_string();
         let variables = scope.len();
         let order_fn = if order.is_some() {
@@ -86,8 +86,10 @@ pub fn method(m: &Method) -> TokenStream {
             }
         });
     }
+    let mut syntax = m.syntax.errors;
     if errors.any() {
-        return fallback::task(header, "method", errors);
+        syntax.extend(errors);
+        return fallback::task(header, "method", syntax, &names);
     }
     let task_name = task_name(header);
     let count = defs.len();
@@ -104,7 +106,7 @@ pub fn method(m: &Method) -> TokenStream {
         }
         static __DECOMPOSITIONS: [__htn::DecompositionDef; #count] = [#(#defs),*];
     };
-    task_items(header, "method", def, inner)
+    with_errors(syntax, task_items(header, "method", def, inner))
 }
 
 fn network(tasks: &[Task]) -> TokenStream {

@@ -18,12 +18,14 @@ mod method;
 mod operator;
 #[cfg(test)]
 mod tests;
+mod variables;
 
 use proc_macro2::TokenStream;
 use quote::quote;
 use syn::Ident;
 
 use crate::ast::{Header, Methods, Operators};
+use crate::ctxt::Errors;
 
 /// The runtime, through the facade (users depend on `htn` only).
 pub fn runtime() -> TokenStream {
@@ -48,10 +50,20 @@ impl Unraw for Ident {
     }
 }
 
+/// `items`, preceded by the `compile_error!`s of `errors`.
+pub fn with_errors(errors: Errors, items: TokenStream) -> TokenStream {
+    let errors = errors.finish().err().map(|e| e.to_compile_error());
+    quote!(#errors #items)
+}
+
 /// `operator! { ... }`.
 pub fn operators(input: TokenStream) -> TokenStream {
     match syn::parse2::<Operators>(input) {
-        Ok(Operators(ops)) => ops.iter().map(operator::operator).collect(),
+        Ok(Operators(ops, syntax)) => {
+            let items: TokenStream = ops.into_iter().map(operator::operator).collect();
+            let outside = fallback::outside(syntax);
+            quote!(#outside #items)
+        }
         Err(e) => e.to_compile_error(),
     }
 }
@@ -64,7 +76,11 @@ pub fn domain(input: TokenStream) -> TokenStream {
 /// `method! { ... }`.
 pub fn methods(input: TokenStream) -> TokenStream {
     match syn::parse2::<Methods>(input) {
-        Ok(Methods(ms)) => ms.iter().map(method::method).collect(),
+        Ok(Methods(ms, syntax)) => {
+            let items: TokenStream = ms.into_iter().map(method::method).collect();
+            let outside = fallback::outside(syntax);
+            quote!(#outside #items)
+        }
         Err(e) => e.to_compile_error(),
     }
 }

@@ -7,39 +7,50 @@ use super::body::{body_fn, call, path_span};
 use super::constraint::constraint;
 use super::diagnosis::diagnosis;
 use super::items::task_items;
-use super::{fallback, task_name};
+use super::{fallback, task_name, variables, with_errors};
 use crate::ast::Operator;
 use crate::check::{self, C, Section};
 use crate::ctxt::Errors;
 
-pub fn operator(op: &Operator) -> TokenStream {
+pub fn operator(op: Operator) -> TokenStream {
     let mut errors = Errors::new();
     let header = &op.header;
     let mut scope = check::params(&mut errors, &header.params);
-    let body = match &op.body {
-        Ok(body) => body,
-        Err(e) => {
-            errors.push(e.clone());
-            return fallback::task(header, "operator", errors);
-        }
-    };
+    let body = &op.body;
+    let names: Vec<&syn::Path> = body.names().into_iter().chain(&op.syntax.lost_names).collect();
+    if op.syntax.incomplete {
+        errors.extend(op.syntax.errors);
+        return fallback::task(header, "operator", errors, &names);
+    }
     let pre = check::preconditions(&mut errors, &mut scope, &body.pre);
     let del = check::effects(&mut errors, &scope, &body.del, "effects");
     let add = check::effects(&mut errors, &scope, &body.add, "effects");
     let attitude: Vec<C> = body
         .attitude
         .iter()
-        .filter_map(|c| check::constraint(&mut errors, &scope, c, Section::Attitude))
+        .filter_map(|c| check::constraint(&mut errors, &scope, &c.constraint, Section::Attitude))
         .collect();
     let behaviour: Vec<C> = body
         .behaviour
         .iter()
-        .filter_map(|c| check::constraint(&mut errors, &scope, c, Section::Behaviour))
+        .filter_map(|c| check::constraint(&mut errors, &scope, &c.constraint, Section::Behaviour))
         .collect();
     let all: Vec<C> = attitude.iter().chain(&behaviour).cloned().collect();
-    let agent = check::agent(&mut errors, &scope, body.agent.as_ref(), &all, header.name.span());
+    // A constraint that did not check may be the one that named the agent: no guess then.
+    let checked = attitude.len() == body.attitude.len() && behaviour.len() == body.behaviour.len();
+    let agent = if checked || body.agent.is_some() {
+        check::agent(&mut errors, &scope, body.agent.as_ref(), &all, header.name.span())
+    } else {
+        None
+    };
+    check::durations(&mut errors, &body.behaviour);
+    if let Some((_, a)) = &agent {
+        check::own_motion(&mut errors, a, &behaviour);
+    }
+    let mut syntax = op.syntax.errors;
     if errors.any() {
-        return fallback::task(header, "operator", errors);
+        syntax.extend(errors);
+        return fallback::task(header, "operator", syntax, &names);
     }
 
     let name = &header.name;
@@ -58,6 +69,7 @@ pub fn operator(op: &Operator) -> TokenStream {
         .as_ref()
         .filter(|(_, a)| !check::uses_robot_property(&all, a))
         .map(|(_, a)| quote_spanned!(a.span()=> __htn::dsl::agent(#a);));
+    let record = variables::record(vars);
     let innermost = quote! {
         __o.push(&[#(__htn::dsl::sym(#vars)),*]);
         if let ::core::option::Option::Some(__fx) = __o.effects() {
@@ -71,8 +83,10 @@ pub fn operator(op: &Operator) -> TokenStream {
             #(__c.push(#behaviour_c);)*
         }
         #agent_check
+        #record
     };
-    let body_fn = body_fn(header, &format_ident!("__htn_body"), &pre, innermost);
+    let body_name = format_ident!("__htn_body");
+    let body_fn = body_fn(header, &body_name, &pre, innermost, true);
     let variables = scope.len();
     let agent = match &agent {
         Some((slot, _)) => quote!(::core::option::Option::Some(#slot)),
@@ -81,12 +95,12 @@ pub fn operator(op: &Operator) -> TokenStream {
     let attitude_fn = if attitude.is_empty() {
         quote!(::core::option::Option::None)
     } else {
-        quote!(::core::option::Option::Some(|b, c| #name::__htn_body(b, &__htn::dsl::Replay::new(b), &mut __htn::dsl::Attitude(c))))
+        quote!(::core::option::Option::Some(|b, c| { #name::__htn_body(b, &__htn::dsl::Replay::new(b), &mut __htn::dsl::Attitude(c)); }))
     };
     let behaviour_fn = if behaviour.is_empty() {
         quote!(::core::option::Option::None)
     } else {
-        quote!(::core::option::Option::Some(|b, c| #name::__htn_body(b, &__htn::dsl::Replay::new(b), &mut __htn::dsl::Behaviour(c))))
+        quote!(::core::option::Option::Some(|b, c| { #name::__htn_body(b, &__htn::dsl::Replay::new(b), &mut __htn::dsl::Behaviour(c)); }))
     };
     let cost = match &body.cost {
         None => quote!(1.0),
@@ -103,31 +117,35 @@ pub fn operator(op: &Operator) -> TokenStream {
         }
         Some(e) => quote!(#e),
     };
+    let attitude_text = body.attitude.iter().map(|c| &c.text);
+    let behaviour_text = body.behaviour.iter().map(|c| &c.text);
     let task_name = task_name(header);
-    let diagnosis = diagnosis(name, &format_ident!("__htn_body"), &pre);
+    let diagnosis = diagnosis(name, &body_name, &pre);
     let def = quote! {
         __htn::TaskDef {
             name: #task_name,
             params: &__PARAMS,
             body: __htn::TaskBody::Operator(__htn::OperatorDef {
                 variables: #variables,
-                bindings: |a, s, o| #name::__htn_body(a, s, o),
-                variable_types: &[],
+                bindings: |a, s, o| { #name::__htn_body(a, s, o); },
+                variable_types: &__VARIABLE_TYPES,
                 agent: #agent,
                 attitude: #attitude_fn,
                 behaviour: #behaviour_fn,
-                attitude_text: &[],
-                behaviour_text: &[],
-                effects: |b, fx| #name::__htn_body(b, &__htn::dsl::Replay::new(b), fx),
+                attitude_text: &[#(#attitude_text),*],
+                behaviour_text: &[#(#behaviour_text),*],
+                effects: |b, fx| { #name::__htn_body(b, &__htn::dsl::Replay::new(b), fx); },
                 cost: |_| -> f64 { const __COST: f64 = #cost; __COST },
                 #diagnosis
             }),
         }
     };
+    let variable_types = variables::items(name, &body_name, variables);
     let inner = quote! {
         impl #name {
             #body_fn
         }
+        #variable_types
     };
-    task_items(header, "operator", def, inner)
+    with_errors(syntax, task_items(header, "operator", def, inner))
 }

@@ -56,7 +56,19 @@ fn errors_come_with_fallback_items() {
     assert_eq!(out.matches("compile_error").count(), 3, "three errors at once: {out}");
     assert!(out.contains("pub struct look (pub Rover , pub Zone)"), "{out}");
     assert!(out.contains("decompositions : & []"), "{out}");
-    assert!(!out.contains("seen"), "the body is not emitted: {out}");
+    assert!(!out.contains("seen (r , q)"), "the body is not emitted: {out}");
+    assert!(out.contains("let _ = seen ;"), "its predicates are still named (imports stay used): {out}");
+}
+
+#[test]
+fn a_missing_comma_is_one_error_and_the_body_still_compiles() {
+    let out = flat(operators(quote! {
+        pub look(r: Rover) { pre: [has(r, c) calibrated(c)], add: [seen(r)] }
+    }));
+    assert_eq!(out.matches("compile_error").count(), 1, "{out}");
+    assert!(out.contains("expected `,` before this entry"), "{out}");
+    assert!(out.contains("__htn :: dsl :: ground (& calibrated (c))"), "both literals are compiled: {out}");
+    assert!(out.contains("__fx . add_atom (seen (r))"), "{out}");
 }
 
 #[test]
