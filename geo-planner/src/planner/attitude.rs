@@ -1,0 +1,255 @@
+//! Attitude requests: the cheapest motion to some pose of a goal region (distance,
+//! bearing, heading and speed constraints around a target), optionally followed by a
+//! free behaviour leg. Candidates (projections of graph vertices onto the region, and
+//! samples of it) are explored cheapest first; see the crate README for the algorithm.
+
+use super::GeoPlanner;
+use super::answers::{Answer, Manoeuvre, Motion};
+use super::behaviour::{leg_length, make_leg};
+use super::cache::key;
+use super::validation::{check_state, invalid};
+use crate::attitude::{AttitudeGoal, Resolved};
+use crate::behaviour::{Behaviour, Leg};
+use crate::error::{Impossible, ImpossibleKind};
+use crate::geom::{dir, to_point, to_vec};
+use crate::kinematics::motion_duration;
+use crate::shortest_path::{Cost, SOURCE};
+use crate::world::{Pose, Robot, RobotState};
+use parry2d_f64::math::Vector;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Stage {
+    /// Closest region point of an anchor: the cost is exact if the segment is free.
+    Projected,
+    /// A sample of the region: the cost is a lower bound.
+    Sample,
+    /// Checked: reachable with this exact cost through `anchor`.
+    Ready,
+}
+
+impl GeoPlanner {
+    /// Shortest motion to some pose satisfying `goal`.
+    pub fn attitude(
+        &self,
+        robot: &str,
+        from: &RobotState,
+        goal: &AttitudeGoal,
+    ) -> Result<Motion, Impossible> {
+        let k = key(&("attitude", robot, from, goal));
+        if let Some(Answer::Motion(a)) = self.cached(&k) {
+            return a;
+        }
+        let res = self.robot(robot).and_then(|r| self.solve(r, from, goal, None)).map(|(m, _)| m);
+        self.store(k, Answer::Motion(res.clone()));
+        res
+    }
+
+    /// Shortest motion to a pose satisfying `goal` from which the behaviour's straight
+    /// leg is collision-free, and that leg.
+    pub fn attitude_then_behaviour(
+        &self,
+        robot: &str,
+        from: &RobotState,
+        goal: &AttitudeGoal,
+        behaviour: &Behaviour,
+    ) -> Result<Manoeuvre, Impossible> {
+        let k = key(&("attitude+behaviour", robot, from, goal, behaviour));
+        if let Some(Answer::Manoeuvre(a)) = self.cached(&k) {
+            return a;
+        }
+        let res = self.robot(robot).and_then(|r| {
+            let (approach, leg) = self.solve(r, from, goal, Some(behaviour))?;
+            let leg = leg.ok_or_else(|| invalid("internal: leg missing"))?;
+            Ok(Manoeuvre { approach, leg })
+        });
+        self.store(k, Answer::Manoeuvre(res.clone()));
+        res
+    }
+
+    fn solve(
+        &self,
+        robot: &Robot,
+        from: &RobotState,
+        goal: &AttitudeGoal,
+        behaviour: Option<&Behaviour>,
+    ) -> Result<(Motion, Option<Leg>), Impossible> {
+        check_state(from)?;
+        let target = goal.target.as_ref().map(|t| self.target_point(t)).transpose()?;
+        let res = Resolved::new(goal, target, robot.max_speed)?;
+        let leg_speed = behaviour.map(|b| b.speed.unwrap_or(res.speed));
+        let leg_len = match (behaviour, leg_speed) {
+            (Some(b), Some(v)) => Some(leg_length(robot, b, v)?),
+            _ => None,
+        };
+        let g = self.graph(robot.radius)?;
+        let cs = &g.cs;
+        let start = to_vec(&from.pose.position);
+        let tree = self.tree(&g, &from.pose.position)?;
+
+        // Candidate final positions, explored cheapest first.
+        let mut fr = Frontier::default();
+        let scale = {
+            let e = self.world.bounds().extent();
+            e.x.max(e.y)
+        };
+        if res.constrains_position() {
+            let x = res.project(start);
+            fr.push(start.distance(x), x, SOURCE, Stage::Projected);
+            for (v, p, d) in g.anchors(&tree) {
+                let x = res.project(p);
+                fr.push(d + p.distance(x), x, v, Stage::Projected);
+            }
+            for s in res.samples(self.config.region_angles, scale) {
+                fr.push(start.distance(s), s, SOURCE, Stage::Sample);
+            }
+        } else {
+            fr.push(0.0, start, SOURCE, Stage::Ready);
+            if let Some(l) = leg_len {
+                // Anywhere will do: also try graph vertices and rings around the start.
+                for (v, p, d) in g.anchors(&tree) {
+                    fr.push(d, p, v, Stage::Ready);
+                }
+                for k in 1..=4 {
+                    let r = l.max(robot.radius) * k as f64 * 0.5;
+                    for j in 0..self.config.region_angles.max(1) {
+                        let s = start
+                            + dir(std::f64::consts::TAU * j as f64 / self.config.region_angles.max(1) as f64)
+                                * r;
+                        fr.push(r, s, SOURCE, Stage::Sample);
+                    }
+                }
+            }
+        }
+
+        let mut any_free = false;
+        let mut any_reached = false;
+        let mut leg_blocked = false;
+        let bound = 4 * fr.heap.len() + 16;
+        for _ in 0..bound {
+            let Some(Reverse((_, i))) = fr.heap.pop() else { break };
+            let (x, anchor, stage) = fr.cands[i];
+            match stage {
+                Stage::Sample => {
+                    if !res.contains(x, 1e-9 * (1.0 + scale)) || !cs.point_free(x) {
+                        continue;
+                    }
+                    any_free = true;
+                    if cs.segment_clear(start, x) {
+                        fr.push(start.distance(x), x, SOURCE, Stage::Ready);
+                    } else if let Some((v, total)) = g.best_anchor(&tree, x, f64::INFINITY) {
+                        fr.push(total, x, v, Stage::Ready);
+                    }
+                    continue;
+                }
+                Stage::Projected => {
+                    if !cs.point_free(x) {
+                        continue;
+                    }
+                    any_free = true;
+                    let from_p = if anchor == SOURCE { start } else { g.node_pos(anchor) };
+                    if !cs.segment_clear(from_p, x) {
+                        continue;
+                    }
+                }
+                Stage::Ready => {
+                    if !cs.point_free(x) {
+                        continue;
+                    }
+                    any_free = true;
+                }
+            }
+            any_reached = true;
+            let Some(arc) = res.headings_at(x) else { continue };
+            let path = g.path_via(&tree, anchor, &to_point(x));
+            let pref = path.final_direction().unwrap_or(from.pose.heading);
+            let (heading, leg_end) = match leg_len {
+                None => (arc.closest(pref), None),
+                Some(l) => {
+                    let found = arc
+                        .samples(pref, self.config.leg_headings)
+                        .into_iter()
+                        .map(|h| (h, x + dir(h) * l))
+                        .find(|(_, e)| cs.segment_free(x, *e));
+                    match found {
+                        Some((h, e)) => (h, Some(e)),
+                        None => {
+                            leg_blocked = true;
+                            continue;
+                        }
+                    }
+                }
+            };
+            let end_speed = leg_speed.unwrap_or(res.speed);
+            let duration = motion_duration(robot, &path, from.pose.heading, heading);
+            let turning = path.turning(from.pose.heading, heading);
+            let end = RobotState { pose: Pose::new(to_point(x), heading), speed: end_speed };
+            let motion = Motion { length: path.length, path, duration, turning, end };
+            let leg = match (behaviour, leg_end, leg_len) {
+                (Some(b), Some(e), Some(l)) => Some(make_leg(end, e, heading, b, l, end_speed)),
+                _ => None,
+            };
+            return Ok((motion, leg));
+        }
+        let (kind, detail) = if !any_free {
+            (
+                ImpossibleKind::RegionBlocked,
+                "the goal region lies inside obstacles (inflated by the robot radius) or out of bounds",
+            )
+        } else if leg_blocked {
+            (ImpossibleKind::LegBlocked, "every reachable goal pose tried has a colliding behaviour leg")
+        } else if !any_reached {
+            (ImpossibleKind::Unreachable, "free goal poses exist but none is reachable")
+        } else {
+            (ImpossibleKind::RegionEmpty, "no heading satisfies the bearing and heading constraints together")
+        };
+        Err(Impossible::new(kind, detail))
+    }
+}
+
+/// Candidate goal positions ordered by (exact or lower-bound) cost.
+#[derive(Default)]
+struct Frontier {
+    heap: BinaryHeap<Reverse<(Cost, usize)>>,
+    cands: Vec<(Vector, u32, Stage)>,
+}
+
+impl Frontier {
+    fn push(&mut self, cost: f64, x: Vector, anchor: u32, stage: Stage) {
+        if cost.is_finite() {
+            self.cands.push((x, anchor, stage));
+            self.heap.push(Reverse((Cost(cost), self.cands.len() - 1)));
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::attitude::AngleGoal;
+    use crate::planner::tests::planner;
+
+    #[test]
+    fn frontier_pops_cheapest_first() {
+        let mut f = Frontier::default();
+        f.push(3.0, Vector::ZERO, SOURCE, Stage::Ready);
+        f.push(1.0, Vector::ZERO, 7, Stage::Sample);
+        f.push(f64::INFINITY, Vector::ZERO, 8, Stage::Sample);
+        let Reverse((_, i)) = f.heap.pop().unwrap();
+        assert_eq!(f.cands[i].1, 7);
+        assert_eq!(f.heap.len(), 1, "infinite costs are dropped");
+    }
+
+    #[test]
+    fn heading_prefers_arrival_direction() {
+        let pl = planner();
+        let s = pl.world().robot("r").unwrap().start;
+        // Any heading within 90 deg of north: arriving eastwards, the closest is 0 deg + 0.
+        let g = AttitudeGoal::reach("o").with_heading(AngleGoal::degrees(45.0, 45.0));
+        let m = pl.attitude("r", &s, &g).unwrap();
+        let arrive = m.path.final_direction().unwrap();
+        assert!(arrive < 0.0, "arrives going south-east around the box: {arrive}");
+        assert!(m.end.pose.heading.abs() < 1e-9, "clamped to the arc end nearest the arrival");
+    }
+}

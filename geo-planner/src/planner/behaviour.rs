@@ -1,0 +1,96 @@
+//! Behaviour requests: a straight constant-heading, constant-speed leg of
+//! `speed * duration`, collision-free for the robot's whole disk.
+
+use super::GeoPlanner;
+use super::answers::Answer;
+use super::cache::key;
+use super::validation::{check_state, invalid};
+use crate::behaviour::{Behaviour, Leg};
+use crate::error::{Impossible, ImpossibleKind};
+use crate::geom::{dir, to_point, to_vec};
+use crate::world::{Pose, Robot, RobotState};
+use parry2d_f64::math::Vector;
+
+impl GeoPlanner {
+    /// Checks the behaviour's straight leg from the current pose.
+    pub fn behaviour(
+        &self,
+        robot: &str,
+        from: &RobotState,
+        behaviour: &Behaviour,
+    ) -> Result<Leg, Impossible> {
+        let k = key(&("behaviour", robot, from, behaviour));
+        if let Some(Answer::Leg(a)) = self.cached(&k) {
+            return a;
+        }
+        let res = (|| {
+            let r = self.robot(robot)?;
+            check_state(from)?;
+            let speed = behaviour.speed.unwrap_or(from.speed);
+            let length = leg_length(r, behaviour, speed)?;
+            let g = self.graph(r.radius)?;
+            let a = to_vec(&from.pose.position);
+            if !g.cs.point_free(a) {
+                return Err(Impossible::new(ImpossibleKind::StartBlocked, "start pose in collision"));
+            }
+            let h = from.pose.heading;
+            let b = a + dir(h) * length;
+            if !g.cs.segment_free(a, b) {
+                return Err(Impossible::new(
+                    ImpossibleKind::LegBlocked,
+                    format!("the {length} m leg at heading {h} rad collides"),
+                ));
+            }
+            Ok(make_leg(*from, b, h, behaviour, length, speed))
+        })();
+        self.store(k, Answer::Leg(res.clone()));
+        res
+    }
+}
+
+/// The leg's length, once its duration and speed are checked against the robot.
+pub(crate) fn leg_length(robot: &Robot, b: &Behaviour, speed: f64) -> Result<f64, Impossible> {
+    if !b.duration.is_finite() || b.duration < 0.0 {
+        return Err(invalid(format!("behaviour duration {} must be finite and >= 0", b.duration)));
+    }
+    if !speed.is_finite() || speed < 0.0 || speed > robot.max_speed {
+        return Err(Impossible::new(
+            ImpossibleKind::RegionEmpty,
+            format!("leg speed {speed} outside [0, max_speed {}]", robot.max_speed),
+        ));
+    }
+    Ok(speed * b.duration)
+}
+
+/// The leg from `start` to `end`, driven at `speed` with `heading` throughout.
+pub(crate) fn make_leg(
+    start: RobotState,
+    end: Vector,
+    heading: f64,
+    b: &Behaviour,
+    length: f64,
+    speed: f64,
+) -> Leg {
+    let start = RobotState { speed, ..start };
+    Leg {
+        start,
+        end: RobotState { pose: Pose::new(to_point(end), heading), speed },
+        length,
+        duration: b.duration,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::planner::tests::planner;
+
+    #[test]
+    fn leg_length_checks() {
+        let pl = planner();
+        let r = pl.robot("r").unwrap();
+        assert_eq!(leg_length(r, &Behaviour::straight(4.0), 0.5).unwrap(), 2.0);
+        assert!(leg_length(r, &Behaviour::straight(f64::NAN), 0.5).is_err());
+        assert!(leg_length(r, &Behaviour::straight(1.0), 1.5).is_err());
+    }
+}

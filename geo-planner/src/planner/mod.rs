@@ -1,0 +1,110 @@
+//! [`GeoPlanner`]: owns a world and one visibility graph per robot radius, and answers
+//! attitude, behaviour and information requests, with a history of queries.
+//!
+//! The planner's ideas, one module each: `config` (tuning knobs), `answers` (what a
+//! request returns), `cache` (graphs, trees and the history), `queries` (shortest paths,
+//! distances, nearest), `attitude` (the cheapest pose of a goal region), `behaviour`
+//! (straight legs), `validation` (malformed requests).
+
+mod answers;
+mod attitude;
+mod behaviour;
+mod cache;
+mod config;
+mod queries;
+mod validation;
+
+pub use answers::{Manoeuvre, Motion, Nearest};
+pub use config::PlannerConfig;
+
+use crate::error::Impossible;
+use crate::history::{History, HistoryStats};
+use crate::visibility::VisibilityGraph;
+use crate::world::{Robot, World};
+use answers::Answer;
+use cache::lock;
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
+use validation::invalid;
+
+/// The path planner: answers the geometric requests of a task planner.
+///
+/// Methods take `&self` (caches live behind mutexes), so a planner can be shared. The
+/// robot's current state is always passed in: the planner keeps no robot state, which
+/// lets a task planner backtrack freely.
+#[derive(Debug)]
+pub struct GeoPlanner {
+    world: World,
+    config: PlannerConfig,
+    graphs: Mutex<HashMap<u64, Arc<VisibilityGraph>>>,
+    history: Mutex<History<Answer>>,
+}
+
+impl GeoPlanner {
+    /// A planner with the default configuration.
+    pub fn new(world: World) -> Self {
+        Self::with_config(world, PlannerConfig::default())
+    }
+
+    /// A planner with a custom configuration.
+    pub fn with_config(world: World, config: PlannerConfig) -> Self {
+        let cap = config.history_capacity;
+        Self { world, config, graphs: Mutex::new(HashMap::new()), history: Mutex::new(History::new(cap)) }
+    }
+
+    /// The world.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> PlannerConfig {
+        self.config
+    }
+
+    /// Builds the graphs of every robot now (otherwise built on first use).
+    pub fn prepare(&self) -> Result<(), Impossible> {
+        for r in self.world.robots() {
+            self.graph(r.radius)?;
+        }
+        Ok(())
+    }
+
+    /// The robot named `name`.
+    pub fn robot(&self, name: &str) -> Result<&Robot, Impossible> {
+        self.world.robot(name).ok_or_else(|| invalid(format!("unknown robot {name:?}")))
+    }
+
+    /// History counters.
+    pub fn stats(&self) -> HistoryStats {
+        lock(&self.history).stats
+    }
+
+    /// Requests answered `Impossible` so far (request key, reason).
+    pub fn impossible_requests(&self) -> Vec<(String, Impossible)> {
+        lock(&self.history).impossible_requests()
+    }
+
+    /// Forgets cached answers, trees and counters (graphs are kept).
+    pub fn clear_history(&self) {
+        lock(&self.history).clear();
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::world::Pose;
+    use nalgebra::Point2;
+
+    /// A 20 m square with a box in the middle, one robot west of it, an objective east.
+    pub(crate) fn planner() -> GeoPlanner {
+        let w = World::builder(Point2::new(0.0, 0.0), Point2::new(20.0, 20.0))
+            .rectangle("box", Point2::new(8.0, 8.0), Point2::new(12.0, 12.0))
+            .robot(Robot::new("r", 0.5, 1.0, Pose::new(Point2::new(2.0, 10.0), 0.0)))
+            .objective("o", Point2::new(18.0, 10.0))
+            .build()
+            .unwrap();
+        GeoPlanner::new(w)
+    }
+}

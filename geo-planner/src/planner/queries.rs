@@ -1,0 +1,101 @@
+//! Information requests: shortest paths and path lengths to targets, and the nearest of
+//! several candidates. One Dijkstra tree from the source answers them all.
+
+use super::GeoPlanner;
+use super::answers::{Answer, Nearest};
+use super::cache::key;
+use super::validation::invalid;
+use crate::attitude::Target;
+use crate::error::{Impossible, ImpossibleKind};
+use crate::shortest_path::Path;
+use nalgebra::Point2;
+
+impl GeoPlanner {
+    /// The representative point of a target.
+    pub fn target_point(&self, t: &Target) -> Result<Point2<f64>, Impossible> {
+        match t {
+            Target::Point(p) => {
+                if p.x.is_finite() && p.y.is_finite() {
+                    Ok(*p)
+                } else {
+                    Err(invalid("target point is not finite"))
+                }
+            }
+            Target::Place(n) => {
+                self.world.place(n).map(|p| p.point()).ok_or_else(|| invalid(format!("unknown place {n:?}")))
+            }
+        }
+    }
+
+    /// Shortest collision-free path for `robot` between two points.
+    pub fn shortest_path(
+        &self,
+        robot: &str,
+        from: &Point2<f64>,
+        to: &Point2<f64>,
+    ) -> Result<Path, Impossible> {
+        let k = key(&("path", robot, from, to));
+        if let Some(Answer::Path(a)) = self.cached(&k) {
+            return a;
+        }
+        let res = (|| {
+            let g = self.graph_for(robot)?;
+            let t = self.tree(&g, from)?;
+            if !g.is_free(to) {
+                return Err(Impossible::new(
+                    ImpossibleKind::RegionBlocked,
+                    format!("goal ({}, {}) is inside an inflated obstacle or out of bounds", to.x, to.y),
+                ));
+            }
+            g.tree_path(&t, to)
+                .ok_or_else(|| Impossible::new(ImpossibleKind::Unreachable, "no collision-free path"))
+        })();
+        self.store(k, Answer::Path(res.clone()));
+        res
+    }
+
+    /// Shortest collision-free path lengths from `from` to each target (`None`:
+    /// unreachable or in collision). One Dijkstra answers all of them.
+    pub fn distances(
+        &self,
+        robot: &str,
+        from: &Point2<f64>,
+        targets: &[Target],
+    ) -> Result<Vec<Option<f64>>, Impossible> {
+        let k = key(&("distances", robot, from, targets));
+        if let Some(Answer::Distances(a)) = self.cached(&k) {
+            return a;
+        }
+        let res: Result<Vec<Option<f64>>, Impossible> = (|| {
+            let g = self.graph_for(robot)?;
+            let t = self.tree(&g, from)?;
+            targets.iter().map(|tg| Ok(g.tree_distance(&t, &self.target_point(tg)?))).collect()
+        })();
+        self.store(k, Answer::Distances(res.clone()));
+        res
+    }
+
+    /// Shortest collision-free path length from `from` to `target`.
+    pub fn distance(&self, robot: &str, from: &Point2<f64>, target: &Target) -> Result<f64, Impossible> {
+        self.distances(robot, from, std::slice::from_ref(target))?
+            .first()
+            .copied()
+            .flatten()
+            .ok_or_else(|| Impossible::new(ImpossibleKind::Unreachable, "target unreachable"))
+    }
+
+    /// The nearest reachable candidate (by shortest collision-free path length).
+    pub fn nearest(
+        &self,
+        robot: &str,
+        from: &Point2<f64>,
+        candidates: &[Target],
+    ) -> Result<Nearest, Impossible> {
+        self.distances(robot, from, candidates)?
+            .into_iter()
+            .enumerate()
+            .filter_map(|(index, d)| d.map(|distance| Nearest { index, distance }))
+            .min_by(|a, b| a.distance.total_cmp(&b.distance))
+            .ok_or_else(|| Impossible::new(ImpossibleKind::Unreachable, "no candidate is reachable"))
+    }
+}
