@@ -100,6 +100,38 @@ pub fn random_map(seed: u64, n_vertices: usize) -> World {
     })
 }
 
+/// `n` random axis-aligned squares (sides 0.5 to 2 m, overlapping freely) scattered
+/// uniformly over a square field of side `5 √n` m (about 4 % covered), with one robot
+/// `"r0"` (radius 0.3 m, 1 m/s) in the free lower-left corner. A stress map for the
+/// limits: 20,000 squares give a graph of about 80,000 vertices per robot radius.
+///
+/// ```
+/// let w = geo_planner::generate::random_squares(1, 50);
+/// assert_eq!(w.obstacles().len(), 50);
+/// ```
+pub fn random_squares(seed: u64, n: usize) -> World {
+    let mut rng = SplitMix64::new(seed ^ 0x5_0A2E);
+    let side = 5.0 * (n.max(1) as f64).sqrt() + 10.0;
+    let mut obstacles = Vec::with_capacity(n);
+    while obstacles.len() < n {
+        let s = rng.range(0.5, 2.0);
+        let (x, y) = (rng.range(0.0, side - s), rng.range(0.0, side - s));
+        if x < 5.0 && y < 5.0 {
+            continue; // the robot's corner stays free
+        }
+        let (lo, hi) = (Point2::new(x, y), Point2::new(x + s, y + s));
+        let vertices = vec![lo, Point2::new(hi.x, lo.y), hi, Point2::new(lo.x, hi.y)];
+        obstacles.push(Obstacle { name: Some(format!("sq{}", obstacles.len())), vertices });
+    }
+    let spec = WorldSpec {
+        bounds: Bounds::new(Point2::new(0.0, 0.0), Point2::new(side, side)),
+        obstacles,
+        robots: vec![Robot::new("r0", 0.3, 1.0, Pose::new(Point2::new(1.0, 1.0), 0.0))],
+        places: vec![],
+    };
+    World::new(spec).unwrap_or_else(|_| unreachable_world())
+}
+
 fn unreachable_world() -> World {
     // An empty 1x1 map with no robot is always valid.
     World::builder(Point2::new(0.0, 0.0), Point2::new(1.0, 1.0))

@@ -5,6 +5,7 @@
 use crate::cspace::CSpace;
 use crate::error::WorldError;
 use crate::geom::{to_point, to_vec};
+use crate::limits::{Budget, BuildError, Checkpoint, Unlimited, thousands};
 use crate::shortest_path::{Cost, Path, SOURCE, ShortestPathTree, TARGET};
 use crate::sweep::{Scratch, SweepData, visible_from};
 use crate::world::World;
@@ -70,7 +71,39 @@ impl VisibilityGraph {
             });
         }
         let cs = CSpace::build(world, radius, arc_segments)?;
-        Ok(Self::build_bounded(cs, PER_VERTEX_BUDGET))
+        let Ok(g) = Self::build_bounded(cs, PER_VERTEX_BUDGET, &Unlimited);
+        Ok(g)
+    }
+
+    /// [`VisibilityGraph::build_with`] under a [`Budget`]: the deadline and the cancel
+    /// flag are checked once per vertex, and the budget's [`Progress`](crate::Progress)
+    /// counts the vertices done, so a build that would take too long stops with
+    /// [`BuildError::Stopped`] instead.
+    pub fn build_within(
+        world: &World,
+        radius: f64,
+        arc_segments: usize,
+        budget: &Budget,
+    ) -> Result<Self, BuildError> {
+        Ok(Self::build_checked(world, radius, arc_segments, budget)??)
+    }
+
+    /// The default builder at a checkpoint: `Err` if stopped, `Ok(Err)` if the world or
+    /// the radius cannot be used.
+    pub(crate) fn build_checked<C: Checkpoint>(
+        world: &World,
+        radius: f64,
+        arc_segments: usize,
+        c: &C,
+    ) -> Result<Result<Self, WorldError>, C::Stop> {
+        if !radius.is_finite() || radius < 0.0 {
+            return Ok(Self::build_with(world, radius, arc_segments));
+        }
+        let cs = match CSpace::build(world, radius, arc_segments) {
+            Ok(cs) => cs,
+            Err(e) => return Ok(Err(e)),
+        };
+        Self::build_bounded(cs, PER_VERTEX_BUDGET, c).map(Ok)
     }
 
     /// Builds the graph with an explicit [`BuildStrategy`]; every strategy yields the
@@ -88,8 +121,14 @@ impl VisibilityGraph {
         let cs = CSpace::build(world, radius, arc_segments)?;
         Ok(match strategy {
             BuildStrategy::AllPairs => Self::build_all_pairs(cs),
-            BuildStrategy::Sweep => Self::build_bounded(cs, 0),
-            BuildStrategy::Bounded => Self::build_bounded(cs, PER_VERTEX_BUDGET),
+            BuildStrategy::Sweep => {
+                let Ok(g) = Self::build_bounded(cs, 0, &Unlimited);
+                g
+            }
+            BuildStrategy::Bounded => {
+                let Ok(g) = Self::build_bounded(cs, PER_VERTEX_BUDGET, &Unlimited);
+                g
+            }
         })
     }
 
@@ -123,7 +162,8 @@ impl VisibilityGraph {
     /// split diagonals); once the budget is spent, the remaining pairs of `i` are
     /// answered by one rotational sweep around `i` ([`crate::sweep`], O(k α(k) log k)).
     /// Hence O(n k log k) in the worst case; on spread-out maps no sweep runs at all.
-    fn build_bounded(cs: CSpace, factor: i64) -> Self {
+    /// `c` is asked before each vertex whether to go on, and told the progress.
+    fn build_bounded<C: Checkpoint>(cs: CSpace, factor: i64, c: &C) -> Result<Self, C::Stop> {
         let n = cs.extremities.len();
         let k: usize = cs.pieces.iter().map(|p| p.planes.len()).sum::<usize>() + cs.diagonals.len() + 2;
         let per_vertex = factor.saturating_mul(k as i64).saturating_mul(i64::from(k.ilog2() + 1));
@@ -136,6 +176,15 @@ impl VisibilityGraph {
         let mut edge_count = 0;
         let mut swept_vertices = 0;
         for i in 0..n {
+            c.progress(i, n);
+            c.check(|| {
+                format!(
+                    "building the visibility graph for radius {} m ({} of {} vertices done)",
+                    cs.radius,
+                    thousands(i),
+                    thousands(n)
+                )
+            })?;
             let ei = cs.extremities[i];
             let mut budget = per_vertex;
             let mut swept = factor == 0;
@@ -177,7 +226,9 @@ impl VisibilityGraph {
                 }
             }
         }
-        Self { cs, adj, edge_count, swept: swept_vertices }
+        c.progress(n, n);
+        c.graph_built();
+        Ok(Self { cs, adj, edge_count, swept: swept_vertices })
     }
 
     /// Robot radius of this graph.

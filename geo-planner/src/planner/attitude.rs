@@ -13,6 +13,7 @@ use crate::behaviour::{Behaviour, Leg};
 use crate::error::{Impossible, ImpossibleKind};
 use crate::geom::{dir, to_point, to_vec};
 use crate::kinematics::motion_duration;
+use crate::limits::{Checkpoint, Refusal, Unlimited};
 use crate::shortest_path::{Cost, SOURCE};
 use crate::world::{Pose, Robot, RobotState};
 use parry2d_f64::math::Vector;
@@ -37,13 +38,26 @@ impl GeoPlanner {
         from: &RobotState,
         goal: &AttitudeGoal,
     ) -> Result<Motion, Impossible> {
+        self.attitude_in(&Unlimited, robot, from, goal).map_err(Refusal::into_impossible)
+    }
+
+    pub(crate) fn attitude_in<C: Checkpoint>(
+        &self,
+        c: &C,
+        robot: &str,
+        from: &RobotState,
+        goal: &AttitudeGoal,
+    ) -> Result<Motion, Refusal<C::Stop>> {
         let k = key(&("attitude", robot, from, goal));
         if let Some(Answer::Motion(a)) = self.cached(&k) {
-            return a;
+            return a.map_err(Refusal::No);
         }
-        let res = self.robot(robot).and_then(|r| self.solve(r, from, goal, None)).map(|(m, _)| m);
-        self.store(k, Answer::Motion(res.clone()));
-        res
+        let res = self
+            .robot(robot)
+            .map_err(Refusal::No)
+            .and_then(|r| self.solve(c, r, from, goal, None))
+            .map(|(m, _)| m);
+        self.remember(k, res, Answer::Motion)
     }
 
     /// Shortest motion to a pose satisfying `goal` from which the behaviour's straight
@@ -55,26 +69,38 @@ impl GeoPlanner {
         goal: &AttitudeGoal,
         behaviour: &Behaviour,
     ) -> Result<Manoeuvre, Impossible> {
+        self.attitude_then_behaviour_in(&Unlimited, robot, from, goal, behaviour)
+            .map_err(Refusal::into_impossible)
+    }
+
+    pub(crate) fn attitude_then_behaviour_in<C: Checkpoint>(
+        &self,
+        c: &C,
+        robot: &str,
+        from: &RobotState,
+        goal: &AttitudeGoal,
+        behaviour: &Behaviour,
+    ) -> Result<Manoeuvre, Refusal<C::Stop>> {
         let k = key(&("attitude+behaviour", robot, from, goal, behaviour));
         if let Some(Answer::Manoeuvre(a)) = self.cached(&k) {
-            return a;
+            return a.map_err(Refusal::No);
         }
-        let res = self.robot(robot).and_then(|r| {
-            let (approach, leg) = self.solve(r, from, goal, Some(behaviour))?;
+        let res = self.robot(robot).map_err(Refusal::No).and_then(|r| {
+            let (approach, leg) = self.solve(c, r, from, goal, Some(behaviour))?;
             let leg = leg.ok_or_else(|| invalid("internal: leg missing"))?;
             Ok(Manoeuvre { approach, leg })
         });
-        self.store(k, Answer::Manoeuvre(res.clone()));
-        res
+        self.remember(k, res, Answer::Manoeuvre)
     }
 
-    fn solve(
+    fn solve<C: Checkpoint>(
         &self,
+        c: &C,
         robot: &Robot,
         from: &RobotState,
         goal: &AttitudeGoal,
         behaviour: Option<&Behaviour>,
-    ) -> Result<(Motion, Option<Leg>), Impossible> {
+    ) -> Result<(Motion, Option<Leg>), Refusal<C::Stop>> {
         check_state(from)?;
         let target = goal.target.as_ref().map(|t| self.target_point(t)).transpose()?;
         let res = Resolved::new(goal, target, robot.max_speed)?;
@@ -83,10 +109,10 @@ impl GeoPlanner {
             (Some(b), Some(v)) => Some(leg_length(robot, b, v)?),
             _ => None,
         };
-        let g = self.graph(robot.radius)?;
+        let g = self.graph_in(robot.radius, c)?;
         let cs = &g.cs;
         let start = to_vec(&from.pose.position);
-        let tree = self.tree(&g, &from.pose.position)?;
+        let tree = self.tree_in(&g, &from.pose.position, c)?;
 
         // Candidate final positions, explored cheapest first.
         let mut fr = Frontier::default();
@@ -127,7 +153,14 @@ impl GeoPlanner {
         let mut any_reached = false;
         let mut leg_blocked = false;
         let bound = 4 * fr.heap.len() + 16;
-        for _ in 0..bound {
+        for round in 0..bound {
+            c.check(|| {
+                format!(
+                    "searching the goal region for robot {:?} ({round} of at most {bound} candidates tried)",
+                    robot.name
+                )
+            })
+            .map_err(Refusal::Stopped)?;
             let Some(Reverse((_, i))) = fr.heap.pop() else { break };
             let (x, anchor, stage) = fr.cands[i];
             match stage {
@@ -204,7 +237,7 @@ impl GeoPlanner {
         } else {
             (ImpossibleKind::RegionEmpty, "no heading satisfies the bearing and heading constraints together")
         };
-        Err(Impossible::new(kind, detail))
+        Err(Impossible::new(kind, detail).into())
     }
 }
 

@@ -8,6 +8,7 @@ use super::validation::{check_state, invalid};
 use crate::behaviour::{Behaviour, Leg};
 use crate::error::{Impossible, ImpossibleKind};
 use crate::geom::{dir, to_point, to_vec};
+use crate::limits::{Checkpoint, Refusal, Unlimited};
 use crate::world::{Pose, Robot, RobotState};
 use parry2d_f64::math::Vector;
 
@@ -19,19 +20,29 @@ impl GeoPlanner {
         from: &RobotState,
         behaviour: &Behaviour,
     ) -> Result<Leg, Impossible> {
+        self.behaviour_in(&Unlimited, robot, from, behaviour).map_err(Refusal::into_impossible)
+    }
+
+    pub(crate) fn behaviour_in<C: Checkpoint>(
+        &self,
+        c: &C,
+        robot: &str,
+        from: &RobotState,
+        behaviour: &Behaviour,
+    ) -> Result<Leg, Refusal<C::Stop>> {
         let k = key(&("behaviour", robot, from, behaviour));
         if let Some(Answer::Leg(a)) = self.cached(&k) {
-            return a;
+            return a.map_err(Refusal::No);
         }
         let res = (|| {
             let r = self.robot(robot)?;
             check_state(from)?;
             let speed = behaviour.speed.unwrap_or(from.speed);
             let length = leg_length(r, behaviour, speed)?;
-            let g = self.graph(r.radius)?;
+            let g = self.graph_in(r.radius, c)?;
             let a = to_vec(&from.pose.position);
             if !g.cs.point_free(a) {
-                return Err(Impossible::new(ImpossibleKind::StartBlocked, "start pose in collision"));
+                return Err(Impossible::new(ImpossibleKind::StartBlocked, "start pose in collision").into());
             }
             let h = from.pose.heading;
             let b = a + dir(h) * length;
@@ -39,12 +50,12 @@ impl GeoPlanner {
                 return Err(Impossible::new(
                     ImpossibleKind::LegBlocked,
                     format!("the {length} m leg at heading {h} rad collides"),
-                ));
+                )
+                .into());
             }
             Ok(make_leg(*from, b, h, behaviour, length, speed))
         })();
-        self.store(k, Answer::Leg(res.clone()));
-        res
+        self.remember(k, res, Answer::Leg)
     }
 }
 

@@ -1,10 +1,13 @@
 //! What a [`GeoPlanner`] remembers: one visibility graph per robot radius, the
-//! shortest-path trees per source, and the history of answers.
+//! shortest-path trees per source, and the history of answers. Work stopped by a budget
+//! leaves nothing behind: a half-built graph is dropped and a stopped request is not an
+//! answer.
 
 use super::GeoPlanner;
 use super::answers::Answer;
 use super::validation::invalid;
 use crate::error::{Impossible, ImpossibleKind};
+use crate::limits::{Checkpoint, Refusal, Unlimited};
 use crate::shortest_path::ShortestPathTree;
 use crate::visibility::VisibilityGraph;
 use nalgebra::Point2;
@@ -25,11 +28,25 @@ pub(crate) fn key<T: Serialize>(t: &T) -> String {
 impl GeoPlanner {
     /// The visibility graph for a disk of `radius` (built once, then shared).
     pub fn graph(&self, radius: f64) -> Result<Arc<VisibilityGraph>, Impossible> {
+        self.graph_in(radius, &Unlimited).map_err(Refusal::into_impossible)
+    }
+
+    /// The visibility graph of a robot.
+    pub fn graph_for(&self, robot: &str) -> Result<Arc<VisibilityGraph>, Impossible> {
+        self.graph_for_in(robot, &Unlimited).map_err(Refusal::into_impossible)
+    }
+
+    pub(crate) fn graph_in<C: Checkpoint>(
+        &self,
+        radius: f64,
+        c: &C,
+    ) -> Result<Arc<VisibilityGraph>, Refusal<C::Stop>> {
         let mut graphs = lock(&self.graphs);
         if let Some(g) = graphs.get(&radius.to_bits()) {
             return Ok(g.clone());
         }
-        let g = VisibilityGraph::build_with(&self.world, radius, self.config.arc_segments)
+        let g = VisibilityGraph::build_checked(&self.world, radius, self.config.arc_segments, c)
+            .map_err(Refusal::Stopped)?
             .map_err(|e| invalid(e.to_string()))?;
         let g = Arc::new(g);
         graphs.insert(radius.to_bits(), g.clone());
@@ -37,10 +54,13 @@ impl GeoPlanner {
         Ok(g)
     }
 
-    /// The visibility graph of a robot.
-    pub fn graph_for(&self, robot: &str) -> Result<Arc<VisibilityGraph>, Impossible> {
+    pub(crate) fn graph_for_in<C: Checkpoint>(
+        &self,
+        robot: &str,
+        c: &C,
+    ) -> Result<Arc<VisibilityGraph>, Refusal<C::Stop>> {
         let r = self.robot(robot)?;
-        self.graph(r.radius)
+        self.graph_in(r.radius, c)
     }
 
     pub(crate) fn cached(&self, key: &str) -> Option<Answer> {
@@ -52,16 +72,40 @@ impl GeoPlanner {
         lock(&self.history).put(key, a, why);
     }
 
+    /// Stores the answer of a request under `key` (`wrap` names its kind) and returns
+    /// it; a stop is passed on, not stored.
+    pub(crate) fn remember<T: Clone, S>(
+        &self,
+        key: String,
+        res: Result<T, Refusal<S>>,
+        wrap: fn(Result<T, Impossible>) -> Answer,
+    ) -> Result<T, Refusal<S>> {
+        match res {
+            Ok(v) => {
+                self.store(key, wrap(Ok(v.clone())));
+                Ok(v)
+            }
+            Err(Refusal::No(e)) => {
+                self.store(key, wrap(Err(e.clone())));
+                Err(Refusal::No(e))
+            }
+            Err(stop) => Err(stop),
+        }
+    }
+
     /// The shortest-path tree of `graph` from `from` (cached).
-    pub(crate) fn tree(
+    pub(crate) fn tree_in<C: Checkpoint>(
         &self,
         graph: &VisibilityGraph,
         from: &Point2<f64>,
-    ) -> Result<Arc<ShortestPathTree>, Impossible> {
+        c: &C,
+    ) -> Result<Arc<ShortestPathTree>, Refusal<C::Stop>> {
         let k = (graph.radius().to_bits(), from.x.to_bits(), from.y.to_bits());
         if let Some(t) = lock(&self.history).tree(&k) {
             return Ok(t);
         }
+        c.check(|| format!("computing the shortest paths from ({}, {})", from.x, from.y))
+            .map_err(Refusal::Stopped)?;
         let t = graph.tree_from(from).ok_or_else(|| {
             Impossible::new(
                 ImpossibleKind::StartBlocked,

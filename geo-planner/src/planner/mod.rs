@@ -4,7 +4,8 @@
 //! The planner's ideas, one module each: `config` (tuning knobs), `answers` (what a
 //! request returns), `cache` (graphs, trees and the history), `queries` (shortest paths,
 //! distances, nearest), `attitude` (the cheapest pose of a goal region), `behaviour`
-//! (straight legs), `validation` (malformed requests).
+//! (straight legs), `validation` (malformed requests), `within` (requests under a
+//! [`Budget`](crate::Budget): deadline, cancel flag, progress).
 
 mod answers;
 mod attitude;
@@ -13,9 +14,11 @@ mod cache;
 mod config;
 mod queries;
 mod validation;
+mod within;
 
 pub use answers::{Manoeuvre, Motion, Nearest};
 pub use config::PlannerConfig;
+pub use within::Within;
 
 use crate::error::Impossible;
 use crate::history::{History, HistoryStats};
@@ -62,7 +65,8 @@ impl GeoPlanner {
         self.config
     }
 
-    /// Builds the graphs of every robot now (otherwise built on first use).
+    /// Builds the graphs of every robot now (otherwise built on first use), without a
+    /// time limit; `planner.within(&budget).prepare()` stops at the budget's limit.
     pub fn prepare(&self) -> Result<(), Impossible> {
         for r in self.world.robots() {
             self.graph(r.radius)?;
