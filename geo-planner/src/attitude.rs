@@ -33,6 +33,7 @@ impl From<&str> for Target {
 
 /// A closed distance interval `[min, max]` (metres); `max` may be infinite.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct DistanceRange {
     /// Lower bound (>= 0).
     pub min: f64,
@@ -42,6 +43,7 @@ pub struct DistanceRange {
 
 /// An angle with a symmetric tolerance, in radians: `angle ± tolerance`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct AngleGoal {
     /// Nominal angle (radians).
     pub angle: f64,
@@ -86,6 +88,7 @@ pub enum SpeedGoal {
 /// assert!(goal.bearing.is_some());
 /// ```
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct AttitudeGoal {
     /// Reference of `distance` and `bearing`.
     #[serde(default)]

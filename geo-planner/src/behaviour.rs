@@ -14,6 +14,7 @@ use serde::{Deserialize, Serialize};
 /// assert!(sweep.speed.is_none()); // keep the speed the attitude left the robot with
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Behaviour {
     /// Duration (s), >= 0.
     pub duration: f64,
@@ -36,6 +37,7 @@ impl Behaviour {
 
 /// A straight constant-heading, constant-speed leg.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Leg {
     /// State when the leg starts.
     pub start: RobotState,

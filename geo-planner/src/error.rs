@@ -12,7 +12,9 @@ pub enum WorldError {
     #[error("cannot parse world: {0}")]
     Parse(String),
     /// A coordinate or parameter is NaN or infinite.
-    #[error("{item}: non-finite value in {field}")]
+    #[error(
+        "{item}: {field} is not a finite number (NaN or infinite); give every coordinate and parameter a finite value"
+    )]
     NonFinite {
         /// The offending item, e.g. `obstacle "rock"`.
         item: String,
@@ -20,7 +22,9 @@ pub enum WorldError {
         field: String,
     },
     /// The bounds are empty or inverted.
-    #[error("bounds: min {min:?} must be strictly below max {max:?}")]
+    #[error(
+        "bounds: min {min:?} must be strictly below max {max:?} in both x and y; swap the corners or widen the bounds"
+    )]
     EmptyBounds {
         /// Lower corner.
         min: [f64; 2],
@@ -28,7 +32,9 @@ pub enum WorldError {
         max: [f64; 2],
     },
     /// A polygon with fewer than three (distinct, non-collinear) vertices.
-    #[error("{item}: a polygon needs at least 3 vertices, got {count}")]
+    #[error(
+        "{item}: a polygon needs at least 3 distinct vertices, got {count}; add vertices or remove the item"
+    )]
     TooFewVertices {
         /// The offending item.
         item: String,
@@ -36,23 +42,25 @@ pub enum WorldError {
         count: usize,
     },
     /// A polygon of zero area (all vertices collinear).
-    #[error("{item}: polygon has zero area")]
+    #[error("{item}: polygon has zero area (all its vertices lie on one line); give it some width")]
     ZeroArea {
         /// The offending item.
         item: String,
     },
     /// Two edges of a polygon cross or touch (other than consecutive edges at their vertex).
-    #[error("{item}: polygon is self-intersecting (edges {edge_a} and {edge_b})")]
+    #[error(
+        "{item}: polygon is self-intersecting: the edge from vertex {edge_a} crosses or touches the edge from vertex {edge_b} (vertices counted from 0 in the order given); list the vertices in order along the boundary, and split a figure eight into two obstacles"
+    )]
     SelfIntersecting {
         /// The offending item.
         item: String,
-        /// Index of the first edge (from vertex `edge_a` to `edge_a + 1`).
+        /// The first edge, by the index of its first vertex in the vertices given.
         edge_a: usize,
-        /// Index of the second edge.
+        /// The second edge, likewise.
         edge_b: usize,
     },
     /// A robot radius, speed or turn rate that is zero or negative.
-    #[error("{item}: {field} must be positive, got {value}")]
+    #[error("{item}: {field} must be positive, got {value}; give it a value above 0")]
     NonPositive {
         /// The offending item.
         item: String,
@@ -62,7 +70,7 @@ pub enum WorldError {
         value: f64,
     },
     /// Two items of the same kind share a name.
-    #[error("duplicate name {name:?} ({kind})")]
+    #[error("two items of kind {kind} are named {name:?}; give each {kind} its own name")]
     DuplicateName {
         /// `robot`, `place` or `obstacle`.
         kind: String,
@@ -70,27 +78,35 @@ pub enum WorldError {
         name: String,
     },
     /// A robot's start position collides with an obstacle inflated by its radius.
-    #[error("robot {robot:?} starts inside obstacle {obstacle:?} (inflated by the robot radius)")]
+    #[error(
+        "robot {robot:?} starts inside {obstacle} (grown by the robot's radius); move its start further from the obstacle"
+    )]
     RobotInObstacle {
         /// The robot.
         robot: String,
-        /// The obstacle.
+        /// The obstacle, as an item label (`obstacle "rock"`, `obstacles[3] (unnamed)`).
         obstacle: String,
     },
     /// A robot's start disk is not inside the bounds.
-    #[error("robot {robot:?} starts outside the bounds (its disk must fit)")]
+    #[error(
+        "robot {robot:?} starts outside the bounds (its whole disk must fit); move its start at least its radius inside, or widen the bounds"
+    )]
     RobotOutOfBounds {
         /// The robot.
         robot: String,
     },
     /// A place (or a vertex of a zone) lies outside the bounds.
-    #[error("place {place:?} lies outside the bounds")]
+    #[error(
+        "place {place:?} lies outside the bounds (a zone: one of its vertices); move it inside or widen the bounds"
+    )]
     PlaceOutOfBounds {
         /// The place.
         place: String,
     },
     /// A robot's initial speed exceeds its maximum speed or is negative.
-    #[error("robot {robot:?}: initial speed {speed} is not within [0, max_speed {max_speed}]")]
+    #[error(
+        "robot {robot:?}: initial speed {speed} is not within [0, max_speed {max_speed}]; lower start.speed or raise max_speed"
+    )]
     BadInitialSpeed {
         /// The robot.
         robot: String,
@@ -100,7 +116,9 @@ pub enum WorldError {
         max_speed: f64,
     },
     /// An obstacle could not be decomposed into convex pieces (numerically degenerate).
-    #[error("{item}: polygon is numerically degenerate and cannot be triangulated")]
+    #[error(
+        "{item}: polygon is numerically degenerate and cannot be split into convex pieces; remove near-duplicate or nearly collinear vertices"
+    )]
     Degenerate {
         /// The offending item.
         item: String,
@@ -129,6 +147,7 @@ pub enum ImpossibleKind {
 
 /// A request that cannot be satisfied, with the reason kind and a human-readable detail.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, Error, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 #[error("impossible ({kind:?}): {detail}")]
 pub struct Impossible {
     /// The reason kind, for programs.

@@ -10,6 +10,7 @@ use std::sync::Arc;
 
 /// Hit and miss counters of a [`GeoPlanner`](crate::GeoPlanner)'s history.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct HistoryStats {
     /// Requests answered from the cache.
     pub hits: u64,

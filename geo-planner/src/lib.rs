@@ -63,6 +63,7 @@ mod cspace;
 pub mod error;
 pub mod generate;
 pub mod geom;
+pub mod hint;
 pub mod history;
 pub mod inflate;
 pub mod kinematics;

@@ -37,7 +37,13 @@ pub fn validate_ring(item: &str, pts: &[Point2<f64>]) -> Result<Vec<Point2<f64>>
         return Err(WorldError::TooFewVertices { item: item.to_string(), count: distinct });
     }
     if let Some((a, b)) = self_intersection(&ring) {
-        return Err(WorldError::SelfIntersecting { item: item.to_string(), edge_a: a, edge_b: b });
+        // Report the edges by the vertices the author wrote, not the normalised ring's.
+        let given = |i: usize| pts.iter().position(|q| to_vec(q) == ring[i]).unwrap_or(i);
+        return Err(WorldError::SelfIntersecting {
+            item: item.to_string(),
+            edge_a: given(a),
+            edge_b: given(b),
+        });
     }
     let area = signed_area(&ring);
     if area == 0.0 || !area.is_finite() {

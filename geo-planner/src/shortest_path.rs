@@ -9,6 +9,7 @@ use std::ops::Add;
 
 /// A polyline path with its Euclidean length.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Path {
     /// Waypoints, from the start to the goal (at least one).
     pub waypoints: Vec<Point2<f64>>,
@@ -20,7 +21,8 @@ impl Path {
     /// A path from waypoints (consecutive duplicates dropped, length computed).
     pub fn new(mut waypoints: Vec<Point2<f64>>) -> Self {
         waypoints.dedup();
-        let length = waypoints.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
+        // `+ 0.0`: an empty float sum is -0.0, which would print as a `-0.0` length.
+        let length = waypoints.windows(2).map(|w| (w[1] - w[0]).norm()).sum::<f64>() + 0.0;
         Self { waypoints, length }
     }
 

@@ -49,6 +49,7 @@ pub enum WaypointError {
 
 /// A route between waypoints.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Route {
     /// Waypoint names from the source to the destination.
     pub waypoints: Vec<String>,

@@ -10,6 +10,7 @@ use std::collections::HashSet;
 
 /// An axis-aligned rectangle the robots must stay in (their whole disk).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Bounds {
     /// Lower-left corner.
     pub min: Point2<f64>,
@@ -39,6 +40,7 @@ impl Bounds {
 
 /// A planar pose: position and heading (radians, counter-clockwise from +x).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Pose {
     /// Position of the robot's centre.
     pub position: Point2<f64>,
@@ -72,6 +74,7 @@ impl From<Pose> for Isometry2<f64> {
 
 /// The dynamic state of a robot: pose and scalar speed (m/s, along the heading).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RobotState {
     /// Pose.
     pub pose: Pose,
@@ -89,6 +92,7 @@ impl RobotState {
 
 /// A disk robot.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Robot {
     /// Unique name.
     pub name: String,
@@ -124,6 +128,7 @@ impl Robot {
 
 /// A solid polygonal obstacle (convex or not).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Obstacle {
     /// Optional name (used in error messages).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -144,6 +149,7 @@ pub enum PlaceShape {
 
 /// A named place: an objective (point) or a zone (polygon) with a representative point.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Place {
     /// Unique name.
     pub name: String,
@@ -196,6 +202,7 @@ fn centroid(v: &[Point2<f64>]) -> Point2<f64> {
 ///   "places": [ { "name": "o1", "shape": { "point": [90, 90] } } ] }
 /// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct WorldSpec {
     /// Map bounds.
     pub bounds: Bounds,
@@ -238,14 +245,14 @@ fn positive(item: &str, field: &str, v: f64) -> Result<(), WorldError> {
     if v > 0.0 {
         Ok(())
     } else {
-        Err(WorldError::NonPositive { item: item.to_string(), field: field.to_string(), value: v })
+        Err(WorldError::NonPositive { item: item.to_string(), field: field.to_string(), value: v + 0.0 })
     }
 }
 
 pub(crate) fn obstacle_label(o: &Obstacle, i: usize) -> String {
     match &o.name {
         Some(n) => format!("obstacle {n:?}"),
-        None => format!("obstacle #{i}"),
+        None => format!("obstacles[{i}] (unnamed)"),
     }
 }
 
@@ -299,7 +306,7 @@ impl World {
             }
         }
         let mut names = HashSet::new();
-        for r in &spec.robots {
+        for r in spec.robots.iter_mut() {
             let label = format!("robot {:?}", r.name);
             if !names.insert(r.name.clone()) {
                 return Err(WorldError::DuplicateName { kind: "robot".into(), name: r.name.clone() });
@@ -313,6 +320,10 @@ impl World {
             finite(&label, "start.position.y", r.start.pose.position.y)?;
             finite(&label, "start.heading", r.start.pose.heading)?;
             finite(&label, "start.speed", r.start.speed)?;
+            // Headings are kept in (-pi, pi], so a 1e300 in a file never reaches output.
+            r.start.pose.heading = crate::geom::wrap_angle(r.start.pose.heading);
+            r.start.speed += 0.0; // -0.0 would print as `-0`
+
             if r.start.speed < 0.0 || r.start.speed > r.max_speed {
                 return Err(WorldError::BadInitialSpeed {
                     robot: r.name.clone(),
@@ -353,13 +364,15 @@ impl World {
 
     /// Parses and validates a JSON world (see [`WorldSpec`] for the format).
     pub fn from_json(text: &str) -> Result<World, WorldError> {
-        let spec: WorldSpec = serde_json::from_str(text).map_err(|e| WorldError::Parse(e.to_string()))?;
+        let spec: WorldSpec =
+            serde_json::from_str(text).map_err(|e| WorldError::Parse(crate::hint::json_message(&e)))?;
         World::new(spec)
     }
 
     /// Parses and validates a TOML world (same fields as JSON; points are `[x, y]` arrays).
     pub fn from_toml(text: &str) -> Result<World, WorldError> {
-        let spec: WorldSpec = toml::from_str(text).map_err(|e| WorldError::Parse(e.to_string()))?;
+        let spec: WorldSpec =
+            toml::from_str(text).map_err(|e| WorldError::Parse(crate::hint::toml_message(&e)))?;
         World::new(spec)
     }
 

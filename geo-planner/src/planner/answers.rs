@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 
 /// A motion answering an attitude request.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Motion {
     /// Collision-free path from the start position to the final position.
     pub path: Path,
@@ -24,6 +25,7 @@ pub struct Motion {
 
 /// An attitude motion followed by a behaviour leg.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Manoeuvre {
     /// The approach to the leg's start pose.
     pub approach: Motion,
@@ -45,6 +47,7 @@ impl Manoeuvre {
 
 /// The nearest of several candidates.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Nearest {
     /// Index in the candidate list.
     pub index: usize,

@@ -7,7 +7,7 @@ use super::cache::key;
 use super::validation::{check_state, invalid};
 use crate::behaviour::{Behaviour, Leg};
 use crate::error::{Impossible, ImpossibleKind};
-use crate::geom::{dir, to_point, to_vec};
+use crate::geom::{dir, to_point, to_vec, wrap_angle};
 use crate::limits::{Checkpoint, Refusal, Unlimited};
 use crate::world::{Pose, Robot, RobotState};
 use parry2d_f64::math::Vector;
@@ -44,12 +44,17 @@ impl GeoPlanner {
             if !g.cs.point_free(a) {
                 return Err(Impossible::new(ImpossibleKind::StartBlocked, "start pose in collision").into());
             }
-            let h = from.pose.heading;
+            let h = wrap_angle(from.pose.heading);
             let b = a + dir(h) * length;
             if !g.cs.segment_free(a, b) {
                 return Err(Impossible::new(
                     ImpossibleKind::LegBlocked,
-                    format!("the {length} m leg at heading {h} rad collides"),
+                    format!(
+                        "the {length} m leg at heading {}° from ({}, {}) collides",
+                        h.to_degrees(),
+                        from.pose.position.x,
+                        from.pose.position.y
+                    ),
                 )
                 .into());
             }
@@ -82,12 +87,14 @@ pub(crate) fn make_leg(
     length: f64,
     speed: f64,
 ) -> Leg {
-    let start = RobotState { speed, ..start };
+    // `+ 0.0` turns a -0.0 duration or speed (accepted as >= 0) into 0.0 for printing.
+    let speed = speed + 0.0;
+    let start = RobotState { pose: Pose::new(start.pose.position, heading), speed };
     Leg {
         start,
         end: RobotState { pose: Pose::new(to_point(end), heading), speed },
-        length,
-        duration: b.duration,
+        length: length + 0.0,
+        duration: b.duration + 0.0,
     }
 }
 

@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 /// Tuning knobs of a [`GeoPlanner`](super::GeoPlanner).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PlannerConfig {
     /// Segments per full turn approximating inflated corners (>= 3).
     pub arc_segments: usize,
