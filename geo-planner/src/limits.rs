@@ -7,7 +7,7 @@
 //! another thread, tells how far the graph building got.
 //!
 //! Stopping is not an answer about the world, so it is never an
-//! [`Impossible`](crate::Impossible) (whose kinds a task planner maps one to one onto its
+//! [`Impossible`] (whose kinds a task planner maps one to one onto its
 //! own refusals and may remember): budgeted calls return [`QueryError::Stopped`] or
 //! [`BuildError::Stopped`] beside the usual refusal, and nothing stopped is cached.
 
