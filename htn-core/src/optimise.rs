@@ -8,11 +8,10 @@
 //! kept is reported as an [`Advice`]: "swapping (photo r1 B) and (sample r1 A) saves
 //! 12.4".
 
-use crate::path_planner::{Motion, PathPlanner};
-use crate::plan::{Plan, Step};
+use crate::path_planner::PathPlanner;
+use crate::plan::{Plan, Stats, Step};
 use crate::problem::Problem;
-use crate::request::{ActionRef, AttitudeRequest, BehaviourRequest, Constraints};
-use crate::symbol::Sym;
+use crate::search::apply::{Channel, apply_effects, operator_step};
 use crate::task::{Bindings, DisplayTask, Effects, TaskBody};
 
 /// A change of the plan, and what it saves.
@@ -36,7 +35,9 @@ pub struct Optimised<Path> {
 }
 
 /// Replays `steps` from the problem's initial state: `None` if some precondition or
-/// geometric request fails, else the steps with their new motions and costs.
+/// geometric request fails, else the steps with their new motions and costs. Each step
+/// is replayed with the binding the search chose for it, which must still satisfy the
+/// operator's preconditions where the step now stands.
 fn replay<P: PathPlanner>(
     planner: &mut P,
     problem: &Problem,
@@ -47,54 +48,26 @@ fn replay<P: PathPlanner>(
     let mut geometry = geometry.clone();
     let mut bindings = Bindings::default();
     let mut effects = Effects::default();
+    // Replays are not searches: their requests are not counted.
+    let mut stats = Stats::default();
     let mut out = Vec::with_capacity(steps.len());
     let mut total = 0.0;
     for step in steps {
         let TaskBody::Operator(op) = &step.def.body else { return None };
         bindings.reset(op.variables);
         (op.bindings)(&step.args, &state, &mut bindings);
-        if bindings.is_empty() {
+        if !(0..bindings.len()).any(|i| bindings.get(i) == &step.binding[..]) {
             return None;
         }
-        let binding: Vec<Sym> = bindings.get(0).to_vec();
-        let agent = op.agent.and_then(|i| binding.get(i).copied()).unwrap_or(Sym::NONE);
-        let action = ActionRef { name: step.name, args: step.args.clone() };
-        let mut approach: Option<Motion<P::Path>> = None;
-        let mut during: Option<Motion<P::Path>> = None;
-        if let Some(write) = op.attitude {
-            let (mut constraints, mut then) = (Constraints::new(), Constraints::new());
-            write(&binding, &mut constraints);
-            if let Some(b) = op.behaviour {
-                b(&binding, &mut then);
-            }
-            let done = planner
-                .attitude(&geometry, &AttitudeRequest { agent, action: action.clone(), constraints, then })
-                .ok()?;
-            geometry = done.geometry;
-            approach = Some(done.motion);
+        let mut channel = Channel { planner: &mut *planner, stats: &mut stats, refusals: None };
+        let applied =
+            operator_step(step.def, op, &step.args, &step.binding, Some((&mut channel, &geometry))).ok()?;
+        if let Some(next) = applied.geometry {
+            geometry = next;
         }
-        if let Some(write) = op.behaviour {
-            let mut constraints = Constraints::new();
-            write(&binding, &mut constraints);
-            let done = planner.behaviour(&geometry, &BehaviourRequest { agent, action, constraints }).ok()?;
-            geometry = done.geometry;
-            during = Some(done.motion);
-        }
-        effects.clear();
-        (op.effects)(&binding, &mut effects);
-        effects.apply(&mut state);
-        let cost = (op.cost)(&binding)
-            + approach.as_ref().map_or(0.0, |m| m.cost)
-            + during.as_ref().map_or(0.0, |m| m.cost);
-        total += cost;
-        out.push(Step {
-            def: step.def,
-            name: step.name,
-            args: step.args.clone(),
-            cost,
-            approach,
-            behaviour: during,
-        });
+        apply_effects(op, &step.binding, &mut effects, &mut state);
+        total += applied.step.cost;
+        out.push(applied.step);
     }
     Some((out, total))
 }

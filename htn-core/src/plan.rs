@@ -4,7 +4,7 @@ use std::fmt;
 use std::time::Duration;
 
 use crate::path_planner::Motion;
-use crate::symbol::Objects;
+use crate::symbol::{Objects, Sym};
 use crate::task::{Args, DisplayTask, TaskDef};
 
 /// One primitive action of a plan, with the motions its geometry required.
@@ -16,6 +16,12 @@ pub struct Step<Path> {
     pub name: &'static str,
     /// Its arguments.
     pub args: Args,
+    /// The binding the search chose: the operator's parameters (the arguments), then the
+    /// variables its precondition binds, in order of appearance. Operators with free
+    /// variables (a viewpoint, a tool) may have several bindings for the same
+    /// arguments; this is the one whose requests and effects the step stands for, and
+    /// the one a replay ([`optimise`](crate::optimise)) uses.
+    pub binding: Args,
     /// The step's cost: the operator's cost plus its motions' costs.
     pub cost: f64,
     /// The motion to the pose satisfying the attitude preconditions, if any.
@@ -28,6 +34,7 @@ impl<Path: PartialEq> PartialEq for Step<Path> {
     fn eq(&self, other: &Self) -> bool {
         std::ptr::eq(self.def, other.def)
             && self.args == other.args
+            && self.binding == other.binding
             && self.cost == other.cost
             && self.approach == other.approach
             && self.behaviour == other.behaviour
@@ -35,6 +42,30 @@ impl<Path: PartialEq> PartialEq for Step<Path> {
 }
 
 impl<Path> Step<Path> {
+    /// `def(args)` under `binding`, costing `cost`, with no motion yet.
+    pub(crate) fn unmoved(def: &'static TaskDef, args: Args, binding: &[Sym], cost: f64) -> Self {
+        Self {
+            def,
+            name: def.name,
+            args,
+            binding: Args::from_slice(binding),
+            cost,
+            approach: None,
+            behaviour: None,
+        }
+    }
+
+    /// Adds the motions that satisfied the step's requests, and their costs.
+    pub(crate) fn add_motions(&mut self, approach: Option<Motion<Path>>, behaviour: Option<Motion<Path>>) {
+        // Summed in this order, so that a step's cost is the same float however it was
+        // found (interleaved, refined or replayed).
+        self.cost = self.cost
+            + approach.as_ref().map_or(0.0, |m| m.cost)
+            + behaviour.as_ref().map_or(0.0, |m| m.cost);
+        self.approach = approach;
+        self.behaviour = behaviour;
+    }
+
     /// The step as `(name arg ...)`, with object names.
     pub fn display<'a>(&'a self, objects: &'a Objects) -> impl fmt::Display + 'a {
         DisplayTask { name: self.name, args: &self.args, objects }

@@ -1,0 +1,80 @@
+//! What a search is asked to do: its limits and options, how methods are tried, and
+//! how the task planner and the path planner are coupled.
+
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+use std::time::Duration;
+
+/// How the decompositions of a method are tried.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum MethodSemantics {
+    /// Every decomposition, in order, backtracking into the next when one fails below
+    /// (the seed's algorithm).
+    #[default]
+    AllInOrder,
+    /// Only the first decomposition whose precondition holds (SHOP2's if-then-else).
+    FirstApplicable,
+}
+
+/// Limits and options of a search. Every search is bounded: the defaults stop it after
+/// ten million nodes or one minute.
+#[derive(Clone, Debug)]
+pub struct SearchConfig {
+    /// Stop after creating this many nodes.
+    pub node_limit: u64,
+    /// Stop after this much wall time.
+    pub time_limit: Duration,
+    /// Stop when this flag becomes true (checked every few hundred nodes).
+    pub cancel: Option<Arc<AtomicBool>>,
+    /// How method decompositions are tried.
+    pub methods: MethodSemantics,
+    /// After the first plan, keep searching for cheaper ones (depth-first branch and
+    /// bound on plan cost) until the space is exhausted or a limit is hit; the best plan
+    /// found is returned. Costs must be non-negative.
+    pub improve: bool,
+    /// Heuristic advice from the path planner: when several tasks may go next, try them
+    /// by increasing "distance", the smallest `order_by` value of the first applicable
+    /// decomposition (nearest objective first) instead of in list order; primitive tasks
+    /// (steps of decompositions under way) first, and then nothing is measured. Costs one
+    /// information request per binding of each ranked candidate.
+    pub rank_candidates: bool,
+    /// How many candidates, from the head of the list, [`SearchConfig::rank_candidates`]
+    /// ranks at a node (the others follow in list order): bounds its cost per node.
+    pub rank_limit: usize,
+    /// Take the path planner's advice: heuristic (bindings tried in the order of the
+    /// decompositions' `order_by` hints, measured by information requests) and repair
+    /// (a request refused for a reason that does not depend on where the robot is, an
+    /// empty or blocked goal region, is never sent again from any pose). Without it,
+    /// bindings go in state order and refusals are remembered per pose only.
+    pub advice: bool,
+}
+
+impl Default for SearchConfig {
+    fn default() -> Self {
+        Self {
+            node_limit: 10_000_000,
+            time_limit: Duration::from_secs(60),
+            cancel: None,
+            methods: MethodSemantics::default(),
+            improve: false,
+            rank_candidates: false,
+            rank_limit: 64,
+            advice: true,
+        }
+    }
+}
+
+/// How the task planner and the path planner are coupled (the seed's three ways).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Coupling {
+    /// Geometric requests are preconditions, sent during the search; a refused request is
+    /// remembered and never sent twice from the same geometric state.
+    #[default]
+    Interleaved,
+    /// A complete task plan with geometry unchecked, then refinement from its first
+    /// action; on a geometric failure the task planner is asked for its next plan.
+    Hierarchical,
+    /// Like [`Coupling::Hierarchical`], but the first action whose geometry is impossible
+    /// is reported and the task search resumes at that action.
+    HierarchicalWithFeedback,
+}

@@ -1,0 +1,166 @@
+//! Where a node stands among its alternatives: which candidate task, which
+//! decomposition, which binding; bindings are loaded (and, with advice, ordered) only
+//! when their (candidate, decomposition) is reached.
+
+use super::advice::{measure, nearest_first};
+use super::dead_end::Blocker;
+use super::dfs::Frame;
+use super::{MethodSemantics, Search};
+use crate::network::{Agenda, Route};
+use crate::path_planner::{Impossible, PathPlanner};
+use crate::request::RequestKind;
+use crate::task::{Bindings, Task, TaskBody};
+
+/// Where a node stands in the enumeration of its alternatives.
+#[derive(Default)]
+pub(super) struct Cursor {
+    pub(super) candidates: Vec<(Task, Route)>,
+    /// Whether `candidates` holds every candidate of the agenda (else only its first).
+    pub(super) all_candidates: bool,
+    pub(super) cand: usize,
+    pub(super) decomp: usize,
+    pub(super) bindings: Bindings,
+    /// The order to try the loaded bindings in, when advice measured them.
+    order: Vec<u32>,
+    /// Alternatives to try among the loaded bindings (fewer than them when advice pruned
+    /// some).
+    count: usize,
+    next: usize,
+    loaded: bool,
+    /// Whether some decomposition of the current candidate had a binding.
+    applicable: bool,
+}
+
+impl Cursor {
+    fn reset(&mut self, agenda: &Agenda) {
+        self.candidates.clear();
+        self.candidates.extend(agenda.first_candidate());
+        self.all_candidates = false;
+        self.cand = 0;
+        self.decomp = 0;
+        self.order.clear();
+        self.count = 0;
+        self.next = 0;
+        self.loaded = false;
+        self.applicable = false;
+    }
+}
+
+/// One alternative of a node: candidate task, decomposition, binding.
+pub(super) struct Alternative {
+    pub(super) cand: usize,
+    pub(super) decomp: usize,
+    pub(super) binding: usize,
+}
+
+impl<P: PathPlanner> Search<'_, P> {
+    /// A cursor at the first alternative of a node with `agenda` in `geometry` (a spare
+    /// one, reused).
+    pub(super) fn new_cursor(&mut self, agenda: &Agenda, geometry: &P::Geometry) -> Cursor {
+        let mut c = self.spare.pop().unwrap_or_default();
+        c.reset(agenda);
+        if self.config.rank_candidates && self.config.advice {
+            self.rank(&mut c, agenda, geometry);
+        }
+        c
+    }
+
+    /// The next alternative of `frame`, loading bindings as candidates and
+    /// decompositions are reached. The state must be the frame's.
+    pub(super) fn next_alternative(
+        &mut self,
+        frame: &mut Frame<P::Geometry>,
+        depth: usize,
+    ) -> Option<Alternative> {
+        loop {
+            let c = &mut frame.cursor;
+            if c.loaded {
+                if c.next < c.count {
+                    let binding = c.order.get(c.next).map_or(c.next, |&i| i as usize);
+                    c.next += 1;
+                    return Some(Alternative { cand: c.cand, decomp: c.decomp, binding });
+                }
+                c.loaded = false;
+                let more_decompositions = match &c.candidates[c.cand].0.def.body {
+                    TaskBody::Method(m) => {
+                        c.decomp + 1 < m.decompositions.len()
+                            && !(self.config.methods == MethodSemantics::FirstApplicable && c.applicable)
+                    }
+                    TaskBody::Operator(_) => false,
+                };
+                if more_decompositions {
+                    c.decomp += 1;
+                } else {
+                    c.cand += 1;
+                    c.decomp = 0;
+                    c.applicable = false;
+                    if c.cand >= c.candidates.len() && !c.all_candidates {
+                        c.all_candidates = true;
+                        c.candidates.clear();
+                        frame.agenda.candidates(&mut c.candidates);
+                    }
+                    if c.cand >= c.candidates.len() {
+                        return None;
+                    }
+                }
+            }
+            self.load(frame, depth);
+        }
+    }
+
+    /// Loads the bindings of the cursor's (candidate, decomposition).
+    fn load(&mut self, frame: &mut Frame<P::Geometry>, depth: usize) {
+        let c = &mut frame.cursor;
+        let Some((task, _)) = c.candidates.get(c.cand) else {
+            c.loaded = true;
+            c.bindings.reset(0);
+            return;
+        };
+        c.order.clear();
+        c.next = 0;
+        c.loaded = true;
+        let mut last_decomposition = true;
+        let mut ordered = false;
+        let mut pruned: Option<Impossible> = None;
+        match &task.def.body {
+            TaskBody::Operator(op) => {
+                c.bindings.reset(op.variables);
+                (op.bindings)(&task.args, &self.state, &mut c.bindings);
+            }
+            TaskBody::Method(m) => match m.decompositions.get(c.decomp) {
+                None => c.bindings.reset(0),
+                Some(d) => {
+                    last_decomposition = c.decomp + 1 >= m.decompositions.len();
+                    c.bindings.reset(d.variables);
+                    (d.bindings)(&task.args, &self.state, &mut c.bindings);
+                    if let Some(order_by) = d.order_by.filter(|_| c.bindings.len() > 1 && self.config.advice)
+                    {
+                        // Nearest first; a binding whose hint is unreachable is pruned.
+                        let mut keyed: Vec<(f64, u32)> = Vec::with_capacity(c.bindings.len());
+                        pruned = measure(
+                            self.planner,
+                            &mut self.stats,
+                            &frame.geometry,
+                            order_by,
+                            &c.bindings,
+                            &mut keyed,
+                        );
+                        nearest_first(&mut keyed);
+                        c.order.extend(keyed.into_iter().map(|(_, i)| i));
+                        ordered = true;
+                    }
+                }
+            },
+        }
+        c.count = if ordered { c.order.len() } else { c.bindings.len() };
+        if c.count > 0 {
+            c.applicable = true;
+        } else if let Some(reason) = pruned {
+            let (task, plan_len) = (task.clone(), frame.plan_len);
+            let blocker = Blocker::Geometry { request: RequestKind::Information, reason };
+            self.note_dead_end(depth, &task, blocker, plan_len);
+        } else if last_decomposition && !c.applicable && self.deeper(depth) {
+            self.note_symbolic_dead_end(depth, task, c.decomp, frame.plan_len);
+        }
+    }
+}

@@ -1,0 +1,113 @@
+//! The child of a node for one alternative: a method's decomposition replaces its task
+//! by its subtasks; an operator's step (see [`apply`](super::apply)) moves the robot and
+//! changes the state.
+
+use std::fmt;
+
+use smallvec::SmallVec;
+
+use super::apply::{Channel, Refused, StepRequests, apply_effects, operator_step};
+use super::cursor::{Alternative, Cursor};
+use super::dfs::Frame;
+use super::outcome::FailureKind;
+use super::{Coupling, Search};
+use crate::network::{Agenda, NetworkBuilder};
+use crate::path_planner::PathPlanner;
+use crate::symbol::{Objects, Sym};
+use crate::task::TaskBody;
+
+/// Object names of a binding, for traces.
+struct DisplaySyms<'a>(&'a [Sym], &'a Objects);
+
+impl fmt::Debug for DisplaySyms<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_list().entries(self.0.iter().map(|&s| self.1.name(s))).finish()
+    }
+}
+
+/// What expanding one alternative gave.
+pub(super) enum Expansion<G> {
+    /// A child node.
+    Child(Frame<G>),
+    /// None: the geometry was refused, or the step cannot beat the best plan.
+    Pruned,
+    /// The search must stop (an unsupported request).
+    Stop(FailureKind),
+}
+
+impl<P: PathPlanner> Search<'_, P> {
+    /// The child of node `top` for alternative `alt`.
+    pub(super) fn expand(&mut self, top: usize, alt: &Alternative) -> Expansion<P::Geometry> {
+        let frame = &self.frames[top];
+        let (task, route) = frame.cursor.candidates[alt.cand].clone();
+        let binding: SmallVec<[Sym; 16]> = SmallVec::from_slice(frame.cursor.bindings.get(alt.binding));
+        let mut child = match &task.def.body {
+            TaskBody::Method(m) => {
+                let decomposition = &m.decompositions[alt.decomp];
+                tracing::debug!(
+                    target: "htn",
+                    depth = top,
+                    task = %task.display(self.objects),
+                    decomposition = decomposition.label,
+                    binding = ?DisplaySyms(&binding, self.objects),
+                    "decompose"
+                );
+                let mut builder = NetworkBuilder::new();
+                (decomposition.subtasks)(&binding, &mut builder);
+                let subtasks = Agenda::from_network(&builder.take(), Agenda::default());
+                Frame {
+                    checkpoint: frame.checkpoint,
+                    geometry: frame.geometry.clone(),
+                    agenda: frame.agenda.replace(&route, &subtasks),
+                    plan_len: frame.plan_len,
+                    cost: frame.cost,
+                    cursor: Cursor::default(),
+                }
+            }
+            TaskBody::Operator(op) => {
+                let interleaved = self.coupling == Coupling::Interleaved;
+                let mut channel = Channel {
+                    planner: &mut *self.planner,
+                    stats: &mut self.stats,
+                    refusals: Some(&mut self.refusals),
+                };
+                let send = interleaved.then_some((&mut channel, &frame.geometry));
+                let applied = match operator_step(task.def, op, &task.args, &binding, send) {
+                    Ok(applied) => applied,
+                    Err(Refused { blocker, requests }) => {
+                        if let Some(stop) = requests.unsupported(&blocker, self.objects) {
+                            tracing::debug!(target: "htn", depth = top, task = %task.display(self.objects), ?blocker, "unsupported");
+                            return Expansion::Stop(stop);
+                        }
+                        tracing::debug!(target: "htn", depth = top, task = %task.display(self.objects), ?blocker, "refused");
+                        let plan_len = frame.plan_len;
+                        self.note_dead_end(top, &task, blocker, plan_len);
+                        return Expansion::Pruned;
+                    }
+                };
+                let frame = &self.frames[top];
+                let total = frame.cost + applied.step.cost;
+                if self.config.improve && total >= self.best_cost {
+                    return Expansion::Pruned;
+                }
+                tracing::debug!(target: "htn", depth = top, action = %task.display(self.objects), cost = applied.step.cost, "apply");
+                apply_effects(op, &binding, &mut self.effects, &mut self.state);
+                self.steps.truncate(frame.plan_len);
+                self.requests.truncate(frame.plan_len);
+                self.steps.push(applied.step);
+                // Interleaved steps are never refined: their requests need no keeping.
+                self.requests.push(if interleaved { StepRequests::default() } else { applied.requests });
+                Frame {
+                    checkpoint: self.state.checkpoint(),
+                    geometry: applied.geometry.unwrap_or_else(|| frame.geometry.clone()),
+                    agenda: frame.agenda.replace(&route, &Agenda::default()),
+                    plan_len: self.steps.len(),
+                    cost: total,
+                    cursor: Cursor::default(),
+                }
+            }
+        };
+        child.cursor = self.new_cursor(&child.agenda, &child.geometry);
+        Expansion::Child(child)
+    }
+}
