@@ -22,7 +22,7 @@ use htn::{Problem, TaskBody};
 mod hand;
 #[path = "../tests/domains/delivery_macros.rs"]
 mod macros;
-#[path = "../tests/support.rs"]
+#[path = "../tests/common/jumps.rs"]
 mod support;
 
 use support::Jumps;

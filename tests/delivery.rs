@@ -3,15 +3,17 @@
 
 #[path = "domains/delivery_hand.rs"]
 mod delivery_hand;
-mod support;
+mod common {
+    pub mod jumps;
+}
 
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
+use common::jumps::Jumps;
 use delivery_hand::*;
 use htn::prelude::*;
 use htn::{Blocker, Coupling, FailureKind, ImpossibleKind, MethodSemantics, ProblemError, RequestKind};
-use support::Jumps;
 
 fn refusing_r1_at_c(w: &Scenario) -> Jumps {
     Jumps { refused: [(w.r1, w.c)].into_iter().collect(), ..Jumps::default() }

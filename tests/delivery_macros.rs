@@ -6,11 +6,13 @@
 mod hand;
 #[path = "domains/delivery_macros.rs"]
 mod macros;
-mod support;
+mod common {
+    pub mod jumps;
+}
 
+use common::jumps::Jumps;
 use htn::prelude::*;
 use htn::{MethodSemantics, Problem, Solution};
-use support::Jumps;
 
 struct World {
     problem: Problem,

@@ -4,8 +4,9 @@
 
 #[path = "../examples/mission/domain.rs"]
 mod mission;
-#[path = "support.rs"]
-mod support;
+mod common {
+    pub mod jumps;
+}
 
 use htn::prelude::*;
 use htn::{Blocker, Failure, FailureKind, Problem};
@@ -231,7 +232,7 @@ fn the_geometric_blocker_is_still_reported() {
         b.add_task(photo(w.r1, w.w2)).unwrap();
     });
     let Ids { r1, w1, w2, .. } = w.ids;
-    let mut planner = support::Jumps::default();
+    let mut planner = common::jumps::Jumps::default();
     planner.refused.insert((r1.sym(), w2.sym()));
     let geometry = vec![(r1.sym(), w1.sym())];
     let failure = Planner::new(planner).plan(&w.problem, geometry).unwrap_err();

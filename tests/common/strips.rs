@@ -15,7 +15,6 @@
 //!
 //! Supported PDDL: STRIPS with `:typing`, negative preconditions and goals,
 //! `:constants`. Anything else in a formula is reported as unsupported.
-#![allow(dead_code)]
 
 use std::collections::{HashMap, HashSet};
 use std::fmt;

@@ -1,5 +1,5 @@
-//! Shared test fixtures: a graph path planner that refuses chosen places.
-#![allow(dead_code)]
+//! A graph path planner that refuses chosen places, for the delivery and explanation
+//! tests (`mod common { pub mod jumps; }` in each test binary that uses it).
 
 use std::collections::HashSet;
 
