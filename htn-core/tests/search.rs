@@ -1,0 +1,368 @@
+//! The search's own guarantees, on a hand-written yard domain and a yard path planner
+//! that refuses chosen requests: which refusals are remembered across poses, that a
+//! deleted fact is gone, that an unsupported request stops the search, and that a step
+//! keeps the binding the search chose (optimise replays it).
+
+use htn_core::optimise::swap_adjacent;
+use htn_core::prelude::*;
+use htn_core::{
+    Answer, AttitudeRequest, BehaviourRequest, Coupling, FailureKind, Impossible, ImpossibleKind,
+    InformationRequest, Motion, Problem, RequestKind, Satisfied, Step,
+};
+
+const ROBOT: ObjectType = ObjectType(0);
+const PLACE: ObjectType = ObjectType(1);
+const KEY: ObjectType = ObjectType(2);
+/// `standpoint(p)`: a place to look from.
+const STANDPOINT: PredId = PredId(0);
+/// `has(k)`: the key is in hand.
+const HAS: PredId = PredId(1);
+/// `view(o, v)`: `o` can be photographed from `v`.
+const VIEW: PredId = PredId(2);
+/// `seen(o)`.
+const SEEN: PredId = PredId(3);
+
+static SCHEMA: Schema = Schema {
+    name: "yard",
+    types: &[
+        TypeDecl { name: "robot", parent: None, concept: Some(Concept::Robot) },
+        TypeDecl { name: "place", parent: None, concept: Some(Concept::Place) },
+        TypeDecl { name: "key", parent: None, concept: None },
+    ],
+    predicates: &[
+        PredicateDecl { name: "standpoint", params: &[PLACE] },
+        PredicateDecl { name: "has", params: &[KEY] },
+        PredicateDecl { name: "view", params: &[PLACE, PLACE] },
+        PredicateDecl { name: "seen", params: &[PLACE] },
+    ],
+};
+
+/// `(!goto r p)`: reach `p`.
+struct Goto;
+impl Operator for Goto {
+    const NAME: &'static str = "!goto";
+    const PARAMS: &'static [ObjectType] = &[ROBOT, PLACE];
+    const VARIABLES: usize = 2;
+    const AGENT: Option<usize> = Some(0);
+    const ATTITUDE: Option<ConstraintsFn> = Some(|b, out| out.push(Constraint::reach(b[0], b[1])));
+    fn bindings(args: &[Sym], _: &State, out: &mut Bindings) {
+        out.push(args);
+    }
+    fn effects(_: &[Sym], _: &mut Effects) {}
+}
+static GOTO: TaskDef = TaskDef::operator::<Goto>();
+
+/// `(!look r g)`: reach `g` (the same request from wherever the robot stands).
+struct Look;
+impl Operator for Look {
+    const NAME: &'static str = "!look";
+    const PARAMS: &'static [ObjectType] = &[ROBOT, PLACE];
+    const VARIABLES: usize = 2;
+    const AGENT: Option<usize> = Some(0);
+    const ATTITUDE: Option<ConstraintsFn> = Some(|b, out| out.push(Constraint::reach(b[0], b[1])));
+    fn bindings(args: &[Sym], _: &State, out: &mut Bindings) {
+        out.push(args);
+    }
+    fn effects(b: &[Sym], fx: &mut Effects) {
+        fx.add(SEEN, &[b[1]]);
+    }
+}
+static LOOK: TaskDef = TaskDef::operator::<Look>();
+
+/// `(survey r g)`: go to some standpoint `p` (state order), then look at `g`.
+struct Survey;
+impl Method for Survey {
+    const NAME: &'static str = "survey";
+    const PARAMS: &'static [ObjectType] = &[ROBOT, PLACE];
+    const DECOMPOSITIONS: &'static [DecompositionDef] = &[DecompositionDef {
+        label: "from_a_standpoint",
+        variables: 3,
+        bindings: |args, state, out| {
+            for f in state.facts(STANDPOINT) {
+                out.push(&[args[0], args[1], f.arg(0)]);
+            }
+        },
+        subtasks: |b, net| {
+            net.task(&GOTO, &[b[0], b[2]]).task(&LOOK, &[b[0], b[1]]);
+        },
+        order_by: None,
+        literals: &[],
+        diagnose: None,
+    }];
+}
+static SURVEY: TaskDef = TaskDef::method::<Survey>();
+
+/// `(!spend k)`: needs the key, and gives it away.
+struct Spend;
+impl Operator for Spend {
+    const NAME: &'static str = "!spend";
+    const PARAMS: &'static [ObjectType] = &[KEY];
+    const VARIABLES: usize = 1;
+    fn bindings(args: &[Sym], state: &State, out: &mut Bindings) {
+        if state.holds(HAS, args) {
+            out.push(args);
+        }
+    }
+    fn effects(b: &[Sym], fx: &mut Effects) {
+        fx.delete(HAS, &[b[0]]);
+    }
+}
+static SPEND: TaskDef = TaskDef::operator::<Spend>();
+
+/// `(!show k)`: needs the key.
+struct Show;
+impl Operator for Show {
+    const NAME: &'static str = "!show";
+    const PARAMS: &'static [ObjectType] = &[KEY];
+    const VARIABLES: usize = 1;
+    fn bindings(args: &[Sym], state: &State, out: &mut Bindings) {
+        if state.holds(HAS, args) {
+            out.push(args);
+        }
+    }
+    fn effects(_: &[Sym], _: &mut Effects) {}
+}
+static SHOW: TaskDef = TaskDef::operator::<Show>();
+
+/// `(!photo r o)`: from some viewpoint `v` of `o` (a free variable: binding `[r, o, v]`,
+/// viewpoints in state order).
+struct Photo;
+impl Operator for Photo {
+    const NAME: &'static str = "!photo";
+    const PARAMS: &'static [ObjectType] = &[ROBOT, PLACE];
+    const VARIABLES: usize = 3;
+    const AGENT: Option<usize> = Some(0);
+    const ATTITUDE: Option<ConstraintsFn> = Some(|b, out| out.push(Constraint::reach(b[0], b[2])));
+    fn bindings(args: &[Sym], state: &State, out: &mut Bindings) {
+        for f in state.facts(VIEW).filter(|f| f.arg(0) == args[1]) {
+            out.push(&[args[0], args[1], f.arg(1)]);
+        }
+    }
+    fn effects(b: &[Sym], fx: &mut Effects) {
+        fx.add(SEEN, &[b[1]]);
+    }
+}
+static PHOTO: TaskDef = TaskDef::operator::<Photo>();
+
+/// Places on a line; the robot jumps to the goal of a reach, at a cost of the distance.
+/// Geometry: the place the robot stands at. `refuse` lists `(from, goal, kind)`: a
+/// request for `goal` from `from` (`None`: anywhere) is refused with `kind`.
+struct Yard {
+    x: Vec<f64>,
+    refuse: Vec<(Option<Sym>, Sym, ImpossibleKind)>,
+    /// Every attitude request received, as `(from, goal)`.
+    asked: Vec<(Sym, Sym)>,
+}
+
+impl Yard {
+    fn new(x: Vec<f64>) -> Self {
+        Self { x, refuse: Vec::new(), asked: Vec::new() }
+    }
+
+    fn asked_for(&self, goal: Sym) -> Vec<Sym> {
+        self.asked.iter().filter(|(_, g)| *g == goal).map(|(from, _)| *from).collect()
+    }
+}
+
+impl PathPlanner for Yard {
+    type Geometry = Sym;
+    type Path = (Sym, Sym);
+
+    fn attitude(&mut self, from: &Sym, request: &AttitudeRequest) -> Answer<Self> {
+        let Some(Quantity::Distance(_, to)) = request.constraints.first().map(|c| c.quantity) else {
+            return Err(Impossible::new(ImpossibleKind::Unsupported, "reach only"));
+        };
+        let goal = to.object;
+        self.asked.push((*from, goal));
+        if let Some(&(_, _, kind)) =
+            self.refuse.iter().find(|(f, g, _)| *g == goal && f.is_none_or(|f| f == *from))
+        {
+            return Err(Impossible::new(kind, "refused by the yard"));
+        }
+        let length = (self.x[goal.index()] - self.x[from.index()]).abs();
+        Ok(Satisfied {
+            motion: Motion { path: (*from, goal), length, duration: length, cost: length },
+            geometry: goal,
+        })
+    }
+
+    fn behaviour(&mut self, at: &Sym, _: &BehaviourRequest) -> Answer<Self> {
+        Ok(Satisfied {
+            motion: Motion { path: (*at, *at), length: 0.0, duration: 0.0, cost: 0.0 },
+            geometry: *at,
+        })
+    }
+
+    fn information(&mut self, _: &Sym, _: &InformationRequest) -> Result<f64, Impossible> {
+        Ok(0.0)
+    }
+}
+
+/// The robot `r` at `home`, standpoints `a` then `b`, and `g` to survey from one of them.
+struct Surveyed {
+    problem: Problem,
+    home: Sym,
+    a: Sym,
+    b: Sym,
+    g: Sym,
+}
+
+fn surveyed() -> Surveyed {
+    let mut p = ProblemBuilder::new(&SCHEMA).unwrap();
+    let r = p.object("r", ROBOT).unwrap();
+    let home = p.object("home", PLACE).unwrap();
+    let a = p.object("a", PLACE).unwrap();
+    let b = p.object("b", PLACE).unwrap();
+    let g = p.object("g", PLACE).unwrap();
+    p.fact(STANDPOINT, &[a]).unwrap();
+    p.fact(STANDPOINT, &[b]).unwrap();
+    p.task(&SURVEY, &[r, g]).unwrap();
+    Surveyed { problem: p.build(), home, a, b, g }
+}
+
+fn yard(s: &Surveyed) -> Yard {
+    let mut x = vec![0.0; s.problem.objects.len()];
+    x[s.a.index()] = 1.0;
+    x[s.b.index()] = 2.0;
+    x[s.g.index()] = 5.0;
+    Yard::new(x)
+}
+
+#[test]
+fn a_refusal_of_the_start_pose_is_asked_again_from_another_pose() {
+    let s = surveyed();
+    let mut planner = yard(&s);
+    planner.refuse.push((Some(s.a), s.g, ImpossibleKind::StartBlocked));
+    let mut planner = Planner::new(planner);
+    let solution = planner.plan(&s.problem, s.home).expect("looking at g from b is fine");
+    assert_eq!(solution.plan.display(&s.problem.objects).to_string(), "(!goto r b)\n(!look r g)\n");
+    assert_eq!(planner.path_planner.asked_for(s.g), [s.a, s.b], "asked from a, refused, then from b");
+}
+
+#[test]
+fn a_refusal_is_remembered_across_poses_only_if_its_kind_says_so() {
+    use ImpossibleKind::*;
+    for (kind, independent) in [
+        (EmptyRegion, true),
+        (RegionBlocked, true),
+        (StartBlocked, false),
+        (Unreachable, false),
+        (BehaviourBlocked, false),
+    ] {
+        let s = surveyed();
+        let mut planner = yard(&s);
+        planner.refuse.push((None, s.g, kind));
+        let mut planner = Planner::new(planner);
+        let failure = planner.plan(&s.problem, s.home).expect_err("g is refused from everywhere");
+        assert_eq!(failure.kind, FailureKind::NoPlan, "{kind:?}");
+        let asked = planner.path_planner.asked_for(s.g);
+        let expected = if independent { vec![s.a] } else { vec![s.a, s.b] };
+        assert_eq!(asked, expected, "{kind:?}: pose-independent = {independent}");
+        // Without advice, every refusal is remembered for its own pose only.
+        let mut naive = yard(&s);
+        naive.refuse.push((None, s.g, kind));
+        let config = SearchConfig { advice: false, ..SearchConfig::default() };
+        let mut naive = Planner::new(naive).with_config(config);
+        naive.plan(&s.problem, s.home).expect_err("refused");
+        assert_eq!(naive.path_planner.asked_for(s.g), [s.a, s.b], "{kind:?} without advice");
+    }
+}
+
+#[test]
+fn an_unsupported_request_stops_the_search_and_names_the_operator_and_constraint() {
+    for coupling in [Coupling::Interleaved, Coupling::Hierarchical, Coupling::HierarchicalWithFeedback] {
+        let s = surveyed();
+        let mut planner = yard(&s);
+        planner.refuse.push((None, s.g, ImpossibleKind::Unsupported));
+        let mut planner = Planner::new(planner).with_coupling(coupling);
+        let failure = planner.plan(&s.problem, s.home).expect_err("unsupported");
+        assert_eq!(
+            failure.kind,
+            FailureKind::Unsupported {
+                operator: "(!look r g)".into(),
+                request: RequestKind::Attitude,
+                constraints: vec!["distance(r.pos, g.pos) == 0 m".into()],
+                reason: "refused by the yard".into(),
+            },
+            "{coupling:?}"
+        );
+        // Never tried from b: the other standpoint cannot mend what the planner cannot do.
+        assert_eq!(planner.path_planner.asked_for(s.g), [s.a], "{coupling:?}");
+        assert!(failure.dead_end.is_none());
+        let text = failure.to_string();
+        assert!(
+            text.contains(
+                "attitude request of (!look r g) (`distance(r.pos, g.pos) == 0 m`): refused by the yard"
+            ),
+            "{text}"
+        );
+    }
+}
+
+#[test]
+fn a_deleted_fact_is_gone_for_the_tasks_after_it() {
+    let build = |unordered: bool| {
+        let mut p = ProblemBuilder::new(&SCHEMA).unwrap();
+        let k = p.object("k", KEY).unwrap();
+        p.fact(HAS, &[k]).unwrap();
+        p.task(&SPEND, &[k]).unwrap();
+        p.task(&SHOW, &[k]).unwrap();
+        p.unordered(unordered);
+        (p.build(), k)
+    };
+    // Unordered: spending first leaves nothing to show, so the key is shown first.
+    let (problem, k) = build(true);
+    let solution = Planner::new(NoGeometry).plan(&problem, ()).expect("show, then spend");
+    assert_eq!(solution.plan.display(&problem.objects).to_string(), "(!show k)\n(!spend k)\n");
+    assert!(solution.stats.backtracks > 0, "spend first was tried and undone");
+    let mut state = problem.state.clone();
+    assert!(state.holds(HAS, &[k]));
+    for step in &solution.plan.steps {
+        let htn_core::TaskBody::Operator(op) = &step.def.body else { panic!("a step is an operator") };
+        let mut fx = Effects::default();
+        (op.effects)(&step.binding, &mut fx);
+        fx.apply(&mut state);
+    }
+    assert!(!state.holds(HAS, &[k]), "the key is spent after the plan");
+    // Ordered: no plan.
+    let (problem, _) = build(false);
+    let failure =
+        Planner::new(NoGeometry).plan(&problem, ()).expect_err("the key is spent before it is shown");
+    assert_eq!(failure.kind, FailureKind::NoPlan);
+}
+
+#[test]
+fn a_step_keeps_the_binding_the_search_chose_and_optimise_replays_it() {
+    // r at home (x = 0); far at x = 10; the objective o is seen from v1 (refused) or v2
+    // (x = 1). The search goes far (10), then photographs o from v2, its second binding
+    // (9): 19. Photographing first (1) and then going far (9) costs 10, but only from v2.
+    let mut p = ProblemBuilder::new(&SCHEMA).unwrap();
+    let r = p.object("r", ROBOT).unwrap();
+    let home = p.object("home", PLACE).unwrap();
+    let far = p.object("far", PLACE).unwrap();
+    let o = p.object("o", PLACE).unwrap();
+    let v1 = p.object("v1", PLACE).unwrap();
+    let v2 = p.object("v2", PLACE).unwrap();
+    p.fact(VIEW, &[o, v1]).unwrap();
+    p.fact(VIEW, &[o, v2]).unwrap();
+    p.task(&GOTO, &[r, far]).unwrap();
+    p.task(&PHOTO, &[r, o]).unwrap();
+    let problem = p.build();
+    let mut x = vec![0.0; problem.objects.len()];
+    x[far.index()] = 10.0;
+    x[v1.index()] = 3.0;
+    x[v2.index()] = 1.0;
+    let mut line = Yard::new(x);
+    line.refuse.push((None, v1, ImpossibleKind::RegionBlocked));
+    let mut planner = Planner::new(line);
+    let plan = planner.plan(&problem, home).expect("a plan").plan;
+    let photo =
+        |steps: &[Step<(Sym, Sym)>]| steps.iter().find(|s| std::ptr::eq(s.def, &PHOTO)).cloned().unwrap();
+    assert_eq!(photo(&plan.steps).binding.as_slice(), [r, o, v2], "the second binding");
+    assert_eq!(plan.length(), 19.0);
+    let optimised = swap_adjacent(&mut planner.path_planner, &problem, &plan, &home, 4);
+    assert_eq!(optimised.plan.display(&problem.objects).to_string(), "(!photo r o)\n(!goto r far)\n");
+    assert_eq!(photo(&optimised.plan.steps).binding.as_slice(), [r, o, v2]);
+    assert_eq!(optimised.plan.length(), 10.0);
+    assert_eq!(optimised.advice.len(), 1);
+}
