@@ -102,6 +102,7 @@ pub use request::{
 pub use schema::{ObjectType, PredId, PredicateDecl, Schema, TypeDecl};
 pub use search::{
     Blocker, Coupling, DeadEnd, Failure, FailureKind, MethodSemantics, Planner, SearchConfig, Solution,
+    UnsupportedRequest,
 };
 pub use state::{Fact, State};
 pub use symbol::{Objects, Sym};

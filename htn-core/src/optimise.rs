@@ -60,8 +60,15 @@ fn replay<P: PathPlanner>(
             return None;
         }
         let mut channel = Channel { planner: &mut *planner, stats: &mut stats, refusals: None };
-        let applied =
-            operator_step(step.def, op, &step.args, &step.binding, Some((&mut channel, &geometry))).ok()?;
+        let applied = operator_step(
+            step.def,
+            op,
+            &step.args,
+            &step.binding,
+            Some((&mut channel, &geometry)),
+            &problem.objects,
+        )
+        .ok()?;
         if let Some(next) = applied.geometry {
             geometry = next;
         }

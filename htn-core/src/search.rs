@@ -38,7 +38,7 @@ use std::time::Instant;
 
 pub use config::{Coupling, MethodSemantics, SearchConfig};
 pub use dead_end::{Blocker, DeadEnd};
-pub use outcome::{Failure, FailureKind, Solution};
+pub use outcome::{Failure, FailureKind, Solution, UnsupportedRequest};
 
 use crate::network::Agenda;
 use crate::path_planner::PathPlanner;

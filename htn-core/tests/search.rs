@@ -7,7 +7,7 @@ use htn_core::optimise::swap_adjacent;
 use htn_core::prelude::*;
 use htn_core::{
     Answer, AttitudeRequest, BehaviourRequest, Coupling, FailureKind, Impossible, ImpossibleKind,
-    InformationRequest, Motion, Problem, RequestKind, Satisfied, Step,
+    InformationRequest, Motion, Problem, RequestKind, Satisfied, Step, UnsupportedRequest,
 };
 
 const ROBOT: ObjectType = ObjectType(0);
@@ -278,12 +278,12 @@ fn an_unsupported_request_stops_the_search_and_names_the_operator_and_constraint
         let failure = planner.plan(&s.problem, s.home).expect_err("unsupported");
         assert_eq!(
             failure.kind,
-            FailureKind::Unsupported {
+            FailureKind::Unsupported(Box::new(UnsupportedRequest {
                 operator: "(!look r g)".into(),
                 request: RequestKind::Attitude,
                 constraints: vec!["distance(r.pos, g.pos) == 0 m".into()],
                 reason: "refused by the yard".into(),
-            },
+            })),
             "{coupling:?}"
         );
         // Never tried from b: the other standpoint cannot mend what the planner cannot do.

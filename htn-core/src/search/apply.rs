@@ -4,7 +4,7 @@
 //! steps through these functions, so a step means the same thing everywhere.
 
 use super::dead_end::Blocker;
-use super::outcome::FailureKind;
+use super::outcome::{FailureKind, UnsupportedRequest};
 use super::refusals::Refusals;
 use crate::path_planner::{ImpossibleKind, Motion, PathPlanner};
 use crate::plan::{Stats, Step};
@@ -55,12 +55,12 @@ impl StepRequests {
             RequestKind::Behaviour => self.behaviour.as_ref().map(|r| (&r.action, &r.constraints))?,
             RequestKind::Information | RequestKind::System => return None,
         };
-        Some(FailureKind::Unsupported {
+        Some(FailureKind::Unsupported(Box::new(UnsupportedRequest {
             operator: DisplayTask { name: action.name, args: &action.args, objects }.to_string(),
             request: *request,
             constraints: constraints.iter().map(|c| c.display(objects).to_string()).collect(),
             reason: reason.reason.clone(),
-        })
+        })))
     }
 }
 
@@ -132,15 +132,19 @@ pub(crate) struct Applied<G, Path> {
     pub(crate) geometry: Option<G>,
 }
 
-/// A refused step: why, and its requests (to name them if the refusal stops the search).
-pub(crate) struct Refused {
-    pub(crate) blocker: Blocker,
-    pub(crate) requests: StepRequests,
+/// A refused step.
+pub(crate) enum Refused {
+    /// Why: a geometric dead end.
+    Blocked(Blocker),
+    /// The path planner cannot serve one of the requests: the failure that stops the
+    /// search (see [`StepRequests::unsupported`]).
+    Unsupported(FailureKind),
 }
 
 /// Operator `def` (whose body is `op`) called with `args`, under `binding`: its requests
 /// are built and, with `send`, sent through the channel from the geometric state given
-/// (interleaved search, replay); without, kept for refinement (hierarchical couplings).
+/// (interleaved search, replay), an unsupported one named with `objects`; without, kept
+/// for refinement (hierarchical couplings).
 /// The step's cost is the operator's plus its motions'. Effects are applied separately
 /// ([`apply_effects`]), once the caller has decided to keep the step.
 pub(crate) fn operator_step<P: PathPlanner>(
@@ -149,12 +153,18 @@ pub(crate) fn operator_step<P: PathPlanner>(
     args: &Args,
     binding: &[Sym],
     send: Option<(&mut Channel<'_, P>, &P::Geometry)>,
+    objects: &Objects,
 ) -> Result<Applied<P::Geometry, P::Path>, Refused> {
     let requests = StepRequests::of(op, def.name, args, binding);
     let moved = match send {
         Some((channel, geometry)) => match channel.send(geometry, &requests) {
             Ok(moved) => Some(moved),
-            Err(blocker) => return Err(Refused { blocker, requests }),
+            Err(blocker) => {
+                return Err(match requests.unsupported(&blocker, objects) {
+                    Some(stop) => Refused::Unsupported(stop),
+                    None => Refused::Blocked(blocker),
+                });
+            }
         },
         None => None,
     };

@@ -72,13 +72,13 @@ impl<P: PathPlanner> Search<'_, P> {
                     refusals: Some(&mut self.refusals),
                 };
                 let send = interleaved.then_some((&mut channel, &frame.geometry));
-                let applied = match operator_step(task.def, op, &task.args, &binding, send) {
+                let applied = match operator_step(task.def, op, &task.args, &binding, send, self.objects) {
                     Ok(applied) => applied,
-                    Err(Refused { blocker, requests }) => {
-                        if let Some(stop) = requests.unsupported(&blocker, self.objects) {
-                            tracing::debug!(target: "htn", depth = top, task = %task.display(self.objects), ?blocker, "unsupported");
-                            return Expansion::Stop(stop);
-                        }
+                    Err(Refused::Unsupported(stop)) => {
+                        tracing::debug!(target: "htn", depth = top, task = %task.display(self.objects), ?stop, "unsupported");
+                        return Expansion::Stop(stop);
+                    }
+                    Err(Refused::Blocked(blocker)) => {
                         tracing::debug!(target: "htn", depth = top, task = %task.display(self.objects), ?blocker, "refused");
                         let plan_len = frame.plan_len;
                         self.note_dead_end(top, &task, blocker, plan_len);

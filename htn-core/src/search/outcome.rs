@@ -40,17 +40,41 @@ pub enum FailureKind {
     /// through the whole space. [`Planner::for_domain`](super::Planner::for_domain)
     /// refuses most of these before any search. (An information request refused so only
     /// loses its ordering hint.)
-    Unsupported {
-        /// The action whose request was refused, with object names: `(visit r1 a)`.
-        operator: String,
-        /// Which of its requests: attitude or behaviour.
-        request: RequestKind,
-        /// The request's constraints in the domain language's syntax, with object names:
-        /// `distance(r1.pos, a.pos) == 0 m`.
-        constraints: Vec<String>,
-        /// The path planner's reason.
-        reason: String,
-    },
+    Unsupported(Box<UnsupportedRequest>),
+}
+
+/// A planning request the path planner cannot serve, as [`FailureKind::Unsupported`]
+/// reports it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct UnsupportedRequest {
+    /// The action whose request was refused, with object names: `(visit r1 a)`.
+    pub operator: String,
+    /// Which of its requests: attitude or behaviour.
+    pub request: RequestKind,
+    /// The request's constraints in the domain language's syntax, with object names:
+    /// `distance(r1.pos, a.pos) == 0 m`.
+    pub constraints: Vec<String>,
+    /// The path planner's reason.
+    pub reason: String,
+}
+
+impl fmt::Display for UnsupportedRequest {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "the path planner cannot plan for the {} request of {}", self.request, self.operator)?;
+        for (i, c) in self.constraints.iter().enumerate() {
+            f.write_str(if i == 0 { " (`" } else { "`, `" })?;
+            f.write_str(c)?;
+        }
+        if !self.constraints.is_empty() {
+            f.write_str("`)")?;
+        }
+        write!(
+            f,
+            ": {}; the domain asks for what this path planner cannot do \
+             (`Planner::for_domain` checks a domain before any search)",
+            self.reason
+        )
+    }
 }
 
 /// A search that ended without a plan.
@@ -77,21 +101,7 @@ impl fmt::Display for Failure {
                 "time limit reached ({t:?}) before a plan was found; raise `SearchConfig::time_limit`"
             )?,
             FailureKind::Cancelled => write!(f, "search cancelled")?,
-            FailureKind::Unsupported { operator, request, constraints, reason } => {
-                write!(f, "the path planner cannot plan for the {request} request of {operator}")?;
-                for (i, c) in constraints.iter().enumerate() {
-                    f.write_str(if i == 0 { " (`" } else { "`, `" })?;
-                    f.write_str(c)?;
-                }
-                if !constraints.is_empty() {
-                    f.write_str("`)")?;
-                }
-                write!(
-                    f,
-                    ": {reason}; the domain asks for what this path planner cannot do \
-                     (`Planner::for_domain` checks a domain before any search)"
-                )?;
-            }
+            FailureKind::Unsupported(request) => write!(f, "{request}")?,
         }
         if let Some(d) = &self.dead_end {
             write!(f, "; {d}")?;
