@@ -37,7 +37,7 @@ static SCHEMA: Schema = Schema {
     ],
 };
 
-/// `(!goto r p)`: reach `p`.
+/// `(!goto r p)`: reach `p` (the same request from wherever the robot stands).
 struct Goto;
 impl Operator for Goto {
     const NAME: &'static str = "!goto";
@@ -52,24 +52,7 @@ impl Operator for Goto {
 }
 static GOTO: TaskDef = TaskDef::operator::<Goto>();
 
-/// `(!look r g)`: reach `g` (the same request from wherever the robot stands).
-struct Look;
-impl Operator for Look {
-    const NAME: &'static str = "!look";
-    const PARAMS: &'static [ObjectType] = &[ROBOT, PLACE];
-    const VARIABLES: usize = 2;
-    const AGENT: Option<usize> = Some(0);
-    const ATTITUDE: Option<ConstraintsFn> = Some(|b, out| out.push(Constraint::reach(b[0], b[1])));
-    fn bindings(args: &[Sym], _: &State, out: &mut Bindings) {
-        out.push(args);
-    }
-    fn effects(b: &[Sym], fx: &mut Effects) {
-        fx.add(SEEN, &[b[1]]);
-    }
-}
-static LOOK: TaskDef = TaskDef::operator::<Look>();
-
-/// `(survey r g)`: go to some standpoint `p` (state order), then look at `g`.
+/// `(survey r g)`: go to some standpoint `p` (state order), then to `g`.
 struct Survey;
 impl Method for Survey {
     const NAME: &'static str = "survey";
@@ -83,7 +66,7 @@ impl Method for Survey {
             }
         },
         subtasks: |b, net| {
-            net.task(&GOTO, &[b[0], b[2]]).task(&LOOK, &[b[0], b[1]]);
+            net.task(&GOTO, &[b[0], b[2]]).task(&GOTO, &[b[0], b[1]]);
         },
         order_by: None,
         literals: &[],
@@ -234,8 +217,8 @@ fn a_refusal_of_the_start_pose_is_asked_again_from_another_pose() {
     let mut planner = yard(&s);
     planner.refuse.push((Some(s.a), s.g, ImpossibleKind::StartBlocked));
     let mut planner = Planner::new(planner);
-    let solution = planner.plan(&s.problem, s.home).expect("looking at g from b is fine");
-    assert_eq!(solution.plan.display(&s.problem.objects).to_string(), "(!goto r b)\n(!look r g)\n");
+    let solution = planner.plan(&s.problem, s.home).expect("going to g from b is fine");
+    assert_eq!(solution.plan.display(&s.problem.objects).to_string(), "(!goto r b)\n(!goto r g)\n");
     assert_eq!(planner.path_planner.asked_for(s.g), [s.a, s.b], "asked from a, refused, then from b");
 }
 
@@ -279,7 +262,7 @@ fn an_unsupported_request_stops_the_search_and_names_the_operator_and_constraint
         assert_eq!(
             failure.kind,
             FailureKind::Unsupported(Box::new(UnsupportedRequest {
-                operator: "(!look r g)".into(),
+                operator: "(!goto r g)".into(),
                 request: RequestKind::Attitude,
                 constraints: vec!["distance(r.pos, g.pos) == 0 m".into()],
                 reason: "refused by the yard".into(),
@@ -292,7 +275,7 @@ fn an_unsupported_request_stops_the_search_and_names_the_operator_and_constraint
         let text = failure.to_string();
         assert!(
             text.contains(
-                "attitude request of (!look r g) (`distance(r.pos, g.pos) == 0 m`): refused by the yard"
+                "attitude request of (!goto r g) (`distance(r.pos, g.pos) == 0 m`): refused by the yard"
             ),
             "{text}"
         );
