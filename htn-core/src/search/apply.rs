@@ -145,6 +145,7 @@ pub(crate) enum Refused {
 /// are built and, with `send`, sent through the channel from the geometric state given
 /// (interleaved search, replay), an unsupported one named with `objects`; without, kept
 /// for refinement (hierarchical couplings).
+///
 /// The step's cost is the operator's plus its motions'. Effects are applied separately
 /// ([`apply_effects`]), once the caller has decided to keep the step.
 pub(crate) fn operator_step<P: PathPlanner>(
