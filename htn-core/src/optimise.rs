@@ -11,7 +11,7 @@
 use crate::path_planner::PathPlanner;
 use crate::plan::{Plan, Stats, Step};
 use crate::problem::Problem;
-use crate::search::apply::{Channel, apply_effects, operator_step};
+use crate::search::apply::{Channel, StepRequests, apply_effects, operator_step};
 use crate::task::{Bindings, DisplayTask, Effects, TaskBody};
 
 /// A change of the plan, and what it saves.
@@ -60,15 +60,10 @@ fn replay<P: PathPlanner>(
             return None;
         }
         let mut channel = Channel { planner: &mut *planner, stats: &mut stats, refusals: None };
-        let applied = operator_step(
-            step.def,
-            op,
-            &step.args,
-            &step.binding,
-            Some((&mut channel, &geometry)),
-            &problem.objects,
-        )
-        .ok()?;
+        let requests = StepRequests::of(op, step.name, &step.args, &step.binding);
+        let send = Some((&mut channel, &geometry));
+        let applied =
+            operator_step(step.def, op, &step.args, &step.binding, &requests, send, &problem.objects).ok()?;
         if let Some(next) = applied.geometry {
             geometry = next;
         }

@@ -125,10 +125,9 @@ impl<P: PathPlanner> Channel<'_, P> {
 }
 
 /// A step that was applied: the step with its cost (and motions, if its requests were
-/// sent), its requests, and the geometric state after it (`None`: unchanged).
+/// sent), and the geometric state after it (`None`: unchanged).
 pub(crate) struct Applied<G, Path> {
     pub(crate) step: Step<Path>,
-    pub(crate) requests: StepRequests,
     pub(crate) geometry: Option<G>,
 }
 
@@ -141,10 +140,11 @@ pub(crate) enum Refused {
     Unsupported(FailureKind),
 }
 
-/// Operator `def` (whose body is `op`) called with `args`, under `binding`: its requests
-/// are built and, with `send`, sent through the channel from the geometric state given
-/// (interleaved search, replay), an unsupported one named with `objects`; without, kept
-/// for refinement (hierarchical couplings).
+/// Operator `def` (whose body is `op`) called with `args`, under `binding`, whose
+/// requests ([`StepRequests::of`], built by the caller, which may keep them) are, with
+/// `send`, sent through the channel from the geometric state given (interleaved search,
+/// replay), an unsupported one named with `objects`; without, left for refinement
+/// (hierarchical couplings).
 ///
 /// The step's cost is the operator's plus its motions'. Effects are applied separately
 /// ([`apply_effects`]), once the caller has decided to keep the step.
@@ -153,12 +153,12 @@ pub(crate) fn operator_step<P: PathPlanner>(
     op: &OperatorDef,
     args: &Args,
     binding: &[Sym],
+    requests: &StepRequests,
     send: Option<(&mut Channel<'_, P>, &P::Geometry)>,
     objects: &Objects,
 ) -> Result<Applied<P::Geometry, P::Path>, Refused> {
-    let requests = StepRequests::of(op, def.name, args, binding);
     let moved = match send {
-        Some((channel, geometry)) => match channel.send(geometry, &requests) {
+        Some((channel, geometry)) => match channel.send(geometry, requests) {
             Ok(moved) => Some(moved),
             Err(blocker) => {
                 return Err(match requests.unsupported(&blocker, objects) {
@@ -174,7 +174,7 @@ pub(crate) fn operator_step<P: PathPlanner>(
         step.add_motions(m.approach, m.during);
         m.geometry
     });
-    Ok(Applied { step, requests, geometry })
+    Ok(Applied { step, geometry })
 }
 
 /// Applies the effects of `op` under `binding` to `state` (deletions first), through the

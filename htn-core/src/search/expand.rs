@@ -72,7 +72,16 @@ impl<P: PathPlanner> Search<'_, P> {
                     refusals: Some(&mut self.refusals),
                 };
                 let send = interleaved.then_some((&mut channel, &frame.geometry));
-                let applied = match operator_step(task.def, op, &task.args, &binding, send, self.objects) {
+                let requests = StepRequests::of(op, task.def.name, &task.args, &binding);
+                let applied = match operator_step(
+                    task.def,
+                    op,
+                    &task.args,
+                    &binding,
+                    &requests,
+                    send,
+                    self.objects,
+                ) {
                     Ok(applied) => applied,
                     Err(Refused::Unsupported(stop)) => {
                         tracing::debug!(target: "htn", depth = top, task = %task.display(self.objects), ?stop, "unsupported");
@@ -96,7 +105,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 self.requests.truncate(frame.plan_len);
                 self.steps.push(applied.step);
                 // Interleaved steps are never refined: their requests need no keeping.
-                self.requests.push(if interleaved { StepRequests::default() } else { applied.requests });
+                self.requests.push(if interleaved { StepRequests::default() } else { requests });
                 Frame {
                     checkpoint: self.state.checkpoint(),
                     geometry: applied.geometry.unwrap_or_else(|| frame.geometry.clone()),
