@@ -23,14 +23,15 @@ use std::path::PathBuf;
 use common::strips::check_plan_files;
 use htn::Planner;
 
-fn shared() -> PathBuf {
-    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/benchmarks/rovers-ipc2002"))
+/// The repository's own copy of the IPC-2002 Rovers set (`data/rovers-ipc2002/`).
+fn data() -> PathBuf {
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data/rovers-ipc2002"))
 }
 
 #[test]
 fn task_only_plans_for_all_twenty_problems_validate() {
-    let dir = shared();
-    let domain = load::domain(&dir.join("domain.pddl")).expect("the shared Rovers domain");
+    let dir = data();
+    let domain = load::domain(&dir.join("domain.pddl")).expect("the Rovers domain of data/rovers-ipc2002");
     for i in 1..=20 {
         let path = dir.join(format!("p{i:02}.pddl"));
         let loaded = load::load(&domain, &path, load::Variant::TaskOnly, task_only::goal_task).unwrap();
@@ -47,8 +48,8 @@ fn task_only_plans_for_all_twenty_problems_validate() {
 
 #[test]
 fn hybrid_plans_for_all_twenty_problems_validate() {
-    let dir = shared();
-    let domain = load::domain(&dir.join("domain.pddl")).expect("the shared Rovers domain");
+    let dir = data();
+    let domain = load::domain(&dir.join("domain.pddl")).expect("the Rovers domain of data/rovers-ipc2002");
     let mut total = 0;
     for i in 1..=20 {
         let path = dir.join(format!("p{i:02}.pddl"));
@@ -70,7 +71,7 @@ fn hybrid_plans_for_all_twenty_problems_validate() {
 
 #[test]
 fn a_broken_hybrid_plan_is_rejected() {
-    let dir = shared();
+    let dir = data();
     let domain = load::domain(&dir.join("domain.pddl")).unwrap();
     let path = dir.join("p03.pddl");
     let loaded = load::load(&domain, &path, load::Variant::Hybrid, hybrid::goal_task).unwrap();
@@ -89,7 +90,7 @@ fn a_broken_hybrid_plan_is_rejected() {
 
 #[test]
 fn a_problem_with_an_unknown_goal_names_file_line_and_column() {
-    let dir = shared();
+    let dir = data();
     let domain = load::domain(&dir.join("domain.pddl")).unwrap();
     let src = std::fs::read_to_string(dir.join("p01.pddl")).unwrap();
     let bad = src.replace("(communicated_soil_data waypoint2)", "(communicated_soil_data waypoint9)");
@@ -103,7 +104,7 @@ fn a_problem_with_an_unknown_goal_names_file_line_and_column() {
 
 #[test]
 fn the_dsl_and_hand_written_hybrid_domains_give_the_same_plans() {
-    let dir = shared();
+    let dir = data();
     let domain = load::domain(&dir.join("domain.pddl")).unwrap();
     // The hand-written domain indexes predicates by hand: same order as the DSL's.
     for (i, p) in vocabulary::SCHEMA.predicates.iter().enumerate() {

@@ -14,15 +14,9 @@ use std::path::PathBuf;
 use common::strips::{CheckError, PlanReport, check_plan, check_plan_files};
 use generate::{GeneratorParams, PRESET_LADDER, ROVERS_DOMAIN, generate_with_witness, preset};
 
-/// The shared Rovers set, or `None` with a note when it is absent.
-fn rovers() -> Option<PathBuf> {
-    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/benchmarks/rovers-ipc2002"));
-    if dir.join("domain.pddl").is_file() {
-        Some(dir)
-    } else {
-        eprintln!("note: {} not found; skipping", dir.display());
-        None
-    }
+/// The repository's own copy of the IPC-2002 Rovers set (`data/rovers-ipc2002/`).
+fn rovers() -> PathBuf {
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data/rovers-ipc2002"))
 }
 
 /// An optimal (10-step) plan for p01, derived by hand: rover0 starts at
@@ -43,25 +37,25 @@ const P01_PLAN: &str = "\
 ; cost = 10 (unit cost)
 ";
 
-fn check_p01(plan: &str) -> Option<Result<PlanReport, CheckError>> {
-    let dir = rovers()?;
-    Some(check_plan_files(dir.join("domain.pddl"), dir.join("p01.pddl"), plan))
+fn check_p01(plan: &str) -> Result<PlanReport, CheckError> {
+    let dir = rovers();
+    check_plan_files(dir.join("domain.pddl"), dir.join("p01.pddl"), plan)
 }
 
-fn p01_err(plan: &str) -> Option<CheckError> {
-    Some(check_p01(plan)?.expect_err("the plan should be rejected"))
+fn p01_err(plan: &str) -> CheckError {
+    check_p01(plan).expect_err("the plan should be rejected")
 }
 
 #[test]
 fn accepts_the_hand_written_p01_plan() {
-    let Some(r) = check_p01(P01_PLAN) else { return };
+    let r = check_p01(P01_PLAN);
     assert_eq!(r, Ok(PlanReport { steps: 10 }));
 }
 
 #[test]
 fn rejects_a_missing_navigate() {
     let plan = P01_PLAN.replace("(navigate rover0 waypoint1 waypoint2)\n", "");
-    let Some(e) = p01_err(&plan) else { return };
+    let e = p01_err(&plan);
     assert_eq!(e.step, Some(8));
     assert_eq!(e.line, Some(9));
     assert_eq!(
@@ -73,7 +67,7 @@ fn rejects_a_missing_navigate() {
 #[test]
 fn rejects_a_wrong_argument_type() {
     let plan = P01_PLAN.replace("(drop rover0 rover0store)", "(drop rover0 waypoint1)");
-    let Some(e) = p01_err(&plan) else { return };
+    let e = p01_err(&plan);
     assert_eq!(e.step, Some(6));
     assert_eq!(
         e.message,
@@ -84,7 +78,7 @@ fn rejects_a_wrong_argument_type() {
 #[test]
 fn rejects_an_unreached_goal() {
     let plan = P01_PLAN.replace("(communicate_soil_data rover0 general waypoint2 waypoint2 waypoint0)", "");
-    let Some(e) = p01_err(&plan) else { return };
+    let e = p01_err(&plan);
     assert_eq!(e.step, None);
     assert_eq!(e.message, "after step 9: goal `(communicated_soil_data waypoint2)` does not hold");
 }
@@ -92,24 +86,18 @@ fn rejects_an_unreached_goal() {
 #[test]
 fn rejects_an_unknown_action_object_and_arity() {
     let plan = P01_PLAN.replace("(drop rover0 rover0store)", "(empty_store rover0 rover0store)");
-    let Some(e) = p01_err(&plan) else { return };
+    let e = p01_err(&plan);
     assert_eq!(e.message, "step 6 `(empty_store rover0 rover0store)`: unknown action `empty_store`");
-    let Some(e) = p01_err("(navigate rover0 waypoint3 waypoint9)") else {
-        return;
-    };
+    let e = p01_err("(navigate rover0 waypoint3 waypoint9)");
     assert_eq!(e.message, "step 1 `(navigate rover0 waypoint3 waypoint9)`: unknown object `waypoint9`");
-    let Some(e) = p01_err("(navigate rover0 waypoint3)") else {
-        return;
-    };
+    let e = p01_err("(navigate rover0 waypoint3)");
     assert!(e.message.ends_with("`navigate` takes 3 argument(s), found 2"), "{e}");
 }
 
 #[test]
 fn rejects_a_navigate_without_can_traverse() {
     // waypoint3 -> waypoint2 is visible but not traversable for rover0.
-    let Some(e) = p01_err("(navigate rover0 waypoint3 waypoint2)") else {
-        return;
-    };
+    let e = p01_err("(navigate rover0 waypoint3 waypoint2)");
     assert_eq!(
         e.message,
         "step 1 `(navigate rover0 waypoint3 waypoint2)`: precondition `(can_traverse rover0 waypoint3 waypoint2)` does not hold"
@@ -147,7 +135,13 @@ fn malformed_texts_are_errors_not_panics() {
 
 #[test]
 fn generated_witness_plans_are_valid() {
-    let shared = rovers().and_then(|d| std::fs::read_to_string(d.join("domain.pddl")).ok());
+    // The compiled-in copy, the repository's file and, when present, the shared original.
+    let ours = std::fs::read_to_string(rovers().join("domain.pddl")).expect("data/rovers-ipc2002");
+    let shared_dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/benchmarks/rovers-ipc2002/domain.pddl");
+    let shared = std::fs::read_to_string(shared_dir).ok();
+    if shared.is_none() {
+        eprintln!("note: {shared_dir} not found: the shared original is skipped (the repository's copy is checked)");
+    }
     let mut all: Vec<GeneratorParams> = PRESET_LADDER.iter().map(|&s| preset(s)).collect();
     all.extend((0..20).map(|seed| GeneratorParams { seed, ..preset(1) }));
     all.push(GeneratorParams {
@@ -162,8 +156,7 @@ fn generated_witness_plans_are_valid() {
     });
     for params in all {
         let g = generate_with_witness(&params);
-        // Against the embedded copy of the domain and the shared original.
-        for domain in std::iter::once(ROVERS_DOMAIN).chain(shared.as_deref()) {
+        for domain in [ROVERS_DOMAIN, ours.as_str()].into_iter().chain(shared.as_deref()) {
             let r =
                 check_plan(domain, &g.problem, &g.witness_plan).unwrap_or_else(|e| panic!("{params:?}: {e}"));
             assert!(r.steps >= 2 * g.goals);
@@ -181,4 +174,29 @@ fn a_broken_witness_plan_is_rejected() {
         plan.iter().enumerate().filter(|&(k, _)| k != i).map(|(_, l)| format!("{l}\n")).collect();
     let e = check_plan(ROVERS_DOMAIN, &g.problem, &broken).unwrap_err();
     assert!(e.step.is_some_and(|s| s > i), "{e}");
+}
+
+/// FNV-1a, 64 bits: a stable fingerprint of a text (std's hasher may change between
+/// releases).
+fn fnv1a(text: &str) -> u64 {
+    text.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
+}
+
+#[test]
+fn generated_problems_are_the_same_as_before_the_shared_prng() {
+    // Fingerprints of the texts written by the generator's own SplitMix64, before it moved
+    // to geo-planner's: every generated problem (and witness plan) must stay identical.
+    let mut got = Vec::new();
+    for scale in [1, 2, 4, 8, 16] {
+        let g = generate_with_witness(&preset(scale));
+        got.push((scale, g.problem.len(), fnv1a(&g.problem), fnv1a(&g.witness_plan)));
+    }
+    let expected = [
+        (1, 29631, 0xcfa2_d4bc_ffde_a7d5, 0x2a6e_1ddd_659b_5af8),
+        (2, 98933, 0x7a14_7313_afdf_25ab, 0xdf27_de61_e9a0_fee9),
+        (4, 409722, 0x295f_9af9_a345_aca8, 0xf569_1016_2c38_fa37),
+        (8, 1593363, 0xb6cb_b2db_f607_4b85, 0x46c9_8729_8e89_7b5f),
+        (16, 6094507, 0x8e18_385a_7653_6b8f, 0xb84e_d9dc_2ca9_5d85),
+    ];
+    assert_eq!(got, expected);
 }

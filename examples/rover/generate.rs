@@ -1,8 +1,8 @@
 //! A seeded generator of IPC-2002 Rovers (STRIPS) problems, in the shape of
 //! `p01.pddl` .. `p20.pddl`, at any size.
 //!
-//! Pure functions, `std` only, with its own deterministic PRNG (SplitMix64):
-//! the same [`GeneratorParams`] always give the same text.
+//! Pure functions over geo-planner's deterministic PRNG (`SplitMix64`, through the
+//! facade `htn::geo`): the same [`GeneratorParams`] always give the same text.
 //!
 //! # What is generated
 //! - objects: one lander `general`, the three modes `colour high_res low_res`,
@@ -53,6 +53,8 @@
 
 use std::collections::VecDeque;
 use std::fmt::Write as _;
+
+use htn::geo::generate::SplitMix64;
 
 /// The size and seed of a generated problem.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
@@ -119,17 +121,14 @@ pub fn generate(params: &GeneratorParams) -> String {
     generate_with_witness(params).problem
 }
 
-/// SplitMix64: small, fast, deterministic.
+/// geo-planner's SplitMix64 (one generator for maps and problems), with the draws the
+/// problem generator needs.
 #[derive(Debug, Clone)]
-struct Rng(u64);
+struct Rng(SplitMix64);
 
 impl Rng {
     fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+        self.0.next_u64()
     }
     /// Uniform in `0..n` (`n > 0`).
     fn below(&mut self, n: usize) -> usize {
@@ -137,7 +136,7 @@ impl Rng {
     }
     /// Uniform in `[0, 1)`.
     fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+        self.0.unit()
     }
     fn chance(&mut self, p: f64) -> bool {
         self.unit() < p
@@ -207,7 +206,7 @@ fn path_to(adj: &[Vec<usize>], from: usize, ok: impl Fn(usize) -> bool) -> Optio
 
 /// Generates a problem and a witness plan proving its goals solvable.
 pub fn generate_with_witness(params: &GeneratorParams) -> Generated {
-    let mut rng = Rng(params.seed ^ 0x5EED_C0FF_EE00_1234);
+    let mut rng = Rng(SplitMix64::new(params.seed ^ 0x5EED_C0FF_EE00_1234));
     let nw = params.waypoints.max(2);
     let nr = params.rovers.max(1);
     let no = params.objectives;
@@ -565,78 +564,16 @@ fn witness(
     plan
 }
 
-/// The IPC-2002 Rovers STRIPS domain (`StripsRover.pddl`), for tests and for
-/// writing self-contained benchmark sets next to generated problems.
-pub const ROVERS_DOMAIN: &str = r"(define (domain Rover)
-(:requirements :typing)
-(:types rover waypoint store camera mode lander objective)
-(:predicates (at ?x - rover ?y - waypoint)
-             (at_lander ?x - lander ?y - waypoint)
-             (can_traverse ?r - rover ?x - waypoint ?y - waypoint)
-             (equipped_for_soil_analysis ?r - rover)
-             (equipped_for_rock_analysis ?r - rover)
-             (equipped_for_imaging ?r - rover)
-             (empty ?s - store)
-             (have_rock_analysis ?r - rover ?w - waypoint)
-             (have_soil_analysis ?r - rover ?w - waypoint)
-             (full ?s - store)
-             (calibrated ?c - camera ?r - rover)
-             (supports ?c - camera ?m - mode)
-             (available ?r - rover)
-             (visible ?w - waypoint ?p - waypoint)
-             (have_image ?r - rover ?o - objective ?m - mode)
-             (communicated_soil_data ?w - waypoint)
-             (communicated_rock_data ?w - waypoint)
-             (communicated_image_data ?o - objective ?m - mode)
-             (at_soil_sample ?w - waypoint)
-             (at_rock_sample ?w - waypoint)
-             (visible_from ?o - objective ?w - waypoint)
-             (store_of ?s - store ?r - rover)
-             (calibration_target ?i - camera ?o - objective)
-             (on_board ?i - camera ?r - rover)
-             (channel_free ?l - lander))
-(:action navigate
- :parameters (?x - rover ?y - waypoint ?z - waypoint)
- :precondition (and (can_traverse ?x ?y ?z) (available ?x) (at ?x ?y) (visible ?y ?z))
- :effect (and (not (at ?x ?y)) (at ?x ?z)))
-(:action sample_soil
- :parameters (?x - rover ?s - store ?p - waypoint)
- :precondition (and (at ?x ?p) (at_soil_sample ?p) (equipped_for_soil_analysis ?x) (store_of ?s ?x) (empty ?s))
- :effect (and (not (empty ?s)) (full ?s) (have_soil_analysis ?x ?p) (not (at_soil_sample ?p))))
-(:action sample_rock
- :parameters (?x - rover ?s - store ?p - waypoint)
- :precondition (and (at ?x ?p) (at_rock_sample ?p) (equipped_for_rock_analysis ?x) (store_of ?s ?x) (empty ?s))
- :effect (and (not (empty ?s)) (full ?s) (have_rock_analysis ?x ?p) (not (at_rock_sample ?p))))
-(:action drop
- :parameters (?x - rover ?y - store)
- :precondition (and (store_of ?y ?x) (full ?y))
- :effect (and (not (full ?y)) (empty ?y)))
-(:action calibrate
- :parameters (?r - rover ?i - camera ?t - objective ?w - waypoint)
- :precondition (and (equipped_for_imaging ?r) (calibration_target ?i ?t) (at ?r ?w) (visible_from ?t ?w) (on_board ?i ?r))
- :effect (calibrated ?i ?r))
-(:action take_image
- :parameters (?r - rover ?p - waypoint ?o - objective ?i - camera ?m - mode)
- :precondition (and (calibrated ?i ?r) (on_board ?i ?r) (equipped_for_imaging ?r) (supports ?i ?m) (visible_from ?o ?p) (at ?r ?p))
- :effect (and (have_image ?r ?o ?m) (not (calibrated ?i ?r))))
-(:action communicate_soil_data
- :parameters (?r - rover ?l - lander ?p - waypoint ?x - waypoint ?y - waypoint)
- :precondition (and (at ?r ?x) (at_lander ?l ?y) (have_soil_analysis ?r ?p) (visible ?x ?y) (available ?r) (channel_free ?l))
- :effect (and (not (available ?r)) (not (channel_free ?l)) (channel_free ?l) (communicated_soil_data ?p) (available ?r)))
-(:action communicate_rock_data
- :parameters (?r - rover ?l - lander ?p - waypoint ?x - waypoint ?y - waypoint)
- :precondition (and (at ?r ?x) (at_lander ?l ?y) (have_rock_analysis ?r ?p) (visible ?x ?y) (available ?r) (channel_free ?l))
- :effect (and (not (available ?r)) (not (channel_free ?l)) (channel_free ?l) (communicated_rock_data ?p) (available ?r)))
-(:action communicate_image_data
- :parameters (?r - rover ?l - lander ?o - objective ?m - mode ?x - waypoint ?y - waypoint)
- :precondition (and (at ?r ?x) (at_lander ?l ?y) (have_image ?r ?o ?m) (visible ?x ?y) (available ?r) (channel_free ?l))
- :effect (and (not (available ?r)) (not (channel_free ?l)) (channel_free ?l) (communicated_image_data ?o ?m) (available ?r))))
-";
+/// The IPC-2002 Rovers STRIPS domain (`StripsRover.pddl`, the repository's
+/// `data/rovers-ipc2002/domain.pddl`), compiled in: the domain the Rovers HTN operators
+/// were written from, for tests, for checking a `--domain` file against, and for writing
+/// self-contained benchmark sets next to generated problems.
+pub const ROVERS_DOMAIN: &str = include_str!("../../data/rovers-ipc2002/domain.pddl");
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use htn_core::pddl::{Problem, parse_domain, parse_problem};
+    use htn::pddl::{Problem, parse_domain, parse_problem};
 
     fn parsed(params: &GeneratorParams) -> Problem {
         let domain = parse_domain(ROVERS_DOMAIN).unwrap();
