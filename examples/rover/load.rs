@@ -1,6 +1,13 @@
 //! Loading an IPC Rovers problem file into the HTN domain and the waypoint planner.
 #![allow(dead_code)]
 
+// Children of this module (paths relative to this file), so that every user of
+// `load.rs` (the example, tests, benches) gets them with it.
+#[path = "domain_check.rs"]
+pub mod domain_check;
+#[path = "reach.rs"]
+pub mod reach;
+
 use std::path::Path;
 
 use anyhow::{Context, Result, bail};
@@ -30,6 +37,9 @@ pub struct Loaded {
     pub positions: Positions,
     /// Number of goals.
     pub goals: usize,
+    /// The goals no plan can reach, each as `file:line:col: goal ... cannot be reached: why`
+    /// (found before any search; see [`reach`]).
+    pub unreachable: Vec<String>,
 }
 
 /// Loads `path` (checked against the PDDL `domain`) for `variant`; `goal_task` maps a
@@ -52,19 +62,12 @@ pub fn load_str(
     variant: Variant,
     goal_task: fn(&str) -> Option<&'static TaskDef>,
 ) -> Result<Loaded> {
-    let parsed = pddl::parse_problem(src).map_err(|e| e.with_file(path))?;
-    parsed.check(domain).map_err(|e| e.with_file(path))?;
+    let parsed = parse(domain, src, path)?;
     let skip: &[&str] = if variant == Variant::Hybrid { &["at"] } else { &[] };
     let (mut builder, skipped) = pddl::load_into(&SCHEMA, &parsed, Some(path), skip)?;
     let mut tasks = Vec::new();
-    for goal in &parsed.goal {
+    for (goal, def) in parsed.goal.iter().zip(goal_tasks(&parsed, path, goal_task)?) {
         let at = |message: String| PddlError::new(goal.span, PddlErrorKind::Htn { message }).with_file(path);
-        let Some(def) = goal_task(&goal.atom.predicate).filter(|_| goal.positive) else {
-            bail!(at(format!(
-                "goal `{}` is not a Rovers goal: expected communicated_soil_data, communicated_rock_data or communicated_image_data",
-                goal.atom.predicate
-            )));
-        };
         let args = goal
             .atom
             .args
@@ -113,10 +116,63 @@ pub fn load_str(
             );
         }
     }
-    Ok(Loaded { problem, planner, positions, goals })
+    let unreachable = reach::unreachable_goals(&parsed)
+        .into_iter()
+        .map(|u| PddlError::new(u.span, PddlErrorKind::Htn { message: u.to_string() }).with_file(path).to_string())
+        .collect();
+    Ok(Loaded { problem, planner, positions, goals, unreachable })
 }
 
-/// Reads the PDDL domain file.
+/// Parses the problem text (read from `path`) and checks it against the PDDL `domain`.
+pub fn parse(domain: &pddl::Domain, src: &str, path: &Path) -> Result<pddl::Problem> {
+    let parsed = pddl::parse_problem(src).map_err(|e| e.with_file(path))?;
+    parsed.check(domain).map_err(|e| e.with_file(path))?;
+    Ok(parsed)
+}
+
+/// The task achieving each goal of `parsed` (read from `path`), or the first goal that is
+/// not a Rovers goal: negated, or of another predicate.
+pub fn goal_tasks(
+    parsed: &pddl::Problem,
+    path: &Path,
+    goal_task: fn(&str) -> Option<&'static TaskDef>,
+) -> Result<Vec<&'static TaskDef>> {
+    parsed
+        .goal
+        .iter()
+        .map(|goal| {
+            let at = |message: String| PddlError::new(goal.span, PddlErrorKind::Htn { message }).with_file(path);
+            let atom = format!(
+                "({}{})",
+                goal.atom.predicate,
+                goal.atom.args.iter().map(|a| format!(" {}", a.name)).collect::<String>()
+            );
+            if !goal.positive {
+                bail!(at(format!(
+                    "negated goal `(not {atom})`: negated goals are not supported (the Rovers HTN achieves goals; it cannot promise that a fact stays false); remove the `not`"
+                )));
+            }
+            goal_task(&goal.atom.predicate).ok_or_else(|| {
+                at(format!(
+                    "goal `{atom}` is not a Rovers goal: expected communicated_soil_data, communicated_rock_data or communicated_image_data"
+                ))
+                .into()
+            })
+        })
+        .collect()
+}
+
+/// The Rovers domain compiled into the program: the IPC-2002 STRIPS domain the HTN
+/// operators were written from (`data/rovers-ipc2002/domain.pddl`).
+pub const COMPILED_DOMAIN: &str = include_str!("../../data/rovers-ipc2002/domain.pddl");
+
+/// Reads the PDDL domain file and checks it against [`COMPILED_DOMAIN`]: a file whose
+/// actions, parameters, preconditions or effects differ is refused, the differences
+/// spelled out.
 pub fn domain(path: &Path) -> Result<pddl::Domain> {
-    pddl::load_domain(path).with_context(|| format!("reading the Rovers domain {}", path.display()))
+    let found =
+        pddl::load_domain(path).with_context(|| format!("reading the Rovers domain {}", path.display()))?;
+    let compiled = pddl::parse_domain(COMPILED_DOMAIN).context("the compiled Rovers domain")?;
+    domain_check::check(&path.display().to_string(), &found, &compiled).map_err(anyhow::Error::msg)?;
+    Ok(found)
 }

@@ -4,12 +4,17 @@
 //!
 //! ```text
 //! cargo run --release --example rover -- [PROBLEM.pddl ...] [--variant hybrid|task-only|both] [--out DIR]
+//!     [--domain FILE] [--time-limit SECONDS] [--node-limit N]
 //! ```
 //!
-//! With no problem, all 20 problems of `../shared/benchmarks/rovers-ipc2002/` are planned.
+//! With no problem, the 20 problems of the repository's `data/rovers-ipc2002/` are planned.
 //! `--out DIR` writes `DIR/<stem>.plan` (hybrid) and `DIR/<stem>.task-only.plan` in the IPC
-//! plan format.
+//! plan format, each atomically; the old plan of a problem left unsolved is removed. Exit
+//! code 0 when every problem asked is solved, 1 when one is not or an input is bad, 2 for
+//! usage errors (see the README's "Command line: limits and exit codes").
 
+#[path = "../common/cli.rs"]
+mod cli;
 mod generate;
 mod hybrid;
 mod ipc;
@@ -19,28 +24,39 @@ mod task_only;
 mod vocabulary;
 
 use std::path::{Path, PathBuf};
+use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use clap::{Parser, ValueEnum};
 use htn::{Planner, SearchConfig, pddl};
 
+use cli::{Budget, Console, SearchDefaults};
 use load::Variant;
+
+/// Default budget of a hybrid search (nodes, time without `--time-limit`).
+const HYBRID: SearchDefaults = SearchDefaults { nodes: 1_000_000, time: Duration::from_secs(20) };
+/// Default budget of a task-only search.
+const TASK_ONLY: SearchDefaults = SearchDefaults { nodes: 2_000_000, time: Duration::from_secs(2) };
+/// Default budget of each search of the seed's comparison.
+const COMPARISON: SearchDefaults = SearchDefaults { nodes: 2_000_000, time: Duration::from_secs(5) };
 
 /// Command line of the rover example.
 #[derive(Parser, Debug)]
 #[command(about = "Plan IPC Rovers problems with the hybrid HTN planner")]
 struct Args {
-    /// Problem files (IPC Rovers STRIPS); default: the 20 shared problems.
+    /// Problem files (IPC Rovers STRIPS); default: the 20 problems of data/rovers-ipc2002/.
     problems: Vec<PathBuf>,
     /// Which domain variant(s) to run.
     #[arg(long, value_enum, default_value_t = Which::Both)]
     variant: Which,
     /// Write each plan to DIR/<problem stem>.plan (and .task-only.plan), and the generated
-    /// problems to DIR/generated-x<scale>.pddl.
+    /// problems to DIR/generated-x<scale>.pddl; the old plan of a problem left unsolved is
+    /// removed.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
-    /// The PDDL domain file.
+    /// The PDDL domain file (checked against the compiled Rovers domain); default:
+    /// data/rovers-ipc2002/domain.pddl.
     #[arg(long, value_name = "FILE")]
     domain: Option<PathBuf>,
     /// Branch-and-bound node budget per problem after the first plan (0: first plan only).
@@ -52,6 +68,10 @@ struct Args {
     /// Skip the seed's comparison on a visibility-graph map.
     #[arg(long)]
     no_geometric: bool,
+    /// Limits (defaults per search: hybrid 1,000,000 nodes and 20 s, task-only 2,000,000
+    /// nodes and 2 s, the seed's comparison 2,000,000 nodes and 5 s).
+    #[command(flatten)]
+    limits: cli::Limits,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -82,46 +102,91 @@ struct Outcome {
     requests: u64,
     note: String,
     plan: Option<String>,
+    /// The problem could not be loaded (a bad input, not a hard problem).
+    bad_input: bool,
 }
 
-fn shared_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/benchmarks/rovers-ipc2002")
+impl Outcome {
+    /// Not solved, no search run: `note` says why.
+    fn unsolved(note: String, time: Duration, bad_input: bool) -> Outcome {
+        Outcome {
+            solved: false,
+            length: 0,
+            time,
+            search: Duration::ZERO,
+            nodes: 0,
+            requests: 0,
+            note,
+            plan: None,
+            bad_input,
+        }
+    }
 }
 
+/// The repository's IPC-2002 Rovers set.
+fn data_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("data/rovers-ipc2002")
+}
+
+/// The output file of `variant`'s plan for the problem `path`.
+fn plan_file(dir: &Path, path: &Path, variant: Variant) -> PathBuf {
+    let stem = stem(path);
+    let suffix = if variant == Variant::Hybrid { "plan" } else { "task-only.plan" };
+    dir.join(format!("{stem}.{suffix}"))
+}
+
+fn stem(path: &Path) -> String {
+    path.file_stem().map_or_else(|| "problem".to_owned(), |s| s.to_string_lossy().into_owned())
+}
+
+/// Loads and plans one problem with one variant, within `budget`.
 fn run(
     domain: &pddl::Domain,
     path: &Path,
     src: &str,
     variant: Variant,
     improve_nodes: u64,
+    budget: &Budget,
 ) -> Result<Outcome> {
     let started = Instant::now();
+    let doing = format!("planning {} ({})", path.display(), variant_name(variant));
+    let goal_task = if variant == Variant::Hybrid { hybrid::goal_task } else { task_only::goal_task };
+    let loaded = load::load_str(domain, src, path, variant, goal_task)?;
+    if !loaded.unreachable.is_empty() {
+        return Ok(Outcome::unsolved(loaded.unreachable.join("; "), started.elapsed(), false));
+    }
+    let config = match variant {
+        Variant::Hybrid => {
+            let base = SearchConfig { improve: improve_nodes > 0, rank_candidates: true, ..SearchConfig::default() };
+            budget.search_config(HYBRID, base, &doing).map(|mut c| {
+                if improve_nodes > 0 {
+                    c.node_limit = improve_nodes.min(c.node_limit);
+                }
+                c
+            })
+        }
+        Variant::TaskOnly => budget.search_config(TASK_ONLY, SearchConfig::default(), &doing),
+    };
+    let config = match config {
+        Ok(c) => c,
+        Err(e) => return Ok(Outcome::unsolved(format!("not attempted: {e}"), started.elapsed(), false)),
+    };
     let outcome = match variant {
         Variant::Hybrid => {
-            let loaded = load::load_str(domain, src, path, variant, hybrid::goal_task)?;
-            let config = SearchConfig {
-                improve: improve_nodes > 0,
-                node_limit: if improve_nodes > 0 { improve_nodes } else { 1_000_000 },
-                time_limit: Duration::from_secs(20),
-                rank_candidates: true,
-                ..SearchConfig::default()
-            };
             let mut planner = Planner::new(loaded.planner).with_config(config);
             let result = planner.plan(&loaded.problem, loaded.positions.clone());
-            outcome(result, &loaded.problem.objects, domain, started)
+            outcome(result, &loaded.problem.objects, domain, started, budget)
         }
         Variant::TaskOnly => {
-            let loaded = load::load_str(domain, src, path, variant, task_only::goal_task)?;
-            let config = SearchConfig {
-                node_limit: 2_000_000,
-                time_limit: Duration::from_secs(2),
-                ..SearchConfig::default()
-            };
             let result = Planner::new(htn::NoGeometry).with_config(config).plan(&loaded.problem, ());
-            outcome(result, &loaded.problem.objects, domain, started)
+            outcome(result, &loaded.problem.objects, domain, started, budget)
         }
     };
     Ok(outcome)
+}
+
+fn variant_name(variant: Variant) -> &'static str {
+    if variant == Variant::Hybrid { "hybrid" } else { "task-only" }
 }
 
 /// What a search gave, as a table row's worth of figures and the IPC plan.
@@ -130,6 +195,7 @@ fn outcome<Path: ipc::Hops>(
     objects: &htn::Objects,
     domain: &pddl::Domain,
     started: Instant,
+    budget: &Budget,
 ) -> Outcome {
     match result {
         Ok(s) => {
@@ -143,6 +209,7 @@ fn outcome<Path: ipc::Hops>(
                 requests: s.stats.planning_requests(),
                 note: String::new(),
                 plan: Some(text),
+                bad_input: false,
             }
         }
         Err(e) => Outcome {
@@ -152,56 +219,131 @@ fn outcome<Path: ipc::Hops>(
             search: e.stats.elapsed,
             nodes: e.stats.nodes,
             requests: e.stats.planning_requests(),
-            note: e.to_string(),
+            note: budget.failure_message(&e),
             plan: None,
+            bad_input: false,
         },
     }
 }
 
+fn ms(t: Duration) -> String {
+    cli::fixed(t.as_secs_f64() * 1e3, 1)
+}
+
 fn cell(o: &Outcome) -> String {
     if o.solved {
-        format!("yes | {} | {:.1} | {} | {}", o.length, o.time.as_secs_f64() * 1e3, o.nodes, o.requests)
+        format!("yes | {} | {} | {} | {}", o.length, ms(o.time), o.nodes, o.requests)
     } else {
-        format!("no | - | {:.1} | {} | {}", o.time.as_secs_f64() * 1e3, o.nodes, o.requests)
+        format!("no | - | {} | {} | {}", ms(o.time), o.nodes, o.requests)
     }
 }
 
-fn main() -> Result<()> {
+fn main() -> ExitCode {
     tracing_subscriber::fmt()
         .with_env_filter(tracing_subscriber::EnvFilter::from_default_env())
         .with_writer(std::io::stderr)
         .init();
     let args = Args::parse();
-    let domain_path = args.domain.clone().unwrap_or_else(|| shared_dir().join("domain.pddl"));
-    let domain = load::domain(&domain_path)?;
+    let budget = args.limits.budget();
+    let mut console = Console::new();
+    let result = run_all(&args, &budget, &mut console);
+    cli::finish(result, &mut console)
+}
+
+/// Every problem file given names a readable file (not a folder), checked before any work.
+fn check_problem_paths(problems: &[PathBuf]) -> Result<()> {
+    for path in problems {
+        match std::fs::metadata(path) {
+            Ok(m) if m.is_dir() => bail!(
+                "problem `{}` is a folder, not a problem file: name the .pddl files in it (e.g. {})",
+                path.display(),
+                path.join("p01.pddl").display()
+            ),
+            Ok(_) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                bail!("problem file `{}` does not exist: check the path", path.display())
+            }
+            Err(e) => bail!("cannot read the problem file `{}`: {e}", path.display()),
+        }
+    }
+    Ok(())
+}
+
+/// Writes the plan of a solved problem, or removes the stale plan of an unsolved one
+/// (saying so in `note`).
+fn save(file: &Path, outcome: &mut Outcome) -> Result<()> {
+    match &outcome.plan {
+        Some(plan) => cli::write_atomic(file, plan.as_bytes()),
+        None => {
+            if cli::remove_stale(file)? {
+                outcome.note += &format!(" (its old plan {} was removed)", file.display());
+            }
+            Ok(())
+        }
+    }
+}
+
+/// The whole run; `Ok(true)` when every problem asked was solved.
+fn run_all(args: &Args, budget: &Budget, console: &mut Console) -> Result<bool> {
     let problems: Vec<PathBuf> = if args.problems.is_empty() {
-        (1..=20).map(|i| shared_dir().join(format!("p{i:02}.pddl"))).collect()
+        (1..=20).map(|i| data_dir().join(format!("p{i:02}.pddl"))).collect()
     } else {
         args.problems.clone()
     };
     let variants = args.variant.variants();
+    check_problem_paths(&problems)?;
     if let Some(dir) = &args.out {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        cli::distinct_outputs(
+            problems.iter().flat_map(|p| variants.iter().map(|&v| (plan_file(dir, p, v), p.clone()))),
+        )?;
+        cli::output_dir("--out", dir)?;
+    }
+    budget.check("reading the domain")?;
+    let domain_path = args.domain.clone().unwrap_or_else(|| data_dir().join("domain.pddl"));
+    let domain = load::domain(&domain_path)?;
+    // Every problem is read and checked before any search: a bad one stops the run here.
+    let mut sources = Vec::with_capacity(problems.len());
+    for path in &problems {
+        budget.check(format_args!("reading {}", path.display()))?;
+        let src = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+        let parsed = load::parse(&domain, &src, path)?;
+        load::goal_tasks(&parsed, path, hybrid::goal_task)?;
+        sources.push((src, parsed.goal.len()));
     }
 
-    println!("## IPC-2002 Rovers (STRIPS)\n");
+    let scale = !args.no_scale && args.problems.is_empty();
+    let geometric = !args.no_geometric && args.problems.is_empty();
+    let steps = problems.len() * variants.len() + if scale { SCALES.len() } else { 0 } + if geometric { 7 } else { 0 };
+    console.start_progress(steps as u64, "rover");
+    let mut all_solved = true;
+    console.line("## IPC-2002 Rovers (STRIPS)\n")?;
     let mut header = String::from("| problem | goals |");
     let mut rule = String::from("|---|---|");
     for v in &variants {
-        let name = if *v == Variant::Hybrid { "hybrid" } else { "task-only" };
-        header += &format!(" {name} solved | length | ms | nodes | path requests |");
+        header += &format!(" {} solved | length | ms | nodes | path requests |", variant_name(*v));
         rule += "---|---|---|---|---|";
     }
-    println!("{header}\n{rule}");
+    console.line(format_args!("{header}\n{rule}"))?;
     let mut totals = vec![(0usize, 0usize, Duration::ZERO, 0u64, 0u64); variants.len()];
     let mut notes = Vec::new();
-    for path in &problems {
-        let src = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-        let goals = pddl::parse_problem(&src).map(|p| p.goal.len()).unwrap_or(0);
-        let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("problem");
+    for (path, (src, goals)) in problems.iter().zip(&sources) {
+        if console.closed() && args.out.is_none() {
+            // Nobody reads the table and no file is asked for: stop quietly.
+            return Ok(all_solved);
+        }
+        let stem = stem(path);
         let mut row = format!("| {stem} | {goals} |");
         for (i, &variant) in variants.iter().enumerate() {
-            let o = run(&domain, path, &src, variant, args.improve_nodes)?;
+            console.doing(format_args!("{stem} ({})", variant_name(variant)));
+            let mut o = match run(&domain, path, src, variant, args.improve_nodes, budget) {
+                Ok(o) => o,
+                Err(e) => Outcome::unsolved(format!("{e:#}"), Duration::ZERO, true),
+            };
+            console.step("");
+            if let Some(dir) = &args.out {
+                save(&plan_file(dir, path, variant), &mut o)?;
+            }
+            all_solved &= o.solved;
             row += &format!(" {} |", cell(&o));
             let t = &mut totals[i];
             t.0 += usize::from(o.solved);
@@ -210,121 +352,141 @@ fn main() -> Result<()> {
             t.3 += o.nodes;
             t.4 += o.requests;
             if !o.note.is_empty() {
-                notes.push(format!("{stem} ({variant:?}): {}", o.note));
-            }
-            if let (Some(dir), Some(plan)) = (&args.out, &o.plan) {
-                let suffix = if variant == Variant::Hybrid { "plan" } else { "task-only.plan" };
-                let file = dir.join(format!("{stem}.{suffix}"));
-                std::fs::write(&file, plan).with_context(|| format!("writing {}", file.display()))?;
+                let kind = if o.bad_input { "bad input: " } else { "" };
+                notes.push(format!("{stem} ({variant:?}): {kind}{}", o.note));
             }
         }
-        println!("{row}");
+        console.line(&row)?;
     }
     let mut row = format!("| **total** | {} |", problems.len());
     for t in &totals {
-        row += &format!(
-            " {}/{} | {} | {:.1} | {} | {} |",
-            t.0,
-            problems.len(),
-            t.1,
-            t.2.as_secs_f64() * 1e3,
-            t.3,
-            t.4
-        );
+        row += &format!(" {}/{} | {} | {} | {} | {} |", t.0, problems.len(), t.1, ms(t.2), t.3, t.4);
     }
-    println!("{row}\n");
+    console.line(format_args!("{row}\n"))?;
     for n in &notes {
-        println!("- {n}");
+        console.line(format_args!("- {n}"))?;
     }
 
-    if !args.no_scale && args.problems.is_empty() {
-        println!("\n## Generated problems, several times p20's size (hybrid)\n");
-        println!(
-            "| scale | rovers | waypoints | goals | solved | length | ms (load + search) | search ms | nodes |"
-        );
-        println!("|---|---|---|---|---|---|---|---|---|");
-        let mut scale_notes = Vec::new();
-        for scale in [1, 2, 4, 8, 16] {
-            let params = generate::preset(scale);
-            let src = generate::generate(&params);
-            if let Some(dir) = &args.out {
-                let file = dir.join(format!("generated-x{scale}.pddl"));
-                std::fs::write(&file, &src).with_context(|| format!("writing {}", file.display()))?;
-            }
-            let name = PathBuf::from(format!("generated-x{scale}.pddl"));
-            let goals = pddl::parse_problem(&src).map(|p| p.goal.len()).unwrap_or(0);
-            let o = run(&domain, &name, &src, Variant::Hybrid, 0)?;
-            println!(
-                "| {scale}x | {} | {} | {goals} | {} | {} | {:.1} | {:.1} | {} |",
-                params.rovers,
-                params.waypoints,
-                if o.solved { "yes" } else { "no" },
-                o.length,
-                o.time.as_secs_f64() * 1e3,
-                o.search.as_secs_f64() * 1e3,
-                o.nodes
-            );
-            if !o.solved {
-                scale_notes.push(format!("generated x{scale}: {}", o.note));
-            }
-        }
-        for n in &scale_notes {
-            println!("\n- {n}");
-        }
+    if scale {
+        all_solved &= scaled_problems(args, &domain, budget, console)?;
     }
-    if !args.no_geometric && args.problems.is_empty() {
-        seed_comparison()?;
+    if geometric && !(console.closed() && args.out.is_none()) {
+        all_solved &= seed_comparison(budget, console)?;
     }
-    Ok(())
+    Ok(all_solved)
 }
 
-/// The seed's comparison: task-only vs hybrid, one rover, a map with obstacles.
-fn seed_comparison() -> Result<()> {
-    println!("\n## The seed's comparison on a map with polygonal obstacles (one rover)\n");
-    println!("Task-only: depth-first walks over a roadmap of free points (loop marking). Hybrid: the");
-    println!("visibility-graph planner answers \"be at the objective\" (Dijkstra), goals in the same order;");
-    println!("hybrid + advice: the path planner also orders the goals, nearest first.\n");
-    println!("Times are search times; building the visibility graph (once per map) is shown apart, as");
-    println!("building the roadmap is for task-only.\n");
-    println!(
-        "| objectives | task-only ms | task-only m | hybrid ms | hybrid m | hybrid + advice ms | hybrid + advice m | visibility graph ms | distance task-only / hybrid + advice |"
-    );
-    println!("|---|---|---|---|---|---|---|---|---|");
-    let limits =
-        SearchConfig { node_limit: 2_000_000, time_limit: Duration::from_secs(5), ..SearchConfig::default() };
+/// Scale factors of the generated problems, times p20's size.
+const SCALES: [u32; 5] = [1, 2, 4, 8, 16];
+
+/// The generated problems, hybrid; whether all were solved.
+fn scaled_problems(args: &Args, domain: &pddl::Domain, budget: &Budget, console: &mut Console) -> Result<bool> {
+    console.line("\n## Generated problems, several times p20's size (hybrid)\n")?;
+    console.line("| scale | rovers | waypoints | goals | solved | length | ms (load + search) | search ms | nodes |")?;
+    console.line("|---|---|---|---|---|---|---|---|---|")?;
+    let mut scale_notes = Vec::new();
+    let mut all_solved = true;
+    for scale in SCALES {
+        if console.closed() && args.out.is_none() {
+            return Ok(all_solved);
+        }
+        console.doing(format_args!("generated x{scale}"));
+        let params = generate::preset(scale);
+        let src = generate::generate(&params);
+        if let Some(dir) = &args.out {
+            cli::write_atomic(&dir.join(format!("generated-x{scale}.pddl")), src.as_bytes())?;
+        }
+        let name = PathBuf::from(format!("generated-x{scale}.pddl"));
+        let goals = pddl::parse_problem(&src).map(|p| p.goal.len()).unwrap_or(0);
+        let o = run(domain, &name, &src, Variant::Hybrid, 0, budget)?;
+        console.step("");
+        all_solved &= o.solved;
+        console.line(format_args!(
+            "| {scale}x | {} | {} | {goals} | {} | {} | {} | {} | {} |",
+            params.rovers,
+            params.waypoints,
+            if o.solved { "yes" } else { "no" },
+            o.length,
+            ms(o.time),
+            ms(o.search),
+            o.nodes
+        ))?;
+        if !o.solved {
+            scale_notes.push(format!("generated x{scale}: {}", o.note));
+        }
+    }
+    for n in &scale_notes {
+        console.line(format_args!("\n- {n}"))?;
+    }
+    Ok(all_solved)
+}
+
+/// The seed's comparison: task-only vs hybrid, one rover, a map with obstacles. Its
+/// task-only searches that stop at their limit are part of the measurement (shown as
+/// "(limit)"), not unsolved problems; `false` only if the run's `--time-limit` cut it short.
+fn seed_comparison(budget: &Budget, console: &mut Console) -> Result<bool> {
+    console.line("\n## The seed's comparison on a map with polygonal obstacles (one rover)\n")?;
+    console.line("Task-only: depth-first walks over a roadmap of free points (loop marking). Hybrid: the")?;
+    console.line("visibility-graph planner answers \"be at the objective\" (Dijkstra), goals in the same order;")?;
+    console.line("hybrid + advice: the path planner also orders the goals, nearest first.\n")?;
+    console.line("Times are search times; building the visibility graph (once per map) is shown apart, as")?;
+    console.line("building the roadmap is for task-only.\n")?;
+    console.line(
+        "| objectives | task-only ms | task-only m | hybrid ms | hybrid m | hybrid + advice ms | hybrid + advice m | visibility graph ms | distance task-only / hybrid + advice |",
+    )?;
+    console.line("|---|---|---|---|---|---|---|---|---|")?;
     let mut picture = None;
     for n in [2, 4, 8, 16, 32, 64, 128] {
+        console.doing(format_args!("comparison, {n} objectives"));
+        let limits = match budget.search_config(
+            COMPARISON,
+            SearchConfig::default(),
+            format_args!("the comparison's {n}-objective map"),
+        ) {
+            Ok(limits) => limits,
+            Err(e) => {
+                console.line(format_args!("\n- not attempted: {e}"))?;
+                return Ok(false);
+            }
+        };
         let inst = survey::instance(n, 2008 + n as u64);
         let t = survey::task_only(&inst, &limits);
         let h = survey::hybrid(&inst, &limits, false);
         let a = survey::hybrid(&inst, &limits, true);
+        console.step("");
         let cell = |o: &survey::Outcome| {
             if o.solved {
-                format!("{:.1} | {:.0}", o.time.as_secs_f64() * 1e3, o.distance)
+                format!("{} | {}", ms(o.time), cli::fixed(o.distance, 0))
             } else {
-                format!("{:.1} (limit) | -", o.time.as_secs_f64() * 1e3)
+                format!("{} (limit) | -", ms(o.time))
             }
         };
-        let ratio =
-            if t.solved && a.solved { format!("{:.1}x", t.distance / a.distance) } else { "-".into() };
-        println!(
-            "| {} | {} | {} | {} | {:.1} | {ratio} |",
+        let ratio = if t.solved && a.solved {
+            format!("{}x", cli::fixed(t.distance / a.distance, 1))
+        } else {
+            "-".into()
+        };
+        console.line(format_args!(
+            "| {} | {} | {} | {} | {} | {ratio} |",
             inst.objectives.len(),
             cell(&t),
             cell(&h),
             cell(&a),
-            a.preprocessing.as_secs_f64() * 1e3
-        );
+            ms(a.preprocessing)
+        ))?;
         if n == 8 && t.solved && a.solved {
             let dir = Path::new("target/rover");
-            std::fs::create_dir_all(dir)?;
+            std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
             let file = dir.join("comparison.svg");
-            std::fs::write(&file, survey::svg(&inst, &a, &t))?;
+            cli::write_atomic(&file, survey::svg(&inst, &a, &t).as_bytes())?;
             picture = Some((inst.objectives.len(), file));
         }
     }
     if let Some((n, file)) = picture {
-        println!("\nThe {n}-objective map, hybrid + advice (red) and task-only (blue): {}", file.display());
+        console.line(format_args!(
+            "\nThe {n}-objective map, hybrid + advice (red) and task-only (blue): {}",
+            file.display()
+        ))?;
     }
-    Ok(())
+    Ok(true)
 }
