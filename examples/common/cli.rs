@@ -158,11 +158,11 @@ impl Budget {
                 Some(limit) => format!(
                     "the --time-limit of {} s ran out during the search (after {} s of search) before a plan was found; raise --time-limit",
                     secs(limit),
-                    secs(*t)
+                    fixed(t.as_secs_f64(), 3)
                 ),
                 None => format!(
                     "the default search time of {} s ran out before a plan was found; set a longer one with --time-limit SECONDS",
-                    secs(*t)
+                    fixed(t.as_secs_f64(), 1)
                 ),
             },
             FailureKind::NoPlan => "no plan exists for the task network".to_owned(),
@@ -175,10 +175,9 @@ impl Budget {
     }
 }
 
-/// Seconds with at most three decimals, no trailing zeros: `2`, `0.5`, `1.234`.
+/// Seconds as the user would write them: `2`, `0.5`, `0.000001`.
 fn secs(t: Duration) -> String {
-    let s = format!("{:.3}", t.as_secs_f64());
-    s.trim_end_matches('0').trim_end_matches('.').to_owned()
+    t.as_secs_f64().to_string()
 }
 
 /// `x` with `decimals` decimals, never `-0.0`: a negative value that rounds to zero

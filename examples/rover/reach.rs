@@ -27,9 +27,21 @@ impl std::fmt::Display for Unreachable {
     }
 }
 
+/// A fact's arguments, padded with `""` (Rovers predicates have at most 3), so that
+/// looking one up allocates nothing.
+type Key<'a> = (&'a str, [&'a str; 3]);
+
+fn key<'a>(pred: &'a str, args: &[&'a str]) -> Option<Key<'a>> {
+    let mut k = [""; 3];
+    for (slot, a) in k.iter_mut().zip(args) {
+        *slot = a;
+    }
+    (args.len() <= 3).then_some((pred, k))
+}
+
 /// The facts of `:init`, indexed for the questions below.
 struct Facts<'a> {
-    set: HashSet<(&'a str, Vec<&'a str>)>,
+    set: HashSet<Key<'a>>,
     by_pred: HashMap<&'a str, Vec<Vec<&'a str>>>,
 }
 
@@ -39,14 +51,14 @@ impl<'a> Facts<'a> {
         let mut by_pred: HashMap<&str, Vec<Vec<&str>>> = HashMap::new();
         for a in &problem.init {
             let args: Vec<&str> = a.args.iter().map(|n| n.name.as_str()).collect();
-            by_pred.entry(a.predicate.as_str()).or_default().push(args.clone());
-            set.insert((a.predicate.as_str(), args));
+            set.extend(key(&a.predicate, &args));
+            by_pred.entry(a.predicate.as_str()).or_default().push(args);
         }
         Facts { set, by_pred }
     }
 
     fn holds(&self, pred: &str, args: &[&str]) -> bool {
-        self.set.contains(&(pred, args.to_vec()))
+        key(pred, args).is_some_and(|k| self.set.contains(&k))
     }
 
     fn all(&self, pred: &str) -> &[Vec<&'a str>] {
@@ -64,8 +76,11 @@ struct Rover<'a> {
     name: &'a str,
     start: Option<&'a str>,
     available: bool,
+    has_store: bool,
     /// Waypoint -> neighbours it can drive to.
     graph: HashMap<&'a str, Vec<&'a str>>,
+    /// Every waypoint reachable from the start.
+    from_start: HashSet<&'a str>,
 }
 
 impl<'a> Rover<'a> {
@@ -88,8 +103,8 @@ impl<'a> Rover<'a> {
         seen
     }
 
-    fn from_start(&self) -> HashSet<&'a str> {
-        self.reach(self.start)
+    fn from_start(&self) -> &HashSet<&'a str> {
+        &self.from_start
     }
 }
 
@@ -106,24 +121,30 @@ fn names<'s>(v: impl IntoIterator<Item = &'s str>) -> String {
 /// The goals of `problem` that no plan can reach, each with the reason.
 pub fn unreachable_goals(problem: &pddl::Problem) -> Vec<Unreachable> {
     let facts = Facts::new(problem);
+    // Each rover's drivable edges: `can_traverse` and `visible`, as `navigate` needs.
+    let mut graphs: HashMap<&str, HashMap<&str, Vec<&str>>> = HashMap::new();
+    for a in facts.all("can_traverse") {
+        if a.len() == 3 && facts.holds("visible", &[a[1], a[2]]) {
+            graphs.entry(a[0]).or_default().entry(a[1]).or_default().push(a[2]);
+        }
+    }
+    let stored: HashSet<&str> = facts.all("store_of").iter().filter(|a| a.len() == 2).map(|a| a[1]).collect();
     let rovers: Vec<Rover> = problem
         .objects
         .iter()
         .filter(|o| o.ty == "rover")
         .map(|o| {
             let name = o.name.as_str();
-            let mut graph: HashMap<&str, Vec<&str>> = HashMap::new();
-            for a in facts.all("can_traverse") {
-                if a.len() == 3 && a[0] == name && facts.holds("visible", &[a[1], a[2]]) {
-                    graph.entry(a[1]).or_default().push(a[2]);
-                }
-            }
-            Rover {
+            let mut rover = Rover {
                 name,
                 start: facts.seconds("at", name).first().copied(),
                 available: facts.holds("available", &[name]),
-                graph,
-            }
+                has_store: stored.contains(name),
+                graph: graphs.remove(name).unwrap_or_default(),
+                from_start: HashSet::new(),
+            };
+            rover.from_start = rover.reach(rover.start);
+            rover
         })
         .collect();
     let landers: Vec<&str> = facts.all("at_lander").iter().filter(|a| a.len() == 2).map(|a| a[1]).collect();
@@ -185,8 +206,7 @@ fn sample(facts: &Facts, rovers: &[Rover], relays: &HashSet<&str>, kind: &str, w
     if able.is_empty() {
         return Some(format!("no rover is equipped for {kind} analysis (no `({equipped} ...)` in :init)"));
     }
-    let stored: Vec<&&Rover> =
-        able.iter().filter(|r| facts.all("store_of").iter().any(|a| a.len() == 2 && a[1] == r.name)).collect();
+    let stored: Vec<&&Rover> = able.iter().filter(|r| r.has_store).collect();
     if stored.is_empty() {
         return Some(format!(
             "no rover equipped for {kind} analysis has a store (`store_of`): {}",
@@ -203,7 +223,7 @@ fn sample(facts: &Facts, rovers: &[Rover], relays: &HashSet<&str>, kind: &str, w
     let there: Vec<&&&&Rover> = ready.iter().filter(|r| r.from_start().contains(w)).collect();
     if there.is_empty() {
         return Some(format!(
-            "no rover equipped for {kind} analysis can traverse to {w} (`can_traverse` and `visible` lead {} elsewhere)",
+            "no rover equipped for {kind} analysis ({}) can traverse to {w}: no chain of `can_traverse` edges that are also `visible` leads there from where they start",
             names(ready.iter().map(|r| r.name))
         ));
     }
@@ -255,8 +275,7 @@ fn image(facts: &Facts, rovers: &[Rover], relays: &HashSet<&str>, o: &str, m: &s
         let targets = facts.seconds("calibration_target", c);
         let calibrations: HashSet<&str> =
             targets.iter().flat_map(|t| facts.seconds("visible_from", t)).collect();
-        let start = r.from_start();
-        let calibrated: Vec<&str> = start.iter().copied().filter(|w| calibrations.contains(w)).collect();
+        let calibrated: Vec<&str> = r.from_start().iter().copied().filter(|w| calibrations.contains(w)).collect();
         let stage = if targets.is_empty() {
             (1, format!("camera {c} (on {}) has no calibration target", r.name))
         } else if calibrated.is_empty() {
