@@ -219,6 +219,24 @@ pub fn finish(result: Result<bool>, console: &mut Console) -> ExitCode {
     }
 }
 
+/// Reads a text file; invalid UTF-8 is reported with its line, column and byte offset.
+pub fn read_text(path: &Path) -> Result<String> {
+    let bytes = fs::read(path).with_context(|| format!("reading {}", path.display()))?;
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let before = &e.as_bytes()[..at];
+        let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+        let line_start = before.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+        // Columns count characters, as editors do; the prefix is valid UTF-8.
+        let column = String::from_utf8_lossy(&before[line_start..]).chars().count() + 1;
+        anyhow::anyhow!(
+            "{}:{line}:{column}: the file is not UTF-8 text (invalid byte 0x{:02x} at byte offset {at}): save it as UTF-8",
+            path.display(),
+            e.as_bytes()[at]
+        )
+    })
+}
+
 /// Writes `contents` to `path` atomically: into a temporary file in the same folder,
 /// then renamed over `path`, so a reader sees the old file or the new one, never half.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {

@@ -305,7 +305,7 @@ fn run_all(args: &Args, budget: &Budget, console: &mut Console) -> Result<bool> 
     let mut sources = Vec::with_capacity(problems.len());
     for path in &problems {
         budget.check(format_args!("reading {}", path.display()))?;
-        let src = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+        let src = cli::read_text(path)?;
         let parsed = load::parse(&domain, &src, path)?;
         load::goal_tasks(&parsed, path, hybrid::goal_task)?;
         sources.push((src, parsed.goal.len()));
