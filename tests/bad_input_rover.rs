@@ -106,8 +106,10 @@ fn a_good_problem_is_solved_with_exit_code_0() {
     let run = rover(&[&data("p01.pddl"), &"--out", &dir]);
     run.expect(0, &[]);
     assert!(run.stdout.contains("| p01 | 3 | yes | 10 |"), "{}", run.stdout);
-    let mut files: Vec<String> =
-        std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    let mut files: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
     files.sort();
     // Atomic writes leave no temporary file behind.
     assert_eq!(files, ["p01.plan", "p01.task-only.plan"]);
@@ -115,7 +117,8 @@ fn a_good_problem_is_solved_with_exit_code_0() {
 
 #[test]
 fn a_missing_problem_file() {
-    rover(&[&"no-such-problem.pddl"]).expect(1, &["problem file `no-such-problem.pddl` does not exist", "check the path"]);
+    rover(&[&"no-such-problem.pddl"])
+        .expect(1, &["problem file `no-such-problem.pddl` does not exist", "check the path"]);
 }
 
 #[test]
@@ -135,7 +138,12 @@ fn an_unclosed_paren_names_file_line_and_column() {
 #[test]
 fn an_unknown_object_in_a_goal() {
     let dir = scratch("object");
-    let bad = p01_with(&dir, "p01.pddl", "(communicated_soil_data waypoint2)", "(communicated_soil_data waypoint9)");
+    let bad = p01_with(
+        &dir,
+        "p01.pddl",
+        "(communicated_soil_data waypoint2)",
+        "(communicated_soil_data waypoint9)",
+    );
     rover(&[&bad]).expect(1, &[&format!("{}:", bad.display()), "waypoint9"]);
 }
 
@@ -143,7 +151,8 @@ fn an_unknown_object_in_a_goal() {
 fn an_unknown_predicate_in_init() {
     let dir = scratch("predicate");
     let bad = p01_with(&dir, "p01.pddl", "(channel_free general)", "(chanel_free general)");
-    rover(&[&bad]).expect(1, &[&format!("{}:", bad.display()), "unknown predicate `chanel_free`", "channel_free"]);
+    rover(&[&bad])
+        .expect(1, &[&format!("{}:", bad.display()), "unknown predicate `chanel_free`", "channel_free"]);
 }
 
 #[test]
@@ -161,14 +170,22 @@ fn a_problem_that_is_not_utf8() {
     std::fs::write(&bad, b"(define\n  (pro\xffblem p)").unwrap();
     rover(&[&bad]).expect(
         1,
-        &[&format!("{}:2:7: the file is not UTF-8 text (invalid byte 0xff at byte offset 14): save it as UTF-8", bad.display())],
+        &[&format!(
+            "{}:2:7: the file is not UTF-8 text (invalid byte 0xff at byte offset 14): save it as UTF-8",
+            bad.display()
+        )],
     );
 }
 
 #[test]
 fn a_negated_goal_says_negated_goals_are_not_supported() {
     let dir = scratch("negated");
-    let bad = p01_with(&dir, "p01.pddl", "(communicated_soil_data waypoint2)", "(not (communicated_soil_data waypoint2))");
+    let bad = p01_with(
+        &dir,
+        "p01.pddl",
+        "(communicated_soil_data waypoint2)",
+        "(not (communicated_soil_data waypoint2))",
+    );
     let run = rover(&[&bad]);
     run.expect(1, &[&format!("{}:", bad.display()), "negated goals are not supported", "remove the `not`"]);
     assert!(!run.stderr.contains("not a Rovers goal"), "{}", run.stderr);
@@ -178,7 +195,14 @@ fn a_negated_goal_says_negated_goals_are_not_supported() {
 fn a_goal_that_is_not_a_rovers_goal() {
     let dir = scratch("goal");
     let bad = p01_with(&dir, "p01.pddl", "(communicated_soil_data waypoint2)", "(at rover0 waypoint2)");
-    rover(&[&bad]).expect(1, &[&format!("{}:", bad.display()), "goal `(at rover0 waypoint2)` is not a Rovers goal", "expected communicated_soil_data"]);
+    rover(&[&bad]).expect(
+        1,
+        &[
+            &format!("{}:", bad.display()),
+            "goal `(at rover0 waypoint2)` is not a Rovers goal",
+            "expected communicated_soil_data",
+        ],
+    );
 }
 
 #[test]
@@ -190,7 +214,10 @@ fn a_domain_with_a_renamed_action() {
         1,
         &[
             "does not match the Rovers domain compiled into this program",
-            &format!("action `navigate` of the compiled domain is missing from {} (renamed `drive`?)", domain.display()),
+            &format!(
+                "action `navigate` of the compiled domain is missing from {} (renamed `drive`?)",
+                domain.display()
+            ),
             "leave out --domain",
         ],
     );
@@ -203,7 +230,10 @@ fn a_domain_with_a_precondition_removed() {
     let domain = domain_with(&dir, "(at ?x ?p) (at_soil_sample ?p)", "(at_soil_sample ?p)");
     rover(&[&"--domain", &domain, &data("p01.pddl")]).expect(
         1,
-        &[&format!("action `sample_soil` in {} lacks the precondition `(at ?x ?p)` of the compiled domain", domain.display())],
+        &[&format!(
+            "action `sample_soil` in {} lacks the precondition `(at ?x ?p)` of the compiled domain",
+            domain.display()
+        )],
     );
 }
 
@@ -286,7 +316,12 @@ fn a_tiny_node_limit_names_the_flag() {
     let run = rover(&[&data("p03.pddl"), &"--node-limit", &"5"]);
     run.expect(1, &[]);
     assert!(run.stdout.contains("| p03 | 3 | no |"), "{}", run.stdout);
-    assert!(run.stdout.contains("the --node-limit of 5 nodes was reached before a plan was found; raise --node-limit"), "{}", run.stdout);
+    assert!(
+        run.stdout
+            .contains("the --node-limit of 5 nodes was reached before a plan was found; raise --node-limit"),
+        "{}",
+        run.stdout
+    );
     assert!(!run.stdout.contains("SearchConfig"), "{}", run.stdout);
 }
 

@@ -170,7 +170,13 @@ fn an_unreachable_goal_of_a_modified_p20_is_named_before_any_search() {
     eprintln!("reachability check of p20 (modified): {took:?}");
     assert_eq!(found.len(), 1, "{found:?}");
     assert_eq!(found[0].goal, "(communicated_soil_data waypoint23)");
-    assert!(found[0].why.starts_with("no rover equipped for soil analysis (rover0, rover3, rover6) can traverse to waypoint23"), "{}", found[0].why);
+    assert!(
+        found[0].why.starts_with(
+            "no rover equipped for soil analysis (rover0, rover3, rover6) can traverse to waypoint23"
+        ),
+        "{}",
+        found[0].why
+    );
     // A debug build, on a loaded machine: the release build takes microseconds.
     assert!(took < Duration::from_millis(50), "{took:?}");
     // Through the loader, with file, line and column, for both variants.
@@ -184,7 +190,9 @@ fn an_unreachable_goal_of_a_modified_p20_is_named_before_any_search() {
         assert_eq!(loaded.unreachable.len(), 1);
         let line = src.lines().position(|l| l == "(communicated_soil_data waypoint23)").unwrap() + 1;
         assert!(
-            loaded.unreachable[0].starts_with(&format!("p20-cut.pddl:{line}:1: goal `(communicated_soil_data waypoint23)` cannot be reached")),
+            loaded.unreachable[0].starts_with(&format!(
+                "p20-cut.pddl:{line}:1: goal `(communicated_soil_data waypoint23)` cannot be reached"
+            )),
             "{}",
             loaded.unreachable[0]
         );
@@ -204,20 +212,32 @@ fn unreachable_goals_of_generated_problems_say_why() {
         .collect();
     let (found, _) = unreachable(&blind);
     assert_eq!(found.len(), 20, "every goal");
-    assert!(found[0].why.starts_with(&format!("no waypoint is visible from the lander's waypoint {lander}")), "{}", found[0].why);
+    assert!(
+        found[0].why.starts_with(&format!("no waypoint is visible from the lander's waypoint {lander}")),
+        "{}",
+        found[0].why
+    );
     // No imaging rover: the image goals, and only them.
     let no_camera: String =
         src.lines().filter(|l| !l.contains("(equipped_for_imaging ")).map(|l| format!("{l}\n")).collect();
     let (found, _) = unreachable(&no_camera);
     assert_eq!(found.len(), 5, "the 5 image goals: {found:?}");
     assert!(found.iter().all(|u| u.goal.starts_with("(communicated_image_data ")));
-    assert!(found[0].why.contains("is on board an `available`, placed rover equipped for imaging"), "{}", found[0].why);
+    assert!(
+        found[0].why.contains("is on board an `available`, placed rover equipped for imaging"),
+        "{}",
+        found[0].why
+    );
     // No rock samples left at a goal waypoint.
-    let rock = src.lines().find_map(|l| l.strip_prefix("(communicated_rock_data ")).unwrap().trim_end_matches(')');
+    let rock =
+        src.lines().find_map(|l| l.strip_prefix("(communicated_rock_data ")).unwrap().trim_end_matches(')');
     let no_sample = src.replace(&format!("(at_rock_sample {rock})"), "");
     let (found, _) = unreachable(&no_sample);
     assert_eq!(found.len(), 1);
-    assert_eq!(found[0].why, format!("there is no rock sample at {rock} (no `(at_rock_sample {rock})` in :init)"));
+    assert_eq!(
+        found[0].why,
+        format!("there is no rock sample at {rock} (no `(at_rock_sample {rock})` in :init)")
+    );
 }
 
 #[test]
@@ -239,8 +259,13 @@ fn a_domain_that_differs_from_the_compiled_one_is_refused_with_the_differences()
     };
     assert_eq!(differences(&renamed), Vec::<String>::new());
     assert_eq!(
-        differences(&|s| s.replace(":parameters (?x - rover ?y - waypoint ?z - waypoint)", ":parameters (?x - rover ?y - rover ?z - waypoint)")),
-        vec!["action `navigate` in domain.pddl has 3 parameters, the compiled domain has 3 but parameter 2 is `?y - rover`, expected `waypoint`"]
+        differences(&|s| s.replace(
+            ":parameters (?x - rover ?y - waypoint ?z - waypoint)",
+            ":parameters (?x - rover ?y - rover ?z - waypoint)"
+        )),
+        vec![
+            "action `navigate` in domain.pddl has 3 parameters, the compiled domain has 3 but parameter 2 is `?y - rover`, expected `waypoint`"
+        ]
     );
     assert_eq!(
         differences(&|s| s.replace("(:action drop", "(:action drop_sample")),
@@ -251,7 +276,9 @@ fn a_domain_that_differs_from_the_compiled_one_is_refused_with_the_differences()
     );
     assert_eq!(
         differences(&|s| s.replacen("(at ?x ?p) (at_soil_sample ?p)", "(at_soil_sample ?p)", 1)),
-        vec!["action `sample_soil` in domain.pddl lacks the precondition `(at ?x ?p)` of the compiled domain"]
+        vec![
+            "action `sample_soil` in domain.pddl lacks the precondition `(at ?x ?p)` of the compiled domain"
+        ]
     );
     assert_eq!(
         differences(&|s| s.replace(":effect (and (not (full ?y)) (empty ?y)", ":effect (and (empty ?y) (not (available ?x))")),
@@ -268,7 +295,10 @@ fn a_domain_that_differs_from_the_compiled_one_is_refused_with_the_differences()
     std::fs::write(&file, load::COMPILED_DOMAIN.replace("(:action drop", "(:action drop_sample")).unwrap();
     let message = format!("{:#}", load::domain(&file).unwrap_err());
     let _ = std::fs::remove_file(&file);
-    assert!(message.contains("does not match the Rovers domain compiled into this program (2 difference(s))"), "{message}");
+    assert!(
+        message.contains("does not match the Rovers domain compiled into this program (2 difference(s))"),
+        "{message}"
+    );
     assert!(message.contains("leave out --domain"), "{message}");
 }
 
@@ -282,6 +312,11 @@ fn a_negated_goal_is_refused_as_such() {
         .expect("refused");
     let message = format!("{err:#}");
     assert!(message.starts_with("neg.pddl:"), "{message}");
-    assert!(message.contains("negated goal `(not (communicated_soil_data waypoint2))`: negated goals are not supported"), "{message}");
+    assert!(
+        message.contains(
+            "negated goal `(not (communicated_soil_data waypoint2))`: negated goals are not supported"
+        ),
+        "{message}"
+    );
     assert!(!message.contains("not a Rovers goal"), "{message}");
 }

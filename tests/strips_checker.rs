@@ -140,7 +140,9 @@ fn generated_witness_plans_are_valid() {
     let shared_dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/benchmarks/rovers-ipc2002/domain.pddl");
     let shared = std::fs::read_to_string(shared_dir).ok();
     if shared.is_none() {
-        eprintln!("note: {shared_dir} not found: the shared original is skipped (the repository's copy is checked)");
+        eprintln!(
+            "note: {shared_dir} not found: the shared original is skipped (the repository's copy is checked)"
+        );
     }
     let mut all: Vec<GeneratorParams> = PRESET_LADDER.iter().map(|&s| preset(s)).collect();
     all.extend((0..20).map(|seed| GeneratorParams { seed, ..preset(1) }));

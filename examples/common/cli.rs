@@ -55,7 +55,10 @@ pub struct Limits {
 fn parse_seconds(text: &str) -> Result<Duration, String> {
     let seconds: f64 =
         text.trim().parse().map_err(|_| format!("`{text}` is not a number of seconds (e.g. 2.5)"))?;
-    if !(seconds > 0.0) {
+    if seconds.is_nan() {
+        return Err(format!("`{text}` is not a number of seconds (e.g. 2.5)"));
+    }
+    if seconds <= 0.0 {
         return Err(format!("{text} s leaves no time: give more than 0 seconds"));
     }
     // Past ~30 years the deadline `Instant` may overflow; no run needs that long.
@@ -151,7 +154,8 @@ impl Budget {
     pub fn failure_message(&self, failure: &Failure) -> String {
         let head = match &failure.kind {
             FailureKind::NodeLimit(n) => {
-                let whose = if self.node_limit.is_some() { "the --node-limit" } else { "the default node limit" };
+                let whose =
+                    if self.node_limit.is_some() { "the --node-limit" } else { "the default node limit" };
                 format!("{whose} of {n} nodes was reached before a plan was found; raise --node-limit")
             }
             FailureKind::TimeLimit(t) => match self.time_limit {

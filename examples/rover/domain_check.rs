@@ -128,7 +128,10 @@ pub fn differences(file: &str, found: &Domain, compiled: &Domain) -> Vec<String>
     }
     for c in &compiled.predicates {
         match found.predicate(&c.name) {
-            None => out.push(format!("predicate `{}` of the compiled domain is not declared in {file}", signature(c))),
+            None => out.push(format!(
+                "predicate `{}` of the compiled domain is not declared in {file}",
+                signature(c)
+            )),
             Some(f) => {
                 let tys = |p: &pddl::PredicateDecl| -> Vec<String> {
                     p.params.iter().map(|a| a.ty.to_ascii_lowercase()).collect()
@@ -188,6 +191,7 @@ pub fn check(file: &str, found: &Domain, compiled: &Domain) -> Result<(), String
     if diffs.len() > SHOWN {
         let _ = write!(message, "\n  - ... and {} more", diffs.len() - SHOWN);
     }
-    message += "\nFix the file, or leave out --domain to use the IPC-2002 domain (data/rovers-ipc2002/domain.pddl).";
+    message +=
+        "\nFix the file, or leave out --domain to use the IPC-2002 domain (data/rovers-ipc2002/domain.pddl).";
     Err(message)
 }

@@ -118,7 +118,9 @@ pub fn load_str(
     }
     let unreachable = reach::unreachable_goals(&parsed)
         .into_iter()
-        .map(|u| PddlError::new(u.span, PddlErrorKind::Htn { message: u.to_string() }).with_file(path).to_string())
+        .map(|u| {
+            PddlError::new(u.span, PddlErrorKind::Htn { message: u.to_string() }).with_file(path).to_string()
+        })
         .collect();
     Ok(Loaded { problem, planner, positions, goals, unreachable })
 }

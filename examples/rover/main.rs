@@ -157,7 +157,8 @@ fn run(
     }
     let config = match variant {
         Variant::Hybrid => {
-            let base = SearchConfig { improve: improve_nodes > 0, rank_candidates: true, ..SearchConfig::default() };
+            let base =
+                SearchConfig { improve: improve_nodes > 0, rank_candidates: true, ..SearchConfig::default() };
             budget.search_config(HYBRID, base, &doing).map(|mut c| {
                 if improve_nodes > 0 {
                     c.node_limit = improve_nodes.min(c.node_limit);
@@ -313,7 +314,9 @@ fn run_all(args: &Args, budget: &Budget, console: &mut Console) -> Result<bool> 
 
     let scale = !args.no_scale && args.problems.is_empty();
     let geometric = !args.no_geometric && args.problems.is_empty();
-    let steps = problems.len() * variants.len() + if scale { SCALES.len() } else { 0 } + if geometric { 7 } else { 0 };
+    let steps = problems.len() * variants.len()
+        + if scale { SCALES.len() } else { 0 }
+        + if geometric { 7 } else { 0 };
     console.start_progress(steps as u64, "rover");
     let mut all_solved = true;
     console.line("## IPC-2002 Rovers (STRIPS)\n")?;
@@ -380,9 +383,16 @@ fn run_all(args: &Args, budget: &Budget, console: &mut Console) -> Result<bool> 
 const SCALES: [u32; 5] = [1, 2, 4, 8, 16];
 
 /// The generated problems, hybrid; whether all were solved.
-fn scaled_problems(args: &Args, domain: &pddl::Domain, budget: &Budget, console: &mut Console) -> Result<bool> {
+fn scaled_problems(
+    args: &Args,
+    domain: &pddl::Domain,
+    budget: &Budget,
+    console: &mut Console,
+) -> Result<bool> {
     console.line("\n## Generated problems, several times p20's size (hybrid)\n")?;
-    console.line("| scale | rovers | waypoints | goals | solved | length | ms (load + search) | search ms | nodes |")?;
+    console.line(
+        "| scale | rovers | waypoints | goals | solved | length | ms (load + search) | search ms | nodes |",
+    )?;
     console.line("|---|---|---|---|---|---|---|---|---|")?;
     let mut scale_notes = Vec::new();
     let mut all_solved = true;
@@ -427,9 +437,12 @@ fn scaled_problems(args: &Args, domain: &pddl::Domain, budget: &Budget, console:
 fn seed_comparison(budget: &Budget, console: &mut Console) -> Result<bool> {
     console.line("\n## The seed's comparison on a map with polygonal obstacles (one rover)\n")?;
     console.line("Task-only: depth-first walks over a roadmap of free points (loop marking). Hybrid: the")?;
-    console.line("visibility-graph planner answers \"be at the objective\" (Dijkstra), goals in the same order;")?;
+    console.line(
+        "visibility-graph planner answers \"be at the objective\" (Dijkstra), goals in the same order;",
+    )?;
     console.line("hybrid + advice: the path planner also orders the goals, nearest first.\n")?;
-    console.line("Times are search times; building the visibility graph (once per map) is shown apart, as")?;
+    console
+        .line("Times are search times; building the visibility graph (once per map) is shown apart, as")?;
     console.line("building the roadmap is for task-only.\n")?;
     console.line(
         "| objectives | task-only ms | task-only m | hybrid ms | hybrid m | hybrid + advice ms | hybrid + advice m | visibility graph ms | distance task-only / hybrid + advice |",

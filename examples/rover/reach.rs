@@ -102,10 +102,6 @@ impl<'a> Rover<'a> {
         }
         seen
     }
-
-    fn from_start(&self) -> &HashSet<&'a str> {
-        &self.from_start
-    }
 }
 
 /// Lists names for a message: `rover0, rover2` (at most 6, then `...`).
@@ -220,7 +216,7 @@ fn sample(facts: &Facts, rovers: &[Rover], relays: &HashSet<&str>, kind: &str, w
             names(stored.iter().map(|r| r.name))
         ));
     }
-    let there: Vec<&&&&Rover> = ready.iter().filter(|r| r.from_start().contains(w)).collect();
+    let there: Vec<&&&&Rover> = ready.iter().filter(|r| r.from_start.contains(w)).collect();
     if there.is_empty() {
         return Some(format!(
             "no rover equipped for {kind} analysis ({}) can traverse to {w}: no chain of `can_traverse` edges that are also `visible` leads there from where they start",
@@ -275,7 +271,8 @@ fn image(facts: &Facts, rovers: &[Rover], relays: &HashSet<&str>, o: &str, m: &s
         let targets = facts.seconds("calibration_target", c);
         let calibrations: HashSet<&str> =
             targets.iter().flat_map(|t| facts.seconds("visible_from", t)).collect();
-        let calibrated: Vec<&str> = r.from_start().iter().copied().filter(|w| calibrations.contains(w)).collect();
+        let calibrated: Vec<&str> =
+            r.from_start.iter().copied().filter(|w| calibrations.contains(w)).collect();
         let stage = if targets.is_empty() {
             (1, format!("camera {c} (on {}) has no calibration target", r.name))
         } else if calibrated.is_empty() {
