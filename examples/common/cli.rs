@@ -171,6 +171,8 @@ impl Budget {
             },
             FailureKind::NoPlan => "no plan exists for the task network".to_owned(),
             FailureKind::Cancelled => "search cancelled".to_owned(),
+            // The domain asks what the path planner cannot plan: its own words say which.
+            FailureKind::Unsupported(request) => request.to_string(),
         };
         match &failure.dead_end {
             Some(d) => format!("{head}; {d}"),
