@@ -54,8 +54,8 @@
 //! let geometry = GeometricPlanner::new(GeoPlanner::new(world), &problem)?;
 //! let start = geometry.initial();
 //! let solution = Planner::for_domain(geometry, &DOMAIN)?.plan(&problem, start)?;
-//! print!("{}", solution.plan.display(&problem.objects));
-//! assert_eq!(solution.plan.display(&problem.objects).to_string(), "(sweep r1 field)\n");
+//! print!("{solution}"); // the plan, with the objects' names
+//! assert_eq!(solution.to_string(), "(sweep r1 field)\n");
 //! let leg = solution.plan.steps[0].behaviour.as_ref().expect("the sweep's leg");
 //! assert_eq!(leg.length, 20.0); // 10 s at 2 m/s
 //! # Ok::<(), Box<dyn std::error::Error>>(())

@@ -56,7 +56,7 @@
 //!
 //! // No geometry here: `NoGeometry` says yes to every request.
 //! let solution = Planner::new(NoGeometry).plan(&problem, ()).expect("a plan");
-//! assert_eq!(solution.plan.display(&problem.objects).to_string(), "(!visit r1 a)\n(!visit r1 b)\n");
+//! assert_eq!(solution.to_string(), "(!visit r1 a)\n(!visit r1 b)\n"); // object names, not symbols
 //! assert_eq!(solution.stats.attitude_requests, 2);
 //! # Ok::<(), htn_core::ProblemError>(())
 //! ```

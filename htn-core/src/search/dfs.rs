@@ -134,7 +134,12 @@ impl<P: PathPlanner> Search<'_, P> {
         }
         self.planner.system(&SystemRequest::Finalise { solved: best.is_some() });
         match best {
-            Some(plan) => Ok(Solution { plan, stats: self.stats, complete: stop.is_none() }),
+            Some(plan) => Ok(Solution {
+                plan,
+                stats: self.stats,
+                complete: stop.is_none(),
+                objects: self.objects.clone(),
+            }),
             None => {
                 let kind = stop.unwrap_or(FailureKind::NoPlan);
                 // An unsupported request is not a dead end: the deepest point says nothing.

@@ -8,6 +8,7 @@ use thiserror::Error;
 use super::dead_end::DeadEnd;
 use crate::plan::{Plan, Stats};
 use crate::request::RequestKind;
+use crate::symbol::Objects;
 
 /// A plan found by the search.
 #[derive(Clone, Debug)]
@@ -19,6 +20,16 @@ pub struct Solution<Path> {
     /// When improving: whether the search space was exhausted, so no cheaper plan exists
     /// in the domain's decompositions. Always true without improvement.
     pub complete: bool,
+    /// The problem's objects, so that the plan prints with their names
+    /// (`println!("{solution}")`).
+    pub objects: Objects,
+}
+
+/// The plan, one action a line, with object names: `(sweep r1 field)`.
+impl<Path> fmt::Display for Solution<Path> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.plan.display(&self.objects))
+    }
 }
 
 /// Why a search stopped without a plan.
