@@ -381,6 +381,20 @@ impl GeometricPlanner {
     }
 }
 
+/// The answer to a request that moved robot `index` along `path`: its new pose in the
+/// geometry, and the motion (its cost is its length).
+fn moved(
+    poses: &Poses,
+    index: usize,
+    path: Trajectory,
+    length: f64,
+    duration: f64,
+) -> Satisfied<Poses, Trajectory> {
+    let mut geometry = poses.clone();
+    geometry[index] = path.end;
+    Satisfied { motion: Motion { path, length, duration, cost: length }, geometry }
+}
+
 /// `r.max_speed` is a fact of the robot: its constraints are checked, not planned.
 fn check_max_speed(who: &str, max_speed: f64, asked: &Asked) -> Result<(), Impossible> {
     match asked.max_speed {
@@ -431,15 +445,8 @@ impl PathPlanner for GeometricPlanner {
             None => self.geo.attitude(name, &from, &goal),
         }
         .map_err(from_geo)?;
-        let mut next = poses.clone();
-        next[index] = approach.end;
-        let motion = Motion {
-            length: approach.length,
-            duration: approach.duration,
-            cost: approach.length,
-            path: Trajectory { robot: request.agent, points: approach.path.waypoints, end: approach.end },
-        };
-        Ok(Satisfied { motion, geometry: next })
+        let path = Trajectory { robot: request.agent, points: approach.path.waypoints, end: approach.end };
+        Ok(moved(poses, index, path, approach.length, approach.duration))
     }
 
     fn behaviour(&mut self, poses: &Poses, request: &BehaviourRequest) -> Answer<Self> {
@@ -461,25 +468,12 @@ impl PathPlanner for GeometricPlanner {
         }
         let Some(behaviour) = self.leg(request.agent, max_speed, from.speed, &asked)? else {
             let path = Trajectory { robot: request.agent, points: vec![from.pose.position], end: from };
-            return Ok(Satisfied {
-                motion: Motion { path, length: 0.0, duration: 0.0, cost: 0.0 },
-                geometry: poses.clone(),
-            });
+            return Ok(moved(poses, index, path, 0.0, 0.0));
         };
         let leg = self.geo.behaviour(name, &from, &behaviour).map_err(from_geo)?;
-        let mut next = poses.clone();
-        next[index] = leg.end;
-        let motion = Motion {
-            length: leg.length,
-            duration: leg.duration,
-            cost: leg.length,
-            path: Trajectory {
-                robot: request.agent,
-                points: vec![leg.start.pose.position, leg.end.pose.position],
-                end: leg.end,
-            },
-        };
-        Ok(Satisfied { motion, geometry: next })
+        let points = vec![leg.start.pose.position, leg.end.pose.position];
+        let path = Trajectory { robot: request.agent, points, end: leg.end };
+        Ok(moved(poses, index, path, leg.length, leg.duration))
     }
 
     fn information(&mut self, poses: &Poses, request: &InformationRequest) -> Result<f64, Impossible> {
