@@ -115,6 +115,14 @@ pub enum WorldError {
         /// Maximum speed.
         max_speed: f64,
     },
+    /// The vehicle fields of a robot contradict each other.
+    #[error("robot {robot:?}: {detail}")]
+    BadVehicle {
+        /// The robot.
+        robot: String,
+        /// What is wrong and how to mend it.
+        detail: String,
+    },
     /// An obstacle could not be decomposed into convex pieces (numerically degenerate).
     #[error(
         "{item}: polygon is numerically degenerate and cannot be split into convex pieces; remove near-duplicate or nearly collinear vertices"

@@ -47,8 +47,9 @@
 //!   only, collision tests through parry's `Bvh`; start and goal are joined per query.
 //!   Shortest paths by A* / Dijkstra from the `pathfinding` crate.
 //! * [`GeoPlanner`]: attitude, behaviour and information requests with a history.
-//! * Kinematics ([`kinematics`]): holonomic robot with a turn-in-place cost (the only
-//!   model implemented; no Dubins curves).
+//! * Kinematics ([`kinematics`], [`vehicle`]): holonomic robots with a turn-in-place
+//!   cost (the default), Dubins (forward only) and Reeds-Shepp (forward and reverse)
+//!   vehicles with a minimum turning radius, whose paths are [`Segment`]s (lines and arcs).
 //! * [`waypoint_graph`]: a plain graph planner over named waypoints with per-agent
 //!   edges (for symbolic domains such as IPC Rovers).
 //! * [`svg`]: pictures; [`generate`]: seeded random maps.
@@ -73,6 +74,7 @@ pub mod polygon;
 pub mod shortest_path;
 pub mod svg;
 mod sweep;
+pub mod vehicle;
 pub mod visibility;
 pub mod waypoint_graph;
 pub mod world;
@@ -85,6 +87,7 @@ pub use limits::{Budget, BuildError, Limit, Progress, QueryError, Stopped};
 pub use planner::{GeoPlanner, Manoeuvre, Motion, Nearest, PlannerConfig, Within};
 pub use shortest_path::{Path, ShortestPathTree};
 pub use svg::{SvgOptions, to_svg};
+pub use vehicle::{Segment, VehicleKind, VehicleModel};
 pub use visibility::{BuildStrategy, VisibilityGraph};
 pub use world::{
     Bounds, Obstacle, Place, PlaceShape, Pose, Robot, RobotState, World, WorldBuilder, WorldSpec,

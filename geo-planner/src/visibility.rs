@@ -254,6 +254,11 @@ impl VisibilityGraph {
         self.edge_count
     }
 
+    /// Neighbours of vertex `v` with edge lengths (the vehicle search follows them).
+    pub(crate) fn neighbours(&self, v: u32) -> &[(u32, f64)] {
+        self.adj.get(v as usize).map_or(&[], Vec::as_slice)
+    }
+
     /// Vertex positions.
     pub fn nodes(&self) -> Vec<Point2<f64>> {
         self.cs.extremities.iter().map(|e| to_point(e.p)).collect()

@@ -4,6 +4,7 @@
 use crate::cspace::CSpace;
 use crate::error::WorldError;
 use crate::polygon::validate_ring;
+use crate::vehicle::{VehicleKind, VehicleModel};
 use nalgebra::{Isometry2, Point2, Vector2};
 use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
@@ -105,6 +106,20 @@ pub struct Robot {
     pub turn_rate: Option<f64>,
     /// Initial state.
     pub start: RobotState,
+    /// Vehicle model; left out, it follows from `min_turn_radius` and `reverse`
+    /// (holonomic without a radius, Dubins with one, Reeds-Shepp with one and `reverse`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vehicle: Option<VehicleKind>,
+    /// Minimum turning radius (m), > 0: the robot cannot turn on the spot.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_turn_radius: Option<f64>,
+    /// May the robot drive backwards (Reeds-Shepp)? Needs `min_turn_radius`.
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub reverse: bool,
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
 }
 
 impl Robot {
@@ -116,6 +131,60 @@ impl Robot {
             max_speed,
             turn_rate: None,
             start: RobotState { pose: start, speed: 0.0 },
+            vehicle: None,
+            min_turn_radius: None,
+            reverse: false,
+        }
+    }
+
+    /// A forward-only vehicle with minimum turning radius `r` (m).
+    pub fn with_dubins(mut self, r: f64) -> Self {
+        self.vehicle = Some(VehicleKind::Dubins);
+        self.min_turn_radius = Some(r);
+        self.reverse = false;
+        self
+    }
+
+    /// A vehicle with minimum turning radius `r` (m) that may reverse.
+    pub fn with_reeds_shepp(mut self, r: f64) -> Self {
+        self.vehicle = Some(VehicleKind::ReedsShepp);
+        self.min_turn_radius = Some(r);
+        self.reverse = true;
+        self
+    }
+
+    /// The vehicle model given by `vehicle`, `min_turn_radius` and `reverse` (checked by
+    /// [`World::new`]; a contradiction read here falls back to the model the radius
+    /// implies).
+    pub fn model(&self) -> VehicleModel {
+        match (self.vehicle, self.min_turn_radius) {
+            (Some(VehicleKind::Holonomic), _) | (_, None) => VehicleModel::Holonomic,
+            (Some(VehicleKind::ReedsShepp), Some(r)) => VehicleModel::ReedsShepp { min_turn_radius: r },
+            (Some(VehicleKind::Dubins), Some(r)) => VehicleModel::Dubins { min_turn_radius: r },
+            (None, Some(r)) if self.reverse => VehicleModel::ReedsShepp { min_turn_radius: r },
+            (None, Some(r)) => VehicleModel::Dubins { min_turn_radius: r },
+        }
+    }
+
+    fn check_vehicle(&self, label: &str) -> Result<(), WorldError> {
+        if let Some(r) = self.min_turn_radius {
+            positive(label, "min_turn_radius", r)?;
+        }
+        let bad = |detail: &str| Err(WorldError::BadVehicle { robot: self.name.clone(), detail: detail.into() });
+        match (self.vehicle, self.min_turn_radius, self.reverse) {
+            (Some(VehicleKind::Holonomic), Some(_), _) => {
+                bad("a holonomic vehicle has no min_turn_radius; drop it, or say vehicle = \"dubins\"")
+            }
+            (Some(VehicleKind::Holonomic), None, true) | (None, None, true) => bad(
+                "reverse = true needs a min_turn_radius (a holonomic robot turns on the spot); give one, or drop reverse",
+            ),
+            (Some(VehicleKind::Dubins | VehicleKind::ReedsShepp), None, _) => {
+                bad("a Dubins or Reeds-Shepp vehicle needs min_turn_radius (m); give one, or say vehicle = \"holonomic\"")
+            }
+            (Some(VehicleKind::Dubins), Some(_), true) => {
+                bad("a Dubins vehicle drives forward only; drop reverse, or say vehicle = \"reeds_shepp\"")
+            }
+            _ => Ok(()),
         }
     }
 
@@ -316,6 +385,7 @@ impl World {
             if let Some(t) = r.turn_rate {
                 positive(&label, "turn_rate", t)?;
             }
+            r.check_vehicle(&label)?;
             finite(&label, "start.position.x", r.start.pose.position.x)?;
             finite(&label, "start.position.y", r.start.pose.position.y)?;
             finite(&label, "start.heading", r.start.pose.heading)?;
