@@ -8,7 +8,10 @@
 //! Acceleration is ignored: the final speed is the one the attitude asks for (0 if
 //! unconstrained).
 //!
-//! **Not implemented:** minimum turning radius (Dubins curves). Paths are polylines.
+//! **Vehicles with a minimum turning radius** ([`crate::vehicle`]): Dubins (forward only)
+//! and Reeds-Shepp (forward and reverse). Their paths are lines and arcs of the turning
+//! radius, driven at maximum speed throughout (the curve's length over the speed);
+//! `turn_rate` does not apply, as they never turn on the spot.
 
 use crate::shortest_path::Path;
 use crate::world::Robot;
@@ -20,6 +23,12 @@ pub fn motion_duration(robot: &Robot, path: &Path, initial: f64, final_heading: 
         Some(rate) if rate > 0.0 => drive + path.turning(initial, final_heading) / rate,
         _ => drive,
     }
+}
+
+/// Time for a vehicle with a turning radius to drive a curve of `length` m at its
+/// maximum speed.
+pub fn curve_duration(robot: &Robot, length: f64) -> f64 {
+    crate::shortest_path::Path { waypoints: vec![], length }.duration(robot.max_speed)
 }
 
 #[cfg(test)]

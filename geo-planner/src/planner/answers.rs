@@ -4,6 +4,7 @@
 use crate::behaviour::Leg;
 use crate::error::Impossible;
 use crate::shortest_path::Path;
+use crate::vehicle::Segment;
 use crate::world::RobotState;
 use serde::{Deserialize, Serialize};
 
@@ -21,6 +22,10 @@ pub struct Motion {
     pub turning: f64,
     /// Final state.
     pub end: RobotState,
+    /// The path as lines and arcs, for a vehicle with a turning radius (`path` then
+    /// samples it); empty for a holonomic robot, whose path is the polyline.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub segments: Vec<Segment>,
 }
 
 /// An attitude motion followed by a behaviour leg.

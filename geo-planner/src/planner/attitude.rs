@@ -109,6 +109,9 @@ impl GeoPlanner {
             (Some(b), Some(v)) => Some(leg_length(robot, b, v)?),
             _ => None,
         };
+        if robot.model().turn_radius().is_some() {
+            return self.solve_vehicle(c, robot, from, &res, behaviour, leg_speed, leg_len);
+        }
         let g = self.graph_in(robot.radius, c)?;
         let cs = &g.cs;
         let start = to_vec(&from.pose.position);
@@ -218,7 +221,7 @@ impl GeoPlanner {
             let duration = motion_duration(robot, &path, from.pose.heading, heading);
             let turning = path.turning(from.pose.heading, heading);
             let end = RobotState { pose: Pose::new(to_point(x), heading), speed: end_speed };
-            let motion = Motion { length: path.length, path, duration, turning, end };
+            let motion = Motion { length: path.length, path, duration, turning, end, segments: vec![] };
             let leg = match (behaviour, leg_end, leg_len) {
                 (Some(b), Some(e), Some(l)) => Some(make_leg(end, e, heading, b, l, end_speed)),
                 _ => None,

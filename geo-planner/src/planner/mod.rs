@@ -4,7 +4,7 @@
 //! The planner's ideas, one module each: `config` (tuning knobs), `answers` (what a
 //! request returns), `cache` (graphs, trees and the history), `queries` (shortest paths,
 //! distances, nearest), `attitude` (the cheapest pose of a goal region), `behaviour`
-//! (straight legs), `validation` (malformed requests), `within` (requests under a
+//! (straight legs), `vehicle` (the same requests for robots with a turning radius), `validation` (malformed requests), `within` (requests under a
 //! [`Budget`](crate::Budget): deadline, cancel flag, progress).
 
 mod answers;
@@ -14,6 +14,7 @@ mod cache;
 mod config;
 mod queries;
 mod validation;
+mod vehicle;
 mod within;
 
 pub use answers::{Manoeuvre, Motion, Nearest};
