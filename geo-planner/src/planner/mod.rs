@@ -71,6 +71,9 @@ impl GeoPlanner {
     pub fn prepare(&self) -> Result<(), Impossible> {
         for r in self.world.robots() {
             self.graph(r.radius)?;
+            if r.model().turn_radius().is_some() {
+                self.graph(r.radius + crate::vehicle::search::MARGIN)?;
+            }
         }
         Ok(())
     }

@@ -111,6 +111,24 @@ mod tests {
         assert_eq!(seen.len(), 6, "{seen:?}");
     }
 
+    #[test]
+    fn lengths_match_ompl() {
+        // DubinsStateSpace(1).distance from (0, 0, 0) in OMPL 2.0.1 (300 random goals
+        // agreed to 1e-6 when this was written; six kept here).
+        let cases = [
+            (4.784975, 5.101964, 2.14733, 7.460231),
+            (-1.399006, -0.427624, 1.834627, 5.387795),
+            (-1.528404, 2.992366, -0.115194, 8.564328),
+            (-1.961504, -0.526221, -2.377641, 6.497792),
+            (-1.746039, -1.017667, -2.987386, 5.512053),
+            (-3.935112, -2.877203, 2.218881, 7.450769),
+        ];
+        for (x, y, h, d) in cases {
+            let l = shortest((0.0, 0.0, 0.0), (x, y, h), 1.0).unwrap().length();
+            assert!((l - d).abs() < 1e-5, "({x}, {y}, {h}): {l} vs OMPL {d}");
+        }
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(300))]
         #[test]

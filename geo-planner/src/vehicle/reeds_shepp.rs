@@ -5,12 +5,25 @@
 //! candidate is integrated and checked against the goal before it is returned, so a
 //! formula that does not apply can never yield a wrong curve.
 
-use super::word::{Pose3, Steer, Word, mod2pi, reaches, relative};
+use super::word::{Pose3, Steer, Word, reaches, relative};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use Steer::{Left as L, Right as R, Straight as S};
 
 const ZERO: f64 = 1e-10;
+
+/// `x` in `[-pi, pi]`: the formulas' sign tests (`t >= 0`, `u <= 0`) rely on this range,
+/// not on `[0, 2 pi)`.
+fn mod2pi(x: f64) -> f64 {
+    let v = x % std::f64::consts::TAU;
+    if v < -PI {
+        v + std::f64::consts::TAU
+    } else if v > PI {
+        v - std::f64::consts::TAU
+    } else {
+        v
+    }
+}
 
 /// Every Reeds-Shepp word from `from` to `to` (turning radius `r > 0`), shortest first.
 pub fn words(from: Pose3, to: Pose3, r: f64) -> Vec<Word> {
@@ -244,6 +257,24 @@ mod tests {
             }
         }
         assert!(kinds.contains(&4) && kinds.contains(&3), "{kinds:?}");
+    }
+
+    #[test]
+    fn lengths_match_ompl() {
+        // ReedsSheppStateSpace(1).distance from (0, 0, 0) in OMPL 2.0.1 (300 random goals
+        // agreed to 1e-6 when this was written; six kept here).
+        let cases = [
+            (-4.387629, 4.169205, 1.635403, 7.214811),
+            (-2.939172, -0.054779, -0.313155, 2.946317),
+            (1.819116, 3.46468, -2.518071, 4.890463),
+            (-5.65983, 4.029181, -0.416844, 6.99104),
+            (3.147361, -5.974727, -0.338599, 7.084507),
+            (2.65848, -3.254853, 2.760678, 5.260479),
+        ];
+        for (x, y, h, d) in cases {
+            let l = shortest((0.0, 0.0, 0.0), (x, y, h), 1.0).unwrap().length();
+            assert!((l - d).abs() < 1e-5, "({x}, {y}, {h}): {l} vs OMPL {d}");
+        }
     }
 
     proptest! {
