@@ -3,6 +3,7 @@
 
 use crate::behaviour::Leg;
 use crate::shortest_path::Path;
+use crate::vehicle::Segment;
 use crate::visibility::VisibilityGraph;
 use crate::world::{PlaceShape, Pose, World};
 use nalgebra::Point2;
@@ -21,6 +22,9 @@ pub struct SvgOptions<'a> {
     pub show_robots: bool,
     /// Paths to draw (cycling colours).
     pub paths: Vec<Path>,
+    /// Trajectories of lines and arcs (vehicles with a turning radius), drawn with SVG
+    /// arcs; pieces driven in reverse are dashed.
+    pub curves: Vec<Vec<Segment>>,
     /// Behaviour legs to draw (dashed).
     pub legs: Vec<Leg>,
     /// Extra labelled poses, drawn as disks of the given radius with a heading arrow.
@@ -35,6 +39,7 @@ impl Default for SvgOptions<'_> {
             show_graph: true,
             show_robots: true,
             paths: vec![],
+            curves: vec![],
             legs: vec![],
             poses: vec![],
         }
@@ -63,6 +68,31 @@ impl Frame {
             let _ = write!(out, "{:.2},{:.2} ", self.x(p.x), self.y(p.y));
         }
         out
+    }
+}
+
+impl Frame {
+    /// Path data of one segment: a line, or one SVG arc per half turn at most (an SVG arc
+    /// cannot close a full circle). The y flip turns counter-clockwise into the SVG
+    /// sweep flag 1.
+    fn segment(&self, seg: &Segment) -> String {
+        let (a, _) = seg.at(0.0);
+        let mut d = format!("M{:.2},{:.2}", self.x(a.x), self.y(a.y));
+        match *seg {
+            Segment::Line { to, .. } => {
+                let _ = write!(d, " L{:.2},{:.2}", self.x(to.x), self.y(to.y));
+            }
+            Segment::Arc { radius, sweep_deg, .. } => {
+                let parts = (sweep_deg.abs() / 180.0).ceil().max(1.0) as usize;
+                let rr = radius * self.s;
+                let flag = u8::from(sweep_deg > 0.0);
+                for k in 1..=parts {
+                    let (b, _) = seg.at(seg.length() * k as f64 / parts as f64);
+                    let _ = write!(d, " A{rr:.2},{rr:.2} 0 0 {flag} {:.2},{:.2}", self.x(b.x), self.y(b.y));
+                }
+            }
+        }
+        d
     }
 }
 
@@ -179,6 +209,13 @@ pub fn to_svg(world: &World, opts: &SvgOptions<'_>) -> String {
             f.pts(&p.waypoints),
             COLOURS[i % COLOURS.len()]
         );
+    }
+    for (i, curve) in opts.curves.iter().enumerate() {
+        let colour = COLOURS[(opts.paths.len() + i) % COLOURS.len()];
+        for seg in curve {
+            let dash = if seg.is_reverse() { r#" stroke-dasharray="3,3""# } else { "" };
+            let _ = writeln!(o, r#"<path d="{}" stroke="{colour}"{dash}/>"#, f.segment(seg));
+        }
     }
     for l in &opts.legs {
         let (a, c) = (l.start.pose.position, l.end.pose.position);

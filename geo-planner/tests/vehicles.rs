@@ -360,3 +360,18 @@ fn most_random_queries_are_answered() {
     }
     assert!(ok >= 9, "only {ok} of 12 random queries answered");
 }
+
+#[test]
+fn pictures_draw_arcs_as_arcs() {
+    let r = Robot::new("uav", 1.0, 2.0, Pose::new(p(10.0, 50.0), 0.0)).with_dubins(5.0);
+    let pl = GeoPlanner::new(field(r));
+    let s = start_of(&pl, "uav");
+    let m = pl.attitude("uav", &s, &AttitudeGoal::reach("east").with_heading(AngleGoal::degrees(180.0, 0.0))).unwrap();
+    let arcs = m.segments.iter().filter(|g| matches!(g, Segment::Arc { .. })).count();
+    assert!(arcs > 0);
+    let svg = geo_planner::to_svg(
+        pl.world(),
+        &geo_planner::SvgOptions { curves: vec![m.segments.clone()], ..Default::default() },
+    );
+    assert!(svg.matches(" A").count() >= arcs, "one SVG arc command per arc at least");
+}
