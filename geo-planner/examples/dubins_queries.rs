@@ -33,7 +33,8 @@ fn main() -> Result<()> {
         pl.prepare()?;
         let build = t.elapsed().as_secs_f64();
         let start = pl.world().robot("v").context("robot")?.start;
-        let goal = AttitudeGoal::reach(Target::Point(pts[1])).with_heading(AngleGoal { angle: h1, tolerance: 0.0 });
+        let goal =
+            AttitudeGoal::reach(Target::Point(pts[1])).with_heading(AngleGoal { angle: h1, tolerance: 0.0 });
         let t = Instant::now();
         let res = pl.attitude("v", &start, &goal);
         let time = t.elapsed().as_secs_f64();

@@ -170,7 +170,8 @@ impl Robot {
         if let Some(r) = self.min_turn_radius {
             positive(label, "min_turn_radius", r)?;
         }
-        let bad = |detail: &str| Err(WorldError::BadVehicle { robot: self.name.clone(), detail: detail.into() });
+        let bad =
+            |detail: &str| Err(WorldError::BadVehicle { robot: self.name.clone(), detail: detail.into() });
         match (self.vehicle, self.min_turn_radius, self.reverse) {
             (Some(VehicleKind::Holonomic), Some(_), _) => {
                 bad("a holonomic vehicle has no min_turn_radius; drop it, or say vehicle = \"dubins\"")
@@ -178,9 +179,9 @@ impl Robot {
             (Some(VehicleKind::Holonomic), None, true) | (None, None, true) => bad(
                 "reverse = true needs a min_turn_radius (a holonomic robot turns on the spot); give one, or drop reverse",
             ),
-            (Some(VehicleKind::Dubins | VehicleKind::ReedsShepp), None, _) => {
-                bad("a Dubins or Reeds-Shepp vehicle needs min_turn_radius (m); give one, or say vehicle = \"holonomic\"")
-            }
+            (Some(VehicleKind::Dubins | VehicleKind::ReedsShepp), None, _) => bad(
+                "a Dubins or Reeds-Shepp vehicle needs min_turn_radius (m); give one, or say vehicle = \"holonomic\"",
+            ),
             (Some(VehicleKind::Dubins), Some(_), true) => {
                 bad("a Dubins vehicle drives forward only; drop reverse, or say vehicle = \"reeds_shepp\"")
             }

@@ -32,7 +32,8 @@ struct Checker {
 
 impl Checker {
     fn new(w: &World) -> Self {
-        let ring = |o: &geo_planner::Obstacle| o.vertices.iter().map(|p| Vector::new(p.x, p.y)).collect::<Vec<_>>();
+        let ring =
+            |o: &geo_planner::Obstacle| o.vertices.iter().map(|p| Vector::new(p.x, p.y)).collect::<Vec<_>>();
         Self {
             meshes: w.obstacles().iter().map(|o| TriMesh::from_polygon(ring(o)).unwrap()).collect(),
             outlines: w
@@ -74,7 +75,13 @@ impl Checker {
             let dh = ang(w[1][2] - w[0][2]).to_radians();
             // A chord d of a circle of radius R turns the heading by 2 asin(d / 2R).
             let bound = 2.0 * (d / (2.0 * r)).min(1.0).asin();
-            assert!(dh <= bound * (1.0 + 1e-9) + 1e-9, "curvature {} > 1/R = {} at {:?}", dh / d, 1.0 / r, w[0]);
+            assert!(
+                dh <= bound * (1.0 + 1e-9) + 1e-9,
+                "curvature {} > 1/R = {} at {:?}",
+                dh / d,
+                1.0 / r,
+                w[0]
+            );
         }
         for q in &s {
             let c = self.clearance(q[0], q[1]);
@@ -163,7 +170,8 @@ fn seed_sweep_lines_the_vehicle_up() {
     assert!(ang(bearing - 90.0) < 1e-6, "zone on the left: {bearing}");
     assert!((m.leg.length - 20.0).abs() < 1e-9);
     for k in 0..=100 {
-        let q = m.leg.start.pose.position + (m.leg.end.pose.position - m.leg.start.pose.position) * (k as f64 / 100.0);
+        let q = m.leg.start.pose.position
+            + (m.leg.end.pose.position - m.leg.start.pose.position) * (k as f64 / 100.0);
         assert!(ck.clearance(q.x, q.y) >= 1.0 - 1e-6);
     }
 }
@@ -171,8 +179,11 @@ fn seed_sweep_lines_the_vehicle_up() {
 #[test]
 fn reeds_shepp_reverses_when_it_pays() {
     let open = |r: Robot| World::builder(p(0.0, 0.0), p(60.0, 60.0)).robot(r).build().unwrap();
-    let rs = GeoPlanner::new(open(Robot::new("car", 0.5, 1.0, Pose::new(p(30.0, 30.0), 0.0)).with_reeds_shepp(4.0)));
-    let du = GeoPlanner::new(open(Robot::new("car", 0.5, 1.0, Pose::new(p(30.0, 30.0), 0.0)).with_dubins(4.0)));
+    let rs = GeoPlanner::new(open(
+        Robot::new("car", 0.5, 1.0, Pose::new(p(30.0, 30.0), 0.0)).with_reeds_shepp(4.0),
+    ));
+    let du =
+        GeoPlanner::new(open(Robot::new("car", 0.5, 1.0, Pose::new(p(30.0, 30.0), 0.0)).with_dubins(4.0)));
     // 6 m straight behind, same heading.
     let goal = AttitudeGoal::reach(p(24.0, 30.0)).with_heading(AngleGoal::degrees(0.0, 0.0));
     let s = start_of(&rs, "car");
@@ -236,7 +247,12 @@ fn world_files_set_the_model() {
         m("vehicle = \"reeds_shepp\"\nmin_turn_radius = 2.0").unwrap(),
         VehicleModel::ReedsShepp { min_turn_radius: 2.0 }
     );
-    for bad in ["reverse = true", "vehicle = \"dubins\"", "min_turn_radius = -1.0", "vehicle = \"holonomic\"\nmin_turn_radius = 3.0"] {
+    for bad in [
+        "reverse = true",
+        "vehicle = \"dubins\"",
+        "min_turn_radius = -1.0",
+        "vehicle = \"holonomic\"\nmin_turn_radius = 3.0",
+    ] {
         let e = m(bad).unwrap_err();
         assert!(matches!(e, WorldError::BadVehicle { .. } | WorldError::NonPositive { .. }), "{bad}: {e}");
         assert!(e.to_string().contains("robot \"r\""), "{e}");
@@ -366,7 +382,9 @@ fn pictures_draw_arcs_as_arcs() {
     let r = Robot::new("uav", 1.0, 2.0, Pose::new(p(10.0, 50.0), 0.0)).with_dubins(5.0);
     let pl = GeoPlanner::new(field(r));
     let s = start_of(&pl, "uav");
-    let m = pl.attitude("uav", &s, &AttitudeGoal::reach("east").with_heading(AngleGoal::degrees(180.0, 0.0))).unwrap();
+    let m = pl
+        .attitude("uav", &s, &AttitudeGoal::reach("east").with_heading(AngleGoal::degrees(180.0, 0.0)))
+        .unwrap();
     let arcs = m.segments.iter().filter(|g| matches!(g, Segment::Arc { .. })).count();
     assert!(arcs > 0);
     let svg = geo_planner::to_svg(

@@ -132,7 +132,7 @@ impl GeoPlanner {
         };
         pos.sort_by(|a, b| a.distance(start).total_cmp(&b.distance(start)));
         pos.dedup_by(|a, b| a.distance(*b) < 1e-9);
-        let (mut any_free, mut any_heading, mut leg_blocked) = (false, false, false);
+        let (mut any_free, mut any_heading) = (false, false);
         let mut goals: Vec<Pose3> = Vec::new();
         for x in pos {
             if goals.len() >= GOAL_POSITIONS * (GOAL_HEADINGS + 1) || !cs.point_free(x) {
@@ -150,7 +150,6 @@ impl GeoPlanner {
                 if let Some(l) = leg_len
                     && !cs.segment_free(x, ahead((x.x, x.y, h), l))
                 {
-                    leg_blocked = true;
                     continue;
                 }
                 goals.push((x.x, x.y, h));
@@ -158,33 +157,46 @@ impl GeoPlanner {
         }
         if goals.is_empty() {
             let (kind, detail) = if !any_free {
-                (ImpossibleKind::RegionBlocked, "the goal region lies inside obstacles (inflated by the robot radius) or out of bounds")
+                (
+                    ImpossibleKind::RegionBlocked,
+                    "the goal region lies inside obstacles (inflated by the robot radius) or out of bounds",
+                )
             } else if !any_heading {
-                (ImpossibleKind::RegionEmpty, "no heading satisfies the bearing and heading constraints together")
+                (
+                    ImpossibleKind::RegionEmpty,
+                    "no heading satisfies the bearing and heading constraints together",
+                )
             } else {
                 (ImpossibleKind::LegBlocked, "every free goal pose tried has a colliding behaviour leg")
             };
-            let _ = leg_blocked;
             return Err(Impossible::new(kind, detail).into());
         }
         let s0 = (p0.x, p0.y, from.pose.heading);
         let during = |n: usize| {
-            format!("searching curvature-bounded paths for robot {:?} ({n} of at most {MAX_WORK} steps)", robot.name)
+            format!(
+                "searching curvature-bounded paths for robot {:?} ({n} of at most {MAX_WORK} steps)",
+                robot.name
+            )
         };
         let found = search(c, &g, model, s0, &goals, MAX_WORK, &during).map_err(Refusal::Stopped)?;
         let found = found.map_err(|why| {
             Impossible::new(
                 ImpossibleKind::Unreachable,
                 match why {
-                    NotFound::Exhausted => "no collision-free path of bounded curvature reaches a goal pose".to_string(),
-                    NotFound::WorkCap => format!("no path of bounded curvature found within {MAX_WORK} search steps"),
+                    NotFound::Exhausted => {
+                        "no collision-free path of bounded curvature reaches a goal pose".to_string()
+                    }
+                    NotFound::WorkCap => {
+                        format!("no path of bounded curvature found within {MAX_WORK} search steps")
+                    }
                 },
             )
         })?;
         let segments: Vec<Segment> = found.curves.iter().flat_map(|(q, w)| w.segments(*q, turn)).collect();
         let goal = goals[found.goal];
         let end_speed = leg_speed.unwrap_or(res.speed);
-        let end = RobotState { pose: Pose::new(to_point(Vector::new(goal.0, goal.1)), goal.2), speed: end_speed };
+        let end =
+            RobotState { pose: Pose::new(to_point(Vector::new(goal.0, goal.1)), goal.2), speed: end_speed };
         let motion = curved_motion(robot, segments, found.length, end);
         let leg = match (behaviour, leg_len) {
             (Some(b), Some(l)) => Some(make_leg(end, ahead(goal, l), goal.2, b, l, end_speed)),

@@ -180,12 +180,13 @@ type Formula = fn(f64, f64, f64) -> Option<(f64, f64, f64)>;
 
 /// Swaps left and right (the reflection symmetry).
 fn mirror(s: &[Steer]) -> Vec<Steer> {
-    s.iter().map(|x| match x {
-        L => R,
-        R => L,
-        S => S,
-    })
-    .collect()
+    s.iter()
+        .map(|x| match x {
+            L => R,
+            R => L,
+            S => S,
+        })
+        .collect()
 }
 
 fn candidates(from: Pose3, to: Pose3, r: f64) -> Vec<Word> {
@@ -210,9 +211,12 @@ fn candidates(from: Pose3, to: Pose3, r: f64) -> Vec<Word> {
     for (f, steer, lens, backwards) in fams {
         let (bx, by) = if backwards { (xb, yb) } else { (x, y) };
         // identity, time-flip, reflection, both
-        for (sx, sy, sphi, flip, refl) in
-            [(1.0, 1.0, 1.0, false, false), (-1.0, 1.0, -1.0, true, false), (1.0, -1.0, -1.0, false, true), (-1.0, -1.0, 1.0, true, true)]
-        {
+        for (sx, sy, sphi, flip, refl) in [
+            (1.0, 1.0, 1.0, false, false),
+            (-1.0, 1.0, -1.0, true, false),
+            (1.0, -1.0, -1.0, false, true),
+            (-1.0, -1.0, 1.0, true, true),
+        ] {
             let Some((t, u, v)) = f(sx * bx, sy * by, sphi * phi) else { continue };
             let ls = lens(t, u, v);
             let st: Vec<Steer> = if refl { mirror(steer) } else { steer.to_vec() };

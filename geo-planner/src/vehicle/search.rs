@@ -131,7 +131,8 @@ pub(crate) fn search<C: Checkpoint>(
         first_corner,
         per,
     };
-    let start_links: Vec<u32> = g.connect(Vector::new(start.0, start.1)).into_iter().map(|(v, _)| v).collect();
+    let start_links: Vec<u32> =
+        g.connect(Vector::new(start.0, start.1)).into_iter().map(|(v, _)| v).collect();
     s.cost[0] = 0.0;
     s.closed[0] = true;
     s.expand(0, &start_links);
@@ -141,7 +142,7 @@ pub(crate) fn search<C: Checkpoint>(
         if work > max_work {
             return Ok(Err(NotFound::WorkCap));
         }
-        if work % 64 == 0 {
+        if work.is_multiple_of(64) {
             c.check(|| during(work))?;
         }
         let (u, w, stage) = s.entries[i];
