@@ -2,17 +2,16 @@
 //! forward motion only and turns of radius `r` (Shkel & Lumelsky's closed forms). Every
 //! candidate is integrated and checked against the goal before it is returned.
 
-use super::word::{Pose3, Steer, Word, mod2pi, reaches, relative};
+#[cfg(test)]
+use super::word::reaches;
+use super::word::{Pose3, Steer, Word, checked, min_length, mod2pi, relative};
 use std::f64::consts::TAU;
 
 use Steer::{Left as L, Right as R, Straight as S};
 
 /// Every Dubins word from `from` to `to` (turning radius `r > 0`), shortest first.
 pub fn words(from: Pose3, to: Pose3, r: f64) -> Vec<Word> {
-    let mut out: Vec<Word> = candidates(from, to, r).into_iter().flatten().collect();
-    out.retain(|w| reaches(w, from, to, r, 1e-6));
-    out.sort_by(|a, b| a.length().total_cmp(&b.length()));
-    out
+    checked(candidates(from, to, r).into_iter().flatten(), from, to, r)
 }
 
 /// The shortest Dubins word, if any (there always is one for `r > 0` and finite poses).
@@ -20,10 +19,9 @@ pub fn shortest(from: Pose3, to: Pose3, r: f64) -> Option<Word> {
     words(from, to, r).into_iter().next()
 }
 
-/// The shortest length (in metres) without building the words' checks: a lower bound the
-/// search uses to order its candidates (exact whenever the formulas apply).
+/// The shortest length (m), without the end-pose check of [`words`].
 pub fn shortest_length(from: Pose3, to: Pose3, r: f64) -> f64 {
-    candidates(from, to, r).into_iter().flatten().map(|w| w.length()).fold(f64::INFINITY, f64::min) * r
+    min_length(candidates(from, to, r).into_iter().flatten(), r)
 }
 
 fn candidates(from: Pose3, to: Pose3, r: f64) -> [Option<Word>; 6] {
@@ -123,10 +121,7 @@ mod tests {
             (-1.746039, -1.017667, -2.987386, 5.512053),
             (-3.935112, -2.877203, 2.218881, 7.450769),
         ];
-        for (x, y, h, d) in cases {
-            let l = shortest((0.0, 0.0, 0.0), (x, y, h), 1.0).unwrap().length();
-            assert!((l - d).abs() < 1e-5, "({x}, {y}, {h}): {l} vs OMPL {d}");
-        }
+        crate::vehicle::word::assert_lengths(shortest, &cases);
     }
 
     proptest! {

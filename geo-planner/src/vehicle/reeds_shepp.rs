@@ -5,7 +5,9 @@
 //! candidate is integrated and checked against the goal before it is returned, so a
 //! formula that does not apply can never yield a wrong curve.
 
-use super::word::{Pose3, Steer, Word, reaches, relative};
+#[cfg(test)]
+use super::word::reaches;
+use super::word::{Pose3, Steer, Word, checked, min_length, relative};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use Steer::{Left as L, Right as R, Straight as S};
@@ -27,10 +29,7 @@ fn mod2pi(x: f64) -> f64 {
 
 /// Every Reeds-Shepp word from `from` to `to` (turning radius `r > 0`), shortest first.
 pub fn words(from: Pose3, to: Pose3, r: f64) -> Vec<Word> {
-    let mut out = candidates(from, to, r);
-    out.retain(|w| reaches(w, from, to, r, 1e-6));
-    out.sort_by(|a, b| a.length().total_cmp(&b.length()));
-    out
+    checked(candidates(from, to, r), from, to, r)
 }
 
 /// The shortest Reeds-Shepp word (the CSC family always has one for finite poses).
@@ -38,9 +37,9 @@ pub fn shortest(from: Pose3, to: Pose3, r: f64) -> Option<Word> {
     words(from, to, r).into_iter().next()
 }
 
-/// The shortest length (m) of the unchecked candidates: the search's ordering estimate.
+/// The shortest length (m), without the end-pose check of [`words`].
 pub fn shortest_length(from: Pose3, to: Pose3, r: f64) -> f64 {
-    candidates(from, to, r).iter().map(|w| w.length()).fold(f64::INFINITY, f64::min) * r
+    min_length(candidates(from, to, r), r)
 }
 
 fn polar(x: f64, y: f64) -> (f64, f64) {
@@ -275,10 +274,7 @@ mod tests {
             (3.147361, -5.974727, -0.338599, 7.084507),
             (2.65848, -3.254853, 2.760678, 5.260479),
         ];
-        for (x, y, h, d) in cases {
-            let l = shortest((0.0, 0.0, 0.0), (x, y, h), 1.0).unwrap().length();
-            assert!((l - d).abs() < 1e-5, "({x}, {y}, {h}): {l} vs OMPL {d}");
-        }
+        crate::vehicle::word::assert_lengths(shortest, &cases);
     }
 
     proptest! {

@@ -133,9 +133,35 @@ pub(crate) fn reaches(w: &Word, from: Pose3, to: Pose3, r: f64, tol: f64) -> boo
     (e.0 - to.0).hypot(e.1 - to.1) <= tol * (1.0 + r) && wrap_angle(e.2 - to.2).abs() <= tol
 }
 
+/// The candidates that really lead from `from` to `to` (see [`reaches`]), shortest first.
+pub(crate) fn checked(cands: impl IntoIterator<Item = Word>, from: Pose3, to: Pose3, r: f64) -> Vec<Word> {
+    let mut out: Vec<Word> = cands.into_iter().filter(|w| reaches(w, from, to, r, 1e-6)).collect();
+    out.sort_by(|a, b| a.length().total_cmp(&b.length()));
+    out
+}
+
+/// Length (m) of the shortest unchecked candidate: the search's cheap ordering estimate
+/// (exact whenever the formulas apply, which the length tests against OMPL confirm).
+pub(crate) fn min_length(cands: impl IntoIterator<Item = Word>, r: f64) -> f64 {
+    cands.into_iter().map(|w| w.length()).fold(f64::INFINITY, f64::min) * r
+}
+
 /// `to` in the frame of `from`, scaled by `1 / r`: `(x, y, phi)`.
 pub(crate) fn relative(from: Pose3, to: Pose3, r: f64) -> (f64, f64, f64) {
     let (dx, dy) = (to.0 - from.0, to.1 - from.1);
     let (s, c) = from.2.sin_cos();
     ((c * dx + s * dy) / r, (-s * dx + c * dy) / r, to.2 - from.2)
+}
+
+/// Test helper: the shortest word from the origin to each `(x, y, heading)` has the
+/// reference length (radius 1).
+#[cfg(test)]
+pub(crate) fn assert_lengths(
+    shortest: fn(Pose3, Pose3, f64) -> Option<Word>,
+    cases: &[(f64, f64, f64, f64)],
+) {
+    for &(x, y, h, d) in cases {
+        let l = shortest((0.0, 0.0, 0.0), (x, y, h), 1.0).map_or(f64::INFINITY, |w| w.length());
+        assert!((l - d).abs() < 1e-5, "({x}, {y}, {h}): {l} vs reference {d}");
+    }
 }
