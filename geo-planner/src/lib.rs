@@ -68,6 +68,8 @@ pub mod history;
 pub mod inflate;
 pub mod kinematics;
 pub mod limits;
+pub mod navmesh;
+pub mod occupancy;
 pub mod planner;
 pub mod polygon;
 pub mod shortest_path;

@@ -231,6 +231,12 @@ impl VisibilityGraph {
         Ok(Self { cs, adj, edge_count, swept: swept_vertices })
     }
 
+    /// The configuration space alone, without visibility edges (the navigation mesh
+    /// keeps one for the tree-based requests it shares with the graph).
+    pub(crate) fn bare(cs: CSpace) -> Self {
+        Self { adj: vec![Vec::new(); cs.extremities.len()], edge_count: 0, swept: 0, cs }
+    }
+
     /// Robot radius of this graph.
     pub fn radius(&self) -> f64 {
         self.cs.radius
