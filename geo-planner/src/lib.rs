@@ -84,7 +84,7 @@ pub use behaviour::{Behaviour, Leg};
 pub use error::{Impossible, ImpossibleKind, WorldError};
 pub use history::HistoryStats;
 pub use limits::{Budget, BuildError, Limit, Progress, QueryError, Stopped};
-pub use planner::{GeoPlanner, Manoeuvre, Motion, Nearest, PlannerConfig, Within};
+pub use planner::{Backend, GeoPlanner, Manoeuvre, Motion, Nearest, PlannerConfig, Within};
 pub use shortest_path::{Path, ShortestPathTree};
 pub use svg::{SvgOptions, to_svg};
 pub use visibility::{BuildStrategy, VisibilityGraph};

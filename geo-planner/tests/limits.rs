@@ -31,7 +31,9 @@ fn small() -> GeoPlanner {
 /// (the example `limits` prints how long after the limit: about 30 ms in release).
 #[test]
 fn twenty_thousand_squares_stop_at_a_one_second_limit() {
-    let planner = GeoPlanner::new(random_squares(2024, 20_000));
+    // The visibility graph explicitly: by default a map this size gets the navigation mesh.
+    let config = geo_planner::PlannerConfig { backend: geo_planner::Backend::Visibility, ..Default::default() };
+    let planner = GeoPlanner::with_config(random_squares(2024, 20_000), config);
     let budget = Budget::with_time_limit(Duration::from_secs(1));
     let e = planner.within(&budget).prepare().unwrap_err();
     let QueryError::Stopped(s) = e else { panic!("expected the limit error, got {e:?}") };

@@ -92,3 +92,44 @@ fn blocked_ends_have_no_path() {
     assert!(mesh.shortest_path(&nalgebra::Point2::new(1.0, 1.0), &inside).is_none());
     assert!(mesh.shortest_path(&inside, &nalgebra::Point2::new(1.0, 1.0)).is_none());
 }
+
+/// The same requests on either backend give the same answers (lengths to 1e-6).
+#[test]
+fn planner_requests_agree_across_backends() {
+    use geo_planner::{AttitudeGoal, Backend, Behaviour, GeoPlanner, PlannerConfig, Target};
+    let w = random_squares(11, 150);
+    let cfg = |backend| PlannerConfig { backend, ..PlannerConfig::default() };
+    let vis = GeoPlanner::with_config(w.clone(), cfg(Backend::Visibility));
+    let nav = GeoPlanner::with_config(w.clone(), cfg(Backend::Navmesh));
+    assert_eq!(nav.backend(), Backend::Navmesh);
+    let start = w.robot("r0").unwrap().start;
+    let pts = random_free_points(&w, 5, 8, 0.31);
+    let targets: Vec<Target> = pts.iter().map(|p| Target::Point(*p)).collect();
+    let (dv, dn) = (
+        vis.distances("r0", &start.pose.position, &targets).unwrap(),
+        nav.distances("r0", &start.pose.position, &targets).unwrap(),
+    );
+    for (a, b) in dv.iter().zip(&dn) {
+        assert_eq!(a.is_some(), b.is_some());
+        if let (Some(a), Some(b)) = (a, b) {
+            assert!((a - b).abs() <= 1e-6 * a.max(1.0), "distance {a} vs {b}");
+        }
+    }
+    for p in &pts[..4] {
+        let goal = AttitudeGoal::around(Target::Point(*p), 2.0, 4.0);
+        let (a, b) = (vis.attitude("r0", &start, &goal), nav.attitude("r0", &start, &goal));
+        match (a, b) {
+            (Ok(a), Ok(b)) => assert!((a.length - b.length).abs() <= 1e-6 * a.length.max(1.0), "{} vs {}", a.length, b.length),
+            (a, b) => assert_eq!(a.is_ok(), b.is_ok(), "{a:?} vs {b:?}"),
+        }
+        let (a, b) = (
+            vis.attitude_then_behaviour("r0", &start, &goal, &Behaviour::straight(2.0)).map(|m| m.approach.length),
+            nav.attitude_then_behaviour("r0", &start, &goal, &Behaviour::straight(2.0)).map(|m| m.approach.length),
+        );
+        if let (Ok(a), Ok(b)) = (&a, &b) {
+            assert!((a - b).abs() <= 1e-6 * a.max(1.0), "manoeuvre {a} vs {b}");
+        } else {
+            assert_eq!(a.is_ok(), b.is_ok());
+        }
+    }
+}

@@ -38,7 +38,19 @@ struct Grid {
 }
 
 impl Mesh {
+    /// Triangulates with crossing constraints split (exact free space); if spade's
+    /// exactness checks trip on overlapping, nearly collinear outlines (inflated map
+    /// pieces), triangulates again with crossing constraints skipped, where the
+    /// per-triangle classification keeps only wholly free triangles (conservative).
     pub(crate) fn build(cs: &CSpace) -> Option<Mesh> {
+        let split = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| Self::build_split(cs, true)));
+        match split {
+            Ok(m) => m,
+            Err(_) => Self::build_split(cs, false),
+        }
+    }
+
+    fn build_split(cs: &CSpace, split: bool) -> Option<Mesh> {
         let mut cdt: ConstrainedDelaunayTriangulation<SP<f64>> = ConstrainedDelaunayTriangulation::new();
         let mut ids: HashMap<(u64, u64), FixedVertexHandle> = HashMap::new();
         let mut vid = |cdt: &mut ConstrainedDelaunayTriangulation<SP<f64>>, p: Vector| {
@@ -65,15 +77,22 @@ impl Mesh {
             }
         }
         for &(a, b) in &edges {
-            if !cdt.exists_constraint(a, b) {
+            if cdt.exists_constraint(a, b) {
+                continue;
+            }
+            if split {
                 cdt.add_constraint_and_split(a, b, |v| v);
+            } else {
+                cdt.try_add_constraint(a, b);
             }
         }
-        for (a, c, _) in &cs.diagonals {
-            if let (Some(a), Some(c)) = (vid(&mut cdt, *a), vid(&mut cdt, *c))
-                && !cdt.exists_constraint(a, c)
-            {
-                cdt.add_constraint_and_split(a, c, |v| v);
+        if split {
+            for (a, c, _) in &cs.diagonals {
+                if let (Some(a), Some(c)) = (vid(&mut cdt, *a), vid(&mut cdt, *c))
+                    && !cdt.exists_constraint(a, c)
+                {
+                    cdt.add_constraint_and_split(a, c, |v| v);
+                }
             }
         }
         let pts: Vec<Vector> = cdt.vertices().map(|v| Vector::new(v.position().x, v.position().y)).collect();
@@ -92,29 +111,23 @@ impl Mesh {
             fadj.push(es.map(|e| e.rev().face().as_inner().map_or(NONE, |g| index[&g.fix().index()])));
             fcon.push(es.map(|e| cdt.is_constraint_edge(e.as_undirected().fix())));
         }
-        let mut region = vec![NONE; nf];
-        let mut free_region = Vec::new();
-        let mut stack = Vec::new();
-        for s in 0..nf {
-            if region[s] != NONE {
-                continue;
-            }
-            let id = free_region.len() as u32;
-            region[s] = id;
-            let [a, b, c] = fv[s].map(|v| pts[v as usize]);
-            free_region.push(cs.point_free((a + b + c) / 3.0));
-            stack.push(s);
-            while let Some(f) = stack.pop() {
-                for i in 0..3 {
-                    let g = fadj[f][i];
-                    if g != NONE && !fcon[f][i] && region[g as usize] == NONE {
-                        region[g as usize] = id;
-                        stack.push(g as usize);
-                    }
-                }
-            }
-        }
-        let free: Vec<bool> = region.iter().map(|&r| free_region[r as usize]).collect();
+        // A triangle holds no vertex inside, so it is free exactly when its centre is
+        // free and no obstacle enters it through an edge. Constraint edges lie on
+        // obstacle boundaries and never enter one; the others are cast once.
+        let mut edge_clear: HashMap<(u32, u32), bool> = HashMap::new();
+        let free: Vec<bool> = (0..nf)
+            .map(|f| {
+                let [a, b, c] = fv[f].map(|v| pts[v as usize]);
+                cs.point_free((a + b + c) / 3.0)
+                    && (0..3).all(|i| {
+                        let (u, v) = (fv[f][i], fv[f][(i + 1) % 3]);
+                        fcon[f][i]
+                            || *edge_clear
+                                .entry((u.min(v), u.max(v)))
+                                .or_insert_with(|| cs.segment_clear(pts[u as usize], pts[v as usize]))
+                    })
+            })
+            .collect();
         let mut new_id = vec![NONE; nf];
         let mut tris = Vec::new();
         for f in 0..nf {

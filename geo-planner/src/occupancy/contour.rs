@@ -121,8 +121,8 @@ fn fill_pinches(blocked: &mut [bool], w: usize, h: usize) -> usize {
     filled
 }
 
-/// Outlines of the blocked cells, in lattice coordinates (x = column, y = rows from the
-/// bottom edge), counter-clockwise.
+/// Traced outlines of the blocked cells, in lattice coordinates (x = column, y = rows
+/// from the bottom edge), counter-clockwise; [`simplify`] them next.
 pub(crate) fn extract(
     blocked: &mut [bool],
     w: usize,
@@ -226,12 +226,11 @@ pub(crate) fn extract(
             if ring.len() >= 3 && area2(&ring) > 0 {
                 st.traced_vertices += ring.len();
                 let pts: Vec<[f64; 2]> = ring.iter().map(|&(x, y)| [x as f64, y as f64]).collect();
-                out.push(simplify(&pts, p.simplify_cells));
+                out.push(pts);
             }
         }
     }
     st.pieces = out.len();
-    st.vertices = out.iter().map(Vec::len).sum();
     (out, st)
 }
 

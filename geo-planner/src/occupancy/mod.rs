@@ -189,11 +189,17 @@ impl OccupancyMap {
             simplify_cells: if o.simplify_cells.is_finite() { o.simplify_cells.max(0.0) } else { 0.0 },
             band_rows: o.band_rows,
         };
-        let (rings, stats) = contour::extract(&mut blocked, self.width, self.height, p);
-        let polys = rings
-            .into_iter()
-            .map(|r| r.into_iter().map(|[x, y]| self.to_map(x, y)).collect())
+        let (rings, mut stats) = contour::extract(&mut blocked, self.width, self.height, p);
+        let to_map = |r: &[[f64; 2]]| -> Vec<Point2<f64>> { r.iter().map(|&[x, y]| self.to_map(x, y)).collect() };
+        let polys: Vec<Vec<Point2<f64>>> = rings
+            .iter()
+            .map(|r| {
+                // A shortcut may cross another part of the outline: keep the traced ring then.
+                let s = to_map(&contour::simplify(r, p.simplify_cells));
+                if crate::polygon::validate_ring("outline", &s).is_ok() { s } else { to_map(r) }
+            })
             .collect();
+        stats.vertices = polys.iter().map(Vec::len).sum();
         (polys, stats)
     }
 

@@ -109,7 +109,7 @@ impl GeoPlanner {
             (Some(b), Some(v)) => Some(leg_length(robot, b, v)?),
             _ => None,
         };
-        let g = self.graph_in(robot.radius, c)?;
+        let g = self.paths_in(robot.radius, c)?;
         let cs = &g.cs;
         let start = to_vec(&from.pose.position);
         let tree = self.tree_in(&g, &from.pose.position, c)?;

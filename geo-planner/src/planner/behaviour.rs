@@ -39,7 +39,7 @@ impl GeoPlanner {
             check_state(from)?;
             let speed = behaviour.speed.unwrap_or(from.speed);
             let length = leg_length(r, behaviour, speed)?;
-            let g = self.graph_in(r.radius, c)?;
+            let g = self.paths_in(r.radius, c)?;
             let a = to_vec(&from.pose.position);
             if !g.cs.point_free(a) {
                 return Err(Impossible::new(ImpossibleKind::StartBlocked, "start pose in collision").into());

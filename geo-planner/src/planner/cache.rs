@@ -96,7 +96,7 @@ impl GeoPlanner {
     /// The shortest-path tree of `graph` from `from` (cached).
     pub(crate) fn tree_in<C: Checkpoint>(
         &self,
-        graph: &VisibilityGraph,
+        graph: &super::backend::Paths,
         from: &Point2<f64>,
         c: &C,
     ) -> Result<Arc<ShortestPathTree>, Refusal<C::Stop>> {

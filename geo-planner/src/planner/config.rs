@@ -15,6 +15,9 @@ pub struct PlannerConfig {
     pub leg_headings: usize,
     /// Maximum number of cached answers (and, separately, trees).
     pub history_capacity: usize,
+    /// The path planner (`"auto"`, `"visibility"` or `"navmesh"`; see [`Backend`]).
+    #[serde(default, alias = "planner")]
+    pub backend: super::Backend,
 }
 
 impl Default for PlannerConfig {
@@ -24,6 +27,7 @@ impl Default for PlannerConfig {
             region_angles: 72,
             leg_headings: 16,
             history_capacity: 10_000,
+            backend: super::Backend::Auto,
         }
     }
 }

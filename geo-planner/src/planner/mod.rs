@@ -9,6 +9,7 @@
 
 mod answers;
 mod attitude;
+mod backend;
 mod behaviour;
 mod cache;
 mod config;
@@ -17,6 +18,7 @@ mod validation;
 mod within;
 
 pub use answers::{Manoeuvre, Motion, Nearest};
+pub use backend::{AUTO_NAVMESH_VERTICES, Backend};
 pub use config::PlannerConfig;
 pub use within::Within;
 
@@ -40,6 +42,7 @@ pub struct GeoPlanner {
     world: World,
     config: PlannerConfig,
     graphs: Mutex<HashMap<u64, Arc<VisibilityGraph>>>,
+    meshes: Mutex<HashMap<u64, Arc<crate::navmesh::NavMesh>>>,
     history: Mutex<History<Answer>>,
 }
 
@@ -52,7 +55,7 @@ impl GeoPlanner {
     /// A planner with a custom configuration.
     pub fn with_config(world: World, config: PlannerConfig) -> Self {
         let cap = config.history_capacity;
-        Self { world, config, graphs: Mutex::new(HashMap::new()), history: Mutex::new(History::new(cap)) }
+        Self { world, config, graphs: Mutex::new(HashMap::new()), meshes: Mutex::default(), history: Mutex::new(History::new(cap)) }
     }
 
     /// The world.
@@ -69,7 +72,7 @@ impl GeoPlanner {
     /// time limit; `planner.within(&budget).prepare()` stops at the budget's limit.
     pub fn prepare(&self) -> Result<(), Impossible> {
         for r in self.world.robots() {
-            self.graph(r.radius)?;
+            self.paths_in(r.radius, &crate::limits::Unlimited).map_err(crate::limits::Refusal::into_impossible)?;
         }
         Ok(())
     }

@@ -76,7 +76,10 @@ impl GeoPlanner {
             return a.map_err(Refusal::No);
         }
         let res = (|| {
-            let g = self.graph_for_in(robot, c)?;
+            let g = self.paths_for_in(robot, c)?;
+            if let Some(m) = g.mesh() {
+                return Ok(super::backend::mesh_path(m, from, to)?);
+            }
             let t = self.tree_in(&g, from, c)?;
             if !g.is_free(to) {
                 return Err(Impossible::new(
@@ -105,7 +108,15 @@ impl GeoPlanner {
             return a.map_err(Refusal::No);
         }
         let res = (|| {
-            let g = self.graph_for_in(robot, c)?;
+            let g = self.paths_for_in(robot, c)?;
+            if let Some(m) = g.mesh() {
+                // One search for all targets.
+                if !m.is_free(from) {
+                    return Err(Impossible::new(ImpossibleKind::StartBlocked, "start in collision").into());
+                }
+                let pts = targets.iter().map(|t| self.target_point(t)).collect::<Result<Vec<_>, _>>()?;
+                return Ok(m.distances(from, &pts));
+            }
             let t = self.tree_in(&g, from, c)?;
             targets
                 .iter()

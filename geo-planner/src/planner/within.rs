@@ -46,7 +46,7 @@ impl Within<'_> {
     /// A world too large for the time given stops here, before any search.
     pub fn prepare(&self) -> Result<(), QueryError> {
         for r in self.planner.world.robots() {
-            self.planner.graph_in(r.radius, self.budget)?;
+            self.planner.paths_in(r.radius, self.budget)?;
         }
         Ok(())
     }
