@@ -1,1 +1,115 @@
-fn main(){}
+//! Side by side in one run: build and query times of our two backends (navigation mesh
+//! + Polyanya in f64, visibility graph) and of the `polyanya` crate used directly (f32),
+//! on the shared maps and on generated maps up to 20,000 squares; point robot; lengths
+//! compared query by query. `cargo bench -p geo-planner --bench navmesh`.
+
+use geo_planner::generate::{random_free_points, random_squares};
+use geo_planner::navmesh::NavMesh;
+use geo_planner::occupancy::{OccupancyMap, OccupancyOptions};
+use geo_planner::{VisibilityGraph, World};
+use glam::Vec2;
+use polyanya::Triangulation;
+use std::time::{Duration, Instant};
+
+fn median(mut v: Vec<Duration>) -> Duration {
+    v.sort();
+    v.get(v.len() / 2).copied().unwrap_or_default()
+}
+
+fn ms(d: Duration) -> String {
+    format!("{:.2} ms", d.as_secs_f64() * 1e3)
+}
+
+fn us(d: Duration) -> String {
+    format!("{:.1} us", d.as_secs_f64() * 1e6)
+}
+
+fn row(name: &str, w: &World) {
+    let nv: usize = w.obstacles().iter().map(|o| o.vertices.len()).sum();
+    let pts = random_free_points(w, 7, 40, 0.01);
+    let pairs: Vec<_> = pts.chunks(2).filter(|c| c.len() == 2).map(|c| (c[0], c[1])).collect();
+
+    let t = Instant::now();
+    let mesh = NavMesh::build(w, 0.0).expect("mesh");
+    let mesh_build = t.elapsed();
+
+    let b = w.bounds();
+    let t = Instant::now();
+    let mut tri = Triangulation::from_outer_edges(&[
+        Vec2::new(b.min.x as f32, b.min.y as f32),
+        Vec2::new(b.max.x as f32, b.min.y as f32),
+        Vec2::new(b.max.x as f32, b.max.y as f32),
+        Vec2::new(b.min.x as f32, b.max.y as f32),
+    ]);
+    tri.add_obstacles(
+        w.obstacles()
+            .iter()
+            .map(|o| o.vertices.iter().map(|p| Vec2::new(p.x as f32, p.y as f32)).collect::<Vec<_>>()),
+    );
+    let mut pm = tri.as_navmesh();
+    pm.bake();
+    let poly_build = t.elapsed();
+
+    let graph = (nv <= 6_000).then(|| {
+        let t = Instant::now();
+        let g = VisibilityGraph::build(w, 0.0).expect("graph");
+        (g, t.elapsed())
+    });
+
+    let (mut qm, mut qp, mut qg) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut d_poly, mut d_graph, mut compared) = (0.0f64, 0.0f64, 0);
+    for &(a, c) in &pairs {
+        let t = Instant::now();
+        let m = mesh.shortest_path(&a, &c);
+        qm.push(t.elapsed());
+        let t = Instant::now();
+        let p = pm.path(Vec2::new(a.x as f32, a.y as f32), Vec2::new(c.x as f32, c.y as f32));
+        qp.push(t.elapsed());
+        if let (Some(m), Some(p)) = (&m, &p) {
+            d_poly = d_poly.max((m.length - p.length as f64).abs() / m.length.max(1.0));
+            compared += 1;
+        }
+        if let Some((g, _)) = &graph {
+            let t = Instant::now();
+            let gp = g.shortest_path(&a, &c);
+            qg.push(t.elapsed());
+            if let (Some(m), Some(gp)) = (&m, &gp) {
+                d_graph = d_graph.max((m.length - gp.length).abs() / gp.length.max(1.0));
+            }
+        }
+    }
+    let (gb, gq, gd) = match &graph {
+        Some((_, t)) => (ms(*t), us(median(qg)), format!("{d_graph:.1e}")),
+        None => ("-".into(), "-".into(), "-".into()),
+    };
+    println!(
+        "| {name} | {nv} | {} | {} | {} | {gb} | {} | {} | {gq} | {compared}/{} | {d_poly:.1e} | {gd} |",
+        mesh.triangle_count(),
+        ms(mesh_build),
+        ms(poly_build),
+        us(median(qm)),
+        us(median(qp)),
+        pairs.len()
+    );
+}
+
+fn main() {
+    println!(
+        "| map | obstacle vertices | triangles | navmesh build | polyanya build | graph build | navmesh query | polyanya query | graph query | both found | max rel. diff vs polyanya | max rel. diff vs graph |"
+    );
+    println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/maps");
+    for name in ["tb3_sandbox", "depot", "warehouse"] {
+        let p = dir.join(format!("{name}.yaml"));
+        match OccupancyMap::load(&p) {
+            Ok(m) => match m.builder(&OccupancyOptions::default()).build() {
+                Ok(w) => row(name, &w),
+                Err(e) => println!("| {name} | {e} |"),
+            },
+            Err(_) => println!("note: {} absent, skipped", p.display()),
+        }
+    }
+    for n in [100, 1_000, 5_000, 20_000] {
+        row(&format!("random_squares {n}"), &random_squares(1, n));
+    }
+}

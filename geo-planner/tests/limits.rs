@@ -32,7 +32,8 @@ fn small() -> GeoPlanner {
 #[test]
 fn twenty_thousand_squares_stop_at_a_one_second_limit() {
     // The visibility graph explicitly: by default a map this size gets the navigation mesh.
-    let config = geo_planner::PlannerConfig { backend: geo_planner::Backend::Visibility, ..Default::default() };
+    let config =
+        geo_planner::PlannerConfig { backend: geo_planner::Backend::Visibility, ..Default::default() };
     let planner = GeoPlanner::with_config(random_squares(2024, 20_000), config);
     let budget = Budget::with_time_limit(Duration::from_secs(1));
     let e = planner.within(&budget).prepare().unwrap_err();

@@ -16,7 +16,11 @@ fn compare(world: &World, radius: f64, seed: u64, n: usize) -> usize {
         let got = mesh.shortest_path(&a, &b);
         match (want, &got) {
             (Some(w), Some(g)) => {
-                assert!((w - g.length).abs() <= 1e-6 * w.max(1.0), "{a} -> {b}: graph {w}, mesh {}", g.length);
+                assert!(
+                    (w - g.length).abs() <= 1e-6 * w.max(1.0),
+                    "{a} -> {b}: graph {w}, mesh {}",
+                    g.length
+                );
                 for s in g.waypoints.windows(2) {
                     assert!(graph.segment_free(&s[0], &s[1]), "mesh path leaves free space: {s:?}");
                 }
@@ -77,7 +81,9 @@ fn tree_distances_match_the_graph() {
     for t in &pts[1..] {
         let (a, b) = (graph.tree_distance(&tm, t), graph.tree_distance(&tg, t));
         match (a, b) {
-            (Some(a), Some(b)) => assert!((a - b).abs() <= 1e-6 * b.max(1.0), "{t}: mesh tree {a}, graph {b}"),
+            (Some(a), Some(b)) => {
+                assert!((a - b).abs() <= 1e-6 * b.max(1.0), "{t}: mesh tree {a}, graph {b}")
+            }
             _ => assert_eq!(a.is_some(), b.is_some(), "{t}"),
         }
     }
@@ -119,12 +125,19 @@ fn planner_requests_agree_across_backends() {
         let goal = AttitudeGoal::around(Target::Point(*p), 2.0, 4.0);
         let (a, b) = (vis.attitude("r0", &start, &goal), nav.attitude("r0", &start, &goal));
         match (a, b) {
-            (Ok(a), Ok(b)) => assert!((a.length - b.length).abs() <= 1e-6 * a.length.max(1.0), "{} vs {}", a.length, b.length),
+            (Ok(a), Ok(b)) => assert!(
+                (a.length - b.length).abs() <= 1e-6 * a.length.max(1.0),
+                "{} vs {}",
+                a.length,
+                b.length
+            ),
             (a, b) => assert_eq!(a.is_ok(), b.is_ok(), "{a:?} vs {b:?}"),
         }
         let (a, b) = (
-            vis.attitude_then_behaviour("r0", &start, &goal, &Behaviour::straight(2.0)).map(|m| m.approach.length),
-            nav.attitude_then_behaviour("r0", &start, &goal, &Behaviour::straight(2.0)).map(|m| m.approach.length),
+            vis.attitude_then_behaviour("r0", &start, &goal, &Behaviour::straight(2.0))
+                .map(|m| m.approach.length),
+            nav.attitude_then_behaviour("r0", &start, &goal, &Behaviour::straight(2.0))
+                .map(|m| m.approach.length),
         );
         if let (Ok(a), Ok(b)) = (&a, &b) {
             assert!((a - b).abs() <= 1e-6 * a.max(1.0), "manoeuvre {a} vs {b}");

@@ -15,8 +15,16 @@ fn temp_dir(name: &str) -> PathBuf {
 }
 
 /// A 12 x 8 room: walls around, a pillar, a speck of unknown (grey) in a corner.
-const ROOM: [&str; 8] =
-    ["############", "#..........#", "#..........#", "#...##.....#", "#...##...?.#", "#..........#", "#..........#", "############"];
+const ROOM: [&str; 8] = [
+    "############",
+    "#..........#",
+    "#..........#",
+    "#...##.....#",
+    "#...##...?.#",
+    "#..........#",
+    "#..........#",
+    "############",
+];
 
 fn write_room(dir: &Path, yaml_extra: &str) -> PathBuf {
     let mut pgm = format!("P5 12 8 255\n").into_bytes();
@@ -75,7 +83,11 @@ fn bad_files_name_file_line_and_field() {
     let text = std::fs::read_to_string(&p).unwrap();
     let cases: [(&str, &str, &[&str]); 5] = [
         ("resolution: 0.5", "resolution: -2", &["room.yaml:3", "`resolution`", "-2"]),
-        ("free_thresh: 0.196", "free_thresh: 0.9", &["room.yaml:7", "`free_thresh`", "below occupied_thresh"]),
+        (
+            "free_thresh: 0.196",
+            "free_thresh: 0.9",
+            &["room.yaml:7", "`free_thresh`", "below occupied_thresh"],
+        ),
         ("mode: trinary", "mode: ternary", &["room.yaml:2", "`mode`", "trinary, scale or raw"]),
         ("negate: 0", "negate: 0\ncolour: red", &["room.yaml:", "colour"]),
         ("origin: [-1.0, 2.0, 0]", "origin: [1, 2]", &["room.yaml:4", "`origin`", "[x, y, yaw]"]),
@@ -107,7 +119,11 @@ struct Truth {
 fn truth(yaml: &Path) -> Truth {
     let text = std::fs::read_to_string(yaml).unwrap();
     let get = |k: &str| {
-        text.lines().find_map(|l| l.strip_prefix(k).and_then(|r| r.strip_prefix(':'))).unwrap().trim().to_string()
+        text.lines()
+            .find_map(|l| l.strip_prefix(k).and_then(|r| r.strip_prefix(':')))
+            .unwrap()
+            .trim()
+            .to_string()
     };
     let res: f64 = get("resolution").parse().unwrap();
     let free_t: f64 = get("free_thresh").parse().unwrap();

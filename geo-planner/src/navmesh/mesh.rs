@@ -63,7 +63,8 @@ impl Mesh {
             Some(h)
         };
         let (lo, hi) = (cs.lo, cs.hi);
-        let mut rings: Vec<Vec<Vector>> = vec![vec![lo, Vector::new(hi.x, lo.y), hi, Vector::new(lo.x, hi.y)]];
+        let mut rings: Vec<Vec<Vector>> =
+            vec![vec![lo, Vector::new(hi.x, lo.y), hi, Vector::new(lo.x, hi.y)]];
         rings.extend(cs.pieces.iter().map(|p| p.pts.clone()));
         let mut edges = Vec::new();
         for r in &rings {
@@ -157,9 +158,14 @@ impl Mesh {
             }
             adj.push(a);
         }
-        let ext: HashMap<(u64, u64), u32> =
-            cs.extremities.iter().enumerate().map(|(i, e)| ((e.p.x.to_bits(), e.p.y.to_bits()), i as u32)).collect();
-        let extremity = pts.iter().map(|p| *ext.get(&(p.x.to_bits(), p.y.to_bits())).unwrap_or(&NONE)).collect();
+        let ext: HashMap<(u64, u64), u32> = cs
+            .extremities
+            .iter()
+            .enumerate()
+            .map(|(i, e)| ((e.p.x.to_bits(), e.p.y.to_bits()), i as u32))
+            .collect();
+        let extremity =
+            pts.iter().map(|p| *ext.get(&(p.x.to_bits(), p.y.to_bits())).unwrap_or(&NONE)).collect();
         let grid = Grid::new(&pts, &tris);
         Some(Mesh { pts, tris, adj, corner, extremity, grid })
     }

@@ -65,7 +65,8 @@ impl NavMesh {
             return Err(WorldError::NonFinite { item: "robot radius".into(), field: format!("{radius}") });
         }
         let cs = CSpace::build(world, radius, arc_segments)?;
-        let mesh = Mesh::build(&cs).ok_or_else(|| WorldError::Degenerate { item: "navigation mesh".into() })?;
+        let mesh =
+            Mesh::build(&cs).ok_or_else(|| WorldError::Degenerate { item: "navigation mesh".into() })?;
         Ok(Self { bare: VisibilityGraph::bare(cs), mesh })
     }
 

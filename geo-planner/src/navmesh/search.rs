@@ -31,7 +31,11 @@ struct Node {
 enum Item {
     Node(Node),
     /// Target `t` reached with its last bend at `root` (then possibly `via`).
-    Goal { t: u32, root: u32, via: u32 },
+    Goal {
+        t: u32,
+        root: u32,
+        via: u32,
+    },
 }
 
 struct Entry {
@@ -187,7 +191,11 @@ impl<'m> Search<'m> {
             let side = if orient(r, n.a, t) > 0.0 { (n.a_vertex, v0, n.a) } else { (n.b_vertex, v1, n.b) };
             if side.0 && self.m.corner[side.1 as usize] {
                 let g = n.g + r.distance(side.2) + side.2.distance(t);
-                self.heap.push(Entry { f: g, g, item: Item::Goal { t: i as u32, root: n.root, via: side.1 } });
+                self.heap.push(Entry {
+                    f: g,
+                    g,
+                    item: Item::Goal { t: i as u32, root: n.root, via: side.1 },
+                });
             }
         }
     }

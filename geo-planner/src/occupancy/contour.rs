@@ -16,7 +16,7 @@
 //!    polygon and within `simplify_cells` of the shortcut: the new outline contains the
 //!    old one, so no occupied cell is ever uncovered.
 
-use std::collections::HashMap;
+use std::collections::BTreeMap;
 
 /// Counters of what the extraction did.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
@@ -178,7 +178,7 @@ pub(crate) fn extract(
         label[i] == id || (r + 1 < h && cut[r + 1] && blocked[i] && label[i + w] == id)
     };
     // Directed boundary edges per piece, keyed by start lattice point.
-    let mut next: Vec<HashMap<(i64, i64), (i64, i64)>> = vec![HashMap::new(); comps.len()];
+    let mut next: Vec<BTreeMap<(i64, i64), (i64, i64)>> = vec![BTreeMap::new(); comps.len()];
     for r in 0..h {
         for c in 0..w {
             let i = r * w + c;
@@ -299,7 +299,8 @@ mod tests {
         (rows.iter().flat_map(|r| r.chars().map(|c| c == '#')).collect(), w, h)
     }
 
-    const P: Extract = Extract { min_obstacle_cells: 0, min_free_cells: 0, simplify_cells: 0.0, band_rows: 0 };
+    const P: Extract =
+        Extract { min_obstacle_cells: 0, min_free_cells: 0, simplify_cells: 0.0, band_rows: 0 };
 
     fn area(r: &[[f64; 2]]) -> f64 {
         let n = r.len();
@@ -341,7 +342,18 @@ mod tests {
     #[test]
     fn simplification_only_grows() {
         // A staircase: the chord may cut the inner corners off the free side only.
-        let stair = vec![[0.0, 0.0], [4.0, 0.0], [4.0, 1.0], [3.0, 1.0], [3.0, 2.0], [2.0, 2.0], [2.0, 3.0], [1.0, 3.0], [1.0, 4.0], [0.0, 4.0]];
+        let stair = vec![
+            [0.0, 0.0],
+            [4.0, 0.0],
+            [4.0, 1.0],
+            [3.0, 1.0],
+            [3.0, 2.0],
+            [2.0, 2.0],
+            [2.0, 3.0],
+            [1.0, 3.0],
+            [1.0, 4.0],
+            [0.0, 4.0],
+        ];
         let s = simplify(&stair, 1.0);
         assert!(s.len() < stair.len(), "{s:?}");
         assert!(area(&s) >= area(&stair));

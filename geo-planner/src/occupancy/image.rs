@@ -76,7 +76,10 @@ fn decode_pgm(bytes: &[u8]) -> Result<Shades, String> {
         let wide = maxval > 255;
         let need = if wide { 2 * n } else { n };
         let data = bytes.get(pos..pos + need).ok_or_else(|| {
-            format!("PGM data: {} bytes, {need} needed for {width} x {height}", bytes.len().saturating_sub(pos))
+            format!(
+                "PGM data: {} bytes, {need} needed for {width} x {height}",
+                bytes.len().saturating_sub(pos)
+            )
         })?;
         if wide {
             data.chunks_exact(2).map(|c| scale(u16::from_be_bytes([c[0], c[1]]) as usize)).collect()
@@ -89,7 +92,9 @@ fn decode_pgm(bytes: &[u8]) -> Result<Shades, String> {
             .split_ascii_whitespace()
             .take(n)
             .enumerate()
-            .map(|(i, t)| t.parse::<usize>().map(scale).map_err(|_| format!("P2 sample {i} {t:?} is not a number")))
+            .map(|(i, t)| {
+                t.parse::<usize>().map(scale).map_err(|_| format!("P2 sample {i} {t:?} is not a number"))
+            })
             .collect();
         let vals = vals?;
         if vals.len() < n {

@@ -62,7 +62,13 @@ pub struct OccupancyOptions {
 
 impl Default for OccupancyOptions {
     fn default() -> Self {
-        Self { unknown_is_obstacle: true, min_obstacle_cells: 0, min_free_cells: 4, simplify_cells: 1.0, band_rows: 64 }
+        Self {
+            unknown_is_obstacle: true,
+            min_obstacle_cells: 0,
+            min_free_cells: 4,
+            simplify_cells: 1.0,
+            band_rows: 64,
+        }
     }
 }
 
@@ -190,7 +196,8 @@ impl OccupancyMap {
             band_rows: o.band_rows,
         };
         let (rings, mut stats) = contour::extract(&mut blocked, self.width, self.height, p);
-        let to_map = |r: &[[f64; 2]]| -> Vec<Point2<f64>> { r.iter().map(|&[x, y]| self.to_map(x, y)).collect() };
+        let to_map =
+            |r: &[[f64; 2]]| -> Vec<Point2<f64>> { r.iter().map(|&[x, y]| self.to_map(x, y)).collect() };
         let polys: Vec<Vec<Point2<f64>>> = rings
             .iter()
             .map(|r| {
@@ -222,7 +229,10 @@ impl WorldBuilder {
 
 impl World {
     /// A world (no robot, no place) from a map_server YAML file.
-    pub fn from_occupancy(yaml_path: impl AsRef<Path>, o: &OccupancyOptions) -> Result<World, OccupancyError> {
+    pub fn from_occupancy(
+        yaml_path: impl AsRef<Path>,
+        o: &OccupancyOptions,
+    ) -> Result<World, OccupancyError> {
         let map = OccupancyMap::load(yaml_path)?;
         map.builder(o).build().map_err(|source| OccupancyError::World { file: map.file.clone(), source })
     }

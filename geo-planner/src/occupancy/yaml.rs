@@ -89,9 +89,11 @@ impl MapYaml {
                 format!("{} is not a positive number of metres per cell", raw.resolution),
             ));
         }
-        let origin: [f64; 3] = raw.origin.as_slice().try_into().map_err(|_| {
-            bad("origin", format!("has {} numbers; give [x, y, yaw]", raw.origin.len()))
-        })?;
+        let origin: [f64; 3] = raw
+            .origin
+            .as_slice()
+            .try_into()
+            .map_err(|_| bad("origin", format!("has {} numbers; give [x, y, yaw]", raw.origin.len())))?;
         if origin.iter().any(|v| !v.is_finite()) {
             return Err(bad("origin", "x, y and yaw must be finite numbers".into()));
         }

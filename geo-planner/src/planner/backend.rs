@@ -85,7 +85,8 @@ pub(crate) fn mesh_path(m: &NavMesh, from: &Point2<f64>, to: &Point2<f64>) -> Re
             format!("goal ({}, {}) is inside an inflated obstacle or out of bounds", to.x, to.y),
         ));
     }
-    m.shortest_path(from, to).ok_or_else(|| Impossible::new(ImpossibleKind::Unreachable, "no collision-free path"))
+    m.shortest_path(from, to)
+        .ok_or_else(|| Impossible::new(ImpossibleKind::Unreachable, "no collision-free path"))
 }
 
 impl GeoPlanner {

@@ -55,7 +55,13 @@ impl GeoPlanner {
     /// A planner with a custom configuration.
     pub fn with_config(world: World, config: PlannerConfig) -> Self {
         let cap = config.history_capacity;
-        Self { world, config, graphs: Mutex::new(HashMap::new()), meshes: Mutex::default(), history: Mutex::new(History::new(cap)) }
+        Self {
+            world,
+            config,
+            graphs: Mutex::new(HashMap::new()),
+            meshes: Mutex::default(),
+            history: Mutex::new(History::new(cap)),
+        }
     }
 
     /// The world.
@@ -72,7 +78,8 @@ impl GeoPlanner {
     /// time limit; `planner.within(&budget).prepare()` stops at the budget's limit.
     pub fn prepare(&self) -> Result<(), Impossible> {
         for r in self.world.robots() {
-            self.paths_in(r.radius, &crate::limits::Unlimited).map_err(crate::limits::Refusal::into_impossible)?;
+            self.paths_in(r.radius, &crate::limits::Unlimited)
+                .map_err(crate::limits::Refusal::into_impossible)?;
         }
         Ok(())
     }
