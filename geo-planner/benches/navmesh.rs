@@ -1,5 +1,5 @@
 //! Side by side in one run: build and query times of our two backends (navigation mesh
-//! + Polyanya in f64, visibility graph) and of the `polyanya` crate used directly (f32),
+//! with Polyanya in f64, visibility graph) and of the `polyanya` crate used directly (f32),
 //! on the shared maps and on generated maps up to 20,000 squares; point robot; lengths
 //! compared query by query. `cargo bench -p geo-planner --bench navmesh`.
 

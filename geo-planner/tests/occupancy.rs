@@ -27,7 +27,7 @@ const ROOM: [&str; 8] = [
 ];
 
 fn write_room(dir: &Path, yaml_extra: &str) -> PathBuf {
-    let mut pgm = format!("P5 12 8 255\n").into_bytes();
+    let mut pgm = b"P5 12 8 255\n".to_vec();
     for row in ROOM {
         pgm.extend(row.chars().map(|c| match c {
             '#' => 0u8,
