@@ -26,7 +26,9 @@ use thiserror::Error;
 /// use std::time::Duration;
 ///
 /// let world = geo_planner::generate::random_squares(7, 5_000);
-/// let planner = GeoPlanner::new(world);
+/// // The visibility graph (by default a map this size gets the faster navigation mesh).
+/// let config = geo_planner::PlannerConfig { backend: geo_planner::Backend::Visibility, ..Default::default() };
+/// let planner = GeoPlanner::with_config(world, config);
 /// let budget = Budget::with_time_limit(Duration::from_millis(100));
 /// match planner.within(&budget).prepare() {
 ///     Err(QueryError::Stopped(s)) => assert!(s.to_string().contains("time limit")),
