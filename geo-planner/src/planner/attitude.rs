@@ -112,7 +112,7 @@ impl GeoPlanner {
         if robot.model().turn_radius().is_some() {
             return self.solve_vehicle(c, robot, from, &res, behaviour, leg_speed, leg_len);
         }
-        let g = self.graph_in(robot.radius, c)?;
+        let g = self.paths_in(robot.radius, c)?;
         let cs = &g.cs;
         let start = to_vec(&from.pose.position);
         let tree = self.tree_in(&g, &from.pose.position, c)?;
