@@ -150,6 +150,29 @@ impl Budget {
         })
     }
 
+    /// The geometric planner's budget for work that shares the run's deadline (graph
+    /// building, requests): stops at the `--time-limit` deadline, unlimited without one.
+    pub fn geometry(&self) -> geo_planner::Budget {
+        match self.deadline {
+            Some(d) => geo_planner::Budget::with_deadline(d),
+            None => geo_planner::Budget::unlimited(),
+        }
+    }
+
+    /// Geometric work stopped by [`Budget::geometry`]'s deadline, in the command line's
+    /// terms: which flag to raise, what was being done.
+    pub fn stopped_message(&self, stopped: &geo_planner::Stopped) -> String {
+        match (stopped.limit, self.time_limit) {
+            (geo_planner::Limit::Deadline, Some(limit)) => format!(
+                "the --time-limit of {} s ran out (after {} s) while {}; raise --time-limit, or use a map with fewer obstacle vertices",
+                secs(limit),
+                fixed(self.elapsed().as_secs_f64(), 2),
+                stopped.during
+            ),
+            _ => stopped.to_string(),
+        }
+    }
+
     /// A failed search in the command line's terms: a limit names the flag that raises it.
     pub fn failure_message(&self, failure: &Failure) -> String {
         let head = match &failure.kind {
@@ -392,6 +415,33 @@ impl Console {
         if let Some(bar) = &self.progress {
             bar.set_message(msg.to_string());
         }
+    }
+
+    /// Shows the progress of a visibility graph build until `work` returns: a spinner
+    /// thread reads `progress` (vertices done of total) ten times a second. Without a
+    /// progress bar (stderr not a terminal) `work` simply runs.
+    pub fn watch_graphs<T>(&self, progress: &geo_planner::Progress, work: impl FnOnce() -> T) -> T {
+        let Some(bar) = &self.progress else { return work() };
+        let done = std::sync::atomic::AtomicBool::new(false);
+        std::thread::scope(|scope| {
+            scope.spawn(|| {
+                // Ends when `work` does (the flag), so it never outlives the scope.
+                while !done.load(std::sync::atomic::Ordering::Relaxed) {
+                    let total = progress.vertices_total();
+                    if total > 0 {
+                        bar.set_message(format!(
+                            "visibility graph: {} of {} vertices",
+                            progress.vertices_done(),
+                            total
+                        ));
+                    }
+                    std::thread::sleep(Duration::from_millis(100));
+                }
+            });
+            let out = work();
+            done.store(true, std::sync::atomic::Ordering::Relaxed);
+            out
+        })
     }
 
     /// Removes the progress bar.

@@ -7,13 +7,13 @@ use std::path::Path;
 use anyhow::{Context, Result, bail};
 use geo_planner::{PlaceShape, World, WorldSpec};
 use htn::{Network, Problem, ProblemBuilder};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use super::domain::{DOMAIN, Objective, Rover, SCHEMA, Zone};
 
 /// A mission file: `name`, a `[world]` (the `geo-planner` map: bounds, obstacles,
 /// robots, places) and a `[mission]`.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct MissionFile {
     /// The mission's name.
@@ -25,7 +25,7 @@ pub struct MissionFile {
 }
 
 /// The symbolic part of a mission.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct MissionSpec {
     /// Whether the tasks must be done in the order given (default: any order).
@@ -42,7 +42,7 @@ pub struct MissionSpec {
 }
 
 /// An object of the mission.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ObjectSpec {
     /// Its name.
@@ -65,13 +65,52 @@ pub struct Mission {
 /// Reads and checks a mission file.
 pub fn load(path: &Path) -> Result<Mission> {
     let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    parse(&text).with_context(|| format!("in mission file {}", path.display()))
+    parse_from(&text, &path.display().to_string())
 }
 
-/// Parses and checks a mission file's text.
+/// Parses and checks a mission file's text (messages name it `<mission>`).
 pub fn parse(text: &str) -> Result<Mission> {
-    let file: MissionFile = toml::from_str(text)?;
-    let world = World::new(file.world).context("in [world]")?;
+    parse_from(text, "<mission>")
+}
+
+/// `origin:line:col` of a byte offset of `text` (columns count characters, as editors do).
+fn position(origin: &str, text: &str, offset: usize) -> String {
+    let before = text.get(..offset).unwrap_or(text);
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    format!("{origin}:{line}:{column}")
+}
+
+/// `known` as `` `a`, `b`, `c` `` with a did-you-mean for `name` when one is close.
+fn known_list<'a>(name: &str, known: impl IntoIterator<Item = &'a str>) -> String {
+    let list: Vec<String> = known.into_iter().map(|k| format!("`{k}`")).collect();
+    let list = list.join(", ");
+    // The hint reads serde's wording; the list is written in it.
+    let hint = geo_planner::hint::did_you_mean(&format!("unknown variant `{name}`, expected {list}"));
+    match hint {
+        Some(h) => format!("{list}; {h}"),
+        None => list,
+    }
+}
+
+/// Parses and checks a mission file's text; `origin` (the file's path) starts every
+/// message that has a position.
+pub fn parse_from(text: &str, origin: &str) -> Result<Mission> {
+    // A BOM is what some editors write first; it is no key.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let file: MissionFile = toml::from_str(text).map_err(|e| {
+        let at = e.span().map(|s| format!("{}: ", position(origin, text, s.start))).unwrap_or_default();
+        anyhow::anyhow!("{at}{}", geo_planner::hint::toml_message(&e))
+    })?;
+    let in_file = || format!("in mission file {origin}");
+    let world = World::new(file.world)
+        .context("in [world]: fix the map (obstacles, robots, places) as said")
+        .with_context(in_file)?;
+    build(&file.mission, file.name, world).with_context(in_file)
+}
+
+/// The problem of a parsed mission, checked against the domain and the map.
+fn build(spec: &MissionSpec, name: String, world: World) -> Result<Mission> {
     let mut b = ProblemBuilder::new(&SCHEMA)?;
     for robot in world.robots() {
         b.add_object::<Rover>(&robot.name).with_context(|| format!("robot `{}`", robot.name))?;
@@ -83,29 +122,156 @@ pub fn parse(text: &str) -> Result<Mission> {
         };
         added.with_context(|| format!("place `{}`", place.name))?;
     }
-    for o in &file.mission.objects {
+    for o in &spec.objects {
         b.object_named(&o.name, &o.ty).with_context(|| format!("[mission] object `{}`", o.name))?;
     }
-    for (i, fact) in file.mission.facts.iter().enumerate() {
-        let Some((pred, args)) = fact.split_first() else { bail!("[mission] fact {} is empty", i + 1) };
+    let objects: Vec<String> = world
+        .robots()
+        .iter()
+        .map(|r| r.name.clone())
+        .chain(world.places().iter().map(|p| p.name.clone()))
+        .chain(spec.objects.iter().map(|o| o.name.clone()))
+        .collect();
+    // An unknown name says which names the mission has.
+    let sym = |b: &ProblemBuilder, a: &str| {
+        b.sym(a).map_err(|e| {
+            anyhow::anyhow!(
+                "{e}: the mission has {} (robots and places of [world], then [mission] objects); fix the name or add the object",
+                known_list(a, objects.iter().map(String::as_str))
+            )
+        })
+    };
+    for (i, fact) in spec.facts.iter().enumerate() {
+        let Some((pred, args)) = fact.split_first() else {
+            bail!("[mission] fact {} is empty: write it as [\"predicate\", \"object\", ...]", i + 1)
+        };
+        let context = || format!("[mission] fact {} `({})`", i + 1, fact.join(" "));
+        for a in args {
+            sym(&b, a).with_context(context)?;
+        }
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
-        b.fact_named(pred, &args)
-            .with_context(|| format!("[mission] fact {} `({})`", i + 1, fact.join(" ")))?;
+        b.fact_named(pred, &args).with_context(context)?;
     }
     let mut tasks = Vec::new();
-    for (i, task) in file.mission.tasks.iter().enumerate() {
-        let Some((name, args)) = task.split_first() else { bail!("[mission] task {} is empty", i + 1) };
+    for (i, task) in spec.tasks.iter().enumerate() {
+        let Some((name, args)) = task.split_first() else {
+            bail!("[mission] task {} is empty: write it as [\"task\", \"object\", ...]", i + 1)
+        };
         let context = || format!("[mission] task {} `({})`", i + 1, task.join(" "));
         let def = DOMAIN
             .task(name)
             .ok_or_else(|| {
-                let known: Vec<&str> = DOMAIN.tasks.iter().map(|t| t.name).collect();
-                anyhow::anyhow!("unknown task `{name}`; the domain has: {}", known.join(", "))
+                anyhow::anyhow!(
+                    "unknown task `{name}`; the domain has: {}",
+                    known_list(name, DOMAIN.tasks.iter().map(|t| t.name))
+                )
             })
             .with_context(context)?;
-        let syms = args.iter().map(|a| b.sym(a)).collect::<Result<Vec<_>, _>>().with_context(context)?;
+        let syms = args.iter().map(|a| sym(&b, a)).collect::<Result<Vec<_>>>().with_context(context)?;
         tasks.push(Network::Task(b.make_task(def, &syms).with_context(context)?));
     }
-    b.network(if file.mission.ordered { Network::Ordered(tasks) } else { Network::Unordered(tasks) })?;
-    Ok(Mission { name: file.name, problem: b.build(), world })
+    check_reach(spec, &world)?;
+    b.network(if spec.ordered { Network::Ordered(tasks) } else { Network::Unordered(tasks) })?;
+    Ok(Mission { name, problem: b.build(), world })
+}
+
+/// What a task of the domain needs to be possible at all: the task, the fact that
+/// makes it done already, the payload fact some robot must have (and the payload in
+/// words), and the largest distance from its target at which its operator can work.
+/// Mirrors the operators of `domain.rs` (photo 3 to 8 m, sample within 1 m, sweep 10 to
+/// 20 m).
+const NEEDS: [(&str, Option<&str>, &str, &str, f64); 3] = [
+    ("photo_at", Some("photographed"), "has_camera", "a camera", 8.0),
+    ("sample_at", Some("sampled"), "has_drill", "a drill", 1.0),
+    ("sweep_zone", None, "has_side_sensor", "a side sensor", 20.0),
+];
+
+/// Fast failure before any search: a task that no equipped robot can do, or whose
+/// target lies so deep inside an obstacle that no pose near enough is free, is refused
+/// with the task and the reason. Cheap and sound: it refuses only what no plan can do.
+fn check_reach(spec: &MissionSpec, world: &World) -> Result<()> {
+    for (i, task) in spec.tasks.iter().enumerate() {
+        let Some((name, args)) = task.split_first() else { continue };
+        let Some(&(_, done, needs, payload, reach)) = NEEDS.iter().find(|n| n.0 == name) else { continue };
+        let Some(target) = args.first() else { continue };
+        let what = || format!("[mission] task {} `({})` cannot be done", i + 1, task.join(" "));
+        let fact_is = |pred: &str, f: &[String]| f.first().is_some_and(|p| p == pred);
+        if done.is_some_and(|d| spec.facts.iter().any(|f| fact_is(d, f) && f.get(1) == Some(target))) {
+            continue;
+        }
+        let equipped = spec
+            .facts
+            .iter()
+            .any(|f| fact_is(needs, f) && f.get(1).is_some_and(|r| world.robot(r).is_some()));
+        if !equipped {
+            bail!(
+                "{}: no robot has {payload}; add a fact [\"{needs}\", \"ROBOT\", \"PAYLOAD\"] to [mission] facts",
+                what()
+            );
+        }
+        let Some(place) = world.place(target) else { continue };
+        let p = place.point();
+        for (k, obstacle) in world.obstacles().iter().enumerate() {
+            let depth = depth_inside(&p, &obstacle.vertices);
+            if depth > reach {
+                let which = obstacle.name.as_ref().map_or_else(|| format!("obstacles[{k}]"), |n| format!("obstacle `{n}`"));
+                bail!(
+                    "{}: `{target}` at ({}, {}) lies {:.1} m inside {which}, and the robot must come within {reach} m of it; move the place or the obstacle",
+                    what(),
+                    p.x,
+                    p.y,
+                    depth
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+/// How far `p` lies inside the polygon `ring` (its distance to the boundary), or 0 when
+/// it lies outside.
+fn depth_inside(p: &nalgebra::Point2<f64>, ring: &[nalgebra::Point2<f64>]) -> f64 {
+    let n = ring.len();
+    let mut inside = false;
+    let mut nearest = f64::INFINITY;
+    for i in 0..n {
+        let (a, b) = (ring[i], ring[(i + 1) % n]);
+        if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x) {
+            inside = !inside;
+        }
+        let ab = b - a;
+        let t = if ab.norm_squared() > 0.0 { ((p - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0) } else { 0.0 };
+        nearest = nearest.min((p - (a + ab * t)).norm());
+    }
+    if inside { nearest } else { 0.0 }
+}
+
+/// The stress mission of the limits, as a mission file's text: `n` random squares
+/// (`geo_planner::generate::random_squares`, seed 1), robot `r0` with a camera, and a
+/// photo of a free point in the far corner, so the robot must cross the whole field.
+pub fn generated_squares(n: usize) -> Result<String> {
+    let world = geo_planner::generate::random_squares(1, n);
+    let mut spec = world.spec().clone();
+    let far = spec.bounds.max - nalgebra::Vector2::new(3.0, 3.0);
+    // The far corner, or the free point nearest it, keeps the photo possible.
+    let target = geo_planner::generate::random_free_points(&world, 7, 200, 1.0)
+        .into_iter()
+        .min_by(|a, b| (a - far).norm().total_cmp(&(b - far).norm()))
+        .unwrap_or(far);
+    spec.places.push(geo_planner::Place {
+        name: "far".to_owned(),
+        shape: PlaceShape::Point(target),
+        representative: None,
+    });
+    let file = MissionFile {
+        name: format!("{n} random squares"),
+        world: spec,
+        mission: MissionSpec {
+            ordered: true,
+            objects: vec![ObjectSpec { name: "cam".to_owned(), ty: "camera".to_owned() }],
+            facts: vec![vec!["has_camera".to_owned(), "r0".to_owned(), "cam".to_owned()]],
+            tasks: vec![vec!["photo_at".to_owned(), "far".to_owned()]],
+        },
+    };
+    toml::to_string(&file).context("writing the generated mission as TOML")
 }

@@ -3,21 +3,31 @@
 //!
 //! ```text
 //! cargo run --release --example mission -- [MISSION.toml] [--out DIR] [--log FILE]
+//!     [--time-limit SECONDS] [--node-limit N]
 //! ```
 //!
 //! Prints the plan as a table and writes `DIR/mission.svg` (the picture) and
 //! `DIR/mission.json` (the plan as data, schema in the README). `RUST_LOG=htn=debug`
-//! shows the search. A mission without a plan says why and exits with status 1.
+//! shows the search. Exit codes: 0 planned, 1 no plan or a bad input (the message says
+//! what, where and how to fix it; a limit names its flag), 2 usage.
 
+#[path = "../common/cli.rs"]
+mod cli;
 mod domain;
 mod file;
 mod report;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::Duration;
 
-use anyhow::{Context, Result};
+use anyhow::{Result, bail};
 use clap::Parser;
+use geo_planner::GeoPlanner;
+use htn::geometric::{GeometricPlanner, PrepareError};
+use htn::{Logged, Planner, SearchConfig};
+
+use domain::DOMAIN;
 
 /// Command line of the mission example.
 #[derive(Parser, Debug)]
@@ -31,59 +41,119 @@ struct Args {
     /// Write the interface's message log, as JSON, to FILE.
     #[arg(long, value_name = "FILE")]
     log: Option<PathBuf>,
+    #[command(flatten)]
+    limits: cli::Limits,
+    /// Plans the stress mission on N random squares instead of a file (for the limits).
+    #[arg(long, value_name = "N", hide = true)]
+    generate_squares: Option<usize>,
 }
 
-fn main() -> Result<ExitCode> {
+/// The search's budget without flags: the mission planner's defaults.
+const SEARCH: cli::SearchDefaults = cli::SearchDefaults { nodes: 10_000_000, time: Duration::from_secs(60) };
+
+fn main() -> ExitCode {
     tracing_subscriber::fmt()
         .with_env_filter(tracing_subscriber::EnvFilter::from_default_env())
         .with_writer(std::io::stderr)
         .init();
     let args = Args::parse();
-    let mission = file::load(&args.mission)?;
-    println!("# Mission `{}`\n", mission.name);
+    let budget = args.limits.budget();
+    let mut console = cli::Console::new();
+    let result = run(&args, &budget, &mut console);
+    cli::finish(result, &mut console)
+}
+
+/// The output files of a plan.
+struct Outputs {
+    svg: PathBuf,
+    json: PathBuf,
+}
+
+impl Outputs {
+    /// Removes the plan of an earlier run, now stale; says so in `why`.
+    fn unsolved(&self, why: String) -> Result<bool> {
+        let mut removed = Vec::new();
+        for path in [&self.svg, &self.json] {
+            if cli::remove_stale(path)? {
+                removed.push(path.display().to_string());
+            }
+        }
+        if removed.is_empty() {
+            bail!("{why}")
+        }
+        bail!("{why}\n(the earlier plan, now stale, was removed: {})", removed.join(", "))
+    }
+}
+
+fn run(args: &Args, budget: &cli::Budget, console: &mut cli::Console) -> Result<bool> {
+    cli::output_dir("--out", &args.out)?;
+    let out = Outputs { svg: args.out.join("mission.svg"), json: args.out.join("mission.json") };
+    console.start_progress(4, "mission");
+    console.doing("reading");
+    let (text, origin) = match args.generate_squares {
+        Some(n) => (file::generated_squares(n)?, format!("<{n} generated squares>")),
+        None => (cli::read_text(&args.mission)?, args.mission.display().to_string()),
+    };
+    budget.check(format_args!("reading {origin}"))?;
+    let mission = file::parse_from(&text, &origin)?;
+    console.line(format_args!("# Mission `{}`\n", mission.name))?;
+
+    console.step("building the visibility graphs");
+    budget.check("building the visibility graphs")?;
+    let geo = GeometricPlanner::new(GeoPlanner::new(mission.world.clone()), &mission.problem)?;
+    let geometry = budget.geometry();
+    match console.watch_graphs(geometry.progress(), || geo.prepare_within(&geometry)) {
+        Ok(()) => {}
+        Err(PrepareError::Stopped(s)) => return out.unsolved(format!("no plan: {}", budget.stopped_message(&s))),
+        Err(e) => return Err(e.into()),
+    }
+
+    console.step("searching");
+    let start = geo.initial();
+    let base = SearchConfig { rank_candidates: true, ..SearchConfig::default() };
+    let config = budget.search_config(SEARCH, base, "the search")?;
+    let mut planner = Planner::for_domain(Logged::new(geo, &mission.problem.objects), &DOMAIN)?.with_config(config);
+    if let Err(failure) = planner.plan(&mission.problem, start) {
+        return out.unsolved(format!("no plan: {}", budget.failure_message(&failure)));
+    }
+    // The report (table, picture, optimisation advice) is planned again by
+    // `report::plan` with its own configuration, now known to succeed.
     let planned = match report::plan(&mission)? {
         Ok(planned) => planned,
-        Err(failure) => {
-            println!("No plan: {failure}");
-            return Ok(ExitCode::FAILURE);
-        }
+        Err(failure) => return out.unsolved(format!("no plan: {failure}")),
     };
+
+    console.step("writing");
     for a in &planned.advice {
-        println!(
-            "Advice taken: swapping {} and {} (steps {} and {}) saves {:.1} m.",
+        console.line(format_args!(
+            "Advice taken: swapping {} and {} (steps {} and {}) saves {} m.",
             a.actions[0],
             a.actions[1],
             a.swapped.0 + 1,
             a.swapped.1 + 1,
-            a.saves
-        );
+            cli::fixed(a.saves, 1)
+        ))?;
     }
     if !planned.advice.is_empty() {
-        println!();
+        console.line("")?;
     }
-    print!("{}", report::table(&planned.report));
+    console.line(report::table(&planned.report).trim_end())?;
     let s = &planned.stats;
-    println!(
-        "\n{} nodes, {} backtracks, {} attitude + {} behaviour + {} information requests, {:.1} ms",
+    console.line(format_args!(
+        "\n{} nodes, {} backtracks, {} attitude + {} behaviour + {} information requests, {} ms",
         s.nodes,
         s.backtracks,
         s.attitude_requests,
         s.behaviour_requests,
         s.information_requests,
-        s.elapsed.as_secs_f64() * 1e3
-    );
-    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
-    let svg_path = args.out.join("mission.svg");
-    std::fs::write(&svg_path, report::svg(&mission, &planned))
-        .with_context(|| format!("writing {}", svg_path.display()))?;
-    let json_path = args.out.join("mission.json");
-    std::fs::write(&json_path, serde_json::to_string_pretty(&planned.report)?)
-        .with_context(|| format!("writing {}", json_path.display()))?;
-    println!("Wrote {} and {}.", svg_path.display(), json_path.display());
+        cli::fixed(s.elapsed.as_secs_f64() * 1e3, 1)
+    ))?;
+    cli::write_atomic(&out.svg, report::svg(&mission, &planned).as_bytes())?;
+    cli::write_atomic(&out.json, serde_json::to_string_pretty(&planned.report)?.as_bytes())?;
+    console.line(format_args!("Wrote {} and {}.", out.svg.display(), out.json.display()))?;
     if let Some(path) = &args.log {
-        std::fs::write(path, serde_json::to_string_pretty(&planned.log)?)
-            .with_context(|| format!("writing {}", path.display()))?;
-        println!("Wrote the message log to {}.", path.display());
+        cli::write_atomic(path, serde_json::to_string_pretty(&planned.log)?.as_bytes())?;
+        console.line(format_args!("Wrote the message log to {}.", path.display()))?;
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(true)
 }

@@ -7,7 +7,8 @@
 //! world, or initialisation fails ([`InterfaceError`]) before any search starts.
 
 use geo_planner::{
-    AngleGoal, AttitudeGoal, Behaviour, DistanceRange, GeoPlanner, RobotState, SpeedGoal, Target,
+    AngleGoal, AttitudeGoal, Behaviour, Budget, DistanceRange, GeoPlanner, QueryError, RobotState,
+    SpeedGoal, Stopped, Target,
 };
 use htn_core::{
     Answer, AttitudeRequest, BehaviourRequest, Concept, Constraint, ConstraintRefusal, Impossible,
@@ -46,6 +47,18 @@ pub enum InterfaceError {
         /// Its concept.
         concept: &'static str,
     },
+}
+
+/// Preparing the geometry before a search failed or ran out of time.
+#[derive(Clone, Debug, PartialEq, Error)]
+pub enum PrepareError {
+    /// The budget ran out while a visibility graph was built (nothing half-built is
+    /// kept: preparing again with more time starts afresh).
+    #[error(transparent)]
+    Stopped(#[from] Stopped),
+    /// A robot's graph cannot be built at all (e.g. a radius the world cannot hold).
+    #[error("cannot prepare the geometry: {0}")]
+    Impossible(geo_planner::Impossible),
 }
 
 /// Answers attitude, behaviour and information requests on a 2-D world.
@@ -234,6 +247,17 @@ impl GeometricPlanner {
         }
         let names = problem.objects.iter().map(|s| problem.objects.name(s).to_owned()).collect();
         Ok(Self { geo, robots, places, names })
+    }
+
+    /// Builds every robot's visibility graph now, under `budget`, so that a world too
+    /// large for the time given stops here with [`PrepareError::Stopped`] before any
+    /// search (the search's requests then reuse the graphs). Without it the graphs are
+    /// built, unbounded, by the first request of each robot radius.
+    pub fn prepare_within(&self, budget: &Budget) -> Result<(), PrepareError> {
+        self.geo.within(budget).prepare().map_err(|e| match e {
+            QueryError::Stopped(s) => PrepareError::Stopped(s),
+            QueryError::Impossible(i) => PrepareError::Impossible(i),
+        })
     }
 
     /// The robots' initial states, as the search's starting geometry.
