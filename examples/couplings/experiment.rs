@@ -136,16 +136,19 @@ pub struct Run {
     pub log: MessageLog,
 }
 
-/// Plans `instance` with `column`'s coupling.
+/// Plans `instance` with `column`'s coupling, with the experiment's limits (5,000,000
+/// nodes, the default time).
 pub fn run(instance: &Instance, column: Column) -> Result<Run, htn::Failure> {
+    run_with(instance, column, SearchConfig { node_limit: 5_000_000, ..SearchConfig::default() })
+}
+
+/// Plans `instance` with `column`'s coupling and `limits`' node and time limits (its
+/// advice flag is the column's).
+pub fn run_with(instance: &Instance, column: Column, limits: SearchConfig) -> Result<Run, htn::Failure> {
     let geo = GeometricPlanner::new(GeoPlanner::new(instance.world.clone()), &instance.problem)
         .expect("problem and world agree");
     let start = geo.initial();
-    let config = SearchConfig {
-        advice: column == Column::InterleavedWithAdvice,
-        node_limit: 5_000_000,
-        ..SearchConfig::default()
-    };
+    let config = SearchConfig { advice: column == Column::InterleavedWithAdvice, ..limits };
     let mut planner = Planner::for_domain(Logged::new(geo, &instance.problem.objects), &DOMAIN)
         .expect("the geometric planner plans every constraint of the domain")
         .with_coupling(column.coupling())
