@@ -72,8 +72,10 @@ fn the_seed_mission_plans_with_exit_code_0_and_atomic_files() {
     let run = mission(&[&"--out", &dir, &"--log", &dir.join("log.json")]);
     run.expect(0, &[]);
     assert!(run.stdout.contains("| **total** | 5 actions |"), "{}", run.stdout);
-    let mut files: Vec<String> =
-        std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    let mut files: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
     files.sort();
     assert_eq!(files, ["log.json", "mission.json", "mission.svg"], "no temporary file is left");
 }
@@ -92,19 +94,28 @@ fn an_unknown_key_in_the_mission_table() {
 
 #[test]
 fn an_unknown_key_in_a_mission_object() {
-    let (run, _) = bad_seed("object-key", r#"{ name = "drill", type = "drill" }"#, r#"{ name = "drill", typ = "drill" }"#);
+    let (run, _) = bad_seed(
+        "object-key",
+        r#"{ name = "drill", type = "drill" }"#,
+        r#"{ name = "drill", typ = "drill" }"#,
+    );
     run.expect(1, &["mission.toml:", "unknown field `typ`", "did you mean `type`?"]);
 }
 
 #[test]
 fn a_singular_world_obstacle_table_is_refused() {
-    let (run, at) = bad_seed("obstacle", "[[world.obstacles]]\nname = \"rock\"", "[[world.obstacle]]\nname = \"rock\"");
+    let (run, at) =
+        bad_seed("obstacle", "[[world.obstacles]]\nname = \"rock\"", "[[world.obstacle]]\nname = \"rock\"");
     run.expect(1, &[&at, "unknown field `obstacle`", "did you mean `obstacles`?"]);
 }
 
 #[test]
 fn a_misspelt_obstacles_table_is_refused() {
-    let (run, at) = bad_seed("obstacels", "[[world.obstacles]]\nname = \"ridge\"", "[[world.obstacels]]\nname = \"ridge\"");
+    let (run, at) = bad_seed(
+        "obstacels",
+        "[[world.obstacles]]\nname = \"ridge\"",
+        "[[world.obstacels]]\nname = \"ridge\"",
+    );
     run.expect(1, &[&at, "unknown field `obstacels`", "did you mean `obstacles`?"]);
 }
 
@@ -139,11 +150,10 @@ fn invalid_utf8_says_where() {
     bytes.push(0xe9);
     bytes.extend_from_slice(b"\n");
     std::fs::write(&path, bytes).unwrap();
-    mission(&[&path, &"--out", &dir]).expect(1, &[
-        &format!("{}:2:6", path.display()),
-        "invalid byte 0xe9 at byte offset 16",
-        "save it as UTF-8",
-    ]);
+    mission(&[&path, &"--out", &dir]).expect(
+        1,
+        &[&format!("{}:2:6", path.display()), "invalid byte 0xe9 at byte offset 16", "save it as UTF-8"],
+    );
 }
 
 #[test]
@@ -162,13 +172,29 @@ fn a_robot_starting_inside_an_obstacle() {
 #[test]
 fn an_unknown_task_lists_the_known_ones() {
     let (run, _) = bad_seed("task", r#"["photo_at", "B"]"#, r#"["photo_att", "B"]"#);
-    run.expect(1, &["[mission] task 2 `(photo_att B)`", "unknown task `photo_att`", "`sample_at`", "did you mean `photo_at`?"]);
+    run.expect(
+        1,
+        &[
+            "[mission] task 2 `(photo_att B)`",
+            "unknown task `photo_att`",
+            "`sample_at`",
+            "did you mean `photo_at`?",
+        ],
+    );
 }
 
 #[test]
 fn an_unknown_object_lists_the_known_ones() {
     let (run, _) = bad_seed("object", r#"["sample_at", "A"]"#, r#"["sample_at", "a"]"#);
-    run.expect(1, &["[mission] task 3 `(sample_at a)`", "unknown object `a`", "`r1`, `A`, `B`, `C`", "did you mean `A`?"]);
+    run.expect(
+        1,
+        &[
+            "[mission] task 3 `(sample_at a)`",
+            "unknown object `a`",
+            "`r1`, `A`, `B`, `C`",
+            "did you mean `A`?",
+        ],
+    );
 }
 
 #[test]
@@ -185,7 +211,15 @@ fn a_target_buried_in_an_obstacle_fails_before_the_search() {
         "[[world.places]]\nname = \"A\"",
         "[[world.obstacles]]\nname = \"mesa\"\nvertices = [[32, 42], [52, 42], [52, 59], [32, 59]]\n\n[[world.places]]\nname = \"A\"",
     );
-    run.expect(1, &["`(sample_at A)` cannot be done", "inside obstacle `mesa`", "within 1 m", "move the place or the obstacle"]);
+    run.expect(
+        1,
+        &[
+            "`(sample_at A)` cannot be done",
+            "inside obstacle `mesa`",
+            "within 1 m",
+            "move the place or the obstacle",
+        ],
+    );
 }
 
 #[test]
@@ -193,11 +227,8 @@ fn a_tiny_node_limit_names_its_flag_and_removes_the_stale_plan() {
     let dir = scratch("nodes");
     mission(&[&"--out", &dir]).expect(0, &[]);
     assert!(dir.join("mission.json").is_file());
-    mission(&[&"--out", &dir, &"--node-limit", &"2"]).expect(1, &[
-        "the --node-limit of 2 nodes was reached",
-        "raise --node-limit",
-        "stale, was removed",
-    ]);
+    mission(&[&"--out", &dir, &"--node-limit", &"2"])
+        .expect(1, &["the --node-limit of 2 nodes was reached", "raise --node-limit", "stale, was removed"]);
     assert!(!dir.join("mission.json").exists() && !dir.join("mission.svg").exists());
 }
 
@@ -244,7 +275,10 @@ fn an_unknown_flag_is_a_usage_error() {
 #[test]
 fn couplings_with_a_tiny_node_limit_names_its_flag() {
     let run = run(couplings_binary(), &[&"--node-limit", &"3"]);
-    run.expect(1, &["of the runs were not planned", "the --node-limit of 3 nodes was reached", "raise --node-limit"]);
+    run.expect(
+        1,
+        &["of the runs were not planned", "the --node-limit of 3 nodes was reached", "raise --node-limit"],
+    );
     assert!(run.stdout.contains("| Pb1-0 | no plan |"), "{}", run.stdout);
 }
 

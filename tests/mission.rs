@@ -83,3 +83,29 @@ fn bad_mission_files_name_the_mistake() {
         assert!(message.contains(expected), "expected `{expected}` in: {message}");
     }
 }
+
+#[test]
+fn mission_file_errors_have_positions_and_fast_failures_name_the_task() {
+    let seed =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/mission/seed.toml"))
+            .unwrap();
+    let typo = seed.replace("turn_rate = 1.0", "turn_rte = 1.0");
+    let message = format!("{:#}", file::parse_from(&typo, "seed.toml").err().expect("an error"));
+    assert!(
+        message.starts_with("seed.toml:24:1: ") && message.contains("did you mean `turn_rate`?"),
+        "{message}"
+    );
+    let no_camera = seed.replace(r#"["has_camera", "r1", "camera"],"#, "");
+    let message = format!("{:#}", file::parse(&no_camera).err().expect("an error"));
+    assert!(message.contains("task 1 `(photo_at A)` cannot be done: no robot has a camera"), "{message}");
+    // Inside the rock (about 2 m deep), B is still photographed from 3 to 8 m away, but A
+    // cannot be sampled from within 1 m.
+    let photo_in_rock = seed.replace("point = [80, 10]", "point = [64, 22]");
+    assert!(file::parse(&photo_in_rock).is_ok());
+    let sample_in_rock = seed.replace("point = [42, 52]", "point = [64, 22]");
+    let message = format!("{:#}", file::parse(&sample_in_rock).err().expect("an error"));
+    assert!(
+        message.contains("`(sample_at A)` cannot be done") && message.contains("obstacle `rock`"),
+        "{message}"
+    );
+}

@@ -58,7 +58,8 @@ fn run(args: &Args, budget: &cli::Budget, console: &mut cli::Console) -> Result<
     let problems: Vec<(usize, usize)> = [4usize, 8, 16]
         .into_iter()
         .flat_map(|n| {
-            let ks: Vec<usize> = if n == 4 { (0..=4).collect() } else { (0..=4).map(|q| q * n / 4).collect() };
+            let ks: Vec<usize> =
+                if n == 4 { (0..=4).collect() } else { (0..=4).map(|q| q * n / 4).collect() };
             ks.into_iter().map(move |k| (n, k))
         })
         .collect();

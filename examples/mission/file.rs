@@ -103,9 +103,7 @@ pub fn parse_from(text: &str, origin: &str) -> Result<Mission> {
         anyhow::anyhow!("{at}{}", geo_planner::hint::toml_message(&e))
     })?;
     let in_file = || format!("in mission file {origin}");
-    let world = World::new(file.world)
-        .context("in [world]: fix the map (obstacles, robots, places) as said")
-        .with_context(in_file)?;
+    let world = World::new(file.world).context("in [world]").with_context(in_file)?;
     build(&file.mission, file.name, world).with_context(in_file)
 }
 
@@ -214,7 +212,10 @@ fn check_reach(spec: &MissionSpec, world: &World) -> Result<()> {
         for (k, obstacle) in world.obstacles().iter().enumerate() {
             let depth = depth_inside(&p, &obstacle.vertices);
             if depth > reach {
-                let which = obstacle.name.as_ref().map_or_else(|| format!("obstacles[{k}]"), |n| format!("obstacle `{n}`"));
+                let which = obstacle
+                    .name
+                    .as_ref()
+                    .map_or_else(|| format!("obstacles[{k}]"), |n| format!("obstacle `{n}`"));
                 bail!(
                     "{}: `{target}` at ({}, {}) lies {:.1} m inside {which}, and the robot must come within {reach} m of it; move the place or the obstacle",
                     what(),
@@ -240,7 +241,11 @@ fn depth_inside(p: &nalgebra::Point2<f64>, ring: &[nalgebra::Point2<f64>]) -> f6
             inside = !inside;
         }
         let ab = b - a;
-        let t = if ab.norm_squared() > 0.0 { ((p - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0) } else { 0.0 };
+        let t = if ab.norm_squared() > 0.0 {
+            ((p - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         nearest = nearest.min((p - (a + ab * t)).norm());
     }
     if inside { nearest } else { 0.0 }

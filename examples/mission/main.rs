@@ -104,7 +104,9 @@ fn run(args: &Args, budget: &cli::Budget, console: &mut cli::Console) -> Result<
     let geometry = budget.geometry();
     match console.watch_graphs(geometry.progress(), || geo.prepare_within(&geometry)) {
         Ok(()) => {}
-        Err(PrepareError::Stopped(s)) => return out.unsolved(format!("no plan: {}", budget.stopped_message(&s))),
+        Err(PrepareError::Stopped(s)) => {
+            return out.unsolved(format!("no plan: {}", budget.stopped_message(&s)));
+        }
         Err(e) => return Err(e.into()),
     }
 
@@ -112,7 +114,8 @@ fn run(args: &Args, budget: &cli::Budget, console: &mut cli::Console) -> Result<
     let start = geo.initial();
     let base = SearchConfig { rank_candidates: true, ..SearchConfig::default() };
     let config = budget.search_config(SEARCH, base, "the search")?;
-    let mut planner = Planner::for_domain(Logged::new(geo, &mission.problem.objects), &DOMAIN)?.with_config(config);
+    let mut planner =
+        Planner::for_domain(Logged::new(geo, &mission.problem.objects), &DOMAIN)?.with_config(config);
     if let Err(failure) = planner.plan(&mission.problem, start) {
         return out.unsolved(format!("no plan: {}", budget.failure_message(&failure)));
     }

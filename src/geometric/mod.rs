@@ -7,8 +7,8 @@
 //! world, or initialisation fails ([`InterfaceError`]) before any search starts.
 
 use geo_planner::{
-    AngleGoal, AttitudeGoal, Behaviour, Budget, DistanceRange, GeoPlanner, QueryError, RobotState,
-    SpeedGoal, Stopped, Target,
+    AngleGoal, AttitudeGoal, Behaviour, Budget, DistanceRange, GeoPlanner, QueryError, RobotState, SpeedGoal,
+    Stopped, Target,
 };
 use htn_core::{
     Answer, AttitudeRequest, BehaviourRequest, Concept, Constraint, ConstraintRefusal, Impossible,
