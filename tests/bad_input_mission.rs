@@ -250,16 +250,7 @@ fn out_naming_a_file_is_refused() {
 #[test]
 fn a_closed_stdout_ends_quietly_after_the_files_are_written() {
     let dir = scratch("pipe");
-    let mut child = Command::new(mission_binary())
-        .args([OsStr::new("--out"), dir.as_os_str()])
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    // The reader goes away before the first line, as `| head -0` would.
-    drop(child.stdout.take());
-    let run = Run::of(child.wait_with_output().unwrap());
+    let run = example_bin::run_with_closed_stdout(mission_binary(), &[OsStr::new("--out"), dir.as_os_str()]);
     run.expect(0, &[]);
     assert!(run.stderr.is_empty(), "{}", run.stderr);
     assert!(dir.join("mission.json").is_file() && dir.join("mission.svg").is_file());

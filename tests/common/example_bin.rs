@@ -58,3 +58,17 @@ impl Run {
         self
     }
 }
+
+/// Runs `bin` with `args` and a standard output whose reader goes away before the first
+/// line, as `| head -0` would.
+pub fn run_with_closed_stdout(bin: &Path, args: &[&std::ffi::OsStr]) -> Run {
+    let mut child = Command::new(bin)
+        .args(args)
+        .stdin(std::process::Stdio::null())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap_or_else(|e| panic!("running {}: {e}", bin.display()));
+    drop(child.stdout.take());
+    Run::of(child.wait_with_output().expect("the example's output"))
+}
