@@ -24,10 +24,8 @@ use std::time::Duration;
 use anyhow::{Result, bail};
 use clap::Parser;
 use geo_planner::GeoPlanner;
+use htn::SearchConfig;
 use htn::geometric::{GeometricPlanner, PrepareError};
-use htn::{Logged, Planner, SearchConfig};
-
-use domain::DOMAIN;
 
 /// Command line of the mission example.
 #[derive(Parser, Debug)]
@@ -111,19 +109,11 @@ fn run(args: &Args, budget: &cli::Budget, console: &mut cli::Console) -> Result<
     }
 
     console.step("searching");
-    let start = geo.initial();
     let base = SearchConfig { rank_candidates: true, ..SearchConfig::default() };
     let config = budget.search_config(SEARCH, base, "the search")?;
-    let mut planner =
-        Planner::for_domain(Logged::new(geo, &mission.problem.objects), &DOMAIN)?.with_config(config);
-    if let Err(failure) = planner.plan(&mission.problem, start) {
-        return out.unsolved(format!("no plan: {}", budget.failure_message(&failure)));
-    }
-    // The report (table, picture, optimisation advice) is planned again by
-    // `report::plan` with its own configuration, now known to succeed.
-    let planned = match report::plan(&mission)? {
+    let planned = match report::plan_with(&mission, geo, config)? {
         Ok(planned) => planned,
-        Err(failure) => return out.unsolved(format!("no plan: {failure}")),
+        Err(failure) => return out.unsolved(format!("no plan: {}", budget.failure_message(&failure))),
     };
 
     console.step("writing");

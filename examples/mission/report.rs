@@ -119,8 +119,17 @@ pub struct Planned {
 /// cannot plan; the inner one that there is no plan, and why.
 pub fn plan(mission: &Mission) -> anyhow::Result<Result<Planned, Box<Failure>>> {
     let geo = GeometricPlanner::new(GeoPlanner::new(mission.world.clone()), &mission.problem)?;
+    plan_with(mission, geo, SearchConfig { rank_candidates: true, ..SearchConfig::default() })
+}
+
+/// Plans a mission on a geometric planner already set up (its graphs possibly prepared
+/// within a budget), with `config`'s limits.
+pub fn plan_with(
+    mission: &Mission,
+    geo: GeometricPlanner,
+    config: SearchConfig,
+) -> anyhow::Result<Result<Planned, Box<Failure>>> {
     let start = geo.initial();
-    let config = SearchConfig { rank_candidates: true, ..SearchConfig::default() };
     let mut planner =
         Planner::for_domain(Logged::new(geo, &mission.problem.objects), &DOMAIN)?.with_config(config);
     let solution = match planner.plan(&mission.problem, start.clone()) {
