@@ -6,60 +6,18 @@
 //! profile and target folder as this test, so no release build happens here.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::sync::OnceLock;
+
+mod common {
+    pub mod example_bin;
+}
+use common::example_bin::{self, Run};
 
 /// The example binary, built once.
 fn rover_binary() -> &'static Path {
     static BIN: OnceLock<PathBuf> = OnceLock::new();
-    BIN.get_or_init(|| {
-        // This test runs from <target>/<profile>/deps/; the example lands in
-        // <target>/<profile>/examples/.
-        let exe = std::env::current_exe().expect("the test binary's path");
-        let profile_dir = exe.parent().and_then(Path::parent).expect("<target>/<profile>/deps");
-        let target = profile_dir.parent().expect("<target>");
-        let profile = match profile_dir.file_name().and_then(|n| n.to_str()) {
-            Some("debug") => "dev",
-            Some(other) => other,
-            None => "dev",
-        };
-        let status = Command::new(env!("CARGO"))
-            .args(["build", "--quiet", "--example", "rover", "--profile", profile, "--target-dir"])
-            .arg(target)
-            .current_dir(env!("CARGO_MANIFEST_DIR"))
-            .status()
-            .expect("running cargo build --example rover");
-        assert!(status.success(), "cargo build --example rover failed");
-        let bin = profile_dir.join("examples").join(format!("rover{}", std::env::consts::EXE_SUFFIX));
-        assert!(bin.is_file(), "{} was not built", bin.display());
-        bin
-    })
-}
-
-/// What a run gave.
-struct Run {
-    code: Option<i32>,
-    stdout: String,
-    stderr: String,
-}
-
-impl Run {
-    fn of(out: Output) -> Run {
-        Run {
-            code: out.status.code(),
-            stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
-            stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
-        }
-    }
-
-    /// Asserts the exit code and that stderr holds every piece; no panic ever.
-    fn expect(&self, code: i32, pieces: &[&str]) {
-        assert_eq!(self.code, Some(code), "exit code\nstdout:\n{}\nstderr:\n{}", self.stdout, self.stderr);
-        for p in pieces {
-            assert!(self.stderr.contains(p), "stderr lacks {p:?}:\n{}", self.stderr);
-        }
-        assert!(!self.stderr.contains("panicked"), "{}", self.stderr);
-    }
+    BIN.get_or_init(|| example_bin::build("rover"))
 }
 
 fn rover(args: &[&dyn AsRef<std::ffi::OsStr>]) -> Run {
@@ -334,18 +292,9 @@ fn a_tiny_time_limit_names_the_flag() {
 #[test]
 fn a_closed_stdout_ends_quietly_after_the_files_are_written() {
     let dir = scratch("pipe");
-    let mut child = Command::new(rover_binary())
-        .args([data("p01.pddl"), data("p02.pddl")])
-        .arg("--out")
-        .arg(&dir)
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    // The reader goes away before the first line, like `| head -0`.
-    drop(child.stdout.take());
-    let run = Run::of(child.wait_with_output().unwrap());
+    let (p01, p02) = (data("p01.pddl"), data("p02.pddl"));
+    let args = [p01.as_os_str(), p02.as_os_str(), "--out".as_ref(), dir.as_os_str()];
+    let run = example_bin::run_with_closed_stdout(rover_binary(), &args);
     run.expect(0, &[]);
     assert!(run.stderr.is_empty(), "quiet: {}", run.stderr);
     for f in ["p01.plan", "p01.task-only.plan", "p02.plan", "p02.task-only.plan"] {
