@@ -28,9 +28,10 @@ use std::borrow::Borrow;
 use std::cell::Cell;
 
 use crate::network::NetworkBuilder;
-use crate::object::{Atom, HasHeading, HasMaxSpeed, HasPosition, HasSpeed, Object, Robot};
+use crate::object::{Atom, Fluent, HasHeading, HasMaxSpeed, HasPosition, HasSpeed, Object, Robot};
 use crate::request::Constraints;
-use crate::schema::{ObjectType, PredId};
+use crate::schedule::Key;
+use crate::schema::{FunId, ObjectType, PredId};
 use crate::state::{Fact, State};
 use crate::symbol::Sym;
 use crate::task::{Bindings, Effects};
@@ -116,6 +117,18 @@ pub trait Source {
     /// on entering each literal's body). A no-op except for a [`Probe`].
     #[inline(always)]
     fn reached(&self, _depth: usize) {}
+    /// The value of fluent `fun` at `fact` (NaN if undefined, or when replaying a binding
+    /// without a state: then no comparison holds, and [`Source::test`] passes anyway).
+    #[inline(always)]
+    fn value(&self, _fun: FunId, _fact: &Fact) -> f64 {
+        f64::NAN
+    }
+    /// Whether a numeric comparison that evaluated to `holds` passes: itself when
+    /// matching against a state; always when replaying a binding already matched.
+    #[inline(always)]
+    fn test(&self, _holds: bool) -> bool {
+        true
+    }
 }
 
 impl Source for State {
@@ -180,6 +193,16 @@ impl Source for State {
     #[inline]
     fn compare(&self, a: Sym, b: Sym, eq: bool) -> bool {
         (a == b) == eq
+    }
+
+    #[inline]
+    fn value(&self, fun: FunId, fact: &Fact) -> f64 {
+        self.value_of(fun, fact).unwrap_or(f64::NAN)
+    }
+
+    #[inline]
+    fn test(&self, holds: bool) -> bool {
+        holds
     }
 }
 
@@ -333,7 +356,144 @@ impl Source for Probe<'_> {
             self.depth.set(depth);
         }
     }
+
+    #[inline]
+    fn value(&self, fun: FunId, fact: &Fact) -> f64 {
+        Source::value(self.state, fun, fact)
+    }
+
+    #[inline]
+    fn test(&self, holds: bool) -> bool {
+        holds
+    }
 }
+
+/// One binding, replayed in a state: scans yield the binding's facts and tests pass, as
+/// for a [`Replay`], but fluents have their values (durations, numeric effects).
+pub struct Evaluate<'a> {
+    replay: Replay<'a>,
+    state: &'a State,
+}
+
+impl<'a> Evaluate<'a> {
+    /// Replays the binding `row` in `state`.
+    #[inline]
+    pub fn new(row: &'a [Sym], state: &'a State) -> Self {
+        Self { replay: Replay::new(row), state }
+    }
+}
+
+/// One binding, replayed to record what its precondition reads: each fact it tests or
+/// matches, each predicate it tests for absence with `_`, each fluent it compares.
+pub struct Reads<'a> {
+    replay: Replay<'a>,
+    keys: std::cell::RefCell<&'a mut Vec<Key>>,
+}
+
+impl<'a> Reads<'a> {
+    /// Records the reads of binding `row` into `out` (appended).
+    #[inline]
+    pub fn new(row: &'a [Sym], out: &'a mut Vec<Key>) -> Self {
+        Self { replay: Replay::new(row), keys: std::cell::RefCell::new(out) }
+    }
+
+    #[inline]
+    fn seen(&self, key: Key) {
+        self.keys.borrow_mut().push(key);
+    }
+
+    #[inline]
+    fn fluent(&self, _: FunId, _: &Fact) -> f64 {
+        f64::NAN
+    }
+}
+
+impl Evaluate<'_> {
+    #[inline]
+    fn seen(&self, _: Key) {}
+
+    #[inline]
+    fn fluent(&self, fun: FunId, fact: &Fact) -> f64 {
+        Source::value(self.state, fun, fact)
+    }
+}
+
+/// `Source` for a wrapper of [`Replay`]: scans and tests as the replay, with the type's
+/// own `fluent` values and its `seen` hook on each fact, predicate and fluent read.
+macro_rules! replay_source {
+    ($ty:ident) => {
+        impl Source for $ty<'_> {
+            #[inline]
+            fn scan<'a>(
+                &'a self,
+                pred: PredId,
+                terms: &'a [Term],
+            ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
+                let fact = implied(self.replay.row, terms);
+                self.seen(Key::Fact(pred, fact));
+                std::iter::once(fact)
+            }
+
+            #[inline]
+            fn scan_all<'a>(
+                &'a self,
+                pred: PredId,
+                terms: &'a [Term],
+            ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
+                self.scan(pred, terms)
+            }
+
+            #[inline]
+            fn scan_by<'a>(
+                &'a self,
+                pred: PredId,
+                _: usize,
+                _: Sym,
+                terms: &'a [Term],
+            ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
+                self.scan(pred, terms)
+            }
+
+            #[inline]
+            fn holds(&self, pred: PredId, fact: &Fact) -> bool {
+                self.seen(Key::Fact(pred, *fact));
+                true
+            }
+
+            #[inline]
+            fn absent(&self, pred: PredId, fact: &Fact) -> bool {
+                self.seen(Key::Fact(pred, *fact));
+                true
+            }
+
+            #[inline]
+            fn none(&self, pred: PredId, _: &[Term]) -> bool {
+                self.seen(Key::Any(pred));
+                true
+            }
+
+            #[inline]
+            fn any(&self, pred: PredId, _: &[Term]) -> bool {
+                self.seen(Key::Any(pred));
+                true
+            }
+
+            #[inline]
+            fn compare(&self, _: Sym, _: Sym, _: bool) -> bool {
+                true
+            }
+
+            #[inline]
+            fn value(&self, fun: FunId, fact: &Fact) -> f64 {
+                self.seen(Key::Value(fun, *fact));
+                self.fluent(fun, fact)
+            }
+        }
+    };
+}
+
+replay_source!(Evaluate);
+replay_source!(Reads);
 
 /// A sink that keeps nothing (probing).
 pub struct Discard;
@@ -370,6 +530,48 @@ pub trait Sink {
     fn order_by(&mut self) -> Option<&mut Option<Quantity>> {
         None
     }
+    /// The numeric effects being evaluated.
+    #[inline]
+    fn numeric(&mut self) -> Option<&mut Effects> {
+        None
+    }
+    /// The duration being evaluated.
+    #[inline]
+    fn duration(&mut self) -> Option<&mut f64> {
+        None
+    }
+}
+
+/// The numeric effects of a binding, evaluated in a state.
+pub struct Numeric<'a>(pub &'a mut Effects);
+
+impl Sink for Numeric<'_> {
+    #[inline]
+    fn numeric(&mut self) -> Option<&mut Effects> {
+        Some(self.0)
+    }
+}
+
+/// The duration of a binding, evaluated in a state.
+pub struct DurationOf(pub f64);
+
+impl Sink for DurationOf {
+    #[inline]
+    fn duration(&mut self) -> Option<&mut f64> {
+        Some(&mut self.0)
+    }
+}
+
+/// The id and fact of a typed fluent (names the user's fluent once, checks it is one).
+#[inline(always)]
+pub fn fluent<F: Fluent>(f: &F) -> (FunId, Fact) {
+    (F::ID, f.fact())
+}
+
+/// The value of a typed fluent in the source.
+#[inline(always)]
+pub fn value<S: Source + ?Sized, F: Fluent>(source: &S, f: &F) -> f64 {
+    source.value(F::ID, &f.fact())
 }
 
 impl Sink for Bindings {

@@ -82,6 +82,7 @@ pub mod plan;
 pub mod problem;
 pub mod request;
 pub mod schema;
+pub mod schedule;
 pub mod search;
 pub mod state;
 pub mod symbol;
@@ -92,23 +93,24 @@ pub use contract::{ConstraintRefusal, ContractError, OperatorForm, Section, Unsu
 pub use error::ProblemError;
 pub use interface::{Counts, Logged, Message, MessageLog, Reply};
 pub use network::{Network, NetworkBuilder};
-pub use object::{Atom, HasHeading, HasMaxSpeed, HasPosition, HasSpeed, Object, Robot, TypedTask};
+pub use object::{Atom, Fluent, HasHeading, HasMaxSpeed, HasPosition, HasSpeed, Object, Robot, TypedTask};
 pub use path_planner::{Answer, Impossible, ImpossibleKind, Motion, NoGeometry, PathPlanner, Satisfied};
 pub use plan::{Plan, Stats, Step};
+pub use schedule::{Key, Timeline, schedule};
 pub use problem::{Domain, Problem, ProblemBuilder};
 pub use request::{
     ActionRef, AttitudeRequest, BehaviourRequest, Constraints, InformationRequest, RequestKind, SystemRequest,
 };
-pub use schema::{ObjectType, PredId, PredicateDecl, Schema, TypeDecl};
+pub use schema::{FunId, FunctionDecl, ObjectType, PredId, PredicateDecl, Schema, TypeDecl};
 pub use search::{
-    Blocker, Coupling, DeadEnd, Failure, FailureKind, MethodSemantics, Planner, SearchConfig, Solution,
+    Blocker, Coupling, DeadEnd, Failure, FailureKind, MethodSemantics, Objective, Planner, SearchConfig, Solution,
     UnsupportedRequest,
 };
 pub use state::{Fact, State};
 pub use symbol::{Objects, Sym};
 pub use task::{
     Args, Bindings, BindingsFn, ConstraintsFn, DecompositionDef, DiagnoseFn, Diagnosis, Effects, Method,
-    MethodDef, Operator, OperatorDef, Task, TaskBody, TaskDef,
+    MethodDef, NumericFn, Operator, OperatorDef, ReadsFn, Task, TaskBody, TaskDef, ValueFn,
 };
 pub use vocabulary::{Concept, Constraint, Interval, Property, PropertyRef, Quantity, Rule};
 

@@ -23,7 +23,7 @@ use std::hash::Hash;
 use crate::error::ProblemError;
 use crate::network::{Network, NetworkBuilder};
 use crate::problem::ProblemBuilder;
-use crate::schema::{ObjectType, PredId};
+use crate::schema::{FunId, ObjectType, PredId};
 use crate::state::{Fact, State};
 use crate::symbol::Sym;
 use crate::task::{Args, Effects, Task, TaskDef};
@@ -72,6 +72,22 @@ pub trait Atom: Copy {
     fn id(&self) -> PredId {
         Self::ID
     }
+}
+
+/// A typed numeric fluent applied to typed objects (`energy(r)`): what `domain!` writes
+/// for each entry of `functions:`.
+#[diagnostic::on_unimplemented(
+    message = "`{Self}` is not a numeric fluent",
+    label = "not declared in the domain's `functions:`",
+    note = "numeric expressions (comparisons, `increase`, `decrease`, `assign`, `duration:`) read fluents declared in `functions: {{ .. }}`"
+)]
+pub trait Fluent: Copy {
+    /// The fluent's id in its domain.
+    const ID: FunId;
+    /// The fluent's name.
+    const NAME: &'static str;
+    /// The fluent's arguments as a fact.
+    fn fact(&self) -> Fact;
 }
 
 /// A typed task: an operator or method applied to typed objects (`deliver(p1, b)`).

@@ -115,5 +115,6 @@ pub fn swap_adjacent<P: PathPlanner>(
             break;
         }
     }
+    crate::schedule::schedule(&mut best, &mut problem.state.clone(), 0.0);
     Optimised { plan: Plan { steps: best }, advice }
 }

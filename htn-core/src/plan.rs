@@ -28,6 +28,13 @@ pub struct Step<Path> {
     pub approach: Option<Motion<Path>>,
     /// The motion while the action runs (behaviour preconditions), if any.
     pub behaviour: Option<Motion<Path>>,
+    /// The operator's own duration (its `duration:`), seconds, beyond its motions'.
+    pub action_duration: f64,
+    /// When the step starts, seconds from the plan's start (see
+    /// [`schedule`](crate::schedule)): steps of different robots overlap.
+    pub start: f64,
+    /// When it ends: its start plus its motions' and its own duration.
+    pub end: f64,
 }
 
 impl<Path: PartialEq> PartialEq for Step<Path> {
@@ -38,6 +45,9 @@ impl<Path: PartialEq> PartialEq for Step<Path> {
             && self.cost == other.cost
             && self.approach == other.approach
             && self.behaviour == other.behaviour
+            && self.action_duration == other.action_duration
+            && self.start == other.start
+            && self.end == other.end
     }
 }
 
@@ -52,6 +62,9 @@ impl<Path> Step<Path> {
             cost,
             approach: None,
             behaviour: None,
+            action_duration: 0.0,
+            start: 0.0,
+            end: 0.0,
         }
     }
 
@@ -108,6 +121,18 @@ impl<Path> Plan<Path> {
     /// Total distance travelled.
     pub fn length(&self) -> f64 {
         self.steps.iter().map(Step::length).sum()
+    }
+
+    /// When the last step ends, seconds: the plan's duration with its robots acting in
+    /// parallel (steps carry their [`Step::start`] and [`Step::end`]).
+    pub fn makespan(&self) -> f64 {
+        self.steps.iter().map(|s| s.end).fold(0.0, f64::max)
+    }
+
+    /// The sum of the steps' durations: the plan's duration were its steps done one
+    /// after the other.
+    pub fn sequential_duration(&self) -> f64 {
+        self.steps.iter().map(|s| s.end - s.start).sum()
     }
 
     /// One `(name arg ...)` per line.

@@ -27,6 +27,27 @@ impl PredId {
     }
 }
 
+/// A numeric fluent (`energy(Rover)`): an index into the domain's function declarations
+/// (the `FUNCTIONS` static `domain!` writes beside its `SCHEMA`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct FunId(pub u16);
+
+impl FunId {
+    /// The dense index of this fluent.
+    pub const fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// The declaration of a numeric fluent with typed parameters.
+#[derive(Debug)]
+pub struct FunctionDecl {
+    /// The fluent's name, as problems spell it.
+    pub name: &'static str,
+    /// The type of each argument.
+    pub params: &'static [ObjectType],
+}
+
 /// The declaration of an object type.
 #[derive(Debug)]
 pub struct TypeDecl {

@@ -36,7 +36,7 @@ mod refusals;
 
 use std::time::Instant;
 
-pub use config::{Coupling, MethodSemantics, SearchConfig};
+pub use config::{Coupling, MethodSemantics, Objective, SearchConfig};
 pub use dead_end::{Blocker, DeadEnd};
 pub use outcome::{Failure, FailureKind, Solution, UnsupportedRequest};
 
@@ -45,7 +45,8 @@ use crate::path_planner::PathPlanner;
 use crate::plan::{Stats, Step};
 use crate::problem::{Domain, Problem};
 use crate::request::SystemRequest;
-use crate::state::State;
+use crate::schedule::{Scratch, Timeline};
+use crate::state::{Checkpoint, State};
 use crate::symbol::Objects;
 use crate::task::Effects;
 use apply::StepRequests;
@@ -85,7 +86,13 @@ struct Search<'a, P: PathPlanner> {
     dead_end: Option<Deepest>,
     started: Instant,
     iterations: u64,
+    /// The best plan's cost, or makespan ([`SearchConfig::objective`]).
     best_cost: f64,
+    /// The partial plan's timelines, kept during the search when minimising makespan.
+    timeline: Option<Timeline>,
+    scratch: Scratch,
+    /// The state the search started from (plans are scheduled from it).
+    root: Checkpoint,
 }
 
 impl<P: PathPlanner> Planner<P> {
@@ -143,16 +150,22 @@ impl<P: PathPlanner> Planner<P> {
             started: Instant::now(),
             iterations: 0,
             best_cost: f64::INFINITY,
+            timeline: (self.config.objective == Objective::Makespan)
+                .then(|| Timeline::new(self.config.separation)),
+            scratch: Scratch::default(),
+            root: problem.state.checkpoint(),
         };
         search.planner.system(&SystemRequest::Init);
         let cursor = search.new_cursor(&agenda, &geometry);
         let checkpoint = search.state.checkpoint();
         search.frames.push(Frame {
             checkpoint,
+            clock: Default::default(),
             geometry: geometry.clone(),
             agenda,
             plan_len: 0,
             cost: 0.0,
+            makespan: 0.0,
             cursor,
         });
         match self.coupling {

@@ -5,7 +5,7 @@ use std::collections::BTreeSet;
 
 use rustc_hash::{FxHashMap, FxHashSet};
 
-use crate::schema::{PredId, Schema};
+use crate::schema::{FunId, PredId, Schema};
 use crate::symbol::Sym;
 
 /// The largest arity a predicate may have.
@@ -38,6 +38,9 @@ impl Fact {
 enum Change {
     Added(PredId, Fact),
     Removed(PredId, Fact),
+    /// A fluent's value changed; its previous value is on `State::old_values` (kept
+    /// apart so that a change stays as small as a fact's).
+    Value(FunId, Fact),
 }
 
 /// The facts of one predicate.
@@ -99,6 +102,10 @@ pub struct Checkpoint(usize);
 pub struct State {
     relations: Vec<Relation>,
     trail: Vec<Change>,
+    /// Numeric fluents' values (`energy(rover0) = 50`); an absent one is undefined.
+    values: FxHashMap<(FunId, Fact), f64>,
+    /// The value each [`Change::Value`] on the trail replaced, in trail order.
+    old_values: Vec<Option<f64>>,
 }
 
 static EMPTY: &[Fact] = &[];
@@ -131,7 +138,7 @@ impl State {
             .iter()
             .map(|p| (p.arity() <= MAX_ARITY).then(|| Relation::new(p.arity())))
             .collect::<Option<Vec<_>>>()?;
-        Some(Self { relations, trail: Vec::new() })
+        Some(Self { relations, trail: Vec::new(), values: FxHashMap::default(), old_values: Vec::new() })
     }
 
     /// Whether the ground atom `pred(args)` holds.
@@ -224,6 +231,14 @@ impl State {
                 Some(Change::Removed(pred, fact)) => {
                     self.relations[pred.index()].insert(fact);
                 }
+                Some(Change::Value(fun, fact)) => match self.old_values.pop().flatten() {
+                    Some(old) => {
+                        self.values.insert((fun, fact), old);
+                    }
+                    None => {
+                        self.values.remove(&(fun, fact));
+                    }
+                },
                 None => break,
             }
         }
@@ -232,6 +247,34 @@ impl State {
     /// Forgets the trail: the current state becomes the one [`Checkpoint`]s start from.
     pub fn commit(&mut self) {
         self.trail.clear();
+        self.old_values.clear();
+    }
+
+    /// The value of fluent `fun` at `args`, if defined.
+    #[inline]
+    pub fn value(&self, fun: FunId, args: &[Sym]) -> Option<f64> {
+        self.values.get(&(fun, Fact::new(args))).copied()
+    }
+
+    /// The value of fluent `fun` at `fact`'s arguments, if defined.
+    #[inline]
+    pub fn value_of(&self, fun: FunId, fact: &Fact) -> Option<f64> {
+        self.values.get(&(fun, *fact)).copied()
+    }
+
+    /// Sets fluent `fun` at `args` to `value` (recorded on the trail).
+    pub fn set_value(&mut self, fun: FunId, args: &[Sym], value: f64) {
+        let fact = Fact::new(args);
+        let old = self.values.insert((fun, fact), value);
+        if old != Some(value) {
+            self.trail.push(Change::Value(fun, fact));
+            self.old_values.push(old);
+        }
+    }
+
+    /// Every defined fluent value, in no particular order.
+    pub fn values(&self) -> impl Iterator<Item = (FunId, &Fact, f64)> + '_ {
+        self.values.iter().map(|((fun, fact), v)| (*fun, fact, *v))
     }
 
     /// Number of changes on the trail (memory held for backtracking).
@@ -298,7 +341,9 @@ mod tests {
         st.add(ON, &[s(3), s(1)]);
         assert!(!st.add(ON, &[s(3), s(1)]), "adding a present fact is no change");
         st.remove(ON, &[s(1), s(2)]);
+        st.set_value(crate::schema::FunId(0), &[s(1)], 5.0);
         st.undo_to(cp);
+        assert_eq!(st.value(crate::schema::FunId(0), &[s(1)]), None, "a value set after the checkpoint is undone");
         assert!(st.holds(CLEAR, &[s(1)]));
         assert!(st.holds(ON, &[s(1), s(2)]));
         assert!(!st.holds(ON, &[s(3), s(1)]));

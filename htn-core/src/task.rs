@@ -10,7 +10,7 @@ use smallvec::SmallVec;
 
 use crate::network::NetworkBuilder;
 use crate::request::Constraints;
-use crate::schema::{ObjectType, PredId};
+use crate::schema::{FunId, ObjectType, PredId};
 use crate::state::{Fact, State};
 use crate::symbol::{Objects, Sym};
 use crate::vocabulary::Quantity;
@@ -129,6 +129,8 @@ impl Bindings {
 pub struct Effects {
     pub(crate) delete: SmallVec<[(PredId, Fact); 4]>,
     pub(crate) add: SmallVec<[(PredId, Fact); 4]>,
+    /// Numeric effects, resolved against the state before the step: `fluent := value`.
+    pub(crate) assign: SmallVec<[(FunId, Fact, f64); 2]>,
 }
 
 impl Effects {
@@ -144,7 +146,24 @@ impl Effects {
         self.delete.push((pred, Fact::new(args)));
     }
 
-    /// Applies the effects to `state` (deletions first).
+    /// Sets fluent `fun(args)` to `value` (an `increase`/`decrease` is resolved against
+    /// the state before the step, so every numeric effect is an assignment here).
+    #[inline]
+    pub fn assign(&mut self, fun: FunId, args: &[Sym], value: f64) {
+        self.assign.push((fun, Fact::new(args), value));
+    }
+
+    /// The facts deleted, then the facts added.
+    pub fn changed_facts(&self) -> impl Iterator<Item = &(PredId, Fact)> + '_ {
+        self.delete.iter().chain(&self.add)
+    }
+
+    /// The numeric assignments.
+    pub fn assignments(&self) -> &[(FunId, Fact, f64)] {
+        &self.assign
+    }
+
+    /// Applies the effects to `state` (deletions first, numeric assignments last).
     pub fn apply(&self, state: &mut State) {
         for (pred, fact) in &self.delete {
             state.remove(*pred, &fact.0[..state.arity(*pred)]);
@@ -152,11 +171,15 @@ impl Effects {
         for (pred, fact) in &self.add {
             state.add(*pred, &fact.0[..state.arity(*pred)]);
         }
+        for (fun, fact, value) in &self.assign {
+            state.set_value(*fun, &fact.0, *value);
+        }
     }
 
     pub(crate) fn clear(&mut self) {
         self.delete.clear();
         self.add.clear();
+        self.assign.clear();
     }
 }
 
@@ -164,6 +187,13 @@ impl Effects {
 pub type BindingsFn = fn(&[Sym], &State, &mut Bindings);
 /// Writes the constraints of a binding.
 pub type ConstraintsFn = fn(&[Sym], &mut Constraints);
+/// Records what a binding's precondition reads (for the timelines: see
+/// [`schedule`](crate::schedule)).
+pub type ReadsFn = fn(&[Sym], &crate::dsl::Reads<'_>);
+/// A value of a binding computed in a state: an operator's duration.
+pub type ValueFn = fn(&[Sym], &State) -> f64;
+/// The numeric effects of a binding, resolved against the state before the step.
+pub type NumericFn = fn(&[Sym], &State, &mut Effects);
 /// Explains a precondition that has no binding: `(task arguments, state)` to the number
 /// of leading literals some partial binding satisfies together, i.e. the index of the
 /// first literal at which every partial binding fails (the literal count if all match).
@@ -230,6 +260,15 @@ pub struct OperatorDef {
     pub literals: &'static [&'static str],
     /// Which literal blocks the precondition (see [`DiagnoseFn`]), if known.
     pub diagnose: Option<DiagnoseFn>,
+    /// What a binding's precondition reads: the facts and fluents a step waits for on
+    /// the timelines. `None` (hand-written operators): the step is taken to read
+    /// everything, so it waits for every earlier change.
+    pub reads: Option<ReadsFn>,
+    /// The operator's own duration under a binding, in the state it starts in (seconds,
+    /// beyond its motions'); `None`: zero.
+    pub duration: Option<ValueFn>,
+    /// The numeric effects of a binding (`decrease energy(r) by 8`), if any.
+    pub numeric: Option<NumericFn>,
 }
 
 /// One decomposition of a method: a precondition and a task network.
@@ -303,6 +342,9 @@ impl TaskDef {
                 cost: O::cost,
                 literals: O::LITERALS,
                 diagnose: O::DIAGNOSE,
+                reads: O::READS,
+                duration: O::DURATION,
+                numeric: O::NUMERIC,
             }),
         }
     }
@@ -342,6 +384,12 @@ pub trait Operator {
     const LITERALS: &'static [&'static str] = &[];
     /// Which literal blocks the precondition (see [`DiagnoseFn`]), if known.
     const DIAGNOSE: Option<DiagnoseFn> = None;
+    /// What a binding reads (see [`OperatorDef::reads`]); `None`: everything.
+    const READS: Option<ReadsFn> = None;
+    /// The operator's own duration (see [`OperatorDef::duration`]); `None`: zero.
+    const DURATION: Option<ValueFn> = None;
+    /// The numeric effects (see [`OperatorDef::numeric`]), if any.
+    const NUMERIC: Option<NumericFn> = None;
 
     /// Pushes every binding of the symbolic preconditions.
     fn bindings(args: &[Sym], state: &State, out: &mut Bindings);

@@ -55,6 +55,9 @@ const fn op(
             cost: unit,
             literals: &[],
             diagnose: None,
+            reads: None,
+            duration: None,
+            numeric: None,
         }),
     }
 }

@@ -16,6 +16,20 @@ pub enum MethodSemantics {
     FirstApplicable,
 }
 
+/// What branch and bound ([`SearchConfig::improve`]) minimises.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Objective {
+    /// The sum of the steps' costs (operators' costs plus motions').
+    #[default]
+    Cost,
+    /// When the last step ends, with the robots acting in parallel (see
+    /// [`schedule`](crate::schedule)): the search keeps the timelines of its partial plan
+    /// (their time is known as each step is applied) and prunes a step ending no earlier
+    /// than the best plan's makespan. Under the hierarchical couplings, motions are known
+    /// only after refinement, so the bound counts the operators' own durations only.
+    Makespan,
+}
+
 /// Limits and options of a search. Every search is bounded: the defaults stop it after
 /// ten million nodes or one minute.
 #[derive(Clone, Debug)]
@@ -47,6 +61,12 @@ pub struct SearchConfig {
     /// empty or blocked goal region, is never sent again from any pose). Without it,
     /// bindings go in state order and refusals are remembered per pose only.
     pub advice: bool,
+    /// What [`SearchConfig::improve`] minimises.
+    pub objective: Objective,
+    /// The least gap, seconds, between a step and a step it waits for on the timelines
+    /// (0: it may start when the other ends; a plan validator's epsilon, e.g. 0.01, for
+    /// plans it checks).
+    pub separation: f64,
 }
 
 impl Default for SearchConfig {
@@ -60,6 +80,8 @@ impl Default for SearchConfig {
             rank_candidates: false,
             rank_limit: 64,
             advice: true,
+            objective: Objective::Cost,
+            separation: 0.0,
         }
     }
 }

@@ -11,16 +11,21 @@ use crate::network::Agenda;
 use crate::path_planner::PathPlanner;
 use crate::plan::{Plan, Step};
 use crate::request::{ActionRef, SystemRequest};
+use crate::schedule::{TimelineCheckpoint, schedule};
 use crate::state::Checkpoint;
 
 /// A search node: the state (as a trail checkpoint), the geometry, the task list, the
 /// partial plan's length and cost, and where its alternatives stand.
 pub(super) struct Frame<G> {
     pub(super) checkpoint: Checkpoint,
+    /// The timelines' point (when the search keeps them).
+    pub(super) clock: TimelineCheckpoint,
     pub(super) geometry: G,
     pub(super) agenda: Agenda,
     pub(super) plan_len: usize,
     pub(super) cost: f64,
+    /// The partial plan's makespan (when the search keeps the timelines).
+    pub(super) makespan: f64,
     pub(super) cursor: Cursor,
 }
 
@@ -65,12 +70,16 @@ impl<P: PathPlanner> Search<'_, P> {
             }
             if self.frames[top].agenda.is_empty() {
                 self.stats.plans_found += 1;
-                let (plan_len, cost) = (self.frames[top].plan_len, self.frames[top].cost);
-                let steps = self.steps[..plan_len].to_vec();
+                let frame = &self.frames[top];
+                let bound = if self.timeline.is_some() { frame.makespan } else { frame.cost };
+                let steps = self.steps[..frame.plan_len].to_vec();
                 self.pop();
-                return Next::Plan(steps, cost);
+                return Next::Plan(steps, bound);
             }
             self.state.undo_to(self.frames[top].checkpoint);
+            if let Some(timeline) = &mut self.timeline {
+                timeline.undo_to(self.frames[top].clock);
+            }
             let depth = top;
             let mut frame = match self.frames.pop() {
                 Some(frame) => frame,
@@ -122,9 +131,14 @@ impl<P: PathPlanner> Search<'_, P> {
     /// solution (`best`) or the failure (`stop`, else no plan).
     pub(super) fn finish(
         mut self,
-        best: Option<Plan<P::Path>>,
+        mut best: Option<Plan<P::Path>>,
         stop: Option<FailureKind>,
     ) -> Result<Solution<P::Path>, Failure> {
+        if let Some(plan) = &mut best {
+            // The search is over: its state goes back to the start to replay the plan.
+            self.state.undo_to(self.root);
+            schedule(&mut plan.steps, &mut self.state, self.config.separation);
+        }
         self.stats.elapsed = self.started.elapsed();
         if let Some(plan) = &best {
             for (index, step) in plan.steps.iter().enumerate() {

@@ -13,6 +13,7 @@ use super::outcome::FailureKind;
 use super::{Coupling, Search};
 use crate::network::{Agenda, NetworkBuilder};
 use crate::path_planner::PathPlanner;
+use crate::schedule::Timeline;
 use crate::symbol::{Objects, Sym};
 use crate::task::TaskBody;
 
@@ -57,10 +58,12 @@ impl<P: PathPlanner> Search<'_, P> {
                 let subtasks = Agenda::from_network(&builder.take(), Agenda::default());
                 Frame {
                     checkpoint: frame.checkpoint,
+                    clock: frame.clock,
                     geometry: frame.geometry.clone(),
                     agenda: frame.agenda.replace(&route, &subtasks),
                     plan_len: frame.plan_len,
                     cost: frame.cost,
+                    makespan: frame.makespan,
                     cursor: Cursor::default(),
                 }
             }
@@ -94,24 +97,39 @@ impl<P: PathPlanner> Search<'_, P> {
                         return Expansion::Pruned;
                     }
                 };
-                let frame = &self.frames[top];
-                let total = frame.cost + applied.step.cost;
-                if self.config.improve && total >= self.best_cost {
+                let mut step = applied.step;
+                let total = self.frames[top].cost + step.cost;
+                if self.timeline.is_none() && self.config.improve && total >= self.best_cost {
                     return Expansion::Pruned;
                 }
-                tracing::debug!(target: "htn", depth = top, action = %task.display(self.objects), cost = applied.step.cost, "apply");
+                tracing::debug!(target: "htn", depth = top, action = %task.display(self.objects), cost = step.cost, "apply");
+                if self.timeline.is_some() {
+                    step.action_duration = op.duration.map_or(0.0, |d| d(&binding, &self.state));
+                }
                 apply_effects(op, &binding, &mut self.effects, &mut self.state);
+                let mut makespan = self.frames[top].makespan;
+                if let Some(timeline) = &mut self.timeline {
+                    self.scratch.place(timeline, &mut step, &self.effects);
+                    makespan = timeline.makespan();
+                    // The state and timelines go back to the frame's on the next alternative.
+                    if self.config.improve && makespan >= self.best_cost {
+                        return Expansion::Pruned;
+                    }
+                }
+                let frame = &self.frames[top];
                 self.steps.truncate(frame.plan_len);
                 self.requests.truncate(frame.plan_len);
-                self.steps.push(applied.step);
+                self.steps.push(step);
                 // Interleaved steps are never refined: their requests need no keeping.
                 self.requests.push(if interleaved { StepRequests::default() } else { requests });
                 Frame {
                     checkpoint: self.state.checkpoint(),
+                    clock: self.timeline.as_ref().map(Timeline::checkpoint).unwrap_or_default(),
                     geometry: applied.geometry.unwrap_or_else(|| frame.geometry.clone()),
                     agenda: frame.agenda.replace(&route, &Agenda::default()),
                     plan_len: self.steps.len(),
                     cost: total,
+                    makespan,
                     cursor: Cursor::default(),
                 }
             }

@@ -117,6 +117,8 @@ pub fn operator(op: Operator) -> TokenStream {
         }
         Some(e) => quote!(#e),
     };
+    let duration_fn = quote!(::core::option::Option::None);
+    let numeric_fn = quote!(::core::option::Option::None);
     let attitude_text = body.attitude.iter().map(|c| &c.text);
     let behaviour_text = body.behaviour.iter().map(|c| &c.text);
     let task_name = task_name(header);
@@ -137,6 +139,9 @@ pub fn operator(op: Operator) -> TokenStream {
                 effects: |b, fx| { #name::__htn_body(b, &__htn::dsl::Replay::new(b), fx); },
                 cost: |_| -> f64 { const __COST: f64 = #cost; __COST },
                 #diagnosis
+                reads: ::core::option::Option::Some(|b, r| { #name::__htn_body(b, r, &mut __htn::dsl::Discard); }),
+                duration: #duration_fn,
+                numeric: #numeric_fn,
             }),
         }
     };
