@@ -568,6 +568,12 @@ pub fn fluent<F: Fluent>(f: &F) -> (FunId, Fact) {
     (F::ID, f.fact())
 }
 
+/// Sets a typed fluent to `value` among numeric effects.
+#[inline(always)]
+pub fn assign<F: Fluent>(effects: &mut Effects, f: &F, value: f64) {
+    effects.assign.push((F::ID, f.fact(), value));
+}
+
 /// The value of a typed fluent in the source.
 #[inline(always)]
 pub fn value<S: Source + ?Sized, F: Fluent>(source: &S, f: &F) -> f64 {

@@ -161,6 +161,11 @@ impl ProblemBuilder {
         self.fact(A::ID, &fact.0[..A::ARITY])
     }
 
+    /// Sets the initial value of the typed fluent `fluent` (`energy(r)`) to `value`.
+    pub fn set_value<F: Fluent>(&mut self, fluent: F, value: f64) {
+        self.value(F::ID, &fluent.fact().0, value);
+    }
+
     /// Appends the typed task `task` to the problem's task network.
     pub fn add_task<T: TypedTask>(&mut self, task: T) -> Result<(), ProblemError> {
         self.task(T::DEF, &task.args())

@@ -173,6 +173,12 @@ impl ProblemBuilder {
         &self.objects
     }
 
+    /// Sets the initial value of fluent `fun` at `args` (the domain's `FUNCTIONS` give
+    /// names and arities; problems read from PDDL check them).
+    pub fn value(&mut self, fun: crate::schema::FunId, args: &[Sym], value: f64) {
+        self.state.set_value(fun, args, value);
+    }
+
     /// The problem.
     pub fn build(mut self) -> Problem {
         self.state.commit();

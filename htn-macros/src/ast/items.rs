@@ -10,7 +10,7 @@ use syn::{Attribute, Ident, LitStr, Token, Type, Visibility, braced, parenthesiz
 
 use super::constraints::{Quantity, Written, parse_quantity};
 use super::lists::{Syntax, parse_braced, parse_entries, parse_list, parse_separated};
-use super::preconditions::{Call, Literal, TaskItem};
+use super::preconditions::{Call, Change, Literal, TaskItem};
 
 /// Doc comments and `#[name = "..."]` on an item.
 #[derive(Default)]
@@ -95,13 +95,17 @@ pub struct OperatorBody {
     pub behaviour: Vec<Written>,
     pub del: Vec<Call>,
     pub add: Vec<Call>,
+    /// Numeric effects: `decrease energy(r) by 8`.
+    pub change: Vec<Change>,
     pub cost: Option<syn::Expr>,
+    /// The operator's own duration: a number of seconds, or an expression over fluents.
+    pub duration: Option<syn::Expr>,
 }
 
 impl OperatorBody {
     fn parse(tokens: TokenStream, syntax: &mut Syntax) -> Self {
         let mut body = OperatorBody::default();
-        let keys = ["agent", "pre", "attitude", "behaviour", "del", "add", "cost"];
+        let keys = ["agent", "pre", "attitude", "behaviour", "del", "add", "change", "cost", "duration"];
         parse_entries(tokens, syntax, "operator", &keys, |key, input, syntax| {
             match key.to_string().as_str() {
                 "agent" => body.agent = Some(input.parse()?),
@@ -110,6 +114,8 @@ impl OperatorBody {
                 "behaviour" => body.behaviour = parse_list(input, syntax, |i, _| i.parse())?,
                 "del" => body.del = parse_list(input, syntax, |i, _| i.parse())?,
                 "add" => body.add = parse_list(input, syntax, |i, _| i.parse())?,
+                "change" => body.change = parse_list(input, syntax, |i, _| i.parse())?,
+                "duration" => body.duration = Some(input.parse()?),
                 _ => body.cost = Some(input.parse()?),
             }
             Ok(())
@@ -122,7 +128,7 @@ impl OperatorBody {
 fn literal_names(pre: &[Literal]) -> impl Iterator<Item = &syn::Path> {
     pre.iter().filter_map(|l| match l {
         Literal::Atom { call, .. } => Some(&call.path),
-        Literal::Compare { .. } => None,
+        Literal::Compare { .. } | Literal::Numeric { .. } => None,
     })
 }
 
@@ -335,6 +341,8 @@ pub struct DomainDef {
     pub name: LitStr,
     pub types: Vec<TypeDef>,
     pub predicates: Vec<PredicateDef>,
+    /// Numeric fluents: `energy(Rover)`.
+    pub functions: Vec<PredicateDef>,
     pub tasks: Vec<syn::Path>,
     pub syntax: Syntax,
 }
@@ -348,15 +356,17 @@ impl Parse for DomainDef {
         let mut name = None;
         let mut types = Vec::new();
         let mut predicates = Vec::new();
+        let mut functions = Vec::new();
         let mut tasks = Vec::new();
         let start = input.span();
         let mut syntax = Syntax::default();
-        let keys = ["name", "types", "predicates", "tasks"];
+        let keys = ["name", "types", "predicates", "functions", "tasks"];
         parse_entries(input.parse()?, &mut syntax, "domain", &keys, |key, input, syntax| {
             match key.to_string().as_str() {
                 "name" => name = Some(input.parse::<LitStr>()?),
                 "types" => types = parse_braced(input, syntax, |i, _| i.parse())?,
                 "predicates" => predicates = parse_braced(input, syntax, |i, _| i.parse())?,
+                "functions" => functions = parse_braced(input, syntax, |i, _| i.parse())?,
                 _ => tasks = parse_list(input, syntax, |i, _| i.call(syn::Path::parse_mod_style))?,
             }
             Ok(())
@@ -366,6 +376,6 @@ impl Parse for DomainDef {
             None if syntax.errors.any() => LitStr::new("", start),
             None => return Err(syn::Error::new(start, "the domain needs a name: `name: \"delivery\",`")),
         };
-        Ok(DomainDef { attrs, name, types, predicates, tasks, syntax })
+        Ok(DomainDef { attrs, name, types, predicates, functions, tasks, syntax })
     }
 }

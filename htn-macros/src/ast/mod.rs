@@ -15,5 +15,5 @@ mod values;
 pub use constraints::{Cmp, Constraint, Operand, PropRef, Quantity, Rhs, Written};
 pub use items::{Attrs, DomainDef, Header, Method, Methods, Operator, Operators, Param};
 pub use lists::Syntax;
-pub use preconditions::{Arg, Call, Literal, TaskItem, path_text};
+pub use preconditions::{Arg, Call, Change, ChangeKind, Literal, TaskItem, path_text};
 pub use values::Value;

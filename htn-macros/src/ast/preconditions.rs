@@ -62,6 +62,75 @@ pub enum Literal {
     Atom { not: Option<Token![!]>, call: Call },
     /// `x == y` or `x != y`.
     Compare { lhs: Ident, eq: bool, rhs: Ident },
+    /// `energy(r) >= 8`: a comparison of numeric expressions over fluents.
+    Numeric { lhs: syn::Expr, op: syn::BinOp, rhs: syn::Expr, text: String },
+}
+
+/// Whether `op` compares numbers.
+fn is_comparison(op: &syn::BinOp) -> bool {
+    matches!(
+        op,
+        syn::BinOp::Lt(_) | syn::BinOp::Le(_) | syn::BinOp::Gt(_) | syn::BinOp::Ge(_) | syn::BinOp::Eq(_) | syn::BinOp::Ne(_)
+    )
+}
+
+/// Whether the input starts a numeric comparison rather than a literal: a number, a
+/// parenthesis or a minus first, or a call followed by a comparison operator.
+fn starts_numeric(input: ParseStream) -> bool {
+    if input.peek(syn::Lit) || input.peek(token::Paren) || input.peek(Token![-]) {
+        return true;
+    }
+    let fork = input.fork();
+    fork.parse::<Call>().is_ok()
+        && (fork.peek(Token![>=])
+            || fork.peek(Token![<=])
+            || fork.peek(Token![<])
+            || fork.peek(Token![>])
+            || fork.peek(Token![==])
+            || fork.peek(Token![!=])
+            || fork.peek(Token![+])
+            || fork.peek(Token![-])
+            || fork.peek(Token![*])
+            || fork.peek(Token![/]))
+}
+
+/// A numeric effect: `increase f(x) by e`, `decrease f(x) by e`, `assign f(x) to e`.
+pub struct Change {
+    pub kind: ChangeKind,
+    pub fluent: Call,
+    pub amount: syn::Expr,
+}
+
+/// Which numeric effect.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum ChangeKind {
+    Increase,
+    Decrease,
+    Assign,
+}
+
+impl Parse for Change {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let kw: Ident = input.parse()?;
+        let (kind, word) = match kw.to_string().as_str() {
+            "increase" => (ChangeKind::Increase, "by"),
+            "decrease" => (ChangeKind::Decrease, "by"),
+            "assign" => (ChangeKind::Assign, "to"),
+            other => {
+                return Err(syn::Error::new(
+                    kw.span(),
+                    format!("expected `increase f(x) by e`, `decrease f(x) by e` or `assign f(x) to e`, found `{other}`"),
+                ));
+            }
+        };
+        let fluent: Call = input.parse()?;
+        let by: Ident = input.parse().map_err(|e| syn::Error::new(e.span(), format!("expected `{word}`")))?;
+        if by != word {
+            return Err(syn::Error::new(by.span(), format!("expected `{word}`: `{kw} f(x) {word} e`")));
+        }
+        let amount: syn::Expr = input.parse()?;
+        Ok(Change { kind, fluent, amount })
+    }
 }
 
 impl Parse for Literal {
@@ -77,6 +146,20 @@ impl Parse for Literal {
             };
             let rhs: Ident = input.parse()?;
             return Ok(Literal::Compare { lhs, eq, rhs });
+        }
+        if starts_numeric(input) {
+            let start = input.cursor();
+            let e: syn::Expr = input.parse()?;
+            let text = super::text::written(&super::text::tokens_between(start, input.cursor()));
+            return match e {
+                syn::Expr::Binary(b) if is_comparison(&b.op) => {
+                    Ok(Literal::Numeric { lhs: *b.left, op: b.op, rhs: *b.right, text })
+                }
+                other => Err(syn::Error::new_spanned(
+                    other,
+                    "expected a comparison of numbers: `energy(r) >= 8`, `f(x) + 2 < g(y)`",
+                )),
+            };
         }
         let not: Option<Token![!]> = input.parse()?;
         Ok(Literal::Atom { not, call: input.parse()? })

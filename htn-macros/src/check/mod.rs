@@ -11,6 +11,7 @@
 mod agent;
 mod constraints;
 mod effects;
+pub mod numeric;
 mod preconditions;
 mod scope;
 #[cfg(test)]

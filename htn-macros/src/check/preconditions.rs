@@ -22,6 +22,8 @@ pub enum Term {
 pub enum Lit {
     Atom { not: bool, path: syn::Path, paren: Span, terms: Vec<Term> },
     Compare { lhs: Ident, eq: bool, rhs: Ident },
+    /// A numeric comparison: the boolean expression reading fluents from `__s`.
+    Numeric { test: proc_macro2::TokenStream, text: String },
 }
 
 /// A checked subtask list entry.
@@ -49,6 +51,10 @@ pub fn preconditions(errors: &mut Errors, scope: &mut Scope, pre: &[ast::Literal
                     }
                 }
                 out.push(Lit::Compare { lhs: lhs.clone(), eq: *eq, rhs: rhs.clone() });
+            }
+            ast::Literal::Numeric { lhs, op, rhs, text } => {
+                let test = super::numeric::comparison(errors, scope, lhs, op, rhs);
+                out.push(Lit::Numeric { test, text: text.clone() });
             }
             ast::Literal::Atom { not, call } => {
                 let mut terms: Vec<Term> = Vec::new();

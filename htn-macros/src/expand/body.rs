@@ -65,6 +65,11 @@ pub fn literal(i: usize, lit: &Lit, inner: TokenStream) -> TokenStream {
         #inner
     };
     match lit {
+        Lit::Numeric { test, .. } => quote! {
+            if __s.test(#test) {
+                #inner
+            }
+        },
         Lit::Compare { lhs, eq, rhs } => {
             let pair = format_ident!("__c{}", i);
             quote! {

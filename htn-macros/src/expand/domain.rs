@@ -225,6 +225,78 @@ pub fn domain(input: TokenStream) -> TokenStream {
         });
     }
 
+    let mut fun_items = Vec::new();
+    let mut fun_decls = Vec::new();
+    for f in &def.functions {
+        let id = u16::try_from(fun_decls.len()).unwrap_or(u16::MAX);
+        let name = &f.name;
+        let problem_name = name_of(&f.attrs, name, str::to_owned);
+        if seen_preds.contains(&problem_name) {
+            errors.error(
+                name.span(),
+                format!("`{problem_name}` is declared twice (among predicates and functions)"),
+            );
+            if seen_idents.contains(&name) {
+                continue;
+            }
+        }
+        seen_preds.push(problem_name.clone());
+        seen_idents.push(name);
+        let n = f.params.len();
+        let supported = n <= MAX_ARITY;
+        if !supported {
+            errors.error(
+                name.span(),
+                format!("function `{name}` has {n} arguments; at most {MAX_ARITY} are supported"),
+            );
+        }
+        let types = &f.params;
+        let fields = tuple_fields("self", n);
+        let params_fn = format_ident!("params{}", n);
+        let signature =
+            types.iter().map(|t| quote!(#t).to_string().replace(' ', "")).collect::<Vec<_>>().join(", ");
+        let title = format!(" Numeric fluent `{problem_name}({signature})`: a typed number of the state.");
+        let docs = &f.attrs.docs;
+        let doc_sep = if docs.is_empty() { quote!() } else { quote!(#[doc = ""]) };
+        let value_impls = value_impls(name, &name.to_string(), n);
+        let fluent_impl = quote_spanned! {name.span()=>
+            impl __htn::Fluent for #name {
+                const ID: __htn::FunId = __htn::FunId(#id);
+                const NAME: &'static str = #problem_name;
+
+                #[inline(always)]
+                fn fact(&self) -> __htn::Fact {
+                    __htn::Fact::new(&[#(__htn::dsl::sym(#fields)),*])
+                }
+            }
+        };
+        let struct_item = quote_spanned!(name.span()=> pub struct #name(#(pub #types),*););
+        fun_items.push(quote! {
+            #(#docs)*
+            #doc_sep
+            #[doc = #title]
+            #[allow(non_camel_case_types)]
+            #struct_item
+
+            const _: () = {
+                use #rt as __htn;
+
+                #value_impls
+
+                impl #name {
+                    /// The fluent's id in the domain's `FUNCTIONS`.
+                    pub const ID: __htn::FunId = __htn::FunId(#id);
+                }
+
+                #fluent_impl
+            };
+        });
+        let params = if supported { quote!(&#rt::dsl::#params_fn(&#name)) } else { quote!(&[]) };
+        fun_decls.push(quote! {
+            #rt::FunctionDecl { name: #problem_name, params: #params }
+        });
+    }
+
     // On error, every item is still emitted, so that the code using them compiles and
     // the macro's errors are the only ones.
     let errors = errors.finish().err().map(|e| e.to_compile_error());
@@ -233,11 +305,16 @@ pub fn domain(input: TokenStream) -> TokenStream {
     let tasks = &def.tasks;
     let docs = &def.attrs.docs;
     let schema_doc = format!(" The schema of the `{domain_name}` domain: its object types and predicates.");
+    let functions_doc = format!(" The numeric fluents of the `{domain_name}` domain (`functions:`), by `FunId`.");
     let domain_doc = format!(" The `{domain_name}` domain: its schema and its tasks.");
     quote! {
         #errors
         #(#type_items)*
         #(#pred_items)*
+        #(#fun_items)*
+
+        #[doc = #functions_doc]
+        pub static FUNCTIONS: &[#rt::FunctionDecl] = &[#(#fun_decls),*];
 
         #(#docs)*
         #[doc = #schema_doc]

@@ -44,6 +44,8 @@ pub fn operator(op: Operator) -> TokenStream {
         None
     };
     check::durations(&mut errors, &body.behaviour);
+    let changes: Vec<_> = body.change.iter().map(|c| check::numeric::change(&mut errors, &scope, c)).collect();
+    let duration = body.duration.as_ref().map(|d| check::numeric::expr(&mut errors, &scope, d));
     if let Some((_, a)) = &agent {
         check::own_motion(&mut errors, a, &behaviour);
     }
@@ -70,11 +72,18 @@ pub fn operator(op: Operator) -> TokenStream {
         .filter(|(_, a)| !check::uses_robot_property(&all, a))
         .map(|(_, a)| quote_spanned!(a.span()=> __htn::dsl::agent(#a);));
     let record = variables::record(vars);
+    let duration_value = duration.clone().unwrap_or_else(|| quote!(0.0));
     let innermost = quote! {
         __o.push(&[#(__htn::dsl::sym(#vars)),*]);
         if let ::core::option::Option::Some(__fx) = __o.effects() {
             #(#del)*
             #(#add)*
+        }
+        if let ::core::option::Option::Some(__fx) = __o.numeric() {
+            #(#changes)*
+        }
+        if let ::core::option::Option::Some(__d) = __o.duration() {
+            *__d = #duration_value;
         }
         if let ::core::option::Option::Some(__c) = __o.attitude() {
             #(__c.push(#attitude_c);)*
@@ -117,8 +126,22 @@ pub fn operator(op: Operator) -> TokenStream {
         }
         Some(e) => quote!(#e),
     };
-    let duration_fn = quote!(::core::option::Option::None);
-    let numeric_fn = quote!(::core::option::Option::None);
+    let duration_fn = if duration.is_none() {
+        quote!(::core::option::Option::None)
+    } else {
+        quote!(::core::option::Option::Some(|b, s| {
+            let mut __d = __htn::dsl::DurationOf(0.0);
+            #name::__htn_body(b, &__htn::dsl::Evaluate::new(b, s), &mut __d);
+            __d.0
+        }))
+    };
+    let numeric_fn = if body.change.is_empty() {
+        quote!(::core::option::Option::None)
+    } else {
+        quote!(::core::option::Option::Some(|b, s, fx| {
+            #name::__htn_body(b, &__htn::dsl::Evaluate::new(b, s), &mut __htn::dsl::Numeric(fx));
+        }))
+    };
     let attitude_text = body.attitude.iter().map(|c| &c.text);
     let behaviour_text = body.behaviour.iter().map(|c| &c.text);
     let task_name = task_name(header);
