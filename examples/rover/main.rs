@@ -21,6 +21,8 @@ mod ipc;
 mod load;
 mod survey;
 mod task_only;
+mod temporal;
+mod temporal_domain;
 mod vocabulary;
 
 use std::path::{Path, PathBuf};
@@ -62,6 +64,11 @@ struct Args {
     /// Branch-and-bound node budget per problem after the first plan (0: first plan only).
     #[arg(long, default_value_t = 0)]
     improve_nodes: u64,
+    /// IPC-2002 Rovers, temporal track: plan the PDDL 2.1 problems given (durations,
+    /// energy, the lander's channel) minimising makespan; writes DIR/pNN.plan in the IPC
+    /// temporal format with `--out DIR`.
+    #[arg(long)]
+    temporal: bool,
     /// Skip the generated large problems.
     #[arg(long)]
     no_scale: bool,
@@ -247,8 +254,24 @@ fn main() -> ExitCode {
     let args = Args::parse();
     let budget = args.limits.budget();
     let mut console = Console::new();
+    if args.temporal {
+        return cli::finish(run_temporal(&args), &mut console);
+    }
     let result = run_all(&args, &budget, &mut console);
     cli::finish(result, &mut console)
+}
+
+/// `--temporal`: the table of makespans; fails if a problem has no plan.
+fn run_temporal(args: &Args) -> Result<bool> {
+    check_problem_paths(&args.problems)?;
+    let base = SearchConfig {
+        node_limit: args.limits.node_limit.unwrap_or(TASK_ONLY.nodes),
+        time_limit: args.limits.time_limit.unwrap_or(TASK_ONLY.time),
+        ..SearchConfig::default()
+    };
+    let outcomes = temporal::run(&args.problems, args.out.as_deref(), &base)?;
+    print!("{}", temporal::table(&outcomes));
+    Ok(outcomes.iter().all(|o| o.result.is_ok()))
 }
 
 /// Every problem file given names a readable file (not a folder), checked before any work.

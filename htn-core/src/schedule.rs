@@ -110,6 +110,12 @@ impl Timeline {
         self.makespan
     }
 
+    /// When `robot` is next free (0 if it has not acted; 0 for an object that is not a
+    /// robot).
+    pub fn robot_free(&self, robot: Sym) -> f64 {
+        self.robots.get(&robot).copied().unwrap_or(0.0).max(0.0)
+    }
+
     /// The current point of the trail.
     pub fn checkpoint(&self) -> TimelineCheckpoint {
         TimelineCheckpoint(self.trail.len())

@@ -144,6 +144,26 @@ pub struct GroundAtom {
     pub span: Span,
 }
 
+/// A numeric fluent's initial value (PDDL 2.1): `(= (energy rover0) 50)`.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct GroundValue {
+    /// The function's name.
+    pub function: String,
+    /// The objects.
+    pub args: Vec<Name>,
+    /// The number as written (checked to be one: see [`GroundValue::number`]).
+    pub value: String,
+    /// Where the `(=` is.
+    pub span: Span,
+}
+
+impl GroundValue {
+    /// The value.
+    pub fn number(&self) -> f64 {
+        self.value.parse().unwrap_or(f64::NAN)
+    }
+}
+
 /// A possibly negated ground atom of a goal.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
 pub struct GroundLiteral {
@@ -168,6 +188,8 @@ pub struct Problem {
     pub objects: Vec<TypedName>,
     /// The initial state.
     pub init: Vec<GroundAtom>,
+    /// The numeric fluents' initial values (PDDL 2.1 `(= (f o) v)` in `:init`).
+    pub values: Vec<GroundValue>,
     /// The goal: a conjunction of literals.
     pub goal: Vec<GroundLiteral>,
     /// The plan metric, when the problem gives `(:metric ...)`. It is read

@@ -35,13 +35,13 @@ mod to_htn;
 use std::path::Path;
 
 pub use ast::{
-    Action, Atom, Domain, GroundAtom, GroundLiteral, Literal, Metric, Name, OBJECT, Optimization,
+    Action, Atom, Domain, GroundAtom, GroundLiteral, GroundValue, Literal, Metric, Name, OBJECT, Optimization,
     PredicateDecl, Problem, SUGGESTED_ERRORS, Span, TypeDecl, TypedName,
 };
 pub use error::{PddlError, PddlErrorKind};
 pub use parse::{SUPPORTED_REQUIREMENTS, parse_domain, parse_problem};
 pub use sexpr::{MAX_NESTING, decode};
-pub use to_htn::{Skipped, load_into};
+pub use to_htn::{Skipped, load_into, load_values};
 
 /// The bytes of `path`; the text is decoded by the caller with [`decode`], so
 /// that a bad byte is reported at its line and column.

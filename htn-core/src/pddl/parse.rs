@@ -277,6 +277,24 @@ fn atom(e: &SExpr, var: Option<bool>) -> Result<(String, Vec<Name>, Span)> {
     Ok((pred.name, args, e.span()))
 }
 
+/// `(= (f o ...) number)` in `:init`.
+fn ground_value(e: &SExpr) -> Result<super::ast::GroundValue> {
+    let hint = "a fluent's initial value is `(= (function object ...) number)`";
+    let items = list(e, "`(= (function object ...) number)`", hint)?;
+    let (Some(fluent), Some(value)) = (items.get(1), items.get(2)) else {
+        return expected(e.span(), "`(= (function object ...) number)`", e.describe(), hint);
+    };
+    if let Some(extra) = items.get(3) {
+        return expected(extra.span(), "`)`", extra.describe(), hint);
+    }
+    let (function, args, _) = atom(fluent, Some(false))?;
+    let text = match value.as_atom() {
+        Some(t) if t.parse::<f64>().is_ok_and(f64::is_finite) => t.to_owned(),
+        _ => return expected(value.span(), "a number", value.describe(), hint),
+    };
+    Ok(super::ast::GroundValue { function, args, value: text, span: e.span() })
+}
+
 /// A conjunction of literals: `()`, a literal, or `(and ...)` (nested `and`s
 /// are flattened). Calls `f(positive, atom expression, literal span)` for each
 /// literal, in source order; the literal span is that of the `(not` when
@@ -486,6 +504,10 @@ pub fn parse_problem(src: &str) -> Result<Problem> {
             ":objects" => p.objects = typed_list(items, false, "an object name")?,
             ":init" => {
                 for e in items {
+                    if e.head() == Some("=") {
+                        p.values.push(ground_value(e)?);
+                        continue;
+                    }
                     if e.head() == Some("not") {
                         return expected(
                             e.span(),

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use super::{PddlError, PddlErrorKind, Problem, Span};
 use crate::problem::ProblemBuilder;
-use crate::schema::Schema;
+use crate::schema::{FunId, FunctionDecl, Schema};
 
 /// What a loaded problem leaves out of the HTN state, for the caller to use otherwise
 /// (e.g. the rovers' positions, which the path planner owns).
@@ -50,4 +50,45 @@ pub fn load_into(
         builder.fact_named(&atom.predicate, &args).map_err(|e| htn_error(atom.span, file, e))?;
     }
     Ok((builder, skipped))
+}
+
+/// Sets the numeric fluents' initial values of `problem` (`(= (energy rover0) 50)`) in
+/// `builder`, whose objects are the problem's: each function is matched by name among
+/// `functions` (a domain's `FUNCTIONS`), its arity and objects checked.
+pub fn load_values(
+    builder: &mut ProblemBuilder,
+    problem: &Problem,
+    functions: &[FunctionDecl],
+    file: Option<&Path>,
+) -> Result<(), PddlError> {
+    for v in &problem.values {
+        let at = |message: String| {
+            let err = PddlError::new(v.span, PddlErrorKind::Htn { message });
+            match file {
+                Some(f) => err.with_file(f),
+                None => err,
+            }
+        };
+        let Some(index) = functions.iter().position(|f| f.name == v.function) else {
+            let known: Vec<&str> = functions.iter().map(|f| f.name).collect();
+            return Err(at(format!("unknown function `{}`; the domain's are: {}", v.function, known.join(", "))));
+        };
+        let decl = &functions[index];
+        if decl.params.len() != v.args.len() {
+            return Err(at(format!(
+                "`{}` takes {} argument(s), {} given",
+                v.function,
+                decl.params.len(),
+                v.args.len()
+            )));
+        }
+        let args = v
+            .args
+            .iter()
+            .map(|a| builder.sym(&a.name).map_err(|e| htn_error(a.span, file, e)))
+            .collect::<Result<Vec<_>, _>>()?;
+        let id = FunId(u16::try_from(index).map_err(|_| at("too many functions".into()))?);
+        builder.value(id, &args, v.number());
+    }
+    Ok(())
 }

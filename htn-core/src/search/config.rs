@@ -25,7 +25,9 @@ pub enum Objective {
     /// When the last step ends, with the robots acting in parallel (see
     /// [`schedule`](crate::schedule)): the search keeps the timelines of its partial plan
     /// (their time is known as each step is applied) and prunes a step ending no earlier
-    /// than the best plan's makespan. Under the hierarchical couplings, motions are known
+    /// than the best plan's makespan; a method's bindings without an `order_by` hint are
+    /// tried least busy robot first (the binding whose robots are free earliest), which
+    /// allocates goals across robots. Under the hierarchical couplings, motions are known
     /// only after refinement, so the bound counts the operators' own durations only.
     Makespan,
 }

@@ -148,6 +148,17 @@ impl<P: PathPlanner> Search<'_, P> {
                         nearest_first(&mut keyed);
                         c.order.extend(keyed.into_iter().map(|(_, i)| i));
                         ordered = true;
+                    } else if let Some(timeline) = self.timeline.as_ref().filter(|_| c.bindings.len() > 1) {
+                        // Minimising makespan: the least busy robot first (allocation).
+                        let mut keyed: Vec<(f64, u32)> = (0..c.bindings.len())
+                            .map(|i| {
+                                let busy = c.bindings.get(i).iter().map(|&s| timeline.robot_free(s));
+                                (busy.fold(0.0, f64::max), i as u32)
+                            })
+                            .collect();
+                        keyed.sort_by(|a, b| a.0.total_cmp(&b.0));
+                        c.order.extend(keyed.into_iter().map(|(_, i)| i));
+                        ordered = true;
                     }
                 }
             },

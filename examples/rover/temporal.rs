@@ -1,0 +1,193 @@
+//! `--temporal`: IPC-2002 Rovers, temporal track. Reads PDDL 2.1 problems (`:functions`
+//! values in `:init`, `:metric`), plans them with the temporal domain
+//! ([`temporal_domain`](super::temporal_domain)) minimising makespan on the timelines,
+//! and writes plans in the IPC temporal format
+//! (`0.000: (navigate rover0 waypoint1 waypoint2) [5.000]`).
+#![allow(dead_code)]
+
+use std::collections::VecDeque;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result};
+use htn::pddl;
+use htn::prelude::*;
+use htn::{Network, Objective, Plan, Problem};
+use rustc_hash::FxHashMap;
+
+use super::load::goal_tasks;
+use super::temporal_domain::{FUNCTIONS, Rover, SCHEMA, can_traverse, goal_task, next_hop, visible};
+
+/// The gap between a step and a step it waits for: VAL's default tolerance.
+pub const SEPARATION: f64 = 0.01;
+
+/// A temporal problem ready to plan.
+pub struct Loaded {
+    /// Objects, initial facts and fluents, one task per goal (in order).
+    pub problem: Problem,
+    /// Number of goals.
+    pub goals: usize,
+}
+
+/// Reads the PDDL 2.1 problem at `path`.
+pub fn load(path: &Path) -> Result<Loaded> {
+    let src = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let parsed = pddl::parse_problem(&src).map_err(|e| e.with_file(path))?;
+    let (mut builder, _) = pddl::load_into(&SCHEMA, &parsed, Some(path), &[])?;
+    pddl::load_values(&mut builder, &parsed, FUNCTIONS, Some(path))?;
+    let mut tasks = Vec::new();
+    for (goal, def) in parsed.goal.iter().zip(goal_tasks(&parsed, path, goal_task)?) {
+        let args = goal.atom.args.iter().map(|a| builder.sym(&a.name)).collect::<Result<Vec<_>, _>>()?;
+        tasks.push(Network::Task(builder.make_task(def, &args)?));
+    }
+    let goals = tasks.len();
+    add_next_hops(&mut builder, &parsed)?;
+    builder.network(Network::Ordered(tasks))?;
+    Ok(Loaded { problem: builder.build(), goals })
+}
+
+/// `next_hop(r, from, to, mid)` for every rover and pair of waypoints it can drive
+/// between: breadth first from each destination over `can_traverse` and `visible`.
+fn add_next_hops(builder: &mut ProblemBuilder, parsed: &pddl::Problem) -> Result<()> {
+    let mut edges: FxHashMap<Sym, Vec<(Sym, Sym)>> = FxHashMap::default();
+    let mut visible_pairs = rustc_hash::FxHashSet::default();
+    let sym = |b: &ProblemBuilder, n: &str| b.sym(n);
+    for atom in &parsed.init {
+        let args: Vec<Sym> = atom.args.iter().map(|a| sym(builder, &a.name)).collect::<Result<_, _>>()?;
+        if atom.predicate == <visible as htn::Atom>::NAME {
+            visible_pairs.insert((args[0], args[1]));
+        }
+    }
+    for atom in &parsed.init {
+        if atom.predicate == <can_traverse as htn::Atom>::NAME {
+            let args: Vec<Sym> = atom.args.iter().map(|a| sym(builder, &a.name)).collect::<Result<_, _>>()?;
+            if visible_pairs.contains(&(args[1], args[2])) {
+                edges.entry(args[0]).or_default().push((args[1], args[2]));
+            }
+        }
+    }
+    let mut rovers: Vec<_> = edges.into_iter().collect();
+    rovers.sort_by_key(|(r, _)| *r);
+    for (rover, mut edges) in rovers {
+        edges.sort();
+        edges.dedup();
+        let mut into: FxHashMap<Sym, Vec<Sym>> = FxHashMap::default();
+        for &(a, b) in &edges {
+            into.entry(b).or_default().push(a);
+        }
+        let mut hops = rustc_hash::FxHashSet::default();
+        let mut targets: Vec<Sym> = edges.iter().flat_map(|&(a, b)| [a, b]).collect();
+        targets.sort();
+        targets.dedup();
+        for &to in &targets {
+            let mut dist: FxHashMap<Sym, u32> = FxHashMap::default();
+            dist.insert(to, 0);
+            let mut queue = VecDeque::from([to]);
+            while let Some(w) = queue.pop_front() {
+                for &prev in into.get(&w).map_or(&[][..], Vec::as_slice) {
+                    if !dist.contains_key(&prev) {
+                        dist.insert(prev, dist[&w] + 1);
+                        queue.push_back(prev);
+                    }
+                }
+            }
+            for &(from, mid) in &edges {
+                if from != to && dist.get(&mid).is_some_and(|&d| d + 1 == dist[&from]) {
+                    // The first such neighbour (edges are sorted): one hop per pair.
+                    if hops.insert((from, to)) {
+                        builder.fact(next_hop::ID, &[rover, from, to, mid])?;
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The search's limits for temporal problems.
+pub fn config(base: SearchConfig) -> SearchConfig {
+    SearchConfig { objective: Objective::Makespan, separation: SEPARATION, ..base }
+}
+
+/// The plan in the IPC temporal format, by start time.
+pub fn format(plan: &Plan<()>, objects: &htn::Objects) -> String {
+    let mut steps: Vec<_> = plan.steps.iter().collect();
+    steps.sort_by(|a, b| a.start.total_cmp(&b.start));
+    let mut out = String::new();
+    for s in steps {
+        let _ = writeln!(out, "{:.3}: {} [{:.3}]", s.start, s.display(objects), s.end - s.start);
+    }
+    out
+}
+
+/// One problem's result.
+pub struct Outcome {
+    /// The problem's stem (`p01`).
+    pub name: String,
+    /// Makespan, steps, or why there is no plan.
+    pub result: Result<(f64, usize), String>,
+    /// Loading and search time.
+    pub time: Duration,
+}
+
+/// Plans each problem, writes DIR/pNN.plan, returns the results.
+pub fn run(problems: &[PathBuf], out: Option<&Path>, base: &SearchConfig) -> Result<Vec<Outcome>> {
+    if let Some(dir) = out {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+    let mut outcomes = Vec::new();
+    for path in problems {
+        let started = Instant::now();
+        let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        let loaded = load(path)?;
+        let rovers = loaded.problem.objects.of_type(&SCHEMA, <Rover as htn::Object>::TYPE).count();
+        let solved = Planner::new(NoGeometry).with_config(config(base.clone())).plan(&loaded.problem, ());
+        let time = started.elapsed();
+        let result = match solved {
+            Ok(s) => {
+                if let Some(dir) = out {
+                    let file = dir.join(format!("{name}.plan"));
+                    std::fs::write(&file, format(&s.plan, &loaded.problem.objects))
+                        .with_context(|| format!("writing {}", file.display()))?;
+                }
+                Ok((s.plan.makespan(), s.plan.len()))
+            }
+            Err(f) => {
+                if let Some(dir) = out {
+                    let _ = std::fs::remove_file(dir.join(format!("{name}.plan")));
+                }
+                Err(format!("{f} ({rovers} rovers, {} goals)", loaded.goals))
+            }
+        };
+        outcomes.push(Outcome { name, result, time });
+    }
+    Ok(outcomes)
+}
+
+/// The results as a table, with totals.
+pub fn table(outcomes: &[Outcome]) -> String {
+    let mut out = String::from("| problem | makespan | steps | time |\n|---|---:|---:|---:|\n");
+    let (mut total, mut solved, mut time) = (0.0, 0, Duration::ZERO);
+    for o in outcomes {
+        time += o.time;
+        let ms = o.time.as_secs_f64() * 1e3;
+        match &o.result {
+            Ok((makespan, steps)) => {
+                total += makespan;
+                solved += 1;
+                let _ = writeln!(out, "| {} | {makespan:.2} | {steps} | {ms:.1} ms |", o.name);
+            }
+            Err(why) => {
+                let _ = writeln!(out, "| {} | no plan: {why} | | {ms:.1} ms |", o.name);
+            }
+        }
+    }
+    let _ = writeln!(
+        out,
+        "| total ({solved}/{}) | {total:.2} | | {:.1} ms |",
+        outcomes.len(),
+        time.as_secs_f64() * 1e3
+    );
+    out
+}
