@@ -1,0 +1,79 @@
+//! IPC-2002 Rovers, temporal track: every problem p01-p20 planned by `rover --temporal`'s
+//! code gets a plan that the independent temporal checker (`common/temporal.rs`, which
+//! shares no code with the planner) accepts: durations as the PDDL says, conditions at
+//! start, over all and at end, energy never short, one communication at a time on the
+//! lander's channel, goals reached. Skips when `../shared/benchmarks` is absent.
+
+mod common {
+    pub mod temporal;
+}
+#[path = "../examples/rover/hybrid.rs"]
+mod hybrid;
+#[path = "../examples/rover/load.rs"]
+mod load;
+#[path = "../examples/rover/temporal.rs"]
+mod temporal;
+#[path = "../examples/rover/temporal_domain.rs"]
+mod temporal_domain;
+#[path = "../examples/rover/vocabulary.rs"]
+mod vocabulary;
+
+use std::path::{Path, PathBuf};
+
+use htn::prelude::*;
+
+fn bench_dir() -> Option<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/benchmarks/rovers-time-ipc2002");
+    dir.join("domain.pddl").exists().then_some(dir)
+}
+
+#[test]
+fn every_temporal_plan_is_valid_and_rovers_act_in_parallel() {
+    let Some(dir) = bench_dir() else {
+        eprintln!("skipped: ../shared/benchmarks/rovers-time-ipc2002 is absent");
+        return;
+    };
+    let domain = common::temporal::domain(&std::fs::read_to_string(dir.join("domain.pddl")).unwrap());
+    let mut total = 0.0;
+    let mut overlapping = 0;
+    for i in 1..=20 {
+        let path = dir.join(format!("p{i:02}.pddl"));
+        let loaded = temporal::load(&path).unwrap();
+        let config = temporal::config(SearchConfig::default());
+        let solution = Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ()).unwrap();
+        let text = temporal::format(&solution.plan, &loaded.problem.objects);
+        let src = std::fs::read_to_string(&path).unwrap();
+        let makespan = common::temporal::check(&domain, &src, &text)
+            .unwrap_or_else(|e| panic!("p{i:02}: {e}\n{text}"));
+        assert!((makespan - solution.plan.makespan()).abs() < 0.01, "p{i:02}: the checker's makespan (3 decimals)");
+        if solution.plan.makespan() < solution.plan.sequential_duration() - 1.0 {
+            overlapping += 1;
+        }
+        total += makespan;
+    }
+    assert!(overlapping >= 15, "steps overlap in most problems: {overlapping}/20");
+    assert!(total < 5030.0, "total makespan {total:.1} beats LPG-td's first solutions (about 5,030)");
+}
+
+#[test]
+fn the_checker_refuses_what_the_pddl_forbids() {
+    let Some(dir) = bench_dir() else { return };
+    let domain = common::temporal::domain(&std::fs::read_to_string(dir.join("domain.pddl")).unwrap());
+    let src = std::fs::read_to_string(dir.join("p01.pddl")).unwrap();
+    // rover0 starts at waypoint3 with 50 units of energy.
+    let wrong_duration = "0.000: (navigate rover0 waypoint3 waypoint0) [4.000]\n";
+    assert!(common::temporal::check(&domain, &src, wrong_duration).unwrap_err().contains("duration"));
+    let not_there = "0.000: (navigate rover0 waypoint1 waypoint2) [5.000]\n";
+    assert!(common::temporal::check(&domain, &src, not_there).unwrap_err().contains("at start"));
+    let moved_away = "0.000: (navigate rover0 waypoint3 waypoint0) [5.000]\n\
+                      1.000: (navigate rover0 waypoint0 waypoint3) [5.000]\n";
+    assert!(common::temporal::check(&domain, &src, moved_away).is_err(), "not at waypoint0 before arriving");
+    let too_little = (0..7)
+        .map(|k| {
+            let (a, b) = if k % 2 == 0 { ("waypoint3", "waypoint0") } else { ("waypoint0", "waypoint3") };
+            format!("{}.000: (navigate rover0 {a} {b}) [5.000]\n", 6 * k)
+        })
+        .collect::<String>();
+    let e = common::temporal::check(&domain, &src, &too_little).unwrap_err();
+    assert!(e.contains("energy"), "the seventh drive lacks energy: {e}");
+}
