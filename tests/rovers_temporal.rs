@@ -43,9 +43,12 @@ fn every_temporal_plan_is_valid_and_rovers_act_in_parallel() {
         let solution = Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ()).unwrap();
         let text = temporal::format(&solution.plan, &loaded.problem.objects);
         let src = std::fs::read_to_string(&path).unwrap();
-        let makespan = common::temporal::check(&domain, &src, &text)
-            .unwrap_or_else(|e| panic!("p{i:02}: {e}\n{text}"));
-        assert!((makespan - solution.plan.makespan()).abs() < 0.01, "p{i:02}: the checker's makespan (3 decimals)");
+        let makespan =
+            common::temporal::check(&domain, &src, &text).unwrap_or_else(|e| panic!("p{i:02}: {e}\n{text}"));
+        assert!(
+            (makespan - solution.plan.makespan()).abs() < 0.01,
+            "p{i:02}: the checker's makespan (3 decimals)"
+        );
         if solution.plan.makespan() < solution.plan.sequential_duration() - 1.0 {
             overlapping += 1;
         }

@@ -72,6 +72,18 @@ pub struct StepReport {
     pub end: Option<PoseReport>,
     /// The step's cost (operator cost plus metres driven).
     pub cost: f64,
+    /// When the step runs, seconds from the mission's start (robots act in parallel).
+    #[serde(default)]
+    pub time: StepTime,
+}
+
+/// When a step runs: `start` and `end`, seconds.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct StepTime {
+    /// Start, s.
+    pub start: f64,
+    /// End, s.
+    pub end: f64,
 }
 
 /// Totals of a plan.
@@ -85,6 +97,9 @@ pub struct Totals {
     pub duration: f64,
     /// Plan cost.
     pub cost: f64,
+    /// When the last step ends, s: the robots acting in parallel.
+    #[serde(default)]
+    pub makespan: f64,
 }
 
 /// A plan as data: what `mission.json` holds.
@@ -182,6 +197,7 @@ fn report(
             behaviour: step.behaviour.as_ref().map(motion),
             end: index.map(|i| poses[i].into()),
             cost: step.cost,
+            time: StepTime { start: step.start, end: step.end },
         });
     }
     let totals = Totals {
@@ -189,6 +205,7 @@ fn report(
         length: plan.length(),
         duration: plan.steps.iter().map(|s| s.duration()).sum(),
         cost: plan.cost(),
+        makespan: plan.makespan(),
     };
     PlanReport { mission: mission.name.clone(), steps, totals }
 }
@@ -200,27 +217,35 @@ fn pose(p: &Option<PoseReport>) -> String {
 /// The plan as a Markdown table with totals.
 pub fn table(report: &PlanReport) -> String {
     let mut out = String::new();
-    let _ = writeln!(out, "| step | action | arguments | start pose | end pose | path (m) | duration (s) |");
-    let _ = writeln!(out, "|---|---|---|---|---|---|---|");
+    let _ = writeln!(
+        out,
+        "| step | action | arguments | start pose | end pose | path (m) | duration (s) | start (s) | end (s) |"
+    );
+    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|");
     for s in &report.steps {
         // `+ 0.0`: the empty sum of f64 is -0.0.
         let length: f64 = s.approach.iter().chain(&s.behaviour).map(|m| m.length).sum::<f64>() + 0.0;
         let duration: f64 = s.approach.iter().chain(&s.behaviour).map(|m| m.duration).sum::<f64>() + 0.0;
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {} | {} | {:.1} | {:.1} |",
+            "| {} | {} | {} | {} | {} | {:.1} | {:.1} | {:.1} | {:.1} |",
             s.step,
             s.action,
             s.args.join(" "),
             pose(&s.start),
             pose(&s.end),
             length,
-            duration
+            duration,
+            s.time.start,
+            s.time.end
         );
     }
     let t = &report.totals;
-    let _ =
-        writeln!(out, "| **total** | {} actions | | | | {:.1} | {:.1} |", t.actions, t.length, t.duration);
+    let _ = writeln!(
+        out,
+        "| **total** | {} actions | | | | {:.1} | {:.1} | | makespan {:.1} |",
+        t.actions, t.length, t.duration, t.makespan
+    );
     out
 }
 

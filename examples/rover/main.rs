@@ -264,8 +264,11 @@ fn main() -> ExitCode {
 /// `--temporal`: the table of makespans; fails if a problem has no plan.
 fn run_temporal(args: &Args) -> Result<bool> {
     check_problem_paths(&args.problems)?;
+    let improve = args.improve_nodes > 0;
+    let nodes = args.limits.node_limit.unwrap_or(TASK_ONLY.nodes);
     let base = SearchConfig {
-        node_limit: args.limits.node_limit.unwrap_or(TASK_ONLY.nodes),
+        node_limit: if improve { args.improve_nodes.min(nodes) } else { nodes },
+        improve,
         time_limit: args.limits.time_limit.unwrap_or(TASK_ONLY.time),
         ..SearchConfig::default()
     };

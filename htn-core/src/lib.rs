@@ -81,8 +81,8 @@ pub mod pddl;
 pub mod plan;
 pub mod problem;
 pub mod request;
-pub mod schema;
 pub mod schedule;
+pub mod schema;
 pub mod search;
 pub mod state;
 pub mod symbol;
@@ -96,15 +96,15 @@ pub use network::{Network, NetworkBuilder};
 pub use object::{Atom, Fluent, HasHeading, HasMaxSpeed, HasPosition, HasSpeed, Object, Robot, TypedTask};
 pub use path_planner::{Answer, Impossible, ImpossibleKind, Motion, NoGeometry, PathPlanner, Satisfied};
 pub use plan::{Plan, Stats, Step};
-pub use schedule::{Key, Timeline, schedule};
 pub use problem::{Domain, Problem, ProblemBuilder};
 pub use request::{
     ActionRef, AttitudeRequest, BehaviourRequest, Constraints, InformationRequest, RequestKind, SystemRequest,
 };
+pub use schedule::{Key, Timeline, schedule};
 pub use schema::{FunId, FunctionDecl, ObjectType, PredId, PredicateDecl, Schema, TypeDecl};
 pub use search::{
-    Blocker, Coupling, DeadEnd, Failure, FailureKind, MethodSemantics, Objective, Planner, SearchConfig, Solution,
-    UnsupportedRequest,
+    Blocker, Coupling, DeadEnd, Failure, FailureKind, MethodSemantics, Objective, Planner, SearchConfig,
+    Solution, UnsupportedRequest,
 };
 pub use state::{Fact, State};
 pub use symbol::{Objects, Sym};

@@ -192,7 +192,11 @@ impl Timeline {
     pub fn place(&mut self, p: &Placement<'_>) -> (f64, f64) {
         let start = self.earliest(p);
         let end = start + p.duration.max(0.0);
-        self.trail.push(Undo::Globals { changed: self.changed, read_all: self.read_all, makespan: self.makespan });
+        self.trail.push(Undo::Globals {
+            changed: self.changed,
+            read_all: self.read_all,
+            makespan: self.makespan,
+        });
         if let Some(robot) = p.robot {
             let old = self.robots.insert(robot, end).unwrap_or(f64::NEG_INFINITY);
             self.trail.push(Undo::Robot(robot, old));

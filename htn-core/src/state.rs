@@ -343,7 +343,11 @@ mod tests {
         st.remove(ON, &[s(1), s(2)]);
         st.set_value(crate::schema::FunId(0), &[s(1)], 5.0);
         st.undo_to(cp);
-        assert_eq!(st.value(crate::schema::FunId(0), &[s(1)]), None, "a value set after the checkpoint is undone");
+        assert_eq!(
+            st.value(crate::schema::FunId(0), &[s(1)]),
+            None,
+            "a value set after the checkpoint is undone"
+        );
         assert!(st.holds(CLEAR, &[s(1)]));
         assert!(st.holds(ON, &[s(1), s(2)]));
         assert!(!st.holds(ON, &[s(3), s(1)]));

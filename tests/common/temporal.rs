@@ -69,7 +69,13 @@ struct Action {
 }
 
 fn conjuncts(e: &S) -> Vec<S> {
-    if e.head() == "and" { e.list()[1..].to_vec() } else if e.list().is_empty() { vec![] } else { vec![e.clone()] }
+    if e.head() == "and" {
+        e.list()[1..].to_vec()
+    } else if e.list().is_empty() {
+        vec![]
+    } else {
+        vec![e.clone()]
+    }
 }
 
 fn params(list: &[S]) -> Vec<String> {
@@ -154,12 +160,18 @@ pub struct State {
 }
 
 fn ground(e: &S, bind: &BTreeMap<String, String>) -> String {
-    e.list().iter().map(|a| bind.get(a.atom()).cloned().unwrap_or_else(|| a.atom().to_owned())).collect::<Vec<_>>().join(" ")
+    e.list()
+        .iter()
+        .map(|a| bind.get(a.atom()).cloned().unwrap_or_else(|| a.atom().to_owned()))
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 fn eval(e: &S, bind: &BTreeMap<String, String>, st: &State) -> Result<f64, String> {
     match e {
-        S::Atom(a) if a == "?duration" => bind.get("?duration").and_then(|d| d.parse().ok()).ok_or("no duration".into()),
+        S::Atom(a) if a == "?duration" => {
+            bind.get("?duration").and_then(|d| d.parse().ok()).ok_or("no duration".into())
+        }
         S::Atom(a) => a.parse().map_err(|_| format!("not a number: {a}")),
         S::List(l) => {
             let op = l[0].atom();
@@ -257,7 +269,8 @@ pub fn check(domain: &Domain, problem_src: &str, plan: &str) -> Result<f64, Stri
         let (time, rest) = line.split_once(':').ok_or(format!("line {}: no `time:`", n + 1))?;
         let start: f64 = time.trim().parse().map_err(|_| format!("line {}: bad time", n + 1))?;
         let (call, dur) = rest.split_once('[').ok_or(format!("line {}: no `[duration]`", n + 1))?;
-        let dur: f64 = dur.trim_end_matches(']').trim().parse().map_err(|_| format!("line {}: bad duration", n + 1))?;
+        let dur: f64 =
+            dur.trim_end_matches(']').trim().parse().map_err(|_| format!("line {}: bad duration", n + 1))?;
         let call = read(call).remove(0);
         let name = call.head().to_owned();
         let action = domain.actions.get(&name).ok_or(format!("line {}: unknown action {name}", n + 1))?;

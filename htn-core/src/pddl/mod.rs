@@ -35,8 +35,8 @@ mod to_htn;
 use std::path::Path;
 
 pub use ast::{
-    Action, Atom, Domain, GroundAtom, GroundLiteral, GroundValue, Literal, Metric, Name, OBJECT, Optimization,
-    PredicateDecl, Problem, SUGGESTED_ERRORS, Span, TypeDecl, TypedName,
+    Action, Atom, Domain, GroundAtom, GroundLiteral, GroundValue, Literal, Metric, Name, OBJECT,
+    Optimization, PredicateDecl, Problem, SUGGESTED_ERRORS, Span, TypeDecl, TypedName,
 };
 pub use error::{PddlError, PddlErrorKind};
 pub use parse::{SUPPORTED_REQUIREMENTS, parse_domain, parse_problem};

@@ -71,7 +71,11 @@ pub fn load_values(
         };
         let Some(index) = functions.iter().position(|f| f.name == v.function) else {
             let known: Vec<&str> = functions.iter().map(|f| f.name).collect();
-            return Err(at(format!("unknown function `{}`; the domain's are: {}", v.function, known.join(", "))));
+            return Err(at(format!(
+                "unknown function `{}`; the domain's are: {}",
+                v.function,
+                known.join(", ")
+            )));
         };
         let decl = &functions[index];
         if decl.params.len() != v.args.len() {

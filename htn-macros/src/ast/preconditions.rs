@@ -70,7 +70,12 @@ pub enum Literal {
 fn is_comparison(op: &syn::BinOp) -> bool {
     matches!(
         op,
-        syn::BinOp::Lt(_) | syn::BinOp::Le(_) | syn::BinOp::Gt(_) | syn::BinOp::Ge(_) | syn::BinOp::Eq(_) | syn::BinOp::Ne(_)
+        syn::BinOp::Lt(_)
+            | syn::BinOp::Le(_)
+            | syn::BinOp::Gt(_)
+            | syn::BinOp::Ge(_)
+            | syn::BinOp::Eq(_)
+            | syn::BinOp::Ne(_)
     )
 }
 
@@ -119,7 +124,9 @@ impl Parse for Change {
             other => {
                 return Err(syn::Error::new(
                     kw.span(),
-                    format!("expected `increase f(x) by e`, `decrease f(x) by e` or `assign f(x) to e`, found `{other}`"),
+                    format!(
+                        "expected `increase f(x) by e`, `decrease f(x) by e` or `assign f(x) to e`, found `{other}`"
+                    ),
                 ));
             }
         };

@@ -46,7 +46,10 @@ pub fn expr(errors: &mut Errors, scope: &Scope, e: &syn::Expr) -> TokenStream {
             quote!((-#inner))
         }
         syn::Expr::Binary(b)
-            if matches!(b.op, syn::BinOp::Add(_) | syn::BinOp::Sub(_) | syn::BinOp::Mul(_) | syn::BinOp::Div(_)) =>
+            if matches!(
+                b.op,
+                syn::BinOp::Add(_) | syn::BinOp::Sub(_) | syn::BinOp::Mul(_) | syn::BinOp::Div(_)
+            ) =>
         {
             let (l, r, op) = (expr(errors, scope, &b.left), expr(errors, scope, &b.right), &b.op);
             quote!((#l #op #r))
@@ -106,7 +109,13 @@ fn fluent_value(errors: &mut Errors, scope: &Scope, call: &Call) -> TokenStream 
 }
 
 /// A checked comparison: the boolean it evaluates to.
-pub fn comparison(errors: &mut Errors, scope: &Scope, lhs: &syn::Expr, op: &syn::BinOp, rhs: &syn::Expr) -> TokenStream {
+pub fn comparison(
+    errors: &mut Errors,
+    scope: &Scope,
+    lhs: &syn::Expr,
+    op: &syn::BinOp,
+    rhs: &syn::Expr,
+) -> TokenStream {
     let (l, r) = (expr(errors, scope, lhs), expr(errors, scope, rhs));
     quote!((#l #op #r))
 }

@@ -20,10 +20,22 @@ pub enum Term {
 
 /// A checked precondition.
 pub enum Lit {
-    Atom { not: bool, path: syn::Path, paren: Span, terms: Vec<Term> },
-    Compare { lhs: Ident, eq: bool, rhs: Ident },
+    Atom {
+        not: bool,
+        path: syn::Path,
+        paren: Span,
+        terms: Vec<Term>,
+    },
+    Compare {
+        lhs: Ident,
+        eq: bool,
+        rhs: Ident,
+    },
     /// A numeric comparison: the boolean expression reading fluents from `__s`.
-    Numeric { test: proc_macro2::TokenStream, text: String },
+    Numeric {
+        test: proc_macro2::TokenStream,
+        text: String,
+    },
 }
 
 /// A checked subtask list entry.

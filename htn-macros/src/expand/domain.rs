@@ -305,7 +305,8 @@ pub fn domain(input: TokenStream) -> TokenStream {
     let tasks = &def.tasks;
     let docs = &def.attrs.docs;
     let schema_doc = format!(" The schema of the `{domain_name}` domain: its object types and predicates.");
-    let functions_doc = format!(" The numeric fluents of the `{domain_name}` domain (`functions:`), by `FunId`.");
+    let functions_doc =
+        format!(" The numeric fluents of the `{domain_name}` domain (`functions:`), by `FunId`.");
     let domain_doc = format!(" The `{domain_name}` domain: its schema and its tasks.");
     quote! {
         #errors

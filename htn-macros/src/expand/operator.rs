@@ -44,7 +44,8 @@ pub fn operator(op: Operator) -> TokenStream {
         None
     };
     check::durations(&mut errors, &body.behaviour);
-    let changes: Vec<_> = body.change.iter().map(|c| check::numeric::change(&mut errors, &scope, c)).collect();
+    let changes: Vec<_> =
+        body.change.iter().map(|c| check::numeric::change(&mut errors, &scope, c)).collect();
     let duration = body.duration.as_ref().map(|d| check::numeric::expr(&mut errors, &scope, d));
     if let Some((_, a)) = &agent {
         check::own_motion(&mut errors, a, &behaviour);
