@@ -128,7 +128,7 @@ impl OperatorBody {
 fn literal_names(pre: &[Literal]) -> impl Iterator<Item = &syn::Path> {
     pre.iter().filter_map(|l| match l {
         Literal::Atom { call, .. } => Some(&call.path),
-        Literal::Compare { .. } | Literal::Numeric { .. } => None,
+        Literal::Compare { .. } | Literal::Numeric(_) => None,
     })
 }
 

@@ -63,7 +63,15 @@ pub enum Literal {
     /// `x == y` or `x != y`.
     Compare { lhs: Ident, eq: bool, rhs: Ident },
     /// `energy(r) >= 8`: a comparison of numeric expressions over fluents.
-    Numeric { lhs: syn::Expr, op: syn::BinOp, rhs: syn::Expr, text: String },
+    Numeric(Box<NumericLiteral>),
+}
+
+/// `lhs op rhs` over numbers, and its text as written.
+pub struct NumericLiteral {
+    pub lhs: syn::Expr,
+    pub op: syn::BinOp,
+    pub rhs: syn::Expr,
+    pub text: String,
 }
 
 /// Whether `op` compares numbers.
@@ -160,7 +168,12 @@ impl Parse for Literal {
             let text = super::text::written(&super::text::tokens_between(start, input.cursor()));
             return match e {
                 syn::Expr::Binary(b) if is_comparison(&b.op) => {
-                    Ok(Literal::Numeric { lhs: *b.left, op: b.op, rhs: *b.right, text })
+                    Ok(Literal::Numeric(Box::new(NumericLiteral {
+                        lhs: *b.left,
+                        op: b.op,
+                        rhs: *b.right,
+                        text,
+                    })))
                 }
                 other => Err(syn::Error::new_spanned(
                     other,

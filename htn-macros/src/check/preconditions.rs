@@ -64,9 +64,9 @@ pub fn preconditions(errors: &mut Errors, scope: &mut Scope, pre: &[ast::Literal
                 }
                 out.push(Lit::Compare { lhs: lhs.clone(), eq: *eq, rhs: rhs.clone() });
             }
-            ast::Literal::Numeric { lhs, op, rhs, text } => {
-                let test = super::numeric::comparison(errors, scope, lhs, op, rhs);
-                out.push(Lit::Numeric { test, text: text.clone() });
+            ast::Literal::Numeric(n) => {
+                let test = super::numeric::comparison(errors, scope, &n.lhs, &n.op, &n.rhs);
+                out.push(Lit::Numeric { test, text: n.text.clone() });
             }
             ast::Literal::Atom { not, call } => {
                 let mut terms: Vec<Term> = Vec::new();
