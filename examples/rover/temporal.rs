@@ -116,9 +116,15 @@ pub fn format(plan: &Plan<()>, objects: &htn::Objects) -> String {
     steps.sort_by(|a, b| a.start.total_cmp(&b.start));
     let mut out = String::new();
     for s in steps {
-        let _ = writeln!(out, "{:.3}: {} [{:.3}]", s.start, s.display(objects), s.end - s.start);
+        let _ = writeln!(out, "{}: {} [{}]", time(s.start), s.display(objects), time(s.end - s.start));
     }
     out
+}
+
+/// Seconds with 3 decimals when that is exact, else 6: a recharge lasts as long as the
+/// energy it restores, which a validator recomputes from the durations written.
+fn time(t: f64) -> String {
+    if ((t * 1e3).round() - t * 1e3).abs() < 1e-6 { format!("{t:.3}") } else { format!("{t:.6}") }
 }
 
 /// One problem's result.
