@@ -14,11 +14,12 @@ dir=$(cd "${1:-../shared/benchmarks/rovers-time-ipc2002}" && pwd)
 val_dir=${VAL_DIR:-/tmp/val}
 validate=$(bash ../shared/tools/build-val.sh "$val_dir" | tail -1)
 venv=${LPG_VENV:-/work/venv-lpg}
-if ! "$venv/bin/python" -c 'import up_lpg' 2>/dev/null; then
+find_lpg='import importlib.util, os; s = importlib.util.find_spec("up_lpg"); print(os.path.join(os.path.dirname(s.origin), "lpg"))'
+if ! "$venv/bin/python" -c "$find_lpg" >/dev/null 2>&1; then
   python3 -m venv "$venv"
   "$venv/bin/pip" install -q up-lpg
 fi
-lpg=$("$venv/bin/python" -c 'import os, up_lpg; print(os.path.join(os.path.dirname(up_lpg.__file__), "lpg"))')
+lpg=$("$venv/bin/python" -c "$find_lpg")
 cargo build -q --release --example rover
 ours=${CARGO_TARGET_DIR:-target}/release/examples/rover
 work=$(mktemp -d)
