@@ -4,107 +4,22 @@
 //! samples must join up (G1: no jump in position or heading), and every sample's clearance
 //! to the *raw* obstacles, measured with parry, must be at least the robot radius.
 
+#[path = "support/path_check.rs"]
+mod path_check;
+
 use geo_planner::generate::{random_free_points, random_map};
-use geo_planner::vehicle::{Segment, dubins, samples, segments_length};
+use geo_planner::vehicle::{Segment, dubins, samples};
 use geo_planner::{
-    AngleGoal, AttitudeGoal, Behaviour, Budget, GeoPlanner, ImpossibleKind, Motion, Pose, QueryError, Robot,
+    AngleGoal, AttitudeGoal, Behaviour, Budget, GeoPlanner, ImpossibleKind, Pose, QueryError, Robot,
     RobotState, SpeedGoal, Target, VehicleModel, World, WorldError,
 };
 use nalgebra::Point2;
-use parry2d_f64::math::Vector;
-use parry2d_f64::query::PointQuery;
-use parry2d_f64::shape::{Polyline, TriMesh};
+use path_check::{Checker, ang};
 use proptest::prelude::*;
 use std::time::Duration;
 
 fn p(x: f64, y: f64) -> Point2<f64> {
     Point2::new(x, y)
-}
-
-/// The raw obstacles as parry shapes: clearance of a point = 0 inside, else the distance
-/// to the outline.
-struct Checker {
-    meshes: Vec<TriMesh>,
-    outlines: Vec<Polyline>,
-    lo: Point2<f64>,
-    hi: Point2<f64>,
-}
-
-impl Checker {
-    fn new(w: &World) -> Self {
-        let ring =
-            |o: &geo_planner::Obstacle| o.vertices.iter().map(|p| Vector::new(p.x, p.y)).collect::<Vec<_>>();
-        Self {
-            meshes: w.obstacles().iter().map(|o| TriMesh::from_polygon(ring(o)).unwrap()).collect(),
-            outlines: w
-                .obstacles()
-                .iter()
-                .map(|o| {
-                    let mut v = ring(o);
-                    v.push(v[0]);
-                    Polyline::new(v, None)
-                })
-                .collect(),
-            lo: w.bounds().min,
-            hi: w.bounds().max,
-        }
-    }
-
-    fn clearance(&self, x: f64, y: f64) -> f64 {
-        let q = Vector::new(x, y);
-        let walls = (x - self.lo.x).min(self.hi.x - x).min(y - self.lo.y).min(self.hi.y - y);
-        self.meshes.iter().zip(&self.outlines).fold(walls, |c, (m, l)| {
-            if m.contains_local_point(q) { c.min(0.0) } else { c.min(l.distance_to_local_point(q, false)) }
-        })
-    }
-
-    /// Panics with the reason if the motion breaks a rule for a robot of `radius` and
-    /// turning radius `r`, starting at `start`.
-    fn check(&self, m: &Motion, start: &Pose, radius: f64, r: f64, reverse: bool) {
-        let s = samples(&m.segments, 0.02);
-        assert!(!s.is_empty());
-        let first = s[0];
-        assert!((p(first[0], first[1]) - start.position).norm() < 1e-6, "starts at the start {first:?}");
-        assert!(ang(first[2] - start.heading.to_degrees()) < 1e-6, "with the start heading");
-        let last = s[s.len() - 1];
-        assert!((p(last[0], last[1]) - m.end.pose.position).norm() < 1e-6, "ends at the end pose");
-        assert!(ang(last[2] - m.end.pose.heading.to_degrees()) < 1e-6, "with the end heading");
-        for w in s.windows(2) {
-            let d = (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]);
-            assert!(d <= 0.02 + 1e-9, "samples 0.02 m apart at most: {d}");
-            let dh = ang(w[1][2] - w[0][2]).to_radians();
-            // A chord d of a circle of radius R turns the heading by 2 asin(d / 2R).
-            let bound = 2.0 * (d / (2.0 * r)).min(1.0).asin();
-            assert!(
-                dh <= bound * (1.0 + 1e-9) + 1e-9,
-                "curvature {} > 1/R = {} at {:?}",
-                dh / d,
-                1.0 / r,
-                w[0]
-            );
-        }
-        for q in &s {
-            let c = self.clearance(q[0], q[1]);
-            assert!(c >= radius - 1e-6, "clearance {c} < radius {radius} at {q:?}");
-        }
-        for seg in &m.segments {
-            if let Segment::Arc { radius: rr, .. } = seg {
-                assert!(*rr >= r - 1e-9);
-            }
-            assert!(reverse || !seg.is_reverse(), "a Dubins vehicle never reverses");
-        }
-        for pair in m.segments.windows(2) {
-            let (a, ha) = pair[0].end();
-            let (b, hb) = pair[1].at(0.0);
-            assert!((a - b).norm() < 1e-6 && ang((ha - hb).to_degrees()) < 1e-6, "G1 joint {pair:?}");
-        }
-        assert!((segments_length(&m.segments) - m.length).abs() < 1e-6 * (1.0 + m.length));
-    }
-}
-
-fn ang(d_deg: f64) -> f64 {
-    let a = d_deg.rem_euclid(360.0);
-    a.min(360.0 - a)
 }
 
 /// A 100 m field with a wall and a rock, the seed's zone east of the wall.

@@ -6,6 +6,7 @@
 //! is a robot concept must be a robot of the world, every place or zone a place of the
 //! world, or initialisation fails ([`InterfaceError`]) before any search starts.
 
+use geo_planner::vehicle::Segment;
 use geo_planner::{
     AngleGoal, AttitudeGoal, Behaviour, Budget, DistanceRange, GeoPlanner, QueryError, RobotState, SpeedGoal,
     Stopped, Target,
@@ -23,15 +24,41 @@ use thiserror::Error;
 /// [`GeometricPlanner::robots`].
 pub type Poses = Vec<RobotState>;
 
-/// A motion of one robot: the points it drives through and its state at the end.
+/// A motion of one robot: the points it drives through, the lines and arcs it drives,
+/// and its state at the end.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Trajectory {
     /// The robot.
     pub robot: Sym,
-    /// Its positions, start to end (a straight leg has two).
+    /// Its positions, start to end (a straight leg has two). For a vehicle with a turning
+    /// radius these sample the curve (see [`Trajectory::segments`] for the exact one).
     pub points: Vec<Point2<f64>>,
+    /// The motion as lines and arcs, start to end: the arcs of a vehicle with a turning
+    /// radius (Dubins, Reeds-Shepp), the lines between [`Trajectory::points`] for a
+    /// holonomic robot (which turns on the spot at their joints). Empty when the robot
+    /// does not move. [`geo_planner::vehicle::samples`] samples them with headings.
+    pub segments: Vec<Segment>,
     /// Its state when the motion ends.
     pub end: RobotState,
+}
+
+impl Trajectory {
+    /// The trajectory of a geo-planner motion: its own segments when it has them (a
+    /// curved vehicle), else the lines of its polyline.
+    fn of_motion(robot: Sym, motion: geo_planner::Motion) -> Self {
+        let segments =
+            if motion.segments.is_empty() { lines(&motion.path.waypoints) } else { motion.segments };
+        Self { robot, points: motion.path.waypoints, segments, end: motion.end }
+    }
+}
+
+/// The straight segments joining consecutive `points` (zero-length ones left out).
+fn lines(points: &[Point2<f64>]) -> Vec<Segment> {
+    points
+        .windows(2)
+        .filter(|w| w[0] != w[1])
+        .map(|w| Segment::Line { from: w[0], to: w[1], reverse: false })
+        .collect()
 }
 
 /// The problem and the world disagree.
@@ -469,8 +496,8 @@ impl PathPlanner for GeometricPlanner {
             None => self.geo.attitude(name, &from, &goal),
         }
         .map_err(from_geo)?;
-        let path = Trajectory { robot: request.agent, points: approach.path.waypoints, end: approach.end };
-        Ok(moved(poses, index, path, approach.length, approach.duration))
+        let (length, duration) = (approach.length, approach.duration);
+        Ok(moved(poses, index, Trajectory::of_motion(request.agent, approach), length, duration))
     }
 
     fn behaviour(&mut self, poses: &Poses, request: &BehaviourRequest) -> Answer<Self> {
@@ -491,12 +518,17 @@ impl PathPlanner for GeometricPlanner {
             ));
         }
         let Some(behaviour) = self.leg(request.agent, max_speed, from.speed, &asked)? else {
-            let path = Trajectory { robot: request.agent, points: vec![from.pose.position], end: from };
+            let path = Trajectory {
+                robot: request.agent,
+                points: vec![from.pose.position],
+                segments: vec![],
+                end: from,
+            };
             return Ok(moved(poses, index, path, 0.0, 0.0));
         };
         let leg = self.geo.behaviour(name, &from, &behaviour).map_err(from_geo)?;
         let points = vec![leg.start.pose.position, leg.end.pose.position];
-        let path = Trajectory { robot: request.agent, points, end: leg.end };
+        let path = Trajectory { robot: request.agent, segments: lines(&points), points, end: leg.end };
         Ok(moved(poses, index, path, leg.length, leg.duration))
     }
 
@@ -510,7 +542,9 @@ impl PathPlanner for GeometricPlanner {
                     .get(index)
                     .ok_or_else(|| refuse(ImpossibleKind::Unsupported, "robot without a pose"))?;
                 let target = self.target(b.object)?;
-                self.geo.distance(name, &from.pose.position, &target).map_err(from_geo)
+                // From the whole state: a vehicle that cannot turn on the spot drives
+                // farther to what lies behind it, and the ordering advice must see that.
+                self.geo.distance_from(name, from, &target).map_err(from_geo)
             }
             _ => Err(refuse(
                 ImpossibleKind::Unsupported,

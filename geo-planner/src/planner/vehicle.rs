@@ -40,6 +40,13 @@ impl GeoPlanner {
         self.distances_from_in(&Unlimited, robot, from, targets).map_err(Refusal::into_impossible)
     }
 
+    /// Length of the shortest path the robot can drive from its state `from` to `target`
+    /// (see [`GeoPlanner::distances_from`]); `Unreachable` if there is none.
+    pub fn distance_from(&self, robot: &str, from: &RobotState, target: &Target) -> Result<f64, Impossible> {
+        let d = self.distances_from(robot, from, std::slice::from_ref(target))?.first().copied().flatten();
+        d.ok_or_else(|| Impossible::new(ImpossibleKind::Unreachable, "target unreachable"))
+    }
+
     /// The nearest reachable candidate by the length the robot really drives from `from`
     /// (see [`GeoPlanner::distances_from`]).
     pub fn nearest_from(
