@@ -3,16 +3,20 @@
 //!
 //! ```text
 //! cargo run --release --example mission -- [MISSION.toml] [--out DIR] [--log FILE]
-//!     [--time-limit SECONDS] [--node-limit N]
+//!     [--time-limit SECONDS] [--node-limit N] [--compare-holonomic]
 //! ```
 //!
 //! Prints the plan as a table and writes `DIR/mission.svg` (the picture) and
-//! `DIR/mission.json` (the plan as data, schema in the README). `RUST_LOG=htn=debug`
+//! `DIR/mission.json` (the plan as data, schema in the README). `--compare-holonomic`
+//! also plans the mission with every robot turning on the spot and prints how much longer
+//! each step's path is for the file's vehicles (`seed_uav.toml`, `seed_car.toml`).
+//! `RUST_LOG=htn=debug`
 //! shows the search. Exit codes: 0 planned, 1 no plan or a bad input (the message says
 //! what, where and how to fix it; a limit names its flag), 2 usage.
 
 #[path = "../common/cli.rs"]
 mod cli;
+mod compare;
 mod domain;
 mod file;
 mod report;
@@ -41,6 +45,10 @@ struct Args {
     log: Option<PathBuf>,
     #[command(flatten)]
     limits: cli::Limits,
+    /// Also plan the mission with every robot turning on the spot, and print how much
+    /// longer each step's path is for the file's vehicles (minimum turning radius).
+    #[arg(long)]
+    compare_holonomic: bool,
     /// Plans the stress mission on N random squares instead of a file (for the limits).
     #[arg(long, value_name = "N", hide = true)]
     generate_squares: Option<usize>,
@@ -111,7 +119,7 @@ fn run(args: &Args, budget: &cli::Budget, console: &mut cli::Console) -> Result<
     console.step("searching");
     let base = SearchConfig { rank_candidates: true, ..SearchConfig::default() };
     let config = budget.search_config(SEARCH, base, "the search")?;
-    let planned = match report::plan_with(&mission, geo, config)? {
+    let planned = match report::plan_with(&mission, geo, config.clone())? {
         Ok(planned) => planned,
         Err(failure) => return out.unsolved(format!("no plan: {}", budget.failure_message(&failure))),
     };
@@ -141,6 +149,9 @@ fn run(args: &Args, budget: &cli::Budget, console: &mut cli::Console) -> Result<
         s.information_requests,
         cli::fixed(s.elapsed.as_secs_f64() * 1e3, 1)
     ))?;
+    if args.compare_holonomic {
+        compare_holonomic(&mission, &planned.report, config, console)?;
+    }
     cli::write_atomic(&out.svg, report::svg(&mission, &planned).as_bytes())?;
     cli::write_atomic(&out.json, serde_json::to_string_pretty(&planned.report)?.as_bytes())?;
     console.line(format_args!("Wrote {} and {}.", out.svg.display(), out.json.display()))?;
@@ -149,4 +160,23 @@ fn run(args: &Args, budget: &cli::Budget, console: &mut cli::Console) -> Result<
         console.line(format_args!("Wrote the message log to {}.", path.display()))?;
     }
     Ok(true)
+}
+
+/// Plans the mission's holonomic counterpart (same search limits) and prints the table of
+/// how much longer the vehicles' paths are.
+fn compare_holonomic(
+    mission: &file::Mission,
+    vehicle: &report::PlanReport,
+    config: htn::SearchConfig,
+    console: &mut cli::Console,
+) -> Result<()> {
+    let holonomic = compare::holonomic(mission)?;
+    let geo = GeometricPlanner::new(GeoPlanner::new(holonomic.world.clone()), &holonomic.problem)?;
+    let planned = match report::plan_with(&holonomic, geo, config)? {
+        Ok(planned) => planned,
+        Err(failure) => bail!("no holonomic plan to compare with: {failure}"),
+    };
+    let table = compare::table(&compare::compare(vehicle, &planned.report));
+    console.line("\nAgainst the same mission with robots that turn on the spot:\n")?;
+    console.line(table.trim_end())
 }

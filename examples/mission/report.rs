@@ -4,6 +4,7 @@
 
 use std::fmt::Write as _;
 
+use geo_planner::vehicle::{Segment, samples};
 use geo_planner::{GeoPlanner, Leg, Path, Pose, RobotState, SvgOptions, to_svg};
 use htn::geometric::{GeometricPlanner, Poses, Trajectory};
 use htn::optimise::swap_adjacent;
@@ -72,6 +73,25 @@ pub struct StepReport {
     pub end: Option<PoseReport>,
     /// The step's cost (operator cost plus metres driven).
     pub cost: f64,
+    /// The step's trajectory (approach, then behaviour) as lines and arcs: `{"line":
+    /// {"from": [x, y], "to": [x, y]}}`, `{"arc": {"center": [x, y], "radius": r,
+    /// "start_deg": a, "sweep_deg": s}}`, with `"reverse": true` when driven backwards.
+    #[serde(default)]
+    pub segments: Vec<Segment>,
+    /// The same trajectory sampled every [`SAMPLE_STEP`] m or less: `[x, y, heading_deg]`.
+    #[serde(default)]
+    pub samples: Vec<[f64; 3]>,
+}
+
+/// The largest gap (m) between two of a step's `samples`.
+pub const SAMPLE_STEP: f64 = 0.1;
+
+/// The segments of a step's trajectory (approach then behaviour) and their samples.
+fn trajectory(step: &htn::Step<Trajectory>) -> (Vec<Segment>, Vec<[f64; 3]>) {
+    let segments: Vec<Segment> =
+        step.approach.iter().chain(&step.behaviour).flat_map(|m| m.path.segments.iter().copied()).collect();
+    let samples = samples(&segments, SAMPLE_STEP);
+    (segments, samples)
 }
 
 /// Totals of a plan.
@@ -180,6 +200,7 @@ fn report(
                 poses[i] = m.path.end;
             }
         }
+        let (segments, samples) = trajectory(step);
         steps.push(StepReport {
             step: i + 1,
             action: step.name.to_owned(),
@@ -191,6 +212,8 @@ fn report(
             behaviour: step.behaviour.as_ref().map(motion),
             end: index.map(|i| poses[i].into()),
             cost: step.cost,
+            segments,
+            samples,
         });
     }
     let totals = Totals {
@@ -244,8 +267,17 @@ pub fn svg(mission: &Mission, planned: &Planned) -> String {
     let mut opts =
         SvgOptions { graph: graph.as_deref(), show_graph: true, width: 900.0, ..SvgOptions::default() };
     for s in &planned.report.steps {
-        if let Some(m) = &s.approach {
-            opts.paths.push(Path::new(m.points.iter().map(|p| Point2::new(p[0], p[1])).collect()));
+        // Curved approaches as their arcs (the plan's steps are the report's, in order).
+        let curve =
+            planned.plan.steps.get(s.step - 1).and_then(|p| p.approach.as_ref()).map(|m| &m.path.segments);
+        match (&s.approach, curve) {
+            (Some(_), Some(c)) if c.iter().any(|g| matches!(g, Segment::Arc { .. })) => {
+                opts.curves.push(c.clone())
+            }
+            (Some(m), _) => {
+                opts.paths.push(Path::new(m.points.iter().map(|p| Point2::new(p[0], p[1])).collect()))
+            }
+            (None, _) => {}
         }
         if let (Some(a), Some(b), Some(m)) = (&s.attitude, &s.end, &s.behaviour) {
             let start = RobotState { pose: state(a), speed: a.speed };
