@@ -1,6 +1,8 @@
 //! The mission example's library side: mission files plan, the plan round-trips as JSON,
 //! an infeasible mission explains itself, and bad mission files say what is wrong.
 
+#[path = "../examples/mission/compare.rs"]
+mod compare;
 #[path = "../examples/mission/domain.rs"]
 mod domain;
 #[path = "../examples/mission/file.rs"]
@@ -9,6 +11,9 @@ mod file;
 mod report;
 
 use std::path::Path;
+
+use geo_planner::VehicleModel;
+use geo_planner::vehicle::{Segment, segments_length};
 
 fn mission(name: &str) -> file::Mission {
     file::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/mission").join(name))
@@ -108,4 +113,120 @@ fn mission_file_errors_have_positions_and_fast_failures_name_the_task() {
         message.contains("`(sample_at A)` cannot be done") && message.contains("obstacle `rock`"),
         "{message}"
     );
+}
+
+/// The step's samples: at most 0.1 m apart, from the step's start to its end, headings
+/// continuous along a vehicle's curves (a turn is never on the spot).
+fn check_samples(step: &report::StepReport, curved: bool) {
+    let (Some(start), Some(end)) = (step.start, step.end) else { return };
+    let length: f64 = step.approach.iter().chain(&step.behaviour).map(|m| m.length).sum();
+    assert!(
+        (segments_length(&step.segments) - length).abs() < 1e-6,
+        "step {}: segments are the motion",
+        step.step
+    );
+    if step.segments.is_empty() {
+        assert!(step.samples.is_empty() && length == 0.0);
+        return;
+    }
+    let (first, last) = (step.samples[0], step.samples[step.samples.len() - 1]);
+    assert!((first[0] - start.x).hypot(first[1] - start.y) < 1e-6, "step {} starts at its start", step.step);
+    assert!((last[0] - end.x).hypot(last[1] - end.y) < 1e-6, "step {} ends at its end", step.step);
+    for w in step.samples.windows(2) {
+        let d = (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]);
+        assert!(d <= report::SAMPLE_STEP + 1e-9, "step {}: samples {d} m apart", step.step);
+        if curved {
+            let turn = degrees_apart(w[1][2], w[0][2]).to_radians();
+            // A chord d of a circle of radius 5 m turns the heading by 2 asin(d / 10).
+            assert!(turn <= 2.0 * (d / 10.0).asin() + 1e-9, "step {}: turn {turn} rad over {d} m", step.step);
+        }
+    }
+    if curved {
+        assert!(degrees_apart(first[2], start.heading_deg) < 1e-6, "step {}: the start heading", step.step);
+        assert!(degrees_apart(last[2], end.heading_deg) < 1e-6, "step {}: the end heading", step.step);
+    }
+}
+
+fn degrees_apart(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(360.0);
+    d.min(360.0 - d)
+}
+
+#[test]
+fn the_seed_mission_with_vehicles_plans_and_its_json_has_segments_and_samples() {
+    for (file, model) in [
+        ("seed_uav.toml", VehicleModel::Dubins { min_turn_radius: 5.0 }),
+        ("seed_car.toml", VehicleModel::ReedsShepp { min_turn_radius: 5.0 }),
+    ] {
+        let m = mission(file);
+        assert_eq!(m.world.robot("r1").unwrap().model(), model, "{file}");
+        let planned = report::plan(&m).expect("coherent").expect("a plan");
+        let steps = &planned.report.steps;
+        let actions: Vec<&str> = steps.iter().map(|s| s.action.as_str()).collect();
+        assert_eq!(actions.len(), 5, "{file}: {actions:?}");
+        for w in steps.windows(2) {
+            assert_eq!(w[0].end, w[1].start, "{file}");
+        }
+        let sweep = steps.iter().find(|s| s.action == "sweep").unwrap();
+        assert!((sweep.behaviour.as_ref().unwrap().length - 20.0).abs() < 1e-6, "{file}: 10 s at 2 m/s");
+        assert!(
+            sweep.segments.iter().any(|s| matches!(s, Segment::Arc { radius, .. } if *radius >= 5.0 - 1e-9))
+        );
+        for s in steps {
+            check_samples(s, true);
+        }
+        // The JSON shapes of the issue, and the round trip.
+        let json = serde_json::to_value(&planned.report).unwrap();
+        let first = &json["steps"][0];
+        assert!(
+            first["segments"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .all(|g| g.get("line").is_some() || g.get("arc").is_some())
+        );
+        let arc = json["steps"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .flat_map(|s| s["segments"].as_array().unwrap())
+            .find_map(|g| g.get("arc"))
+            .expect("an arc");
+        for k in ["center", "radius", "start_deg", "sweep_deg"] {
+            assert!(arc.get(k).is_some(), "{arc}");
+        }
+        assert_eq!(first["samples"][0].as_array().unwrap().len(), 3, "[x, y, heading_deg]");
+        let back: report::PlanReport =
+            serde_json::from_str(&serde_json::to_string(&planned.report).unwrap()).unwrap();
+        assert_eq!(back, planned.report, "{file}");
+        let svg = report::svg(&m, &planned);
+        assert!(svg.matches(" A").count() >= 2, "{file}: the approaches' arcs drawn as SVG arcs");
+        // The comparison with robots that turn on the spot: the same actions, never
+        // shorter for a vehicle that cannot.
+        let holo = compare::holonomic(&m).unwrap();
+        assert_eq!(holo.world.robot("r1").unwrap().model(), VehicleModel::Holonomic);
+        let base = report::plan(&holo).unwrap().expect("a holonomic plan");
+        let c = compare::compare(&planned.report, &base.report);
+        assert!(c.rows.iter().all(|r| r.holonomic.is_some()), "{file}: {c:?}");
+        assert!(c.vehicle > c.holonomic + 1.0, "{file}: turning radius costs length: {c:?}");
+        assert!(compare::table(&c).contains("| **total** |"));
+    }
+}
+
+#[test]
+fn the_holonomic_seed_json_has_line_segments_too() {
+    let planned = report::plan(&mission("seed.toml")).unwrap().expect("a plan");
+    for s in &planned.report.steps {
+        assert!(s.segments.iter().all(|g| matches!(g, Segment::Line { reverse: false, .. })));
+        check_samples(s, false);
+    }
+    // A mission.json written before the fields existed still reads.
+    let mut json = serde_json::to_value(&planned.report).unwrap();
+    for s in json["steps"].as_array_mut().unwrap() {
+        let o = s.as_object_mut().unwrap();
+        o.remove("segments");
+        o.remove("samples");
+    }
+    let old: report::PlanReport = serde_json::from_value(json).unwrap();
+    assert!(old.steps.iter().all(|s| s.segments.is_empty() && s.samples.is_empty()));
 }
