@@ -268,8 +268,12 @@ pub fn svg(mission: &Mission, planned: &Planned) -> String {
         SvgOptions { graph: graph.as_deref(), show_graph: true, width: 900.0, ..SvgOptions::default() };
     for s in &planned.report.steps {
         // Curved approaches as their arcs (the plan's steps are the report's, in order).
-        let curve =
-            planned.plan.steps.get(s.step - 1).and_then(|p| p.approach.as_ref()).map(|m| &m.path.segments);
+        let curve = s
+            .step
+            .checked_sub(1)
+            .and_then(|i| planned.plan.steps.get(i))
+            .and_then(|p| p.approach.as_ref())
+            .map(|m| &m.path.segments);
         match (&s.approach, curve) {
             (Some(_), Some(c)) if c.iter().any(|g| matches!(g, Segment::Arc { .. })) => {
                 opts.curves.push(c.clone())
