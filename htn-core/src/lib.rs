@@ -80,6 +80,7 @@ pub mod path_planner;
 pub mod pddl;
 pub mod plan;
 pub mod problem;
+pub mod replay;
 pub mod request;
 pub mod schema;
 pub mod search;
@@ -94,7 +95,7 @@ pub use interface::{Counts, Logged, Message, MessageLog, Reply};
 pub use network::{Network, NetworkBuilder};
 pub use object::{Atom, HasHeading, HasMaxSpeed, HasPosition, HasSpeed, Object, Robot, TypedTask};
 pub use path_planner::{Answer, Impossible, ImpossibleKind, Motion, NoGeometry, PathPlanner, Satisfied};
-pub use plan::{Plan, Stats, Step};
+pub use plan::{Plan, Stats, Step, TreeChild, TreeNode};
 pub use problem::{Domain, Problem, ProblemBuilder};
 pub use request::{
     ActionRef, AttitudeRequest, BehaviourRequest, Constraints, InformationRequest, RequestKind, SystemRequest,

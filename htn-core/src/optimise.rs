@@ -9,10 +9,9 @@
 //! 12.4".
 
 use crate::path_planner::PathPlanner;
-use crate::plan::{Plan, Stats, Step};
+use crate::plan::{Plan, Step};
 use crate::problem::Problem;
-use crate::search::apply::{Channel, StepRequests, apply_effects, operator_step};
-use crate::task::{Bindings, DisplayTask, Effects, TaskBody};
+use crate::task::DisplayTask;
 
 /// A change of the plan, and what it saves.
 #[derive(Clone, Debug, PartialEq)]
@@ -35,43 +34,21 @@ pub struct Optimised<Path> {
 }
 
 /// Replays `steps` from the problem's initial state: `None` if some precondition or
-/// geometric request fails, else the steps with their new motions and costs. Each step
-/// is replayed with the binding the search chose for it, which must still satisfy the
-/// operator's preconditions where the step now stands.
+/// geometric request fails, else the steps with their new motions and costs.
 fn replay<P: PathPlanner>(
     planner: &mut P,
     problem: &Problem,
     steps: &[Step<P::Path>],
     geometry: &P::Geometry,
-) -> Option<(Vec<Step<P::Path>>, f64)> {
+) -> Option<(Vec<Step<P::Path>>, f64)>
+where
+    P::Path: Clone,
+{
     let mut state = problem.state.clone();
     let mut geometry = geometry.clone();
-    let mut bindings = Bindings::default();
-    let mut effects = Effects::default();
-    // Replays are not searches: their requests are not counted.
-    let mut stats = Stats::default();
-    let mut out = Vec::with_capacity(steps.len());
-    let mut total = 0.0;
-    for step in steps {
-        let TaskBody::Operator(op) = &step.def.body else { return None };
-        bindings.reset(op.variables);
-        (op.bindings)(&step.args, &state, &mut bindings);
-        if !(0..bindings.len()).any(|i| bindings.get(i) == &step.binding[..]) {
-            return None;
-        }
-        let mut channel = Channel { planner: &mut *planner, stats: &mut stats, refusals: None };
-        let requests = StepRequests::of(op, step.name, &step.args, &step.binding);
-        let send = Some((&mut channel, &geometry));
-        let applied =
-            operator_step(step.def, op, &step.args, &step.binding, &requests, send, &problem.objects).ok()?;
-        if let Some(next) = applied.geometry {
-            geometry = next;
-        }
-        apply_effects(op, &step.binding, &mut effects, &mut state);
-        total += applied.step.cost;
-        out.push(applied.step);
-    }
-    Some((out, total))
+    let replayed =
+        crate::replay::replay(planner, &problem.objects, &mut state, &mut geometry, steps, |_, _, _| None).ok()?;
+    Some((replayed.steps, replayed.cost))
 }
 
 /// Tries exchanging neighbouring actions, keeping each exchange that leaves the plan
@@ -88,6 +65,8 @@ pub fn swap_adjacent<P: PathPlanner>(
     passes: usize,
 ) -> Optimised<P::Path> {
     let mut best = plan.steps.clone();
+    // Where each step of the plan given now stands, to keep the tree's indices right.
+    let mut position: Vec<usize> = (0..best.len()).collect();
     let mut best_cost = plan.cost();
     let mut advice = Vec::new();
     for _ in 0..passes {
@@ -108,6 +87,13 @@ pub fn swap_adjacent<P: PathPlanner>(
                 });
                 best = steps;
                 best_cost = cost;
+                for p in &mut position {
+                    if *p == i {
+                        *p = i + 1;
+                    } else if *p == i + 1 {
+                        *p = i;
+                    }
+                }
                 improved = true;
             }
         }
@@ -115,5 +101,6 @@ pub fn swap_adjacent<P: PathPlanner>(
             break;
         }
     }
-    Optimised { plan: Plan { steps: best }, advice }
+    let tree = plan.tree.iter().map(|c| c.remapped(&|i| position.get(i).copied().unwrap_or(i))).collect();
+    Optimised { plan: Plan { steps: best, tree }, advice }
 }

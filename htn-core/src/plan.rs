@@ -5,7 +5,7 @@ use std::time::Duration;
 
 use crate::path_planner::Motion;
 use crate::symbol::{Objects, Sym};
-use crate::task::{Args, DisplayTask, TaskDef};
+use crate::task::{Args, DisplayTask, Task, TaskDef};
 
 /// One primitive action of a plan, with the motions its geometry required.
 #[derive(Clone, Debug)]
@@ -87,6 +87,67 @@ impl<Path> Step<Path> {
 pub struct Plan<Path> {
     /// The actions.
     pub steps: Vec<Step<Path>>,
+    /// Which decomposition produced which steps: the problem's tasks in the order the
+    /// search took them, each a step (a primitive task) or the method's decomposition
+    /// with its own children. Empty unless
+    /// [`SearchConfig::record_tree`](crate::SearchConfig::record_tree) asked for it.
+    pub tree: Vec<TreeChild>,
+}
+
+/// A child in a plan's decomposition tree.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TreeChild {
+    /// A primitive task: the index of its step in [`Plan::steps`].
+    Step(usize),
+    /// A compound task and the decomposition that refined it.
+    Node(TreeNode),
+}
+
+/// A compound task of a plan and the decomposition the search chose for it (what HDDL's
+/// plan format writes `id task -> method children`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TreeNode {
+    /// The task.
+    pub task: Task,
+    /// The label of the decomposition applied (`nearest_camera`).
+    pub decomposition: &'static str,
+    /// The decomposition's binding: the method's parameters, then its variables.
+    pub binding: Args,
+    /// Its subtasks, in the order the search took them.
+    pub children: Vec<TreeChild>,
+}
+
+impl TreeChild {
+    /// Appends the indices of the steps below (or at) this child, in tree order.
+    pub fn steps_into(&self, out: &mut Vec<usize>) {
+        match self {
+            TreeChild::Step(i) => out.push(*i),
+            TreeChild::Node(n) => n.children.iter().for_each(|c| c.steps_into(out)),
+        }
+    }
+
+    /// The same child with every step index `i` replaced by `map(i)` (after the plan's
+    /// steps were reordered).
+    pub fn remapped(&self, map: &impl Fn(usize) -> usize) -> TreeChild {
+        match self {
+            TreeChild::Step(i) => TreeChild::Step(map(*i)),
+            TreeChild::Node(n) => TreeChild::Node(TreeNode {
+                task: n.task.clone(),
+                decomposition: n.decomposition,
+                binding: n.binding.clone(),
+                children: n.children.iter().map(|c| c.remapped(map)).collect(),
+            }),
+        }
+    }
+}
+
+impl TreeNode {
+    /// The indices of the steps below this node, in tree order.
+    pub fn steps(&self) -> Vec<usize> {
+        let mut out = Vec::new();
+        self.children.iter().for_each(|c| c.steps_into(&mut out));
+        out
+    }
 }
 
 impl<Path> Plan<Path> {

@@ -33,6 +33,7 @@ mod expand;
 mod hierarchical;
 mod outcome;
 mod refusals;
+mod tree;
 
 use std::time::Instant;
 
@@ -86,6 +87,10 @@ struct Search<'a, P: PathPlanner> {
     started: Instant,
     iterations: u64,
     best_cost: f64,
+    /// The problem's task network, when the decomposition tree is recorded.
+    root: Option<&'a crate::network::Network>,
+    /// The decomposition tree of the last plan found (empty unless recorded).
+    tree: Vec<crate::plan::TreeChild>,
 }
 
 impl<P: PathPlanner> Planner<P> {
@@ -143,6 +148,8 @@ impl<P: PathPlanner> Planner<P> {
             started: Instant::now(),
             iterations: 0,
             best_cost: f64::INFINITY,
+            root: self.config.record_tree.then_some(&problem.tasks),
+            tree: Vec::new(),
         };
         search.planner.system(&SystemRequest::Init);
         let cursor = search.new_cursor(&agenda, &geometry);

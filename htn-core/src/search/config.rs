@@ -47,6 +47,10 @@ pub struct SearchConfig {
     /// empty or blocked goal region, is never sent again from any pose). Without it,
     /// bindings go in state order and refusals are remembered per pose only.
     pub advice: bool,
+    /// Record the plan's decomposition tree ([`Plan::tree`](crate::Plan::tree)): which
+    /// method and decomposition produced which steps. Rebuilt from the search stack only
+    /// when a plan is found, so a search without it costs nothing more.
+    pub record_tree: bool,
 }
 
 impl Default for SearchConfig {
@@ -60,6 +64,7 @@ impl Default for SearchConfig {
             rank_candidates: false,
             rank_limit: 64,
             advice: true,
+            record_tree: false,
         }
     }
 }

@@ -32,6 +32,14 @@ pub(super) struct Cursor {
 }
 
 impl Cursor {
+    /// The alternative last returned, which made the frame above this one:
+    /// (candidate, decomposition, binding).
+    pub(super) fn current(&self) -> Option<(usize, usize, usize)> {
+        let last = self.next.checked_sub(1)?;
+        let binding = self.order.get(last).map_or(last, |&i| i as usize);
+        Some((self.cand, self.decomp, binding))
+    }
+
     fn reset(&mut self, agenda: &Agenda) {
         self.candidates.clear();
         self.candidates.extend(agenda.first_candidate());

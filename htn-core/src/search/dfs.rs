@@ -42,7 +42,7 @@ impl<P: PathPlanner> Search<'_, P> {
         loop {
             match self.next_plan() {
                 Next::Plan(steps, cost) => {
-                    best = Some(Plan { steps });
+                    best = Some(Plan { steps, tree: std::mem::take(&mut self.tree) });
                     if !self.config.improve {
                         return self.finish(best, None);
                     }
@@ -67,6 +67,9 @@ impl<P: PathPlanner> Search<'_, P> {
                 self.stats.plans_found += 1;
                 let (plan_len, cost) = (self.frames[top].plan_len, self.frames[top].cost);
                 let steps = self.steps[..plan_len].to_vec();
+                if self.root.is_some() {
+                    self.tree = self.tree(top);
+                }
                 self.pop();
                 return Next::Plan(steps, cost);
             }

@@ -24,7 +24,10 @@ impl<P: PathPlanner> Search<'_, P> {
         loop {
             match self.next_plan() {
                 Next::Plan(mut steps, _) => match self.refine(&mut steps, geometry.clone()) {
-                    Ok(()) => return self.finish(Some(Plan { steps }), None),
+                    Ok(()) => {
+                        let tree = std::mem::take(&mut self.tree);
+                        return self.finish(Some(Plan { steps, tree }), None);
+                    }
                     Err(Unrefined::At(failed)) => {
                         if self.coupling == Coupling::HierarchicalWithFeedback {
                             self.resume_at(failed);
