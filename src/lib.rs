@@ -77,5 +77,6 @@ pub use htn_macros::{domain, method, operator};
 pub use nalgebra;
 pub use nalgebra::{Point2, Vector2};
 
+pub mod execute;
 pub mod geometric;
 pub mod waypoints;

@@ -1,0 +1,474 @@
+//! Online execution: a deterministic simulation that runs a plan step by step on the
+//! geometric planner's world, applies a [`Scenario`]'s events (obstacles, closed zones,
+//! slower robots, failed actions, new tasks), watches the rest of the plan after each
+//! one ([`monitor`]) and mends it ([`repair`]) from where the robots stand.
+//!
+//! The plan is kept with its decomposition tree ([`Plan::tree`]): a repair
+//! re-decomposes the smallest subtree that holds the broken step and keeps the executed
+//! prefix and the other subtrees (the stable plan repair of Goldman, Kuter and Freedman,
+//! 2020), and replans the rest from scratch only when that fails.
+
+pub mod monitor;
+pub mod repair;
+pub mod scenario;
+
+use geo_planner::{GeoPlanner, World};
+use htn_core::{Domain, Plan, Planner, Problem, SearchConfig, State, Step, Task, TaskBody, TreeChild};
+use nalgebra::Point2;
+
+use crate::geometric::{GeometricPlanner, Poses, Trajectory};
+pub use monitor::{Finding, Watch};
+pub use repair::{Repair, Strategy};
+pub use scenario::{Event, Scenario, ScenarioError};
+
+/// What the executor works on: the domain, the mission as planned, its world, and the
+/// search's options.
+#[derive(Clone, Debug)]
+pub struct Mission<'a> {
+    /// The domain.
+    pub domain: &'a Domain,
+    /// The problem (its state is the initial one).
+    pub problem: Problem,
+    /// The world as the map says.
+    pub world: World,
+    /// The search's options (the decomposition tree is always recorded).
+    pub config: SearchConfig,
+}
+
+/// How an executed step ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Ran {
+    /// Its motions and effects happened.
+    Done,
+    /// It failed: motions done, effects missing (it stays in the plan, to redo).
+    Failed,
+    /// It failed after its effects: the robot never moved.
+    FailedInPlace,
+    /// An event stopped it halfway: the robot stopped there, no effects.
+    Interrupted,
+}
+
+/// One line of the execution log.
+#[derive(Clone, Debug)]
+pub struct Executed {
+    /// The action, with object names.
+    pub action: String,
+    /// When it started and ended (s).
+    pub start: f64,
+    /// When it ended.
+    pub end: f64,
+    /// How.
+    pub ran: Ran,
+}
+
+/// Why an execution stopped before its goals.
+#[derive(Clone, Debug)]
+pub struct Stopped {
+    /// The event after which no plan exists.
+    pub event: String,
+    /// What broke, in the author's words, and why neither repair nor replanning mends it.
+    pub reason: String,
+}
+
+/// The end of a run: what was executed, every repair, and whether the goals were reached.
+#[derive(Clone, Debug)]
+pub struct Run {
+    /// Every step executed, in order (failed and interrupted ones too).
+    pub executed: Vec<Executed>,
+    /// Every repair, in order.
+    pub repairs: Vec<Repair>,
+    /// Set when an event made the mission impossible: the executed prefix is kept above.
+    pub stopped: Option<Stopped>,
+    /// The plan at the end (executed steps first).
+    pub plan: Plan<Trajectory>,
+    /// Whether every task of the mission (and every task that arrived) was achieved:
+    /// every step of the final decomposition tree ran and every task has its subtree.
+    pub goals_reached: bool,
+    /// The simulated time at the end (s).
+    pub clock: f64,
+}
+
+/// The simulation: world, state, poses, clock and the plan being run.
+pub struct Executor<'a> {
+    mission: &'a Mission<'a>,
+    /// The world as it is now (events applied).
+    pub world: World,
+    /// The path planner on [`Executor::world`].
+    pub geo: GeometricPlanner,
+    /// The symbolic state now.
+    pub state: State,
+    /// The robots' states now.
+    pub poses: Poses,
+    /// The simulated time (s).
+    pub clock: f64,
+    /// The plan: `plan.steps[..done]` ran (successfully), the rest is to come.
+    pub plan: Plan<Trajectory>,
+    /// How many steps of the plan ran.
+    pub done: usize,
+    /// The tasks to achieve: the mission's, then those that arrived.
+    pub goals: Vec<Task>,
+    /// Obstacles added by events since the world was last re-planned (names).
+    pub fresh: Vec<String>,
+    /// Also replan from scratch at each event, timed, for comparison ([`Repair::replan`]).
+    pub compare: bool,
+    executed: Vec<Executed>,
+}
+
+/// Everything the executor can refuse before running.
+#[derive(Debug, thiserror::Error)]
+pub enum ExecuteError {
+    /// The world, changed by an event, is no longer a valid map.
+    #[error("event {event}: {source}")]
+    World {
+        /// The event.
+        event: String,
+        /// Why.
+        source: geo_planner::WorldError,
+    },
+    /// The problem and the world disagree.
+    #[error(transparent)]
+    Interface(#[from] crate::geometric::InterfaceError),
+    /// The domain asks what the geometric planner cannot plan.
+    #[error(transparent)]
+    Contract(#[from] htn_core::ContractError),
+    /// No initial plan.
+    #[error("no initial plan: {0}")]
+    NoPlan(Box<htn_core::Failure>),
+    /// An event names an unknown robot, task or object.
+    #[error("event {event}: {message}")]
+    Unknown {
+        /// The event.
+        event: String,
+        /// What is unknown, with a did-you-mean.
+        message: String,
+    },
+}
+
+/// A path planner on `world` for `problem`, its graphs built.
+pub fn planner_on(world: &World, problem: &Problem) -> Result<GeometricPlanner, ExecuteError> {
+    let geo = GeometricPlanner::new(GeoPlanner::new(world.clone()), problem)?;
+    // A graph that cannot be built shows up as the requests' refusals, named there.
+    let _ = geo.geo.prepare();
+    Ok(geo)
+}
+
+/// The tasks of a network, in order.
+fn tasks_of(network: &htn_core::Network) -> Vec<Task> {
+    network.tasks().into_iter().cloned().collect()
+}
+
+impl<'a> Executor<'a> {
+    /// Plans `mission` (decomposition tree recorded) and stands at its start.
+    pub fn new(mission: &'a Mission<'a>) -> Result<Self, ExecuteError> {
+        let geo = planner_on(&mission.world, &mission.problem)?;
+        let poses = geo.initial();
+        let config = SearchConfig { record_tree: true, ..mission.config.clone() };
+        let mut planner = Planner::for_domain(geo, mission.domain)?.with_config(config);
+        let solution =
+            planner.plan(&mission.problem, poses.clone()).map_err(|f| ExecuteError::NoPlan(Box::new(f)))?;
+        Ok(Self {
+            mission,
+            world: mission.world.clone(),
+            geo: planner.path_planner,
+            state: mission.problem.state.clone(),
+            poses,
+            clock: 0.0,
+            plan: solution.plan,
+            done: 0,
+            goals: tasks_of(&mission.problem.tasks),
+            fresh: Vec::new(),
+            compare: false,
+            executed: Vec::new(),
+        })
+    }
+
+    /// The mission.
+    pub fn mission(&self) -> &Mission<'a> {
+        self.mission
+    }
+
+    /// The search options of repairs.
+    pub(crate) fn config(&self) -> SearchConfig {
+        SearchConfig { record_tree: true, ..self.mission.config.clone() }
+    }
+
+    /// The steps still to run.
+    pub fn remaining(&self) -> &[Step<Trajectory>] {
+        &self.plan.steps[self.done..]
+    }
+
+    /// `step` with object names.
+    pub fn name(&self, step: &Step<Trajectory>) -> String {
+        step.display(&self.mission.problem.objects).to_string()
+    }
+
+    /// Runs the plan to its end, applying `scenario`'s events, watching and repairing
+    /// after each. Bounded: each step runs at most once per event, plus once.
+    pub fn run(mut self, scenario: &Scenario) -> Result<Run, ExecuteError> {
+        let mut timed: Vec<&Event> = scenario.events.iter().filter(|e| e.time().is_some()).collect();
+        timed.sort_by(|a, b| a.time().unwrap_or(0.0).total_cmp(&b.time().unwrap_or(0.0)));
+        let mut fails: Vec<&Event> = scenario.events.iter().filter(|e| e.time().is_none()).collect();
+        let mut timed = timed.into_iter().peekable();
+        let mut repairs = Vec::new();
+        let budget = (scenario.events.len() + 1) * (self.plan.steps.len() + 8) * 4;
+        for _ in 0..budget {
+            let step_end = self.remaining().first().map(|s| self.clock + s.duration());
+            // The next timed event, if it comes before the next step ends (or no step is left).
+            let due = timed.peek().is_some_and(|e| step_end.is_none_or(|end| e.time().unwrap_or(0.0) < end));
+            let event = if due {
+                let Some(event) = timed.next() else { break };
+                let t = event.time().unwrap_or(self.clock).max(self.clock);
+                if self.clock < t && self.remaining().first().is_some() {
+                    self.progress(t, event)?;
+                }
+                self.clock = t;
+                self.apply(event)?;
+                event.describe()
+            } else if let Some(step) = self.remaining().first() {
+                let name = self.name(step);
+                match fails.iter().position(|f| matches!(f, Event::Fail { action, .. } if *action == name)) {
+                    Some(i) => {
+                        let event = fails.remove(i);
+                        let Event::Fail { effects, .. } = event else { continue };
+                        self.run_step(if *effects { Ran::FailedInPlace } else { Ran::Failed });
+                        event.describe()
+                    }
+                    None => {
+                        self.run_step(Ran::Done);
+                        continue;
+                    }
+                }
+            } else {
+                break;
+            };
+            let watching = std::time::Instant::now();
+            let watch = monitor::watch(&mut self);
+            // The monitor's replay already re-asked what the world changed: when the repair
+            // keeps its result, that work is the repair's, so it is counted in.
+            let watched = watching.elapsed();
+            let compared = self.compare.then(|| {
+                let old = self.remaining().to_vec();
+                repair::measure_replan(&mut self, &old)
+            });
+            let mut repair = repair::repair(&mut self, &watch);
+            repair.replan = compared;
+            repair.elapsed += watched;
+            self.fresh.clear();
+            let failed = repair.strategy == Strategy::Impossible;
+            let reason = repair.explanation.clone();
+            repairs.push(repair);
+            if failed {
+                return Ok(self.finish(repairs, Some(Stopped { event, reason })));
+            }
+        }
+        Ok(self.finish(repairs, None))
+    }
+
+    fn finish(self, repairs: Vec<Repair>, stopped: Option<Stopped>) -> Run {
+        let goals_reached = stopped.is_none() && self.done == self.plan.steps.len() && self.covers_goals();
+        Run { executed: self.executed, repairs, stopped, plan: self.plan, goals_reached, clock: self.clock }
+    }
+
+    /// Whether the tree has one root per goal (same task) and every step in it.
+    fn covers_goals(&self) -> bool {
+        let mut roots: Vec<Task> = self
+            .plan
+            .tree
+            .iter()
+            .map(|c| match c {
+                TreeChild::Node(n) => n.task.clone(),
+                TreeChild::Step(i) => {
+                    let s = &self.plan.steps[*i];
+                    Task { def: s.def, args: s.args.clone() }
+                }
+            })
+            .collect();
+        let all_goals = self.goals.iter().all(|g| match roots.iter().position(|r| r == g) {
+            Some(i) => {
+                roots.swap_remove(i);
+                true
+            }
+            None => false,
+        });
+        let mut steps = Vec::new();
+        self.plan.tree.iter().for_each(|c| c.steps_into(&mut steps));
+        steps.sort_unstable();
+        all_goals && steps.iter().copied().eq(0..self.plan.steps.len())
+    }
+
+    /// Runs the next step to its end (or fails it as `ran` says).
+    fn run_step(&mut self, ran: Ran) {
+        let Some(step) = self.plan.steps.get(self.done).cloned() else { return };
+        let start = self.clock;
+        let moved = ran != Ran::FailedInPlace;
+        if moved {
+            self.clock += step.duration();
+            for m in step.approach.iter().chain(&step.behaviour) {
+                if let Some(i) = self.geo.robot_index(m.path.robot) {
+                    self.poses[i] = m.path.end;
+                }
+            }
+        }
+        if ran != Ran::Failed {
+            apply_effects(&step, &mut self.state);
+        }
+        self.executed.push(Executed { action: self.name(&step), start, end: self.clock, ran: ran.clone() });
+        if ran != Ran::Failed {
+            self.done += 1;
+        }
+    }
+
+    /// The next step has run from the clock until `t`, when `event` happens: it goes on
+    /// to its end unless the event blocks the rest of its motion, in which case the
+    /// robot stops where it is at `t`.
+    fn progress(&mut self, t: f64, event: &Event) -> Result<(), ExecuteError> {
+        let Some(step) = self.plan.steps.get(self.done).cloned() else { return Ok(()) };
+        let polygon = match event {
+            Event::Obstacle { vertices, .. } | Event::Forbid { vertices, .. } => vertices,
+            _ => return Ok(()),
+        };
+        let mut world = self.world.spec().clone();
+        world.obstacles.push(geo_planner::world::Obstacle {
+            name: None,
+            vertices: polygon.iter().map(|v| Point2::new(v[0], v[1])).collect(),
+        });
+        let world = World::new(world).map_err(|source| ExecuteError::World { event: event.describe(), source })?;
+        let Some((robot, at, rest)) = where_at(&step, t - self.clock) else { return Ok(()) };
+        let Some(r) = self.world.robot(&robot_name(&self.geo, robot, &self.mission.problem)) else { return Ok(()) };
+        let blocked = match geo_planner::VisibilityGraph::build_with(&world, r.radius, 8) {
+            Ok(graph) => {
+                let mut pts = vec![at.pose.position];
+                pts.extend(rest);
+                pts.windows(2).any(|w| !graph.segment_free(&w[0], &w[1]))
+            }
+            Err(_) => false,
+        };
+        if blocked {
+            if let Some(i) = self.geo.robot_index(robot) {
+                self.poses[i] = at;
+            }
+            self.executed.push(Executed {
+                action: self.name(&step),
+                start: self.clock,
+                end: t,
+                ran: Ran::Interrupted,
+            });
+        } else {
+            self.run_step(Ran::Done);
+        }
+        Ok(())
+    }
+
+    /// Changes the world (or the goals) as `event` says.
+    fn apply(&mut self, event: &Event) -> Result<(), ExecuteError> {
+        let mut spec = self.world.spec().clone();
+        match event {
+            Event::Obstacle { name, vertices, .. } | Event::Forbid { name, vertices, .. } => {
+                spec.obstacles.push(geo_planner::world::Obstacle {
+                    name: Some(name.clone()),
+                    vertices: vertices.iter().map(|v| Point2::new(v[0], v[1])).collect(),
+                });
+                self.fresh.push(name.clone());
+            }
+            Event::Delay { robot, factor, .. } => {
+                let known: Vec<String> = spec.robots.iter().map(|r| r.name.clone()).collect();
+                let Some(r) = spec.robots.iter_mut().find(|r| r.name == *robot) else {
+                    return Err(unknown(event, "robot", robot, &known));
+                };
+                r.max_speed /= factor;
+            }
+            Event::Goal { task, .. } => {
+                let task = self.goal_task(event, task)?;
+                self.goals.push(task);
+                return Ok(());
+            }
+            Event::Fail { .. } => return Ok(()),
+        }
+        self.world = World::new(spec).map_err(|source| ExecuteError::World { event: event.describe(), source })?;
+        // The robots keep their poses, the world under them changes.
+        self.geo = planner_on(&self.world, &self.mission.problem)?;
+        Ok(())
+    }
+
+    fn goal_task(&self, event: &Event, words: &[String]) -> Result<Task, ExecuteError> {
+        let domain = self.mission.domain;
+        let objects = &self.mission.problem.objects;
+        let (name, args) = words.split_first().ok_or_else(|| unknown(event, "task", "", &[]))?;
+        let Some(def) = domain.task(name) else {
+            let known: Vec<String> = domain.tasks.iter().map(|t| t.name.to_owned()).collect();
+            return Err(unknown(event, "task", name, &known));
+        };
+        let known: Vec<String> = objects.iter().map(|s| objects.name(s).to_owned()).collect();
+        let mut syms = Vec::new();
+        for a in args {
+            syms.push(objects.get(a).ok_or_else(|| unknown(event, "object", a, &known))?);
+        }
+        if syms.len() != def.params.len() {
+            return Err(ExecuteError::Unknown {
+                event: event.describe(),
+                message: format!("`{name}` takes {} arguments, {} given", def.params.len(), syms.len()),
+            });
+        }
+        Ok(Task::new(def, &syms))
+    }
+
+    pub(crate) fn executed_log(&self) -> &[Executed] {
+        &self.executed
+    }
+}
+
+/// Names the unknown `what` called `name`, with the known ones and a did-you-mean.
+fn unknown(event: &Event, what: &str, name: &str, known: &[String]) -> ExecuteError {
+    let list: Vec<String> = known.iter().map(|k| format!("`{k}`")).collect();
+    let list = list.join(", ");
+    let hint = geo_planner::hint::did_you_mean(&format!("unknown variant `{name}`, expected {list}"))
+        .map(|h| format!("; {h}"))
+        .unwrap_or_default();
+    ExecuteError::Unknown { event: event.describe(), message: format!("unknown {what} `{name}`: known are {list}{hint}") }
+}
+
+/// The name of robot `sym`.
+fn robot_name(_geo: &GeometricPlanner, sym: htn_core::Sym, problem: &Problem) -> String {
+    problem.objects.name(sym).to_owned()
+}
+
+/// Applies `step`'s effects to `state`.
+pub(crate) fn apply_effects(step: &Step<Trajectory>, state: &mut State) {
+    if let TaskBody::Operator(op) = &step.def.body {
+        let mut effects = htn_core::Effects::default();
+        (op.effects)(&step.binding, &mut effects);
+        effects.apply(state);
+    }
+}
+
+/// Where `step`'s robot is `dt` seconds into the step, and the points it still has to
+/// drive through (uniform speed along each motion).
+fn where_at(step: &Step<Trajectory>, dt: f64) -> Option<(htn_core::Sym, geo_planner::RobotState, Vec<Point2<f64>>)> {
+    let mut left = dt;
+    let motions: Vec<_> = step.approach.iter().chain(&step.behaviour).collect();
+    for (k, m) in motions.iter().enumerate() {
+        if left <= m.duration || k + 1 == motions.len() {
+            let f = if m.duration > 0.0 { (left / m.duration).clamp(0.0, 1.0) } else { 1.0 };
+            let pts = &m.path.points;
+            let lengths: Vec<f64> = pts.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
+            let total: f64 = lengths.iter().sum();
+            let mut target = f * total;
+            for (i, l) in lengths.iter().enumerate() {
+                if target <= *l && *l > 0.0 {
+                    let dir = pts[i + 1] - pts[i];
+                    let p = pts[i] + dir * (target / l);
+                    let state = geo_planner::RobotState::at(p, dir.y.atan2(dir.x));
+                    let mut rest: Vec<Point2<f64>> = pts[i + 1..].to_vec();
+                    for later in &motions[k + 1..] {
+                        rest.extend(later.path.points.iter().copied());
+                    }
+                    return Some((m.path.robot, state, rest));
+                }
+                target -= l;
+            }
+            return Some((m.path.robot, m.path.end, Vec::new()));
+        }
+        left -= m.duration;
+    }
+    None
+}
