@@ -1,0 +1,160 @@
+//! Online execution and plan repair: the decomposition tree, every event kind, an
+//! impossible mission, an event during a behaviour leg, repairs re-checked by replay.
+
+#[path = "../examples/mission/domain.rs"]
+mod domain;
+#[path = "../examples/mission/file.rs"]
+mod file;
+
+use htn::execute::{Executor, Mission, Ran, Run, Scenario, Strategy};
+use htn::{Planner, SearchConfig, TreeChild};
+
+fn seed() -> file::Mission {
+    file::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/mission/seed.toml"))).unwrap()
+}
+
+fn mission(m: file::Mission) -> Mission<'static> {
+    let config = SearchConfig { rank_candidates: true, ..SearchConfig::default() };
+    Mission { domain: &domain::DOMAIN, problem: m.problem, world: m.world, config }
+}
+
+fn run(text: &str) -> Run {
+    let m = mission(seed());
+    let scenario = Scenario::parse(text, "test.toml").unwrap();
+    Executor::new(&m).unwrap().run(&scenario).unwrap()
+}
+
+fn assert_valid(run: &Run) {
+    assert!(run.stopped.is_none(), "{:?}", run.stopped);
+    assert!(run.goals_reached);
+    for r in &run.repairs {
+        assert_eq!(r.valid, Ok(()), "{}", r.explanation);
+    }
+}
+
+#[test]
+fn the_tree_holds_every_step_once_under_the_mission_tasks() {
+    let m = seed();
+    let geo = htn::geometric::GeometricPlanner::new(geo_planner::GeoPlanner::new(m.world.clone()), &m.problem).unwrap();
+    let start = geo.initial();
+    let config = SearchConfig { record_tree: true, rank_candidates: true, ..SearchConfig::default() };
+    let mut planner = Planner::for_domain(geo, &domain::DOMAIN).unwrap().with_config(config);
+    let plan = planner.plan(&m.problem, start.clone()).unwrap().plan;
+    let mut steps = Vec::new();
+    plan.tree.iter().for_each(|c| c.steps_into(&mut steps));
+    steps.sort_unstable();
+    assert_eq!(steps, (0..plan.len()).collect::<Vec<_>>());
+    let roots: Vec<String> = plan
+        .tree
+        .iter()
+        .map(|c| match c {
+            TreeChild::Node(n) => n.task.display(&m.problem.objects).to_string(),
+            TreeChild::Step(_) => String::new(),
+        })
+        .collect();
+    for t in ["(photo_at A)", "(photo_at B)", "(sample_at A)", "(sweep_zone C)"] {
+        assert!(roots.contains(&t.to_owned()), "{roots:?}");
+    }
+    // Without asking, no tree.
+    let geo = htn::geometric::GeometricPlanner::new(geo_planner::GeoPlanner::new(m.world.clone()), &m.problem).unwrap();
+    let plain = Planner::for_domain(geo, &domain::DOMAIN).unwrap().plan(&m.problem, start).unwrap().plan;
+    assert!(plain.tree.is_empty());
+}
+
+#[test]
+fn an_obstacle_on_the_way_to_b_is_seen_and_mended() {
+    let run = run(include_str!("../examples/repair/rock.toml"));
+    assert_valid(&run);
+    let r = &run.repairs[0];
+    assert!(r.findings.iter().any(|f| f.action == "(photo r1 B)" && f.what.contains("new rock")), "{:?}", r.findings);
+    assert!(r.stability >= 0.8);
+}
+
+#[test]
+fn a_closed_zone_and_a_delay_keep_the_plan() {
+    let run = run(
+        "[[event]]\nkind = \"forbid\"\nt = 1\nname = \"closed\"\nvertices = [[20, 20], [26, 20], [26, 30], [20, 30]]\n\
+         [[event]]\nkind = \"delay\"\nt = 5\nrobot = \"r1\"\nfactor = 2\n",
+    );
+    assert_valid(&run);
+    assert_eq!(run.repairs.len(), 2);
+}
+
+#[test]
+fn a_failed_action_is_redone_by_its_subtree() {
+    let run = run("[[event]]\nkind = \"fail\"\naction = \"(photo r1 A)\"\n");
+    assert_valid(&run);
+    assert_eq!(run.repairs[0].strategy, Strategy::Subtree("(photo_at A)".to_owned()));
+    assert!(run.executed.iter().any(|e| e.ran == Ran::Failed));
+    let run = self::run("[[event]]\nkind = \"fail\"\naction = \"(photo r1 A)\"\neffects = true\n");
+    assert_valid(&run);
+    assert!(run.executed.iter().any(|e| e.ran == Ran::FailedInPlace));
+}
+
+#[test]
+fn a_new_goal_is_planned_after_the_rest() {
+    let run = run("[[event]]\nkind = \"goal\"\nt = 10\ntask = [\"sample_at\", \"B\"]\n");
+    assert_valid(&run);
+    assert!(matches!(run.repairs[0].strategy, Strategy::Appended(_)));
+    assert!(run.plan.steps.iter().any(|s| s.name == "sample"));
+}
+
+#[test]
+fn an_event_that_makes_the_mission_impossible_is_explained_and_the_prefix_kept() {
+    // B walled in at 20 s: no pose sees it.
+    let run = run("[[event]]\nkind = \"forbid\"\nt = 20\nname = \"quarry\"\nvertices = [[70, 1], [95, 1], [95, 22], [70, 22]]\n");
+    let stopped = run.stopped.as_ref().expect("impossible");
+    assert!(stopped.reason.contains("photo r1 B"), "{}", stopped.reason);
+    assert!(!run.executed.is_empty());
+    assert!(!run.goals_reached);
+}
+
+#[test]
+fn an_event_during_a_behaviour_leg_stops_the_robot_or_lets_it_finish() {
+    let m = mission(seed());
+    let ex = Executor::new(&m).unwrap();
+    // When the sweep's leg runs, and where.
+    let mut t = 0.0;
+    let mut at = None;
+    for s in &ex.plan.steps {
+        if let Some(leg) = &s.behaviour {
+            let start = t + s.approach.as_ref().map_or(0.0, |a| a.duration);
+            let mid = (leg.path.points[0] + leg.path.points[1].coords) / 2.0;
+            at = Some((start + leg.duration * 0.25, mid));
+        }
+        t += s.duration();
+    }
+    let (when, mid) = at.expect("the sweep has a leg");
+    let text = format!(
+        "[[event]]\nkind = \"obstacle\"\nt = {when}\nname = \"boulder\"\nvertices = [[{}, {}], [{}, {}], [{}, {}]]\n",
+        mid.x - 1.0,
+        mid.y - 1.0,
+        mid.x + 1.0,
+        mid.y - 1.0,
+        mid.x,
+        mid.y + 1.0
+    );
+    let scenario = Scenario::parse(&text, "leg.toml").unwrap();
+    let run = ex.run(&scenario).unwrap();
+    assert!(run.executed.iter().any(|e| e.ran == Ran::Interrupted && e.action.starts_with("(sweep")), "{:?}", run.executed);
+    assert!(run.stopped.is_some() || run.goals_reached);
+    for r in &run.repairs {
+        if r.strategy != Strategy::Impossible {
+            assert_eq!(r.valid, Ok(()));
+        }
+    }
+}
+
+#[test]
+fn unknown_keys_and_kinds_are_refused_with_a_hint() {
+    let e = Scenario::parse("[[event]]\nkind = \"obstacel\"\nt = 1\n", "s.toml").unwrap_err().to_string();
+    assert!(e.contains("obstacle"), "{e}");
+    let e = Scenario::parse("[[event]]\nkind = \"delay\"\nt = 1\nrobot = \"r1\"\nfactr = 2\n", "s.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("factor"), "{e}");
+    let e = Scenario::parse("[[event]]\nkind = \"delay\"\nt = 1\nrobot = \"r1\"\nfactor = 0.5\n", "s.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("1 or more"), "{e}");
+}
