@@ -10,7 +10,8 @@ use htn::execute::{Executor, Mission, Ran, Run, Scenario, Strategy};
 use htn::{Planner, SearchConfig, TreeChild};
 
 fn seed() -> file::Mission {
-    file::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/mission/seed.toml"))).unwrap()
+    file::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/mission/seed.toml")))
+        .unwrap()
 }
 
 fn mission(m: file::Mission) -> Mission<'static> {
@@ -35,7 +36,9 @@ fn assert_valid(run: &Run) {
 #[test]
 fn the_tree_holds_every_step_once_under_the_mission_tasks() {
     let m = seed();
-    let geo = htn::geometric::GeometricPlanner::new(geo_planner::GeoPlanner::new(m.world.clone()), &m.problem).unwrap();
+    let geo =
+        htn::geometric::GeometricPlanner::new(geo_planner::GeoPlanner::new(m.world.clone()), &m.problem)
+            .unwrap();
     let start = geo.initial();
     let config = SearchConfig { record_tree: true, rank_candidates: true, ..SearchConfig::default() };
     let mut planner = Planner::for_domain(geo, &domain::DOMAIN).unwrap().with_config(config);
@@ -56,7 +59,9 @@ fn the_tree_holds_every_step_once_under_the_mission_tasks() {
         assert!(roots.contains(&t.to_owned()), "{roots:?}");
     }
     // Without asking, no tree.
-    let geo = htn::geometric::GeometricPlanner::new(geo_planner::GeoPlanner::new(m.world.clone()), &m.problem).unwrap();
+    let geo =
+        htn::geometric::GeometricPlanner::new(geo_planner::GeoPlanner::new(m.world.clone()), &m.problem)
+            .unwrap();
     let plain = Planner::for_domain(geo, &domain::DOMAIN).unwrap().plan(&m.problem, start).unwrap().plan;
     assert!(plain.tree.is_empty());
 }
@@ -66,7 +71,11 @@ fn an_obstacle_on_the_way_to_b_is_seen_and_mended() {
     let run = run(include_str!("../examples/repair/rock.toml"));
     assert_valid(&run);
     let r = &run.repairs[0];
-    assert!(r.findings.iter().any(|f| f.action == "(photo r1 B)" && f.what.contains("new rock")), "{:?}", r.findings);
+    assert!(
+        r.findings.iter().any(|f| f.action == "(photo r1 B)" && f.what.contains("new rock")),
+        "{:?}",
+        r.findings
+    );
     assert!(r.stability >= 0.8);
 }
 
@@ -102,7 +111,9 @@ fn a_new_goal_is_planned_after_the_rest() {
 #[test]
 fn an_event_that_makes_the_mission_impossible_is_explained_and_the_prefix_kept() {
     // B walled in at 20 s: no pose sees it.
-    let run = run("[[event]]\nkind = \"forbid\"\nt = 20\nname = \"quarry\"\nvertices = [[70, 1], [95, 1], [95, 22], [70, 22]]\n");
+    let run = run(
+        "[[event]]\nkind = \"forbid\"\nt = 20\nname = \"quarry\"\nvertices = [[70, 1], [95, 1], [95, 22], [70, 22]]\n",
+    );
     let stopped = run.stopped.as_ref().expect("impossible");
     assert!(stopped.reason.contains("photo r1 B"), "{}", stopped.reason);
     assert!(!run.executed.is_empty());
@@ -136,7 +147,11 @@ fn an_event_during_a_behaviour_leg_stops_the_robot_or_lets_it_finish() {
     );
     let scenario = Scenario::parse(&text, "leg.toml").unwrap();
     let run = ex.run(&scenario).unwrap();
-    assert!(run.executed.iter().any(|e| e.ran == Ran::Interrupted && e.action.starts_with("(sweep")), "{:?}", run.executed);
+    assert!(
+        run.executed.iter().any(|e| e.ran == Ran::Interrupted && e.action.starts_with("(sweep")),
+        "{:?}",
+        run.executed
+    );
     assert!(run.stopped.is_some() || run.goals_reached);
     for r in &run.repairs {
         if r.strategy != Strategy::Impossible {

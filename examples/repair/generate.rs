@@ -34,7 +34,8 @@ impl Rng {
 /// spare camera), a few boxes, objectives and a zone.
 pub fn mission(seed: u64) -> String {
     let mut rng = Rng::new(seed);
-    let mut s = format!("name = \"generated {seed}\"\n[world]\nbounds = {{ min = [0, 0], max = [120, 80] }}\n");
+    let mut s =
+        format!("name = \"generated {seed}\"\n[world]\nbounds = {{ min = [0, 0], max = [120, 80] }}\n");
     let boxes = [(30.0, 15.0), (60.0, 45.0), (90.0, 20.0), (45.0, 60.0)];
     for (i, (x, y)) in boxes.iter().enumerate() {
         let (w, h) = (rng.range(4.0, 9.0), rng.range(4.0, 9.0));
@@ -75,7 +76,10 @@ pub fn mission(seed: u64) -> String {
 /// Whether a square of half side `h` at `c` stays clear of every place, robot pose and
 /// the map's edge (so that the disruption blocks paths, not the goals themselves).
 fn clear_of(c: Point2<f64>, h: f64, keep: &[Point2<f64>], bounds: (Point2<f64>, Point2<f64>)) -> bool {
-    let inside = c.x - h > bounds.0.x + 3.0 && c.y - h > bounds.0.y + 3.0 && c.x + h < bounds.1.x - 3.0 && c.y + h < bounds.1.y - 3.0;
+    let inside = c.x - h > bounds.0.x + 3.0
+        && c.y - h > bounds.0.y + 3.0
+        && c.x + h < bounds.1.x - 3.0
+        && c.y + h < bounds.1.y - 3.0;
     inside && keep.iter().all(|p| (p.x - c.x).abs() > h + 4.0 || (p.y - c.y).abs() > h + 4.0)
 }
 
@@ -103,7 +107,9 @@ pub fn scenario(
     keep.extend(world.places().iter().map(|p| p.point()));
     let b = world.bounds();
     let bounds = (b.min, b.max);
-    let moving: Vec<usize> = (0..plan.steps.len()).filter(|&i| plan.steps[i].approach.as_ref().is_some_and(|a| a.path.points.len() >= 2)).collect();
+    let moving: Vec<usize> = (0..plan.steps.len())
+        .filter(|&i| plan.steps[i].approach.as_ref().is_some_and(|a| a.path.points.len() >= 2))
+        .collect();
     let kind = seed % 5;
     let event = match kind {
         0 | 1 if !moving.is_empty() => {
@@ -117,7 +123,9 @@ pub fn scenario(
             let c = m[k] + (m[k + 1] - m[k]) * f;
             let h = rng.range(1.5, 3.0);
             let at = starts[i] * rng.range(0.2, 0.9);
-            let ok = clear_of(c, h, &keep, bounds) && (m[k] - c).norm() > h + 3.0 && (m[k + 1] - c).norm() > h + 3.0;
+            let ok = clear_of(c, h, &keep, bounds)
+                && (m[k] - c).norm() > h + 3.0
+                && (m[k + 1] - c).norm() > h + 3.0;
             if !ok {
                 Event::Delay { t: at, robot: world.robots()[0].name.clone(), factor: 2.0 }
             } else if kind == 0 {
@@ -128,16 +136,28 @@ pub fn scenario(
         }
         2 => {
             let r = &world.robots()[rng.below(world.robots().len())];
-            Event::Delay { t: rng.range(0.0, t.max(1.0) * 0.8), robot: r.name.clone(), factor: rng.range(1.5, 3.0) }
+            Event::Delay {
+                t: rng.range(0.0, t.max(1.0) * 0.8),
+                robot: r.name.clone(),
+                factor: rng.range(1.5, 3.0),
+            }
         }
         3 if !plan.steps.is_empty() => {
             let s = &plan.steps[rng.below(plan.steps.len())];
             Event::Fail { action: s.display(objects).to_string(), effects: rng.below(2) == 1 }
         }
         _ => {
-            let places: Vec<&str> = world.places().iter().filter(|p| matches!(p.shape, geo_planner::PlaceShape::Point(_))).map(|p| p.name.as_str()).collect();
+            let places: Vec<&str> = world
+                .places()
+                .iter()
+                .filter(|p| matches!(p.shape, geo_planner::PlaceShape::Point(_)))
+                .map(|p| p.name.as_str())
+                .collect();
             let p = places[rng.below(places.len())];
-            Event::Goal { t: rng.range(0.0, t.max(1.0) * 0.8), task: vec!["sample_at".to_owned(), p.to_owned()] }
+            Event::Goal {
+                t: rng.range(0.0, t.max(1.0) * 0.8),
+                task: vec!["sample_at".to_owned(), p.to_owned()],
+            }
         }
     };
     Scenario { name: format!("#{seed} {}", event.describe()), events: vec![event] }

@@ -62,7 +62,8 @@ fn seed_mission(dir: &std::path::Path, args: &Args) -> Result<()> {
     let scenario_path = dir.join("repair/rock.toml");
     let text = std::fs::read_to_string(&scenario_path)?;
     let scenario = Scenario::parse(&text, &scenario_path.display().to_string())?;
-    let mission = Mission { domain: &domain::DOMAIN, problem: loaded.problem, world: loaded.world, config: config() };
+    let mission =
+        Mission { domain: &domain::DOMAIN, problem: loaded.problem, world: loaded.world, config: config() };
     let ex = Executor::new(&mission)?;
     let before = ex.plan.clone();
     let run = ex.run(&scenario)?;
@@ -83,18 +84,31 @@ fn seed_mission(dir: &std::path::Path, args: &Args) -> Result<()> {
         for f in &r.findings {
             println!("  monitor: step {} {}: {}", f.step, f.action, f.what);
         }
-        println!("  repair: {:?}: {} ({:.2} ms, stability {:.0}%)", r.strategy, r.explanation, r.elapsed.as_secs_f64() * 1e3, r.stability * 100.0);
+        println!(
+            "  repair: {:?}: {} ({:.2} ms, stability {:.0}%)",
+            r.strategy,
+            r.explanation,
+            r.elapsed.as_secs_f64() * 1e3,
+            r.stability * 100.0
+        );
         for a in &r.advice {
             println!("  advice: {a}");
         }
     }
-    println!("  goals reached: {}, valid: {}, time {:.1} s", run.goals_reached, run.repairs.iter().all(|r| r.valid.is_ok()), run.clock);
+    println!(
+        "  goals reached: {}, valid: {}, time {:.1} s",
+        run.goals_reached,
+        run.repairs.iter().all(|r| r.valid.is_ok()),
+        run.clock
+    );
     // The picture: the map, the new rock, the old trajectory (dashed) and the new one.
     let world = &mission.world;
     let b = world.bounds();
     let scale = 9.0;
     let (w, h) = ((b.max.x - b.min.x) * scale, (b.max.y - b.min.y) * scale);
-    let mut svg = format!("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\">\n<rect width=\"{w}\" height=\"{h}\" fill=\"#fafaf5\"/>\n");
+    let mut svg = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\">\n<rect width=\"{w}\" height=\"{h}\" fill=\"#fafaf5\"/>\n"
+    );
     let pt = |p: [f64; 2]| format!("{:.1},{:.1}", (p[0] - b.min.x) * scale, h - (p[1] - b.min.y) * scale);
     let poly = |vs: Vec<[f64; 2]>, style: &str| {
         let pts: Vec<String> = vs.into_iter().map(pt).collect();
@@ -104,15 +118,28 @@ fn seed_mission(dir: &std::path::Path, args: &Args) -> Result<()> {
         svg += &poly(o.vertices.iter().map(|p| [p.x, p.y]).collect(), "fill:#888");
     }
     for e in &scenario.events {
-        if let htn::execute::Event::Obstacle { vertices, .. } | htn::execute::Event::Forbid { vertices, .. } = e {
+        if let htn::execute::Event::Obstacle { vertices, .. } | htn::execute::Event::Forbid { vertices, .. } =
+            e
+        {
             svg += &poly(vertices.clone(), "fill:#c0392b");
         }
     }
     for p in world.places() {
         let q = p.point();
-        let _ = writeln!(svg, "<circle cx=\"{}\" cy=\"{}\" r=\"5\" fill=\"#2c3e50\"/><text x=\"{}\" y=\"{}\" font-size=\"16\">{}</text>", (q.x - b.min.x) * scale, h - (q.y - b.min.y) * scale, (q.x - b.min.x) * scale + 7.0, h - (q.y - b.min.y) * scale - 7.0, p.name);
+        let _ = writeln!(
+            svg,
+            "<circle cx=\"{}\" cy=\"{}\" r=\"5\" fill=\"#2c3e50\"/><text x=\"{}\" y=\"{}\" font-size=\"16\">{}</text>",
+            (q.x - b.min.x) * scale,
+            h - (q.y - b.min.y) * scale,
+            (q.x - b.min.x) * scale + 7.0,
+            h - (q.y - b.min.y) * scale - 7.0,
+            p.name
+        );
     }
-    for (steps, style) in [(&before.steps, "stroke:#999;stroke-width:3;stroke-dasharray:8 5"), (&run.plan.steps, "stroke:#2980b9;stroke-width:3")] {
+    for (steps, style) in [
+        (&before.steps, "stroke:#999;stroke-width:3;stroke-dasharray:8 5"),
+        (&run.plan.steps, "stroke:#2980b9;stroke-width:3"),
+    ] {
         for line in paths(steps) {
             let pts: Vec<String> = line.into_iter().map(pt).collect();
             let _ = writeln!(svg, "<polyline points=\"{}\" style=\"fill:none;{style}\"/>", pts.join(" "));
@@ -141,15 +168,26 @@ fn batch(dir: &std::path::Path, n: u64) -> Result<()> {
         missions.push(m);
     }
     for seed in 0..4 {
-        missions.push(file::parse(&generate::mission(seed)).with_context(|| format!("generated mission {seed}"))?);
+        missions.push(
+            file::parse(&generate::mission(seed)).with_context(|| format!("generated mission {seed}"))?,
+        );
     }
     println!("\n(2) {n} generated disruptions over {} missions", missions.len());
-    println!("{:<44} {:<22} {:>9} {:>9} {:>7} {:>7} {:>6}", "scenario", "repair", "repair ms", "replan ms", "stab %", "replan%", "valid");
-    let (mut repair_ms, mut replan_ms, mut stab, mut replan_stab) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    println!(
+        "{:<44} {:<22} {:>9} {:>9} {:>7} {:>7} {:>6}",
+        "scenario", "repair", "repair ms", "replan ms", "stab %", "replan%", "valid"
+    );
+    let (mut repair_ms, mut replan_ms, mut stab, mut replan_stab) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let (mut valid, mut total) = (0, 0);
     for seed in 0..n {
         let m = &missions[(seed as usize) % missions.len()];
-        let mission = Mission { domain: &domain::DOMAIN, problem: m.problem.clone(), world: m.world.clone(), config: config() };
+        let mission = Mission {
+            domain: &domain::DOMAIN,
+            problem: m.problem.clone(),
+            world: m.world.clone(),
+            config: config(),
+        };
         let Ok(mut ex) = Executor::new(&mission) else { continue };
         let scenario = generate::scenario(seed, &ex.plan, &mission.problem, &mission.world);
         ex.compare = true;
@@ -179,7 +217,12 @@ fn batch(dir: &std::path::Path, n: u64) -> Result<()> {
         }
         let name: String = format!("{} {}", m.name, scenario.name).chars().take(44).collect();
         let label: String = label.chars().take(22).collect();
-        println!("{name:<44} {label:<22} {rms:>9.2} {pms:>9.2} {:>7.0} {:>7.0} {:>6}", s * 100.0, ps * 100.0, if ok { "yes" } else { "NO" });
+        println!(
+            "{name:<44} {label:<22} {rms:>9.2} {pms:>9.2} {:>7.0} {:>7.0} {:>6}",
+            s * 100.0,
+            ps * 100.0,
+            if ok { "yes" } else { "NO" }
+        );
         if !ok {
             for r in &run.repairs {
                 println!("    {}: {:?}", r.explanation, r.valid);
@@ -191,7 +234,11 @@ fn batch(dir: &std::path::Path, n: u64) -> Result<()> {
     }
     let (r, p) = (median(&mut repair_ms), median(&mut replan_ms));
     let speed_up = if r > 0.0 { p / r } else { 0.0 };
-    println!("median stability: repair {:.0}%, replanning {:.0}%", median(&mut stab), median(&mut replan_stab.clone()));
+    println!(
+        "median stability: repair {:.0}%, replanning {:.0}%",
+        median(&mut stab),
+        median(&mut replan_stab.clone())
+    );
     println!(
         "repair: {total} scenarios, valid {valid}/{total}, median repair {r:.2} ms, median replan {p:.2} ms, speed-up {speed_up:.1}, stability {:.0}%",
         median(&mut stab)

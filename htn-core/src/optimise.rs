@@ -47,7 +47,8 @@ where
     let mut state = problem.state.clone();
     let mut geometry = geometry.clone();
     let replayed =
-        crate::replay::replay(planner, &problem.objects, &mut state, &mut geometry, steps, |_, _, _| None).ok()?;
+        crate::replay::replay(planner, &problem.objects, &mut state, &mut geometry, steps, |_, _, _| None)
+            .ok()?;
     Some((replayed.steps, replayed.cost))
 }
 

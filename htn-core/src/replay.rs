@@ -9,8 +9,8 @@ use std::fmt;
 use crate::path_planner::{Impossible, ImpossibleKind, PathPlanner};
 use crate::plan::{Stats, Step};
 use crate::request::RequestKind;
-use crate::search::{Blocker, FailureKind};
 use crate::search::apply::{Channel, Refused, StepRequests, apply_effects, operator_step};
+use crate::search::{Blocker, FailureKind};
 use crate::state::State;
 use crate::symbol::Objects;
 use crate::task::{Args, Bindings, Diagnosis, DisplayTask, Effects, TaskBody};
@@ -141,8 +141,9 @@ where
                             RequestKind::Behaviour => requests.behaviour.as_ref().map(|r| &r.constraints),
                             _ => None,
                         };
-                        let constraints =
-                            constraints.map_or_else(Vec::new, |cs| cs.iter().map(|c| c.display(objects).to_string()).collect());
+                        let constraints = constraints.map_or_else(Vec::new, |cs| {
+                            cs.iter().map(|c| c.display(objects).to_string()).collect()
+                        });
                         return Err(broken(Broken::Geometric { request, constraints, reason }));
                     }
                     Err(Refused::Blocked(_)) => return Err(broken(Broken::Symbolic { literal: None })),

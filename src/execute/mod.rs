@@ -218,7 +218,7 @@ impl<'a> Executor<'a> {
             let event = if due {
                 let Some(event) = timed.next() else { break };
                 let t = event.time().unwrap_or(self.clock).max(self.clock);
-                if self.clock < t && self.remaining().first().is_some() {
+                if self.clock < t && !self.remaining().is_empty() {
                     self.progress(t, event)?;
                 }
                 self.clock = t;
@@ -332,9 +332,12 @@ impl<'a> Executor<'a> {
             name: None,
             vertices: polygon.iter().map(|v| Point2::new(v[0], v[1])).collect(),
         });
-        let world = World::new(world).map_err(|source| ExecuteError::World { event: event.describe(), source })?;
+        let world =
+            World::new(world).map_err(|source| ExecuteError::World { event: event.describe(), source })?;
         let Some((robot, at, rest)) = where_at(&step, t - self.clock) else { return Ok(()) };
-        let Some(r) = self.world.robot(&robot_name(&self.geo, robot, &self.mission.problem)) else { return Ok(()) };
+        let Some(r) = self.world.robot(&robot_name(&self.geo, robot, &self.mission.problem)) else {
+            return Ok(());
+        };
         let blocked = match geo_planner::VisibilityGraph::build_with(&world, r.radius, 8) {
             Ok(graph) => {
                 let mut pts = vec![at.pose.position];
@@ -384,7 +387,8 @@ impl<'a> Executor<'a> {
             }
             Event::Fail { .. } => return Ok(()),
         }
-        self.world = World::new(spec).map_err(|source| ExecuteError::World { event: event.describe(), source })?;
+        self.world =
+            World::new(spec).map_err(|source| ExecuteError::World { event: event.describe(), source })?;
         // The robots keep their poses, the world under them changes.
         self.geo = planner_on(&self.world, &self.mission.problem)?;
         Ok(())
@@ -424,7 +428,10 @@ fn unknown(event: &Event, what: &str, name: &str, known: &[String]) -> ExecuteEr
     let hint = geo_planner::hint::did_you_mean(&format!("unknown variant `{name}`, expected {list}"))
         .map(|h| format!("; {h}"))
         .unwrap_or_default();
-    ExecuteError::Unknown { event: event.describe(), message: format!("unknown {what} `{name}`: known are {list}{hint}") }
+    ExecuteError::Unknown {
+        event: event.describe(),
+        message: format!("unknown {what} `{name}`: known are {list}{hint}"),
+    }
 }
 
 /// The name of robot `sym`.
@@ -443,7 +450,10 @@ pub(crate) fn apply_effects(step: &Step<Trajectory>, state: &mut State) {
 
 /// Where `step`'s robot is `dt` seconds into the step, and the points it still has to
 /// drive through (uniform speed along each motion).
-fn where_at(step: &Step<Trajectory>, dt: f64) -> Option<(htn_core::Sym, geo_planner::RobotState, Vec<Point2<f64>>)> {
+fn where_at(
+    step: &Step<Trajectory>,
+    dt: f64,
+) -> Option<(htn_core::Sym, geo_planner::RobotState, Vec<Point2<f64>>)> {
     let mut left = dt;
     let motions: Vec<_> = step.approach.iter().chain(&step.behaviour).collect();
     for (k, m) in motions.iter().enumerate() {

@@ -58,7 +58,11 @@ pub(crate) fn graphs(ex: &Executor<'_>) -> Graphs {
 
 /// Whether `step`'s old motions still serve from `poses` on the world of `graphs`: the
 /// poses after them if so; else why not (`None`: it starts elsewhere than planned).
-pub(crate) fn reusable(step: &Step<Trajectory>, poses: &Poses, graphs: &Graphs) -> Result<Poses, Option<String>> {
+pub(crate) fn reusable(
+    step: &Step<Trajectory>,
+    poses: &Poses,
+    graphs: &Graphs,
+) -> Result<Poses, Option<String>> {
     let mut next = poses.clone();
     for (what, m) in [("approach", &step.approach), ("behaviour leg", &step.behaviour)] {
         let Some(m) = m else { continue };
@@ -99,22 +103,25 @@ pub fn watch(ex: &mut Executor<'_>) -> Watch {
     let mut poses = ex.poses.clone();
     let steps = ex.remaining().to_vec();
     let objects = ex.mission().problem.objects.clone();
-    let result = replay(&mut ex.geo, &objects, &mut state, &mut poses, &steps, |i, step, poses| {
-        match reusable(step, poses, &graphs) {
-            Ok(next) => Some(next),
-            Err(why) => {
-                let what = match why {
-                    Some(w) if fresh.is_empty() => format!("{w}; asked again"),
-                    Some(w) => format!("{w} by `{fresh}`; asked again"),
-                    None => "it starts elsewhere than planned; asked again".to_owned(),
-                };
-                findings.push(Finding { step: done + i, action: names[i].clone(), what });
-                None
+    let result =
+        replay(&mut ex.geo, &objects, &mut state, &mut poses, &steps, |i, step, poses| {
+            match reusable(step, poses, &graphs) {
+                Ok(next) => Some(next),
+                Err(why) => {
+                    let what = match why {
+                        Some(w) if fresh.is_empty() => format!("{w}; asked again"),
+                        Some(w) => format!("{w} by `{fresh}`; asked again"),
+                        None => "it starts elsewhere than planned; asked again".to_owned(),
+                    };
+                    findings.push(Finding { step: done + i, action: names[i].clone(), what });
+                    None
+                }
             }
-        }
-    });
+        });
     match result {
         Ok(replayed) => Watch { broken: None, reason: None, findings, replayed: Some(replayed) },
-        Err(e) => Watch { broken: Some(done + e.index), reason: Some(e.to_string()), findings, replayed: None },
+        Err(e) => {
+            Watch { broken: Some(done + e.index), reason: Some(e.to_string()), findings, replayed: None }
+        }
     }
 }

@@ -191,8 +191,9 @@ fn plan_tasks(
         tasks: Network::Ordered(tasks.into_iter().map(Network::Task).collect()),
     };
     // Stands in while the search owns the planner (no graph is built for it).
-    let placeholder = crate::geometric::GeometricPlanner::new(geo_planner::GeoPlanner::new(ex.world.clone()), &problem)
-        .map_err(|e| e.to_string())?;
+    let placeholder =
+        crate::geometric::GeometricPlanner::new(geo_planner::GeoPlanner::new(ex.world.clone()), &problem)
+            .map_err(|e| e.to_string())?;
     let geo = std::mem::replace(&mut ex.geo, placeholder);
     let mut planner = Planner::new(geo).with_config(ex.config());
     let result = planner.plan(&problem, poses.clone());
@@ -272,7 +273,8 @@ fn subtree(ex: &mut Executor<'_>, graphs: &Graphs, path: &[usize]) -> Option<(Pl
     let len = ex.plan.steps.len();
     let before: Vec<usize> = (done..first).filter(|i| !mine.contains(i)).collect();
     let after: Vec<usize> = (first..len).filter(|i| !mine.contains(i)).collect();
-    let pick = |ids: &[usize]| -> Vec<Step<Trajectory>> { ids.iter().map(|&i| ex.plan.steps[i].clone()).collect() };
+    let pick =
+        |ids: &[usize]| -> Vec<Step<Trajectory>> { ids.iter().map(|&i| ex.plan.steps[i].clone()).collect() };
     let (old_before, old_after) = (pick(&before), pick(&after));
     let (mut state, mut poses) = (ex.state.clone(), ex.poses.clone());
     let kept_before = replay_kept(ex, graphs, &mut state, &mut poses, &old_before).ok()?;
@@ -402,7 +404,10 @@ fn advice(ex: &Executor<'_>, old: &[Step<Trajectory>], new: Option<&Plan<Traject
         for s in old {
             let (Some(a), Some(n)) = (
                 &s.approach,
-                new.steps[ex.done..].iter().find(|n| n.name == s.name && n.args == s.args).and_then(|n| n.approach.as_ref()),
+                new.steps[ex.done..]
+                    .iter()
+                    .find(|n| n.name == s.name && n.args == s.args)
+                    .and_then(|n| n.approach.as_ref()),
             ) else {
                 continue;
             };
@@ -438,8 +443,9 @@ pub fn check(ex: &Executor<'_>) -> Result<(), String> {
     let graphs = graphs(ex);
     let mut at = ex.poses.clone();
     for s in steps {
-        at = reusable(s, &at, &graphs)
-            .map_err(|w| format!("{}: {}", ex.name(s), w.unwrap_or_else(|| "starts where no robot is".to_owned())))?;
+        at = reusable(s, &at, &graphs).map_err(|w| {
+            format!("{}: {}", ex.name(s), w.unwrap_or_else(|| "starts where no robot is".to_owned()))
+        })?;
     }
     let mut all = Vec::new();
     ex.plan.tree.iter().for_each(|c| c.steps_into(&mut all));

@@ -78,9 +78,10 @@ impl Event {
     /// When the event happens (`None`: when its action runs).
     pub fn time(&self) -> Option<f64> {
         match self {
-            Event::Obstacle { t, .. } | Event::Delay { t, .. } | Event::Forbid { t, .. } | Event::Goal { t, .. } => {
-                Some(*t)
-            }
+            Event::Obstacle { t, .. }
+            | Event::Delay { t, .. }
+            | Event::Forbid { t, .. }
+            | Event::Goal { t, .. } => Some(*t),
             Event::Fail { .. } => None,
         }
     }
@@ -145,13 +146,16 @@ impl Scenario {
                 return Err(invalid("time", format!("`t = {t}` must be a time in seconds, 0 or more")));
             }
             match event {
-                Event::Obstacle { vertices, .. } | Event::Forbid { vertices, .. } => {
-                    if vertices.len() < 3 || vertices.iter().flatten().any(|v| !v.is_finite()) {
-                        return Err(invalid("polygon", "`vertices` needs at least 3 finite points".to_owned()));
-                    }
+                Event::Obstacle { vertices, .. } | Event::Forbid { vertices, .. }
+                    if vertices.len() < 3 || vertices.iter().flatten().any(|v| !v.is_finite()) =>
+                {
+                    return Err(invalid("polygon", "`vertices` needs at least 3 finite points".to_owned()));
                 }
                 Event::Delay { factor, .. } if !(factor.is_finite() && *factor >= 1.0) => {
-                    return Err(invalid("delay", format!("`factor = {factor}` must be 1 or more (2: half speed)")));
+                    return Err(invalid(
+                        "delay",
+                        format!("`factor = {factor}` must be 1 or more (2: half speed)"),
+                    ));
                 }
                 Event::Goal { task, .. } if task.is_empty() => {
                     return Err(invalid("goal", "`task` needs a name: [\"photo_at\", \"D\"]".to_owned()));
