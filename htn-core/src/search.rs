@@ -33,6 +33,7 @@ mod expand;
 mod hierarchical;
 mod outcome;
 mod refusals;
+mod tree;
 
 use std::time::Instant;
 
@@ -93,6 +94,10 @@ struct Search<'a, P: PathPlanner> {
     scratch: Scratch,
     /// The state the search started from (plans are scheduled from it).
     root: Checkpoint,
+    /// The problem's task network, when the decomposition tree is recorded.
+    tree_root: Option<&'a crate::network::Network>,
+    /// The decomposition tree of the last plan found (empty unless recorded).
+    tree: Vec<crate::plan::TreeChild>,
 }
 
 impl<P: PathPlanner> Planner<P> {
@@ -154,6 +159,8 @@ impl<P: PathPlanner> Planner<P> {
                 .then(|| Timeline::new(self.config.separation)),
             scratch: Scratch::default(),
             root: problem.state.checkpoint(),
+            tree_root: self.config.record_tree.then_some(&problem.tasks),
+            tree: Vec::new(),
         };
         search.planner.system(&SystemRequest::Init);
         let cursor = search.new_cursor(&agenda, &geometry);

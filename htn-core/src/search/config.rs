@@ -69,6 +69,10 @@ pub struct SearchConfig {
     /// (0: it may start when the other ends; a plan validator's epsilon, e.g. 0.01, for
     /// plans it checks).
     pub separation: f64,
+    /// Record the plan's decomposition tree ([`Plan::tree`](crate::Plan::tree)): which
+    /// method and decomposition produced which steps. Rebuilt from the search stack only
+    /// when a plan is found, so a search without it costs nothing more.
+    pub record_tree: bool,
 }
 
 impl Default for SearchConfig {
@@ -84,6 +88,7 @@ impl Default for SearchConfig {
             advice: true,
             objective: Objective::Cost,
             separation: 0.0,
+            record_tree: false,
         }
     }
 }

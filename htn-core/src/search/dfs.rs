@@ -47,7 +47,7 @@ impl<P: PathPlanner> Search<'_, P> {
         loop {
             match self.next_plan() {
                 Next::Plan(steps, cost) => {
-                    best = Some(Plan { steps });
+                    best = Some(Plan { steps, tree: std::mem::take(&mut self.tree) });
                     if !self.config.improve {
                         return self.finish(best, None);
                     }
@@ -73,6 +73,9 @@ impl<P: PathPlanner> Search<'_, P> {
                 let frame = &self.frames[top];
                 let bound = if self.timeline.is_some() { frame.makespan } else { frame.cost };
                 let steps = self.steps[..frame.plan_len].to_vec();
+                if self.tree_root.is_some() {
+                    self.tree = self.tree(top);
+                }
                 self.pop();
                 return Next::Plan(steps, bound);
             }
