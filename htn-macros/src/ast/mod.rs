@@ -13,7 +13,7 @@ mod text;
 mod values;
 
 pub use constraints::{Cmp, Constraint, Operand, PropRef, Quantity, Rhs, Written};
-pub use items::{Attrs, DomainDef, Header, Method, Methods, Operator, Operators, Param};
+pub use items::{Attrs, DomainDef, Header, Method, Methods, Operator, Operators, Param, PredicateDef};
 pub use lists::Syntax;
 pub use preconditions::{Arg, Call, Change, ChangeKind, Literal, TaskItem, path_text};
 pub use values::Value;

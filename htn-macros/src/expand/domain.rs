@@ -6,8 +6,8 @@ use syn::Ident;
 
 use super::items::{tuple_fields, value_impls};
 use super::runtime;
-use crate::ast::{Attrs, DomainDef};
-use crate::ctxt::closest;
+use crate::ast::{Attrs, DomainDef, PredicateDef};
+use crate::ctxt::{Errors, closest};
 
 /// The most arguments a predicate may have (`htn_core::MAX_ARITY`).
 const MAX_ARITY: usize = 6;
@@ -152,150 +152,12 @@ pub fn domain(input: TokenStream) -> TokenStream {
         });
     }
 
-    let mut pred_items = Vec::new();
-    let mut pred_decls = Vec::new();
     let mut seen_preds: Vec<String> = Vec::new();
     let mut seen_idents: Vec<&Ident> = Vec::new();
-    for p in &def.predicates {
-        let id = u16::try_from(pred_decls.len()).unwrap_or(u16::MAX);
-        let name = &p.name;
-        let problem_name = name_of(&p.attrs, name, str::to_owned);
-        if seen_preds.contains(&problem_name) {
-            errors.error(name.span(), format!("predicate `{problem_name}` is declared twice"));
-            if seen_idents.contains(&name) {
-                continue;
-            }
-        }
-        seen_preds.push(problem_name.clone());
-        seen_idents.push(name);
-        let n = p.params.len();
-        // Still emitted (facts keep their first arguments), so its uses compile.
-        let supported = n <= MAX_ARITY;
-        if !supported {
-            errors.error(
-                name.span(),
-                format!("predicate `{name}` has {n} arguments; at most {MAX_ARITY} are supported"),
-            );
-        }
-        let types = &p.params;
-        let fields = tuple_fields("self", n);
-        let params_fn = format_ident!("params{}", n);
-        let signature =
-            types.iter().map(|t| quote!(#t).to_string().replace(' ', "")).collect::<Vec<_>>().join(", ");
-        let title = format!(" Predicate `{problem_name}({signature})`: a typed atom.");
-        let docs = &p.attrs.docs;
-        let doc_sep = if docs.is_empty() { quote!() } else { quote!(#[doc = ""]) };
-        let value_impls = value_impls(name, &name.to_string(), n);
-        let atom_impl = quote_spanned! {name.span()=>
-            impl __htn::Atom for #name {
-                const ID: __htn::PredId = __htn::PredId(#id);
-                const NAME: &'static str = #problem_name;
-                const ARITY: usize = #n;
-
-                #[inline(always)]
-                fn fact(&self) -> __htn::Fact {
-                    __htn::Fact::new(&[#(__htn::dsl::sym(#fields)),*])
-                }
-            }
-        };
-        let struct_item = quote_spanned!(name.span()=> pub struct #name(#(pub #types),*););
-        pred_items.push(quote! {
-            #(#docs)*
-            #doc_sep
-            #[doc = #title]
-            #[allow(non_camel_case_types)]
-            #struct_item
-
-            const _: () = {
-                use #rt as __htn;
-
-                #value_impls
-
-                impl #name {
-                    /// The predicate's id in the schema.
-                    pub const ID: __htn::PredId = __htn::PredId(#id);
-                }
-
-                #atom_impl
-            };
-        });
-        let params = if supported { quote!(&#rt::dsl::#params_fn(&#name)) } else { quote!(&[]) };
-        pred_decls.push(quote! {
-            #rt::PredicateDecl { name: #problem_name, params: #params }
-        });
-    }
-
-    let mut fun_items = Vec::new();
-    let mut fun_decls = Vec::new();
-    for f in &def.functions {
-        let id = u16::try_from(fun_decls.len()).unwrap_or(u16::MAX);
-        let name = &f.name;
-        let problem_name = name_of(&f.attrs, name, str::to_owned);
-        if seen_preds.contains(&problem_name) {
-            errors.error(
-                name.span(),
-                format!("`{problem_name}` is declared twice (among predicates and functions)"),
-            );
-            if seen_idents.contains(&name) {
-                continue;
-            }
-        }
-        seen_preds.push(problem_name.clone());
-        seen_idents.push(name);
-        let n = f.params.len();
-        let supported = n <= MAX_ARITY;
-        if !supported {
-            errors.error(
-                name.span(),
-                format!("function `{name}` has {n} arguments; at most {MAX_ARITY} are supported"),
-            );
-        }
-        let types = &f.params;
-        let fields = tuple_fields("self", n);
-        let params_fn = format_ident!("params{}", n);
-        let signature =
-            types.iter().map(|t| quote!(#t).to_string().replace(' ', "")).collect::<Vec<_>>().join(", ");
-        let title = format!(" Numeric fluent `{problem_name}({signature})`: a typed number of the state.");
-        let docs = &f.attrs.docs;
-        let doc_sep = if docs.is_empty() { quote!() } else { quote!(#[doc = ""]) };
-        let value_impls = value_impls(name, &name.to_string(), n);
-        let fluent_impl = quote_spanned! {name.span()=>
-            impl __htn::Fluent for #name {
-                const ID: __htn::FunId = __htn::FunId(#id);
-                const NAME: &'static str = #problem_name;
-
-                #[inline(always)]
-                fn fact(&self) -> __htn::Fact {
-                    __htn::Fact::new(&[#(__htn::dsl::sym(#fields)),*])
-                }
-            }
-        };
-        let struct_item = quote_spanned!(name.span()=> pub struct #name(#(pub #types),*););
-        fun_items.push(quote! {
-            #(#docs)*
-            #doc_sep
-            #[doc = #title]
-            #[allow(non_camel_case_types)]
-            #struct_item
-
-            const _: () = {
-                use #rt as __htn;
-
-                #value_impls
-
-                impl #name {
-                    /// The fluent's id in the domain's `FUNCTIONS`.
-                    pub const ID: __htn::FunId = __htn::FunId(#id);
-                }
-
-                #fluent_impl
-            };
-        });
-        let params = if supported { quote!(&#rt::dsl::#params_fn(&#name)) } else { quote!(&[]) };
-        fun_decls.push(quote! {
-            #rt::FunctionDecl { name: #problem_name, params: #params }
-        });
-    }
+    let (pred_items, pred_decls) =
+        typed_items(&def.predicates, Kind::Predicate, &rt, &mut errors, &mut seen_preds, &mut seen_idents);
+    let (fun_items, fun_decls) =
+        typed_items(&def.functions, Kind::Function, &rt, &mut errors, &mut seen_preds, &mut seen_idents);
 
     // On error, every item is still emitted, so that the code using them compiles and
     // the macro's errors are the only ones.
@@ -357,4 +219,116 @@ mod tests {
         assert!(out.contains("unknown concept `robt` (did you mean `robot`?)"), "{out}");
         assert!(out.contains("pub struct Rover"), "the type is still emitted: {out}");
     }
+}
+
+/// Predicates and numeric fluents: the same typed tuple structs over their parameter
+/// types, told apart by their id, their trait and their declaration in the schema.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Predicate,
+    Function,
+}
+
+/// The items and schema declarations of `defs` (predicates or fluents), in order; names
+/// already in `seen` (either kind) are reported once and their repeats skipped.
+fn typed_items<'a>(
+    defs: &'a [PredicateDef],
+    kind: Kind,
+    rt: &TokenStream,
+    errors: &mut Errors,
+    seen_names: &mut Vec<String>,
+    seen_idents: &mut Vec<&'a Ident>,
+) -> (Vec<TokenStream>, Vec<TokenStream>) {
+    let (what, id_type, decl_type, trait_name) = match kind {
+        Kind::Predicate => ("predicate", quote!(PredId), quote!(PredicateDecl), quote!(Atom)),
+        Kind::Function => ("function", quote!(FunId), quote!(FunctionDecl), quote!(Fluent)),
+    };
+    let mut items = Vec::new();
+    let mut decls = Vec::new();
+    for p in defs {
+        let id = u16::try_from(decls.len()).unwrap_or(u16::MAX);
+        let name = &p.name;
+        let problem_name = name_of(&p.attrs, name, str::to_owned);
+        if seen_names.contains(&problem_name) {
+            let message = match kind {
+                Kind::Predicate => format!("predicate `{problem_name}` is declared twice"),
+                Kind::Function => {
+                    format!("`{problem_name}` is declared twice (among predicates and functions)")
+                }
+            };
+            errors.error(name.span(), message);
+            if seen_idents.contains(&name) {
+                continue;
+            }
+        }
+        seen_names.push(problem_name.clone());
+        seen_idents.push(name);
+        let n = p.params.len();
+        // Still emitted (facts keep their first arguments), so its uses compile.
+        let supported = n <= MAX_ARITY;
+        if !supported {
+            errors.error(
+                name.span(),
+                format!("{what} `{name}` has {n} arguments; at most {MAX_ARITY} are supported"),
+            );
+        }
+        let types = &p.params;
+        let fields = tuple_fields("self", n);
+        let params_fn = format_ident!("params{}", n);
+        let signature =
+            types.iter().map(|t| quote!(#t).to_string().replace(' ', "")).collect::<Vec<_>>().join(", ");
+        let (title, id_doc, arity) = match kind {
+            Kind::Predicate => (
+                format!(" Predicate `{problem_name}({signature})`: a typed atom."),
+                "The predicate's id in the schema.",
+                quote!(const ARITY: usize = #n;),
+            ),
+            Kind::Function => (
+                format!(" Numeric fluent `{problem_name}({signature})`: a typed number of the state."),
+                "The fluent's id in the domain's `FUNCTIONS`.",
+                quote!(),
+            ),
+        };
+        let docs = &p.attrs.docs;
+        let doc_sep = if docs.is_empty() { quote!() } else { quote!(#[doc = ""]) };
+        let value_impls = value_impls(name, &name.to_string(), n);
+        let trait_impl = quote_spanned! {name.span()=>
+            impl __htn::#trait_name for #name {
+                const ID: __htn::#id_type = __htn::#id_type(#id);
+                const NAME: &'static str = #problem_name;
+                #arity
+
+                #[inline(always)]
+                fn fact(&self) -> __htn::Fact {
+                    __htn::Fact::new(&[#(__htn::dsl::sym(#fields)),*])
+                }
+            }
+        };
+        let struct_item = quote_spanned!(name.span()=> pub struct #name(#(pub #types),*););
+        items.push(quote! {
+            #(#docs)*
+            #doc_sep
+            #[doc = #title]
+            #[allow(non_camel_case_types)]
+            #struct_item
+
+            const _: () = {
+                use #rt as __htn;
+
+                #value_impls
+
+                impl #name {
+                    #[doc = #id_doc]
+                    pub const ID: __htn::#id_type = __htn::#id_type(#id);
+                }
+
+                #trait_impl
+            };
+        });
+        let params = if supported { quote!(&#rt::dsl::#params_fn(&#name)) } else { quote!(&[]) };
+        decls.push(quote! {
+            #rt::#decl_type { name: #problem_name, params: #params }
+        });
+    }
+    (items, decls)
 }
