@@ -146,3 +146,24 @@ fn planner_requests_agree_across_backends() {
         }
     }
 }
+
+/// The real maps (nav2's depot and warehouse cut into overlapping pieces whose inflated
+/// outlines cross along nearly collinear edges): the mesh of their union gives the graph's
+/// lengths, for a point robot and for a disk.
+#[test]
+fn real_maps_match_the_graph() {
+    use geo_planner::occupancy::{OccupancyMap, OccupancyOptions};
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/maps");
+    for name in ["tb3_sandbox", "depot", "warehouse"] {
+        let yaml = dir.join(format!("{name}.yaml"));
+        if !yaml.exists() {
+            println!("note: {} absent, skipped", yaml.display());
+            continue;
+        }
+        let w = OccupancyMap::load(&yaml).unwrap().builder(&OccupancyOptions::default()).build().unwrap();
+        for (radius, seed) in [(0.0, 7), (0.15, 8)] {
+            let n = compare(&w, radius, seed, 20);
+            assert!(n >= 10, "{name} r={radius}: {n} compared");
+        }
+    }
+}

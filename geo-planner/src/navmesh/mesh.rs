@@ -1,13 +1,21 @@
-//! The navigation mesh: a constrained Delaunay triangulation (spade, f64) of the bounds
-//! and of every edge of the inflated obstacle pieces (crossings split), whose free
-//! triangles are the configuration space exactly: the same [`CSpace`] the visibility
-//! graph uses, so both planners answer for the same free space.
+//! The navigation mesh: a constrained Delaunay triangulation (spade) of the boundary of
+//! the free space, that is the bounds minus the union of the inflated obstacle pieces (the
+//! same [`CSpace`] the visibility graph uses). The pieces overlap (inflated neighbours,
+//! occupancy pieces cut with a one-row overlap), often along nearly collinear edges:
+//! splitting their crossings inside the triangulation trips spade's exactness checks. So
+//! the union is taken first by `i_overlay`, on integer coordinates (a power-of-two grid of
+//! at most 2^-29 of the map's half extent, exact in f64), whose contours never cross: the
+//! triangulation then only inserts them. Bends are reported at the original corners
+//! (`orig`), so path lengths are the visibility graph's, not the snapped grid's.
 
 use crate::cspace::CSpace;
+use i_overlay::core::fill_rule::FillRule;
+use i_overlay::core::overlay::{Overlay, ShapeType};
+use i_overlay::core::overlay_rule::OverlayRule;
+use i_overlay::i_float::int::point::IntPoint;
 use parry2d_f64::math::Vector;
-use spade::handles::FixedVertexHandle;
 use spade::{ConstrainedDelaunayTriangulation, Point2 as SP, Triangulation};
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// No triangle / no vertex.
 pub(crate) const NONE: u32 = u32::MAX;
@@ -15,7 +23,11 @@ pub(crate) const NONE: u32 = u32::MAX;
 /// Free triangles with adjacency, corner flags and a point locator.
 #[derive(Debug, Clone)]
 pub(crate) struct Mesh {
+    /// Vertex positions on the snapping grid (what the search runs on).
     pub(crate) pts: Vec<Vector>,
+    /// The unsnapped position of each vertex: the obstacle corner it came from, or its
+    /// grid position for points made by the union (crossings).
+    pub(crate) orig: Vec<Vector>,
     /// Counter-clockwise vertex ids per free triangle.
     pub(crate) tris: Vec<[u32; 3]>,
     /// Free neighbour across edge `i` (from vertex `i` to vertex `i + 1`), or `NONE`.
@@ -37,98 +49,182 @@ struct Grid {
     items: Vec<u32>,
 }
 
-impl Mesh {
-    /// Triangulates with crossing constraints split (exact free space); if spade's
-    /// exactness checks trip on overlapping, nearly collinear outlines (inflated map
-    /// pieces), triangulates again with crossing constraints skipped, where the
-    /// per-triangle classification keeps only wholly free triangles (conservative).
-    pub(crate) fn build(cs: &CSpace) -> Option<Mesh> {
-        let split = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| Self::build_split(cs, true)));
-        match split {
-            Ok(m) => m,
-            Err(_) => Self::build_split(cs, false),
-        }
+/// World coordinates to the integer grid of the union and back (a power-of-two scale,
+/// so `unsnap` is exact up to the offset's rounding).
+struct Snap {
+    centre: Vector,
+    scale: f64,
+}
+
+impl Snap {
+    fn new(lo: Vector, hi: Vector) -> Snap {
+        let centre = (lo + hi) * 0.5;
+        let half = ((hi - lo) * 0.5).max_element().max(f64::MIN_POSITIVE);
+        // i_overlay's own float adapter uses the same range: |coordinate| < 2^30.
+        let scale = (2.0f64).powi(29 - half.log2().floor() as i32);
+        Snap { centre, scale }
     }
 
-    fn build_split(cs: &CSpace, split: bool) -> Option<Mesh> {
-        let mut cdt: ConstrainedDelaunayTriangulation<SP<f64>> = ConstrainedDelaunayTriangulation::new();
-        let mut ids: HashMap<(u64, u64), FixedVertexHandle> = HashMap::new();
-        let mut vid = |cdt: &mut ConstrainedDelaunayTriangulation<SP<f64>>, p: Vector| {
-            let k = (p.x.to_bits(), p.y.to_bits());
-            if let Some(h) = ids.get(&k) {
-                return Some(*h);
-            }
-            let h = cdt.insert(SP::new(p.x, p.y)).ok()?;
-            ids.insert(k, h);
-            Some(h)
-        };
+    fn snap(&self, p: Vector) -> IntPoint {
+        let q = (p - self.centre) * self.scale;
+        // Clamped: pieces may stick out of the bounds (they are clipped by the union).
+        let c = |v: f64| v.round().clamp(-(1 << 30) as f64, (1 << 30) as f64) as i32;
+        IntPoint::new(c(q.x), c(q.y))
+    }
+
+    fn unsnap(&self, p: IntPoint) -> Vector {
+        Vector::new(p.x as f64, p.y as f64) / self.scale + self.centre
+    }
+}
+
+/// How far (in grid steps) every obstacle is shrunk before the union: enough for the
+/// search's tolerance (`eps`, about 1 step) to see the passages where a shortest path
+/// grazes corners on both sides, far below any real feature (16 steps is 3e-8 of the map's
+/// half extent).
+const SHRINK_STEPS: f64 = 16.0;
+
+/// `ring` (either orientation) counter-clockwise and offset inward by `d` (mitred
+/// corners, at most 8 `d` long on spikes), each point with the vertex it came from.
+fn shrink(ring: &[Vector], d: f64) -> Vec<(Vector, Vector)> {
+    let mut r: Vec<Vector> = Vec::with_capacity(ring.len());
+    for &p in ring {
+        if r.last() != Some(&p) {
+            r.push(p);
+        }
+    }
+    while r.len() > 1 && r.first() == r.last() {
+        r.pop();
+    }
+    let n = r.len();
+    let area: f64 = (0..n).map(|i| r[i].perp_dot(r[(i + 1) % n])).sum();
+    if area < 0.0 {
+        r.reverse();
+    }
+    let normal = |a: Vector, b: Vector| {
+        let e = (b - a).normalize_or_zero();
+        Vector::new(-e.y, e.x)
+    };
+    (0..n)
+        .map(|i| {
+            let (a, p, b) = (r[(i + n - 1) % n], r[i], r[(i + 1) % n]);
+            let (n1, n2) = (normal(a, p), normal(p, b));
+            let m = (n1 + n2) / (1.0 + n1.dot(n2)).max(1e-9);
+            let m = if m.length() > 8.0 { m.normalize_or_zero() * 8.0 } else { m };
+            (p + m * d, p)
+        })
+        .collect()
+}
+
+impl Mesh {
+    /// Triangulates the free space of `cs`; `None` if the union's contours could not be
+    /// inserted (they never cross: a failure would be a bug, reported, not a panic).
+    ///
+    /// `rings` are the obstacles as the union should see them: the world's polygons for a
+    /// point robot (their convex pieces share diagonals), the inflated pieces otherwise.
+    /// Each is first shrunk by a few grid steps: obstacles that only touch (a zero-width
+    /// passage that the visibility graph, on open interiors, lets a point robot follow)
+    /// then stay apart instead of merging, while real overlaps still merge.
+    pub(crate) fn build(cs: &CSpace, rings: &[Vec<Vector>]) -> Option<Mesh> {
         let (lo, hi) = (cs.lo, cs.hi);
-        let mut rings: Vec<Vec<Vector>> =
-            vec![vec![lo, Vector::new(hi.x, lo.y), hi, Vector::new(lo.x, hi.y)]];
-        rings.extend(cs.pieces.iter().map(|p| p.pts.clone()));
-        let mut edges = Vec::new();
-        for r in &rings {
-            let hs: Option<Vec<_>> = r.iter().map(|p| vid(&mut cdt, *p)).collect();
-            let hs = hs?;
-            let n = hs.len();
+        let snap = Snap::new(lo, hi);
+        let bounds = [lo, Vector::new(hi.x, lo.y), hi, Vector::new(lo.x, hi.y)].map(|p| snap.snap(p));
+        let mut overlay = Overlay::new(cs.pieces.iter().map(|p| p.pts.len()).sum::<usize>() + 4);
+        overlay.add_contour(&bounds, ShapeType::Subject);
+        let mut orig_of: HashMap<IntPoint, Vector> = HashMap::new();
+        let mut ring = Vec::new();
+        for r in rings {
+            ring.clear();
+            for (p, o) in shrink(r, SHRINK_STEPS / snap.scale) {
+                let q = snap.snap(p);
+                orig_of.entry(q).or_insert(o);
+                if ring.last() != Some(&q) && ring.first() != Some(&q) {
+                    ring.push(q);
+                }
+            }
+            if ring.len() >= 3 {
+                overlay.add_contour(&ring, ShapeType::Clip);
+            }
+        }
+        // Free space: outer contours counter-clockwise, holes clockwise, so the free side
+        // of every contour edge is on its left.
+        let shapes = overlay.overlay(OverlayRule::Difference, FillRule::NonZero);
+        let mut index: HashMap<IntPoint, usize> = HashMap::new();
+        let mut verts: Vec<IntPoint> = Vec::new();
+        let mut edges: Vec<[usize; 2]> = Vec::new();
+        let mut id = |p: IntPoint| {
+            *index.entry(p).or_insert_with(|| {
+                verts.push(p);
+                verts.len() - 1
+            })
+        };
+        for contour in shapes.iter().flatten() {
+            let n = contour.len();
             for i in 0..n {
-                if hs[i] != hs[(i + 1) % n] {
-                    edges.push((hs[i], hs[(i + 1) % n]));
+                let (a, b) = (id(contour[i]), id(contour[(i + 1) % n]));
+                if a != b {
+                    edges.push([a, b]);
                 }
             }
         }
-        for &(a, b) in &edges {
-            if cdt.exists_constraint(a, b) {
-                continue;
-            }
-            if split {
-                cdt.add_constraint_and_split(a, b, |v| v);
-            } else {
-                cdt.try_add_constraint(a, b);
-            }
+        let free_left: HashSet<(u32, u32)> = edges.iter().map(|&[a, b]| (a as u32, b as u32)).collect();
+        let sp: Vec<SP<f64>> = verts.iter().map(|p| SP::new(p.x as f64, p.y as f64)).collect();
+        let mut conflict = false;
+        let cdt: ConstrainedDelaunayTriangulation<SP<f64>> =
+            ConstrainedDelaunayTriangulation::try_bulk_load_cdt(sp, edges, |_| conflict = true).ok()?;
+        if conflict || cdt.num_vertices() != verts.len() {
+            return None;
         }
-        if split {
-            for (a, c, _) in &cs.diagonals {
-                if let (Some(a), Some(c)) = (vid(&mut cdt, *a), vid(&mut cdt, *c))
-                    && !cdt.exists_constraint(a, c)
-                {
-                    cdt.add_constraint_and_split(a, c, |v| v);
-                }
-            }
-        }
-        let pts: Vec<Vector> = cdt.vertices().map(|v| Vector::new(v.position().x, v.position().y)).collect();
-        // All inner faces with neighbours; regions bounded by constraints share one class.
+        let pts: Vec<Vector> = verts.iter().map(|&p| snap.unsnap(p)).collect();
+        let orig: Vec<Vector> = verts.iter().zip(&pts).map(|(q, p)| *orig_of.get(q).unwrap_or(p)).collect();
         let nf = cdt.num_inner_faces();
         let mut fv = Vec::with_capacity(nf);
         let mut fadj = Vec::with_capacity(nf);
         let mut fcon = Vec::with_capacity(nf);
-        let mut index = HashMap::with_capacity(nf);
+        let mut face_id = HashMap::with_capacity(nf);
         for (k, f) in cdt.inner_faces().enumerate() {
-            index.insert(f.fix().index(), k as u32);
+            face_id.insert(f.fix().index(), k as u32);
         }
         for f in cdt.inner_faces() {
             let es = f.adjacent_edges();
             fv.push(es.map(|e| e.from().fix().index() as u32));
-            fadj.push(es.map(|e| e.rev().face().as_inner().map_or(NONE, |g| index[&g.fix().index()])));
+            fadj.push(es.map(|e| e.rev().face().as_inner().map_or(NONE, |g| face_id[&g.fix().index()])));
             fcon.push(es.map(|e| cdt.is_constraint_edge(e.as_undirected().fix())));
         }
-        // A triangle holds no vertex inside, so it is free exactly when its centre is
-        // free and no obstacle enters it through an edge. Constraint edges lie on
-        // obstacle boundaries and never enter one; the others are cast once.
-        let mut edge_clear: HashMap<(u32, u32), bool> = HashMap::new();
-        let free: Vec<bool> = (0..nf)
-            .map(|f| {
-                let [a, b, c] = fv[f].map(|v| pts[v as usize]);
-                cs.point_free((a + b + c) / 3.0)
-                    && (0..3).all(|i| {
-                        let (u, v) = (fv[f][i], fv[f][(i + 1) % 3]);
-                        fcon[f][i]
-                            || *edge_clear
-                                .entry((u.min(v), u.max(v)))
-                                .or_insert_with(|| cs.segment_clear(pts[u as usize], pts[v as usize]))
-                    })
-            })
-            .collect();
+        // A region between constraints is free or blocked whole: the first constraint
+        // edge found on its border says which (free on the contour's left, and a face is
+        // on the left of its own counter-clockwise edges), the rest is flooded.
+        let mut class: Vec<Option<bool>> = vec![None; nf];
+        let mut stack = Vec::new();
+        for seed in 0..nf {
+            if class[seed].is_some() {
+                continue;
+            }
+            let mut region = vec![seed as u32];
+            class[seed] = Some(false);
+            stack.push(seed as u32);
+            let mut free = None;
+            while let Some(f) = stack.pop() {
+                let f = f as usize;
+                for i in 0..3 {
+                    let (u, v) = (fv[f][i], fv[f][(i + 1) % 3]);
+                    if fcon[f][i] {
+                        free = free.or(Some(free_left.contains(&(u, v))));
+                        continue;
+                    }
+                    let g = fadj[f][i];
+                    if g != NONE && class[g as usize].is_none() {
+                        class[g as usize] = Some(false);
+                        region.push(g);
+                        stack.push(g);
+                    }
+                }
+            }
+            let free = free.unwrap_or(false);
+            for f in region {
+                class[f as usize] = Some(free);
+            }
+        }
+        let free: Vec<bool> = class.into_iter().map(|c| c.unwrap_or(false)).collect();
         let mut new_id = vec![NONE; nf];
         let mut tris = Vec::new();
         for f in 0..nf {
@@ -165,9 +261,9 @@ impl Mesh {
             .map(|(i, e)| ((e.p.x.to_bits(), e.p.y.to_bits()), i as u32))
             .collect();
         let extremity =
-            pts.iter().map(|p| *ext.get(&(p.x.to_bits(), p.y.to_bits())).unwrap_or(&NONE)).collect();
+            orig.iter().map(|p| *ext.get(&(p.x.to_bits(), p.y.to_bits())).unwrap_or(&NONE)).collect();
         let grid = Grid::new(&pts, &tris);
-        Some(Mesh { pts, tris, adj, corner, extremity, grid })
+        Some(Mesh { pts, orig, tris, adj, corner, extremity, grid })
     }
 
     /// The free triangle containing `p` (boundary included, with tolerance `eps`).

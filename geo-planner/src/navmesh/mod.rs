@@ -65,8 +65,13 @@ impl NavMesh {
             return Err(WorldError::NonFinite { item: "robot radius".into(), field: format!("{radius}") });
         }
         let cs = CSpace::build(world, radius, arc_segments)?;
-        let mesh =
-            Mesh::build(&cs).ok_or_else(|| WorldError::Degenerate { item: "navigation mesh".into() })?;
+        let rings: Vec<Vec<parry2d_f64::math::Vector>> = if radius == 0.0 {
+            world.obstacles().iter().map(|o| o.vertices.iter().map(to_vec).collect()).collect()
+        } else {
+            cs.pieces.iter().map(|p| p.pts.clone()).collect()
+        };
+        let mesh = Mesh::build(&cs, &rings)
+            .ok_or_else(|| WorldError::Degenerate { item: "navigation mesh".into() })?;
         Ok(Self { bare: VisibilityGraph::bare(cs), mesh })
     }
 
@@ -119,7 +124,7 @@ impl NavMesh {
 
     fn bends(&self, from: &Point2<f64>, to: &Point2<f64>, bends: &[u32]) -> Path {
         let mut pts = vec![*from];
-        pts.extend(bends.iter().map(|&v| to_point(self.mesh.pts[v as usize])));
+        pts.extend(bends.iter().map(|&v| to_point(self.mesh.orig[v as usize])));
         pts.push(*to);
         Path::new(pts)
     }
@@ -185,6 +190,18 @@ impl NavMesh {
                 p = f.root_parent[p as usize];
             }
             parent[e as usize] = if p == START { SOURCE } else { self.mesh.extremity[p as usize] };
+        }
+        // Distances again along the tree on the unsnapped corners (the search ran on the
+        // snapping grid): parents are nearer, so increasing order has them ready.
+        let mut order: Vec<usize> = (0..n).filter(|&e| dist[e].is_finite()).collect();
+        order.sort_by(|&a, &b| dist[a].total_cmp(&dist[b]));
+        let ext = &self.cs().extremities;
+        for e in order {
+            let (from_p, base) = match parent[e] {
+                SOURCE => (to_vec(from), 0.0),
+                p => (ext[p as usize].p, dist[p as usize]),
+            };
+            dist[e] = base + from_p.distance(ext[e].p);
         }
         Some(ShortestPathTree { source: *from, dist, parent })
     }
