@@ -29,26 +29,34 @@ fn row(name: &str, w: &World) {
     let pts = random_free_points(w, 7, 40, 0.01);
     let pairs: Vec<_> = pts.chunks(2).filter(|c| c.len() == 2).map(|c| (c[0], c[1])).collect();
 
-    let t = Instant::now();
-    let mesh = NavMesh::build(w, 0.0).expect("mesh");
-    let mesh_build = t.elapsed();
-
+    // Builds and queries interleaved and repeated (median of the builds, best of three
+    // per query): the machine is shared, so both sides see the same noise.
     let b = w.bounds();
-    let t = Instant::now();
-    let mut tri = Triangulation::from_outer_edges(&[
+    let outer = [
         Vec2::new(b.min.x as f32, b.min.y as f32),
         Vec2::new(b.max.x as f32, b.min.y as f32),
         Vec2::new(b.max.x as f32, b.max.y as f32),
         Vec2::new(b.min.x as f32, b.max.y as f32),
-    ]);
-    tri.add_obstacles(
-        w.obstacles()
-            .iter()
-            .map(|o| o.vertices.iter().map(|p| Vec2::new(p.x as f32, p.y as f32)).collect::<Vec<_>>()),
-    );
-    let mut pm = tri.as_navmesh();
-    pm.bake();
-    let poly_build = t.elapsed();
+    ];
+    let poly_obstacles: Vec<Vec<Vec2>> =
+        w.obstacles().iter().map(|o| o.vertices.iter().map(|p| Vec2::new(p.x as f32, p.y as f32)).collect()).collect();
+    let (mut mesh_builds, mut poly_builds) = (Vec::new(), Vec::new());
+    let reps = if nv > 50_000 { 3 } else { 7 };
+    let (mut mesh, mut pm) = (None, None);
+    for _ in 0..reps {
+        let t = Instant::now();
+        mesh = Some(NavMesh::build(w, 0.0).expect("mesh"));
+        mesh_builds.push(t.elapsed());
+        let t = Instant::now();
+        let mut tri = Triangulation::from_outer_edges(&outer);
+        tri.add_obstacles(poly_obstacles.iter().cloned());
+        let mut m = tri.as_navmesh();
+        m.bake();
+        poly_builds.push(t.elapsed());
+        pm = Some(m);
+    }
+    let (Some(mesh), Some(pm)) = (mesh, pm) else { return };
+    let (mesh_build, poly_build) = (median(mesh_builds), median(poly_builds));
 
     let graph = (nv <= 6_000).then(|| {
         let t = Instant::now();
@@ -59,12 +67,18 @@ fn row(name: &str, w: &World) {
     let (mut qm, mut qp, mut qg) = (Vec::new(), Vec::new(), Vec::new());
     let (mut d_poly, mut d_graph, mut compared) = (0.0f64, 0.0f64, 0);
     for &(a, c) in &pairs {
-        let t = Instant::now();
-        let m = mesh.shortest_path(&a, &c);
-        qm.push(t.elapsed());
-        let t = Instant::now();
-        let p = pm.path(Vec2::new(a.x as f32, a.y as f32), Vec2::new(c.x as f32, c.y as f32));
-        qp.push(t.elapsed());
+        let (mut m, mut p) = (None, None);
+        let (mut tm, mut tp) = (Duration::MAX, Duration::MAX);
+        for _ in 0..3 {
+            let t = Instant::now();
+            m = mesh.shortest_path(&a, &c);
+            tm = tm.min(t.elapsed());
+            let t = Instant::now();
+            p = pm.path(Vec2::new(a.x as f32, a.y as f32), Vec2::new(c.x as f32, c.y as f32));
+            tp = tp.min(t.elapsed());
+        }
+        qm.push(tm);
+        qp.push(tp);
         if let (Some(m), Some(p)) = (&m, &p) {
             d_poly = d_poly.max((m.length - p.length as f64).abs() / m.length.max(1.0));
             compared += 1;

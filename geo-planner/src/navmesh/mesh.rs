@@ -15,7 +15,8 @@ use i_overlay::core::overlay_rule::OverlayRule;
 use i_overlay::i_float::int::point::IntPoint;
 use parry2d_f64::math::Vector;
 use spade::{ConstrainedDelaunayTriangulation, Point2 as SP, Triangulation};
-use std::collections::{HashMap, HashSet};
+use rustc_hash::FxHashMap as HashMap;
+use spade::handles::FixedVertexHandle;
 
 /// No triangle / no vertex.
 pub(crate) const NONE: u32 = u32::MAX;
@@ -130,7 +131,7 @@ impl Mesh {
         let bounds = [lo, Vector::new(hi.x, lo.y), hi, Vector::new(lo.x, hi.y)].map(|p| snap.snap(p));
         let mut overlay = Overlay::new(cs.pieces.iter().map(|p| p.pts.len()).sum::<usize>() + 4);
         overlay.add_contour(&bounds, ShapeType::Subject);
-        let mut orig_of: HashMap<IntPoint, Vector> = HashMap::new();
+        let mut orig_of: HashMap<IntPoint, Vector> = HashMap::default();
         let mut ring = Vec::new();
         for r in rings {
             ring.clear();
@@ -148,7 +149,7 @@ impl Mesh {
         // Free space: outer contours counter-clockwise, holes clockwise, so the free side
         // of every contour edge is on its left.
         let shapes = overlay.overlay(OverlayRule::Difference, FillRule::NonZero);
-        let mut index: HashMap<IntPoint, usize> = HashMap::new();
+        let mut index: HashMap<IntPoint, usize> = HashMap::default();
         let mut verts: Vec<IntPoint> = Vec::new();
         let mut edges: Vec<[usize; 2]> = Vec::new();
         let mut id = |p: IntPoint| {
@@ -166,7 +167,7 @@ impl Mesh {
                 }
             }
         }
-        let free_left: HashSet<(u32, u32)> = edges.iter().map(|&[a, b]| (a as u32, b as u32)).collect();
+        let contour_edges = edges.clone();
         let sp: Vec<SP<f64>> = verts.iter().map(|p| SP::new(p.x as f64, p.y as f64)).collect();
         let mut conflict = false;
         let cdt: ConstrainedDelaunayTriangulation<SP<f64>> =
@@ -180,51 +181,41 @@ impl Mesh {
         let mut fv = Vec::with_capacity(nf);
         let mut fadj = Vec::with_capacity(nf);
         let mut fcon = Vec::with_capacity(nf);
-        let mut face_id = HashMap::with_capacity(nf);
+        let mut face_id = vec![NONE; cdt.num_all_faces()];
         for (k, f) in cdt.inner_faces().enumerate() {
-            face_id.insert(f.fix().index(), k as u32);
+            face_id[f.fix().index()] = k as u32;
         }
         for f in cdt.inner_faces() {
             let es = f.adjacent_edges();
             fv.push(es.map(|e| e.from().fix().index() as u32));
-            fadj.push(es.map(|e| e.rev().face().as_inner().map_or(NONE, |g| face_id[&g.fix().index()])));
+            fadj.push(es.map(|e| e.rev().face().as_inner().map_or(NONE, |g| face_id[g.fix().index()])));
             fcon.push(es.map(|e| cdt.is_constraint_edge(e.as_undirected().fix())));
         }
-        // A region between constraints is free or blocked whole: the first constraint
-        // edge found on its border says which (free on the contour's left, and a face is
-        // on the left of its own counter-clockwise edges), the rest is flooded.
-        let mut class: Vec<Option<bool>> = vec![None; nf];
+        // Free space is on the left of every contour edge, and constraints bound the
+        // free regions: flood from those left faces without crossing a constraint.
+        let mut free = vec![false; nf];
         let mut stack = Vec::new();
-        for seed in 0..nf {
-            if class[seed].is_some() {
-                continue;
-            }
-            let mut region = vec![seed as u32];
-            class[seed] = Some(false);
-            stack.push(seed as u32);
-            let mut free = None;
-            while let Some(f) = stack.pop() {
-                let f = f as usize;
-                for i in 0..3 {
-                    let (u, v) = (fv[f][i], fv[f][(i + 1) % 3]);
-                    if fcon[f][i] {
-                        free = free.or(Some(free_left.contains(&(u, v))));
-                        continue;
-                    }
-                    let g = fadj[f][i];
-                    if g != NONE && class[g as usize].is_none() {
-                        class[g as usize] = Some(false);
-                        region.push(g);
-                        stack.push(g);
-                    }
+        for [a, b] in contour_edges {
+            let (a, b) = (FixedVertexHandle::from_index(a), FixedVertexHandle::from_index(b));
+            let Some(e) = cdt.get_edge_from_neighbors(a, b) else { return None };
+            if let Some(f) = e.face().as_inner() {
+                let f = face_id[f.fix().index()];
+                if !free[f as usize] {
+                    free[f as usize] = true;
+                    stack.push(f);
                 }
             }
-            let free = free.unwrap_or(false);
-            for f in region {
-                class[f as usize] = Some(free);
+        }
+        while let Some(f) = stack.pop() {
+            let f = f as usize;
+            for i in 0..3 {
+                let g = fadj[f][i];
+                if !fcon[f][i] && g != NONE && !free[g as usize] {
+                    free[g as usize] = true;
+                    stack.push(g);
+                }
             }
         }
-        let free: Vec<bool> = class.into_iter().map(|c| c.unwrap_or(false)).collect();
         let mut new_id = vec![NONE; nf];
         let mut tris = Vec::new();
         for f in 0..nf {

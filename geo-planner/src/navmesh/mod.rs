@@ -141,15 +141,9 @@ impl NavMesh {
         if !self.is_free(from) {
             return out;
         }
-        // Straight segments first: the answer the visibility graph gives, bit for bit.
-        let mut rest = Vec::new();
-        for (i, t) in targets.iter().enumerate() {
-            if self.is_free(t) && self.cs().segment_clear(to_vec(from), to_vec(t)) {
-                out[i] = Some(Path::new(vec![*from, *t]));
-            } else if self.is_free(t) {
-                rest.push(i);
-            }
-        }
+        // No straight-segment cast first: over a dense map it costs more than the search,
+        // which finds a straight path as one with no bend.
+        let rest: Vec<usize> = (0..targets.len()).filter(|&i| self.is_free(&targets[i])).collect();
         if rest.is_empty() {
             return out;
         }

@@ -119,7 +119,9 @@ pub(crate) struct Search<'m> {
     result: Vec<Option<(f64, u32, u32)>>,
     /// (root, triangle) pairs already seen whole from a root on their edge: the fan
     /// around a root closes on itself, so each is expanded once.
-    fans: std::collections::HashSet<(u32, u32)>,
+    fans: rustc_hash::FxHashSet<(u32, u32)>,
+    /// Successors of the node being expanded, before they go to the heap.
+    out: Vec<Node>,
     eps: f64,
 }
 
@@ -141,6 +143,10 @@ impl<'m> Search<'m> {
     }
 
     fn push_node(&mut self, n: Node) {
+        self.out.push(n);
+    }
+
+    fn to_heap(&mut self, n: Node) {
         let r = self.root_pos(n.root);
         let f = n.g + self.h(r, n.a, n.b);
         self.heap.push(Entry { f, g: n.g, item: Item::Node(n) });
@@ -271,6 +277,7 @@ impl<'m> Search<'m> {
             root_parent: vec![START; m.pts.len()],
             result: vec![None; nt],
             fans: Default::default(),
+            out: Vec::new(),
             eps,
         };
         let tv = m.tris[start_tri as usize];
@@ -284,6 +291,9 @@ impl<'m> Search<'m> {
         for e in 0..3 {
             let (p, q) = (m.pts[tv[e] as usize], m.pts[tv[(e + 1) % 3] as usize]);
             s.succ(START, 0.0, start_tri, e, p, q, true, true);
+        }
+        while let Some(m) = s.out.pop() {
+            s.to_heap(m);
         }
         let mut left = nt;
         for _ in 0..budget {
@@ -305,7 +315,23 @@ impl<'m> Search<'m> {
                     if n.root != START && s.root_g[n.root as usize] < n.g - s.eps {
                         continue; // a better path to this root exists
                     }
-                    s.expand(n);
+                    // Intermediate pruning (Cui et al.): a node with one successor under
+                    // the same root is expanded at once, without a heap round trip (its f
+                    // is no smaller, so the order of goals is unchanged).
+                    let mut n = n;
+                    let mut steps = 0;
+                    loop {
+                        s.expand(n);
+                        steps += 1;
+                        if s.out.len() == 1 && s.out[0].root == n.root && steps < budget {
+                            n = s.out.pop().unwrap_or(n);
+                            continue;
+                        }
+                        while let Some(m) = s.out.pop() {
+                            s.to_heap(m);
+                        }
+                        break;
+                    }
                 }
             }
         }
