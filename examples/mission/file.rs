@@ -5,23 +5,56 @@
 use std::path::Path;
 
 use anyhow::{Context, Result, bail};
-use geo_planner::{PlaceShape, World, WorldSpec};
+use geo_planner::occupancy::{OccupancyMap, OccupancyOptions};
+use geo_planner::{Backend, Bounds, Obstacle, Place, PlaceShape, Robot, World, WorldSpec};
 use htn::{Network, Problem, ProblemBuilder};
 use serde::{Deserialize, Serialize};
 
 use super::domain::{DOMAIN, Objective, Rover, SCHEMA, Zone};
 
-/// A mission file: `name`, a `[world]` (the `geo-planner` map: bounds, obstacles,
-/// robots, places) and a `[mission]`.
+/// A mission file: `name`, the path `planner`, a `[world]` (the `geo-planner` map:
+/// bounds, obstacles, robots, places, optionally on an occupancy grid) and a `[mission]`.
 #[derive(Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct MissionFile {
     /// The mission's name.
     pub name: String,
+    /// `"navmesh"`, `"visibility"` or `"auto"` (the default: by the map's size).
+    #[serde(default)]
+    pub planner: Backend,
     /// The map.
-    pub world: WorldSpec,
+    pub world: WorldSection,
     /// What to do.
     pub mission: MissionSpec,
+}
+
+/// The `[world]` of a mission file: a [`WorldSpec`] whose obstacles may come from a ROS
+/// map_server map (`occupancy`), with `obstacles` added on top (pallets, no-go areas).
+#[derive(Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct WorldSection {
+    /// A map_server YAML file, relative to the mission file; its blocked cells become
+    /// obstacles `map0`, `map1`, ...
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub occupancy: Option<toml::Spanned<String>>,
+    /// Map bounds (default: the occupancy map's extent; required without a map).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bounds: Option<Bounds>,
+    /// Obstacles (beside the map's).
+    #[serde(default)]
+    pub obstacles: Vec<Obstacle>,
+    /// Robots.
+    #[serde(default)]
+    pub robots: Vec<Robot>,
+    /// Places.
+    #[serde(default)]
+    pub places: Vec<Place>,
+}
+
+impl From<WorldSpec> for WorldSection {
+    fn from(w: WorldSpec) -> Self {
+        Self { occupancy: None, bounds: Some(w.bounds), obstacles: w.obstacles, robots: w.robots, places: w.places }
+    }
 }
 
 /// The symbolic part of a mission.
@@ -60,6 +93,18 @@ pub struct Mission {
     pub problem: Problem,
     /// The map.
     pub world: World,
+    /// The occupancy map the world was made from, if any (the picture's background).
+    pub occupancy: Option<OccupancyMap>,
+    /// The path planner the mission asks for.
+    pub backend: Backend,
+}
+
+impl Mission {
+    /// The path planner of the mission: its map, with the planner it asks for.
+    pub fn geo_planner(&self) -> geo_planner::GeoPlanner {
+        let config = geo_planner::PlannerConfig { backend: self.backend, ..Default::default() };
+        geo_planner::GeoPlanner::with_config(self.world.clone(), config)
+    }
 }
 
 /// Reads and checks a mission file.
@@ -103,8 +148,54 @@ pub fn parse_from(text: &str, origin: &str) -> Result<Mission> {
         anyhow::anyhow!("{at}{}", geo_planner::hint::toml_message(&e))
     })?;
     let in_file = || format!("in mission file {origin}");
-    let world = World::new(file.world).context("in [world]").with_context(in_file)?;
-    build(&file.mission, file.name, world).with_context(in_file)
+    let dir = Path::new(origin).parent().unwrap_or(Path::new(""));
+    let (spec, occupancy) = world_spec(file.world, dir, |at| position(origin, text, at))?;
+    let world = World::new(spec).context("in [world]").with_context(in_file)?;
+    let mut mission = build(&file.mission, file.name, world).with_context(in_file)?;
+    mission.occupancy = occupancy;
+    mission.backend = file.planner;
+    Ok(mission)
+}
+
+/// The world of a `[world]` section: the occupancy map read (relative to `dir`) and
+/// turned into obstacles, then the section's own; `at` gives a byte offset's position.
+fn world_spec(
+    w: WorldSection,
+    dir: &Path,
+    at: impl Fn(usize) -> String,
+) -> Result<(WorldSpec, Option<OccupancyMap>)> {
+    let map = match &w.occupancy {
+        None => None,
+        Some(name) => {
+            let path = dir.join(name.get_ref());
+            let map = OccupancyMap::load(&path).map_err(|e| {
+                let shown = if path.exists() { String::new() } else { " (no such file)".to_owned() };
+                anyhow::anyhow!(
+                    "{}: [world] occupancy `{}`, read as {}{shown}: {e}; the path is relative to the mission file",
+                    at(name.span().start),
+                    name.get_ref(),
+                    path.display()
+                )
+            })?;
+            Some(map)
+        }
+    };
+    let bounds = match (w.bounds, &map) {
+        (Some(b), _) => b,
+        (None, Some(m)) => m.bounds(),
+        (None, None) => {
+            bail!("[world] has no `bounds`: give `bounds = {{ min = [x, y], max = [x, y] }}` or an `occupancy` map")
+        }
+    };
+    let mut obstacles = Vec::new();
+    if let Some(m) = &map {
+        let (outlines, _) = m.outlines(&OccupancyOptions::default());
+        obstacles.extend(
+            outlines.into_iter().enumerate().map(|(i, v)| Obstacle { name: Some(format!("map{i}")), vertices: v }),
+        );
+    }
+    obstacles.extend(w.obstacles);
+    Ok((WorldSpec { bounds, obstacles, robots: w.robots, places: w.places }, map))
 }
 
 /// The problem of a parsed mission, checked against the domain and the map.
@@ -170,7 +261,7 @@ fn build(spec: &MissionSpec, name: String, world: World) -> Result<Mission> {
     }
     check_reach(spec, &world)?;
     b.network(if spec.ordered { Network::Ordered(tasks) } else { Network::Unordered(tasks) })?;
-    Ok(Mission { name, problem: b.build(), world })
+    Ok(Mission { name, problem: b.build(), world, occupancy: None, backend: Backend::Auto })
 }
 
 /// What a task of the domain needs to be possible at all: the task, the fact that
@@ -270,7 +361,8 @@ pub fn generated_squares(n: usize) -> Result<String> {
     });
     let file = MissionFile {
         name: format!("{n} random squares"),
-        world: spec,
+        planner: Backend::Auto,
+        world: spec.into(),
         mission: MissionSpec {
             ordered: true,
             objects: vec![ObjectSpec { name: "cam".to_owned(), ty: "camera".to_owned() }],

@@ -23,7 +23,6 @@ use std::time::Duration;
 
 use anyhow::{Result, bail};
 use clap::Parser;
-use geo_planner::GeoPlanner;
 use htn::SearchConfig;
 use htn::geometric::{GeometricPlanner, PrepareError};
 
@@ -98,7 +97,9 @@ fn run(args: &Args, budget: &cli::Budget, console: &mut cli::Console) -> Result<
 
     console.step("building the visibility graphs");
     budget.check("building the visibility graphs")?;
-    let geo = GeometricPlanner::new(GeoPlanner::new(mission.world.clone()), &mission.problem)?;
+    // Planning time counts from here: the mission and its map are loaded.
+    let loaded = std::time::Instant::now();
+    let geo = GeometricPlanner::new(mission.geo_planner(), &mission.problem)?;
     let geometry = budget.geometry();
     match console.watch_graphs(geometry.progress(), || geo.prepare_within(&geometry)) {
         Ok(()) => {}
@@ -116,6 +117,7 @@ fn run(args: &Args, budget: &cli::Budget, console: &mut cli::Console) -> Result<
         Err(failure) => return out.unsolved(format!("no plan: {}", budget.failure_message(&failure))),
     };
 
+    let planning = loaded.elapsed();
     console.step("writing");
     for a in &planned.advice {
         console.line(format_args!(
@@ -141,6 +143,11 @@ fn run(args: &Args, budget: &cli::Budget, console: &mut cli::Console) -> Result<
         s.information_requests,
         cli::fixed(s.elapsed.as_secs_f64() * 1e3, 1)
     ))?;
+    console.line(format_args!(
+        "Planned in {} ms after loading (path planner: {:?}, prepared and searched).",
+        cli::fixed(planning.as_secs_f64() * 1e3, 1),
+        geo_backend(&mission)
+    ))?;
     cli::write_atomic(&out.svg, report::svg(&mission, &planned).as_bytes())?;
     cli::write_atomic(&out.json, serde_json::to_string_pretty(&planned.report)?.as_bytes())?;
     console.line(format_args!("Wrote {} and {}.", out.svg.display(), out.json.display()))?;
@@ -149,4 +156,9 @@ fn run(args: &Args, budget: &cli::Budget, console: &mut cli::Console) -> Result<
         console.line(format_args!("Wrote the message log to {}.", path.display()))?;
     }
     Ok(true)
+}
+
+/// The path planner the mission runs on (its choice, or the default for the map's size).
+fn geo_backend(mission: &file::Mission) -> geo_planner::Backend {
+    mission.geo_planner().backend()
 }

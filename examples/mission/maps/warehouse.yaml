@@ -1,0 +1,8 @@
+# The mission example's own warehouse (made by make_warehouse.py): map_server format.
+image: warehouse.png
+mode: trinary
+resolution: 0.05
+origin: [0.0, 0.0, 0.0]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.25
