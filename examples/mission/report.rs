@@ -243,6 +243,7 @@ pub fn svg(mission: &Mission, planned: &Planned) -> String {
     let graph = mission.world.robots().first().and_then(|r| planned.geo.geo.graph_for(&r.name).ok());
     let mut opts =
         SvgOptions { graph: graph.as_deref(), show_graph: true, width: 900.0, ..SvgOptions::default() };
+    opts.occupancy = mission.occupancy.as_ref();
     for s in &planned.report.steps {
         if let Some(m) = &s.approach {
             opts.paths.push(Path::new(m.points.iter().map(|p| Point2::new(p[0], p[1])).collect()));

@@ -1,7 +1,10 @@
 //! SVG pictures of a world: bounds, obstacles (raw and inflated), the visibility graph,
-//! paths, legs, robot poses with heading arrows, and labelled places.
+//! paths, legs, robot poses with heading arrows, and labelled places; on an occupancy
+//! map, the grid itself as the background (an embedded PNG) and the navigation mesh.
 
 use crate::behaviour::Leg;
+use crate::navmesh::NavMesh;
+use crate::occupancy::{Cell, OccupancyMap};
 use crate::shortest_path::Path;
 use crate::vehicle::Segment;
 use crate::visibility::VisibilityGraph;
@@ -29,6 +32,10 @@ pub struct SvgOptions<'a> {
     pub legs: Vec<Leg>,
     /// Extra labelled poses, drawn as disks of the given radius with a heading arrow.
     pub poses: Vec<(String, Pose, f64)>,
+    /// The occupancy map the world was made from: drawn as the background (its cells,
+    /// embedded as a PNG), the obstacles then as outlines over it, and the navigation
+    /// mesh of the first robot (faint) instead of the visibility graph's edges.
+    pub occupancy: Option<&'a OccupancyMap>,
 }
 
 impl Default for SvgOptions<'_> {
@@ -42,6 +49,7 @@ impl Default for SvgOptions<'_> {
             curves: vec![],
             legs: vec![],
             poses: vec![],
+            occupancy: None,
         }
     }
 }
@@ -135,6 +143,13 @@ pub fn to_svg(world: &World, opts: &SvgOptions<'_>) -> String {
         ext.x * s,
         ext.y * s
     );
+    if let Some(map) = opts.occupancy {
+        o.push_str(&occupancy_image(map, &f));
+        let radius = world.robots().first().map_or(0.0, |r| r.radius);
+        if let Ok(mesh) = NavMesh::build(world, radius) {
+            o.push_str(&mesh_lines(&mesh, &f));
+        }
+    }
     if let Some(g) = opts.graph {
         let _ = writeln!(
             o,
@@ -145,7 +160,12 @@ pub fn to_svg(world: &World, opts: &SvgOptions<'_>) -> String {
         }
         let _ = writeln!(o, "</g>");
     }
-    let _ = writeln!(o, r##"<g id="obstacles" fill="#555" stroke="#222" stroke-width="0.8">"##);
+    let style = match opts.occupancy {
+        // Over the map's own cells the outlines show how they cover them.
+        Some(_) => r##"fill="#d62728" fill-opacity="0.12" stroke="#d62728" stroke-width="0.7""##,
+        None => r##"fill="#555" stroke="#222" stroke-width="0.8""##,
+    };
+    let _ = writeln!(o, r##"<g id="obstacles" {style}>"##);
     for (i, ob) in world.obstacles().iter().enumerate() {
         let name = ob.name.clone().unwrap_or_else(|| format!("#{i}"));
         let _ = writeln!(
@@ -156,7 +176,7 @@ pub fn to_svg(world: &World, opts: &SvgOptions<'_>) -> String {
         );
     }
     let _ = writeln!(o, "</g>");
-    if let (Some(g), true) = (opts.graph, opts.show_graph) {
+    if let (Some(g), true) = (opts.graph, opts.show_graph && opts.occupancy.is_none()) {
         let _ =
             writeln!(o, r##"<g id="visibility" stroke="#3b6fd6" stroke-opacity="0.25" stroke-width="0.5">"##);
         for (a, c) in g.edges() {
@@ -250,4 +270,96 @@ pub fn to_svg(world: &World, opts: &SvgOptions<'_>) -> String {
     }
     let _ = writeln!(o, "</g>\n</svg>");
     o
+}
+
+/// The cells of `map` as an 8-bit grey PNG (free light, occupied dark, unknown grey),
+/// row 0 at the top as in the map's image.
+pub fn occupancy_png(map: &OccupancyMap) -> Vec<u8> {
+    let grey: Vec<u8> = map
+        .cells
+        .iter()
+        .map(|c| match c {
+            Cell::Free => 250,
+            Cell::Occupied => 40,
+            Cell::Unknown => 170,
+        })
+        .collect();
+    let mut out = Vec::new();
+    let mut enc = png::Encoder::new(&mut out, map.width as u32, map.height as u32);
+    enc.set_color(png::ColorType::Grayscale);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.set_compression(png::Compression::High);
+    // Writing to memory fails only on a size png refuses (zero or over 2^31 pixels).
+    let written = enc.write_header().and_then(|mut w| w.write_image_data(&grey));
+    if written.is_err() {
+        out.clear();
+    }
+    out
+}
+
+/// Standard base64 (RFC 4648, padded), for a data URL.
+fn base64(bytes: &[u8]) -> String {
+    const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut s = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for c in bytes.chunks(3) {
+        let n = (c[0] as u32) << 16 | (*c.get(1).unwrap_or(&0) as u32) << 8 | *c.get(2).unwrap_or(&0) as u32;
+        for k in 0..4 {
+            if k <= c.len() {
+                s.push(A[(n >> (18 - 6 * k) & 63) as usize] as char);
+            } else {
+                s.push('=');
+            }
+        }
+    }
+    s
+}
+
+/// The map's cells as an `<image>` placed on the map's frame (rotated by its yaw).
+fn occupancy_image(map: &OccupancyMap, f: &Frame) -> String {
+    let png = occupancy_png(map);
+    if png.is_empty() {
+        return String::new();
+    }
+    let [ox, oy, yaw] = map.yaml.origin;
+    let r = map.yaml.resolution * f.s;
+    let (w, h) = (map.width as f64 * r, map.height as f64 * r);
+    let (x, y) = (f.x(ox), f.y(oy));
+    format!(
+        r##"<image id="occupancy" x="{x:.2}" y="{:.2}" width="{w:.2}" height="{h:.2}" preserveAspectRatio="none" style="image-rendering:pixelated" transform="rotate({:.3} {x:.2} {y:.2})" href="data:image/png;base64,{}"/>
+"##,
+        y - h,
+        -yaw.to_degrees(),
+        base64(&png)
+    )
+}
+
+/// The mesh's triangle edges, each once, as one faint path.
+fn mesh_lines(mesh: &NavMesh, f: &Frame) -> String {
+    let mut seen = std::collections::HashSet::new();
+    let mut d = String::new();
+    for t in mesh.triangles() {
+        for i in 0..3 {
+            let (a, b) = (t[i], t[(i + 1) % 3]);
+            let key = |p: Point2<f64>| (p.x.to_bits(), p.y.to_bits());
+            let k = if key(a) < key(b) { (key(a), key(b)) } else { (key(b), key(a)) };
+            if seen.insert(k) {
+                let _ = write!(d, "M{:.1} {:.1}L{:.1} {:.1}", f.x(a.x), f.y(a.y), f.x(b.x), f.y(b.y));
+            }
+        }
+    }
+    format!(
+        r##"<path id="navmesh" d="{d}" fill="none" stroke="#3b6fd6" stroke-opacity="0.3" stroke-width="0.4"/>
+"##
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn base64_pads_like_rfc_4648() {
+        assert_eq!(super::base64(b"Man"), "TWFu");
+        assert_eq!(super::base64(b"Ma"), "TWE=");
+        assert_eq!(super::base64(b"M"), "TQ==");
+        assert_eq!(super::base64(b""), "");
+    }
 }

@@ -43,6 +43,10 @@ use search::{START, Search};
 /// mesh this planner can build).
 const MAX_POPS: usize = 1 << 26;
 
+/// Work (tree nodes plus half-planes) a straight-segment cast may do before a query
+/// falls back to the search.
+const CAST_BUDGET: i64 = 64;
+
 /// A navigation mesh for one robot radius, with its Polyanya search.
 #[derive(Debug, Clone)]
 pub struct NavMesh {
@@ -141,9 +145,21 @@ impl NavMesh {
         if !self.is_free(from) {
             return out;
         }
-        // No straight-segment cast first: over a dense map it costs more than the search,
-        // which finds a straight path as one with no bend.
-        let rest: Vec<usize> = (0..targets.len()).filter(|&i| self.is_free(&targets[i])).collect();
+        // A short straight-segment cast first (the graph's answer, bit for bit, and
+        // cheaper than a search on small maps); given up after `CAST_BUDGET` steps, where
+        // a dense map makes the search cheaper: it finds a straight path as one with no bend.
+        let mut rest = Vec::new();
+        for (i, t) in targets.iter().enumerate() {
+            if !self.is_free(t) {
+                continue;
+            }
+            let mut budget = CAST_BUDGET;
+            if self.cs().segment_clear_budget(to_vec(from), to_vec(t), &mut budget) == Some(true) {
+                out[i] = Some(Path::new(vec![*from, *t]));
+            } else {
+                rest.push(i);
+            }
+        }
         if rest.is_empty() {
             return out;
         }
