@@ -109,3 +109,51 @@ fn mission_file_errors_have_positions_and_fast_failures_name_the_task() {
         "{message}"
     );
 }
+
+#[test]
+fn the_warehouse_mission_plans_on_its_occupancy_map() {
+    let m = mission("warehouse.toml");
+    let map = m.occupancy.as_ref().expect("the map of [world] occupancy");
+    assert_eq!(m.backend, geo_planner::Backend::Navmesh);
+    assert!(m.world.obstacles().iter().any(|o| o.name.as_deref() == Some("new pallet")));
+    let geo = htn::geometric::GeometricPlanner::new(m.geo_planner(), &m.problem).unwrap();
+    let config = htn::SearchConfig { rank_candidates: true, ..htn::SearchConfig::default() };
+    let planned = report::plan_with(&m, geo, config).unwrap().expect("a plan");
+    let steps = &planned.report.steps;
+    let robots: std::collections::BTreeSet<_> = steps.iter().filter_map(|s| s.robot.clone()).collect();
+    assert_eq!(robots.len(), 2, "{robots:?}");
+    for a in ["photo", "sample", "sweep"] {
+        assert!(steps.iter().any(|s| s.action == a), "no {a}");
+    }
+    // Every approach runs over free cells of the map itself (read apart from the outlines).
+    for s in steps {
+        let Some(path) = &s.approach else { continue };
+        for w in path.points.windows(2) {
+            let (a, b) = (nalgebra::Point2::new(w[0][0], w[0][1]), nalgebra::Point2::new(w[1][0], w[1][1]));
+            let n = ((b - a).norm() / 0.01).ceil().max(1.0) as usize;
+            for k in 0..=n {
+                let p = a + (b - a) * (k as f64 / n as f64);
+                assert_eq!(map.cell_at(&p), Some(geo_planner::occupancy::Cell::Free), "step {}: {p}", s.step);
+            }
+        }
+    }
+    let svg = report::svg(&m, &planned);
+    assert!(svg.contains("data:image/png;base64,") && svg.contains(r#"id="navmesh""#));
+}
+
+#[test]
+fn a_missing_occupancy_map_is_named_with_its_position() {
+    let text = "name = \"m\"\n[world]\noccupancy = \"maps/nope.yaml\"\n[mission]\ntasks = []\n";
+    let dir = std::env::temp_dir().join("htn-mission-occupancy");
+    let origin = dir.join("m.toml");
+    let message = format!("{:#}", file::parse_from(text, &origin.display().to_string()).err().expect("an error"));
+    for want in ["m.toml:3:13", "[world] occupancy `maps/nope.yaml`", "(no such file)", "relative to the mission file"] {
+        assert!(message.contains(want), "{want:?} not in {message}");
+    }
+    let no_bounds = "name = \"m\"\n[world]\n[mission]\ntasks = []\n";
+    let message = format!("{:#}", file::parse(no_bounds).err().expect("an error"));
+    assert!(message.contains("[world] has no `bounds`"), "{message}");
+    let typo = "name = \"m\"\nplanner = \"navmesch\"\n[world]\nbounds = { min = [0, 0], max = [1, 1] }\n[mission]\ntasks = []\n";
+    let message = format!("{:#}", file::parse(typo).err().expect("an error"));
+    assert!(message.contains("<mission>:2:11") && message.contains("navmesh"), "{message}");
+}
