@@ -38,8 +38,11 @@ fn row(name: &str, w: &World) {
         Vec2::new(b.max.x as f32, b.max.y as f32),
         Vec2::new(b.min.x as f32, b.max.y as f32),
     ];
-    let poly_obstacles: Vec<Vec<Vec2>> =
-        w.obstacles().iter().map(|o| o.vertices.iter().map(|p| Vec2::new(p.x as f32, p.y as f32)).collect()).collect();
+    let poly_obstacles: Vec<Vec<Vec2>> = w
+        .obstacles()
+        .iter()
+        .map(|o| o.vertices.iter().map(|p| Vec2::new(p.x as f32, p.y as f32)).collect())
+        .collect();
     let (mut mesh_builds, mut poly_builds) = (Vec::new(), Vec::new());
     let reps = if nv > 50_000 { 3 } else { 7 };
     let (mut mesh, mut pm) = (None, None);

@@ -14,9 +14,9 @@ use i_overlay::core::overlay::{Overlay, ShapeType};
 use i_overlay::core::overlay_rule::OverlayRule;
 use i_overlay::i_float::int::point::IntPoint;
 use parry2d_f64::math::Vector;
-use spade::{ConstrainedDelaunayTriangulation, Point2 as SP, Triangulation};
 use rustc_hash::FxHashMap as HashMap;
 use spade::handles::FixedVertexHandle;
+use spade::{ConstrainedDelaunayTriangulation, Point2 as SP, Triangulation};
 
 /// No triangle / no vertex.
 pub(crate) const NONE: u32 = u32::MAX;
@@ -197,7 +197,7 @@ impl Mesh {
         let mut stack = Vec::new();
         for [a, b] in contour_edges {
             let (a, b) = (FixedVertexHandle::from_index(a), FixedVertexHandle::from_index(b));
-            let Some(e) = cdt.get_edge_from_neighbors(a, b) else { return None };
+            let e = cdt.get_edge_from_neighbors(a, b)?;
             if let Some(f) = e.face().as_inner() {
                 let f = face_id[f.fix().index()];
                 if !free[f as usize] {

@@ -146,7 +146,7 @@ impl<'m> Search<'m> {
         self.out.push(n);
     }
 
-    fn to_heap(&mut self, n: Node) {
+    fn heap_push(&mut self, n: Node) {
         let r = self.root_pos(n.root);
         let f = n.g + self.h(r, n.a, n.b);
         self.heap.push(Entry { f, g: n.g, item: Item::Node(n) });
@@ -293,7 +293,7 @@ impl<'m> Search<'m> {
             s.succ(START, 0.0, start_tri, e, p, q, true, true);
         }
         while let Some(m) = s.out.pop() {
-            s.to_heap(m);
+            s.heap_push(m);
         }
         let mut left = nt;
         for _ in 0..budget {
@@ -328,7 +328,7 @@ impl<'m> Search<'m> {
                             continue;
                         }
                         while let Some(m) = s.out.pop() {
-                            s.to_heap(m);
+                            s.heap_push(m);
                         }
                         break;
                     }
