@@ -146,8 +146,14 @@ fn a_missing_occupancy_map_is_named_with_its_position() {
     let text = "name = \"m\"\n[world]\noccupancy = \"maps/nope.yaml\"\n[mission]\ntasks = []\n";
     let dir = std::env::temp_dir().join("htn-mission-occupancy");
     let origin = dir.join("m.toml");
-    let message = format!("{:#}", file::parse_from(text, &origin.display().to_string()).err().expect("an error"));
-    for want in ["m.toml:3:13", "[world] occupancy `maps/nope.yaml`", "(no such file)", "relative to the mission file"] {
+    let message =
+        format!("{:#}", file::parse_from(text, &origin.display().to_string()).err().expect("an error"));
+    for want in [
+        "m.toml:3:13",
+        "[world] occupancy `maps/nope.yaml`",
+        "(no such file)",
+        "relative to the mission file",
+    ] {
         assert!(message.contains(want), "{want:?} not in {message}");
     }
     let no_bounds = "name = \"m\"\n[world]\n[mission]\ntasks = []\n";

@@ -53,7 +53,13 @@ pub struct WorldSection {
 
 impl From<WorldSpec> for WorldSection {
     fn from(w: WorldSpec) -> Self {
-        Self { occupancy: None, bounds: Some(w.bounds), obstacles: w.obstacles, robots: w.robots, places: w.places }
+        Self {
+            occupancy: None,
+            bounds: Some(w.bounds),
+            obstacles: w.obstacles,
+            robots: w.robots,
+            places: w.places,
+        }
     }
 }
 
@@ -184,14 +190,19 @@ fn world_spec(
         (Some(b), _) => b,
         (None, Some(m)) => m.bounds(),
         (None, None) => {
-            bail!("[world] has no `bounds`: give `bounds = {{ min = [x, y], max = [x, y] }}` or an `occupancy` map")
+            bail!(
+                "[world] has no `bounds`: give `bounds = {{ min = [x, y], max = [x, y] }}` or an `occupancy` map"
+            )
         }
     };
     let mut obstacles = Vec::new();
     if let Some(m) = &map {
         let (outlines, _) = m.outlines(&OccupancyOptions::default());
         obstacles.extend(
-            outlines.into_iter().enumerate().map(|(i, v)| Obstacle { name: Some(format!("map{i}")), vertices: v }),
+            outlines
+                .into_iter()
+                .enumerate()
+                .map(|(i, v)| Obstacle { name: Some(format!("map{i}")), vertices: v }),
         );
     }
     obstacles.extend(w.obstacles);
