@@ -21,7 +21,13 @@ pub fn holonomic(mission: &Mission) -> Result<Mission> {
         r.reverse = false;
     }
     let world = World::new(spec).context("the holonomic counterpart of the map")?;
-    Ok(Mission { name: format!("{} (holonomic)", mission.name), problem: mission.problem.clone(), world })
+    Ok(Mission {
+        name: format!("{} (holonomic)", mission.name),
+        problem: mission.problem.clone(),
+        world,
+        occupancy: mission.occupancy.clone(),
+        backend: mission.backend,
+    })
 }
 
 /// One step of the comparison.

@@ -27,7 +27,6 @@ use std::time::Duration;
 
 use anyhow::{Result, bail};
 use clap::Parser;
-use geo_planner::GeoPlanner;
 use htn::SearchConfig;
 use htn::geometric::{GeometricPlanner, PrepareError};
 
@@ -106,7 +105,9 @@ fn run(args: &Args, budget: &cli::Budget, console: &mut cli::Console) -> Result<
 
     console.step("building the visibility graphs");
     budget.check("building the visibility graphs")?;
-    let geo = GeometricPlanner::new(GeoPlanner::new(mission.world.clone()), &mission.problem)?;
+    // Planning time counts from here: the mission and its map are loaded.
+    let loaded = std::time::Instant::now();
+    let geo = GeometricPlanner::new(mission.geo_planner(), &mission.problem)?;
     let geometry = budget.geometry();
     match console.watch_graphs(geometry.progress(), || geo.prepare_within(&geometry)) {
         Ok(()) => {}
@@ -124,6 +125,7 @@ fn run(args: &Args, budget: &cli::Budget, console: &mut cli::Console) -> Result<
         Err(failure) => return out.unsolved(format!("no plan: {}", budget.failure_message(&failure))),
     };
 
+    let planning = loaded.elapsed();
     console.step("writing");
     for a in &planned.advice {
         console.line(format_args!(
@@ -152,6 +154,11 @@ fn run(args: &Args, budget: &cli::Budget, console: &mut cli::Console) -> Result<
     if args.compare_holonomic {
         compare_holonomic(&mission, &planned.report, config, console)?;
     }
+    console.line(format_args!(
+        "Planned in {} ms after loading (path planner: {:?}, prepared and searched).",
+        cli::fixed(planning.as_secs_f64() * 1e3, 1),
+        geo_backend(&mission)
+    ))?;
     cli::write_atomic(&out.svg, report::svg(&mission, &planned).as_bytes())?;
     cli::write_atomic(&out.json, serde_json::to_string_pretty(&planned.report)?.as_bytes())?;
     console.line(format_args!("Wrote {} and {}.", out.svg.display(), out.json.display()))?;
@@ -171,7 +178,7 @@ fn compare_holonomic(
     console: &mut cli::Console,
 ) -> Result<()> {
     let holonomic = compare::holonomic(mission)?;
-    let geo = GeometricPlanner::new(GeoPlanner::new(holonomic.world.clone()), &holonomic.problem)?;
+    let geo = GeometricPlanner::new(holonomic.geo_planner(), &holonomic.problem)?;
     let planned = match report::plan_with(&holonomic, geo, config)? {
         Ok(planned) => planned,
         Err(failure) => bail!("no holonomic plan to compare with: {failure}"),
@@ -179,4 +186,9 @@ fn compare_holonomic(
     let table = compare::table(&compare::compare(vehicle, &planned.report));
     console.line("\nAgainst the same mission with robots that turn on the spot:\n")?;
     console.line(table.trim_end())
+}
+
+/// The path planner the mission runs on (its choice, or the default for the map's size).
+fn geo_backend(mission: &file::Mission) -> geo_planner::Backend {
+    mission.geo_planner().backend()
 }

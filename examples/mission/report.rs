@@ -288,9 +288,18 @@ fn state(p: &PoseReport) -> Pose {
 /// The mission as a picture: the map, the visibility graph (faint), each action's
 /// approach in its own colour, the attitude poses with their headings, the sweep legs.
 pub fn svg(mission: &Mission, planned: &Planned) -> String {
-    let graph = mission.world.robots().first().and_then(|r| planned.geo.geo.graph_for(&r.name).ok());
+    // The faint visibility graph only when the mission planned on it: a navigation mesh's
+    // map may be far too large to build the graph for a picture.
+    let on_graph = planned.geo.geo.backend() == geo_planner::Backend::Visibility;
+    let graph = mission
+        .world
+        .robots()
+        .first()
+        .filter(|_| on_graph)
+        .and_then(|r| planned.geo.geo.graph_for(&r.name).ok());
     let mut opts =
         SvgOptions { graph: graph.as_deref(), show_graph: true, width: 900.0, ..SvgOptions::default() };
+    opts.occupancy = mission.occupancy.as_ref();
     for s in &planned.report.steps {
         // Curved approaches as their arcs (the plan's steps are the report's, in order).
         let curve = s
