@@ -229,6 +229,8 @@ fn the_holonomic_seed_json_has_line_segments_too() {
     }
     let old: report::PlanReport = serde_json::from_value(json).unwrap();
     assert!(old.steps.iter().all(|s| s.segments.is_empty() && s.samples.is_empty()));
+}
+
 #[test]
 fn the_warehouse_mission_plans_on_its_occupancy_map() {
     let m = mission("warehouse.toml");
