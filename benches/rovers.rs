@@ -56,8 +56,8 @@ fn median(mut v: Vec<Duration>) -> Duration {
 }
 
 fn main() {
-    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/benchmarks/rovers-ipc2002"));
-    let domain = load::domain(&dir.join("domain.pddl")).expect("the shared Rovers domain");
+    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data/rovers-ipc2002"));
+    let domain = load::domain(&dir.join("domain.pddl")).expect("the Rovers domain of data/");
     let mut cases: Vec<(String, String)> = (1..=20)
         .map(|i| {
             let path = dir.join(format!("p{i:02}.pddl"));
