@@ -20,45 +20,65 @@ impl Rng {
     }
 }
 
-/// A mission file's text: three rovers (camera, drill, side sensor, one of each and a
-/// spare camera), a few boxes, objectives and a zone.
+/// A mission file's text of realistic size: a seeded map of about 200 to 400 obstacle
+/// vertices (geo-planner's `random_map`), 4 to 8 rovers at free points, each with a
+/// camera (every other one a drill, the first a side sensor), 12 to 20 objectives to
+/// photograph (every other one to sample too: 20 to 40 tasks with the sweep of a zone).
 pub fn mission(seed: u64) -> String {
     let mut rng = Rng::new(seed);
-    let mut s =
-        format!("name = \"generated {seed}\"\n[world]\nbounds = {{ min = [0, 0], max = [120, 80] }}\n");
-    let boxes = [(30.0, 15.0), (60.0, 45.0), (90.0, 20.0), (45.0, 60.0)];
-    for (i, (x, y)) in boxes.iter().enumerate() {
-        let (w, h) = (rng.range(4.0, 9.0), rng.range(4.0, 9.0));
-        s += &format!(
-            "[[world.obstacles]]\nname = \"box{i}\"\nvertices = [[{x}, {y}], [{}, {y}], [{}, {}], [{x}, {}]]\n",
-            x + w,
-            x + w,
-            y + h,
-            y + h
-        );
+    let vertices = 200 + rng.below(201);
+    let map = geo_planner::generate::random_map(seed, vertices);
+    let b = map.bounds();
+    let mut s = format!(
+        "name = \"generated {seed}\"\n[world]\nbounds = {{ min = [{}, {}], max = [{}, {}] }}\n",
+        b.min.x, b.min.y, b.max.x, b.max.y
+    );
+    for (i, o) in map.obstacles().iter().enumerate() {
+        let vs: Vec<String> = o.vertices.iter().map(|v| format!("[{:.3}, {:.3}]", v.x, v.y)).collect();
+        s += &format!("[[world.obstacles]]\nname = \"o{i}\"\nvertices = [{}]\n", vs.join(", "));
     }
-    for (i, (x, y)) in [(8.0, 8.0), (8.0, 70.0), (110.0, 40.0)].iter().enumerate() {
+    let robots = 4 + rng.below(5);
+    let places = 12 + rng.below(9);
+    // Free points far enough from the obstacles for a rover (radius 0.5 m) within a metre.
+    let free = geo_planner::generate::random_free_points(&map, seed, robots + places + 1, 2.0);
+    let mut objects = vec!["{ name = \"side\", type = \"side_sensor\" }".to_owned()];
+    let mut facts = vec!["[\"has_side_sensor\", \"r0\", \"side\"]".to_owned()];
+    for (i, p) in free.iter().take(robots).enumerate() {
         s += &format!(
-            "[[world.robots]]\nname = \"r{i}\"\nradius = 1.0\nmax_speed = 2.0\nturn_rate = 1.0\nstart = {{ pose = {{ position = [{x}, {y}], heading = 0 }}, speed = 0 }}\n"
+            "[[world.robots]]\nname = \"r{i}\"\nradius = 0.5\nmax_speed = 2.0\nturn_rate = 1.0\nstart = {{ pose = {{ position = [{:.3}, {:.3}], heading = 0 }}, speed = 0 }}\n",
+            p.x, p.y
         );
+        objects.push(format!("{{ name = \"cam{i}\", type = \"camera\" }}"));
+        facts.push(format!("[\"has_camera\", \"r{i}\", \"cam{i}\"]"));
+        if i % 2 == 0 {
+            objects.push(format!("{{ name = \"drill{i}\", type = \"drill\" }}"));
+            facts.push(format!("[\"has_drill\", \"r{i}\", \"drill{i}\"]"));
+        }
     }
-    let spots = [(20.0, 40.0), (50.0, 10.0), (75.0, 65.0), (100.0, 10.0), (80.0, 40.0), (20.0, 60.0)];
-    let n = 3 + rng.below(3);
     let mut tasks = Vec::new();
-    for (i, (x, y)) in spots.iter().take(n).enumerate() {
-        let (x, y) = (x + rng.range(-3.0, 3.0), y + rng.range(-3.0, 3.0));
-        s += &format!("[[world.places]]\nname = \"P{i}\"\nshape = {{ point = [{x:.1}, {y:.1}] }}\n");
+    for (i, p) in free.iter().skip(robots).take(places).enumerate() {
+        s += &format!("[[world.places]]\nname = \"P{i}\"\nshape = {{ point = [{:.3}, {:.3}] }}\n", p.x, p.y);
         tasks.push(format!("[\"photo_at\", \"P{i}\"]"));
         if i % 2 == 0 {
             tasks.push(format!("[\"sample_at\", \"P{i}\"]"));
         }
     }
-    s += "[[world.places]]\nname = \"Z\"\nshape = { zone = [[50, 28], [62, 28], [62, 36], [50, 36]] }\n";
+    // The zone in the middle of the map, its sweep planned last.
+    let (cx, cy) = ((b.min.x + b.max.x) / 2.0, (b.min.y + b.max.y) / 2.0);
+    s += &format!(
+        "[[world.places]]\nname = \"Z\"\nshape = {{ zone = [[{}, {}], [{}, {}], [{}, {}], [{}, {}]] }}\n",
+        cx - 3.0,
+        cy - 2.0,
+        cx + 3.0,
+        cy - 2.0,
+        cx + 3.0,
+        cy + 2.0,
+        cx - 3.0,
+        cy + 2.0
+    );
     tasks.push("[\"sweep_zone\", \"Z\"]".to_owned());
-    s += "[mission]\nobjects = [{ name = \"cam0\", type = \"camera\" }, { name = \"cam1\", type = \"camera\" }, \
-          { name = \"drill\", type = \"drill\" }, { name = \"side\", type = \"side_sensor\" }]\n";
-    s += "facts = [[\"has_camera\", \"r0\", \"cam0\"], [\"has_camera\", \"r1\", \"cam1\"], \
-          [\"has_drill\", \"r2\", \"drill\"], [\"has_side_sensor\", \"r1\", \"side\"], [\"has_drill\", \"r0\", \"drill\"]]\n";
+    s += &format!("[mission]\nobjects = [{}]\n", objects.join(", "));
+    s += &format!("facts = [{}]\n", facts.join(", "));
     s += &format!("tasks = [{}]\n", tasks.join(", "));
     s
 }
@@ -70,15 +90,18 @@ fn clear_of(c: Point2<f64>, h: f64, keep: &[Point2<f64>], bounds: (Point2<f64>, 
         && c.y - h > bounds.0.y + 3.0
         && c.x + h < bounds.1.x - 3.0
         && c.y + h < bounds.1.y - 3.0;
-    inside && keep.iter().all(|p| (p.x - c.x).abs() > h + 4.0 || (p.y - c.y).abs() > h + 4.0)
+    inside && keep.iter().all(|p| (p.x - c.x).abs() > h + 2.0 || (p.y - c.y).abs() > h + 2.0)
 }
 
 fn square(c: Point2<f64>, h: f64) -> Vec<[f64; 2]> {
     vec![[c.x - h, c.y - h], [c.x + h, c.y - h], [c.x + h, c.y + h], [c.x - h, c.y + h]]
 }
 
-/// A disruption of `plan` (kind chosen by `seed`): an obstacle or a closed zone on a
-/// remaining path, a slower robot, a failed action, or a new task.
+/// A disruption of `plan` (kind chosen by `seed`) that breaks requests: an obstacle
+/// across a remaining trajectory, an obstacle on a photo's viewpoint, a closed zone over
+/// a photographed target, a failed action; or, one time in six, a slower robot or a new
+/// task. Obstacles keep clear of the robots' start poses and of sampled places (a sample
+/// is taken within a metre: a rock there would make the mission impossible, not harder).
 pub fn scenario(
     seed: u64,
     plan: &Plan<Trajectory>,
@@ -93,62 +116,110 @@ pub fn scenario(
         starts.push(t);
         t += s.duration();
     }
+    let place_of = |s: &htn::Step<Trajectory>| -> Option<Point2<f64>> {
+        let name = objects.name(*s.args.get(1)?);
+        world.places().iter().find(|p| p.name == name).map(|p| p.point())
+    };
+    // What an obstacle must leave free: start poses, every sampled place, the other
+    // robots' planned stops.
     let mut keep: Vec<Point2<f64>> = world.robots().iter().map(|r| r.start.pose.position).collect();
-    keep.extend(world.places().iter().map(|p| p.point()));
+    keep.extend(plan.steps.iter().filter(|s| s.name == "sample").filter_map(place_of));
     let b = world.bounds();
     let bounds = (b.min, b.max);
-    let moving: Vec<usize> = (0..plan.steps.len())
+    let moving: Vec<usize> = (1..plan.steps.len())
         .filter(|&i| plan.steps[i].approach.as_ref().is_some_and(|a| a.path.points.len() >= 2))
         .collect();
-    let kind = seed % 5;
-    let event = match kind {
-        0 | 1 if !moving.is_empty() => {
-            // On the path of a step: after the robot passed its start, before it arrives.
-            let i = moving[rng.below(moving.len())];
-            let m = plan.steps[i].approach.as_ref().map(|a| a.path.points.clone()).unwrap_or_default();
-            let mut ends: Vec<Point2<f64>> = m.clone();
-            ends.extend(keep.iter().copied());
-            let k = rng.below(m.len() - 1);
-            let f = rng.range(0.3, 0.7);
-            let c = m[k] + (m[k + 1] - m[k]) * f;
-            let h = rng.range(1.5, 3.0);
-            let at = starts[i] * rng.range(0.2, 0.9);
-            let ok = clear_of(c, h, &keep, bounds)
-                && (m[k] - c).norm() > h + 3.0
-                && (m[k + 1] - c).norm() > h + 3.0;
-            if !ok {
-                Event::Delay { t: at, robot: world.robots()[0].name.clone(), factor: 2.0 }
-            } else if kind == 0 {
-                Event::Obstacle { t: at, name: format!("rock {seed}"), vertices: square(c, h) }
-            } else {
-                Event::Forbid { t: at, name: format!("closed {seed}"), vertices: square(c, h) }
-            }
-        }
-        2 => {
-            let r = &world.robots()[rng.below(world.robots().len())];
-            Event::Delay {
-                t: rng.range(0.0, t.max(1.0) * 0.8),
-                robot: r.name.clone(),
-                factor: rng.range(1.5, 3.0),
-            }
-        }
-        3 if !plan.steps.is_empty() => {
-            let s = &plan.steps[rng.below(plan.steps.len())];
-            Event::Fail { action: s.display(objects).to_string(), effects: rng.below(2) == 1 }
-        }
-        _ => {
-            let places: Vec<&str> = world
-                .places()
-                .iter()
-                .filter(|p| matches!(p.shape, geo_planner::PlaceShape::Point(_)))
-                .map(|p| p.name.as_str())
-                .collect();
-            let p = places[rng.below(places.len())];
-            Event::Goal {
-                t: rng.range(0.0, t.max(1.0) * 0.8),
-                task: vec!["sample_at".to_owned(), p.to_owned()],
-            }
-        }
+    let photos: Vec<usize> = moving.iter().copied().filter(|&i| plan.steps[i].name == "photo").collect();
+    // A stop another robot holds when the event happens must stay free too.
+    let stops = |before: usize| -> Vec<Point2<f64>> {
+        plan.steps[..before]
+            .iter()
+            .flat_map(|s| s.approach.iter().chain(&s.behaviour))
+            .map(|m| m.path.end.pose.position)
+            .chain(keep.iter().copied())
+            .collect()
     };
+    let kind = seed % 6;
+    let mut event = None;
+    for _ in 0..24 {
+        event = match kind {
+            0 | 1 if !moving.is_empty() => {
+                // Across a remaining path, after the robot left its start, before it arrives.
+                let i = moving[rng.below(moving.len())];
+                let m = plan.steps[i].approach.as_ref().map(|a| a.path.points.clone()).unwrap_or_default();
+                let k = rng.below(m.len() - 1);
+                let c = m[k] + (m[k + 1] - m[k]) * rng.range(0.3, 0.7);
+                let h = rng.range(1.0, 2.0);
+                let clear = stops(i);
+                let ok = clear_of(c, h, &clear, bounds)
+                    && (m[k] - c).norm() > h + 2.0
+                    && (m[k + 1] - c).norm() > h + 2.0;
+                ok.then(|| Event::Obstacle {
+                    t: starts[i] * rng.range(0.5, 0.95),
+                    name: format!("rock {seed}"),
+                    vertices: square(c, h),
+                })
+            }
+            2 if !photos.is_empty() => {
+                // On the viewpoint a photo was to be taken from.
+                let i = photos[rng.below(photos.len())];
+                let a = plan.steps[i].approach.as_ref().map(|a| a.path.end.pose.position);
+                let (Some(c), Some(target)) = (a, place_of(&plan.steps[i])) else { continue };
+                let h = rng.range(0.6, 1.2);
+                let ok = clear_of(c, h, &stops(i), bounds) && (target - c).norm() > h + 1.5;
+                ok.then(|| Event::Obstacle {
+                    t: starts[i] * rng.range(0.5, 0.95),
+                    name: format!("boulder {seed}"),
+                    vertices: square(c, h),
+                })
+            }
+            3 if !photos.is_empty() => {
+                // A zone closed over a photographed target: its viewpoints 3 to 8 m away
+                // stay, the nearer ones go.
+                let i = photos[rng.below(photos.len())];
+                let Some(c) = place_of(&plan.steps[i]) else { continue };
+                let h = rng.range(1.5, 2.5);
+                let ok = clear_of(c, h, &stops(i), bounds);
+                ok.then(|| Event::Forbid {
+                    t: starts[i] * rng.range(0.5, 0.95),
+                    name: format!("closed {seed}"),
+                    vertices: square(c, h),
+                })
+            }
+            4 if !plan.steps.is_empty() => {
+                let s = &plan.steps[rng.below(plan.steps.len())];
+                Some(Event::Fail { action: s.display(objects).to_string(), effects: rng.below(2) == 1 })
+            }
+            _ if seed % 12 == 5 => {
+                let r = &world.robots()[rng.below(world.robots().len())];
+                Some(Event::Delay {
+                    t: rng.range(0.0, t.max(1.0) * 0.8),
+                    robot: r.name.clone(),
+                    factor: rng.range(1.5, 3.0),
+                })
+            }
+            _ => {
+                let places: Vec<&str> = world
+                    .places()
+                    .iter()
+                    .filter(|p| matches!(p.shape, geo_planner::PlaceShape::Point(_)))
+                    .map(|p| p.name.as_str())
+                    .collect();
+                let p = places[rng.below(places.len())];
+                Some(Event::Goal {
+                    t: rng.range(0.0, t.max(1.0) * 0.8),
+                    task: vec!["sample_at".to_owned(), p.to_owned()],
+                })
+            }
+        };
+        if event.is_some() {
+            break;
+        }
+    }
+    let event = event.unwrap_or_else(|| Event::Delay {
+        t: t * 0.3,
+        robot: world.robots()[0].name.clone(),
+        factor: 2.0,
+    });
     Scenario { name: format!("#{seed} {}", event.describe()), events: vec![event] }
 }

@@ -167,7 +167,7 @@ fn batch(dir: &std::path::Path, n: u64) -> Result<()> {
         let m = file::load(&dir.join(format!("mission/{name}.toml")))?;
         missions.push(m);
     }
-    for seed in 0..4 {
+    for seed in 0..6 {
         missions.push(
             file::parse(&generate::mission(seed)).with_context(|| format!("generated mission {seed}"))?,
         );

@@ -241,15 +241,23 @@ impl<'a> Executor<'a> {
             } else {
                 break;
             };
+            // When compared, replanning and the repair each get a fresh path planner of the
+            // current world (graphs built, no request asked yet): neither is answered from
+            // the other's history nor from the first plan's.
+            let compared = if self.compare {
+                self.geo = planner_on(&self.world, &self.mission.problem)?;
+                let old = self.remaining().to_vec();
+                let replan = repair::measure_replan(&mut self, &old);
+                self.geo = planner_on(&self.world, &self.mission.problem)?;
+                Some(replan)
+            } else {
+                None
+            };
             let watching = std::time::Instant::now();
             let watch = monitor::watch(&mut self);
             // The monitor's replay already re-asked what the world changed: when the repair
             // keeps its result, that work is the repair's, so it is counted in.
             let watched = watching.elapsed();
-            let compared = self.compare.then(|| {
-                let old = self.remaining().to_vec();
-                repair::measure_replan(&mut self, &old)
-            });
             let mut repair = repair::repair(&mut self, &watch);
             repair.replan = compared;
             repair.elapsed += watched;
