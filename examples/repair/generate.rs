@@ -22,8 +22,8 @@ impl Rng {
 
 /// A mission file's text of realistic size: a seeded map of about 200 to 400 obstacle
 /// vertices (geo-planner's `random_map`), 4 to 8 rovers at free points, each with a
-/// camera (every other one a drill, the first a side sensor), 12 to 20 objectives to
-/// photograph (every other one to sample too: 20 to 40 tasks with the sweep of a zone).
+/// camera (every other one a drill, the first a side sensor), 14 to 25 objectives to
+/// photograph (every other one to sample too: 22 to 39 tasks with the sweep of a zone).
 pub fn mission(seed: u64) -> String {
     let mut rng = Rng::new(seed);
     let vertices = 200 + rng.below(201);
@@ -38,7 +38,7 @@ pub fn mission(seed: u64) -> String {
         s += &format!("[[world.obstacles]]\nname = \"o{i}\"\nvertices = [{}]\n", vs.join(", "));
     }
     let robots = 4 + rng.below(5);
-    let places = 12 + rng.below(9);
+    let places = 14 + rng.below(12);
     // Free points far enough from the obstacles for a rover (radius 0.5 m) within a metre.
     let free = geo_planner::generate::random_free_points(&map, seed, robots + places + 1, 2.0);
     let mut objects = vec!["{ name = \"side\", type = \"side_sensor\" }".to_owned()];

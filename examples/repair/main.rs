@@ -179,7 +179,7 @@ fn batch(dir: &std::path::Path, n: u64) -> Result<()> {
     );
     let (mut repair_ms, mut replan_ms, mut stab, mut replan_stab) =
         (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    let (mut valid, mut total) = (0, 0);
+    let (mut valid, mut total, mut replan_failed) = (0, 0, 0);
     for seed in 0..n {
         let m = &missions[(seed as usize) % missions.len()];
         let mission = Mission {
@@ -209,7 +209,11 @@ fn batch(dir: &std::path::Path, n: u64) -> Result<()> {
                 ps = p.stability.unwrap_or(0.0);
             }
         }
-        if !run.repairs.is_empty() {
+        // Compared only where replanning from scratch found a plan too: a refusal's time
+        // is not a replanning time (the counts say how many).
+        let replanned = run.repairs.iter().all(|r| r.replan.as_ref().is_some_and(|p| p.stability.is_some()));
+        replan_failed += usize::from(!run.repairs.is_empty() && !replanned);
+        if !run.repairs.is_empty() && replanned {
             repair_ms.push(rms);
             replan_ms.push(pms);
             stab.push(s * 100.0);
@@ -234,6 +238,10 @@ fn batch(dir: &std::path::Path, n: u64) -> Result<()> {
     }
     let (r, p) = (median(&mut repair_ms), median(&mut replan_ms));
     let speed_up = if r > 0.0 { p / r } else { 0.0 };
+    println!(
+        "timed on {} scenarios; replanning from scratch found no plan in {replan_failed} (left out)",
+        repair_ms.len()
+    );
     println!(
         "median stability: repair {:.0}%, replanning {:.0}%",
         median(&mut stab),
