@@ -97,6 +97,11 @@ fn square(c: Point2<f64>, h: f64) -> Vec<[f64; 2]> {
     vec![[c.x - h, c.y - h], [c.x + h, c.y - h], [c.x + h, c.y + h], [c.x - h, c.y + h]]
 }
 
+/// An obstacle of half side `h` at `c` appearing at `t`.
+fn rock(t: f64, name: String, c: Point2<f64>, h: f64) -> Event {
+    Event::Obstacle { t, name, vertices: square(c, h) }
+}
+
 /// A disruption of `plan` (kind chosen by `seed`) that breaks requests: an obstacle
 /// across a remaining trajectory, an obstacle on a photo's viewpoint, a closed zone over
 /// a photographed target, a failed action; or, one time in six, a slower robot or a new
@@ -154,11 +159,7 @@ pub fn scenario(
                 let ok = clear_of(c, h, &clear, bounds)
                     && (m[k] - c).norm() > h + 2.0
                     && (m[k + 1] - c).norm() > h + 2.0;
-                ok.then(|| Event::Obstacle {
-                    t: starts[i] * rng.range(0.5, 0.95),
-                    name: format!("rock {seed}"),
-                    vertices: square(c, h),
-                })
+                ok.then(|| rock(starts[i] * rng.range(0.5, 0.95), format!("rock {seed}"), c, h))
             }
             2 if !photos.is_empty() => {
                 // On the viewpoint a photo was to be taken from.
@@ -167,11 +168,7 @@ pub fn scenario(
                 let (Some(c), Some(target)) = (a, place_of(&plan.steps[i])) else { continue };
                 let h = rng.range(0.6, 1.2);
                 let ok = clear_of(c, h, &stops(i), bounds) && (target - c).norm() > h + 1.5;
-                ok.then(|| Event::Obstacle {
-                    t: starts[i] * rng.range(0.5, 0.95),
-                    name: format!("boulder {seed}"),
-                    vertices: square(c, h),
-                })
+                ok.then(|| rock(starts[i] * rng.range(0.5, 0.95), format!("boulder {seed}"), c, h))
             }
             3 if !photos.is_empty() => {
                 // A zone closed over a photographed target: its viewpoints 3 to 8 m away

@@ -411,16 +411,16 @@ impl VisibilityGraph {
     pub(crate) fn best_anchor(&self, tree: &ShortestPathTree, b: Vector, bound: f64) -> Option<(u32, f64)> {
         // A heap, not a sort: the first visible vertex is usually among the nearest few,
         // so popping them costs O(n + k log n) against the sort's O(n log n) per query.
-        let mut cand: std::collections::BinaryHeap<std::cmp::Reverse<Anchor>> = tree
+        let mut cand: std::collections::BinaryHeap<std::cmp::Reverse<(Cost, u32)>> = tree
             .dist
             .iter()
             .enumerate()
             .filter(|(_, d)| d.is_finite())
             .map(|(i, d)| (d + self.cs.extremities[i].p.distance(b), i as u32))
             .filter(|(t, _)| *t < bound)
-            .map(|(t, v)| std::cmp::Reverse(Anchor(t, v)))
+            .map(|(t, v)| std::cmp::Reverse((Cost(t), v)))
             .collect();
-        while let Some(std::cmp::Reverse(Anchor(total, v))) = cand.pop() {
+        while let Some(std::cmp::Reverse((Cost(total), v))) = cand.pop() {
             let e = &self.cs.extremities[v as usize];
             if e.tangent_towards(b) && self.cs.segment_clear(e.p, b) {
                 return Some((v, total));
@@ -465,30 +465,6 @@ impl VisibilityGraph {
     /// Position of vertex `v`.
     pub(crate) fn node_pos(&self, v: u32) -> Vector {
         self.cs.extremities[v as usize].p
-    }
-}
-
-/// A candidate anchor (total distance, vertex), ordered by total then vertex.
-#[derive(Clone, Copy, Debug)]
-struct Anchor(f64, u32);
-
-impl PartialEq for Anchor {
-    fn eq(&self, other: &Self) -> bool {
-        self.cmp(other) == std::cmp::Ordering::Equal
-    }
-}
-
-impl Eq for Anchor {}
-
-impl PartialOrd for Anchor {
-    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(other))
-    }
-}
-
-impl Ord for Anchor {
-    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        self.0.total_cmp(&other.0).then(self.1.cmp(&other.1))
     }
 }
 
