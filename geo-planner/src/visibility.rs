@@ -409,16 +409,18 @@ impl VisibilityGraph {
     /// considering only totals below `bound`. Vertices are tried in increasing order of
     /// that total, so the first visible one is optimal.
     pub(crate) fn best_anchor(&self, tree: &ShortestPathTree, b: Vector, bound: f64) -> Option<(u32, f64)> {
-        let mut cand: Vec<(f64, u32)> = tree
+        // A heap, not a sort: the first visible vertex is usually among the nearest few,
+        // so popping them costs O(n + k log n) against the sort's O(n log n) per query.
+        let mut cand: std::collections::BinaryHeap<std::cmp::Reverse<(Cost, u32)>> = tree
             .dist
             .iter()
             .enumerate()
             .filter(|(_, d)| d.is_finite())
             .map(|(i, d)| (d + self.cs.extremities[i].p.distance(b), i as u32))
             .filter(|(t, _)| *t < bound)
+            .map(|(t, v)| std::cmp::Reverse((Cost(t), v)))
             .collect();
-        cand.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
-        for (total, v) in cand {
+        while let Some(std::cmp::Reverse((Cost(total), v))) = cand.pop() {
             let e = &self.cs.extremities[v as usize];
             if e.tangent_towards(b) && self.cs.segment_clear(e.p, b) {
                 return Some((v, total));
