@@ -37,6 +37,7 @@ use crate::visibility::VisibilityGraph;
 use crate::world::World;
 use mesh::{Mesh, NONE};
 use nalgebra::Point2;
+use parry2d_f64::math::Vector;
 use search::{START, Search};
 
 /// Most search nodes one request may pop (a guard: a search ends long before on any
@@ -120,10 +121,16 @@ impl NavMesh {
         self.mesh.locate(to_vec(p), 4.0 * self.cs().eps)
     }
 
-    fn search(&self, from: &Point2<f64>, targets: &[Point2<f64>]) -> Option<search::Found> {
+    fn search(
+        &self,
+        from: &Point2<f64>,
+        targets: &[Point2<f64>],
+        limit: f64,
+        toward: Option<(Vector, f64)>,
+    ) -> Option<search::Found> {
         let st = self.place(from)?;
         let ts: Vec<_> = targets.iter().map(|t| (to_vec(t), self.place(t).unwrap_or(NONE))).collect();
-        Search::run(&self.mesh, to_vec(from), st, ts, self.cs().eps, MAX_POPS)
+        Search::run(&self.mesh, to_vec(from), st, ts, self.cs().eps, limit, toward, MAX_POPS)
     }
 
     fn bends(&self, from: &Point2<f64>, to: &Point2<f64>, bends: &[u32]) -> Path {
@@ -164,7 +171,7 @@ impl NavMesh {
             return out;
         }
         let pts: Vec<_> = rest.iter().map(|&i| targets[i]).collect();
-        if let Some(f) = self.search(from, &pts) {
+        if let Some(f) = self.search(from, &pts, f64::INFINITY, None) {
             for (k, r) in f.targets.into_iter().enumerate() {
                 out[rest[k]] = r.map(|(_, b)| self.bends(from, &targets[rest[k]], &b));
             }
@@ -181,7 +188,22 @@ impl NavMesh {
     /// `from`, by one exhaustive search: the same tree the visibility graph's Dijkstra
     /// gives, for the requests that search around many points (attitude regions).
     pub fn tree_from(&self, from: &Point2<f64>) -> Option<ShortestPathTree> {
-        let f = self.search(from, &[])?;
+        self.tree_within(from, f64::INFINITY, None).map(|(t, _)| t)
+    }
+
+    /// The part of [`NavMesh::tree_from`] a goal in the disc `toward` (centre, radius;
+    /// `None`: anywhere) needs, up to `limit`: every extremity whose distance from `from`
+    /// plus its distance to the disc is within `limit` (on the search's snapping grid)
+    /// has the whole tree's distance and parent; the others may be unreached or too far
+    /// (never nearer than their true distance). Also says whether the tree is whole
+    /// (the search ran out before the limit).
+    pub(crate) fn tree_within(
+        &self,
+        from: &Point2<f64>,
+        limit: f64,
+        toward: Option<(Vector, f64)>,
+    ) -> Option<(ShortestPathTree, bool)> {
+        let f = self.search(from, &[], limit, toward)?;
         let n = self.cs().extremities.len();
         let mut dist = vec![f64::INFINITY; n];
         let mut parent = vec![SOURCE; n];
@@ -213,6 +235,6 @@ impl NavMesh {
             };
             dist[e] = base + from_p.distance(ext[e].p);
         }
-        Some(ShortestPathTree { source: *from, dist, parent })
+        Some((ShortestPathTree { source: *from, dist, parent }, !f.cut))
     }
 }

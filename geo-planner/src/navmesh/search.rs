@@ -71,6 +71,9 @@ pub(crate) struct Found {
     pub(crate) root_g: Vec<f64>,
     /// Root from which each root was reached (`START` for the start).
     pub(crate) root_parent: Vec<u32>,
+    /// Whether the search stopped at its distance limit with nodes left: then only the
+    /// roots at most that far are settled.
+    pub(crate) cut: bool,
 }
 
 /// Reflects `t` across the line through `a` and `b`.
@@ -123,6 +126,9 @@ pub(crate) struct Search<'m> {
     /// Successors of the node being expanded, before they go to the heap.
     out: Vec<Node>,
     eps: f64,
+    /// With no target: a disc (centre, radius) holding every point the caller will ask
+    /// about, so a node is ordered by the least distance to the disc through it.
+    toward: Option<(Vector, f64)>,
 }
 
 impl<'m> Search<'m> {
@@ -139,7 +145,13 @@ impl<'m> Search<'m> {
                 best = best.min(h_through(r, a, b, *t));
             }
         }
-        if any { best } else { seg_dist(r, a, b) }
+        if any {
+            best
+        } else {
+            // Both bound a root below this node plus its distance to the disc.
+            let near = seg_dist(r, a, b);
+            self.toward.map_or(near, |(t, rho)| near.max(h_through(r, a, b, t) - rho))
+        }
     }
 
     fn push_node(&mut self, n: Node) {
@@ -257,13 +269,19 @@ impl<'m> Search<'m> {
     }
 
     /// Runs a search from `start` to `targets` (each with its triangle); with no target,
-    /// to exhaustion. `budget` bounds the nodes popped (`None`: ran out).
+    /// to exhaustion, or until every node left has f above `limit`: a node's f bounds
+    /// the distance of every root below it plus (with `toward`) that root's distance to
+    /// the disc, so every root whose distance plus distance to the disc is within `limit`
+    /// is then exact. `budget` bounds the nodes popped (`None`: ran out).
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn run(
         m: &'m Mesh,
         start: Vector,
         start_tri: u32,
         targets: Vec<(Vector, u32)>,
         eps: f64,
+        limit: f64,
+        toward: Option<(Vector, f64)>,
         budget: usize,
     ) -> Option<Found> {
         let nt = targets.len();
@@ -279,6 +297,7 @@ impl<'m> Search<'m> {
             fans: Default::default(),
             out: Vec::new(),
             eps,
+            toward,
         };
         let tv = m.tris[start_tri as usize];
         // The start sees its own triangle whole: targets there, and its three edges.
@@ -297,8 +316,11 @@ impl<'m> Search<'m> {
         }
         let mut left = nt;
         for _ in 0..budget {
+            if s.heap.peek().is_some_and(|e| e.f > limit) {
+                return Some(s.finish(true));
+            }
             let Some(Entry { item, g, .. }) = s.heap.pop() else {
-                return Some(s.finish());
+                return Some(s.finish(false));
             };
             match item {
                 Item::Goal { t, root, via } => {
@@ -307,7 +329,7 @@ impl<'m> Search<'m> {
                         s.result[t as usize] = Some((g, root, via));
                         left -= 1;
                         if left == 0 {
-                            return Some(s.finish());
+                            return Some(s.finish(false));
                         }
                     }
                 }
@@ -338,7 +360,7 @@ impl<'m> Search<'m> {
         None
     }
 
-    fn finish(self) -> Found {
+    fn finish(self, cut: bool) -> Found {
         let chain = |root: u32, via: u32| {
             let mut out = Vec::new();
             if via != NONE {
@@ -356,6 +378,6 @@ impl<'m> Search<'m> {
             out
         };
         let targets = self.result.iter().map(|x| x.map(|(g, root, via)| (g, chain(root, via)))).collect();
-        Found { targets, root_g: self.root_g, root_parent: self.root_parent }
+        Found { targets, root_g: self.root_g, root_parent: self.root_parent, cut }
     }
 }

@@ -5,6 +5,7 @@
 
 use super::GeoPlanner;
 use super::answers::{Answer, Manoeuvre, Motion};
+use super::backend::Paths;
 use super::behaviour::{leg_length, make_leg};
 use super::cache::key;
 use super::validation::{check_state, invalid};
@@ -14,11 +15,15 @@ use crate::error::{Impossible, ImpossibleKind};
 use crate::geom::{dir, to_point, to_vec};
 use crate::kinematics::motion_duration;
 use crate::limits::{Checkpoint, Refusal, Unlimited};
-use crate::shortest_path::{Cost, SOURCE};
+use crate::shortest_path::{Cost, SOURCE, ShortestPathTree};
 use crate::world::{Pose, Robot, RobotState};
 use parry2d_f64::math::Vector;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
+
+/// Doublings of the mesh tree's limit before it is grown whole (the limit starts at
+/// 2% of the world's size at least, so 40 doublings are far past any path).
+const MAX_GROWTHS: usize = 40;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Stage {
@@ -113,20 +118,74 @@ impl GeoPlanner {
             return self.solve_vehicle(c, robot, from, &res, behaviour, leg_speed, leg_len);
         }
         let g = self.paths_in(robot.radius, c)?;
+        if g.mesh().is_none() {
+            let tree = self.tree_in(&g, &from.pose.position, c)?;
+            return self.solve_in(c, robot, from, &res, behaviour, leg_speed, leg_len, &g, &tree);
+        }
+        // On the mesh the exhaustive tree costs a search of the whole map: grow the tree
+        // towards the region (a disc around the target holds it) out to a limit instead,
+        // doubling the limit's slack until the answer lies within it. Every candidate
+        // within the limit, and their order, are those of the whole tree, so an answer
+        // within it is the whole tree's answer; anything else (a failure, a farther
+        // answer) is only trusted once the tree is whole.
+        let start = to_vec(&from.pose.position);
+        let scale = self.scale();
+        let (near, toward) = match res.centre {
+            Some(t) if res.constrains_position() && res.dmax.is_finite() => {
+                // Slack for the region's membership tolerance.
+                (start.distance(res.project(start)), Some((t, res.dmax + 1e-6 * (1.0 + scale))))
+            }
+            _ => (0.0, None),
+        };
+        let mut slack = (0.02 * scale + 2.0 * leg_len.unwrap_or(0.0)).max(1e-3);
+        for round in 0..MAX_GROWTHS {
+            let limit = if round + 1 == MAX_GROWTHS { f64::INFINITY } else { near + slack };
+            let (tree, whole) = self.tree_within_in(&g, &from.pose.position, limit, toward, c)?;
+            let out = self.solve_in(c, robot, from, &res, behaviour, leg_speed, leg_len, &g, &tree);
+            let settled = match &out {
+                _ if whole => true,
+                Ok((m, _)) => m.length <= limit - 1e-6 * (1.0 + limit),
+                Err(Refusal::Stopped(_)) => true,
+                Err(Refusal::No(_)) => false,
+            };
+            if settled {
+                return out;
+            }
+            slack *= 2.0;
+        }
+        Err(invalid("internal: the corner tree never became whole").into())
+    }
+
+    /// The largest side of the world's bounds (the scale of the region samples).
+    fn scale(&self) -> f64 {
+        let e = self.world.bounds().extent();
+        e.x.max(e.y)
+    }
+
+    /// The attitude search proper, on `tree` (whole or grown out to a limit).
+    #[allow(clippy::too_many_arguments)]
+    fn solve_in<C: Checkpoint>(
+        &self,
+        c: &C,
+        robot: &Robot,
+        from: &RobotState,
+        res: &Resolved,
+        behaviour: Option<&Behaviour>,
+        leg_speed: Option<f64>,
+        leg_len: Option<f64>,
+        g: &Paths,
+        tree: &ShortestPathTree,
+    ) -> Result<(Motion, Option<Leg>), Refusal<C::Stop>> {
         let cs = &g.cs;
         let start = to_vec(&from.pose.position);
-        let tree = self.tree_in(&g, &from.pose.position, c)?;
 
         // Candidate final positions, explored cheapest first.
         let mut fr = Frontier::default();
-        let scale = {
-            let e = self.world.bounds().extent();
-            e.x.max(e.y)
-        };
+        let scale = self.scale();
         if res.constrains_position() {
             let x = res.project(start);
             fr.push(start.distance(x), x, SOURCE, Stage::Projected);
-            for (v, p, d) in g.anchors(&tree) {
+            for (v, p, d) in g.anchors(tree) {
                 let x = res.project(p);
                 fr.push(d + p.distance(x), x, v, Stage::Projected);
             }
@@ -137,7 +196,7 @@ impl GeoPlanner {
             fr.push(0.0, start, SOURCE, Stage::Ready);
             if let Some(l) = leg_len {
                 // Anywhere will do: also try graph vertices and rings around the start.
-                for (v, p, d) in g.anchors(&tree) {
+                for (v, p, d) in g.anchors(tree) {
                     fr.push(d, p, v, Stage::Ready);
                 }
                 for k in 1..=4 {
@@ -174,7 +233,7 @@ impl GeoPlanner {
                     any_free = true;
                     if cs.segment_clear(start, x) {
                         fr.push(start.distance(x), x, SOURCE, Stage::Ready);
-                    } else if let Some((v, total)) = g.best_anchor(&tree, x, f64::INFINITY) {
+                    } else if let Some((v, total)) = g.best_anchor(tree, x, f64::INFINITY) {
                         fr.push(total, x, v, Stage::Ready);
                     }
                     continue;
@@ -198,7 +257,7 @@ impl GeoPlanner {
             }
             any_reached = true;
             let Some(arc) = res.headings_at(x) else { continue };
-            let path = g.path_via(&tree, anchor, &to_point(x));
+            let path = g.path_via(tree, anchor, &to_point(x));
             let pref = path.final_direction().unwrap_or(from.pose.heading);
             let (heading, leg_end) = match leg_len {
                 None => (arc.closest(pref), None),
@@ -287,5 +346,48 @@ mod tests {
         let arrive = m.path.final_direction().unwrap();
         assert!(arrive < 0.0, "arrives going south-east around the box: {arrive}");
         assert!(m.end.pose.heading.abs() < 1e-9, "clamped to the arc end nearest the arrival");
+    }
+
+    /// The mesh's tree grown towards the region gives the whole tree's answers.
+    #[test]
+    fn grown_tree_answers_as_the_whole_tree() {
+        use crate::Target;
+        use crate::generate::{random_free_points, random_squares};
+        use crate::planner::{Backend, PlannerConfig};
+        let w = random_squares(5, 400);
+        let pl = GeoPlanner::with_config(
+            w.clone(),
+            PlannerConfig { backend: Backend::Navmesh, ..Default::default() },
+        );
+        let robot = pl.robot("r0").unwrap();
+        let starts = random_free_points(&w, 1, 6, robot.radius + 1e-3);
+        let goals = random_free_points(&w, 2, 6, 0.0);
+        let mut compared = 0;
+        for (s, t) in starts.iter().zip(&goals) {
+            let from = RobotState { pose: Pose::new(*s, 0.3), speed: 0.0 };
+            for goal in [
+                AttitudeGoal::reach(Target::Point(*t)),
+                AttitudeGoal::around(Target::Point(*t), 1.0, 3.0),
+                AttitudeGoal::around(Target::Point(*t), 0.0, 2.0).with_bearing(AngleGoal::degrees(0.0, 30.0)),
+            ] {
+                let got = pl.attitude("r0", &from, &goal).map(|m| m.length);
+                let g = pl.paths_in(robot.radius, &Unlimited).unwrap();
+                let tree = g.tree_from(s).unwrap();
+                let res = Resolved::new(&goal, Some(*t), robot.max_speed).unwrap();
+                let want = pl
+                    .solve_in(&Unlimited, robot, &from, &res, None, None, None, &g, &tree)
+                    .map(|(m, _)| m.length)
+                    .map_err(Refusal::into_impossible);
+                match (&got, &want) {
+                    (Ok(a), Ok(b)) => {
+                        assert!((a - b).abs() <= 1e-9 * b.max(1.0), "{a} vs {b}");
+                        compared += 1;
+                    }
+                    (Err(a), Err(b)) => assert_eq!(a.kind, b.kind),
+                    _ => panic!("{got:?} vs {want:?}"),
+                }
+            }
+        }
+        assert!(compared >= 10, "{compared} answers compared");
     }
 }

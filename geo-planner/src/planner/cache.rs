@@ -11,6 +11,7 @@ use crate::limits::{Checkpoint, Refusal, Unlimited};
 use crate::shortest_path::ShortestPathTree;
 use crate::visibility::VisibilityGraph;
 use nalgebra::Point2;
+use parry2d_f64::math::Vector;
 use serde::Serialize;
 use std::sync::{Arc, Mutex, MutexGuard};
 
@@ -106,14 +107,44 @@ impl GeoPlanner {
         }
         c.check(|| format!("computing the shortest paths from ({}, {})", from.x, from.y))
             .map_err(Refusal::Stopped)?;
-        let t = graph.tree_from(from).ok_or_else(|| {
-            Impossible::new(
-                ImpossibleKind::StartBlocked,
-                format!("start ({}, {}) is inside an inflated obstacle or out of bounds", from.x, from.y),
-            )
-        })?;
+        let t = graph.tree_from(from).ok_or_else(|| start_blocked(from))?;
         let t = Arc::new(t);
         lock(&self.history).put_tree(k, t.clone());
         Ok(t)
     }
+
+    /// The shortest-path tree of `graph` from `from` that a goal in the disc `toward`
+    /// needs up to `limit` (see [`crate::navmesh::NavMesh::tree_within`]), and whether it
+    /// is whole: the cached whole tree if there is one, else the mesh's search grown to
+    /// `limit` (cached only when it came out whole from an undirected search, so a
+    /// partial tree never answers another request).
+    pub(crate) fn tree_within_in<C: Checkpoint>(
+        &self,
+        graph: &super::backend::Paths,
+        from: &Point2<f64>,
+        limit: f64,
+        toward: Option<(Vector, f64)>,
+        c: &C,
+    ) -> Result<(Arc<ShortestPathTree>, bool), Refusal<C::Stop>> {
+        let Some(m) = graph.mesh() else { return self.tree_in(graph, from, c).map(|t| (t, true)) };
+        let k = (graph.radius().to_bits(), from.x.to_bits(), from.y.to_bits());
+        if let Some(t) = lock(&self.history).tree(&k) {
+            return Ok((t, true));
+        }
+        c.check(|| format!("computing the shortest paths from ({}, {}) out to {limit}", from.x, from.y))
+            .map_err(Refusal::Stopped)?;
+        let (t, whole) = m.tree_within(from, limit, toward).ok_or_else(|| start_blocked(from))?;
+        let t = Arc::new(t);
+        if whole && toward.is_none() {
+            lock(&self.history).put_tree(k, t.clone());
+        }
+        Ok((t, whole))
+    }
+}
+
+fn start_blocked(from: &Point2<f64>) -> Impossible {
+    Impossible::new(
+        ImpossibleKind::StartBlocked,
+        format!("start ({}, {}) is inside an inflated obstacle or out of bounds", from.x, from.y),
+    )
 }
