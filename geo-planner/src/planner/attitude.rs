@@ -21,9 +21,9 @@ use parry2d_f64::math::Vector;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-/// Doublings of the mesh tree's limit before it is grown whole (the limit starts at
-/// 2% of the world's size at least, so 40 doublings are far past any path).
-const MAX_GROWTHS: usize = 40;
+/// Doublings of the mesh tree's slack before it is grown whole (the slack starts at
+/// 0.2% of the world's size, so 50 doublings are far past any path).
+const MAX_GROWTHS: usize = 50;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Stage {
@@ -137,7 +137,10 @@ impl GeoPlanner {
             }
             _ => (0.0, None),
         };
-        let mut slack = (0.02 * scale + 2.0 * leg_len.unwrap_or(0.0)).max(1e-3);
+        // Small first: the directed search's area grows fast with the slack (20,000
+        // squares: 50 ms at 3 m, over 0.5 s at 14 m) and doubling costs at most as much
+        // again as the last round.
+        let mut slack = (0.002 * scale + 2.0 * leg_len.unwrap_or(0.0)).max(1e-3);
         for round in 0..MAX_GROWTHS {
             let limit = if round + 1 == MAX_GROWTHS { f64::INFINITY } else { near + slack };
             let (tree, whole) = self.tree_within_in(&g, &from.pose.position, limit, toward, c)?;
