@@ -4,7 +4,7 @@ use proc_macro2::TokenStream;
 use quote::{format_ident, quote, quote_spanned};
 use syn::Ident;
 
-use super::items::{tuple_fields, value_impls};
+use super::items::{tuple_fields, typed_item, value_impls};
 use super::runtime;
 use crate::ast::{Attrs, DomainDef, PredicateDef};
 use crate::ctxt::{Errors, closest};
@@ -290,7 +290,6 @@ fn typed_items<'a>(
             ),
         };
         let docs = &p.attrs.docs;
-        let doc_sep = if docs.is_empty() { quote!() } else { quote!(#[doc = ""]) };
         let value_impls = value_impls(name, &name.to_string(), n);
         let trait_impl = quote_spanned! {name.span()=>
             impl __htn::#trait_name for #name {
@@ -305,26 +304,21 @@ fn typed_items<'a>(
             }
         };
         let struct_item = quote_spanned!(name.span()=> pub struct #name(#(pub #types),*););
-        items.push(quote! {
-            #(#docs)*
-            #doc_sep
-            #[doc = #title]
-            #[allow(non_camel_case_types)]
-            #struct_item
-
-            const _: () = {
-                use #rt as __htn;
-
-                #value_impls
-
+        items.push(typed_item(
+            docs,
+            &title,
+            struct_item,
+            rt,
+            value_impls,
+            quote! {
                 impl #name {
                     #[doc = #id_doc]
                     pub const ID: __htn::#id_type = __htn::#id_type(#id);
                 }
 
                 #trait_impl
-            };
-        });
+            },
+        ));
         let params = if supported { quote!(&#rt::dsl::#params_fn(&#name)) } else { quote!(&[]) };
         decls.push(quote! {
             #rt::#decl_type { name: #problem_name, params: #params }

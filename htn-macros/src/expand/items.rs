@@ -87,19 +87,13 @@ pub fn task_items(header: &Header, kind: &str, def: TokenStream, inner: TokenStr
             }
         }
     };
-    let doc_sep = if docs.is_empty() { quote!() } else { quote!(#[doc = ""]) };
-    quote! {
-        #(#docs)*
-        #doc_sep
-        #[doc = #title]
-        #[allow(non_camel_case_types)]
-        #struct_item
-
-        const _: () = {
-            use #rt as __htn;
-
-            #value_impls
-
+    typed_item(
+        docs,
+        &title,
+        struct_item,
+        &rt,
+        value_impls,
+        quote! {
             impl #name {
                 #[doc(hidden)]
                 #[inline(always)]
@@ -123,6 +117,35 @@ pub fn task_items(header: &Header, kind: &str, def: TokenStream, inner: TokenStr
             #typed_task
 
             #inner
+        },
+    )
+}
+
+/// A generated tuple struct with its docs (the author's, then `title`), and `impls` beside
+/// its value impls in an anonymous `const` block that names the runtime `__htn`: the shape
+/// shared by tasks, predicates and fluents.
+pub fn typed_item(
+    docs: &[syn::Attribute],
+    title: &str,
+    struct_item: TokenStream,
+    rt: &TokenStream,
+    value_impls: TokenStream,
+    impls: TokenStream,
+) -> TokenStream {
+    let doc_sep = if docs.is_empty() { quote!() } else { quote!(#[doc = ""]) };
+    quote! {
+        #(#docs)*
+        #doc_sep
+        #[doc = #title]
+        #[allow(non_camel_case_types)]
+        #struct_item
+
+        const _: () = {
+            use #rt as __htn;
+
+            #value_impls
+
+            #impls
         };
     }
 }
