@@ -1,7 +1,7 @@
 //! Task networks: ordered and unordered task lists, nested.
 //!
 //! [`Network`] is the tree users and generated code build. The search keeps the tasks
-//! still to do as an [`Agenda`]: a persistent list shared between search nodes, so that a
+//! still to do as an agenda (crate-private `Agenda`): a persistent list shared between search nodes, so that a
 //! node costs the tasks it changed, not a copy of the whole network.
 
 use std::rc::Rc;

@@ -31,7 +31,7 @@ pub struct Step<Path> {
     /// The operator's own duration (its `duration:`), seconds, beyond its motions'.
     pub action_duration: f64,
     /// When the step starts, seconds from the plan's start (see
-    /// [`schedule`](crate::schedule)): steps of different robots overlap.
+    /// [`schedule`](mod@crate::schedule)): steps of different robots overlap.
     pub start: f64,
     /// When it ends: its start plus its motions' and its own duration.
     pub end: f64,

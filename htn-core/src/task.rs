@@ -188,7 +188,7 @@ pub type BindingsFn = fn(&[Sym], &State, &mut Bindings);
 /// Writes the constraints of a binding.
 pub type ConstraintsFn = fn(&[Sym], &mut Constraints);
 /// Records what a binding's precondition reads (for the timelines: see
-/// [`schedule`](crate::schedule)).
+/// [`schedule`](mod@crate::schedule)).
 pub type ReadsFn = fn(&[Sym], &crate::dsl::Reads<'_>);
 /// A value of a binding computed in a state: an operator's duration.
 pub type ValueFn = fn(&[Sym], &State) -> f64;

@@ -20,8 +20,9 @@ use nalgebra::Point2;
 use rustc_hash::FxHashMap;
 use thiserror::Error;
 
-/// The geometric state of the search: each robot's state, in the order of
-/// [`GeometricPlanner::robots`].
+/// The geometric state of the search: each robot's state, indexed as the problem's
+/// robots were bound to the world's by [`GeometricPlanner::new`] (see
+/// [`GeometricPlanner::initial`]).
 pub type Poses = Vec<RobotState>;
 
 /// A motion of one robot: the points it drives through, the lines and arcs it drives,

@@ -15,7 +15,7 @@ pub struct PlannerConfig {
     pub leg_headings: usize,
     /// Maximum number of cached answers (and, separately, trees).
     pub history_capacity: usize,
-    /// The path planner (`"auto"`, `"visibility"` or `"navmesh"`; see [`Backend`]).
+    /// The path planner (`"auto"`, `"visibility"` or `"navmesh"`; see [`Backend`](crate::Backend)).
     #[serde(default, alias = "planner")]
     pub backend: super::Backend,
 }

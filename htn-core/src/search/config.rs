@@ -23,7 +23,7 @@ pub enum Objective {
     #[default]
     Cost,
     /// When the last step ends, with the robots acting in parallel (see
-    /// [`schedule`](crate::schedule)): the search keeps the timelines of its partial plan
+    /// [`schedule`](mod@crate::schedule)): the search keeps the timelines of its partial plan
     /// (their time is known as each step is applied) and prunes a step ending no earlier
     /// than the best plan's makespan; a method's bindings without an `order_by` hint are
     /// tried least busy robot first (the binding whose robots are free earliest), which
