@@ -152,7 +152,7 @@ fn invalid_utf8_says_where() {
     std::fs::write(&path, bytes).unwrap();
     mission(&[&path, &"--out", &dir]).expect(
         1,
-        &[&format!("{}:2:6", path.display()), "invalid byte 0xe9 at byte offset 16", "save it as UTF-8"],
+        &[&format!("{}:2:6", path.display()), "byte 0xe9 at byte offset 16", "save the file as UTF-8"],
     );
 }
 

@@ -129,7 +129,7 @@ fn a_problem_that_is_not_utf8() {
     rover(&[&bad]).expect(
         1,
         &[&format!(
-            "{}:2:7: the file is not UTF-8 text (invalid byte 0xff at byte offset 14): save it as UTF-8",
+            "{}:2:7: invalid UTF-8: byte 0xff at byte offset 14 is not UTF-8 text; save the file as UTF-8",
             bad.display()
         )],
     );

@@ -248,22 +248,14 @@ pub fn finish(result: Result<bool>, console: &mut Console) -> ExitCode {
     }
 }
 
-/// Reads a text file; invalid UTF-8 is reported with its line, column and byte offset.
+/// Reads a text file (UTF-8, a leading byte order mark skipped); invalid UTF-8 is
+/// reported with its line, column and byte offset, as the PDDL reader reports it.
 pub fn read_text(path: &Path) -> Result<String> {
     let bytes = fs::read(path).with_context(|| format!("reading {}", path.display()))?;
-    String::from_utf8(bytes).map_err(|e| {
-        let at = e.utf8_error().valid_up_to();
-        let before = &e.as_bytes()[..at];
-        let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
-        let line_start = before.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
-        // Columns count characters, as editors do; the prefix is valid UTF-8.
-        let column = String::from_utf8_lossy(&before[line_start..]).chars().count() + 1;
-        anyhow::anyhow!(
-            "{}:{line}:{column}: the file is not UTF-8 text (invalid byte 0x{:02x} at byte offset {at}): save it as UTF-8",
-            path.display(),
-            e.as_bytes()[at]
-        )
-    })
+    match htn::pddl::decode(&bytes) {
+        Ok(text) => Ok(text.to_owned()),
+        Err(e) => Err(e.with_file(path).into()),
+    }
 }
 
 /// Writes `contents` to `path` atomically: into a temporary file in the same folder,
