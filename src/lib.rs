@@ -79,4 +79,5 @@ pub use nalgebra::{Point2, Vector2};
 
 pub mod execute;
 pub mod geometric;
+pub mod selection;
 pub mod waypoints;

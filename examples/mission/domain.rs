@@ -27,6 +27,11 @@ htn::domain! {
         /// The seed's `a_image_synthetique`.
         swept(Rover, Zone),
     },
+    functions: {
+        /// A rover's charge: what goal selection budgets (`[mission.budget] energy`);
+        /// motions spend `energy_per_metre`, photos and samples their own.
+        energy(Rover),
+    },
     tasks: [photo, sample, calibrate, sweep, photo_at, sample_at, sweep_zone],
 }
 
@@ -39,6 +44,7 @@ htn::operator! {
             angle(r.pos, o.pos, r.heading) == 0 deg +- 10 deg,
         ],
         add: [photographed(o)],
+        change: [decrease energy(r) by 1],
     }
 
     /// Take a soil sample at `o`: within a metre of it.
@@ -46,6 +52,7 @@ htn::operator! {
         pre: [has_drill(r, d)],
         attitude: [distance(r.pos, o.pos) <= 1.0 m],
         add: [sampled(o)],
+        change: [decrease energy(r) by 3],
         cost: 5,
     }
 

@@ -76,8 +76,47 @@ pub struct MissionSpec {
     /// Initial facts: `["has_camera", "r1", "cam"]`.
     #[serde(default)]
     pub facts: Vec<Vec<String>>,
-    /// Tasks: `["photo_at", "A"]`.
+    /// Tasks: `["photo_at", "A"]` (may be empty when the mission has `goals`).
+    #[serde(default)]
     pub tasks: Vec<Vec<String>>,
+    /// Goals to choose among, each with a utility (goal selection, `htn::selection`):
+    /// `[[mission.goals]]` with `task = "photo r1 B"`, `utility = 5`, `deadline = 300`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub goals: Vec<GoalSpec>,
+    /// The budgets the goals compete for.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub budget: Option<BudgetSpec>,
+}
+
+/// A goal of a mission: a task worth `utility`, by `deadline` seconds if given.
+#[derive(Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct GoalSpec {
+    /// The task and its arguments, separated by spaces: `"photo r1 B"`.
+    pub task: String,
+    /// What it is worth (>= 0).
+    pub utility: f64,
+    /// When it must be done, seconds from the start.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub deadline: Option<f64>,
+}
+
+/// `[mission.budget]`: what the goals compete for.
+#[derive(Debug, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct BudgetSpec {
+    /// When the whole mission must end, seconds.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub deadline: Option<f64>,
+    /// Metres all robots may drive in total.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub distance: Option<f64>,
+    /// Each robot's charge, the `energy` fluent: `energy = { r1 = 120 }`.
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub energy: std::collections::BTreeMap<String, f64>,
+    /// Energy a metre of motion spends (photos spend 1, samples 3).
+    #[serde(default)]
+    pub energy_per_metre: f64,
 }
 
 /// An object of the mission.
@@ -103,6 +142,10 @@ pub struct Mission {
     pub occupancy: Option<OccupancyMap>,
     /// The path planner the mission asks for.
     pub backend: Backend,
+    /// The goals to choose among (`[[mission.goals]]`), if any.
+    pub goals: Vec<htn::selection::Goal>,
+    /// Their budgets (`[mission.budget]`).
+    pub budgets: htn::selection::Budgets,
 }
 
 impl Mission {
@@ -252,27 +295,81 @@ fn build(spec: &MissionSpec, name: String, world: World) -> Result<Mission> {
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
         b.fact_named(pred, &args).with_context(context)?;
     }
+    // A task of the domain, its arguments named as the mission names them.
+    let make = |b: &ProblemBuilder, name: &str, args: &[&str]| -> Result<htn::Task> {
+        let def = DOMAIN.task(name).ok_or_else(|| {
+            anyhow::anyhow!(
+                "unknown task `{name}`; the domain has: {}",
+                known_list(name, DOMAIN.tasks.iter().map(|t| t.name))
+            )
+        })?;
+        let syms = args.iter().map(|a| sym(b, a)).collect::<Result<Vec<_>>>()?;
+        Ok(b.make_task(def, &syms)?)
+    };
     let mut tasks = Vec::new();
     for (i, task) in spec.tasks.iter().enumerate() {
         let Some((name, args)) = task.split_first() else {
             bail!("[mission] task {} is empty: write it as [\"task\", \"object\", ...]", i + 1)
         };
         let context = || format!("[mission] task {} `({})`", i + 1, task.join(" "));
-        let def = DOMAIN
-            .task(name)
-            .ok_or_else(|| {
-                anyhow::anyhow!(
-                    "unknown task `{name}`; the domain has: {}",
-                    known_list(name, DOMAIN.tasks.iter().map(|t| t.name))
-                )
-            })
-            .with_context(context)?;
-        let syms = args.iter().map(|a| sym(&b, a)).collect::<Result<Vec<_>>>().with_context(context)?;
-        tasks.push(Network::Task(b.make_task(def, &syms).with_context(context)?));
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        tasks.push(Network::Task(make(&b, name, &args).with_context(context)?));
     }
+    if spec.tasks.is_empty() && spec.goals.is_empty() {
+        bail!("[mission] has no `tasks` and no `goals`: give `tasks = [[\"photo_at\", \"A\"], ...]` or `[[mission.goals]]`");
+    }
+    let mut goals = Vec::new();
+    for (i, goal) in spec.goals.iter().enumerate() {
+        let context = || format!("[mission] goal {} `({})`", i + 1, goal.task);
+        let words: Vec<&str> = goal.task.split_whitespace().collect();
+        let Some((name, args)) = words.split_first() else {
+            bail!("[mission] goal {} has an empty task: write it as task = \"photo r1 B\"", i + 1)
+        };
+        let task = make(&b, name, args).with_context(context)?;
+        if !(goal.utility.is_finite() && goal.utility >= 0.0) {
+            bail!("{}: utility = {} is not a number >= 0", context(), goal.utility);
+        }
+        if let Some(d) = goal.deadline.filter(|d| !(*d >= 0.0)) {
+            bail!("{}: deadline = {d} is not a number of seconds >= 0", context());
+        }
+        goals.push(htn::selection::Goal { task, utility: goal.utility, deadline: goal.deadline });
+    }
+    let budgets = budgets(spec.budget.as_ref(), &mut b, &world)?;
     check_reach(spec, &world)?;
     b.network(if spec.ordered { Network::Ordered(tasks) } else { Network::Unordered(tasks) })?;
-    Ok(Mission { name, problem: b.build(), world, occupancy: None, backend: Backend::Auto })
+    Ok(Mission { name, problem: b.build(), world, occupancy: None, backend: Backend::Auto, goals, budgets })
+}
+
+/// The budgets of `[mission.budget]`; each robot's `energy` sets its fluent.
+fn budgets(spec: Option<&BudgetSpec>, b: &mut ProblemBuilder, world: &World) -> Result<htn::selection::Budgets> {
+    let Some(spec) = spec else { return Ok(htn::selection::Budgets::default()) };
+    let named = [
+        ("deadline", spec.deadline),
+        ("distance", spec.distance),
+        ("energy_per_metre", Some(spec.energy_per_metre)),
+    ];
+    for (key, value) in named {
+        if let Some(v) = value.filter(|v| !(*v >= 0.0 && v.is_finite())) {
+            bail!("[mission.budget] {key} = {v} is not a number >= 0");
+        }
+    }
+    let fluent = <super::domain::energy as htn::Fluent>::ID;
+    for (robot, &charge) in &spec.energy {
+        let Some(r) = world.robot(robot) else {
+            bail!(
+                "[mission.budget] energy of `{robot}`: no such robot; the robots are {}",
+                known_list(robot, world.robots().iter().map(|r| r.name.as_str()))
+            )
+        };
+        if !(charge >= 0.0 && charge.is_finite()) {
+            bail!("[mission.budget] energy of `{robot}` = {charge} is not a number >= 0");
+        }
+        let s = b.sym(&r.name)?;
+        b.value(fluent, &[s], charge);
+    }
+    let energy = (!spec.energy.is_empty())
+        .then_some(htn::selection::Energy { fluent, per_metre: spec.energy_per_metre });
+    Ok(htn::selection::Budgets { deadline: spec.deadline, distance: spec.distance, energy })
 }
 
 /// What a task of the domain needs to be possible at all: the task, the fact that
@@ -379,6 +476,8 @@ pub fn generated_squares(n: usize) -> Result<String> {
             objects: vec![ObjectSpec { name: "cam".to_owned(), ty: "camera".to_owned() }],
             facts: vec![vec!["has_camera".to_owned(), "r0".to_owned(), "cam".to_owned()]],
             tasks: vec![vec!["photo_at".to_owned(), "far".to_owned()]],
+            goals: Vec::new(),
+            budget: None,
         },
     };
     toml::to_string(&file).context("writing the generated mission as TOML")
