@@ -37,7 +37,7 @@ struct Args {
     #[arg(long, default_value_t = 6)]
     instances: u64,
     /// The largest number of goals whose optimum is found by planning every subset.
-    #[arg(long, default_value_t = 12)]
+    #[arg(long, default_value_t = 16)]
     exhaustive: usize,
     /// Wall time of each selection, milliseconds.
     #[arg(long, default_value_t = 1000)]
@@ -97,11 +97,12 @@ struct Row {
     optimum: Option<f64>,
     ms: f64,
     greedy_ms: f64,
+    stopped: bool,
 }
 
 fn compare(args: &Args, limits: &Limits) -> Result<()> {
-    println!("| goals | robots | instances | utility ours | greedy | optimum | ours / optimum | greedy / optimum | optimum reached | median ms | median greedy ms | dropped explained |");
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("| goals | robots | instances | utility ours | greedy | optimum | ours / optimum | greedy / optimum | optimum reached | median ms | median greedy ms | stopped at a limit | dropped explained |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut all = Vec::new();
     for (goals, robots) in SIZES {
         let mut rows = Vec::new();
@@ -118,7 +119,7 @@ fn compare(args: &Args, limits: &Limits) -> Result<()> {
             let ms = t.elapsed().as_secs_f64() * 1e3;
             explained += s.dropped.len();
             let optimum = (goals <= args.exhaustive).then(|| exhaustive(&mut planner, &mission, &start)).transpose()?;
-            rows.push(Row { ours: s.utility, greedy: s.greedy_utility, optimum, ms, greedy_ms: s.greedy_time.as_secs_f64() * 1e3 });
+            rows.push(Row { ours: s.utility, greedy: s.greedy_utility, optimum, ms, greedy_ms: s.greedy_time.as_secs_f64() * 1e3, stopped: s.stopped.is_some() });
         }
         print_row(goals, robots, &rows, explained);
         all.extend(rows);
@@ -196,11 +197,12 @@ fn print_row(goals: usize, robots: usize, rows: &[Row], explained: usize) {
         )
     };
     println!(
-        "| {goals} | {robots} | {} | {:.1} | {:.1} | {opt} | {vs_opt} | {greedy_opt} | {reached} | {:.1} | {:.1} | {explained} |",
+        "| {goals} | {robots} | {} | {:.1} | {:.1} | {opt} | {vs_opt} | {greedy_opt} | {reached} | {:.1} | {:.1} | {} | {explained} |",
         rows.len(),
         mean(rows.iter().map(|r| r.ours)),
         mean(rows.iter().map(|r| r.greedy)),
         median(rows.iter().map(|r| r.ms).collect()),
         median(rows.iter().map(|r| r.greedy_ms).collect()),
+        rows.iter().filter(|r| r.stopped).count(),
     );
 }

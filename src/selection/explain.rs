@@ -170,9 +170,9 @@ pub(crate) fn dropped<P: PathPlanner>(
 fn with_chosen<P: PathPlanner>(cx: &mut Context<'_, P>, model: &Model, chosen: &[usize], g: usize) -> (Why, Remedy) {
     let mut with: Vec<usize> = chosen.to_vec();
     with.push(g);
-    let why = match cx.check(&model.routes_of(&with)) {
-        Err(failure) => Why::Conflict { reason: failure.to_string() },
-        Ok((_, breaches)) => match why_of(cx, &breaches, false) {
+    let why = match cx.verdict(&model.routes_of(&with)) {
+        Err(reason) => Why::Conflict { reason },
+        Ok(breaches) => match why_of(cx, &breaches, false) {
             Some(why) => why,
             None => return (Why::Fits, Remedy::Nothing),
         },
@@ -182,8 +182,7 @@ fn with_chosen<P: PathPlanner>(cx: &mut Context<'_, P>, model: &Model, chosen: &
     candidates.sort_by(|&a, &b| cx.goals[a].utility.total_cmp(&cx.goals[b].utility).then(a.cmp(&b)));
     for c in candidates.into_iter().take(DROP_TRIES) {
         let swapped: Vec<usize> = with.iter().copied().filter(|&x| x != c).collect();
-        if let Ok((_, breaches)) = cx.check(&model.routes_of(&swapped))
-            && breaches.is_empty()
+        if cx.verdict(&model.routes_of(&swapped)).is_ok_and(|b| b.is_empty())
         {
             let name = cx.goals[c].task.display(&cx.problem.objects).to_string();
             return (why, Remedy::Drop { goals: vec![name], utility: cx.goals[c].utility });

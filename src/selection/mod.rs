@@ -15,7 +15,10 @@
 //!    knapsack on each goal's relaxed cost: the cheapest way into its site), within
 //!    [`Limits`]; each better subset the model finds is planned by the real planner and
 //!    kept only if the plan keeps every budget. The best plan so far is returned when a
-//!    limit stops it ([`Selection::stopped`]).
+//!    limit stops it ([`Selection::stopped`]);
+//! 5. local improvement on real plans: a dropped goal that fits is added, one worth more
+//!    than a chosen goal it can replace is swapped in, until neither helps (or the time
+//!    limit).
 //!
 //! A selection is planned as one route per robot (`Network::Ordered`, the robots'
 //! routes unordered with each other), so the plan checked is the route the model
@@ -25,6 +28,7 @@
 mod explain;
 mod model;
 
+use std::collections::HashMap;
 use std::fmt;
 use std::time::{Duration, Instant};
 
@@ -199,6 +203,8 @@ pub(crate) struct Context<'a, P: PathPlanner> {
     pub stats: SelectionStats,
     /// The problem's state, replayed to measure fluents (always undone).
     pub state: State,
+    /// What each set of routes planned gave: the breaches, or why there is no plan.
+    pub memo: HashMap<Vec<Vec<usize>>, Result<Vec<Breach>, String>>,
 }
 
 impl<P: PathPlanner> Context<'_, P> {
@@ -291,10 +297,29 @@ impl<P: PathPlanner> Context<'_, P> {
     pub fn check(&mut self, routes: &[Vec<usize>]) -> Result<(Solution<P::Path>, Vec<Breach>), Failure> {
         let network = self.network(routes);
         let subset: Vec<usize> = routes.iter().flatten().copied().collect();
-        let solution = self.plan(network)?;
+        let solution = match self.plan(network) {
+            Ok(solution) => solution,
+            Err(failure) => {
+                self.memo.insert(routes.to_vec(), Err(failure.to_string()));
+                return Err(failure);
+            }
+        };
         let spent = self.spent(&solution, &subset);
         let breaches = self.breaches(&spent, &subset);
+        self.memo.insert(routes.to_vec(), Ok(breaches.clone()));
         Ok((solution, breaches))
+    }
+
+    /// What planning `routes` gives (as [`Context::check`], without the plan), planned
+    /// once.
+    pub fn verdict(&mut self, routes: &[Vec<usize>]) -> Result<Vec<Breach>, String> {
+        if let Some(known) = self.memo.get(routes) {
+            return known.clone();
+        }
+        match self.check(routes) {
+            Ok((_, breaches)) => Ok(breaches),
+            Err(failure) => Err(failure.to_string()),
+        }
     }
 }
 
@@ -376,6 +401,7 @@ pub fn select<P: PathPlanner>(
         budgets,
         stats: SelectionStats::default(),
         state: problem.state.clone(),
+        memo: HashMap::new(),
     };
     let model = Model::probe(&mut cx);
     let greedy = model.greedy(&mut cx);
@@ -383,6 +409,7 @@ pub fn select<P: PathPlanner>(
     let greedy_utility = model.utility(&greedy.chosen);
     let greedy_chosen = greedy.chosen.clone();
     let (best, stopped) = model.branch_and_bound(&mut cx, greedy, limits, started);
+    let best = model.improve(&mut cx, best, limits, started);
     let dropped = explain::dropped(&mut cx, &model, &best.chosen, &best.routes);
     let mut chosen = best.chosen;
     chosen.sort_unstable();
@@ -427,6 +454,7 @@ impl<'a, P: PathPlanner> SubsetPlanner<'a, P> {
             budgets,
             stats: SelectionStats::default(),
             state: problem.state.clone(),
+            memo: HashMap::new(),
         };
         let model = Model::probe(&mut cx);
         Ok(Self { cx, model })

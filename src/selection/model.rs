@@ -12,6 +12,10 @@ use htn_core::{
 
 use super::{Breach, Context, Limits, Stop, robots_with};
 
+/// How many chosen goals (least utility first) the improvement tries replacing by each
+/// dropped goal: bounds a round's plans.
+const SWAP_TRIES: usize = 4;
+
 /// A goal planned alone.
 #[derive(Clone, Debug)]
 pub(crate) enum Solo {
@@ -307,6 +311,49 @@ impl Model {
                 r.retain(|&x| x != g);
             }
         }
+    }
+
+    /// Local improvement on real plans: adds a dropped goal that fits, or swaps one in
+    /// for a chosen goal worth less, best utility first, until neither helps or the time
+    /// limit is reached.
+    pub fn improve<P: PathPlanner>(
+        &self,
+        cx: &mut Context<'_, P>,
+        mut best: Best<P::Path>,
+        limits: &Limits,
+        started: Instant,
+    ) -> Best<P::Path> {
+        // Each round adds utility, so there are at most as many rounds as goals.
+        for _ in 0..self.parts.len() {
+            let mut dropped: Vec<usize> = self.order.iter().copied().filter(|g| !best.chosen.contains(g)).collect();
+            dropped.sort_by(|&a, &b| self.parts[b].utility.total_cmp(&self.parts[a].utility).then(a.cmp(&b)));
+            let mut better = None;
+            'goals: for g in dropped {
+                let mut by_utility = best.chosen.clone();
+                by_utility.sort_by(|&a, &b| self.parts[a].utility.total_cmp(&self.parts[b].utility).then(a.cmp(&b)));
+                let swaps = by_utility.into_iter().filter(|&c| self.parts[c].utility < self.parts[g].utility);
+                for out in std::iter::once(None).chain(swaps.take(SWAP_TRIES).map(Some)) {
+                    if started.elapsed() >= limits.time {
+                        return best;
+                    }
+                    let mut chosen: Vec<usize> = best.chosen.iter().copied().filter(|&c| Some(c) != out).collect();
+                    chosen.push(g);
+                    let routes = self.routes_of(&chosen);
+                    if cx.verdict(&routes).is_ok_and(|b| b.is_empty()) {
+                        better = Some((chosen, routes));
+                        break 'goals;
+                    }
+                }
+            }
+            let Some((chosen, routes)) = better else { break };
+            match cx.check(&routes) {
+                Ok((solution, breaches)) if breaches.is_empty() => {
+                    best = Best { chosen, routes, solution: Some(solution) };
+                }
+                _ => break,
+            }
+        }
+        best
     }
 
     /// Branch and bound on utility from `incumbent`, within `limits`.
