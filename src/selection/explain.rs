@@ -73,9 +73,13 @@ pub enum Remedy {
         /// Their utility.
         utility: f64,
     },
-    /// Nothing dropped among the few tried makes room; the budget would have to grow
-    /// (the amount is in [`Why`]).
-    RaiseBudget,
+    /// Only a larger budget makes room (by at least the amount in [`Why`]): the goal
+    /// alone breaks it, or dropping any one of the `tried` chosen goals (least utility
+    /// first) does not make room.
+    RaiseBudget {
+        /// How many chosen goals were tried dropping (0 when the goal alone breaks it).
+        tried: usize,
+    },
     /// Nothing helps: the goal is impossible, or no change is needed.
     Nothing,
 }
@@ -122,7 +126,11 @@ impl fmt::Display for Dropped {
             Remedy::Drop { goals, utility } => {
                 write!(f, "; drop {} (utility {utility}) to afford it", goals.join(" and "))
             }
-            Remedy::RaiseBudget => write!(f, "; no single chosen goal dropped makes room: the budget must grow"),
+            Remedy::RaiseBudget { tried: 0 } => write!(f, "; only a larger budget makes room"),
+            Remedy::RaiseBudget { tried } => write!(
+                f,
+                "; dropping any one of the {tried} chosen goals tried does not make room: only a larger budget does"
+            ),
             Remedy::Nothing => Ok(()),
         }
     }
@@ -157,7 +165,7 @@ pub(crate) fn dropped<P: PathPlanner>(
             Solo::Unreachable(reason) => (Why::Unreachable { reason: reason.clone() }, Remedy::Nothing),
             Solo::Breaks(breaches) => {
                 let why = why_of(cx, breaches, true).unwrap_or(Why::Fits);
-                (why, Remedy::RaiseBudget)
+                (why, Remedy::RaiseBudget { tried: 0 })
             }
             Solo::Fine => with_chosen(cx, model, chosen, g),
         };
@@ -180,6 +188,7 @@ fn with_chosen<P: PathPlanner>(cx: &mut Context<'_, P>, model: &Model, chosen: &
     // Cheapest first: the least utility given up.
     let mut candidates = chosen.to_vec();
     candidates.sort_by(|&a, &b| cx.goals[a].utility.total_cmp(&cx.goals[b].utility).then(a.cmp(&b)));
+    let tried = candidates.len().min(DROP_TRIES);
     for c in candidates.into_iter().take(DROP_TRIES) {
         let swapped: Vec<usize> = with.iter().copied().filter(|&x| x != c).collect();
         if cx.verdict(&model.routes_of(&swapped)).is_ok_and(|b| b.is_empty())
@@ -188,5 +197,5 @@ fn with_chosen<P: PathPlanner>(cx: &mut Context<'_, P>, model: &Model, chosen: &
             return (why, Remedy::Drop { goals: vec![name], utility: cx.goals[c].utility });
         }
     }
-    (why, Remedy::RaiseBudget)
+    (why, Remedy::RaiseBudget { tried })
 }

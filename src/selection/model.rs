@@ -435,7 +435,7 @@ impl<Path> Bnb<'_, '_, Path> {
             self.stop = Some(Stop::Nodes(self.limits.nodes));
         } else if self.checks >= self.limits.checks {
             self.stop = Some(Stop::Checks(self.limits.checks));
-        } else if self.nodes % 64 == 0 && self.started.elapsed() >= self.limits.time {
+        } else if self.nodes % 64 == 1 && self.started.elapsed() >= self.limits.time {
             self.stop = Some(Stop::Time(self.limits.time));
         }
         self.stop.is_some()
