@@ -27,6 +27,8 @@ pub fn holonomic(mission: &Mission) -> Result<Mission> {
         world,
         occupancy: mission.occupancy.clone(),
         backend: mission.backend,
+        goals: mission.goals.clone(),
+        budgets: mission.budgets,
     })
 }
 
