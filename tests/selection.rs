@@ -178,7 +178,9 @@ utility = 1
     let Why::Deadline { ref goal, by, alone: true } = d.why else { panic!("{d}") };
     assert_eq!(goal, "(photo r1 NEAR)");
     assert!(by > 0.0);
-    assert!(d.to_string().starts_with("dropped (photo r1 NEAR) (utility 4): its deadline missed by "), "{d}");
+    let text = d.to_string();
+    assert!(text.starts_with("dropped (photo r1 NEAR) (utility 4): its deadline missed by "), "{text}");
+    assert!(text.ends_with(" s even alone; only a larger budget makes room"), "{text}");
 }
 
 #[test]
@@ -291,7 +293,8 @@ fn the_choice_is_the_best_subset() {
     let geo = GeometricPlanner::new(m.geo_planner(), &m.problem).unwrap();
     let start = geo.initial();
     let mut planner = Planner::for_domain(geo, &domain::DOMAIN).unwrap();
-    let mut subsets = selection::SubsetPlanner::new(&mut planner, &m.problem, &start, &m.goals, &m.budgets).unwrap();
+    let mut subsets =
+        selection::SubsetPlanner::new(&mut planner, &m.problem, &start, &m.goals, &m.budgets).unwrap();
     let mut best = 0.0f64;
     for mask in 0u32..1 << m.goals.len() {
         let subset: Vec<usize> = (0..m.goals.len()).filter(|g| mask >> g & 1 == 1).collect();
@@ -315,7 +318,8 @@ fn bad_goals_in_mission_files_are_refused_with_where_and_what() {
     assert!(e.contains("unknown field `value`"), "{e}");
     let e = bad("[[mission.goals]]\ntask = \"photo r1 A\"\nutility = -1\n");
     assert!(e.contains("utility = -1 is not a number >= 0"), "{e}");
-    let e = bad("[mission.budget]\nenergy = { r9 = 3 }\n[[mission.goals]]\ntask = \"photo r1 A\"\nutility = 1\n");
+    let e =
+        bad("[mission.budget]\nenergy = { r9 = 3 }\n[[mission.goals]]\ntask = \"photo r1 A\"\nutility = 1\n");
     assert!(e.contains("energy of `r9`: no such robot"), "{e}");
     let e = bad("[mission.budget]\ndistanse = 3\n");
     assert!(e.contains("unknown field `distanse`") && e.contains("did you mean `distance`?"), "{e}");
@@ -331,9 +335,13 @@ fn utilities_and_budgets_are_checked_by_the_library_too() {
     let mut planner = Planner::for_domain(geo, &domain::DOMAIN).unwrap();
     let mut goals = m.goals.clone();
     goals[0].utility = f64::NAN;
-    let e = selection::select(&mut planner, &m.problem, &start, &goals, &Budgets::default(), &Limits::default());
+    let e =
+        selection::select(&mut planner, &m.problem, &start, &goals, &Budgets::default(), &Limits::default());
     assert!(matches!(e, Err(selection::SelectionError::Utility { goal: 0, .. })));
     let budgets = Budgets { distance: Some(-1.0), ..Budgets::default() };
     let e = selection::select(&mut planner, &m.problem, &start, &m.goals, &budgets, &Limits::default());
-    assert_eq!(e.err().map(|e| e.to_string()), Some("the distance budget is -1: a deadline or budget is a number >= 0".into()));
+    assert_eq!(
+        e.err().map(|e| e.to_string()),
+        Some("the distance budget is -1: a deadline or budget is a number >= 0".into())
+    );
 }

@@ -316,7 +316,9 @@ fn build(spec: &MissionSpec, name: String, world: World) -> Result<Mission> {
         tasks.push(Network::Task(make(&b, name, &args).with_context(context)?));
     }
     if spec.tasks.is_empty() && spec.goals.is_empty() {
-        bail!("[mission] has no `tasks` and no `goals`: give `tasks = [[\"photo_at\", \"A\"], ...]` or `[[mission.goals]]`");
+        bail!(
+            "[mission] has no `tasks` and no `goals`: give `tasks = [[\"photo_at\", \"A\"], ...]` or `[[mission.goals]]`"
+        );
     }
     let mut goals = Vec::new();
     for (i, goal) in spec.goals.iter().enumerate() {
@@ -329,7 +331,7 @@ fn build(spec: &MissionSpec, name: String, world: World) -> Result<Mission> {
         if !(goal.utility.is_finite() && goal.utility >= 0.0) {
             bail!("{}: utility = {} is not a number >= 0", context(), goal.utility);
         }
-        if let Some(d) = goal.deadline.filter(|d| !(*d >= 0.0)) {
+        if let Some(d) = goal.deadline.filter(|d| d.is_nan() || *d < 0.0) {
             bail!("{}: deadline = {d} is not a number of seconds >= 0", context());
         }
         goals.push(htn::selection::Goal { task, utility: goal.utility, deadline: goal.deadline });
@@ -341,7 +343,11 @@ fn build(spec: &MissionSpec, name: String, world: World) -> Result<Mission> {
 }
 
 /// The budgets of `[mission.budget]`; each robot's `energy` sets its fluent.
-fn budgets(spec: Option<&BudgetSpec>, b: &mut ProblemBuilder, world: &World) -> Result<htn::selection::Budgets> {
+fn budgets(
+    spec: Option<&BudgetSpec>,
+    b: &mut ProblemBuilder,
+    world: &World,
+) -> Result<htn::selection::Budgets> {
     let Some(spec) = spec else { return Ok(htn::selection::Budgets::default()) };
     let named = [
         ("deadline", spec.deadline),
@@ -349,7 +355,7 @@ fn budgets(spec: Option<&BudgetSpec>, b: &mut ProblemBuilder, world: &World) -> 
         ("energy_per_metre", Some(spec.energy_per_metre)),
     ];
     for (key, value) in named {
-        if let Some(v) = value.filter(|v| !(*v >= 0.0 && v.is_finite())) {
+        if let Some(v) = value.filter(|v| !v.is_finite() || *v < 0.0) {
             bail!("[mission.budget] {key} = {v} is not a number >= 0");
         }
     }
@@ -361,7 +367,7 @@ fn budgets(spec: Option<&BudgetSpec>, b: &mut ProblemBuilder, world: &World) -> 
                 known_list(robot, world.robots().iter().map(|r| r.name.as_str()))
             )
         };
-        if !(charge >= 0.0 && charge.is_finite()) {
+        if !charge.is_finite() || charge < 0.0 {
             bail!("[mission.budget] energy of `{robot}` = {charge} is not a number >= 0");
         }
         let s = b.sym(&r.name)?;

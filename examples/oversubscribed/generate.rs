@@ -15,7 +15,8 @@ const SHARE: f64 = 0.5;
 
 /// A mission file's text: `goals` goals for `robots` robots, from `seed`.
 pub fn mission(seed: u64, goals: usize, robots: usize) -> Result<String> {
-    let mut rng = SplitMix64::new(seed.wrapping_mul(0x9E37_79B9).wrapping_add(goals as u64 * 7 + robots as u64));
+    let mut rng =
+        SplitMix64::new(seed.wrapping_mul(0x9E37_79B9).wrapping_add(goals as u64 * 7 + robots as u64));
     let world = random_map(seed, 120 + 4 * goals);
     let mut spec = world.spec().clone();
     let free = random_free_points(&world, seed ^ 0xA5A5, goals + robots, 1.5);

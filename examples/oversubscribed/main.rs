@@ -68,17 +68,32 @@ fn one(mission: &file::Mission, limits: &Limits) -> Result<()> {
     let mut planner = planner_of(mission)?;
     let start = planner.path_planner.initial();
     let t = Instant::now();
-    let s = selection::select(&mut planner, &mission.problem, &start, &mission.goals, &mission.budgets, limits)?;
+    let s =
+        selection::select(&mut planner, &mission.problem, &start, &mission.goals, &mission.budgets, limits)?;
     let ms = t.elapsed().as_secs_f64() * 1e3;
     let objects = &mission.problem.objects;
-    println!("{}: {} goals, chose {} (utility {} of {}) in {ms:.1} ms", mission.name, mission.goals.len(),
-        s.chosen.len(), s.utility, mission.goals.iter().map(|g| g.utility).sum::<f64>());
+    println!(
+        "{}: {} goals, chose {} (utility {} of {}) in {ms:.1} ms",
+        mission.name,
+        mission.goals.len(),
+        s.chosen.len(),
+        s.utility,
+        mission.goals.iter().map(|g| g.utility).sum::<f64>()
+    );
     for &g in &s.chosen {
-        println!("  chosen {} (utility {})", mission.goals[g].task.display(objects), mission.goals[g].utility);
+        println!(
+            "  chosen {} (utility {})",
+            mission.goals[g].task.display(objects),
+            mission.goals[g].utility
+        );
     }
     if let Some(solution) = &s.solution {
-        println!("plan: {} steps, {:.1} m, makespan {:.1} s", solution.plan.steps.len(), solution.plan.length(),
-            solution.plan.makespan());
+        println!(
+            "plan: {} steps, {:.1} m, makespan {:.1} s",
+            solution.plan.steps.len(),
+            solution.plan.length(),
+            solution.plan.makespan()
+        );
         print!("{solution}");
     }
     for d in &s.dropped {
@@ -101,7 +116,9 @@ struct Row {
 }
 
 fn compare(args: &Args, limits: &Limits) -> Result<()> {
-    println!("| goals | robots | instances | utility ours | greedy | optimum | ours / optimum | greedy / optimum | optimum reached | median ms | median greedy ms | stopped at a limit | dropped explained |");
+    println!(
+        "| goals | robots | instances | utility ours | greedy | optimum | ours / optimum | greedy / optimum | optimum reached | median ms | median greedy ms | stopped at a limit | dropped explained |"
+    );
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut all = Vec::new();
     for (goals, robots) in SIZES {
@@ -109,17 +126,33 @@ fn compare(args: &Args, limits: &Limits) -> Result<()> {
         let mut explained = 0;
         for seed in 1..=args.instances {
             let text = generate::mission(seed, goals, robots)?;
-            let mission = file::parse(&text).with_context(|| format!("generated mission {seed}, {goals} goals"))?;
+            let mission =
+                file::parse(&text).with_context(|| format!("generated mission {seed}, {goals} goals"))?;
             let mut planner = planner_of(&mission)?;
             let start = planner.path_planner.initial();
             // The graphs are built before the clock starts (what every method shares).
             planner.path_planner.prepare_within(&geo_planner::Budget::unlimited())?;
             let t = Instant::now();
-            let s = selection::select(&mut planner, &mission.problem, &start, &mission.goals, &mission.budgets, limits)?;
+            let s = selection::select(
+                &mut planner,
+                &mission.problem,
+                &start,
+                &mission.goals,
+                &mission.budgets,
+                limits,
+            )?;
             let ms = t.elapsed().as_secs_f64() * 1e3;
             explained += s.dropped.len();
-            let optimum = (goals <= args.exhaustive).then(|| exhaustive(&mut planner, &mission, &start)).transpose()?;
-            rows.push(Row { ours: s.utility, greedy: s.greedy_utility, optimum, ms, greedy_ms: s.greedy_time.as_secs_f64() * 1e3, stopped: s.stopped.is_some() });
+            let optimum =
+                (goals <= args.exhaustive).then(|| exhaustive(&mut planner, &mission, &start)).transpose()?;
+            rows.push(Row {
+                ours: s.utility,
+                greedy: s.greedy_utility,
+                optimum,
+                ms,
+                greedy_ms: s.greedy_time.as_secs_f64() * 1e3,
+                stopped: s.stopped.is_some(),
+            });
         }
         print_row(goals, robots, &rows, explained);
         all.extend(rows);
@@ -144,18 +177,28 @@ fn compare(args: &Args, limits: &Limits) -> Result<()> {
 
 /// The best utility over every subset of the goals that are possible alone: subsets by
 /// decreasing utility, each planned until the first that keeps every budget.
-fn exhaustive(planner: &mut Planner<GeometricPlanner>, mission: &file::Mission, start: &htn::geometric::Poses) -> Result<f64> {
+fn exhaustive(
+    planner: &mut Planner<GeometricPlanner>,
+    mission: &file::Mission,
+    start: &htn::geometric::Poses,
+) -> Result<f64> {
     let mut subsets = SubsetPlanner::new(planner, &mission.problem, start, &mission.goals, &mission.budgets)?;
     let possible: Vec<usize> = (0..mission.goals.len()).filter(|&g| subsets.possible(g)).collect();
     let mut all: Vec<(f64, u32)> = (0..1u32 << possible.len())
         .map(|mask| {
-            let u = possible.iter().enumerate().filter(|(k, _)| mask >> k & 1 == 1).map(|(_, &g)| mission.goals[g].utility).sum();
+            let u = possible
+                .iter()
+                .enumerate()
+                .filter(|(k, _)| mask >> k & 1 == 1)
+                .map(|(_, &g)| mission.goals[g].utility)
+                .sum();
             (u, mask)
         })
         .collect();
     all.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.count_ones().cmp(&b.1.count_ones())));
     for (u, mask) in all {
-        let subset: Vec<usize> = possible.iter().enumerate().filter(|(k, _)| mask >> k & 1 == 1).map(|(_, &g)| g).collect();
+        let subset: Vec<usize> =
+            possible.iter().enumerate().filter(|(k, _)| mask >> k & 1 == 1).map(|(_, &g)| g).collect();
         if subset.is_empty() || subsets.plan(&subset).is_some() {
             return Ok(u);
         }
@@ -186,14 +229,22 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 fn print_row(goals: usize, robots: usize, rows: &[Row], explained: usize) {
     let known: Vec<&Row> = rows.iter().filter(|r| r.optimum.is_some()).collect();
-    let opt = if known.is_empty() { "-".to_owned() } else { format!("{:.1}", mean(known.iter().filter_map(|r| r.optimum))) };
+    let opt = if known.is_empty() {
+        "-".to_owned()
+    } else {
+        format!("{:.1}", mean(known.iter().filter_map(|r| r.optimum)))
+    };
     let (vs_opt, greedy_opt, reached) = if known.is_empty() {
         ("-".to_owned(), "-".to_owned(), "-".to_owned())
     } else {
         (
             format!("{:.3}", mean(known.iter().map(|r| ratio(r.ours, r.optimum)))),
             format!("{:.3}", mean(known.iter().map(|r| ratio(r.greedy, r.optimum)))),
-            format!("{}/{}", known.iter().filter(|r| r.optimum.is_some_and(|o| r.ours >= o - 1e-9)).count(), known.len()),
+            format!(
+                "{}/{}",
+                known.iter().filter(|r| r.optimum.is_some_and(|o| r.ours >= o - 1e-9)).count(),
+                known.len()
+            ),
         )
     };
     println!(

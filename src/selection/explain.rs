@@ -108,14 +108,18 @@ impl fmt::Display for Dropped {
         write!(f, "dropped {} (utility {}): ", self.task, self.utility)?;
         match &self.why {
             Why::Unreachable { reason } => write!(f, "unreachable: {reason}")?,
-            Why::Distance { by, alone: a } => write!(f, "distance budget exceeded by {by:.1} m{}", alone(*a))?,
+            Why::Distance { by, alone: a } => {
+                write!(f, "distance budget exceeded by {by:.1} m{}", alone(*a))?
+            }
             Why::MissionDeadline { by, alone: a } => {
                 write!(f, "mission deadline missed by {by:.1} s{}", alone(*a))?
             }
             Why::Energy { robot, by, alone: a } => {
                 write!(f, "energy of {robot} exceeded by {by:.1}{}", alone(*a))?
             }
-            Why::Deadline { goal, by, alone: true } => write!(f, "its deadline missed by {by:.1} s even alone ({goal})")?,
+            Why::Deadline { by, alone: true, .. } => {
+                write!(f, "its deadline missed by {by:.1} s even alone")?
+            }
             Why::Deadline { goal, by, alone: false } => {
                 write!(f, "deadline of {goal} missed by {by:.1} s with the chosen goals")?
             }
@@ -143,7 +147,9 @@ fn why_of<P: PathPlanner>(cx: &Context<'_, P>, breaches: &[Breach], solo: bool) 
     breaches.first().map(|b| match b {
         Breach::Distance(by) => Why::Distance { by: *by, alone: solo },
         Breach::Makespan(by) => Why::MissionDeadline { by: *by, alone: solo },
-        Breach::Energy(robot, by) => Why::Energy { robot: objects.name(*robot).to_owned(), by: *by, alone: solo },
+        Breach::Energy(robot, by) => {
+            Why::Energy { robot: objects.name(*robot).to_owned(), by: *by, alone: solo }
+        }
         Breach::Deadline(g, by) => {
             Why::Deadline { goal: cx.goals[*g].task.display(objects).to_string(), by: *by, alone: solo }
         }
@@ -175,7 +181,12 @@ pub(crate) fn dropped<P: PathPlanner>(
 }
 
 /// Why `g` does not join `chosen`, and which chosen goal to drop for it.
-fn with_chosen<P: PathPlanner>(cx: &mut Context<'_, P>, model: &Model, chosen: &[usize], g: usize) -> (Why, Remedy) {
+fn with_chosen<P: PathPlanner>(
+    cx: &mut Context<'_, P>,
+    model: &Model,
+    chosen: &[usize],
+    g: usize,
+) -> (Why, Remedy) {
     let mut with: Vec<usize> = chosen.to_vec();
     with.push(g);
     let why = match cx.verdict(&model.routes_of(&with)) {
@@ -191,8 +202,7 @@ fn with_chosen<P: PathPlanner>(cx: &mut Context<'_, P>, model: &Model, chosen: &
     let tried = candidates.len().min(DROP_TRIES);
     for c in candidates.into_iter().take(DROP_TRIES) {
         let swapped: Vec<usize> = with.iter().copied().filter(|&x| x != c).collect();
-        if cx.verdict(&model.routes_of(&swapped)).is_ok_and(|b| b.is_empty())
-        {
+        if cx.verdict(&model.routes_of(&swapped)).is_ok_and(|b| b.is_empty()) {
             let name = cx.goals[c].task.display(&cx.problem.objects).to_string();
             return (why, Remedy::Drop { goals: vec![name], utility: cx.goals[c].utility });
         }

@@ -33,7 +33,8 @@ use std::fmt;
 use std::time::{Duration, Instant};
 
 use htn_core::{
-    Effects, Failure, FunId, Network, PathPlanner, Planner, Problem, Solution, State, Sym, Task, TaskBody, TreeChild,
+    Effects, Failure, FunId, Network, PathPlanner, Planner, Problem, Solution, State, Sym, Task, TaskBody,
+    TreeChild,
 };
 use thiserror::Error;
 
@@ -226,7 +227,9 @@ impl<P: PathPlanner> Context<'_, P> {
             routes
                 .iter()
                 .filter(|r| !r.is_empty())
-                .map(|r| Network::Ordered(r.iter().map(|&g| Network::Task(self.goals[g].task.clone())).collect()))
+                .map(|r| {
+                    Network::Ordered(r.iter().map(|&g| Network::Task(self.goals[g].task.clone())).collect())
+                })
                 .collect(),
         )
     }
@@ -234,7 +237,11 @@ impl<P: PathPlanner> Context<'_, P> {
     /// What the plan of `subset` spends.
     pub fn spent(&mut self, solution: &Solution<P::Path>, subset: &[usize]) -> Spent {
         let steps = &solution.plan.steps;
-        let mut spent = Spent { distance: solution.plan.length(), makespan: solution.plan.makespan(), ..Spent::default() };
+        let mut spent = Spent {
+            distance: solution.plan.length(),
+            makespan: solution.plan.makespan(),
+            ..Spent::default()
+        };
         if let Some(energy) = self.budgets.energy {
             let start = self.state.checkpoint();
             let before: Vec<(Sym, f64)> = robots_with(&self.state, energy.fluent);
@@ -254,12 +261,14 @@ impl<P: PathPlanner> Context<'_, P> {
                 fx.apply(&mut self.state);
             }
             for (k, &(robot, available)) in before.iter().enumerate() {
-                let left = self.state.value(energy.fluent, &[robot]).filter(|v| v.is_finite()).unwrap_or(available);
+                let left =
+                    self.state.value(energy.fluent, &[robot]).filter(|v| v.is_finite()).unwrap_or(available);
                 spent.energy.push((robot, driven[k] * energy.per_metre + (available - left), available));
             }
             self.state.undo_to(start);
         }
-        spent.ends = subset.iter().map(|&g| goal_end(&solution.plan.tree, steps, &self.goals[g].task)).collect();
+        spent.ends =
+            subset.iter().map(|&g| goal_end(&solution.plan.tree, steps, &self.goals[g].task)).collect();
         spent
     }
 
@@ -325,7 +334,11 @@ impl<P: PathPlanner> Context<'_, P> {
 
 /// The robots with a value of `fluent`, and the value.
 fn robots_with(state: &State, fluent: FunId) -> Vec<(Sym, f64)> {
-    state.values().filter(|(f, _, v)| *f == fluent && v.is_finite()).map(|(_, fact, v)| (fact.arg(0), v)).collect()
+    state
+        .values()
+        .filter(|(f, _, v)| *f == fluent && v.is_finite())
+        .map(|(_, fact, v)| (fact.arg(0), v))
+        .collect()
 }
 
 /// When `task`'s last step ends in a plan, found in its decomposition tree (or, for an
@@ -347,7 +360,11 @@ fn goal_end<Path>(tree: &[TreeChild], steps: &[htn_core::Step<Path>], task: &Tas
     }
     let found = tree.iter().find_map(|c| find(c, steps, task));
     found.or_else(|| {
-        steps.iter().filter(|s| std::ptr::eq(s.def, task.def) && s.args == task.args).map(|s| s.end).reduce(f64::max)
+        steps
+            .iter()
+            .filter(|s| std::ptr::eq(s.def, task.def) && s.args == task.args)
+            .map(|s| s.end)
+            .reduce(f64::max)
     })
 }
 
@@ -358,7 +375,7 @@ fn validate(goals: &[Goal], budgets: &Budgets) -> Result<(), SelectionError> {
             return Err(SelectionError::Utility { goal: i, value: g.utility });
         }
         if let Some(d) = g.deadline
-            && !(d >= 0.0)
+            && (d.is_nan() || d < 0.0)
         {
             return Err(SelectionError::Budget { what: format!("the deadline of goal {i}"), value: d });
         }
@@ -370,7 +387,7 @@ fn validate(goals: &[Goal], budgets: &Budgets) -> Result<(), SelectionError> {
     ];
     for (what, value) in named {
         if let Some(v) = value
-            && !(v >= 0.0)
+            && (v.is_nan() || v < 0.0)
         {
             return Err(SelectionError::Budget { what: what.to_owned(), value: v });
         }

@@ -105,7 +105,8 @@ impl Model {
                 Some(k) => k,
                 None => {
                     robots.push(robot);
-                    capacity.push(robot.and_then(|r| energies.iter().find(|(x, _)| *x == r).map(|(_, v)| *v)));
+                    capacity
+                        .push(robot.and_then(|r| energies.iter().find(|(x, _)| *x == r).map(|(_, v)| *v)));
                     robots.len() - 1
                 }
             };
@@ -187,7 +188,8 @@ impl Model {
     /// Goal `g`'s relaxed cost as a share of the tightest budget.
     fn weight(&self, g: usize) -> f64 {
         let (d, e, t) = self.weights(g);
-        let share = |w: f64, cap: Option<f64>| cap.map_or(0.0, |c| if c > 0.0 { w / c } else { f64::INFINITY });
+        let share =
+            |w: f64, cap: Option<f64>| cap.map_or(0.0, |c| if c > 0.0 { w / c } else { f64::INFINITY });
         share(d, self.distance).max(share(e, self.capacity[self.parts[g].group])).max(share(t, self.deadline))
     }
 
@@ -220,7 +222,13 @@ impl Model {
     /// The cheapest position of `g` in its route: the new route and its cost, the
     /// cheapest that keeps the budgets (given `length` metres on all routes) if
     /// `feasible`, else the cheapest.
-    fn insert(&self, g: usize, routes: &[Vec<usize>], length: f64, feasible: bool) -> Option<(Vec<usize>, Cost)> {
+    fn insert(
+        &self,
+        g: usize,
+        routes: &[Vec<usize>],
+        length: f64,
+        feasible: bool,
+    ) -> Option<(Vec<usize>, Cost)> {
         let group = self.parts[g].group;
         let route = &routes[group];
         let old = self.cost(route).length;
@@ -259,7 +267,8 @@ impl Model {
         for g in goals {
             let group = self.parts[g].group;
             let old = self.cost(&routes[group]).length;
-            let placed = self.insert(g, &routes, length, true).or_else(|| self.insert(g, &routes, length, false));
+            let placed =
+                self.insert(g, &routes, length, true).or_else(|| self.insert(g, &routes, length, false));
             if let Some((r, c)) = placed {
                 length += c.length - old;
                 routes[group] = r;
@@ -325,18 +334,22 @@ impl Model {
     ) -> Best<P::Path> {
         // Each round adds utility, so there are at most as many rounds as goals.
         for _ in 0..self.parts.len() {
-            let mut dropped: Vec<usize> = self.order.iter().copied().filter(|g| !best.chosen.contains(g)).collect();
+            let mut dropped: Vec<usize> =
+                self.order.iter().copied().filter(|g| !best.chosen.contains(g)).collect();
             dropped.sort_by(|&a, &b| self.parts[b].utility.total_cmp(&self.parts[a].utility).then(a.cmp(&b)));
             let mut better = None;
             'goals: for g in dropped {
                 let mut by_utility = best.chosen.clone();
-                by_utility.sort_by(|&a, &b| self.parts[a].utility.total_cmp(&self.parts[b].utility).then(a.cmp(&b)));
+                by_utility.sort_by(|&a, &b| {
+                    self.parts[a].utility.total_cmp(&self.parts[b].utility).then(a.cmp(&b))
+                });
                 let swaps = by_utility.into_iter().filter(|&c| self.parts[c].utility < self.parts[g].utility);
                 for out in std::iter::once(None).chain(swaps.take(SWAP_TRIES).map(Some)) {
                     if started.elapsed() >= limits.time {
                         return best;
                     }
-                    let mut chosen: Vec<usize> = best.chosen.iter().copied().filter(|&c| Some(c) != out).collect();
+                    let mut chosen: Vec<usize> =
+                        best.chosen.iter().copied().filter(|&c| Some(c) != out).collect();
                     chosen.push(g);
                     let routes = self.routes_of(&chosen);
                     if cx.verdict(&routes).is_ok_and(|b| b.is_empty()) {
@@ -473,8 +486,11 @@ impl<Path> Bnb<'_, '_, Path> {
         });
         let mut by_routes = 0.0;
         for k in 0..m.capacity.len() {
-            let in_route: f64 =
-                m.order[depth..].iter().filter(|&&g| m.parts[g].group == k).map(|&g| m.parts[g].utility).sum();
+            let in_route: f64 = m.order[depth..]
+                .iter()
+                .filter(|&&g| m.parts[g].group == k)
+                .map(|&g| m.parts[g].utility)
+                .sum();
             let energy = m.capacity[k].map_or(in_route, |cap| {
                 knapsack(&self.ratio_orders[1], cap - self.used.energy[k], Some(k), &|g| m.weights(g).1)
             });
@@ -548,8 +564,9 @@ fn measure<P: PathPlanner>(
     let approach_time: f64 = steps.iter().filter_map(|s| s.approach.as_ref()).map(|m| m.duration).sum();
     let length = solution.plan.length();
     let spent = cx.spent(solution, &[g]);
-    let fluent: f64 = spent.energy.iter().filter(|(r, _, _)| Some(*r) == robot).map(|(_, used, _)| *used).sum::<f64>()
-        - length * per_metre;
+    let fluent: f64 =
+        spent.energy.iter().filter(|(r, _, _)| Some(*r) == robot).map(|(_, used, _)| *used).sum::<f64>()
+            - length * per_metre;
     let makespan = solution.plan.makespan();
     let part = Part {
         utility: 0.0,
@@ -558,7 +575,11 @@ fn measure<P: PathPlanner>(
         start_leg: approach_length,
         own_length: length - approach_length,
         own_time: (makespan - approach_time).max(0.0),
-        speed: if approach_time > 0.0 && approach_length > 0.0 { approach_length / approach_time } else { 1.0 },
+        speed: if approach_time > 0.0 && approach_length > 0.0 {
+            approach_length / approach_time
+        } else {
+            1.0
+        },
         own_energy: fluent.max(0.0),
         offset: 0.0,
         deadline: None,
@@ -592,7 +613,11 @@ fn distance(robot: Sym, site: Sym) -> InformationRequest {
 /// site (an attitude request) and measures every other site of the route from there
 /// (information requests), less the target's reach. Where a site cannot be reached, the
 /// triangle inequality on the distances from the start stands in.
-fn legs<P: PathPlanner>(cx: &mut Context<'_, P>, parts: &[Part], sites: &[Option<(Sym, Sym, f64)>]) -> Vec<Vec<f64>> {
+fn legs<P: PathPlanner>(
+    cx: &mut Context<'_, P>,
+    parts: &[Part],
+    sites: &[Option<(Sym, Sym, f64)>],
+) -> Vec<Vec<f64>> {
     let n = parts.len();
     let mut leg = vec![vec![f64::INFINITY; n]; n];
     for h in 0..n {
