@@ -8,7 +8,7 @@ mod domain;
 mod file;
 
 use htn::Planner;
-use htn::geometric::GeometricPlanner;
+use htn::geometric::{GeometricPlanner, Poses};
 use htn::selection::{self, Budgets, Limits, Remedy, Selection, Stop, Why};
 
 /// One rover at (5, 5) on a 100 x 60 map with a 20 m block; places near and far.
@@ -58,10 +58,15 @@ fn mission(mission: &str) -> file::Mission {
     file::parse(&format!("{WORLD}{mission}")).unwrap_or_else(|e| panic!("{e:#}"))
 }
 
-fn select(m: &file::Mission, limits: &Limits) -> Selection<htn::geometric::Trajectory> {
+/// The mission's planner on the real geometry, and the robots' start.
+fn planner(m: &file::Mission) -> (Planner<GeometricPlanner>, Poses) {
     let geo = GeometricPlanner::new(m.geo_planner(), &m.problem).unwrap();
     let start = geo.initial();
-    let mut planner = Planner::for_domain(geo, &domain::DOMAIN).unwrap();
+    (Planner::for_domain(geo, &domain::DOMAIN).unwrap(), start)
+}
+
+fn select(m: &file::Mission, limits: &Limits) -> Selection<htn::geometric::Trajectory> {
+    let (mut planner, start) = planner(m);
     selection::select(&mut planner, &m.problem, &start, &m.goals, &m.budgets, limits).unwrap()
 }
 
@@ -71,9 +76,7 @@ fn names(m: &file::Mission, goals: &[usize]) -> Vec<String> {
 
 /// The plan of a selection keeps every budget: planned again, alone.
 fn keeps_budgets(m: &file::Mission, chosen: &[usize]) -> bool {
-    let geo = GeometricPlanner::new(m.geo_planner(), &m.problem).unwrap();
-    let start = geo.initial();
-    let mut planner = Planner::for_domain(geo, &domain::DOMAIN).unwrap();
+    let (mut planner, start) = planner(m);
     selection::plan_subset(&mut planner, &m.problem, &start, &m.goals, &m.budgets, chosen).unwrap().is_some()
 }
 
@@ -290,9 +293,7 @@ fn the_choice_is_the_best_subset() {
     // Every subset of the seven goals, planned: none keeping the budgets is worth more.
     let m = mission(MANY);
     let s = select(&m, &Limits::default());
-    let geo = GeometricPlanner::new(m.geo_planner(), &m.problem).unwrap();
-    let start = geo.initial();
-    let mut planner = Planner::for_domain(geo, &domain::DOMAIN).unwrap();
+    let (mut planner, start) = planner(&m);
     let mut subsets =
         selection::SubsetPlanner::new(&mut planner, &m.problem, &start, &m.goals, &m.budgets).unwrap();
     let mut best = 0.0f64;
@@ -330,9 +331,7 @@ fn bad_goals_in_mission_files_are_refused_with_where_and_what() {
 #[test]
 fn utilities_and_budgets_are_checked_by_the_library_too() {
     let m = mission("[[mission.goals]]\ntask = \"photo r1 A\"\nutility = 1\n");
-    let geo = GeometricPlanner::new(m.geo_planner(), &m.problem).unwrap();
-    let start = geo.initial();
-    let mut planner = Planner::for_domain(geo, &domain::DOMAIN).unwrap();
+    let (mut planner, start) = planner(&m);
     let mut goals = m.goals.clone();
     goals[0].utility = f64::NAN;
     let e =

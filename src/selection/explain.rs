@@ -156,12 +156,11 @@ fn why_of<P: PathPlanner>(cx: &Context<'_, P>, breaches: &[Breach], solo: bool) 
     })
 }
 
-/// Explains every goal not in `chosen` (planned as `routes`).
+/// Explains every goal not in `chosen`.
 pub(crate) fn dropped<P: PathPlanner>(
     cx: &mut Context<'_, P>,
     model: &Model,
     chosen: &[usize],
-    _routes: &[Vec<usize>],
 ) -> Vec<Dropped> {
     let mut out = Vec::new();
     for g in (0..cx.goals.len()).filter(|g| !chosen.contains(g)) {

@@ -208,7 +208,30 @@ pub(crate) struct Context<'a, P: PathPlanner> {
     pub memo: HashMap<Vec<Vec<usize>>, Result<Vec<Breach>, String>>,
 }
 
-impl<P: PathPlanner> Context<'_, P> {
+impl<'a, P: PathPlanner> Context<'a, P> {
+    /// The context of a selection, its goals and budgets checked; the planner records
+    /// decomposition trees (a goal's end is read there).
+    pub fn new(
+        planner: &'a mut Planner<P>,
+        problem: &'a Problem,
+        geometry: &'a P::Geometry,
+        goals: &'a [Goal],
+        budgets: &'a Budgets,
+    ) -> Result<Self, SelectionError> {
+        validate(goals, budgets)?;
+        planner.config.record_tree = true;
+        Ok(Self {
+            planner,
+            problem,
+            geometry,
+            goals,
+            budgets,
+            stats: SelectionStats::default(),
+            state: problem.state.clone(),
+            memo: HashMap::new(),
+        })
+    }
+
     /// Plans `network` from the problem's start.
     pub fn plan(&mut self, network: Network) -> Result<Solution<P::Path>, Failure> {
         let problem = Problem {
@@ -407,19 +430,8 @@ pub fn select<P: PathPlanner>(
     budgets: &Budgets,
     limits: &Limits,
 ) -> Result<Selection<P::Path>, SelectionError> {
-    validate(goals, budgets)?;
     let started = Instant::now();
-    planner.config.record_tree = true;
-    let mut cx = Context {
-        planner,
-        problem,
-        geometry,
-        goals,
-        budgets,
-        stats: SelectionStats::default(),
-        state: problem.state.clone(),
-        memo: HashMap::new(),
-    };
+    let mut cx = Context::new(planner, problem, geometry, goals, budgets)?;
     let model = Model::probe(&mut cx);
     let greedy = model.greedy(&mut cx);
     let greedy_time = started.elapsed();
@@ -427,7 +439,7 @@ pub fn select<P: PathPlanner>(
     let greedy_chosen = greedy.chosen.clone();
     let (best, stopped) = model.branch_and_bound(&mut cx, greedy, limits, started);
     let best = model.improve(&mut cx, best, limits, started);
-    let dropped = explain::dropped(&mut cx, &model, &best.chosen, &best.routes);
+    let dropped = explain::dropped(&mut cx, &model, &best.chosen);
     let mut chosen = best.chosen;
     chosen.sort_unstable();
     Ok(Selection {
@@ -443,10 +455,10 @@ pub fn select<P: PathPlanner>(
     })
 }
 
-/// Plans `subset` as [`select`] plans a selection (routes by cheapest insertion, one per
-/// robot) and says whether the plan keeps every budget: `Ok(Some(solution))` if it does,
-/// `Ok(None)` if it breaks one or has no plan. For exhaustive comparisons: it probes the
-/// goals first, so call [`SubsetPlanner::plan`] for many subsets.
+/// Plans subsets of the goals as [`select`] plans a selection (routes by cheapest
+/// insertion, one per robot), and says whether each plan keeps every budget. The goals
+/// are probed once, when it is made; then [`SubsetPlanner::plan`] any number of subsets
+/// (exhaustive comparisons).
 pub struct SubsetPlanner<'a, P: PathPlanner> {
     cx: Context<'a, P>,
     model: Model,
@@ -461,18 +473,7 @@ impl<'a, P: PathPlanner> SubsetPlanner<'a, P> {
         goals: &'a [Goal],
         budgets: &'a Budgets,
     ) -> Result<Self, SelectionError> {
-        validate(goals, budgets)?;
-        planner.config.record_tree = true;
-        let mut cx = Context {
-            planner,
-            problem,
-            geometry,
-            goals,
-            budgets,
-            stats: SelectionStats::default(),
-            state: problem.state.clone(),
-            memo: HashMap::new(),
-        };
+        let mut cx = Context::new(planner, problem, geometry, goals, budgets)?;
         let model = Model::probe(&mut cx);
         Ok(Self { cx, model })
     }
