@@ -42,6 +42,12 @@ struct Args {
     /// Wall time of each selection, milliseconds.
     #[arg(long, default_value_t = 1000)]
     time_ms: u64,
+    /// Branch and bound nodes of each selection.
+    #[arg(long, default_value_t = Limits::default().nodes)]
+    nodes: u64,
+    /// Subsets each selection may plan to check the model's proposals.
+    #[arg(long, default_value_t = Limits::default().checks)]
+    checks: usize,
 }
 
 /// The sizes: (goals, robots).
@@ -49,7 +55,7 @@ const SIZES: [(usize, usize); 8] = [(5, 1), (8, 2), (10, 1), (12, 3), (16, 2), (
 
 fn main() -> Result<()> {
     let args = Args::parse();
-    let limits = Limits { time: Duration::from_millis(args.time_ms), ..Limits::default() };
+    let limits = Limits { time: Duration::from_millis(args.time_ms), nodes: args.nodes, checks: args.checks };
     match &args.mission {
         Some(path) => one(&file::load(path)?, &limits),
         None => compare(&args, &limits),

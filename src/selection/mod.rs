@@ -11,14 +11,15 @@
 //!    start and from every other site of the same robot (a cost model of routes);
 //! 3. a first selection, fast: greedy by utility per marginal cost (cheapest insertion
 //!    into the robots' routes), planned and checked;
-//! 4. branch and bound on utility over the goals, with an admissible bound (a fractional
-//!    knapsack on each goal's relaxed cost: the cheapest way into its site), within
-//!    [`Limits`]; each better subset the model finds is planned by the real planner and
-//!    kept only if the plan keeps every budget. The best plan so far is returned when a
-//!    limit stops it ([`Selection::stopped`]);
-//! 5. local improvement on real plans: a dropped goal that fits is added, one worth more
+//! 4. local improvement on real plans: a dropped goal that fits is added, one worth more
 //!    than a chosen goal it can replace is swapped in, until neither helps (or the time
-//!    limit).
+//!    limit);
+//! 5. branch and bound on utility over the goals, from that incumbent, with an admissible
+//!    bound (a fractional knapsack on each goal's relaxed cost: the cheapest way into its
+//!    site), within [`Limits`]; each better subset the model finds is planned by the real
+//!    planner and kept only if the plan keeps every budget. The best plan so far is
+//!    returned when a limit stops it ([`Selection::stopped`]);
+//! 6. local improvement again, from the branch and bound's best.
 //!
 //! A selection is planned as one route per robot (`Network::Ordered`, the robots'
 //! routes unordered with each other), so the plan checked is the route the model
@@ -437,7 +438,10 @@ pub fn select<P: PathPlanner>(
     let greedy_time = started.elapsed();
     let greedy_utility = model.utility(&greedy.chosen);
     let greedy_chosen = greedy.chosen.clone();
-    let (best, stopped) = model.branch_and_bound(&mut cx, greedy, limits, started);
+    // Local improvement first gives the branch and bound a strong incumbent (and the
+    // caller a good plan even if the branch and bound gets no time); again after it.
+    let improved = model.improve(&mut cx, greedy, limits, started);
+    let (best, stopped) = model.branch_and_bound(&mut cx, improved, limits, started);
     let best = model.improve(&mut cx, best, limits, started);
     let dropped = explain::dropped(&mut cx, &model, &best.chosen);
     let mut chosen = best.chosen;

@@ -30,7 +30,6 @@ pub(crate) enum Solo {
 /// A selection, planned.
 pub(crate) struct Best<Path> {
     pub chosen: Vec<usize>,
-    pub routes: Vec<Vec<usize>>,
     pub solution: Option<Solution<Path>>,
 }
 
@@ -311,11 +310,11 @@ impl Model {
         loop {
             match cx.check(&routes) {
                 Ok((solution, breaches)) if breaches.is_empty() => {
-                    return Best { chosen: added, routes, solution: Some(solution) };
+                    return Best { chosen: added, solution: Some(solution) };
                 }
                 _ => {}
             }
-            let Some(g) = added.pop() else { return Best { chosen: Vec::new(), routes, solution: None } };
+            let Some(g) = added.pop() else { return Best { chosen: Vec::new(), solution: None } };
             for r in &mut routes {
                 r.retain(|&x| x != g);
             }
@@ -361,7 +360,7 @@ impl Model {
             let Some((chosen, routes)) = better else { break };
             match cx.check(&routes) {
                 Ok((solution, breaches)) if breaches.is_empty() => {
-                    best = Best { chosen, routes, solution: Some(solution) };
+                    best = Best { chosen, solution: Some(solution) };
                 }
                 _ => break,
             }
@@ -525,7 +524,7 @@ impl<Path> Bnb<'_, '_, Path> {
                 && breaches.is_empty()
             {
                 self.best_utility = utility;
-                self.best = Best { chosen: self.chosen.clone(), routes, solution: Some(solution) };
+                self.best = Best { chosen: self.chosen.clone(), solution: Some(solution) };
             }
             return;
         };
