@@ -64,6 +64,24 @@ struct Part {
     deadline: Option<f64>,
 }
 
+impl Default for Part {
+    /// A goal with no plan alone: nothing measured (never routed).
+    fn default() -> Self {
+        Self {
+            utility: 0.0,
+            solo: Solo::Fine,
+            group: 0,
+            start_leg: 0.0,
+            own_length: 0.0,
+            own_time: 0.0,
+            speed: 1.0,
+            own_energy: 0.0,
+            offset: 0.0,
+            deadline: None,
+        }
+    }
+}
+
 /// The cost model.
 pub(crate) struct Model {
     parts: Vec<Part>,
@@ -109,18 +127,7 @@ impl Model {
                     robots.len() - 1
                 }
             };
-            let mut p = part.take().unwrap_or(Part {
-                utility: 0.0,
-                solo: Solo::Fine,
-                group,
-                start_leg: 0.0,
-                own_length: 0.0,
-                own_time: 0.0,
-                speed: 1.0,
-                own_energy: 0.0,
-                offset: 0.0,
-                deadline: None,
-            });
+            let mut p = part.take().unwrap_or_default();
             p.utility = cx.goals[g].utility;
             p.solo = solo;
             p.group = group;
@@ -241,7 +248,6 @@ impl Model {
             })
             .collect();
         positions.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        let mut first = None;
         for (_, i) in positions {
             let mut r = route.clone();
             r.insert(i, g);
@@ -250,7 +256,6 @@ impl Model {
             if within || !feasible {
                 return Some((r, c));
             }
-            first.get_or_insert((r, c));
         }
         None
     }
@@ -568,9 +573,6 @@ fn measure<P: PathPlanner>(
             - length * per_metre;
     let makespan = solution.plan.makespan();
     let part = Part {
-        utility: 0.0,
-        solo: Solo::Fine,
-        group: 0,
         start_leg: approach_length,
         own_length: length - approach_length,
         own_time: (makespan - approach_time).max(0.0),
@@ -580,8 +582,7 @@ fn measure<P: PathPlanner>(
             1.0
         },
         own_energy: fluent.max(0.0),
-        offset: 0.0,
-        deadline: None,
+        ..Part::default()
     };
     (robot, part)
 }
