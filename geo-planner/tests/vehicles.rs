@@ -276,6 +276,21 @@ proptest! {
 }
 
 #[test]
+fn a_start_that_already_meets_the_attitude_drives_nothing() {
+    // Found by `random_sweeps_line_up` (seed 4210): the start is 5.9 m from the target
+    // with it at 90 degrees, so the approach is empty and the leg starts where the robot is.
+    let Some((w, target)) = vehicle_world(4210, 2.0, false) else { panic!("seed 4210 builds a world") };
+    let pl = GeoPlanner::new(w);
+    let s = start_of(&pl, "v");
+    let g = AttitudeGoal::around(Target::Point(target), 3.0, 6.0).with_bearing(AngleGoal::degrees(90.0, 5.0));
+    let m = pl.attitude_then_behaviour("v", &s, &g, &Behaviour::straight_at(3.0, 1.0)).unwrap();
+    assert!(m.approach.segments.is_empty());
+    assert_eq!(m.approach.length, 0.0);
+    assert_eq!(m.approach.end.pose, s.pose);
+    Checker::new(pl.world()).check(&m.approach, &s.pose, 0.5, 2.0, false);
+}
+
+#[test]
 fn most_random_queries_are_answered() {
     // The property test accepts refusals; this keeps it from passing on refusals alone.
     let mut ok = 0;

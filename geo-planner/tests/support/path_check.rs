@@ -73,8 +73,17 @@ impl Checker {
     /// `v` from `start` to `end` within its curvature, G1 and with its clearance.
     pub fn check_segments(&self, segments: &[Segment], start: &Pose, end: &Pose, length: f64, v: Vehicle) {
         let Vehicle { radius, turn: r, reverse } = v;
+        if segments.is_empty() {
+            // The start already met the goal: nothing is driven.
+            assert!((end.position - start.position).norm() < 1e-6, "no segment, yet the robot moved");
+            assert!(
+                ang(end.heading.to_degrees() - start.heading.to_degrees()) < 1e-6,
+                "no segment, yet it turned"
+            );
+            assert!(length.abs() < 1e-9, "no segment, yet a length of {length}");
+            return;
+        }
         let s = samples(segments, 0.02);
-        assert!(!s.is_empty());
         let first = s[0];
         assert!((p(first[0], first[1]) - start.position).norm() < 1e-6, "starts at the start {first:?}");
         assert!(ang(first[2] - start.heading.to_degrees()) < 1e-6, "with the start heading");
