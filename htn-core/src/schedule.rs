@@ -190,7 +190,14 @@ impl Timeline {
     /// Places step `p` at its earliest start and advances the clocks; returns its
     /// `(start, end)`.
     pub fn place(&mut self, p: &Placement<'_>) -> (f64, f64) {
-        let start = self.earliest(p);
+        self.place_after(p, 0.0)
+    }
+
+    /// Places step `p` at its earliest start, but not before `not_before` (a wait that
+    /// the timelines do not see, e.g. for another robot to pass), and advances the clocks;
+    /// returns its `(start, end)`.
+    pub fn place_after(&mut self, p: &Placement<'_>, not_before: f64) -> (f64, f64) {
+        let start = self.earliest(p).max(not_before);
         let end = start + p.duration.max(0.0);
         self.trail.push(Undo::Globals {
             changed: self.changed,
@@ -248,6 +255,17 @@ impl Scratch {
     /// Places `step` (with `effects`, the effects it had, already computed) on `timeline`
     /// and writes its start and end into it.
     pub(crate) fn place<Path>(&mut self, timeline: &mut Timeline, step: &mut Step<Path>, effects: &Effects) {
+        self.place_after(timeline, step, effects, 0.0);
+    }
+
+    /// [`Scratch::place`], the step starting no earlier than `not_before`.
+    fn place_after<Path>(
+        &mut self,
+        timeline: &mut Timeline,
+        step: &mut Step<Path>,
+        effects: &Effects,
+        not_before: f64,
+    ) {
         let TaskBody::Operator(op) = &step.def.body else { return };
         self.reads.clear();
         self.changes.clear();
@@ -258,7 +276,8 @@ impl Scratch {
         changes_of(effects, &mut self.changes);
         let robot = op.agent.and_then(|i| step.binding.get(i).copied());
         let duration = step.duration() + step.action_duration;
-        let (start, end) = timeline.place(&Placement { robot, reads, changes: &self.changes, duration });
+        let placement = Placement { robot, reads, changes: &self.changes, duration };
+        let (start, end) = timeline.place_after(&placement, not_before);
         step.start = start;
         step.end = end;
     }
@@ -269,15 +288,28 @@ impl Scratch {
 /// the state the plan starts from: the steps' effects are replayed on it (for the fluents
 /// their durations read) and undone before returning.
 pub fn schedule<Path>(steps: &mut [Step<Path>], state: &mut State, separation: f64) -> f64 {
+    schedule_after(steps, state, separation, &[])
+}
+
+/// [`schedule`], step `i` starting no earlier than `not_before[i]` (missing entries: 0):
+/// waits the timelines do not see (a robot letting another pass), which then delay what
+/// depends on the step, as any later end would.
+pub fn schedule_after<Path>(
+    steps: &mut [Step<Path>],
+    state: &mut State,
+    separation: f64,
+    not_before: &[f64],
+) -> f64 {
     let mut timeline = Timeline::new(separation);
     let mut scratch = Scratch::default();
     let mut effects = Effects::default();
     let start = state.checkpoint();
-    for step in steps.iter_mut() {
+    for (i, step) in steps.iter_mut().enumerate() {
         let TaskBody::Operator(op) = &step.def.body else { continue };
         step.action_duration = op.duration.map_or(0.0, |d| d(&step.binding, state));
         effects_of(op, &step.binding, state, &mut effects);
-        scratch.place(&mut timeline, step, &effects);
+        let release = not_before.get(i).copied().unwrap_or(0.0);
+        scratch.place_after(&mut timeline, step, &effects, release);
         effects.apply(state);
     }
     state.undo_to(start);

@@ -98,6 +98,7 @@ pub struct GeometricPlanner {
     names: Vec<String>,
 }
 
+pub mod meet;
 mod terms;
 
 use terms::{Place, Term};
