@@ -7,6 +7,8 @@ mod compare;
 mod domain;
 #[path = "../examples/mission/file.rs"]
 mod file;
+#[path = "../examples/mission/gantt.rs"]
+mod gantt;
 #[path = "../examples/mission/report.rs"]
 mod report;
 
@@ -260,6 +262,42 @@ fn the_warehouse_mission_plans_on_its_occupancy_map() {
     }
     let svg = report::svg(&m, &planned);
     assert!(svg.contains("data:image/png;base64,") && svg.contains(r#"id="navmesh""#));
+    // The picker would drive into the sampler in the aisle: it waits, and the chart shows it.
+    assert!(planned.meeting.is_none(), "{:?}", planned.meeting);
+    let wait = planned.report.waits.first().expect("a wait");
+    assert_eq!((wait.robot.as_str(), wait.other.as_str()), ("picker", "sampler"));
+    let disks = planned.geo.disks();
+    let tracks = htn::geometric::meet::Tracks::new(&planned.plan.steps, &disks);
+    assert_eq!(tracks.first_conflict(0.0, tracks.sampling(0.01), 0.0), None, "apart after the wait");
+    let robots = ["picker".to_owned(), "sampler".to_owned()];
+    let chart = gantt::gantt(&planned.report, &robots);
+    assert_eq!(chart.matches(r#"fill="url(#wait)""#).count(), planned.report.waits.len());
+}
+
+#[test]
+fn the_gantt_chart_has_a_row_per_robot_and_the_map_time_ticks() {
+    let m = mission("search_and_rescue.toml");
+    let planned = report::plan(&m).unwrap().expect("a plan");
+    let robots: Vec<String> = m.world.robots().iter().map(|r| r.name.clone()).collect();
+    let mut plan = planned.report.clone();
+    let chart = gantt::gantt(&plan, &robots);
+    assert!(chart.starts_with("<svg") && chart.contains("makespan 89.2 s"), "{chart}");
+    assert_eq!(chart.matches("<rect x=").count() - chart.matches("width=\"12\"").count(), plan.steps.len());
+    assert!(chart.contains(">scout<") && chart.contains(">hauler<"));
+    assert!(!chart.contains("stroke-dasharray"), "no object is used by both rovers");
+    // An object both robots use is outlined and named.
+    let first_hauler = plan.steps.iter().position(|s| s.robot.as_deref() == Some("hauler")).unwrap();
+    plan.steps[first_hauler].args.push("access".to_owned());
+    assert_eq!(gantt::shared_objects(&plan).into_iter().collect::<Vec<_>>(), ["access"]);
+    assert_eq!(gantt::gantt(&plan, &robots).matches("stroke-dasharray").count(), 2);
+    // Ticks every 10 s (about 12 over 89 s) along the moving robots' tracks.
+    assert_eq!(gantt::tick_interval(89.2, 12.0), 10.0);
+    let map = gantt::with_time_ticks(&report::svg(&m, &planned), &m, &planned, report::MAP_WIDTH);
+    assert!(map.ends_with("</svg>\n") && map.contains(r#"id="time-ticks""#));
+    assert!(
+        map.contains(">80s<") && map.contains(">40s<"),
+        "the scout still moves at 80 s, the hauler at 40 s"
+    );
 }
 
 #[test]

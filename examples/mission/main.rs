@@ -6,7 +6,8 @@
 //!     [--time-limit SECONDS] [--node-limit N] [--compare-holonomic]
 //! ```
 //!
-//! Prints the plan as a table and writes `DIR/mission.svg` (the picture) and
+//! Prints the plan as a table and writes `DIR/mission.svg` (the picture, with time ticks
+//! along the trajectories), `DIR/gantt.svg` (when each robot does what) and
 //! `DIR/mission.json` (the plan as data, schema in the README). `--compare-holonomic`
 //! also plans the mission with every robot turning on the spot and prints how much longer
 //! each step's path is for the file's vehicles (`seed_uav.toml`, `seed_car.toml`).
@@ -19,6 +20,7 @@ mod cli;
 mod compare;
 mod domain;
 mod file;
+mod gantt;
 mod report;
 
 use std::path::PathBuf;
@@ -71,6 +73,7 @@ fn main() -> ExitCode {
 /// The output files of a plan.
 struct Outputs {
     svg: PathBuf,
+    gantt: PathBuf,
     json: PathBuf,
 }
 
@@ -78,7 +81,7 @@ impl Outputs {
     /// Removes the plan of an earlier run, now stale; says so in `why`.
     fn unsolved(&self, why: String) -> Result<bool> {
         let mut removed = Vec::new();
-        for path in [&self.svg, &self.json] {
+        for path in [&self.svg, &self.gantt, &self.json] {
             if cli::remove_stale(path)? {
                 removed.push(path.display().to_string());
             }
@@ -92,7 +95,11 @@ impl Outputs {
 
 fn run(args: &Args, budget: &cli::Budget, console: &mut cli::Console) -> Result<bool> {
     cli::output_dir("--out", &args.out)?;
-    let out = Outputs { svg: args.out.join("mission.svg"), json: args.out.join("mission.json") };
+    let out = Outputs {
+        svg: args.out.join("mission.svg"),
+        gantt: args.out.join("gantt.svg"),
+        json: args.out.join("mission.json"),
+    };
     console.start_progress(4, "mission");
     console.doing("reading");
     let (text, origin) = match args.generate_squares {
@@ -141,6 +148,18 @@ fn run(args: &Args, budget: &cli::Budget, console: &mut cli::Console) -> Result<
         console.line("")?;
     }
     console.line(report::table(&planned.report).trim_end())?;
+    for w in &planned.report.waits {
+        console.line(format_args!(
+            "{} waits {} s before step {} to let {} pass.",
+            w.robot,
+            cli::fixed(w.seconds, 1),
+            w.step,
+            w.other
+        ))?;
+    }
+    if let Some(e) = &planned.meeting {
+        console.line(format_args!("Warning: {e}; the times shown let them meet (a detour is needed)."))?;
+    }
     let s = &planned.stats;
     console.line(format_args!(
         "\n{} nodes, {} backtracks, {} attitude + {} behaviour + {} information requests, {} ms",
@@ -159,9 +178,17 @@ fn run(args: &Args, budget: &cli::Budget, console: &mut cli::Console) -> Result<
         cli::fixed(planning.as_secs_f64() * 1e3, 1),
         geo_backend(&mission)
     ))?;
-    cli::write_atomic(&out.svg, report::svg(&mission, &planned).as_bytes())?;
+    let map = gantt::with_time_ticks(&report::svg(&mission, &planned), &mission, &planned, report::MAP_WIDTH);
+    cli::write_atomic(&out.svg, map.as_bytes())?;
+    let robots: Vec<String> = mission.world.robots().iter().map(|r| r.name.clone()).collect();
+    cli::write_atomic(&out.gantt, gantt::gantt(&planned.report, &robots).as_bytes())?;
     cli::write_atomic(&out.json, serde_json::to_string_pretty(&planned.report)?.as_bytes())?;
-    console.line(format_args!("Wrote {} and {}.", out.svg.display(), out.json.display()))?;
+    console.line(format_args!(
+        "Wrote {}, {} and {}.",
+        out.svg.display(),
+        out.gantt.display(),
+        out.json.display()
+    ))?;
     if let Some(path) = &args.log {
         cli::write_atomic(path, serde_json::to_string_pretty(&planned.log)?.as_bytes())?;
         console.line(format_args!("Wrote the message log to {}.", path.display()))?;

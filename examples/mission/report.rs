@@ -6,6 +6,7 @@ use std::fmt::Write as _;
 
 use geo_planner::vehicle::{Segment, samples};
 use geo_planner::{GeoPlanner, Leg, Path, Pose, RobotState, SvgOptions, to_svg};
+use htn::geometric::meet::{MeetConfig, MeetError, Wait, resolve};
 use htn::geometric::{GeometricPlanner, Poses, Trajectory};
 use htn::optimise::swap_adjacent;
 use htn::{Failure, Logged, MessageLog, Plan, Planner, SearchConfig};
@@ -131,6 +132,22 @@ pub struct PlanReport {
     pub steps: Vec<StepReport>,
     /// Totals.
     pub totals: Totals,
+    /// The waits that keep robots from meeting (already in the steps' times).
+    #[serde(default)]
+    pub waits: Vec<WaitReport>,
+}
+
+/// A robot waiting for another to pass.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WaitReport {
+    /// The 1-based step held back.
+    pub step: usize,
+    /// The robot that waits.
+    pub robot: String,
+    /// The robot it lets pass.
+    pub other: String,
+    /// How long, s.
+    pub seconds: f64,
 }
 
 /// A planned mission.
@@ -147,6 +164,9 @@ pub struct Planned {
     pub stats: htn::Stats,
     /// The optimisation advice taken after the search.
     pub advice: Vec<htn::optimise::Advice>,
+    /// Why robots still meet, if no wait could keep them apart (the plan's times then
+    /// hold the waits made so far).
+    pub meeting: Option<MeetError>,
 }
 
 /// Plans a mission: interleaved coupling, nearest tasks first. The outer error says the
@@ -165,6 +185,7 @@ pub fn plan_with(
     config: SearchConfig,
 ) -> anyhow::Result<Result<Planned, Box<Failure>>> {
     let start = geo.initial();
+    let separation = config.separation;
     let mut planner =
         Planner::for_domain(Logged::new(geo, &mission.problem.objects), &DOMAIN)?.with_config(config);
     let solution = match planner.plan(&mission.problem, start.clone()) {
@@ -172,9 +193,17 @@ pub fn plan_with(
         Err(failure) => return Ok(Err(Box::new(failure))),
     };
     // Optimisation advice: exchanges of neighbouring actions that shorten the motion.
-    let optimised = swap_adjacent(&mut planner.path_planner, &mission.problem, &solution.plan, &start, 5);
+    let mut optimised = swap_adjacent(&mut planner.path_planner, &mission.problem, &solution.plan, &start, 5);
     let Logged { inner: geo, log, .. } = planner.path_planner;
-    let report = report(mission, &optimised.plan, &geo, start);
+    // Robots that would meet wait for each other (the schedule ignores where they are).
+    let meet = MeetConfig { separation, ..MeetConfig::default() };
+    let mut state = mission.problem.state.clone();
+    let (waits, meeting) = match resolve(&mut optimised.plan.steps, &geo.disks(), &mut state, &meet) {
+        Ok(waits) => (waits, None),
+        Err(e) => (Vec::new(), Some(e)),
+    };
+    let mut report = report(mission, &optimised.plan, &geo, start);
+    report.waits = waits.iter().map(|w| wait_report(w, mission)).collect();
     Ok(Ok(Planned {
         plan: optimised.plan,
         report,
@@ -182,7 +211,18 @@ pub fn plan_with(
         geo,
         stats: solution.stats,
         advice: optimised.advice,
+        meeting,
     }))
+}
+
+fn wait_report(w: &Wait, mission: &Mission) -> WaitReport {
+    let objects = &mission.problem.objects;
+    WaitReport {
+        step: w.step + 1,
+        robot: objects.name(w.robot).to_owned(),
+        other: objects.name(w.other).to_owned(),
+        seconds: w.seconds,
+    }
 }
 
 fn motion(t: &htn::Motion<Trajectory>) -> MotionReport {
@@ -239,7 +279,7 @@ fn report(
         cost: plan.cost(),
         makespan: plan.makespan(),
     };
-    PlanReport { mission: mission.name.clone(), steps, totals }
+    PlanReport { mission: mission.name.clone(), steps, totals, waits: Vec::new() }
 }
 
 fn pose(p: &Option<PoseReport>) -> String {
@@ -285,6 +325,9 @@ fn state(p: &PoseReport) -> Pose {
     Pose::new(Point2::new(p.x, p.y), p.heading_deg.to_radians())
 }
 
+/// The map picture's width, px.
+pub const MAP_WIDTH: f64 = 900.0;
+
 /// The mission as a picture: the map, the visibility graph (faint), each action's
 /// approach in its own colour, the attitude poses with their headings, the sweep legs.
 pub fn svg(mission: &Mission, planned: &Planned) -> String {
@@ -298,7 +341,7 @@ pub fn svg(mission: &Mission, planned: &Planned) -> String {
         .filter(|_| on_graph)
         .and_then(|r| planned.geo.geo.graph_for(&r.name).ok());
     let mut opts =
-        SvgOptions { graph: graph.as_deref(), show_graph: true, width: 900.0, ..SvgOptions::default() };
+        SvgOptions { graph: graph.as_deref(), show_graph: true, width: MAP_WIDTH, ..SvgOptions::default() };
     opts.occupancy = mission.occupancy.as_ref();
     for s in &planned.report.steps {
         // Curved approaches as their arcs (the plan's steps are the report's, in order).
