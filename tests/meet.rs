@@ -5,7 +5,7 @@
 use geo_planner::vehicle::samples;
 use geo_planner::{GeoPlanner, Pose, Robot, World};
 use htn::Step;
-use htn::geometric::meet::{MeetConfig, Tracks, resolve};
+use htn::geometric::meet::{MeetConfig, MeetError, Tracks, resolve};
 use htn::geometric::{GeometricPlanner, Trajectory};
 use htn::prelude::*;
 use nalgebra::Point2;
@@ -215,14 +215,40 @@ fn check_apart(steps: &[Step<Trajectory>], geo: &GeometricPlanner) -> Result<(),
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+    // 24 cases by default (about 15 s in a debug build); PROPTEST_CASES=N for more.
+    #![proptest_config(ProptestConfig {
+        cases: std::env::var("PROPTEST_CASES").ok().and_then(|n| n.parse().ok()).unwrap_or(24),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn resolved_robots_never_overlap_and_steps_keep_their_order(m in mission()) {
         let (mut steps, geo, mut state) = plan(&m);
         check_order(&steps)?;
-        let waits = resolve(&mut steps, &geo.disks(), &mut state, &MeetConfig::default());
-        prop_assert!(waits.is_ok(), "{:?}", waits);
+        match resolve(&mut steps, &geo, &mut state, &MeetConfig::default()) {
+            Ok(_) => {}
+            // What no wait or detour undoes: a pose the plan chose for one robot (the end
+            // of a motion) overlaps a place where the other stands (its start, or the end
+            // of one of its motions) for as long as the first needs it. Choosing other
+            // poses is the planner's work, not a wait's: the resolver may give up then,
+            // and only then.
+            Err(MeetError::Blocked { a, b, .. }) => {
+                let disks = geo.disks();
+                let index = |r| disks.iter().position(|d| d.robot == r).unwrap();
+                let (i, j) = (index(a), index(b));
+                let reach = disks[i].radius + disks[j].radius + 0.1;
+                let poses = |d: usize| {
+                    let ends = steps.iter().flat_map(|s| s.approach.iter().chain(&s.behaviour));
+                    let ends = ends.filter(|m| m.path.robot == disks[d].robot).map(|m| m.path.end.pose.position);
+                    std::iter::once(disks[d].start).chain(ends).collect::<Vec<_>>()
+                };
+                let (pi, pj) = (poses(i), poses(j));
+                let touch = pi.iter().any(|p| pj.iter().any(|q| (p - q).norm() < reach));
+                prop_assert!(touch, "blocked, yet no pose of one overlaps a place where the other stands");
+                return Ok(());
+            }
+            Err(e) => prop_assert!(false, "{e}"),
+        }
         check_order(&steps)?;
         check_apart(&steps, &geo)?;
     }
@@ -245,9 +271,10 @@ fn crossing_robots_wait_for_each_other() {
         "the test's premise: the robots meet before resolution"
     );
     let before = steps.iter().map(|s| s.end).fold(0.0, f64::max);
-    let waits = resolve(&mut steps, &disks, &mut state, &MeetConfig::default()).expect("resolved");
-    assert!(!waits.is_empty(), "someone waits");
+    let done = resolve(&mut steps, &geo, &mut state, &MeetConfig::default()).expect("resolved");
+    assert!(!done.waits.is_empty() && done.detours.is_empty(), "someone waits: {done:?}");
     let after = steps.iter().map(|s| s.end).fold(0.0, f64::max);
     assert!(after > before, "the wait costs time: {before} -> {after}");
     check_apart(&steps, &geo).expect("apart");
 }
+

@@ -157,8 +157,17 @@ fn run(args: &Args, budget: &cli::Budget, console: &mut cli::Console) -> Result<
             w.other
         ))?;
     }
+    for d in &planned.report.detours {
+        console.line(format_args!(
+            "{} goes round {} in step {} ({} m longer).",
+            d.robot,
+            d.other,
+            d.step,
+            cli::fixed(d.longer, 1)
+        ))?;
+    }
     if let Some(e) = &planned.meeting {
-        console.line(format_args!("Warning: {e}; the times shown let them meet (a detour is needed)."))?;
+        console.line(format_args!("Warning: {e}; the plan shown lets them meet."))?;
     }
     let s = &planned.stats;
     console.line(format_args!(

@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 
 use geo_planner::vehicle::{Segment, samples};
 use geo_planner::{GeoPlanner, Leg, Path, Pose, RobotState, SvgOptions, to_svg};
-use htn::geometric::meet::{MeetConfig, MeetError, Wait, resolve};
+use htn::geometric::meet::{Detour, MeetConfig, MeetError, Wait, resolve};
 use htn::geometric::{GeometricPlanner, Poses, Trajectory};
 use htn::optimise::swap_adjacent;
 use htn::{Failure, Logged, MessageLog, Plan, Planner, SearchConfig};
@@ -135,6 +135,23 @@ pub struct PlanReport {
     /// The waits that keep robots from meeting (already in the steps' times).
     #[serde(default)]
     pub waits: Vec<WaitReport>,
+    /// The approaches replanned around a robot standing in the way for good (already in
+    /// the steps' motions).
+    #[serde(default)]
+    pub detours: Vec<DetourReport>,
+}
+
+/// A robot's approach going round another robot.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DetourReport {
+    /// The 1-based step replanned.
+    pub step: usize,
+    /// The robot that goes round.
+    pub robot: String,
+    /// The robot it goes round.
+    pub other: String,
+    /// How much longer its approach is, m.
+    pub longer: f64,
 }
 
 /// A robot waiting for another to pass.
@@ -198,12 +215,13 @@ pub fn plan_with(
     // Robots that would meet wait for each other (the schedule ignores where they are).
     let meet = MeetConfig { separation, ..MeetConfig::default() };
     let mut state = mission.problem.state.clone();
-    let (waits, meeting) = match resolve(&mut optimised.plan.steps, &geo.disks(), &mut state, &meet) {
-        Ok(waits) => (waits, None),
-        Err(e) => (Vec::new(), Some(e)),
+    let (done, meeting) = match resolve(&mut optimised.plan.steps, &geo, &mut state, &meet) {
+        Ok(done) => (done, None),
+        Err(e) => (Default::default(), Some(e)),
     };
     let mut report = report(mission, &optimised.plan, &geo, start);
-    report.waits = waits.iter().map(|w| wait_report(w, mission)).collect();
+    report.waits = done.waits.iter().map(|w| wait_report(w, mission)).collect();
+    report.detours = done.detours.iter().map(|d| detour_report(d, mission)).collect();
     Ok(Ok(Planned {
         plan: optimised.plan,
         report,
@@ -222,6 +240,16 @@ fn wait_report(w: &Wait, mission: &Mission) -> WaitReport {
         robot: objects.name(w.robot).to_owned(),
         other: objects.name(w.other).to_owned(),
         seconds: w.seconds,
+    }
+}
+
+fn detour_report(d: &Detour, mission: &Mission) -> DetourReport {
+    let objects = &mission.problem.objects;
+    DetourReport {
+        step: d.step + 1,
+        robot: objects.name(d.robot).to_owned(),
+        other: objects.name(d.other).to_owned(),
+        longer: d.longer,
     }
 }
 
@@ -279,7 +307,7 @@ fn report(
         cost: plan.cost(),
         makespan: plan.makespan(),
     };
-    PlanReport { mission: mission.name.clone(), steps, totals, waits: Vec::new() }
+    PlanReport { mission: mission.name.clone(), steps, totals, waits: Vec::new(), detours: Vec::new() }
 }
 
 fn pose(p: &Option<PoseReport>) -> String {

@@ -9,6 +9,10 @@
 //! held back until the other's disk has passed, then the whole plan is rescheduled
 //! ([`htn_core::schedule::schedule_after`]) so that whatever depends on the held step
 //! (the robot's later steps, another robot reading what it makes true) moves with it.
+//! When no wait can help (the other robot stands on the path for good: its last pose,
+//! which it never leaves), the moving robot's approach takes a detour around it instead:
+//! the path planner's shortest path on the world with that disk as one more obstacle,
+//! to the same pose (holonomic robots; a vehicle with a turning radius is not replanned).
 //!
 //! Where a robot is at time `t`: before its first motion, at its start; during a motion
 //! (a step's approach, from the step's start, then its behaviour), along the motion's
@@ -21,7 +25,8 @@
 //! `v dt` of what a sample saw: asking a sampled clearance of `margin = v dt` proves the
 //! disks apart at every instant, not only at the samples.
 
-use geo_planner::vehicle::Segment;
+use geo_planner::vehicle::{Segment, VehicleModel};
+use geo_planner::{GeoPlanner, Obstacle, World};
 use htn_core::schedule::schedule_after;
 use htn_core::{State, Step, Sym};
 use nalgebra::Point2;
@@ -239,8 +244,9 @@ impl Tracks {
 
     /// The least wait (a multiple of `quantum`, at most `limit`) for the step of `d`'s
     /// motion `k` such that `d`, waiting where it is and then moving as planned, keeps
-    /// `margin` from `other` while `d` goes on to its next step (for ever after its last).
-    fn least_wait(&self, d: usize, k: usize, other: usize, probe: &Probe, limit: f64) -> Option<f64> {
+    /// `margin` from `other` while `d` goes on to its next step (for ever after its last);
+    /// with the time up to which that was looked at.
+    fn least_wait(&self, d: usize, k: usize, other: usize, probe: &Probe, limit: f64) -> Option<(f64, f64)> {
         let step = self.moves[d][k].step;
         let (start, end, _) = self.steps[step];
         let next = self.moves[d][k..].iter().find(|m| m.step != step).map(|m| self.steps[m.step].0);
@@ -248,6 +254,9 @@ impl Tracks {
         let reach = self.disks[d].radius + self.disks[other].radius + margin;
         let other_end = self.horizon();
         let waits = (limit / quantum).ceil() as usize;
+        // Where the last wait tried still met: the next one most likely meets there too,
+        // so it is looked at first (a failing wait then costs one sample, not a scan).
+        let mut hint = 0;
         'wait: for w in 1..=waits {
             let shift = w as f64 * quantum;
             let stop = match next {
@@ -255,13 +264,15 @@ impl Tracks {
                 None => (end + shift).max(other_end),
             };
             let samples = ((stop - start) / dt).ceil().max(0.0) as usize;
-            for i in 0..=samples {
+            hint = hint.min(samples);
+            for i in (hint..=samples).chain(0..hint) {
                 let t = (start + i as f64 * dt).min(stop);
                 if (self.shifted(d, t, k, shift) - self.position(other, t)).norm() < reach {
+                    hint = i;
                     continue 'wait;
                 }
             }
-            return Some(shift);
+            return Some((shift, stop));
         }
         None
     }
@@ -273,6 +284,40 @@ struct Probe {
     dt: f64,
     margin: f64,
     quantum: f64,
+}
+
+impl Tracks {
+    /// Whether disks `d` and `other` keep `probe.margin` apart from `from` until the
+    /// next step of `d` after `step` starts (its last: for good) once `steps` are
+    /// scheduled with `not_before`; `steps` keep their times.
+    #[allow(clippy::too_many_arguments)]
+    fn apart_after(
+        &self,
+        steps: &mut [Step<Trajectory>],
+        state: &mut State,
+        separation: f64,
+        not_before: &[f64],
+        (d, other, step): (usize, usize, usize),
+        probe: &Probe,
+        from: f64,
+    ) -> bool {
+        let before: Vec<(f64, f64)> = steps.iter().map(|s| (s.start, s.end)).collect();
+        schedule_after(steps, state, separation, not_before);
+        let mut trial = self.clone();
+        trial.retime(steps);
+        for (s, (start, end)) in steps.iter_mut().zip(before) {
+            s.start = start;
+            s.end = end;
+        }
+        let next = trial.moves[d].iter().find(|m| m.step > step).map(|m| trial.steps[m.step].0);
+        let stop = next.unwrap_or_else(|| trial.horizon());
+        let reach = trial.disks[d].radius + trial.disks[other].radius + probe.margin;
+        let samples = ((stop - from).max(0.0) / probe.dt).ceil() as usize;
+        (0..=samples).all(|i| {
+            let t = (from + i as f64 * probe.dt).min(stop);
+            (trial.position(d, t) - trial.position(other, t)).norm() >= reach
+        })
+    }
 }
 
 /// A robot told to wait for another.
@@ -290,13 +335,35 @@ pub struct Wait {
     pub time: f64,
 }
 
-/// Two robots' disks cannot be kept apart by waiting.
+/// A robot's approach replanned around another robot that stands in its way for good.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Detour {
+    /// The step whose approach was replanned (index into the plan's steps).
+    pub step: usize,
+    /// The robot that goes round.
+    pub robot: Sym,
+    /// The robot it goes round.
+    pub other: Sym,
+    /// How much longer the approach is, m.
+    pub longer: f64,
+}
+
+/// How the robots of a plan were kept apart.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Resolution {
+    /// The waits, in the order they were made.
+    pub waits: Vec<Wait>,
+    /// The detours, in the order they were made.
+    pub detours: Vec<Detour>,
+}
+
+/// Two robots' disks cannot be kept apart by waiting or a detour.
 #[derive(Clone, Copy, Debug, PartialEq, Error)]
 pub enum MeetError {
-    /// Neither may wait for the other: one stands in the other's way for good (a start
-    /// or a final pose on the other's path, or starts that already overlap); a detour
-    /// would be needed.
-    #[error("robots {a:?} and {b:?} meet at {time:.1} s and neither can wait the other out")]
+    /// Neither may wait for the other, and no detour goes round: one stands in the
+    /// other's way for good where no path avoids it (a pose the other must reach, starts
+    /// that already overlap, a vehicle that cannot be replanned).
+    #[error("robots {a:?} and {b:?} meet at {time:.1} s: neither can wait the other out, nor go round")]
     Blocked {
         /// One robot.
         a: Sym,
@@ -334,30 +401,36 @@ impl Default for MeetConfig {
 }
 
 /// Keeps the robots of a scheduled plan apart: finds the first meeting, makes one of the
-/// two wait (the one whose wait is shorter: the robot moving then whose step started
-/// later, the other one, or the one standing in the way, held back before it got there),
-/// reschedules the plan from `state` (the plan's initial state) and goes on until no two
-/// disks meet. Returns the waits, in the order they were made; `steps` keep their new
-/// start and end times. On an error the steps keep the waits made so far.
+/// two wait (the one whose wait is shorter: the robot moving then, or the one standing
+/// in the way, held back before it got there), or, when no wait helps, replans the
+/// moving robot's approach around the one standing for good in its way; reschedules the
+/// plan from `state` (the plan's initial state) and goes on until no two disks meet.
+/// `geo` is the planner the plan's motions came from (its robots and world). Returns
+/// what was done; `steps` keep their new motions, starts and ends. On an error the steps
+/// keep what was done so far.
 pub fn resolve(
     steps: &mut [Step<Trajectory>],
-    disks: &[Disk],
+    geo: &GeometricPlanner,
     state: &mut State,
     config: &MeetConfig,
-) -> Result<Vec<Wait>, MeetError> {
+) -> Result<Resolution, MeetError> {
+    let disks = geo.disks();
     let smallest = disks.iter().map(|d| d.radius).fold(f64::INFINITY, f64::min);
     let margin = if smallest.is_finite() { config.margin.max(1e-6) * smallest } else { 0.0 };
     let quantum = if config.quantum > 0.0 { config.quantum } else { 0.1 };
-    let mut tracks = Tracks::new(steps, disks);
-    let dt = tracks.sampling(margin);
+    let mut tracks = Tracks::new(steps, &disks);
     let mut not_before: Vec<f64> = steps.iter().map(|s| s.start).collect();
-    let mut waits = Vec::new();
+    let mut done = Resolution::default();
+    // Per step, the robots (and where) its approach was replanned around: a detour
+    // avoids them all.
+    let mut around: Vec<Vec<(usize, Point2<f64>)>> = vec![Vec::new(); steps.len()];
     let limit = config.waits_per_step.max(1) * steps.len().max(1);
     let mut from = 0.0;
-    while let Some(c) = tracks.first_conflict(from, dt, margin) {
-        if waits.len() >= limit {
-            return Err(MeetError::TooManyWaits { waits: waits.len() });
+    while let Some(c) = tracks.first_conflict(from, tracks.sampling(margin), margin) {
+        if done.waits.len() + done.detours.len() >= limit {
+            return Err(MeetError::TooManyWaits { waits: done.waits.len() });
         }
+        let dt = tracks.sampling(margin);
         let (a, b) = c.disks;
         // Past the horizon plus the longest step, the other robot stands still for good
         // and no longer wait helps.
@@ -372,29 +445,121 @@ pub fn resolve(
                 let start = tracks.steps[tracks.moves[d][k].step].0;
                 let limit = (tracks.horizon() - start).max(0.0) + longest + quantum;
                 let wait = tracks.least_wait(d, k, other, &Probe { dt, margin, quantum }, limit);
-                if let Some(w) = wait
+                if let Some((w, _)) = wait
                     && best.is_none_or(|(bw, ..)| w < bw)
                 {
-                    best = Some((w, d, other, k));
+                    // The wait was found with the other robot's track as it is; what the
+                    // other does may depend on the step held back, and move with it: the
+                    // wait holds if, rescheduled, the two keep apart until `d`'s next
+                    // step (for good after its last).
+                    let step = tracks.moves[d][k].step;
+                    let mut trial = not_before.clone();
+                    trial[step] = steps[step].start + w;
+                    if tracks.apart_after(steps, state, config.separation, &trial, (d, other, step), &Probe { dt, margin, quantum }, from) {
+                        best = Some((w, d, other, k));
+                    }
                 }
             }
         }
-        let Some((seconds, d, other, k)) = best else {
-            return Err(MeetError::Blocked { a: disks[a].robot, b: disks[b].robot, time: c.time });
-        };
-        let step = tracks.moves[d][k].step;
-        not_before[step] = steps[step].start + seconds;
         let before: Vec<f64> = steps.iter().map(|s| s.start).collect();
+        if let Some((seconds, d, other, k)) = best {
+            let step = tracks.moves[d][k].step;
+            not_before[step] = steps[step].start + seconds;
+            done.waits.push(Wait {
+                step,
+                robot: disks[d].robot,
+                other: disks[other].robot,
+                seconds,
+                time: c.time,
+            });
+        } else {
+            let detour = [(a, b), (b, a)].into_iter().find_map(|(d, other)| {
+                let k = tracks.moving_at(d, c.time)?;
+                let step = tracks.moves[d][k].step;
+                // Round where the other stands now, or, moving, where it ends up and
+                // stays: what made every wait fail.
+                let at = if tracks.moving_at(other, c.time).is_some() {
+                    tracks.position(other, tracks.horizon())
+                } else {
+                    tracks.position(other, c.time)
+                };
+                if around[step].iter().any(|&(o, p)| o == other && (p - at).norm() < 1e-6) {
+                    return None;
+                }
+                let blockers: Vec<(Point2<f64>, f64)> = around[step]
+                    .iter()
+                    .chain([&(other, at)])
+                    .map(|&(o, p)| (p, disks[o].radius + 2.0 * margin))
+                    .collect();
+                let longer = go_round(geo, &mut steps[step], &blockers)?;
+                around[step].push((other, at));
+                Some(Detour { step, robot: disks[d].robot, other: disks[other].robot, longer })
+            });
+            let Some(detour) = detour else {
+                return Err(MeetError::Blocked { a: disks[a].robot, b: disks[b].robot, time: c.time });
+            };
+            done.detours.push(detour);
+        }
         schedule_after(steps, state, config.separation, &not_before);
-        // Later steps only start later: nothing before the earliest change moved.
+        // Later steps only start later: nothing before the earliest change moved (a
+        // detour changes its step's motion, from its start).
+        let replanned = done.detours.last().filter(|_| best.is_none()).map(|d| before[d.step]);
         from = before
             .iter()
             .zip(steps.iter())
             .filter(|(old, s)| **old != s.start)
             .map(|(old, _)| *old)
+            .chain(replanned)
             .fold(c.time, f64::min);
-        tracks.retime(steps);
-        waits.push(Wait { step, robot: disks[d].robot, other: disks[other].robot, seconds, time: c.time });
+        if best.is_some() {
+            tracks.retime(steps);
+        } else {
+            tracks = Tracks::new(steps, &disks);
+        }
     }
-    Ok(waits)
+    Ok(done)
+}
+
+/// Replans `step`'s approach around disks standing at `blockers` (centre, radius): the
+/// world's shortest path with each disk as one more obstacle, to the same pose. Returns
+/// how much longer it is; `None` (the step unchanged) when the robot is not holonomic,
+/// the step has no approach, or no path goes round.
+fn go_round(
+    geo: &GeometricPlanner,
+    step: &mut Step<Trajectory>,
+    blockers: &[(Point2<f64>, f64)],
+) -> Option<f64> {
+    let motion = step.approach.as_mut()?;
+    let (_, name) = geo.robots.get(&motion.path.robot)?;
+    let world = geo.geo.world();
+    let robot = world.robot(name)?;
+    if robot.model() != VehicleModel::Holonomic || motion.length <= 0.0 {
+        return None;
+    }
+    let from = *motion.path.points.first()?;
+    let to = motion.path.end.pose.position;
+    let mut spec = world.spec().clone();
+    for &(c, r) in blockers {
+        // An octagon holding the disk: its sides are r from the centre.
+        let out = r / (std::f64::consts::PI / 8.0).cos();
+        let vertices = (0..8)
+            .map(|i| {
+                let a = std::f64::consts::PI / 8.0 + i as f64 * std::f64::consts::FRAC_PI_4;
+                c + nalgebra::Vector2::new(a.cos(), a.sin()) * out
+            })
+            .collect();
+        spec.obstacles.push(Obstacle { name: Some("a robot standing".to_owned()), vertices });
+    }
+    let planner = GeoPlanner::with_config(World::new(spec).ok()?, geo.geo.config());
+    let path = planner.shortest_path(name, &from, &to).ok()?;
+    let longer = path.length - motion.length;
+    // Driven at the speed the motion had (its turns spread along it).
+    let speed = motion.length / motion.duration.max(1e-9);
+    motion.duration = path.length / speed;
+    motion.length = path.length;
+    step.cost += longer;
+    motion.cost += longer;
+    motion.path.segments = super::lines(&path.waypoints);
+    motion.path.points = path.waypoints;
+    Some(longer)
 }
