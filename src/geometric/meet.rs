@@ -225,6 +225,16 @@ impl Tracks {
         None
     }
 
+    /// Where disk `d` stands next from `t` on: where it is, or the end of the motion it
+    /// is in.
+    fn stop_after(&self, d: usize, t: f64) -> Point2<f64> {
+        let moving = self.moves[d].iter().find(|m| {
+            let begin = self.steps[m.step].0 + m.offset;
+            begin <= t && t < begin + m.duration
+        });
+        moving.map_or_else(|| self.position(d, t), |m| m.end)
+    }
+
     /// The moving step of disk `d` whose time span holds `t`, as the index of its first
     /// motion in `d`'s list.
     fn moving_at(&self, d: usize, t: f64) -> Option<usize> {
@@ -455,7 +465,15 @@ pub fn resolve(
                     let step = tracks.moves[d][k].step;
                     let mut trial = not_before.clone();
                     trial[step] = steps[step].start + w;
-                    if tracks.apart_after(steps, state, config.separation, &trial, (d, other, step), &Probe { dt, margin, quantum }, from) {
+                    if tracks.apart_after(
+                        steps,
+                        state,
+                        config.separation,
+                        &trial,
+                        (d, other, step),
+                        &Probe { dt, margin, quantum },
+                        from,
+                    ) {
                         best = Some((w, d, other, k));
                     }
                 }
@@ -476,16 +494,12 @@ pub fn resolve(
             let detour = [(a, b), (b, a)].into_iter().find_map(|(d, other)| {
                 let k = tracks.moving_at(d, c.time)?;
                 let step = tracks.moves[d][k].step;
-                // Round where the other stands now, or, moving, where it ends up and
-                // stays: what made every wait fail.
-                let at = if tracks.moving_at(other, c.time).is_some() {
-                    tracks.position(other, tracks.horizon())
-                } else {
-                    tracks.position(other, c.time)
-                };
-                if around[step].iter().any(|&(o, p)| o == other && (p - at).norm() < 1e-6) {
-                    return None;
-                }
+                // Round where the other stands now, or, moving, where it stops next, or
+                // where it ends up and stays: what made every wait fail.
+                let stops = [tracks.stop_after(other, c.time), tracks.position(other, tracks.horizon())];
+                let at = stops
+                    .into_iter()
+                    .find(|&at| !around[step].iter().any(|&(o, p)| o == other && (p - at).norm() < 1e-6))?;
                 let blockers: Vec<(Point2<f64>, f64)> = around[step]
                     .iter()
                     .chain([&(other, at)])
