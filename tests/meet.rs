@@ -277,4 +277,3 @@ fn crossing_robots_wait_for_each_other() {
     assert!(after > before, "the wait costs time: {before} -> {after}");
     check_apart(&steps, &geo).expect("apart");
 }
-
