@@ -382,10 +382,10 @@ pub enum MeetError {
         /// When they meet, s.
         time: f64,
     },
-    /// The waits went on past the limit (each wait may make another meeting).
-    #[error("still meeting after {waits} waits")]
+    /// The waits and detours went on past the limit (each may make another meeting).
+    #[error("still meeting after {waits} waits and detours")]
     TooManyWaits {
-        /// The waits made.
+        /// The waits and detours made.
         waits: usize,
     },
 }
@@ -398,7 +398,7 @@ pub struct MeetConfig {
     pub margin: f64,
     /// Waits are multiples of this, s.
     pub quantum: f64,
-    /// The most waits before giving up, per step of the plan.
+    /// The most waits and detours before giving up, per step of the plan.
     pub waits_per_step: usize,
     /// What separates a step from one it waits for (as the search's).
     pub separation: f64,
@@ -438,7 +438,7 @@ pub fn resolve(
     let mut from = 0.0;
     while let Some(c) = tracks.first_conflict(from, tracks.sampling(margin), margin) {
         if done.waits.len() + done.detours.len() >= limit {
-            return Err(MeetError::TooManyWaits { waits: done.waits.len() });
+            return Err(MeetError::TooManyWaits { waits: done.waits.len() + done.detours.len() });
         }
         let dt = tracks.sampling(margin);
         let (a, b) = c.disks;
@@ -453,8 +453,8 @@ pub fn resolve(
             let arrived = tracks.arrived_by(d, c.time).filter(|k| Some(*k) != moving);
             for k in moving.into_iter().chain(arrived) {
                 let start = tracks.steps[tracks.moves[d][k].step].0;
-                let limit = (tracks.horizon() - start).max(0.0) + longest + quantum;
-                let wait = tracks.least_wait(d, k, other, &Probe { dt, margin, quantum }, limit);
+                let most = (tracks.horizon() - start).max(0.0) + longest + quantum;
+                let wait = tracks.least_wait(d, k, other, &Probe { dt, margin, quantum }, most);
                 if let Some((w, _)) = wait
                     && best.is_none_or(|(bw, ..)| w < bw)
                 {
