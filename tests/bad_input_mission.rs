@@ -77,7 +77,7 @@ fn the_seed_mission_plans_with_exit_code_0_and_atomic_files() {
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
     files.sort();
-    assert_eq!(files, ["log.json", "mission.json", "mission.svg"], "no temporary file is left");
+    assert_eq!(files, ["gantt.svg", "log.json", "mission.json", "mission.svg"], "no temporary file is left");
 }
 
 #[test]
@@ -230,6 +230,7 @@ fn a_tiny_node_limit_names_its_flag_and_removes_the_stale_plan() {
     mission(&[&"--out", &dir, &"--node-limit", &"2"])
         .expect(1, &["the --node-limit of 2 nodes was reached", "raise --node-limit", "stale, was removed"]);
     assert!(!dir.join("mission.json").exists() && !dir.join("mission.svg").exists());
+    assert!(!dir.join("gantt.svg").exists());
 }
 
 #[test]
