@@ -233,24 +233,20 @@ pub fn plan_with(
     }))
 }
 
-fn wait_report(w: &Wait, mission: &Mission) -> WaitReport {
+/// The 1-based step, and the names of the robot that gives way and of the other.
+fn giving_way(mission: &Mission, step: usize, robot: htn::Sym, other: htn::Sym) -> (usize, String, String) {
     let objects = &mission.problem.objects;
-    WaitReport {
-        step: w.step + 1,
-        robot: objects.name(w.robot).to_owned(),
-        other: objects.name(w.other).to_owned(),
-        seconds: w.seconds,
-    }
+    (step + 1, objects.name(robot).to_owned(), objects.name(other).to_owned())
+}
+
+fn wait_report(w: &Wait, mission: &Mission) -> WaitReport {
+    let (step, robot, other) = giving_way(mission, w.step, w.robot, w.other);
+    WaitReport { step, robot, other, seconds: w.seconds }
 }
 
 fn detour_report(d: &Detour, mission: &Mission) -> DetourReport {
-    let objects = &mission.problem.objects;
-    DetourReport {
-        step: d.step + 1,
-        robot: objects.name(d.robot).to_owned(),
-        other: objects.name(d.other).to_owned(),
-        longer: d.longer,
-    }
+    let (step, robot, other) = giving_way(mission, d.step, d.robot, d.other);
+    DetourReport { step, robot, other, longer: d.longer }
 }
 
 fn motion(t: &htn::Motion<Trajectory>) -> MotionReport {
