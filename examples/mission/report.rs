@@ -6,6 +6,7 @@ use std::fmt::Write as _;
 
 use geo_planner::vehicle::{Segment, samples};
 use geo_planner::{GeoPlanner, Leg, Path, Pose, RobotState, SvgOptions, to_svg};
+use htn::geometric::meet::{Detour, MeetConfig, MeetError, Wait, resolve};
 use htn::geometric::{GeometricPlanner, Poses, Trajectory};
 use htn::optimise::swap_adjacent;
 use htn::{Failure, Logged, MessageLog, Plan, Planner, SearchConfig};
@@ -131,6 +132,39 @@ pub struct PlanReport {
     pub steps: Vec<StepReport>,
     /// Totals.
     pub totals: Totals,
+    /// The waits that keep robots from meeting (already in the steps' times).
+    #[serde(default)]
+    pub waits: Vec<WaitReport>,
+    /// The approaches replanned around a robot standing in the way for good (already in
+    /// the steps' motions).
+    #[serde(default)]
+    pub detours: Vec<DetourReport>,
+}
+
+/// A robot's approach going round another robot.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DetourReport {
+    /// The 1-based step replanned.
+    pub step: usize,
+    /// The robot that goes round.
+    pub robot: String,
+    /// The robot it goes round.
+    pub other: String,
+    /// How much longer its approach is, m.
+    pub longer: f64,
+}
+
+/// A robot waiting for another to pass.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WaitReport {
+    /// The 1-based step held back.
+    pub step: usize,
+    /// The robot that waits.
+    pub robot: String,
+    /// The robot it lets pass.
+    pub other: String,
+    /// How long, s.
+    pub seconds: f64,
 }
 
 /// A planned mission.
@@ -147,6 +181,9 @@ pub struct Planned {
     pub stats: htn::Stats,
     /// The optimisation advice taken after the search.
     pub advice: Vec<htn::optimise::Advice>,
+    /// Why robots still meet, if no wait could keep them apart (the plan's times then
+    /// hold the waits made so far).
+    pub meeting: Option<MeetError>,
 }
 
 /// Plans a mission: interleaved coupling, nearest tasks first. The outer error says the
@@ -165,6 +202,7 @@ pub fn plan_with(
     config: SearchConfig,
 ) -> anyhow::Result<Result<Planned, Box<Failure>>> {
     let start = geo.initial();
+    let separation = config.separation;
     let mut planner =
         Planner::for_domain(Logged::new(geo, &mission.problem.objects), &DOMAIN)?.with_config(config);
     let solution = match planner.plan(&mission.problem, start.clone()) {
@@ -172,9 +210,18 @@ pub fn plan_with(
         Err(failure) => return Ok(Err(Box::new(failure))),
     };
     // Optimisation advice: exchanges of neighbouring actions that shorten the motion.
-    let optimised = swap_adjacent(&mut planner.path_planner, &mission.problem, &solution.plan, &start, 5);
+    let mut optimised = swap_adjacent(&mut planner.path_planner, &mission.problem, &solution.plan, &start, 5);
     let Logged { inner: geo, log, .. } = planner.path_planner;
-    let report = report(mission, &optimised.plan, &geo, start);
+    // Robots that would meet wait for each other (the schedule ignores where they are).
+    let meet = MeetConfig { separation, ..MeetConfig::default() };
+    let mut state = mission.problem.state.clone();
+    let (done, meeting) = match resolve(&mut optimised.plan.steps, &geo, &mut state, &meet) {
+        Ok(done) => (done, None),
+        Err(e) => (Default::default(), Some(e)),
+    };
+    let mut report = report(mission, &optimised.plan, &geo, start);
+    report.waits = done.waits.iter().map(|w| wait_report(w, mission)).collect();
+    report.detours = done.detours.iter().map(|d| detour_report(d, mission)).collect();
     Ok(Ok(Planned {
         plan: optimised.plan,
         report,
@@ -182,7 +229,24 @@ pub fn plan_with(
         geo,
         stats: solution.stats,
         advice: optimised.advice,
+        meeting,
     }))
+}
+
+/// The 1-based step, and the names of the robot that gives way and of the other.
+fn giving_way(mission: &Mission, step: usize, robot: htn::Sym, other: htn::Sym) -> (usize, String, String) {
+    let objects = &mission.problem.objects;
+    (step + 1, objects.name(robot).to_owned(), objects.name(other).to_owned())
+}
+
+fn wait_report(w: &Wait, mission: &Mission) -> WaitReport {
+    let (step, robot, other) = giving_way(mission, w.step, w.robot, w.other);
+    WaitReport { step, robot, other, seconds: w.seconds }
+}
+
+fn detour_report(d: &Detour, mission: &Mission) -> DetourReport {
+    let (step, robot, other) = giving_way(mission, d.step, d.robot, d.other);
+    DetourReport { step, robot, other, longer: d.longer }
 }
 
 fn motion(t: &htn::Motion<Trajectory>) -> MotionReport {
@@ -239,7 +303,7 @@ fn report(
         cost: plan.cost(),
         makespan: plan.makespan(),
     };
-    PlanReport { mission: mission.name.clone(), steps, totals }
+    PlanReport { mission: mission.name.clone(), steps, totals, waits: Vec::new(), detours: Vec::new() }
 }
 
 fn pose(p: &Option<PoseReport>) -> String {
@@ -285,6 +349,9 @@ fn state(p: &PoseReport) -> Pose {
     Pose::new(Point2::new(p.x, p.y), p.heading_deg.to_radians())
 }
 
+/// The map picture's width, px.
+pub const MAP_WIDTH: f64 = 900.0;
+
 /// The mission as a picture: the map, the visibility graph (faint), each action's
 /// approach in its own colour, the attitude poses with their headings, the sweep legs.
 pub fn svg(mission: &Mission, planned: &Planned) -> String {
@@ -298,7 +365,7 @@ pub fn svg(mission: &Mission, planned: &Planned) -> String {
         .filter(|_| on_graph)
         .and_then(|r| planned.geo.geo.graph_for(&r.name).ok());
     let mut opts =
-        SvgOptions { graph: graph.as_deref(), show_graph: true, width: 900.0, ..SvgOptions::default() };
+        SvgOptions { graph: graph.as_deref(), show_graph: true, width: MAP_WIDTH, ..SvgOptions::default() };
     opts.occupancy = mission.occupancy.as_ref();
     for s in &planned.report.steps {
         // Curved approaches as their arcs (the plan's steps are the report's, in order).

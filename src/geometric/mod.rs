@@ -99,6 +99,7 @@ pub struct GeometricPlanner {
     names: Vec<String>,
 }
 
+pub mod meet;
 mod terms;
 
 use terms::{Place, Term};
