@@ -182,7 +182,7 @@ fn generated(n: usize, seed: u64) -> Result<String> {
         name: format!("{n} generated robots"),
         planner: Backend::Visibility,
         world: world.spec().clone().into(),
-        mission: file::MissionSpec { ordered: false, objects, facts, tasks },
+        mission: file::MissionSpec { ordered: false, objects, facts, tasks, goals: Vec::new(), budget: None },
     };
     toml::to_string(&file).context("writing the generated mission as TOML")
 }
