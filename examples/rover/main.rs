@@ -4,8 +4,11 @@
 //!
 //! ```text
 //! cargo run --release --example rover -- [PROBLEM.pddl ...] [--variant hybrid|task-only|both] [--out DIR]
-//!     [--domain FILE] [--time-limit SECONDS] [--node-limit N]
+//!     [--domain FILE] [--time-limit SECONDS] [--node-limit N] [--anytime MS]
 //! ```
+//!
+//! `--anytime MS` improves each plan for MS milliseconds (branch and bound with an
+//! admissible bound and restarts) and writes the best found.
 //!
 //! With no problem, the 20 problems of the repository's `data/rovers-ipc2002/` are planned.
 //! `--out DIR` writes `DIR/<stem>.plan` (hybrid) and `DIR/<stem>.task-only.plan` in the IPC
@@ -13,6 +16,7 @@
 //! code 0 when every problem asked is solved, 1 when one is not or an input is bad, 2 for
 //! usage errors (see the README's "Command line: limits and exit codes").
 
+mod bound;
 #[path = "../common/cli.rs"]
 mod cli;
 mod generate;
@@ -64,6 +68,11 @@ struct Args {
     /// Branch-and-bound node budget per problem after the first plan (0: first plan only).
     #[arg(long, default_value_t = 0)]
     improve_nodes: u64,
+    /// Anytime: after the first plan, improve each problem's plan for MS milliseconds
+    /// (branch and bound on plan length, or on makespan with --temporal, restarting with
+    /// perturbed advice), then write the best plan found.
+    #[arg(long, value_name = "MS", value_parser = clap::value_parser!(u64).range(1..))]
+    anytime: Option<u64>,
     /// IPC-2002 Rovers, temporal track: plan the PDDL 2.1 problems given (durations,
     /// energy, the lander's channel) minimising makespan; writes DIR/pNN.plan in the IPC
     /// temporal format with `--out DIR`.
@@ -152,7 +161,7 @@ fn run(
     path: &Path,
     src: &str,
     variant: Variant,
-    improve_nodes: u64,
+    improve: Improve,
     budget: &Budget,
 ) -> Result<Outcome> {
     let started = Instant::now();
@@ -162,26 +171,22 @@ fn run(
     if !loaded.unreachable.is_empty() {
         return Ok(Outcome::unsolved(loaded.unreachable.join("; "), started.elapsed(), false));
     }
-    let config = match variant {
-        Variant::Hybrid => {
-            let base =
-                SearchConfig { improve: improve_nodes > 0, rank_candidates: true, ..SearchConfig::default() };
-            budget.search_config(HYBRID, base, &doing).map(|mut c| {
-                if improve_nodes > 0 {
-                    c.node_limit = improve_nodes.min(c.node_limit);
-                }
-                c
-            })
-        }
-        Variant::TaskOnly => budget.search_config(TASK_ONLY, SearchConfig::default(), &doing),
-    };
+    // `--improve-nodes` is the hybrid variant's (as before `--anytime`); `--anytime` both's.
+    let improve = if variant == Variant::Hybrid { improve } else { Improve { nodes: 0, ..improve } };
+    let base = SearchConfig { rank_candidates: variant == Variant::Hybrid, ..improve.config() };
+    let defaults = if variant == Variant::Hybrid { HYBRID } else { TASK_ONLY };
+    let config = budget.search_config(defaults, base, &doing).map(|c| improve.limit(c));
     let config = match config {
         Ok(c) => c,
         Err(e) => return Ok(Outcome::unsolved(format!("not attempted: {e}"), started.elapsed(), false)),
     };
     let outcome = match variant {
         Variant::Hybrid => {
+            let bound = bound::lower_bound(&loaded.problem, &loaded.planner);
             let mut planner = Planner::new(loaded.planner).with_config(config);
+            if improve.on() {
+                planner = planner.with_lower_bound(bound);
+            }
             let result = planner.plan(&loaded.problem, loaded.positions.clone());
             outcome(result, &loaded.problem.objects, domain, started, budget)
         }
@@ -191,6 +196,48 @@ fn run(
         }
     };
     Ok(outcome)
+}
+
+/// Nodes between restarts of an anytime search (the interval then grows by half each time).
+const RESTART_NODES: u64 = 2_000;
+
+/// How a search improves on its first plan: `--improve-nodes`, `--anytime`.
+#[derive(Clone, Copy, Debug, Default)]
+struct Improve {
+    /// Node budget of branch and bound (0: none).
+    nodes: u64,
+    /// Time budget of the anytime search.
+    anytime: Option<Duration>,
+}
+
+impl Improve {
+    fn of(args: &Args) -> Self {
+        Improve { nodes: args.improve_nodes, anytime: args.anytime.map(Duration::from_millis) }
+    }
+
+    fn on(self) -> bool {
+        self.nodes > 0 || self.anytime.is_some()
+    }
+
+    /// The search's options (limits set apart).
+    fn config(self) -> SearchConfig {
+        SearchConfig {
+            improve: self.on(),
+            restart_nodes: if self.anytime.is_some() { RESTART_NODES } else { 0 },
+            ..SearchConfig::default()
+        }
+    }
+
+    /// `config`'s limits cut to the improvement's budgets.
+    fn limit(self, mut config: SearchConfig) -> SearchConfig {
+        if self.nodes > 0 {
+            config.node_limit = self.nodes.min(config.node_limit);
+        }
+        if let Some(t) = self.anytime {
+            config.time_limit = t.min(config.time_limit);
+        }
+        config
+    }
 }
 
 fn variant_name(variant: Variant) -> &'static str {
@@ -264,14 +311,13 @@ fn main() -> ExitCode {
 /// `--temporal`: the table of makespans; fails if a problem has no plan.
 fn run_temporal(args: &Args) -> Result<bool> {
     check_problem_paths(&args.problems)?;
-    let improve = args.improve_nodes > 0;
-    let nodes = args.limits.node_limit.unwrap_or(TASK_ONLY.nodes);
+    let improve = Improve::of(args);
     let base = SearchConfig {
-        node_limit: if improve { args.improve_nodes.min(nodes) } else { nodes },
-        improve,
+        node_limit: args.limits.node_limit.unwrap_or(TASK_ONLY.nodes),
         time_limit: args.limits.time_limit.unwrap_or(TASK_ONLY.time),
-        ..SearchConfig::default()
+        ..improve.config()
     };
+    let base = improve.limit(base);
     let outcomes = temporal::run(&args.problems, args.out.as_deref(), &base)?;
     print!("{}", temporal::table(&outcomes));
     Ok(outcomes.iter().all(|o| o.result.is_ok()))
@@ -364,7 +410,7 @@ fn run_all(args: &Args, budget: &Budget, console: &mut Console) -> Result<bool> 
         let mut row = format!("| {stem} | {goals} |");
         for (i, &variant) in variants.iter().enumerate() {
             console.doing(format_args!("{stem} ({})", variant_name(variant)));
-            let mut o = match run(&domain, path, src, variant, args.improve_nodes, budget) {
+            let mut o = match run(&domain, path, src, variant, Improve::of(args), budget) {
                 Ok(o) => o,
                 Err(e) => Outcome::unsolved(format!("{e:#}"), Duration::ZERO, true),
             };
@@ -434,7 +480,7 @@ fn scaled_problems(
         }
         let name = PathBuf::from(format!("generated-x{scale}.pddl"));
         let goals = pddl::parse_problem(&src).map(|p| p.goal.len()).unwrap_or(0);
-        let o = run(domain, &name, &src, Variant::Hybrid, 0, budget)?;
+        let o = run(domain, &name, &src, Variant::Hybrid, Improve::default(), budget)?;
         console.step("");
         all_solved &= o.solved;
         console.line(format_args!(

@@ -104,8 +104,8 @@ pub use request::{
 pub use schedule::{Key, Timeline, schedule};
 pub use schema::{FunId, FunctionDecl, ObjectType, PredId, PredicateDecl, Schema, TypeDecl};
 pub use search::{
-    Blocker, Coupling, DeadEnd, Failure, FailureKind, MethodSemantics, Objective, Planner, SearchConfig,
-    Solution, UnsupportedRequest,
+    Blocker, Coupling, DeadEnd, Failure, FailureKind, LowerBound, MethodSemantics, Objective, Planner,
+    SearchConfig, Solution, UnsupportedRequest,
 };
 pub use state::{Fact, State};
 pub use symbol::{Objects, Sym};

@@ -37,7 +37,7 @@ mod tree;
 
 use std::time::Instant;
 
-pub use config::{Coupling, MethodSemantics, Objective, SearchConfig};
+pub use config::{Coupling, LowerBound, MethodSemantics, Objective, SearchConfig};
 pub use dead_end::{Blocker, DeadEnd};
 pub use outcome::{Failure, FailureKind, Solution, UnsupportedRequest};
 
@@ -65,6 +65,8 @@ pub struct Planner<P: PathPlanner> {
     pub config: SearchConfig,
     /// How the two planners are coupled.
     pub coupling: Coupling,
+    /// The domain's admissible bound on the cost still to pay, for branch and bound.
+    pub lower_bound: Option<LowerBound<P::Geometry>>,
 }
 
 /// The mutable context of one search.
@@ -98,6 +100,18 @@ struct Search<'a, P: PathPlanner> {
     tree_root: Option<&'a crate::network::Network>,
     /// The decomposition tree of the last plan found (empty unless recorded).
     tree: Vec<crate::plan::TreeChild>,
+    /// The domain's lower bound on the cost still to pay (branch and bound on cost).
+    bound: Option<&'a LowerBound<P::Geometry>>,
+    /// Restarts ([`SearchConfig::restart_nodes`]): the root's agenda and geometry.
+    root_agenda: Agenda,
+    root_geometry: P::Geometry,
+    /// Restarts so far; after the first, the advice's orderings are perturbed.
+    restarts: u32,
+    /// Nodes at the last restart or better plan, and the nodes until the next restart.
+    restart_at: u64,
+    restart_interval: u64,
+    /// The perturbations' generator (xorshift).
+    rng: u64,
 }
 
 impl<P: PathPlanner> Planner<P> {
@@ -106,7 +120,12 @@ impl<P: PathPlanner> Planner<P> {
     /// Prefer [`Planner::for_domain`], which also checks that the path planner can plan
     /// for every geometric precondition of the domain before any search.
     pub fn new(path_planner: P) -> Self {
-        Self { path_planner, config: SearchConfig::default(), coupling: Coupling::default() }
+        Self {
+            path_planner,
+            config: SearchConfig::default(),
+            coupling: Coupling::default(),
+            lower_bound: None,
+        }
     }
 
     /// A planner for `domain`: the path planner is first shown every operator's
@@ -121,6 +140,13 @@ impl<P: PathPlanner> Planner<P> {
     /// The same planner with `config`.
     pub fn with_config(mut self, config: SearchConfig) -> Self {
         self.config = config;
+        self
+    }
+
+    /// The same planner with an admissible lower bound on the cost still to pay, which
+    /// branch and bound prunes with (see [`LowerBound`]).
+    pub fn with_lower_bound(mut self, bound: LowerBound<P::Geometry>) -> Self {
+        self.lower_bound = Some(bound);
         self
     }
 
@@ -161,6 +187,13 @@ impl<P: PathPlanner> Planner<P> {
             root: problem.state.checkpoint(),
             tree_root: self.config.record_tree.then_some(&problem.tasks),
             tree: Vec::new(),
+            bound: self.lower_bound.as_ref().filter(|_| self.config.objective == Objective::Cost),
+            root_agenda: agenda.clone(),
+            root_geometry: geometry.clone(),
+            restarts: 0,
+            restart_at: 0,
+            restart_interval: self.config.restart_nodes,
+            rng: self.config.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1,
         };
         search.planner.system(&SystemRequest::Init);
         let cursor = search.new_cursor(&agenda, &geometry);

@@ -91,6 +91,7 @@ impl<P: PathPlanner> Search<'_, P> {
             }
             keyed.push((key, i as u32));
         }
+        self.perturb(&mut keyed);
         nearest_first(&mut keyed);
         keyed.extend((window..c.candidates.len()).map(|i| (f64::INFINITY, i as u32)));
         let mut ranked = Vec::with_capacity(c.candidates.len());

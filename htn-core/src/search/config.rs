@@ -73,6 +73,16 @@ pub struct SearchConfig {
     /// method and decomposition produced which steps. Rebuilt from the search stack only
     /// when a plan is found, so a search without it costs nothing more.
     pub record_tree: bool,
+    /// When improving: restart the search from the root once this many nodes have been
+    /// created without a better plan, keeping the best plan and its bound, with the
+    /// advice's orderings perturbed (seeded by [`SearchConfig::seed`]) so that the next
+    /// descent explores other top-level choices instead of the leaves under the first
+    /// one; the interval grows by half at each restart. 0: never (plain depth-first branch
+    /// and bound). A restart that exhausts its space still proves the best plan optimal.
+    pub restart_nodes: u64,
+    /// Seed of the perturbations of [`SearchConfig::restart_nodes`] (the first descent is
+    /// never perturbed, so the first plan does not depend on it).
+    pub seed: u64,
 }
 
 impl Default for SearchConfig {
@@ -89,6 +99,8 @@ impl Default for SearchConfig {
             objective: Objective::Cost,
             separation: 0.0,
             record_tree: false,
+            restart_nodes: 0,
+            seed: 0,
         }
     }
 }
@@ -106,4 +118,36 @@ pub enum Coupling {
     /// Like [`Coupling::Hierarchical`], but the first action whose geometry is impossible
     /// is reported and the task search resumes at that action.
     HierarchicalWithFeedback,
+}
+
+/// An admissible lower bound on the cost still to pay from a search node, given its
+/// state and geometric state: no completion of the partial plan may cost less (e.g. the
+/// actions each unachieved goal still needs, and the shortest drive of the farthest
+/// one). With [`SearchConfig::improve`] under [`Objective::Cost`], a step is pruned when
+/// the partial plan's cost plus this bound reaches the best plan's cost, which cuts
+/// branch and bound far below the plain "cost so far" test. A bound that overestimates
+/// loses optimality, never validity. Set with
+/// [`Planner::with_lower_bound`](super::Planner::with_lower_bound).
+#[derive(Clone)]
+pub struct LowerBound<G>(pub(super) Arc<BoundFn<G>>);
+
+/// The function of a [`LowerBound`].
+type BoundFn<G> = dyn Fn(&crate::state::State, &G) -> f64 + Send + Sync;
+
+impl<G> LowerBound<G> {
+    /// The bound computed by `f(state, geometry)`.
+    pub fn new(f: impl Fn(&crate::state::State, &G) -> f64 + Send + Sync + 'static) -> Self {
+        Self(Arc::new(f))
+    }
+
+    /// The bound at `state` and `geometry`.
+    pub fn at(&self, state: &crate::state::State, geometry: &G) -> f64 {
+        (self.0)(state, geometry)
+    }
+}
+
+impl<G> std::fmt::Debug for LowerBound<G> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("LowerBound(..)")
+    }
 }

@@ -153,6 +153,7 @@ impl<P: PathPlanner> Search<'_, P> {
                             &c.bindings,
                             &mut keyed,
                         );
+                        self.perturb(&mut keyed);
                         nearest_first(&mut keyed);
                         c.order.extend(keyed.into_iter().map(|(_, i)| i));
                         ordered = true;
@@ -164,7 +165,16 @@ impl<P: PathPlanner> Search<'_, P> {
                                 (busy.fold(0.0, f64::max), i as u32)
                             })
                             .collect();
+                        self.perturb(&mut keyed);
                         keyed.sort_by(|a, b| a.0.total_cmp(&b.0));
+                        c.order.extend(keyed.into_iter().map(|(_, i)| i));
+                        ordered = true;
+                    } else if self.restarts > 0 && c.bindings.len() > 1 {
+                        // No advice to follow: after a restart, bindings in a random order.
+                        let mut keyed: Vec<(f64, u32)> =
+                            (0..c.bindings.len()).map(|i| (0.0, i as u32)).collect();
+                        self.perturb(&mut keyed);
+                        nearest_first(&mut keyed);
                         c.order.extend(keyed.into_iter().map(|(_, i)| i));
                         ordered = true;
                     }

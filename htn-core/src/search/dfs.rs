@@ -3,10 +3,10 @@
 
 use std::sync::atomic::Ordering;
 
-use super::Search;
 use super::cursor::Cursor;
 use super::expand::Expansion;
 use super::outcome::{Failure, FailureKind, Solution};
+use super::{Coupling, Search};
 use crate::network::Agenda;
 use crate::path_planner::PathPlanner;
 use crate::plan::{Plan, Step};
@@ -52,6 +52,7 @@ impl<P: PathPlanner> Search<'_, P> {
                         return self.finish(best, None);
                     }
                     self.best_cost = cost;
+                    self.restart_at = self.stats.nodes;
                 }
                 Next::Exhausted => return self.finish(best, None),
                 Next::Stopped(kind) => return self.finish(best, Some(kind)),
@@ -67,6 +68,10 @@ impl<P: PathPlanner> Search<'_, P> {
                 && let Some(stop) = self.stop_reason()
             {
                 return Next::Stopped(stop);
+            }
+            if self.restart_due() {
+                self.restart();
+                continue;
             }
             if self.frames[top].agenda.is_empty() {
                 self.stats.plans_found += 1;
@@ -108,6 +113,71 @@ impl<P: PathPlanner> Search<'_, P> {
             }
         }
         Next::Exhausted
+    }
+
+    /// Whether the search should start again from the root
+    /// ([`SearchConfig::restart_nodes`](super::SearchConfig::restart_nodes)): improving
+    /// under interleaved coupling, a plan in hand, and no better one for the interval.
+    fn restart_due(&self) -> bool {
+        self.restart_interval > 0
+            && self.config.improve
+            && self.coupling == Coupling::Interleaved
+            && self.best_cost.is_finite()
+            && self.stats.nodes >= self.restart_at.saturating_add(self.restart_interval)
+    }
+
+    /// Starts again from the root, the best plan's bound kept, with perturbed orderings
+    /// from now on and a longer interval before the next restart.
+    fn restart(&mut self) {
+        while !self.frames.is_empty() {
+            self.pop();
+        }
+        self.state.undo_to(self.root);
+        if let Some(timeline) = &mut self.timeline {
+            timeline.undo_to(TimelineCheckpoint::default());
+        }
+        self.steps.clear();
+        self.requests.clear();
+        self.restarts += 1;
+        self.restart_at = self.stats.nodes;
+        self.restart_interval = self.restart_interval.saturating_add(self.restart_interval / 2);
+        tracing::debug!(target: "htn", restarts = self.restarts, best = self.best_cost, "restart");
+        let (agenda, geometry) = (self.root_agenda.clone(), self.root_geometry.clone());
+        let cursor = self.new_cursor(&agenda, &geometry);
+        self.frames.push(Frame {
+            checkpoint: self.root,
+            clock: TimelineCheckpoint::default(),
+            geometry,
+            agenda,
+            plan_len: 0,
+            cost: 0.0,
+            makespan: 0.0,
+            cursor,
+        });
+    }
+
+    /// A uniform number in [0, 1) from the perturbations' generator.
+    pub(super) fn uniform(&mut self) -> f64 {
+        let mut x = self.rng;
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        self.rng = x;
+        (x >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// After a restart, shuffles advice's keys (`(value, index)`, about to be sorted
+    /// nearest first) so that near values trade places: each becomes
+    /// `(value + 1) * (1 + u)`, `u` uniform in [0, 1), which keeps far ones far. Before
+    /// the first restart it leaves them as they are.
+    pub(super) fn perturb(&mut self, keyed: &mut [(f64, u32)]) {
+        if self.restarts == 0 {
+            return;
+        }
+        for k in keyed.iter_mut() {
+            let u = self.uniform();
+            k.0 = (k.0 + 1.0) * (1.0 + u);
+        }
     }
 
     /// Pops the top frame, keeping its cursor for reuse.

@@ -117,6 +117,13 @@ impl<P: PathPlanner> Search<'_, P> {
                     }
                 }
                 let frame = &self.frames[top];
+                let geometry = applied.geometry.unwrap_or_else(|| frame.geometry.clone());
+                if let Some(bound) = self.bound.filter(|_| self.config.improve && self.best_cost.is_finite())
+                    && total + bound.at(&self.state, &geometry) >= self.best_cost
+                {
+                    // Every completion costs at least the best plan's: not worth trying.
+                    return Expansion::Pruned;
+                }
                 self.steps.truncate(frame.plan_len);
                 self.requests.truncate(frame.plan_len);
                 self.steps.push(step);
@@ -125,7 +132,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 Frame {
                     checkpoint: self.state.checkpoint(),
                     clock: self.timeline.as_ref().map(Timeline::checkpoint).unwrap_or_default(),
-                    geometry: applied.geometry.unwrap_or_else(|| frame.geometry.clone()),
+                    geometry,
                     agenda: frame.agenda.replace(&route, &Agenda::default()),
                     plan_len: self.steps.len(),
                     cost: total,
