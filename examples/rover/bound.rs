@@ -10,6 +10,7 @@ use std::collections::VecDeque;
 
 use htn::waypoints::{Positions, WaypointPlanner};
 use htn::{LowerBound, Problem, State, Sym};
+use rustc_hash::FxHashMap;
 
 use super::vocabulary::*;
 
@@ -44,6 +45,10 @@ struct Tables {
     n: usize,
     soil: Vec<usize>,
     rock: Vec<usize>,
+    /// The cameras supporting each mode, on imaging rovers.
+    cameras: FxHashMap<Sym, Vec<Camera>>,
+    /// The waypoints each objective is visible from.
+    views: FxHashMap<Sym, Vec<usize>>,
 }
 
 /// The bound for `problem` (loaded hybrid), whose rovers `planner` knows.
@@ -115,7 +120,27 @@ fn tables(problem: &Problem, planner: &WaypointPlanner) -> Tables {
             _ => None,
         })
         .collect();
-    Tables { goals, index, rovers, dist, relay, n, soil, rock }
+    let mut t = Tables {
+        goals,
+        index,
+        rovers,
+        dist,
+        relay,
+        n,
+        soil,
+        rock,
+        cameras: FxHashMap::default(),
+        views: FxHashMap::default(),
+    };
+    for f in state.facts(supports::ID) {
+        let cameras = t.cameras_for(state, f.arg(1));
+        t.cameras.insert(f.arg(1), cameras);
+    }
+    for f in state.facts(visible_from::ID) {
+        let w = t.at(f.arg(1));
+        t.views.entry(f.arg(0)).or_default().push(w);
+    }
+    t
 }
 
 impl Tables {
@@ -128,11 +153,14 @@ impl Tables {
     }
 
     fn bound(&self, state: &State, positions: &Positions) -> f64 {
-        let mut actions = 0u32;
-        let mut drive = 0u32;
         let pos = |r: usize| self.at(positions.get(r).copied().unwrap_or(Sym::NONE));
+        let relay = |r: usize, w: usize| self.relay[r].get(w).copied().unwrap_or(FAR);
+        let mut actions = 0u32;
+        // Each open goal's least drive for each rover that can still achieve it.
+        let mut open: Vec<Vec<(usize, u32)>> = Vec::new();
         for goal in &self.goals {
-            let (acts, nav) = match *goal {
+            let mut options = Vec::new();
+            let acts = match *goal {
                 Goal::Soil(w) | Goal::Rock(w) => {
                     let (done, have, capable) = match goal {
                         Goal::Soil(_) => (communicated_soil_data::ID, have_soil_analysis::ID, &self.soil),
@@ -141,85 +169,103 @@ impl Tables {
                     if state.holds(done, &[w]) {
                         continue;
                     }
-                    let holders: Vec<usize> =
-                        (0..self.rovers.len()).filter(|&r| state.holds(have, &[self.rovers[r], w])).collect();
-                    if holders.is_empty() {
+                    // A rover holding the analysis is the only one that can send it.
+                    options.extend(
+                        (0..self.rovers.len())
+                            .filter(|&r| state.holds(have, &[self.rovers[r], w]))
+                            .map(|r| (r, relay(r, pos(r)))),
+                    );
+                    if options.is_empty() {
                         let wi = self.at(w);
-                        let nav = capable
-                            .iter()
-                            .map(|&r| {
-                                self.d(r, pos(r), wi)
-                                    .saturating_add(self.relay[r].get(wi).copied().unwrap_or(FAR))
-                            })
-                            .min()
-                            .unwrap_or(FAR);
-                        (2, nav)
+                        options.extend(
+                            capable.iter().map(|&r| (r, self.d(r, pos(r), wi).saturating_add(relay(r, wi)))),
+                        );
+                        2
                     } else {
-                        (
-                            1,
-                            holders
-                                .iter()
-                                .map(|&r| self.relay[r].get(pos(r)).copied().unwrap_or(FAR))
-                                .min()
-                                .unwrap_or(FAR),
-                        )
+                        1
                     }
                 }
                 Goal::Image(o, m) => {
                     if state.holds(communicated_image_data::ID, &[o, m]) {
                         continue;
                     }
-                    self.image(state, o, m, &pos)
+                    self.image(state, o, m, &pos, &mut options)
                 }
             };
-            if nav >= FAR {
+            options.retain(|&(_, nav)| nav < FAR);
+            if options.is_empty() {
                 return f64::INFINITY; // no rover can achieve it any more
             }
             actions += acts;
-            drive = drive.max(nav);
+            open.push(options);
         }
-        f64::from(actions + drive)
+        f64::from(actions + self.drive(&open))
     }
 
-    /// Actions and the least drive still needed for the image `(o, m)`.
-    fn image(&self, state: &State, o: Sym, m: Sym, pos: &dyn Fn(usize) -> usize) -> (u32, u32) {
-        let holders: Vec<usize> = (0..self.rovers.len())
-            .filter(|&r| state.holds(have_image::ID, &[self.rovers[r], o, m]))
-            .collect();
-        if !holders.is_empty() {
-            let nav = holders.iter().map(|&r| self.relay[r].get(pos(r)).copied().unwrap_or(FAR)).min();
-            return (1, nav.unwrap_or(FAR));
+    /// The least total drive for the open goals (each with its rovers' least drives):
+    /// a goal only one rover can achieve makes that rover drive at least so far; the
+    /// rovers' drives add up; and any goal adds its best rover's drive on top of what
+    /// the other rovers must drive anyway.
+    fn drive(&self, open: &[Vec<(usize, u32)>]) -> u32 {
+        let mut forced = vec![0u32; self.rovers.len()];
+        for options in open {
+            if let [(r, nav)] = options[..] {
+                forced[r] = forced[r].max(nav);
+            }
         }
-        let views: Vec<usize> =
-            state.facts(visible_from::ID).filter(|f| f.arg(0) == o).map(|f| self.at(f.arg(1))).collect();
-        let (mut acts, mut nav) = (u32::MAX, FAR);
-        for cam in self.cameras(state, m) {
-            let here = pos(cam.rover);
+        let sum: u32 = forced.iter().sum();
+        open.iter()
+            .map(|options| {
+                options.iter().map(|&(r, nav)| nav.max(forced[r]) + sum - forced[r]).min().unwrap_or(sum)
+            })
+            .max()
+            .unwrap_or(0)
+            .max(sum)
+    }
+
+    /// The actions the image `(o, m)` still needs, and into `options` each rover's least
+    /// drive to achieve it.
+    fn image(
+        &self,
+        state: &State,
+        o: Sym,
+        m: Sym,
+        pos: &dyn Fn(usize) -> usize,
+        options: &mut Vec<(usize, u32)>,
+    ) -> u32 {
+        let relay = |r: usize, w: usize| self.relay[r].get(w).copied().unwrap_or(FAR);
+        options.extend(
+            (0..self.rovers.len())
+                .filter(|&r| state.holds(have_image::ID, &[self.rovers[r], o, m]))
+                .map(|r| (r, relay(r, pos(r)))),
+        );
+        if !options.is_empty() {
+            return 1;
+        }
+        let views = self.views.get(&o).map_or(&[][..], Vec::as_slice);
+        let mut acts = u32::MAX;
+        for cam in self.cameras.get(&m).map_or(&[][..], Vec::as_slice) {
+            let (r, here) = (cam.rover, pos(cam.rover));
             // From a waypoint, the least drive to a view, then to a relay.
             let finish = |from: usize| {
-                views
-                    .iter()
-                    .map(|&p| {
-                        self.d(cam.rover, from, p)
-                            .saturating_add(self.relay[cam.rover].get(p).copied().unwrap_or(FAR))
-                    })
-                    .min()
-                    .unwrap_or(FAR)
+                views.iter().map(|&p| self.d(r, from, p).saturating_add(relay(r, p))).min().unwrap_or(FAR)
             };
-            let (a, v) = if state.holds(calibrated::ID, &[cam.camera, self.rovers[cam.rover]]) {
+            let (a, nav) = if state.holds(calibrated::ID, &[cam.camera, self.rovers[r]]) {
                 (2, finish(here))
             } else {
-                let v = cam.spots.iter().map(|&c| self.d(cam.rover, here, c).saturating_add(finish(c))).min();
-                (3, v.unwrap_or(FAR))
+                let nav = cam.spots.iter().map(|&c| self.d(r, here, c).saturating_add(finish(c))).min();
+                (3, nav.unwrap_or(FAR))
             };
-            acts = acts.min(a);
-            nav = nav.min(v);
+            if nav < FAR {
+                acts = acts.min(a);
+            }
+            options.push((r, nav));
         }
-        (if acts == u32::MAX { 0 } else { acts }, nav)
+        if acts == u32::MAX { 0 } else { acts }
     }
 
     /// The cameras supporting `m` on imaging rovers.
-    fn cameras(&self, state: &State, m: Sym) -> Vec<Camera> {
+    fn cameras_for(&self, state: &State, m: Sym) -> Vec<Camera> {
         state
             .facts(supports::ID)
             .filter(|f| f.arg(1) == m)
