@@ -3,7 +3,10 @@
 //! so that the results do not depend on the machine; every plan is checked by the
 //! independent STRIPS checker.
 
-mod common;
+mod common {
+    pub mod strips;
+    pub mod temporal;
+}
 
 #[path = "../examples/rover/bound.rs"]
 mod bound;
@@ -13,10 +16,14 @@ mod hybrid;
 mod ipc;
 #[path = "../examples/rover/load.rs"]
 mod load;
+#[path = "../examples/rover/temporal.rs"]
+mod temporal;
+#[path = "../examples/rover/temporal_domain.rs"]
+mod temporal_domain;
 #[path = "../examples/rover/vocabulary.rs"]
 mod vocabulary;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use common::strips::check_plan_files;
 use htn::{FailureKind, Planner, SearchConfig, Solution};
@@ -107,4 +114,44 @@ fn branch_and_bound_with_the_bound_proves_p04_optimal() {
     let (solution, len) = plan(4, config, true);
     assert!(solution.complete, "the space was not exhausted in {} nodes", solution.stats.nodes);
     assert_eq!(len, 8);
+}
+
+/// Plans the temporal problem `pNN` with `temporal::solve` (both ways of giving the
+/// goals); returns its makespan, checked by the independent temporal checker, and
+/// whether the search was complete.
+fn temporal_plan(n: u32, base: &SearchConfig) -> Option<(f64, bool)> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/benchmarks/rovers-time-ipc2002");
+    if !dir.join("domain.pddl").exists() {
+        eprintln!("skipped: ../shared/benchmarks/rovers-time-ipc2002 is absent");
+        return None;
+    }
+    let domain = common::temporal::domain(&std::fs::read_to_string(dir.join("domain.pddl")).unwrap());
+    let path = dir.join(format!("p{n:02}.pddl"));
+    let (loaded, solved) = temporal::solve(&path, base).unwrap();
+    let solution = solved.unwrap_or_else(|e| panic!("p{n:02}: {e}"));
+    let text = temporal::format(&solution.plan, &loaded.problem.objects);
+    let src = std::fs::read_to_string(&path).unwrap();
+    let makespan =
+        common::temporal::check(&domain, &src, &text).unwrap_or_else(|e| panic!("p{n:02}: {e}\n{text}"));
+    assert!((makespan - solution.plan.makespan()).abs() < 0.01, "p{n:02}: the checker's makespan");
+    Some((makespan, solution.complete))
+}
+
+#[test]
+fn anytime_on_makespan_improves_temporal_plans_and_they_stay_valid() {
+    for n in [1, 3, 4, 7] {
+        let Some((first, _)) = temporal_plan(n, &SearchConfig::default()) else { return };
+        let anytime = SearchConfig {
+            improve: true,
+            node_limit: 20_000,
+            restart_nodes: 2_000,
+            ..SearchConfig::default()
+        };
+        let (best, complete) = temporal_plan(n, &anytime).unwrap();
+        assert!(best <= first + 1e-9, "p{n:02}: makespan {best} after improving, {first} first");
+        if n == 3 {
+            assert!(!complete, "20,000 nodes do not exhaust p03");
+            assert!(best < first - 1.0, "p03: branch and bound lowers the makespan ({first} -> {best})");
+        }
+    }
 }

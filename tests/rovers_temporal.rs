@@ -38,9 +38,8 @@ fn every_temporal_plan_is_valid_and_rovers_act_in_parallel() {
     let mut overlapping = 0;
     for i in 1..=20 {
         let path = dir.join(format!("p{i:02}.pddl"));
-        let loaded = temporal::load(&path).unwrap();
-        let config = temporal::config(SearchConfig::default());
-        let solution = Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ()).unwrap();
+        let (loaded, solved) = temporal::solve(&path, &SearchConfig::default()).unwrap();
+        let solution = solved.unwrap();
         let text = temporal::format(&solution.plan, &loaded.problem.objects);
         let src = std::fs::read_to_string(&path).unwrap();
         let makespan =

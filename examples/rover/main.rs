@@ -314,7 +314,7 @@ fn run_temporal(args: &Args) -> Result<bool> {
     let improve = Improve::of(args);
     let base = SearchConfig {
         node_limit: args.limits.node_limit.unwrap_or(TASK_ONLY.nodes),
-        time_limit: args.limits.time_limit.unwrap_or(TASK_ONLY.time),
+        time_limit: args.limits.time_limit.or(improve.anytime).unwrap_or(TASK_ONLY.time),
         ..improve.config()
     };
     let base = improve.limit(base);

@@ -30,8 +30,25 @@ pub struct Loaded {
     pub goals: usize,
 }
 
-/// Reads the PDDL 2.1 problem at `path`.
+/// How a problem's goals are given to the search.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Goals {
+    /// In the problem's order: one goal after the other in the plan's sequence (each
+    /// still overlaps others in time), which is quick to plan but orders the lander's
+    /// channel as the goals are listed.
+    Ordered,
+    /// The search picks which goal goes next (earliest finish first), which orders the
+    /// channel by when the data is ready; its first plan can take longer to find.
+    Unordered,
+}
+
+/// Reads the PDDL 2.1 problem at `path`, goals in order.
 pub fn load(path: &Path) -> Result<Loaded> {
+    load_goals(path, Goals::Ordered)
+}
+
+/// Reads the PDDL 2.1 problem at `path`, its goals given as `goals` says.
+pub fn load_goals(path: &Path, goals: Goals) -> Result<Loaded> {
     let src = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
     let parsed = pddl::parse_problem(&src).map_err(|e| e.with_file(path))?;
     let (mut builder, _) = pddl::load_into(&SCHEMA, &parsed, Some(path), &[])?;
@@ -41,10 +58,46 @@ pub fn load(path: &Path) -> Result<Loaded> {
         let args = goal.atom.args.iter().map(|a| builder.sym(&a.name)).collect::<Result<Vec<_>, _>>()?;
         tasks.push(Network::Task(builder.make_task(def, &args)?));
     }
-    let goals = tasks.len();
+    let count = tasks.len();
     add_next_hops(&mut builder, &parsed)?;
-    builder.network(Network::Ordered(tasks))?;
-    Ok(Loaded { problem: builder.build(), goals })
+    builder.network(match goals {
+        Goals::Ordered => Network::Ordered(tasks),
+        Goals::Unordered => Network::Unordered(tasks),
+    })?;
+    Ok(Loaded { problem: builder.build(), goals: count })
+}
+
+/// Nodes of the unordered attempt of a first-plan run (see [`solve`]): enough for the
+/// problems whose first plan it finds, little time lost on the others.
+const UNORDERED_NODES: u64 = 50_000;
+
+/// Plans the problem at `path` both ways ([`Goals`]) and keeps the plan of least
+/// makespan: goals in order with `base`'s limits, then unordered with at most
+/// [`UNORDERED_NODES`] nodes; when improving (`base.improve`), each way gets half of
+/// `base`'s time. Returns the problem as loaded (both ways name objects alike) and the
+/// result (the first way's failure if neither found a plan).
+pub fn solve(path: &Path, base: &SearchConfig) -> Result<(Loaded, Result<htn::Solution<()>, htn::Failure>)> {
+    let mut best: Option<(Loaded, Result<htn::Solution<()>, htn::Failure>)> = None;
+    for goals in [Goals::Ordered, Goals::Unordered] {
+        let mut limits = base.clone();
+        if base.improve {
+            limits.time_limit = base.time_limit / 2;
+        } else if goals == Goals::Unordered {
+            limits.node_limit = limits.node_limit.min(UNORDERED_NODES);
+        }
+        let loaded = load_goals(path, goals)?;
+        let result = Planner::new(NoGeometry).with_config(config(limits)).plan(&loaded.problem, ());
+        let better = match (&best, &result) {
+            (None, _) => true,
+            (Some((_, Ok(b))), Ok(s)) => s.plan.makespan() < b.plan.makespan(),
+            (Some((_, Err(_))), Ok(_)) => true,
+            (Some(_), Err(_)) => false,
+        };
+        if better {
+            best = Some((loaded, result));
+        }
+    }
+    best.context("no way of giving the goals was tried")
 }
 
 /// `next_hop(r, from, to, mid)` for every rover and pair of waypoints it can drive
@@ -107,7 +160,7 @@ fn add_next_hops(builder: &mut ProblemBuilder, parsed: &pddl::Problem) -> Result
 
 /// The search's limits for temporal problems.
 pub fn config(base: SearchConfig) -> SearchConfig {
-    SearchConfig { objective: Objective::Makespan, separation: SEPARATION, ..base }
+    SearchConfig { objective: Objective::Makespan, separation: SEPARATION, rank_candidates: true, ..base }
 }
 
 /// The plan in the IPC temporal format, by start time.
@@ -146,9 +199,8 @@ pub fn run(problems: &[PathBuf], out: Option<&Path>, base: &SearchConfig) -> Res
     for path in problems {
         let started = Instant::now();
         let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-        let loaded = load(path)?;
+        let (loaded, solved) = solve(path, base)?;
         let rovers = loaded.problem.objects.of_type(&SCHEMA, <Rover as htn::Object>::TYPE).count();
-        let solved = Planner::new(NoGeometry).with_config(config(base.clone())).plan(&loaded.problem, ());
         let time = started.elapsed();
         let result = match solved {
             Ok(s) => {

@@ -19,6 +19,7 @@
 //!   what [`optimise`](crate::optimise) replays);
 //! - `refusals`: the refusal memory, and which refusals hold from every pose;
 //! - `advice`: ordering bindings and ranking candidate tasks by information requests;
+//! - `probe`: ordering bindings by when each would be done (minimising makespan);
 //! - `hierarchical`: the hierarchical couplings' refinement and feedback;
 //! - `dead_end`: the deepest point reached and what blocked it ([`DeadEnd`], [`Blocker`]);
 //! - `outcome`: what a search returns ([`Solution`], [`Failure`], [`FailureKind`]).
@@ -32,6 +33,7 @@ mod dfs;
 mod expand;
 mod hierarchical;
 mod outcome;
+mod probe;
 mod refusals;
 mod tree;
 
@@ -112,6 +114,12 @@ struct Search<'a, P: PathPlanner> {
     restart_interval: u64,
     /// The perturbations' generator (xorshift).
     rng: u64,
+    /// How many probes ([`probe`]) are under way, one inside another.
+    probing: u32,
+    /// The problem's own tasks (makespan allocation tells them from tasks under way).
+    roots: Vec<crate::task::Task>,
+    /// A probe saw a limit reached: the search checks its limits at the next node.
+    probe_stopped: bool,
 }
 
 impl<P: PathPlanner> Planner<P> {
@@ -194,6 +202,9 @@ impl<P: PathPlanner> Planner<P> {
             restart_at: 0,
             restart_interval: self.config.restart_nodes,
             rng: self.config.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1,
+            probing: 0,
+            roots: problem.tasks.tasks().into_iter().cloned().collect(),
+            probe_stopped: false,
         };
         search.planner.system(&SystemRequest::Init);
         let cursor = search.new_cursor(&agenda, &geometry);

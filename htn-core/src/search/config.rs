@@ -52,7 +52,10 @@ pub struct SearchConfig {
     /// by increasing "distance", the smallest `order_by` value of the first applicable
     /// decomposition (nearest objective first) instead of in list order; primitive tasks
     /// (steps of decompositions under way) first, and then nothing is measured. Costs one
-    /// information request per binding of each ranked candidate.
+    /// information request per binding of each ranked candidate. Under
+    /// [`Objective::Makespan`], instead: a task under way goes on before another starts,
+    /// and when only the problem's own tasks may go next, each is probed (completed
+    /// alone, depth first, from the node) and they are tried earliest finish first.
     pub rank_candidates: bool,
     /// How many candidates, from the head of the list, [`SearchConfig::rank_candidates`]
     /// ranks at a node (the others follow in list order): bounds its cost per node.

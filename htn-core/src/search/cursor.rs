@@ -21,11 +21,16 @@ pub(super) struct Cursor {
     pub(super) decomp: usize,
     pub(super) bindings: Bindings,
     /// The order to try the loaded bindings in, when advice measured them.
-    order: Vec<u32>,
+    pub(super) order: Vec<u32>,
     /// Alternatives to try among the loaded bindings (fewer than them when advice pruned
     /// some).
-    count: usize,
-    next: usize,
+    pub(super) count: usize,
+    pub(super) next: usize,
+    /// Whether the loaded bindings are to be ordered by probing each one's finish time
+    /// (see [`probe`](super::probe)) before the first is tried.
+    pub(super) probe_pending: bool,
+    /// Whether the candidates are to be ordered by probing each one's finish time.
+    pub(super) rank_pending: bool,
     loaded: bool,
     /// Whether some decomposition of the current candidate had a binding.
     applicable: bool,
@@ -51,6 +56,8 @@ impl Cursor {
         self.next = 0;
         self.loaded = false;
         self.applicable = false;
+        self.probe_pending = false;
+        self.rank_pending = false;
     }
 }
 
@@ -67,7 +74,9 @@ impl<P: PathPlanner> Search<'_, P> {
     pub(super) fn new_cursor(&mut self, agenda: &Agenda, geometry: &P::Geometry) -> Cursor {
         let mut c = self.spare.pop().unwrap_or_default();
         c.reset(agenda);
-        if self.config.rank_candidates && self.config.advice {
+        if self.config.rank_candidates && self.timeline.is_some() {
+            self.rank_by_time(&mut c, agenda);
+        } else if self.config.rank_candidates && self.config.advice {
             self.rank(&mut c, agenda, geometry);
         }
         c
@@ -82,6 +91,9 @@ impl<P: PathPlanner> Search<'_, P> {
     ) -> Option<Alternative> {
         loop {
             let c = &mut frame.cursor;
+            if c.cand >= c.candidates.len() && c.all_candidates {
+                return None; // none (a probe may have given the node up)
+            }
             if c.loaded {
                 if c.next < c.count {
                     let binding = c.order.get(c.next).map_or(c.next, |&i| i as usize);
@@ -127,6 +139,7 @@ impl<P: PathPlanner> Search<'_, P> {
         c.order.clear();
         c.next = 0;
         c.loaded = true;
+        c.probe_pending = false;
         let mut last_decomposition = true;
         let mut ordered = false;
         let mut pruned: Option<Impossible> = None;
@@ -158,7 +171,10 @@ impl<P: PathPlanner> Search<'_, P> {
                         c.order.extend(keyed.into_iter().map(|(_, i)| i));
                         ordered = true;
                     } else if let Some(timeline) = self.timeline.as_ref().filter(|_| c.bindings.len() > 1) {
-                        // Minimising makespan: the least busy robot first (allocation).
+                        // Minimising makespan: the least busy robot first (allocation), and,
+                        // when the task heads the agenda, each binding probed for when it
+                        // would be done before the first is tried.
+                        c.probe_pending = self.probing < super::probe::DEPTH;
                         let mut keyed: Vec<(f64, u32)> = (0..c.bindings.len())
                             .map(|i| {
                                 let busy = c.bindings.get(i).iter().map(|&s| timeline.robot_free(s));

@@ -64,7 +64,9 @@ impl<P: PathPlanner> Search<'_, P> {
     pub(super) fn next_plan(&mut self) -> Next<P::Path> {
         while let Some(top) = self.frames.len().checked_sub(1) {
             self.iterations += 1;
-            if (self.iterations % 256 == 1 || self.stats.nodes >= self.config.node_limit)
+            if (self.iterations % 256 == 1
+                || self.stats.nodes >= self.config.node_limit
+                || self.probe_stopped)
                 && let Some(stop) = self.stop_reason()
             {
                 return Next::Stopped(stop);
@@ -84,32 +86,8 @@ impl<P: PathPlanner> Search<'_, P> {
                 self.pop();
                 return Next::Plan(steps, bound);
             }
-            self.state.undo_to(self.frames[top].checkpoint);
-            if let Some(timeline) = &mut self.timeline {
-                timeline.undo_to(self.frames[top].clock);
-            }
-            let depth = top;
-            let mut frame = match self.frames.pop() {
-                Some(frame) => frame,
-                None => break,
-            };
-            let alternative = self.next_alternative(&mut frame, depth);
-            self.frames.push(frame);
-            let Some(alt) = alternative else {
-                self.stats.backtracks += 1;
-                tracing::debug!(target: "htn", depth, "backtrack: no alternative left");
-                self.pop();
-                continue;
-            };
-            match self.expand(top, &alt) {
-                Expansion::Child(child) => {
-                    self.frames.push(child);
-                    self.stats.nodes += 1;
-                    self.stats.max_depth = self.stats.max_depth.max(self.frames.len() - 1);
-                    self.stats.peak_stack = self.stats.peak_stack.max(self.frames.len());
-                }
-                Expansion::Pruned => {}
-                Expansion::Stop(kind) => return Next::Stopped(kind),
+            if let Some(kind) = self.advance(top) {
+                return Next::Stopped(kind);
             }
         }
         Next::Exhausted
@@ -180,6 +158,42 @@ impl<P: PathPlanner> Search<'_, P> {
         }
     }
 
+    /// One move of the depth-first search at node `top` (the top of the stack): the child
+    /// of its next alternative pushed (unless pruned), or the node popped when it has
+    /// none left; `Some` when the search must stop.
+    pub(super) fn advance(&mut self, top: usize) -> Option<FailureKind> {
+        self.state.undo_to(self.frames[top].checkpoint);
+        if let Some(timeline) = &mut self.timeline {
+            timeline.undo_to(self.frames[top].clock);
+        }
+        if self.frames[top].cursor.rank_pending {
+            self.probe_rank(top);
+        }
+        let mut frame = self.frames.pop()?;
+        let alternative = self.next_alternative(&mut frame, top);
+        self.frames.push(frame);
+        let Some(mut alt) = alternative else {
+            self.stats.backtracks += 1;
+            tracing::debug!(target: "htn", depth = top, "backtrack: no alternative left");
+            self.pop();
+            return None;
+        };
+        if self.frames[top].cursor.probe_pending {
+            alt = self.probe_order(top, alt);
+        }
+        match self.expand(top, &alt) {
+            Expansion::Child(child) => {
+                self.frames.push(child);
+                self.stats.nodes += 1;
+                self.stats.max_depth = self.stats.max_depth.max(self.frames.len() - 1);
+                self.stats.peak_stack = self.stats.peak_stack.max(self.frames.len());
+                None
+            }
+            Expansion::Pruned => None,
+            Expansion::Stop(kind) => Some(kind),
+        }
+    }
+
     /// Pops the top frame, keeping its cursor for reuse.
     pub(super) fn pop(&mut self) {
         if let Some(frame) = self.frames.pop() {
@@ -187,7 +201,7 @@ impl<P: PathPlanner> Search<'_, P> {
         }
     }
 
-    fn stop_reason(&self) -> Option<FailureKind> {
+    pub(super) fn stop_reason(&self) -> Option<FailureKind> {
         if self.stats.nodes >= self.config.node_limit {
             return Some(FailureKind::NodeLimit(self.config.node_limit));
         }

@@ -1,0 +1,172 @@
+//! Allocation by probing, when minimising makespan: before the first binding of a
+//! decomposition is tried (which robot takes a goal, which relay or view it uses), each
+//! binding is asked of the timelines "when would this task be done?", by a short
+//! depth-first descent that completes the task (first alternatives, backtracking within
+//! a node budget), and the bindings are tried earliest finish first. Least busy first
+//! ignores how far each robot must go; the probe counts the drive, the waits on shared
+//! things and the robot's other work.
+
+use super::Search;
+use super::advice::nearest_first;
+use super::cursor::{Alternative, Cursor};
+use super::dfs::Frame;
+use crate::network::{Agenda, Network, NetworkBuilder};
+use crate::path_planner::PathPlanner;
+use crate::task::{Task, TaskBody};
+
+/// How many probes may run one inside another: a robot's probe orders, within it, the
+/// relays and views that robot would use; deeper ones follow least busy first.
+pub(super) const DEPTH: u32 = 2;
+
+/// Nodes a probe may create before giving up on its binding (which then goes last).
+const NODES: u32 = 150;
+
+impl<P: PathPlanner> Search<'_, P> {
+    /// Orders the bindings of the (candidate, decomposition) that node `top`'s cursor
+    /// just loaded, `first` being its first alternative, by probed finish time (ties and
+    /// failed probes in the least busy order); returns the alternative to try first.
+    pub(super) fn probe_order(&mut self, top: usize, first: Alternative) -> Alternative {
+        let cursor = &mut self.frames[top].cursor;
+        cursor.probe_pending = false;
+        let loaded: Vec<u32> =
+            if cursor.order.is_empty() { (0..cursor.count as u32).collect() } else { cursor.order.clone() };
+        self.probing += 1;
+        let mut keyed = Vec::with_capacity(loaded.len());
+        for (rank, &binding) in loaded.iter().enumerate() {
+            let alt = Alternative { cand: first.cand, decomp: first.decomp, binding: binding as usize };
+            // The rank breaks ties, so that equal finishes keep the least busy order.
+            keyed.push((self.probe(top, &alt), rank as u32));
+        }
+        self.probing -= 1;
+        self.perturb(&mut keyed);
+        nearest_first(&mut keyed);
+        let cursor = &mut self.frames[top].cursor;
+        cursor.order = keyed.iter().map(|&(_, rank)| loaded[rank as usize]).collect();
+        cursor.next = 1;
+        let binding = cursor.order.first().map_or(first.binding, |&b| b as usize);
+        Alternative { binding, ..first }
+    }
+
+    /// When the decomposition of `alt` at node `top` would be done: its subtasks alone
+    /// completed from here (see [`Search::descend`]).
+    fn probe(&mut self, top: usize, alt: &Alternative) -> f64 {
+        let frame = &self.frames[top];
+        let (task, _) = &frame.cursor.candidates[alt.cand];
+        let TaskBody::Method(m) = &task.def.body else { return f64::INFINITY };
+        let Some(d) = m.decompositions.get(alt.decomp) else { return f64::INFINITY };
+        let mut builder = NetworkBuilder::new();
+        (d.subtasks)(frame.cursor.bindings.get(alt.binding), &mut builder);
+        let subtasks = Agenda::from_network(&builder.take(), Agenda::default());
+        self.descend(top, subtasks).unwrap_or(f64::INFINITY)
+    }
+
+    /// When `agenda` (tasks apart from node `top`'s) would be done from node `top`: the
+    /// latest end of the steps it adds, completing it depth first within [`NODES`]
+    /// (infinite if they did not suffice); `None` if every way of completing it failed
+    /// (or ended no earlier than the best plan). The node's state, timelines and stack
+    /// are as they were afterwards.
+    fn descend(&mut self, top: usize, agenda: Agenda) -> Option<f64> {
+        let frame = &self.frames[top];
+        let (start, geometry) = (frame.plan_len, frame.geometry.clone());
+        let cursor = self.new_cursor(&agenda, &geometry);
+        let frame = &self.frames[top];
+        let probe = Frame {
+            checkpoint: frame.checkpoint,
+            clock: frame.clock,
+            geometry,
+            agenda,
+            plan_len: frame.plan_len,
+            cost: frame.cost,
+            makespan: frame.makespan,
+            cursor,
+        };
+        let base = self.frames.len();
+        self.frames.push(probe);
+        let mut finish = Some(f64::INFINITY);
+        for n in 0..NODES {
+            // A limit reached during probes ends them; the search stops at its next node.
+            if n % 64 == 63 && self.stop_reason().is_some() {
+                self.probe_stopped = true;
+            }
+            if self.probe_stopped {
+                break;
+            }
+            let Some(t) = self.frames.len().checked_sub(1).filter(|&t| t >= base) else {
+                finish = None;
+                break;
+            };
+            let frame = &self.frames[t];
+            if frame.agenda.is_empty() {
+                let steps = &self.steps[start..frame.plan_len];
+                finish = Some(steps.iter().map(|s| s.end).fold(0.0, f64::max));
+                break;
+            }
+            if self.advance(t).is_some() {
+                break;
+            }
+        }
+        while self.frames.len() > base {
+            self.pop();
+        }
+        let frame = &self.frames[top];
+        self.state.undo_to(frame.checkpoint);
+        if let Some(timeline) = &mut self.timeline {
+            timeline.undo_to(frame.clock);
+        }
+        finish
+    }
+
+    /// Makespan allocation of goals ([`SearchConfig::rank_candidates`] under
+    /// [`Objective::Makespan`](super::Objective::Makespan)): a task under way (not one
+    /// of the problem's own) goes on before another is started, in list order; when
+    /// only the problem's own tasks may go next, they are probed and tried earliest
+    /// finish first (with [`NODES`] per probe), when the node's first alternative is
+    /// taken; if one of them cannot be done at all from the node, the node is given up.
+    pub(super) fn rank_by_time(&mut self, c: &mut Cursor, agenda: &Agenda) {
+        c.candidates.clear();
+        agenda.candidates(&mut c.candidates);
+        c.all_candidates = true;
+        if c.candidates.len() < 2 {
+            return;
+        }
+        let roots = &self.roots;
+        let own = |t: &Task| roots.iter().any(|r| std::ptr::eq(r.def, t.def) && r.args == t.args);
+        if c.candidates.iter().all(|(t, _)| own(t)) {
+            c.rank_pending = self.probing < DEPTH;
+        } else {
+            c.candidates.sort_by_key(|(t, _)| own(t));
+        }
+    }
+
+    /// Orders node `top`'s candidates by probed finish time (see [`Search::rank_by_time`]).
+    pub(super) fn probe_rank(&mut self, top: usize) {
+        self.frames[top].cursor.rank_pending = false;
+        let tasks: Vec<Task> = self.frames[top].cursor.candidates.iter().map(|(t, _)| t.clone()).collect();
+        self.probing += 1;
+        let mut keyed = Vec::with_capacity(tasks.len());
+        let mut doomed = false;
+        for (i, task) in tasks.into_iter().enumerate() {
+            let agenda = Agenda::from_network(&Network::Task(task), Agenda::default());
+            match self.descend(top, agenda) {
+                Some(finish) if finish.is_finite() => keyed.push((finish, i as u32)),
+                _ => {
+                    doomed = true;
+                    break;
+                }
+            }
+        }
+        self.probing -= 1;
+        if doomed {
+            // A task that cannot be done from here, even alone, will not be done after
+            // the others have spent the robots' energy, samples and time: the node is a
+            // dead end (forward checking), found now instead of at the end of the plan.
+            self.frames[top].cursor.candidates.clear();
+            return;
+        }
+        self.perturb(&mut keyed);
+        nearest_first(&mut keyed);
+        let cursor = &mut self.frames[top].cursor;
+        let ranked = keyed.iter().map(|&(_, i)| cursor.candidates[i as usize].clone()).collect();
+        cursor.candidates = ranked;
+    }
+}
