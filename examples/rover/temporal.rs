@@ -67,23 +67,19 @@ pub fn load_goals(path: &Path, goals: Goals) -> Result<Loaded> {
     Ok(Loaded { problem: builder.build(), goals: count })
 }
 
-/// Nodes of the unordered attempt of a first-plan run (see [`solve`]): enough for the
-/// problems whose first plan it finds, little time lost on the others.
-const UNORDERED_NODES: u64 = 50_000;
-
-/// Plans the problem at `path` both ways ([`Goals`]) and keeps the plan of least
-/// makespan: goals in order with `base`'s limits, then unordered with at most
-/// [`UNORDERED_NODES`] nodes; when improving (`base.improve`), each way gets half of
-/// `base`'s time. Returns the problem as loaded (both ways name objects alike) and the
-/// result (the first way's failure if neither found a plan).
+/// Plans the problem at `path`: goals in order with `base`'s limits; when improving
+/// (`base.improve`), also unordered ([`Goals`]), each way with half of `base`'s time,
+/// keeping the plan of least makespan. (A first plan alone stays in order: unordered
+/// first plans are better but can take much longer to find.) Returns the problem as
+/// loaded (both ways name objects alike) and the result (the first way's failure if
+/// neither found a plan).
 pub fn solve(path: &Path, base: &SearchConfig) -> Result<(Loaded, Result<htn::Solution<()>, htn::Failure>)> {
     let mut best: Option<(Loaded, Result<htn::Solution<()>, htn::Failure>)> = None;
-    for goals in [Goals::Ordered, Goals::Unordered] {
+    let ways: &[Goals] = if base.improve { &[Goals::Ordered, Goals::Unordered] } else { &[Goals::Ordered] };
+    for &goals in ways {
         let mut limits = base.clone();
         if base.improve {
             limits.time_limit = base.time_limit / 2;
-        } else if goals == Goals::Unordered {
-            limits.node_limit = limits.node_limit.min(UNORDERED_NODES);
         }
         let loaded = load_goals(path, goals)?;
         let result = Planner::new(NoGeometry).with_config(config(limits)).plan(&loaded.problem, ());

@@ -16,7 +16,7 @@ use crate::task::{Task, TaskBody};
 
 /// How many probes may run one inside another: a robot's probe orders, within it, the
 /// relays and views that robot would use; deeper ones follow least busy first.
-pub(super) const DEPTH: u32 = 2;
+pub(super) const DEPTH: u32 = 1;
 
 /// Nodes a probe may create before giving up on its binding (which then goes last).
 const NODES: u32 = 150;
