@@ -92,8 +92,7 @@ fn a_node_limit_stops_the_anytime_search_with_the_best_plan_so_far() {
     let err = Planner::new(loaded.planner)
         .with_config(anytime(5))
         .plan(&loaded.problem, loaded.positions.clone())
-        .err()
-        .expect("5 nodes are too few for a first plan");
+        .expect_err("5 nodes are too few for a first plan");
     assert_eq!(err.kind, FailureKind::NodeLimit(5));
 }
 
