@@ -9,6 +9,7 @@
 //! 2020), and replans the rest from scratch only when that fails.
 
 pub mod monitor;
+mod pinned;
 pub mod repair;
 pub mod scenario;
 

@@ -7,7 +7,7 @@
 use std::sync::Arc;
 
 use geo_planner::VisibilityGraph;
-use htn_core::replay::{Replayed, replay};
+use htn_core::replay::Replayed;
 use htn_core::{Step, Sym};
 use rustc_hash::FxHashMap;
 
@@ -103,21 +103,22 @@ pub fn watch(ex: &mut Executor<'_>) -> Watch {
     let mut poses = ex.poses.clone();
     let steps = ex.remaining().to_vec();
     let objects = ex.mission().problem.objects.clone();
-    let result =
-        replay(&mut ex.geo, &objects, &mut state, &mut poses, &steps, |i, step, poses| {
-            match reusable(step, poses, &graphs) {
-                Ok(next) => Some(next),
-                Err(why) => {
-                    let what = match why {
-                        Some(w) if fresh.is_empty() => format!("{w}; asked again"),
-                        Some(w) => format!("{w} by `{fresh}`; asked again"),
-                        None => "it starts elsewhere than planned; asked again".to_owned(),
-                    };
-                    findings.push(Finding { step: done + i, action: names[i].clone(), what });
-                    None
-                }
-            }
-        });
+    let result = super::pinned::replay_pinned(
+        &mut ex.geo,
+        &objects,
+        &mut state,
+        &mut poses,
+        &steps,
+        &graphs,
+        |i, why| {
+            let what = match why {
+                Some(w) if fresh.is_empty() => format!("{w}; asked again"),
+                Some(w) => format!("{w} by `{fresh}`; asked again"),
+                None => "it starts elsewhere than planned; asked again".to_owned(),
+            };
+            findings.push(Finding { step: done + i, action: names[i].clone(), what });
+        },
+    );
     match result {
         Ok(replayed) => Watch { broken: None, reason: None, findings, replayed: Some(replayed) },
         Err(e) => {

@@ -171,7 +171,7 @@ fn replay_kept(
     steps: &[Step<Trajectory>],
 ) -> Result<Vec<Step<Trajectory>>, String> {
     let objects = ex.mission().problem.objects.clone();
-    replay(&mut ex.geo, &objects, state, poses, steps, |_, s, p| reusable(s, p, graphs).ok())
+    super::pinned::replay_pinned(&mut ex.geo, &objects, state, poses, steps, graphs, |_, _| ())
         .map(|r| r.steps)
         .map_err(|e| e.to_string())
 }

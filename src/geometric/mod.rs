@@ -396,6 +396,43 @@ impl GeometricPlanner {
         Ok((goal, speed))
     }
 
+    /// [`PathPlanner::attitude`], or, with `pin`, the motion to that pose (a pose an
+    /// earlier answer to the same request chose: it satisfies the request's constraints,
+    /// which name only fixed places) when it is still free and reachable, so that a robot
+    /// driven around a new obstacle still ends where its later steps start.
+    pub(crate) fn attitude_at(
+        &mut self,
+        poses: &Poses,
+        request: &AttitudeRequest,
+        pin: Option<&RobotState>,
+    ) -> Answer<Self> {
+        let (index, name, max_speed) = self.robot(request.agent)?;
+        let from =
+            *poses.get(index).ok_or_else(|| refuse(ImpossibleKind::Unsupported, "robot without a pose"))?;
+        let then = self.asked(request.agent, Place::Behaviour, &request.then)?;
+        let (mut goal, arrival_speed) = self.goal(request.agent, max_speed, &request.constraints, &then)?;
+        if let Some(pin) = pin {
+            let pose = pin.pose;
+            goal = AttitudeGoal {
+                target: Some(Target::Point(pose.position)),
+                distance: Some(DistanceRange { min: 0.0, max: 0.0 }),
+                bearing: None,
+                heading: Some(AngleGoal { angle: pose.heading, tolerance: 1e-9 }),
+                speed: goal.speed,
+            };
+        }
+        let approach = match self.leg(request.agent, max_speed, arrival_speed, &then)? {
+            Some(behaviour) => {
+                self.geo.attitude_then_behaviour(name, &from, &goal, &behaviour).map(|m| m.approach)
+            }
+            None => self.geo.attitude(name, &from, &goal),
+        }
+        .map_err(from_geo)?;
+        let (length, duration) = (approach.length, approach.duration);
+        Ok(moved(poses, index, Trajectory::of_motion(request.agent, approach), length, duration))
+    }
+
+
     /// The straight leg `asked` describes for a robot starting at `start` speed, if it
     /// lasts at all.
     fn leg(
@@ -484,22 +521,8 @@ impl PathPlanner for GeometricPlanner {
     }
 
     fn attitude(&mut self, poses: &Poses, request: &AttitudeRequest) -> Answer<Self> {
-        let (index, name, max_speed) = self.robot(request.agent)?;
-        let from =
-            *poses.get(index).ok_or_else(|| refuse(ImpossibleKind::Unsupported, "robot without a pose"))?;
-        let then = self.asked(request.agent, Place::Behaviour, &request.then)?;
-        let (goal, arrival_speed) = self.goal(request.agent, max_speed, &request.constraints, &then)?;
-        let approach = match self.leg(request.agent, max_speed, arrival_speed, &then)? {
-            Some(behaviour) => {
-                self.geo.attitude_then_behaviour(name, &from, &goal, &behaviour).map(|m| m.approach)
-            }
-            None => self.geo.attitude(name, &from, &goal),
-        }
-        .map_err(from_geo)?;
-        let (length, duration) = (approach.length, approach.duration);
-        Ok(moved(poses, index, Trajectory::of_motion(request.agent, approach), length, duration))
+        self.attitude_at(poses, request, None)
     }
-
     fn behaviour(&mut self, poses: &Poses, request: &BehaviourRequest) -> Answer<Self> {
         let (index, name, max_speed) = self.robot(request.agent)?;
         let from =

@@ -42,9 +42,20 @@ impl GeoPlanner {
 
     /// Length of the shortest path the robot can drive from its state `from` to `target`
     /// (see [`GeoPlanner::distances_from`]); `Unreachable` if there is none.
+    /// A target inside an obstacle is refused as `RegionBlocked`, not `Unreachable`: a
+    /// request near it (a photo from a few metres) may still be answered, so a search
+    /// must not prune it as unreachable for good.
     pub fn distance_from(&self, robot: &str, from: &RobotState, target: &Target) -> Result<f64, Impossible> {
         let d = self.distances_from(robot, from, std::slice::from_ref(target))?.first().copied().flatten();
-        d.ok_or_else(|| Impossible::new(ImpossibleKind::Unreachable, "target unreachable"))
+        d.ok_or_else(|| {
+            let blocked = self.target_point(target).ok().zip(self.paths_for_in(robot, &Unlimited).ok());
+            match blocked {
+                Some((p, g)) if !g.is_free(&p) => {
+                    Impossible::new(ImpossibleKind::RegionBlocked, "the target lies inside an obstacle")
+                }
+                _ => Impossible::new(ImpossibleKind::Unreachable, "target unreachable"),
+            }
+        })
     }
 
     /// The nearest reachable candidate by the length the robot really drives from `from`
