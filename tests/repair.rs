@@ -173,3 +173,40 @@ fn unknown_keys_and_kinds_are_refused_with_a_hint() {
         .to_string();
     assert!(e.contains("1 or more"), "{e}");
 }
+
+#[test]
+fn a_robot_driven_around_a_new_rock_still_ends_where_its_later_steps_start() {
+    // A small rock on the middle of the first step's path, off its end pose: the step is
+    // asked again for its old end pose, so the robot's later steps keep their motions.
+    let m = mission(seed());
+    let before = Executor::new(&m).unwrap().plan;
+    let first = before.steps[0].approach.as_ref().unwrap();
+    let pts = &first.path.points;
+    // On the last leg, a little before the viewpoint: the way around it comes at the
+    // photo's distance ring from another side, where the nearest viewpoint differs.
+    let (a, b) = (pts[pts.len() - 2], pts[pts.len() - 1]);
+    let h = 0.8;
+    let c = b + (a - b).normalize() * 3.5;
+    let text = format!(
+        "[[event]]\nkind = \"obstacle\"\nt = 0\nname = \"pebble\"\nvertices = [[{}, {}], [{}, {}], [{}, {}], [{}, {}]]\n",
+        c.x - h,
+        c.y - h,
+        c.x + h,
+        c.y - h,
+        c.x + h,
+        c.y + h,
+        c.x - h,
+        c.y + h
+    );
+    let run = run(&text);
+    assert_valid(&run);
+    let r = &run.repairs[0];
+    assert_eq!(r.findings.len(), 1, "{:?}", r.findings);
+    assert!(r.findings[0].what.contains("pebble"), "{:?}", r.findings);
+    let after = run.plan.steps[0].approach.as_ref().unwrap();
+    assert!(after.path.points != first.path.points, "the path goes around the pebble");
+    assert_eq!(after.path.end, first.path.end);
+    for (old, new) in before.steps[1..].iter().zip(&run.plan.steps[1..]) {
+        assert_eq!(old.approach.as_ref().map(|m| &m.path.points), new.approach.as_ref().map(|m| &m.path.points));
+    }
+}

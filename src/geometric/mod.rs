@@ -417,7 +417,7 @@ impl GeometricPlanner {
                 target: Some(Target::Point(pose.position)),
                 distance: Some(DistanceRange { min: 0.0, max: 0.0 }),
                 bearing: None,
-                heading: Some(AngleGoal { angle: pose.heading, tolerance: 1e-9 }),
+                heading: Some(AngleGoal { angle: pose.heading, tolerance: 0.0 }),
                 speed: goal.speed,
             };
         }

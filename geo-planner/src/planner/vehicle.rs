@@ -251,3 +251,23 @@ fn curved_motion(robot: &Robot, segments: Vec<Segment>, length: f64, end: RobotS
         segments,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::attitude::Target;
+    use crate::error::ImpossibleKind;
+    use crate::planner::tests::planner;
+    use crate::world::RobotState;
+    use nalgebra::Point2;
+
+    #[test]
+    fn a_target_inside_an_obstacle_is_blocked_not_unreachable() {
+        // Searches prune `Unreachable` for good; a target inside the box may still be
+        // photographed from beside it, so it must not be refused that way.
+        let p = planner();
+        let from = RobotState::at(Point2::new(2.0, 10.0), 0.0);
+        let inside = p.distance_from("r", &from, &Target::Point(Point2::new(10.0, 10.0))).unwrap_err();
+        assert_eq!(inside.kind, ImpossibleKind::RegionBlocked);
+        assert!(p.distance_from("r", &from, &Target::Point(Point2::new(18.0, 10.0))).is_ok());
+    }
+}
