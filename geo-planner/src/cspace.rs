@@ -4,11 +4,15 @@
 use crate::error::WorldError;
 use crate::geom::{ConvexPiece, dist_point_segment, orient, to_vec};
 use crate::inflate::{convex_pieces, inflate_convex};
+use crate::limits::{Checkpoint, Unlimited};
 use crate::world::{World, obstacle_label};
 use parry2d_f64::bounding_volume::Aabb;
 use parry2d_f64::math::Vector;
 use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy, TraversalAction};
 use parry2d_f64::query::Ray;
+
+/// Obstacles inflated between two checks of a budget.
+const CHECK_EVERY: usize = 256;
 
 /// A convex vertex of the configuration-space obstacles that may lie on a shortest path,
 /// with its two neighbours on its polygon (used for the tangent test).
@@ -49,6 +53,20 @@ pub(crate) struct CSpace {
 impl CSpace {
     /// Inflates every obstacle of `world` by `radius` (>= 0).
     pub(crate) fn build(world: &World, radius: f64, arc_segments: usize) -> Result<Self, WorldError> {
+        match Self::build_checked(world, radius, arc_segments, &Unlimited) {
+            Ok(cs) => cs,
+            Err(never) => match never {},
+        }
+    }
+
+    /// [`CSpace::build`], asking `c` every [`CHECK_EVERY`] obstacles whether to go on: on
+    /// a large map (20,000 squares) the inflation alone takes a fifth of a second.
+    pub(crate) fn build_checked<C: Checkpoint>(
+        world: &World,
+        radius: f64,
+        arc_segments: usize,
+        c: &C,
+    ) -> Result<Result<Self, WorldError>, C::Stop> {
         let b = world.bounds();
         let scale = 1.0 + b.min.x.abs().max(b.min.y.abs()).max(b.max.x.abs()).max(b.max.y.abs());
         let eps = 1e-9 * scale;
@@ -56,10 +74,15 @@ impl CSpace {
         let mut piece_obstacle = Vec::new();
         let mut diagonals = Vec::new();
         let mut candidates = Vec::new();
+        let total = world.obstacles().len();
         for (oi, o) in world.obstacles().iter().enumerate() {
+            if oi % CHECK_EVERY == 0 {
+                c.check(|| format!("inflating the obstacles ({oi} of {total})"))?;
+            }
             let ring: Vec<Vector> = o.vertices.iter().map(to_vec).collect();
-            let parts =
-                convex_pieces(&ring).ok_or_else(|| WorldError::Degenerate { item: obstacle_label(o, oi) })?;
+            let Some(parts) = convex_pieces(&ring) else {
+                return Ok(Err(WorldError::Degenerate { item: obstacle_label(o, oi) }));
+            };
             if radius == 0.0 {
                 // Extremities: convex vertices of the original ring.
                 let n = ring.len();
@@ -114,9 +137,10 @@ impl CSpace {
         let hi = Vector::new(b.max.x - radius, b.max.y - radius);
         let mut cs =
             CSpace { radius, eps, pieces, piece_obstacle, diagonals, bvh, lo, hi, extremities: Vec::new() };
+        c.check(|| format!("filtering the {} corners of the inflated obstacles", candidates.len()))?;
         cs.extremities =
             candidates.into_iter().filter(|e| cs.in_bounds(e.p) && cs.obstacle_at(e.p).is_none()).collect();
-        Ok(cs)
+        Ok(Ok(cs))
     }
 
     /// Is `p` inside the bounds shrunk by the radius (with tolerance)?
@@ -233,4 +257,39 @@ pub(crate) fn collinear_overlap(a: Vector, b: Vector, u: Vector, v: Vector, eps:
     let t = |p: Vector| (p - a).dot(d) / l;
     let (t0, t1) = (t(u).min(t(v)), t(u).max(t(v)));
     t1.min(l) - t0.max(0.0) > eps
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::cell::Cell;
+
+    /// Stops at its `n`-th check, saying what it interrupted.
+    struct StopAt {
+        n: usize,
+        seen: Cell<usize>,
+    }
+
+    impl Checkpoint for StopAt {
+        type Stop = String;
+        fn check(&self, during: impl FnOnce() -> String) -> Result<(), String> {
+            self.seen.set(self.seen.get() + 1);
+            if self.seen.get() >= self.n { Err(during()) } else { Ok(()) }
+        }
+        fn progress(&self, _: usize, _: usize) {}
+        fn graph_built(&self) {}
+    }
+
+    #[test]
+    fn the_inflation_is_interrupted_between_obstacles() {
+        let world = crate::generate::random_squares(2, 1000);
+        let stop = StopAt { n: 3, seen: Cell::new(0) };
+        let during = CSpace::build_checked(&world, 0.3, 8, &stop).unwrap_err();
+        assert_eq!(during, format!("inflating the obstacles ({} of 1000)", 2 * CHECK_EVERY));
+        // Unstopped, the same build as the unbudgeted one.
+        let never = StopAt { n: usize::MAX, seen: Cell::new(0) };
+        let cs = CSpace::build_checked(&world, 0.3, 8, &never).unwrap().unwrap();
+        assert_eq!(cs.pieces.len(), CSpace::build(&world, 0.3, 8).unwrap().pieces.len());
+        assert!(never.seen.get() > 1000 / CHECK_EVERY);
+    }
 }

@@ -99,7 +99,7 @@ impl VisibilityGraph {
         if !radius.is_finite() || radius < 0.0 {
             return Ok(Self::build_with(world, radius, arc_segments));
         }
-        let cs = match CSpace::build(world, radius, arc_segments) {
+        let cs = match CSpace::build_checked(world, radius, arc_segments, c)? {
             Ok(cs) => cs,
             Err(e) => return Ok(Err(e)),
         };

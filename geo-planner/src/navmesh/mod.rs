@@ -32,6 +32,7 @@ mod search;
 use crate::cspace::CSpace;
 use crate::error::WorldError;
 use crate::geom::{to_point, to_vec};
+use crate::limits::{Checkpoint, Unlimited};
 use crate::shortest_path::{Path, SOURCE, ShortestPathTree};
 use crate::visibility::VisibilityGraph;
 use crate::world::World;
@@ -66,18 +67,37 @@ impl NavMesh {
 
     /// Builds the mesh with `arc_segments` segments per full turn of inflated corners.
     pub fn build_with(world: &World, radius: f64, arc_segments: usize) -> Result<Self, WorldError> {
-        if !radius.is_finite() || radius < 0.0 {
-            return Err(WorldError::NonFinite { item: "robot radius".into(), field: format!("{radius}") });
+        match Self::build_checked(world, radius, arc_segments, &Unlimited) {
+            Ok(m) => m,
+            Err(never) => match never {},
         }
-        let cs = CSpace::build(world, radius, arc_segments)?;
+    }
+
+    /// [`NavMesh::build_with`], asking `c` whether to go on while the obstacles are
+    /// inflated and before the triangulation (which runs uninterrupted).
+    pub(crate) fn build_checked<C: Checkpoint>(
+        world: &World,
+        radius: f64,
+        arc_segments: usize,
+        c: &C,
+    ) -> Result<Result<Self, WorldError>, C::Stop> {
+        if !radius.is_finite() || radius < 0.0 {
+            return Ok(Err(WorldError::NonFinite { item: "robot radius".into(), field: format!("{radius}") }));
+        }
+        let cs = match CSpace::build_checked(world, radius, arc_segments, c)? {
+            Ok(cs) => cs,
+            Err(e) => return Ok(Err(e)),
+        };
+        c.check(|| format!("triangulating the free space of {} obstacle pieces", cs.pieces.len()))?;
         let rings: Vec<Vec<parry2d_f64::math::Vector>> = if radius == 0.0 {
             world.obstacles().iter().map(|o| o.vertices.iter().map(to_vec).collect()).collect()
         } else {
             cs.pieces.iter().map(|p| p.pts.clone()).collect()
         };
-        let mesh = Mesh::build(&cs, &rings)
-            .ok_or_else(|| WorldError::Degenerate { item: "navigation mesh".into() })?;
-        Ok(Self { bare: VisibilityGraph::bare(cs), mesh })
+        let Some(mesh) = Mesh::build(&cs, &rings) else {
+            return Ok(Err(WorldError::Degenerate { item: "navigation mesh".into() }));
+        };
+        Ok(Ok(Self { bare: VisibilityGraph::bare(cs), mesh }))
     }
 
     /// The robot radius the mesh was built for.

@@ -38,10 +38,12 @@ enum Item {
     },
 }
 
+/// A heap entry: the item lives in the search's arena, so the heap moves 24 bytes per
+/// sift step instead of a whole node (the pops were a seventh of a query).
 struct Entry {
     f: f64,
     g: f64,
-    item: Item,
+    item: u32,
 }
 
 impl PartialEq for Entry {
@@ -111,13 +113,35 @@ fn hit(r: Vector, p: Vector, x: Vector, y: Vector) -> f64 {
     if den == 0.0 { 0.0 } else { (ox / den).clamp(0.0, 1.0) }
 }
 
+thread_local! {
+    /// Clean per-vertex arrays (every `root_g` infinite, every parent `START`) left by
+    /// the last point query on this thread: a query touches a few roots, and filling
+    /// two arrays the size of the mesh each time cost a tenth of a small query.
+    static ROOTS: std::cell::RefCell<(Vec<f64>, Vec<u32>)> = const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
+}
+
+/// Clean root arrays for a mesh of `n` vertices (pooled if the pool's fit).
+fn take_roots(n: usize) -> (Vec<f64>, Vec<u32>) {
+    let (g, p) = ROOTS.with(|r| std::mem::take(&mut *r.borrow_mut()));
+    if g.len() == n && p.len() == n { (g, p) } else { (vec![f64::INFINITY; n], vec![START; n]) }
+}
+
+/// Returns clean root arrays to the pool.
+fn give_roots(g: Vec<f64>, p: Vec<u32>) {
+    ROOTS.with(|r| *r.borrow_mut() = (g, p));
+}
+
 pub(crate) struct Search<'m> {
     m: &'m Mesh,
     start: Vector,
     targets: Vec<(Vector, u32)>,
     open: Vec<bool>,
     heap: BinaryHeap<Entry>,
+    /// The items of the heap's entries (slots are not reused: a search pops what it pushed).
+    items: Vec<Item>,
     root_g: Vec<f64>,
+    /// Vertices whose `root_g` was set (to clean the pooled arrays after a point query).
+    touched: Vec<u32>,
     root_parent: Vec<u32>,
     result: Vec<Option<(f64, u32, u32)>>,
     /// (root, triangle) pairs already seen whole from a root on their edge: the fan
@@ -154,6 +178,11 @@ impl<'m> Search<'m> {
         }
     }
 
+    fn push(&mut self, f: f64, g: f64, item: Item) {
+        self.items.push(item);
+        self.heap.push(Entry { f, g, item: (self.items.len() - 1) as u32 });
+    }
+
     fn push_node(&mut self, n: Node) {
         self.out.push(n);
     }
@@ -161,7 +190,7 @@ impl<'m> Search<'m> {
     fn heap_push(&mut self, n: Node) {
         let r = self.root_pos(n.root);
         let f = n.g + self.h(r, n.a, n.b);
-        self.heap.push(Entry { f, g: n.g, item: Item::Node(n) });
+        self.push(f, n.g, Item::Node(n));
     }
 
     /// Enters the neighbour of `tri` across its edge `e` with the interval from `p` (near
@@ -184,6 +213,9 @@ impl<'m> Search<'m> {
     fn new_root(&mut self, v: u32, g: f64, parent: u32) -> bool {
         let old = self.root_g[v as usize];
         if g < old - self.eps {
+            if old == f64::INFINITY {
+                self.touched.push(v);
+            }
             self.root_g[v as usize] = g;
             self.root_parent[v as usize] = parent;
             true
@@ -201,7 +233,7 @@ impl<'m> Search<'m> {
             let vis = degenerate || (orient(r, n.a, t) <= self.eps && orient(r, n.b, t) >= -self.eps);
             if vis {
                 let g = n.g + r.distance(t);
-                self.heap.push(Entry { f: g, g, item: Item::Goal { t: i as u32, root: n.root, via: NONE } });
+                self.push(g, g, Item::Goal { t: i as u32, root: n.root, via: NONE });
                 continue;
             }
             let tv = self.m.tris[n.tri as usize];
@@ -209,11 +241,7 @@ impl<'m> Search<'m> {
             let side = if orient(r, n.a, t) > 0.0 { (n.a_vertex, v0, n.a) } else { (n.b_vertex, v1, n.b) };
             if side.0 && self.m.corner[side.1 as usize] {
                 let g = n.g + r.distance(side.2) + side.2.distance(t);
-                self.heap.push(Entry {
-                    f: g,
-                    g,
-                    item: Item::Goal { t: i as u32, root: n.root, via: side.1 },
-                });
+                self.push(g, g, Item::Goal { t: i as u32, root: n.root, via: side.1 });
             }
         }
     }
@@ -285,14 +313,17 @@ impl<'m> Search<'m> {
         budget: usize,
     ) -> Option<Found> {
         let nt = targets.len();
+        let (root_g, root_parent) = take_roots(m.pts.len());
         let mut s = Search {
             m,
             start,
             open: vec![true; nt],
             targets,
             heap: BinaryHeap::new(),
-            root_g: vec![f64::INFINITY; m.pts.len()],
-            root_parent: vec![START; m.pts.len()],
+            items: Vec::new(),
+            root_g,
+            touched: Vec::new(),
+            root_parent,
             result: vec![None; nt],
             fans: Default::default(),
             out: Vec::new(),
@@ -304,7 +335,7 @@ impl<'m> Search<'m> {
         for i in 0..nt {
             if s.targets[i].1 == start_tri {
                 let g = start.distance(s.targets[i].0);
-                s.heap.push(Entry { f: g, g, item: Item::Goal { t: i as u32, root: START, via: NONE } });
+                s.push(g, g, Item::Goal { t: i as u32, root: START, via: NONE });
             }
         }
         for e in 0..3 {
@@ -322,7 +353,7 @@ impl<'m> Search<'m> {
             let Some(Entry { item, g, .. }) = s.heap.pop() else {
                 return Some(s.finish(false));
             };
-            match item {
+            match s.items[item as usize] {
                 Item::Goal { t, root, via } => {
                     if s.open[t as usize] {
                         s.open[t as usize] = false;
@@ -378,6 +409,16 @@ impl<'m> Search<'m> {
             out
         };
         let targets = self.result.iter().map(|x| x.map(|(g, root, via)| (g, chain(root, via)))).collect();
-        Found { targets, root_g: self.root_g, root_parent: self.root_parent, cut }
+        if self.targets.is_empty() {
+            // A tree: the caller reads every root.
+            return Found { targets, root_g: self.root_g, root_parent: self.root_parent, cut };
+        }
+        let (mut root_g, mut root_parent) = (self.root_g, self.root_parent);
+        for &v in &self.touched {
+            root_g[v as usize] = f64::INFINITY;
+            root_parent[v as usize] = START;
+        }
+        give_roots(root_g, root_parent);
+        Found { targets, root_g: Vec::new(), root_parent: Vec::new(), cut }
     }
 }

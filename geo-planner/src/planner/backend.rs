@@ -112,7 +112,8 @@ impl GeoPlanner {
             return Ok(m.clone());
         }
         c.check(|| format!("building the navigation mesh for radius {radius}")).map_err(Refusal::Stopped)?;
-        let m = NavMesh::build_with(&self.world, radius, self.config.arc_segments)
+        let m = NavMesh::build_checked(&self.world, radius, self.config.arc_segments, c)
+            .map_err(Refusal::Stopped)?
             .map_err(|e| invalid(e.to_string()))?;
         let m = Arc::new(m);
         meshes.insert(radius.to_bits(), m.clone());
