@@ -411,18 +411,20 @@ impl VisibilityGraph {
     pub(crate) fn best_anchor(&self, tree: &ShortestPathTree, b: Vector, bound: f64) -> Option<(u32, f64)> {
         // A heap, not a sort: the first visible vertex is usually among the nearest few,
         // so popping them costs O(n + k log n) against the sort's O(n log n) per query.
+        // The tangent test (two orientations) goes first: a vertex that fails it is never
+        // the answer, and the heap is then about half as large.
+        let ext = &self.cs.extremities;
         let mut cand: std::collections::BinaryHeap<std::cmp::Reverse<(Cost, u32)>> = tree
             .dist
             .iter()
             .enumerate()
             .filter(|(_, d)| d.is_finite())
-            .map(|(i, d)| (d + self.cs.extremities[i].p.distance(b), i as u32))
-            .filter(|(t, _)| *t < bound)
+            .map(|(i, d)| (d + ext[i].p.distance(b), i as u32))
+            .filter(|&(t, v)| t < bound && ext[v as usize].tangent_towards(b))
             .map(|(t, v)| std::cmp::Reverse((Cost(t), v)))
             .collect();
         while let Some(std::cmp::Reverse((Cost(total), v))) = cand.pop() {
-            let e = &self.cs.extremities[v as usize];
-            if e.tangent_towards(b) && self.cs.segment_clear(e.p, b) {
+            if self.cs.segment_clear(ext[v as usize].p, b) {
                 return Some((v, total));
             }
         }

@@ -33,6 +33,9 @@ pub(crate) struct Mesh {
     pub(crate) tris: Vec<[u32; 3]>,
     /// Free neighbour across edge `i` (from vertex `i` to vertex `i + 1`), or `NONE`.
     pub(crate) adj: Vec<[u32; 3]>,
+    /// The edge of `adj[t][i]` that is edge `i` of `t` (run the other way), so a search
+    /// entering a neighbour need not look for it.
+    pub(crate) back: Vec<[u8; 3]>,
     /// Vertices touching blocked space: the only places a shortest path can bend.
     pub(crate) corner: Vec<bool>,
     /// Extremity index (in `CSpace::extremities`) per vertex, or `NONE`.
@@ -253,8 +256,21 @@ impl Mesh {
             .collect();
         let extremity =
             orig.iter().map(|p| *ext.get(&(p.x.to_bits(), p.y.to_bits())).unwrap_or(&NONE)).collect();
+        let back = tris
+            .iter()
+            .zip(&adj)
+            .map(|(t, a)| {
+                std::array::from_fn(|i| match a[i] {
+                    NONE => 0,
+                    n => {
+                        let nv = tris[n as usize];
+                        (0..3).find(|&k| nv[k] == t[(i + 1) % 3] && nv[(k + 1) % 3] == t[i]).unwrap_or(3) as u8
+                    }
+                })
+            })
+            .collect();
         let grid = Grid::new(&pts, &tris);
-        Some(Mesh { pts, orig, tris, adj, corner, extremity, grid })
+        Some(Mesh { pts, orig, tris, adj, back, corner, extremity, grid })
     }
 
     /// The free triangle containing `p` (boundary included, with tolerance `eps`).

@@ -202,11 +202,12 @@ impl<'m> Search<'m> {
         if n == NONE || p.distance(q) <= self.eps {
             return;
         }
-        let tv = self.m.tris[tri as usize];
-        let nv = self.m.tris[n as usize];
-        // The shared edge runs the other way in the neighbour.
-        let Some(k) = (0..3).find(|&k| nv[k] == tv[(e + 1) % 3] && nv[(k + 1) % 3] == tv[e]) else { return };
-        self.push_node(Node { root, a: q, b: p, a_vertex: q_v, b_vertex: p_v, tri: n, edge: k as u8, g });
+        // The shared edge runs the other way in the neighbour (3: the mesh found none).
+        let k = self.m.back[tri as usize][e];
+        if k >= 3 {
+            return;
+        }
+        self.push_node(Node { root, a: q, b: p, a_vertex: q_v, b_vertex: p_v, tri: n, edge: k, g });
     }
 
     /// Registers `v` as a root reached at `g` from `parent`; false if no better.
