@@ -34,6 +34,81 @@ impl Extremity {
     }
 }
 
+/// Pieces bucketed by the cells their bounding boxes overlap (a broad phase for many
+/// point tests at once).
+struct PieceGrid {
+    lo: Vector,
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl PieceGrid {
+    fn new(pieces: &[ConvexPiece]) -> Self {
+        let (mut lo, mut hi) = (Vector::splat(f64::INFINITY), Vector::splat(f64::NEG_INFINITY));
+        for p in pieces {
+            lo = lo.min(p.min);
+            hi = hi.max(p.max);
+        }
+        if pieces.is_empty() || !(lo.x.is_finite() && hi.x.is_finite() && lo.y.is_finite() && hi.y.is_finite())
+        {
+            return PieceGrid { lo: Vector::ZERO, cell: 1.0, nx: 0, ny: 0, start: vec![0], items: vec![] };
+        }
+        let ext = (hi - lo).max(Vector::splat(1e-9));
+        let cell = (ext.x * ext.y / pieces.len() as f64).sqrt().max(ext.x.max(ext.y) / 4096.0);
+        let nx = ((ext.x / cell).floor() as usize + 1).min(4097);
+        let ny = ((ext.y / cell).floor() as usize + 1).min(4097);
+        let span = |p: &ConvexPiece| {
+            let f = |x: f64, n: usize| ((x.max(0.0)) as usize).min(n - 1);
+            (
+                f(((p.min.x - lo.x) / cell).floor(), nx),
+                f(((p.max.x - lo.x) / cell).floor(), nx),
+                f(((p.min.y - lo.y) / cell).floor(), ny),
+                f(((p.max.y - lo.y) / cell).floor(), ny),
+            )
+        };
+        let mut start = vec![0u32; nx * ny + 1];
+        for p in pieces {
+            let (x0, x1, y0, y1) = span(p);
+            for y in y0..=y1 {
+                for x in x0..=x1 {
+                    start[y * nx + x + 1] += 1;
+                }
+            }
+        }
+        for i in 1..start.len() {
+            start[i] += start[i - 1];
+        }
+        let mut fill = start.clone();
+        let mut items = vec![0u32; *start.last().unwrap_or(&0) as usize];
+        for (i, p) in pieces.iter().enumerate() {
+            let (x0, x1, y0, y1) = span(p);
+            for y in y0..=y1 {
+                for x in x0..=x1 {
+                    let c = y * nx + x;
+                    items[fill[c] as usize] = i as u32;
+                    fill[c] += 1;
+                }
+            }
+        }
+        PieceGrid { lo, cell, nx, ny, start, items }
+    }
+
+    /// Whether `p` lies inside (deeper than `eps`) some piece.
+    fn inside(&self, pieces: &[ConvexPiece], p: Vector, eps: f64) -> bool {
+        let (cx, cy) = (((p.x - self.lo.x) / self.cell).floor(), ((p.y - self.lo.y) / self.cell).floor());
+        if !(cx >= 0.0 && cy >= 0.0 && (cx as usize) < self.nx && (cy as usize) < self.ny) {
+            return false;
+        }
+        let c = cy as usize * self.nx + cx as usize;
+        self.items[self.start[c] as usize..self.start[c + 1] as usize]
+            .iter()
+            .any(|&k| pieces[k as usize].contains(p, eps))
+    }
+}
+
 /// Inflated obstacles of one robot radius.
 #[derive(Debug, Clone)]
 pub(crate) struct CSpace {
@@ -138,9 +213,21 @@ impl CSpace {
         let mut cs =
             CSpace { radius, eps, pieces, piece_obstacle, diagonals, bvh, lo, hi, extremities: Vec::new() };
         c.check(|| format!("filtering the {} corners of the inflated obstacles", candidates.len()))?;
-        cs.extremities =
-            candidates.into_iter().filter(|e| cs.in_bounds(e.p) && cs.obstacle_at(e.p).is_none()).collect();
+        cs.extremities = cs.free_corners(candidates, cs.diagonals.is_empty());
         Ok(Ok(cs))
+    }
+
+    /// The `candidates` in bounds and outside every inflated obstacle. With `grid`, a
+    /// bucket grid over the pieces answers the same containment tests as the Bvh for a
+    /// fraction of its cost (a tenth of a 20,000-square mission was here); diagonals
+    /// (point robots' non-convex obstacles) need the Bvh's test.
+    fn free_corners(&self, candidates: Vec<Extremity>, grid: bool) -> Vec<Extremity> {
+        if grid {
+            let g = PieceGrid::new(&self.pieces);
+            candidates.into_iter().filter(|e| self.in_bounds(e.p) && !g.inside(&self.pieces, e.p, self.eps)).collect()
+        } else {
+            candidates.into_iter().filter(|e| self.in_bounds(e.p) && self.obstacle_at(e.p).is_none()).collect()
+        }
     }
 
     /// Is `p` inside the bounds shrunk by the radius (with tolerance)?
@@ -291,5 +378,24 @@ mod tests {
         let cs = CSpace::build_checked(&world, 0.3, 8, &never).unwrap().unwrap();
         assert_eq!(cs.pieces.len(), CSpace::build(&world, 0.3, 8).unwrap().pieces.len());
         assert!(never.seen.get() > 1000 / CHECK_EVERY);
+    }
+
+    #[test]
+    fn the_corner_grid_keeps_the_corners_the_bvh_keeps() {
+        let world = crate::generate::random_squares(5, 3000);
+        let cs = CSpace::build(&world, 0.4, 8).unwrap();
+        // Every piece's corners, free or not: the two broad phases must agree on each.
+        let all: Vec<Extremity> = cs
+            .pieces
+            .iter()
+            .flat_map(|p| {
+                let m = p.pts.len();
+                (0..m).map(move |i| Extremity { p: p.pts[i], prev: p.pts[(i + m - 1) % m], next: p.pts[(i + 1) % m] })
+            })
+            .collect();
+        let by_grid: Vec<Vector> = cs.free_corners(all.clone(), true).iter().map(|e| e.p).collect();
+        let by_bvh: Vec<Vector> = cs.free_corners(all.clone(), false).iter().map(|e| e.p).collect();
+        assert_eq!(by_grid, by_bvh);
+        assert!(by_bvh.len() < all.len(), "overlapping squares hide some corners");
     }
 }
