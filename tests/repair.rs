@@ -207,6 +207,9 @@ fn a_robot_driven_around_a_new_rock_still_ends_where_its_later_steps_start() {
     assert!(after.path.points != first.path.points, "the path goes around the pebble");
     assert_eq!(after.path.end, first.path.end);
     for (old, new) in before.steps[1..].iter().zip(&run.plan.steps[1..]) {
-        assert_eq!(old.approach.as_ref().map(|m| &m.path.points), new.approach.as_ref().map(|m| &m.path.points));
+        assert_eq!(
+            old.approach.as_ref().map(|m| &m.path.points),
+            new.approach.as_ref().map(|m| &m.path.points)
+        );
     }
 }

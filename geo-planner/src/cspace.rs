@@ -52,7 +52,8 @@ impl PieceGrid {
             lo = lo.min(p.min);
             hi = hi.max(p.max);
         }
-        if pieces.is_empty() || !(lo.x.is_finite() && hi.x.is_finite() && lo.y.is_finite() && hi.y.is_finite())
+        if pieces.is_empty()
+            || !(lo.x.is_finite() && hi.x.is_finite() && lo.y.is_finite() && hi.y.is_finite())
         {
             return PieceGrid { lo: Vector::ZERO, cell: 1.0, nx: 0, ny: 0, start: vec![0], items: vec![] };
         }
@@ -224,9 +225,15 @@ impl CSpace {
     fn free_corners(&self, candidates: Vec<Extremity>, grid: bool) -> Vec<Extremity> {
         if grid {
             let g = PieceGrid::new(&self.pieces);
-            candidates.into_iter().filter(|e| self.in_bounds(e.p) && !g.inside(&self.pieces, e.p, self.eps)).collect()
+            candidates
+                .into_iter()
+                .filter(|e| self.in_bounds(e.p) && !g.inside(&self.pieces, e.p, self.eps))
+                .collect()
         } else {
-            candidates.into_iter().filter(|e| self.in_bounds(e.p) && self.obstacle_at(e.p).is_none()).collect()
+            candidates
+                .into_iter()
+                .filter(|e| self.in_bounds(e.p) && self.obstacle_at(e.p).is_none())
+                .collect()
         }
     }
 
@@ -390,7 +397,11 @@ mod tests {
             .iter()
             .flat_map(|p| {
                 let m = p.pts.len();
-                (0..m).map(move |i| Extremity { p: p.pts[i], prev: p.pts[(i + m - 1) % m], next: p.pts[(i + 1) % m] })
+                (0..m).map(move |i| Extremity {
+                    p: p.pts[i],
+                    prev: p.pts[(i + m - 1) % m],
+                    next: p.pts[(i + 1) % m],
+                })
             })
             .collect();
         let by_grid: Vec<Vector> = cs.free_corners(all.clone(), true).iter().map(|e| e.p).collect();

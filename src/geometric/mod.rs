@@ -432,7 +432,6 @@ impl GeometricPlanner {
         Ok(moved(poses, index, Trajectory::of_motion(request.agent, approach), length, duration))
     }
 
-
     /// The straight leg `asked` describes for a robot starting at `start` speed, if it
     /// lasts at all.
     fn leg(

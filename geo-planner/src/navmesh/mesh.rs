@@ -264,7 +264,8 @@ impl Mesh {
                     NONE => 0,
                     n => {
                         let nv = tris[n as usize];
-                        (0..3).find(|&k| nv[k] == t[(i + 1) % 3] && nv[(k + 1) % 3] == t[i]).unwrap_or(3) as u8
+                        (0..3).find(|&k| nv[k] == t[(i + 1) % 3] && nv[(k + 1) % 3] == t[i]).unwrap_or(3)
+                            as u8
                     }
                 })
             })

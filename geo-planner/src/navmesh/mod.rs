@@ -82,7 +82,10 @@ impl NavMesh {
         c: &C,
     ) -> Result<Result<Self, WorldError>, C::Stop> {
         if !radius.is_finite() || radius < 0.0 {
-            return Ok(Err(WorldError::NonFinite { item: "robot radius".into(), field: format!("{radius}") }));
+            return Ok(Err(WorldError::NonFinite {
+                item: "robot radius".into(),
+                field: format!("{radius}"),
+            }));
         }
         let cs = match CSpace::build_checked(world, radius, arc_segments, c)? {
             Ok(cs) => cs,
