@@ -1,6 +1,7 @@
 //! The configuration space of a disk robot: inflated obstacles as convex pieces in a
 //! parry [`Bvh`], with exact segment and point tests against their open interiors.
 
+use crate::buckets::Buckets;
 use crate::error::WorldError;
 use crate::geom::{ConvexPiece, dist_point_segment, orient, to_vec};
 use crate::inflate::{convex_pieces, inflate_convex};
@@ -34,82 +35,6 @@ impl Extremity {
     }
 }
 
-/// Pieces bucketed by the cells their bounding boxes overlap (a broad phase for many
-/// point tests at once).
-struct PieceGrid {
-    lo: Vector,
-    cell: f64,
-    nx: usize,
-    ny: usize,
-    start: Vec<u32>,
-    items: Vec<u32>,
-}
-
-impl PieceGrid {
-    fn new(pieces: &[ConvexPiece]) -> Self {
-        let (mut lo, mut hi) = (Vector::splat(f64::INFINITY), Vector::splat(f64::NEG_INFINITY));
-        for p in pieces {
-            lo = lo.min(p.min);
-            hi = hi.max(p.max);
-        }
-        if pieces.is_empty()
-            || !(lo.x.is_finite() && hi.x.is_finite() && lo.y.is_finite() && hi.y.is_finite())
-        {
-            return PieceGrid { lo: Vector::ZERO, cell: 1.0, nx: 0, ny: 0, start: vec![0], items: vec![] };
-        }
-        let ext = (hi - lo).max(Vector::splat(1e-9));
-        let cell = (ext.x * ext.y / pieces.len() as f64).sqrt().max(ext.x.max(ext.y) / 4096.0);
-        let nx = ((ext.x / cell).floor() as usize + 1).min(4097);
-        let ny = ((ext.y / cell).floor() as usize + 1).min(4097);
-        let span = |p: &ConvexPiece| {
-            let f = |x: f64, n: usize| ((x.max(0.0)) as usize).min(n - 1);
-            (
-                f(((p.min.x - lo.x) / cell).floor(), nx),
-                f(((p.max.x - lo.x) / cell).floor(), nx),
-                f(((p.min.y - lo.y) / cell).floor(), ny),
-                f(((p.max.y - lo.y) / cell).floor(), ny),
-            )
-        };
-        let mut start = vec![0u32; nx * ny + 1];
-        for p in pieces {
-            let (x0, x1, y0, y1) = span(p);
-            for y in y0..=y1 {
-                for x in x0..=x1 {
-                    start[y * nx + x + 1] += 1;
-                }
-            }
-        }
-        for i in 1..start.len() {
-            start[i] += start[i - 1];
-        }
-        let mut fill = start.clone();
-        let mut items = vec![0u32; *start.last().unwrap_or(&0) as usize];
-        for (i, p) in pieces.iter().enumerate() {
-            let (x0, x1, y0, y1) = span(p);
-            for y in y0..=y1 {
-                for x in x0..=x1 {
-                    let c = y * nx + x;
-                    items[fill[c] as usize] = i as u32;
-                    fill[c] += 1;
-                }
-            }
-        }
-        PieceGrid { lo, cell, nx, ny, start, items }
-    }
-
-    /// Whether `p` lies inside (deeper than `eps`) some piece.
-    fn inside(&self, pieces: &[ConvexPiece], p: Vector, eps: f64) -> bool {
-        let (cx, cy) = (((p.x - self.lo.x) / self.cell).floor(), ((p.y - self.lo.y) / self.cell).floor());
-        if !(cx >= 0.0 && cy >= 0.0 && (cx as usize) < self.nx && (cy as usize) < self.ny) {
-            return false;
-        }
-        let c = cy as usize * self.nx + cx as usize;
-        self.items[self.start[c] as usize..self.start[c + 1] as usize]
-            .iter()
-            .any(|&k| pieces[k as usize].contains(p, eps))
-    }
-}
-
 /// Inflated obstacles of one robot radius.
 #[derive(Debug, Clone)]
 pub(crate) struct CSpace {
@@ -129,10 +54,7 @@ pub(crate) struct CSpace {
 impl CSpace {
     /// Inflates every obstacle of `world` by `radius` (>= 0).
     pub(crate) fn build(world: &World, radius: f64, arc_segments: usize) -> Result<Self, WorldError> {
-        match Self::build_checked(world, radius, arc_segments, &Unlimited) {
-            Ok(cs) => cs,
-            Err(never) => match never {},
-        }
+        Unlimited::done(Self::build_checked(world, radius, arc_segments, &Unlimited))
     }
 
     /// [`CSpace::build`], asking `c` every [`CHECK_EVERY`] obstacles whether to go on: on
@@ -224,11 +146,10 @@ impl CSpace {
     /// (point robots' non-convex obstacles) need the Bvh's test.
     fn free_corners(&self, candidates: Vec<Extremity>, grid: bool) -> Vec<Extremity> {
         if grid {
-            let g = PieceGrid::new(&self.pieces);
-            candidates
-                .into_iter()
-                .filter(|e| self.in_bounds(e.p) && !g.inside(&self.pieces, e.p, self.eps))
-                .collect()
+            let boxes: Vec<(Vector, Vector)> = self.pieces.iter().map(|p| (p.min, p.max)).collect();
+            let g = Buckets::new(&boxes, 0.0);
+            let inside = |p: Vector| g.at(p).iter().any(|&k| self.pieces[k as usize].contains(p, self.eps));
+            candidates.into_iter().filter(|e| self.in_bounds(e.p) && !inside(e.p)).collect()
         } else {
             candidates
                 .into_iter()

@@ -60,6 +60,7 @@
 
 pub mod attitude;
 pub mod behaviour;
+mod buckets;
 mod cspace;
 pub mod error;
 pub mod generate;

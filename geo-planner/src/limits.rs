@@ -214,6 +214,16 @@ pub(crate) trait Checkpoint {
 /// The checkpoint of the unbudgeted API.
 pub(crate) struct Unlimited;
 
+impl Unlimited {
+    /// The result of work checked by [`Unlimited`], which never stops it.
+    pub(crate) fn done<T>(r: Result<T, Infallible>) -> T {
+        match r {
+            Ok(t) => t,
+            Err(never) => match never {},
+        }
+    }
+}
+
 impl Checkpoint for Unlimited {
     type Stop = Infallible;
 

@@ -8,6 +8,7 @@
 //! triangulation then only inserts them. Bends are reported at the original corners
 //! (`orig`), so path lengths are the visibility graph's, not the snapped grid's.
 
+use crate::buckets::Buckets;
 use crate::cspace::CSpace;
 use i_overlay::core::fill_rule::FillRule;
 use i_overlay::core::overlay::{Overlay, ShapeType};
@@ -40,17 +41,7 @@ pub(crate) struct Mesh {
     pub(crate) corner: Vec<bool>,
     /// Extremity index (in `CSpace::extremities`) per vertex, or `NONE`.
     pub(crate) extremity: Vec<u32>,
-    grid: Grid,
-}
-
-#[derive(Debug, Clone)]
-struct Grid {
-    lo: Vector,
-    cell: f64,
-    nx: usize,
-    ny: usize,
-    start: Vec<u32>,
-    items: Vec<u32>,
+    grid: Buckets,
 }
 
 /// World coordinates to the integer grid of the union and back (a power-of-two scale,
@@ -270,21 +261,22 @@ impl Mesh {
                 })
             })
             .collect();
-        let grid = Grid::new(&pts, &tris);
+        let boxes: Vec<(Vector, Vector)> = tris
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|v| pts[v as usize]);
+                (a.min(b).min(c), a.max(b).max(c))
+            })
+            .collect();
+        // Padded by a cell: points on a triangle's edge (within the locator's tolerance).
+        let grid = Buckets::new(&boxes, 1.0);
         Some(Mesh { pts, orig, tris, adj, back, corner, extremity, grid })
     }
 
     /// The free triangle containing `p` (boundary included, with tolerance `eps`).
     pub(crate) fn locate(&self, p: Vector, eps: f64) -> Option<u32> {
-        let g = &self.grid;
-        let cx = ((p.x - g.lo.x) / g.cell).floor();
-        let cy = ((p.y - g.lo.y) / g.cell).floor();
-        if !(cx >= 0.0 && cy >= 0.0 && (cx as usize) < g.nx && (cy as usize) < g.ny) {
-            return None;
-        }
-        let c = cy as usize * g.nx + cx as usize;
         let mut best: Option<(f64, u32)> = None;
-        for &t in &g.items[g.start[c] as usize..g.start[c + 1] as usize] {
+        for &t in self.grid.at(p) {
             let [a, b, d] = self.tris[t as usize].map(|v| self.pts[v as usize]);
             // The smallest signed distance to an edge line: >= -eps means inside.
             let m = [(a, b), (b, d), (d, a)]
@@ -296,64 +288,5 @@ impl Mesh {
             }
         }
         best.map(|(_, t)| t)
-    }
-}
-
-impl Grid {
-    fn new(pts: &[Vector], tris: &[[u32; 3]]) -> Grid {
-        let (mut lo, mut hi) = (Vector::splat(f64::INFINITY), Vector::splat(f64::NEG_INFINITY));
-        for t in tris {
-            for &v in t {
-                lo = lo.min(pts[v as usize]);
-                hi = hi.max(pts[v as usize]);
-            }
-        }
-        if tris.is_empty() {
-            return Grid { lo: Vector::ZERO, cell: 1.0, nx: 0, ny: 0, start: vec![0], items: vec![] };
-        }
-        let ext = (hi - lo).max(Vector::splat(1e-9));
-        let cell = (ext.x * ext.y / tris.len() as f64).sqrt().max(ext.x.max(ext.y) / 4096.0);
-        let nx = ((ext.x / cell).ceil() as usize).max(1);
-        let ny = ((ext.y / cell).ceil() as usize).max(1);
-        let span = |t: &[u32; 3]| {
-            let (mut a, mut b) = (Vector::splat(f64::INFINITY), Vector::splat(f64::NEG_INFINITY));
-            for &v in t {
-                a = a.min(pts[v as usize]);
-                b = b.max(pts[v as usize]);
-            }
-            let f = |x: f64, n: usize| (x.max(0.0) as usize).min(n - 1);
-            (
-                f(((a.x - lo.x) / cell).floor() - 1.0, nx),
-                f(((b.x - lo.x) / cell).floor() + 1.0, nx),
-                f(((a.y - lo.y) / cell).floor() - 1.0, ny),
-                f(((b.y - lo.y) / cell).floor() + 1.0, ny),
-            )
-        };
-        let mut count = vec![0u32; nx * ny + 1];
-        for t in tris {
-            let (x0, x1, y0, y1) = span(t);
-            for y in y0..=y1 {
-                for x in x0..=x1 {
-                    count[y * nx + x + 1] += 1;
-                }
-            }
-        }
-        for i in 1..count.len() {
-            count[i] += count[i - 1];
-        }
-        let start = count.clone();
-        let mut fill = count;
-        let mut items = vec![0u32; *start.last().unwrap_or(&0) as usize];
-        for (i, t) in tris.iter().enumerate() {
-            let (x0, x1, y0, y1) = span(t);
-            for y in y0..=y1 {
-                for x in x0..=x1 {
-                    let c = y * nx + x;
-                    items[fill[c] as usize] = i as u32;
-                    fill[c] += 1;
-                }
-            }
-        }
-        Grid { lo, cell, nx, ny, start, items }
     }
 }

@@ -67,10 +67,7 @@ impl NavMesh {
 
     /// Builds the mesh with `arc_segments` segments per full turn of inflated corners.
     pub fn build_with(world: &World, radius: f64, arc_segments: usize) -> Result<Self, WorldError> {
-        match Self::build_checked(world, radius, arc_segments, &Unlimited) {
-            Ok(m) => m,
-            Err(never) => match never {},
-        }
+        Unlimited::done(Self::build_checked(world, radius, arc_segments, &Unlimited))
     }
 
     /// [`NavMesh::build_with`], asking `c` whether to go on while the obstacles are
