@@ -42,9 +42,20 @@ impl GeoPlanner {
 
     /// Length of the shortest path the robot can drive from its state `from` to `target`
     /// (see [`GeoPlanner::distances_from`]); `Unreachable` if there is none.
+    /// A target inside an obstacle is refused as `RegionBlocked`, not `Unreachable`: a
+    /// request near it (a photo from a few metres) may still be answered, so a search
+    /// must not prune it as unreachable for good.
     pub fn distance_from(&self, robot: &str, from: &RobotState, target: &Target) -> Result<f64, Impossible> {
         let d = self.distances_from(robot, from, std::slice::from_ref(target))?.first().copied().flatten();
-        d.ok_or_else(|| Impossible::new(ImpossibleKind::Unreachable, "target unreachable"))
+        d.ok_or_else(|| {
+            let blocked = self.target_point(target).ok().zip(self.paths_for_in(robot, &Unlimited).ok());
+            match blocked {
+                Some((p, g)) if !g.is_free(&p) => {
+                    Impossible::new(ImpossibleKind::RegionBlocked, "the target lies inside an obstacle")
+                }
+                _ => Impossible::new(ImpossibleKind::Unreachable, "target unreachable"),
+            }
+        })
     }
 
     /// The nearest reachable candidate by the length the robot really drives from `from`
@@ -238,5 +249,25 @@ fn curved_motion(robot: &Robot, segments: Vec<Segment>, length: f64, end: RobotS
         turning,
         end,
         segments,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::attitude::Target;
+    use crate::error::ImpossibleKind;
+    use crate::planner::tests::planner;
+    use crate::world::RobotState;
+    use nalgebra::Point2;
+
+    #[test]
+    fn a_target_inside_an_obstacle_is_blocked_not_unreachable() {
+        // Searches prune `Unreachable` for good; a target inside the box may still be
+        // photographed from beside it, so it must not be refused that way.
+        let p = planner();
+        let from = RobotState::at(Point2::new(2.0, 10.0), 0.0);
+        let inside = p.distance_from("r", &from, &Target::Point(Point2::new(10.0, 10.0))).unwrap_err();
+        assert_eq!(inside.kind, ImpossibleKind::RegionBlocked);
+        assert!(p.distance_from("r", &from, &Target::Point(Point2::new(18.0, 10.0))).is_ok());
     }
 }
