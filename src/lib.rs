@@ -72,7 +72,7 @@ pub use geo_planner as geo;
 pub use htn_core as core;
 pub use htn_core::pddl;
 pub use htn_core::*;
-pub use htn_macros::{domain, method, operator};
+pub use htn_macros::{domain, hddl_domain, method, operator};
 /// The linear algebra crate of the worlds' points and poses (the version `geo` uses).
 pub use nalgebra;
 pub use nalgebra::{Point2, Vector2};

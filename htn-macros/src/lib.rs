@@ -112,6 +112,7 @@ mod ast;
 mod check;
 mod ctxt;
 mod expand;
+mod hddl;
 mod units;
 
 use proc_macro::TokenStream;
@@ -135,4 +136,13 @@ pub fn operator(input: TokenStream) -> TokenStream {
 #[proc_macro]
 pub fn method(input: TokenStream) -> TokenStream {
     expand::methods(input.into()).into()
+}
+
+/// Compiles an HDDL domain file (path relative to the crate's manifest) into the items
+/// `domain!`, `operator!` and `method!` produce, plus `HDDL` (the source, to read
+/// problems with `htn::pddl::hddl::load_problem`). HDDL mistakes are compile errors
+/// naming `file:line:column`; an edit of the file recompiles.
+#[proc_macro]
+pub fn hddl_domain(input: TokenStream) -> TokenStream {
+    hddl::hddl_domain(input.into()).into()
 }

@@ -28,6 +28,7 @@
 
 mod ast;
 mod error;
+pub mod hddl;
 mod parse;
 pub mod sexpr;
 mod to_htn;

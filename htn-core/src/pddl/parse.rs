@@ -55,18 +55,18 @@ const UNSUPPORTED_FORMULAS: &[&str] = &[
     "scale-down",
 ];
 
-type Result<T> = std::result::Result<T, PddlError>;
+pub(super) type Result<T> = std::result::Result<T, PddlError>;
 
-fn err<T>(span: Span, kind: PddlErrorKind) -> Result<T> {
+pub(super) fn err<T>(span: Span, kind: PddlErrorKind) -> Result<T> {
     Err(PddlError::new(span, kind))
 }
 
-fn expected<T>(span: Span, expected: impl Into<String>, found: String, hint: &str) -> Result<T> {
+pub(super) fn expected<T>(span: Span, expected: impl Into<String>, found: String, hint: &str) -> Result<T> {
     err(span, PddlErrorKind::Expected { expected: expected.into(), found, hint: hint.to_string() })
 }
 
 /// The items of a list, or an error saying `what` was expected.
-fn list<'a>(e: &'a SExpr, what: &str, hint: &str) -> Result<&'a [SExpr]> {
+pub(super) fn list<'a>(e: &'a SExpr, what: &str, hint: &str) -> Result<&'a [SExpr]> {
     match e {
         SExpr::List { items, .. } => Ok(items),
         SExpr::Atom { .. } => expected(e.span(), what, e.describe(), hint),
@@ -74,7 +74,7 @@ fn list<'a>(e: &'a SExpr, what: &str, hint: &str) -> Result<&'a [SExpr]> {
 }
 
 /// A name (not a list), checked to be a variable or not as `var` says.
-fn name(e: &SExpr, what: &str, var: Option<bool>) -> Result<Name> {
+pub(super) fn name(e: &SExpr, what: &str, var: Option<bool>) -> Result<Name> {
     match e {
         SExpr::Atom { text, span } => {
             let is_var = text.starts_with('?');
@@ -93,7 +93,7 @@ fn name(e: &SExpr, what: &str, var: Option<bool>) -> Result<Name> {
 
 /// The element at `i` of `items`, or an "expected ..., found `)`" error at the
 /// closing parenthesis of `parent`.
-fn nth<'a>(items: &'a [SExpr], i: usize, parent: &SExpr, what: &str) -> Result<&'a SExpr> {
+pub(super) fn nth<'a>(items: &'a [SExpr], i: usize, parent: &SExpr, what: &str) -> Result<&'a SExpr> {
     match items.get(i) {
         Some(e) => Ok(e),
         None => expected(parent.end(), what, "`)`".into(), ""),
@@ -101,7 +101,7 @@ fn nth<'a>(items: &'a [SExpr], i: usize, parent: &SExpr, what: &str) -> Result<&
 }
 
 /// Parses a typed list: `a b - t c - u d` (untyped names get [`OBJECT`]).
-fn typed_list(items: &[SExpr], var: bool, what: &str) -> Result<Vec<TypedName>> {
+pub(super) fn typed_list(items: &[SExpr], var: bool, what: &str) -> Result<Vec<TypedName>> {
     let mut out = Vec::new();
     let mut pending: Vec<Name> = Vec::new();
     let mut i = 0;
@@ -143,7 +143,7 @@ fn typed_list(items: &[SExpr], var: bool, what: &str) -> Result<Vec<TypedName>> 
 }
 
 /// Checks `(define (KIND NAME) ...)` and returns the name and the sections.
-fn define<'a>(e: &'a SExpr, kind: &str) -> Result<(Name, &'a [SExpr])> {
+pub(super) fn define<'a>(e: &'a SExpr, kind: &str) -> Result<(Name, &'a [SExpr])> {
     let items = list(e, "`(define`", "")?;
     match items.first().and_then(SExpr::as_atom) {
         Some("define") => {}
@@ -243,7 +243,7 @@ fn reject_unsupported(e: &SExpr) -> Result<()> {
 }
 
 /// `(pred arg ...)`; `var` says whether variables are allowed (None: both).
-fn atom(e: &SExpr, var: Option<bool>) -> Result<(String, Vec<Name>, Span)> {
+pub(super) fn atom(e: &SExpr, var: Option<bool>) -> Result<(String, Vec<Name>, Span)> {
     reject_unsupported(e)?;
     let items = list(e, "an atom `(predicate arg ...)`", "")?;
     let Some(first) = items.first() else {
@@ -300,7 +300,7 @@ fn ground_value(e: &SExpr) -> Result<super::ast::GroundValue> {
 /// literal, in source order; the literal span is that of the `(not` when
 /// negated. Iterative: the nesting is bounded by the reader, but a walk over
 /// it needs no stack frames of its own.
-fn conjunction(e: &SExpr, f: &mut dyn FnMut(bool, &SExpr, Span) -> Result<()>) -> Result<()> {
+pub(super) fn conjunction(e: &SExpr, f: &mut dyn FnMut(bool, &SExpr, Span) -> Result<()>) -> Result<()> {
     let mut todo: Vec<&SExpr> = vec![e];
     while let Some(e) = todo.pop() {
         reject_unsupported(e)?;
@@ -382,7 +382,7 @@ fn metric(items: &[SExpr], whole: &SExpr) -> Result<Metric> {
     Ok(Metric { optimization, expression, span: whole.span() })
 }
 
-fn action(items: &[SExpr], whole: &SExpr) -> Result<Action> {
+pub(super) fn action(items: &[SExpr], whole: &SExpr) -> Result<Action> {
     let n = name(nth(items, 0, whole, "the action's name")?, "the action's name", Some(false))?;
     let mut act = Action {
         name: n.name,
@@ -450,9 +450,22 @@ pub fn parse_domain(src: &str) -> Result<Domain> {
     let (n, sections) = define(&root, "domain")?;
     let mut d = Domain { name: n.name, span: root.span(), ..Domain::default() };
     for s in sections {
+        domain_section(&mut d, s, requirements)?;
+    }
+    Ok(d)
+}
+
+/// Reads one section of a domain into `d` (requirement flags checked by `flags`): shared
+/// with the HDDL reader, whose domains have these sections too.
+pub(super) fn domain_section(
+    d: &mut Domain,
+    s: &SExpr,
+    flags: fn(&[SExpr]) -> Result<Vec<Name>>,
+) -> Result<()> {
+    {
         let (k, items) = section(s, DOMAIN_SECTIONS, UNSUPPORTED_DOMAIN_SECTIONS)?;
         match k {
-            ":requirements" => d.requirements.extend(requirements(items)?),
+            ":requirements" => d.requirements.extend(flags(items)?),
             ":types" => {
                 for t in typed_list(items, false, "a type name")? {
                     d.types.push(TypeDecl { name: t.name, parent: t.ty, span: t.span });
@@ -473,7 +486,7 @@ pub fn parse_domain(src: &str) -> Result<Domain> {
             _ => d.actions.push(action(items, s)?),
         }
     }
-    Ok(d)
+    Ok(())
 }
 
 /// Parses a problem from PDDL text (syntax only; see [`Problem::check`]).
@@ -502,44 +515,8 @@ pub fn parse_problem(src: &str) -> Result<Problem> {
             }
             ":requirements" => p.requirements = requirements(items)?,
             ":objects" => p.objects = typed_list(items, false, "an object name")?,
-            ":init" => {
-                for e in items {
-                    if e.head() == Some("=") {
-                        p.values.push(ground_value(e)?);
-                        continue;
-                    }
-                    if e.head() == Some("not") {
-                        return expected(
-                            e.span(),
-                            "a ground atom",
-                            e.describe(),
-                            "the initial state lists true atoms only; leave out false ones",
-                        );
-                    }
-                    let (predicate, args, span) = atom(e, Some(false))?;
-                    p.init.push(GroundAtom { predicate, args, span });
-                }
-            }
-            ":goal" => {
-                let goal = nth(items, 0, s, "a goal formula")?;
-                if let Some(extra) = items.get(1) {
-                    return expected(
-                        extra.span(),
-                        "`)`",
-                        extra.describe(),
-                        "wrap several goals in `(and ...)`",
-                    );
-                }
-                conjunction(goal, &mut |positive, e, literal| {
-                    let (predicate, args, span) = atom(e, Some(false))?;
-                    p.goal.push(GroundLiteral {
-                        positive,
-                        atom: GroundAtom { predicate, args, span },
-                        span: literal,
-                    });
-                    Ok(())
-                })?;
-            }
+            ":init" => init(&mut p, items)?,
+            ":goal" => goal(&mut p, items, s)?,
             // `section` returned a known keyword: the last one is `:metric`.
             _ => p.metric = Some(metric(items, s)?),
         }
@@ -550,4 +527,39 @@ pub fn parse_problem(src: &str) -> Result<Problem> {
         }
     }
     Ok(p)
+}
+
+/// The atoms of `(:init ...)` into `p`: shared with the HDDL reader.
+pub(super) fn init(p: &mut Problem, items: &[SExpr]) -> Result<()> {
+    for e in items {
+        if e.head() == Some("=") {
+            p.values.push(ground_value(e)?);
+            continue;
+        }
+        if e.head() == Some("not") {
+            return expected(
+                e.span(),
+                "a ground atom",
+                e.describe(),
+                "the initial state lists true atoms only; leave out false ones",
+            );
+        }
+        let (predicate, args, span) = atom(e, Some(false))?;
+        p.init.push(GroundAtom { predicate, args, span });
+    }
+    Ok(())
+}
+
+/// The conjunction of `(:goal ...)` (section `s`) into `p`: shared with the HDDL reader.
+pub(super) fn goal(p: &mut Problem, items: &[SExpr], s: &SExpr) -> Result<()> {
+    let goal = nth(items, 0, s, "a goal formula")?;
+    if let Some(extra) = items.get(1) {
+        return expected(extra.span(), "`)`", extra.describe(), "wrap several goals in `(and ...)`");
+    }
+    conjunction(goal, &mut |positive, e, literal| {
+        let (predicate, args, span) = atom(e, Some(false))?;
+        p.goal.push(GroundLiteral { positive, atom: GroundAtom { predicate, args, span }, span: literal });
+        Ok(())
+    })?;
+    Ok(())
 }

@@ -160,6 +160,8 @@ pub struct Operator {
 
 /// One labelled decomposition of a method.
 pub struct Decomposition {
+    /// `#[name = "..."]`: the name plans use (the HDDL method's), if not the label.
+    pub name: Option<LitStr>,
     pub label: Ident,
     pub pre: Vec<Literal>,
     pub order_by: Option<Quantity>,
@@ -168,6 +170,13 @@ pub struct Decomposition {
 
 impl Decomposition {
     fn parse(input: ParseStream, syntax: &mut Syntax) -> syn::Result<Self> {
+        let attrs = Attrs::parse(input)?;
+        if let Some(doc) = attrs.docs.first() {
+            return Err(syn::Error::new_spanned(
+                doc,
+                "doc comments go on the method, not on a decomposition",
+            ));
+        }
         let label = input.call(Ident::parse_any)?;
         input.parse::<Token![:]>()?;
         if !input.peek(token::Brace) {
@@ -177,7 +186,8 @@ impl Decomposition {
         }
         let content;
         braced!(content in input);
-        let mut d = Decomposition { label, pre: Vec::new(), order_by: None, tasks: Vec::new() };
+        let mut d =
+            Decomposition { name: attrs.name, label, pre: Vec::new(), order_by: None, tasks: Vec::new() };
         let keys = ["pre", "order_by", "tasks"];
         parse_entries(content.parse()?, syntax, "decomposition", &keys, |key, input, syntax| {
             match key.to_string().as_str() {

@@ -2,6 +2,7 @@
 
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote, quote_spanned};
+use syn::LitStr;
 
 use super::body::{body_fn, call, path_span};
 use super::constraint::quantity;
@@ -64,7 +65,7 @@ pub fn method(m: Method) -> TokenStream {
         };
         let diagnosis = diagnosis(name, &fn_name, &pre);
         fns.push(body_fn(header, &fn_name, &pre, innermost, false));
-        let label = d.label.unraw_string();
+        let label = d.name.as_ref().map_or_else(|| d.label.unraw_string(), LitStr::value);
         let variables = scope.len();
         let order_fn = if order.is_some() {
             quote!(::core::option::Option::Some(|b| {
