@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# Plans every problem of an HDDL benchmark folder with the `hddl` example (release build,
+# whole-process time), verifies every plan with pandaPIparser -V, prints a Markdown table.
+#
+#   bash benches/hddl.sh FOLDER [TIME_LIMIT_S]
+#   e.g. bash benches/hddl.sh ../shared/benchmarks/hddl-ipc2020/total-order/Rover-GTOHP 60
+#
+# FOLDER holds domain.hddl and the problems (every other *.hddl). The domain must be
+# compiled into the example: its build script compiles every domain under
+# HTN_HDDL_BENCHMARKS (default ../shared/benchmarks/hddl-ipc2020). The verifier is
+# $PANDAPIPARSER, else /work/tools-build/pandaPIparser, built (outside the repository) by
+#   bash ../shared/tools/build-pandapiparser.sh /work/tools-build
+# Without it the plans are reported unverified. CI does not run this script.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+dir=$(cd "${1:?usage: benches/hddl.sh FOLDER [TIME_LIMIT_S]}" && pwd)
+limit=${2:-60}
+verifier=${PANDAPIPARSER:-/work/tools-build/pandaPIparser}
+cargo build -q --release --example hddl
+bin=${CARGO_TARGET_DIR:-target}/release/examples/hddl
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+now() { date +%s.%N; }
+echo "| problem | result | actions | time (ms) | verified |"
+echo "|---|---|---|---|---|"
+solved=0; verified=0; total=0; actions=0
+for p in "$dir"/*.hddl; do
+  stem=$(basename "$p" .hddl)
+  case "$stem" in domain*) continue ;; esac
+  total=$((total + 1))
+  t0=$(now)
+  # The example stops itself at --time-limit; `timeout` only guards against a hang.
+  if timeout $((limit + 10)) "$bin" "$dir/domain.hddl" "$p" --out "$work/$stem.plan" --time-limit "$limit" 2> "$work/$stem.err"; then
+    t1=$(now)
+    ms=$(echo "($t1 - $t0) * 1000" | bc -l | xargs printf '%.0f')
+    n=$(awk '/^==>/{on=1;next} /^root/{on=0} on && NF' "$work/$stem.plan" | wc -l)
+    solved=$((solved + 1)); actions=$((actions + n))
+    if [ -x "$verifier" ]; then
+      if "$verifier" -V "$dir/domain.hddl" "$p" "$work/$stem.plan" 2>&1 | grep -q "Plan verification result: .*true"; then
+        v=yes; verified=$((verified + 1))
+      else
+        v=**NO**
+      fi
+    else
+      v="(no verifier)"
+    fi
+    echo "| $stem | solved | $n | $ms | $v |"
+  else
+    t1=$(now)
+    ms=$(echo "($t1 - $t0) * 1000" | bc -l | xargs printf '%.0f')
+    why=$(tail -1 "$work/$stem.err" | cut -c1-120)
+    echo "| $stem | not solved: $why | | $ms | |"
+  fi
+done
+echo
+echo "solved $solved/$total, verified $verified/$solved, $actions actions in all (limit ${limit} s per problem)"

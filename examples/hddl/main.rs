@@ -1,0 +1,117 @@
+//! Plans an HDDL problem (IPC 2020 HTN track) with a domain compiled in by `hddl_domain!`
+//! and writes the plan in the IPC format that `pandaPIparser -V` verifies:
+//!
+//! ```sh
+//! cargo run --release --example hddl -- DOMAIN PROBLEM [--out PLAN] [--time-limit S] [--node-limit N]
+//! ```
+//!
+//! HDDL domains become compiled Rust (the point: one code generator, checked at build
+//! time), so DOMAIN must be one of the domains compiled into this binary: the build
+//! script compiles every `domain*.hddl` under `HTN_HDDL_BENCHMARKS` (default
+//! `../shared/benchmarks/hddl-ipc2020`) and the example picks the one whose text equals
+//! DOMAIN's. Problems are read at run time. Exit codes: 0 planned, 1 no plan or a bad
+//! input, 2 usage.
+
+#[path = "../common/cli.rs"]
+mod cli;
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use anyhow::{Context, Result, bail};
+use clap::Parser;
+use htn::pddl::hddl::{self, Compiled};
+use htn::{NoGeometry, Planner, SearchConfig};
+
+include!(concat!(env!("OUT_DIR"), "/hddl_domains.rs"));
+
+/// Plans an HDDL problem with a compiled-in domain; prints the IPC plan.
+#[derive(Parser, Debug)]
+#[command(about)]
+struct Args {
+    /// The HDDL domain file (must be one compiled in: see the error if it is not).
+    domain: PathBuf,
+    /// The HDDL problem file.
+    problem: PathBuf,
+    /// Write the plan here (atomically) instead of the standard output.
+    #[arg(long, value_name = "PLAN")]
+    out: Option<PathBuf>,
+    #[command(flatten)]
+    limits: cli::Limits,
+}
+
+const DEFAULTS: cli::SearchDefaults =
+    cli::SearchDefaults { nodes: 50_000_000, time: Duration::from_secs(300) };
+
+fn compiled(domain: &PathBuf, text: &str) -> Result<&'static Compiled> {
+    if let Some((_, c)) = COMPILED.iter().find(|(_, c)| c.source == text) {
+        return Ok(c);
+    }
+    let list = if COMPILED.is_empty() {
+        "none".to_string()
+    } else {
+        COMPILED.iter().map(|(l, _)| format!("`{l}`")).collect::<Vec<_>>().join(", ")
+    };
+    bail!(
+        "{} is not a domain compiled into this binary (HDDL domains are compiled Rust; compiled in, from {SEARCHED}: {list}). \
+         Put it in a folder of its own below a directory and rebuild with that directory: \
+         HTN_HDDL_BENCHMARKS=/path/to/dir cargo build --release --example hddl",
+        domain.display()
+    )
+}
+
+fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
+    let budget = args.limits.budget();
+    let text = cli::read_text(&args.domain)?;
+    let domain = compiled(&args.domain, &text)?;
+    let src = cli::read_text(&args.problem)?;
+    let loaded =
+        hddl::load_problem(domain, &src).map_err(|e| anyhow::anyhow!("{}", e.with_file(&args.problem)))?;
+    let config = budget.search_config(
+        DEFAULTS,
+        SearchConfig { record_tree: true, ..SearchConfig::default() },
+        format!("planning {}", args.problem.display()),
+    )?;
+    let solution = match Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ()) {
+        Ok(s) => s,
+        Err(f) => {
+            eprintln!("no plan for {}: {}", args.problem.display(), budget.failure_message(&f));
+            return Ok(false);
+        }
+    };
+    // The search refines the task network; HDDL's goal, if any, is checked on the end state.
+    let mut state = loaded.problem.state.clone();
+    htn::replay::replay(
+        &mut NoGeometry,
+        &solution.objects,
+        &mut state,
+        &mut (),
+        &solution.plan.steps,
+        |_, _, _| None,
+    )
+    .context("replaying the plan")?;
+    if !hddl::goal_holds(&loaded.goal, &state) {
+        eprintln!("no plan for {}: the plan found leaves the problem's :goal unmet", args.problem.display());
+        return Ok(false);
+    }
+    let plan = hddl::write_plan(&solution.plan, &solution.objects);
+    match &args.out {
+        Some(path) => cli::write_atomic(path, plan.as_bytes())?,
+        None => console.line(plan.trim_end())?,
+    }
+    eprintln!(
+        "{}: {} actions, {} nodes, {:.3} s",
+        args.problem.display(),
+        solution.plan.len(),
+        solution.stats.nodes,
+        budget.elapsed().as_secs_f64()
+    );
+    Ok(true)
+}
+
+fn main() -> std::process::ExitCode {
+    let args = Args::parse();
+    let mut console = cli::Console::new();
+    let result = run(&args, &mut console);
+    cli::finish(result, &mut console)
+}
