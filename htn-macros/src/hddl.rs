@@ -402,7 +402,7 @@ impl<'a> Lowering<'a> {
         };
         let add: Vec<TokenStream> = a.add.iter().map(effect).collect();
         let del: Vec<TokenStream> = a.del.iter().map(effect).collect();
-        lowered.dedup_by(|x, y| x.to_string() == y.to_string());
+        dedup(&mut lowered);
         quote! {
             #[name = #name]
             pub #id(#(#params: Object),*) {
@@ -462,8 +462,10 @@ impl<'a> Lowering<'a> {
                 s.task.args.iter().zip(types.into_iter().chain(std::iter::repeat(OBJECT)))
             })
             .collect();
-        let mut lowered = self.conditions(&m.params, pre, &m.precondition, &needed);
-        lowered.dedup_by(|x, y| x.to_string() == y.to_string());
+        let mut conds = m.precondition.clone();
+        conds.extend(self.lifted(m));
+        let mut lowered = self.conditions(&m.params, pre, &conds, &needed);
+        dedup(&mut lowered);
         // The identifiers of the subtasks' arguments, as the precondition bound them.
         let mut bound = Pre { out: Vec::new(), known: HashMap::new() };
         for (i, a) in m.task.args.iter().enumerate() {
@@ -491,11 +493,64 @@ impl<'a> Lowering<'a> {
         }
     }
 
+    /// Preconditions of the method's primitive subtasks it may check when it is
+    /// decomposed, in the method's own variables: those over static predicates (no action
+    /// changes them, so they hold then iff they hold when the action runs), and every one
+    /// of its first subtask when that is primitive and precedes all the others (the search
+    /// runs it right after the decomposition in a totally ordered network; in a partial
+    /// order another task could run between, so this prunes interleavings there, never
+    /// admits a wrong plan). They bind variables early instead of enumerating them.
+    fn lifted(&self, m: &MethodDecl) -> Vec<Condition> {
+        let changed = |p: &str| {
+            self.pddl().actions.iter().any(|a| a.add.iter().chain(&a.del).any(|e| e.predicate == p))
+        };
+        let n = m.network.subtasks.len();
+        let first = order_tree(n, &m.network.ordering).and_then(|o| first_task(&o));
+        let mut out = Vec::new();
+        for (i, s) in m.network.subtasks.iter().enumerate() {
+            let Some(action) = self.pddl().action(&s.task.predicate) else { continue };
+            if action.params.len() != s.task.args.len() {
+                continue;
+            }
+            let map: HashMap<&str, &Name> =
+                action.params.iter().map(|p| p.name.as_str()).zip(&s.task.args).collect();
+            for l in &action.precondition {
+                if first != Some(i) && changed(&l.atom.predicate) {
+                    continue;
+                }
+                let args = l
+                    .atom
+                    .args
+                    .iter()
+                    .map(|a| map.get(a.name.as_str()).map_or_else(|| a.clone(), |n| (*n).clone()));
+                let mut l = l.clone();
+                l.atom.args = args.collect();
+                out.push(Condition::Atom(l));
+            }
+        }
+        out
+    }
+
     fn subtask(&self, bound: &mut Pre, s: &Subtask) -> TokenStream {
         let id = &self.tasks[&s.task.predicate];
         let args: Vec<Ident> = s.task.args.iter().map(|a| self.arg(bound, a)).collect();
         quote!(#id(#(#args),*))
     }
+}
+
+/// The subtask that precedes every other one, if there is one.
+fn first_task(o: &Order) -> Option<usize> {
+    match o {
+        Order::Task(i) => Some(*i),
+        Order::Ordered(c) => c.first().and_then(first_task),
+        Order::Unordered(_) => None,
+    }
+}
+
+/// Removes repeated literals (lifted ones the method already states), keeping the first.
+fn dedup(lits: &mut Vec<TokenStream>) {
+    let mut seen = std::collections::HashSet::new();
+    lits.retain(|l| seen.insert(l.to_string()));
 }
 
 fn nest(o: &Order, tasks: &[TokenStream]) -> TokenStream {
