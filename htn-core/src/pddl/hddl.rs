@@ -272,6 +272,7 @@ fn precondition(e: &SExpr) -> Result<Vec<Condition>> {
 fn subtasks(e: &SExpr) -> Result<Vec<Subtask>> {
     let mut out = Vec::new();
     for c in conjuncts(e)? {
+        refuse_below(c)?;
         let items = list(c, "a subtask `(id (task ...))` or `(task ...)`", "")?;
         let sub = match items {
             [id, task @ SExpr::List { .. }] if id.as_atom().is_some() => {
@@ -583,6 +584,19 @@ pub fn types_meet(d: &Domain, a: &str, b: &str) -> bool {
     d.is_subtype(a, b) || d.is_subtype(b, a)
 }
 
+impl HddlProblem {
+    /// Checks objects, `:init` and `:goal` against `domain` ([`Problem::check`]), but not
+    /// the domain's name: the IPC 2020 files themselves name other domains (partial-order
+    /// Transport's problems say `domain_htn`), and pandaPIparser reads them all.
+    pub fn check(&self, domain: &HddlDomain) -> Result<()> {
+        let errors = self.pddl.check_all(&domain.pddl);
+        match errors.into_iter().find(|e| !matches!(*e.kind, PddlErrorKind::DomainMismatch { .. })) {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    }
+}
+
 impl HddlDomain {
     /// The abstract task called `name`.
     pub fn task(&self, name: &str) -> Option<&TaskDecl> {
@@ -813,7 +827,7 @@ fn htn_error(span: Span, e: crate::ProblemError) -> PddlError {
 pub fn load_problem(compiled: &Compiled, src: &str) -> Result<Loaded> {
     let domain = parse_domain(compiled.source)?;
     let p = parse_problem(src)?;
-    p.pddl.check(&domain.pddl)?;
+    p.check(&domain)?;
     let schema = compiled.domain.schema;
     let mut b = ProblemBuilder::new(schema).map_err(|e| htn_error(p.pddl.span, e))?;
     for o in domain.pddl.constants.iter().chain(&p.pddl.objects) {

@@ -1,0 +1,194 @@
+//! HDDL domains compiled by `hddl_domain!`, problems read at run time, plans written in
+//! the IPC format. `tests/hddl/logistics.hddl` (ours) uses every construct the compiler
+//! supports; the plan below was also accepted by `pandaPIparser -V`.
+
+use htn::pddl::hddl::{self, Order, load_problem, order_tree, write_plan};
+use htn::{NoGeometry, Planner, SearchConfig};
+
+mod logistics {
+    htn::hddl_domain!("tests/hddl/logistics.hddl");
+}
+
+const P1: &str = include_str!("hddl/logistics-p1.hddl");
+
+fn plan(src: &str) -> Result<String, String> {
+    let loaded = load_problem(&logistics::HDDL, src).map_err(|e| e.to_string())?;
+    let config = SearchConfig { record_tree: true, node_limit: 100_000, ..SearchConfig::default() };
+    let solution =
+        Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ()).map_err(|f| f.to_string())?;
+    let mut state = loaded.problem.state.clone();
+    htn::replay::replay(
+        &mut NoGeometry,
+        &solution.objects,
+        &mut state,
+        &mut (),
+        &solution.plan.steps,
+        |_, _, _| None,
+    )
+    .map_err(|e| e.to_string())?;
+    assert!(hddl::goal_holds(&loaded.goal, &state), "the goal holds at the end");
+    Ok(write_plan(&solution.plan, &solution.objects))
+}
+
+#[test]
+fn every_construct_plans_into_the_ipc_format() {
+    // The truck, not the cart (a vehicle listed first) nor a package (locatable too);
+    // the two deliveries unordered, both before parking at the constant `depot`.
+    let expected = "\
+==>
+0 drive truck1 depot loc-a
+1 load truck1 pk1 loc-a
+2 drive truck1 loc-a loc-b
+3 unload truck1 pk1 loc-b
+4 drive truck1 loc-b depot
+5 load truck1 pk2 depot
+6 drive truck1 depot loc-b
+7 unload truck1 pk2 loc-b
+8 drive truck1 loc-b depot
+root 9
+9 deliver-all pk1 pk2 loc-b -> m-deliver-all 10 15 20
+10 deliver pk1 loc-b -> m-deliver 11 1 13 3
+11 go truck1 loc-a -> m-go-drive 0
+13 go truck1 loc-b -> m-go-drive 2
+15 deliver pk2 loc-b -> m-deliver 16 5 18 7
+16 go truck1 depot -> m-go-drive 4
+18 go truck1 loc-b -> m-go-drive 6
+20 park truck1 depot -> m-park-depot 21
+21 go truck1 depot -> m-go-drive 8
+<==
+";
+    let got = plan(P1).expect("a plan");
+    assert_eq!(renumber(&got), renumber(expected), "{got}");
+}
+
+/// The plan with compound ids replaced by their rank, so that the test does not fix how
+/// ids are allotted, only the tree.
+fn renumber(plan: &str) -> String {
+    let mut ids: Vec<usize> =
+        plan.lines().filter(|l| l.contains("->")).filter_map(|l| l.split(' ').next()?.parse().ok()).collect();
+    ids.sort();
+    let map = |w: &str| match w.parse::<usize>() {
+        Ok(n) => ids.iter().position(|&i| i == n).map_or(w.to_string(), |r| format!("c{r}")),
+        Err(_) => w.to_string(),
+    };
+    plan.lines()
+        .map(|l| {
+            if l.starts_with("root") || l.contains("->") {
+                l.split(' ').map(map).collect::<Vec<_>>().join(" ")
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn a_broken_truck_leaves_no_plan() {
+    let src = P1.replace("(at truck1 depot)", "(at truck1 depot) (broken truck1)");
+    let err = plan(&src).expect_err("no truck to deliver with");
+    assert!(err.contains("no decomposition applies"), "{err}");
+}
+
+#[test]
+fn a_partial_initial_network_may_run_in_any_order() {
+    // Two unordered tasks: the second listed can only go first (pk2 is at depot and
+    // its delivery to depot marks it), either order verifies.
+    let src = P1.replace(
+        "(:htn :parameters () :ordered-subtasks (and (t1 (deliver-all pk1 pk2 loc-b))))",
+        "(:htn :parameters () :subtasks (and (a (deliver pk1 loc-b)) (b (deliver pk2 depot))) :ordering ())",
+    );
+    let src = src.replace("(at truck1 depot))", "(at truck1 loc-b))");
+    let got = plan(&src).expect("a plan");
+    assert!(got.contains("mark pk2"), "{got}");
+    assert!(got.contains("-> m-deliver-there"), "{got}");
+}
+
+#[test]
+fn bad_problems_are_errors_at_their_line_and_column() {
+    let cases = [
+        ("(at pk2 depot)", "(at pk3 depot)", "line 8, column 41: unknown object `pk3`"),
+        ("(deliver-all pk1 pk2 loc-b)", "(deliver-all pk1 loc-b pk2)", "`loc-b` is of type `location`"),
+        ("(deliver-all pk1 pk2 loc-b)", "(deliver-al pk1 pk2 loc-b)", "did you mean `deliver-all`"),
+        ("(deliver-all pk1 pk2 loc-b)", "(deliver-all pk1 pk2)", "takes 3 argument(s), found 2"),
+        ("(t1 (deliver-all", "(t1 (forall", "the HDDL compiler handles conjunctions"),
+    ];
+    for (from, to, message) in cases {
+        let src = P1.replace(from, to);
+        assert_ne!(src, P1, "{from}");
+        let err = match load_problem(&logistics::HDDL, &src) {
+            Ok(_) => panic!("{to} was accepted"),
+            Err(e) => e.to_string(),
+        };
+        assert!(err.contains(message), "{to}: {err}");
+        assert!(err.starts_with("line "), "{err}");
+    }
+    let cyclic = P1.replace(
+        ":ordered-subtasks (and (t1 (deliver-all pk1 pk2 loc-b)))",
+        ":subtasks (and (a (deliver pk1 loc-b)) (b (deliver pk2 loc-b))) :ordering (and (< a b) (< b a))",
+    );
+    let err = load_problem(&logistics::HDDL, &cyclic).expect_err("a cycle").to_string();
+    assert!(err.contains("cycle"), "{err}");
+}
+
+#[test]
+fn orders_read_as_series_parallel_nesting() {
+    use Order::{Ordered, Task, Unordered};
+    // a < c, b < c: {a, b} then c.
+    assert_eq!(
+        order_tree(3, &[(0, 2), (1, 2)]),
+        Some(Ordered(vec![Unordered(vec![Task(0), Task(1)]), Task(2)]))
+    );
+    // No ordering: all parallel; a chain: a sequence.
+    assert_eq!(order_tree(2, &[]), Some(Unordered(vec![Task(0), Task(1)])));
+    assert_eq!(order_tree(3, &[(2, 1), (1, 0)]), Some(Ordered(vec![Task(2), Task(1), Task(0)])));
+    // The "N" (a < c, b < c, b < d) is no series-parallel order: one linearisation.
+    let n = order_tree(4, &[(0, 2), (1, 2), (1, 3)]).expect("acyclic");
+    let Ordered(items) = &n else { panic!("{n:?}") };
+    let pos = |i| items.iter().position(|o| *o == Task(i)).expect("every task");
+    assert!(pos(0) < pos(2) && pos(1) < pos(2) && pos(1) < pos(3), "{n:?}");
+    assert_eq!(order_tree(2, &[(0, 1), (1, 0)]), None);
+}
+
+#[test]
+fn the_compiled_domain_is_typed_rust() {
+    // The items are the macros' own: typed predicates, tasks and the schema.
+    assert_eq!(logistics::DOMAIN.schema.name, "mini-logistics");
+    assert!(logistics::DOMAIN.task("deliver-all").is_some());
+    assert!(logistics::SCHEMA.predicate_named("in").is_some(), "`in` is a Rust keyword, still a predicate");
+    assert!(logistics::SCHEMA.predicate_named("type:truck").is_some());
+    assert!(logistics::SCHEMA.predicate_named("const:depot").is_some());
+    assert_eq!(logistics::HDDL.source, include_str!("hddl/logistics.hddl"));
+}
+
+#[test]
+fn the_ipc_2020_files_read_when_the_benchmarks_are_here() {
+    // The IPC files stay in ../shared (never copied here, so not compiled here either):
+    // the reader accepts every domain and problem; benches/hddl.sh plans them.
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/benchmarks/hddl-ipc2020");
+    if !dir.is_dir() {
+        eprintln!("skipped: ../shared/benchmarks/hddl-ipc2020 is absent");
+        return;
+    }
+    for track in
+        ["total-order/Rover-GTOHP", "total-order/Transport", "partial-order/Rover", "partial-order/Transport"]
+    {
+        let d = std::fs::read_to_string(dir.join(track).join("domain.hddl")).expect("the domain");
+        let domain = hddl::parse_domain(&d).unwrap_or_else(|e| panic!("{track}: {e}"));
+        domain.check().unwrap_or_else(|e| panic!("{track}: {e}"));
+        let mut problems = 0;
+        for entry in std::fs::read_dir(dir.join(track)).expect("the folder").flatten() {
+            let path = entry.path();
+            let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default().to_string();
+            if !name.ends_with(".hddl") || name.starts_with("domain") {
+                continue;
+            }
+            let text = std::fs::read_to_string(&path).expect("the problem");
+            let p = hddl::parse_problem(&text).unwrap_or_else(|e| panic!("{name}: {e}"));
+            p.check(&domain).unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert!(!p.network.subtasks.is_empty(), "{name}");
+            problems += 1;
+        }
+        assert!(problems >= 20, "{track}: {problems}");
+    }
+}
