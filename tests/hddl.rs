@@ -111,7 +111,7 @@ fn bad_problems_are_errors_at_their_line_and_column() {
         ("(deliver-all pk1 pk2 loc-b)", "(deliver-all pk1 loc-b pk2)", "`loc-b` is of type `location`"),
         ("(deliver-all pk1 pk2 loc-b)", "(deliver-al pk1 pk2 loc-b)", "did you mean `deliver-all`"),
         ("(deliver-all pk1 pk2 loc-b)", "(deliver-all pk1 pk2)", "takes 3 argument(s), found 2"),
-        ("(t1 (deliver-all", "(t1 (forall", "the HDDL compiler handles conjunctions"),
+        ("(t1 (deliver-all", "(t1 (forall", "is not supported by the HDDL compiler"),
     ];
     for (from, to, message) in cases {
         let src = P1.replace(from, to);

@@ -61,7 +61,7 @@ fn ident(s: &str) -> Ident {
 }
 
 /// `hddl_domain!("path")`.
-pub fn hddl_domain(input: TokenStream) -> TokenStream {
+pub fn hddl_domain(input: TokenStream, here: Option<PathBuf>) -> TokenStream {
     let lit: LitStr = match syn::parse2(input) {
         Ok(l) => l,
         Err(e) => {
@@ -72,22 +72,35 @@ pub fn hddl_domain(input: TokenStream) -> TokenStream {
             .to_compile_error();
         }
     };
-    match compile(&lit) {
+    match compile(&lit, here) {
         Ok(ts) => ts,
         Err(e) => e.to_compile_error(),
     }
 }
 
-fn compile(lit: &LitStr) -> syn::Result<TokenStream> {
-    let dir = std::env::var("CARGO_MANIFEST_DIR").unwrap_or_default();
-    let path = PathBuf::from(dir).join(lit.value());
+/// The file `lit` names: relative to the crate's manifest, else to the invoking file.
+fn locate(lit: &LitStr, here: Option<PathBuf>) -> syn::Result<PathBuf> {
+    let manifest = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").unwrap_or_default()).join(lit.value());
+    if manifest.is_file() {
+        return Ok(manifest);
+    }
+    if let Some(beside) = here.map(|d| d.join(lit.value())).filter(|p| p.is_file()) {
+        return Ok(beside);
+    }
+    Err(syn::Error::new(
+        lit.span(),
+        format!(
+            "cannot find the HDDL domain `{}`: the path is relative to the crate's manifest (CARGO_MANIFEST_DIR) or to the file invoking the macro",
+            lit.value()
+        ),
+    ))
+}
+
+fn compile(lit: &LitStr, here: Option<PathBuf>) -> syn::Result<TokenStream> {
+    let path = locate(lit, here)?;
     let shown = lit.value();
-    let text = std::fs::read(&path).map_err(|e| {
-        syn::Error::new(
-            lit.span(),
-            format!("cannot read `{}` (relative to the crate's manifest): {e}", path.display()),
-        )
-    })?;
+    let text = std::fs::read(&path)
+        .map_err(|e| syn::Error::new(lit.span(), format!("cannot read `{}`: {e}", path.display())))?;
     let at = |e: htn_core::pddl::PddlError| syn::Error::new(lit.span(), e.with_file(&shown).to_string());
     let src = htn_core::pddl::decode(&text).map_err(at)?;
     let domain = htn_core::pddl::hddl::parse_domain(src).map_err(at)?;

@@ -138,11 +138,14 @@ pub fn method(input: TokenStream) -> TokenStream {
     expand::methods(input.into()).into()
 }
 
-/// Compiles an HDDL domain file (path relative to the crate's manifest) into the items
+/// Compiles an HDDL domain file (path relative to the crate's manifest, or else to the
+/// file invoking the macro, as `include_str!` reads it) into the items
 /// `domain!`, `operator!` and `method!` produce, plus `HDDL` (the source, to read
 /// problems with `htn::pddl::hddl::load_problem`). HDDL mistakes are compile errors
 /// naming `file:line:column`; an edit of the file recompiles.
 #[proc_macro]
 pub fn hddl_domain(input: TokenStream) -> TokenStream {
-    hddl::hddl_domain(input.into()).into()
+    // The invoking file's folder: the second place the path is looked for.
+    let here = proc_macro::Span::call_site().local_file().and_then(|f| f.parent().map(|d| d.to_path_buf()));
+    hddl::hddl_domain(input.into(), here).into()
 }

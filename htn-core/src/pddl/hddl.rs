@@ -158,14 +158,12 @@ fn refuse_unsupported(e: &SExpr) -> Result<()> {
     if let Some(h) = e.head()
         && UNSUPPORTED.contains(&h)
     {
-        return err(
+        return hddl_error(
             e.span(),
-            PddlErrorKind::Unsupported {
-                feature: format!("`({h}`"),
-                hint: "the HDDL compiler handles conjunctions of atoms, negated atoms and equalities; \
-                       rewrite it as methods (one per case)"
-                    .into(),
-            },
+            format!(
+                "`({h}` is not supported by the HDDL compiler, which handles conjunctions of atoms, \
+                 negated atoms and equalities: rewrite it as methods (one per case)"
+            ),
         );
     }
     Ok(())

@@ -1,0 +1,4 @@
+// An HDDL mistake is a compile error naming the file, line and column.
+htn::hddl_domain!("hddl/unknown_predicate.hddl");
+
+fn main() {}
