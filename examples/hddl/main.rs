@@ -15,7 +15,7 @@
 #[path = "../common/cli.rs"]
 mod cli;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use anyhow::{Context, Result, bail};
@@ -43,7 +43,7 @@ struct Args {
 const DEFAULTS: cli::SearchDefaults =
     cli::SearchDefaults { nodes: 50_000_000, time: Duration::from_secs(300) };
 
-fn compiled(domain: &PathBuf, text: &str) -> Result<&'static Compiled> {
+fn compiled(domain: &Path, text: &str) -> Result<&'static Compiled> {
     if let Some((_, c)) = COMPILED.iter().find(|(_, c)| c.source == text) {
         return Ok(c);
     }

@@ -325,7 +325,8 @@ fn network(entries: &[(&str, &SExpr, Span)]) -> Result<TaskNetwork> {
             ":subtasks" | ":tasks" => net.subtasks = subtasks(v)?,
             ":ordering" => order = Some(*v),
             ":constraints" => {
-                if !conjuncts(v)?.is_empty() {
+                let constraints = conjuncts(v)?;
+                if !constraints.is_empty() {
                     return err(
                         v.span(),
                         PddlErrorKind::Unsupported {
@@ -501,14 +502,9 @@ pub fn order_tree(n: usize, pairs: &[(usize, usize)]) -> Option<Order> {
         }
     }
     for k in 0..n {
-        for i in 0..n {
-            if before[i][k] {
-                for j in 0..n {
-                    if before[k][j] {
-                        before[i][j] = true;
-                    }
-                }
-            }
+        let via = before[k].clone();
+        for row in before.iter_mut().filter(|row| row[k]) {
+            row.iter_mut().zip(&via).filter(|(_, v)| **v).for_each(|(b, _)| *b = true);
         }
     }
     if (0..n).any(|i| before[i][i]) {
@@ -639,12 +635,9 @@ impl HddlDomain {
     /// Checks `what(args)` against its declared types `expected`.
     fn check_args(
         &self,
-        params: &[TypedName],
-        method: &str,
-        what: &str,
+        (params, method): (&[TypedName], &str),
+        (what, expected, declared): (&str, &[&str], Span),
         args: &[Name],
-        expected: &[&str],
-        declared: Span,
         span: Span,
     ) -> Result<()> {
         if args.len() != expected.len() {
@@ -739,7 +732,7 @@ impl HddlDomain {
             );
         };
         let types: Vec<&str> = task.params.iter().map(|p| p.ty.as_str()).collect();
-        self.check_args(&m.params, &m.name, &task.name, &m.task.args, &types, task.span, m.task.span)?;
+        self.check_args((&m.params, &m.name), (&task.name, &types, task.span), &m.task.args, m.task.span)?;
         for c in &m.precondition {
             match c {
                 Condition::Atom(l) => {
@@ -754,7 +747,12 @@ impl HddlDomain {
                         );
                     };
                     let types: Vec<&str> = p.params.iter().map(|p| p.ty.as_str()).collect();
-                    self.check_args(&m.params, &m.name, &p.name, &l.atom.args, &types, p.span, l.atom.span)?;
+                    self.check_args(
+                        (&m.params, &m.name),
+                        (&p.name, &types, p.span),
+                        &l.atom.args,
+                        l.atom.span,
+                    )?;
                 }
                 Condition::Equal { a, b, .. } => {
                     self.arg_type(&m.params, a, &m.name)?;
@@ -781,12 +779,9 @@ impl HddlDomain {
                 );
             };
             self.check_args(
-                &m.params,
-                &m.name,
-                &s.task.predicate,
+                (&m.params, &m.name),
+                (&s.task.predicate, &types, declared),
                 &s.task.args,
-                &types,
-                declared,
                 s.task.span,
             )?;
         }
