@@ -16,17 +16,10 @@ fn plan(src: &str) -> Result<String, String> {
     let config = SearchConfig { record_tree: true, node_limit: 100_000, ..SearchConfig::default() };
     let solution =
         Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ()).map_err(|f| f.to_string())?;
-    let mut state = loaded.problem.state.clone();
-    htn::replay::replay(
-        &mut NoGeometry,
-        &solution.objects,
-        &mut state,
-        &mut (),
-        &solution.plan.steps,
-        |_, _, _| None,
-    )
-    .map_err(|e| e.to_string())?;
-    assert!(hddl::goal_holds(&loaded.goal, &state), "the goal holds at the end");
+    assert!(
+        loaded.goal_reached(&solution.plan.steps).map_err(|e| e.to_string())?,
+        "the goal holds at the end"
+    );
     Ok(write_plan(&solution.plan, &solution.objects))
 }
 

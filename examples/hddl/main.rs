@@ -79,18 +79,7 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
             return Ok(false);
         }
     };
-    // The search refines the task network; HDDL's goal, if any, is checked on the end state.
-    let mut state = loaded.problem.state.clone();
-    htn::replay::replay(
-        &mut NoGeometry,
-        &solution.objects,
-        &mut state,
-        &mut (),
-        &solution.plan.steps,
-        |_, _, _| None,
-    )
-    .context("replaying the plan")?;
-    if !hddl::goal_holds(&loaded.goal, &state) {
+    if !loaded.goal_reached(&solution.plan.steps).context("replaying the plan")? {
         eprintln!("no plan for {}: the plan found leaves the problem's :goal unmet", args.problem.display());
         return Ok(false);
     }

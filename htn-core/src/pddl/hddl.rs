@@ -935,6 +935,27 @@ fn to_network(order: &Order, tasks: &[crate::Task]) -> Network {
     }
 }
 
+impl Loaded {
+    /// Whether the goal holds after `steps` (a plan of the symbolic search, with
+    /// [`NoGeometry`](crate::NoGeometry)): the search refines the task network only, so
+    /// HDDL's `:goal`, if any, is checked on the state the plan ends in.
+    pub fn goal_reached(
+        &self,
+        steps: &[crate::Step<()>],
+    ) -> std::result::Result<bool, crate::replay::ReplayError> {
+        let mut state = self.problem.state.clone();
+        crate::replay::replay(
+            &mut crate::NoGeometry,
+            &self.problem.objects,
+            &mut state,
+            &mut (),
+            steps,
+            |_, _, _| None,
+        )?;
+        Ok(goal_holds(&self.goal, &state))
+    }
+}
+
 /// Whether the goal holds in `state` (the plan's final state).
 pub fn goal_holds(goal: &[(crate::PredId, Vec<Sym>, bool)], state: &crate::State) -> bool {
     goal.iter().all(|(p, args, positive)| state.holds(*p, args) == *positive)
