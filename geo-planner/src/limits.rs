@@ -34,7 +34,10 @@ use thiserror::Error;
 ///     Err(QueryError::Stopped(s)) => assert!(s.to_string().contains("time limit")),
 ///     other => panic!("5,000 squares in 0.1 s? {other:?}"),
 /// }
-/// assert!(budget.progress().vertices_done() < budget.progress().vertices_total());
+/// // It stopped while inflating the obstacles (no vertex counted yet) or part way
+/// // through the graph's vertices: never after the whole graph was built.
+/// let progress = budget.progress();
+/// assert!(progress.vertices_total() == 0 || progress.vertices_done() < progress.vertices_total());
 /// ```
 #[derive(Debug, Clone, Default)]
 pub struct Budget {
