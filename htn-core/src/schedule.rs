@@ -2,24 +2,37 @@
 //! preprocessing, at the grain of facts).
 //!
 //! The search orders steps totally; the timelines say when each may run. Every fact and
-//! fluent has two clocks: when it was last *changed* (the end of the last step that
-//! added, deleted or assigned it) and until when it is *read* (the latest end of the
-//! steps whose precondition relies on it). Every robot has one clock: it does one thing
-//! at a time. A step starts at the latest of
+//! fluent has three clocks: when it was last *changed* (the end of the last step that
+//! added, deleted or assigned it), until when it is *read* (the latest end of the steps
+//! whose precondition relies on it) and until when it is *used* (the latest end of the
+//! steps that take it and give it back: a fact true before a step that deletes and adds
+//! it, a lander's channel). Every robot has one clock: it does one thing at a time. A
+//! step starts at the latest of
 //!
 //! - its robot's clock,
-//! - the change clocks of what it reads and of what it changes (a fact is not relied on,
-//!   nor changed, before the step that made it so is done),
-//! - the read clocks of what it changes (a fact is not changed under a step that relies
-//!   on it),
+//! - the change and use clocks of what it reads (a fact is not relied on before the step
+//!   that made it so is done, nor while it is taken),
+//! - the change, read and use clocks of what it changes (a fact is not changed under a
+//!   step that relies on it or uses it),
+//! - the change and read clocks of what it uses,
 //!
-//! and ends its duration later (its motions' plus the operator's own). It then advances
-//! the clocks of its robot, of what it changes and of what it reads. So steps of
-//! different robots that touch different facts overlap; a shared thing (a lander's
-//! channel that a communication takes and gives back, a charging station) serialises the
-//! steps that change it, and nothing else waits. Conditions are taken to hold over the
-//! whole step and effects to happen at its end, which is safe for effects at its start as
-//! well.
+//! and then at the first time from there at which everything it uses is free for its
+//! whole duration: the uses of a key are intervals, and a step may fill a gap *before*
+//! uses placed earlier in the plan. It ends its duration later (its motions' plus the
+//! operator's own) and advances the clocks of its robot and of what it reads, changes
+//! and uses. So steps of different robots that touch different facts overlap; a shared
+//! thing serialises the steps that use it, in whichever order fits, and nothing else
+//! waits.
+//!
+//! Why the plan stays valid though a use may run before steps placed earlier: only uses
+//! of the same key are reordered in time, and nothing else. The changes of a key are
+//! ordered among themselves and with its reads and uses exactly as in the plan (each
+//! waits for the ends of those before it), and the robot clocks keep each robot's steps
+//! in plan order; so at any step's start every fact it reads has the value the plan's
+//! sequence gives it. Two uses of a key commute: each finds the fact true (no use
+//! overlaps another, and every change of the key is before both or after both) and
+//! leaves it true. Conditions are taken to hold over the whole step and effects to
+//! happen at its end, which is safe for effects at its start as well.
 //!
 //! Reads are recorded by replaying a binding's precondition (`OperatorDef::reads`); an
 //! operator without that record (hand-written) is taken to read everything.
@@ -44,21 +57,31 @@ pub enum Key {
     Value(FunId, Fact),
 }
 
-/// The two clocks of a key; `NEG_INFINITY`: no step yet.
+/// The clocks of a key; `NEG_INFINITY`: no step yet.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Clock {
+    /// The end of the last step that changed it.
     changed: f64,
+    /// The latest end of the steps that read it.
     read: f64,
+    /// The latest end of the steps that used it (took it and gave it back).
+    used: f64,
 }
 
-const UNSET: Clock = Clock { changed: f64::NEG_INFINITY, read: f64::NEG_INFINITY };
+const UNSET: Clock = Clock { changed: f64::NEG_INFINITY, read: f64::NEG_INFINITY, used: f64::NEG_INFINITY };
 
 /// What to restore on backtracking.
 #[derive(Clone, Copy, Debug)]
 enum Undo {
     Key(Key, Clock),
     Robot(Sym, f64),
-    Globals { changed: f64, read_all: f64, makespan: f64 },
+    Globals {
+        changed: f64,
+        read_all: f64,
+        makespan: f64,
+    },
+    /// A use was inserted at this index of the key's intervals.
+    Use(Key, usize),
 }
 
 /// A point of the timelines to come back to with [`Timeline::undo_to`].
@@ -74,6 +97,10 @@ pub struct Placement<'a> {
     pub reads: Option<&'a [Key]>,
     /// What it changes.
     pub changes: &'a [Key],
+    /// What it uses: facts true before it that it deletes and adds back (a lander's
+    /// channel), free again when it is done. A key here is neither a read nor a change
+    /// of the step, even if listed there too.
+    pub uses: &'a [Key],
     /// How long it lasts, seconds.
     pub duration: f64,
 }
@@ -83,7 +110,9 @@ pub struct Placement<'a> {
 pub struct Timeline {
     keys: FxHashMap<Key, Clock>,
     robots: FxHashMap<Sym, f64>,
-    /// The end of the latest change of anything (for steps that read everything).
+    /// Per used key, the `(start, end)` of its uses, sorted and disjoint.
+    uses: FxHashMap<Key, Vec<(f64, f64)>>,
+    /// The end of the latest change or use of anything (for steps that read everything).
     changed: f64,
     /// The end of the latest step that read everything (changes wait for it).
     read_all: f64,
@@ -144,6 +173,18 @@ impl Timeline {
                     self.read_all = read_all;
                     self.makespan = makespan;
                 }
+                // Undone last in, first out: the later insertions are gone, so the
+                // interval is back at the index it was inserted at.
+                Some(Undo::Use(key, at)) => {
+                    if let Some(list) = self.uses.get_mut(&key) {
+                        if at < list.len() {
+                            list.remove(at);
+                        }
+                        if list.is_empty() {
+                            self.uses.remove(&key);
+                        }
+                    }
+                }
                 None => break,
             }
         }
@@ -155,31 +196,79 @@ impl Timeline {
 
     /// When step `p` may start: see the module's rules.
     pub fn earliest(&self, p: &Placement<'_>) -> f64 {
+        self.earliest_after(p, 0.0)
+    }
+
+    /// The clocks' bound on `p`'s start (before looking for a free gap of what it uses).
+    fn bound(&self, p: &Placement<'_>) -> f64 {
         let mut after = f64::NEG_INFINITY;
         if let Some(robot) = p.robot {
             after = after.max(self.robots.get(&robot).copied().unwrap_or(f64::NEG_INFINITY));
         }
         match p.reads {
             Some(reads) => {
-                for key in reads {
-                    // For `Any`, its change clock is the latest change of any fact of it.
-                    after = after.max(self.clock(key).changed);
+                for key in reads.iter().filter(|k| !p.uses.contains(k)) {
+                    // For `Any`, its clocks are the latest of any fact of it. A reader
+                    // waits for the uses too: the fact is false while it is used.
+                    let own = self.clock(key);
+                    after = after.max(own.changed).max(own.used);
                 }
             }
             None => after = after.max(self.changed),
         }
-        for key in p.changes {
+        for key in p.changes.iter().filter(|k| !p.uses.contains(k)) {
             let own = self.clock(key);
-            after = after.max(own.changed).max(own.read);
+            after = after.max(own.changed).max(own.read).max(own.used);
             if let Key::Fact(pred, _) = key {
                 // Not under a step that tests the predicate for absence with `_`.
                 after = after.max(self.clock(&Key::Any(*pred)).read);
             }
         }
-        if !p.changes.is_empty() {
+        for key in p.uses {
+            // After the last change and the last (other) read, in plan order; not after
+            // the other uses: those are intervals to fit between.
+            let own = self.clock(key);
+            after = after.max(own.changed).max(own.read);
+            if let Key::Fact(pred, _) = key {
+                after = after.max(self.clock(&Key::Any(*pred)).read);
+            }
+        }
+        if !p.changes.is_empty() || !p.uses.is_empty() {
             after = after.max(self.read_all);
         }
         if after == f64::NEG_INFINITY { 0.0 } else { (after + self.separation).max(0.0) }
+    }
+
+    /// [`Timeline::earliest`], not before `not_before`: the clocks' bound, then the
+    /// first time from it at which every key `p` uses is free for its whole duration
+    /// (`separation` clear of the uses around it), which may be a gap before uses
+    /// placed earlier in the plan.
+    fn earliest_after(&self, p: &Placement<'_>, not_before: f64) -> f64 {
+        let mut t = self.bound(p).max(not_before);
+        let duration = p.duration.max(0.0);
+        let sep = self.separation;
+        let lists: Vec<&[(f64, f64)]> =
+            p.uses.iter().filter_map(|k| self.uses.get(k)).map(Vec::as_slice).collect();
+        // Each conflict moves `t` past one interval's end for good: at most one round
+        // per interval, plus the round that finds none.
+        let rounds = lists.iter().map(|l| l.len()).sum::<usize>() + 1;
+        for _ in 0..rounds {
+            let mut moved = false;
+            for list in &lists {
+                // The first use that does not end (with the gap) before `t`.
+                let i = list.partition_point(|&(_, end)| end + sep <= t);
+                if let Some(&(start, end)) = list.get(i)
+                    && start < t + duration + sep
+                {
+                    t = end + sep;
+                    moved = true;
+                }
+            }
+            if !moved {
+                break;
+            }
+        }
+        t
     }
 
     fn set(&mut self, key: Key, clock: Clock) {
@@ -197,7 +286,7 @@ impl Timeline {
     /// the timelines do not see, e.g. for another robot to pass), and advances the clocks;
     /// returns its `(start, end)`.
     pub fn place_after(&mut self, p: &Placement<'_>, not_before: f64) -> (f64, f64) {
-        let start = self.earliest(p).max(not_before);
+        let start = self.earliest_after(p, not_before);
         let end = start + p.duration.max(0.0);
         self.trail.push(Undo::Globals {
             changed: self.changed,
@@ -210,7 +299,7 @@ impl Timeline {
         }
         match p.reads {
             Some(reads) => {
-                for key in reads {
+                for key in reads.iter().filter(|k| !p.uses.contains(k)) {
                     let mut clock = self.clock(key);
                     clock.read = clock.read.max(end);
                     self.set(*key, clock);
@@ -218,23 +307,36 @@ impl Timeline {
             }
             None => self.read_all = self.read_all.max(end),
         }
-        for key in p.changes {
-            let mut clock = self.clock(key);
-            clock.changed = clock.changed.max(end);
-            self.set(*key, clock);
-            if let Key::Fact(pred, _) = key {
-                // A reader of every fact of the predicate waits for this change too.
-                let family = Key::Any(*pred);
-                let mut clock = self.clock(&family);
-                clock.changed = clock.changed.max(end);
-                self.set(family, clock);
-            }
+        for key in p.changes.iter().filter(|k| !p.uses.contains(k)) {
+            self.advance(*key, end, |clock| &mut clock.changed);
         }
-        if !p.changes.is_empty() {
+        for key in p.uses {
+            self.advance(*key, end, |clock| &mut clock.used);
+            let list = self.uses.entry(*key).or_default();
+            let at = list.partition_point(|&(s, _)| s < start);
+            list.insert(at, (start, end));
+            self.trail.push(Undo::Use(*key, at));
+        }
+        if !p.changes.is_empty() || !p.uses.is_empty() {
             self.changed = self.changed.max(end);
         }
         self.makespan = self.makespan.max(end);
         (start, end)
+    }
+
+    /// Moves the clock `which` of `key` (and of its predicate's `Any`: a reader of every
+    /// fact of the predicate waits for this one too) to `end` if later.
+    fn advance(&mut self, key: Key, end: f64, which: fn(&mut Clock) -> &mut f64) {
+        let family = match key {
+            Key::Fact(pred, _) => Some(Key::Any(pred)),
+            _ => None,
+        };
+        for key in std::iter::once(key).chain(family) {
+            let mut clock = self.clock(&key);
+            let t = which(&mut clock);
+            *t = t.max(end);
+            self.set(key, clock);
+        }
     }
 }
 
@@ -244,18 +346,35 @@ pub fn changes_of(effects: &Effects, out: &mut Vec<Key>) {
     out.extend(effects.assignments().iter().map(|&(fun, fact, _)| Key::Value(fun, fact)));
 }
 
-/// Reusable buffers to place steps: the reads and changes of the step at hand.
+/// The facts a step with `effects` uses, from `state`, the state before it: those it
+/// deletes and adds back and that held before (so they hold after too).
+fn uses_of(effects: &Effects, state: &State, out: &mut Vec<Key>) {
+    for &(pred, fact) in &effects.delete {
+        if effects.add.contains(&(pred, fact)) && state.holds_fact(pred, &fact) {
+            out.push(Key::Fact(pred, fact));
+        }
+    }
+}
+
+/// Reusable buffers to place steps: the reads, changes and uses of the step at hand.
 #[derive(Debug, Default)]
 pub(crate) struct Scratch {
     pub(crate) reads: Vec<Key>,
     pub(crate) changes: Vec<Key>,
+    pub(crate) uses: Vec<Key>,
 }
 
 impl Scratch {
-    /// Places `step` (with `effects`, the effects it had, already computed) on `timeline`
-    /// and writes its start and end into it.
-    pub(crate) fn place<Path>(&mut self, timeline: &mut Timeline, step: &mut Step<Path>, effects: &Effects) {
-        self.place_after(timeline, step, effects, 0.0);
+    /// Places `step` (with `effects`, the effects it has in `state`, the state before
+    /// it) on `timeline` and writes its start and end into it.
+    pub(crate) fn place<Path>(
+        &mut self,
+        timeline: &mut Timeline,
+        step: &mut Step<Path>,
+        effects: &Effects,
+        state: &State,
+    ) {
+        self.place_after(timeline, step, effects, state, 0.0);
     }
 
     /// [`Scratch::place`], the step starting no earlier than `not_before`.
@@ -264,19 +383,22 @@ impl Scratch {
         timeline: &mut Timeline,
         step: &mut Step<Path>,
         effects: &Effects,
+        state: &State,
         not_before: f64,
     ) {
         let TaskBody::Operator(op) = &step.def.body else { return };
         self.reads.clear();
         self.changes.clear();
+        self.uses.clear();
         let reads = op.reads.map(|reads| {
             reads(&step.binding, &crate::dsl::Reads::new(&step.binding, &mut self.reads));
             self.reads.as_slice()
         });
         changes_of(effects, &mut self.changes);
+        uses_of(effects, state, &mut self.uses);
         let robot = op.agent.and_then(|i| step.binding.get(i).copied());
         let duration = step.duration() + step.action_duration;
-        let placement = Placement { robot, reads, changes: &self.changes, duration };
+        let placement = Placement { robot, reads, changes: &self.changes, uses: &self.uses, duration };
         let (start, end) = timeline.place_after(&placement, not_before);
         step.start = start;
         step.end = end;
@@ -309,7 +431,7 @@ pub fn schedule_after<Path>(
         step.action_duration = op.duration.map_or(0.0, |d| d(&step.binding, state));
         effects_of(op, &step.binding, state, &mut effects);
         let release = not_before.get(i).copied().unwrap_or(0.0);
-        scratch.place_after(&mut timeline, step, &effects, release);
+        scratch.place_after(&mut timeline, step, &effects, state, release);
         effects.apply(state);
     }
     state.undo_to(start);
@@ -325,7 +447,7 @@ mod tests {
     }
 
     fn step<'a>(robot: u32, reads: &'a [Key], changes: &'a [Key], duration: f64) -> Placement<'a> {
-        Placement { robot: Some(Sym(robot)), reads: Some(reads), changes, duration }
+        Placement { robot: Some(Sym(robot)), reads: Some(reads), changes, uses: &[], duration }
     }
 
     #[test]
@@ -358,7 +480,54 @@ mod tests {
         let any = [Key::Any(PredId(0))];
         assert_eq!(t.place(&step(2, &any, &[], 1.0)), (3.0, 4.0), "waits for any fact of the predicate");
         assert_eq!(t.place(&step(3, &[], &[fact(8)], 1.0)), (4.0, 5.0), "not changed under the test");
-        let blind = Placement { robot: None, reads: None, changes: &[], duration: 1.0 };
+        let blind = Placement { robot: None, reads: None, changes: &[], uses: &[], duration: 1.0 };
         assert_eq!(t.place(&blind), (5.0, 6.0), "reads everything: after every change");
+    }
+
+    fn using<'a>(
+        robot: u32,
+        reads: &'a [Key],
+        changes: &'a [Key],
+        uses: &'a [Key],
+        duration: f64,
+    ) -> Placement<'a> {
+        Placement { robot: Some(Sym(robot)), reads: Some(reads), changes, uses, duration }
+    }
+
+    #[test]
+    fn a_use_fills_an_earlier_gap_of_a_shared_thing() {
+        let mut t = Timeline::new(0.5);
+        let channel = [fact(9)];
+        // Robot 1's data is ready late (it reads a fact made at 20): it sends at 20.5.
+        t.place(&step(1, &[], &[fact(1)], 20.0));
+        assert_eq!(t.place(&using(1, &[fact(1)], &[fact(2)], &channel, 10.0)), (20.5, 30.5));
+        // Robot 2 is next in the plan but ready at once: the channel is free before 20.
+        assert_eq!(t.place(&using(2, &[], &[fact(3)], &channel, 10.0)), (0.0, 10.0), "the gap before");
+        // A third use no longer fits before 20.5 (10 + 0.5 + 10 + 0.5 > 20.5): after it.
+        assert_eq!(t.place(&using(3, &[], &[fact(4)], &channel, 10.0)), (31.0, 41.0), "no gap left");
+        // A step that reads the channel waits for every use (it is false during each).
+        assert_eq!(t.place(&step(4, &channel, &[], 1.0)), (41.5, 42.5));
+        let cp = t.checkpoint();
+        t.place(&using(5, &[], &[], &channel, 100.0));
+        t.undo_to(cp);
+        assert_eq!(t.earliest(&using(5, &[], &[], &[fact(9)], 1.0)), 43.0, "undo restores the uses");
+    }
+
+    #[test]
+    fn a_use_that_changes_what_a_later_placed_step_reads_does_not_go_back() {
+        let mut t = Timeline::new(0.0);
+        let channel = [fact(9)];
+        t.place(&step(1, &[], &[fact(1)], 10.0));
+        assert_eq!(t.place(&using(1, &[fact(1)], &[], &channel, 5.0)), (10.0, 15.0));
+        // Robot 2 reads fact 2 until 8, as the plan has it before the next use changes it.
+        assert_eq!(t.place(&step(2, &[fact(2)], &[], 8.0)), (0.0, 8.0));
+        // The channel is free on [0, 10), long enough, but this use deletes fact 2:
+        // before 8 it would break robot 2's reading, so it starts at 8 and, overlapping the
+        // use at 10, goes after it.
+        let deletes = [fact(2)];
+        let breaking = using(3, &[], &deletes, &channel, 5.0);
+        assert_eq!(t.place(&breaking), (15.0, 20.0));
+        // A reader of what it changed, later in the plan, waits for it.
+        assert_eq!(t.place(&step(4, &[fact(2)], &[], 1.0)), (20.0, 21.0));
     }
 }

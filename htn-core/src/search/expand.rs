@@ -6,7 +6,7 @@ use std::fmt;
 
 use smallvec::SmallVec;
 
-use super::apply::{Channel, Refused, StepRequests, apply_effects, operator_step};
+use super::apply::{Channel, Refused, StepRequests, effects_of, operator_step};
 use super::cursor::{Alternative, Cursor};
 use super::dfs::Frame;
 use super::outcome::FailureKind;
@@ -106,11 +106,15 @@ impl<P: PathPlanner> Search<'_, P> {
                 if self.timeline.is_some() {
                     step.action_duration = op.duration.map_or(0.0, |d| d(&binding, &self.state));
                 }
-                apply_effects(op, &binding, &mut self.effects, &mut self.state);
+                effects_of(op, &binding, &self.state, &mut self.effects);
                 let mut makespan = self.frames[top].makespan;
                 if let Some(timeline) = &mut self.timeline {
-                    self.scratch.place(timeline, &mut step, &self.effects);
+                    // On the state before the step: what it uses held then.
+                    self.scratch.place(timeline, &mut step, &self.effects, &self.state);
                     makespan = timeline.makespan();
+                }
+                self.effects.apply(&mut self.state);
+                if self.timeline.is_some() {
                     // The state and timelines go back to the frame's on the next alternative.
                     if self.config.improve && makespan >= self.best_cost {
                         return Expansion::Pruned;
