@@ -245,6 +245,9 @@ impl Timeline {
     /// placed earlier in the plan.
     fn earliest_after(&self, p: &Placement<'_>, not_before: f64) -> f64 {
         let mut t = self.bound(p).max(not_before);
+        if p.uses.is_empty() {
+            return t;
+        }
         let duration = p.duration.max(0.0);
         let sep = self.separation;
         let lists: Vec<&[(f64, f64)]> =
