@@ -67,26 +67,34 @@ pub fn load_goals(path: &Path, goals: Goals) -> Result<Loaded> {
     Ok(Loaded { problem: builder.build(), goals: count })
 }
 
-/// Plans the problem at `path`: goals in order with `base`'s limits; when improving
-/// (`base.improve`), also unordered ([`Goals`]), each way with half of `base`'s time,
-/// keeping the plan of least makespan. (A first plan alone stays in order: unordered
-/// first plans are better but can take much longer to find.) Returns the problem as
-/// loaded (both ways name objects alike) and the result (the first way's failure if
-/// neither found a plan).
+/// Plans the problem at `path`: goals unordered ([`Goals`]), then in order; a first plan
+/// (`!base.improve`) is the first way's that finds one, improving (`base.improve`) tries
+/// both, each with an equal share of the time left (so the second gets what a quick
+/// failure of the first leaves), keeping the plan of least makespan. Unordered first
+/// plans are better (2,595.5 against 2,684.8 of makespan on the 19 Rovers problems where
+/// both find one) and, since the timelines fill the channel's gaps, as quick to find;
+/// unordered finds none on p20 (a rover runs out of energy), in a few milliseconds.
+/// Returns the problem as loaded (both ways name objects alike) and the result (the
+/// last way's failure if neither found a plan).
 pub fn solve(path: &Path, base: &SearchConfig) -> Result<(Loaded, Result<htn::Solution<()>, htn::Failure>)> {
     let mut best: Option<(Loaded, Result<htn::Solution<()>, htn::Failure>)> = None;
-    let ways: &[Goals] = if base.improve { &[Goals::Ordered, Goals::Unordered] } else { &[Goals::Ordered] };
-    for &goals in ways {
+    let ways = [Goals::Unordered, Goals::Ordered];
+    let started = Instant::now();
+    for (i, &goals) in ways.iter().enumerate() {
+        if !base.improve && best.as_ref().is_some_and(|(_, r)| r.is_ok()) {
+            break;
+        }
         let mut limits = base.clone();
         if base.improve {
-            limits.time_limit = base.time_limit / 2;
+            let left = base.time_limit.saturating_sub(started.elapsed());
+            limits.time_limit = left / (ways.len() - i) as u32;
         }
         let loaded = load_goals(path, goals)?;
         let result = Planner::new(NoGeometry).with_config(config(limits)).plan(&loaded.problem, ());
         let better = match (&best, &result) {
             (None, _) => true,
             (Some((_, Ok(b))), Ok(s)) => s.plan.makespan() < b.plan.makespan(),
-            (Some((_, Err(_))), Ok(_)) => true,
+            (Some((_, Err(_))), _) => true,
             (Some(_), Err(_)) => false,
         };
         if better {
