@@ -67,13 +67,17 @@ pub fn load_goals(path: &Path, goals: Goals) -> Result<Loaded> {
     Ok(Loaded { problem: builder.build(), goals: count })
 }
 
+/// Nodes a first plan with unordered goals may take before the goals in order are tried.
+const UNORDERED_FIRST_NODES: u64 = 20_000;
+
 /// Plans the problem at `path`: goals unordered ([`Goals`]), then in order; a first plan
 /// (`!base.improve`) is the first way's that finds one, improving (`base.improve`) tries
 /// both, each with an equal share of the time left (so the second gets what a quick
 /// failure of the first leaves), keeping the plan of least makespan. Unordered first
 /// plans are better (2,595.5 against 2,684.8 of makespan on the 19 Rovers problems where
 /// both find one) and, since the timelines fill the channel's gaps, as quick to find;
-/// unordered finds none on p20 (a rover runs out of energy), in a few milliseconds.
+/// unordered finds none on p20 within [`UNORDERED_FIRST_NODES`] (a rover runs out of
+/// energy), and the goals in order are planned instead.
 /// Returns the problem as loaded (both ways name objects alike) and the result (the
 /// last way's failure if neither found a plan).
 pub fn solve(path: &Path, base: &SearchConfig) -> Result<(Loaded, Result<htn::Solution<()>, htn::Failure>)> {
@@ -85,6 +89,12 @@ pub fn solve(path: &Path, base: &SearchConfig) -> Result<(Loaded, Result<htn::So
             break;
         }
         let mut limits = base.clone();
+        if !base.improve && goals == Goals::Unordered {
+            // Unordered goals give the better first plans, but where the robots' energy
+            // runs short (p20) the search wanders among goal orders: past this many nodes
+            // the goals in order are quicker to plan.
+            limits.node_limit = limits.node_limit.min(UNORDERED_FIRST_NODES);
+        }
         if base.improve {
             let left = base.time_limit.saturating_sub(started.elapsed());
             limits.time_limit = left / (ways.len() - i) as u32;

@@ -121,7 +121,7 @@ impl<P: PathPlanner> Search<'_, P> {
     /// of the problem's own) goes on before another is started, in list order; when
     /// only the problem's own tasks may go next, they are probed and tried earliest
     /// finish first (with [`NODES`] per probe), when the node's first alternative is
-    /// taken; if one of them cannot be done at all from the node, the node is given up.
+    /// taken; a task whose probe does not complete goes last.
     pub(super) fn rank_by_time(&mut self, c: &mut Cursor, agenda: &Agenda) {
         c.candidates.clear();
         agenda.candidates(&mut c.candidates);
@@ -144,25 +144,17 @@ impl<P: PathPlanner> Search<'_, P> {
         let tasks: Vec<Task> = self.frames[top].cursor.candidates.iter().map(|(t, _)| t.clone()).collect();
         self.probing += 1;
         let mut keyed = Vec::with_capacity(tasks.len());
-        let mut doomed = false;
         for (i, task) in tasks.into_iter().enumerate() {
             let agenda = Agenda::from_network(&Network::Task(task), Agenda::default());
-            match self.descend(top, agenda) {
-                Some(finish) if finish.is_finite() => keyed.push((finish, i as u32)),
-                _ => {
-                    doomed = true;
-                    break;
-                }
-            }
+            // A task the probe cannot complete alone goes last, not out: the probe may
+            // have run out of nodes, and the other tasks may give it what it lacks (a
+            // fact they add, a recharge on their way). Cutting the node here made the
+            // search report "no plan" for a problem with plans (Rovers temporal p20,
+            // goals unordered).
+            let finish = self.descend(top, agenda).unwrap_or(f64::INFINITY);
+            keyed.push((finish, i as u32));
         }
         self.probing -= 1;
-        if doomed {
-            // A task that cannot be done from here, even alone, will not be done after
-            // the others have spent the robots' energy, samples and time: the node is a
-            // dead end (forward checking), found now instead of at the end of the plan.
-            self.frames[top].cursor.candidates.clear();
-            return;
-        }
         self.perturb(&mut keyed);
         nearest_first(&mut keyed);
         let cursor = &mut self.frames[top].cursor;
