@@ -185,3 +185,32 @@ fn the_ipc_2020_files_read_when_the_benchmarks_are_here() {
         assert!(problems >= 20, "{track}: {problems}");
     }
 }
+
+mod roads {
+    htn::hddl_domain!("tests/hddl/roads.hddl");
+}
+
+/// The drives of a plan for `roads-p1.hddl` under `loop_check`, or the failure.
+fn roads_plan(loop_check: bool) -> Result<Vec<String>, String> {
+    let loaded = load_problem(&roads::HDDL, include_str!("hddl/roads-p1.hddl")).map_err(|e| e.to_string())?;
+    let config = SearchConfig { node_limit: 20_000, loop_check, ..SearchConfig::default() };
+    let solution =
+        Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ()).map_err(|f| f.to_string())?;
+    Ok(solution.plan.steps.iter().map(|s| s.display(&solution.objects).to_string()).collect())
+}
+
+#[test]
+fn the_loop_check_ends_a_left_recursion() {
+    // Without it, get_to(truck, a) is decomposed inside itself until the node limit.
+    let err = roads_plan(false).expect_err("endless descent");
+    assert!(err.contains("limit"), "{err}");
+    let drives = roads_plan(true).expect("a plan");
+    assert_eq!(drives.last().map(String::as_str), Some("(drive truck c d)"), "{drives:?}");
+    // A plan drives from where the truck is, road by road: check it step by step.
+    let mut at = "a".to_string();
+    for d in &drives {
+        let w: Vec<&str> = d.trim_matches(['(', ')']).split(' ').collect();
+        assert_eq!(w[2], at, "{drives:?}");
+        at = w[3].to_string();
+    }
+}

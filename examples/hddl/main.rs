@@ -69,7 +69,7 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
         hddl::load_problem(domain, &src).map_err(|e| anyhow::anyhow!("{}", e.with_file(&args.problem)))?;
     let config = budget.search_config(
         DEFAULTS,
-        SearchConfig { record_tree: true, ..SearchConfig::default() },
+        SearchConfig { record_tree: true, loop_check: true, ..SearchConfig::default() },
         format!("planning {}", args.problem.display()),
     )?;
     let solution = match Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ()) {

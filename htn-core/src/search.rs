@@ -32,6 +32,7 @@ mod dead_end;
 mod dfs;
 mod expand;
 mod hierarchical;
+mod loops;
 mod outcome;
 mod probe;
 mod refusals;
@@ -120,6 +121,8 @@ struct Search<'a, P: PathPlanner> {
     roots: Vec<crate::task::Task>,
     /// A probe saw a limit reached: the search checks its limits at the next node.
     probe_stopped: bool,
+    /// The root's lineage (see [`Frame::lineage`]), when the loop check is on.
+    root_lineage: Option<Agenda>,
 }
 
 impl<P: PathPlanner> Planner<P> {
@@ -205,6 +208,10 @@ impl<P: PathPlanner> Planner<P> {
             probing: 0,
             roots: problem.tasks.tasks().into_iter().cloned().collect(),
             probe_stopped: false,
+            root_lineage: self
+                .config
+                .loop_check
+                .then(|| Agenda::from_network(&tree::tagged(&problem.tasks, tree::ROOT), Agenda::default())),
         };
         search.planner.system(&SystemRequest::Init);
         let cursor = search.new_cursor(&agenda, &geometry);
@@ -218,6 +225,7 @@ impl<P: PathPlanner> Planner<P> {
             cost: 0.0,
             makespan: 0.0,
             cursor,
+            lineage: search.root_lineage.clone(),
         });
         match self.coupling {
             Coupling::Interleaved => search.interleaved(),

@@ -86,6 +86,18 @@ pub struct SearchConfig {
     /// Seed of the perturbations of [`SearchConfig::restart_nodes`] (the first descent is
     /// never perturbed, so the first plan does not depend on it).
     pub seed: u64,
+    /// Loop check (HyperTensioN's "dejavu", SHOP's practice): a compound task is not
+    /// decomposed when the same task, with the same arguments, is its ancestor in the
+    /// decomposition tree and no step was applied since the ancestor was decomposed (so
+    /// the state is the same). This ends left recursions such as `get_to(v, l) ->
+    /// get_to(v, m) drive(v, m, l)`, which a depth-first search would otherwise descend
+    /// without end. What it cuts has a twin, with the inner task's subtree in the
+    /// ancestor's place, that is shorter by the tasks the repetition was nested among; the
+    /// twin is a plan when those tasks leave the state as the inner task left it (true of
+    /// navigation recursions), not in general (a recursion whose repetitions count
+    /// something the rest needs): hence off by default. Costs a second, tagged agenda per
+    /// node while on.
+    pub loop_check: bool,
 }
 
 impl Default for SearchConfig {
@@ -104,6 +116,7 @@ impl Default for SearchConfig {
             record_tree: false,
             restart_nodes: 0,
             seed: 0,
+            loop_check: false,
         }
     }
 }

@@ -143,10 +143,20 @@ impl<P: PathPlanner> Search<'_, P> {
         let mut last_decomposition = true;
         let mut ordered = false;
         let mut pruned: Option<Impossible> = None;
+        let mut looping = false;
         match &task.def.body {
             TaskBody::Operator(op) => {
                 c.bindings.reset(op.variables);
                 (op.bindings)(&task.args, &self.state, &mut c.bindings);
+            }
+            TaskBody::Method(_)
+                if frame.lineage.as_ref().is_some_and(|shadow| {
+                    self.repeats_ancestor(shadow, frame.plan_len, task, &c.candidates[c.cand].1)
+                }) =>
+            {
+                // A loop: no decomposition of it is tried (and it is no dead end).
+                c.bindings.reset(0);
+                looping = true;
             }
             TaskBody::Method(m) => match m.decompositions.get(c.decomp) {
                 None => c.bindings.reset(0),
@@ -204,7 +214,7 @@ impl<P: PathPlanner> Search<'_, P> {
             let (task, plan_len) = (task.clone(), frame.plan_len);
             let blocker = Blocker::Geometry { request: RequestKind::Information, reason };
             self.note_dead_end(depth, &task, blocker, plan_len);
-        } else if last_decomposition && !c.applicable && self.deeper(depth) {
+        } else if last_decomposition && !c.applicable && !looping && self.deeper(depth) {
             self.note_symbolic_dead_end(depth, task, c.decomp, frame.plan_len);
         }
     }

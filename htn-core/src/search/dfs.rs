@@ -27,6 +27,12 @@ pub(super) struct Frame<G> {
     /// The partial plan's makespan (when the search keeps the timelines).
     pub(super) makespan: f64,
     pub(super) cursor: Cursor,
+    /// The agenda's shadow for the loop check ([`SearchConfig::loop_check`]): the same
+    /// tasks, each tagged (an extra last argument) with the depth of the node whose
+    /// decomposition introduced it, or [`ROOT`](super::tree::ROOT). `None`: not tracked.
+    ///
+    /// [`SearchConfig::loop_check`]: super::SearchConfig::loop_check
+    pub(super) lineage: Option<Agenda>,
 }
 
 /// What the depth-first search stopped on.
@@ -131,6 +137,7 @@ impl<P: PathPlanner> Search<'_, P> {
             cost: 0.0,
             makespan: 0.0,
             cursor,
+            lineage: self.root_lineage.clone(),
         });
     }
 

@@ -55,7 +55,12 @@ impl<P: PathPlanner> Search<'_, P> {
                 );
                 let mut builder = NetworkBuilder::new();
                 (decomposition.subtasks)(&binding, &mut builder);
-                let subtasks = Agenda::from_network(&builder.take(), Agenda::default());
+                let network = builder.take();
+                let subtasks = Agenda::from_network(&network, Agenda::default());
+                let lineage = frame.lineage.as_ref().map(|shadow| {
+                    let tagged = super::tree::tagged(&network, top as u32);
+                    shadow.replace(&route, &Agenda::from_network(&tagged, Agenda::default()))
+                });
                 Frame {
                     checkpoint: frame.checkpoint,
                     clock: frame.clock,
@@ -65,6 +70,7 @@ impl<P: PathPlanner> Search<'_, P> {
                     cost: frame.cost,
                     makespan: frame.makespan,
                     cursor: Cursor::default(),
+                    lineage,
                 }
             }
             TaskBody::Operator(op) => {
@@ -138,6 +144,7 @@ impl<P: PathPlanner> Search<'_, P> {
                     cost: total,
                     makespan,
                     cursor: Cursor::default(),
+                    lineage: frame.lineage.as_ref().map(|shadow| shadow.replace(&route, &Agenda::default())),
                 }
             }
         };

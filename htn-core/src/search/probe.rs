@@ -79,6 +79,8 @@ impl<P: PathPlanner> Search<'_, P> {
             cost: frame.cost,
             makespan: frame.makespan,
             cursor,
+            // Probes complete tasks alone, off the path: no loop check there.
+            lineage: None,
         };
         let base = self.frames.len();
         self.frames.push(probe);

@@ -15,7 +15,7 @@ use crate::symbol::Sym;
 use crate::task::{Args, Task, TaskBody};
 
 /// The origin of a task of the problem's own network.
-const ROOT: u32 = u32::MAX;
+pub(super) const ROOT: u32 = u32::MAX;
 
 /// A node while the tree is rebuilt: its children as arena indices.
 struct Building {
@@ -29,7 +29,7 @@ enum Kid {
 }
 
 /// `network` with every task tagged by `origin` (an extra last argument).
-fn tagged(network: &Network, origin: u32) -> Network {
+pub(super) fn tagged(network: &Network, origin: u32) -> Network {
     match network {
         Network::Task(t) => {
             let mut args = t.args.clone();

@@ -1,0 +1,53 @@
+//! The loop check ([`SearchConfig::loop_check`](super::SearchConfig::loop_check)): whether
+//! a compound task repeats an ancestor of its own, in the same state.
+
+use super::Search;
+use super::tree::ROOT;
+use crate::network::{Agenda, Route};
+use crate::path_planner::PathPlanner;
+use crate::symbol::Sym;
+use crate::task::Task;
+
+/// The tag (the introducing node's depth) of the task at `route` in the shadow `lineage`.
+fn origin(lineage: &Agenda, route: &Route, found: &mut Vec<(Task, Route)>) -> Option<u32> {
+    found.clear();
+    lineage.candidates(found);
+    found.iter().find(|(_, r)| r == route).and_then(|(t, _)| t.args.last()).map(|&Sym(s)| s)
+}
+
+fn same(a: &Task, b: &Task) -> bool {
+    std::ptr::eq(a.def, b.def) && a.args == b.args
+}
+
+impl<P: PathPlanner> Search<'_, P> {
+    /// Whether `task`, at `route` of the agenda whose shadow is `lineage`, at a node whose
+    /// partial plan has `plan_len` steps, has an ancestor that is the same task and was
+    /// decomposed after the last of those steps (so in the same state). Walks up the
+    /// decomposition tree through the nodes that introduced each ancestor, and stops at
+    /// the first one reached by a step.
+    pub(super) fn repeats_ancestor(
+        &self,
+        lineage: &Agenda,
+        plan_len: usize,
+        task: &Task,
+        route: &Route,
+    ) -> bool {
+        let mut found = Vec::new();
+        let mut tag = origin(lineage, route, &mut found);
+        // Each move goes to a shallower node, so this ends within the stack's depth.
+        while let Some(depth) = tag.filter(|&d| d != ROOT).map(|d| d as usize) {
+            let Some(frame) = self.frames.get(depth) else { return false };
+            if frame.plan_len != plan_len {
+                return false;
+            }
+            let Some((cand, _, _)) = frame.cursor.current() else { return false };
+            let Some((parent, parent_route)) = frame.cursor.candidates.get(cand) else { return false };
+            if same(parent, task) {
+                return true;
+            }
+            let Some(shadow) = &frame.lineage else { return false };
+            tag = origin(shadow, parent_route, &mut found).filter(|&d| (d as usize) < depth || d == ROOT);
+        }
+        false
+    }
+}
