@@ -214,3 +214,27 @@ fn the_loop_check_ends_a_left_recursion() {
         at = w[3].to_string();
     }
 }
+
+#[test]
+fn committing_to_the_first_unordered_task_misses_plans_that_start_with_another() {
+    // A one-way road a -> b: get_to(b) can start, but then get_to(a) cannot be done;
+    // the only plan does get_to(a) (already there) first.
+    let src = "(define (problem one-way) (:domain roads)
+      (:objects a b - location truck - vehicle)
+      (:htn :parameters () :subtasks (and (t1 (get_to truck b)) (t2 (get_to truck a))) :ordering ())
+      (:init (at truck a) (road a b)))";
+    let loaded = load_problem(&roads::HDDL, src).expect("a problem");
+    let run = |commit_candidate| {
+        let config = SearchConfig {
+            node_limit: 20_000,
+            loop_check: true,
+            commit_candidate,
+            ..SearchConfig::default()
+        };
+        Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ())
+    };
+    let err = run(true).expect_err("committed to get_to(b) first");
+    assert_eq!(err.kind, htn::FailureKind::NoPlan, "{err}");
+    let plan = run(false).expect("get_to(a) first");
+    assert_eq!(plan.plan.len(), 2, "noop, then the drive");
+}

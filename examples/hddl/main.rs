@@ -21,7 +21,7 @@ use std::time::Duration;
 use anyhow::{Context, Result, bail};
 use clap::Parser;
 use htn::pddl::hddl::{self, Compiled};
-use htn::{NoGeometry, Planner, SearchConfig};
+use htn::{FailureKind, NoGeometry, Planner, SearchConfig};
 
 include!(concat!(env!("OUT_DIR"), "/hddl_domains.rs"));
 
@@ -67,12 +67,27 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
     let src = cli::read_text(&args.problem)?;
     let loaded =
         hddl::load_problem(domain, &src).map_err(|e| anyhow::anyhow!("{}", e.with_file(&args.problem)))?;
+    // Left recursions (Transport's get_to) need the loop check; unordered tasks are
+    // committed to in turn, as a linearising planner orders them, and only if that
+    // misses every plan are all interleavings searched.
     let config = budget.search_config(
         DEFAULTS,
-        SearchConfig { record_tree: true, loop_check: true, ..SearchConfig::default() },
+        SearchConfig {
+            record_tree: true,
+            loop_check: true,
+            commit_candidate: true,
+            ..SearchConfig::default()
+        },
         format!("planning {}", args.problem.display()),
     )?;
-    let solution = match Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ()) {
+    let mut planner = Planner::new(NoGeometry).with_config(config);
+    let mut result = planner.plan(&loaded.problem, ());
+    if matches!(&result, Err(f) if f.kind == FailureKind::NoPlan) {
+        planner.config.commit_candidate = false;
+        planner.config.time_limit = planner.config.time_limit.saturating_sub(budget.elapsed());
+        result = planner.plan(&loaded.problem, ());
+    }
+    let solution = match result {
         Ok(s) => s,
         Err(f) => {
             eprintln!("no plan for {}: {}", args.problem.display(), budget.failure_message(&f));

@@ -98,6 +98,14 @@ pub struct SearchConfig {
     /// something the rest needs): hence off by default. Costs a second, tagged agenda per
     /// node while on.
     pub loop_check: bool,
+    /// At a node where several unordered tasks may go next, commit to the first (in list
+    /// order, or the ranking's) that has an applicable alternative: when its alternatives
+    /// fail, the node fails instead of trying the others first. Unordered tasks are then
+    /// interleaved only where the first cannot progress, as a linearising planner would
+    /// order them, not in every interleaving (which is what makes a depth-first search of
+    /// a partial order exponential). Incomplete: a problem whose only plans start another
+    /// task first is missed, so a caller that gets no plan may search again without it.
+    pub commit_candidate: bool,
 }
 
 impl Default for SearchConfig {
@@ -117,6 +125,7 @@ impl Default for SearchConfig {
             restart_nodes: 0,
             seed: 0,
             loop_check: false,
+            commit_candidate: false,
         }
     }
 }

@@ -110,6 +110,11 @@ impl<P: PathPlanner> Search<'_, P> {
                 };
                 if more_decompositions {
                     c.decomp += 1;
+                } else if self.config.commit_candidate && c.applicable {
+                    // Committed to a task that could progress: no other goes first here.
+                    c.all_candidates = true;
+                    c.cand = c.candidates.len();
+                    return None;
                 } else {
                     c.cand += 1;
                     c.decomp = 0;
