@@ -18,7 +18,7 @@
 //!
 //! Every HDDL mistake is a compile error at the macro's string naming `file:line:column`.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::path::PathBuf;
 
 use htn_core::pddl::hddl::{
@@ -506,42 +506,159 @@ impl<'a> Lowering<'a> {
         }
     }
 
-    /// Preconditions of the method's primitive subtasks it may check when it is
-    /// decomposed, in the method's own variables: those over static predicates (no action
-    /// changes them, so they hold then iff they hold when the action runs), and every one
-    /// of its first subtask when that is primitive and precedes all the others (the search
-    /// runs it right after the decomposition in a totally ordered network; in a partial
-    /// order another task could run between, so this prunes interleavings there, never
-    /// admits a wrong plan). They bind variables early instead of enumerating them.
+    /// Preconditions of the method's subtasks it may check when it is decomposed, in the
+    /// method's own variables. Of a primitive subtask, and of the first action of a
+    /// compound subtask that has one method only (it runs right after that one is
+    /// decomposed): those no action that may run before it changes, within the method,
+    /// so they hold then iff they hold when the action runs: over static predicates (no
+    /// action changes them), every one of the first subtask, and those the subtasks
+    /// before it cannot change (no action they may run has an effect on the predicate
+    /// with arguments of overlapping types: `drive` moves vehicles, never a package).
+    /// In a partial order a task from outside could run between, so this prunes
+    /// interleavings there, never admits a wrong plan. They bind variables early instead
+    /// of enumerating them.
     fn lifted(&self, m: &MethodDecl) -> Vec<Condition> {
-        let changed = |p: &str| {
-            self.pddl().actions.iter().any(|a| a.add.iter().chain(&a.del).any(|e| e.predicate == p))
-        };
         let n = m.network.subtasks.len();
-        let first = order_tree(n, &m.network.ordering).and_then(|o| first_task(&o));
+        let order = order_tree(n, &m.network.ordering);
+        let first = order.as_ref().and_then(first_task);
+        let after = closure(n, &m.network.ordering);
         let mut out = Vec::new();
         for (i, s) in m.network.subtasks.iter().enumerate() {
-            let Some(action) = self.pddl().action(&s.task.predicate) else { continue };
-            if action.params.len() != s.task.args.len() {
-                continue;
-            }
-            let map: HashMap<&str, &Name> =
-                action.params.iter().map(|p| p.name.as_str()).zip(&s.task.args).collect();
-            for l in &action.precondition {
-                if first != Some(i) && changed(&l.atom.predicate) {
-                    continue;
+            let Some((action, map)) = self.first_action(s) else { continue };
+            // The actions that may run before subtask i within the method.
+            let mut before = HashSet::new();
+            for (j, o) in m.network.subtasks.iter().enumerate() {
+                if j != i && !after[i][j] {
+                    self.reachable(&o.task.predicate, &mut before, 0);
                 }
-                let args = l
+            }
+            for l in &action.precondition {
+                let args: Option<Vec<Name>> = l
                     .atom
                     .args
                     .iter()
-                    .map(|a| map.get(a.name.as_str()).map_or_else(|| a.clone(), |n| (*n).clone()));
+                    .map(|a| {
+                        if a.is_variable() {
+                            map.get(a.name.as_str()).map(|n| (*n).clone())
+                        } else {
+                            Some(a.clone())
+                        }
+                    })
+                    .collect();
+                let Some(args) = args else { continue };
+                let types: Vec<String> = args.iter().map(|a| self.type_of(m, a)).collect();
+                if first != Some(i) && self.may_change(&before, &l.atom.predicate, &types) {
+                    continue;
+                }
                 let mut l = l.clone();
-                l.atom.args = args.collect();
+                l.atom.args = args;
                 out.push(Condition::Atom(l));
             }
         }
         out
+    }
+
+    /// The action subtask `s` runs first, whatever its decomposition: itself, or the
+    /// first subtask of its only method (one level), with its parameters mapped to `s`'s
+    /// arguments (a parameter of that method's own is not mapped).
+    fn first_action(
+        &self,
+        s: &'a Subtask,
+    ) -> Option<(&'a htn_core::pddl::Action, HashMap<&'a str, &'a Name>)> {
+        if let Some(action) = self.d.pddl.action(&s.task.predicate) {
+            if action.params.len() != s.task.args.len() {
+                return None;
+            }
+            return Some((action, action.params.iter().map(|p| p.name.as_str()).zip(&s.task.args).collect()));
+        }
+        let mut methods = self.d.methods.iter().filter(|k| k.task.predicate == s.task.predicate);
+        let (Some(only), None) = (methods.next(), methods.next()) else { return None };
+        let o = order_tree(only.network.subtasks.len(), &only.network.ordering)?;
+        let inner = only.network.subtasks.get(first_task(&o)?)?;
+        let action = self.d.pddl.action(&inner.task.predicate)?;
+        if action.params.len() != inner.task.args.len() || only.task.args.len() != s.task.args.len() {
+            return None;
+        }
+        // The method's task variables -> `s`'s arguments.
+        let outer: HashMap<&str, &Name> = only
+            .task
+            .args
+            .iter()
+            .filter(|a| a.is_variable())
+            .map(|a| a.name.as_str())
+            .zip(&s.task.args)
+            .collect();
+        let map = action
+            .params
+            .iter()
+            .zip(&inner.task.args)
+            .filter_map(|(p, a)| {
+                let to = if a.is_variable() { *outer.get(a.name.as_str())? } else { a };
+                Some((p.name.as_str(), to))
+            })
+            .collect();
+        Some((action, map))
+    }
+
+    /// The actions task `task` may run (itself if primitive), into `out`.
+    fn reachable(&self, task: &'a str, out: &mut HashSet<&'a str>, depth: usize) {
+        if self.d.pddl.action(task).is_some() {
+            out.insert(task);
+            return;
+        }
+        if depth > 64 || !out.insert(task) {
+            return; // compound tasks are marked too, so that recursion ends
+        }
+        for m in self.d.methods.iter().filter(|m| m.task.predicate == task) {
+            for s in &m.network.subtasks {
+                self.reachable(&s.task.predicate, out, depth + 1);
+            }
+        }
+    }
+
+    /// Whether an action of `actions` has an effect on `predicate` whose arguments'
+    /// types overlap `types` pairwise.
+    fn may_change(&self, actions: &HashSet<&str>, predicate: &str, types: &[String]) -> bool {
+        self.d.pddl.actions.iter().filter(|a| actions.contains(a.name.as_str())).any(|a| {
+            a.add.iter().chain(&a.del).filter(|e| e.predicate == predicate).any(|e| {
+                e.args.iter().zip(types).all(|(x, t)| {
+                    let ty = if x.is_variable() {
+                        a.params
+                            .iter()
+                            .find(|p| p.name == x.name)
+                            .map_or(OBJECT.to_string(), |p| p.ty.clone())
+                    } else {
+                        self.const_type(&x.name)
+                    };
+                    self.is_a(&ty, t) || self.is_a(t, &ty)
+                })
+            })
+        })
+    }
+
+    /// The declared type of `a` in method `m` (a variable's, or a constant's).
+    fn type_of(&self, m: &MethodDecl, a: &Name) -> String {
+        if a.is_variable() {
+            m.params.iter().find(|p| p.name == a.name).map_or(OBJECT.to_string(), |p| p.ty.clone())
+        } else {
+            self.const_type(&a.name)
+        }
+    }
+
+    /// Whether type `a` is `b` or one of its subtypes.
+    fn is_a(&self, a: &str, b: &str) -> bool {
+        let mut t = a;
+        // The hierarchy is acyclic (checked on reading); the bound only guards a loop.
+        for _ in 0..64 {
+            if t == b || b == OBJECT {
+                return true;
+            }
+            match self.pddl().types.iter().find(|d| d.name == t) {
+                Some(d) if d.parent != t => t = &d.parent,
+                _ => return false,
+            }
+        }
+        false
     }
 
     fn subtask(&self, bound: &mut Pre, s: &Subtask) -> TokenStream {
@@ -549,6 +666,28 @@ impl<'a> Lowering<'a> {
         let args: Vec<Ident> = s.task.args.iter().map(|a| self.arg(bound, a)).collect();
         quote!(#id(#(#args),*))
     }
+}
+
+/// `after[i][j]`: subtask `j` is ordered after subtask `i` (transitively).
+fn closure(n: usize, ordering: &[(usize, usize)]) -> Vec<Vec<bool>> {
+    let mut after = vec![vec![false; n]; n];
+    for &(a, b) in ordering {
+        if a < n && b < n {
+            after[a][b] = true;
+        }
+    }
+    for k in 0..n {
+        for i in 0..n {
+            if after[i][k] {
+                for j in 0..n {
+                    if after[k][j] {
+                        after[i][j] = true;
+                    }
+                }
+            }
+        }
+    }
+    after
 }
 
 /// The subtask that precedes every other one, if there is one.
