@@ -677,13 +677,10 @@ fn closure(n: usize, ordering: &[(usize, usize)]) -> Vec<Vec<bool>> {
         }
     }
     for k in 0..n {
-        for i in 0..n {
-            if after[i][k] {
-                for j in 0..n {
-                    if after[k][j] {
-                        after[i][j] = true;
-                    }
-                }
+        let via = after[k].clone();
+        for row in after.iter_mut().filter(|row| row[k]) {
+            for (to, &v) in row.iter_mut().zip(&via) {
+                *to |= v;
             }
         }
     }
