@@ -83,6 +83,11 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
     let mut planner = Planner::new(NoGeometry).with_config(config);
     let mut result = planner.plan(&loaded.problem, ());
     if matches!(&result, Err(f) if f.kind == FailureKind::NoPlan) {
+        eprintln!(
+            "{}: no plan with unordered tasks committed to in turn ({:.3} s): searching every interleaving",
+            args.problem.display(),
+            budget.elapsed().as_secs_f64()
+        );
         planner.config.commit_candidate = false;
         planner.config.time_limit = planner.config.time_limit.saturating_sub(budget.elapsed());
         result = planner.plan(&loaded.problem, ());

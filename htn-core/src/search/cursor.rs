@@ -159,8 +159,11 @@ impl<P: PathPlanner> Search<'_, P> {
                     self.repeats_ancestor(shadow, frame.plan_len, task, &c.candidates[c.cand].1)
                 }) =>
             {
-                // A loop: no decomposition of it is tried (and it is no dead end).
+                // A loop: no decomposition of it is tried (and it is no dead end). It
+                // counts as able to progress, so that a node committed to it
+                // (`commit_candidate`) fails instead of starting the other tasks.
                 c.bindings.reset(0);
+                c.applicable = true;
                 looping = true;
             }
             TaskBody::Method(m) => match m.decompositions.get(c.decomp) {
