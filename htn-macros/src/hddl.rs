@@ -521,7 +521,7 @@ impl<'a> Lowering<'a> {
         let n = m.network.subtasks.len();
         let order = order_tree(n, &m.network.ordering);
         let first = order.as_ref().and_then(first_task);
-        let after = closure(n, &m.network.ordering);
+        let after = htn_core::pddl::hddl::ordering_closure(n, &m.network.ordering);
         let mut out = Vec::new();
         for (i, s) in m.network.subtasks.iter().enumerate() {
             let Some((action, map)) = self.first_action(s) else { continue };
@@ -666,25 +666,6 @@ impl<'a> Lowering<'a> {
         let args: Vec<Ident> = s.task.args.iter().map(|a| self.arg(bound, a)).collect();
         quote!(#id(#(#args),*))
     }
-}
-
-/// `after[i][j]`: subtask `j` is ordered after subtask `i` (transitively).
-fn closure(n: usize, ordering: &[(usize, usize)]) -> Vec<Vec<bool>> {
-    let mut after = vec![vec![false; n]; n];
-    for &(a, b) in ordering {
-        if a < n && b < n {
-            after[a][b] = true;
-        }
-    }
-    for k in 0..n {
-        let via = after[k].clone();
-        for row in after.iter_mut().filter(|row| row[k]) {
-            for (to, &v) in row.iter_mut().zip(&via) {
-                *to |= v;
-            }
-        }
-    }
-    after
 }
 
 /// The subtask that precedes every other one, if there is one.

@@ -488,13 +488,10 @@ pub fn parse_problem(src: &str) -> Result<HddlProblem> {
     Ok(p)
 }
 
-/// The series-parallel order of `n` subtasks under `before < after` pairs: parallel
-/// groups (no ordering between them) become [`Order::Unordered`], sequences of groups
-/// each wholly before the next [`Order::Ordered`]. An order that is neither (an "N"
-/// shape) is read as one of its linearisations: sound (each plan respects every `<`),
-/// possibly missing plans that interleave. `None` if the pairs have a cycle.
-pub fn order_tree(n: usize, pairs: &[(usize, usize)]) -> Option<Order> {
-    // Transitive closure (networks are small: tens of subtasks).
+/// The transitive closure of `before < after` pairs over `n` subtasks:
+/// `closure[i][j]` when `i` comes before `j` (pairs out of range are ignored). Networks
+/// are small (tens of subtasks), so a matrix.
+pub fn ordering_closure(n: usize, pairs: &[(usize, usize)]) -> Vec<Vec<bool>> {
     let mut before = vec![vec![false; n]; n];
     for &(a, b) in pairs {
         if a < n && b < n {
@@ -507,6 +504,16 @@ pub fn order_tree(n: usize, pairs: &[(usize, usize)]) -> Option<Order> {
             row.iter_mut().zip(&via).filter(|(_, v)| **v).for_each(|(b, _)| *b = true);
         }
     }
+    before
+}
+
+/// The series-parallel order of `n` subtasks under `before < after` pairs: parallel
+/// groups (no ordering between them) become [`Order::Unordered`], sequences of groups
+/// each wholly before the next [`Order::Ordered`]. An order that is neither (an "N"
+/// shape) is read as one of its linearisations: sound (each plan respects every `<`),
+/// possibly missing plans that interleave. `None` if the pairs have a cycle.
+pub fn order_tree(n: usize, pairs: &[(usize, usize)]) -> Option<Order> {
+    let before = ordering_closure(n, pairs);
     if (0..n).any(|i| before[i][i]) {
         return None;
     }
