@@ -80,16 +80,20 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
         },
         format!("planning {}", args.problem.display()),
     )?;
+    let whole = config.time_limit;
     let mut planner = Planner::new(NoGeometry).with_config(config);
+    // Half the time for the committed search, so that the other half is left for
+    // every interleaving when the order it commits to has no plan.
+    planner.config.time_limit = whole / 2;
     let mut result = planner.plan(&loaded.problem, ());
-    if matches!(&result, Err(f) if f.kind == FailureKind::NoPlan) {
+    if matches!(&result, Err(f) if matches!(f.kind, FailureKind::NoPlan | FailureKind::TimeLimit(_))) {
         eprintln!(
             "{}: no plan with unordered tasks committed to in turn ({:.3} s): searching every interleaving",
             args.problem.display(),
             budget.elapsed().as_secs_f64()
         );
         planner.config.commit_candidate = false;
-        planner.config.time_limit = planner.config.time_limit.saturating_sub(budget.elapsed());
+        planner.config.time_limit = whole.saturating_sub(budget.elapsed());
         result = planner.plan(&loaded.problem, ());
     }
     let solution = match result {
