@@ -206,13 +206,26 @@ impl CSpace {
     /// tested), decremented as the cast proceeds: `None` when the budget runs out before
     /// the answer is known. The answer, when given, is exactly `segment_clear(a, b)`.
     pub(crate) fn segment_clear_budget(&self, a: Vector, b: Vector, budget: &mut i64) -> Option<bool> {
+        let mut blocker = None;
+        self.segment_clear_blocker(a, b, budget, &mut blocker)
+    }
+
+    /// [`Self::segment_clear_budget`], also naming the Bvh leaf (a piece, or a diagonal
+    /// after the pieces) that blocks the segment when one does: segments towards the same
+    /// point are often blocked by the same leaf, and [`Self::leaf_blocks`] tests it alone.
+    pub(crate) fn segment_clear_blocker(
+        &self,
+        a: Vector,
+        b: Vector,
+        budget: &mut i64,
+        blocker: &mut Option<usize>,
+    ) -> Option<bool> {
         let d = b - a;
         if d.length_squared() == 0.0 {
             return Some(self.obstacle_at(a).is_none());
         }
         let ray = Ray::new(a, d);
         let np = self.pieces.len();
-        let eps = self.eps;
         let mut hit = false;
         let mut out = false;
         self.bvh.traverse(|node| {
@@ -226,16 +239,12 @@ impl CSpace {
             }
             if let Some(leaf) = node.leaf_data() {
                 let leaf = leaf as usize;
-                let blocked = if leaf < np {
+                if leaf < np {
                     *budget -= self.pieces[leaf].planes.len() as i64;
-                    self.pieces[leaf].segment_enters(a, b, eps)
-                } else if let Some((u, v, _)) = self.diagonals.get(leaf - np) {
-                    collinear_overlap(a, b, *u, *v, eps)
-                } else {
-                    false
-                };
-                if blocked {
+                }
+                if self.leaf_blocks(leaf, a, b) {
                     hit = true;
+                    *blocker = Some(leaf);
                     return TraversalAction::EarlyExit;
                 }
             }
@@ -247,6 +256,20 @@ impl CSpace {
             None
         } else {
             Some(true)
+        }
+    }
+
+    /// Does Bvh leaf `leaf` (a piece, or a diagonal after the pieces) block segment `ab`?
+    /// Any leaf that does makes [`Self::segment_clear`] false.
+    #[inline]
+    pub(crate) fn leaf_blocks(&self, leaf: usize, a: Vector, b: Vector) -> bool {
+        let np = self.pieces.len();
+        if leaf < np {
+            self.pieces[leaf].segment_enters(a, b, self.eps)
+        } else if let Some((u, v, _)) = self.diagonals.get(leaf - np) {
+            collinear_overlap(a, b, *u, *v, self.eps)
+        } else {
+            false
         }
     }
 

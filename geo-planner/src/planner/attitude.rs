@@ -19,7 +19,7 @@ use crate::shortest_path::{Cost, SOURCE, ShortestPathTree};
 use crate::world::{Pose, Robot, RobotState};
 use parry2d_f64::math::Vector;
 use std::cmp::Reverse;
-use std::collections::BinaryHeap;
+use std::collections::{BinaryHeap, HashMap};
 
 /// Doublings of the mesh tree's slack before it is grown whole (the slack starts at
 /// 0.2% of the world's size, so 50 doublings are far past any path).
@@ -31,6 +31,10 @@ enum Stage {
     Projected,
     /// A sample of the region: the cost is a lower bound.
     Sample,
+    /// A sample not seen straight from the start, through the cheapest untried anchor of
+    /// its queue (`Frontier::queues[k]`): the cost is exact if the segment is free, and a
+    /// lower bound for the sample's later anchors otherwise.
+    Via(usize),
     /// Checked: reachable with this exact cost through `anchor`.
     Ready,
 }
@@ -120,7 +124,10 @@ impl GeoPlanner {
         let g = self.paths_in(robot.radius, c)?;
         if g.mesh().is_none() {
             let tree = self.tree_in(&g, &from.pose.position, c)?;
-            return self.solve_in(c, robot, from, &res, behaviour, leg_speed, leg_len, &g, &tree);
+            let mut seen = Seen::default();
+            let all = f64::INFINITY;
+            return self
+                .solve_in(c, robot, from, &res, behaviour, leg_speed, leg_len, &g, &tree, all, &mut seen);
         }
         // On the mesh the exhaustive tree costs a search of the whole map: grow the tree
         // towards the region (a disc around the target holds it) out to a limit instead,
@@ -141,13 +148,21 @@ impl GeoPlanner {
         // squares: 50 ms at 3 m, over 0.5 s at 14 m) and doubling costs at most as much
         // again as the last round.
         let mut slack = (0.002 * scale + 2.0 * leg_len.unwrap_or(0.0)).max(1e-3);
+        // Segment tests are geometry only: every round asks most of the last one's again.
+        let mut seen = Seen::default();
         for round in 0..MAX_GROWTHS {
             let limit = if round + 1 == MAX_GROWTHS { f64::INFINITY } else { near + slack };
             let (tree, whole) = self.tree_within_in(&g, &from.pose.position, limit, toward, c)?;
-            let out = self.solve_in(c, robot, from, &res, behaviour, leg_speed, leg_len, &g, &tree);
+            // Only an answer within `trusted` settles a partial tree: the search stops
+            // once its cheapest candidate is past it (a failing round would otherwise try
+            // every anchor for every region sample).
+            let trusted = limit - 1e-6 * (1.0 + limit);
+            let cut = if whole { f64::INFINITY } else { trusted };
+            let out =
+                self.solve_in(c, robot, from, &res, behaviour, leg_speed, leg_len, &g, &tree, cut, &mut seen);
             let settled = match &out {
                 _ if whole => true,
-                Ok((m, _)) => m.length <= limit - 1e-6 * (1.0 + limit),
+                Ok((m, _)) => m.length <= trusted,
                 Err(Refusal::Stopped(_)) => true,
                 Err(Refusal::No(_)) => false,
             };
@@ -165,7 +180,8 @@ impl GeoPlanner {
         e.x.max(e.y)
     }
 
-    /// The attitude search proper, on `tree` (whole or grown out to a limit).
+    /// The attitude search proper, on `tree` (whole or grown out to a limit), giving up
+    /// once the cheapest candidate left costs more than `cut`.
     #[allow(clippy::too_many_arguments)]
     fn solve_in<C: Checkpoint>(
         &self,
@@ -178,9 +194,34 @@ impl GeoPlanner {
         leg_len: Option<f64>,
         g: &Paths,
         tree: &ShortestPathTree,
+        cut: f64,
+        seen: &mut Seen,
     ) -> Result<(Motion, Option<Leg>), Refusal<C::Stop>> {
         let cs = &g.cs;
         let start = to_vec(&from.pose.position);
+        let ext = &cs.extremities;
+        // `blockers`: the leaves that last blocked segments towards one sample, tried
+        // before the Bvh (the obstacles around a sample block most anchors).
+        let mut clear = |anchor: u32, x: Vector, blockers: Option<&mut Vec<usize>>| {
+            *seen.entry((anchor, x.x.to_bits(), x.y.to_bits())).or_insert_with(|| {
+                let from_p = if anchor == SOURCE { start } else { g.node_pos(anchor) };
+                let Some(bl) = blockers else { return cs.segment_clear(from_p, x) };
+                if let Some(i) = bl.iter().position(|&l| cs.leaf_blocks(l, from_p, x)) {
+                    bl[..=i].rotate_right(1);
+                    return false;
+                }
+                let mut hit = None;
+                let mut unbounded = i64::MAX;
+                let free = cs.segment_clear_blocker(from_p, x, &mut unbounded, &mut hit) == Some(true);
+                if let Some(l) = hit {
+                    if bl.len() == BLOCKERS {
+                        bl.pop();
+                    }
+                    bl.insert(0, l);
+                }
+                free
+            })
+        };
 
         // Candidate final positions, explored cheapest first.
         let mut fr = Frontier::default();
@@ -217,8 +258,12 @@ impl GeoPlanner {
         let mut any_free = false;
         let mut any_reached = false;
         let mut leg_blocked = false;
-        let bound = 4 * fr.heap.len() + 16;
-        for round in 0..bound {
+        // Each sample's queue adds its length to the bound when it is made (once per
+        // sample), so the loop stays bounded.
+        let mut bound = 4 * fr.heap.len() + 16;
+        let mut round = 0;
+        while round < bound {
+            round += 1;
             c.check(|| {
                 format!(
                     "searching the goal region for robot {:?} ({round} of at most {bound} candidates tried)",
@@ -226,7 +271,13 @@ impl GeoPlanner {
                 )
             })
             .map_err(Refusal::Stopped)?;
-            let Some(Reverse((_, i))) = fr.heap.pop() else { break };
+            let Some(Reverse((Cost(cost), i))) = fr.heap.pop() else { break };
+            if cost > cut {
+                // Not an answer the caller would trust: it grows the tree instead.
+                return Err(
+                    Impossible::new(ImpossibleKind::Unreachable, "no answer within the grown tree").into()
+                );
+            }
             let (x, anchor, stage) = fr.cands[i];
             match stage {
                 Stage::Sample => {
@@ -234,20 +285,40 @@ impl GeoPlanner {
                         continue;
                     }
                     any_free = true;
-                    if cs.segment_clear(start, x) {
+                    if clear(SOURCE, x, None) {
                         fr.push(start.distance(x), x, SOURCE, Stage::Ready);
-                    } else if let Some((v, total)) = g.best_anchor(tree, x, f64::INFINITY) {
-                        fr.push(total, x, v, Stage::Ready);
+                    } else {
+                        // The tree's vertices seeing `x` tangentially, cheapest total
+                        // first, tried lazily: an anchor is only tested once its total is
+                        // the cheapest of the whole frontier, so long blocked segments
+                        // beyond the answer's cost are never cast (the eager
+                        // `best_anchor` tested every anchor up to the sample's own).
+                        let q: BinaryHeap<Reverse<(Cost, u32)>> = g
+                            .anchors(tree)
+                            .filter(|(v, _, _)| ext[*v as usize].tangent_towards(x))
+                            .map(|(v, p, d)| Reverse((Cost(d + p.distance(x)), v)))
+                            .collect();
+                        bound += q.len();
+                        fr.queues.push(q);
+                        fr.blockers.push(Vec::new());
+                        fr.next_via(fr.queues.len() - 1, x);
                     }
                     continue;
+                }
+                Stage::Via(k) => {
+                    if !clear(anchor, x, Some(&mut fr.blockers[k])) {
+                        fr.next_via(k, x);
+                        continue;
+                    }
+                    // Exact and the cheapest of the frontier: as a `Ready` candidate
+                    // popped at once (the point was found free as a sample).
                 }
                 Stage::Projected => {
                     if !cs.point_free(x) {
                         continue;
                     }
                     any_free = true;
-                    let from_p = if anchor == SOURCE { start } else { g.node_pos(anchor) };
-                    if !cs.segment_clear(from_p, x) {
+                    if !clear(anchor, x, None) {
                         continue;
                     }
                 }
@@ -306,11 +377,22 @@ impl GeoPlanner {
     }
 }
 
+/// Answers of segment tests `(anchor or SOURCE, end point's bits) -> clear`, kept across
+/// the rounds of a growing tree (anchors are the same vertices in every round).
+type Seen = HashMap<(u32, u64, u64), bool>;
+
+/// Blocking leaves remembered per sample.
+const BLOCKERS: usize = 8;
+
 /// Candidate goal positions ordered by (exact or lower-bound) cost.
 #[derive(Default)]
 struct Frontier {
     heap: BinaryHeap<Reverse<(Cost, usize)>>,
     cands: Vec<(Vector, u32, Stage)>,
+    /// Untried anchors of the samples not seen from the start, by total.
+    queues: Vec<BinaryHeap<Reverse<(Cost, u32)>>>,
+    /// Per queue, the leaves that blocked its latest segments, most recent first.
+    blockers: Vec<Vec<usize>>,
 }
 
 impl Frontier {
@@ -318,6 +400,13 @@ impl Frontier {
         if cost.is_finite() {
             self.cands.push((x, anchor, stage));
             self.heap.push(Reverse((Cost(cost), self.cands.len() - 1)));
+        }
+    }
+
+    /// Candidate `x` through the cheapest untried anchor of queue `k`, if any is left.
+    fn next_via(&mut self, k: usize, x: Vector) {
+        if let Some(Reverse((Cost(total), v))) = self.queues[k].pop() {
+            self.push(total, x, v, Stage::Via(k));
         }
     }
 }
@@ -378,7 +467,19 @@ mod tests {
                 let tree = g.tree_from(s).unwrap();
                 let res = Resolved::new(&goal, Some(*t), robot.max_speed).unwrap();
                 let want = pl
-                    .solve_in(&Unlimited, robot, &from, &res, None, None, None, &g, &tree)
+                    .solve_in(
+                        &Unlimited,
+                        robot,
+                        &from,
+                        &res,
+                        None,
+                        None,
+                        None,
+                        &g,
+                        &tree,
+                        f64::INFINITY,
+                        &mut Seen::default(),
+                    )
                     .map(|(m, _)| m.length)
                     .map_err(Refusal::into_impossible);
                 match (&got, &want) {
