@@ -1,6 +1,6 @@
 //! Robots meet: two robots' disks must never overlap at the same time.
 //!
-//! The timelines ([`htn_core::schedule`]) let steps of different robots overlap in time
+//! The timelines ([`htn_core::schedule`](mod@htn_core::schedule)) let steps of different robots overlap in time
 //! without looking at where the robots are; the path planner plans each robot's motion
 //! among the obstacles, not among the other robots. This module puts the two together:
 //! it follows every robot along its scheduled trajectory ([`Tracks`]), finds the first
