@@ -404,14 +404,22 @@ impl World {
             }
         }
         let world = World { spec };
-        // Start poses against the configuration space of each robot.
+        // Start poses against the configuration space of each robot; robots of one
+        // radius share one (a 20,000-obstacle inflation is a fifth of a second).
+        let mut spaces: Vec<(f64, CSpace)> = Vec::new();
         for r in &world.spec.robots {
             let p = r.start.pose.position;
             if !b.contains(&p, r.radius) {
                 return Err(WorldError::RobotOutOfBounds { robot: r.name.clone() });
             }
-            let cs = CSpace::build(&world, r.radius, crate::DEFAULT_ARC_SEGMENTS)?;
-            if let Some(o) = cs.obstacle_at(crate::geom::to_vec(&p)) {
+            let at = match spaces.iter().position(|(radius, _)| *radius == r.radius) {
+                Some(i) => i,
+                None => {
+                    spaces.push((r.radius, CSpace::build(&world, r.radius, crate::DEFAULT_ARC_SEGMENTS)?));
+                    spaces.len() - 1
+                }
+            };
+            if let Some(o) = spaces[at].1.obstacle_at(crate::geom::to_vec(&p)) {
                 return Err(WorldError::RobotInObstacle {
                     robot: r.name.clone(),
                     obstacle: obstacle_label(&world.spec.obstacles[o], o),
