@@ -2,14 +2,16 @@
 //! number of robots, beside the durations done one after the other.
 //!
 //! ```text
-//! cargo run --release --example fleet -- [--robots 2,4,8,16,32] [--seed S] [--out DIR]
+//! cargo run --release --example fleet -- [--robots 2,4,8,16,32] [--seed S] [--objective makespan|cost] [--anytime MS] [--out DIR]
 //! ```
 //!
 //! Each mission is the mission example's domain on a generated map: a square world that
 //! grows with the robots, a few square obstacles per robot, every robot with a camera and
 //! a drill at a random start, three objectives per robot to photograph and one in three
-//! to sample too, in any order. It is planned like a mission file (nearest tasks first,
-//! nearest robot), robots that would meet wait for each other, and a Markdown table
+//! to sample too, in any order. It is planned like a mission file (nearest tasks first),
+//! allocating each task to the robot probed to finish it first (`--objective makespan`,
+//! the default; `cost`: the nearest robot, as a mission file does), robots that would
+//! meet wait for each other, and a Markdown table
 //! prints: robots, tasks, planning time (from the loaded mission to the resolved plan),
 //! makespan, the sequential sum of the steps' durations, the waits and the detours.
 //! `--out DIR` also writes each mission's `mission-N.json`.
@@ -24,14 +26,14 @@ mod file;
 mod report;
 
 use std::path::PathBuf;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
 use clap::Parser;
 use geo_planner::generate::SplitMix64;
 use geo_planner::{Backend, Pose, Robot, World};
-use htn::SearchConfig;
 use htn::geometric::GeometricPlanner;
+use htn::{Objective, SearchConfig};
 use nalgebra::Point2;
 
 /// Command line of the fleet example.
@@ -43,13 +45,34 @@ struct Args {
     /// The generator's seed.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// What the search minimises: `makespan` (allocation by probed finish time, branch
+    /// and bound on the latest end) or `cost` (nearest robot, shortest motions).
+    #[arg(long, value_enum, default_value_t = Minimise::Makespan)]
+    objective: Minimise,
+    /// Anytime: keep improving each mission's plan (branch and bound on the objective,
+    /// restarting with perturbed advice) until MS milliseconds of planning have passed,
+    /// the first plan's included; the best plan found is reported.
+    #[arg(long, value_name = "MS")]
+    anytime: Option<u64>,
     /// Where to write each mission's plan as JSON.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
 }
 
+/// What the search minimises (`SearchConfig::objective`).
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+enum Minimise {
+    /// When the last step ends.
+    Makespan,
+    /// The sum of the steps' costs.
+    Cost,
+}
+
 /// The most robots a mission may have: the map grows with them, and so does planning.
 const MAX_ROBOTS: usize = 64;
+
+/// Nodes between restarts of an anytime search (the interval then grows by half each time).
+const RESTART_NODES: u64 = 2_000;
 
 /// Objectives per robot.
 const PER_ROBOT: usize = 3;
@@ -71,9 +94,21 @@ fn main() -> Result<()> {
         let tasks = mission.problem.tasks.tasks().len();
         let started = Instant::now();
         let geo = GeometricPlanner::new(mission.geo_planner(), &mission.problem)?;
-        let config = SearchConfig { rank_candidates: true, ..SearchConfig::default() };
+        let objective = match args.objective {
+            Minimise::Makespan => Objective::Makespan,
+            Minimise::Cost => Objective::Cost,
+        };
+        let mut config = SearchConfig { rank_candidates: true, objective, ..SearchConfig::default() };
+        if let Some(ms) = args.anytime {
+            config.improve = true;
+            config.restart_nodes = RESTART_NODES;
+            config.time_limit = Duration::from_millis(ms);
+        }
         let planned = match report::plan_with(&mission, geo, config)? {
             Ok(planned) => planned,
+            Err(failure) if args.anytime.is_some() => {
+                bail!("{n} robots: no plan within --anytime's budget (give it more milliseconds): {failure}")
+            }
             Err(failure) => bail!("{n} robots: no plan: {failure}"),
         };
         let elapsed = started.elapsed();

@@ -25,10 +25,14 @@ pub enum Objective {
     /// When the last step ends, with the robots acting in parallel (see
     /// [`schedule`](mod@crate::schedule)): the search keeps the timelines of its partial plan
     /// (their time is known as each step is applied) and prunes a step ending no earlier
-    /// than the best plan's makespan; a method's bindings without an `order_by` hint are
-    /// tried least busy robot first (the binding whose robots are free earliest), which
-    /// allocates goals across robots. Under the hierarchical couplings, motions are known
-    /// only after refinement, so the bound counts the operators' own durations only.
+    /// than the best plan's makespan. A method's bindings are ordered for allocation: by
+    /// their `order_by` hint (nearest first), else least busy robot first (the binding
+    /// whose robots are free earliest); then, when the task heads the agenda, each binding
+    /// is probed for when it would be done (a short depth-first descent completing the
+    /// task on the timelines) and they are tried earliest finish first, the first order
+    /// breaking ties (the nearest robot may be the busiest). Under the hierarchical
+    /// couplings, motions are known only after refinement, so the bound counts the
+    /// operators' own durations only.
     Makespan,
 }
 

@@ -175,6 +175,10 @@ impl<P: PathPlanner> Search<'_, P> {
                     if let Some(order_by) = d.order_by.filter(|_| c.bindings.len() > 1 && self.config.advice)
                     {
                         // Nearest first; a binding whose hint is unreachable is pruned.
+                        // Minimising makespan, the bindings are then probed for when each
+                        // would be done (nearest first breaks ties): the nearest robot may
+                        // be the busiest.
+                        c.probe_pending = self.timeline.is_some() && self.probing < super::probe::DEPTH;
                         let mut keyed: Vec<(f64, u32)> = Vec::with_capacity(c.bindings.len());
                         pruned = measure(
                             self.planner,
