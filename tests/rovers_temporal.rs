@@ -79,3 +79,32 @@ fn the_checker_refuses_what_the_pddl_forbids() {
     let e = common::temporal::check(&domain, &src, &too_little).unwrap_err();
     assert!(e.contains("energy"), "the seventh drive lacks energy: {e}");
 }
+
+#[test]
+fn the_checker_lets_one_rover_overlap_only_as_the_pddl_does() {
+    let Some(dir) = bench_dir() else { return };
+    let domain = common::temporal::domain(&std::fs::read_to_string(dir.join("domain.pddl")).unwrap());
+    let src = std::fs::read_to_string(dir.join("p01.pddl")).unwrap();
+    let check = |plan: &str| common::temporal::check(&domain, &src, plan);
+    // rover0 at waypoint3 samples rock there and calibrates meanwhile (objective1 is
+    // visible from waypoint3): both need only `over all (at rover0 waypoint3)`.
+    let sample = "0.000: (sample_rock rover0 rover0store waypoint3) [8.000]\n";
+    let together = format!("{sample}0.010: (calibrate rover0 camera0 objective1 waypoint3) [5.000]\n");
+    // A prefix of a plan: all it checks holds, the goal is not reached yet.
+    let e = check(&together).unwrap_err();
+    assert!(e.starts_with("goal"), "overlapping at one waypoint is allowed: {e}");
+    // Both spend energy at start: closer than VAL's epsilon they interfere.
+    let same_instant = format!("{sample}0.000: (calibrate rover0 camera0 objective1 waypoint3) [5.000]\n");
+    let e = check(&same_instant).unwrap_err();
+    assert!(e.contains("simultaneous") && e.contains("energy"), "{e}");
+    // Driving away breaks the sample's `over all (at rover0 waypoint3)`.
+    let drives_off = format!("{sample}2.000: (navigate rover0 waypoint3 waypoint0) [5.000]\n");
+    assert!(check(&drives_off).unwrap_err().contains("over all"));
+    // An image needs `calibrated` over all: not before the calibration ends.
+    let early_image = "0.000: (calibrate rover0 camera0 objective1 waypoint3) [5.000]\n\
+                       1.000: (take_image rover0 waypoint3 objective1 camera0 high_res) [7.000]\n";
+    assert!(check(early_image).unwrap_err().contains("calibrated"));
+    // The store is taken at the sample's start: a second sample cannot overlap it.
+    let two_samples = format!("{sample}1.000: (sample_soil rover0 rover0store waypoint3) [10.000]\n");
+    assert!(check(&two_samples).unwrap_err().contains("empty"));
+}

@@ -5,8 +5,12 @@
 //!
 //! Each operator reads and changes what its PDDL action does, so the timelines place it
 //! as the PDDL semantics allow: a communication takes the lander's channel and gives it
-//! back (`channel_free(l)` deleted and added), which serialises communications; the
-//! energy every action spends serialises each rover's actions; rovers run in parallel.
+//! back (`channel_free(l)` deleted and added), which serialises communications; rovers
+//! run in parallel, and so do one rover's steps where the PDDL lets them (`overlaps`):
+//! sampling, calibrating, imaging, sending and recharging at one waypoint need only
+//! `over all (at r w)`, and energy is spent `at start` (`at_start: [energy]`), so it
+//! orders the steps' starts, not their whole durations. What else a step touches it
+//! reads and changes over its whole duration, which is what the PDDL says or safer.
 #![allow(dead_code)]
 
 use htn::TaskDef;
@@ -57,6 +61,8 @@ htn::domain! {
 htn::operator! {
     pub navigate(x: Rover, y: Waypoint, z: Waypoint) {
         agent: x,
+        overlaps: true,
+        at_start: [energy],
         pre: [can_traverse(x, y, z), available(x), at(x, y), visible(y, z), energy(x) >= 8],
         del: [at(x, y)],
         add: [at(x, z)],
@@ -66,6 +72,7 @@ htn::operator! {
 
     pub recharge(x: Rover, w: Waypoint) {
         agent: x,
+        overlaps: true,
         pre: [at(x, w), in_sun(w), energy(x) < 80],
         change: [assign energy(x) to 80],
         duration: (80 - energy(x)) / recharge_rate(x),
@@ -73,6 +80,8 @@ htn::operator! {
 
     pub sample_soil(x: Rover, s: Store, p: Waypoint) {
         agent: x,
+        overlaps: true,
+        at_start: [energy],
         pre: [at(x, p), at_soil_sample(p), equipped_for_soil_analysis(x), energy(x) >= 3, store_of(s, x), empty(s)],
         del: [empty(s), at_soil_sample(p)],
         add: [full(s), have_soil_analysis(x, p)],
@@ -82,6 +91,8 @@ htn::operator! {
 
     pub sample_rock(x: Rover, s: Store, p: Waypoint) {
         agent: x,
+        overlaps: true,
+        at_start: [energy],
         pre: [at(x, p), energy(x) >= 5, at_rock_sample(p), equipped_for_rock_analysis(x), store_of(s, x), empty(s)],
         del: [empty(s), at_rock_sample(p)],
         add: [full(s), have_rock_analysis(x, p)],
@@ -98,6 +109,8 @@ htn::operator! {
 
     pub calibrate(r: Rover, i: Camera, t: Objective, w: Waypoint) {
         agent: r,
+        overlaps: true,
+        at_start: [energy],
         pre: [equipped_for_imaging(r), energy(r) >= 2, calibration_target(i, t), at(r, w), visible_from(t, w), on_board(i, r)],
         add: [calibrated(i, r)],
         change: [decrease energy(r) by 2],
@@ -106,6 +119,8 @@ htn::operator! {
 
     pub take_image(r: Rover, p: Waypoint, o: Objective, i: Camera, m: Mode) {
         agent: r,
+        overlaps: true,
+        at_start: [energy],
         pre: [calibrated(i, r), on_board(i, r), equipped_for_imaging(r), supports(i, m), visible_from(o, p), at(r, p), energy(r) >= 1],
         del: [calibrated(i, r)],
         add: [have_image(r, o, m)],
@@ -115,6 +130,8 @@ htn::operator! {
 
     pub communicate_soil_data(r: Rover, l: Lander, p: Waypoint, x: Waypoint, y: Waypoint) {
         agent: r,
+        overlaps: true,
+        at_start: [energy],
         pre: [at(r, x), at_lander(l, y), have_soil_analysis(r, p), energy(r) >= 4, visible(x, y), available(r), channel_free(l)],
         del: [available(r), channel_free(l)],
         add: [channel_free(l), communicated_soil_data(p), available(r)],
@@ -124,6 +141,8 @@ htn::operator! {
 
     pub communicate_rock_data(r: Rover, l: Lander, p: Waypoint, x: Waypoint, y: Waypoint) {
         agent: r,
+        overlaps: true,
+        at_start: [energy],
         pre: [at(r, x), at_lander(l, y), have_rock_analysis(r, p), visible(x, y), available(r), channel_free(l), energy(r) >= 4],
         del: [available(r), channel_free(l)],
         add: [channel_free(l), communicated_rock_data(p), available(r)],
@@ -133,6 +152,8 @@ htn::operator! {
 
     pub communicate_image_data(r: Rover, l: Lander, o: Objective, m: Mode, x: Waypoint, y: Waypoint) {
         agent: r,
+        overlaps: true,
+        at_start: [energy],
         pre: [at(r, x), at_lander(l, y), have_image(r, o, m), visible(x, y), available(r), channel_free(l), energy(r) >= 6],
         del: [available(r), channel_free(l)],
         add: [channel_free(l), communicated_image_data(o, m), available(r)],

@@ -101,7 +101,7 @@ pub use problem::{Domain, Problem, ProblemBuilder};
 pub use request::{
     ActionRef, AttitudeRequest, BehaviourRequest, Constraints, InformationRequest, RequestKind, SystemRequest,
 };
-pub use schedule::{Key, Timeline, schedule, schedule_after};
+pub use schedule::{Key, Named, Timeline, Timing, schedule, schedule_after};
 pub use schema::{FunId, FunctionDecl, ObjectType, PredId, PredicateDecl, Schema, TypeDecl};
 pub use search::{
     Blocker, Coupling, DeadEnd, Failure, FailureKind, LowerBound, MethodSemantics, Objective, Planner,

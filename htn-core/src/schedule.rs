@@ -6,10 +6,11 @@
 //! added, deleted or assigned it), until when it is *read* (the latest end of the steps
 //! whose precondition relies on it) and until when it is *used* (the latest end of the
 //! steps that take it and give it back: a fact true before a step that deletes and adds
-//! it, a lander's channel). Every robot has one clock: it does one thing at a time. A
-//! step starts at the latest of
+//! it, a lander's channel). Every robot has one clock: it does one thing at a time,
+//! unless its operator's [`Timing`] lets its steps overlap (`overlaps`), and then only
+//! the facts serialise them. A step starts at the latest of
 //!
-//! - its robot's clock,
+//! - its robot's clock (unless it overlaps),
 //! - the change and use clocks of what it reads (a fact is not relied on before the step
 //!   that made it so is done, nor while it is taken),
 //! - the change, read and use clocks of what it changes (a fact is not changed under a
@@ -28,11 +29,16 @@
 //! of the same key are reordered in time, and nothing else. The changes of a key are
 //! ordered among themselves and with its reads and uses exactly as in the plan (each
 //! waits for the ends of those before it), and the robot clocks keep each robot's steps
-//! in plan order; so at any step's start every fact it reads has the value the plan's
-//! sequence gives it. Two uses of a key commute: each finds the fact true (no use
+//! in plan order (and, for steps that overlap, what they read and change does); so at
+//! any step's start every fact it reads has the value the plan's sequence gives it. A
+//! key read or changed at a step's start is read or changed at an instant instead of
+//! over an interval, and the same order holds between the instants and intervals of
+//! that key. Two uses of a key commute: each finds the fact true (no use
 //! overlaps another, and every change of the key is before both or after both) and
-//! leaves it true. Conditions are taken to hold over the whole step and effects to
-//! happen at its end, which is safe for effects at its start as well.
+//! leaves it true. Unless named `at_start`, conditions are taken to hold over the whole
+//! step and effects to happen anywhere in it; an `at_start` name must be honest (every
+//! condition on it and every effect on it at the step's start, PDDL's `at start`), as a
+//! validator then checks them.
 //!
 //! Reads are recorded by replaying a binding's precondition (`OperatorDef::reads`); an
 //! operator without that record (hand-written) is taken to read everything.
@@ -55,6 +61,63 @@ pub enum Key {
     Any(PredId),
     /// One ground fluent.
     Value(FunId, Fact),
+}
+
+/// A predicate or a function, as an operator's [`Timing`] names them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Named {
+    /// Every fact of a predicate.
+    Predicate(PredId),
+    /// Every fluent of a function.
+    Function(FunId),
+}
+
+impl From<PredId> for Named {
+    fn from(id: PredId) -> Self {
+        Named::Predicate(id)
+    }
+}
+
+impl From<FunId> for Named {
+    fn from(id: FunId) -> Self {
+        Named::Function(id)
+    }
+}
+
+impl Named {
+    /// Whether `key` is a fact or fluent of this name.
+    pub fn names(&self, key: &Key) -> bool {
+        match (self, key) {
+            (Named::Predicate(p), Key::Fact(q, _) | Key::Any(q)) => p == q,
+            (Named::Function(f), Key::Value(g, _)) => f == g,
+            _ => false,
+        }
+    }
+}
+
+/// When an operator's steps read and change what they touch, for the timelines (see the
+/// module's rules); [`Timing::WHOLE`] unless the domain says more.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Timing {
+    /// What a step reads and changes at its start only (PDDL 2.1 `at start` conditions
+    /// and effects): every fact or fluent of these predicates and functions. The rest is
+    /// read and changed over the whole step.
+    pub at_start: &'static [Named],
+    /// Whether a step may overlap its robot's other steps: it does not wait for the
+    /// robot's clock (it still advances it), only for the clocks of what it reads,
+    /// changes and uses.
+    pub overlaps: bool,
+}
+
+impl Timing {
+    /// Everything over the whole step, one step at a time per robot.
+    pub const WHOLE: Timing = Timing { at_start: &[], overlaps: false };
+}
+
+impl Default for Timing {
+    fn default() -> Self {
+        Timing::WHOLE
+    }
 }
 
 /// The clocks of a key; `NEG_INFINITY`: no step yet.
@@ -103,6 +166,11 @@ pub struct Placement<'a> {
     pub uses: &'a [Key],
     /// How long it lasts, seconds.
     pub duration: f64,
+    /// Which of its reads and changes happen at its start only (the clocks of those
+    /// advance to its start, not its end).
+    pub at_start: &'a [Key],
+    /// Whether it does not wait for its robot's clock.
+    pub overlaps: bool,
 }
 
 /// The timelines of a partial plan, with an undo trail for the search.
@@ -202,7 +270,7 @@ impl Timeline {
     /// The clocks' bound on `p`'s start (before looking for a free gap of what it uses).
     fn bound(&self, p: &Placement<'_>) -> f64 {
         let mut after = f64::NEG_INFINITY;
-        if let Some(robot) = p.robot {
+        if let Some(robot) = p.robot.filter(|_| !p.overlaps) {
             after = after.max(self.robots.get(&robot).copied().unwrap_or(f64::NEG_INFINITY));
         }
         match p.reads {
@@ -297,21 +365,25 @@ impl Timeline {
             makespan: self.makespan,
         });
         if let Some(robot) = p.robot {
-            let old = self.robots.insert(robot, end).unwrap_or(f64::NEG_INFINITY);
+            // An overlapping step may end before the robot's latest: the clock keeps that.
+            let old = self.robots.get(&robot).copied().unwrap_or(f64::NEG_INFINITY);
+            self.robots.insert(robot, old.max(end));
             self.trail.push(Undo::Robot(robot, old));
         }
+        // A key touched at the start only is read or changed at that instant.
+        let until = |key: &Key| if p.at_start.contains(key) { start } else { end };
         match p.reads {
             Some(reads) => {
                 for key in reads.iter().filter(|k| !p.uses.contains(k)) {
                     let mut clock = self.clock(key);
-                    clock.read = clock.read.max(end);
+                    clock.read = clock.read.max(until(key));
                     self.set(*key, clock);
                 }
             }
             None => self.read_all = self.read_all.max(end),
         }
         for key in p.changes.iter().filter(|k| !p.uses.contains(k)) {
-            self.advance(*key, end, |clock| &mut clock.changed);
+            self.advance(*key, until(key), |clock| &mut clock.changed);
         }
         for key in p.uses {
             self.advance(*key, end, |clock| &mut clock.used);
@@ -365,6 +437,7 @@ pub(crate) struct Scratch {
     pub(crate) reads: Vec<Key>,
     pub(crate) changes: Vec<Key>,
     pub(crate) uses: Vec<Key>,
+    pub(crate) at_start: Vec<Key>,
 }
 
 impl Scratch {
@@ -393,15 +466,28 @@ impl Scratch {
         self.reads.clear();
         self.changes.clear();
         self.uses.clear();
-        let reads = op.reads.map(|reads| {
+        self.at_start.clear();
+        if let Some(reads) = op.reads {
             reads(&step.binding, &crate::dsl::Reads::new(&step.binding, &mut self.reads));
-            self.reads.as_slice()
-        });
+        }
         changes_of(effects, &mut self.changes);
         uses_of(effects, state, &mut self.uses);
         let robot = op.agent.and_then(|i| step.binding.get(i).copied());
         let duration = step.duration() + step.action_duration;
-        let placement = Placement { robot, reads, changes: &self.changes, uses: &self.uses, duration };
+        let timing = &op.timing;
+        if !timing.at_start.is_empty() {
+            let named = |k: &&Key| timing.at_start.iter().any(|n| n.names(k));
+            self.at_start.extend(self.reads.iter().chain(&self.changes).filter(named));
+        }
+        let placement = Placement {
+            robot,
+            reads: op.reads.map(|_| self.reads.as_slice()),
+            changes: &self.changes,
+            uses: &self.uses,
+            duration,
+            at_start: &self.at_start,
+            overlaps: timing.overlaps,
+        };
         let (start, end) = timeline.place_after(&placement, not_before);
         step.start = start;
         step.end = end;
@@ -450,7 +536,15 @@ mod tests {
     }
 
     fn step<'a>(robot: u32, reads: &'a [Key], changes: &'a [Key], duration: f64) -> Placement<'a> {
-        Placement { robot: Some(Sym(robot)), reads: Some(reads), changes, uses: &[], duration }
+        Placement {
+            robot: Some(Sym(robot)),
+            reads: Some(reads),
+            changes,
+            uses: &[],
+            duration,
+            at_start: &[],
+            overlaps: false,
+        }
     }
 
     #[test]
@@ -483,7 +577,7 @@ mod tests {
         let any = [Key::Any(PredId(0))];
         assert_eq!(t.place(&step(2, &any, &[], 1.0)), (3.0, 4.0), "waits for any fact of the predicate");
         assert_eq!(t.place(&step(3, &[], &[fact(8)], 1.0)), (4.0, 5.0), "not changed under the test");
-        let blind = Placement { robot: None, reads: None, changes: &[], uses: &[], duration: 1.0 };
+        let blind = Placement { reads: None, robot: None, ..step(0, &[], &[], 1.0) };
         assert_eq!(t.place(&blind), (5.0, 6.0), "reads everything: after every change");
     }
 
@@ -494,7 +588,7 @@ mod tests {
         uses: &'a [Key],
         duration: f64,
     ) -> Placement<'a> {
-        Placement { robot: Some(Sym(robot)), reads: Some(reads), changes, uses, duration }
+        Placement { uses, ..step(robot, reads, changes, duration) }
     }
 
     #[test]
@@ -532,5 +626,29 @@ mod tests {
         assert_eq!(t.place(&breaking), (15.0, 20.0));
         // A reader of what it changed, later in the plan, waits for it.
         assert_eq!(t.place(&step(4, &[fact(2)], &[], 1.0)), (20.0, 21.0));
+    }
+
+    #[test]
+    fn overlapping_steps_of_one_robot_wait_only_for_their_facts_and_at_start_keys() {
+        let energy = [Key::Value(FunId(0), Fact::new(&[Sym(1)]))];
+        let here = [fact(1)];
+        let leaving = [fact(1), energy[0]];
+        // Spends energy at its start, reads where it is over its whole duration.
+        let at_place =
+            |duration| Placement { overlaps: true, at_start: &energy, ..step(1, &here, &energy, duration) };
+        let mut t = Timeline::new(0.5);
+        assert_eq!(t.place(&at_place(10.0)), (0.0, 10.0));
+        assert_eq!(t.place(&at_place(5.0)), (0.5, 5.5), "waits for the energy spent at 0 only");
+        let leave = Placement { overlaps: true, at_start: &energy, ..step(1, &[], &leaving, 5.0) };
+        assert_eq!(t.earliest(&leave), 10.5, "leaving waits for every step that reads the place");
+        assert_eq!(
+            t.place(&step(1, &[], &[fact(3)], 1.0)),
+            (10.5, 11.5),
+            "not overlapping: after the latest end"
+        );
+        let mut w = Timeline::new(0.5);
+        let whole = |duration| Placement { at_start: &[], ..at_place(duration) };
+        w.place(&whole(10.0));
+        assert_eq!(w.place(&whole(5.0)), (10.5, 15.5), "energy taken over the whole step: no overlap");
     }
 }

@@ -10,6 +10,7 @@ use smallvec::SmallVec;
 
 use crate::network::NetworkBuilder;
 use crate::request::Constraints;
+use crate::schedule::Timing;
 use crate::schema::{FunId, ObjectType, PredId};
 use crate::state::{Fact, State};
 use crate::symbol::{Objects, Sym};
@@ -269,6 +270,10 @@ pub struct OperatorDef {
     pub duration: Option<ValueFn>,
     /// The numeric effects of a binding (`decrease energy(r) by 8`), if any.
     pub numeric: Option<NumericFn>,
+    /// When its steps read and change what they touch, and whether they may overlap
+    /// their robot's other steps, for the timelines ([`Timing::WHOLE`]: over the whole
+    /// step, one at a time).
+    pub timing: Timing,
 }
 
 /// One decomposition of a method: a precondition and a task network.
@@ -345,6 +350,7 @@ impl TaskDef {
                 reads: O::READS,
                 duration: O::DURATION,
                 numeric: O::NUMERIC,
+                timing: O::TIMING,
             }),
         }
     }
@@ -390,6 +396,8 @@ pub trait Operator {
     const DURATION: Option<ValueFn> = None;
     /// The numeric effects (see [`OperatorDef::numeric`]), if any.
     const NUMERIC: Option<NumericFn> = None;
+    /// When steps read and change what they touch (see [`OperatorDef::timing`]).
+    const TIMING: Timing = Timing::WHOLE;
 
     /// Pushes every binding of the symbolic preconditions.
     fn bindings(args: &[Sym], state: &State, out: &mut Bindings);

@@ -5,8 +5,12 @@
 //! time order: at a start, the `at start` conditions are checked and its effects applied,
 //! and the `over all` conditions become invariants until the end; at an end, the `at end`
 //! conditions are checked and its effects applied. Every running action's invariants are
-//! checked after every happening strictly inside it; the duration must equal the
+//! checked after its start and after every happening strictly inside it; the duration must equal the
 //! action's `(= ?duration e)` evaluated at its start; the goal must hold at the end.
+//! Happenings less than [`EPSILON`] apart (VAL's `-t 0.001`) count as simultaneous, and
+//! simultaneous happenings must not interfere: none may change what another reads or
+//! changes (its conditions at that point, its invariants, its effects), so one rover's
+//! steps overlap only where the PDDL lets them and that far apart.
 #![allow(dead_code)]
 
 use std::collections::{BTreeMap, BTreeSet};
@@ -260,6 +264,60 @@ pub fn problem(src: &str) -> (State, Vec<S>) {
     (st, goal)
 }
 
+/// Happenings closer than this are simultaneous (VAL's `-t 0.001`).
+pub const EPSILON: f64 = 0.001;
+
+/// The atoms and fluents (ground, as in [`State`]) that the conditions `conds` read.
+fn reads_of(conds: &[S], bind: &BTreeMap<String, String>, out: &mut BTreeSet<String>) {
+    for c in conds {
+        let l = c.list();
+        match l.first().map_or("", S::atom) {
+            "not" => reads_of(&l[1..], bind, out),
+            ">=" | "<=" | ">" | "<" | "=" => fluents_of(&l[1..], bind, out),
+            _ => {
+                out.insert(ground(c, bind));
+            }
+        }
+    }
+}
+
+/// The fluents numeric expressions `es` read.
+fn fluents_of(es: &[S], bind: &BTreeMap<String, String>, out: &mut BTreeSet<String>) {
+    for e in es {
+        if let S::List(l) = e {
+            if ["+", "-", "*", "/"].contains(&l[0].atom()) {
+                fluents_of(&l[1..], bind, out);
+            } else {
+                out.insert(ground(e, bind));
+            }
+        }
+    }
+}
+
+/// What the effects `effects` read (the amounts of numeric ones) and change.
+fn effects_touch(
+    effects: &[S],
+    bind: &BTreeMap<String, String>,
+    reads: &mut BTreeSet<String>,
+    changes: &mut BTreeSet<String>,
+) {
+    for e in effects {
+        let l = e.list();
+        match l[0].atom() {
+            "not" => {
+                changes.insert(ground(&l[1], bind));
+            }
+            "increase" | "decrease" | "assign" => {
+                changes.insert(ground(&l[1], bind));
+                fluents_of(&l[2..], bind, reads);
+            }
+            _ => {
+                changes.insert(ground(e, bind));
+            }
+        }
+    }
+}
+
 /// Checks `plan` (IPC temporal format) for the problem; returns its makespan.
 pub fn check(domain: &Domain, problem_src: &str, plan: &str) -> Result<f64, String> {
     let (mut st, goal) = problem(problem_src);
@@ -289,6 +347,48 @@ pub fn check(domain: &Domain, problem_src: &str, plan: &str) -> Result<f64, Stri
     }
     // Ends before starts at the same instant, then plan order.
     events.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+    // What each happening reads and changes: its conditions there, the step's invariants,
+    // and its effects there.
+    let touch: Vec<(BTreeSet<String>, BTreeSet<String>)> = events
+        .iter()
+        .map(|&(_, is_start, i)| {
+            let (_, _, action, bind, _) = &steps[i];
+            let (mut reads, mut changes) = (BTreeSet::new(), BTreeSet::new());
+            let (conds, effects) = if is_start {
+                (&action.start, &action.start_effects)
+            } else {
+                (&action.end, &action.end_effects)
+            };
+            reads_of(conds, bind, &mut reads);
+            reads_of(&action.over_all, bind, &mut reads);
+            if is_start {
+                fluents_of(std::slice::from_ref(&action.duration), bind, &mut reads);
+            }
+            effects_touch(effects, bind, &mut reads, &mut changes);
+            (reads, changes)
+        })
+        .collect();
+    for (a, &(ta, _, i)) in events.iter().enumerate() {
+        for (b, &(tb, _, j)) in events.iter().enumerate().skip(a + 1) {
+            if tb - ta >= EPSILON {
+                break;
+            }
+            if i == j {
+                continue;
+            }
+            let ((ra, ca), (rb, cb)) = (&touch[a], &touch[b]);
+            let clash = ca
+                .iter()
+                .find(|k| rb.contains(*k) || cb.contains(*k))
+                .or_else(|| cb.iter().find(|k| ra.contains(*k)));
+            if let Some(k) = clash {
+                return Err(format!(
+                    "`{}` at {ta} and `{}` at {tb} are simultaneous and both touch ({k})",
+                    steps[i].4, steps[j].4
+                ));
+            }
+        }
+    }
     let mut running: BTreeSet<usize> = BTreeSet::new();
     let mut makespan: f64 = 0.0;
     for &(t, is_start, i) in &events {
@@ -315,13 +415,13 @@ pub fn check(domain: &Domain, problem_src: &str, plan: &str) -> Result<f64, Stri
             running.remove(&i);
             apply(&action.end_effects, bind, &mut st)?;
         }
+        // The invariants hold on each running step's open interval, from just after its
+        // start (after its own start effects) on.
         for &j in &running {
-            let (start, _, other, obind, oline) = &steps[j];
-            if *start < t || (j != i && *start <= t) {
-                for c in &other.over_all {
-                    if !holds(c, obind, &st)? {
-                        return Err(format!("`{oline}`: over all condition {c:?} broken at {t} by `{line}`"));
-                    }
+            let (_, _, other, obind, oline) = &steps[j];
+            for c in &other.over_all {
+                if !holds(c, obind, &st)? {
+                    return Err(format!("`{oline}`: over all condition {c:?} broken at {t} by `{line}`"));
                 }
             }
         }

@@ -58,6 +58,7 @@ const fn op(
             reads: None,
             duration: None,
             numeric: None,
+            timing: htn::Timing::WHOLE,
         }),
     }
 }

@@ -100,12 +100,28 @@ pub struct OperatorBody {
     pub cost: Option<syn::Expr>,
     /// The operator's own duration: a number of seconds, or an expression over fluents.
     pub duration: Option<syn::Expr>,
+    /// The predicates and functions its steps read and change at their start only.
+    pub at_start: Vec<syn::Path>,
+    /// Whether its steps may overlap their robot's other steps.
+    pub overlaps: Option<syn::LitBool>,
 }
 
 impl OperatorBody {
     fn parse(tokens: TokenStream, syntax: &mut Syntax) -> Self {
         let mut body = OperatorBody::default();
-        let keys = ["agent", "pre", "attitude", "behaviour", "del", "add", "change", "cost", "duration"];
+        let keys = [
+            "agent",
+            "pre",
+            "attitude",
+            "behaviour",
+            "del",
+            "add",
+            "change",
+            "cost",
+            "duration",
+            "at_start",
+            "overlaps",
+        ];
         parse_entries(tokens, syntax, "operator", &keys, |key, input, syntax| {
             match key.to_string().as_str() {
                 "agent" => body.agent = Some(input.parse()?),
@@ -116,6 +132,8 @@ impl OperatorBody {
                 "add" => body.add = parse_list(input, syntax, |i, _| i.parse())?,
                 "change" => body.change = parse_list(input, syntax, |i, _| i.parse())?,
                 "duration" => body.duration = Some(input.parse()?),
+                "at_start" => body.at_start = parse_list(input, syntax, |i, _| i.parse())?,
+                "overlaps" => body.overlaps = Some(input.parse()?),
                 _ => body.cost = Some(input.parse()?),
             }
             Ok(())

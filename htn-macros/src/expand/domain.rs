@@ -243,6 +243,10 @@ fn typed_items<'a>(
         Kind::Predicate => ("predicate", quote!(PredId), quote!(PredicateDecl), quote!(Atom)),
         Kind::Function => ("function", quote!(FunId), quote!(FunctionDecl), quote!(Fluent)),
     };
+    let named = match kind {
+        Kind::Predicate => quote!(Predicate),
+        Kind::Function => quote!(Function),
+    };
     let mut items = Vec::new();
     let mut decls = Vec::new();
     for p in defs {
@@ -314,6 +318,8 @@ fn typed_items<'a>(
                 impl #name {
                     #[doc = #id_doc]
                     pub const ID: __htn::#id_type = __htn::#id_type(#id);
+                    /// Its name for an operator's `at_start:` timing.
+                    pub const NAMED: __htn::Named = __htn::Named::#named(Self::ID);
                 }
 
                 #trait_impl

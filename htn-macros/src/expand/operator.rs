@@ -145,6 +145,9 @@ pub fn operator(op: Operator) -> TokenStream {
     };
     let attitude_text = body.attitude.iter().map(|c| &c.text);
     let behaviour_text = body.behaviour.iter().map(|c| &c.text);
+    let at_start = body.at_start.iter().map(|path| quote_spanned!(path_span(path)=> #path::NAMED));
+    let overlaps = body.overlaps.as_ref().is_some_and(|b| b.value);
+    let timing = quote!(__htn::Timing { at_start: &[#(#at_start),*], overlaps: #overlaps });
     let task_name = task_name(header);
     let diagnosis = diagnosis(name, &body_name, &pre);
     let def = quote! {
@@ -166,6 +169,7 @@ pub fn operator(op: Operator) -> TokenStream {
                 reads: ::core::option::Option::Some(|b, r| { #name::__htn_body(b, r, &mut __htn::dsl::Discard); }),
                 duration: #duration_fn,
                 numeric: #numeric_fn,
+                timing: #timing,
             }),
         }
     };
