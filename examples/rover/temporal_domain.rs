@@ -70,6 +70,7 @@ htn::operator! {
         duration: 5,
     }
 
+    /// Not `at_start` for energy: it is restored at the end.
     pub recharge(x: Rover, w: Waypoint) {
         agent: x,
         overlaps: true,

@@ -3,8 +3,8 @@
 //!
 //! The search orders steps totally; the timelines say when each may run. Every fact and
 //! fluent has three clocks: when it was last *changed* (the end of the last step that
-//! added, deleted or assigned it), until when it is *read* (the latest end of the steps
-//! whose precondition relies on it) and until when it is *used* (the latest end of the
+//! added, deleted or assigned it; its start, if at its start), until when it is *read*
+//! (the latest end of the steps whose precondition relies on it, or start) and until when it is *used* (the latest end of the
 //! steps that take it and give it back: a fact true before a step that deletes and adds
 //! it, a lander's channel). Every robot has one clock: it does one thing at a time,
 //! unless its operator's [`Timing`] lets its steps overlap (`overlaps`), and then only
@@ -21,9 +21,14 @@
 //! whole duration: the uses of a key are intervals, and a step may fill a gap *before*
 //! uses placed earlier in the plan. It ends its duration later (its motions' plus the
 //! operator's own) and advances the clocks of its robot and of what it reads, changes
-//! and uses. So steps of different robots that touch different facts overlap; a shared
-//! thing serialises the steps that use it, in whichever order fits, and nothing else
-//! waits.
+//! and uses to its end: by default a step reads and changes what it touches over its
+//! whole duration (PDDL 2.1's `over all`, or an effect anywhere in the step), which is
+//! safe whatever the action's real timing. What its [`Timing`] names `at_start` (a
+//! rover's energy, spent as it starts) it reads and changes at its start only: those
+//! clocks advance to its start, so a step waiting only for such a key may start while
+//! it runs. So steps of different robots that touch different facts overlap, and so do
+//! one robot's overlapping steps where their facts allow; a shared thing serialises the
+//! steps that use it, in whichever order fits, and nothing else waits.
 //!
 //! Why the plan stays valid though a use may run before steps placed earlier: only uses
 //! of the same key are reordered in time, and nothing else. The changes of a key are
