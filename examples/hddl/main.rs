@@ -76,6 +76,7 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
             record_tree: true,
             loop_check: true,
             commit_candidate: true,
+            descent_order: true,
             ..SearchConfig::default()
         },
         format!("planning {}", args.problem.display()),

@@ -19,6 +19,7 @@
 //!   what [`optimise`](crate::optimise) replays);
 //! - `refusals`: the refusal memory, and which refusals hold from every pose;
 //! - `advice`: ordering bindings and ranking candidate tasks by information requests;
+//! - `descent`: ordering a compound task's alternatives by the nesting to a first action;
 //! - `probe`: ordering bindings by when each would be done (minimising makespan);
 //! - `hierarchical`: the hierarchical couplings' refinement and feedback;
 //! - `dead_end`: the deepest point reached and what blocked it ([`DeadEnd`], [`Blocker`]);
@@ -29,6 +30,7 @@ pub(crate) mod apply;
 mod config;
 mod cursor;
 mod dead_end;
+mod descent;
 mod dfs;
 mod expand;
 mod hierarchical;
@@ -226,6 +228,7 @@ impl<P: PathPlanner> Planner<P> {
             makespan: 0.0,
             cursor,
             lineage: search.root_lineage.clone(),
+            descents: None,
         });
         match self.coupling {
             Coupling::Interleaved => search.interleaved(),

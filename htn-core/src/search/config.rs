@@ -106,6 +106,18 @@ pub struct SearchConfig {
     /// a partial order exponential). Incomplete: a problem whose only plans start another
     /// task first is missed, so a caller that gets no plan may search again without it.
     pub commit_candidate: bool,
+    /// Descent ordering: a compound task's decompositions and bindings are tried by how
+    /// many compound tasks would be decomposed, each the first subtask of the one
+    /// before, until an action that applies in the node's state (computed breadth first
+    /// over those chains, once per state, where no step changes it); an alternative
+    /// whose chain never reaches an applicable action is not tried (it could not start).
+    /// Ties keep the domain's order. A recursive navigation task
+    /// (`get_to(v, l) -> get_to(v, m) drive(v, m, l)`) then takes the road towards the
+    /// vehicle (a shortest path, not the first road's whole subtree), a delivery the
+    /// vehicle nearest its package, and a vehicle already there stays. Changes which
+    /// plan is found first, not which exist; does not apply to a decomposition with an
+    /// `order_by` hint (the path planner's advice orders those).
+    pub descent_order: bool,
 }
 
 impl Default for SearchConfig {
@@ -126,6 +138,7 @@ impl Default for SearchConfig {
             seed: 0,
             loop_check: false,
             commit_candidate: false,
+            descent_order: false,
         }
     }
 }

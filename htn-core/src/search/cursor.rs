@@ -18,7 +18,14 @@ pub(super) struct Cursor {
     /// Whether `candidates` holds every candidate of the agenda (else only its first).
     pub(super) all_candidates: bool,
     pub(super) cand: usize,
+    /// The position of the decomposition being tried, in `decomp_order` if that is set
+    /// (see [`Cursor::decomposition`]).
     pub(super) decomp: usize,
+    /// The order to try the current candidate's decompositions in, when descent
+    /// ordering ranked them ([`SearchConfig::descent_order`]); empty: their own order.
+    ///
+    /// [`SearchConfig::descent_order`]: super::SearchConfig::descent_order
+    decomp_order: Vec<u16>,
     pub(super) bindings: Bindings,
     /// The order to try the loaded bindings in, when advice measured them.
     pub(super) order: Vec<u32>,
@@ -42,7 +49,12 @@ impl Cursor {
     pub(super) fn current(&self) -> Option<(usize, usize, usize)> {
         let last = self.next.checked_sub(1)?;
         let binding = self.order.get(last).map_or(last, |&i| i as usize);
-        Some((self.cand, self.decomp, binding))
+        Some((self.cand, self.decomposition(), binding))
+    }
+
+    /// The index, in its method, of the decomposition being tried.
+    pub(super) fn decomposition(&self) -> usize {
+        self.decomp_order.get(self.decomp).map_or(self.decomp, |&d| usize::from(d))
     }
 
     fn reset(&mut self, agenda: &Agenda) {
@@ -51,6 +63,7 @@ impl Cursor {
         self.all_candidates = false;
         self.cand = 0;
         self.decomp = 0;
+        self.decomp_order.clear();
         self.order.clear();
         self.count = 0;
         self.next = 0;
@@ -98,7 +111,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 if c.next < c.count {
                     let binding = c.order.get(c.next).map_or(c.next, |&i| i as usize);
                     c.next += 1;
-                    return Some(Alternative { cand: c.cand, decomp: c.decomp, binding });
+                    return Some(Alternative { cand: c.cand, decomp: c.decomposition(), binding });
                 }
                 c.loaded = false;
                 let more_decompositions = match &c.candidates[c.cand].0.def.body {
@@ -118,6 +131,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 } else {
                     c.cand += 1;
                     c.decomp = 0;
+                    c.decomp_order.clear();
                     c.applicable = false;
                     if c.cand >= c.candidates.len() && !c.all_candidates {
                         c.all_candidates = true;
@@ -149,6 +163,13 @@ impl<P: PathPlanner> Search<'_, P> {
         let mut ordered = false;
         let mut pruned: Option<Impossible> = None;
         let mut looping = false;
+        // The memo of this node's state, shared with the decompositions below it.
+        let descents = match &task.def.body {
+            TaskBody::Method(_) if self.config.descent_order => {
+                Some(frame.descents.get_or_insert_with(Default::default).clone())
+            }
+            _ => None,
+        };
         match &task.def.body {
             TaskBody::Operator(op) => {
                 c.bindings.reset(op.variables);
@@ -166,13 +187,39 @@ impl<P: PathPlanner> Search<'_, P> {
                 c.applicable = true;
                 looping = true;
             }
-            TaskBody::Method(m) => match m.decompositions.get(c.decomp) {
+            TaskBody::Method(m) => match m.decompositions.get({
+                if let Some(memo) = &descents
+                    && c.decomp == 0
+                    && c.decomp_order.is_empty()
+                    && m.decompositions.len() > 1
+                {
+                    c.decomp_order = self.decomposition_order(memo, task, m);
+                }
+                c.decomposition()
+            }) {
                 None => c.bindings.reset(0),
                 Some(d) => {
                     last_decomposition = c.decomp + 1 >= m.decompositions.len();
                     c.bindings.reset(d.variables);
                     (d.bindings)(&task.args, &self.state, &mut c.bindings);
-                    if let Some(order_by) = d.order_by.filter(|_| c.bindings.len() > 1 && self.config.advice)
+                    if let Some(memo) = descents.as_ref().filter(|_| d.order_by.is_none()) {
+                        // Nearest a first action first; one that can never start is not tried.
+                        let decomp = c.decomposition();
+                        let mut scratch = Bindings::default();
+                        let mut keyed: Vec<(u32, u32)> = (0..c.bindings.len())
+                            .map(|i| {
+                                (
+                                    self.descent_key(memo, task, decomp, c.bindings.get(i), &mut scratch),
+                                    i as u32,
+                                )
+                            })
+                            .filter(|&(k, _)| k != super::descent::NEVER)
+                            .collect();
+                        keyed.sort_by_key(|&(k, _)| k);
+                        c.order.extend(keyed.into_iter().map(|(_, i)| i));
+                        ordered = true;
+                    } else if let Some(order_by) =
+                        d.order_by.filter(|_| c.bindings.len() > 1 && self.config.advice)
                     {
                         // Nearest first; a binding whose hint is unreachable is pruned.
                         let mut keyed: Vec<(f64, u32)> = Vec::with_capacity(c.bindings.len());
@@ -223,7 +270,7 @@ impl<P: PathPlanner> Search<'_, P> {
             let blocker = Blocker::Geometry { request: RequestKind::Information, reason };
             self.note_dead_end(depth, &task, blocker, plan_len);
         } else if last_decomposition && !c.applicable && !looping && self.deeper(depth) {
-            self.note_symbolic_dead_end(depth, task, c.decomp, frame.plan_len);
+            self.note_symbolic_dead_end(depth, task, c.decomposition(), frame.plan_len);
         }
     }
 }

@@ -33,6 +33,11 @@ pub(super) struct Frame<G> {
     ///
     /// [`SearchConfig::loop_check`]: super::SearchConfig::loop_check
     pub(super) lineage: Option<Agenda>,
+    /// The descents computed in this node's state ([`SearchConfig::descent_order`]),
+    /// shared with the decompositions below it; `None` until first needed.
+    ///
+    /// [`SearchConfig::descent_order`]: super::SearchConfig::descent_order
+    pub(super) descents: Option<super::descent::SharedDescents>,
 }
 
 /// What the depth-first search stopped on.
@@ -138,6 +143,7 @@ impl<P: PathPlanner> Search<'_, P> {
             makespan: 0.0,
             cursor,
             lineage: self.root_lineage.clone(),
+            descents: None,
         });
     }
 

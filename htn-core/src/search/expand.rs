@@ -71,6 +71,8 @@ impl<P: PathPlanner> Search<'_, P> {
                     makespan: frame.makespan,
                     cursor: Cursor::default(),
                     lineage,
+                    // No step: the same state, so the same descents.
+                    descents: frame.descents.clone(),
                 }
             }
             TaskBody::Operator(op) => {
@@ -149,6 +151,7 @@ impl<P: PathPlanner> Search<'_, P> {
                     makespan,
                     cursor: Cursor::default(),
                     lineage: frame.lineage.as_ref().map(|shadow| shadow.replace(&route, &Agenda::default())),
+                    descents: None,
                 }
             }
         };

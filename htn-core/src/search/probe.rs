@@ -81,6 +81,7 @@ impl<P: PathPlanner> Search<'_, P> {
             cursor,
             // Probes complete tasks alone, off the path: no loop check there.
             lineage: None,
+            descents: None,
         };
         let base = self.frames.len();
         self.frames.push(probe);

@@ -1,0 +1,221 @@
+//! Descent ordering ([`SearchConfig::descent_order`](super::SearchConfig::descent_order)):
+//! a compound task's alternatives tried by how many compound tasks must be decomposed,
+//! one inside the other, before the first action can be applied, computed in the node's
+//! state; those whose first task can never start there are not tried.
+//!
+//! A recursive navigation task (`get_to(v, l) -> get_to(v, m) drive(v, m, l)`) descends
+//! depth first into the first binding of its recursion, which in a road network explores
+//! every simple path from the far end before the near one (exponential when the first
+//! roads lead into a part of the network cut off from the vehicle). Within the descent
+//! no step is applied, so the state is fixed: the chains of first subtasks form a graph
+//! of tasks, searched breadth first once per state, and its distances (the nesting to a
+//! first action) order each level's bindings. A binding closer to an applicable first
+//! action goes first: the road towards the vehicle, the vehicle nearest the package, a
+//! method that acts now before one that recurses.
+
+use std::cell::RefCell;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+use std::rc::Rc;
+
+use rustc_hash::FxHashMap;
+
+use super::Search;
+use crate::network::{Network, NetworkBuilder};
+use crate::path_planner::PathPlanner;
+use crate::symbol::Sym;
+use crate::task::{Args, Bindings, MethodDef, Task, TaskBody};
+
+/// No first action can be reached: the alternative cannot start in this state.
+pub(super) const NEVER: u32 = u32::MAX;
+
+/// How many tasks one exploration may visit; those beyond count as able to start at once
+/// (an estimate, never a cut), which bounds the cost of a node in a huge task graph.
+const EXPLORE: usize = 4096;
+
+/// The descent of each compound task seen in one state, shared by the nodes of that
+/// state (a decomposition's child inherits it; a step's child starts afresh).
+#[derive(Default)]
+pub(super) struct Descents {
+    known: FxHashMap<(usize, Args), u32>,
+}
+
+/// The memo of a node: shared along a chain of decompositions.
+pub(super) type SharedDescents = Rc<RefCell<Descents>>;
+
+/// What goes first in a network.
+enum Lead<'a> {
+    /// Nothing (an empty network).
+    Nothing,
+    /// This task, alone.
+    Task(&'a Task),
+    /// Several unordered tasks may: nothing is estimated.
+    Several,
+}
+
+fn lead(network: &Network) -> Lead<'_> {
+    match network {
+        Network::Task(t) => Lead::Task(t),
+        Network::Ordered(children) => {
+            children.iter().map(lead).find(|l| !matches!(l, Lead::Nothing)).unwrap_or(Lead::Nothing)
+        }
+        Network::Unordered(children) => {
+            let mut leads = children.iter().map(lead).filter(|l| !matches!(l, Lead::Nothing));
+            match (leads.next(), leads.next()) {
+                (Some(only), None) => only,
+                (None, _) => Lead::Nothing,
+                (Some(_), Some(_)) => Lead::Several,
+            }
+        }
+    }
+}
+
+fn key(task: &Task) -> (usize, Args) {
+    (std::ptr::from_ref(task.def) as usize, task.args.clone())
+}
+
+/// What the first task of a decomposition is, for the estimate.
+enum First {
+    /// An action that applies now, several tasks, or none: starts at once.
+    Now,
+    /// An action that does not apply in this state: the decomposition cannot start.
+    Blocked,
+    /// A compound task: one more level, then its own descent.
+    Compound(Task),
+}
+
+impl<P: PathPlanner> Search<'_, P> {
+    /// The first task of the decomposition `decomp` of `task` under `binding`.
+    fn first_of(&self, task: &Task, decomp: usize, binding: &[Sym], scratch: &mut Bindings) -> First {
+        let TaskBody::Method(m) = &task.def.body else { return First::Now };
+        let Some(d) = m.decompositions.get(decomp) else { return First::Blocked };
+        let mut builder = NetworkBuilder::new();
+        (d.subtasks)(binding, &mut builder);
+        let network = builder.take();
+        match lead(&network) {
+            Lead::Nothing | Lead::Several => First::Now,
+            Lead::Task(t) => match &t.def.body {
+                TaskBody::Operator(op) => {
+                    scratch.reset(op.variables);
+                    (op.bindings)(&t.args, &self.state, scratch);
+                    if scratch.len() > 0 { First::Now } else { First::Blocked }
+                }
+                TaskBody::Method(_) => First::Compound(t.clone()),
+            },
+        }
+    }
+
+    /// The key of one alternative of `task` (decomposition `decomp`, `binding`): 0 if
+    /// its first action applies now, one more than its first compound task's descent,
+    /// or [`NEVER`].
+    pub(super) fn descent_key(
+        &self,
+        memo: &SharedDescents,
+        task: &Task,
+        decomp: usize,
+        binding: &[Sym],
+        scratch: &mut Bindings,
+    ) -> u32 {
+        match self.first_of(task, decomp, binding, scratch) {
+            First::Now => 0,
+            First::Blocked => NEVER,
+            First::Compound(t) => {
+                let d = self.descent(memo, &t);
+                if d == NEVER { NEVER } else { d + 1 }
+            }
+        }
+    }
+
+    /// The order to try the decompositions of `task` (method `m`) in: by their nearest
+    /// alternative (stable, so ties keep the author's order), those that can never start
+    /// last.
+    pub(super) fn decomposition_order(&self, memo: &SharedDescents, task: &Task, m: &MethodDef) -> Vec<u16> {
+        let (mut bindings, mut scratch) = (Bindings::default(), Bindings::default());
+        let mut keyed: Vec<(u32, u16)> = m
+            .decompositions
+            .iter()
+            .enumerate()
+            .map(|(i, d)| {
+                bindings.reset(d.variables);
+                (d.bindings)(&task.args, &self.state, &mut bindings);
+                let nearest = (0..bindings.len())
+                    .map(|b| self.descent_key(memo, task, i, bindings.get(b), &mut scratch))
+                    .min()
+                    .unwrap_or(NEVER);
+                (nearest, i as u16)
+            })
+            .collect();
+        keyed.sort_by_key(|&(k, _)| k);
+        keyed.into_iter().map(|(_, i)| i).collect()
+    }
+
+    /// The descent of compound `task` in the current state: the fewest compound tasks
+    /// decomposed one inside the other, from it, before an action applies ([`NEVER`] if
+    /// none can). Explores the graph of first compound subtasks from `task` (up to
+    /// [`EXPLORE`] tasks), then settles every task it saw, nearest to an action first.
+    pub(super) fn descent(&self, memo: &SharedDescents, task: &Task) -> u32 {
+        if let Some(&d) = memo.borrow().known.get(&key(task)) {
+            return d;
+        }
+        let mut scratch = Bindings::default();
+        let mut index: FxHashMap<(usize, Args), usize> = FxHashMap::default();
+        let mut tasks: Vec<Task> = vec![task.clone()];
+        // Per task seen: its estimate so far, and the tasks whose first subtask it is.
+        let mut value: Vec<u32> = vec![NEVER];
+        let mut parents: Vec<Vec<usize>> = vec![Vec::new()];
+        index.insert(key(task), 0);
+        let mut next = 0;
+        let mut bindings = Bindings::default();
+        while next < tasks.len() {
+            let x = tasks[next].clone();
+            next += 1;
+            let TaskBody::Method(m) = &x.def.body else { continue };
+            let i = next - 1;
+            for (decomp, d) in m.decompositions.iter().enumerate() {
+                bindings.reset(d.variables);
+                (d.bindings)(&x.args, &self.state, &mut bindings);
+                for b in 0..bindings.len() {
+                    match self.first_of(&x, decomp, bindings.get(b), &mut scratch) {
+                        First::Now => value[i] = 0,
+                        First::Blocked => {}
+                        First::Compound(y) => {
+                            let k = key(&y);
+                            if let Some(&known) = memo.borrow().known.get(&k) {
+                                value[i] = value[i].min(known.saturating_add(1));
+                            } else if let Some(&j) = index.get(&k) {
+                                parents[j].push(i);
+                            } else if tasks.len() < EXPLORE {
+                                index.insert(k, tasks.len());
+                                tasks.push(y);
+                                value.push(NEVER);
+                                parents.push(vec![i]);
+                            } else {
+                                // Unexplored: counted as starting at once.
+                                value[i] = value[i].min(1);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        // Unit steps from each task to the tasks it is the first subtask of.
+        let mut heap: BinaryHeap<Reverse<(u32, usize)>> =
+            value.iter().enumerate().filter(|(_, v)| **v != NEVER).map(|(i, &v)| Reverse((v, i))).collect();
+        while let Some(Reverse((v, i))) = heap.pop() {
+            if v > value[i] {
+                continue;
+            }
+            for &p in &parents[i] {
+                if v + 1 < value[p] {
+                    value[p] = v + 1;
+                    heap.push(Reverse((v + 1, p)));
+                }
+            }
+        }
+        let mut memo = memo.borrow_mut();
+        for (t, v) in tasks.iter().zip(&value) {
+            memo.known.insert(key(t), *v);
+        }
+        value[0]
+    }
+}
