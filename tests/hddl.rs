@@ -238,3 +238,49 @@ fn committing_to_the_first_unordered_task_misses_plans_that_start_with_another()
     let plan = run(false).expect("get_to(a) first");
     assert_eq!(plan.plan.len(), 2, "noop, then the drive");
 }
+
+/// A plan for the roads domain's problem `src` with the loop check on, and descent
+/// ordering as asked: its actions and the nodes the search created, or the failure.
+fn roads_descent(src: &str, descent_order: bool) -> Result<(Vec<String>, u64), htn::Failure> {
+    let loaded = load_problem(&roads::HDDL, src).expect("a problem");
+    let config =
+        SearchConfig { node_limit: 20_000, loop_check: true, descent_order, ..SearchConfig::default() };
+    let solution = Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ())?;
+    let steps = solution.plan.steps.iter().map(|s| s.display(&solution.objects).to_string()).collect();
+    Ok((steps, solution.stats.nodes))
+}
+
+#[test]
+fn descent_ordering_takes_the_road_towards_the_truck() {
+    let maze = include_str!("hddl/roads-maze.hddl");
+    // Depth first, get_to(truck, t) first comes from the grid hanging off t, and walks
+    // its simple paths (every one a dead end: t is the grid's only exit) until the limit.
+    let err = roads_descent(maze, false).expect_err("lost in the grid");
+    assert!(matches!(err.kind, htn::FailureKind::NodeLimit(_)), "{err}");
+    // Ordered by the nesting to a first action that applies (the distance to the truck,
+    // here), the recursion goes through m at once: a shortest route, nothing to undo.
+    let (steps, nodes) = roads_descent(maze, true).expect("a plan");
+    assert_eq!(steps, ["(drive truck a m)", "(drive truck m t)"]);
+    assert!(nodes <= 10, "{nodes} nodes");
+}
+
+#[test]
+fn descent_ordering_stays_where_the_truck_already_is() {
+    // At d already: the author's order tries the recursion before `m-i-am-there`, which
+    // drives away and back; the no-op has nothing to decompose before it, so it goes first.
+    let there = include_str!("hddl/roads-p1.hddl").replace("(at truck a)", "(at truck d)");
+    let (steps, _) = roads_descent(&there, false).expect("a plan");
+    assert_eq!(steps.len(), 2, "{steps:?}");
+    let (steps, _) = roads_descent(&there, true).expect("a plan");
+    assert_eq!(steps, ["(noop truck d)"]);
+}
+
+#[test]
+fn descent_ordering_leaves_out_what_cannot_start() {
+    // No road reaches the truck: every alternative's chain ends at an action that cannot
+    // apply, so none is tried and the search fails at once instead of walking the roads.
+    let cut = include_str!("hddl/roads-maze.hddl").replace("(road a m) (road m a)", "");
+    let err = roads_descent(&cut, true).expect_err("no road to the truck");
+    assert_eq!(err.kind, htn::FailureKind::NoPlan, "{err}");
+    assert!(err.stats.nodes <= 1, "{} nodes", err.stats.nodes);
+}
