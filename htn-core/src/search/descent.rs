@@ -98,7 +98,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 TaskBody::Operator(op) => {
                     scratch.reset(op.variables);
                     (op.bindings)(&t.args, &self.state, scratch);
-                    if scratch.len() > 0 { First::Now } else { First::Blocked }
+                    if scratch.is_empty() { First::Blocked } else { First::Now }
                 }
                 TaskBody::Method(_) => First::Compound(t.clone()),
             },

@@ -27,6 +27,10 @@ impl fmt::Debug for DisplaySyms<'_> {
 }
 
 /// What expanding one alternative gave.
+#[allow(
+    clippy::large_enum_variant,
+    reason = "a child is pushed onto the frame stack at once: boxing it would allocate per node"
+)]
 pub(super) enum Expansion<G> {
     /// A child node.
     Child(Frame<G>),
