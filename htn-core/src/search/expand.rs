@@ -27,6 +27,10 @@ impl fmt::Debug for DisplaySyms<'_> {
 }
 
 /// What expanding one alternative gave.
+#[allow(
+    clippy::large_enum_variant,
+    reason = "a child is pushed onto the frame stack at once: boxing it would allocate per node"
+)]
 pub(super) enum Expansion<G> {
     /// A child node.
     Child(Frame<G>),
@@ -71,6 +75,8 @@ impl<P: PathPlanner> Search<'_, P> {
                     makespan: frame.makespan,
                     cursor: Cursor::default(),
                     lineage,
+                    // No step: the same state, so the same descents.
+                    descents: frame.descents.clone(),
                 }
             }
             TaskBody::Operator(op) => {
@@ -149,6 +155,7 @@ impl<P: PathPlanner> Search<'_, P> {
                     makespan,
                     cursor: Cursor::default(),
                     lineage: frame.lineage.as_ref().map(|shadow| shadow.replace(&route, &Agenda::default())),
+                    descents: None,
                 }
             }
         };
