@@ -75,7 +75,8 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
         SearchConfig {
             record_tree: true,
             loop_check: true,
-            commit_candidate: true,
+            commit_candidate: std::env::var("XC").is_ok(),
+            sequential: std::env::var("XS").is_ok(),
             ..SearchConfig::default()
         },
         format!("planning {}", args.problem.display()),
@@ -123,6 +124,11 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
 }
 
 fn main() -> std::process::ExitCode {
+    // `RUST_LOG=htn=debug` traces the search (decompositions, steps, backtracks).
+    tracing_subscriber::fmt()
+        .with_env_filter(tracing_subscriber::EnvFilter::from_default_env())
+        .with_writer(std::io::stderr)
+        .init();
     let args = Args::parse();
     let mut console = cli::Console::new();
     let result = run(&args, &mut console);

@@ -221,7 +221,16 @@ impl Agenda {
 
     /// The agenda with the task at `route` replaced by `replacement` (which then comes
     /// before everything the task came before).
+    #[cfg(test)]
     pub(crate) fn replace(&self, route: &[u16], replacement: &Agenda) -> Agenda {
+        self.replace_with(route, replacement, false)
+    }
+
+    /// [`Agenda::replace`]; with `sequential`, the task's unordered group (at every level
+    /// of the route) is no longer parallel for what is left of the task's child: that
+    /// remainder comes first, before the group's other children, so a child once started
+    /// is finished before a sibling starts (the group is linearised one child at a time).
+    pub(crate) fn replace_with(&self, route: &[u16], replacement: &Agenda, sequential: bool) -> Agenda {
         let Some(cell) = &self.0 else { return replacement.clone() };
         match (route.split_first(), &cell.head) {
             (None, _) => replacement.concat(&cell.tail),
@@ -229,7 +238,16 @@ impl Agenda {
                 let i = usize::from(i);
                 let mut kids: Vec<Agenda> = children.to_vec();
                 let Some(child) = kids.get(i) else { return self.clone() };
-                let new_child = child.replace(rest, replacement);
+                let new_child = child.replace_with(rest, replacement, sequential);
+                if sequential {
+                    kids.remove(i);
+                    let after = match kids.len() {
+                        0 => cell.tail.clone(),
+                        1 => kids[0].concat(&cell.tail),
+                        _ => Agenda::cons(Item::Unordered(kids.into()), cell.tail.clone()),
+                    };
+                    return new_child.concat(&after);
+                }
                 if new_child.is_empty() {
                     kids.remove(i);
                 } else {
@@ -335,6 +353,31 @@ mod tests {
         // The original agenda is untouched (persistence).
         assert_eq!(names(&cands(&a)), vec![1, 2]);
         assert_eq!(a2.len(), 3);
+    }
+
+    #[test]
+    fn a_started_child_is_finished_before_its_siblings_when_sequential() {
+        // {[1, 2], 3} then 4: decomposing 1 into 10 puts [10, 2] before {3}, then 4.
+        let net =
+            Network::Ordered(vec![Network::Unordered(vec![Network::Ordered(vec![t(1), t(2)]), t(3)]), t(4)]);
+        let a = Agenda::from_network(&net, Agenda::default());
+        let sub = Agenda::from_network(&t(10), Agenda::default());
+        let c = cands(&a);
+        let seq = a.replace_with(&c[0].1, &sub, true);
+        assert_eq!(names(&cands(&seq)), vec![10]);
+        assert_eq!(seq.len(), 4);
+        // Without it, 3 may still go between 10 and 2.
+        let par = a.replace(&c[0].1, &sub);
+        assert_eq!(names(&cands(&par)), vec![10, 3]);
+        // Nested groups: {{5, 6}, 7}; starting 6 starts its group too, so 5 comes before 7.
+        let net = Network::Unordered(vec![Network::Unordered(vec![t(5), t(6)]), t(7)]);
+        let a = Agenda::from_network(&net, Agenda::default());
+        let c = cands(&a);
+        assert_eq!(names(&c), vec![5, 6, 7]);
+        let seq = a.replace_with(&c[1].1, &sub, true);
+        assert_eq!(names(&cands(&seq)), vec![10]);
+        let seq = seq.replace_with(&cands(&seq)[0].1, &Agenda::default(), true);
+        assert_eq!(names(&cands(&seq)), vec![5]);
     }
 
     #[test]

@@ -106,6 +106,15 @@ pub struct SearchConfig {
     /// a partial order exponential). Incomplete: a problem whose only plans start another
     /// task first is missed, so a caller that gets no plan may search again without it.
     pub commit_candidate: bool,
+    /// Unordered tasks are not interleaved: a task taken from an unordered group is
+    /// finished (its whole decomposition) before a sibling starts, so the search orders
+    /// the group's tasks one after another, as a linearising planner does, instead of
+    /// interleaving their subtasks. Without it, a task whose next subtask cannot progress
+    /// yet (a navigation out of reach) lets the others start in its middle, and a
+    /// depth-first search wanders among those interleavings. Incomplete: a problem whose
+    /// only plans interleave is missed, so a caller that gets no plan may search again
+    /// without it.
+    pub sequential: bool,
 }
 
 impl Default for SearchConfig {
@@ -126,6 +135,7 @@ impl Default for SearchConfig {
             seed: 0,
             loop_check: false,
             commit_candidate: false,
+            sequential: false,
         }
     }
 }

@@ -41,6 +41,7 @@ impl<P: PathPlanner> Search<'_, P> {
     pub(super) fn expand(&mut self, top: usize, alt: &Alternative) -> Expansion<P::Geometry> {
         let frame = &self.frames[top];
         let (task, route) = frame.cursor.candidates[alt.cand].clone();
+        let sequential = self.config.sequential;
         let binding: SmallVec<[Sym; 16]> = SmallVec::from_slice(frame.cursor.bindings.get(alt.binding));
         let mut child = match &task.def.body {
             TaskBody::Method(m) => {
@@ -59,13 +60,13 @@ impl<P: PathPlanner> Search<'_, P> {
                 let subtasks = Agenda::from_network(&network, Agenda::default());
                 let lineage = frame.lineage.as_ref().map(|shadow| {
                     let tagged = super::tree::tagged(&network, top as u32);
-                    shadow.replace(&route, &Agenda::from_network(&tagged, Agenda::default()))
+                    shadow.replace_with(&route, &Agenda::from_network(&tagged, Agenda::default()), sequential)
                 });
                 Frame {
                     checkpoint: frame.checkpoint,
                     clock: frame.clock,
                     geometry: frame.geometry.clone(),
-                    agenda: frame.agenda.replace(&route, &subtasks),
+                    agenda: frame.agenda.replace_with(&route, &subtasks, sequential),
                     plan_len: frame.plan_len,
                     cost: frame.cost,
                     makespan: frame.makespan,
@@ -143,12 +144,15 @@ impl<P: PathPlanner> Search<'_, P> {
                     checkpoint: self.state.checkpoint(),
                     clock: self.timeline.as_ref().map(Timeline::checkpoint).unwrap_or_default(),
                     geometry,
-                    agenda: frame.agenda.replace(&route, &Agenda::default()),
+                    agenda: frame.agenda.replace_with(&route, &Agenda::default(), sequential),
                     plan_len: self.steps.len(),
                     cost: total,
                     makespan,
                     cursor: Cursor::default(),
-                    lineage: frame.lineage.as_ref().map(|shadow| shadow.replace(&route, &Agenda::default())),
+                    lineage: frame
+                        .lineage
+                        .as_ref()
+                        .map(|shadow| shadow.replace_with(&route, &Agenda::default(), sequential)),
                 }
             }
         };

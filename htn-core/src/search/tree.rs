@@ -64,7 +64,7 @@ impl<P: PathPlanner> Search<'_, P> {
                     (d.subtasks)(binding, &mut builder);
                     let id = arena.len() as u32;
                     let subtasks = Agenda::from_network(&tagged(&builder.take(), id), Agenda::default());
-                    shadow = shadow.replace(route, &subtasks);
+                    shadow = shadow.replace_with(route, &subtasks, self.config.sequential);
                     arena.push(Building {
                         node: TreeNode {
                             task: task.clone(),
@@ -77,7 +77,7 @@ impl<P: PathPlanner> Search<'_, P> {
                     Kid::Node(id)
                 }
                 TaskBody::Operator(_) => {
-                    shadow = shadow.replace(route, &Agenda::default());
+                    shadow = shadow.replace_with(route, &Agenda::default(), self.config.sequential);
                     Kid::Step(frame.plan_len)
                 }
             };
