@@ -77,6 +77,7 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
             loop_check: true,
             commit_candidate: std::env::var("XC").is_ok(),
             sequential: std::env::var("XS").is_ok(),
+            memo_failures: std::env::var("XM").is_ok(),
             ..SearchConfig::default()
         },
         format!("planning {}", args.problem.display()),

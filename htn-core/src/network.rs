@@ -8,6 +8,7 @@ use std::rc::Rc;
 
 use smallvec::SmallVec;
 
+use crate::state::mix;
 use crate::symbol::Sym;
 use crate::task::{Task, TaskDef};
 
@@ -134,6 +135,8 @@ pub(crate) struct Agenda(Option<Rc<Cell>>);
 struct Cell {
     head: Item,
     tail: Agenda,
+    /// [`Agenda::fingerprint`] of the list from this cell on, computed when it is made.
+    hash: u64,
 }
 
 enum Item {
@@ -147,7 +150,21 @@ impl Agenda {
     }
 
     fn cons(head: Item, tail: Agenda) -> Agenda {
-        Agenda(Some(Rc::new(Cell { head, tail })))
+        let head_hash = match &head {
+            Item::Task(t) => {
+                let def = std::ptr::from_ref::<TaskDef>(t.def) as usize as u64;
+                t.args.iter().fold(mix(def), |h, s| mix(h ^ u64::from(s.0)))
+            }
+            Item::Unordered(kids) => kids.iter().fold(0x5bd1_e995, |h, k| mix(h ^ k.fingerprint())),
+        };
+        let hash = mix(head_hash ^ tail.fingerprint().rotate_left(17));
+        Agenda(Some(Rc::new(Cell { head, tail, hash })))
+    }
+
+    /// A hash of the tasks and their order (the same tasks in the same shape hash the
+    /// same, however the agenda was reached), in constant time: each cell keeps it.
+    pub(crate) fn fingerprint(&self) -> u64 {
+        self.0.as_ref().map_or(0, |cell| cell.hash)
     }
 
     /// The agenda for `network` followed by `tail`.

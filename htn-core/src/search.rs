@@ -33,6 +33,7 @@ mod dfs;
 mod expand;
 mod hierarchical;
 mod loops;
+mod memo;
 mod outcome;
 mod probe;
 mod refusals;
@@ -123,6 +124,8 @@ struct Search<'a, P: PathPlanner> {
     probe_stopped: bool,
     /// The root's lineage (see [`Frame::lineage`]), when the loop check is on.
     root_lineage: Option<Agenda>,
+    /// The nodes known to fail ([`SearchConfig::memo_failures`]), when remembered.
+    failures: Option<memo::Failures>,
 }
 
 impl<P: PathPlanner> Planner<P> {
@@ -212,6 +215,7 @@ impl<P: PathPlanner> Planner<P> {
                 .config
                 .loop_check
                 .then(|| Agenda::from_network(&tree::tagged(&problem.tasks, tree::ROOT), Agenda::default())),
+            failures: memo::Failures::for_search(&self.config, self.coupling),
         };
         search.planner.system(&SystemRequest::Init);
         let cursor = search.new_cursor(&agenda, &geometry);

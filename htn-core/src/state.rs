@@ -106,6 +106,9 @@ pub struct State {
     values: FxHashMap<(FunId, Fact), f64>,
     /// The value each [`Change::Value`] on the trail replaced, in trail order.
     old_values: Vec<Option<f64>>,
+    /// The XOR of the hashes of every fact and fluent value held, kept as they change:
+    /// equal states have equal fingerprints, whatever the order of the changes.
+    fingerprint: u64,
 }
 
 static EMPTY: &[Fact] = &[];
@@ -138,7 +141,13 @@ impl State {
             .iter()
             .map(|p| (p.arity() <= MAX_ARITY).then(|| Relation::new(p.arity())))
             .collect::<Option<Vec<_>>>()?;
-        Some(Self { relations, trail: Vec::new(), values: FxHashMap::default(), old_values: Vec::new() })
+        Some(Self {
+            relations,
+            trail: Vec::new(),
+            values: FxHashMap::default(),
+            old_values: Vec::new(),
+            fingerprint: 0,
+        })
     }
 
     /// Whether the ground atom `pred(args)` holds.
@@ -201,6 +210,7 @@ impl State {
         let fact = Fact::new(args);
         let changed = self.relations[pred.index()].insert(fact);
         if changed {
+            self.fingerprint ^= fact_hash(pred.index(), &fact);
             self.trail.push(Change::Added(pred, fact));
         }
         changed
@@ -211,6 +221,7 @@ impl State {
         let fact = Fact::new(args);
         let changed = self.relations[pred.index()].remove(&fact);
         if changed {
+            self.fingerprint ^= fact_hash(pred.index(), &fact);
             self.trail.push(Change::Removed(pred, fact));
         }
         changed
@@ -227,18 +238,20 @@ impl State {
             match self.trail.pop() {
                 Some(Change::Added(pred, fact)) => {
                     self.relations[pred.index()].remove(&fact);
+                    self.fingerprint ^= fact_hash(pred.index(), &fact);
                 }
                 Some(Change::Removed(pred, fact)) => {
                     self.relations[pred.index()].insert(fact);
+                    self.fingerprint ^= fact_hash(pred.index(), &fact);
                 }
-                Some(Change::Value(fun, fact)) => match self.old_values.pop().flatten() {
-                    Some(old) => {
-                        self.values.insert((fun, fact), old);
-                    }
-                    None => {
-                        self.values.remove(&(fun, fact));
-                    }
-                },
+                Some(Change::Value(fun, fact)) => {
+                    let old = self.old_values.pop().flatten();
+                    let now = match old {
+                        Some(old) => self.values.insert((fun, fact), old),
+                        None => self.values.remove(&(fun, fact)),
+                    };
+                    self.fingerprint ^= value_hash(fun, &fact, now) ^ value_hash(fun, &fact, old);
+                }
                 None => break,
             }
         }
@@ -267,6 +280,7 @@ impl State {
         let fact = Fact::new(args);
         let old = self.values.insert((fun, fact), value);
         if old != Some(value) {
+            self.fingerprint ^= value_hash(fun, &fact, old) ^ value_hash(fun, &fact, Some(value));
             self.trail.push(Change::Value(fun, fact));
             self.old_values.push(old);
         }
@@ -275,6 +289,13 @@ impl State {
     /// Every defined fluent value, in no particular order.
     pub fn values(&self) -> impl Iterator<Item = (FunId, &Fact, f64)> + '_ {
         self.values.iter().map(|((fun, fact), v)| (*fun, fact, *v))
+    }
+
+    /// A hash of the state's facts and fluent values, independent of how the state was
+    /// reached (kept as it changes, so free to read): equal states have equal
+    /// fingerprints; unequal ones collide with probability about 2^-64.
+    pub fn fingerprint(&self) -> u64 {
+        self.fingerprint
     }
 
     /// Number of changes on the trail (memory held for backtracking).
@@ -290,6 +311,27 @@ impl State {
     /// The arity of `pred`.
     pub fn arity(&self, pred: PredId) -> usize {
         self.relations[pred.index()].arity
+    }
+}
+
+/// A 64-bit mix (splitmix64's finaliser): spreads nearby inputs over all bits, so that
+/// XORs of fact hashes do not cancel by structure.
+pub(crate) fn mix(mut x: u64) -> u64 {
+    x = (x ^ (x >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    x = (x ^ (x >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    x ^ (x >> 31)
+}
+
+/// The hash of fact `fact` of predicate number `pred`.
+fn fact_hash(pred: usize, fact: &Fact) -> u64 {
+    fact.0.iter().fold(mix(pred as u64 + 1), |h, s| mix(h ^ u64::from(s.0)))
+}
+
+/// The hash of fluent `fun` at `fact` having `value` (0 when undefined).
+fn value_hash(fun: FunId, fact: &Fact, value: Option<f64>) -> u64 {
+    match value {
+        Some(v) => mix(fact_hash(fun.index(), fact) ^ 0x9e37_79b9_7f4a_7c15 ^ v.to_bits()),
+        None => 0,
     }
 }
 

@@ -115,6 +115,19 @@ pub struct SearchConfig {
     /// only plans interleave is missed, so a caller that gets no plan may search again
     /// without it.
     pub sequential: bool,
+    /// Remember the nodes whose every alternative failed, by symbolic state and tasks
+    /// left (two 64-bit fingerprints), and do not search such a node again when another
+    /// path reaches it: one move written by two methods, or steps that commute, lead to
+    /// the same node, and depth-first backtracking would otherwise search its subtree
+    /// once per path, which compounds with every such choice above a dead end. Applies
+    /// only where a node's outcome is a function of those two (not when improving, nor
+    /// minimising makespan, nor under the hierarchical couplings) and the geometry is
+    /// not part of the key, so it is meant for symbolic problems (a pose-dependent
+    /// refusal would be remembered as if it held from every pose). With
+    /// [`SearchConfig::loop_check`], what a node's subtree cut depends on its ancestors:
+    /// a node failing under one path is taken to fail under all. Costs 16 bytes per
+    /// failed node, up to four million of them.
+    pub memo_failures: bool,
 }
 
 impl Default for SearchConfig {
@@ -136,6 +149,7 @@ impl Default for SearchConfig {
             loop_check: false,
             commit_candidate: false,
             sequential: false,
+            memo_failures: false,
         }
     }
 }

@@ -182,6 +182,7 @@ impl<P: PathPlanner> Search<'_, P> {
         let Some(mut alt) = alternative else {
             self.stats.backtracks += 1;
             tracing::debug!(target: "htn", depth = top, "backtrack: no alternative left");
+            self.remember_failure(top);
             self.pop();
             return None;
         };
@@ -189,6 +190,11 @@ impl<P: PathPlanner> Search<'_, P> {
             alt = self.probe_order(top, alt);
         }
         match self.expand(top, &alt) {
+            Expansion::Child(child) if self.known_failure(&child) => {
+                self.stats.backtracks += 1;
+                self.spare.push(child.cursor);
+                None
+            }
             Expansion::Child(child) => {
                 self.frames.push(child);
                 self.stats.nodes += 1;
