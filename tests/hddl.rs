@@ -238,3 +238,51 @@ fn committing_to_the_first_unordered_task_misses_plans_that_start_with_another()
     let plan = run(false).expect("get_to(a) first");
     assert_eq!(plan.plan.len(), 2, "noop, then the drive");
 }
+
+mod hops {
+    htn::hddl_domain!("tests/hddl/hops.hddl");
+}
+
+/// The steps and node count of a plan for `src` (a `hops.hddl` problem) with the loop
+/// check on and `config`'s unordered-task options, or the failure's kind.
+fn hops_plan(src: &str, config: SearchConfig) -> Result<(Vec<String>, u64), htn::FailureKind> {
+    let loaded = load_problem(&hops::HDDL, src).expect("a problem");
+    let config = SearchConfig { node_limit: 100_000, loop_check: true, ..config };
+    let solution = Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ()).map_err(|f| f.kind)?;
+    let steps = solution.plan.steps.iter().map(|s| s.display(&solution.objects).to_string()).collect();
+    Ok((steps, solution.stats.nodes))
+}
+
+#[test]
+fn unordered_tasks_one_after_another_plan_where_interleaving_them_wanders() {
+    // A `go` out of two hops' reach cannot start, so interleaving lets the other `get`s
+    // start in its task's middle, and the depth-first search wanders among those
+    // interleavings (as on IPC 2020 partial-order Rover pfile06, 08, 12, 13, 15-20).
+    let src = include_str!("hddl/hops-p1.hddl");
+    let committed = SearchConfig { commit_candidate: true, ..SearchConfig::default() };
+    let err = hops_plan(src, committed.clone()).expect_err("lost among interleavings");
+    assert_eq!(err, htn::FailureKind::NodeLimit(100_000));
+    let (steps, nodes) =
+        hops_plan(src, SearchConfig { sequential: true, ..committed }).expect("one get after another");
+    assert!(nodes < 1_000, "{nodes} nodes");
+    let transmits = steps.iter().filter(|s| s.starts_with("(transmit")).count();
+    assert_eq!(transmits, 8, "every get reported: {steps:?}");
+    // One after another: each get's sample is followed by its own transmit before the
+    // next sample.
+    let kinds: Vec<&str> =
+        steps.iter().filter_map(|s| s.split(' ').next()).filter(|k| *k != "(move").collect();
+    assert!(kinds.chunks(2).all(|c| c == ["(sample", "(transmit"]), "{kinds:?}");
+}
+
+#[test]
+fn nodes_that_failed_are_not_searched_again() {
+    // Every interleaving: the same state and tasks are reached by many orders of the
+    // moves, and each time searched again unless remembered.
+    let src = include_str!("hddl/hops-p2.hddl");
+    let err = hops_plan(src, SearchConfig::default()).expect_err("the same failures over and over");
+    assert_eq!(err, htn::FailureKind::NodeLimit(100_000));
+    let (steps, nodes) =
+        hops_plan(src, SearchConfig { memo_failures: true, ..SearchConfig::default() }).expect("a plan");
+    assert!(nodes < 5_000, "{nodes} nodes");
+    assert_eq!(steps.iter().filter(|s| s.starts_with("(transmit")).count(), 5, "{steps:?}");
+}

@@ -21,7 +21,7 @@ use std::time::Duration;
 use anyhow::{Context, Result, bail};
 use clap::Parser;
 use htn::pddl::hddl::{self, Compiled};
-use htn::{FailureKind, NoGeometry, Planner, SearchConfig};
+use htn::{Failure, FailureKind, NoGeometry, Planner, SearchConfig};
 
 include!(concat!(env!("OUT_DIR"), "/hddl_domains.rs"));
 
@@ -39,6 +39,14 @@ struct Args {
     #[command(flatten)]
     limits: cli::Limits,
 }
+
+/// The search stages, in turn while none finds a plan: what is searched, then
+/// [`SearchConfig::sequential`] and [`SearchConfig::commit_candidate`].
+const STAGES: [(&str, bool, bool); 3] = [
+    ("unordered tasks one after another, committed to in turn", true, true),
+    ("interleaved unordered tasks, committed to in turn", false, true),
+    ("every interleaving", false, false),
+];
 
 const DEFAULTS: cli::SearchDefaults =
     cli::SearchDefaults { nodes: 50_000_000, time: Duration::from_secs(300) };
@@ -67,37 +75,44 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
     let src = cli::read_text(&args.problem)?;
     let loaded =
         hddl::load_problem(domain, &src).map_err(|e| anyhow::anyhow!("{}", e.with_file(&args.problem)))?;
-    // Left recursions (Transport's get_to) need the loop check; unordered tasks are
-    // committed to in turn, as a linearising planner orders them, and only if that
-    // misses every plan are all interleavings searched.
+    // Left recursions (Transport's get_to) need the loop check; nodes that failed are
+    // not searched again when another path reaches them. Unordered tasks are searched in
+    // stages, each complete where the one before is not: first one after another, the
+    // first that can progress committed to (as a linearising planner orders them); then
+    // interleaved, still committed; then every interleaving.
     let config = budget.search_config(
         DEFAULTS,
         SearchConfig {
             record_tree: true,
             loop_check: true,
-            commit_candidate: std::env::var("XC").is_ok(),
-            sequential: std::env::var("XS").is_ok(),
-            memo_failures: std::env::var("XM").is_ok(),
+            memo_failures: true,
             ..SearchConfig::default()
         },
         format!("planning {}", args.problem.display()),
     )?;
     let whole = config.time_limit;
     let mut planner = Planner::new(NoGeometry).with_config(config);
-    // Half the time for the committed search, so that the other half is left for
-    // every interleaving when the order it commits to has no plan.
-    planner.config.time_limit = whole / 2;
-    let mut result = planner.plan(&loaded.problem, ());
-    if matches!(&result, Err(f) if matches!(f.kind, FailureKind::NoPlan | FailureKind::TimeLimit(_))) {
-        eprintln!(
-            "{}: no plan with unordered tasks committed to in turn ({:.3} s): searching every interleaving",
-            args.problem.display(),
-            budget.elapsed().as_secs_f64()
-        );
-        planner.config.commit_candidate = false;
-        planner.config.time_limit = whole.saturating_sub(budget.elapsed());
-        result = planner.plan(&loaded.problem, ());
+    let mut result = None;
+    for (stage, &(what, sequential, commit_candidate)) in STAGES.iter().enumerate() {
+        if let Some(Ok(_) | Err(Failure { kind: FailureKind::NodeLimit(_) | FailureKind::Cancelled, .. })) = &result {
+            break;
+        }
+        if stage > 0 {
+            eprintln!(
+                "{}: no plan in the stage before ({:.3} s): searching {what}",
+                args.problem.display(),
+                budget.elapsed().as_secs_f64()
+            );
+        }
+        // Each stage gets an equal share of the time left, so a stage that times out
+        // leaves the later ones theirs.
+        let left = whole.saturating_sub(budget.elapsed());
+        planner.config.time_limit = left / (STAGES.len() - stage) as u32;
+        planner.config.sequential = sequential;
+        planner.config.commit_candidate = commit_candidate;
+        result = Some(planner.plan(&loaded.problem, ()));
     }
+    let Some(result) = result else { bail!("no search stage ran") };
     let solution = match result {
         Ok(s) => s,
         Err(f) => {

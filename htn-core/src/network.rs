@@ -398,6 +398,21 @@ mod tests {
     }
 
     #[test]
+    fn fingerprints_follow_the_tasks_and_their_shape() {
+        let net = Network::Ordered(vec![Network::Unordered(vec![t(1), t(2)]), t(3)]);
+        let a = Agenda::from_network(&net, Agenda::default());
+        let b = Agenda::from_network(&net, Agenda::default());
+        assert_eq!(a.fingerprint(), b.fingerprint(), "built twice");
+        assert_eq!(Agenda::default().fingerprint(), 0);
+        // Doing 1 leaves [2, 3], the same agenda as one built so.
+        let done = a.replace(&cands(&a)[0].1, &Agenda::default());
+        let direct = Agenda::from_network(&Network::Ordered(vec![t(2), t(3)]), Agenda::default());
+        assert_eq!(done.fingerprint(), direct.fingerprint());
+        let swapped = Agenda::from_network(&Network::Ordered(vec![t(3), t(2)]), Agenda::default());
+        assert_ne!(direct.fingerprint(), swapped.fingerprint(), "order matters");
+    }
+
+    #[test]
     fn builder_nests() {
         let mut b = NetworkBuilder::new();
         b.task(&A, &[Sym(1)]).unordered(|b| {

@@ -396,4 +396,33 @@ mod tests {
         assert_eq!(st.with_arg(ON, 1, s(1)), &[] as &[Fact]);
         assert_eq!(st.trail_len(), cp.0);
     }
+
+    #[test]
+    fn equal_states_have_equal_fingerprints_however_reached() {
+        let f = crate::schema::FunId(0);
+        let mut a = State::new(&SCHEMA).unwrap();
+        let empty = a.fingerprint();
+        a.add(CLEAR, &[s(1)]);
+        a.add(ON, &[s(1), s(2)]);
+        let mut b = State::new(&SCHEMA).unwrap();
+        b.add(ON, &[s(1), s(2)]);
+        b.add(CLEAR, &[s(3)]);
+        b.add(CLEAR, &[s(1)]);
+        assert_ne!(a.fingerprint(), b.fingerprint());
+        b.remove(CLEAR, &[s(3)]);
+        assert_eq!(a.fingerprint(), b.fingerprint(), "added in another order");
+        let cp = a.checkpoint();
+        let before = a.fingerprint();
+        a.set_value(f, &[s(1)], 2.0);
+        a.set_value(f, &[s(1)], 3.0);
+        let three = a.fingerprint();
+        assert_ne!(three, before);
+        a.set_value(f, &[s(1)], 2.0);
+        assert_ne!(a.fingerprint(), three, "the value is part of it");
+        a.remove(ON, &[s(1), s(2)]);
+        a.undo_to(cp);
+        assert_eq!(a.fingerprint(), before, "undone");
+        a.undo_to(Checkpoint(0));
+        assert_eq!(a.fingerprint(), empty);
+    }
 }
