@@ -248,7 +248,8 @@ mod hops {
 fn hops_plan(src: &str, config: SearchConfig) -> Result<(Vec<String>, u64), htn::FailureKind> {
     let loaded = load_problem(&hops::HDDL, src).expect("a problem");
     let config = SearchConfig { node_limit: 100_000, loop_check: true, ..config };
-    let solution = Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ()).map_err(|f| f.kind)?;
+    let solution =
+        Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ()).map_err(|f| f.kind)?;
     let steps = solution.plan.steps.iter().map(|s| s.display(&solution.objects).to_string()).collect();
     Ok((steps, solution.stats.nodes))
 }

@@ -82,19 +82,16 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
     // interleaved, still committed; then every interleaving.
     let config = budget.search_config(
         DEFAULTS,
-        SearchConfig {
-            record_tree: true,
-            loop_check: true,
-            memo_failures: true,
-            ..SearchConfig::default()
-        },
+        SearchConfig { record_tree: true, loop_check: true, memo_failures: true, ..SearchConfig::default() },
         format!("planning {}", args.problem.display()),
     )?;
     let whole = config.time_limit;
     let mut planner = Planner::new(NoGeometry).with_config(config);
     let mut result = None;
     for (stage, &(what, sequential, commit_candidate)) in STAGES.iter().enumerate() {
-        if let Some(Ok(_) | Err(Failure { kind: FailureKind::NodeLimit(_) | FailureKind::Cancelled, .. })) = &result {
+        if let Some(Ok(_) | Err(Failure { kind: FailureKind::NodeLimit(_) | FailureKind::Cancelled, .. })) =
+            &result
+        {
             break;
         }
         if stage > 0 {
