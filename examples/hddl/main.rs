@@ -77,9 +77,9 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
         hddl::load_problem(domain, &src).map_err(|e| anyhow::anyhow!("{}", e.with_file(&args.problem)))?;
     // Left recursions (Transport's get_to) need the loop check; nodes that failed are
     // not searched again when another path reaches them. Unordered tasks are searched in
-    // stages, each complete where the one before is not: first one after another, the
-    // first that can progress committed to (as a linearising planner orders them); then
-    // interleaved, still committed; then every interleaving.
+    // stages, each searching more orders than the one before (see `STAGES`): one after
+    // another, the first that can progress committed to, as a linearising planner orders
+    // them; then interleaved, still committed; then every interleaving.
     let config = budget.search_config(
         DEFAULTS,
         SearchConfig { record_tree: true, loop_check: true, memo_failures: true, ..SearchConfig::default() },
@@ -89,9 +89,10 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
     let mut planner = Planner::new(NoGeometry).with_config(config);
     let mut result = None;
     for (stage, &(what, sequential, commit_candidate)) in STAGES.iter().enumerate() {
-        if let Some(Ok(_) | Err(Failure { kind: FailureKind::NodeLimit(_) | FailureKind::Cancelled, .. })) =
-            &result
-        {
+        // Only a stage that found no plan in its space or its time hands over.
+        if result.as_ref().is_some_and(|r: &Result<_, Failure>| {
+            !matches!(r, Err(f) if matches!(f.kind, FailureKind::NoPlan | FailureKind::TimeLimit(_)))
+        }) {
             break;
         }
         if stage > 0 {
