@@ -2,7 +2,7 @@
 # Plans every problem of an HDDL benchmark folder with the `hddl` example (release build,
 # whole-process time), verifies every plan with pandaPIparser -V, prints a Markdown table.
 #
-#   bash benches/hddl.sh FOLDER [TIME_LIMIT_S]
+#   bash benches/hddl.sh FOLDER [TIME_LIMIT_S [ANYTIME_MS]]
 #   e.g. bash benches/hddl.sh ../shared/benchmarks/hddl-ipc2020/total-order/Rover-GTOHP 60
 #
 # FOLDER holds domain.hddl and the problems (every other *.hddl). The domain must be
@@ -13,8 +13,11 @@
 # Without it the plans are reported unverified. CI does not run this script.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-dir=$(cd "${1:?usage: benches/hddl.sh FOLDER [TIME_LIMIT_S]}" && pwd)
+dir=$(cd "${1:?usage: benches/hddl.sh FOLDER [TIME_LIMIT_S [ANYTIME_MS]]}" && pwd)
 limit=${2:-60}
+# ANYTIME_MS: after each first plan, search that long for shorter ones (`--anytime`).
+anytime=()
+[ -n "${3:-}" ] && anytime=(--anytime "$3")
 verifier=${PANDAPIPARSER:-/work/tools-build/pandaPIparser}
 cargo build -q --release --example hddl
 bin=${CARGO_TARGET_DIR:-target}/release/examples/hddl
@@ -31,7 +34,7 @@ for p in "$dir"/*.hddl; do
   total=$((total + 1))
   t0=$(now)
   # The example stops itself at --time-limit; `timeout` only guards against a hang.
-  if timeout $((limit + 10)) "$bin" "$dir/domain.hddl" "$p" --out "$work/$stem.plan" --time-limit "$limit" 2> "$work/$stem.err"; then
+  if timeout $((limit + 10)) "$bin" "$dir/domain.hddl" "$p" --out "$work/$stem.plan" --time-limit "$limit" "${anytime[@]}" 2> "$work/$stem.err"; then
     t1=$(now)
     ms=$(echo "($t1 - $t0) * 1000" | bc -l | xargs printf '%.0f')
     n=$(awk '/^==>/{on=1;next} /^root/{on=0} on && NF' "$work/$stem.plan" | wc -l)
@@ -54,4 +57,4 @@ for p in "$dir"/*.hddl; do
   fi
 done
 echo
-echo "solved $solved/$total, verified $verified/$solved, $actions actions in all (limit ${limit} s per problem)"
+echo "solved $solved/$total, verified $verified/$solved, $actions actions in all (limit ${limit} s per problem${3:+, anytime $3 ms})"

@@ -2,7 +2,7 @@
 //! and writes the plan in the IPC format that `pandaPIparser -V` verifies:
 //!
 //! ```sh
-//! cargo run --release --example hddl -- DOMAIN PROBLEM [--out PLAN] [--time-limit S] [--node-limit N]
+//! cargo run --release --example hddl -- DOMAIN PROBLEM [--out PLAN] [--anytime MS] [--time-limit S] [--node-limit N]
 //! ```
 //!
 //! HDDL domains become compiled Rust (the point: one code generator, checked at build
@@ -21,7 +21,7 @@ use std::time::Duration;
 use anyhow::{Context, Result, bail};
 use clap::Parser;
 use htn::pddl::hddl::{self, Compiled};
-use htn::{FailureKind, NoGeometry, Planner, SearchConfig};
+use htn::{Failure, FailureKind, NoGeometry, Planner, SearchConfig};
 
 include!(concat!(env!("OUT_DIR"), "/hddl_domains.rs"));
 
@@ -36,9 +36,25 @@ struct Args {
     /// Write the plan here (atomically) instead of the standard output.
     #[arg(long, value_name = "PLAN")]
     out: Option<PathBuf>,
+    /// Anytime: after the first plan, search MS milliseconds more for shorter ones
+    /// (branch and bound on the number of actions, restarting with perturbed orders), in
+    /// the stage that found it; the shortest plan found is written.
+    #[arg(long, value_name = "MS")]
+    anytime: Option<u64>,
     #[command(flatten)]
     limits: cli::Limits,
 }
+
+/// Nodes between restarts of an anytime search (the interval then grows by half each time).
+const RESTART_NODES: u64 = 2_000;
+
+/// The search stages, in turn while none finds a plan: what is searched, then
+/// [`SearchConfig::sequential`] and [`SearchConfig::commit_candidate`].
+const STAGES: [(&str, bool, bool); 3] = [
+    ("unordered tasks one after another, committed to in turn", true, true),
+    ("interleaved unordered tasks, committed to in turn", false, true),
+    ("every interleaving", false, false),
+];
 
 const DEFAULTS: cli::SearchDefaults =
     cli::SearchDefaults { nodes: 50_000_000, time: Duration::from_secs(300) };
@@ -67,15 +83,17 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
     let src = cli::read_text(&args.problem)?;
     let loaded =
         hddl::load_problem(domain, &src).map_err(|e| anyhow::anyhow!("{}", e.with_file(&args.problem)))?;
-    // Left recursions (Transport's get_to) need the loop check; unordered tasks are
-    // committed to in turn, as a linearising planner orders them, and only if that
-    // misses every plan are all interleavings searched.
+    // Left recursions (Transport's get_to) need the loop check; nodes that failed are
+    // not searched again when another path reaches them. Unordered tasks are searched in
+    // stages, each searching more orders than the one before (see `STAGES`): one after
+    // another, the first that can progress committed to, as a linearising planner orders
+    // them; then interleaved, still committed; then every interleaving.
     let config = budget.search_config(
         DEFAULTS,
         SearchConfig {
             record_tree: true,
             loop_check: true,
-            commit_candidate: true,
+            memo_failures: true,
             descent_order: true,
             ..SearchConfig::default()
         },
@@ -83,27 +101,50 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
     )?;
     let whole = config.time_limit;
     let mut planner = Planner::new(NoGeometry).with_config(config);
-    // Half the time for the committed search, so that the other half is left for
-    // every interleaving when the order it commits to has no plan.
-    planner.config.time_limit = whole / 2;
-    let mut result = planner.plan(&loaded.problem, ());
-    if matches!(&result, Err(f) if matches!(f.kind, FailureKind::NoPlan | FailureKind::TimeLimit(_))) {
-        eprintln!(
-            "{}: no plan with unordered tasks committed to in turn ({:.3} s): searching every interleaving",
-            args.problem.display(),
-            budget.elapsed().as_secs_f64()
-        );
-        planner.config.commit_candidate = false;
-        planner.config.time_limit = whole.saturating_sub(budget.elapsed());
-        result = planner.plan(&loaded.problem, ());
+    let mut result = None;
+    for (stage, &(what, sequential, commit_candidate)) in STAGES.iter().enumerate() {
+        // Only a stage that found no plan in its space or its time hands over.
+        if result.as_ref().is_some_and(|r: &Result<_, Failure>| {
+            !matches!(r, Err(f) if matches!(f.kind, FailureKind::NoPlan | FailureKind::TimeLimit(_)))
+        }) {
+            break;
+        }
+        if stage > 0 {
+            eprintln!(
+                "{}: no plan in the stage before ({:.3} s): searching {what}",
+                args.problem.display(),
+                budget.elapsed().as_secs_f64()
+            );
+        }
+        // Each stage gets an equal share of the time left, so a stage that times out
+        // leaves the later ones theirs.
+        let left = whole.saturating_sub(budget.elapsed());
+        planner.config.time_limit = left / (STAGES.len() - stage) as u32;
+        planner.config.sequential = sequential;
+        planner.config.commit_candidate = commit_candidate;
+        result = Some(planner.plan(&loaded.problem, ()));
     }
-    let solution = match result {
+    let Some(result) = result else { bail!("no search stage ran") };
+    let mut solution = match result {
         Ok(s) => s,
         Err(f) => {
             eprintln!("no plan for {}: {}", args.problem.display(), budget.failure_message(&f));
             return Ok(false);
         }
     };
+    if let Some(ms) = args.anytime {
+        // Branch and bound starts again from the root (the failure memory is off while
+        // improving: a bound makes a node's outcome depend on the path).
+        planner.config.improve = true;
+        planner.config.restart_nodes = RESTART_NODES;
+        planner.config.time_limit = Duration::from_millis(ms).min(whole.saturating_sub(budget.elapsed()));
+        if let Ok(better) = planner.plan(&loaded.problem, ())
+            && better.plan.len() < solution.plan.len()
+            && loaded.goal_reached(&better.plan.steps).unwrap_or(false)
+        {
+            solution = better;
+        }
+    }
     if !loaded.goal_reached(&solution.plan.steps).context("replaying the plan")? {
         eprintln!("no plan for {}: the plan found leaves the problem's :goal unmet", args.problem.display());
         return Ok(false);
@@ -124,6 +165,11 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
 }
 
 fn main() -> std::process::ExitCode {
+    // `RUST_LOG=htn=debug` traces the search (decompositions, steps, backtracks).
+    tracing_subscriber::fmt()
+        .with_env_filter(tracing_subscriber::EnvFilter::from_default_env())
+        .with_writer(std::io::stderr)
+        .init();
     let args = Args::parse();
     let mut console = cli::Console::new();
     let result = run(&args, &mut console);

@@ -122,6 +122,28 @@ pub struct SearchConfig {
     /// plan is found first, not which exist; does not apply to a decomposition with an
     /// `order_by` hint (the path planner's advice orders those).
     pub descent_order: bool,
+    /// Unordered tasks are not interleaved: a task taken from an unordered group is
+    /// finished (its whole decomposition) before a sibling starts, so the search orders
+    /// the group's tasks one after another, as a linearising planner does, instead of
+    /// interleaving their subtasks. Without it, a task whose next subtask cannot progress
+    /// yet (a navigation out of reach) lets the others start in its middle, and a
+    /// depth-first search wanders among those interleavings. Incomplete: a problem whose
+    /// only plans interleave is missed, so a caller that gets no plan may search again
+    /// without it.
+    pub sequential: bool,
+    /// Remember the nodes whose every alternative failed, by symbolic state and tasks
+    /// left (two 64-bit fingerprints), and do not search such a node again when another
+    /// path reaches it: one move written by two methods, or steps that commute, lead to
+    /// the same node, and depth-first backtracking would otherwise search its subtree
+    /// once per path, which compounds with every such choice above a dead end. Applies
+    /// only where a node's outcome is a function of those two (not when improving, nor
+    /// minimising makespan, nor under the hierarchical couplings) and the geometry is
+    /// not part of the key, so it is meant for symbolic problems (a pose-dependent
+    /// refusal would be remembered as if it held from every pose). With
+    /// [`SearchConfig::loop_check`], what a node's subtree cut depends on its ancestors:
+    /// a node failing under one path is taken to fail under all. Costs 16 bytes per
+    /// failed node, up to four million of them.
+    pub memo_failures: bool,
 }
 
 impl Default for SearchConfig {
@@ -143,6 +165,8 @@ impl Default for SearchConfig {
             loop_check: false,
             commit_candidate: false,
             descent_order: false,
+            sequential: false,
+            memo_failures: false,
         }
     }
 }
