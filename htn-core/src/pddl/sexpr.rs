@@ -140,9 +140,11 @@ pub fn tokenize(src: &str) -> Vec<(Token, Span)> {
     let mut name = String::new();
     let mut name_start = Span { line, col };
 
+    // The buffer is kept across names, so each name costs one allocation, its own.
     fn flush(name: &mut String, start: Span, tokens: &mut Vec<(Token, Span)>) {
         if !name.is_empty() {
-            tokens.push((Token::Name(std::mem::take(name).to_lowercase()), start));
+            tokens.push((Token::Name(name.to_lowercase()), start));
+            name.clear();
         }
     }
 
@@ -189,7 +191,7 @@ pub fn tokenize(src: &str) -> Vec<(Token, Span)> {
 /// than [`MAX_NESTING`], a quoted string, or anything after the first
 /// complete form.
 pub fn parse_one(src: &str) -> Result<SExpr, PddlError> {
-    let tokens = tokenize(src);
+    let mut tokens = tokenize(src);
     let mut pos = 0;
     let Some((_, first_span)) = tokens.first() else {
         return Err(PddlError::new(
@@ -211,7 +213,7 @@ pub fn parse_one(src: &str) -> Result<SExpr, PddlError> {
             },
         ));
     }
-    let expr = parse_expr(&tokens, &mut pos)?;
+    let expr = parse_expr(&mut tokens, &mut pos)?;
     if let Some((tok, span)) = tokens.get(pos) {
         let kind = if *tok == Token::Close {
             PddlErrorKind::UnexpectedClose
@@ -248,12 +250,14 @@ struct Frame {
     open: Span,
 }
 
-fn parse_expr(tokens: &[(Token, Span)], pos: &mut usize) -> Result<SExpr, PddlError> {
+/// Parses from `pos`, taking the names out of the tokens it consumes (the tokens before
+/// `pos` keep their kind, which is all an error report reads of them).
+fn parse_expr(tokens: &mut [(Token, Span)], pos: &mut usize) -> Result<SExpr, PddlError> {
     // Iterative, so deeply nested input cannot overflow the stack.
     let mut stack: Vec<Frame> = Vec::new();
     let mut suspects: Vec<Suspect> = Vec::new();
     loop {
-        let Some((tok, span)) = tokens.get(*pos) else {
+        let Some((tok, span)) = tokens.get_mut(*pos) else {
             return Err(unclosed(tokens, &stack, &suspects));
         };
         let index = *pos;
@@ -288,7 +292,7 @@ fn parse_expr(tokens: &[(Token, Span)], pos: &mut usize) -> Result<SExpr, PddlEr
                     },
                 ));
             }
-            Token::Name(n) => Some(SExpr::Atom { text: n.clone(), span: *span }),
+            Token::Name(n) => Some(SExpr::Atom { text: std::mem::take(n), span: *span }),
         };
         if let Some(expr) = done {
             match stack.last_mut() {
