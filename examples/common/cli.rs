@@ -261,13 +261,27 @@ pub fn read_text(path: &Path) -> Result<String> {
 /// Writes `contents` to `path` atomically: into a temporary file in the same folder,
 /// then renamed over `path`, so a reader sees the old file or the new one, never half.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
+    write_renamed(path, contents, true)
+}
+
+/// [`write_atomic`] without flushing the file to the disk before the rename: still never
+/// half a file for a reader, but a power cut may lose it. For outputs that are cheap to
+/// make again and timed as part of the whole process (the HDDL plans: an `fsync` costs
+/// more wall time than planning a small problem).
+pub fn write_atomic_unsynced(path: &Path, contents: &[u8]) -> Result<()> {
+    write_renamed(path, contents, false)
+}
+
+fn write_renamed(path: &Path, contents: &[u8], sync: bool) -> Result<()> {
     let name = path.file_name().with_context(|| format!("`{}` names no file", path.display()))?;
     let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
     let tmp = dir.join(format!(".{}.{}.tmp", name.to_string_lossy(), std::process::id()));
     let written = (|| {
         let mut file = OpenOptions::new().write(true).create(true).truncate(true).open(&tmp)?;
         file.write_all(contents)?;
-        file.sync_all()?;
+        if sync {
+            file.sync_all()?;
+        }
         fs::rename(&tmp, path)
     })();
     if written.is_err() {

@@ -151,7 +151,7 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
     }
     let plan = hddl::write_plan(&solution.plan, &solution.objects);
     match &args.out {
-        Some(path) => cli::write_atomic(path, plan.as_bytes())?,
+        Some(path) => cli::write_atomic_unsynced(path, plan.as_bytes())?,
         None => console.line(plan.trim_end())?,
     }
     eprintln!(
