@@ -165,11 +165,15 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
 }
 
 fn main() -> std::process::ExitCode {
-    // `RUST_LOG=htn=debug` traces the search (decompositions, steps, backtracks).
-    tracing_subscriber::fmt()
-        .with_env_filter(tracing_subscriber::EnvFilter::from_default_env())
-        .with_writer(std::io::stderr)
-        .init();
+    // `RUST_LOG=htn=debug` traces the search (decompositions, steps, backtracks). Without
+    // it no subscriber is built: setting one up is a measurable part of a small problem's
+    // whole-process time.
+    if std::env::var_os("RUST_LOG").is_some() {
+        tracing_subscriber::fmt()
+            .with_env_filter(tracing_subscriber::EnvFilter::from_default_env())
+            .with_writer(std::io::stderr)
+            .init();
+    }
     let args = Args::parse();
     let mut console = cli::Console::new();
     let result = run(&args, &mut console);
