@@ -3,7 +3,7 @@
 use crate::error::ProblemError;
 use crate::network::Network;
 use crate::schema::{ObjectType, PredId, Schema};
-use crate::state::{MAX_ARITY, State};
+use crate::state::{Fact, MAX_ARITY, State};
 use crate::symbol::{Objects, Sym};
 use crate::task::{Task, TaskDef};
 
@@ -45,6 +45,10 @@ pub struct ProblemBuilder {
     schema: &'static Schema,
     objects: Objects,
     state: State,
+    /// The initial facts, checked, put into `state` at once by [`ProblemBuilder::build`]
+    /// (sorted first: inserted one by one in a problem file's order, each would shift
+    /// its index buckets).
+    facts: Vec<(PredId, Fact)>,
     tasks: Vec<Network>,
     unordered: bool,
 }
@@ -60,7 +64,14 @@ impl ProblemBuilder {
             return Err(ProblemError::ArityTooLarge { name: p.name.to_owned(), arity: p.arity() });
         }
         let state = State::new(schema).ok_or(ProblemError::TooManyObjects)?;
-        Ok(Self { schema, objects: Objects::new(), state, tasks: Vec::new(), unordered: false })
+        Ok(Self {
+            schema,
+            objects: Objects::new(),
+            state,
+            facts: Vec::new(),
+            tasks: Vec::new(),
+            unordered: false,
+        })
     }
 
     /// Declares an object of type `ty`.
@@ -116,7 +127,7 @@ impl ProblemBuilder {
                 known: names(self.schema.predicates.iter().map(|p| p.name)),
             })?;
         self.check_args(decl.name, decl.params, args)?;
-        self.state.add(pred, args);
+        self.facts.push((pred, Fact::new(args)));
         Ok(())
     }
 
@@ -181,6 +192,7 @@ impl ProblemBuilder {
 
     /// The problem.
     pub fn build(mut self) -> Problem {
+        self.state.add_all(std::mem::take(&mut self.facts));
         self.state.commit();
         let tasks =
             if self.unordered { Network::Unordered(self.tasks) } else { Network::Ordered(self.tasks) };

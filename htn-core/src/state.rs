@@ -216,6 +216,35 @@ impl State {
         changed
     }
 
+    /// Makes every fact of `facts` true, as [`State::add`] one by one would (trail and
+    /// fingerprint included), in one pass per predicate: sorted once, so that an empty
+    /// relation's indexes are built in order instead of by shifting insertions.
+    pub fn add_all(&mut self, mut facts: Vec<(PredId, Fact)>) {
+        facts.sort_unstable();
+        facts.dedup();
+        for group in facts.chunk_by(|a, b| a.0 == b.0) {
+            let pred = group[0].0;
+            let relation = &mut self.relations[pred.index()];
+            if !relation.set.is_empty() {
+                for &(_, fact) in group {
+                    self.add(pred, &fact.0[..MAX_ARITY]);
+                }
+                continue;
+            }
+            relation.set.reserve(group.len());
+            relation.ordered = group.iter().map(|&(_, f)| f).collect();
+            for &(_, fact) in group {
+                relation.set.insert(fact);
+                for (pos, index) in relation.by_arg.iter_mut().enumerate() {
+                    // In sorted order: each bucket stays sorted by pushing.
+                    index.entry(fact.0[pos]).or_default().push(fact);
+                }
+                self.fingerprint ^= fact_hash(pred.index(), &fact);
+                self.trail.push(Change::Added(pred, fact));
+            }
+        }
+    }
+
     /// Makes `pred(args)` false; returns whether it was true before.
     pub fn remove(&mut self, pred: PredId, args: &[Sym]) -> bool {
         let fact = Fact::new(args);
@@ -354,6 +383,35 @@ mod tests {
 
     fn s(i: u32) -> Sym {
         Sym(i)
+    }
+
+    #[test]
+    fn add_all_is_add_one_by_one() {
+        // Unsorted, with a duplicate, and into a relation that already has a fact.
+        let facts = [(ON, [3, 2]), (CLEAR, [5, 0]), (ON, [1, 2]), (ON, [2, 4]), (ON, [1, 2]), (ON, [1, 4])];
+        let (mut one, mut all) = (State::new(&SCHEMA).unwrap(), State::new(&SCHEMA).unwrap());
+        for st in [&mut one, &mut all] {
+            st.add(CLEAR, &[s(9)]);
+        }
+        let args = |p: PredId, a: [u32; 2]| if p == CLEAR { vec![s(a[0])] } else { vec![s(a[0]), s(a[1])] };
+        for (p, a) in facts {
+            one.add(p, &args(p, a));
+        }
+        all.add_all(facts.iter().map(|&(p, a)| (p, Fact::new(&args(p, a)))).collect());
+        assert_eq!(one.fingerprint(), all.fingerprint());
+        for p in [ON, CLEAR] {
+            assert_eq!(one.facts(p).collect::<Vec<_>>(), all.facts(p).collect::<Vec<_>>());
+            for pos in 0..SCHEMA.predicates[p.index()].arity() {
+                for v in 0..10 {
+                    assert_eq!(one.with_arg(p, pos, s(v)), all.with_arg(p, pos, s(v)), "{p:?} {pos} {v}");
+                }
+            }
+        }
+        let mark = all.checkpoint();
+        all.undo_to(Checkpoint(0));
+        assert!(mark > Checkpoint(1));
+        assert_eq!(all.count(ON), 0);
+        assert_eq!(all.count(CLEAR), 0);
     }
 
     #[test]
