@@ -138,13 +138,20 @@ impl Source for State {
         pred: PredId,
         terms: &'a [Term],
     ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
-        // The index of the first bound argument, or every fact of the predicate.
-        let first = terms.iter().enumerate().find_map(|(pos, t)| match *t {
-            Term::Bound(s) => Some((pos, s)),
-            _ => None,
-        });
-        let facts = match first {
-            Some((pos, s)) => Either::Left(self.with_arg(pred, pos, s).iter()),
+        // The smallest index bucket among the bound arguments (every bucket is sorted,
+        // so the matches come in the same order whichever is filtered), or every fact of
+        // the predicate. The first bound one scanned all of a rover's `next_hop` facts
+        // to find the one of a (from, to) pair.
+        let smallest = terms
+            .iter()
+            .enumerate()
+            .filter_map(|(pos, t)| match *t {
+                Term::Bound(s) => Some(self.with_arg(pred, pos, s)),
+                _ => None,
+            })
+            .min_by_key(|bucket| bucket.len());
+        let facts = match smallest {
+            Some(bucket) => Either::Left(bucket.iter()),
             None => Either::Right(self.facts(pred)),
         };
         facts.filter(move |f| matches(f, terms))
