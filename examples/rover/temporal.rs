@@ -67,8 +67,10 @@ pub fn load_goals(path: &Path, goals: Goals) -> Result<Loaded> {
     Ok(Loaded { problem: builder.build(), goals: count })
 }
 
-/// Nodes a first plan with unordered goals may take before the goals in order are tried.
-const UNORDERED_FIRST_NODES: u64 = 20_000;
+/// Nodes a first plan with unordered goals may take before the goals in order are tried:
+/// the 19 Rovers problems that have one take at most 6,340 (p19), and p20's failure
+/// spent about half of the 20 problems' time at the former 20,000.
+const UNORDERED_FIRST_NODES: u64 = 10_000;
 
 /// Plans the problem at `path`: goals unordered ([`Goals`]), then in order; a first plan
 /// (`!base.improve`) is the first way's that finds one, improving (`base.improve`) tries
