@@ -23,6 +23,7 @@ use super::temporal_domain::{FUNCTIONS, Rover, SCHEMA, can_traverse, goal_task, 
 pub const SEPARATION: f64 = 0.01;
 
 /// A temporal problem ready to plan.
+#[derive(Clone)]
 pub struct Loaded {
     /// Objects, initial facts and fluents, one task per goal (in order).
     pub problem: Problem,
@@ -67,6 +68,25 @@ pub fn load_goals(path: &Path, goals: Goals) -> Result<Loaded> {
     Ok(Loaded { problem: builder.build(), goals: count })
 }
 
+impl Loaded {
+    /// The same problem with its goals given as `goals` says: reading and loading it
+    /// again (`next_hop` above all) took a seventh of the 20 Rovers problems' time.
+    fn with_goals(mut self, goals: Goals) -> Self {
+        // `load_goals` builds `Ordered([goals])` (the builder's top level around the one
+        // network it was given).
+        if let Network::Ordered(top) = &mut self.problem.tasks
+            && let [Network::Ordered(tasks) | Network::Unordered(tasks)] = top.as_mut_slice()
+        {
+            let tasks = std::mem::take(tasks);
+            top[0] = match goals {
+                Goals::Ordered => Network::Ordered(tasks),
+                Goals::Unordered => Network::Unordered(tasks),
+            };
+        }
+        self
+    }
+}
+
 /// Nodes a first plan with unordered goals may take before the goals in order are tried:
 /// the 19 Rovers problems that have one take at most 6,340 (p19), and p20's failure
 /// spent about half of the 20 problems' time at the former 20,000.
@@ -101,7 +121,16 @@ pub fn solve(path: &Path, base: &SearchConfig) -> Result<(Loaded, Result<htn::So
             let left = base.time_limit.saturating_sub(started.elapsed());
             limits.time_limit = left / (ways.len() - i) as u32;
         }
-        let loaded = load_goals(path, goals)?;
+        let loaded = match best.take() {
+            // A failure is replaced by whatever this way gives: its problem is not kept.
+            Some((prev, Err(_))) => prev.with_goals(goals),
+            Some(kept) => {
+                let loaded = kept.0.clone().with_goals(goals);
+                best = Some(kept);
+                loaded
+            }
+            None => load_goals(path, goals)?,
+        };
         let result = Planner::new(NoGeometry).with_config(config(limits)).plan(&loaded.problem, ());
         let better = match (&best, &result) {
             (None, _) => true,
