@@ -8,7 +8,7 @@ use std::rc::Rc;
 
 use smallvec::SmallVec;
 
-use crate::state::mix;
+use crate::state::{hash_syms, mix};
 use crate::symbol::Sym;
 use crate::task::{Task, TaskDef};
 
@@ -153,7 +153,7 @@ impl Agenda {
         let head_hash = match &head {
             Item::Task(t) => {
                 let def = std::ptr::from_ref::<TaskDef>(t.def) as usize as u64;
-                t.args.iter().fold(mix(def), |h, s| mix(h ^ u64::from(s.0)))
+                hash_syms(mix(def), &t.args)
             }
             Item::Unordered(kids) => kids.iter().fold(0x5bd1_e995, |h, k| mix(h ^ k.fingerprint())),
         };

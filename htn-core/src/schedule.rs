@@ -4,9 +4,9 @@
 //! The search orders steps totally; the timelines say when each may run. Every fact and
 //! fluent has three clocks: when it was last *changed* (the end of the last step that
 //! added, deleted or assigned it; its start, if at its start), until when it is *read*
-//! (the latest end of the steps whose precondition relies on it, or start) and until when it is *used* (the latest end of the
-//! steps that take it and give it back: a fact true before a step that deletes and adds
-//! it, a lander's channel). Every robot has one clock: it does one thing at a time,
+//! (the latest end of the steps whose precondition relies on it, or start) and until
+//! when it is *used* (the latest end of the steps that take it and give it back: a fact
+//! true before a step that deletes and adds it, a lander's channel). Every robot has one clock: it does one thing at a time,
 //! unless its operator's [`Timing`] lets its steps overlap (`overlaps`), and then only
 //! the facts serialise them. A step starts at the latest of
 //!

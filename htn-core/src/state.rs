@@ -351,9 +351,14 @@ pub(crate) fn mix(mut x: u64) -> u64 {
     x ^ (x >> 31)
 }
 
+/// The hash of `syms` in order, from `seed`: a fact's arguments, a task's.
+pub(crate) fn hash_syms(seed: u64, syms: &[Sym]) -> u64 {
+    syms.iter().fold(seed, |h, s| mix(h ^ u64::from(s.0)))
+}
+
 /// The hash of fact `fact` of predicate number `pred`.
 fn fact_hash(pred: usize, fact: &Fact) -> u64 {
-    fact.0.iter().fold(mix(pred as u64 + 1), |h, s| mix(h ^ u64::from(s.0)))
+    hash_syms(mix(pred as u64 + 1), &fact.0)
 }
 
 /// The hash of fluent `fun` at `fact` having `value` (0 when undefined).

@@ -187,7 +187,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 c.applicable = true;
                 looping = true;
             }
-            TaskBody::Method(m) => match m.decompositions.get({
+            TaskBody::Method(m) => {
                 if let Some(memo) = &descents
                     && c.decomp == 0
                     && c.decomp_order.is_empty()
@@ -195,76 +195,77 @@ impl<P: PathPlanner> Search<'_, P> {
                 {
                     c.decomp_order = self.decomposition_order(memo, task, m);
                 }
-                c.decomposition()
-            }) {
-                None => c.bindings.reset(0),
-                Some(d) => {
-                    last_decomposition = c.decomp + 1 >= m.decompositions.len();
-                    c.bindings.reset(d.variables);
-                    (d.bindings)(&task.args, &self.state, &mut c.bindings);
-                    if let Some(memo) = descents.as_ref().filter(|_| d.order_by.is_none()) {
-                        // Nearest a first action first; one that can never start is not tried.
-                        let decomp = c.decomposition();
-                        let mut scratch = Bindings::default();
-                        let mut keyed: Vec<(u32, u32)> = (0..c.bindings.len())
-                            .map(|i| {
-                                (
-                                    self.descent_key(memo, task, decomp, c.bindings.get(i), &mut scratch),
-                                    i as u32,
-                                )
-                            })
-                            .filter(|&(k, _)| k != super::descent::NEVER)
-                            .collect();
-                        keyed.sort_by_key(|&(k, _)| k);
-                        c.order.extend(keyed.into_iter().map(|(_, i)| i));
-                        ordered = true;
-                    } else if let Some(order_by) =
-                        d.order_by.filter(|_| c.bindings.len() > 1 && self.config.advice)
-                    {
-                        // Nearest first; a binding whose hint is unreachable is pruned.
-                        // Minimising makespan, the bindings are then probed for when each
-                        // would be done (nearest first breaks ties): the nearest robot may
-                        // be the busiest.
-                        c.probe_pending = self.timeline.is_some() && self.probing < super::probe::DEPTH;
-                        let mut keyed: Vec<(f64, u32)> = Vec::with_capacity(c.bindings.len());
-                        pruned = measure(
-                            self.planner,
-                            &mut self.stats,
-                            &frame.geometry,
-                            order_by,
-                            &c.bindings,
-                            &mut keyed,
-                        );
-                        self.perturb(&mut keyed);
-                        nearest_first(&mut keyed);
-                        c.order.extend(keyed.into_iter().map(|(_, i)| i));
-                        ordered = true;
-                    } else if let Some(timeline) = self.timeline.as_ref().filter(|_| c.bindings.len() > 1) {
-                        // Minimising makespan: the least busy robot first (allocation), and,
-                        // when the task heads the agenda, each binding probed for when it
-                        // would be done before the first is tried.
-                        c.probe_pending = self.probing < super::probe::DEPTH;
-                        let mut keyed: Vec<(f64, u32)> = (0..c.bindings.len())
-                            .map(|i| {
-                                let busy = c.bindings.get(i).iter().map(|&s| timeline.robot_free(s));
-                                (busy.fold(0.0, f64::max), i as u32)
-                            })
-                            .collect();
-                        self.perturb(&mut keyed);
-                        keyed.sort_by(|a, b| a.0.total_cmp(&b.0));
-                        c.order.extend(keyed.into_iter().map(|(_, i)| i));
-                        ordered = true;
-                    } else if self.restarts > 0 && c.bindings.len() > 1 {
-                        // No advice to follow: after a restart, bindings in a random order.
-                        let mut keyed: Vec<(f64, u32)> =
-                            (0..c.bindings.len()).map(|i| (0.0, i as u32)).collect();
-                        self.perturb(&mut keyed);
-                        nearest_first(&mut keyed);
-                        c.order.extend(keyed.into_iter().map(|(_, i)| i));
-                        ordered = true;
+                match m.decompositions.get(c.decomposition()) {
+                    None => c.bindings.reset(0),
+                    Some(d) => {
+                        last_decomposition = c.decomp + 1 >= m.decompositions.len();
+                        c.bindings.reset(d.variables);
+                        (d.bindings)(&task.args, &self.state, &mut c.bindings);
+                        if let Some(memo) = descents.as_ref().filter(|_| d.order_by.is_none()) {
+                            // Nearest a first action first; one that can never start is not tried.
+                            let decomp = c.decomposition();
+                            let mut scratch = Bindings::default();
+                            let mut keyed: Vec<(u32, u32)> = (0..c.bindings.len())
+                                .map(|i| {
+                                    (
+                                        self.descent_key(memo, task, decomp, c.bindings.get(i), &mut scratch),
+                                        i as u32,
+                                    )
+                                })
+                                .filter(|&(k, _)| k != super::descent::NEVER)
+                                .collect();
+                            keyed.sort_by_key(|&(k, _)| k);
+                            c.order.extend(keyed.into_iter().map(|(_, i)| i));
+                            ordered = true;
+                        } else if let Some(order_by) =
+                            d.order_by.filter(|_| c.bindings.len() > 1 && self.config.advice)
+                        {
+                            // Nearest first; a binding whose hint is unreachable is pruned.
+                            // Minimising makespan, the bindings are then probed for when each
+                            // would be done (nearest first breaks ties): the nearest robot may
+                            // be the busiest.
+                            c.probe_pending = self.timeline.is_some() && self.probing < super::probe::DEPTH;
+                            let mut keyed: Vec<(f64, u32)> = Vec::with_capacity(c.bindings.len());
+                            pruned = measure(
+                                self.planner,
+                                &mut self.stats,
+                                &frame.geometry,
+                                order_by,
+                                &c.bindings,
+                                &mut keyed,
+                            );
+                            self.perturb(&mut keyed);
+                            nearest_first(&mut keyed);
+                            c.order.extend(keyed.into_iter().map(|(_, i)| i));
+                            ordered = true;
+                        } else if let Some(timeline) = self.timeline.as_ref().filter(|_| c.bindings.len() > 1)
+                        {
+                            // Minimising makespan: the least busy robot first (allocation), and,
+                            // when the task heads the agenda, each binding probed for when it
+                            // would be done before the first is tried.
+                            c.probe_pending = self.probing < super::probe::DEPTH;
+                            let mut keyed: Vec<(f64, u32)> = (0..c.bindings.len())
+                                .map(|i| {
+                                    let busy = c.bindings.get(i).iter().map(|&s| timeline.robot_free(s));
+                                    (busy.fold(0.0, f64::max), i as u32)
+                                })
+                                .collect();
+                            self.perturb(&mut keyed);
+                            keyed.sort_by(|a, b| a.0.total_cmp(&b.0));
+                            c.order.extend(keyed.into_iter().map(|(_, i)| i));
+                            ordered = true;
+                        } else if self.restarts > 0 && c.bindings.len() > 1 {
+                            // No advice to follow: after a restart, bindings in a random order.
+                            let mut keyed: Vec<(f64, u32)> =
+                                (0..c.bindings.len()).map(|i| (0.0, i as u32)).collect();
+                            self.perturb(&mut keyed);
+                            nearest_first(&mut keyed);
+                            c.order.extend(keyed.into_iter().map(|(_, i)| i));
+                            ordered = true;
+                        }
                     }
                 }
-            },
+            }
         }
         c.count = if ordered { c.order.len() } else { c.bindings.len() };
         if c.count > 0 {
