@@ -49,6 +49,7 @@
 //! operator without that record (hand-written) is taken to read everything.
 
 use rustc_hash::FxHashMap;
+use smallvec::SmallVec;
 
 use crate::plan::Step;
 use crate::schema::{FunId, PredId};
@@ -323,7 +324,7 @@ impl Timeline {
         }
         let duration = p.duration.max(0.0);
         let sep = self.separation;
-        let lists: Vec<&[(f64, f64)]> =
+        let lists: SmallVec<[&[(f64, f64)]; 4]> =
             p.uses.iter().filter_map(|k| self.uses.get(k)).map(Vec::as_slice).collect();
         // Each conflict moves `t` past one interval's end for good: at most one round
         // per interval, plus the round that finds none.
@@ -347,9 +348,18 @@ impl Timeline {
         t
     }
 
-    fn set(&mut self, key: Key, clock: Clock) {
-        let old = self.keys.insert(key, clock).unwrap_or(UNSET);
-        self.trail.push(Undo::Key(key, old));
+    /// Moves the clock `which` of `key` to `t` if later (recording what to undo).
+    fn raise(&mut self, key: Key, t: f64, which: fn(&mut Clock) -> &mut f64) {
+        let clock = self.keys.entry(key).or_insert(UNSET);
+        let old = *clock;
+        let slot = which(clock);
+        if *slot < t {
+            *slot = t;
+            self.trail.push(Undo::Key(key, old));
+        } else if old == UNSET {
+            // Not raised (`t` is -inf): the key stays absent, as it was.
+            self.keys.remove(&key);
+        }
     }
 
     /// Places step `p` at its earliest start and advances the clocks; returns its
@@ -380,9 +390,7 @@ impl Timeline {
         match p.reads {
             Some(reads) => {
                 for key in reads.iter().filter(|k| !p.uses.contains(k)) {
-                    let mut clock = self.clock(key);
-                    clock.read = clock.read.max(until(key));
-                    self.set(*key, clock);
+                    self.raise(*key, until(key), |clock| &mut clock.read);
                 }
             }
             None => self.read_all = self.read_all.max(end),
@@ -412,10 +420,7 @@ impl Timeline {
             _ => None,
         };
         for key in std::iter::once(key).chain(family) {
-            let mut clock = self.clock(&key);
-            let t = which(&mut clock);
-            *t = t.max(end);
-            self.set(key, clock);
+            self.raise(key, end, which);
         }
     }
 }

@@ -32,10 +32,13 @@ impl<P: PathPlanner> Search<'_, P> {
             if cursor.order.is_empty() { (0..cursor.count as u32).collect() } else { cursor.order.clone() };
         self.probing += 1;
         let mut keyed = Vec::with_capacity(loaded.len());
+        let mut best = f64::INFINITY;
         for (rank, &binding) in loaded.iter().enumerate() {
             let alt = Alternative { cand: first.cand, decomp: first.decomp, binding: binding as usize };
             // The rank breaks ties, so that equal finishes keep the least busy order.
-            keyed.push((self.probe(top, &alt), rank as u32));
+            let finish = self.probe(top, &alt, best);
+            best = best.min(finish);
+            keyed.push((finish, rank as u32));
         }
         self.probing -= 1;
         self.perturb(&mut keyed);
@@ -49,7 +52,7 @@ impl<P: PathPlanner> Search<'_, P> {
 
     /// When the decomposition of `alt` at node `top` would be done: its subtasks alone
     /// completed from here (see [`Search::descend`]).
-    fn probe(&mut self, top: usize, alt: &Alternative) -> f64 {
+    fn probe(&mut self, top: usize, alt: &Alternative, bound: f64) -> f64 {
         let frame = &self.frames[top];
         let (task, _) = &frame.cursor.candidates[alt.cand];
         let TaskBody::Method(m) = &task.def.body else { return f64::INFINITY };
@@ -57,15 +60,17 @@ impl<P: PathPlanner> Search<'_, P> {
         let mut builder = NetworkBuilder::new();
         (d.subtasks)(frame.cursor.bindings.get(alt.binding), &mut builder);
         let subtasks = Agenda::from_network(&builder.take(), Agenda::default());
-        self.descend(top, subtasks).unwrap_or(f64::INFINITY)
+        self.descend(top, subtasks, bound).unwrap_or(f64::INFINITY)
     }
 
     /// When `agenda` (tasks apart from node `top`'s) would be done from node `top`: the
     /// latest end of the steps it adds, completing it depth first within [`NODES`]
     /// (infinite if they did not suffice); `None` if every way of completing it failed
-    /// (or ended no earlier than the best plan). The node's state, timelines and stack
-    /// are as they were afterwards.
-    fn descend(&mut self, top: usize, agenda: Agenda) -> Option<f64> {
+    /// (or ended no earlier than the best plan). A probe whose step ends at `bound` or
+    /// later (the best finish among the probes before it) stops there and gives that end:
+    /// it cannot come first, and the rest of its descent would be wasted. The node's
+    /// state, timelines and stack are as they were afterwards.
+    fn descend(&mut self, top: usize, agenda: Agenda, bound: f64) -> Option<f64> {
         let frame = &self.frames[top];
         let (start, geometry) = (frame.plan_len, frame.geometry.clone());
         let cursor = self.new_cursor(&agenda, &geometry);
@@ -105,6 +110,16 @@ impl<P: PathPlanner> Search<'_, P> {
                 break;
             }
             if self.advance(t).is_some() {
+                break;
+            }
+            // Steps keep their times once placed: the end of the step just added is a
+            // lower bound of every finish below it.
+            if let [.., parent, pushed] = &self.frames[t..]
+                && pushed.plan_len > parent.plan_len
+                && let Some(step) = self.steps.get(pushed.plan_len - 1)
+                && step.end >= bound
+            {
+                finish = Some(step.end);
                 break;
             }
         }
@@ -147,6 +162,7 @@ impl<P: PathPlanner> Search<'_, P> {
         let tasks: Vec<Task> = self.frames[top].cursor.candidates.iter().map(|(t, _)| t.clone()).collect();
         self.probing += 1;
         let mut keyed = Vec::with_capacity(tasks.len());
+        let mut best = f64::INFINITY;
         for (i, task) in tasks.into_iter().enumerate() {
             let agenda = Agenda::from_network(&Network::Task(task), Agenda::default());
             // A task the probe cannot complete alone goes last, not out: the probe may
@@ -154,7 +170,8 @@ impl<P: PathPlanner> Search<'_, P> {
             // fact they add, a recharge on their way). Cutting the node here made the
             // search report "no plan" for a problem with plans (Rovers temporal p20,
             // goals unordered).
-            let finish = self.descend(top, agenda).unwrap_or(f64::INFINITY);
+            let finish = self.descend(top, agenda, best).unwrap_or(f64::INFINITY);
+            best = best.min(finish);
             keyed.push((finish, i as u32));
         }
         self.probing -= 1;
