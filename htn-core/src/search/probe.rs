@@ -141,6 +141,11 @@ impl<P: PathPlanner> Search<'_, P> {
     /// finish first (with [`NODES`] per probe), when the node's first alternative is
     /// taken; a task whose probe does not complete goes last.
     pub(super) fn rank_by_time(&mut self, c: &mut Cursor, agenda: &Agenda) {
+        // A first candidate outside any unordered group (an empty route) is the only one.
+        if c.candidates.first().is_none_or(|(_, route)| route.is_empty()) {
+            c.all_candidates = true;
+            return;
+        }
         c.candidates.clear();
         agenda.candidates(&mut c.candidates);
         c.all_candidates = true;
