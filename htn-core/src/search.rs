@@ -124,6 +124,8 @@ struct Search<'a, P: PathPlanner> {
     roots: Vec<crate::task::Task>,
     /// A probe saw a limit reached: the search checks its limits at the next node.
     probe_stopped: bool,
+    /// Probes already made (see `probe::ProbeMemo`).
+    probe_memo: probe::ProbeMemo,
     /// The root's lineage (see [`Frame::lineage`]), when the loop check is on.
     root_lineage: Option<Agenda>,
     /// The nodes known to fail ([`SearchConfig::memo_failures`]), when remembered.
@@ -213,6 +215,7 @@ impl<P: PathPlanner> Planner<P> {
             probing: 0,
             roots: problem.tasks.tasks().into_iter().cloned().collect(),
             probe_stopped: false,
+            probe_memo: probe::ProbeMemo::default(),
             root_lineage: self
                 .config
                 .loop_check

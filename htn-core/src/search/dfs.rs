@@ -127,6 +127,7 @@ impl<P: PathPlanner> Search<'_, P> {
         }
         self.steps.clear();
         self.requests.clear();
+        self.probe_memo.clear();
         self.restarts += 1;
         self.restart_at = self.stats.nodes;
         self.restart_interval = self.restart_interval.saturating_add(self.restart_interval / 2);

@@ -143,6 +143,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 }
                 self.steps.truncate(frame.plan_len);
                 self.requests.truncate(frame.plan_len);
+                self.probe_memo.step(frame.plan_len, &step);
                 self.steps.push(step);
                 // Interleaved steps are never refined: their requests need no keeping.
                 self.requests.push(if interleaved { StepRequests::default() } else { requests });

@@ -10,9 +10,13 @@ use super::Search;
 use super::advice::nearest_first;
 use super::cursor::{Alternative, Cursor};
 use super::dfs::Frame;
+use rustc_hash::FxHashMap;
+
 use crate::network::{Agenda, Network, NetworkBuilder};
 use crate::path_planner::PathPlanner;
-use crate::task::{Task, TaskBody};
+use crate::plan::Step;
+use crate::state::{hash_syms, mix};
+use crate::task::{Task, TaskBody, TaskDef};
 
 /// How many probes may run one inside another: a robot's probe orders, within it, the
 /// relays and views that robot would use; deeper ones follow least busy first.
@@ -72,6 +76,13 @@ impl<P: PathPlanner> Search<'_, P> {
     /// state, timelines and stack are as they were afterwards.
     fn descend(&mut self, top: usize, agenda: Agenda, bound: f64) -> Option<f64> {
         let frame = &self.frames[top];
+        // Remembered outcomes hold while nothing prunes by a plan found and orders are
+        // not perturbed.
+        let memo = !self.config.improve && self.restarts == 0;
+        let key = self.probe_memo.key(frame.plan_len, &agenda);
+        if memo && let Some(known) = self.probe_memo.get(key) {
+            return known;
+        }
         let (start, geometry) = (frame.plan_len, frame.geometry.clone());
         let cursor = self.new_cursor(&agenda, &geometry);
         let frame = &self.frames[top];
@@ -91,12 +102,15 @@ impl<P: PathPlanner> Search<'_, P> {
         let base = self.frames.len();
         self.frames.push(probe);
         let mut finish = Some(f64::INFINITY);
+        // Whether `finish` is what the probe gives whatever the bound: not cut short.
+        let mut exact = true;
         for n in 0..NODES {
             // A limit reached during probes ends them; the search stops at its next node.
             if n % 64 == 63 && self.stop_reason().is_some() {
                 self.probe_stopped = true;
             }
             if self.probe_stopped {
+                exact = false;
                 break;
             }
             let Some(t) = self.frames.len().checked_sub(1).filter(|&t| t >= base) else {
@@ -107,9 +121,13 @@ impl<P: PathPlanner> Search<'_, P> {
             if frame.agenda.is_empty() {
                 let steps = &self.steps[start..frame.plan_len];
                 finish = Some(steps.iter().map(|s| s.end).fold(0.0, f64::max));
+                if memo {
+                    self.remember_path(base, t);
+                }
                 break;
             }
             if self.advance(t).is_some() {
+                exact = false;
                 break;
             }
             // Steps keep their times once placed: the end of the step just added is a
@@ -120,8 +138,12 @@ impl<P: PathPlanner> Search<'_, P> {
                 && step.end >= bound
             {
                 finish = Some(step.end);
+                exact = false;
                 break;
             }
+        }
+        if memo && exact {
+            self.probe_memo.insert(key, finish);
         }
         while self.frames.len() > base {
             self.pop();
@@ -132,6 +154,23 @@ impl<P: PathPlanner> Search<'_, P> {
             timeline.undo_to(frame.clock);
         }
         finish
+    }
+
+    /// A probe reached a plan at frame `leaf`: every frame of its path from `base` is
+    /// known to complete its own tasks as the rest of the path does (the first completion
+    /// below it, in depth-first order), finishing at the latest end of the steps after it.
+    fn remember_path(&mut self, base: usize, leaf: usize) {
+        let mut latest = 0.0_f64;
+        let mut next_len = self.frames[leaf].plan_len;
+        for f in (base..=leaf).rev() {
+            let frame = &self.frames[f];
+            for step in &self.steps[frame.plan_len..next_len] {
+                latest = latest.max(step.end);
+            }
+            next_len = frame.plan_len;
+            let key = self.probe_memo.key(frame.plan_len, &frame.agenda);
+            self.probe_memo.insert(key, Some(latest));
+        }
     }
 
     /// Makespan allocation of goals ([`SearchConfig::rank_candidates`] under
@@ -185,5 +224,51 @@ impl<P: PathPlanner> Search<'_, P> {
         let cursor = &mut self.frames[top].cursor;
         let ranked = keyed.iter().map(|&(_, i)| cursor.candidates[i as usize].clone()).collect();
         cursor.candidates = ranked;
+    }
+}
+
+/// Probes already made, while the search looks for its first plan. A probe's outcome
+/// depends on the node's state and timelines, both fixed by the steps from the root, and
+/// on the tasks probed; so it is keyed by a hash of the steps so far and the tasks'
+/// fingerprint. The rank of a goal probes it whole, and the node that then takes it
+/// probes its bindings, the first of which the goal's probe has already completed.
+#[derive(Default)]
+pub(super) struct ProbeMemo {
+    /// `prefixes[i]`: a hash of the plan's first `i` steps (the search's path).
+    prefixes: Vec<u64>,
+    known: FxHashMap<(u64, u64), Option<f64>>,
+}
+
+impl ProbeMemo {
+    /// Step `step` becomes the plan's step at `index` (the steps after it are gone).
+    pub(super) fn step<Path>(&mut self, index: usize, step: &Step<Path>) {
+        self.prefixes.truncate(index + 1);
+        let before = self.prefix(index);
+        let def = std::ptr::from_ref::<TaskDef>(step.def) as usize as u64;
+        let hash = mix(before ^ hash_syms(mix(def), &step.binding));
+        self.prefixes.resize(index + 1, 0);
+        self.prefixes.push(hash);
+    }
+
+    fn prefix(&self, len: usize) -> u64 {
+        self.prefixes.get(len).copied().unwrap_or(0)
+    }
+
+    fn key(&self, plan_len: usize, agenda: &Agenda) -> (u64, u64) {
+        (self.prefix(plan_len), agenda.fingerprint())
+    }
+
+    fn get(&self, key: (u64, u64)) -> Option<Option<f64>> {
+        self.known.get(&key).copied()
+    }
+
+    fn insert(&mut self, key: (u64, u64), finish: Option<f64>) {
+        self.known.insert(key, finish);
+    }
+
+    /// Forgets every probe (the search starts again from its root).
+    pub(super) fn clear(&mut self) {
+        self.prefixes.clear();
+        self.known.clear();
     }
 }
