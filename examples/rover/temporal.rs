@@ -87,10 +87,11 @@ impl Loaded {
     }
 }
 
-/// Nodes a first plan with unordered goals may take before the goals in order are tried:
-/// the 19 Rovers problems that have one take at most 6,340 (p19), and p20's failure
-/// spent about half of the 20 problems' time at the former 20,000.
-const UNORDERED_FIRST_NODES: u64 = 10_000;
+/// Nodes per goal a first plan with unordered goals may take before the goals in order
+/// are tried: the 19 Rovers problems that find one take at most 290 per goal (p19: 4,938
+/// for 17 goals), and p20's failure spent a fifth of the 20 problems' work at a flat
+/// 10,000 (now 7,000).
+const UNORDERED_FIRST_NODES_PER_GOAL: u64 = 350;
 
 /// Plans the problem at `path`: goals unordered ([`Goals`]), then in order; a first plan
 /// (`!base.improve`) is the first way's that finds one, improving (`base.improve`) tries
@@ -98,7 +99,7 @@ const UNORDERED_FIRST_NODES: u64 = 10_000;
 /// failure of the first leaves), keeping the plan of least makespan. Unordered first
 /// plans are better (2,595.5 against 2,684.8 of makespan on the 19 Rovers problems where
 /// both find one) and, since the timelines fill the channel's gaps, as quick to find;
-/// unordered finds none on p20 within [`UNORDERED_FIRST_NODES`] (a rover runs out of
+/// unordered finds none on p20 within [`UNORDERED_FIRST_NODES_PER_GOAL`] (a rover runs out of
 /// energy), and the goals in order are planned instead.
 /// Returns the problem as loaded (both ways name objects alike) and the result (the
 /// last way's failure if neither found a plan).
@@ -111,12 +112,6 @@ pub fn solve(path: &Path, base: &SearchConfig) -> Result<(Loaded, Result<htn::So
             break;
         }
         let mut limits = base.clone();
-        if !base.improve && goals == Goals::Unordered {
-            // Unordered goals give the better first plans, but where the robots' energy
-            // runs short (p20) the search wanders among goal orders: past this many nodes
-            // the goals in order are quicker to plan.
-            limits.node_limit = limits.node_limit.min(UNORDERED_FIRST_NODES);
-        }
         if base.improve {
             let left = base.time_limit.saturating_sub(started.elapsed());
             limits.time_limit = left / (ways.len() - i) as u32;
@@ -131,6 +126,13 @@ pub fn solve(path: &Path, base: &SearchConfig) -> Result<(Loaded, Result<htn::So
             }
             None => load_goals(path, goals)?,
         };
+        if !base.improve && goals == Goals::Unordered {
+            // Unordered goals give the better first plans, but where the robots' energy
+            // runs short (p20) the search wanders among goal orders: past this many nodes
+            // the goals in order are quicker to plan.
+            let per_goal = UNORDERED_FIRST_NODES_PER_GOAL.saturating_mul(loaded.goals as u64);
+            limits.node_limit = limits.node_limit.min(per_goal);
+        }
         let result = Planner::new(NoGeometry).with_config(config(limits)).plan(&loaded.problem, ());
         let better = match (&best, &result) {
             (None, _) => true,
