@@ -46,42 +46,57 @@ impl Network {
 }
 
 /// Builds a [`Network`]; the generated code of methods writes subtasks with it.
-#[derive(Debug)]
+///
+/// The builder records the subtasks flat (tasks and the bounds of nested lists), inline
+/// up to a few: the search turns them into agenda cells directly (see
+/// `NetworkBuilder::take_onto`), with no intermediate [`Network`] to allocate and copy.
+#[derive(Debug, Default)]
 pub struct NetworkBuilder {
-    /// Open lists: (unordered?, children).
-    open: Vec<(bool, Vec<Network>)>,
+    ops: SmallVec<[Op; 8]>,
 }
 
-impl Default for NetworkBuilder {
-    fn default() -> Self {
-        Self::new()
-    }
+/// One entry of a [`NetworkBuilder`]'s flat record.
+#[derive(Debug)]
+enum Op {
+    Task(Task),
+    /// A nested list starts: unordered?
+    Open(bool),
+    /// The nested list ends: unordered? (the agenda is built from the end, where the
+    /// kind of a list is read first).
+    Close(bool),
+}
+
+/// A list being turned into agenda cells, from its end (see [`NetworkBuilder::take_onto`]).
+enum Level {
+    /// The cells built so far, onto the list's tail.
+    Ordered(Agenda),
+    /// The children built so far (last first), and what follows the group.
+    Unordered(Agenda, Vec<Agenda>),
 }
 
 impl NetworkBuilder {
     /// A builder whose top level is ordered.
     pub fn new() -> Self {
-        Self { open: vec![(false, Vec::new())] }
-    }
-
-    fn top(&mut self) -> &mut Vec<Network> {
-        if self.open.is_empty() {
-            self.open.push((false, Vec::new()));
-        }
-        let last = self.open.len() - 1;
-        &mut self.open[last].1
+        Self::default()
     }
 
     /// Appends the task `def(args)` to the current list.
     pub fn task(&mut self, def: &'static TaskDef, args: &[Sym]) -> &mut Self {
-        self.top().push(Network::Task(Task::new(def, args)));
+        self.ops.push(Op::Task(Task::new(def, args)));
         self
     }
 
     /// Appends a network to the current list.
     pub fn network(&mut self, network: Network) -> &mut Self {
-        self.top().push(network);
-        self
+        let (unordered, children) = match network {
+            Network::Task(t) => {
+                self.ops.push(Op::Task(t));
+                return self;
+            }
+            Network::Ordered(children) => (false, children),
+            Network::Unordered(children) => (true, children),
+        };
+        self.nested(unordered, |b| children.into_iter().for_each(|c| _ = b.network(c)))
     }
 
     /// Appends an ordered list built by `f`.
@@ -95,29 +110,93 @@ impl NetworkBuilder {
     }
 
     fn nested(&mut self, unordered: bool, f: impl FnOnce(&mut Self)) -> &mut Self {
-        self.open.push((unordered, Vec::new()));
+        self.ops.push(Op::Open(unordered));
         f(self);
-        if let Some((unordered, children)) = self.open.pop() {
-            let net = if unordered { Network::Unordered(children) } else { Network::Ordered(children) };
-            self.top().push(net);
-        }
+        self.ops.push(Op::Close(unordered));
         self
     }
 
     /// The network built so far, leaving the builder empty.
     pub fn take(&mut self) -> Network {
-        while self.open.len() > 1 {
-            if let Some((unordered, children)) = self.open.pop() {
-                let net = if unordered { Network::Unordered(children) } else { Network::Ordered(children) };
-                self.top().push(net);
-            }
-        }
-        let (_, mut children) = self.open.pop().unwrap_or_default();
-        self.open.push((false, Vec::new()));
+        let mut ops = std::mem::take(&mut self.ops).into_iter();
+        let mut children = Vec::new();
+        Self::children(&mut ops, &mut children);
         if children.len() == 1 {
             children.pop().unwrap_or_else(Network::empty)
         } else {
             Network::Ordered(children)
+        }
+    }
+
+    /// Reads the networks of one list into `out`, up to the list's end.
+    fn children(ops: &mut impl Iterator<Item = Op>, out: &mut Vec<Network>) {
+        while let Some(op) = ops.next() {
+            match op {
+                Op::Task(t) => out.push(Network::Task(t)),
+                Op::Open(unordered) => {
+                    let mut children = Vec::new();
+                    Self::children(ops, &mut children);
+                    out.push(if unordered {
+                        Network::Unordered(children)
+                    } else {
+                        Network::Ordered(children)
+                    });
+                }
+                Op::Close(_) => return,
+            }
+        }
+    }
+
+    /// The agenda of the network built so far followed by `tail`, leaving the builder
+    /// empty: the same agenda as [`Agenda::from_network`] of [`NetworkBuilder::take`],
+    /// its tasks moved into the cells rather than copied.
+    pub(crate) fn take_onto(&mut self, tail: Agenda) -> Agenda {
+        let mut stack: SmallVec<[Level; 4]> = SmallVec::new();
+        stack.push(Level::Ordered(tail));
+        while let Some(op) = self.ops.pop() {
+            match op {
+                Op::Task(t) => match stack.last_mut() {
+                    Some(Level::Ordered(acc)) => *acc = Agenda::cons(Item::Task(t), std::mem::take(acc)),
+                    Some(Level::Unordered(_, kids)) => {
+                        kids.push(Agenda::cons(Item::Task(t), Agenda::default()))
+                    }
+                    None => {}
+                },
+                Op::Close(unordered) => {
+                    // The group goes before what its parent has so far when the parent is
+                    // ordered; an unordered parent's children each end the group.
+                    let tail = match stack.last_mut() {
+                        Some(Level::Ordered(acc)) => std::mem::take(acc),
+                        _ => Agenda::default(),
+                    };
+                    stack.push(if unordered {
+                        Level::Unordered(tail, Vec::new())
+                    } else {
+                        Level::Ordered(tail)
+                    });
+                }
+                Op::Open(_) => {
+                    // An unbalanced record (not written by `nested`) keeps what it has.
+                    if stack.len() < 2 {
+                        continue;
+                    }
+                    let built = match stack.pop() {
+                        Some(Level::Ordered(acc)) => acc,
+                        Some(Level::Unordered(tail, kids)) => Agenda::group(kids.into_iter().rev(), tail),
+                        None => Agenda::default(),
+                    };
+                    match stack.last_mut() {
+                        Some(Level::Ordered(acc)) => *acc = built,
+                        Some(Level::Unordered(_, kids)) if !built.is_empty() => kids.push(built),
+                        _ => {}
+                    }
+                }
+            }
+        }
+        // Balanced (as `nested` writes them), the record leaves the top level alone.
+        match stack.into_iter().next() {
+            Some(Level::Ordered(acc)) => acc,
+            _ => Agenda::default(),
         }
     }
 }
@@ -174,18 +253,21 @@ impl Agenda {
             Network::Ordered(children) => {
                 children.iter().rev().fold(tail, |acc, child| Agenda::from_network(child, acc))
             }
-            Network::Unordered(children) => {
-                let mut kids: Vec<Agenda> = children
-                    .iter()
-                    .map(|c| Agenda::from_network(c, Agenda::default()))
-                    .filter(|a| !a.is_empty())
-                    .collect();
-                match kids.len() {
-                    0 => tail,
-                    1 => kids.pop().map_or(tail.clone(), |k| k.concat(&tail)),
-                    _ => Agenda::cons(Item::Unordered(kids.into()), tail),
-                }
-            }
+            Network::Unordered(children) => Agenda::group(
+                children.iter().map(|c| Agenda::from_network(c, Agenda::default())).filter(|a| !a.is_empty()),
+                tail,
+            ),
+        }
+    }
+
+    /// The unordered group of `kids` (none empty) followed by `tail`: no group for one
+    /// child (its cells go before `tail`), nothing for none.
+    fn group(kids: impl Iterator<Item = Agenda>, tail: Agenda) -> Agenda {
+        let mut kids: Vec<Agenda> = kids.collect();
+        match kids.len() {
+            0 => tail,
+            1 => kids.pop().map_or(tail.clone(), |k| k.concat(&tail)),
+            _ => Agenda::cons(Item::Unordered(kids.into()), tail),
         }
     }
 
@@ -193,6 +275,9 @@ impl Agenda {
     fn concat(&self, tail: &Agenda) -> Agenda {
         if tail.is_empty() {
             return self.clone();
+        }
+        if self.is_empty() {
+            return tail.clone();
         }
         let mut items = Vec::new();
         let mut cur = &self.0;
@@ -209,27 +294,34 @@ impl Agenda {
     /// The tasks that may go next (those with no predecessor), with their routes.
     pub(crate) fn candidates(&self, out: &mut Vec<(Task, Route)>) {
         let mut route = Route::new();
-        self.collect_candidates(&mut route, out, usize::MAX);
+        self.collect_candidates(&mut route, out);
     }
 
-    /// The first task that may go next.
+    /// The first task that may go next (the first that [`Agenda::candidates`] gives).
     pub(crate) fn first_candidate(&self) -> Option<(Task, Route)> {
-        let mut out = Vec::with_capacity(1);
-        self.collect_candidates(&mut Route::new(), &mut out, 1);
-        out.pop()
+        let mut route = Route::new();
+        let mut cur = self;
+        loop {
+            match &cur.0.as_ref()?.head {
+                Item::Task(t) => return Some((t.clone(), route)),
+                Item::Unordered(children) => {
+                    // No child is empty (the invariant); the search would skip one.
+                    let (i, child) = children.iter().enumerate().find(|(_, c)| !c.is_empty())?;
+                    route.push(i as u16);
+                    cur = child;
+                }
+            }
+        }
     }
 
-    fn collect_candidates(&self, route: &mut Route, out: &mut Vec<(Task, Route)>, max: usize) {
+    fn collect_candidates(&self, route: &mut Route, out: &mut Vec<(Task, Route)>) {
         let Some(cell) = &self.0 else { return };
         match &cell.head {
-            Item::Task(t) => out.push((t.clone(), route.clone())),
+            Item::Task(t) => out.push((t.clone(), Route::from_slice(route))),
             Item::Unordered(children) => {
                 for (i, child) in children.iter().enumerate() {
-                    if out.len() >= max {
-                        return;
-                    }
                     route.push(i as u16);
-                    child.collect_candidates(route, out, max);
+                    child.collect_candidates(route, out);
                     route.pop();
                 }
             }
@@ -248,37 +340,53 @@ impl Agenda {
     /// remainder comes first, before the group's other children, so a child once started
     /// is finished before a sibling starts (the group is linearised one child at a time).
     pub(crate) fn replace_with(&self, route: &[u16], replacement: &Agenda, sequential: bool) -> Agenda {
-        let Some(cell) = &self.0 else { return replacement.clone() };
+        self.replace_by(route, sequential, |tail| replacement.concat(&tail))
+    }
+
+    /// [`Agenda::replace_with`], the replacement built onto what follows the task by
+    /// `build` (called at most once), so that its cells need no copy: `build(tail)` must
+    /// be the replacement followed by `tail`.
+    pub(crate) fn replace_by(
+        &self,
+        route: &[u16],
+        sequential: bool,
+        build: impl FnOnce(Agenda) -> Agenda,
+    ) -> Agenda {
+        self.replace_onto(route, sequential, build, &Agenda::default())
+    }
+
+    /// [`Agenda::replace_by`] followed by `tail` (built onto it, not copied: a started
+    /// child linearised before its group goes onto the rest of the group this way).
+    fn replace_onto(
+        &self,
+        route: &[u16],
+        sequential: bool,
+        build: impl FnOnce(Agenda) -> Agenda,
+        tail: &Agenda,
+    ) -> Agenda {
+        let Some(cell) = &self.0 else { return build(tail.clone()) };
         match (route.split_first(), &cell.head) {
-            (None, _) => replacement.concat(&cell.tail),
+            (None, _) => build(cell.tail.concat(tail)),
             (Some((&i, rest)), Item::Unordered(children)) => {
                 let i = usize::from(i);
-                let mut kids: Vec<Agenda> = children.to_vec();
-                let Some(child) = kids.get(i) else { return self.clone() };
-                let new_child = child.replace_with(rest, replacement, sequential);
+                let Some(child) = children.get(i) else { return self.concat(tail) };
+                let after = cell.tail.concat(tail);
+                let others = || children.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, k)| k.clone());
                 if sequential {
-                    kids.remove(i);
-                    let after = match kids.len() {
-                        0 => cell.tail.clone(),
-                        1 => kids[0].concat(&cell.tail),
-                        _ => Agenda::cons(Item::Unordered(kids.into()), cell.tail.clone()),
-                    };
-                    return new_child.concat(&after);
+                    let after = Agenda::group(others(), after);
+                    return child.replace_onto(rest, sequential, build, &after);
                 }
+                let new_child = child.replace_onto(rest, sequential, build, &Agenda::default());
                 if new_child.is_empty() {
-                    kids.remove(i);
-                } else {
-                    kids[i] = new_child;
+                    return Agenda::group(others(), after);
                 }
-                match kids.len() {
-                    0 => cell.tail.clone(),
-                    1 => kids[0].concat(&cell.tail),
-                    _ => Agenda::cons(Item::Unordered(kids.into()), cell.tail.clone()),
-                }
+                let mut kids: Vec<Agenda> = children.to_vec();
+                kids[i] = new_child;
+                Agenda::group(kids.into_iter(), after)
             }
             // A route deeper than the agenda: routes come from `candidates`, so this is
             // unreachable; leave the agenda unchanged rather than panic.
-            (Some(_), Item::Task(_)) => self.clone(),
+            (Some(_), Item::Task(_)) => self.concat(tail),
         }
     }
 
@@ -421,6 +529,100 @@ mod tests {
         let net = b.take();
         assert_eq!(net, Network::Ordered(vec![t(1), Network::Unordered(vec![t(2), t(3)])]));
         assert_eq!(b.take(), Network::empty());
+    }
+
+    /// Every task of the agenda with its shape, for comparing agendas built two ways.
+    fn shape(a: &Agenda) -> String {
+        let mut out = String::new();
+        let mut cur = &a.0;
+        while let Some(cell) = cur {
+            match &cell.head {
+                Item::Task(t) => out += &format!("{} ", t.args[0].0),
+                Item::Unordered(k) => {
+                    out += "{ ";
+                    k.iter().for_each(|k| out += &format!("[{}] ", shape(k)));
+                    out += "} ";
+                }
+            }
+            cur = &cell.tail.0;
+        }
+        out
+    }
+
+    /// A builder with nested lists: a task, an unordered group with an ordered child,
+    /// a group with one non-empty child, an empty group, and a last task.
+    fn nested_builder() -> NetworkBuilder {
+        let mut b = NetworkBuilder::new();
+        b.task(&A, &[Sym(1)])
+            .unordered(|b| {
+                b.task(&A, &[Sym(2)]).ordered(|b| {
+                    b.task(&A, &[Sym(3)]).task(&A, &[Sym(4)]);
+                });
+            })
+            .unordered(|b| {
+                b.ordered(|_| {}).task(&A, &[Sym(5)]);
+            })
+            .ordered(|b| {
+                b.unordered(|_| {});
+            })
+            .network(Network::Unordered(vec![t(6), Network::Ordered(vec![t(7), t(8)])]))
+            .task(&A, &[Sym(9)]);
+        b
+    }
+
+    #[test]
+    fn builder_cells_are_the_networks_agenda() {
+        let tail = Agenda::from_network(&Network::Ordered(vec![t(20), t(21)]), Agenda::default());
+        let net = nested_builder().take();
+        let via_network = Agenda::from_network(&net, tail.clone());
+        let mut b = nested_builder();
+        let direct = b.take_onto(tail.clone());
+        assert_eq!(shape(&direct), shape(&via_network));
+        assert_eq!(shape(&direct), "1 { [2 ] [3 4 ] } 5 { [6 ] [7 8 ] } 9 20 21 ");
+        assert_eq!(direct.fingerprint(), via_network.fingerprint());
+        assert_eq!(shape(&b.take_onto(Agenda::default())), "", "the builder is left empty");
+        assert_eq!(b.take(), Network::empty());
+    }
+
+    #[test]
+    fn replacing_by_a_builder_is_replacing_by_its_agenda() {
+        let net = Network::Ordered(vec![
+            Network::Unordered(vec![
+                Network::Ordered(vec![t(1), t(2)]),
+                t(3),
+                Network::Unordered(vec![t(4), Network::Ordered(vec![t(5), t(6)])]),
+            ]),
+            t(7),
+        ]);
+        let a = Agenda::from_network(&net, Agenda::default());
+        for sequential in [false, true] {
+            for (task, route) in cands(&a) {
+                let sub = Agenda::from_network(&nested_builder().take(), Agenda::default());
+                let old = a.replace_with(&route, &sub, sequential);
+                let mut b = nested_builder();
+                let new = a.replace_by(&route, sequential, |tail| b.take_onto(tail));
+                assert_eq!(shape(&new), shape(&old), "{task:?} sequential {sequential}");
+                assert_eq!(new.fingerprint(), old.fingerprint());
+                let done = a.replace_with(&route, &Agenda::default(), sequential);
+                assert_eq!(done.len(), a.len() - 1);
+            }
+        }
+        // Sequential: starting 5 puts [sub, 6] first, then {4}'s rest {[1 2], 3}, then 7.
+        let c = cands(&a);
+        let mut b = NetworkBuilder::new();
+        b.task(&A, &[Sym(10)]);
+        let seq = a.replace_by(&c[3].1, true, |tail| b.take_onto(tail));
+        assert_eq!(shape(&seq), "10 6 4 { [1 2 ] [3 ] } 7 ");
+    }
+
+    #[test]
+    fn first_candidate_is_the_first_of_the_candidates() {
+        let net = Network::Unordered(vec![Network::Unordered(vec![t(5), t(6)]), t(7)]);
+        let a = Agenda::from_network(&net, Agenda::default());
+        let (task, route) = a.first_candidate().unwrap();
+        let all = cands(&a);
+        assert_eq!((task.args[0], route), (all[0].0.args[0], all[0].1.clone()));
+        assert!(Agenda::default().first_candidate().is_none());
     }
 
     #[test]

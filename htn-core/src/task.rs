@@ -20,7 +20,6 @@ use crate::vocabulary::Quantity;
 pub type Args = SmallVec<[Sym; 6]>;
 
 /// A task: its definition and its (ground) arguments.
-#[derive(Clone)]
 pub struct Task {
     /// What the task is.
     pub def: &'static TaskDef,
@@ -39,6 +38,15 @@ impl Task {
     /// The task with object names, for messages: `(deliver r1 p2)`.
     pub fn display<'a>(&'a self, objects: &'a Objects) -> impl fmt::Display + 'a {
         DisplayTask { name: self.def.name, args: &self.args, objects }
+    }
+}
+
+impl Clone for Task {
+    // By hand: the derived clone copies the arguments one by one (`SmallVec`'s clone
+    // extends from an iterator); the search clones a task per candidate.
+    #[inline]
+    fn clone(&self) -> Self {
+        Self { def: self.def, args: Args::from_slice(&self.args) }
     }
 }
 

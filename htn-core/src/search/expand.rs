@@ -60,17 +60,28 @@ impl<P: PathPlanner> Search<'_, P> {
                 );
                 let mut builder = NetworkBuilder::new();
                 (decomposition.subtasks)(&binding, &mut builder);
-                let network = builder.take();
-                let subtasks = Agenda::from_network(&network, Agenda::default());
-                let lineage = frame.lineage.as_ref().map(|shadow| {
-                    let tagged = super::tree::tagged(&network, top as u32);
-                    shadow.replace_with(&route, &Agenda::from_network(&tagged, Agenda::default()), sequential)
-                });
+                // The subtasks' cells are built onto the task's tail, with no copy; the
+                // loop check's shadow needs them as a network, to tag.
+                let (agenda, lineage) = match &frame.lineage {
+                    None => {
+                        (frame.agenda.replace_by(&route, sequential, |tail| builder.take_onto(tail)), None)
+                    }
+                    Some(shadow) => {
+                        let network = builder.take();
+                        let tagged = super::tree::tagged(&network, top as u32);
+                        let lineage =
+                            shadow.replace_by(&route, sequential, |tail| Agenda::from_network(&tagged, tail));
+                        let agenda = frame
+                            .agenda
+                            .replace_by(&route, sequential, |tail| Agenda::from_network(&network, tail));
+                        (agenda, Some(lineage))
+                    }
+                };
                 Frame {
                     checkpoint: frame.checkpoint,
                     clock: frame.clock,
                     geometry: frame.geometry.clone(),
-                    agenda: frame.agenda.replace_with(&route, &subtasks, sequential),
+                    agenda,
                     plan_len: frame.plan_len,
                     cost: frame.cost,
                     makespan: frame.makespan,
