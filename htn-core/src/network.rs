@@ -53,6 +53,8 @@ impl Network {
 #[derive(Debug, Default)]
 pub struct NetworkBuilder {
     ops: SmallVec<[Op; 8]>,
+    /// Whether `ops` holds a nested list (if not, it is a plain sequence of tasks).
+    nested: bool,
 }
 
 /// One entry of a [`NetworkBuilder`]'s flat record.
@@ -82,17 +84,19 @@ impl NetworkBuilder {
 
     /// Appends the task `def(args)` to the current list.
     pub fn task(&mut self, def: &'static TaskDef, args: &[Sym]) -> &mut Self {
-        self.ops.push(Op::Task(Task::new(def, args)));
+        self.push_task(Task::new(def, args))
+    }
+
+    /// Appends `task` to the current list.
+    pub(crate) fn push_task(&mut self, task: Task) -> &mut Self {
+        self.ops.push(Op::Task(task));
         self
     }
 
     /// Appends a network to the current list.
     pub fn network(&mut self, network: Network) -> &mut Self {
         let (unordered, children) = match network {
-            Network::Task(t) => {
-                self.ops.push(Op::Task(t));
-                return self;
-            }
+            Network::Task(t) => return self.push_task(t),
             Network::Ordered(children) => (false, children),
             Network::Unordered(children) => (true, children),
         };
@@ -110,6 +114,7 @@ impl NetworkBuilder {
     }
 
     fn nested(&mut self, unordered: bool, f: impl FnOnce(&mut Self)) -> &mut Self {
+        self.nested = true;
         self.ops.push(Op::Open(unordered));
         f(self);
         self.ops.push(Op::Close(unordered));
@@ -118,6 +123,7 @@ impl NetworkBuilder {
 
     /// The network built so far, leaving the builder empty.
     pub fn take(&mut self) -> Network {
+        self.nested = false;
         let mut ops = std::mem::take(&mut self.ops).into_iter();
         let mut children = Vec::new();
         Self::children(&mut ops, &mut children);
@@ -151,6 +157,16 @@ impl NetworkBuilder {
     /// empty: the same agenda as [`Agenda::from_network`] of [`NetworkBuilder::take`],
     /// its tasks moved into the cells rather than copied.
     pub(crate) fn take_onto(&mut self, tail: Agenda) -> Agenda {
+        if !std::mem::take(&mut self.nested) {
+            // Tasks only (the usual subtasks): each goes before the ones after it.
+            let mut acc = tail;
+            while let Some(op) = self.ops.pop() {
+                if let Op::Task(t) = op {
+                    acc = Agenda::cons(Item::Task(t), acc);
+                }
+            }
+            return acc;
+        }
         let mut stack: SmallVec<[Level; 4]> = SmallVec::new();
         stack.push(Level::Ordered(tail));
         while let Some(op) = self.ops.pop() {
@@ -202,7 +218,25 @@ impl NetworkBuilder {
 }
 
 /// Where a task sits in an [`Agenda`]: the child taken at each unordered group.
-pub(crate) type Route = SmallVec<[u16; 4]>;
+#[derive(Debug, Default, PartialEq, Eq)]
+pub(crate) struct Route(SmallVec<[u16; 4]>);
+
+impl Clone for Route {
+    // By hand: `SmallVec`'s clone extends from an iterator; the search clones a route
+    // with each candidate it takes.
+    #[inline]
+    fn clone(&self) -> Self {
+        Route(SmallVec::from_slice(&self.0))
+    }
+}
+
+impl std::ops::Deref for Route {
+    type Target = [u16];
+
+    fn deref(&self) -> &[u16] {
+        &self.0
+    }
+}
 
 /// The tasks still to do, as a persistent list.
 ///
@@ -293,13 +327,13 @@ impl Agenda {
 
     /// The tasks that may go next (those with no predecessor), with their routes.
     pub(crate) fn candidates(&self, out: &mut Vec<(Task, Route)>) {
-        let mut route = Route::new();
+        let mut route = Route::default();
         self.collect_candidates(&mut route, out);
     }
 
     /// The first task that may go next (the first that [`Agenda::candidates`] gives).
     pub(crate) fn first_candidate(&self) -> Option<(Task, Route)> {
-        let mut route = Route::new();
+        let mut route = Route::default();
         let mut cur = self;
         loop {
             match &cur.0.as_ref()?.head {
@@ -307,7 +341,7 @@ impl Agenda {
                 Item::Unordered(children) => {
                     // No child is empty (the invariant); the search would skip one.
                     let (i, child) = children.iter().enumerate().find(|(_, c)| !c.is_empty())?;
-                    route.push(i as u16);
+                    route.0.push(i as u16);
                     cur = child;
                 }
             }
@@ -317,12 +351,12 @@ impl Agenda {
     fn collect_candidates(&self, route: &mut Route, out: &mut Vec<(Task, Route)>) {
         let Some(cell) = &self.0 else { return };
         match &cell.head {
-            Item::Task(t) => out.push((t.clone(), Route::from_slice(route))),
+            Item::Task(t) => out.push((t.clone(), route.clone())),
             Item::Unordered(children) => {
                 for (i, child) in children.iter().enumerate() {
-                    route.push(i as u16);
+                    route.0.push(i as u16);
                     child.collect_candidates(route, out);
-                    route.pop();
+                    route.0.pop();
                 }
             }
         }

@@ -176,7 +176,7 @@ impl NetworkBuilder {
     /// Appends the typed task `task` to the current list.
     #[inline]
     pub fn push<T: TypedTask>(&mut self, task: T) -> &mut Self {
-        self.task(T::DEF, &task.args())
+        self.push_task(task.task())
     }
 }
 
