@@ -24,7 +24,7 @@ impl StepRequests {
     /// The requests of operator `op` (named `name`, called with `args`) under `binding`:
     /// the attitude request carries the behaviour constraints that will follow.
     pub(crate) fn of(op: &OperatorDef, name: &'static str, args: &Args, binding: &[Sym]) -> Self {
-        let action = ActionRef { name, args: args.clone() };
+        let action = ActionRef { name, args: Args::from_slice(args) };
         let agent = op.agent.and_then(|i| binding.get(i).copied()).unwrap_or(Sym::NONE);
         let attitude = op.attitude.map(|write| {
             let mut constraints = Constraints::new();
@@ -33,7 +33,12 @@ impl StepRequests {
             if let Some(behaviour) = op.behaviour {
                 behaviour(binding, &mut then);
             }
-            AttitudeRequest { agent, action: action.clone(), constraints, then }
+            AttitudeRequest {
+                agent,
+                action: ActionRef { name, args: Args::from_slice(args) },
+                constraints,
+                then,
+            }
         });
         let behaviour = op.behaviour.map(|write| {
             let mut constraints = Constraints::new();
@@ -169,7 +174,7 @@ pub(crate) fn operator_step<P: PathPlanner>(
         },
         None => None,
     };
-    let mut step = Step::unmoved(def, args.clone(), binding, (op.cost)(binding));
+    let mut step = Step::unmoved(def, Args::from_slice(args), binding, (op.cost)(binding));
     let geometry = moved.and_then(|m| {
         step.add_motions(m.approach, m.during);
         m.geometry
