@@ -442,7 +442,18 @@ impl Agenda {
 
 impl Drop for Agenda {
     // Long lists would otherwise drop recursively, one stack frame per cell.
+    #[inline]
     fn drop(&mut self) {
+        // Empty and shared agendas (most temporaries) cost a test and a decrement.
+        if self.0.as_ref().is_some_and(|rc| Rc::strong_count(rc) == 1) {
+            self.drop_cells();
+        }
+    }
+}
+
+impl Agenda {
+    #[inline(never)]
+    fn drop_cells(&mut self) {
         let mut cur = self.0.take();
         while let Some(rc) = cur {
             match Rc::try_unwrap(rc) {
