@@ -24,7 +24,7 @@ use super::Search;
 use crate::network::{Network, NetworkBuilder};
 use crate::path_planner::PathPlanner;
 use crate::symbol::Sym;
-use crate::task::{Args, Bindings, MethodDef, Task, TaskBody};
+use crate::task::{Args, Bindings, MethodDef, Task, TaskBody, TaskDef};
 
 /// No first action can be reached: the alternative cannot start in this state.
 pub(super) const NEVER: u32 = u32::MAX;
@@ -70,6 +70,82 @@ fn lead(network: &Network) -> Lead<'_> {
     }
 }
 
+/// The first task of a decomposition as a function of its binding, learned once per
+/// decomposition from its subtask function, so that ordering the alternatives does not
+/// build (and drop) each one's whole network.
+enum Shape {
+    /// No single first task (an empty network, or several unordered tasks).
+    Nothing,
+    /// This task; each argument is a binding slot or a fixed symbol.
+    Task(&'static TaskDef, Vec<Slot>),
+    /// Not a plain function of the binding: the network is built each time.
+    Opaque,
+}
+
+/// Where an argument of a learned first task comes from.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Slot {
+    /// The binding's value at this index.
+    Binding(usize),
+    /// This symbol, whatever the binding.
+    Fixed(Sym),
+}
+
+thread_local! {
+    /// The learned shapes, by the address of their (static) decomposition.
+    static LEADS: RefCell<FxHashMap<usize, Shape>> = RefCell::new(FxHashMap::default());
+}
+
+/// Two sets of stand-in symbols, far above any real object's index (never `Sym::NONE`).
+const PROBES: [u32; 2] = [u32::MAX - (1 << 20), u32::MAX - (2 << 20)];
+
+/// The shape of `d`'s first task. The subtask functions `method!` generates replay the
+/// binding and copy its values into the subtasks' arguments, so calling one on stand-in
+/// symbols shows which slot each argument comes from; it is called on two sets of
+/// stand-ins, and a shape they disagree on (a hand-written function that looks at the
+/// values) is left [`Shape::Opaque`].
+fn learn(d: &crate::task::DecompositionDef) -> Shape {
+    let shape = |base: u32| -> Option<Shape> {
+        // Far fewer variables than stand-ins (1 << 20 apart); beyond that, opaque.
+        let count = u32::try_from(d.variables).ok().filter(|&n| n < 1 << 20)?;
+        let row: Vec<Sym> = (0..count).map(|i| Sym(base + i)).collect();
+        let mut builder = NetworkBuilder::new();
+        (d.subtasks)(&row, &mut builder);
+        Some(match lead(&builder.take()) {
+            Lead::Nothing | Lead::Several => Shape::Nothing,
+            Lead::Task(t) => {
+                let slots = t
+                    .args
+                    .iter()
+                    .map(|s| match s.0.checked_sub(base) {
+                        Some(i) if (i as usize) < d.variables => Slot::Binding(i as usize),
+                        _ => Slot::Fixed(*s),
+                    })
+                    .collect();
+                Shape::Task(t.def, slots)
+            }
+        })
+    };
+    match (shape(PROBES[0]), shape(PROBES[1])) {
+        (Some(Shape::Nothing), Some(Shape::Nothing)) => Shape::Nothing,
+        (Some(Shape::Task(a, x)), Some(Shape::Task(b, y))) if std::ptr::eq(a, b) && x == y => {
+            Shape::Task(a, x)
+        }
+        _ => Shape::Opaque,
+    }
+}
+
+/// The arguments of a learned first task under `binding`.
+fn instantiate(slots: &[Slot], binding: &[Sym]) -> Args {
+    slots
+        .iter()
+        .map(|s| match *s {
+            Slot::Binding(i) => binding.get(i).copied().unwrap_or(Sym::NONE),
+            Slot::Fixed(sym) => sym,
+        })
+        .collect()
+}
+
 fn key(task: &Task) -> (usize, Args) {
     (std::ptr::from_ref(task.def) as usize, task.args.clone())
 }
@@ -89,19 +165,45 @@ impl<P: PathPlanner> Search<'_, P> {
     fn first_of(&self, task: &Task, decomp: usize, binding: &[Sym], scratch: &mut Bindings) -> First {
         let TaskBody::Method(m) = &task.def.body else { return First::Now };
         let Some(d) = m.decompositions.get(decomp) else { return First::Blocked };
-        let mut builder = NetworkBuilder::new();
-        (d.subtasks)(binding, &mut builder);
-        let network = builder.take();
-        match lead(&network) {
-            Lead::Nothing | Lead::Several => First::Now,
-            Lead::Task(t) => match &t.def.body {
-                TaskBody::Operator(op) => {
-                    scratch.reset(op.variables);
-                    (op.bindings)(&t.args, &self.state, scratch);
-                    if scratch.is_empty() { First::Blocked } else { First::Now }
+        let known = LEADS.with_borrow_mut(|leads| {
+            let key = std::ptr::from_ref(d) as usize;
+            match leads.get(&key) {
+                Some(Shape::Task(def, slots)) => Some(Some(Task { def, args: instantiate(slots, binding) })),
+                Some(Shape::Nothing) => Some(None),
+                Some(Shape::Opaque) => None,
+                None => {
+                    let shape = learn(d);
+                    let out = match &shape {
+                        Shape::Task(def, slots) => {
+                            Some(Some(Task { def, args: instantiate(slots, binding) }))
+                        }
+                        Shape::Nothing => Some(None),
+                        Shape::Opaque => None,
+                    };
+                    leads.insert(key, shape);
+                    out
                 }
-                TaskBody::Method(_) => First::Compound(t.clone()),
-            },
+            }
+        });
+        let first = match known {
+            Some(first) => first,
+            None => {
+                let mut builder = NetworkBuilder::new();
+                (d.subtasks)(binding, &mut builder);
+                match lead(&builder.take()) {
+                    Lead::Nothing | Lead::Several => None,
+                    Lead::Task(t) => Some(t.clone()),
+                }
+            }
+        };
+        let Some(t) = first else { return First::Now };
+        match &t.def.body {
+            TaskBody::Operator(op) => {
+                scratch.reset(op.variables);
+                (op.bindings)(&t.args, &self.state, scratch);
+                if scratch.is_empty() { First::Blocked } else { First::Now }
+            }
+            TaskBody::Method(_) => First::Compound(t),
         }
     }
 
