@@ -212,6 +212,7 @@ impl<'a> Lowering<'a> {
         let doc = format!(
             " The HDDL domain `{dname}` as compiled from its file: read problems into it with `htn::pddl::hddl::load_problem`."
         );
+        let signatures = self.signatures();
         quote! {
             #domain
             #operators
@@ -219,8 +220,45 @@ impl<'a> Lowering<'a> {
             #[doc = #doc]
             pub static HDDL: ::htn::__private::pddl::hddl::Compiled = ::htn::__private::pddl::hddl::Compiled {
                 source: ::core::include_str!(#path),
+                signatures: &#signatures,
                 domain: &DOMAIN,
             };
+        }
+    }
+
+    /// The domain's names and types as `htn_core::pddl::hddl::Signatures`, in the order
+    /// of the file (the problem reader's lookups take the first of a name, as the
+    /// careful reader's do).
+    fn signatures(&self) -> TokenStream {
+        let d = self.pddl();
+        let name = &d.name;
+        let types = d.types.iter().map(|t| {
+            let (n, p) = (&t.name, &t.parent);
+            quote!((#n, #p))
+        });
+        let constants = d.constants.iter().map(|c| {
+            let (n, t) = (&c.name, &c.ty);
+            quote!((#n, #t))
+        });
+        let signature = |n: &String, params: &[TypedName]| {
+            let tys = params.iter().map(|p| &p.ty);
+            quote!((#n, &[#(#tys),*]))
+        };
+        let predicates = d.predicates.iter().map(|p| signature(&p.name, &p.params));
+        let tasks = self
+            .d
+            .tasks
+            .iter()
+            .map(|t| signature(&t.name, &t.params))
+            .chain(d.actions.iter().map(|a| signature(&a.name, &a.params)));
+        quote! {
+            ::htn::__private::pddl::hddl::Signatures {
+                name: #name,
+                types: &[#(#types),*],
+                constants: &[#(#constants),*],
+                predicates: &[#(#predicates),*],
+                tasks: &[#(#tasks),*],
+            }
         }
     }
 

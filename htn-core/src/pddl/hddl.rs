@@ -796,14 +796,33 @@ impl HddlDomain {
     }
 }
 
-/// A domain compiled by `htn::hddl_domain!`: its source (to read its types and
-/// constants at run time, and to tell which file it was compiled from) and its tasks.
+/// A domain compiled by `htn::hddl_domain!`: its source (to tell which file it was
+/// compiled from, and to read it again when a problem needs an error message), what
+/// reading a problem needs of it, and its tasks.
 #[derive(Debug)]
 pub struct Compiled {
     /// The domain file, as compiled.
     pub source: &'static str,
+    /// The names and types a problem is checked against.
+    pub signatures: &'static Signatures,
     /// The compiled domain.
     pub domain: &'static crate::Domain,
+}
+
+/// What reading a problem needs of its HDDL domain, as `htn::hddl_domain!` read it at
+/// build time, so that a problem is read without parsing the domain's text again.
+#[derive(Debug)]
+pub struct Signatures {
+    /// The domain's name (lowercase).
+    pub name: &'static str,
+    /// Each declared type and its parent, in order.
+    pub types: &'static [(&'static str, &'static str)],
+    /// Each constant and its type, in order.
+    pub constants: &'static [(&'static str, &'static str)],
+    /// Each predicate and its parameter types, in order.
+    pub predicates: &'static [(&'static str, &'static [&'static str])],
+    /// Each abstract task, then each action, and its parameter types.
+    pub tasks: &'static [(&'static str, &'static [&'static str])],
 }
 
 /// A problem read into a compiled domain, with its goal (checked on the plan's final
@@ -825,6 +844,16 @@ fn htn_error(span: Span, e: crate::ProblemError) -> PddlError {
 /// [`order_tree`]) and the goal. Every name, arity and type is checked; errors carry
 /// line and column.
 pub fn load_problem(compiled: &Compiled, src: &str) -> Result<Loaded> {
+    // Most problems are plain: read quickly; the rest, and every mistake, read carefully.
+    if let Some(loaded) = super::hddl_fast::load(compiled, src) {
+        return Ok(loaded);
+    }
+    load_carefully(compiled, src)
+}
+
+/// [`load_problem`] the careful way: the domain's text and the problem parsed into their
+/// syntax trees, every check with its message.
+fn load_carefully(compiled: &Compiled, src: &str) -> Result<Loaded> {
     let domain = parse_domain(compiled.source)?;
     let p = parse_problem(src)?;
     p.check(&domain)?;
@@ -934,7 +963,7 @@ pub fn load_problem(compiled: &Compiled, src: &str) -> Result<Loaded> {
     Ok(Loaded { problem: b.build(), goal })
 }
 
-fn to_network(order: &Order, tasks: &[crate::Task]) -> Network {
+pub(super) fn to_network(order: &Order, tasks: &[crate::Task]) -> Network {
     match order {
         Order::Task(i) => Network::Task(tasks[*i].clone()),
         Order::Ordered(c) => Network::Ordered(c.iter().map(|o| to_network(o, tasks)).collect()),

@@ -29,6 +29,7 @@
 mod ast;
 mod error;
 pub mod hddl;
+mod hddl_fast;
 mod parse;
 pub mod sexpr;
 mod to_htn;

@@ -1,0 +1,555 @@
+//! The quick way of reading an HDDL problem into a compiled domain: one pass over the
+//! bytes, names borrowed from the text, the domain's signatures from the tables
+//! `hddl_domain!` emits (its text is not parsed again). It reads the plain problems of
+//! the IPC (ASCII, sections written once, conjunctions of atoms) and declines anything
+//! else, and anything wrong, by returning `None`: [`load_problem`](super::hddl::load_problem)
+//! then reads the problem the careful way, which says what is wrong and where. What it
+//! accepts, the careful reader accepts too, into the same problem (the same objects,
+//! facts and tasks in the same order).
+
+use std::borrow::Cow;
+
+use rustc_hash::FxHashMap;
+
+use super::ast::OBJECT;
+use super::hddl::{
+    CONST_PREDICATE, Compiled, HDDL_REQUIREMENTS, Loaded, Signatures, TYPE_PREDICATE, order_tree, to_network,
+};
+use crate::problem::ProblemBuilder;
+use crate::schema::PredId;
+use crate::symbol::Sym;
+
+/// Heads the careful reader refuses or reads as formulas, never as atoms.
+const NOT_ATOMS: &[&str] = &[
+    "and", "not", "or", "imply", "exists", "forall", "when", "=", "<", ">", "<=", ">=", "increase",
+    "decrease", "either",
+];
+
+#[derive(PartialEq)]
+enum Tok<'a> {
+    Open,
+    Close,
+    Name(Cow<'a, str>),
+    End,
+}
+
+struct Lex<'a> {
+    s: &'a str,
+    i: usize,
+}
+
+fn space(c: u8) -> bool {
+    matches!(c, b' ' | b'\t' | b'\n' | b'\r' | 0x0b | 0x0c)
+}
+
+impl<'a> Lex<'a> {
+    fn next(&mut self) -> Tok<'a> {
+        let b = self.s.as_bytes();
+        while let Some(&c) = b.get(self.i) {
+            match c {
+                b'(' => {
+                    self.i += 1;
+                    return Tok::Open;
+                }
+                b')' => {
+                    self.i += 1;
+                    return Tok::Close;
+                }
+                b';' => {
+                    while b.get(self.i).is_some_and(|&c| c != b'\n') {
+                        self.i += 1;
+                    }
+                }
+                c if space(c) => self.i += 1,
+                _ => {
+                    let start = self.i;
+                    while b.get(self.i).is_some_and(|&c| !space(c) && !matches!(c, b'(' | b')' | b';')) {
+                        self.i += 1;
+                    }
+                    let text = &self.s[start..self.i];
+                    return Tok::Name(if text.bytes().any(|c| c.is_ascii_uppercase()) {
+                        Cow::Owned(text.to_ascii_lowercase())
+                    } else {
+                        Cow::Borrowed(text)
+                    });
+                }
+            }
+        }
+        Tok::End
+    }
+
+    /// A plain name: not a variable, keyword or `-`.
+    fn name(&mut self) -> Option<Cow<'a, str>> {
+        match self.next() {
+            Tok::Name(n) if plain(&n) => Some(n),
+            _ => None,
+        }
+    }
+
+    fn close(&mut self) -> Option<()> {
+        (self.next() == Tok::Close).then_some(())
+    }
+
+    fn open(&mut self) -> Option<()> {
+        (self.next() == Tok::Open).then_some(())
+    }
+
+    /// The rest of an atom after its `(`: `pred args... )`, arguments appended to `args`.
+    fn atom(&mut self, args: &mut Vec<Cow<'a, str>>) -> Option<Cow<'a, str>> {
+        let head = self.name()?;
+        if NOT_ATOMS.contains(&head.as_ref()) {
+            return None;
+        }
+        loop {
+            match self.next() {
+                Tok::Close => return Some(head),
+                Tok::Name(n) if plain(&n) => args.push(n),
+                _ => return None,
+            }
+        }
+    }
+}
+
+fn plain(n: &str) -> bool {
+    !n.starts_with(['?', ':']) && n != "-"
+}
+
+/// Atoms read: (predicate or task, where its arguments start in the shared list).
+struct Atoms<'a> {
+    heads: Vec<(Cow<'a, str>, usize)>,
+    args: Vec<Cow<'a, str>>,
+}
+
+impl<'a> Atoms<'a> {
+    fn new() -> Self {
+        Self { heads: Vec::new(), args: Vec::new() }
+    }
+
+    fn push(&mut self, lex: &mut Lex<'a>) -> Option<()> {
+        let start = self.args.len();
+        let head = lex.atom(&mut self.args)?;
+        self.heads.push((head, start));
+        Some(())
+    }
+
+    fn iter(&self) -> impl Iterator<Item = (&str, &[Cow<'a, str>])> {
+        self.heads.iter().enumerate().map(|(i, (h, start))| {
+            let end = self.heads.get(i + 1).map_or(self.args.len(), |n| n.1);
+            (h.as_ref(), &self.args[*start..end])
+        })
+    }
+}
+
+/// A problem as read, names unresolved.
+struct Raw<'a> {
+    domain: Option<Cow<'a, str>>,
+    objects: Vec<(Cow<'a, str>, Cow<'a, str>)>,
+    init: Atoms<'a>,
+    goal: Atoms<'a>,
+    positive: Vec<bool>,
+    tasks: Atoms<'a>,
+    ids: Vec<Option<Cow<'a, str>>>,
+    ordering: Vec<(usize, usize)>,
+}
+
+fn read(src: &str) -> Option<Raw<'_>> {
+    if !src.is_ascii() || src.contains('"') {
+        return None;
+    }
+    let mut lex = Lex { s: src, i: 0 };
+    lex.open()?;
+    (lex.next() == Tok::Name("define".into())).then_some(())?;
+    lex.open()?;
+    (lex.next() == Tok::Name("problem".into())).then_some(())?;
+    lex.name()?;
+    lex.close()?;
+    let mut raw = Raw {
+        domain: None,
+        objects: Vec::new(),
+        init: Atoms::new(),
+        goal: Atoms::new(),
+        positive: Vec::new(),
+        tasks: Atoms::new(),
+        ids: Vec::new(),
+        ordering: Vec::new(),
+    };
+    let mut seen: Vec<Cow<'_, str>> = Vec::new();
+    loop {
+        match lex.next() {
+            Tok::Close => break,
+            Tok::Open => {}
+            _ => return None,
+        }
+        let Tok::Name(key) = lex.next() else { return None };
+        if seen.contains(&key) {
+            return None;
+        }
+        match key.as_ref() {
+            ":domain" => {
+                raw.domain = Some(lex.name()?);
+                lex.close()?;
+            }
+            ":requirements" => loop {
+                match lex.next() {
+                    Tok::Close => break,
+                    Tok::Name(n) if HDDL_REQUIREMENTS.contains(&n.as_ref()) => {}
+                    _ => return None,
+                }
+            },
+            ":objects" => objects(&mut lex, &mut raw.objects)?,
+            ":init" => loop {
+                match lex.next() {
+                    Tok::Close => break,
+                    Tok::Open => raw.init.push(&mut lex)?,
+                    _ => return None,
+                }
+            },
+            ":goal" => {
+                goal(&mut lex, &mut raw)?;
+                lex.close()?;
+            }
+            ":htn" => htn(&mut lex, &mut raw)?,
+            _ => return None,
+        }
+        seen.push(key);
+    }
+    (lex.next() == Tok::End && raw.domain.is_some()).then_some(raw)
+}
+
+fn objects<'a>(lex: &mut Lex<'a>, out: &mut Vec<(Cow<'a, str>, Cow<'a, str>)>) -> Option<()> {
+    let mut pending = 0;
+    loop {
+        match lex.next() {
+            Tok::Close => break,
+            Tok::Name(n) if n == "-" => {
+                if pending == 0 {
+                    return None;
+                }
+                let ty = lex.name()?;
+                let at = out.len() - pending;
+                for o in &mut out[at..] {
+                    o.1 = ty.clone();
+                }
+                pending = 0;
+            }
+            Tok::Name(n) if plain(&n) => {
+                out.push((n, Cow::Borrowed(OBJECT)));
+                pending += 1;
+            }
+            _ => return None,
+        }
+    }
+    Some(())
+}
+
+/// `(:goal` after its keyword: `(and literal ...)`, one literal or `()`.
+fn goal<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
+    lex.open()?;
+    let literal = |lex: &mut Lex<'a>, raw: &mut Raw<'a>, first: Tok<'a>| -> Option<()> {
+        let positive = match &first {
+            Tok::Name(n) if n == "not" => false,
+            _ => true,
+        };
+        if positive {
+            let Tok::Name(head) = first else { return None };
+            if NOT_ATOMS.contains(&head.as_ref()) || !plain(&head) {
+                return None;
+            }
+            let start = raw.goal.args.len();
+            loop {
+                match lex.next() {
+                    Tok::Close => break,
+                    Tok::Name(n) if plain(&n) => raw.goal.args.push(n),
+                    _ => return None,
+                }
+            }
+            raw.goal.heads.push((head, start));
+        } else {
+            lex.open()?;
+            raw.goal.push(lex)?;
+            lex.close()?;
+        }
+        raw.positive.push(positive);
+        Some(())
+    };
+    match lex.next() {
+        Tok::Close => Some(()),
+        Tok::Name(n) if n == "and" => loop {
+            match lex.next() {
+                Tok::Close => return Some(()),
+                Tok::Open => {
+                    let first = lex.next();
+                    if first == Tok::Close || first == Tok::Name("and".into()) {
+                        return None;
+                    }
+                    literal(lex, raw, first)?;
+                }
+                _ => return None,
+            }
+        },
+        first => literal(lex, raw, first),
+    }
+}
+
+/// `(:htn` after its keyword: `:parameters ()`, the subtasks, their `:ordering`.
+fn htn<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
+    let mut ordered = None;
+    let mut pairs: Vec<(Cow<'a, str>, Cow<'a, str>)> = Vec::new();
+    let mut keys: Vec<Cow<'a, str>> = Vec::new();
+    loop {
+        let key = match lex.next() {
+            Tok::Close => break,
+            Tok::Name(k) => k,
+            _ => return None,
+        };
+        // A key given twice: the careful reader says what it makes of it.
+        if keys.contains(&key) {
+            return None;
+        }
+        match key.as_ref() {
+            ":parameters" => {
+                lex.open()?;
+                lex.close()?;
+            }
+            ":ordered-subtasks" | ":ordered-tasks" | ":subtasks" | ":tasks" => {
+                if ordered.is_some() {
+                    return None;
+                }
+                ordered = Some(key.starts_with(":ordered"));
+                subtasks(lex, raw)?;
+            }
+            ":ordering" => ordering(lex, &mut pairs)?,
+            _ => return None,
+        }
+        keys.push(key);
+    }
+    let n = raw.ids.len();
+    if ordered == Some(true) {
+        raw.ordering.extend((1..n).map(|i| (i - 1, i)));
+    }
+    let index = |id: &str| raw.ids.iter().position(|i| i.as_deref() == Some(id));
+    for (a, b) in &pairs {
+        let (a, b) = (index(a)?, index(b)?);
+        raw.ordering.push((a, b));
+    }
+    for (i, id) in raw.ids.iter().enumerate() {
+        if let Some(id) = id
+            && raw.ids[..i].iter().any(|o| o.as_deref() == Some(id))
+        {
+            return None;
+        }
+    }
+    Some(())
+}
+
+/// One subtask after its `(`: `id (task args))` or `task args)`.
+fn subtask<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
+    let first = lex.name()?;
+    if NOT_ATOMS.contains(&first.as_ref()) {
+        return None;
+    }
+    let start = raw.tasks.args.len();
+    match lex.next() {
+        Tok::Open => {
+            let head = lex.atom(&mut raw.tasks.args)?;
+            lex.close()?;
+            raw.tasks.heads.push((head, start));
+            raw.ids.push(Some(first));
+        }
+        tok => {
+            let mut tok = tok;
+            loop {
+                match tok {
+                    Tok::Close => break,
+                    Tok::Name(n) if plain(&n) => raw.tasks.args.push(n),
+                    _ => return None,
+                }
+                tok = lex.next();
+            }
+            raw.tasks.heads.push((first, start));
+            raw.ids.push(None);
+        }
+    }
+    Some(())
+}
+
+fn subtasks<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
+    lex.open()?;
+    match lex.next() {
+        Tok::Close => Some(()),
+        Tok::Name(n) if n == "and" => loop {
+            match lex.next() {
+                Tok::Close => return Some(()),
+                Tok::Open => subtask(lex, raw)?,
+                _ => return None,
+            }
+        },
+        // One subtask, not in an `(and`: give the name back by reading it again.
+        _ => None,
+    }
+}
+
+fn ordering<'a>(lex: &mut Lex<'a>, out: &mut Vec<(Cow<'a, str>, Cow<'a, str>)>) -> Option<()> {
+    lex.open()?;
+    let pair = |lex: &mut Lex<'a>, out: &mut Vec<(Cow<'a, str>, Cow<'a, str>)>, op: Tok<'a>| -> Option<()> {
+        let Tok::Name(op) = op else { return None };
+        let (a, b) = (lex.name()?, lex.name()?);
+        lex.close()?;
+        match op.as_ref() {
+            "<" => out.push((a, b)),
+            ">" => out.push((b, a)),
+            _ => return None,
+        }
+        Some(())
+    };
+    match lex.next() {
+        Tok::Close => Some(()),
+        Tok::Name(n) if n == "and" => loop {
+            match lex.next() {
+                Tok::Close => return Some(()),
+                Tok::Open => {
+                    let op = lex.next();
+                    pair(lex, out, op)?;
+                }
+                _ => return None,
+            }
+        },
+        op => pair(lex, out, op),
+    }
+}
+
+/// Whether type `ty` is `ancestor` or below it (a walk bounded like the careful one).
+fn is_subtype(sig: &Signatures, ty: &str, ancestor: &str) -> bool {
+    if ancestor == OBJECT {
+        return true;
+    }
+    let mut cur = ty;
+    for _ in 0..=sig.types.len() {
+        if cur == ancestor {
+            return true;
+        }
+        match sig.types.iter().find(|t| t.0 == cur) {
+            Some(t) => cur = t.1,
+            None => return false,
+        }
+    }
+    false
+}
+
+fn type_known(sig: &Signatures, ty: &str) -> bool {
+    ty == OBJECT || sig.types.iter().any(|t| t.0 == ty || t.1 == ty)
+}
+
+fn resolve(b: &ProblemBuilder, args: &[Cow<'_, str>], out: &mut Vec<Sym>) -> Option<()> {
+    out.clear();
+    for a in args {
+        out.push(b.sym(a).ok()?);
+    }
+    Some(())
+}
+
+/// Reads `src` into `compiled` as [`load_problem`](super::hddl::load_problem) does, or
+/// `None` (see the module's documentation).
+pub(super) fn load(compiled: &Compiled, src: &str) -> Option<Loaded> {
+    let raw = read(src)?;
+    let sig = compiled.signatures;
+    if raw.domain.as_deref() != Some(sig.name) {
+        return None;
+    }
+    // Every name the problem may use, with its type: constants, then objects.
+    let mut types: FxHashMap<&str, &str> = FxHashMap::default();
+    types.reserve(sig.constants.len() + raw.objects.len());
+    for (c, ty) in sig.constants {
+        types.entry(c).or_insert(ty);
+    }
+    for (o, ty) in &raw.objects {
+        if types.insert(o, ty).is_some() || !type_known(sig, ty) {
+            return None;
+        }
+    }
+    let mut subtype: FxHashMap<(&str, &str), bool> = FxHashMap::default();
+    let mut fits = |ty: &'static str, arg: &str| -> bool {
+        let Some(&found) = types.get(arg) else { return false };
+        *subtype.entry((found, ty)).or_insert_with(|| is_subtype(sig, found, ty))
+    };
+    let schema = compiled.domain.schema;
+    // The first declaration counts, as in the careful reader.
+    let mut preds: FxHashMap<&str, (PredId, &'static [&'static str])> = FxHashMap::default();
+    for &(name, params) in sig.predicates.iter().rev() {
+        if let Some(p) = schema.predicate_named(name) {
+            preds.insert(name, (p, params));
+        } else {
+            preds.remove(name);
+        }
+    }
+    let pred = |name: &str| preds.get(name).copied();
+    for (name, args) in raw.init.iter().chain(raw.goal.iter()) {
+        let (_, params) = pred(name)?;
+        if params.len() != args.len() || !params.iter().zip(args).all(|(ty, a)| fits(ty, a)) {
+            return None;
+        }
+    }
+    let mut tasks = Vec::with_capacity(raw.ids.len());
+    let mut b = ProblemBuilder::new(schema).ok()?;
+    let constants = sig.constants.iter().map(|(n, ty)| (*n, *ty));
+    let objects = raw.objects.iter().map(|(n, ty)| (n.as_ref(), ty.as_ref()));
+    // The type facts of each type, walked up the hierarchy once.
+    let mut chains: FxHashMap<&str, Vec<PredId>> = FxHashMap::default();
+    let mut name_buf = String::new();
+    for (i, (name, ty)) in constants.chain(objects).enumerate() {
+        let sym = b.object_named(name, OBJECT).ok()?;
+        let chain = chains.entry(ty).or_insert_with(|| {
+            let mut out = Vec::new();
+            let mut ty = ty;
+            for _ in 0..=sig.types.len() {
+                name_buf.clear();
+                name_buf.push_str(TYPE_PREDICATE);
+                name_buf.push_str(ty);
+                if let Some(p) = schema.predicate_named(&name_buf) {
+                    out.push(p);
+                }
+                match sig.types.iter().find(|t| t.0 == ty) {
+                    Some(t) if ty != OBJECT => ty = t.1,
+                    _ => break,
+                }
+            }
+            out
+        });
+        for &p in chain.iter() {
+            b.fact(p, &[sym]).ok()?;
+        }
+        if i < sig.constants.len() {
+            name_buf.clear();
+            name_buf.push_str(CONST_PREDICATE);
+            name_buf.push_str(name);
+            if let Some(p) = schema.predicate_named(&name_buf) {
+                b.fact(p, &[sym]).ok()?;
+            }
+        }
+    }
+    let mut syms = Vec::new();
+    for (name, args) in raw.init.iter() {
+        let (p, _) = pred(name)?;
+        resolve(&b, args, &mut syms)?;
+        b.fact(p, &syms).ok()?;
+    }
+    for (name, args) in raw.tasks.iter() {
+        // Tasks before actions, as `HddlDomain::signature` looks them up.
+        let (_, params) = sig.tasks.iter().find(|t| t.0 == name)?;
+        if params.len() != args.len() || !params.iter().zip(args).all(|(ty, a)| fits(ty, a)) {
+            return None;
+        }
+        resolve(&b, args, &mut syms)?;
+        let def = compiled.domain.task(name)?;
+        tasks.push(b.make_task(def, &syms).ok()?);
+    }
+    let order = order_tree(tasks.len(), &raw.ordering)?;
+    b.network(to_network(&order, &tasks)).ok()?;
+    let mut goal = Vec::with_capacity(raw.positive.len());
+    for ((name, args), &positive) in raw.goal.iter().zip(&raw.positive) {
+        let (p, _) = pred(name)?;
+        resolve(&b, args, &mut syms)?;
+        goal.push((p, syms.clone(), positive));
+    }
+    Some(Loaded { problem: b.build(), goal })
+}
