@@ -14,6 +14,13 @@ const MAX_DEPTH: usize = 3;
 fn main() {
     println!("cargo::rerun-if-changed=build.rs");
     println!("cargo::rerun-if-env-changed=HTN_HDDL_BENCHMARKS");
+    // The examples are linked at a fixed address: the compiled domains are large static
+    // tables of pointers, which a position-independent executable relocates at every
+    // start (some 14,000 relocations and 70 pages touched in `hddl`, a tenth of a
+    // small problem's page faults).
+    if std::env::var("CARGO_CFG_TARGET_OS").as_deref() == Ok("linux") {
+        println!("cargo::rustc-link-arg-examples=-no-pie");
+    }
     let manifest = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").unwrap_or_default());
     let dir = match std::env::var_os("HTN_HDDL_BENCHMARKS") {
         Some(d) => manifest.join(d),

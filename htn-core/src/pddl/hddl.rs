@@ -1002,46 +1002,74 @@ pub fn goal_holds(goal: &[(crate::PredId, Vec<Sym>, bool)], state: &crate::State
 /// `id task args -> method child-ids` line per decomposition, `<==`. Needs the plan's
 /// decomposition tree ([`SearchConfig::record_tree`](crate::SearchConfig::record_tree)).
 pub fn write_plan<P>(plan: &Plan<P>, objects: &crate::Objects) -> String {
-    let mut out = String::from("==>\n");
-    let args = |a: &[Sym]| a.iter().map(|s| format!(" {}", objects.name(*s))).collect::<String>();
+    // About a line of 40 bytes per step and per decomposition.
+    let mut out = String::with_capacity(64 + 80 * plan.steps.len());
+    out.push_str("==>\n");
     for (i, s) in plan.steps.iter().enumerate() {
-        let _ = writeln!(out, "{i} {}{}", s.name, args(&s.args));
+        let _ = write!(out, "{i} {}", s.name);
+        push_args(&mut out, &s.args, objects);
+        out.push('\n');
     }
-    let mut next = plan.steps.len();
-    let mut lines = Vec::new();
-    let roots: Vec<usize> = plan.tree.iter().map(|c| number(c, &mut next, &mut lines, &args)).collect();
-    let _ = writeln!(out, "root{}", roots.iter().map(|r| format!(" {r}")).collect::<String>());
-    for l in lines {
-        out.push_str(&l);
+    let mut numbering =
+        Numbering { next: plan.steps.len(), text: String::new(), lines: Vec::new(), ids: Vec::new() };
+    let roots: Vec<usize> = plan.tree.iter().map(|c| numbering.number(c, objects)).collect();
+    out.push_str("root");
+    for r in roots {
+        let _ = write!(out, " {r}");
+    }
+    out.push('\n');
+    for range in numbering.lines {
+        out.push_str(&numbering.text[range]);
     }
     out.push_str("<==\n");
     out
 }
 
-/// The id of `c`; compound nodes get the next free id and their line (children first
-/// numbered, so that ids follow the tree). Recursion is as deep as the decomposition.
-fn number(
-    c: &TreeChild,
-    next: &mut usize,
-    lines: &mut Vec<String>,
-    args: &dyn Fn(&[Sym]) -> String,
-) -> usize {
-    match c {
-        TreeChild::Step(i) => *i,
-        TreeChild::Node(n) => {
-            let id = *next;
-            *next += 1;
-            let slot = lines.len();
-            lines.push(String::new());
-            let children: Vec<usize> = n.children.iter().map(|c| number(c, next, lines, args)).collect();
-            lines[slot] = format!(
-                "{id} {}{} -> {}{}\n",
-                n.task.def.name,
-                args(&n.task.args),
-                n.decomposition,
-                children.iter().map(|c| format!(" {c}")).collect::<String>()
-            );
-            id
+fn push_args(out: &mut String, args: &[Sym], objects: &crate::Objects) {
+    for a in args {
+        out.push(' ');
+        out.push_str(objects.name(*a));
+    }
+}
+
+/// The decomposition lines of a plan being written: their text, one buffer, and where
+/// each line is in it, by id (a line is written after its children, listed before them).
+struct Numbering {
+    next: usize,
+    text: String,
+    lines: Vec<std::ops::Range<usize>>,
+    /// Children's ids, a stack shared by the nodes being numbered.
+    ids: Vec<usize>,
+}
+
+impl Numbering {
+    /// The id of `c`; compound nodes get the next free id and their line (children
+    /// numbered after it, so that ids follow the tree). Recursion is as deep as the
+    /// decomposition.
+    fn number(&mut self, c: &TreeChild, objects: &crate::Objects) -> usize {
+        match c {
+            TreeChild::Step(i) => *i,
+            TreeChild::Node(n) => {
+                let id = self.next;
+                self.next += 1;
+                let slot = self.lines.len();
+                self.lines.push(0..0);
+                let base = self.ids.len();
+                for c in &n.children {
+                    let child = self.number(c, objects);
+                    self.ids.push(child);
+                }
+                let start = self.text.len();
+                let _ = write!(self.text, "{id} {}", n.task.def.name);
+                push_args(&mut self.text, &n.task.args, objects);
+                let _ = write!(self.text, " -> {}", n.decomposition);
+                for c in self.ids.drain(base..) {
+                    let _ = write!(self.text, " {c}");
+                }
+                self.text.push('\n');
+                self.lines[slot] = start..self.text.len();
+                id
+            }
         }
     }
 }

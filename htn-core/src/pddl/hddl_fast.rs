@@ -29,7 +29,7 @@ const NOT_ATOMS: &[&str] = &[
 enum Tok<'a> {
     Open,
     Close,
-    Name(Cow<'a, str>),
+    Name(&'a str),
     End,
 }
 
@@ -66,12 +66,7 @@ impl<'a> Lex<'a> {
                     while b.get(self.i).is_some_and(|&c| !space(c) && !matches!(c, b'(' | b')' | b';')) {
                         self.i += 1;
                     }
-                    let text = &self.s[start..self.i];
-                    return Tok::Name(if text.bytes().any(|c| c.is_ascii_uppercase()) {
-                        Cow::Owned(text.to_ascii_lowercase())
-                    } else {
-                        Cow::Borrowed(text)
-                    });
+                    return Tok::Name(&self.s[start..self.i]);
                 }
             }
         }
@@ -79,7 +74,7 @@ impl<'a> Lex<'a> {
     }
 
     /// A plain name: not a variable, keyword or `-`.
-    fn name(&mut self) -> Option<Cow<'a, str>> {
+    fn name(&mut self) -> Option<&'a str> {
         match self.next() {
             Tok::Name(n) if plain(&n) => Some(n),
             _ => None,
@@ -95,9 +90,9 @@ impl<'a> Lex<'a> {
     }
 
     /// The rest of an atom after its `(`: `pred args... )`, arguments appended to `args`.
-    fn atom(&mut self, args: &mut Vec<Cow<'a, str>>) -> Option<Cow<'a, str>> {
+    fn atom(&mut self, args: &mut Vec<&'a str>) -> Option<&'a str> {
         let head = self.name()?;
-        if NOT_ATOMS.contains(&head.as_ref()) {
+        if NOT_ATOMS.contains(&head) {
             return None;
         }
         loop {
@@ -116,8 +111,8 @@ fn plain(n: &str) -> bool {
 
 /// Atoms read: (predicate or task, where its arguments start in the shared list).
 struct Atoms<'a> {
-    heads: Vec<(Cow<'a, str>, usize)>,
-    args: Vec<Cow<'a, str>>,
+    heads: Vec<(&'a str, usize)>,
+    args: Vec<&'a str>,
 }
 
 impl<'a> Atoms<'a> {
@@ -132,23 +127,23 @@ impl<'a> Atoms<'a> {
         Some(())
     }
 
-    fn iter(&self) -> impl Iterator<Item = (&str, &[Cow<'a, str>])> {
+    fn iter(&self) -> impl Iterator<Item = (&str, &[&'a str])> {
         self.heads.iter().enumerate().map(|(i, (h, start))| {
             let end = self.heads.get(i + 1).map_or(self.args.len(), |n| n.1);
-            (h.as_ref(), &self.args[*start..end])
+            (*h, &self.args[*start..end])
         })
     }
 }
 
 /// A problem as read, names unresolved.
 struct Raw<'a> {
-    domain: Option<Cow<'a, str>>,
-    objects: Vec<(Cow<'a, str>, Cow<'a, str>)>,
+    domain: Option<&'a str>,
+    objects: Vec<(&'a str, &'a str)>,
     init: Atoms<'a>,
     goal: Atoms<'a>,
     positive: Vec<bool>,
     tasks: Atoms<'a>,
-    ids: Vec<Option<Cow<'a, str>>>,
+    ids: Vec<Option<&'a str>>,
     ordering: Vec<(usize, usize)>,
 }
 
@@ -158,9 +153,9 @@ fn read(src: &str) -> Option<Raw<'_>> {
     }
     let mut lex = Lex { s: src, i: 0 };
     lex.open()?;
-    (lex.next() == Tok::Name("define".into())).then_some(())?;
+    (lex.next() == Tok::Name("define")).then_some(())?;
     lex.open()?;
-    (lex.next() == Tok::Name("problem".into())).then_some(())?;
+    (lex.next() == Tok::Name("problem")).then_some(())?;
     lex.name()?;
     lex.close()?;
     let mut raw = Raw {
@@ -173,7 +168,7 @@ fn read(src: &str) -> Option<Raw<'_>> {
         ids: Vec::new(),
         ordering: Vec::new(),
     };
-    let mut seen: Vec<Cow<'_, str>> = Vec::new();
+    let mut seen: Vec<&'_ str> = Vec::new();
     loop {
         match lex.next() {
             Tok::Close => break,
@@ -184,7 +179,7 @@ fn read(src: &str) -> Option<Raw<'_>> {
         if seen.contains(&key) {
             return None;
         }
-        match key.as_ref() {
+        match key {
             ":domain" => {
                 raw.domain = Some(lex.name()?);
                 lex.close()?;
@@ -192,7 +187,7 @@ fn read(src: &str) -> Option<Raw<'_>> {
             ":requirements" => loop {
                 match lex.next() {
                     Tok::Close => break,
-                    Tok::Name(n) if HDDL_REQUIREMENTS.contains(&n.as_ref()) => {}
+                    Tok::Name(n) if HDDL_REQUIREMENTS.contains(&n) => {}
                     _ => return None,
                 }
             },
@@ -216,7 +211,7 @@ fn read(src: &str) -> Option<Raw<'_>> {
     (lex.next() == Tok::End && raw.domain.is_some()).then_some(raw)
 }
 
-fn objects<'a>(lex: &mut Lex<'a>, out: &mut Vec<(Cow<'a, str>, Cow<'a, str>)>) -> Option<()> {
+fn objects<'a>(lex: &mut Lex<'a>, out: &mut Vec<(&'a str, &'a str)>) -> Option<()> {
     let mut pending = 0;
     loop {
         match lex.next() {
@@ -228,12 +223,12 @@ fn objects<'a>(lex: &mut Lex<'a>, out: &mut Vec<(Cow<'a, str>, Cow<'a, str>)>) -
                 let ty = lex.name()?;
                 let at = out.len() - pending;
                 for o in &mut out[at..] {
-                    o.1 = ty.clone();
+                    o.1 = ty;
                 }
                 pending = 0;
             }
             Tok::Name(n) if plain(&n) => {
-                out.push((n, Cow::Borrowed(OBJECT)));
+                out.push((n, OBJECT));
                 pending += 1;
             }
             _ => return None,
@@ -247,12 +242,12 @@ fn goal<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
     lex.open()?;
     let literal = |lex: &mut Lex<'a>, raw: &mut Raw<'a>, first: Tok<'a>| -> Option<()> {
         let positive = match &first {
-            Tok::Name(n) if n == "not" => false,
+            Tok::Name(n) if *n == "not" => false,
             _ => true,
         };
         if positive {
             let Tok::Name(head) = first else { return None };
-            if NOT_ATOMS.contains(&head.as_ref()) || !plain(&head) {
+            if NOT_ATOMS.contains(&head) || !plain(&head) {
                 return None;
             }
             let start = raw.goal.args.len();
@@ -279,7 +274,7 @@ fn goal<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
                 Tok::Close => return Some(()),
                 Tok::Open => {
                     let first = lex.next();
-                    if first == Tok::Close || first == Tok::Name("and".into()) {
+                    if first == Tok::Close || first == Tok::Name("and") {
                         return None;
                     }
                     literal(lex, raw, first)?;
@@ -294,8 +289,8 @@ fn goal<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
 /// `(:htn` after its keyword: `:parameters ()`, the subtasks, their `:ordering`.
 fn htn<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
     let mut ordered = None;
-    let mut pairs: Vec<(Cow<'a, str>, Cow<'a, str>)> = Vec::new();
-    let mut keys: Vec<Cow<'a, str>> = Vec::new();
+    let mut pairs: Vec<(&'a str, &'a str)> = Vec::new();
+    let mut keys: Vec<&'a str> = Vec::new();
     loop {
         let key = match lex.next() {
             Tok::Close => break,
@@ -306,7 +301,7 @@ fn htn<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
         if keys.contains(&key) {
             return None;
         }
-        match key.as_ref() {
+        match key {
             ":parameters" => {
                 lex.open()?;
                 lex.close()?;
@@ -327,14 +322,14 @@ fn htn<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
     if ordered == Some(true) {
         raw.ordering.extend((1..n).map(|i| (i - 1, i)));
     }
-    let index = |id: &str| raw.ids.iter().position(|i| i.as_deref() == Some(id));
+    let index = |id: &str| raw.ids.iter().position(|i| *i == Some(id));
     for (a, b) in &pairs {
         let (a, b) = (index(a)?, index(b)?);
         raw.ordering.push((a, b));
     }
     for (i, id) in raw.ids.iter().enumerate() {
         if let Some(id) = id
-            && raw.ids[..i].iter().any(|o| o.as_deref() == Some(id))
+            && raw.ids[..i].iter().any(|o| *o == Some(id))
         {
             return None;
         }
@@ -345,7 +340,7 @@ fn htn<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
 /// One subtask after its `(`: `id (task args))` or `task args)`.
 fn subtask<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
     let first = lex.name()?;
-    if NOT_ATOMS.contains(&first.as_ref()) {
+    if NOT_ATOMS.contains(&first) {
         return None;
     }
     let start = raw.tasks.args.len();
@@ -389,13 +384,13 @@ fn subtasks<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
     }
 }
 
-fn ordering<'a>(lex: &mut Lex<'a>, out: &mut Vec<(Cow<'a, str>, Cow<'a, str>)>) -> Option<()> {
+fn ordering<'a>(lex: &mut Lex<'a>, out: &mut Vec<(&'a str, &'a str)>) -> Option<()> {
     lex.open()?;
-    let pair = |lex: &mut Lex<'a>, out: &mut Vec<(Cow<'a, str>, Cow<'a, str>)>, op: Tok<'a>| -> Option<()> {
+    let pair = |lex: &mut Lex<'a>, out: &mut Vec<(&'a str, &'a str)>, op: Tok<'a>| -> Option<()> {
         let Tok::Name(op) = op else { return None };
         let (a, b) = (lex.name()?, lex.name()?);
         lex.close()?;
-        match op.as_ref() {
+        match op {
             "<" => out.push((a, b)),
             ">" => out.push((b, a)),
             _ => return None,
@@ -440,64 +435,54 @@ fn type_known(sig: &Signatures, ty: &str) -> bool {
     ty == OBJECT || sig.types.iter().any(|t| t.0 == ty || t.1 == ty)
 }
 
-fn resolve(b: &ProblemBuilder, args: &[Cow<'_, str>], out: &mut Vec<Sym>) -> Option<()> {
-    out.clear();
-    for a in args {
-        out.push(b.sym(a).ok()?);
-    }
-    Some(())
-}
-
 /// Reads `src` into `compiled` as [`load_problem`](super::hddl::load_problem) does, or
 /// `None` (see the module's documentation).
 pub(super) fn load(compiled: &Compiled, src: &str) -> Option<Loaded> {
-    let raw = read(src)?;
+    // PDDL is case-insensitive: lowercased at once, so that every name is a slice.
+    let text = if src.bytes().any(|c| c.is_ascii_uppercase()) {
+        Cow::Owned(src.to_ascii_lowercase())
+    } else {
+        Cow::Borrowed(src)
+    };
+    let raw = read(&text)?;
     let sig = compiled.signatures;
-    if raw.domain.as_deref() != Some(sig.name) {
+    if raw.domain != Some(sig.name) {
         return None;
     }
-    // Every name the problem may use, with its type: constants, then objects.
-    let mut types: FxHashMap<&str, &str> = FxHashMap::default();
-    types.reserve(sig.constants.len() + raw.objects.len());
-    for (c, ty) in sig.constants {
-        types.entry(c).or_insert(ty);
+    let mut types = Types::new(sig);
+    // Every name the problem may use: constants, then objects, each once.
+    let mut declared: FxHashMap<&str, ()> = FxHashMap::default();
+    declared.reserve(sig.constants.len() + raw.objects.len());
+    for (c, _) in sig.constants {
+        declared.insert(c, ());
     }
     for (o, ty) in &raw.objects {
-        if types.insert(o, ty).is_some() || !type_known(sig, ty) {
+        if declared.insert(o, ()).is_some() || !type_known(sig, ty) {
             return None;
         }
     }
-    let mut subtype: FxHashMap<(&str, &str), bool> = FxHashMap::default();
-    let mut fits = |ty: &'static str, arg: &str| -> bool {
-        let Some(&found) = types.get(arg) else { return false };
-        *subtype.entry((found, ty)).or_insert_with(|| is_subtype(sig, found, ty))
-    };
     let schema = compiled.domain.schema;
     // The first declaration counts, as in the careful reader.
-    let mut preds: FxHashMap<&str, (PredId, &'static [&'static str])> = FxHashMap::default();
+    let mut preds: FxHashMap<&str, (PredId, Vec<u16>)> = FxHashMap::default();
     for &(name, params) in sig.predicates.iter().rev() {
-        if let Some(p) = schema.predicate_named(name) {
-            preds.insert(name, (p, params));
-        } else {
-            preds.remove(name);
-        }
+        match schema.predicate_named(name) {
+            Some(p) => preds.insert(name, (p, params.iter().map(|t| types.id(t)).collect())),
+            None => preds.remove(name),
+        };
     }
-    let pred = |name: &str| preds.get(name).copied();
-    for (name, args) in raw.init.iter().chain(raw.goal.iter()) {
-        let (_, params) = pred(name)?;
-        if params.len() != args.len() || !params.iter().zip(args).all(|(ty, a)| fits(ty, a)) {
-            return None;
-        }
-    }
-    let mut tasks = Vec::with_capacity(raw.ids.len());
     let mut b = ProblemBuilder::new(schema).ok()?;
     let constants = sig.constants.iter().map(|(n, ty)| (*n, *ty));
-    let objects = raw.objects.iter().map(|(n, ty)| (n.as_ref(), ty.as_ref()));
-    // The type facts of each type, walked up the hierarchy once.
+    let objects = raw.objects.iter().map(|(n, ty)| (*n, *ty));
+    // The type facts of each type, walked up the hierarchy once; each object's type.
     let mut chains: FxHashMap<&str, Vec<PredId>> = FxHashMap::default();
     let mut name_buf = String::new();
+    let mut of_sym: Vec<u16> = Vec::with_capacity(sig.constants.len() + raw.objects.len());
     for (i, (name, ty)) in constants.chain(objects).enumerate() {
         let sym = b.object_named(name, OBJECT).ok()?;
+        if of_sym.len() <= sym.index() {
+            of_sym.resize(sym.index() + 1, u16::MAX);
+        }
+        of_sym[sym.index()] = types.id(ty);
         let chain = chains.entry(ty).or_insert_with(|| {
             let mut out = Vec::new();
             let mut ty = ty;
@@ -528,28 +513,90 @@ pub(super) fn load(compiled: &Compiled, src: &str) -> Option<Loaded> {
         }
     }
     let mut syms = Vec::new();
+    let fits =
+        |b: &ProblemBuilder, types: &mut Types<'_>, params: &[u16], args: &[&str], syms: &mut Vec<Sym>| {
+            fits(b, types, &of_sym, params, args, syms)
+        };
     for (name, args) in raw.init.iter() {
-        let (p, _) = pred(name)?;
-        resolve(&b, args, &mut syms)?;
-        b.fact(p, &syms).ok()?;
+        let (p, params) = preds.get(name)?;
+        fits(&b, &mut types, params, args, &mut syms)?;
+        b.fact(*p, &syms).ok()?;
     }
+    let mut goal = Vec::with_capacity(raw.positive.len());
+    for ((name, args), &positive) in raw.goal.iter().zip(&raw.positive) {
+        let (p, params) = preds.get(name)?;
+        fits(&b, &mut types, params, args, &mut syms)?;
+        goal.push((*p, syms.clone(), positive));
+    }
+    let mut tasks = Vec::with_capacity(raw.ids.len());
     for (name, args) in raw.tasks.iter() {
         // Tasks before actions, as `HddlDomain::signature` looks them up.
         let (_, params) = sig.tasks.iter().find(|t| t.0 == name)?;
-        if params.len() != args.len() || !params.iter().zip(args).all(|(ty, a)| fits(ty, a)) {
-            return None;
-        }
-        resolve(&b, args, &mut syms)?;
+        let params: Vec<u16> = params.iter().map(|t| types.id(t)).collect();
+        fits(&b, &mut types, &params, args, &mut syms)?;
         let def = compiled.domain.task(name)?;
         tasks.push(b.make_task(def, &syms).ok()?);
     }
     let order = order_tree(tasks.len(), &raw.ordering)?;
     b.network(to_network(&order, &tasks)).ok()?;
-    let mut goal = Vec::with_capacity(raw.positive.len());
-    for ((name, args), &positive) in raw.goal.iter().zip(&raw.positive) {
-        let (p, _) = pred(name)?;
-        resolve(&b, args, &mut syms)?;
-        goal.push((p, syms.clone(), positive));
-    }
     Some(Loaded { problem: b.build(), goal })
+}
+
+/// The symbols of `args` into `syms`, if each is an object of its parameter's type.
+fn fits(
+    b: &ProblemBuilder,
+    types: &mut Types<'_>,
+    of_sym: &[u16],
+    params: &[u16],
+    args: &[&str],
+    syms: &mut Vec<Sym>,
+) -> Option<()> {
+    if params.len() != args.len() {
+        return None;
+    }
+    syms.clear();
+    for (&want, a) in params.iter().zip(args) {
+        let sym = b.sym(a).ok()?;
+        let found = *of_sym.get(sym.index())?;
+        types.sub(found, want).then_some(())?;
+        syms.push(sym);
+    }
+    Some(())
+}
+
+/// The type names seen, numbered, and which is below which, worked out when first asked.
+struct Types<'a> {
+    sig: &'a Signatures,
+    ids: FxHashMap<&'a str, u16>,
+    names: Vec<&'a str>,
+    below: FxHashMap<(u16, u16), bool>,
+}
+
+impl<'a> Types<'a> {
+    fn new(sig: &'a Signatures) -> Self {
+        Self { sig, ids: FxHashMap::default(), names: Vec::new(), below: FxHashMap::default() }
+    }
+
+    fn id(&mut self, name: &'a str) -> u16 {
+        if let Some(&i) = self.ids.get(name) {
+            return i;
+        }
+        // More types than `u16` numbers: they share the last, and each question about
+        // one of them is answered by its own walk below.
+        let i = u16::try_from(self.names.len()).unwrap_or(u16::MAX);
+        self.names.push(name);
+        self.ids.insert(name, i);
+        i
+    }
+
+    fn sub(&mut self, ty: u16, ancestor: u16) -> bool {
+        if ty == u16::MAX || ancestor == u16::MAX {
+            return false;
+        }
+        let (sig, names) = (self.sig, &self.names);
+        *self
+            .below
+            .entry((ty, ancestor))
+            .or_insert_with(|| is_subtype(sig, names[ty as usize], names[ancestor as usize]))
+    }
 }

@@ -137,13 +137,14 @@ fn learn(d: &crate::task::DecompositionDef) -> Shape {
 
 /// The arguments of a learned first task under `binding`.
 fn instantiate(slots: &[Slot], binding: &[Sym]) -> Args {
-    slots
-        .iter()
-        .map(|s| match *s {
+    let mut args = Args::new();
+    for s in slots {
+        args.push(match *s {
             Slot::Binding(i) => binding.get(i).copied().unwrap_or(Sym::NONE),
             Slot::Fixed(sym) => sym,
-        })
-        .collect()
+        });
+    }
+    args
 }
 
 fn key(task: &Task) -> (usize, Args) {
