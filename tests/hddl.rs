@@ -186,6 +186,61 @@ fn the_ipc_2020_files_read_when_the_benchmarks_are_here() {
     }
 }
 
+/// Both readers of `src`: the quick one must read it (`quick`) or decline it, and read
+/// what the careful one reads.
+fn same_reading(compiled: &hddl::Compiled, src: &str, quick: bool) {
+    let careful = hddl::load_problem_carefully(compiled, src).map(|l| format!("{l:?}"));
+    match hddl::load_problem_quickly(compiled, src) {
+        Some(l) => {
+            assert!(quick, "read quickly, expected to be declined:\n{src}");
+            assert_eq!(Ok(format!("{l:?}")), careful.map_err(|e| e.to_string()), "{src}");
+        }
+        None => assert!(!quick, "declined, expected to be read quickly:\n{src}"),
+    }
+}
+
+#[test]
+fn the_quick_reader_reads_what_the_careful_one_does() {
+    let p1 = include_str!("hddl/logistics-p1.hddl");
+    same_reading(&logistics::HDDL, p1, true);
+    // Case, comments, a partial order with `:ordering`, a negated goal, no goal.
+    let variants = [
+        p1.replace("(:domain mini-logistics)", "(:DOMAIN Mini-Logistics) ; the domain\n"),
+        p1.replace(
+            ":ordered-subtasks (and (t1 (deliver-all pk1 pk2 loc-b)))",
+            ":subtasks (and (t1 (deliver pk1 loc-b)) (t2 (deliver pk2 loc-b))) :ordering (and (< t2 t1))",
+        ),
+        p1.replace(":ordered-subtasks (and (t1 (deliver-all pk1 pk2 loc-b)))", ":tasks ()"),
+        p1.replace("(at truck1 depot))))", "(not (at truck1 loc-a)))))"),
+        p1.replace("(:goal (and (delivered pk1) (delivered pk2) (at truck1 depot)))", ""),
+    ];
+    for v in &variants {
+        same_reading(&logistics::HDDL, v, true);
+    }
+    // Declined, and read carefully: mistakes and what the quick reader leaves alone.
+    let declined = [
+        p1.replace("(at cart1 loc-a)", "(at cart1 loc-z)"),
+        p1.replace("(at cart1 loc-a)", "(at loc-a cart1)"),
+        p1.replace("(at cart1 loc-a)", "(at cart1)"),
+        p1.replace("(:domain mini-logistics)", "(:domain other)"),
+        p1.replace("pk1 pk2 - package", "pk1 pk2 - parcel"),
+        p1.replace("pk1 pk2 - package", "pk1 pk1 - package"),
+        p1.replace("(t1 (deliver-all pk1 pk2 loc-b))", "(t1 (deliver-all pk1 loc-b))"),
+        p1.replace("(t1 (deliver-all pk1 pk2 loc-b))", "(t1 (deliver-everything pk1 pk2 loc-b))"),
+        p1.replace("(:goal (and", "(:goal (or"),
+        p1.replace("(at cart1 loc-a)", "(at cart1 \"loc-a\")"),
+        p1.replace("(at cart1 loc-a)", "(at cart1 lôc-a)"),
+        format!("{p1})"),
+    ];
+    for v in &declined {
+        same_reading(&logistics::HDDL, v, false);
+    }
+    same_reading(&roads::HDDL, include_str!("hddl/roads-p1.hddl"), true);
+    same_reading(&roads::HDDL, include_str!("hddl/roads-maze.hddl"), true);
+    same_reading(&hops::HDDL, include_str!("hddl/hops-p1.hddl"), true);
+    same_reading(&hops::HDDL, include_str!("hddl/hops-p2.hddl"), true);
+}
+
 mod roads {
     htn::hddl_domain!("tests/hddl/roads.hddl");
 }

@@ -845,15 +845,23 @@ fn htn_error(span: Span, e: crate::ProblemError) -> PddlError {
 /// line and column.
 pub fn load_problem(compiled: &Compiled, src: &str) -> Result<Loaded> {
     // Most problems are plain: read quickly; the rest, and every mistake, read carefully.
-    if let Some(loaded) = super::hddl_fast::load(compiled, src) {
+    if let Some(loaded) = load_problem_quickly(compiled, src) {
         return Ok(loaded);
     }
-    load_carefully(compiled, src)
+    load_problem_carefully(compiled, src)
 }
 
-/// [`load_problem`] the careful way: the domain's text and the problem parsed into their
-/// syntax trees, every check with its message.
-fn load_carefully(compiled: &Compiled, src: &str) -> Result<Loaded> {
+/// [`load_problem`]'s quick reader alone: one pass over the text, the domain's
+/// [`Signatures`]; `None` for a problem outside the plain IPC form or with a mistake
+/// (where [`load_problem`] reads it carefully). When it reads a problem, it reads what
+/// [`load_problem_carefully`] does.
+pub fn load_problem_quickly(compiled: &Compiled, src: &str) -> Option<Loaded> {
+    super::hddl_fast::load(compiled, src)
+}
+
+/// [`load_problem`]'s careful reader alone: the domain's text and the problem parsed
+/// into their syntax trees, every check with its message.
+pub fn load_problem_carefully(compiled: &Compiled, src: &str) -> Result<Loaded> {
     let domain = parse_domain(compiled.source)?;
     let p = parse_problem(src)?;
     p.check(&domain)?;
