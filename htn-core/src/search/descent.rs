@@ -94,6 +94,25 @@ enum Slot {
 thread_local! {
     /// The learned shapes, by the address of their (static) decomposition.
     static LEADS: RefCell<FxHashMap<usize, Shape>> = RefCell::new(FxHashMap::default());
+    /// The bindings [`Search::decomposition_order`] works in, kept between calls.
+    static ORDERING: RefCell<(Bindings, Bindings)> = RefCell::new(Default::default());
+    /// The buffers of [`Search::descent`]'s exploration, kept between calls.
+    static EXPLORING: RefCell<Explore> = RefCell::new(Explore::default());
+}
+
+/// What one exploration of [`Search::descent`] works in.
+#[derive(Default)]
+struct Explore {
+    scratch: Bindings,
+    bindings: Bindings,
+    /// The tasks seen, by key: their index in `tasks`.
+    index: FxHashMap<(usize, Args), usize>,
+    tasks: Vec<Task>,
+    /// Per task seen: its estimate so far.
+    value: Vec<u32>,
+    /// (task, parent): the task is the first subtask of one of the parent's alternatives.
+    edges: Vec<(usize, usize)>,
+    heap: BinaryHeap<Reverse<(u32, usize)>>,
 }
 
 /// Two sets of stand-in symbols, far above any real object's index (never `Sym::NONE`).
@@ -233,7 +252,7 @@ impl<P: PathPlanner> Search<'_, P> {
     /// alternative (stable, so ties keep the author's order), those that can never start
     /// last.
     pub(super) fn decomposition_order(&self, memo: &SharedDescents, task: &Task, m: &MethodDef) -> Vec<u16> {
-        let (mut bindings, mut scratch) = (Bindings::default(), Bindings::default());
+        let (mut bindings, mut scratch) = ORDERING.take();
         let mut keyed: Vec<(u32, u16)> = m
             .decompositions
             .iter()
@@ -248,6 +267,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 (nearest, i as u16)
             })
             .collect();
+        ORDERING.set((bindings, scratch));
         keyed.sort_by_key(|&(k, _)| k);
         keyed.into_iter().map(|(_, i)| i).collect()
     }
@@ -260,15 +280,13 @@ impl<P: PathPlanner> Search<'_, P> {
         if let Some(&d) = memo.borrow().known.get(&key(task)) {
             return d;
         }
-        let mut scratch = Bindings::default();
-        let mut index: FxHashMap<(usize, Args), usize> = FxHashMap::default();
-        let mut tasks: Vec<Task> = vec![task.clone()];
-        // Per task seen: its estimate so far, and the tasks whose first subtask it is.
-        let mut value: Vec<u32> = vec![NEVER];
-        let mut parents: Vec<Vec<usize>> = vec![Vec::new()];
+        // The buffers of the last exploration, reused (a nested one would start afresh).
+        let mut ex = EXPLORING.take();
+        let Explore { scratch, bindings, index, tasks, value, edges, heap } = &mut ex;
+        tasks.push(task.clone());
+        value.push(NEVER);
         index.insert(key(task), 0);
         let mut next = 0;
-        let mut bindings = Bindings::default();
         while next < tasks.len() {
             let x = tasks[next].clone();
             next += 1;
@@ -276,9 +294,9 @@ impl<P: PathPlanner> Search<'_, P> {
             let i = next - 1;
             for (decomp, d) in m.decompositions.iter().enumerate() {
                 bindings.reset(d.variables);
-                (d.bindings)(&x.args, &self.state, &mut bindings);
+                (d.bindings)(&x.args, &self.state, bindings);
                 for b in 0..bindings.len() {
-                    match self.first_of(&x, decomp, bindings.get(b), &mut scratch) {
+                    match self.first_of(&x, decomp, bindings.get(b), scratch) {
                         First::Now => value[i] = 0,
                         First::Blocked => {}
                         First::Compound(y) => {
@@ -286,12 +304,12 @@ impl<P: PathPlanner> Search<'_, P> {
                             if let Some(&known) = memo.borrow().known.get(&k) {
                                 value[i] = value[i].min(known.saturating_add(1));
                             } else if let Some(&j) = index.get(&k) {
-                                parents[j].push(i);
+                                edges.push((j, i));
                             } else if tasks.len() < EXPLORE {
+                                edges.push((tasks.len(), i));
                                 index.insert(k, tasks.len());
                                 tasks.push(y);
                                 value.push(NEVER);
-                                parents.push(vec![i]);
                             } else {
                                 // Unexplored: counted as starting at once.
                                 value[i] = value[i].min(1);
@@ -301,24 +319,32 @@ impl<P: PathPlanner> Search<'_, P> {
                 }
             }
         }
-        // Unit steps from each task to the tasks it is the first subtask of.
-        let mut heap: BinaryHeap<Reverse<(u32, usize)>> =
-            value.iter().enumerate().filter(|(_, v)| **v != NEVER).map(|(i, &v)| Reverse((v, i))).collect();
+        // Unit steps from each task to the tasks it is the first subtask of (the edges
+        // by task, so that each task's are a range).
+        edges.sort_unstable();
+        heap.extend(value.iter().enumerate().filter(|(_, v)| **v != NEVER).map(|(i, &v)| Reverse((v, i))));
         while let Some(Reverse((v, i))) = heap.pop() {
             if v > value[i] {
                 continue;
             }
-            for &p in &parents[i] {
+            let from = edges.partition_point(|e| e.0 < i);
+            for &(_, p) in edges[from..].iter().take_while(|e| e.0 == i) {
                 if v + 1 < value[p] {
                     value[p] = v + 1;
                     heap.push(Reverse((v + 1, p)));
                 }
             }
         }
+        let first = value[0];
         let mut memo = memo.borrow_mut();
-        for (t, v) in tasks.iter().zip(&value) {
-            memo.known.insert(key(t), *v);
+        for (t, v) in tasks.drain(..).zip(value.iter()) {
+            memo.known.insert((std::ptr::from_ref(t.def) as usize, t.args), *v);
         }
-        value[0]
+        drop(memo);
+        value.clear();
+        edges.clear();
+        index.clear();
+        EXPLORING.set(ex);
+        first
     }
 }
