@@ -76,7 +76,7 @@ impl<'a> Lex<'a> {
     /// A plain name: not a variable, keyword or `-`.
     fn name(&mut self) -> Option<&'a str> {
         match self.next() {
-            Tok::Name(n) if plain(&n) => Some(n),
+            Tok::Name(n) if plain(n) => Some(n),
             _ => None,
         }
     }
@@ -98,7 +98,7 @@ impl<'a> Lex<'a> {
         loop {
             match self.next() {
                 Tok::Close => return Some(head),
-                Tok::Name(n) if plain(&n) => args.push(n),
+                Tok::Name(n) if plain(n) => args.push(n),
                 _ => return None,
             }
         }
@@ -216,7 +216,7 @@ fn objects<'a>(lex: &mut Lex<'a>, out: &mut Vec<(&'a str, &'a str)>) -> Option<(
     loop {
         match lex.next() {
             Tok::Close => break,
-            Tok::Name(n) if n == "-" => {
+            Tok::Name("-") => {
                 if pending == 0 {
                     return None;
                 }
@@ -227,7 +227,7 @@ fn objects<'a>(lex: &mut Lex<'a>, out: &mut Vec<(&'a str, &'a str)>) -> Option<(
                 }
                 pending = 0;
             }
-            Tok::Name(n) if plain(&n) => {
+            Tok::Name(n) if plain(n) => {
                 out.push((n, OBJECT));
                 pending += 1;
             }
@@ -241,20 +241,17 @@ fn objects<'a>(lex: &mut Lex<'a>, out: &mut Vec<(&'a str, &'a str)>) -> Option<(
 fn goal<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
     lex.open()?;
     let literal = |lex: &mut Lex<'a>, raw: &mut Raw<'a>, first: Tok<'a>| -> Option<()> {
-        let positive = match &first {
-            Tok::Name(n) if *n == "not" => false,
-            _ => true,
-        };
+        let positive = first != Tok::Name("not");
         if positive {
             let Tok::Name(head) = first else { return None };
-            if NOT_ATOMS.contains(&head) || !plain(&head) {
+            if NOT_ATOMS.contains(&head) || !plain(head) {
                 return None;
             }
             let start = raw.goal.args.len();
             loop {
                 match lex.next() {
                     Tok::Close => break,
-                    Tok::Name(n) if plain(&n) => raw.goal.args.push(n),
+                    Tok::Name(n) if plain(n) => raw.goal.args.push(n),
                     _ => return None,
                 }
             }
@@ -269,7 +266,7 @@ fn goal<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
     };
     match lex.next() {
         Tok::Close => Some(()),
-        Tok::Name(n) if n == "and" => loop {
+        Tok::Name("and") => loop {
             match lex.next() {
                 Tok::Close => return Some(()),
                 Tok::Open => {
@@ -329,7 +326,7 @@ fn htn<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
     }
     for (i, id) in raw.ids.iter().enumerate() {
         if let Some(id) = id
-            && raw.ids[..i].iter().any(|o| *o == Some(id))
+            && raw.ids[..i].contains(&Some(id))
         {
             return None;
         }
@@ -356,7 +353,7 @@ fn subtask<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
             loop {
                 match tok {
                     Tok::Close => break,
-                    Tok::Name(n) if plain(&n) => raw.tasks.args.push(n),
+                    Tok::Name(n) if plain(n) => raw.tasks.args.push(n),
                     _ => return None,
                 }
                 tok = lex.next();
@@ -372,7 +369,7 @@ fn subtasks<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
     lex.open()?;
     match lex.next() {
         Tok::Close => Some(()),
-        Tok::Name(n) if n == "and" => loop {
+        Tok::Name("and") => loop {
             match lex.next() {
                 Tok::Close => return Some(()),
                 Tok::Open => subtask(lex, raw)?,
@@ -399,7 +396,7 @@ fn ordering<'a>(lex: &mut Lex<'a>, out: &mut Vec<(&'a str, &'a str)>) -> Option<
     };
     match lex.next() {
         Tok::Close => Some(()),
-        Tok::Name(n) if n == "and" => loop {
+        Tok::Name("and") => loop {
             match lex.next() {
                 Tok::Close => return Some(()),
                 Tok::Open => {
