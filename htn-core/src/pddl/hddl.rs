@@ -987,6 +987,9 @@ impl Loaded {
         &self,
         steps: &[crate::Step<()>],
     ) -> std::result::Result<bool, crate::replay::ReplayError> {
+        if let Some(reached) = self.goal_reached_quickly(steps) {
+            return Ok(reached);
+        }
         let mut state = self.problem.state.clone();
         crate::replay::replay(
             &mut crate::NoGeometry,
@@ -997,6 +1000,30 @@ impl Loaded {
             |_, _, _| None,
         )?;
         Ok(goal_holds(&self.goal, &state))
+    }
+
+    /// [`Loaded::goal_reached`] for a plan each of whose steps applies with its own
+    /// binding: the effects applied, nothing else of a replay done (no geometry here);
+    /// `None` at a step that does not apply so, which the replay then explains.
+    fn goal_reached_quickly(&self, steps: &[crate::Step<()>]) -> Option<bool> {
+        let mut state = self.problem.state.clone();
+        let mut bindings = crate::task::Bindings::default();
+        let mut effects = crate::task::Effects::default();
+        for step in steps {
+            let crate::TaskBody::Operator(op) = &step.def.body else { return None };
+            bindings.reset(op.variables);
+            (op.bindings)(&step.args, &state, &mut bindings);
+            if !(0..bindings.len()).any(|i| bindings.get(i) == &step.binding[..]) {
+                return None;
+            }
+            effects.clear();
+            (op.effects)(&step.binding, &mut effects);
+            if let Some(numeric) = op.numeric {
+                numeric(&step.binding, &state, &mut effects);
+            }
+            effects.apply(&mut state);
+        }
+        Some(goal_holds(&self.goal, &state))
     }
 }
 
