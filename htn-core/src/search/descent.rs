@@ -156,18 +156,23 @@ fn learn(d: &crate::task::DecompositionDef) -> Shape {
 
 /// The arguments of a learned first task under `binding`.
 fn instantiate(slots: &[Slot], binding: &[Sym]) -> Args {
-    let mut args = Args::new();
-    for s in slots {
-        args.push(match *s {
-            Slot::Binding(i) => binding.get(i).copied().unwrap_or(Sym::NONE),
-            Slot::Fixed(sym) => sym,
-        });
+    let arg = |s: &Slot| match *s {
+        Slot::Binding(i) => binding.get(i).copied().unwrap_or(Sym::NONE),
+        Slot::Fixed(sym) => sym,
+    };
+    // Filled in place when the arguments fit inline, as nearly all do.
+    let mut inline = [Sym::NONE; 6];
+    if slots.len() <= inline.len() {
+        for (a, s) in inline.iter_mut().zip(slots) {
+            *a = arg(s);
+        }
+        return Args::from_buf_and_len(inline, slots.len());
     }
-    args
+    slots.iter().map(arg).collect()
 }
 
 fn key(task: &Task) -> (usize, Args) {
-    (std::ptr::from_ref(task.def) as usize, task.args.clone())
+    (std::ptr::from_ref(task.def) as usize, Args::from_slice(&task.args))
 }
 
 /// What the first task of a decomposition is, for the estimate.
@@ -288,7 +293,7 @@ impl<P: PathPlanner> Search<'_, P> {
         index.insert(key(task), 0);
         let mut next = 0;
         while next < tasks.len() {
-            let x = tasks[next].clone();
+            let x = Task { def: tasks[next].def, args: Args::from_slice(&tasks[next].args) };
             next += 1;
             let TaskBody::Method(m) = &x.def.body else { continue };
             let i = next - 1;
