@@ -796,14 +796,33 @@ impl HddlDomain {
     }
 }
 
-/// A domain compiled by `htn::hddl_domain!`: its source (to read its types and
-/// constants at run time, and to tell which file it was compiled from) and its tasks.
+/// A domain compiled by `htn::hddl_domain!`: its source (to tell which file it was
+/// compiled from, and to read it again when a problem needs an error message), what
+/// reading a problem needs of it, and its tasks.
 #[derive(Debug)]
 pub struct Compiled {
     /// The domain file, as compiled.
     pub source: &'static str,
+    /// The names and types a problem is checked against.
+    pub signatures: &'static Signatures,
     /// The compiled domain.
     pub domain: &'static crate::Domain,
+}
+
+/// What reading a problem needs of its HDDL domain, as `htn::hddl_domain!` read it at
+/// build time, so that a problem is read without parsing the domain's text again.
+#[derive(Debug)]
+pub struct Signatures {
+    /// The domain's name (lowercase).
+    pub name: &'static str,
+    /// Each declared type and its parent, in order.
+    pub types: &'static [(&'static str, &'static str)],
+    /// Each constant and its type, in order.
+    pub constants: &'static [(&'static str, &'static str)],
+    /// Each predicate and its parameter types, in order.
+    pub predicates: &'static [(&'static str, &'static [&'static str])],
+    /// Each abstract task, then each action, and its parameter types.
+    pub tasks: &'static [(&'static str, &'static [&'static str])],
 }
 
 /// A problem read into a compiled domain, with its goal (checked on the plan's final
@@ -825,6 +844,24 @@ fn htn_error(span: Span, e: crate::ProblemError) -> PddlError {
 /// [`order_tree`]) and the goal. Every name, arity and type is checked; errors carry
 /// line and column.
 pub fn load_problem(compiled: &Compiled, src: &str) -> Result<Loaded> {
+    // Most problems are plain: read quickly; the rest, and every mistake, read carefully.
+    if let Some(loaded) = load_problem_quickly(compiled, src) {
+        return Ok(loaded);
+    }
+    load_problem_carefully(compiled, src)
+}
+
+/// [`load_problem`]'s quick reader alone: one pass over the text, the domain's
+/// [`Signatures`]; `None` for a problem outside the plain IPC form or with a mistake
+/// (where [`load_problem`] reads it carefully). When it reads a problem, it reads what
+/// [`load_problem_carefully`] does.
+pub fn load_problem_quickly(compiled: &Compiled, src: &str) -> Option<Loaded> {
+    super::hddl_fast::load(compiled, src)
+}
+
+/// [`load_problem`]'s careful reader alone: the domain's text and the problem parsed
+/// into their syntax trees, every check with its message.
+pub fn load_problem_carefully(compiled: &Compiled, src: &str) -> Result<Loaded> {
     let domain = parse_domain(compiled.source)?;
     let p = parse_problem(src)?;
     p.check(&domain)?;
@@ -934,7 +971,7 @@ pub fn load_problem(compiled: &Compiled, src: &str) -> Result<Loaded> {
     Ok(Loaded { problem: b.build(), goal })
 }
 
-fn to_network(order: &Order, tasks: &[crate::Task]) -> Network {
+pub(super) fn to_network(order: &Order, tasks: &[crate::Task]) -> Network {
     match order {
         Order::Task(i) => Network::Task(tasks[*i].clone()),
         Order::Ordered(c) => Network::Ordered(c.iter().map(|o| to_network(o, tasks)).collect()),
@@ -950,6 +987,9 @@ impl Loaded {
         &self,
         steps: &[crate::Step<()>],
     ) -> std::result::Result<bool, crate::replay::ReplayError> {
+        if let Some(reached) = self.goal_reached_quickly(steps) {
+            return Ok(reached);
+        }
         let mut state = self.problem.state.clone();
         crate::replay::replay(
             &mut crate::NoGeometry,
@@ -960,6 +1000,30 @@ impl Loaded {
             |_, _, _| None,
         )?;
         Ok(goal_holds(&self.goal, &state))
+    }
+
+    /// [`Loaded::goal_reached`] for a plan each of whose steps applies with its own
+    /// binding: the effects applied, nothing else of a replay done (no geometry here);
+    /// `None` at a step that does not apply so, which the replay then explains.
+    fn goal_reached_quickly(&self, steps: &[crate::Step<()>]) -> Option<bool> {
+        let mut state = self.problem.state.clone();
+        let mut bindings = crate::task::Bindings::default();
+        let mut effects = crate::task::Effects::default();
+        for step in steps {
+            let crate::TaskBody::Operator(op) = &step.def.body else { return None };
+            bindings.reset(op.variables);
+            (op.bindings)(&step.args, &state, &mut bindings);
+            if !(0..bindings.len()).any(|i| bindings.get(i) == &step.binding[..]) {
+                return None;
+            }
+            effects.clear();
+            (op.effects)(&step.binding, &mut effects);
+            if let Some(numeric) = op.numeric {
+                numeric(&step.binding, &state, &mut effects);
+            }
+            effects.apply(&mut state);
+        }
+        Some(goal_holds(&self.goal, &state))
     }
 }
 
@@ -973,46 +1037,74 @@ pub fn goal_holds(goal: &[(crate::PredId, Vec<Sym>, bool)], state: &crate::State
 /// `id task args -> method child-ids` line per decomposition, `<==`. Needs the plan's
 /// decomposition tree ([`SearchConfig::record_tree`](crate::SearchConfig::record_tree)).
 pub fn write_plan<P>(plan: &Plan<P>, objects: &crate::Objects) -> String {
-    let mut out = String::from("==>\n");
-    let args = |a: &[Sym]| a.iter().map(|s| format!(" {}", objects.name(*s))).collect::<String>();
+    // About a line of 40 bytes per step and per decomposition.
+    let mut out = String::with_capacity(64 + 80 * plan.steps.len());
+    out.push_str("==>\n");
     for (i, s) in plan.steps.iter().enumerate() {
-        let _ = writeln!(out, "{i} {}{}", s.name, args(&s.args));
+        let _ = write!(out, "{i} {}", s.name);
+        push_args(&mut out, &s.args, objects);
+        out.push('\n');
     }
-    let mut next = plan.steps.len();
-    let mut lines = Vec::new();
-    let roots: Vec<usize> = plan.tree.iter().map(|c| number(c, &mut next, &mut lines, &args)).collect();
-    let _ = writeln!(out, "root{}", roots.iter().map(|r| format!(" {r}")).collect::<String>());
-    for l in lines {
-        out.push_str(&l);
+    let mut numbering =
+        Numbering { next: plan.steps.len(), text: String::new(), lines: Vec::new(), ids: Vec::new() };
+    let roots: Vec<usize> = plan.tree.iter().map(|c| numbering.number(c, objects)).collect();
+    out.push_str("root");
+    for r in roots {
+        let _ = write!(out, " {r}");
+    }
+    out.push('\n');
+    for range in numbering.lines {
+        out.push_str(&numbering.text[range]);
     }
     out.push_str("<==\n");
     out
 }
 
-/// The id of `c`; compound nodes get the next free id and their line (children first
-/// numbered, so that ids follow the tree). Recursion is as deep as the decomposition.
-fn number(
-    c: &TreeChild,
-    next: &mut usize,
-    lines: &mut Vec<String>,
-    args: &dyn Fn(&[Sym]) -> String,
-) -> usize {
-    match c {
-        TreeChild::Step(i) => *i,
-        TreeChild::Node(n) => {
-            let id = *next;
-            *next += 1;
-            let slot = lines.len();
-            lines.push(String::new());
-            let children: Vec<usize> = n.children.iter().map(|c| number(c, next, lines, args)).collect();
-            lines[slot] = format!(
-                "{id} {}{} -> {}{}\n",
-                n.task.def.name,
-                args(&n.task.args),
-                n.decomposition,
-                children.iter().map(|c| format!(" {c}")).collect::<String>()
-            );
-            id
+fn push_args(out: &mut String, args: &[Sym], objects: &crate::Objects) {
+    for a in args {
+        out.push(' ');
+        out.push_str(objects.name(*a));
+    }
+}
+
+/// The decomposition lines of a plan being written: their text, one buffer, and where
+/// each line is in it, by id (a line is written after its children, listed before them).
+struct Numbering {
+    next: usize,
+    text: String,
+    lines: Vec<std::ops::Range<usize>>,
+    /// Children's ids, a stack shared by the nodes being numbered.
+    ids: Vec<usize>,
+}
+
+impl Numbering {
+    /// The id of `c`; compound nodes get the next free id and their line (children
+    /// numbered after it, so that ids follow the tree). Recursion is as deep as the
+    /// decomposition.
+    fn number(&mut self, c: &TreeChild, objects: &crate::Objects) -> usize {
+        match c {
+            TreeChild::Step(i) => *i,
+            TreeChild::Node(n) => {
+                let id = self.next;
+                self.next += 1;
+                let slot = self.lines.len();
+                self.lines.push(0..0);
+                let base = self.ids.len();
+                for c in &n.children {
+                    let child = self.number(c, objects);
+                    self.ids.push(child);
+                }
+                let start = self.text.len();
+                let _ = write!(self.text, "{id} {}", n.task.def.name);
+                push_args(&mut self.text, &n.task.args, objects);
+                let _ = write!(self.text, " -> {}", n.decomposition);
+                for c in self.ids.drain(base..) {
+                    let _ = write!(self.text, " {c}");
+                }
+                self.text.push('\n');
+                self.lines[slot] = start..self.text.len();
+                id
+            }
         }
     }
 }

@@ -24,7 +24,7 @@ use super::Search;
 use crate::network::{Network, NetworkBuilder};
 use crate::path_planner::PathPlanner;
 use crate::symbol::Sym;
-use crate::task::{Args, Bindings, MethodDef, Task, TaskBody};
+use crate::task::{Args, Bindings, MethodDef, Task, TaskBody, TaskDef};
 
 /// No first action can be reached: the alternative cannot start in this state.
 pub(super) const NEVER: u32 = u32::MAX;
@@ -70,8 +70,109 @@ fn lead(network: &Network) -> Lead<'_> {
     }
 }
 
+/// The first task of a decomposition as a function of its binding, learned once per
+/// decomposition from its subtask function, so that ordering the alternatives does not
+/// build (and drop) each one's whole network.
+enum Shape {
+    /// No single first task (an empty network, or several unordered tasks).
+    Nothing,
+    /// This task; each argument is a binding slot or a fixed symbol.
+    Task(&'static TaskDef, Vec<Slot>),
+    /// Not a plain function of the binding: the network is built each time.
+    Opaque,
+}
+
+/// Where an argument of a learned first task comes from.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Slot {
+    /// The binding's value at this index.
+    Binding(usize),
+    /// This symbol, whatever the binding.
+    Fixed(Sym),
+}
+
+thread_local! {
+    /// The learned shapes, by the address of their (static) decomposition.
+    static LEADS: RefCell<FxHashMap<usize, Shape>> = RefCell::new(FxHashMap::default());
+    /// The bindings [`Search::decomposition_order`] works in, kept between calls.
+    static ORDERING: RefCell<(Bindings, Bindings)> = RefCell::new(Default::default());
+    /// The buffers of [`Search::descent`]'s exploration, kept between calls.
+    static EXPLORING: RefCell<Explore> = RefCell::new(Explore::default());
+}
+
+/// What one exploration of [`Search::descent`] works in.
+#[derive(Default)]
+struct Explore {
+    scratch: Bindings,
+    bindings: Bindings,
+    /// The tasks seen, by key: their index in `tasks`.
+    index: FxHashMap<(usize, Args), usize>,
+    tasks: Vec<Task>,
+    /// Per task seen: its estimate so far.
+    value: Vec<u32>,
+    /// (task, parent): the task is the first subtask of one of the parent's alternatives.
+    edges: Vec<(usize, usize)>,
+    heap: BinaryHeap<Reverse<(u32, usize)>>,
+}
+
+/// Two sets of stand-in symbols, far above any real object's index (never `Sym::NONE`).
+const PROBES: [u32; 2] = [u32::MAX - (1 << 20), u32::MAX - (2 << 20)];
+
+/// The shape of `d`'s first task. The subtask functions `method!` generates replay the
+/// binding and copy its values into the subtasks' arguments, so calling one on stand-in
+/// symbols shows which slot each argument comes from; it is called on two sets of
+/// stand-ins, and a shape they disagree on (a hand-written function that looks at the
+/// values) is left [`Shape::Opaque`].
+fn learn(d: &crate::task::DecompositionDef) -> Shape {
+    let shape = |base: u32| -> Option<Shape> {
+        // Far fewer variables than stand-ins (1 << 20 apart); beyond that, opaque.
+        let count = u32::try_from(d.variables).ok().filter(|&n| n < 1 << 20)?;
+        let row: Vec<Sym> = (0..count).map(|i| Sym(base + i)).collect();
+        let mut builder = NetworkBuilder::new();
+        (d.subtasks)(&row, &mut builder);
+        Some(match lead(&builder.take()) {
+            Lead::Nothing | Lead::Several => Shape::Nothing,
+            Lead::Task(t) => {
+                let slots = t
+                    .args
+                    .iter()
+                    .map(|s| match s.0.checked_sub(base) {
+                        Some(i) if (i as usize) < d.variables => Slot::Binding(i as usize),
+                        _ => Slot::Fixed(*s),
+                    })
+                    .collect();
+                Shape::Task(t.def, slots)
+            }
+        })
+    };
+    match (shape(PROBES[0]), shape(PROBES[1])) {
+        (Some(Shape::Nothing), Some(Shape::Nothing)) => Shape::Nothing,
+        (Some(Shape::Task(a, x)), Some(Shape::Task(b, y))) if std::ptr::eq(a, b) && x == y => {
+            Shape::Task(a, x)
+        }
+        _ => Shape::Opaque,
+    }
+}
+
+/// The arguments of a learned first task under `binding`.
+fn instantiate(slots: &[Slot], binding: &[Sym]) -> Args {
+    let arg = |s: &Slot| match *s {
+        Slot::Binding(i) => binding.get(i).copied().unwrap_or(Sym::NONE),
+        Slot::Fixed(sym) => sym,
+    };
+    // Filled in place when the arguments fit inline, as nearly all do.
+    let mut inline = [Sym::NONE; 6];
+    if slots.len() <= inline.len() {
+        for (a, s) in inline.iter_mut().zip(slots) {
+            *a = arg(s);
+        }
+        return Args::from_buf_and_len(inline, slots.len());
+    }
+    slots.iter().map(arg).collect()
+}
+
 fn key(task: &Task) -> (usize, Args) {
-    (std::ptr::from_ref(task.def) as usize, task.args.clone())
+    (std::ptr::from_ref(task.def) as usize, Args::from_slice(&task.args))
 }
 
 /// What the first task of a decomposition is, for the estimate.
@@ -89,19 +190,45 @@ impl<P: PathPlanner> Search<'_, P> {
     fn first_of(&self, task: &Task, decomp: usize, binding: &[Sym], scratch: &mut Bindings) -> First {
         let TaskBody::Method(m) = &task.def.body else { return First::Now };
         let Some(d) = m.decompositions.get(decomp) else { return First::Blocked };
-        let mut builder = NetworkBuilder::new();
-        (d.subtasks)(binding, &mut builder);
-        let network = builder.take();
-        match lead(&network) {
-            Lead::Nothing | Lead::Several => First::Now,
-            Lead::Task(t) => match &t.def.body {
-                TaskBody::Operator(op) => {
-                    scratch.reset(op.variables);
-                    (op.bindings)(&t.args, &self.state, scratch);
-                    if scratch.is_empty() { First::Blocked } else { First::Now }
+        let known = LEADS.with_borrow_mut(|leads| {
+            let key = std::ptr::from_ref(d) as usize;
+            match leads.get(&key) {
+                Some(Shape::Task(def, slots)) => Some(Some(Task { def, args: instantiate(slots, binding) })),
+                Some(Shape::Nothing) => Some(None),
+                Some(Shape::Opaque) => None,
+                None => {
+                    let shape = learn(d);
+                    let out = match &shape {
+                        Shape::Task(def, slots) => {
+                            Some(Some(Task { def, args: instantiate(slots, binding) }))
+                        }
+                        Shape::Nothing => Some(None),
+                        Shape::Opaque => None,
+                    };
+                    leads.insert(key, shape);
+                    out
                 }
-                TaskBody::Method(_) => First::Compound(t.clone()),
-            },
+            }
+        });
+        let first = match known {
+            Some(first) => first,
+            None => {
+                let mut builder = NetworkBuilder::new();
+                (d.subtasks)(binding, &mut builder);
+                match lead(&builder.take()) {
+                    Lead::Nothing | Lead::Several => None,
+                    Lead::Task(t) => Some(t.clone()),
+                }
+            }
+        };
+        let Some(t) = first else { return First::Now };
+        match &t.def.body {
+            TaskBody::Operator(op) => {
+                scratch.reset(op.variables);
+                (op.bindings)(&t.args, &self.state, scratch);
+                if scratch.is_empty() { First::Blocked } else { First::Now }
+            }
+            TaskBody::Method(_) => First::Compound(t),
         }
     }
 
@@ -130,7 +257,7 @@ impl<P: PathPlanner> Search<'_, P> {
     /// alternative (stable, so ties keep the author's order), those that can never start
     /// last.
     pub(super) fn decomposition_order(&self, memo: &SharedDescents, task: &Task, m: &MethodDef) -> Vec<u16> {
-        let (mut bindings, mut scratch) = (Bindings::default(), Bindings::default());
+        let (mut bindings, mut scratch) = ORDERING.take();
         let mut keyed: Vec<(u32, u16)> = m
             .decompositions
             .iter()
@@ -145,6 +272,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 (nearest, i as u16)
             })
             .collect();
+        ORDERING.set((bindings, scratch));
         keyed.sort_by_key(|&(k, _)| k);
         keyed.into_iter().map(|(_, i)| i).collect()
     }
@@ -157,25 +285,23 @@ impl<P: PathPlanner> Search<'_, P> {
         if let Some(&d) = memo.borrow().known.get(&key(task)) {
             return d;
         }
-        let mut scratch = Bindings::default();
-        let mut index: FxHashMap<(usize, Args), usize> = FxHashMap::default();
-        let mut tasks: Vec<Task> = vec![task.clone()];
-        // Per task seen: its estimate so far, and the tasks whose first subtask it is.
-        let mut value: Vec<u32> = vec![NEVER];
-        let mut parents: Vec<Vec<usize>> = vec![Vec::new()];
+        // The buffers of the last exploration, reused (a nested one would start afresh).
+        let mut ex = EXPLORING.take();
+        let Explore { scratch, bindings, index, tasks, value, edges, heap } = &mut ex;
+        tasks.push(task.clone());
+        value.push(NEVER);
         index.insert(key(task), 0);
         let mut next = 0;
-        let mut bindings = Bindings::default();
         while next < tasks.len() {
-            let x = tasks[next].clone();
+            let x = Task { def: tasks[next].def, args: Args::from_slice(&tasks[next].args) };
             next += 1;
             let TaskBody::Method(m) = &x.def.body else { continue };
             let i = next - 1;
             for (decomp, d) in m.decompositions.iter().enumerate() {
                 bindings.reset(d.variables);
-                (d.bindings)(&x.args, &self.state, &mut bindings);
+                (d.bindings)(&x.args, &self.state, bindings);
                 for b in 0..bindings.len() {
-                    match self.first_of(&x, decomp, bindings.get(b), &mut scratch) {
+                    match self.first_of(&x, decomp, bindings.get(b), scratch) {
                         First::Now => value[i] = 0,
                         First::Blocked => {}
                         First::Compound(y) => {
@@ -183,12 +309,12 @@ impl<P: PathPlanner> Search<'_, P> {
                             if let Some(&known) = memo.borrow().known.get(&k) {
                                 value[i] = value[i].min(known.saturating_add(1));
                             } else if let Some(&j) = index.get(&k) {
-                                parents[j].push(i);
+                                edges.push((j, i));
                             } else if tasks.len() < EXPLORE {
+                                edges.push((tasks.len(), i));
                                 index.insert(k, tasks.len());
                                 tasks.push(y);
                                 value.push(NEVER);
-                                parents.push(vec![i]);
                             } else {
                                 // Unexplored: counted as starting at once.
                                 value[i] = value[i].min(1);
@@ -198,24 +324,32 @@ impl<P: PathPlanner> Search<'_, P> {
                 }
             }
         }
-        // Unit steps from each task to the tasks it is the first subtask of.
-        let mut heap: BinaryHeap<Reverse<(u32, usize)>> =
-            value.iter().enumerate().filter(|(_, v)| **v != NEVER).map(|(i, &v)| Reverse((v, i))).collect();
+        // Unit steps from each task to the tasks it is the first subtask of (the edges
+        // by task, so that each task's are a range).
+        edges.sort_unstable();
+        heap.extend(value.iter().enumerate().filter(|(_, v)| **v != NEVER).map(|(i, &v)| Reverse((v, i))));
         while let Some(Reverse((v, i))) = heap.pop() {
             if v > value[i] {
                 continue;
             }
-            for &p in &parents[i] {
+            let from = edges.partition_point(|e| e.0 < i);
+            for &(_, p) in edges[from..].iter().take_while(|e| e.0 == i) {
                 if v + 1 < value[p] {
                     value[p] = v + 1;
                     heap.push(Reverse((v + 1, p)));
                 }
             }
         }
+        let first = value[0];
         let mut memo = memo.borrow_mut();
-        for (t, v) in tasks.iter().zip(&value) {
-            memo.known.insert(key(t), *v);
+        for (t, v) in tasks.drain(..).zip(value.iter()) {
+            memo.known.insert((std::ptr::from_ref(t.def) as usize, t.args), *v);
         }
-        value[0]
+        drop(memo);
+        value.clear();
+        edges.clear();
+        index.clear();
+        EXPLORING.set(ex);
+        first
     }
 }
