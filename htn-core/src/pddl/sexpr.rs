@@ -133,6 +133,11 @@ fn saturate(n: usize) -> u32 {
 /// `;` comments and a leading byte order mark.
 pub fn tokenize(src: &str) -> Vec<(Token, Span)> {
     let src = src.strip_prefix(BOM).unwrap_or(src);
+    if src.is_ascii() { tokenize_ascii(src) } else { tokenize_chars(src) }
+}
+
+/// [`tokenize`] character by character (text beyond ASCII).
+fn tokenize_chars(src: &str) -> Vec<(Token, Span)> {
     let mut tokens = Vec::new();
     let mut line = 1u32;
     let mut col = 1u32;
@@ -181,6 +186,52 @@ pub fn tokenize(src: &str) -> Vec<(Token, Span)> {
         }
     }
     flush(&mut name, name_start, &mut tokens);
+    tokens
+}
+
+/// [`tokenize`] for ASCII text (every benchmark file), by bytes: the same tokens and
+/// spans (a byte is a character there), a name lowercased in one copy.
+fn tokenize_ascii(src: &str) -> Vec<(Token, Span)> {
+    // `char::is_whitespace` on ASCII, which `u8::is_ascii_whitespace` is not (vertical tab).
+    fn blank(b: u8) -> bool {
+        matches!(b, b' ' | b'\t' | b'\n' | b'\x0B' | b'\x0C' | b'\r')
+    }
+    let bytes = src.as_bytes();
+    let mut tokens = Vec::with_capacity(bytes.len() / 4);
+    let (mut line, mut col) = (1u32, 1u32);
+    let mut i = 0;
+    while let Some(&b) = bytes.get(i) {
+        let here = Span { line, col };
+        match b {
+            b'(' | b')' => {
+                tokens.push((if b == b'(' { Token::Open } else { Token::Close }, here));
+                i += 1;
+                col = col.saturating_add(1);
+            }
+            b';' => {
+                let end = bytes[i..].iter().position(|&b| b == b'\n').map_or(bytes.len(), |n| i + n);
+                col = col.saturating_add(u32::try_from(end - i).unwrap_or(u32::MAX));
+                i = end;
+            }
+            b'\n' => {
+                line = line.saturating_add(1);
+                col = 1;
+                i += 1;
+            }
+            b if blank(b) => {
+                i += 1;
+                col = col.saturating_add(1);
+            }
+            _ => {
+                let start = i;
+                while bytes.get(i).is_some_and(|&b| !blank(b) && !matches!(b, b'(' | b')' | b';')) {
+                    i += 1;
+                }
+                tokens.push((Token::Name(src[start..i].to_ascii_lowercase()), here));
+                col = col.saturating_add(u32::try_from(i - start).unwrap_or(u32::MAX));
+            }
+        }
+    }
     tokens
 }
 
@@ -342,6 +393,16 @@ fn unclosed(tokens: &[(Token, Span)], stack: &[Frame], suspects: &[Suspect]) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #[test]
+        fn the_ascii_tokenizer_gives_the_tokens_and_spans_of_the_general_one(
+            src in "[(); \t\n\r\x0B\x0Ca-zA-Z0-9?:=.-]{0,80}"
+        ) {
+            prop_assert_eq!(tokenize_ascii(&src), tokenize_chars(&src));
+        }
+    }
 
     #[test]
     fn tokens_carry_positions_and_are_lowercased() {
