@@ -241,7 +241,10 @@ impl<P: PathPlanner> Search<'_, P> {
         mut best: Option<Plan<P::Path>>,
         stop: Option<FailureKind>,
     ) -> Result<Solution<P::Path>, Failure> {
-        if let Some(plan) = &mut best {
+        // Interleaved steps kept on the timelines were placed as they were applied, as the
+        // schedule would place them again; otherwise the plan is scheduled now.
+        let timed = self.timeline.is_some() && self.coupling == Coupling::Interleaved;
+        if let Some(plan) = best.as_mut().filter(|_| !timed) {
             // The search is over: its state goes back to the start to replay the plan.
             self.state.undo_to(self.root);
             schedule(&mut plan.steps, &mut self.state, self.config.separation);
