@@ -142,7 +142,9 @@ const UNSET: Clock = Clock { changed: f64::NEG_INFINITY, read: f64::NEG_INFINITY
 /// What to restore on backtracking.
 #[derive(Clone, Copy, Debug)]
 enum Undo {
-    Key(Key, Clock),
+    /// A key's clock (by its place in `Timeline::clocks`) before a change.
+    Key(u32, Clock),
+    Any(usize, Clock),
     Robot(Sym, f64),
     Globals {
         changed: f64,
@@ -182,7 +184,13 @@ pub struct Placement<'a> {
 /// The timelines of a partial plan, with an undo trail for the search.
 #[derive(Clone, Debug, Default)]
 pub struct Timeline {
-    keys: FxHashMap<Key, Clock>,
+    /// Each key's place in `clocks`, given when the key is first touched and kept (a key
+    /// back to no step has an unset clock), so that undoing a change is an array write.
+    ids: FxHashMap<Key, u32>,
+    clocks: Vec<Clock>,
+    /// The clocks of [`Key::Any`], by predicate: every change of a fact moves its
+    /// predicate's too, so these are kept out of the hash map.
+    any: Vec<Clock>,
     robots: FxHashMap<Sym, f64>,
     /// Per used key, the `(start, end)` of its uses, sorted and disjoint.
     uses: FxHashMap<Key, Vec<(f64, f64)>>,
@@ -228,13 +236,8 @@ impl Timeline {
     pub fn undo_to(&mut self, checkpoint: TimelineCheckpoint) {
         while self.trail.len() > checkpoint.0 {
             match self.trail.pop() {
-                Some(Undo::Key(key, clock)) => {
-                    if clock == UNSET {
-                        self.keys.remove(&key);
-                    } else {
-                        self.keys.insert(key, clock);
-                    }
-                }
+                Some(Undo::Key(id, clock)) => self.clocks[id as usize] = clock,
+                Some(Undo::Any(pred, clock)) => self.any[pred] = clock,
                 Some(Undo::Robot(robot, t)) => {
                     if t == f64::NEG_INFINITY {
                         self.robots.remove(&robot);
@@ -265,7 +268,10 @@ impl Timeline {
     }
 
     fn clock(&self, key: &Key) -> Clock {
-        self.keys.get(key).copied().unwrap_or(UNSET)
+        match key {
+            Key::Any(pred) => self.any.get(pred.index()).copied().unwrap_or(UNSET),
+            _ => self.ids.get(key).map_or(UNSET, |&id| self.clocks[id as usize]),
+        }
     }
 
     /// When step `p` may start: see the module's rules.
@@ -350,15 +356,30 @@ impl Timeline {
 
     /// Moves the clock `which` of `key` to `t` if later (recording what to undo).
     fn raise(&mut self, key: Key, t: f64, which: fn(&mut Clock) -> &mut f64) {
-        let clock = self.keys.entry(key).or_insert(UNSET);
+        if let Key::Any(pred) = key {
+            let i = pred.index();
+            if self.any.len() <= i {
+                self.any.resize(i + 1, UNSET);
+            }
+            let old = self.any[i];
+            let slot = which(&mut self.any[i]);
+            if *slot < t {
+                *slot = t;
+                self.trail.push(Undo::Any(i, old));
+            }
+            return;
+        }
+        let next = self.clocks.len() as u32;
+        let id = *self.ids.entry(key).or_insert(next);
+        if id == next {
+            self.clocks.push(UNSET);
+        }
+        let clock = &mut self.clocks[id as usize];
         let old = *clock;
         let slot = which(clock);
         if *slot < t {
             *slot = t;
-            self.trail.push(Undo::Key(key, old));
-        } else if old == UNSET {
-            // Not raised (`t` is -inf): the key stays absent, as it was.
-            self.keys.remove(&key);
+            self.trail.push(Undo::Key(id, old));
         }
     }
 
