@@ -177,6 +177,7 @@ fn add_next_hops(builder: &mut ProblemBuilder, parsed: &pddl::Problem) -> Result
             into.entry(b).or_default().push(a);
         }
         let mut hops = rustc_hash::FxHashSet::default();
+        let mut found: Vec<[Sym; 3]> = Vec::new();
         let mut targets: Vec<Sym> = edges.iter().flat_map(|&(a, b)| [a, b]).collect();
         targets.sort();
         targets.dedup();
@@ -196,10 +197,15 @@ fn add_next_hops(builder: &mut ProblemBuilder, parsed: &pddl::Problem) -> Result
                 if from != to && dist.get(&mid).is_some_and(|&d| d + 1 == dist[&from]) {
                     // The first such neighbour (edges are sorted): one hop per pair.
                     if hops.insert((from, to)) {
-                        builder.fact(next_hop::ID, &[rover, from, to, mid])?;
+                        found.push([from, to, mid]);
                     }
                 }
             }
+        }
+        // In the state's order (rover, from, to): the problem is built from sorted runs.
+        found.sort_unstable();
+        for [from, to, mid] in found.drain(..) {
+            builder.fact(next_hop::ID, &[rover, from, to, mid])?;
         }
     }
     Ok(())

@@ -218,9 +218,10 @@ impl State {
 
     /// Makes every fact of `facts` true, as [`State::add`] one by one would (trail and
     /// fingerprint included), in one pass per predicate: sorted once, so that an empty
-    /// relation's indexes are built in order instead of by shifting insertions.
+    /// relation's indexes are built in order instead of by shifting insertions. The sort
+    /// merges the runs already in order (facts generated in order cost one pass).
     pub fn add_all(&mut self, mut facts: Vec<(PredId, Fact)>) {
-        facts.sort_unstable();
+        facts.sort();
         facts.dedup();
         for group in facts.chunk_by(|a, b| a.0 == b.0) {
             let pred = group[0].0;
