@@ -293,11 +293,6 @@ fn cell(o: &Outcome) -> String {
     }
 }
 
-// The search allocates and frees many small cells (agenda, bindings); mimalloc serves
-// them faster than the system allocator (the 20 temporal Rovers problems: 0.92x wall).
-#[global_allocator]
-static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
-
 fn main() -> ExitCode {
     tracing_subscriber::fmt()
         .with_env_filter(tracing_subscriber::EnvFilter::from_default_env())
