@@ -40,7 +40,7 @@ impl<P: PathPlanner> Search<'_, P> {
         for (rank, &binding) in loaded.iter().enumerate() {
             let alt = Alternative { cand: first.cand, decomp: first.decomp, binding: binding as usize };
             // The rank breaks ties, so that equal finishes keep the least busy order.
-            let finish = self.probe(top, &alt, best);
+            let finish = self.probe(top, &alt, self.cut_at(best));
             best = best.min(finish);
             keyed.push((finish, rank as u32));
         }
@@ -52,6 +52,12 @@ impl<P: PathPlanner> Search<'_, P> {
         cursor.next = 1;
         let binding = cursor.order.first().map_or(first.binding, |&b| b as usize);
         Alternative { binding, ..first }
+    }
+
+    /// The bound a probe stops at, the best finish before it: none when improving, where
+    /// perturbed orders rank every binding by its full finish.
+    fn cut_at(&self, best: f64) -> f64 {
+        if self.config.improve { f64::INFINITY } else { best }
     }
 
     /// When the decomposition of `alt` at node `top` would be done: its subtasks alone
@@ -214,7 +220,7 @@ impl<P: PathPlanner> Search<'_, P> {
             // fact they add, a recharge on their way). Cutting the node here made the
             // search report "no plan" for a problem with plans (Rovers temporal p20,
             // goals unordered).
-            let finish = self.descend(top, agenda, best).unwrap_or(f64::INFINITY);
+            let finish = self.descend(top, agenda, self.cut_at(best)).unwrap_or(f64::INFINITY);
             best = best.min(finish);
             keyed.push((finish, i as u32));
         }
