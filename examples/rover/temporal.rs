@@ -99,8 +99,8 @@ const UNORDERED_FIRST_NODES_PER_GOAL: u64 = 350;
 /// failure of the first leaves), keeping the plan of least makespan. Unordered first
 /// plans are better (2,595.5 against 2,684.8 of makespan on the 19 Rovers problems where
 /// both find one) and, since the timelines fill the channel's gaps, as quick to find;
-/// unordered finds none on p20 within [`UNORDERED_FIRST_NODES_PER_GOAL`] (a rover runs out of
-/// energy), and the goals in order are planned instead.
+/// unordered finds none on p20 within [`UNORDERED_FIRST_NODES_PER_GOAL`] per goal (a
+/// rover runs out of energy), and the goals in order are planned instead.
 /// Returns the problem as loaded (both ways name objects alike) and the result (the
 /// last way's failure if neither found a plan).
 pub fn solve(path: &Path, base: &SearchConfig) -> Result<(Loaded, Result<htn::Solution<()>, htn::Failure>)> {

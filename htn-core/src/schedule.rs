@@ -144,7 +144,6 @@ const UNSET: Clock = Clock { changed: f64::NEG_INFINITY, read: f64::NEG_INFINITY
 enum Undo {
     /// A key's clock (by its place in `Timeline::clocks`) before a change.
     Key(u32, Clock),
-    Any(usize, Clock),
     Robot(Sym, f64),
     Globals {
         changed: f64,
@@ -188,9 +187,9 @@ pub struct Timeline {
     /// back to no step has an unset clock), so that undoing a change is an array write.
     ids: FxHashMap<Key, u32>,
     clocks: Vec<Clock>,
-    /// The clocks of [`Key::Any`], by predicate: every change of a fact moves its
-    /// predicate's too, so these are kept out of the hash map.
-    any: Vec<Clock>,
+    /// The places of [`Key::Any`] keys in `clocks`, by predicate (`u32::MAX`: none yet):
+    /// every change of a fact moves its predicate's too, so these skip the hash map.
+    any: Vec<u32>,
     robots: FxHashMap<Sym, f64>,
     /// Per used key, the `(start, end)` of its uses, sorted and disjoint.
     uses: FxHashMap<Key, Vec<(f64, f64)>>,
@@ -237,7 +236,6 @@ impl Timeline {
         while self.trail.len() > checkpoint.0 {
             match self.trail.pop() {
                 Some(Undo::Key(id, clock)) => self.clocks[id as usize] = clock,
-                Some(Undo::Any(pred, clock)) => self.any[pred] = clock,
                 Some(Undo::Robot(robot, t)) => {
                     if t == f64::NEG_INFINITY {
                         self.robots.remove(&robot);
@@ -268,10 +266,11 @@ impl Timeline {
     }
 
     fn clock(&self, key: &Key) -> Clock {
-        match key {
-            Key::Any(pred) => self.any.get(pred.index()).copied().unwrap_or(UNSET),
-            _ => self.ids.get(key).map_or(UNSET, |&id| self.clocks[id as usize]),
-        }
+        let id = match key {
+            Key::Any(pred) => self.any.get(pred.index()).copied(),
+            _ => self.ids.get(key).copied(),
+        };
+        id.and_then(|id| self.clocks.get(id as usize)).copied().unwrap_or(UNSET)
     }
 
     /// When step `p` may start: see the module's rules.
@@ -356,21 +355,20 @@ impl Timeline {
 
     /// Moves the clock `which` of `key` to `t` if later (recording what to undo).
     fn raise(&mut self, key: Key, t: f64, which: fn(&mut Clock) -> &mut f64) {
-        if let Key::Any(pred) = key {
-            let i = pred.index();
-            if self.any.len() <= i {
-                self.any.resize(i + 1, UNSET);
-            }
-            let old = self.any[i];
-            let slot = which(&mut self.any[i]);
-            if *slot < t {
-                *slot = t;
-                self.trail.push(Undo::Any(i, old));
-            }
-            return;
-        }
         let next = self.clocks.len() as u32;
-        let id = *self.ids.entry(key).or_insert(next);
+        let id = match key {
+            Key::Any(pred) => {
+                let i = pred.index();
+                if self.any.len() <= i {
+                    self.any.resize(i + 1, u32::MAX);
+                }
+                if self.any[i] == u32::MAX {
+                    self.any[i] = next;
+                }
+                self.any[i]
+            }
+            _ => *self.ids.entry(key).or_insert(next),
+        };
         if id == next {
             self.clocks.push(UNSET);
         }

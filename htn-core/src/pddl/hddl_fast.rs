@@ -264,6 +264,20 @@ fn goal<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
         raw.positive.push(positive);
         Some(())
     };
+    conjunction(lex, |lex, first| {
+        if first == Tok::Close || first == Tok::Name("and") {
+            return None;
+        }
+        literal(lex, raw, first)
+    })
+}
+
+/// After a formula's `(`: `)`, `and` with its parenthesised items, or one item. `item`
+/// reads an item on from its first token (its `(` read) through its `)`.
+fn conjunction<'a>(
+    lex: &mut Lex<'a>,
+    mut item: impl FnMut(&mut Lex<'a>, Tok<'a>) -> Option<()>,
+) -> Option<()> {
     match lex.next() {
         Tok::Close => Some(()),
         Tok::Name("and") => loop {
@@ -271,15 +285,12 @@ fn goal<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
                 Tok::Close => return Some(()),
                 Tok::Open => {
                     let first = lex.next();
-                    if first == Tok::Close || first == Tok::Name("and") {
-                        return None;
-                    }
-                    literal(lex, raw, first)?;
+                    item(lex, first)?;
                 }
                 _ => return None,
             }
         },
-        first => literal(lex, raw, first),
+        first => item(lex, first),
     }
 }
 
@@ -394,20 +405,7 @@ fn ordering<'a>(lex: &mut Lex<'a>, out: &mut Vec<(&'a str, &'a str)>) -> Option<
         }
         Some(())
     };
-    match lex.next() {
-        Tok::Close => Some(()),
-        Tok::Name("and") => loop {
-            match lex.next() {
-                Tok::Close => return Some(()),
-                Tok::Open => {
-                    let op = lex.next();
-                    pair(lex, out, op)?;
-                }
-                _ => return None,
-            }
-        },
-        op => pair(lex, out, op),
-    }
+    conjunction(lex, |lex, op| pair(lex, out, op))
 }
 
 /// Whether type `ty` is `ancestor` or below it (a walk bounded like the careful one).

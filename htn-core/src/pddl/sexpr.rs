@@ -210,7 +210,7 @@ fn tokenize_ascii(src: &str) -> Vec<(Token, Span)> {
             }
             b';' => {
                 let end = bytes[i..].iter().position(|&b| b == b'\n').map_or(bytes.len(), |n| i + n);
-                col = col.saturating_add(u32::try_from(end - i).unwrap_or(u32::MAX));
+                col = col.saturating_add(saturate(end - i));
                 i = end;
             }
             b'\n' => {
@@ -228,7 +228,7 @@ fn tokenize_ascii(src: &str) -> Vec<(Token, Span)> {
                     i += 1;
                 }
                 tokens.push((Token::Name(src[start..i].to_ascii_lowercase()), here));
-                col = col.saturating_add(u32::try_from(i - start).unwrap_or(u32::MAX));
+                col = col.saturating_add(saturate(i - start));
             }
         }
     }

@@ -69,7 +69,7 @@ impl<P: PathPlanner> Search<'_, P> {
         let Some(d) = m.decompositions.get(alt.decomp) else { return f64::INFINITY };
         let mut builder = NetworkBuilder::new();
         (d.subtasks)(frame.cursor.bindings.get(alt.binding), &mut builder);
-        let subtasks = Agenda::from_network(&builder.take(), Agenda::default());
+        let subtasks = builder.take_onto(Agenda::default());
         self.descend(top, subtasks, bound).unwrap_or(f64::INFINITY)
     }
 
