@@ -388,3 +388,35 @@ fn nodes_that_failed_are_not_searched_again() {
     assert!(nodes < 5_000, "{nodes} nodes");
     assert_eq!(steps.iter().filter(|s| s.starts_with("(transmit")).count(), 5, "{steps:?}");
 }
+
+/// A `hops.hddl` problem: one `report` from w2 (already sampled), which may go to either
+/// seen waypoint, w1 (two hops away) or w5 (where the rover is); `goal` is its `:goal`.
+fn report_with_goal(goal: &str) -> String {
+    format!(
+        "(define (problem report) (:domain hops)
+           (:objects w1 w2 w5 w9 - waypoint r0 - rover)
+           (:htn :parameters () :subtasks (and (t0 (report r0 w2))))
+           (:init (at r0 w5) (has r0 w2) (seen w1) (seen w5)
+                  (road r0 w5 w2) (road r0 w2 w5) (road r0 w2 w1) (road r0 w1 w2))
+           (:goal {goal}))"
+    )
+}
+
+#[test]
+fn the_search_backtracks_from_a_decomposition_that_misses_the_goal() {
+    // Either report plans without a goal; whichever the search tries first, one of the
+    // two goals below is missed by it and reached only by backtracking into the other.
+    for (goal, end) in [("(at r0 w1)", "(transmit r0 w2 w1)"), ("(at r0 w5)", "(transmit r0 w2 w5)")] {
+        let (steps, _) = hops_plan(&report_with_goal(goal), SearchConfig::default()).expect("a plan");
+        assert_eq!(steps.last().map(String::as_str), Some(end), "goal {goal}: {steps:?}");
+        let loaded = load_problem(&hops::HDDL, &report_with_goal(goal)).expect("a problem");
+        assert_eq!(loaded.problem.goal.len(), 1);
+    }
+    // No decomposition ends at w9: no plan, though every task can be done.
+    let err = hops_plan(&report_with_goal("(at r0 w9)"), SearchConfig::default()).expect_err("no plan");
+    assert_eq!(err, htn::FailureKind::NoPlan);
+    // A negative goal: the rover must not end where it started.
+    let (steps, _) =
+        hops_plan(&report_with_goal("(not (at r0 w5))"), SearchConfig::default()).expect("a plan");
+    assert_eq!(steps.last().map(String::as_str), Some("(transmit r0 w2 w1)"), "{steps:?}");
+}

@@ -97,7 +97,7 @@ pub use network::{Network, NetworkBuilder};
 pub use object::{Atom, Fluent, HasHeading, HasMaxSpeed, HasPosition, HasSpeed, Object, Robot, TypedTask};
 pub use path_planner::{Answer, Impossible, ImpossibleKind, Motion, NoGeometry, PathPlanner, Satisfied};
 pub use plan::{Plan, Stats, Step, TreeChild, TreeNode};
-pub use problem::{Domain, Problem, ProblemBuilder};
+pub use problem::{Domain, GoalLiteral, Problem, ProblemBuilder};
 pub use request::{
     ActionRef, AttitudeRequest, BehaviourRequest, Constraints, InformationRequest, RequestKind, SystemRequest,
 };

@@ -5,7 +5,7 @@ use crate::network::Network;
 use crate::schema::{ObjectType, PredId, Schema};
 use crate::state::{Fact, MAX_ARITY, State};
 use crate::symbol::{Objects, Sym};
-use crate::task::{Task, TaskDef};
+use crate::task::{Args, Task, TaskDef};
 
 /// A compiled domain: its vocabulary and its tasks.
 ///
@@ -37,6 +37,33 @@ pub struct Problem {
     pub state: State,
     /// The tasks to accomplish.
     pub tasks: Network,
+    /// What must hold when the tasks are done (HDDL's `:goal`; empty: nothing). The
+    /// search treats a decomposition that ends elsewhere as a dead end and backtracks.
+    pub goal: Vec<GoalLiteral>,
+}
+
+/// One literal of a problem's goal: `pred(args)` must hold at the plan's end, or must
+/// not when `positive` is false.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct GoalLiteral {
+    /// The predicate.
+    pub pred: PredId,
+    /// Its arguments.
+    pub args: Args,
+    /// Whether the fact must hold (`true`) or must not (`false`).
+    pub positive: bool,
+}
+
+impl Problem {
+    /// Whether every literal of the goal holds in `state`.
+    pub fn goal_holds(&self, state: &State) -> bool {
+        goal_holds(&self.goal, state)
+    }
+}
+
+/// Whether every literal of `goal` holds in `state`.
+pub(crate) fn goal_holds(goal: &[GoalLiteral], state: &State) -> bool {
+    goal.iter().all(|g| state.holds(g.pred, &g.args) == g.positive)
 }
 
 /// Builds a [`Problem`], checking every name, arity and type as it goes.
@@ -51,6 +78,7 @@ pub struct ProblemBuilder {
     facts: Vec<(PredId, Fact)>,
     tasks: Vec<Network>,
     unordered: bool,
+    goal: Vec<GoalLiteral>,
 }
 
 fn names<'a>(it: impl Iterator<Item = &'a str>) -> String {
@@ -71,6 +99,7 @@ impl ProblemBuilder {
             facts: Vec::new(),
             tasks: Vec::new(),
             unordered: false,
+            goal: Vec::new(),
         })
     }
 
@@ -141,6 +170,19 @@ impl ProblemBuilder {
         self.fact(pred, &syms)
     }
 
+    /// Adds `pred(args)` to the goal: it must hold at the plan's end (must not, when
+    /// `positive` is false). Checked as an initial fact is.
+    pub fn goal(&mut self, pred: PredId, args: &[Sym], positive: bool) -> Result<(), ProblemError> {
+        let decl =
+            self.schema.predicates.get(pred.index()).ok_or_else(|| ProblemError::UnknownPredicate {
+                name: format!("#{}", pred.0),
+                known: names(self.schema.predicates.iter().map(|p| p.name)),
+            })?;
+        self.check_args(decl.name, decl.params, args)?;
+        self.goal.push(GoalLiteral { pred, args: Args::from_slice(args), positive });
+        Ok(())
+    }
+
     /// Checks `def(args)` and makes it a task.
     pub fn make_task(&self, def: &'static TaskDef, args: &[Sym]) -> Result<Task, ProblemError> {
         self.check_args(def.name, def.params, args)?;
@@ -196,6 +238,6 @@ impl ProblemBuilder {
         self.state.commit();
         let tasks =
             if self.unordered { Network::Unordered(self.tasks) } else { Network::Ordered(self.tasks) };
-        Problem { schema: self.schema, objects: self.objects, state: self.state, tasks }
+        Problem { schema: self.schema, objects: self.objects, state: self.state, tasks, goal: self.goal }
     }
 }

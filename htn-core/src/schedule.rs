@@ -523,6 +523,17 @@ impl Scratch {
     }
 }
 
+/// Whether every step of `steps` takes no time and no separation keeps them apart: then
+/// all start and end at 0, which the timelines would only say after replaying every
+/// effect (most of the work of a symbolic plan's search, as HDDL's).
+pub(crate) fn instantaneous<Path>(steps: &[Step<Path>], separation: f64) -> bool {
+    separation == 0.0
+        && steps.iter().all(|step| match &step.def.body {
+            TaskBody::Operator(op) => op.duration.is_none() && step.duration() == 0.0,
+            _ => true,
+        })
+}
+
 /// Places every step of `steps`, in order, on fresh timelines (see the module's rules),
 /// filling in each step's own duration, start and end; returns the makespan. `state` is
 /// the state the plan starts from: the steps' effects are replayed on it (for the fluents
@@ -540,6 +551,12 @@ pub fn schedule_after<Path>(
     separation: f64,
     not_before: &[f64],
 ) -> f64 {
+    if not_before.iter().all(|&t| t == 0.0) && instantaneous(steps, separation) {
+        for step in steps.iter_mut().filter(|s| matches!(s.def.body, TaskBody::Operator(_))) {
+            (step.action_duration, step.start, step.end) = (0.0, 0.0, 0.0);
+        }
+        return 0.0;
+    }
     let mut timeline = Timeline::new(separation);
     let mut scratch = Scratch::default();
     let mut effects = Effects::default();

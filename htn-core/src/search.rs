@@ -81,6 +81,8 @@ struct Search<'a, P: PathPlanner> {
     config: &'a SearchConfig,
     coupling: Coupling,
     objects: &'a Objects,
+    /// What must hold when the agenda is empty ([`Problem::goal`](crate::Problem::goal)).
+    goal: &'a [crate::GoalLiteral],
     state: State,
     stats: Stats,
     /// The steps of the current partial plan (and stale ones beyond it, overwritten).
@@ -187,6 +189,7 @@ impl<P: PathPlanner> Planner<P> {
             config: &self.config,
             coupling: self.coupling,
             objects: &problem.objects,
+            goal: &problem.goal,
             state: problem.state.clone(),
             stats: Stats { nodes: 1, ..Stats::default() },
             steps: Vec::new(),

@@ -189,6 +189,8 @@ fn plan_tasks(
         objects: mission.problem.objects.clone(),
         state: state.clone(),
         tasks: Network::Ordered(tasks.into_iter().map(Network::Task).collect()),
+        // The repaired plan still has to end where the mission's would have.
+        goal: mission.problem.goal.clone(),
     };
     // Stands in while the search owns the planner (no graph is built for it).
     let placeholder =

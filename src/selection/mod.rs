@@ -240,6 +240,8 @@ impl<'a, P: PathPlanner> Context<'a, P> {
             objects: self.problem.objects.clone(),
             state: self.problem.state.clone(),
             tasks: network,
+            // A selection plans some of the goals' tasks: the whole goal cannot be asked.
+            goal: Vec::new(),
         };
         self.stats.plans += 1;
         self.planner.plan(&problem, self.geometry.clone())

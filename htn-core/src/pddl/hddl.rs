@@ -13,7 +13,6 @@
 //! (`forall`, `when`, `exists`, `or`, `:constraints`) is refused at its position.
 
 use std::collections::HashMap;
-use std::fmt::Write as _;
 
 use super::ast::{Atom, Domain, Literal, Name, OBJECT, Problem, Span, TypedName};
 use super::error::{PddlError, PddlErrorKind, closest};
@@ -825,14 +824,12 @@ pub struct Signatures {
     pub tasks: &'static [(&'static str, &'static [&'static str])],
 }
 
-/// A problem read into a compiled domain, with its goal (checked on the plan's final
-/// state by [`goal_holds`]).
+/// A problem read into a compiled domain. Its `:goal` is the problem's
+/// [`goal`](crate::Problem::goal): the search only returns plans that reach it.
 #[derive(Debug, Clone)]
 pub struct Loaded {
     /// The problem, ready to plan.
     pub problem: crate::Problem,
-    /// The goal's literals: (predicate, arguments, positive).
-    pub goal: Vec<(crate::PredId, Vec<Sym>, bool)>,
 }
 
 fn htn_error(span: Span, e: crate::ProblemError) -> PddlError {
@@ -957,7 +954,6 @@ pub fn load_problem_carefully(compiled: &Compiled, src: &str) -> Result<Loaded> 
         )
     })?;
     b.network(to_network(&order, &tasks)).map_err(|e| htn_error(p.pddl.span, e))?;
-    let mut goal = Vec::new();
     for g in &p.pddl.goal {
         let pred = schema.predicate_named(&g.atom.predicate).ok_or_else(|| {
             PddlError::new(
@@ -966,9 +962,10 @@ pub fn load_problem_carefully(compiled: &Compiled, src: &str) -> Result<Loaded> 
             )
         })?;
         let args = g.atom.args.iter().map(|a| b.sym(&a.name)).collect::<std::result::Result<Vec<_>, _>>();
-        goal.push((pred, args.map_err(|e| htn_error(g.span, e))?, g.positive));
+        let args = args.map_err(|e| htn_error(g.span, e))?;
+        b.goal(pred, &args, g.positive).map_err(|e| htn_error(g.span, e))?;
     }
-    Ok(Loaded { problem: b.build(), goal })
+    Ok(Loaded { problem: b.build() })
 }
 
 pub(super) fn to_network(order: &Order, tasks: &[crate::Task]) -> Network {
@@ -981,8 +978,8 @@ pub(super) fn to_network(order: &Order, tasks: &[crate::Task]) -> Network {
 
 impl Loaded {
     /// Whether the goal holds after `steps` (a plan of the symbolic search, with
-    /// [`NoGeometry`](crate::NoGeometry)): the search refines the task network only, so
-    /// HDDL's `:goal`, if any, is checked on the state the plan ends in.
+    /// [`NoGeometry`](crate::NoGeometry)), replayed from the initial state: a check of a
+    /// plan independent of the search (which returns only plans that reach the goal).
     pub fn goal_reached(
         &self,
         steps: &[crate::Step<()>],
@@ -999,7 +996,7 @@ impl Loaded {
             steps,
             |_, _, _| None,
         )?;
-        Ok(goal_holds(&self.goal, &state))
+        Ok(self.problem.goal_holds(&state))
     }
 
     /// [`Loaded::goal_reached`] for a plan each of whose steps applies with its own
@@ -1023,13 +1020,8 @@ impl Loaded {
             }
             effects.apply(&mut state);
         }
-        Some(goal_holds(&self.goal, &state))
+        Some(self.problem.goal_holds(&state))
     }
-}
-
-/// Whether the goal holds in `state` (the plan's final state).
-pub fn goal_holds(goal: &[(crate::PredId, Vec<Sym>, bool)], state: &crate::State) -> bool {
-    goal.iter().all(|(p, args, positive)| state.holds(*p, args) == *positive)
 }
 
 /// The plan in the IPC 2020 HTN format that `pandaPIparser -V` verifies: `==>`, one
@@ -1039,18 +1031,27 @@ pub fn goal_holds(goal: &[(crate::PredId, Vec<Sym>, bool)], state: &crate::State
 pub fn write_plan<P>(plan: &Plan<P>, objects: &crate::Objects) -> String {
     // About a line of 40 bytes per step and per decomposition.
     let mut out = String::with_capacity(64 + 80 * plan.steps.len());
+    let mut digits = itoa::Buffer::new();
     out.push_str("==>\n");
     for (i, s) in plan.steps.iter().enumerate() {
-        let _ = write!(out, "{i} {}", s.name);
+        out.push_str(digits.format(i));
+        out.push(' ');
+        out.push_str(s.name);
         push_args(&mut out, &s.args, objects);
         out.push('\n');
     }
-    let mut numbering =
-        Numbering { next: plan.steps.len(), text: String::new(), lines: Vec::new(), ids: Vec::new() };
+    let mut numbering = Numbering {
+        next: plan.steps.len(),
+        text: String::with_capacity(80 * plan.steps.len()),
+        lines: Vec::new(),
+        ids: Vec::new(),
+        digits,
+    };
     let roots: Vec<usize> = plan.tree.iter().map(|c| numbering.number(c, objects)).collect();
     out.push_str("root");
     for r in roots {
-        let _ = write!(out, " {r}");
+        out.push(' ');
+        out.push_str(numbering.digits.format(r));
     }
     out.push('\n');
     for range in numbering.lines {
@@ -1075,6 +1076,8 @@ struct Numbering {
     lines: Vec<std::ops::Range<usize>>,
     /// Children's ids, a stack shared by the nodes being numbered.
     ids: Vec<usize>,
+    /// Writes ids (a plan has thousands; `write!` would cost several times as much).
+    digits: itoa::Buffer,
 }
 
 impl Numbering {
@@ -1095,11 +1098,15 @@ impl Numbering {
                     self.ids.push(child);
                 }
                 let start = self.text.len();
-                let _ = write!(self.text, "{id} {}", n.task.def.name);
+                self.text.push_str(self.digits.format(id));
+                self.text.push(' ');
+                self.text.push_str(n.task.def.name);
                 push_args(&mut self.text, &n.task.args, objects);
-                let _ = write!(self.text, " -> {}", n.decomposition);
+                self.text.push_str(" -> ");
+                self.text.push_str(n.decomposition);
                 for c in self.ids.drain(base..) {
-                    let _ = write!(self.text, " {c}");
+                    self.text.push(' ');
+                    self.text.push_str(self.digits.format(c));
                 }
                 self.text.push('\n');
                 self.lines[slot] = start..self.text.len();

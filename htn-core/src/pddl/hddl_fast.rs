@@ -517,11 +517,10 @@ pub(super) fn load(compiled: &Compiled, src: &str) -> Option<Loaded> {
         fits(&b, &mut types, params, args, &mut syms)?;
         b.fact(*p, &syms).ok()?;
     }
-    let mut goal = Vec::with_capacity(raw.positive.len());
     for ((name, args), &positive) in raw.goal.iter().zip(&raw.positive) {
         let (p, params) = preds.get(name)?;
         fits(&b, &mut types, params, args, &mut syms)?;
-        goal.push((*p, syms.clone(), positive));
+        b.goal(*p, &syms, positive).ok()?;
     }
     let mut tasks = Vec::with_capacity(raw.ids.len());
     for (name, args) in raw.tasks.iter() {
@@ -534,7 +533,7 @@ pub(super) fn load(compiled: &Compiled, src: &str) -> Option<Loaded> {
     }
     let order = order_tree(tasks.len(), &raw.ordering)?;
     b.network(to_network(&order, &tasks)).ok()?;
-    Some(Loaded { problem: b.build(), goal })
+    Some(Loaded { problem: b.build() })
 }
 
 /// The symbols of `args` into `syms`, if each is an object of its parameter's type.

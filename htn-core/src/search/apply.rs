@@ -13,11 +13,14 @@ use crate::state::State;
 use crate::symbol::{Objects, Sym};
 use crate::task::{Args, DisplayTask, Effects, OperatorDef, TaskDef};
 
-/// The geometric requests of one step, kept for refinement.
+/// The geometric requests of one step, kept for refinement. Boxed: the search keeps one
+/// per step of the partial plan, and most steps (every step of a domain without
+/// geometry) have none, so the empty value is two null pointers instead of the
+/// requests' own size (over 800 bytes).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct StepRequests {
-    pub(crate) attitude: Option<AttitudeRequest>,
-    pub(crate) behaviour: Option<BehaviourRequest>,
+    pub(crate) attitude: Option<Box<AttitudeRequest>>,
+    pub(crate) behaviour: Option<Box<BehaviourRequest>>,
 }
 
 impl StepRequests {
@@ -33,17 +36,17 @@ impl StepRequests {
             if let Some(behaviour) = op.behaviour {
                 behaviour(binding, &mut then);
             }
-            AttitudeRequest {
+            Box::new(AttitudeRequest {
                 agent,
                 action: ActionRef { name, args: Args::from_slice(args) },
                 constraints,
                 then,
-            }
+            })
         });
         let behaviour = op.behaviour.map(|write| {
             let mut constraints = Constraints::new();
             write(binding, &mut constraints);
-            BehaviourRequest { agent, action, constraints }
+            Box::new(BehaviourRequest { agent, action, constraints })
         });
         Self { attitude, behaviour }
     }

@@ -11,7 +11,7 @@ use crate::network::Agenda;
 use crate::path_planner::PathPlanner;
 use crate::plan::{Plan, Step};
 use crate::request::{ActionRef, SystemRequest};
-use crate::schedule::{TimelineCheckpoint, schedule};
+use crate::schedule::{TimelineCheckpoint, instantaneous, schedule};
 use crate::state::Checkpoint;
 
 /// A search node: the state (as a trail checkpoint), the geometry, the task list, the
@@ -87,6 +87,13 @@ impl<P: PathPlanner> Search<'_, P> {
                 continue;
             }
             if self.frames[top].agenda.is_empty() {
+                if !crate::problem::goal_holds(self.goal, &self.state) {
+                    // Every task is done but the goal is not reached: a dead end.
+                    self.stats.backtracks += 1;
+                    self.remember_failure(top);
+                    self.pop();
+                    continue;
+                }
                 self.stats.plans_found += 1;
                 let frame = &self.frames[top];
                 let bound = if self.timeline.is_some() { frame.makespan } else { frame.cost };
@@ -244,7 +251,8 @@ impl<P: PathPlanner> Search<'_, P> {
         // Interleaved steps kept on the timelines were placed as they were applied, as the
         // schedule would place them again; otherwise the plan is scheduled now.
         let timed = self.timeline.is_some() && self.coupling == Coupling::Interleaved;
-        if let Some(plan) = best.as_mut().filter(|_| !timed) {
+        let separation = self.config.separation;
+        if let Some(plan) = best.as_mut().filter(|p| !timed && !instantaneous(&p.steps, separation)) {
             // The search is over: its state goes back to the start to replay the plan.
             self.state.undo_to(self.root);
             schedule(&mut plan.steps, &mut self.state, self.config.separation);
