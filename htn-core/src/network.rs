@@ -157,12 +157,18 @@ impl NetworkBuilder {
     /// empty: the same agenda as [`Agenda::from_network`] of [`NetworkBuilder::take`],
     /// its tasks moved into the cells rather than copied.
     pub(crate) fn take_onto(&mut self, tail: Agenda) -> Agenda {
+        self.take_onto_from(tail, ROOT_ORIGIN)
+    }
+
+    /// [`NetworkBuilder::take_onto`], its tasks introduced by the search node at depth
+    /// `origin` (see `Cell::origin`).
+    pub(crate) fn take_onto_from(&mut self, tail: Agenda, origin: u32) -> Agenda {
         if !std::mem::take(&mut self.nested) {
             // Tasks only (the usual subtasks): each goes before the ones after it.
             let mut acc = tail;
             while let Some(op) = self.ops.pop() {
                 if let Op::Task(t) = op {
-                    acc = Agenda::cons(Item::Task(t), acc);
+                    acc = Agenda::cons(Item::Task(t), acc, origin);
                 }
             }
             return acc;
@@ -172,9 +178,11 @@ impl NetworkBuilder {
         while let Some(op) = self.ops.pop() {
             match op {
                 Op::Task(t) => match stack.last_mut() {
-                    Some(Level::Ordered(acc)) => *acc = Agenda::cons(Item::Task(t), std::mem::take(acc)),
+                    Some(Level::Ordered(acc)) => {
+                        *acc = Agenda::cons(Item::Task(t), std::mem::take(acc), origin)
+                    }
                     Some(Level::Unordered(_, kids)) => {
-                        kids.push(Agenda::cons(Item::Task(t), Agenda::default()))
+                        kids.push(Agenda::cons(Item::Task(t), Agenda::default(), origin))
                     }
                     None => {}
                 },
@@ -250,7 +258,14 @@ struct Cell {
     tail: Agenda,
     /// [`Agenda::fingerprint`] of the list from this cell on, computed when it is made.
     hash: u64,
+    /// For a task: the depth of the search node whose decomposition put it here, or
+    /// [`ROOT_ORIGIN`] for the problem's own tasks (the loop check and the decomposition
+    /// tree follow it up). Not part of the fingerprint.
+    origin: u32,
 }
+
+/// The [`Cell::origin`] of the problem's own tasks (and of groups, which have none).
+pub(crate) const ROOT_ORIGIN: u32 = u32::MAX;
 
 enum Item {
     Task(Task),
@@ -262,7 +277,7 @@ impl Agenda {
         self.0.is_none()
     }
 
-    fn cons(head: Item, tail: Agenda) -> Agenda {
+    fn cons(head: Item, tail: Agenda, origin: u32) -> Agenda {
         let head_hash = match &head {
             Item::Task(t) => {
                 let def = std::ptr::from_ref::<TaskDef>(t.def) as usize as u64;
@@ -271,7 +286,7 @@ impl Agenda {
             Item::Unordered(kids) => kids.iter().fold(0x5bd1_e995, |h, k| mix(h ^ k.fingerprint())),
         };
         let hash = mix(head_hash ^ tail.fingerprint().rotate_left(17));
-        Agenda(Some(Rc::new(Cell { head, tail, hash })))
+        Agenda(Some(Rc::new(Cell { head, tail, hash, origin })))
     }
 
     /// A hash of the tasks and their order (the same tasks in the same shape hash the
@@ -280,10 +295,11 @@ impl Agenda {
         self.0.as_ref().map_or(0, |cell| cell.hash)
     }
 
-    /// The agenda for `network` followed by `tail`.
+    /// The agenda for `network` (the problem's own tasks: [`ROOT_ORIGIN`]) followed by
+    /// `tail`.
     pub(crate) fn from_network(network: &Network, tail: Agenda) -> Agenda {
         match network {
-            Network::Task(t) => Agenda::cons(Item::Task(t.clone()), tail),
+            Network::Task(t) => Agenda::cons(Item::Task(t.clone()), tail, ROOT_ORIGIN),
             Network::Ordered(children) => {
                 children.iter().rev().fold(tail, |acc, child| Agenda::from_network(child, acc))
             }
@@ -294,6 +310,23 @@ impl Agenda {
         }
     }
 
+    /// The task at `route` (a route [`Agenda::candidates`] gives) and its origin (see
+    /// `Cell::origin`), found by following the route, nothing copied.
+    pub(crate) fn task_at(&self, route: &[u16]) -> Option<(&Task, u32)> {
+        let mut cur = self;
+        for &i in route {
+            match &cur.0.as_ref()?.head {
+                Item::Unordered(children) => cur = children.get(usize::from(i))?,
+                Item::Task(_) => return None,
+            }
+        }
+        let cell = cur.0.as_ref()?;
+        match &cell.head {
+            Item::Task(t) => Some((t, cell.origin)),
+            Item::Unordered(_) => None,
+        }
+    }
+
     /// The unordered group of `kids` (none empty) followed by `tail`: no group for one
     /// child (its cells go before `tail`), nothing for none.
     fn group(kids: impl Iterator<Item = Agenda>, tail: Agenda) -> Agenda {
@@ -301,7 +334,7 @@ impl Agenda {
         match kids.len() {
             0 => tail,
             1 => kids.pop().map_or(tail.clone(), |k| k.concat(&tail)),
-            _ => Agenda::cons(Item::Unordered(kids.into()), tail),
+            _ => Agenda::cons(Item::Unordered(kids.into()), tail, ROOT_ORIGIN),
         }
     }
 
@@ -316,13 +349,14 @@ impl Agenda {
         let mut items = Vec::new();
         let mut cur = &self.0;
         while let Some(cell) = cur {
-            items.push(match &cell.head {
+            let item = match &cell.head {
                 Item::Task(t) => Item::Task(t.clone()),
                 Item::Unordered(k) => Item::Unordered(k.clone()),
-            });
+            };
+            items.push((item, cell.origin));
             cur = &cell.tail.0;
         }
-        items.into_iter().rev().fold(tail.clone(), |acc, item| Agenda::cons(item, acc))
+        items.into_iter().rev().fold(tail.clone(), |acc, (item, origin)| Agenda::cons(item, acc, origin))
     }
 
     /// The tasks that may go next (those with no predecessor), with their routes.
@@ -627,6 +661,37 @@ mod tests {
         assert_eq!(direct.fingerprint(), via_network.fingerprint());
         assert_eq!(shape(&b.take_onto(Agenda::default())), "", "the builder is left empty");
         assert_eq!(b.take(), Network::empty());
+    }
+
+    #[test]
+    fn every_candidate_is_found_at_its_route_with_its_origin() {
+        // The problem's tasks, then a decomposition at depth 3 replacing task 5 (the
+        // unordered group's second child) by the builder's tasks.
+        let root = Agenda::from_network(
+            &Network::Ordered(vec![t(1), Network::Unordered(vec![t(5), t(6)])]),
+            Agenda::default(),
+        );
+        let after = root.replace_with(&[], &Agenda::default(), false);
+        let mut found = Vec::new();
+        after.candidates(&mut found);
+        let (_, route) = found.iter().find(|(t, _)| t.args[0] == Sym(5)).expect("task 5 is a candidate");
+        let mut b = NetworkBuilder::new();
+        b.task(&A, &[Sym(7)]).task(&A, &[Sym(8)]);
+        let child = after.replace_by(route, false, |tail| b.take_onto_from(tail, 3));
+        found.clear();
+        child.candidates(&mut found);
+        let origins: Vec<(u32, u32)> = found
+            .iter()
+            .map(|(t, r)| {
+                let (at, origin) = child.task_at(r).expect("a candidate's route leads to it");
+                assert_eq!(at, t);
+                (t.args[0].0, origin)
+            })
+            .collect();
+        assert_eq!(origins, [(7, 3), (6, ROOT_ORIGIN)]);
+        // A route that leads nowhere finds nothing.
+        assert_eq!(child.task_at(&[9]), None);
+        assert_eq!(shape(&child), "{ [7 8 ] [6 ] } ");
     }
 
     #[test]

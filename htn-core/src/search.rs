@@ -219,10 +219,7 @@ impl<P: PathPlanner> Planner<P> {
             roots: problem.tasks.tasks().into_iter().cloned().collect(),
             probe_stopped: false,
             probe_memo: probe::ProbeMemo::default(),
-            root_lineage: self
-                .config
-                .loop_check
-                .then(|| Agenda::from_network(&tree::tagged(&problem.tasks, tree::ROOT), Agenda::default())),
+            root_lineage: self.config.loop_check.then(|| agenda.clone()),
             failures: memo::Failures::for_search(&self.config, self.coupling),
         };
         search.planner.system(&SystemRequest::Init);

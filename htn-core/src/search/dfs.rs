@@ -27,9 +27,9 @@ pub(super) struct Frame<G> {
     /// The partial plan's makespan (when the search keeps the timelines).
     pub(super) makespan: f64,
     pub(super) cursor: Cursor,
-    /// The agenda's shadow for the loop check ([`SearchConfig::loop_check`]): the same
-    /// tasks, each tagged (an extra last argument) with the depth of the node whose
-    /// decomposition introduced it, or [`ROOT`](super::tree::ROOT). `None`: not tracked.
+    /// The agenda again when the loop check ([`SearchConfig::loop_check`]) is on: its
+    /// tasks carry the depth of the node whose decomposition introduced each, or
+    /// [`ROOT`](super::tree::ROOT), which the check follows up. `None`: not checked.
     ///
     /// [`SearchConfig::loop_check`]: super::SearchConfig::loop_check
     pub(super) lineage: Option<Agenda>,

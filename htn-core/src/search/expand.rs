@@ -60,23 +60,12 @@ impl<P: PathPlanner> Search<'_, P> {
                 );
                 let mut builder = NetworkBuilder::new();
                 (decomposition.subtasks)(&binding, &mut builder);
-                // The subtasks' cells are built onto the task's tail, with no copy; the
-                // loop check's shadow needs them as a network, to tag.
-                let (agenda, lineage) = match &frame.lineage {
-                    None => {
-                        (frame.agenda.replace_by(&route, sequential, |tail| builder.take_onto(tail)), None)
-                    }
-                    Some(shadow) => {
-                        let network = builder.take();
-                        let tagged = super::tree::tagged(&network, top as u32);
-                        let lineage =
-                            shadow.replace_by(&route, sequential, |tail| Agenda::from_network(&tagged, tail));
-                        let agenda = frame
-                            .agenda
-                            .replace_by(&route, sequential, |tail| Agenda::from_network(&network, tail));
-                        (agenda, Some(lineage))
-                    }
-                };
+                // The subtasks' cells are built onto the task's tail, with no copy, each
+                // marked as introduced here (the loop check follows that up).
+                let agenda = frame
+                    .agenda
+                    .replace_by(&route, sequential, |tail| builder.take_onto_from(tail, top as u32));
+                let lineage = frame.lineage.as_ref().map(|_| agenda.clone());
                 Frame {
                     checkpoint: frame.checkpoint,
                     clock: frame.clock,
@@ -158,19 +147,18 @@ impl<P: PathPlanner> Search<'_, P> {
                 self.steps.push(step);
                 // Interleaved steps are never refined: their requests need no keeping.
                 self.requests.push(if interleaved { StepRequests::default() } else { requests });
+                let agenda = frame.agenda.replace_with(&route, &Agenda::default(), sequential);
+                let lineage = frame.lineage.as_ref().map(|_| agenda.clone());
                 Frame {
                     checkpoint: self.state.checkpoint(),
                     clock: self.timeline.as_ref().map(Timeline::checkpoint).unwrap_or_default(),
                     geometry,
-                    agenda: frame.agenda.replace_with(&route, &Agenda::default(), sequential),
+                    agenda,
                     plan_len: self.steps.len(),
                     cost: total,
                     makespan,
                     cursor: Cursor::default(),
-                    lineage: frame
-                        .lineage
-                        .as_ref()
-                        .map(|shadow| shadow.replace_with(&route, &Agenda::default(), sequential)),
+                    lineage,
                     descents: None,
                 }
             }

@@ -5,14 +5,11 @@ use super::Search;
 use super::tree::ROOT;
 use crate::network::{Agenda, Route};
 use crate::path_planner::PathPlanner;
-use crate::symbol::Sym;
 use crate::task::Task;
 
-/// The tag (the introducing node's depth) of the task at `route` in the shadow `lineage`.
-fn origin(lineage: &Agenda, route: &Route, found: &mut Vec<(Task, Route)>) -> Option<u32> {
-    found.clear();
-    lineage.candidates(found);
-    found.iter().find(|(_, r)| r == route).and_then(|(t, _)| t.args.last()).map(|&Sym(s)| s)
+/// The origin (the introducing node's depth) of the task at `route` in `lineage`.
+fn origin(lineage: &Agenda, route: &Route) -> Option<u32> {
+    lineage.task_at(route).map(|(_, origin)| origin)
 }
 
 fn same(a: &Task, b: &Task) -> bool {
@@ -20,7 +17,7 @@ fn same(a: &Task, b: &Task) -> bool {
 }
 
 impl<P: PathPlanner> Search<'_, P> {
-    /// Whether `task`, at `route` of the agenda whose shadow is `lineage`, at a node whose
+    /// Whether `task`, at `route` of the agenda `lineage`, at a node whose
     /// partial plan has `plan_len` steps, has an ancestor that is the same task and was
     /// decomposed after the last of those steps (so in the same state). Walks up the
     /// decomposition tree through the nodes that introduced each ancestor, and stops at
@@ -32,8 +29,7 @@ impl<P: PathPlanner> Search<'_, P> {
         task: &Task,
         route: &Route,
     ) -> bool {
-        let mut found = Vec::new();
-        let mut tag = origin(lineage, route, &mut found);
+        let mut tag = origin(lineage, route);
         // Each move goes to a shallower node, so this ends within the stack's depth.
         while let Some(depth) = tag.filter(|&d| d != ROOT).map(|d| d as usize) {
             let Some(frame) = self.frames.get(depth) else { return false };
@@ -46,7 +42,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 return true;
             }
             let Some(shadow) = &frame.lineage else { return false };
-            tag = origin(shadow, parent_route, &mut found).filter(|&d| (d as usize) < depth || d == ROOT);
+            tag = origin(shadow, parent_route).filter(|&d| (d as usize) < depth || d == ROOT);
         }
         false
     }
