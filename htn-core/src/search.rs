@@ -62,6 +62,10 @@ use dead_end::Deepest;
 use dfs::Frame;
 use refusals::Refusals;
 
+/// The depth (nodes on the stack, steps in the partial plan) the search's stacks are
+/// reserved for at its start.
+const RESERVED_DEPTH: usize = 4096;
+
 /// The HTN planner, generic over its path planner (statically dispatched).
 #[derive(Debug)]
 pub struct Planner<P: PathPlanner> {
@@ -192,9 +196,12 @@ impl<P: PathPlanner> Planner<P> {
             goal: &problem.goal,
             state: problem.state.clone(),
             stats: Stats { nodes: 1, ..Stats::default() },
-            steps: Vec::new(),
-            requests: Vec::new(),
-            frames: Vec::new(),
+            // Reserved ahead: a deep search's stack would otherwise be copied each time it
+            // doubles. Large reservations are mapped lazily, so pages it never reaches
+            // cost nothing.
+            steps: Vec::with_capacity(RESERVED_DEPTH),
+            requests: Vec::with_capacity(RESERVED_DEPTH),
+            frames: Vec::with_capacity(RESERVED_DEPTH),
             spare: Vec::new(),
             effects: Effects::default(),
             refusals: Refusals::new(self.config.advice),
