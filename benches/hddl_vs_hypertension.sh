@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# Our `hddl` example against HyperTensioN's C++ backend, problem by problem, side by side
+# in one run (issue #17: "each problem solved faster than HyperTensioN's C++ backend solves
+# it (both binaries already compiled; whole-process time of the run)").
+#
+#   bash benches/hddl_vs_hypertension.sh HT_DIR [PAIRS [PROBLEM...]]
+#   e.g. bash benches/hddl_vs_hypertension.sh /tmp/ht/rover-to 11
+#   default: 11 pairs of runs on each of Rover-GTOHP p01-p30 that HT_DIR has a binary for
+#
+# HT_DIR holds one HyperTensioN binary per problem, named after the problem (`p01`, ...),
+# built outside the repository from HyperTensioN's sources (Hype.rb with the extensions it
+# ran with at IPC 2020, `typredicate pullup dejavu`, and its C++ output `cpp`, then
+# `g++ -O3 -DIPC`): HyperTensioN compiles each domain and problem into one program, which
+# prints its plan in the IPC format. Nothing of it is in this repository.
+#
+# Each pair runs ours, then theirs, each process timed whole (start-up, reading, planning,
+# the plan written to the standard output, sent to /dev/null), after one warm-up run of
+# each (a problem where a warm-up takes over 2 s gets 3 pairs). The table gives the medians, the median of the pair-by-pair ratios (ours / theirs)
+# with its range, and both plans' lengths; one more run of each writes its plan, which
+# pandaPIparser -V checks ($PANDAPIPARSER, else /work/tools-build/pandaPIparser; built by
+# ../shared/tools/build-pandapiparser.sh). CI does not run this script.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ht=$(cd "${1:?usage: benches/hddl_vs_hypertension.sh HT_DIR [PAIRS [PROBLEM...]]}" && pwd)
+pairs=${2:-11}
+shift $(( $# >= 2 ? 2 : 1 ))
+src=../shared/benchmarks/hddl-ipc2020/total-order/Rover-GTOHP
+if [ $# -gt 0 ]; then problems=("$@"); else problems=("$src"/p*.hddl); fi
+verifier=${PANDAPIPARSER:-/work/tools-build/pandaPIparser}
+cargo build -q --release --example hddl
+bin=${CARGO_TARGET_DIR:-target}/release/examples/hddl
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+# Microseconds, from bash itself: a `date` process would add its own start-up to a run.
+now() { local t=${EPOCHREALTIME/[.,]/}; echo "$t"; }
+median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
+actions() { awk '/^==>/{on=1;next} /^root/{on=0} on && NF' "$1" | wc -l; }
+verified() {
+  if [ ! -x "$verifier" ]; then echo "(no verifier)"; return; fi
+  if "$verifier" -V "$src/domain.hddl" "$1" "$2" 2>&1 | grep -q "Plan verification result: .*true"; then
+    echo yes
+  else
+    echo "**NO**"
+  fi
+}
+
+echo "| problem | ours ms | HyperTensioN ms | ours / theirs, median of pairs (range) | ours actions | their actions | verified (ours, theirs) |"
+echo "|---|---:|---:|---|---:|---:|---|"
+faster=0; total=0; ours_actions=0; their_actions=0
+for p in "${problems[@]}"; do
+  stem=$(basename "$p" .hddl)
+  [ -x "$ht/$stem" ] || continue
+  total=$((total + 1))
+  "$bin" "$src/domain.hddl" "$p" >/dev/null 2>&1 || true
+  w0=$(now)
+  "$ht/$stem" >/dev/null 2>&1 || true
+  w1=$(now)
+  # A problem one of them takes seconds on (HyperTensioN's p30) gets 3 pairs.
+  n=$pairs
+  if [ $((w1 - w0)) -gt 2000000 ] && [ "$n" -gt 3 ]; then n=3; fi
+  : >"$work/a"; : >"$work/b"; : >"$work/r"
+  for _ in $(seq "$n"); do
+    t0=$(now)
+    "$bin" "$src/domain.hddl" "$p" >/dev/null 2>&1 || true
+    t1=$(now)
+    "$ht/$stem" >/dev/null 2>&1 || true
+    t2=$(now)
+    a=$((t1 - t0)); b=$((t2 - t1))
+    echo "$a" >>"$work/a"; echo "$b" >>"$work/b"
+    echo "$a $b" | awk '{printf "%.4f\n", $1 / $2}' >>"$work/r"
+  done
+  am=$(median <"$work/a"); bm=$(median <"$work/b"); rm=$(median <"$work/r")
+  lo=$(sort -g "$work/r" | head -1); hi=$(sort -g "$work/r" | tail -1)
+  "$bin" "$src/domain.hddl" "$p" >"$work/ours.plan" 2>/dev/null || true
+  "$ht/$stem" >"$work/theirs.plan" 2>/dev/null || true
+  na=$(actions "$work/ours.plan"); nb=$(actions "$work/theirs.plan")
+  ours_actions=$((ours_actions + na)); their_actions=$((their_actions + nb))
+  if awk -v r="$rm" 'BEGIN {exit !(r < 1)}'; then faster=$((faster + 1)); fi
+  printf "| %s | %.1f | %.1f | %.2f (%.2f-%.2f) | %s | %s | %s, %s |\n" "$stem" "$(echo "$am / 1000" | bc -l)" \
+    "$(echo "$bm / 1000" | bc -l)" "$rm" "$lo" "$hi" "$na" "$nb" \
+    "$(verified "$p" "$work/ours.plan")" "$(verified "$p" "$work/theirs.plan")"
+done
+echo
+echo "ours faster (median of the pairs under 1) on $faster of $total problems; actions in all: ours $ours_actions, theirs $their_actions"
