@@ -150,13 +150,16 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
         Some(path) => cli::write_atomic_unsynced(path, plan.as_bytes())?,
         None => console.line(plan.trim_end())?,
     }
-    eprintln!(
-        "{}: {} actions, {} nodes, {:.3} s",
+    // Formatted first: the standard error is unbuffered, and `eprintln!` with arguments
+    // writes each piece with its own system call.
+    let summary = format!(
+        "{}: {} actions, {} nodes, {:.3} s\n",
         args.problem.display(),
         solution.plan.len(),
         solution.stats.nodes,
         budget.elapsed().as_secs_f64()
     );
+    eprint!("{summary}");
     Ok(true)
 }
 
