@@ -2,6 +2,8 @@
 //! decomposition, which binding; bindings are loaded (and, with advice, ordered) only
 //! when their (candidate, decomposition) is reached.
 
+use smallvec::SmallVec;
+
 use super::advice::{measure, nearest_first};
 use super::dead_end::Blocker;
 use super::dfs::Frame;
@@ -25,7 +27,10 @@ pub(super) struct Cursor {
     /// ordering ranked them ([`SearchConfig::descent_order`]); empty: their own order.
     ///
     /// [`SearchConfig::descent_order`]: super::SearchConfig::descent_order
-    decomp_order: Vec<u16>,
+    decomp_order: SmallVec<[u16; 8]>,
+    /// Which ordering of descent ordering made `decomp_order` (see
+    /// [`Search::load_ranked`]).
+    ranked: u64,
     pub(super) bindings: Bindings,
     /// The order to try the loaded bindings in, when advice measured them.
     pub(super) order: Vec<u32>,
@@ -193,30 +198,34 @@ impl<P: PathPlanner> Search<'_, P> {
                     && c.decomp_order.is_empty()
                     && m.decompositions.len() > 1
                 {
-                    c.decomp_order = self.decomposition_order(memo, task, m);
+                    c.ranked = self.decomposition_order(memo, task, m, &mut c.decomp_order);
                 }
-                match m.decompositions.get(c.decomposition()) {
+                let decomp = c.decomposition();
+                match m.decompositions.get(decomp) {
                     None => c.bindings.reset(0),
                     Some(d) => {
                         last_decomposition = c.decomp + 1 >= m.decompositions.len();
-                        c.bindings.reset(d.variables);
-                        (d.bindings)(&task.args, &self.state, &mut c.bindings);
-                        if let Some(memo) = descents.as_ref().filter(|_| d.order_by.is_none()) {
-                            // Nearest a first action first; one that can never start is not tried.
-                            let decomp = c.decomposition();
-                            let mut scratch = Bindings::default();
-                            let mut keyed: Vec<(u32, u32)> = (0..c.bindings.len())
-                                .map(|i| {
-                                    (
-                                        self.descent_key(memo, task, decomp, c.bindings.get(i), &mut scratch),
-                                        i as u32,
-                                    )
-                                })
-                                .filter(|&(k, _)| k != super::descent::NEVER)
-                                .collect();
-                            keyed.sort_by_key(|&(k, _)| k);
-                            c.order.extend(keyed.into_iter().map(|(_, i)| i));
-                            ordered = true;
+                        // Nearest a first action first; one that can never start is not
+                        // tried (unless the decomposition has its own hint).
+                        let by_descent = descents.is_some() && d.order_by.is_none();
+                        if let Some(memo) = &descents {
+                            let ranked = if c.decomp_order.is_empty() { 0 } else { c.ranked };
+                            ordered = self.load_ranked(
+                                memo,
+                                task,
+                                m,
+                                decomp,
+                                ranked,
+                                by_descent,
+                                &mut c.bindings,
+                                &mut c.order,
+                            );
+                        } else {
+                            c.bindings.reset(d.variables);
+                            (d.bindings)(&task.args, &self.state, &mut c.bindings);
+                        }
+                        if by_descent {
+                            // Ordered above (an empty order: all of them, in their own).
                         } else if let Some(order_by) =
                             d.order_by.filter(|_| c.bindings.len() > 1 && self.config.advice)
                         {

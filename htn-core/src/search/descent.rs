@@ -12,19 +12,28 @@
 //! first action) order each level's bindings. A binding closer to an applicable first
 //! action goes first: the road towards the vehicle, the vehicle nearest the package, a
 //! method that acts now before one that recurses.
+//!
+//! Ordering a node's decompositions keys every binding of each, and keeps their bindings
+//! and keys: loading a decomposition reuses them unless another node has ordered its own
+//! since (see [`Search::load_ranked`]), instead of computing them again. The memo is
+//! keyed by plain values (a task's definition and inline arguments), and the work
+//! buffers are kept between calls.
 
 use std::cell::RefCell;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
+use std::collections::hash_map::Entry;
+use std::hash::{Hash, Hasher};
 use std::rc::Rc;
 
 use rustc_hash::FxHashMap;
+use smallvec::SmallVec;
 
 use super::Search;
 use crate::network::{Network, NetworkBuilder};
 use crate::path_planner::PathPlanner;
 use crate::symbol::Sym;
-use crate::task::{Args, Bindings, MethodDef, Task, TaskBody, TaskDef};
+use crate::task::{Args, Bindings, DecompositionDef, MethodDef, Task, TaskBody, TaskDef};
 
 /// No first action can be reached: the alternative cannot start in this state.
 pub(super) const NEVER: u32 = u32::MAX;
@@ -37,7 +46,134 @@ const EXPLORE: usize = 4096;
 /// state (a decomposition's child inherits it; a step's child starts afresh).
 #[derive(Default)]
 pub(super) struct Descents {
-    known: FxHashMap<(usize, Args), u32>,
+    /// By task: its index in `value`.
+    known: FxHashMap<Key, u32>,
+    /// The same, for tasks of more arguments than a [`Key`] holds.
+    long: FxHashMap<(usize, Args), u32>,
+    /// Each task's descent, in the order seen.
+    value: Vec<u32>,
+}
+
+/// The tasks a memo first has room for.
+const FIRST: usize = 14;
+
+/// The arguments a [`Key`] holds.
+const INLINE: usize = 6;
+
+/// A task as the memo knows it: its definition and its arguments, inline (a plain
+/// value: hashed and compared without following a pointer).
+#[derive(Clone, Copy)]
+struct Key {
+    def: &'static TaskDef,
+    len: usize,
+    /// The arguments, then [`Sym::NONE`].
+    args: [Sym; INLINE],
+}
+
+impl Key {
+    fn new(def: &'static TaskDef, args: &[Sym]) -> Option<Self> {
+        let mut key = Key { def, len: args.len(), args: [Sym::NONE; INLINE] };
+        key.args.get_mut(..args.len())?.copy_from_slice(args);
+        Some(key)
+    }
+
+    fn args(&self) -> &[Sym] {
+        &self.args[..self.len.min(INLINE)]
+    }
+}
+
+impl PartialEq for Key {
+    fn eq(&self, other: &Self) -> bool {
+        std::ptr::eq(self.def, other.def) && self.len == other.len && self.args == other.args
+    }
+}
+
+impl Eq for Key {}
+
+impl Hash for Key {
+    fn hash<H: Hasher>(&self, state: &mut H) {
+        state.write_usize(std::ptr::from_ref(self.def) as usize ^ (self.len << 56));
+        for pair in self.args.chunks_exact(2) {
+            state.write_u64(u64::from(pair[0].0) | (u64::from(pair[1].0) << 32));
+        }
+    }
+}
+
+/// A compound task met as a first task.
+enum Compound {
+    /// One of at most [`INLINE`] arguments (nearly all).
+    Inline(Key),
+    /// One of more.
+    Long(Task),
+}
+
+impl Compound {
+    fn of(task: Task) -> Self {
+        match Key::new(task.def, &task.args) {
+            Some(key) => Compound::Inline(key),
+            None => Compound::Long(task),
+        }
+    }
+
+    fn task(&self) -> Task {
+        match self {
+            Compound::Inline(key) => Task::new(key.def, key.args()),
+            Compound::Long(task) => task.clone(),
+        }
+    }
+}
+
+/// Where a task stands in the memo.
+enum Seen {
+    /// At this index of `value` (settled if below the exploration's start).
+    At(usize),
+    /// Just added, at this index.
+    New(usize),
+    /// Not there, and not added (no room).
+    Absent,
+}
+
+impl Descents {
+    /// Where `task` stands; added (with descent [`NEVER`]) if new and `room`.
+    fn see(&mut self, task: &Compound, room: bool) -> Seen {
+        let next = self.value.len();
+        if next == 0 {
+            // Room at once for a few explorations, rather than growing through the
+            // smallest tables.
+            self.known.reserve(FIRST);
+            self.value.reserve(FIRST);
+        }
+        let found = match task {
+            Compound::Inline(key) => match self.known.entry(*key) {
+                Entry::Occupied(e) => Some(*e.get()),
+                Entry::Vacant(e) => {
+                    if room {
+                        e.insert(next as u32);
+                    }
+                    None
+                }
+            },
+            Compound::Long(task) => {
+                match self.long.entry((std::ptr::from_ref(task.def) as usize, Args::from_slice(&task.args))) {
+                    Entry::Occupied(e) => Some(*e.get()),
+                    Entry::Vacant(e) => {
+                        if room {
+                            e.insert(next as u32);
+                        }
+                        None
+                    }
+                }
+            }
+        };
+        match found {
+            Some(i) => Seen::At(i as usize),
+            None if room => {
+                self.value.push(NEVER);
+                Seen::New(next)
+            }
+            None => Seen::Absent,
+        }
+    }
 }
 
 /// The memo of a node: shared along a chain of decompositions.
@@ -92,12 +228,37 @@ enum Slot {
 }
 
 thread_local! {
-    /// The learned shapes, by the address of their (static) decomposition.
-    static LEADS: RefCell<FxHashMap<usize, Shape>> = RefCell::new(FxHashMap::default());
-    /// The bindings [`Search::decomposition_order`] works in, kept between calls.
-    static ORDERING: RefCell<(Bindings, Bindings)> = RefCell::new(Default::default());
+    /// The learned shapes of each method's decompositions, by the address of the
+    /// (static) method.
+    static LEADS: RefCell<Leads> = RefCell::new(Leads::default());
+    /// The last ordering of decompositions, and the buffers of descent ordering.
+    static RANKING: RefCell<Ranking> = RefCell::new(Ranking::default());
     /// The buffers of [`Search::descent`]'s exploration, kept between calls.
     static EXPLORING: RefCell<Explore> = RefCell::new(Explore::default());
+}
+
+/// The shapes of the decompositions of `m`, learned on first sight.
+fn shapes(m: &MethodDef) -> Rc<[Shape]> {
+    let key = std::ptr::from_ref(m) as usize;
+    LEADS.with_borrow_mut(|leads| {
+        if let Some((last, shapes)) = &leads.last
+            && *last == key
+        {
+            return shapes.clone();
+        }
+        let shapes =
+            leads.by_method.entry(key).or_insert_with(|| m.decompositions.iter().map(learn).collect());
+        leads.last = Some((key, shapes.clone()));
+        shapes.clone()
+    })
+}
+
+/// The learned shapes, by the address of their (static) method; the last asked for
+/// first (a method is often asked for again at once).
+#[derive(Default)]
+struct Leads {
+    last: Option<(usize, Rc<[Shape]>)>,
+    by_method: FxHashMap<usize, Rc<[Shape]>>,
 }
 
 /// What one exploration of [`Search::descent`] works in.
@@ -105,14 +266,51 @@ thread_local! {
 struct Explore {
     scratch: Bindings,
     bindings: Bindings,
-    /// The tasks seen, by key: their index in `tasks`.
-    index: FxHashMap<(usize, Args), usize>,
+    /// The tasks of this exploration, in the order seen (from the memo's `start`).
     tasks: Vec<Task>,
-    /// Per task seen: its estimate so far.
-    value: Vec<u32>,
-    /// (task, parent): the task is the first subtask of one of the parent's alternatives.
+    /// (task, parent), indices from the exploration's first task: the task is the first
+    /// subtask of one of the parent's alternatives.
     edges: Vec<(usize, usize)>,
     heap: BinaryHeap<Reverse<(u32, usize)>>,
+}
+
+/// What descent ordering works in, kept between calls: the bindings and keys of each
+/// decomposition of the last candidate whose decompositions were ordered, so that
+/// loading one of them (at once the first, and the next when one has no alternative)
+/// reuses them; and buffers.
+#[derive(Default)]
+struct Ranking {
+    /// Which ordering the bindings and keys are of (see [`Search::decomposition_order`]).
+    generation: u64,
+    /// Per decomposition (by index in its method): its bindings in the node's state,
+    /// until loaded.
+    bindings: Vec<Bindings>,
+    /// The keys of every binding, decomposition after decomposition.
+    keys: Vec<u32>,
+    /// Where each decomposition's keys start in `keys` (and, last, their end).
+    starts: Vec<usize>,
+    /// The keys of a decomposition keyed alone.
+    loose: Vec<u32>,
+    scratch: Bindings,
+    sorted: Vec<u64>,
+}
+
+/// Appends to `order` the indices of `keys` that are not [`NEVER`], by increasing key
+/// (ties in index order: each key is sorted with its index below it, so that an
+/// unstable sort, which allocates nothing, gives the stable order); returns false,
+/// appending nothing, when that order is every index in turn (keys already in order,
+/// all able to start), which an empty order means too.
+fn nearest_first(keys: &[u32], sorted: &mut Vec<u64>, order: &mut Vec<u32>) -> bool {
+    if keys.last().is_none_or(|&k| k != NEVER) && keys.is_sorted() {
+        return false;
+    }
+    sorted.clear();
+    sorted.extend(
+        keys.iter().enumerate().filter(|(_, k)| **k != NEVER).map(|(i, &k)| (u64::from(k) << 32) | i as u64),
+    );
+    sorted.sort_unstable();
+    order.extend(sorted.iter().map(|&x| x as u32));
+    true
 }
 
 /// Two sets of stand-in symbols, far above any real object's index (never `Sym::NONE`).
@@ -123,7 +321,7 @@ const PROBES: [u32; 2] = [u32::MAX - (1 << 20), u32::MAX - (2 << 20)];
 /// symbols shows which slot each argument comes from; it is called on two sets of
 /// stand-ins, and a shape they disagree on (a hand-written function that looks at the
 /// values) is left [`Shape::Opaque`].
-fn learn(d: &crate::task::DecompositionDef) -> Shape {
+fn learn(d: &DecompositionDef) -> Shape {
     let shape = |base: u32| -> Option<Shape> {
         // Far fewer variables than stand-ins (1 << 20 apart); beyond that, opaque.
         let count = u32::try_from(d.variables).ok().filter(|&n| n < 1 << 20)?;
@@ -154,25 +352,21 @@ fn learn(d: &crate::task::DecompositionDef) -> Shape {
     }
 }
 
-/// The arguments of a learned first task under `binding`.
-fn instantiate(slots: &[Slot], binding: &[Sym]) -> Args {
+/// The first task of shape `def(slots)` under `binding`.
+#[inline]
+fn instantiate(def: &'static TaskDef, slots: &[Slot], binding: &[Sym]) -> Compound {
     let arg = |s: &Slot| match *s {
         Slot::Binding(i) => binding.get(i).copied().unwrap_or(Sym::NONE),
         Slot::Fixed(sym) => sym,
     };
-    // Filled in place when the arguments fit inline, as nearly all do.
-    let mut inline = [Sym::NONE; 6];
-    if slots.len() <= inline.len() {
-        for (a, s) in inline.iter_mut().zip(slots) {
+    if slots.len() <= INLINE {
+        let mut key = Key { def, len: slots.len(), args: [Sym::NONE; INLINE] };
+        for (a, s) in key.args.iter_mut().zip(slots) {
             *a = arg(s);
         }
-        return Args::from_buf_and_len(inline, slots.len());
+        return Compound::Inline(key);
     }
-    slots.iter().map(arg).collect()
-}
-
-fn key(task: &Task) -> (usize, Args) {
-    (std::ptr::from_ref(task.def) as usize, Args::from_slice(&task.args))
+    Compound::Long(Task { def, args: slots.iter().map(arg).collect() })
 }
 
 /// What the first task of a decomposition is, for the estimate.
@@ -182,148 +376,213 @@ enum First {
     /// An action that does not apply in this state: the decomposition cannot start.
     Blocked,
     /// A compound task: one more level, then its own descent.
-    Compound(Task),
+    Compound(Compound),
 }
 
 impl<P: PathPlanner> Search<'_, P> {
-    /// The first task of the decomposition `decomp` of `task` under `binding`.
-    fn first_of(&self, task: &Task, decomp: usize, binding: &[Sym], scratch: &mut Bindings) -> First {
-        let TaskBody::Method(m) = &task.def.body else { return First::Now };
-        let Some(d) = m.decompositions.get(decomp) else { return First::Blocked };
-        let known = LEADS.with_borrow_mut(|leads| {
-            let key = std::ptr::from_ref(d) as usize;
-            match leads.get(&key) {
-                Some(Shape::Task(def, slots)) => Some(Some(Task { def, args: instantiate(slots, binding) })),
-                Some(Shape::Nothing) => Some(None),
-                Some(Shape::Opaque) => None,
-                None => {
-                    let shape = learn(d);
-                    let out = match &shape {
-                        Shape::Task(def, slots) => {
-                            Some(Some(Task { def, args: instantiate(slots, binding) }))
-                        }
-                        Shape::Nothing => Some(None),
-                        Shape::Opaque => None,
-                    };
-                    leads.insert(key, shape);
-                    out
-                }
-            }
-        });
-        let first = match known {
-            Some(first) => first,
-            None => {
+    /// The first task of decomposition `d` (of shape `shape`) under `binding`.
+    fn first_of(
+        &self,
+        shape: &Shape,
+        d: &DecompositionDef,
+        binding: &[Sym],
+        scratch: &mut Bindings,
+    ) -> First {
+        let t = match shape {
+            Shape::Nothing => return First::Now,
+            Shape::Task(def, slots) => instantiate(def, slots, binding),
+            Shape::Opaque => {
                 let mut builder = NetworkBuilder::new();
                 (d.subtasks)(binding, &mut builder);
                 match lead(&builder.take()) {
-                    Lead::Nothing | Lead::Several => None,
-                    Lead::Task(t) => Some(t.clone()),
+                    Lead::Nothing | Lead::Several => return First::Now,
+                    Lead::Task(t) => Compound::of(t.clone()),
                 }
             }
         };
-        let Some(t) = first else { return First::Now };
-        match &t.def.body {
+        let (def, args) = match &t {
+            Compound::Inline(key) => (key.def, key.args()),
+            Compound::Long(task) => (task.def, &task.args[..]),
+        };
+        match &def.body {
             TaskBody::Operator(op) => {
                 scratch.reset(op.variables);
-                (op.bindings)(&t.args, &self.state, scratch);
+                (op.bindings)(args, &self.state, scratch);
                 if scratch.is_empty() { First::Blocked } else { First::Now }
             }
             TaskBody::Method(_) => First::Compound(t),
         }
     }
 
-    /// The key of one alternative of `task` (decomposition `decomp`, `binding`): 0 if
-    /// its first action applies now, one more than its first compound task's descent,
-    /// or [`NEVER`].
-    pub(super) fn descent_key(
+    /// Appends to `keys` the key of each of `bindings`, of decomposition `d` (of shape
+    /// `shape`): 0 if its first action applies now, one more than its first compound
+    /// task's descent, or [`NEVER`].
+    fn keys_of(
         &self,
         memo: &SharedDescents,
-        task: &Task,
-        decomp: usize,
-        binding: &[Sym],
+        shape: &Shape,
+        d: &DecompositionDef,
+        bindings: &Bindings,
         scratch: &mut Bindings,
-    ) -> u32 {
-        match self.first_of(task, decomp, binding, scratch) {
-            First::Now => 0,
-            First::Blocked => NEVER,
-            First::Compound(t) => {
-                let d = self.descent(memo, &t);
-                if d == NEVER { NEVER } else { d + 1 }
-            }
+        keys: &mut Vec<u32>,
+    ) {
+        for b in 0..bindings.len() {
+            keys.push(match self.first_of(shape, d, bindings.get(b), scratch) {
+                First::Now => 0,
+                First::Blocked => NEVER,
+                First::Compound(t) => {
+                    let d = self.descent(&mut memo.borrow_mut(), t);
+                    if d == NEVER { NEVER } else { d + 1 }
+                }
+            });
         }
     }
 
-    /// The order to try the decompositions of `task` (method `m`) in: by their nearest
-    /// alternative (stable, so ties keep the author's order), those that can never start
-    /// last.
-    pub(super) fn decomposition_order(&self, memo: &SharedDescents, task: &Task, m: &MethodDef) -> Vec<u16> {
-        let (mut bindings, mut scratch) = ORDERING.take();
-        let mut keyed: Vec<(u32, u16)> = m
-            .decompositions
-            .iter()
-            .enumerate()
-            .map(|(i, d)| {
-                bindings.reset(d.variables);
-                (d.bindings)(&task.args, &self.state, &mut bindings);
-                let nearest = (0..bindings.len())
-                    .map(|b| self.descent_key(memo, task, i, bindings.get(b), &mut scratch))
-                    .min()
-                    .unwrap_or(NEVER);
-                (nearest, i as u16)
-            })
-            .collect();
-        ORDERING.set((bindings, scratch));
-        keyed.sort_by_key(|&(k, _)| k);
-        keyed.into_iter().map(|(_, i)| i).collect()
+    /// Loads the bindings of decomposition `decomp` of `task` (method `m`) into
+    /// `bindings`, and appends to `order` those that can start, nearest a first action
+    /// first; false if it did not (`keyed` false, or all of them in their own order).
+    /// Reuses what [`Search::decomposition_order`] computed when `ranked` is still its
+    /// latest ordering (the same node, so the same state), else computes them; with
+    /// `keyed` false, only the bindings.
+    #[allow(clippy::too_many_arguments, reason = "the cursor's fields, borrowed apart")]
+    pub(super) fn load_ranked(
+        &self,
+        memo: &SharedDescents,
+        task: &Task,
+        m: &MethodDef,
+        decomp: usize,
+        ranked: u64,
+        keyed: bool,
+        bindings: &mut Bindings,
+        order: &mut Vec<u32>,
+    ) -> bool {
+        let Some(d) = m.decompositions.get(decomp) else { return false };
+        RANKING.with_borrow_mut(|ranking| {
+            let Ranking { generation, bindings: ranked_bindings, keys, starts, loose, scratch, sorted } =
+                ranking;
+            let cached = match (starts.get(decomp), starts.get(decomp + 1), ranked_bindings.get_mut(decomp)) {
+                (Some(&from), Some(&to), Some(b)) if ranked != 0 && ranked == *generation => {
+                    std::mem::swap(b, bindings);
+                    Some(from..to)
+                }
+                _ => None,
+            };
+            let keys = match cached {
+                Some(range) => &keys[range],
+                None => {
+                    bindings.reset(d.variables);
+                    (d.bindings)(&task.args, &self.state, bindings);
+                    loose.clear();
+                    if keyed {
+                        let shapes = shapes(m);
+                        if let Some(shape) = shapes.get(decomp) {
+                            self.keys_of(memo, shape, d, bindings, scratch, loose);
+                        }
+                    }
+                    &loose[..]
+                }
+            };
+            keyed && nearest_first(keys, sorted, order)
+        })
+    }
+
+    /// Sets `order` to the order to try the decompositions of `task` (method `m`) in:
+    /// by their nearest alternative (stable, so ties keep the author's order), those
+    /// that can never start last. Returns the ordering's generation (never 0), for
+    /// [`Search::load_ranked`] to reuse the bindings and keys it computed.
+    pub(super) fn decomposition_order(
+        &self,
+        memo: &SharedDescents,
+        task: &Task,
+        m: &MethodDef,
+        order: &mut SmallVec<[u16; 8]>,
+    ) -> u64 {
+        let shapes = shapes(m);
+        RANKING.with_borrow_mut(|ranking| {
+            let Ranking { generation, bindings, keys, starts, scratch, sorted, .. } = ranking;
+            if bindings.len() < m.decompositions.len() {
+                bindings.resize_with(m.decompositions.len(), Bindings::default);
+            }
+            keys.clear();
+            starts.clear();
+            sorted.clear();
+            for (i, (d, shape)) in m.decompositions.iter().zip(shapes.iter()).enumerate() {
+                let b = &mut bindings[i];
+                b.reset(d.variables);
+                (d.bindings)(&task.args, &self.state, b);
+                let from = keys.len();
+                starts.push(from);
+                self.keys_of(memo, shape, d, b, scratch, keys);
+                let nearest = keys[from..].iter().copied().min().unwrap_or(NEVER);
+                sorted.push((u64::from(nearest) << 32) | i as u64);
+            }
+            starts.push(keys.len());
+            sorted.sort_unstable();
+            order.clear();
+            order.extend(sorted.iter().map(|&x| x as u16));
+            *generation += 1;
+            *generation
+        })
     }
 
     /// The descent of compound `task` in the current state: the fewest compound tasks
     /// decomposed one inside the other, from it, before an action applies ([`NEVER`] if
     /// none can). Explores the graph of first compound subtasks from `task` (up to
     /// [`EXPLORE`] tasks), then settles every task it saw, nearest to an action first.
-    pub(super) fn descent(&self, memo: &SharedDescents, task: &Task) -> u32 {
-        if let Some(&d) = memo.borrow().known.get(&key(task)) {
-            return d;
-        }
-        // The buffers of the last exploration, reused (a nested one would start afresh).
-        let mut ex = EXPLORING.take();
-        let Explore { scratch, bindings, index, tasks, value, edges, heap } = &mut ex;
-        tasks.push(task.clone());
-        value.push(NEVER);
-        index.insert(key(task), 0);
+    fn descent(&self, memo: &mut Descents, task: Compound) -> u32 {
+        let start = match memo.see(&task, true) {
+            Seen::At(i) => return memo.value.get(i).copied().unwrap_or(NEVER),
+            Seen::New(start) => start,
+            Seen::Absent => return NEVER,
+        };
+        // The buffers of the last exploration, reused (explorations do not nest).
+        EXPLORING.with_borrow_mut(|ex| {
+            ex.tasks.push(task.task());
+            self.explore(memo, start, ex);
+            ex.tasks.clear();
+            ex.edges.clear();
+        });
+        memo.value[start]
+    }
+
+    /// Explores from `ex.tasks[0]` (memo index `start`), then settles `value[start..]`.
+    fn explore(&self, memo: &mut Descents, start: usize, ex: &mut Explore) {
+        let Explore { scratch, bindings, tasks, edges, heap } = ex;
         let mut next = 0;
         while next < tasks.len() {
             let x = Task { def: tasks[next].def, args: Args::from_slice(&tasks[next].args) };
+            let i = next;
             next += 1;
             let TaskBody::Method(m) = &x.def.body else { continue };
-            let i = next - 1;
-            for (decomp, d) in m.decompositions.iter().enumerate() {
+            let shapes = shapes(m);
+            for (d, shape) in m.decompositions.iter().zip(shapes.iter()) {
                 bindings.reset(d.variables);
                 (d.bindings)(&x.args, &self.state, bindings);
                 for b in 0..bindings.len() {
-                    match self.first_of(&x, decomp, bindings.get(b), scratch) {
-                        First::Now => value[i] = 0,
+                    match self.first_of(shape, d, bindings.get(b), scratch) {
+                        First::Now => memo.value[start + i] = 0,
                         First::Blocked => {}
-                        First::Compound(y) => {
-                            let k = key(&y);
-                            if let Some(&known) = memo.borrow().known.get(&k) {
-                                value[i] = value[i].min(known.saturating_add(1));
-                            } else if let Some(&j) = index.get(&k) {
-                                edges.push((j, i));
-                            } else if tasks.len() < EXPLORE {
-                                edges.push((tasks.len(), i));
-                                index.insert(k, tasks.len());
-                                tasks.push(y);
-                                value.push(NEVER);
-                            } else {
-                                // Unexplored: counted as starting at once.
-                                value[i] = value[i].min(1);
+                        First::Compound(y) => match memo.see(&y, tasks.len() < EXPLORE) {
+                            Seen::At(j) if j < start => {
+                                // Settled by an earlier exploration.
+                                let v = memo.value[j].saturating_add(1);
+                                memo.value[start + i] = memo.value[start + i].min(v);
                             }
-                        }
+                            Seen::At(j) => edges.push((j - start, i)),
+                            Seen::New(_) => {
+                                edges.push((tasks.len(), i));
+                                tasks.push(y.task());
+                            }
+                            Seen::Absent => {
+                                // Unexplored: counted as starting at once.
+                                memo.value[start + i] = memo.value[start + i].min(1);
+                            }
+                        },
                     }
                 }
             }
         }
+        let value = &mut memo.value[start..];
         // Unit steps from each task to the tasks it is the first subtask of (the edges
         // by task, so that each task's are a range).
         edges.sort_unstable();
@@ -340,16 +599,5 @@ impl<P: PathPlanner> Search<'_, P> {
                 }
             }
         }
-        let first = value[0];
-        let mut memo = memo.borrow_mut();
-        for (t, v) in tasks.drain(..).zip(value.iter()) {
-            memo.known.insert((std::ptr::from_ref(t.def) as usize, t.args), *v);
-        }
-        drop(memo);
-        value.clear();
-        edges.clear();
-        index.clear();
-        EXPLORING.set(ex);
-        first
     }
 }
