@@ -160,6 +160,12 @@ impl ProblemBuilder {
         Ok(())
     }
 
+    /// Makes room for `additional` more initial facts (a reader that knows how many
+    /// there are saves the list's growing).
+    pub fn reserve_facts(&mut self, additional: usize) {
+        self.facts.reserve(additional);
+    }
+
     /// Adds the initial fact `name(args...)`, by names.
     pub fn fact_named(&mut self, name: &str, args: &[&str]) -> Result<(), ProblemError> {
         let pred = self.schema.predicate_named(name).ok_or_else(|| ProblemError::UnknownPredicate {
@@ -234,8 +240,7 @@ impl ProblemBuilder {
 
     /// The problem.
     pub fn build(mut self) -> Problem {
-        self.state.add_all(std::mem::take(&mut self.facts));
-        self.state.commit();
+        self.state.add_all_committed(std::mem::take(&mut self.facts));
         let tasks =
             if self.unordered { Network::Unordered(self.tasks) } else { Network::Ordered(self.tasks) };
         Problem { schema: self.schema, objects: self.objects, state: self.state, tasks, goal: self.goal }

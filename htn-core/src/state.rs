@@ -1,7 +1,8 @@
 //! The symbolic state: facts indexed by predicate and by argument position, with an undo
 //! trail so that backtracking costs what the node changed, not a copy of the state.
 
-use std::collections::BTreeSet;
+use std::collections::BTreeMap;
+use std::hash::{Hash, Hasher};
 
 use rustc_hash::{FxHashMap, FxHashSet};
 
@@ -33,6 +34,27 @@ impl Fact {
     }
 }
 
+/// Buckets this short are scanned, not searched.
+const SHORT: usize = 6;
+
+/// Two arguments as one word whose order is theirs in order (`i` is even).
+#[inline(always)]
+fn pair(fact: &Fact, i: usize) -> u64 {
+    (u64::from(fact.0[i].0) << 32) | u64::from(fact.0[i + 1].0)
+}
+
+/// `a.cmp(b)`, three word comparisons instead of six.
+#[inline(always)]
+fn order(a: &Fact, b: &Fact) -> std::cmp::Ordering {
+    (pair(a, 0), pair(a, 2), pair(a, 4)).cmp(&(pair(b, 0), pair(b, 2), pair(b, 4)))
+}
+
+/// `a == b` without a branch per argument.
+#[inline(always)]
+fn same(a: &Fact, b: &Fact) -> bool {
+    ((pair(a, 0) ^ pair(b, 0)) | (pair(a, 2) ^ pair(b, 2)) | (pair(a, 4) ^ pair(b, 4))) == 0
+}
+
 /// One change recorded on the trail.
 #[derive(Clone, Copy, Debug)]
 enum Change {
@@ -43,48 +65,254 @@ enum Change {
     Value(FunId, Fact),
 }
 
+/// Values below this are slots of an [`Index`]'s vector (a problem's objects are
+/// numbered densely from 0); the rest (symbols of no table, [`Sym::NONE`] padding an
+/// argument list shorter than its predicate) are kept in its map.
+const DENSE: usize = 1 << 16;
+
+/// The facts of one predicate with a given value at one argument position, sorted.
+#[derive(Clone, Debug)]
+struct Index {
+    /// By value: a symbol's facts are at its number.
+    dense: Vec<Vec<Fact>>,
+    /// No slot below this was ever filled (so a scan of every fact starts here).
+    low: usize,
+    /// Values from [`DENSE`] on, in order, after every dense one.
+    sparse: BTreeMap<Sym, Vec<Fact>>,
+}
+
+impl Default for Index {
+    fn default() -> Self {
+        Self { dense: Vec::new(), low: DENSE, sparse: BTreeMap::new() }
+    }
+}
+
+impl Index {
+    #[inline]
+    fn get(&self, value: Sym) -> &[Fact] {
+        match self.dense.get(value.index()) {
+            Some(bucket) => bucket,
+            None => self.get_sparse(value),
+        }
+    }
+
+    #[cold]
+    fn get_sparse(&self, value: Sym) -> &[Fact] {
+        self.sparse.get(&value).map_or(EMPTY, Vec::as_slice)
+    }
+
+    /// The bucket of `value`, to insert into.
+    #[inline]
+    fn bucket_mut(&mut self, value: Sym) -> &mut Vec<Fact> {
+        let i = value.index();
+        if i < self.dense.len() {
+            self.low = self.low.min(i);
+            return &mut self.dense[i];
+        }
+        self.grow(value)
+    }
+
+    #[cold]
+    fn grow(&mut self, value: Sym) -> &mut Vec<Fact> {
+        let i = value.index();
+        if i < DENSE {
+            self.dense.resize_with(i + 1, Vec::new);
+            self.low = self.low.min(i);
+            &mut self.dense[i]
+        } else {
+            self.sparse.entry(value).or_default()
+        }
+    }
+
+    /// The bucket of `value` if it has one, to remove from.
+    #[inline]
+    fn existing_mut(&mut self, value: Sym) -> Option<&mut Vec<Fact>> {
+        match self.dense.get_mut(value.index()) {
+            Some(bucket) => Some(bucket),
+            None => self.sparse.get_mut(&value),
+        }
+    }
+
+    /// Every fact, by value then within a bucket: sorted when indexing position 0.
+    fn iter(&self) -> impl Iterator<Item = &Fact> + '_ {
+        let dense = self.dense.get(self.low..).unwrap_or_default();
+        dense.iter().flatten().chain(self.sparse.values().flatten())
+    }
+}
+
 /// The facts of one predicate.
-#[derive(Clone, Debug, Default)]
+///
+/// Every fact is in one bucket per argument position (by its value there), each sorted:
+/// position 0's buckets in order of value are then every fact in sorted order, so that
+/// iteration order does not depend on the history of the search, and a fact holds when
+/// it is in one of its buckets. A predicate without arguments keeps its fact in the
+/// first index, under the padding value.
+#[derive(Clone, Debug)]
 struct Relation {
     arity: usize,
-    set: FxHashSet<Fact>,
-    /// Sorted, so that iteration order does not depend on the history of the search.
-    ordered: BTreeSet<Fact>,
-    /// For each argument position, the facts with a given value there, sorted.
-    by_arg: Vec<FxHashMap<Sym, Vec<Fact>>>,
+    len: usize,
+    /// By the value at position 0.
+    first: Index,
+    /// By the value at positions 1, 2, ...
+    rest: Vec<Index>,
+    /// Every fact, once the relation has had [`HASHED`] (a lookup there instead of a
+    /// search in a long bucket: the large relations are mostly the static ones, which
+    /// never pay for keeping it).
+    set: Option<FxHashSet<Key>>,
+}
+
+/// A relation this large keeps its facts in a hash set too.
+const HASHED: usize = 64;
+
+/// A fact as a hash set's key, hashed and compared as three words.
+#[derive(Clone, Copy, Debug, Eq)]
+struct Key(Fact);
+
+impl PartialEq for Key {
+    #[inline]
+    fn eq(&self, other: &Self) -> bool {
+        same(&self.0, &other.0)
+    }
+}
+
+impl Hash for Key {
+    #[inline]
+    fn hash<H: Hasher>(&self, state: &mut H) {
+        state.write_u64(pair(&self.0, 0));
+        state.write_u64(pair(&self.0, 2));
+        state.write_u64(pair(&self.0, 4));
+    }
 }
 
 impl Relation {
     fn new(arity: usize) -> Self {
-        Self { arity, by_arg: vec![FxHashMap::default(); arity], ..Self::default() }
+        Self {
+            arity,
+            len: 0,
+            first: Index::default(),
+            rest: vec![Index::default(); arity.saturating_sub(1)],
+            set: None,
+        }
+    }
+
+    /// The index of position `pos` (below the arity, or 0).
+    #[inline]
+    fn index(&self, pos: usize) -> &Index {
+        if pos == 0 { &self.first } else { &self.rest[pos - 1] }
+    }
+
+    #[inline]
+    fn contains(&self, fact: &Fact) -> bool {
+        let bucket = self.first.get(fact.0[0]);
+        if bucket.len() <= SHORT {
+            return bucket.iter().any(|f| same(f, fact));
+        }
+        self.contains_long(fact, bucket)
+    }
+
+    /// [`Relation::contains`] where the first bucket is long.
+    #[inline(never)]
+    fn contains_long(&self, fact: &Fact, first: &[Fact]) -> bool {
+        if let Some(set) = &self.set {
+            return set.contains(&Key(*fact));
+        }
+        let mut best = first;
+        for (index, &value) in self.rest.iter().zip(&fact.0[1..]) {
+            let bucket = index.get(value);
+            if bucket.len() < best.len() {
+                best = bucket;
+            }
+        }
+        best.binary_search_by(|f| order(f, fact)).is_ok()
     }
 
     fn insert(&mut self, fact: Fact) -> bool {
-        if !self.set.insert(fact) {
-            return false;
+        let bucket = self.first.bucket_mut(fact.0[0]);
+        match bucket.binary_search_by(|f| order(f, &fact)) {
+            Ok(_) => return false,
+            Err(at) => bucket.insert(at, fact),
         }
-        self.ordered.insert(fact);
-        for (pos, index) in self.by_arg.iter_mut().enumerate() {
-            let bucket = index.entry(fact.0[pos]).or_default();
-            let at = bucket.binary_search(&fact).unwrap_or_else(|at| at);
+        for (index, &value) in self.rest.iter_mut().zip(&fact.0[1..]) {
+            let bucket = index.bucket_mut(value);
+            let at = bucket.binary_search_by(|f| order(f, &fact)).unwrap_or_else(|at| at);
             bucket.insert(at, fact);
+        }
+        self.len += 1;
+        match &mut self.set {
+            Some(set) => {
+                set.insert(Key(fact));
+            }
+            None if self.len >= HASHED => self.hash_all(),
+            None => {}
         }
         true
     }
 
     fn remove(&mut self, fact: &Fact) -> bool {
-        if !self.set.remove(fact) {
-            return false;
-        }
-        self.ordered.remove(fact);
-        for (pos, index) in self.by_arg.iter_mut().enumerate() {
-            if let Some(bucket) = index.get_mut(&fact.0[pos])
-                && let Ok(at) = bucket.binary_search(fact)
+        let Some(bucket) = self.first.existing_mut(fact.0[0]) else { return false };
+        let Ok(at) = bucket.binary_search_by(|f| order(f, fact)) else { return false };
+        bucket.remove(at);
+        for (index, &value) in self.rest.iter_mut().zip(&fact.0[1..]) {
+            if let Some(bucket) = index.existing_mut(value)
+                && let Ok(at) = bucket.binary_search_by(|f| order(f, fact))
             {
                 bucket.remove(at);
             }
         }
+        self.len -= 1;
+        if let Some(set) = &mut self.set {
+            set.remove(&Key(*fact));
+        }
         true
+    }
+
+    /// Makes the hash set of every fact.
+    #[cold]
+    fn hash_all(&mut self) {
+        let mut set = FxHashSet::default();
+        set.reserve(self.len);
+        set.extend(self.first.iter().map(|&f| Key(f)));
+        self.set = Some(set);
+    }
+
+    /// Fills an empty relation with `facts`, sorted and without duplicates: each bucket
+    /// allocated once at its size and filled in order.
+    fn fill(&mut self, facts: &[Fact]) {
+        debug_assert_eq!(self.len, 0);
+        self.len = facts.len();
+        // Position 0: the facts of one value are consecutive.
+        for run in facts.chunk_by(|a, b| a.0[0] == b.0[0]) {
+            let bucket = self.first.bucket_mut(run[0].0[0]);
+            bucket.reserve_exact(run.len());
+            bucket.extend_from_slice(run);
+        }
+        let mut counts: Vec<u32> = Vec::new();
+        for (pos, index) in self.rest.iter_mut().enumerate() {
+            let pos = pos + 1;
+            counts.clear();
+            for f in facts {
+                let i = f.0[pos].index();
+                if i < DENSE {
+                    if counts.len() <= i {
+                        counts.resize(i + 1, 0);
+                    }
+                    counts[i] += 1;
+                }
+            }
+            for (i, &n) in counts.iter().enumerate() {
+                if n > 0 {
+                    index.bucket_mut(Sym(i as u32)).reserve_exact(n as usize);
+                }
+            }
+            for &f in facts {
+                index.bucket_mut(f.0[pos]).push(f);
+            }
+        }
+        if self.len >= HASHED && self.set.is_none() {
+            self.hash_all();
+        } else if let Some(set) = &mut self.set {
+            set.extend(facts.iter().map(|&f| Key(f)));
+        }
     }
 }
 
@@ -114,12 +342,12 @@ pub struct State {
 static EMPTY: &[Fact] = &[];
 
 /// The facts a [`State::select`] filters: one index bucket, or the whole relation.
-enum Candidates<'a> {
+enum Candidates<'a, I> {
     Bucket(std::slice::Iter<'a, Fact>),
-    All(std::collections::btree_set::Iter<'a, Fact>),
+    All(I),
 }
 
-impl<'a> Iterator for Candidates<'a> {
+impl<'a, I: Iterator<Item = &'a Fact>> Iterator for Candidates<'a, I> {
     type Item = &'a Fact;
 
     #[inline]
@@ -153,33 +381,30 @@ impl State {
     /// Whether the ground atom `pred(args)` holds.
     #[inline]
     pub fn holds(&self, pred: PredId, args: &[Sym]) -> bool {
-        self.relations[pred.index()].set.contains(&Fact::new(args))
+        self.relations[pred.index()].contains(&Fact::new(args))
     }
 
     /// Whether `fact` of `pred` holds.
     #[inline]
     pub fn holds_fact(&self, pred: PredId, fact: &Fact) -> bool {
-        self.relations[pred.index()].set.contains(fact)
+        self.relations[pred.index()].contains(fact)
     }
 
     /// The facts of `pred` whose argument `pos` is `value`, in sorted order.
     #[inline]
     pub fn with_arg(&self, pred: PredId, pos: usize, value: Sym) -> &[Fact] {
-        self.relations[pred.index()]
-            .by_arg
-            .get(pos)
-            .and_then(|index| index.get(&value))
-            .map_or(EMPTY, Vec::as_slice)
+        let relation = &self.relations[pred.index()];
+        if pos < relation.arity { relation.index(pos).get(value) } else { EMPTY }
     }
 
     /// Every fact of `pred`, in sorted order.
     pub fn facts(&self, pred: PredId) -> impl Iterator<Item = &Fact> + '_ {
-        self.relations[pred.index()].ordered.iter()
+        self.relations[pred.index()].first.iter()
     }
 
     /// Number of facts of `pred`.
     pub fn count(&self, pred: PredId) -> usize {
-        self.relations[pred.index()].set.len()
+        self.relations[pred.index()].len
     }
 
     /// The facts of `pred` matching `pattern` (`None` = any value), in sorted order.
@@ -199,7 +424,7 @@ impl State {
             .min_by_key(|bucket| bucket.len());
         let candidates = match smallest {
             Some(bucket) => Candidates::Bucket(bucket.iter()),
-            None => Candidates::All(relation.ordered.iter()),
+            None => Candidates::All(relation.first.iter()),
         };
         candidates
             .filter(move |fact| pattern.iter().enumerate().all(|(pos, v)| v.is_none_or(|v| fact.0[pos] == v)))
@@ -218,30 +443,66 @@ impl State {
 
     /// Makes every fact of `facts` true, as [`State::add`] one by one would (trail and
     /// fingerprint included), in one pass per predicate: sorted once, so that an empty
-    /// relation's indexes are built in order instead of by shifting insertions. The sort
-    /// merges the runs already in order (facts generated in order cost one pass).
-    pub fn add_all(&mut self, mut facts: Vec<(PredId, Fact)>) {
-        facts.sort();
-        facts.dedup();
-        for group in facts.chunk_by(|a, b| a.0 == b.0) {
-            let pred = group[0].0;
-            let relation = &mut self.relations[pred.index()];
-            if !relation.set.is_empty() {
-                for &(_, fact) in group {
+    /// relation's indexes are built in order, each bucket allocated once at its size,
+    /// instead of by shifting insertions.
+    pub fn add_all(&mut self, facts: Vec<(PredId, Fact)>) {
+        self.add_sorted(facts, true);
+    }
+
+    /// [`State::add_all`] then [`State::commit`], without recording on the trail the
+    /// changes that the commit forgets.
+    pub(crate) fn add_all_committed(&mut self, facts: Vec<(PredId, Fact)>) {
+        self.add_sorted(facts, false);
+        self.commit();
+    }
+
+    fn add_sorted(&mut self, facts: Vec<(PredId, Fact)>, record: bool) {
+        // Grouped by predicate (stably, in one pass), then each group sorted: cheaper
+        // than one sort of the whole list.
+        let mut starts = vec![0usize; self.relations.len() + 1];
+        for (pred, _) in &facts {
+            starts[pred.index() + 1] += 1;
+        }
+        for i in 1..starts.len() {
+            starts[i] += starts[i - 1];
+        }
+        let mut grouped = vec![Fact([Sym::NONE; MAX_ARITY]); facts.len()];
+        let mut next = starts.clone();
+        for (pred, fact) in facts {
+            grouped[next[pred.index()]] = fact;
+            next[pred.index()] += 1;
+        }
+        if record {
+            self.trail.reserve(grouped.len());
+        }
+        for (p, range) in starts.windows(2).enumerate() {
+            let group = &mut grouped[range[0]..range[1]];
+            if group.is_empty() {
+                continue;
+            }
+            group.sort_unstable_by(order);
+            let pred = PredId(p as u16);
+            let relation = &mut self.relations[p];
+            if relation.len != 0 {
+                for fact in group.iter() {
                     self.add(pred, &fact.0[..MAX_ARITY]);
                 }
                 continue;
             }
-            relation.set.reserve(group.len());
-            relation.ordered = group.iter().map(|&(_, f)| f).collect();
-            for &(_, fact) in group {
-                relation.set.insert(fact);
-                for (pos, index) in relation.by_arg.iter_mut().enumerate() {
-                    // In sorted order: each bucket stays sorted by pushing.
-                    index.entry(fact.0[pos]).or_default().push(fact);
+            let mut kept = group.len();
+            if group.windows(2).any(|w| same(&w[0], &w[1])) {
+                let mut v = group.to_vec();
+                v.dedup_by(|a, b| same(a, b));
+                kept = v.len();
+                group[..kept].copy_from_slice(&v);
+            }
+            let group = &group[..kept];
+            relation.fill(group);
+            for fact in group {
+                self.fingerprint ^= fact_hash(p, fact);
+                if record {
+                    self.trail.push(Change::Added(pred, *fact));
                 }
-                self.fingerprint ^= fact_hash(pred.index(), &fact);
-                self.trail.push(Change::Added(pred, fact));
             }
         }
     }
@@ -418,6 +679,50 @@ mod tests {
         assert!(mark > Checkpoint(1));
         assert_eq!(all.count(ON), 0);
         assert_eq!(all.count(CLEAR), 0);
+    }
+
+    #[test]
+    fn matches_a_sorted_set_through_adds_removes_and_undos() {
+        // Enough facts for the hash set, and values beyond the dense slots.
+        let values = [0, 1, 2, 3, 5, 8, 13, 21, 40, 70_000, u32::MAX - 1];
+        let mut st = State::new(&SCHEMA).unwrap();
+        let mut model = std::collections::BTreeSet::new();
+        let mut marks = Vec::new();
+        let mut x: u64 = 0x2545_f491_4f6c_dd1d;
+        for step in 0..4000u32 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let (a, b) = (s(values[(x % 11) as usize]), s(values[((x >> 8) % 11) as usize]));
+            let fact = Fact::new(&[a, b]);
+            if (x >> 20).is_multiple_of(3) {
+                assert_eq!(st.remove(ON, &[a, b]), model.remove(&fact));
+            } else {
+                assert_eq!(st.add(ON, &[a, b]), model.insert(fact));
+            }
+            if step.is_multiple_of(500) {
+                marks.push((st.checkpoint(), model.clone(), st.fingerprint()));
+            }
+            if step % 700 == 699 {
+                let (cp, m, fp) = marks.pop().unwrap();
+                st.undo_to(cp);
+                model = m;
+                assert_eq!(st.fingerprint(), fp);
+            }
+            assert_eq!(st.count(ON), model.len());
+            assert!(st.holds(ON, &[a, b]) == model.contains(&fact));
+        }
+        assert!(model.len() > HASHED, "the hash set was used");
+        assert_eq!(st.facts(ON).copied().collect::<Vec<_>>(), model.iter().copied().collect::<Vec<_>>());
+        for pos in 0..2 {
+            for &v in &values {
+                let want: Vec<Fact> = model.iter().filter(|f| f.0[pos] == s(v)).copied().collect();
+                assert_eq!(st.with_arg(ON, pos, s(v)), want.as_slice());
+            }
+        }
+        for f in &model {
+            assert!(st.holds_fact(ON, f));
+        }
     }
 
     #[test]

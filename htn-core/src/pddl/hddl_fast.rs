@@ -19,11 +19,28 @@ use crate::problem::ProblemBuilder;
 use crate::schema::PredId;
 use crate::symbol::Sym;
 
-/// Heads the careful reader refuses or reads as formulas, never as atoms.
-const NOT_ATOMS: &[&str] = &[
-    "and", "not", "or", "imply", "exists", "forall", "when", "=", "<", ">", "<=", ">=", "increase",
-    "decrease", "either",
-];
+/// Whether the careful reader refuses `head` or reads it as a formula, never as an atom.
+fn not_atom(head: &str) -> bool {
+    // A `match`: compiled to a test of the length, then of the bytes.
+    matches!(
+        head,
+        "and"
+            | "not"
+            | "or"
+            | "imply"
+            | "exists"
+            | "forall"
+            | "when"
+            | "="
+            | "<"
+            | ">"
+            | "<="
+            | ">="
+            | "increase"
+            | "decrease"
+            | "either"
+    )
+}
 
 #[derive(PartialEq)]
 enum Tok<'a> {
@@ -92,7 +109,7 @@ impl<'a> Lex<'a> {
     /// The rest of an atom after its `(`: `pred args... )`, arguments appended to `args`.
     fn atom(&mut self, args: &mut Vec<&'a str>) -> Option<&'a str> {
         let head = self.name()?;
-        if NOT_ATOMS.contains(&head) {
+        if not_atom(head) {
             return None;
         }
         loop {
@@ -158,10 +175,14 @@ fn read(src: &str) -> Option<Raw<'_>> {
     (lex.next() == Tok::Name("problem")).then_some(())?;
     lex.name()?;
     lex.close()?;
+    // About what the IPC's problems hold per byte of text: grown at most once or twice.
+    let mut init = Atoms::new();
+    init.heads.reserve(src.len() / 48);
+    init.args.reserve(src.len() / 16);
     let mut raw = Raw {
         domain: None,
         objects: Vec::new(),
-        init: Atoms::new(),
+        init,
         goal: Atoms::new(),
         positive: Vec::new(),
         tasks: Atoms::new(),
@@ -244,7 +265,7 @@ fn goal<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
         let positive = first != Tok::Name("not");
         if positive {
             let Tok::Name(head) = first else { return None };
-            if NOT_ATOMS.contains(&head) || !plain(head) {
+            if not_atom(head) || !plain(head) {
                 return None;
             }
             let start = raw.goal.args.len();
@@ -348,7 +369,7 @@ fn htn<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
 /// One subtask after its `(`: `id (task args))` or `task args)`.
 fn subtask<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
     let first = lex.name()?;
-    if NOT_ATOMS.contains(&first) {
+    if not_atom(first) {
         return None;
     }
     let start = raw.tasks.args.len();
@@ -466,6 +487,8 @@ pub(super) fn load(compiled: &Compiled, src: &str) -> Option<Loaded> {
         };
     }
     let mut b = ProblemBuilder::new(schema).ok()?;
+    // The problem's facts, and about two type facts per object.
+    b.reserve_facts(raw.init.heads.len() + 2 * (sig.constants.len() + raw.objects.len()));
     let constants = sig.constants.iter().map(|(n, ty)| (*n, *ty));
     let objects = raw.objects.iter().map(|(n, ty)| (*n, *ty));
     // The type facts of each type, walked up the hierarchy once; each object's type.
