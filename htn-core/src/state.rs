@@ -134,7 +134,7 @@ impl Index {
     }
 
     /// Every fact, by value then within a bucket: sorted when indexing position 0.
-    fn iter(&self) -> impl Iterator<Item = &Fact> + '_ {
+    fn iter(&self) -> impl Iterator<Item = &Fact> + Clone + '_ {
         let dense = self.dense.get(self.low..).unwrap_or_default();
         dense.iter().flatten().chain(self.sparse.values().flatten())
     }
@@ -151,6 +151,8 @@ impl Index {
 struct Relation {
     arity: usize,
     len: usize,
+    /// Where [`fact_hash`] starts for this predicate's facts (worked out once).
+    seed: u64,
     /// By the value at position 0.
     first: Index,
     /// By the value at positions 1, 2, ...
@@ -158,7 +160,76 @@ struct Relation {
     /// Every fact, once the relation has had [`HASHED`] (a lookup there instead of a
     /// search in a long bucket: the large relations are mostly the static ones, which
     /// never pay for keeping it).
-    set: Option<FxHashSet<Key>>,
+    set: Option<Lookup>,
+}
+
+/// Every fact of a large relation.
+#[derive(Clone, Debug)]
+enum Lookup {
+    /// One bit per point of the box the facts' values span.
+    Bits(Bits),
+    /// The facts, where the box is too large or a fact is outside it.
+    Hash(FxHashSet<Key>),
+}
+
+/// The largest box of [`Lookup::Bits`], in bits (8 KiB).
+const MAX_BITS: usize = 1 << 16;
+
+/// One bit per tuple of values within `low[pos]..low[pos] + span[pos]`, position by
+/// position: beyond the arity, the box is the padding [`Sym::NONE`] alone.
+#[derive(Clone, Debug)]
+struct Bits {
+    low: [u32; MAX_ARITY],
+    span: [u32; MAX_ARITY],
+    /// How far apart the bits of consecutive values at each position are.
+    stride: [usize; MAX_ARITY],
+    words: Vec<u64>,
+}
+
+impl Bits {
+    /// The box of `facts`, if it has at most [`MAX_BITS`] and every fact is padded.
+    fn new<'a>(arity: usize, facts: impl Iterator<Item = &'a Fact> + Clone) -> Option<Self> {
+        let (mut low, mut high) = ([Sym::NONE.0; MAX_ARITY], [Sym::NONE.0; MAX_ARITY]);
+        low[..arity].fill(u32::MAX);
+        high[..arity].fill(0);
+        for f in facts.clone() {
+            for pos in 0..arity {
+                low[pos] = low[pos].min(f.0[pos].0);
+                high[pos] = high[pos].max(f.0[pos].0);
+            }
+        }
+        let (mut span, mut stride) = ([1u32; MAX_ARITY], [0usize; MAX_ARITY]);
+        let mut size: usize = 1;
+        for pos in (0..arity).rev() {
+            span[pos] = high[pos].checked_sub(low[pos])?.checked_add(1)?;
+            stride[pos] = size;
+            size = size.checked_mul(span[pos] as usize).filter(|&n| n <= MAX_BITS)?;
+        }
+        let mut bits = Self { low, span, stride, words: vec![0; size.div_ceil(64)] };
+        for f in facts {
+            let at = bits.at(f)?;
+            bits.words[at / 64] |= 1 << (at % 64);
+        }
+        Some(bits)
+    }
+
+    /// The bit of `fact`, if inside the box (and so padded).
+    #[inline(always)]
+    fn at(&self, fact: &Fact) -> Option<usize> {
+        let mut at = 0usize;
+        let mut inside = true;
+        for pos in 0..MAX_ARITY {
+            let v = fact.0[pos].0.wrapping_sub(self.low[pos]);
+            inside &= v < self.span[pos];
+            at = at.wrapping_add((v as usize).wrapping_mul(self.stride[pos]));
+        }
+        inside.then_some(at)
+    }
+
+    #[inline]
+    fn contains(&self, fact: &Fact) -> bool {
+        self.at(fact).is_some_and(|at| self.words[at / 64] & (1 << (at % 64)) != 0)
+    }
 }
 
 /// A relation this large keeps its facts in a hash set too.
@@ -185,10 +256,11 @@ impl Hash for Key {
 }
 
 impl Relation {
-    fn new(arity: usize) -> Self {
+    fn new(pred: usize, arity: usize) -> Self {
         Self {
             arity,
             len: 0,
+            seed: fact_seed(pred),
             first: Index::default(),
             rest: vec![Index::default(); arity.saturating_sub(1)],
             set: None,
@@ -213,8 +285,10 @@ impl Relation {
     /// [`Relation::contains`] where the first bucket is long.
     #[inline(never)]
     fn contains_long(&self, fact: &Fact, first: &[Fact]) -> bool {
-        if let Some(set) = &self.set {
-            return set.contains(&Key(*fact));
+        match &self.set {
+            Some(Lookup::Bits(bits)) => return bits.contains(fact),
+            Some(Lookup::Hash(set)) => return set.contains(&Key(*fact)),
+            None => {}
         }
         let mut best = first;
         for (index, &value) in self.rest.iter().zip(&fact.0[1..]) {
@@ -239,7 +313,11 @@ impl Relation {
         }
         self.len += 1;
         match &mut self.set {
-            Some(set) => {
+            Some(Lookup::Bits(bits)) => match bits.at(&fact) {
+                Some(at) => bits.words[at / 64] |= 1 << (at % 64),
+                None => self.hash_all(),
+            },
+            Some(Lookup::Hash(set)) => {
                 set.insert(Key(fact));
             }
             None if self.len >= HASHED => self.hash_all(),
@@ -260,19 +338,35 @@ impl Relation {
             }
         }
         self.len -= 1;
-        if let Some(set) = &mut self.set {
-            set.remove(&Key(*fact));
+        match &mut self.set {
+            Some(Lookup::Bits(bits)) => {
+                // Present, so inside the box.
+                if let Some(at) = bits.at(fact) {
+                    bits.words[at / 64] &= !(1 << (at % 64));
+                }
+            }
+            Some(Lookup::Hash(set)) => {
+                set.remove(&Key(*fact));
+            }
+            None => {}
         }
         true
     }
 
-    /// Makes the hash set of every fact.
+    /// Makes the lookup of every fact: the bits of their box when it is small enough
+    /// and was not outgrown before, else a hash set.
     #[cold]
     fn hash_all(&mut self) {
+        if self.set.is_none()
+            && let Some(bits) = Bits::new(self.arity, self.first.iter())
+        {
+            self.set = Some(Lookup::Bits(bits));
+            return;
+        }
         let mut set = FxHashSet::default();
         set.reserve(self.len);
         set.extend(self.first.iter().map(|&f| Key(f)));
-        self.set = Some(set);
+        self.set = Some(Lookup::Hash(set));
     }
 
     /// Fills an empty relation with `facts`, sorted and without duplicates: each bucket
@@ -308,10 +402,10 @@ impl Relation {
                 index.bucket_mut(f.0[pos]).push(f);
             }
         }
-        if self.len >= HASHED && self.set.is_none() {
+        if self.len >= HASHED || self.set.is_some() {
+            // Whatever was there held no fact: made anew.
+            self.set = None;
             self.hash_all();
-        } else if let Some(set) = &mut self.set {
-            set.extend(facts.iter().map(|&f| Key(f)));
         }
     }
 }
@@ -367,7 +461,8 @@ impl State {
         let relations = schema
             .predicates
             .iter()
-            .map(|p| (p.arity() <= MAX_ARITY).then(|| Relation::new(p.arity())))
+            .enumerate()
+            .map(|(i, p)| (p.arity() <= MAX_ARITY).then(|| Relation::new(i, p.arity())))
             .collect::<Option<Vec<_>>>()?;
         Some(Self {
             relations,
@@ -433,9 +528,10 @@ impl State {
     /// Makes `pred(args)` true; returns whether it was false before.
     pub fn add(&mut self, pred: PredId, args: &[Sym]) -> bool {
         let fact = Fact::new(args);
-        let changed = self.relations[pred.index()].insert(fact);
+        let relation = &mut self.relations[pred.index()];
+        let changed = relation.insert(fact);
         if changed {
-            self.fingerprint ^= fact_hash(pred.index(), &fact);
+            self.fingerprint ^= hash_syms(relation.seed, &fact.0);
             self.trail.push(Change::Added(pred, fact));
         }
         changed
@@ -499,7 +595,7 @@ impl State {
             let group = &group[..kept];
             relation.fill(group);
             for fact in group {
-                self.fingerprint ^= fact_hash(p, fact);
+                self.fingerprint ^= hash_syms(relation.seed, &fact.0);
                 if record {
                     self.trail.push(Change::Added(pred, *fact));
                 }
@@ -510,9 +606,10 @@ impl State {
     /// Makes `pred(args)` false; returns whether it was true before.
     pub fn remove(&mut self, pred: PredId, args: &[Sym]) -> bool {
         let fact = Fact::new(args);
-        let changed = self.relations[pred.index()].remove(&fact);
+        let relation = &mut self.relations[pred.index()];
+        let changed = relation.remove(&fact);
         if changed {
-            self.fingerprint ^= fact_hash(pred.index(), &fact);
+            self.fingerprint ^= hash_syms(relation.seed, &fact.0);
             self.trail.push(Change::Removed(pred, fact));
         }
         changed
@@ -528,12 +625,14 @@ impl State {
         while self.trail.len() > checkpoint.0 {
             match self.trail.pop() {
                 Some(Change::Added(pred, fact)) => {
-                    self.relations[pred.index()].remove(&fact);
-                    self.fingerprint ^= fact_hash(pred.index(), &fact);
+                    let relation = &mut self.relations[pred.index()];
+                    relation.remove(&fact);
+                    self.fingerprint ^= hash_syms(relation.seed, &fact.0);
                 }
                 Some(Change::Removed(pred, fact)) => {
-                    self.relations[pred.index()].insert(fact);
-                    self.fingerprint ^= fact_hash(pred.index(), &fact);
+                    let relation = &mut self.relations[pred.index()];
+                    relation.insert(fact);
+                    self.fingerprint ^= hash_syms(relation.seed, &fact.0);
                 }
                 Some(Change::Value(fun, fact)) => {
                     let old = self.old_values.pop().flatten();
@@ -620,7 +719,12 @@ pub(crate) fn hash_syms(seed: u64, syms: &[Sym]) -> u64 {
 
 /// The hash of fact `fact` of predicate number `pred`.
 fn fact_hash(pred: usize, fact: &Fact) -> u64 {
-    hash_syms(mix(pred as u64 + 1), &fact.0)
+    hash_syms(fact_seed(pred), &fact.0)
+}
+
+/// Where [`fact_hash`] starts for predicate number `pred`.
+fn fact_seed(pred: usize) -> u64 {
+    mix(pred as u64 + 1)
 }
 
 /// The hash of fluent `fun` at `fact` having `value` (0 when undefined).
@@ -683,8 +787,14 @@ mod tests {
 
     #[test]
     fn matches_a_sorted_set_through_adds_removes_and_undos() {
-        // Enough facts for the hash set, and values beyond the dense slots.
-        let values = [0, 1, 2, 3, 5, 8, 13, 21, 40, 70_000, u32::MAX - 1];
+        // Enough facts for the bits of a small box; then values beyond the box (the hash
+        // set) and beyond the dense slots.
+        matches_a_sorted_set(&[0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10]);
+        matches_a_sorted_set(&[3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 40]);
+        matches_a_sorted_set(&[0, 1, 2, 3, 5, 8, 13, 21, 40, 70_000, u32::MAX - 1]);
+    }
+
+    fn matches_a_sorted_set(values: &[u32; 11]) {
         let mut st = State::new(&SCHEMA).unwrap();
         let mut model = std::collections::BTreeSet::new();
         let mut marks = Vec::new();
@@ -715,7 +825,7 @@ mod tests {
         assert!(model.len() > HASHED, "the hash set was used");
         assert_eq!(st.facts(ON).copied().collect::<Vec<_>>(), model.iter().copied().collect::<Vec<_>>());
         for pos in 0..2 {
-            for &v in &values {
+            for &v in values {
                 let want: Vec<Fact> = model.iter().filter(|f| f.0[pos] == s(v)).copied().collect();
                 assert_eq!(st.with_arg(ON, pos, s(v)), want.as_slice());
             }
@@ -723,6 +833,23 @@ mod tests {
         for f in &model {
             assert!(st.holds_fact(ON, f));
         }
+    }
+
+    #[test]
+    fn a_fact_outside_the_bits_box_moves_the_relation_to_a_hash_set() {
+        let mut st = State::new(&SCHEMA).unwrap();
+        for a in 0..8 {
+            for b in 0..8 {
+                st.add(ON, &[s(a), s(b)]);
+            }
+        }
+        assert!(matches!(st.relations[0].set, Some(Lookup::Bits(_))));
+        assert!(st.holds(ON, &[s(7), s(7)]) && !st.holds(ON, &[s(8), s(7)]));
+        st.add(ON, &[s(8), s(100)]);
+        assert!(matches!(st.relations[0].set, Some(Lookup::Hash(_))));
+        assert!(st.holds(ON, &[s(8), s(100)]) && st.holds(ON, &[s(3), s(4)]));
+        assert!(st.remove(ON, &[s(3), s(4)]) && !st.holds(ON, &[s(3), s(4)]));
+        assert_eq!(st.count(ON), 64);
     }
 
     #[test]

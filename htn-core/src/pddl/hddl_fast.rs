@@ -123,7 +123,8 @@ impl<'a> Lex<'a> {
 }
 
 fn plain(n: &str) -> bool {
-    !n.starts_with(['?', ':']) && n != "-"
+    // Bytes, not chars: the text is ASCII.
+    !matches!(n.as_bytes(), [b'?' | b':', ..] | [b'-'])
 }
 
 /// Atoms read: (predicate or task, where its arguments start in the shared list).
@@ -609,6 +610,9 @@ impl<'a> Types<'a> {
     fn sub(&mut self, ty: u16, ancestor: u16) -> bool {
         if ty == u16::MAX || ancestor == u16::MAX {
             return false;
+        }
+        if ty == ancestor {
+            return true;
         }
         let (sig, names) = (self.sig, &self.names);
         *self
