@@ -124,6 +124,14 @@ impl Index {
         }
     }
 
+    /// Makes the dense slots reach `value` at once (when filling).
+    fn slots(&mut self, value: Sym) {
+        let i = value.index();
+        if i < DENSE && self.dense.len() <= i {
+            self.dense.resize_with(i + 1, Vec::new);
+        }
+    }
+
     /// The bucket of `value` if it has one, to remove from.
     #[inline]
     fn existing_mut(&mut self, value: Sym) -> Option<&mut Vec<Fact>> {
@@ -374,7 +382,10 @@ impl Relation {
     fn fill(&mut self, facts: &[Fact]) {
         debug_assert_eq!(self.len, 0);
         self.len = facts.len();
-        // Position 0: the facts of one value are consecutive.
+        // Position 0: the facts of one value are consecutive, the largest value last.
+        if let Some(last) = facts.last() {
+            self.first.slots(last.0[0]);
+        }
         for run in facts.chunk_by(|a, b| a.0[0] == b.0[0]) {
             let bucket = self.first.bucket_mut(run[0].0[0]);
             bucket.reserve_exact(run.len());
@@ -393,6 +404,9 @@ impl Relation {
                     counts[i] += 1;
                 }
             }
+            if let Some(top) = counts.len().checked_sub(1) {
+                index.slots(Sym(top as u32));
+            }
             for (i, &n) in counts.iter().enumerate() {
                 if n > 0 {
                     index.bucket_mut(Sym(i as u32)).reserve_exact(n as usize);
@@ -403,9 +417,12 @@ impl Relation {
             }
         }
         if self.len >= HASHED || self.set.is_some() {
-            // Whatever was there held no fact: made anew.
-            self.set = None;
-            self.hash_all();
+            // Whatever was there held no fact: made anew (from the sorted slice, quicker
+            // to walk than the buckets).
+            self.set = match Bits::new(self.arity, facts.iter()) {
+                Some(bits) => Some(Lookup::Bits(bits)),
+                None => Some(Lookup::Hash(facts.iter().map(|&f| Key(f)).collect())),
+            };
         }
     }
 }
