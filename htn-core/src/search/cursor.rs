@@ -64,7 +64,12 @@ impl Cursor {
 
     fn reset(&mut self, agenda: &Agenda) {
         self.candidates.clear();
-        self.candidates.extend(agenda.first_candidate());
+        if let Some(first) = agenda.first_candidate() {
+            // Room for one, not the four `extend` would make: most nodes never look at
+            // another candidate, and a deep search keeps a cursor per level.
+            self.candidates.reserve_exact(1);
+            self.candidates.push(first);
+        }
         self.all_candidates = false;
         self.cand = 0;
         self.decomp = 0;

@@ -97,7 +97,16 @@ impl<P: PathPlanner> Search<'_, P> {
                 self.stats.plans_found += 1;
                 let frame = &self.frames[top];
                 let bound = if self.timeline.is_some() { frame.makespan } else { frame.cost };
-                let steps = self.steps[..frame.plan_len].to_vec();
+                // Interleaved and without branch and bound, the search ends at its first
+                // plan: the steps are moved out (a hierarchical search may go on).
+                let last = !self.config.improve && self.coupling == Coupling::Interleaved;
+                let steps = if !last {
+                    self.steps[..frame.plan_len].to_vec()
+                } else {
+                    let mut steps = std::mem::take(&mut self.steps);
+                    steps.truncate(frame.plan_len);
+                    steps
+                };
                 if self.tree_root.is_some() {
                     self.tree = self.tree(top);
                 }
