@@ -148,14 +148,20 @@ impl ProblemBuilder {
         Ok(())
     }
 
-    /// Adds the initial fact `pred(args)`.
-    pub fn fact(&mut self, pred: PredId, args: &[Sym]) -> Result<(), ProblemError> {
+    /// Checks that `pred(args)` is a fact of the schema: a known predicate, its arity and
+    /// argument types.
+    fn check_atom(&self, pred: PredId, args: &[Sym]) -> Result<(), ProblemError> {
         let decl =
             self.schema.predicates.get(pred.index()).ok_or_else(|| ProblemError::UnknownPredicate {
                 name: format!("#{}", pred.0),
                 known: names(self.schema.predicates.iter().map(|p| p.name)),
             })?;
-        self.check_args(decl.name, decl.params, args)?;
+        self.check_args(decl.name, decl.params, args)
+    }
+
+    /// Adds the initial fact `pred(args)`.
+    pub fn fact(&mut self, pred: PredId, args: &[Sym]) -> Result<(), ProblemError> {
+        self.check_atom(pred, args)?;
         self.facts.push((pred, Fact::new(args)));
         Ok(())
     }
@@ -179,12 +185,7 @@ impl ProblemBuilder {
     /// Adds `pred(args)` to the goal: it must hold at the plan's end (must not, when
     /// `positive` is false). Checked as an initial fact is.
     pub fn goal(&mut self, pred: PredId, args: &[Sym], positive: bool) -> Result<(), ProblemError> {
-        let decl =
-            self.schema.predicates.get(pred.index()).ok_or_else(|| ProblemError::UnknownPredicate {
-                name: format!("#{}", pred.0),
-                known: names(self.schema.predicates.iter().map(|p| p.name)),
-            })?;
-        self.check_args(decl.name, decl.params, args)?;
+        self.check_atom(pred, args)?;
         self.goal.push(GoalLiteral { pred, args: Args::from_slice(args), positive });
         Ok(())
     }
