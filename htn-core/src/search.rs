@@ -132,8 +132,6 @@ struct Search<'a, P: PathPlanner> {
     probe_stopped: bool,
     /// Probes already made (see `probe::ProbeMemo`).
     probe_memo: probe::ProbeMemo,
-    /// The root's lineage (see [`Frame::lineage`]), when the loop check is on.
-    root_lineage: Option<Agenda>,
     /// The nodes known to fail ([`SearchConfig::memo_failures`]), when remembered.
     failures: Option<memo::Failures>,
 }
@@ -226,7 +224,6 @@ impl<P: PathPlanner> Planner<P> {
             roots: problem.tasks.tasks().into_iter().cloned().collect(),
             probe_stopped: false,
             probe_memo: probe::ProbeMemo::default(),
-            root_lineage: self.config.loop_check.then(|| agenda.clone()),
             failures: memo::Failures::for_search(&self.config, self.coupling),
         };
         search.planner.system(&SystemRequest::Init);
@@ -241,7 +238,7 @@ impl<P: PathPlanner> Planner<P> {
             cost: 0.0,
             makespan: 0.0,
             cursor,
-            lineage: search.root_lineage.clone(),
+            loop_check: search.config.loop_check,
             descents: None,
         });
         match self.coupling {

@@ -186,9 +186,13 @@ impl<P: PathPlanner> Search<'_, P> {
                 (op.bindings)(&task.args, &self.state, &mut c.bindings);
             }
             TaskBody::Method(_)
-                if frame.lineage.as_ref().is_some_and(|shadow| {
-                    self.repeats_ancestor(shadow, frame.plan_len, task, &c.candidates[c.cand].1)
-                }) =>
+                if frame.loop_check
+                    && self.repeats_ancestor(
+                        &frame.agenda,
+                        frame.plan_len,
+                        task,
+                        &c.candidates[c.cand].1,
+                    ) =>
             {
                 // A loop: no decomposition of it is tried (and it is no dead end). It
                 // counts as able to progress, so that a node committed to it

@@ -27,12 +27,13 @@ pub(super) struct Frame<G> {
     /// The partial plan's makespan (when the search keeps the timelines).
     pub(super) makespan: f64,
     pub(super) cursor: Cursor,
-    /// The agenda again when the loop check ([`SearchConfig::loop_check`]) is on: its
-    /// tasks carry the depth of the node whose decomposition introduced each, or
-    /// [`ROOT`](super::tree::ROOT), which the check follows up. `None`: not checked.
+    /// Whether this node's compound tasks get the loop check
+    /// ([`SearchConfig::loop_check`]): the agenda's tasks carry the depth of the node
+    /// whose decomposition introduced each, or [`ROOT`](super::tree::ROOT), which the
+    /// check follows up. Probes, off the search's path, are not checked.
     ///
     /// [`SearchConfig::loop_check`]: super::SearchConfig::loop_check
-    pub(super) lineage: Option<Agenda>,
+    pub(super) loop_check: bool,
     /// The descents computed in this node's state ([`SearchConfig::descent_order`]),
     /// shared with the decompositions below it; `None` until first needed.
     ///
@@ -159,7 +160,7 @@ impl<P: PathPlanner> Search<'_, P> {
             cost: 0.0,
             makespan: 0.0,
             cursor,
-            lineage: self.root_lineage.clone(),
+            loop_check: self.config.loop_check,
             descents: None,
         });
     }

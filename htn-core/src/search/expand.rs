@@ -65,7 +65,6 @@ impl<P: PathPlanner> Search<'_, P> {
                 let agenda = frame
                     .agenda
                     .replace_by(&route, sequential, |tail| builder.take_onto_from(tail, top as u32));
-                let lineage = frame.lineage.as_ref().map(|_| agenda.clone());
                 Frame {
                     checkpoint: frame.checkpoint,
                     clock: frame.clock,
@@ -75,7 +74,7 @@ impl<P: PathPlanner> Search<'_, P> {
                     cost: frame.cost,
                     makespan: frame.makespan,
                     cursor: Cursor::default(),
-                    lineage,
+                    loop_check: frame.loop_check,
                     // No step: the same state, so the same descents.
                     descents: frame.descents.clone(),
                 }
@@ -148,7 +147,6 @@ impl<P: PathPlanner> Search<'_, P> {
                 // Interleaved steps are never refined: their requests need no keeping.
                 self.requests.push(if interleaved { StepRequests::default() } else { requests });
                 let agenda = frame.agenda.replace_with(&route, &Agenda::default(), sequential);
-                let lineage = frame.lineage.as_ref().map(|_| agenda.clone());
                 Frame {
                     checkpoint: self.state.checkpoint(),
                     clock: self.timeline.as_ref().map(Timeline::checkpoint).unwrap_or_default(),
@@ -158,7 +156,7 @@ impl<P: PathPlanner> Search<'_, P> {
                     cost: total,
                     makespan,
                     cursor: Cursor::default(),
-                    lineage,
+                    loop_check: frame.loop_check,
                     descents: None,
                 }
             }

@@ -7,9 +7,9 @@ use crate::network::{Agenda, Route};
 use crate::path_planner::PathPlanner;
 use crate::task::Task;
 
-/// The origin (the introducing node's depth) of the task at `route` in `lineage`.
-fn origin(lineage: &Agenda, route: &Route) -> Option<u32> {
-    lineage.task_at(route).map(|(_, origin)| origin)
+/// The origin (the introducing node's depth) of the task at `route` in `agenda`.
+fn origin(agenda: &Agenda, route: &Route) -> Option<u32> {
+    agenda.task_at(route).map(|(_, origin)| origin)
 }
 
 fn same(a: &Task, b: &Task) -> bool {
@@ -17,19 +17,19 @@ fn same(a: &Task, b: &Task) -> bool {
 }
 
 impl<P: PathPlanner> Search<'_, P> {
-    /// Whether `task`, at `route` of the agenda `lineage`, at a node whose
+    /// Whether `task`, at `route` of `agenda`, at a node whose
     /// partial plan has `plan_len` steps, has an ancestor that is the same task and was
     /// decomposed after the last of those steps (so in the same state). Walks up the
     /// decomposition tree through the nodes that introduced each ancestor, and stops at
     /// the first one reached by a step.
     pub(super) fn repeats_ancestor(
         &self,
-        lineage: &Agenda,
+        agenda: &Agenda,
         plan_len: usize,
         task: &Task,
         route: &Route,
     ) -> bool {
-        let mut tag = origin(lineage, route);
+        let mut tag = origin(agenda, route);
         // Each move goes to a shallower node, so this ends within the stack's depth.
         while let Some(depth) = tag.filter(|&d| d != ROOT).map(|d| d as usize) {
             let Some(frame) = self.frames.get(depth) else { return false };
@@ -41,8 +41,10 @@ impl<P: PathPlanner> Search<'_, P> {
             if same(parent, task) {
                 return true;
             }
-            let Some(shadow) = &frame.lineage else { return false };
-            tag = origin(shadow, parent_route).filter(|&d| (d as usize) < depth || d == ROOT);
+            if !frame.loop_check {
+                return false;
+            }
+            tag = origin(&frame.agenda, parent_route).filter(|&d| (d as usize) < depth || d == ROOT);
         }
         false
     }

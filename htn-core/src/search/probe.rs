@@ -102,7 +102,7 @@ impl<P: PathPlanner> Search<'_, P> {
             makespan: frame.makespan,
             cursor,
             // Probes complete tasks alone, off the path: no loop check there.
-            lineage: None,
+            loop_check: false,
             descents: None,
         };
         let base = self.frames.len();
