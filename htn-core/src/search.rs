@@ -108,8 +108,6 @@ struct Search<'a, P: PathPlanner> {
     scratch: Scratch,
     /// The state the search started from (plans are scheduled from it).
     root: Checkpoint,
-    /// The problem's task network, when the decomposition tree is recorded.
-    tree_root: Option<&'a crate::network::Network>,
     /// The decomposition tree of the last plan found (empty unless recorded).
     tree: Vec<crate::plan::TreeChild>,
     /// The domain's lower bound on the cost still to pay (branch and bound on cost).
@@ -211,7 +209,6 @@ impl<P: PathPlanner> Planner<P> {
                 .then(|| Timeline::new(self.config.separation)),
             scratch: Scratch::default(),
             root: problem.state.checkpoint(),
-            tree_root: self.config.record_tree.then_some(&problem.tasks),
             tree: Vec::new(),
             bound: self.lower_bound.as_ref().filter(|_| self.config.objective == Objective::Cost),
             root_agenda: agenda.clone(),

@@ -29,10 +29,11 @@ pub(super) struct Frame<G> {
     pub(super) cursor: Cursor,
     /// Whether this node's compound tasks get the loop check
     /// ([`SearchConfig::loop_check`]): the agenda's tasks carry the depth of the node
-    /// whose decomposition introduced each, or [`ROOT`](super::tree::ROOT), which the
-    /// check follows up. Probes, off the search's path, are not checked.
+    /// whose decomposition introduced each, or [`ROOT_ORIGIN`], which the check follows
+    /// up. Probes, off the search's path, are not checked.
     ///
     /// [`SearchConfig::loop_check`]: super::SearchConfig::loop_check
+    /// [`ROOT_ORIGIN`]: crate::network::ROOT_ORIGIN
     pub(super) loop_check: bool,
     /// The descents computed in this node's state ([`SearchConfig::descent_order`]),
     /// shared with the decompositions below it; `None` until first needed.
@@ -101,14 +102,14 @@ impl<P: PathPlanner> Search<'_, P> {
                 // Interleaved and without branch and bound, the search ends at its first
                 // plan: the steps are moved out (a hierarchical search may go on).
                 let last = !self.config.improve && self.coupling == Coupling::Interleaved;
-                let steps = if !last {
-                    self.steps[..frame.plan_len].to_vec()
-                } else {
+                let steps = if last {
                     let mut steps = std::mem::take(&mut self.steps);
                     steps.truncate(frame.plan_len);
                     steps
+                } else {
+                    self.steps[..frame.plan_len].to_vec()
                 };
-                if self.tree_root.is_some() {
+                if self.config.record_tree {
                     self.tree = self.tree(top);
                 }
                 self.pop();

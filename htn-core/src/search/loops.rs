@@ -2,8 +2,7 @@
 //! a compound task repeats an ancestor of its own, in the same state.
 
 use super::Search;
-use super::tree::ROOT;
-use crate::network::{Agenda, Route};
+use crate::network::{Agenda, ROOT_ORIGIN, Route};
 use crate::path_planner::PathPlanner;
 use crate::task::Task;
 
@@ -31,7 +30,7 @@ impl<P: PathPlanner> Search<'_, P> {
     ) -> bool {
         let mut tag = origin(agenda, route);
         // Each move goes to a shallower node, so this ends within the stack's depth.
-        while let Some(depth) = tag.filter(|&d| d != ROOT).map(|d| d as usize) {
+        while let Some(depth) = tag.filter(|&d| d != ROOT_ORIGIN).map(|d| d as usize) {
             let Some(frame) = self.frames.get(depth) else { return false };
             if frame.plan_len != plan_len {
                 return false;
@@ -44,7 +43,7 @@ impl<P: PathPlanner> Search<'_, P> {
             if !frame.loop_check {
                 return false;
             }
-            tag = origin(&frame.agenda, parent_route).filter(|&d| (d as usize) < depth || d == ROOT);
+            tag = origin(&frame.agenda, parent_route).filter(|&d| (d as usize) < depth || d == ROOT_ORIGIN);
         }
         false
     }

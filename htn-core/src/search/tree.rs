@@ -7,13 +7,9 @@
 //! (`Agenda::task_at`), so a chosen task's parent is the tree node made at that depth.
 
 use super::Search;
-use crate::network::ROOT_ORIGIN;
 use crate::path_planner::PathPlanner;
 use crate::plan::{TreeChild, TreeNode};
 use crate::task::{Args, TaskBody};
-
-/// The origin of a task of the problem's own network.
-pub(super) const ROOT: u32 = ROOT_ORIGIN;
 
 /// A node while the tree is rebuilt: its children as arena indices.
 struct Building {
@@ -29,7 +25,7 @@ enum Kid {
 impl<P: PathPlanner> Search<'_, P> {
     /// The decomposition tree of the plan whose last frame is `top` (its agenda empty).
     pub(super) fn tree(&self, top: usize) -> Vec<TreeChild> {
-        if self.tree_root.is_none() {
+        if !self.config.record_tree {
             return Vec::new();
         }
         let mut arena: Vec<Building> = Vec::new();
@@ -61,10 +57,11 @@ impl<P: PathPlanner> Search<'_, P> {
                     Kid::Step(frame.plan_len)
                 }
             };
+            // The problem's own tasks (ROOT_ORIGIN, beyond every depth) are roots.
             let parent = node_at.get(origin as usize).copied().flatten();
             match parent.and_then(|id| arena.get_mut(id as usize)) {
-                Some(parent) if origin != ROOT => parent.children.push(kid),
-                _ => roots.push(kid),
+                Some(parent) => parent.children.push(kid),
+                None => roots.push(kid),
             }
         }
         // Children always come after their parent in the arena: assemble from the end.
