@@ -251,11 +251,15 @@ pub fn finish(result: Result<bool>, console: &mut Console) -> ExitCode {
 /// Reads a text file (UTF-8, a leading byte order mark skipped); invalid UTF-8 is
 /// reported with its line, column and byte offset, as the PDDL reader reports it.
 pub fn read_text(path: &Path) -> Result<String> {
-    let bytes = fs::read(path).with_context(|| format!("reading {}", path.display()))?;
-    match htn::pddl::decode(&bytes) {
-        Ok(text) => Ok(text.to_owned()),
-        Err(e) => Err(e.with_file(path).into()),
-    }
+    let mut bytes = fs::read(path).with_context(|| format!("reading {}", path.display()))?;
+    let mark = match htn::pddl::decode(&bytes) {
+        Ok(text) => bytes.len() - text.len(),
+        Err(e) => return Err(e.with_file(path).into()),
+    };
+    // The bytes become the text in place: a copy would touch as many fresh pages again,
+    // and a small problem's run is dominated by its page faults.
+    bytes.drain(..mark);
+    String::from_utf8(bytes).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
 }
 
 /// Writes `contents` to `path` atomically: into a temporary file in the same folder,

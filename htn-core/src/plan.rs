@@ -112,8 +112,9 @@ pub struct Plan<Path> {
 pub enum TreeChild {
     /// A primitive task: the index of its step in [`Plan::steps`].
     Step(usize),
-    /// A compound task and the decomposition that refined it.
-    Node(TreeNode),
+    /// A compound task and the decomposition that refined it (boxed: a plan's tree has
+    /// a step for most children, and a node is fourteen times a step's size).
+    Node(Box<TreeNode>),
 }
 
 /// A compound task of a plan and the decomposition the search chose for it (what HDDL's
@@ -144,12 +145,12 @@ impl TreeChild {
     pub fn remapped(&self, map: &impl Fn(usize) -> usize) -> TreeChild {
         match self {
             TreeChild::Step(i) => TreeChild::Step(map(*i)),
-            TreeChild::Node(n) => TreeChild::Node(TreeNode {
+            TreeChild::Node(n) => TreeChild::Node(Box::new(TreeNode {
                 task: n.task.clone(),
                 decomposition: n.decomposition,
                 binding: n.binding.clone(),
                 children: n.children.iter().map(|c| c.remapped(map)).collect(),
-            }),
+            })),
         }
     }
 }

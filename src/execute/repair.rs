@@ -115,7 +115,7 @@ fn rebuild(
             TreeChild::Node(n) => {
                 let children = rebuild(&n.children, map, here, with);
                 if !children.is_empty() {
-                    out.push(TreeChild::Node(TreeNode { children, ..n.clone() }));
+                    out.push(TreeChild::Node(Box::new(TreeNode { children, ..(**n).clone() })));
                 }
             }
         }

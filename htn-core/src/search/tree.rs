@@ -11,27 +11,30 @@ use crate::path_planner::PathPlanner;
 use crate::plan::{TreeChild, TreeNode};
 use crate::task::{Args, TaskBody};
 
-/// A node while the tree is rebuilt: its children as arena indices.
-struct Building {
-    node: TreeNode,
-    children: Vec<Kid>,
-}
-
+/// A child while the tree is rebuilt: a step, or a node of the arena.
+#[derive(Clone, Copy)]
 enum Kid {
     Step(usize),
     Node(u32),
 }
 
+/// The parent of a kid that has none: the problem's own tasks.
+const ROOT: u32 = u32::MAX;
+
 impl<P: PathPlanner> Search<'_, P> {
     /// The decomposition tree of the plan whose last frame is `top` (its agenda empty).
+    ///
+    /// Built in two passes over flat arrays, each node made once and moved into its
+    /// parent (a deep plan has thousands: no clones, no per-node lists).
     pub(super) fn tree(&self, top: usize) -> Vec<TreeChild> {
         if !self.config.record_tree {
             return Vec::new();
         }
-        let mut arena: Vec<Building> = Vec::new();
-        let mut roots: Vec<Kid> = Vec::new();
-        // The arena index of the node each depth's decomposition made.
-        let mut node_at: Vec<Option<u32>> = Vec::with_capacity(top);
+        let mut nodes: Vec<Option<TreeNode>> = Vec::new();
+        // Every chosen task, in the order the search took it, with its parent's node.
+        let mut kids: Vec<(u32, Kid)> = Vec::with_capacity(top);
+        // The arena index of the node each depth's decomposition made (ROOT: none).
+        let mut node_at: Vec<u32> = Vec::with_capacity(top);
         for frame in &self.frames[..top] {
             let Some((cand, decomp, binding)) = frame.cursor.current() else { return Vec::new() };
             let Some((task, route)) = frame.cursor.candidates.get(cand) else { return Vec::new() };
@@ -39,46 +42,61 @@ impl<P: PathPlanner> Search<'_, P> {
             let kid = match &task.def.body {
                 TaskBody::Method(m) => {
                     let Some(d) = m.decompositions.get(decomp) else { return Vec::new() };
-                    let id = arena.len() as u32;
-                    arena.push(Building {
-                        node: TreeNode {
-                            task: task.clone(),
-                            decomposition: d.label,
-                            binding: Args::from_slice(frame.cursor.bindings.get(binding)),
-                            children: Vec::new(),
-                        },
+                    let id = nodes.len() as u32;
+                    nodes.push(Some(TreeNode {
+                        task: task.clone(),
+                        decomposition: d.label,
+                        binding: Args::from_slice(frame.cursor.bindings.get(binding)),
                         children: Vec::new(),
-                    });
-                    node_at.push(Some(id));
+                    }));
+                    node_at.push(id);
                     Kid::Node(id)
                 }
                 TaskBody::Operator(_) => {
-                    node_at.push(None);
+                    node_at.push(ROOT);
                     Kid::Step(frame.plan_len)
                 }
             };
             // The problem's own tasks (ROOT_ORIGIN, beyond every depth) are roots.
-            let parent = node_at.get(origin as usize).copied().flatten();
-            match parent.and_then(|id| arena.get_mut(id as usize)) {
-                Some(parent) => parent.children.push(kid),
+            kids.push((node_at.get(origin as usize).copied().unwrap_or(ROOT), kid));
+        }
+        // Each node's kids, grouped by node in the order taken: counts, then offsets.
+        let mut start = vec![0u32; nodes.len() + 1];
+        for &(parent, _) in &kids {
+            if let Some(n) = start.get_mut(parent as usize + 1) {
+                *n += 1;
+            }
+        }
+        for i in 1..start.len() {
+            start[i] += start[i - 1];
+        }
+        let mut fill = start.clone();
+        let mut grouped = vec![Kid::Step(0); kids.len()];
+        let mut roots = Vec::new();
+        for &(parent, kid) in &kids {
+            match fill.get_mut(parent as usize) {
+                Some(at) => {
+                    grouped[*at as usize] = kid;
+                    *at += 1;
+                }
                 None => roots.push(kid),
             }
         }
-        // Children always come after their parent in the arena: assemble from the end.
-        let mut done: Vec<Option<TreeNode>> = vec![None; arena.len()];
-        for i in (0..arena.len()).rev() {
-            let b = &arena[i];
-            let mut node = b.node.clone();
-            node.children = b.children.iter().filter_map(|k| assemble(k, &mut done)).collect();
-            done[i] = Some(node);
+        // A node's children come after it in the arena: complete them from the end.
+        for i in (0..nodes.len()).rev() {
+            let group = &grouped[start[i] as usize..start[i + 1] as usize];
+            let children = group.iter().filter_map(|&k| assemble(k, &mut nodes)).collect();
+            if let Some(node) = nodes[i].as_mut() {
+                node.children = children;
+            }
         }
-        roots.iter().filter_map(|k| assemble(k, &mut done)).collect()
+        roots.into_iter().filter_map(|k| assemble(k, &mut nodes)).collect()
     }
 }
 
-fn assemble(kid: &Kid, done: &mut [Option<TreeNode>]) -> Option<TreeChild> {
+fn assemble(kid: Kid, nodes: &mut [Option<TreeNode>]) -> Option<TreeChild> {
     match kid {
-        Kid::Step(i) => Some(TreeChild::Step(*i)),
-        Kid::Node(id) => done.get_mut(*id as usize)?.take().map(TreeChild::Node),
+        Kid::Step(i) => Some(TreeChild::Step(i)),
+        Kid::Node(id) => nodes.get_mut(id as usize)?.take().map(|n| TreeChild::Node(Box::new(n))),
     }
 }
