@@ -344,7 +344,33 @@ pub fn distinct_outputs(outputs: impl IntoIterator<Item = (PathBuf, PathBuf)>) -
 pub struct Console {
     out: io::StdoutLock<'static>,
     closed: bool,
-    progress: Option<ProgressBar>,
+    progress: Option<Box<dyn Bar>>,
+}
+
+/// What the console asks of its progress bar. Behind a pointer, the bar's code is linked
+/// only into a program that starts one ([`Console::start_progress`]): the `hddl` example
+/// never does, and so does not load `libm` (for the bar's rate estimates), a tenth of a
+/// small program's start-up.
+trait Bar: Sync {
+    fn suspend(&self, f: &mut dyn FnMut());
+    fn inc(&self, delta: u64);
+    fn set_message(&self, msg: String);
+    fn finish_and_clear(&self);
+}
+
+impl Bar for ProgressBar {
+    fn suspend(&self, f: &mut dyn FnMut()) {
+        ProgressBar::suspend(self, f);
+    }
+    fn inc(&self, delta: u64) {
+        ProgressBar::inc(self, delta);
+    }
+    fn set_message(&self, msg: String) {
+        ProgressBar::set_message(self, msg);
+    }
+    fn finish_and_clear(&self) {
+        ProgressBar::finish_and_clear(self);
+    }
 }
 
 impl Default for Console {
@@ -366,7 +392,11 @@ impl Console {
         }
         let out = &mut self.out;
         let written = match &self.progress {
-            Some(bar) => bar.suspend(|| writeln!(out, "{text}").and_then(|()| out.flush())),
+            Some(bar) => {
+                let mut written = Ok(());
+                bar.suspend(&mut || written = writeln!(out, "{text}").and_then(|()| out.flush()));
+                written
+            }
             None => writeln!(out, "{text}"),
         };
         self.settle(written)
@@ -409,7 +439,7 @@ impl Console {
             bar.set_style(style.progress_chars("=> "));
         }
         bar.set_prefix(what.to_owned());
-        self.progress = Some(bar);
+        self.progress = Some(Box::new(bar));
     }
 
     /// One step done; `msg` says what comes next.

@@ -160,6 +160,10 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
         budget.elapsed().as_secs_f64()
     );
     eprint!("{summary}");
+    // The process ends next and the system takes its memory back at once: freeing the
+    // problem, the plan and its tree first, block by block, is a measurable part of a
+    // small problem's run (as compilers skip it: clang's -disable-free).
+    std::mem::forget((loaded, solution, plan));
     Ok(true)
 }
 
