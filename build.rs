@@ -7,6 +7,7 @@
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+use std::process::Command;
 
 /// How deep below the folder domain files are looked for (`track/domain/domain.hddl`).
 const MAX_DEPTH: usize = 3;
@@ -20,6 +21,13 @@ fn main() {
     // small problem's page faults).
     if std::env::var("CARGO_CFG_TARGET_OS").as_deref() == Ok("linux") {
         println!("cargo::rustc-link-arg-examples=-no-pie");
+        // The host's C compiler names the host's archive: not for a cross build.
+        if std::env::var("CARGO_CFG_TARGET_ENV").as_deref() == Ok("gnu")
+            && std::env::var("HOST").ok() == std::env::var("TARGET").ok()
+            && let Some(dir) = static_unwinder()
+        {
+            println!("cargo::rustc-link-arg-examples=-L{}", dir.display());
+        }
     }
     let manifest = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").unwrap_or_default());
     let dir = match std::env::var_os("HTN_HDDL_BENCHMARKS") {
@@ -70,4 +78,25 @@ fn domains(dir: &Path, depth: usize, out: &mut Vec<PathBuf>) {
             out.push(path);
         }
     }
+}
+
+/// A folder whose `libgcc_s.a` is GCC's static unwinder (`libgcc_eh.a`), for the examples'
+/// link: what `gcc -static-libgcc` does for a C program, which rustc cannot be asked for
+/// (it names `-lgcc_s` itself). Loading `libgcc_s.so` is some 14% of a hello world's
+/// whole run here, and a small HDDL problem is not much more. The unwinder is the same
+/// code, so panics and backtraces work as before. `None` (the shared one is linked) when
+/// the C compiler has no static unwinder to give.
+fn static_unwinder() -> Option<PathBuf> {
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".to_owned());
+    let printed = Command::new(cc).arg("-print-file-name=libgcc_eh.a").output().ok()?;
+    // Without the file, the compiler prints its bare name back.
+    let archive = PathBuf::from(String::from_utf8(printed.stdout).ok()?.trim());
+    if !archive.is_absolute() || !archive.is_file() {
+        return None;
+    }
+    println!("cargo::rerun-if-changed={}", archive.display());
+    let dir = PathBuf::from(std::env::var_os("OUT_DIR")?).join("static-unwinder");
+    std::fs::create_dir_all(&dir).ok()?;
+    std::fs::copy(&archive, dir.join("libgcc_s.a")).ok()?;
+    Some(dir)
 }
