@@ -57,7 +57,7 @@ use crate::state::{Checkpoint, State};
 use crate::symbol::Objects;
 use crate::task::Effects;
 use apply::StepRequests;
-use cursor::Cursor;
+use cursor::Lanes;
 use dead_end::Deepest;
 use dfs::Frame;
 use refusals::Refusals;
@@ -94,8 +94,8 @@ struct Search<'a, P: PathPlanner> {
     /// The geometric requests of each step, kept for refinement (hierarchical couplings).
     requests: Vec<StepRequests>,
     frames: Vec<Frame<P::Geometry>>,
-    /// Cursors of popped frames, reused to keep their allocations.
-    spare: Vec<Cursor>,
+    /// The frames' cursors' lists.
+    lanes: Lanes,
     effects: Effects,
     refusals: Refusals<P::Geometry>,
     dead_end: Option<Deepest>,
@@ -198,7 +198,7 @@ impl<P: PathPlanner> Planner<P> {
             steps: Vec::with_capacity(RESERVED_DEPTH),
             requests: Vec::with_capacity(RESERVED_DEPTH),
             frames: Vec::with_capacity(RESERVED_DEPTH),
-            spare: Vec::new(),
+            lanes: Lanes::with_depth(RESERVED_DEPTH),
             effects: Effects::default(),
             refusals: Refusals::new(self.config.advice),
             dead_end: None,
@@ -231,10 +231,9 @@ impl<P: PathPlanner> Planner<P> {
             clock: Default::default(),
             geometry: geometry.clone(),
             agenda,
-            plan_len: 0,
-            cost: 0.0,
-            makespan: 0.0,
+            value: 0.0,
             cursor,
+            steps: 0,
             loop_check: search.config.loop_check,
             descents: None,
         });

@@ -84,6 +84,10 @@ impl fmt::Display for DisplayTask<'_> {
 /// binds, in order of appearance; `stride` is their number.
 #[derive(Clone, Debug, Default)]
 pub struct Bindings {
+    /// Where this set's rows start in `syms`: the search keeps the bindings of every
+    /// node on its stack in one buffer, each node's rows after those of the node below
+    /// it, and fills the top node's in place (0 elsewhere).
+    start: usize,
     stride: usize,
     count: usize,
     syms: Vec<Sym>,
@@ -92,14 +96,14 @@ pub struct Bindings {
 impl Bindings {
     /// An empty set of bindings of `stride` variables.
     pub fn new(stride: usize) -> Self {
-        Self { stride, count: 0, syms: Vec::new() }
+        Self { start: 0, stride, count: 0, syms: Vec::new() }
     }
 
     /// Empties the set and sets its stride, keeping the allocation.
     pub fn reset(&mut self, stride: usize) {
         self.stride = stride;
         self.count = 0;
-        self.syms.clear();
+        self.syms.truncate(self.start);
     }
 
     /// Adds a binding; it is padded with [`Sym::NONE`] or cut to the stride.
@@ -124,12 +128,46 @@ impl Bindings {
 
     /// Binding `i`.
     pub fn get(&self, i: usize) -> &[Sym] {
-        &self.syms[i * self.stride..(i + 1) * self.stride]
+        &self.syms[self.start + i * self.stride..self.start + (i + 1) * self.stride]
     }
 
     /// The variables per binding.
     pub fn stride(&self) -> usize {
         self.stride
+    }
+
+    /// An empty set with room for `syms` values (of all sets).
+    pub(crate) fn with_capacity(syms: usize) -> Self {
+        Self { syms: Vec::with_capacity(syms), ..Self::default() }
+    }
+
+    /// Forgets every row from `start` on and starts an empty set of `stride` variables
+    /// there (the rows before it, earlier sets', are kept: see [`Bindings::row`]).
+    pub(crate) fn restart_at(&mut self, start: usize, stride: usize) {
+        self.start = start.min(self.syms.len());
+        self.reset(stride);
+    }
+
+    /// Where the current set's rows start.
+    pub(crate) fn start(&self) -> usize {
+        self.start
+    }
+
+    /// Where the current set's rows end (where a set after it would start).
+    pub(crate) fn end(&self) -> usize {
+        self.syms.len()
+    }
+
+    /// Row `i` of the earlier set whose rows start at `start`, of `stride` variables.
+    pub(crate) fn row(&self, start: usize, stride: usize, i: usize) -> &[Sym] {
+        &self.syms[start + i * stride..start + (i + 1) * stride]
+    }
+
+    /// Appends the rows of `other`, of the same stride.
+    pub(crate) fn extend_from(&mut self, other: &Bindings) {
+        debug_assert_eq!(self.stride, other.stride, "bindings of another width");
+        self.syms.extend_from_slice(&other.syms[other.start..]);
+        self.count += other.count;
     }
 }
 

@@ -45,45 +45,43 @@ impl<P: PathPlanner> Search<'_, P> {
     /// Orders the cursor's candidates nearest first (see
     /// [`SearchConfig::rank_candidates`](super::SearchConfig::rank_candidates)).
     pub(super) fn rank(&mut self, c: &mut Cursor, agenda: &Agenda, geometry: &P::Geometry) {
-        c.candidates.clear();
-        agenda.candidates(&mut c.candidates);
+        self.lanes.fill_candidates(c, agenda);
         c.all_candidates = true;
-        if c.candidates.len() < 2 {
+        let candidates = &mut self.lanes.candidates[c.cands.range()];
+        if candidates.len() < 2 {
             return;
         }
         // Primitive candidates go first, in list order; they continue decompositions
         // under way, and starting another task between two of their steps could take a
         // resource they rely on (a calibration, an empty store). The methods' keys only
         // matter once every primitive failed, so they are not measured then.
-        if c.candidates.iter().any(|(t, _)| t.def.is_primitive()) {
-            c.candidates.sort_by_key(|(t, _)| !t.def.is_primitive());
+        if candidates.iter().any(|(t, _)| t.def.is_primitive()) {
+            candidates.sort_by_key(|(t, _)| !t.def.is_primitive());
             return;
         }
         // Nearest first among the first `rank_limit` candidates (a window over the list,
         // bounding the information requests per node); the others follow in list order.
         // A candidate's key is the nearest binding of its first applicable decomposition.
-        let window = c.candidates.len().min(self.config.rank_limit);
-        let mut keyed: Vec<(f64, u32)> = Vec::with_capacity(c.candidates.len());
+        let count = candidates.len();
+        let window = count.min(self.config.rank_limit);
+        let mut keyed: Vec<(f64, u32)> = Vec::with_capacity(count);
         let mut measured: Vec<(f64, u32)> = Vec::new();
-        for (i, (task, _)) in c.candidates.iter().enumerate().take(window) {
+        // The node's rows of the bindings lane, unused until it loads, hold each
+        // decomposition's bindings in turn.
+        let bindings = &mut self.lanes.bindings;
+        bindings.restart_at(bindings.end(), 0);
+        for (i, (task, _)) in self.lanes.candidates[c.cands.range()].iter().enumerate().take(window) {
             let mut key = 0.0;
             if let TaskBody::Method(m) = &task.def.body {
                 for d in m.decompositions {
-                    c.bindings.reset(d.variables);
-                    (d.bindings)(&task.args, &self.state, &mut c.bindings);
-                    if c.bindings.is_empty() {
+                    bindings.reset(d.variables);
+                    (d.bindings)(&task.args, &self.state, bindings);
+                    if bindings.is_empty() {
                         continue;
                     }
                     if let Some(order_by) = d.order_by {
                         measured.clear();
-                        measure(
-                            self.planner,
-                            &mut self.stats,
-                            geometry,
-                            order_by,
-                            &c.bindings,
-                            &mut measured,
-                        );
+                        measure(self.planner, &mut self.stats, geometry, order_by, bindings, &mut measured);
                         key = measured.iter().map(|k| k.0).fold(f64::INFINITY, f64::min);
                     }
                     break;
@@ -91,13 +89,12 @@ impl<P: PathPlanner> Search<'_, P> {
             }
             keyed.push((key, i as u32));
         }
+        bindings.reset(0);
         self.perturb(&mut keyed);
         nearest_first(&mut keyed);
-        keyed.extend((window..c.candidates.len()).map(|i| (f64::INFINITY, i as u32)));
-        let mut ranked = Vec::with_capacity(c.candidates.len());
-        for (_, i) in keyed {
-            ranked.push(c.candidates[i as usize].clone());
-        }
-        c.candidates = ranked;
+        keyed.extend((window..count).map(|i| (f64::INFINITY, i as u32)));
+        let candidates = self.lanes.candidates(c);
+        let ranked = keyed.into_iter().map(|(_, i)| candidates[i as usize].clone()).collect();
+        self.lanes.set_candidates(c, ranked);
     }
 }

@@ -2,42 +2,154 @@
 //! decomposition, which binding; bindings are loaded (and, with advice, ordered) only
 //! when their (candidate, decomposition) is reached.
 
-use smallvec::SmallVec;
-
 use super::advice::{measure, nearest_first};
 use super::dead_end::Blocker;
-use super::dfs::Frame;
 use super::{MethodSemantics, Search};
 use crate::network::{Agenda, Route};
 use crate::path_planner::{Impossible, PathPlanner};
 use crate::request::RequestKind;
+use crate::symbol::Sym;
 use crate::task::{Bindings, Task, TaskBody};
 
-/// Where a node stands in the enumeration of its alternatives.
+/// A run of a lane's entries: one node's.
+#[derive(Clone, Copy, Default)]
+pub(super) struct Span {
+    start: u32,
+    len: u32,
+}
+
+impl Span {
+    /// An empty run at the end of a lane of `len` entries.
+    fn at(len: usize) -> Self {
+        Span { start: len as u32, len: 0 }
+    }
+
+    /// Where the run's entries are in its lane.
+    pub(super) fn range(self) -> std::ops::Range<usize> {
+        self.start as usize..self.start as usize + self.len as usize
+    }
+
+    /// The run from its start to the end of a lane of `end` entries.
+    pub(super) fn to(self, end: usize) -> Self {
+        Span { start: self.start, len: (end - self.start as usize) as u32 }
+    }
+}
+
+/// The lists of every node's cursor (its candidates, bindings and orders), each node's
+/// a run after the runs of the node below it.
+///
+/// Only the top node's cursor moves on (the nodes below it wait for the search to come
+/// back to them, and it comes back once the nodes above have been popped), so each list
+/// is a stack: the top node's runs end each lane, and it refills them by truncating its
+/// lanes to where its runs start. A node costs a few entries of each lane, not an
+/// allocation per list, and popping one frees nothing.
 #[derive(Default)]
-pub(super) struct Cursor {
+pub(super) struct Lanes {
     pub(super) candidates: Vec<(Task, Route)>,
-    /// Whether `candidates` holds every candidate of the agenda (else only its first).
-    pub(super) all_candidates: bool,
-    pub(super) cand: usize,
+    /// The loaded bindings, filled in place by the bindings functions (the top node's
+    /// rows from its `rows` on).
+    pub(super) bindings: Bindings,
+    pub(super) order: Vec<u32>,
+    pub(super) decomp_order: Vec<u16>,
+}
+
+impl Lanes {
+    /// Lanes with room for a stack of `depth` nodes (a candidate, and a few bindings,
+    /// per node): growing them by doubling would copy them each time. Large
+    /// reservations are mapped lazily, so pages a search never reaches cost nothing.
+    /// (The orders, used by few nodes, grow as needed.)
+    pub(super) fn with_depth(depth: usize) -> Self {
+        Lanes {
+            candidates: Vec::with_capacity(depth),
+            bindings: Bindings::with_capacity(depth * 16),
+            ..Lanes::default()
+        }
+    }
+
+    /// The candidates of `c`.
+    pub(super) fn candidates(&self, c: &Cursor) -> &[(Task, Route)] {
+        self.candidates.get(c.cands.range()).unwrap_or_default()
+    }
+
+    /// Candidate `i` of `c`.
+    pub(super) fn candidate(&self, c: &Cursor, i: usize) -> Option<&(Task, Route)> {
+        self.candidates(c).get(i)
+    }
+
+    /// Loaded binding `i` of `c`.
+    pub(super) fn binding(&self, c: &Cursor, i: usize) -> &[Sym] {
+        self.bindings.row(c.rows as usize, c.stride as usize, i)
+    }
+
+    /// The order `c` tries its loaded bindings in (empty: their own).
+    pub(super) fn order(&self, c: &Cursor) -> &[u32] {
+        self.order.get(c.order.range()).unwrap_or_default()
+    }
+
+    fn decomp_order(&self, c: &Cursor) -> &[u16] {
+        self.decomp_order.get(c.decomp_order.range()).unwrap_or_default()
+    }
+
+    /// Forgets the runs of `c` and of every node above it (`c`'s node is popped).
+    pub(super) fn truncate(&mut self, c: &Cursor) {
+        self.candidates.truncate(c.cands.start as usize);
+        self.bindings.restart_at(c.rows as usize, 0);
+        self.order.truncate(c.order.start as usize);
+        self.decomp_order.truncate(c.decomp_order.start as usize);
+    }
+
+    /// Sets the candidates of `c` (whose runs end the lanes) to every candidate of
+    /// `agenda`.
+    pub(super) fn fill_candidates(&mut self, c: &mut Cursor, agenda: &Agenda) {
+        self.candidates.truncate(c.cands.start as usize);
+        agenda.candidates(&mut self.candidates);
+        c.cands = c.cands.to(self.candidates.len());
+    }
+
+    /// Replaces the candidates of `c` (whose runs end the lanes) by `ranked`.
+    pub(super) fn set_candidates(&mut self, c: &mut Cursor, ranked: Vec<(Task, Route)>) {
+        self.candidates.truncate(c.cands.start as usize);
+        self.candidates.extend(ranked);
+        c.cands = c.cands.to(self.candidates.len());
+    }
+
+    /// Replaces the binding order of `c` (whose runs end the lanes) by `order`.
+    pub(super) fn set_order(&mut self, c: &mut Cursor, order: impl IntoIterator<Item = u32>) {
+        self.order.truncate(c.order.start as usize);
+        self.order.extend(order);
+        c.order = c.order.to(self.order.len());
+    }
+}
+
+/// Where a node stands in the enumeration of its alternatives (its lists are runs of
+/// the search's [`Lanes`]).
+#[derive(Clone, Copy, Default)]
+pub(super) struct Cursor {
+    /// Which ordering of descent ordering made `decomp_order` (see
+    /// [`Search::load_ranked`]).
+    ranked: u64,
+    /// The candidate tasks, with their routes.
+    pub(super) cands: Span,
+    pub(super) cand: u32,
     /// The position of the decomposition being tried, in `decomp_order` if that is set
     /// (see [`Cursor::decomposition`]).
-    pub(super) decomp: usize,
+    decomp: u32,
     /// The order to try the current candidate's decompositions in, when descent
     /// ordering ranked them ([`SearchConfig::descent_order`]); empty: their own order.
     ///
     /// [`SearchConfig::descent_order`]: super::SearchConfig::descent_order
-    decomp_order: SmallVec<[u16; 8]>,
-    /// Which ordering of descent ordering made `decomp_order` (see
-    /// [`Search::load_ranked`]).
-    ranked: u64,
-    pub(super) bindings: Bindings,
+    decomp_order: Span,
+    /// Where the loaded bindings start in the bindings lane, and their width.
+    rows: u32,
+    stride: u32,
     /// The order to try the loaded bindings in, when advice measured them.
-    pub(super) order: Vec<u32>,
+    order: Span,
     /// Alternatives to try among the loaded bindings (fewer than them when advice pruned
     /// some).
-    pub(super) count: usize,
-    pub(super) next: usize,
+    pub(super) count: u32,
+    pub(super) next: u32,
+    /// Whether `cands` holds every candidate of the agenda (else only its first).
+    pub(super) all_candidates: bool,
     /// Whether the loaded bindings are to be ordered by probing each one's finish time
     /// (see [`probe`](super::probe)) before the first is tried.
     pub(super) probe_pending: bool,
@@ -51,36 +163,35 @@ pub(super) struct Cursor {
 impl Cursor {
     /// The alternative last returned, which made the frame above this one:
     /// (candidate, decomposition, binding).
-    pub(super) fn current(&self) -> Option<(usize, usize, usize)> {
-        let last = self.next.checked_sub(1)?;
-        let binding = self.order.get(last).map_or(last, |&i| i as usize);
-        Some((self.cand, self.decomposition(), binding))
+    pub(super) fn current(&self, lanes: &Lanes) -> Option<(usize, usize, usize)> {
+        let last = self.next.checked_sub(1)? as usize;
+        let binding = lanes.order(self).get(last).map_or(last, |&i| i as usize);
+        Some((self.cand as usize, self.decomposition(lanes), binding))
     }
 
     /// The index, in its method, of the decomposition being tried.
-    pub(super) fn decomposition(&self) -> usize {
-        self.decomp_order.get(self.decomp).map_or(self.decomp, |&d| usize::from(d))
+    pub(super) fn decomposition(&self, lanes: &Lanes) -> usize {
+        let decomp = self.decomp as usize;
+        lanes.decomp_order(self).get(decomp).map_or(decomp, |&d| usize::from(d))
     }
 
-    fn reset(&mut self, agenda: &Agenda) {
-        self.candidates.clear();
+    /// The cursor at the first alternative of a node with `agenda`, its runs starting
+    /// at the ends of `lanes`.
+    fn first(agenda: &Agenda, lanes: &mut Lanes) -> Self {
+        let cands = Span::at(lanes.candidates.len());
+        let rows = lanes.bindings.end() as u32;
+        let mut c = Cursor {
+            cands,
+            rows,
+            order: Span::at(lanes.order.len()),
+            decomp_order: Span::at(lanes.decomp_order.len()),
+            ..Cursor::default()
+        };
         if let Some(first) = agenda.first_candidate() {
-            // Room for one, not the four `extend` would make: most nodes never look at
-            // another candidate, and a deep search keeps a cursor per level.
-            self.candidates.reserve_exact(1);
-            self.candidates.push(first);
+            lanes.candidates.push(first);
+            c.cands.len = 1;
         }
-        self.all_candidates = false;
-        self.cand = 0;
-        self.decomp = 0;
-        self.decomp_order.clear();
-        self.order.clear();
-        self.count = 0;
-        self.next = 0;
-        self.loaded = false;
-        self.applicable = false;
-        self.probe_pending = false;
-        self.rank_pending = false;
+        c
     }
 }
 
@@ -92,11 +203,10 @@ pub(super) struct Alternative {
 }
 
 impl<P: PathPlanner> Search<'_, P> {
-    /// A cursor at the first alternative of a node with `agenda` in `geometry` (a spare
-    /// one, reused).
+    /// A cursor at the first alternative of a node with `agenda` in `geometry`, its runs
+    /// at the ends of the lanes.
     pub(super) fn new_cursor(&mut self, agenda: &Agenda, geometry: &P::Geometry) -> Cursor {
-        let mut c = self.spare.pop().unwrap_or_default();
-        c.reset(agenda);
+        let mut c = Cursor::first(agenda, &mut self.lanes);
         if self.config.rank_candidates && self.timeline.is_some() {
             self.rank_by_time(&mut c, agenda);
         } else if self.config.rank_candidates && self.config.advice {
@@ -105,67 +215,78 @@ impl<P: PathPlanner> Search<'_, P> {
         c
     }
 
-    /// The next alternative of `frame`, loading bindings as candidates and
-    /// decompositions are reached. The state must be the frame's.
-    pub(super) fn next_alternative(
-        &mut self,
-        frame: &mut Frame<P::Geometry>,
-        depth: usize,
-    ) -> Option<Alternative> {
+    /// The next alternative of node `top` (the top of the stack), loading bindings as
+    /// candidates and decompositions are reached. The state must be the node's.
+    pub(super) fn next_alternative(&mut self, top: usize) -> Option<Alternative> {
+        // The cursor is a few words: moved on apart from its frame, then put back.
+        let mut c = self.frames.get(top)?.cursor;
+        let alternative = self.move_on(&mut c, top);
+        self.frames[top].cursor = c;
+        alternative
+    }
+
+    /// [`Search::next_alternative`] of `c`, node `top`'s cursor.
+    fn move_on(&mut self, c: &mut Cursor, top: usize) -> Option<Alternative> {
         loop {
-            let c = &mut frame.cursor;
-            if c.cand >= c.candidates.len() && c.all_candidates {
+            if c.cand >= c.cands.len && c.all_candidates {
                 return None; // none (a probe may have given the node up)
             }
             if c.loaded {
                 if c.next < c.count {
-                    let binding = c.order.get(c.next).map_or(c.next, |&i| i as usize);
+                    let next = c.next as usize;
+                    let binding = self.lanes.order(c).get(next).map_or(next, |&i| i as usize);
                     c.next += 1;
-                    return Some(Alternative { cand: c.cand, decomp: c.decomposition(), binding });
+                    let decomp = c.decomposition(&self.lanes);
+                    return Some(Alternative { cand: c.cand as usize, decomp, binding });
                 }
                 c.loaded = false;
-                let more_decompositions = match &c.candidates[c.cand].0.def.body {
-                    TaskBody::Method(m) => {
-                        c.decomp + 1 < m.decompositions.len()
+                let body = self.lanes.candidate(c, c.cand as usize).map(|(t, _)| &t.def.body);
+                let more_decompositions = match body {
+                    Some(TaskBody::Method(m)) => {
+                        c.decomp as usize + 1 < m.decompositions.len()
                             && !(self.config.methods == MethodSemantics::FirstApplicable && c.applicable)
                     }
-                    TaskBody::Operator(_) => false,
+                    _ => false,
                 };
                 if more_decompositions {
                     c.decomp += 1;
                 } else if self.config.commit_candidate && c.applicable {
                     // Committed to a task that could progress: no other goes first here.
                     c.all_candidates = true;
-                    c.cand = c.candidates.len();
+                    c.cand = c.cands.len;
                     return None;
                 } else {
                     c.cand += 1;
                     c.decomp = 0;
-                    c.decomp_order.clear();
+                    self.lanes.decomp_order.truncate(c.decomp_order.start as usize);
+                    c.decomp_order.len = 0;
                     c.applicable = false;
-                    if c.cand >= c.candidates.len() && !c.all_candidates {
+                    if c.cand >= c.cands.len && !c.all_candidates {
                         c.all_candidates = true;
-                        c.candidates.clear();
-                        frame.agenda.candidates(&mut c.candidates);
+                        self.lanes.fill_candidates(c, &self.frames[top].agenda);
                     }
-                    if c.cand >= c.candidates.len() {
+                    if c.cand >= c.cands.len {
                         return None;
                     }
                 }
             }
-            self.load(frame, depth);
+            self.load(c, top);
         }
     }
 
-    /// Loads the bindings of the cursor's (candidate, decomposition).
-    fn load(&mut self, frame: &mut Frame<P::Geometry>, depth: usize) {
-        let c = &mut frame.cursor;
-        let Some((task, _)) = c.candidates.get(c.cand) else {
+    /// Loads the bindings of the cursor's (candidate, decomposition), `c` being node
+    /// `top`'s cursor.
+    fn load(&mut self, c: &mut Cursor, top: usize) {
+        let cand = c.cands.start as usize + c.cand as usize;
+        // Every path below fills the node's rows, from where they start.
+        self.lanes.bindings.restart_at(c.rows as usize, 0);
+        c.rows = self.lanes.bindings.start() as u32;
+        let Some((task, route)) = self.lanes.candidates.get(cand).filter(|_| c.cand < c.cands.len) else {
             c.loaded = true;
-            c.bindings.reset(0);
+            c.stride = 0;
             return;
         };
-        c.order.clear();
+        self.lanes.order.truncate(c.order.start as usize);
         c.next = 0;
         c.loaded = true;
         c.probe_pending = false;
@@ -173,127 +294,135 @@ impl<P: PathPlanner> Search<'_, P> {
         let mut ordered = false;
         let mut pruned: Option<Impossible> = None;
         let mut looping = false;
+        let def = task.def;
         // The memo of this node's state, shared with the decompositions below it.
-        let descents = match &task.def.body {
+        let descents = match &def.body {
             TaskBody::Method(_) if self.config.descent_order => {
-                Some(frame.descents.get_or_insert_with(Default::default).clone())
+                Some(self.frames[top].descents.get_or_insert_with(Default::default).clone())
             }
             _ => None,
         };
-        match &task.def.body {
+        let frame = &self.frames[top];
+        match &def.body {
             TaskBody::Operator(op) => {
-                c.bindings.reset(op.variables);
-                (op.bindings)(&task.args, &self.state, &mut c.bindings);
+                self.lanes.bindings.reset(op.variables);
+                (op.bindings)(&task.args, &self.state, &mut self.lanes.bindings);
             }
             TaskBody::Method(_)
                 if frame.loop_check
-                    && self.repeats_ancestor(
-                        &frame.agenda,
-                        frame.plan_len,
-                        task,
-                        &c.candidates[c.cand].1,
-                    ) =>
+                    && self.repeats_ancestor(&frame.agenda, frame.plan_len(), task, route) =>
             {
                 // A loop: no decomposition of it is tried (and it is no dead end). It
                 // counts as able to progress, so that a node committed to it
                 // (`commit_candidate`) fails instead of starting the other tasks.
-                c.bindings.reset(0);
                 c.applicable = true;
                 looping = true;
             }
             TaskBody::Method(m) => {
                 if let Some(memo) = &descents
                     && c.decomp == 0
-                    && c.decomp_order.is_empty()
+                    && c.decomp_order.len == 0
                     && m.decompositions.len() > 1
                 {
-                    c.ranked = self.decomposition_order(memo, task, m, &mut c.decomp_order);
+                    let mut lane = std::mem::take(&mut self.lanes.decomp_order);
+                    lane.truncate(c.decomp_order.start as usize);
+                    c.ranked = self.decomposition_order(memo, task, m, &mut lane);
+                    c.decomp_order = c.decomp_order.to(lane.len());
+                    self.lanes.decomp_order = lane;
                 }
-                let decomp = c.decomposition();
-                match m.decompositions.get(decomp) {
-                    None => c.bindings.reset(0),
-                    Some(d) => {
-                        last_decomposition = c.decomp + 1 >= m.decompositions.len();
-                        // Nearest a first action first; one that can never start is not
-                        // tried (unless the decomposition has its own hint).
-                        let by_descent = descents.is_some() && d.order_by.is_none();
-                        if let Some(memo) = &descents {
-                            let ranked = if c.decomp_order.is_empty() { 0 } else { c.ranked };
-                            ordered = self.load_ranked(
-                                memo,
-                                task,
-                                m,
-                                decomp,
-                                ranked,
-                                by_descent,
-                                &mut c.bindings,
-                                &mut c.order,
-                            );
-                        } else {
-                            c.bindings.reset(d.variables);
-                            (d.bindings)(&task.args, &self.state, &mut c.bindings);
-                        }
-                        if by_descent {
-                            // Ordered above (an empty order: all of them, in their own).
-                        } else if let Some(order_by) =
-                            d.order_by.filter(|_| c.bindings.len() > 1 && self.config.advice)
-                        {
-                            // Nearest first; a binding whose hint is unreachable is pruned.
-                            // Minimising makespan, the bindings are then probed for when each
-                            // would be done (nearest first breaks ties): the nearest robot may
-                            // be the busiest.
-                            c.probe_pending = self.timeline.is_some() && self.probing < super::probe::DEPTH;
-                            let mut keyed: Vec<(f64, u32)> = Vec::with_capacity(c.bindings.len());
-                            pruned = measure(
-                                self.planner,
-                                &mut self.stats,
-                                &frame.geometry,
-                                order_by,
-                                &c.bindings,
-                                &mut keyed,
-                            );
-                            self.perturb(&mut keyed);
-                            nearest_first(&mut keyed);
-                            c.order.extend(keyed.into_iter().map(|(_, i)| i));
-                            ordered = true;
-                        } else if let Some(timeline) = self.timeline.as_ref().filter(|_| c.bindings.len() > 1)
-                        {
-                            // Minimising makespan: the least busy robot first (allocation), and,
-                            // when the task heads the agenda, each binding probed for when it
-                            // would be done before the first is tried.
-                            c.probe_pending = self.probing < super::probe::DEPTH;
-                            let mut keyed: Vec<(f64, u32)> = (0..c.bindings.len())
-                                .map(|i| {
-                                    let busy = c.bindings.get(i).iter().map(|&s| timeline.robot_free(s));
-                                    (busy.fold(0.0, f64::max), i as u32)
-                                })
-                                .collect();
-                            self.perturb(&mut keyed);
-                            keyed.sort_by(|a, b| a.0.total_cmp(&b.0));
-                            c.order.extend(keyed.into_iter().map(|(_, i)| i));
-                            ordered = true;
-                        } else if self.restarts > 0 && c.bindings.len() > 1 {
-                            // No advice to follow: after a restart, bindings in a random order.
-                            let mut keyed: Vec<(f64, u32)> =
-                                (0..c.bindings.len()).map(|i| (0.0, i as u32)).collect();
-                            self.perturb(&mut keyed);
-                            nearest_first(&mut keyed);
-                            c.order.extend(keyed.into_iter().map(|(_, i)| i));
-                            ordered = true;
-                        }
+                let decomp = c.decomposition(&self.lanes);
+                if let Some(d) = m.decompositions.get(decomp) {
+                    last_decomposition = c.decomp as usize + 1 >= m.decompositions.len();
+                    // Nearest a first action first; one that can never start is not
+                    // tried (unless the decomposition has its own hint).
+                    let by_descent = descents.is_some() && d.order_by.is_none();
+                    if let Some(memo) = &descents {
+                        let ranked = if c.decomp_order.len == 0 { 0 } else { c.ranked };
+                        let mut bindings = std::mem::take(&mut self.lanes.bindings);
+                        let mut order = std::mem::take(&mut self.lanes.order);
+                        ordered = self.load_ranked(
+                            memo,
+                            task,
+                            m,
+                            decomp,
+                            ranked,
+                            by_descent,
+                            &mut bindings,
+                            &mut order,
+                        );
+                        self.lanes.bindings = bindings;
+                        self.lanes.order = order;
+                    } else {
+                        self.lanes.bindings.reset(d.variables);
+                        (d.bindings)(&task.args, &self.state, &mut self.lanes.bindings);
+                    }
+                    let bindings = &self.lanes.bindings;
+                    if by_descent {
+                        // Ordered above (an empty order: all of them, in their own).
+                    } else if let Some(order_by) =
+                        d.order_by.filter(|_| bindings.len() > 1 && self.config.advice)
+                    {
+                        // Nearest first; a binding whose hint is unreachable is pruned.
+                        // Minimising makespan, the bindings are then probed for when each
+                        // would be done (nearest first breaks ties): the nearest robot may
+                        // be the busiest.
+                        c.probe_pending = self.timeline.is_some() && self.probing < super::probe::DEPTH;
+                        let mut keyed: Vec<(f64, u32)> = Vec::with_capacity(bindings.len());
+                        pruned = measure(
+                            self.planner,
+                            &mut self.stats,
+                            &self.frames[top].geometry,
+                            order_by,
+                            bindings,
+                            &mut keyed,
+                        );
+                        self.perturb(&mut keyed);
+                        nearest_first(&mut keyed);
+                        self.lanes.order.extend(keyed.into_iter().map(|(_, i)| i));
+                        ordered = true;
+                    } else if let Some(timeline) = self.timeline.as_ref().filter(|_| bindings.len() > 1) {
+                        // Minimising makespan: the least busy robot first (allocation), and,
+                        // when the task heads the agenda, each binding probed for when it
+                        // would be done before the first is tried.
+                        c.probe_pending = self.probing < super::probe::DEPTH;
+                        let mut keyed: Vec<(f64, u32)> = (0..bindings.len())
+                            .map(|i| {
+                                let busy = bindings.get(i).iter().map(|&s| timeline.robot_free(s));
+                                (busy.fold(0.0, f64::max), i as u32)
+                            })
+                            .collect();
+                        self.perturb(&mut keyed);
+                        keyed.sort_by(|a, b| a.0.total_cmp(&b.0));
+                        self.lanes.order.extend(keyed.into_iter().map(|(_, i)| i));
+                        ordered = true;
+                    } else if self.restarts > 0 && bindings.len() > 1 {
+                        // No advice to follow: after a restart, bindings in a random order.
+                        let mut keyed: Vec<(f64, u32)> =
+                            (0..bindings.len()).map(|i| (0.0, i as u32)).collect();
+                        self.perturb(&mut keyed);
+                        nearest_first(&mut keyed);
+                        self.lanes.order.extend(keyed.into_iter().map(|(_, i)| i));
+                        ordered = true;
                     }
                 }
             }
         }
-        c.count = if ordered { c.order.len() } else { c.bindings.len() };
+        c.stride = self.lanes.bindings.stride() as u32;
+        c.order = c.order.to(self.lanes.order.len());
+        c.count = if ordered { c.order.len } else { self.lanes.bindings.len() as u32 };
         if c.count > 0 {
             c.applicable = true;
-        } else if let Some(reason) = pruned {
-            let (task, plan_len) = (task.clone(), frame.plan_len);
+            return;
+        }
+        let plan_len = self.frames[top].plan_len();
+        if let Some(reason) = pruned {
+            let task = self.lanes.candidates[cand].0.clone();
             let blocker = Blocker::Geometry { request: RequestKind::Information, reason };
-            self.note_dead_end(depth, &task, blocker, plan_len);
-        } else if last_decomposition && !c.applicable && !looping && self.deeper(depth) {
-            self.note_symbolic_dead_end(depth, task, c.decomposition(), frame.plan_len);
+            self.note_dead_end(top, &task, blocker, plan_len);
+        } else if last_decomposition && !c.applicable && !looping && self.deeper(top) {
+            let task = self.lanes.candidates[cand].0.clone();
+            let decomposition = c.decomposition(&self.lanes);
+            self.note_symbolic_dead_end(top, &task, decomposition, plan_len);
         }
     }
 }

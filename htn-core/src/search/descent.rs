@@ -27,7 +27,6 @@ use std::hash::{Hash, Hasher};
 use std::rc::Rc;
 
 use rustc_hash::FxHashMap;
-use smallvec::SmallVec;
 
 use super::Search;
 use crate::network::{Network, NetworkBuilder};
@@ -282,8 +281,8 @@ struct Explore {
 struct Ranking {
     /// Which ordering the bindings and keys are of (see [`Search::decomposition_order`]).
     generation: u64,
-    /// Per decomposition (by index in its method): its bindings in the node's state,
-    /// until loaded.
+    /// Per decomposition (by index in its method): its bindings in the node's state
+    /// (copied out when loaded, so that their allocations stay here).
     bindings: Vec<Bindings>,
     /// The keys of every binding, decomposition after decomposition.
     keys: Vec<u32>,
@@ -462,7 +461,8 @@ impl<P: PathPlanner> Search<'_, P> {
                 ranking;
             let cached = match (starts.get(decomp), starts.get(decomp + 1), ranked_bindings.get_mut(decomp)) {
                 (Some(&from), Some(&to), Some(b)) if ranked != 0 && ranked == *generation => {
-                    std::mem::swap(b, bindings);
+                    bindings.reset(b.stride());
+                    bindings.extend_from(b);
                     Some(from..to)
                 }
                 _ => None,
@@ -486,7 +486,7 @@ impl<P: PathPlanner> Search<'_, P> {
         })
     }
 
-    /// Sets `order` to the order to try the decompositions of `task` (method `m`) in:
+    /// Appends to `order` the order to try the decompositions of `task` (method `m`) in:
     /// by their nearest alternative (stable, so ties keep the author's order), those
     /// that can never start last. Returns the ordering's generation (never 0), for
     /// [`Search::load_ranked`] to reuse the bindings and keys it computed.
@@ -495,7 +495,7 @@ impl<P: PathPlanner> Search<'_, P> {
         memo: &SharedDescents,
         task: &Task,
         m: &MethodDef,
-        order: &mut SmallVec<[u16; 8]>,
+        order: &mut Vec<u16>,
     ) -> u64 {
         let shapes = shapes(m);
         RANKING.with_borrow_mut(|ranking| {
@@ -518,7 +518,6 @@ impl<P: PathPlanner> Search<'_, P> {
             }
             starts.push(keys.len());
             sorted.sort_unstable();
-            order.clear();
             order.extend(sorted.iter().map(|&x| x as u16));
             *generation += 1;
             *generation

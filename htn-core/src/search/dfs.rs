@@ -13,6 +13,7 @@ use crate::plan::{Plan, Step};
 use crate::request::{ActionRef, SystemRequest};
 use crate::schedule::{TimelineCheckpoint, instantaneous, schedule};
 use crate::state::Checkpoint;
+use crate::task::Args;
 
 /// A search node: the state (as a trail checkpoint), the geometry, the task list, the
 /// partial plan's length and cost, and where its alternatives stand.
@@ -22,11 +23,13 @@ pub(super) struct Frame<G> {
     pub(super) clock: TimelineCheckpoint,
     pub(super) geometry: G,
     pub(super) agenda: Agenda,
-    pub(super) plan_len: usize,
-    pub(super) cost: f64,
-    /// The partial plan's makespan (when the search keeps the timelines).
-    pub(super) makespan: f64,
+    /// What the objective measures of the partial plan: its cost, or its makespan when
+    /// the search keeps the timelines (a search minimising makespan prunes by nothing
+    /// else, and one minimising cost keeps no makespan).
+    pub(super) value: f64,
     pub(super) cursor: Cursor,
+    /// The partial plan's length (see [`Frame::plan_len`]).
+    pub(super) steps: u32,
     /// Whether this node's compound tasks get the loop check
     /// ([`SearchConfig::loop_check`]): the agenda's tasks carry the depth of the node
     /// whose decomposition introduced each, or [`ROOT_ORIGIN`], which the check follows
@@ -40,6 +43,18 @@ pub(super) struct Frame<G> {
     ///
     /// [`SearchConfig::descent_order`]: super::SearchConfig::descent_order
     pub(super) descents: Option<super::descent::SharedDescents>,
+}
+
+impl<G> Frame<G> {
+    /// The number of steps of the partial plan.
+    pub(super) fn plan_len(&self) -> usize {
+        self.steps as usize
+    }
+}
+
+/// A plan's length as a frame keeps it: a plan of 2^32 steps would not fit in memory.
+pub(super) fn steps(len: usize) -> u32 {
+    u32::try_from(len).unwrap_or(u32::MAX)
 }
 
 /// What the depth-first search stopped on.
@@ -98,16 +113,16 @@ impl<P: PathPlanner> Search<'_, P> {
                 }
                 self.stats.plans_found += 1;
                 let frame = &self.frames[top];
-                let bound = if self.timeline.is_some() { frame.makespan } else { frame.cost };
+                let bound = frame.value;
                 // Interleaved and without branch and bound, the search ends at its first
                 // plan: the steps are moved out (a hierarchical search may go on).
                 let last = !self.config.improve && self.coupling == Coupling::Interleaved;
                 let steps = if last {
                     let mut steps = std::mem::take(&mut self.steps);
-                    steps.truncate(frame.plan_len);
+                    steps.truncate(frame.plan_len());
                     steps
                 } else {
-                    self.steps[..frame.plan_len].to_vec()
+                    self.steps[..frame.plan_len()].to_vec()
                 };
                 if self.config.record_tree {
                     self.tree = self.tree(top);
@@ -157,10 +172,9 @@ impl<P: PathPlanner> Search<'_, P> {
             clock: TimelineCheckpoint::default(),
             geometry,
             agenda,
-            plan_len: 0,
-            cost: 0.0,
-            makespan: 0.0,
+            value: 0.0,
             cursor,
+            steps: 0,
             loop_check: self.config.loop_check,
             descents: None,
         });
@@ -201,10 +215,7 @@ impl<P: PathPlanner> Search<'_, P> {
         if self.frames[top].cursor.rank_pending {
             self.probe_rank(top);
         }
-        let mut frame = self.frames.pop()?;
-        let alternative = self.next_alternative(&mut frame, top);
-        self.frames.push(frame);
-        let Some(mut alt) = alternative else {
+        let Some(mut alt) = self.next_alternative(top) else {
             self.stats.backtracks += 1;
             tracing::debug!(target: "htn", depth = top, "backtrack: no alternative left");
             self.remember_failure(top);
@@ -217,7 +228,7 @@ impl<P: PathPlanner> Search<'_, P> {
         match self.expand(top, &alt) {
             Expansion::Child(child) if self.known_failure(&child) => {
                 self.stats.backtracks += 1;
-                self.spare.push(child.cursor);
+                self.lanes.truncate(&child.cursor);
                 None
             }
             Expansion::Child(child) => {
@@ -232,10 +243,10 @@ impl<P: PathPlanner> Search<'_, P> {
         }
     }
 
-    /// Pops the top frame, keeping its cursor for reuse.
+    /// Pops the top frame, and its cursor's runs of the lanes.
     pub(super) fn pop(&mut self) {
         if let Some(frame) = self.frames.pop() {
-            self.spare.push(frame.cursor);
+            self.lanes.truncate(&frame.cursor);
         }
     }
 
@@ -271,7 +282,7 @@ impl<P: PathPlanner> Search<'_, P> {
         self.stats.elapsed = self.started.elapsed();
         if let Some(plan) = &best {
             for (index, step) in plan.steps.iter().enumerate() {
-                let action = ActionRef { name: step.name, args: step.args.clone() };
+                let action = ActionRef { name: step.name, args: Args::from_slice(&step.args) };
                 self.planner.system(&SystemRequest::NextStep { index, action });
             }
         }

@@ -44,9 +44,12 @@ impl<P: PathPlanner> Search<'_, P> {
     /// The child of node `top` for alternative `alt`.
     pub(super) fn expand(&mut self, top: usize, alt: &Alternative) -> Expansion<P::Geometry> {
         let frame = &self.frames[top];
-        let (task, route) = frame.cursor.candidates[alt.cand].clone();
+        let Some((task, route)) = self.lanes.candidate(&frame.cursor, alt.cand).cloned() else {
+            return Expansion::Pruned;
+        };
         let sequential = self.config.sequential;
-        let binding: SmallVec<[Sym; 16]> = SmallVec::from_slice(frame.cursor.bindings.get(alt.binding));
+        let binding: SmallVec<[Sym; 16]> =
+            SmallVec::from_slice(self.lanes.binding(&frame.cursor, alt.binding));
         let mut child = match &task.def.body {
             TaskBody::Method(m) => {
                 let decomposition = &m.decompositions[alt.decomp];
@@ -70,10 +73,9 @@ impl<P: PathPlanner> Search<'_, P> {
                     clock: frame.clock,
                     geometry: frame.geometry.clone(),
                     agenda,
-                    plan_len: frame.plan_len,
-                    cost: frame.cost,
-                    makespan: frame.makespan,
+                    value: frame.value,
                     cursor: Cursor::default(),
+                    steps: frame.steps,
                     loop_check: frame.loop_check,
                     // No step: the same state, so the same descents.
                     descents: frame.descents.clone(),
@@ -104,13 +106,15 @@ impl<P: PathPlanner> Search<'_, P> {
                     }
                     Err(Refused::Blocked(blocker)) => {
                         tracing::debug!(target: "htn", depth = top, task = %task.display(self.objects), ?blocker, "refused");
-                        let plan_len = frame.plan_len;
+                        let plan_len = frame.plan_len();
                         self.note_dead_end(top, &task, blocker, plan_len);
                         return Expansion::Pruned;
                     }
                 };
                 let mut step = applied.step;
-                let total = self.frames[top].cost + step.cost;
+                // Minimising makespan, the frames keep it instead of the cost, which
+                // nothing then reads.
+                let total = self.frames[top].value + step.cost;
                 if self.timeline.is_none() && self.config.improve && total >= self.best_cost {
                     return Expansion::Pruned;
                 }
@@ -119,7 +123,7 @@ impl<P: PathPlanner> Search<'_, P> {
                     step.action_duration = op.duration.map_or(0.0, |d| d(&binding, &self.state));
                 }
                 effects_of(op, &binding, &self.state, &mut self.effects);
-                let mut makespan = self.frames[top].makespan;
+                let mut makespan = 0.0;
                 if let Some(timeline) = &mut self.timeline {
                     // On the state before the step: what it uses held then.
                     self.scratch.place(timeline, &mut step, &self.effects, &self.state);
@@ -140,9 +144,9 @@ impl<P: PathPlanner> Search<'_, P> {
                     // Every completion costs at least the best plan's: not worth trying.
                     return Expansion::Pruned;
                 }
-                self.steps.truncate(frame.plan_len);
-                self.requests.truncate(frame.plan_len);
-                self.probe_memo.step(frame.plan_len, &step);
+                self.steps.truncate(frame.plan_len());
+                self.requests.truncate(frame.plan_len());
+                self.probe_memo.step(frame.plan_len(), &step);
                 self.steps.push(step);
                 // Interleaved steps are never refined: their requests need no keeping.
                 self.requests.push(if interleaved { StepRequests::default() } else { requests });
@@ -152,10 +156,9 @@ impl<P: PathPlanner> Search<'_, P> {
                     clock: self.timeline.as_ref().map(Timeline::checkpoint).unwrap_or_default(),
                     geometry,
                     agenda,
-                    plan_len: self.steps.len(),
-                    cost: total,
-                    makespan,
+                    value: if self.timeline.is_some() { makespan } else { total },
                     cursor: Cursor::default(),
+                    steps: super::dfs::steps(self.steps.len()),
                     loop_check: frame.loop_check,
                     descents: None,
                 }

@@ -78,7 +78,7 @@ impl<P: PathPlanner> Search<'_, P> {
     fn resume_at(&mut self, step: usize) {
         let chose_it = (0..self.frames.len().saturating_sub(1))
             .rev()
-            .find(|&i| self.frames[i].plan_len == step && self.frames[i + 1].plan_len == step + 1);
+            .find(|&i| self.frames[i].plan_len() == step && self.frames[i + 1].plan_len() == step + 1);
         if let Some(i) = chose_it {
             while self.frames.len() > i + 1 {
                 self.pop();

@@ -32,11 +32,13 @@ impl<P: PathPlanner> Search<'_, P> {
         // Each move goes to a shallower node, so this ends within the stack's depth.
         while let Some(depth) = tag.filter(|&d| d != ROOT_ORIGIN).map(|d| d as usize) {
             let Some(frame) = self.frames.get(depth) else { return false };
-            if frame.plan_len != plan_len {
+            if frame.plan_len() != plan_len {
                 return false;
             }
-            let Some((cand, _, _)) = frame.cursor.current() else { return false };
-            let Some((parent, parent_route)) = frame.cursor.candidates.get(cand) else { return false };
+            let Some((cand, _, _)) = frame.cursor.current(&self.lanes) else { return false };
+            let Some((parent, parent_route)) = self.lanes.candidate(&frame.cursor, cand) else {
+                return false;
+            };
             if same(parent, task) {
                 return true;
             }

@@ -30,10 +30,10 @@ impl<P: PathPlanner> Search<'_, P> {
     /// just loaded, `first` being its first alternative, by probed finish time (ties and
     /// failed probes in the least busy order); returns the alternative to try first.
     pub(super) fn probe_order(&mut self, top: usize, first: Alternative) -> Alternative {
-        let cursor = &mut self.frames[top].cursor;
-        cursor.probe_pending = false;
-        let loaded: Vec<u32> =
-            if cursor.order.is_empty() { (0..cursor.count as u32).collect() } else { cursor.order.clone() };
+        self.frames[top].cursor.probe_pending = false;
+        let cursor = &self.frames[top].cursor;
+        let order = self.lanes.order(cursor);
+        let loaded: Vec<u32> = if order.is_empty() { (0..cursor.count).collect() } else { order.to_vec() };
         self.probing += 1;
         let mut keyed = Vec::with_capacity(loaded.len());
         let mut best = f64::INFINITY;
@@ -47,10 +47,11 @@ impl<P: PathPlanner> Search<'_, P> {
         self.probing -= 1;
         self.perturb(&mut keyed);
         nearest_first(&mut keyed);
-        let cursor = &mut self.frames[top].cursor;
-        cursor.order = keyed.iter().map(|&(_, rank)| loaded[rank as usize]).collect();
+        let mut cursor = self.frames[top].cursor;
+        self.lanes.set_order(&mut cursor, keyed.iter().map(|&(_, rank)| loaded[rank as usize]));
         cursor.next = 1;
-        let binding = cursor.order.first().map_or(first.binding, |&b| b as usize);
+        let binding = self.lanes.order(&cursor).first().map_or(first.binding, |&b| b as usize);
+        self.frames[top].cursor = cursor;
         Alternative { binding, ..first }
     }
 
@@ -63,12 +64,12 @@ impl<P: PathPlanner> Search<'_, P> {
     /// When the decomposition of `alt` at node `top` would be done: its subtasks alone
     /// completed from here (see [`Search::descend`]).
     fn probe(&mut self, top: usize, alt: &Alternative, bound: f64) -> f64 {
-        let frame = &self.frames[top];
-        let (task, _) = &frame.cursor.candidates[alt.cand];
+        let cursor = &self.frames[top].cursor;
+        let Some((task, _)) = self.lanes.candidate(cursor, alt.cand) else { return f64::INFINITY };
         let TaskBody::Method(m) = &task.def.body else { return f64::INFINITY };
         let Some(d) = m.decompositions.get(alt.decomp) else { return f64::INFINITY };
         let mut builder = NetworkBuilder::new();
-        (d.subtasks)(frame.cursor.bindings.get(alt.binding), &mut builder);
+        (d.subtasks)(self.lanes.binding(cursor, alt.binding), &mut builder);
         let subtasks = builder.take_onto(Agenda::default());
         self.descend(top, subtasks, bound).unwrap_or(f64::INFINITY)
     }
@@ -85,11 +86,11 @@ impl<P: PathPlanner> Search<'_, P> {
         // Remembered outcomes hold while nothing prunes by a plan found and orders are
         // not perturbed.
         let memo = !self.config.improve && self.restarts == 0;
-        let key = self.probe_memo.key(frame.plan_len, &agenda);
+        let key = self.probe_memo.key(frame.plan_len(), &agenda);
         if memo && let Some(known) = self.probe_memo.get(key) {
             return known;
         }
-        let (start, geometry) = (frame.plan_len, frame.geometry.clone());
+        let (start, geometry) = (frame.plan_len(), frame.geometry.clone());
         let cursor = self.new_cursor(&agenda, &geometry);
         let frame = &self.frames[top];
         let probe = Frame {
@@ -97,10 +98,9 @@ impl<P: PathPlanner> Search<'_, P> {
             clock: frame.clock,
             geometry,
             agenda,
-            plan_len: frame.plan_len,
-            cost: frame.cost,
-            makespan: frame.makespan,
+            value: frame.value,
             cursor,
+            steps: frame.steps,
             // Probes complete tasks alone, off the path: no loop check there.
             loop_check: false,
             descents: None,
@@ -125,7 +125,7 @@ impl<P: PathPlanner> Search<'_, P> {
             };
             let frame = &self.frames[t];
             if frame.agenda.is_empty() {
-                let steps = &self.steps[start..frame.plan_len];
+                let steps = &self.steps[start..frame.plan_len()];
                 finish = Some(steps.iter().map(|s| s.end).fold(0.0, f64::max));
                 if memo {
                     self.remember_path(base, t);
@@ -139,8 +139,8 @@ impl<P: PathPlanner> Search<'_, P> {
             // Steps keep their times once placed: the end of the step just added is a
             // lower bound of every finish below it.
             if let [.., parent, pushed] = &self.frames[t..]
-                && pushed.plan_len > parent.plan_len
-                && let Some(step) = self.steps.get(pushed.plan_len - 1)
+                && pushed.steps > parent.steps
+                && let Some(step) = self.steps.get(pushed.plan_len() - 1)
                 && step.end >= bound
             {
                 finish = Some(step.end);
@@ -167,14 +167,14 @@ impl<P: PathPlanner> Search<'_, P> {
     /// below it, in depth-first order), finishing at the latest end of the steps after it.
     fn remember_path(&mut self, base: usize, leaf: usize) {
         let mut latest = 0.0_f64;
-        let mut next_len = self.frames[leaf].plan_len;
+        let mut next_len = self.frames[leaf].plan_len();
         for f in (base..=leaf).rev() {
             let frame = &self.frames[f];
-            for step in &self.steps[frame.plan_len..next_len] {
+            for step in &self.steps[frame.plan_len()..next_len] {
                 latest = latest.max(step.end);
             }
-            next_len = frame.plan_len;
-            let key = self.probe_memo.key(frame.plan_len, &frame.agenda);
+            next_len = frame.plan_len();
+            let key = self.probe_memo.key(frame.plan_len(), &frame.agenda);
             self.probe_memo.insert(key, Some(latest));
         }
     }
@@ -187,29 +187,30 @@ impl<P: PathPlanner> Search<'_, P> {
     /// taken; a task whose probe does not complete goes last.
     pub(super) fn rank_by_time(&mut self, c: &mut Cursor, agenda: &Agenda) {
         // A first candidate outside any unordered group (an empty route) is the only one.
-        if c.candidates.first().is_none_or(|(_, route)| route.is_empty()) {
+        if self.lanes.candidates(c).first().is_none_or(|(_, route)| route.is_empty()) {
             c.all_candidates = true;
             return;
         }
-        c.candidates.clear();
-        agenda.candidates(&mut c.candidates);
+        self.lanes.fill_candidates(c, agenda);
         c.all_candidates = true;
-        if c.candidates.len() < 2 {
+        let candidates = &mut self.lanes.candidates[c.cands.range()];
+        if candidates.len() < 2 {
             return;
         }
         let roots = &self.roots;
         let own = |t: &Task| roots.iter().any(|r| std::ptr::eq(r.def, t.def) && r.args == t.args);
-        if c.candidates.iter().all(|(t, _)| own(t)) {
+        if candidates.iter().all(|(t, _)| own(t)) {
             c.rank_pending = self.probing < DEPTH;
         } else {
-            c.candidates.sort_by_key(|(t, _)| own(t));
+            candidates.sort_by_key(|(t, _)| own(t));
         }
     }
 
     /// Orders node `top`'s candidates by probed finish time (see [`Search::rank_by_time`]).
     pub(super) fn probe_rank(&mut self, top: usize) {
         self.frames[top].cursor.rank_pending = false;
-        let tasks: Vec<Task> = self.frames[top].cursor.candidates.iter().map(|(t, _)| t.clone()).collect();
+        let tasks: Vec<Task> =
+            self.lanes.candidates(&self.frames[top].cursor).iter().map(|(t, _)| t.clone()).collect();
         self.probing += 1;
         let mut keyed = Vec::with_capacity(tasks.len());
         let mut best = f64::INFINITY;
@@ -227,9 +228,11 @@ impl<P: PathPlanner> Search<'_, P> {
         self.probing -= 1;
         self.perturb(&mut keyed);
         nearest_first(&mut keyed);
-        let cursor = &mut self.frames[top].cursor;
-        let ranked = keyed.iter().map(|&(_, i)| cursor.candidates[i as usize].clone()).collect();
-        cursor.candidates = ranked;
+        let mut cursor = self.frames[top].cursor;
+        let candidates = self.lanes.candidates(&cursor);
+        let ranked = keyed.iter().map(|&(_, i)| candidates[i as usize].clone()).collect();
+        self.lanes.set_candidates(&mut cursor, ranked);
+        self.frames[top].cursor = cursor;
     }
 }
 

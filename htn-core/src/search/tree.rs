@@ -36,8 +36,8 @@ impl<P: PathPlanner> Search<'_, P> {
         // The arena index of the node each depth's decomposition made (ROOT: none).
         let mut node_at: Vec<u32> = Vec::with_capacity(top);
         for frame in &self.frames[..top] {
-            let Some((cand, decomp, binding)) = frame.cursor.current() else { return Vec::new() };
-            let Some((task, route)) = frame.cursor.candidates.get(cand) else { return Vec::new() };
+            let Some((cand, decomp, binding)) = frame.cursor.current(&self.lanes) else { return Vec::new() };
+            let Some((task, route)) = self.lanes.candidate(&frame.cursor, cand) else { return Vec::new() };
             let Some((_, origin)) = frame.agenda.task_at(route) else { return Vec::new() };
             let kid = match &task.def.body {
                 TaskBody::Method(m) => {
@@ -46,7 +46,7 @@ impl<P: PathPlanner> Search<'_, P> {
                     nodes.push(Some(TreeNode {
                         task: task.clone(),
                         decomposition: d.label,
-                        binding: Args::from_slice(frame.cursor.bindings.get(binding)),
+                        binding: Args::from_slice(self.lanes.binding(&frame.cursor, binding)),
                         children: Vec::new(),
                     }));
                     node_at.push(id);
@@ -54,7 +54,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 }
                 TaskBody::Operator(_) => {
                     node_at.push(ROOT);
-                    Kid::Step(frame.plan_len)
+                    Kid::Step(frame.plan_len())
                 }
             };
             // The problem's own tasks (ROOT_ORIGIN, beyond every depth) are roots.
