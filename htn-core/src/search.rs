@@ -47,7 +47,7 @@ pub use config::{Coupling, LowerBound, MethodSemantics, Objective, SearchConfig}
 pub use dead_end::{Blocker, DeadEnd};
 pub use outcome::{Failure, FailureKind, Solution, UnsupportedRequest};
 
-use crate::network::Agenda;
+use crate::network::{Agenda, Cells};
 use crate::path_planner::PathPlanner;
 use crate::plan::{Stats, Step};
 use crate::problem::{Domain, Problem};
@@ -114,6 +114,8 @@ struct Search<'a, P: PathPlanner> {
     bound: Option<&'a LowerBound<P::Geometry>>,
     /// Restarts ([`SearchConfig::restart_nodes`]): the root's agenda and geometry.
     root_agenda: Agenda,
+    /// The cells of every agenda of the search.
+    cells: Cells,
     root_geometry: P::Geometry,
     /// Restarts so far; after the first, the advice's orderings are perturbed.
     restarts: u32,
@@ -183,7 +185,8 @@ impl<P: PathPlanner> Planner<P> {
     /// with [`FailureKind::Unsupported`]: the domain asks for what the path planner cannot
     /// do, which no other binding or pose would mend.
     pub fn plan(&mut self, problem: &Problem, geometry: P::Geometry) -> Result<Solution<P::Path>, Failure> {
-        let agenda = Agenda::from_network(&problem.tasks, Agenda::default());
+        let mut cells = Cells::with_capacity(2 * RESERVED_DEPTH);
+        let agenda = Agenda::from_network(&mut cells, &problem.tasks, Agenda::EMPTY);
         let mut search = Search {
             planner: &mut self.path_planner,
             config: &self.config,
@@ -211,7 +214,9 @@ impl<P: PathPlanner> Planner<P> {
             root: problem.state.checkpoint(),
             tree: Vec::new(),
             bound: self.lower_bound.as_ref().filter(|_| self.config.objective == Objective::Cost),
-            root_agenda: agenda.clone(),
+            root_agenda: agenda,
+            // The root's cells are kept by every restart: the root frame's start after them.
+            cells,
             root_geometry: geometry.clone(),
             restarts: 0,
             restart_at: 0,
@@ -224,13 +229,15 @@ impl<P: PathPlanner> Planner<P> {
             failures: memo::Failures::for_search(&self.config, self.coupling),
         };
         search.planner.system(&SystemRequest::Init);
-        let cursor = search.new_cursor(&agenda, &geometry);
+        let cursor = search.new_cursor(agenda, &geometry);
+        let cells = search.cells.mark();
         let checkpoint = search.state.checkpoint();
         search.frames.push(Frame {
             checkpoint,
             clock: Default::default(),
             geometry: geometry.clone(),
             agenda,
+            cells,
             value: 0.0,
             cursor,
             steps: 0,

@@ -44,8 +44,8 @@ pub(super) fn nearest_first(keyed: &mut [(f64, u32)]) {
 impl<P: PathPlanner> Search<'_, P> {
     /// Orders the cursor's candidates nearest first (see
     /// [`SearchConfig::rank_candidates`](super::SearchConfig::rank_candidates)).
-    pub(super) fn rank(&mut self, c: &mut Cursor, agenda: &Agenda, geometry: &P::Geometry) {
-        self.lanes.fill_candidates(c, agenda);
+    pub(super) fn rank(&mut self, c: &mut Cursor, agenda: Agenda, geometry: &P::Geometry) {
+        self.lanes.fill_candidates(c, agenda, &self.cells);
         c.all_candidates = true;
         let candidates = &mut self.lanes.candidates[c.cands.range()];
         if candidates.len() < 2 {

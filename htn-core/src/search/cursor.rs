@@ -5,7 +5,7 @@
 use super::advice::{measure, nearest_first};
 use super::dead_end::Blocker;
 use super::{MethodSemantics, Search};
-use crate::network::{Agenda, Route};
+use crate::network::{Agenda, Cells, Route};
 use crate::path_planner::{Impossible, PathPlanner};
 use crate::request::RequestKind;
 use crate::symbol::Sym;
@@ -100,9 +100,9 @@ impl Lanes {
 
     /// Sets the candidates of `c` (whose runs end the lanes) to every candidate of
     /// `agenda`.
-    pub(super) fn fill_candidates(&mut self, c: &mut Cursor, agenda: &Agenda) {
+    pub(super) fn fill_candidates(&mut self, c: &mut Cursor, agenda: Agenda, cells: &Cells) {
         self.candidates.truncate(c.cands.start as usize);
-        agenda.candidates(&mut self.candidates);
+        agenda.candidates(cells, &mut self.candidates);
         c.cands = c.cands.to(self.candidates.len());
     }
 
@@ -177,7 +177,7 @@ impl Cursor {
 
     /// The cursor at the first alternative of a node with `agenda`, its runs starting
     /// at the ends of `lanes`.
-    fn first(agenda: &Agenda, lanes: &mut Lanes) -> Self {
+    fn first(agenda: Agenda, cells: &Cells, lanes: &mut Lanes) -> Self {
         let cands = Span::at(lanes.candidates.len());
         let rows = lanes.bindings.end() as u32;
         let mut c = Cursor {
@@ -187,7 +187,7 @@ impl Cursor {
             decomp_order: Span::at(lanes.decomp_order.len()),
             ..Cursor::default()
         };
-        if let Some(first) = agenda.first_candidate() {
+        if let Some(first) = agenda.first_candidate(cells) {
             lanes.candidates.push(first);
             c.cands.len = 1;
         }
@@ -205,8 +205,8 @@ pub(super) struct Alternative {
 impl<P: PathPlanner> Search<'_, P> {
     /// A cursor at the first alternative of a node with `agenda` in `geometry`, its runs
     /// at the ends of the lanes.
-    pub(super) fn new_cursor(&mut self, agenda: &Agenda, geometry: &P::Geometry) -> Cursor {
-        let mut c = Cursor::first(agenda, &mut self.lanes);
+    pub(super) fn new_cursor(&mut self, agenda: Agenda, geometry: &P::Geometry) -> Cursor {
+        let mut c = Cursor::first(agenda, &self.cells, &mut self.lanes);
         if self.config.rank_candidates && self.timeline.is_some() {
             self.rank_by_time(&mut c, agenda);
         } else if self.config.rank_candidates && self.config.advice {
@@ -263,7 +263,7 @@ impl<P: PathPlanner> Search<'_, P> {
                     c.applicable = false;
                     if c.cand >= c.cands.len && !c.all_candidates {
                         c.all_candidates = true;
-                        self.lanes.fill_candidates(c, &self.frames[top].agenda);
+                        self.lanes.fill_candidates(c, self.frames[top].agenda, &self.cells);
                     }
                     if c.cand >= c.cands.len {
                         return None;
@@ -309,8 +309,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 (op.bindings)(&task.args, &self.state, &mut self.lanes.bindings);
             }
             TaskBody::Method(_)
-                if frame.loop_check
-                    && self.repeats_ancestor(&frame.agenda, frame.plan_len(), task, route) =>
+                if frame.loop_check && self.repeats_ancestor(frame.agenda, frame.plan_len(), task, route) =>
             {
                 // A loop: no decomposition of it is tried (and it is no dead end). It
                 // counts as able to progress, so that a node committed to it

@@ -7,7 +7,7 @@ use super::cursor::Cursor;
 use super::expand::Expansion;
 use super::outcome::{Failure, FailureKind, Solution};
 use super::{Coupling, Search};
-use crate::network::Agenda;
+use crate::network::{Agenda, Mark};
 use crate::path_planner::PathPlanner;
 use crate::plan::{Plan, Step};
 use crate::request::{ActionRef, SystemRequest};
@@ -23,6 +23,9 @@ pub(super) struct Frame<G> {
     pub(super) clock: TimelineCheckpoint,
     pub(super) geometry: G,
     pub(super) agenda: Agenda,
+    /// Where the cells made since this node was reached start (its agenda's, and those
+    /// of the nodes above it): they go when it is popped.
+    pub(super) cells: Mark,
     /// What the objective measures of the partial plan: its cost, or its makespan when
     /// the search keeps the timelines (a search minimising makespan prunes by nothing
     /// else, and one minimising cost keeps no makespan).
@@ -165,13 +168,15 @@ impl<P: PathPlanner> Search<'_, P> {
         self.restart_at = self.stats.nodes;
         self.restart_interval = self.restart_interval.saturating_add(self.restart_interval / 2);
         tracing::debug!(target: "htn", restarts = self.restarts, best = self.best_cost, "restart");
-        let (agenda, geometry) = (self.root_agenda.clone(), self.root_geometry.clone());
-        let cursor = self.new_cursor(&agenda, &geometry);
+        let (agenda, geometry) = (self.root_agenda, self.root_geometry.clone());
+        let cursor = self.new_cursor(agenda, &geometry);
+        let cells = self.cells.mark();
         self.frames.push(Frame {
             checkpoint: self.root,
             clock: TimelineCheckpoint::default(),
             geometry,
             agenda,
+            cells,
             value: 0.0,
             cursor,
             steps: 0,
@@ -228,7 +233,7 @@ impl<P: PathPlanner> Search<'_, P> {
         match self.expand(top, &alt) {
             Expansion::Child(child) if self.known_failure(&child) => {
                 self.stats.backtracks += 1;
-                self.lanes.truncate(&child.cursor);
+                self.forget(&child);
                 None
             }
             Expansion::Child(child) => {
@@ -243,11 +248,18 @@ impl<P: PathPlanner> Search<'_, P> {
         }
     }
 
-    /// Pops the top frame, and its cursor's runs of the lanes.
+    /// Pops the top frame.
     pub(super) fn pop(&mut self) {
         if let Some(frame) = self.frames.pop() {
-            self.lanes.truncate(&frame.cursor);
+            self.forget(&frame);
         }
+    }
+
+    /// Forgets what `frame`, the top frame or a child of it not pushed, made: its
+    /// cursor's runs of the lanes, and its cells.
+    fn forget(&mut self, frame: &Frame<P::Geometry>) {
+        self.lanes.truncate(&frame.cursor);
+        self.cells.release(frame.cells);
     }
 
     pub(super) fn stop_reason(&self) -> Option<FailureKind> {

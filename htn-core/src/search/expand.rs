@@ -43,6 +43,8 @@ pub(super) enum Expansion<G> {
 impl<P: PathPlanner> Search<'_, P> {
     /// The child of node `top` for alternative `alt`.
     pub(super) fn expand(&mut self, top: usize, alt: &Alternative) -> Expansion<P::Geometry> {
+        // The child's cells start here: they go when it is popped (or not pushed).
+        let cells = self.cells.mark();
         let frame = &self.frames[top];
         let Some((task, route)) = self.lanes.candidate(&frame.cursor, alt.cand).cloned() else {
             return Expansion::Pruned;
@@ -65,14 +67,15 @@ impl<P: PathPlanner> Search<'_, P> {
                 (decomposition.subtasks)(&binding, &mut builder);
                 // The subtasks' cells are built onto the task's tail, with no copy, each
                 // marked as introduced here (the loop check follows that up).
-                let agenda = frame
-                    .agenda
-                    .replace_by(&route, sequential, |tail| builder.take_onto_from(tail, top as u32));
+                let agenda = frame.agenda.replace_by(&mut self.cells, &route, sequential, |cells, tail| {
+                    builder.take_onto_from(cells, tail, top as u32)
+                });
                 Frame {
                     checkpoint: frame.checkpoint,
                     clock: frame.clock,
                     geometry: frame.geometry.clone(),
                     agenda,
+                    cells,
                     value: frame.value,
                     cursor: Cursor::default(),
                     steps: frame.steps,
@@ -150,12 +153,13 @@ impl<P: PathPlanner> Search<'_, P> {
                 self.steps.push(step);
                 // Interleaved steps are never refined: their requests need no keeping.
                 self.requests.push(if interleaved { StepRequests::default() } else { requests });
-                let agenda = frame.agenda.replace_with(&route, &Agenda::default(), sequential);
+                let agenda = frame.agenda.replace_with(&mut self.cells, &route, Agenda::EMPTY, sequential);
                 Frame {
                     checkpoint: self.state.checkpoint(),
                     clock: self.timeline.as_ref().map(Timeline::checkpoint).unwrap_or_default(),
                     geometry,
                     agenda,
+                    cells,
                     value: if self.timeline.is_some() { makespan } else { total },
                     cursor: Cursor::default(),
                     steps: super::dfs::steps(self.steps.len()),
@@ -164,7 +168,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 }
             }
         };
-        child.cursor = self.new_cursor(&child.agenda, &child.geometry);
+        child.cursor = self.new_cursor(child.agenda, &child.geometry);
         Expansion::Child(child)
     }
 }

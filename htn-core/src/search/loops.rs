@@ -2,13 +2,13 @@
 //! a compound task repeats an ancestor of its own, in the same state.
 
 use super::Search;
-use crate::network::{Agenda, ROOT_ORIGIN, Route};
+use crate::network::{Agenda, Cells, ROOT_ORIGIN, Route};
 use crate::path_planner::PathPlanner;
 use crate::task::Task;
 
 /// The origin (the introducing node's depth) of the task at `route` in `agenda`.
-fn origin(agenda: &Agenda, route: &Route) -> Option<u32> {
-    agenda.task_at(route).map(|(_, origin)| origin)
+fn origin(cells: &Cells, agenda: Agenda, route: &Route) -> Option<u32> {
+    agenda.task_at(cells, route).map(|(_, origin)| origin)
 }
 
 fn same(a: &Task, b: &Task) -> bool {
@@ -23,12 +23,12 @@ impl<P: PathPlanner> Search<'_, P> {
     /// the first one reached by a step.
     pub(super) fn repeats_ancestor(
         &self,
-        agenda: &Agenda,
+        agenda: Agenda,
         plan_len: usize,
         task: &Task,
         route: &Route,
     ) -> bool {
-        let mut tag = origin(agenda, route);
+        let mut tag = origin(&self.cells, agenda, route);
         // Each move goes to a shallower node, so this ends within the stack's depth.
         while let Some(depth) = tag.filter(|&d| d != ROOT_ORIGIN).map(|d| d as usize) {
             let Some(frame) = self.frames.get(depth) else { return false };
@@ -45,7 +45,8 @@ impl<P: PathPlanner> Search<'_, P> {
             if !frame.loop_check {
                 return false;
             }
-            tag = origin(&frame.agenda, parent_route).filter(|&d| (d as usize) < depth || d == ROOT_ORIGIN);
+            tag = origin(&self.cells, frame.agenda, parent_route)
+                .filter(|&d| (d as usize) < depth || d == ROOT_ORIGIN);
         }
         false
     }

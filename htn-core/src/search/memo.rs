@@ -33,7 +33,7 @@ impl Failures {
 impl<P: PathPlanner> Search<'_, P> {
     /// The key of `frame`, the state being the frame's.
     fn key(&self, frame: &Frame<P::Geometry>) -> (u64, u64) {
-        (self.state.fingerprint(), frame.agenda.fingerprint())
+        (self.state.fingerprint(), frame.agenda.fingerprint(&self.cells))
     }
 
     /// Remembers that node `top` (the state being its) has no plan below it.

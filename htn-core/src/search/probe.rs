@@ -70,8 +70,12 @@ impl<P: PathPlanner> Search<'_, P> {
         let Some(d) = m.decompositions.get(alt.decomp) else { return f64::INFINITY };
         let mut builder = NetworkBuilder::new();
         (d.subtasks)(self.lanes.binding(cursor, alt.binding), &mut builder);
-        let subtasks = builder.take_onto(Agenda::default());
-        self.descend(top, subtasks, bound).unwrap_or(f64::INFINITY)
+        // The subtasks' cells go with the probe.
+        let mark = self.cells.mark();
+        let subtasks = builder.take_onto(&mut self.cells, Agenda::EMPTY);
+        let finish = self.descend(top, subtasks, bound).unwrap_or(f64::INFINITY);
+        self.cells.release(mark);
+        finish
     }
 
     /// When `agenda` (tasks apart from node `top`'s) would be done from node `top`: the
@@ -86,18 +90,20 @@ impl<P: PathPlanner> Search<'_, P> {
         // Remembered outcomes hold while nothing prunes by a plan found and orders are
         // not perturbed.
         let memo = !self.config.improve && self.restarts == 0;
-        let key = self.probe_memo.key(frame.plan_len(), &agenda);
+        let key = self.probe_memo.key(frame.plan_len(), agenda.fingerprint(&self.cells));
         if memo && let Some(known) = self.probe_memo.get(key) {
             return known;
         }
         let (start, geometry) = (frame.plan_len(), frame.geometry.clone());
-        let cursor = self.new_cursor(&agenda, &geometry);
+        let cursor = self.new_cursor(agenda, &geometry);
+        let cells = self.cells.mark();
         let frame = &self.frames[top];
         let probe = Frame {
             checkpoint: frame.checkpoint,
             clock: frame.clock,
             geometry,
             agenda,
+            cells,
             value: frame.value,
             cursor,
             steps: frame.steps,
@@ -174,7 +180,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 latest = latest.max(step.end);
             }
             next_len = frame.plan_len();
-            let key = self.probe_memo.key(frame.plan_len(), &frame.agenda);
+            let key = self.probe_memo.key(frame.plan_len(), frame.agenda.fingerprint(&self.cells));
             self.probe_memo.insert(key, Some(latest));
         }
     }
@@ -185,13 +191,13 @@ impl<P: PathPlanner> Search<'_, P> {
     /// only the problem's own tasks may go next, they are probed and tried earliest
     /// finish first (with [`NODES`] per probe), when the node's first alternative is
     /// taken; a task whose probe does not complete goes last.
-    pub(super) fn rank_by_time(&mut self, c: &mut Cursor, agenda: &Agenda) {
+    pub(super) fn rank_by_time(&mut self, c: &mut Cursor, agenda: Agenda) {
         // A first candidate outside any unordered group (an empty route) is the only one.
         if self.lanes.candidates(c).first().is_none_or(|(_, route)| route.is_empty()) {
             c.all_candidates = true;
             return;
         }
-        self.lanes.fill_candidates(c, agenda);
+        self.lanes.fill_candidates(c, agenda, &self.cells);
         c.all_candidates = true;
         let candidates = &mut self.lanes.candidates[c.cands.range()];
         if candidates.len() < 2 {
@@ -215,13 +221,15 @@ impl<P: PathPlanner> Search<'_, P> {
         let mut keyed = Vec::with_capacity(tasks.len());
         let mut best = f64::INFINITY;
         for (i, task) in tasks.into_iter().enumerate() {
-            let agenda = Agenda::from_network(&Network::Task(task), Agenda::default());
+            let mark = self.cells.mark();
+            let agenda = Agenda::from_network(&mut self.cells, &Network::Task(task), Agenda::EMPTY);
             // A task the probe cannot complete alone goes last, not out: the probe may
             // have run out of nodes, and the other tasks may give it what it lacks (a
             // fact they add, a recharge on their way). Cutting the node here made the
             // search report "no plan" for a problem with plans (Rovers temporal p20,
             // goals unordered).
             let finish = self.descend(top, agenda, self.cut_at(best)).unwrap_or(f64::INFINITY);
+            self.cells.release(mark);
             best = best.min(finish);
             keyed.push((finish, i as u32));
         }
@@ -263,8 +271,8 @@ impl ProbeMemo {
         self.prefixes.get(len).copied().unwrap_or(0)
     }
 
-    fn key(&self, plan_len: usize, agenda: &Agenda) -> (u64, u64) {
-        (self.prefix(plan_len), agenda.fingerprint())
+    fn key(&self, plan_len: usize, fingerprint: u64) -> (u64, u64) {
+        (self.prefix(plan_len), fingerprint)
     }
 
     fn get(&self, key: (u64, u64)) -> Option<Option<f64>> {
