@@ -14,7 +14,7 @@ use crate::task::{Args, TaskBody};
 /// A child while the tree is rebuilt: a step, or a node of the arena.
 #[derive(Clone, Copy)]
 enum Kid {
-    Step(usize),
+    Step(u32),
     Node(u32),
 }
 
@@ -24,13 +24,14 @@ const ROOT: u32 = u32::MAX;
 impl<P: PathPlanner> Search<'_, P> {
     /// The decomposition tree of the plan whose last frame is `top` (its agenda empty).
     ///
-    /// Built in two passes over flat arrays, each node made once and moved into its
-    /// parent (a deep plan has thousands: no clones, no per-node lists).
+    /// Built in two passes over flat arrays, each node allocated once where it ends up
+    /// and each child list at its size (a deep plan has thousands: no clones, no copies,
+    /// no growing lists).
     pub(super) fn tree(&self, top: usize) -> Vec<TreeChild> {
         if !self.config.record_tree {
             return Vec::new();
         }
-        let mut nodes: Vec<Option<TreeNode>> = Vec::new();
+        let mut nodes: Vec<Option<Box<TreeNode>>> = Vec::new();
         // Every chosen task, in the order the search took it, with its parent's node.
         let mut kids: Vec<(u32, Kid)> = Vec::with_capacity(top);
         // The arena index of the node each depth's decomposition made (ROOT: none).
@@ -43,18 +44,18 @@ impl<P: PathPlanner> Search<'_, P> {
                 TaskBody::Method(m) => {
                     let Some(d) = m.decompositions.get(decomp) else { return Vec::new() };
                     let id = nodes.len() as u32;
-                    nodes.push(Some(TreeNode {
+                    nodes.push(Some(Box::new(TreeNode {
                         task: task.clone(),
                         decomposition: d.label,
                         binding: Args::from_slice(self.lanes.binding(&frame.cursor, binding)),
                         children: Vec::new(),
-                    }));
+                    })));
                     node_at.push(id);
                     Kid::Node(id)
                 }
                 TaskBody::Operator(_) => {
                     node_at.push(ROOT);
-                    Kid::Step(frame.plan_len())
+                    Kid::Step(frame.steps)
                 }
             };
             // The problem's own tasks (ROOT_ORIGIN, beyond every depth) are roots.
@@ -62,9 +63,11 @@ impl<P: PathPlanner> Search<'_, P> {
         }
         // Each node's kids, grouped by node in the order taken: counts, then offsets.
         let mut start = vec![0u32; nodes.len() + 1];
+        let mut root_count = 0;
         for &(parent, _) in &kids {
-            if let Some(n) = start.get_mut(parent as usize + 1) {
-                *n += 1;
+            match start.get_mut(parent as usize + 1) {
+                Some(n) => *n += 1,
+                None => root_count += 1,
             }
         }
         for i in 1..start.len() {
@@ -72,7 +75,7 @@ impl<P: PathPlanner> Search<'_, P> {
         }
         let mut fill = start.clone();
         let mut grouped = vec![Kid::Step(0); kids.len()];
-        let mut roots = Vec::new();
+        let mut roots = Vec::with_capacity(root_count);
         for &(parent, kid) in &kids {
             match fill.get_mut(parent as usize) {
                 Some(at) => {
@@ -85,18 +88,21 @@ impl<P: PathPlanner> Search<'_, P> {
         // A node's children come after it in the arena: complete them from the end.
         for i in (0..nodes.len()).rev() {
             let group = &grouped[start[i] as usize..start[i + 1] as usize];
-            let children = group.iter().filter_map(|&k| assemble(k, &mut nodes)).collect();
+            let mut children = Vec::with_capacity(group.len());
+            children.extend(group.iter().filter_map(|&k| assemble(k, &mut nodes)));
             if let Some(node) = nodes[i].as_mut() {
                 node.children = children;
             }
         }
-        roots.into_iter().filter_map(|k| assemble(k, &mut nodes)).collect()
+        let mut tree = Vec::with_capacity(roots.len());
+        tree.extend(roots.into_iter().filter_map(|k| assemble(k, &mut nodes)));
+        tree
     }
 }
 
-fn assemble(kid: Kid, nodes: &mut [Option<TreeNode>]) -> Option<TreeChild> {
+fn assemble(kid: Kid, nodes: &mut [Option<Box<TreeNode>>]) -> Option<TreeChild> {
     match kid {
-        Kid::Step(i) => Some(TreeChild::Step(i)),
-        Kid::Node(id) => nodes.get_mut(id as usize)?.take().map(|n| TreeChild::Node(Box::new(n))),
+        Kid::Step(i) => Some(TreeChild::Step(i as usize)),
+        Kid::Node(id) => nodes.get_mut(id as usize)?.take().map(TreeChild::Node),
     }
 }
