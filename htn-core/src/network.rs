@@ -431,20 +431,21 @@ impl Agenda {
         items.into_iter().rev().fold(tail, |acc, (item, origin)| cells.cons(item, acc, origin))
     }
 
-    /// The tasks that may go next (those with no predecessor), with their routes,
-    /// appended to `out`.
-    pub(crate) fn candidates(self, cells: &Cells, out: &mut Vec<(Task, Route)>) {
+    /// The routes of the tasks that may go next (those with no predecessor), appended
+    /// to `out` (the task at each is [`Agenda::task_at`] it).
+    pub(crate) fn candidates(self, cells: &Cells, out: &mut Vec<Route>) {
         let mut route = Route::default();
         self.collect_candidates(cells, &mut route, out);
     }
 
-    /// The first task that may go next (the first that [`Agenda::candidates`] gives).
-    pub(crate) fn first_candidate(self, cells: &Cells) -> Option<(Task, Route)> {
+    /// The route of the first task that may go next (the first that
+    /// [`Agenda::candidates`] gives).
+    pub(crate) fn first_candidate(self, cells: &Cells) -> Option<Route> {
         let mut route = Route::default();
         let mut cur = self;
         loop {
             match cells.cell(cur)?.head {
-                Item::Task(ref t) => return Some((t.clone(), route)),
+                Item::Task(_) => return Some(route),
                 Item::Unordered { start, len } => {
                     // No child is empty (the invariant); the search would skip one.
                     let children = cells.kids(start, len);
@@ -456,10 +457,10 @@ impl Agenda {
         }
     }
 
-    fn collect_candidates(self, cells: &Cells, route: &mut Route, out: &mut Vec<(Task, Route)>) {
+    fn collect_candidates(self, cells: &Cells, route: &mut Route, out: &mut Vec<Route>) {
         let Some(cell) = cells.cell(self) else { return };
         match cell.head {
-            Item::Task(ref t) => out.push((t.clone(), route.clone())),
+            Item::Task(_) => out.push(route.clone()),
             Item::Unordered { start, len } => {
                 for (i, child) in cells.kids(start, len).iter().enumerate() {
                     route.0.push(i as u16);
@@ -588,7 +589,9 @@ mod tests {
     fn cands(c: &Cells, a: Agenda) -> Vec<(Task, Route)> {
         let mut out = Vec::new();
         a.candidates(c, &mut out);
-        out
+        out.into_iter()
+            .map(|r| (a.task_at(c, &r).expect("a candidate's route leads to it").0.clone(), r))
+            .collect()
     }
 
     #[test]
@@ -754,13 +757,13 @@ mod tests {
         let mut b = NetworkBuilder::new();
         b.task(&A, &[Sym(7)]).task(&A, &[Sym(8)]);
         let child = after.replace_by(c, route, false, |c, tail| b.take_onto_from(c, tail, 3));
-        let found = cands(c, child);
-        let origins: Vec<(u32, u32)> = found
+        let mut routes = Vec::new();
+        child.candidates(c, &mut routes);
+        let origins: Vec<(u32, u32)> = routes
             .iter()
-            .map(|(t, r)| {
+            .map(|r| {
                 let (at, origin) = child.task_at(c, r).expect("a candidate's route leads to it");
-                assert_eq!(at, t);
-                (t.args[0].0, origin)
+                (at.args[0].0, origin)
             })
             .collect();
         assert_eq!(origins, [(7, 3), (6, ROOT_ORIGIN)]);
@@ -806,9 +809,10 @@ mod tests {
         let c = &mut Cells::default();
         let net = Network::Unordered(vec![Network::Unordered(vec![t(5), t(6)]), t(7)]);
         let a = Agenda::from_network(c, &net, E);
-        let (task, route) = a.first_candidate(c).unwrap();
+        let route = a.first_candidate(c).unwrap();
         let all = cands(c, a);
-        assert_eq!((task.args[0], route), (all[0].0.args[0], all[0].1.clone()));
+        assert_eq!(route, all[0].1);
+        assert_eq!(a.task_at(c, &route).unwrap().0.args[0], Sym(5));
         assert!(E.first_candidate(c).is_none());
     }
 

@@ -3,7 +3,7 @@
 
 use super::Search;
 use super::cursor::Cursor;
-use crate::network::Agenda;
+use crate::network::{Agenda, Route};
 use crate::path_planner::{Impossible, ImpossibleKind, PathPlanner};
 use crate::plan::Stats;
 use crate::request::InformationRequest;
@@ -55,8 +55,11 @@ impl<P: PathPlanner> Search<'_, P> {
         // under way, and starting another task between two of their steps could take a
         // resource they rely on (a calibration, an empty store). The methods' keys only
         // matter once every primitive failed, so they are not measured then.
-        if candidates.iter().any(|(t, _)| t.def.is_primitive()) {
-            candidates.sort_by_key(|(t, _)| !t.def.is_primitive());
+        let cells = &self.cells;
+        let primitive =
+            |route: &Route| agenda.task_at(cells, route).is_some_and(|(t, _)| t.def.is_primitive());
+        if candidates.iter().any(primitive) {
+            candidates.sort_by_key(|route| !primitive(route));
             return;
         }
         // Nearest first among the first `rank_limit` candidates (a window over the list,
@@ -70,9 +73,11 @@ impl<P: PathPlanner> Search<'_, P> {
         // decomposition's bindings in turn.
         let bindings = &mut self.lanes.bindings;
         bindings.restart_at(bindings.end(), 0);
-        for (i, (task, _)) in self.lanes.candidates[c.cands.range()].iter().enumerate().take(window) {
+        for (i, route) in self.lanes.candidates[c.cands.range()].iter().enumerate().take(window) {
             let mut key = 0.0;
-            if let TaskBody::Method(m) = &task.def.body {
+            if let Some((task, _)) = agenda.task_at(&self.cells, route)
+                && let TaskBody::Method(m) = &task.def.body
+            {
                 for d in m.decompositions {
                     bindings.reset(d.variables);
                     (d.bindings)(&task.args, &self.state, bindings);

@@ -45,7 +45,8 @@ impl Span {
 /// allocation per list, and popping one frees nothing.
 #[derive(Default)]
 pub(super) struct Lanes {
-    pub(super) candidates: Vec<(Task, Route)>,
+    /// The candidates' routes in their nodes' agendas (where their tasks are).
+    pub(super) candidates: Vec<Route>,
     /// The loaded bindings, filled in place by the bindings functions (the top node's
     /// rows from its `rows` on).
     pub(super) bindings: Bindings,
@@ -66,14 +67,26 @@ impl Lanes {
         }
     }
 
-    /// The candidates of `c`.
-    pub(super) fn candidates(&self, c: &Cursor) -> &[(Task, Route)] {
+    /// The routes of the candidates of `c`.
+    pub(super) fn candidates(&self, c: &Cursor) -> &[Route] {
         self.candidates.get(c.cands.range()).unwrap_or_default()
     }
 
-    /// Candidate `i` of `c`.
-    pub(super) fn candidate(&self, c: &Cursor, i: usize) -> Option<&(Task, Route)> {
+    /// The route of candidate `i` of `c`.
+    pub(super) fn candidate(&self, c: &Cursor, i: usize) -> Option<&Route> {
         self.candidates(c).get(i)
+    }
+
+    /// Candidate `i` of `c`, the cursor of a node with `agenda`: its task and route.
+    pub(super) fn task<'a>(
+        &'a self,
+        c: &Cursor,
+        i: usize,
+        agenda: Agenda,
+        cells: &'a Cells,
+    ) -> Option<(&'a Task, &'a Route)> {
+        let route = self.candidate(c, i)?;
+        Some((agenda.task_at(cells, route)?.0, route))
     }
 
     /// Loaded binding `i` of `c`.
@@ -107,7 +120,7 @@ impl Lanes {
     }
 
     /// Replaces the candidates of `c` (whose runs end the lanes) by `ranked`.
-    pub(super) fn set_candidates(&mut self, c: &mut Cursor, ranked: Vec<(Task, Route)>) {
+    pub(super) fn set_candidates(&mut self, c: &mut Cursor, ranked: Vec<Route>) {
         self.candidates.truncate(c.cands.start as usize);
         self.candidates.extend(ranked);
         c.cands = c.cands.to(self.candidates.len());
@@ -148,6 +161,8 @@ pub(super) struct Cursor {
     /// some).
     pub(super) count: u32,
     pub(super) next: u32,
+    /// How many decompositions the current candidate has (0: none, or an operator).
+    decomps: u16,
     /// Whether `cands` holds every candidate of the agenda (else only its first).
     pub(super) all_candidates: bool,
     /// Whether the loaded bindings are to be ordered by probing each one's finish time
@@ -240,14 +255,8 @@ impl<P: PathPlanner> Search<'_, P> {
                     return Some(Alternative { cand: c.cand as usize, decomp, binding });
                 }
                 c.loaded = false;
-                let body = self.lanes.candidate(c, c.cand as usize).map(|(t, _)| &t.def.body);
-                let more_decompositions = match body {
-                    Some(TaskBody::Method(m)) => {
-                        c.decomp as usize + 1 < m.decompositions.len()
-                            && !(self.config.methods == MethodSemantics::FirstApplicable && c.applicable)
-                    }
-                    _ => false,
-                };
+                let more_decompositions = c.decomp + 1 < u32::from(c.decomps)
+                    && !(self.config.methods == MethodSemantics::FirstApplicable && c.applicable);
                 if more_decompositions {
                     c.decomp += 1;
                 } else if self.config.commit_candidate && c.applicable {
@@ -281,9 +290,12 @@ impl<P: PathPlanner> Search<'_, P> {
         // Every path below fills the node's rows, from where they start.
         self.lanes.bindings.restart_at(c.rows as usize, 0);
         c.rows = self.lanes.bindings.start() as u32;
-        let Some((task, route)) = self.lanes.candidates.get(cand).filter(|_| c.cand < c.cands.len) else {
+        let agenda = self.frames[top].agenda;
+        let candidate = self.lanes.candidates.get(cand).filter(|_| c.cand < c.cands.len);
+        let Some((task, origin)) = candidate.and_then(|r| agenda.task_at(&self.cells, r)) else {
             c.loaded = true;
             c.stride = 0;
+            c.decomps = 0;
             return;
         };
         self.lanes.order.truncate(c.order.start as usize);
@@ -295,6 +307,10 @@ impl<P: PathPlanner> Search<'_, P> {
         let mut pruned: Option<Impossible> = None;
         let mut looping = false;
         let def = task.def;
+        c.decomps = match &def.body {
+            TaskBody::Method(m) => u16::try_from(m.decompositions.len()).unwrap_or(u16::MAX),
+            TaskBody::Operator(_) => 0,
+        };
         // The memo of this node's state, shared with the decompositions below it.
         let descents = match &def.body {
             TaskBody::Method(_) if self.config.descent_order => {
@@ -309,7 +325,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 (op.bindings)(&task.args, &self.state, &mut self.lanes.bindings);
             }
             TaskBody::Method(_)
-                if frame.loop_check && self.repeats_ancestor(frame.agenda, frame.plan_len(), task, route) =>
+                if frame.loop_check && self.repeats_ancestor(origin, frame.plan_len(), task) =>
             {
                 // A loop: no decomposition of it is tried (and it is no dead end). It
                 // counts as able to progress, so that a node committed to it
@@ -414,12 +430,19 @@ impl<P: PathPlanner> Search<'_, P> {
             return;
         }
         let plan_len = self.frames[top].plan_len();
-        if let Some(reason) = pruned {
-            let task = self.lanes.candidates[cand].0.clone();
+        // The task, for the dead end's report (which takes the search mutably).
+        let owned = || Some(agenda.task_at(&self.cells, self.lanes.candidates.get(cand)?)?.0.clone());
+        if let Some(reason) = pruned
+            && let Some(task) = owned()
+        {
             let blocker = Blocker::Geometry { request: RequestKind::Information, reason };
             self.note_dead_end(top, &task, blocker, plan_len);
-        } else if last_decomposition && !c.applicable && !looping && self.deeper(top) {
-            let task = self.lanes.candidates[cand].0.clone();
+        } else if last_decomposition
+            && !c.applicable
+            && !looping
+            && self.deeper(top)
+            && let Some(task) = owned()
+        {
             let decomposition = c.decomposition(&self.lanes);
             self.note_symbolic_dead_end(top, &task, decomposition, plan_len);
         }

@@ -318,3 +318,19 @@ impl<P: PathPlanner> Search<'_, P> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_frame_without_geometry_stays_small() {
+        // One per depth of the search: a deep search's stack is mostly frames.
+        assert!(std::mem::size_of::<Cursor>() <= 64, "cursor of {} bytes", std::mem::size_of::<Cursor>());
+        assert!(
+            std::mem::size_of::<Frame<()>>() <= 112,
+            "frame of {} bytes",
+            std::mem::size_of::<Frame<()>>()
+        );
+    }
+}

@@ -46,9 +46,11 @@ impl<P: PathPlanner> Search<'_, P> {
         // The child's cells start here: they go when it is popped (or not pushed).
         let cells = self.cells.mark();
         let frame = &self.frames[top];
-        let Some((task, route)) = self.lanes.candidate(&frame.cursor, alt.cand).cloned() else {
+        let Some((task, route)) = self.lanes.task(&frame.cursor, alt.cand, frame.agenda, &self.cells) else {
             return Expansion::Pruned;
         };
+        // Owned: the child's cells are made while the task is needed.
+        let (task, route) = (task.clone(), route.clone());
         let sequential = self.config.sequential;
         let binding: SmallVec<[Sym; 16]> =
             SmallVec::from_slice(self.lanes.binding(&frame.cursor, alt.binding));

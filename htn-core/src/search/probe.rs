@@ -12,7 +12,7 @@ use super::cursor::{Alternative, Cursor};
 use super::dfs::Frame;
 use rustc_hash::FxHashMap;
 
-use crate::network::{Agenda, Network, NetworkBuilder};
+use crate::network::{Agenda, Network, NetworkBuilder, Route};
 use crate::path_planner::PathPlanner;
 use crate::plan::Step;
 use crate::state::{hash_syms, mix};
@@ -65,7 +65,10 @@ impl<P: PathPlanner> Search<'_, P> {
     /// completed from here (see [`Search::descend`]).
     fn probe(&mut self, top: usize, alt: &Alternative, bound: f64) -> f64 {
         let cursor = &self.frames[top].cursor;
-        let Some((task, _)) = self.lanes.candidate(cursor, alt.cand) else { return f64::INFINITY };
+        let agenda = self.frames[top].agenda;
+        let Some((task, _)) = self.lanes.task(cursor, alt.cand, agenda, &self.cells) else {
+            return f64::INFINITY;
+        };
         let TaskBody::Method(m) = &task.def.body else { return f64::INFINITY };
         let Some(d) = m.decompositions.get(alt.decomp) else { return f64::INFINITY };
         let mut builder = NetworkBuilder::new();
@@ -193,7 +196,7 @@ impl<P: PathPlanner> Search<'_, P> {
     /// taken; a task whose probe does not complete goes last.
     pub(super) fn rank_by_time(&mut self, c: &mut Cursor, agenda: Agenda) {
         // A first candidate outside any unordered group (an empty route) is the only one.
-        if self.lanes.candidates(c).first().is_none_or(|(_, route)| route.is_empty()) {
+        if self.lanes.candidates(c).first().is_none_or(|route| route.is_empty()) {
             c.all_candidates = true;
             return;
         }
@@ -203,20 +206,29 @@ impl<P: PathPlanner> Search<'_, P> {
         if candidates.len() < 2 {
             return;
         }
-        let roots = &self.roots;
-        let own = |t: &Task| roots.iter().any(|r| std::ptr::eq(r.def, t.def) && r.args == t.args);
-        if candidates.iter().all(|(t, _)| own(t)) {
+        let (roots, cells) = (&self.roots, &self.cells);
+        let own = |route: &Route| {
+            agenda
+                .task_at(cells, route)
+                .is_some_and(|(t, _)| roots.iter().any(|r| std::ptr::eq(r.def, t.def) && r.args == t.args))
+        };
+        if candidates.iter().all(own) {
             c.rank_pending = self.probing < DEPTH;
         } else {
-            candidates.sort_by_key(|(t, _)| own(t));
+            candidates.sort_by_key(own);
         }
     }
 
     /// Orders node `top`'s candidates by probed finish time (see [`Search::rank_by_time`]).
     pub(super) fn probe_rank(&mut self, top: usize) {
         self.frames[top].cursor.rank_pending = false;
-        let tasks: Vec<Task> =
-            self.lanes.candidates(&self.frames[top].cursor).iter().map(|(t, _)| t.clone()).collect();
+        let frame = &self.frames[top];
+        let tasks: Vec<Task> = self
+            .lanes
+            .candidates(&frame.cursor)
+            .iter()
+            .filter_map(|route| Some(frame.agenda.task_at(&self.cells, route)?.0.clone()))
+            .collect();
         self.probing += 1;
         let mut keyed = Vec::with_capacity(tasks.len());
         let mut best = f64::INFINITY;

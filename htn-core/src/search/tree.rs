@@ -38,8 +38,8 @@ impl<P: PathPlanner> Search<'_, P> {
         let mut node_at: Vec<u32> = Vec::with_capacity(top);
         for frame in &self.frames[..top] {
             let Some((cand, decomp, binding)) = frame.cursor.current(&self.lanes) else { return Vec::new() };
-            let Some((task, route)) = self.lanes.candidate(&frame.cursor, cand) else { return Vec::new() };
-            let Some((_, origin)) = frame.agenda.task_at(&self.cells, route) else { return Vec::new() };
+            let Some(route) = self.lanes.candidate(&frame.cursor, cand) else { return Vec::new() };
+            let Some((task, origin)) = frame.agenda.task_at(&self.cells, route) else { return Vec::new() };
             let kid = match &task.def.body {
                 TaskBody::Method(m) => {
                     let Some(d) = m.decompositions.get(decomp) else { return Vec::new() };
