@@ -116,6 +116,8 @@ struct Search<'a, P: PathPlanner> {
     root_agenda: Agenda,
     /// The cells of every agenda of the search.
     cells: Cells,
+    /// The memos of descent ordering, by node.
+    memos: descent::Memos,
     root_geometry: P::Geometry,
     /// Restarts so far; after the first, the advice's orderings are perturbed.
     restarts: u32,
@@ -217,6 +219,7 @@ impl<P: PathPlanner> Planner<P> {
             root_agenda: agenda,
             // The root's cells are kept by every restart: the root frame's start after them.
             cells,
+            memos: descent::Memos::default(),
             root_geometry: geometry.clone(),
             restarts: 0,
             restart_at: 0,

@@ -314,7 +314,7 @@ impl<P: PathPlanner> Search<'_, P> {
         // The memo of this node's state, shared with the decompositions below it.
         let descents = match &def.body {
             TaskBody::Method(_) if self.config.descent_order => {
-                Some(self.frames[top].descents.get_or_insert_with(Default::default).clone())
+                Some(*self.frames[top].descents.get_or_insert_with(|| self.memos.open()))
             }
             _ => None,
         };
@@ -334,7 +334,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 looping = true;
             }
             TaskBody::Method(m) => {
-                if let Some(memo) = &descents
+                if let Some(memo) = descents
                     && c.decomp == 0
                     && c.decomp_order.len == 0
                     && m.decompositions.len() > 1
@@ -351,7 +351,7 @@ impl<P: PathPlanner> Search<'_, P> {
                     // Nearest a first action first; one that can never start is not
                     // tried (unless the decomposition has its own hint).
                     let by_descent = descents.is_some() && d.order_by.is_none();
-                    if let Some(memo) = &descents {
+                    if let Some(memo) = descents {
                         let ranked = if c.decomp_order.len == 0 { 0 } else { c.ranked };
                         let mut bindings = std::mem::take(&mut self.lanes.bindings);
                         let mut order = std::mem::take(&mut self.lanes.order);

@@ -47,8 +47,9 @@ const EXPLORE: usize = 4096;
 pub(super) struct Descents {
     /// By task: its index in `value`.
     known: FxHashMap<Key, u32>,
-    /// The same, for tasks of more arguments than a [`Key`] holds.
-    long: FxHashMap<(usize, Args), u32>,
+    /// The same, for tasks of more arguments than a [`Key`] holds (boxed: few memos
+    /// have any, and a deep search keeps hundreds of memos).
+    long: Option<Box<FxHashMap<(usize, Args), u32>>>,
     /// Each task's descent, in the order seen.
     value: Vec<u32>,
 }
@@ -153,7 +154,8 @@ impl Descents {
                 }
             },
             Compound::Long(task) => {
-                match self.long.entry((std::ptr::from_ref(task.def) as usize, Args::from_slice(&task.args))) {
+                let long = self.long.get_or_insert_with(Box::default);
+                match long.entry((std::ptr::from_ref(task.def) as usize, Args::from_slice(&task.args))) {
                     Entry::Occupied(e) => Some(*e.get()),
                     Entry::Vacant(e) => {
                         if room {
@@ -175,8 +177,30 @@ impl Descents {
     }
 }
 
-/// The memo of a node: shared along a chain of decompositions.
-pub(super) type SharedDescents = Rc<RefCell<Descents>>;
+/// A node's memo, by its index in [`Memos`]: shared along a chain of decompositions.
+pub(super) type MemoId = u32;
+
+/// The memos of the nodes on the search's stack, in the order made.
+///
+/// A node's memo is made when it first loads a compound task, by the node on top of the
+/// stack, and shared by the decompositions above it; so the memos of the nodes above a
+/// node come after its own, and popping the node that made one forgets it with those
+/// after it ([`Memos::release`]). An empty memo allocates nothing.
+#[derive(Default)]
+pub(super) struct Memos(Vec<RefCell<Descents>>);
+
+impl Memos {
+    /// A new, empty memo.
+    pub(super) fn open(&mut self) -> MemoId {
+        self.0.push(RefCell::default());
+        (self.0.len() - 1) as u32
+    }
+
+    /// Forgets memo `memo` and those made after it.
+    pub(super) fn release(&mut self, memo: MemoId) {
+        self.0.truncate(memo as usize);
+    }
+}
 
 /// What goes first in a network.
 enum Lead<'a> {
@@ -418,7 +442,7 @@ impl<P: PathPlanner> Search<'_, P> {
     /// task's descent, or [`NEVER`].
     fn keys_of(
         &self,
-        memo: &SharedDescents,
+        memo: MemoId,
         shape: &Shape,
         d: &DecompositionDef,
         bindings: &Bindings,
@@ -430,7 +454,9 @@ impl<P: PathPlanner> Search<'_, P> {
                 First::Now => 0,
                 First::Blocked => NEVER,
                 First::Compound(t) => {
-                    let d = self.descent(&mut memo.borrow_mut(), t);
+                    // (A node's memo outlives it: a missing one estimates, never cuts.)
+                    let d =
+                        self.memos.0.get(memo as usize).map_or(0, |m| self.descent(&mut m.borrow_mut(), t));
                     if d == NEVER { NEVER } else { d + 1 }
                 }
             });
@@ -446,7 +472,7 @@ impl<P: PathPlanner> Search<'_, P> {
     #[allow(clippy::too_many_arguments, reason = "the cursor's fields, borrowed apart")]
     pub(super) fn load_ranked(
         &self,
-        memo: &SharedDescents,
+        memo: MemoId,
         task: &Task,
         m: &MethodDef,
         decomp: usize,
@@ -492,7 +518,7 @@ impl<P: PathPlanner> Search<'_, P> {
     /// [`Search::load_ranked`] to reuse the bindings and keys it computed.
     pub(super) fn decomposition_order(
         &self,
-        memo: &SharedDescents,
+        memo: MemoId,
         task: &Task,
         m: &MethodDef,
         order: &mut Vec<u16>,

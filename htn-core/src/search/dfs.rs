@@ -45,7 +45,7 @@ pub(super) struct Frame<G> {
     /// shared with the decompositions below it; `None` until first needed.
     ///
     /// [`SearchConfig::descent_order`]: super::SearchConfig::descent_order
-    pub(super) descents: Option<super::descent::SharedDescents>,
+    pub(super) descents: Option<super::descent::MemoId>,
 }
 
 impl<G> Frame<G> {
@@ -255,11 +255,17 @@ impl<P: PathPlanner> Search<'_, P> {
         }
     }
 
-    /// Forgets what `frame`, the top frame or a child of it not pushed, made: its
-    /// cursor's runs of the lanes, and its cells.
+    /// Forgets what `frame`, the top frame (just popped) or a child of it not pushed,
+    /// made: its cursor's runs of the lanes, its cells, and its memo unless it shares
+    /// the one of the frame below it.
     fn forget(&mut self, frame: &Frame<P::Geometry>) {
         self.lanes.truncate(&frame.cursor);
         self.cells.release(frame.cells);
+        if let Some(memo) = frame.descents
+            && self.frames.last().and_then(|below| below.descents) != Some(memo)
+        {
+            self.memos.release(memo);
+        }
     }
 
     pub(super) fn stop_reason(&self) -> Option<FailureKind> {

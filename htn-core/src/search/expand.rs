@@ -83,7 +83,7 @@ impl<P: PathPlanner> Search<'_, P> {
                     steps: frame.steps,
                     loop_check: frame.loop_check,
                     // No step: the same state, so the same descents.
-                    descents: frame.descents.clone(),
+                    descents: frame.descents,
                 }
             }
             TaskBody::Operator(op) => {
