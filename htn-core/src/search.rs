@@ -91,7 +91,8 @@ struct Search<'a, P: PathPlanner> {
     stats: Stats,
     /// The steps of the current partial plan (and stale ones beyond it, overwritten).
     steps: Vec<Step<P::Path>>,
-    /// The geometric requests of each step, kept for refinement (hierarchical couplings).
+    /// The geometric requests of each step, kept for refinement (hierarchical couplings
+    /// only).
     requests: Vec<StepRequests>,
     frames: Vec<Frame<P::Geometry>>,
     /// The frames' cursors' lists.
@@ -201,7 +202,11 @@ impl<P: PathPlanner> Planner<P> {
             // doubles. Large reservations are mapped lazily, so pages it never reaches
             // cost nothing.
             steps: Vec::with_capacity(RESERVED_DEPTH),
-            requests: Vec::with_capacity(RESERVED_DEPTH),
+            requests: if self.coupling == Coupling::Interleaved {
+                Vec::new()
+            } else {
+                Vec::with_capacity(RESERVED_DEPTH)
+            },
             frames: Vec::with_capacity(RESERVED_DEPTH),
             lanes: Lanes::with_depth(RESERVED_DEPTH),
             effects: Effects::default(),

@@ -231,13 +231,12 @@ impl<P: PathPlanner> Search<'_, P> {
             alt = self.probe_order(top, alt);
         }
         match self.expand(top, &alt) {
-            Expansion::Child(child) if self.known_failure(&child) => {
+            Expansion::Child if self.known_failure() => {
                 self.stats.backtracks += 1;
-                self.forget(&child);
+                self.pop();
                 None
             }
-            Expansion::Child(child) => {
-                self.frames.push(child);
+            Expansion::Child => {
                 self.stats.nodes += 1;
                 self.stats.max_depth = self.stats.max_depth.max(self.frames.len() - 1);
                 self.stats.peak_stack = self.stats.peak_stack.max(self.frames.len());
@@ -255,9 +254,8 @@ impl<P: PathPlanner> Search<'_, P> {
         }
     }
 
-    /// Forgets what `frame`, the top frame (just popped) or a child of it not pushed,
-    /// made: its cursor's runs of the lanes, its cells, and its memo unless it shares
-    /// the one of the frame below it.
+    /// Forgets what `frame`, the top frame just popped, made: its cursor's runs of the
+    /// lanes, its cells, and its memo unless it shares the one of the frame below it.
     fn forget(&mut self, frame: &Frame<P::Geometry>) {
         self.lanes.truncate(&frame.cursor);
         self.cells.release(frame.cells);

@@ -27,13 +27,9 @@ impl fmt::Debug for DisplaySyms<'_> {
 }
 
 /// What expanding one alternative gave.
-#[allow(
-    clippy::large_enum_variant,
-    reason = "a child is pushed onto the frame stack at once: boxing it would allocate per node"
-)]
-pub(super) enum Expansion<G> {
-    /// A child node.
-    Child(Frame<G>),
+pub(super) enum Expansion {
+    /// A child node, pushed onto the stack (made in place there, not moved).
+    Child,
     /// None: the geometry was refused, or the step cannot beat the best plan.
     Pruned,
     /// The search must stop (an unsupported request).
@@ -41,8 +37,8 @@ pub(super) enum Expansion<G> {
 }
 
 impl<P: PathPlanner> Search<'_, P> {
-    /// The child of node `top` for alternative `alt`.
-    pub(super) fn expand(&mut self, top: usize, alt: &Alternative) -> Expansion<P::Geometry> {
+    /// The child of node `top` for alternative `alt`, pushed.
+    pub(super) fn expand(&mut self, top: usize, alt: &Alternative) -> Expansion {
         // The child's cells start here: they go when it is popped (or not pushed).
         let cells = self.cells.mark();
         let frame = &self.frames[top];
@@ -150,11 +146,13 @@ impl<P: PathPlanner> Search<'_, P> {
                     return Expansion::Pruned;
                 }
                 self.steps.truncate(frame.plan_len());
-                self.requests.truncate(frame.plan_len());
                 self.probe_memo.step(frame.plan_len(), &step);
                 self.steps.push(step);
                 // Interleaved steps are never refined: their requests need no keeping.
-                self.requests.push(if interleaved { StepRequests::default() } else { requests });
+                if !interleaved {
+                    self.requests.truncate(frame.plan_len());
+                    self.requests.push(requests);
+                }
                 let agenda = frame.agenda.replace_with(&mut self.cells, &route, Agenda::EMPTY, sequential);
                 Frame {
                     checkpoint: self.state.checkpoint(),
@@ -171,6 +169,7 @@ impl<P: PathPlanner> Search<'_, P> {
             }
         };
         child.cursor = self.new_cursor(child.agenda, &child.geometry);
-        Expansion::Child(child)
+        self.frames.push(child);
+        Expansion::Child
     }
 }

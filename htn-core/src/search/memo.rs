@@ -45,8 +45,10 @@ impl<P: PathPlanner> Search<'_, P> {
         }
     }
 
-    /// Whether `child` (the state being its) is a node that failed before.
-    pub(super) fn known_failure(&self, child: &Frame<P::Geometry>) -> bool {
-        self.failures.as_ref().is_some_and(|failed| failed.0.contains(&self.key(child)))
+    /// Whether the top node (the state being its) is a node that failed before.
+    pub(super) fn known_failure(&self) -> bool {
+        self.failures
+            .as_ref()
+            .is_some_and(|failed| self.frames.last().is_some_and(|child| failed.0.contains(&self.key(child))))
     }
 }
