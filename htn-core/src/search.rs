@@ -47,7 +47,7 @@ pub use config::{Coupling, LowerBound, MethodSemantics, Objective, SearchConfig}
 pub use dead_end::{Blocker, DeadEnd};
 pub use outcome::{Failure, FailureKind, Solution, UnsupportedRequest};
 
-use crate::network::Agenda;
+use crate::network::{Agenda, Cells};
 use crate::path_planner::PathPlanner;
 use crate::plan::{Stats, Step};
 use crate::problem::{Domain, Problem};
@@ -57,7 +57,7 @@ use crate::state::{Checkpoint, State};
 use crate::symbol::Objects;
 use crate::task::Effects;
 use apply::StepRequests;
-use cursor::Cursor;
+use cursor::Lanes;
 use dead_end::Deepest;
 use dfs::Frame;
 use refusals::Refusals;
@@ -91,11 +91,12 @@ struct Search<'a, P: PathPlanner> {
     stats: Stats,
     /// The steps of the current partial plan (and stale ones beyond it, overwritten).
     steps: Vec<Step<P::Path>>,
-    /// The geometric requests of each step, kept for refinement (hierarchical couplings).
+    /// The geometric requests of each step, kept for refinement (hierarchical couplings
+    /// only).
     requests: Vec<StepRequests>,
     frames: Vec<Frame<P::Geometry>>,
-    /// Cursors of popped frames, reused to keep their allocations.
-    spare: Vec<Cursor>,
+    /// The frames' cursors' lists.
+    lanes: Lanes,
     effects: Effects,
     refusals: Refusals<P::Geometry>,
     dead_end: Option<Deepest>,
@@ -114,6 +115,10 @@ struct Search<'a, P: PathPlanner> {
     bound: Option<&'a LowerBound<P::Geometry>>,
     /// Restarts ([`SearchConfig::restart_nodes`]): the root's agenda and geometry.
     root_agenda: Agenda,
+    /// The cells of every agenda of the search.
+    cells: Cells,
+    /// The memos of descent ordering, by node.
+    memos: descent::Memos,
     root_geometry: P::Geometry,
     /// Restarts so far; after the first, the advice's orderings are perturbed.
     restarts: u32,
@@ -183,7 +188,8 @@ impl<P: PathPlanner> Planner<P> {
     /// with [`FailureKind::Unsupported`]: the domain asks for what the path planner cannot
     /// do, which no other binding or pose would mend.
     pub fn plan(&mut self, problem: &Problem, geometry: P::Geometry) -> Result<Solution<P::Path>, Failure> {
-        let agenda = Agenda::from_network(&problem.tasks, Agenda::default());
+        let mut cells = Cells::with_capacity(2 * RESERVED_DEPTH);
+        let agenda = Agenda::from_network(&mut cells, &problem.tasks, Agenda::EMPTY);
         let mut search = Search {
             planner: &mut self.path_planner,
             config: &self.config,
@@ -196,9 +202,13 @@ impl<P: PathPlanner> Planner<P> {
             // doubles. Large reservations are mapped lazily, so pages it never reaches
             // cost nothing.
             steps: Vec::with_capacity(RESERVED_DEPTH),
-            requests: Vec::with_capacity(RESERVED_DEPTH),
+            requests: if self.coupling == Coupling::Interleaved {
+                Vec::new()
+            } else {
+                Vec::with_capacity(RESERVED_DEPTH)
+            },
             frames: Vec::with_capacity(RESERVED_DEPTH),
-            spare: Vec::new(),
+            lanes: Lanes::with_depth(RESERVED_DEPTH),
             effects: Effects::default(),
             refusals: Refusals::new(self.config.advice),
             dead_end: None,
@@ -211,7 +221,10 @@ impl<P: PathPlanner> Planner<P> {
             root: problem.state.checkpoint(),
             tree: Vec::new(),
             bound: self.lower_bound.as_ref().filter(|_| self.config.objective == Objective::Cost),
-            root_agenda: agenda.clone(),
+            root_agenda: agenda,
+            // The root's cells are kept by every restart: the root frame's start after them.
+            cells,
+            memos: descent::Memos::default(),
             root_geometry: geometry.clone(),
             restarts: 0,
             restart_at: 0,
@@ -224,17 +237,18 @@ impl<P: PathPlanner> Planner<P> {
             failures: memo::Failures::for_search(&self.config, self.coupling),
         };
         search.planner.system(&SystemRequest::Init);
-        let cursor = search.new_cursor(&agenda, &geometry);
+        let cursor = search.new_cursor(agenda, &geometry);
+        let cells = search.cells.mark();
         let checkpoint = search.state.checkpoint();
         search.frames.push(Frame {
             checkpoint,
             clock: Default::default(),
             geometry: geometry.clone(),
             agenda,
-            plan_len: 0,
-            cost: 0.0,
-            makespan: 0.0,
+            cells,
+            value: 0.0,
             cursor,
+            steps: 0,
             loop_check: search.config.loop_check,
             descents: None,
         });

@@ -27,7 +27,6 @@ use std::hash::{Hash, Hasher};
 use std::rc::Rc;
 
 use rustc_hash::FxHashMap;
-use smallvec::SmallVec;
 
 use super::Search;
 use crate::network::{Network, NetworkBuilder};
@@ -48,8 +47,9 @@ const EXPLORE: usize = 4096;
 pub(super) struct Descents {
     /// By task: its index in `value`.
     known: FxHashMap<Key, u32>,
-    /// The same, for tasks of more arguments than a [`Key`] holds.
-    long: FxHashMap<(usize, Args), u32>,
+    /// The same, for tasks of more arguments than a [`Key`] holds (boxed: few memos
+    /// have any, and a deep search keeps hundreds of memos).
+    long: Option<Box<FxHashMap<(usize, Args), u32>>>,
     /// Each task's descent, in the order seen.
     value: Vec<u32>,
 }
@@ -154,7 +154,8 @@ impl Descents {
                 }
             },
             Compound::Long(task) => {
-                match self.long.entry((std::ptr::from_ref(task.def) as usize, Args::from_slice(&task.args))) {
+                let long = self.long.get_or_insert_with(Box::default);
+                match long.entry((std::ptr::from_ref(task.def) as usize, Args::from_slice(&task.args))) {
                     Entry::Occupied(e) => Some(*e.get()),
                     Entry::Vacant(e) => {
                         if room {
@@ -176,8 +177,30 @@ impl Descents {
     }
 }
 
-/// The memo of a node: shared along a chain of decompositions.
-pub(super) type SharedDescents = Rc<RefCell<Descents>>;
+/// A node's memo, by its index in [`Memos`]: shared along a chain of decompositions.
+pub(super) type MemoId = u32;
+
+/// The memos of the nodes on the search's stack, in the order made.
+///
+/// A node's memo is made when it first loads a compound task, by the node on top of the
+/// stack, and shared by the decompositions above it; so the memos of the nodes above a
+/// node come after its own, and popping the node that made one forgets it with those
+/// after it ([`Memos::release`]). An empty memo allocates nothing.
+#[derive(Default)]
+pub(super) struct Memos(Vec<RefCell<Descents>>);
+
+impl Memos {
+    /// A new, empty memo.
+    pub(super) fn open(&mut self) -> MemoId {
+        self.0.push(RefCell::default());
+        (self.0.len() - 1) as u32
+    }
+
+    /// Forgets memo `memo` and those made after it.
+    pub(super) fn release(&mut self, memo: MemoId) {
+        self.0.truncate(memo as usize);
+    }
+}
 
 /// What goes first in a network.
 enum Lead<'a> {
@@ -282,8 +305,8 @@ struct Explore {
 struct Ranking {
     /// Which ordering the bindings and keys are of (see [`Search::decomposition_order`]).
     generation: u64,
-    /// Per decomposition (by index in its method): its bindings in the node's state,
-    /// until loaded.
+    /// Per decomposition (by index in its method): its bindings in the node's state
+    /// (copied out when loaded, so that their allocations stay here).
     bindings: Vec<Bindings>,
     /// The keys of every binding, decomposition after decomposition.
     keys: Vec<u32>,
@@ -419,7 +442,7 @@ impl<P: PathPlanner> Search<'_, P> {
     /// task's descent, or [`NEVER`].
     fn keys_of(
         &self,
-        memo: &SharedDescents,
+        memo: MemoId,
         shape: &Shape,
         d: &DecompositionDef,
         bindings: &Bindings,
@@ -431,7 +454,9 @@ impl<P: PathPlanner> Search<'_, P> {
                 First::Now => 0,
                 First::Blocked => NEVER,
                 First::Compound(t) => {
-                    let d = self.descent(&mut memo.borrow_mut(), t);
+                    // (A node's memo outlives it: a missing one estimates, never cuts.)
+                    let d =
+                        self.memos.0.get(memo as usize).map_or(0, |m| self.descent(&mut m.borrow_mut(), t));
                     if d == NEVER { NEVER } else { d + 1 }
                 }
             });
@@ -447,7 +472,7 @@ impl<P: PathPlanner> Search<'_, P> {
     #[allow(clippy::too_many_arguments, reason = "the cursor's fields, borrowed apart")]
     pub(super) fn load_ranked(
         &self,
-        memo: &SharedDescents,
+        memo: MemoId,
         task: &Task,
         m: &MethodDef,
         decomp: usize,
@@ -462,7 +487,8 @@ impl<P: PathPlanner> Search<'_, P> {
                 ranking;
             let cached = match (starts.get(decomp), starts.get(decomp + 1), ranked_bindings.get_mut(decomp)) {
                 (Some(&from), Some(&to), Some(b)) if ranked != 0 && ranked == *generation => {
-                    std::mem::swap(b, bindings);
+                    bindings.reset(b.stride());
+                    bindings.extend_from(b);
                     Some(from..to)
                 }
                 _ => None,
@@ -486,16 +512,16 @@ impl<P: PathPlanner> Search<'_, P> {
         })
     }
 
-    /// Sets `order` to the order to try the decompositions of `task` (method `m`) in:
+    /// Appends to `order` the order to try the decompositions of `task` (method `m`) in:
     /// by their nearest alternative (stable, so ties keep the author's order), those
     /// that can never start last. Returns the ordering's generation (never 0), for
     /// [`Search::load_ranked`] to reuse the bindings and keys it computed.
     pub(super) fn decomposition_order(
         &self,
-        memo: &SharedDescents,
+        memo: MemoId,
         task: &Task,
         m: &MethodDef,
-        order: &mut SmallVec<[u16; 8]>,
+        order: &mut Vec<u16>,
     ) -> u64 {
         let shapes = shapes(m);
         RANKING.with_borrow_mut(|ranking| {
@@ -518,7 +544,6 @@ impl<P: PathPlanner> Search<'_, P> {
             }
             starts.push(keys.len());
             sorted.sort_unstable();
-            order.clear();
             order.extend(sorted.iter().map(|&x| x as u16));
             *generation += 1;
             *generation

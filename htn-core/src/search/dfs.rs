@@ -7,12 +7,13 @@ use super::cursor::Cursor;
 use super::expand::Expansion;
 use super::outcome::{Failure, FailureKind, Solution};
 use super::{Coupling, Search};
-use crate::network::Agenda;
+use crate::network::{Agenda, Mark};
 use crate::path_planner::PathPlanner;
 use crate::plan::{Plan, Step};
 use crate::request::{ActionRef, SystemRequest};
 use crate::schedule::{TimelineCheckpoint, instantaneous, schedule};
 use crate::state::Checkpoint;
+use crate::task::Args;
 
 /// A search node: the state (as a trail checkpoint), the geometry, the task list, the
 /// partial plan's length and cost, and where its alternatives stand.
@@ -22,11 +23,16 @@ pub(super) struct Frame<G> {
     pub(super) clock: TimelineCheckpoint,
     pub(super) geometry: G,
     pub(super) agenda: Agenda,
-    pub(super) plan_len: usize,
-    pub(super) cost: f64,
-    /// The partial plan's makespan (when the search keeps the timelines).
-    pub(super) makespan: f64,
+    /// Where the cells made since this node was reached start (its agenda's, and those
+    /// of the nodes above it): they go when it is popped.
+    pub(super) cells: Mark,
+    /// What the objective measures of the partial plan: its cost, or its makespan when
+    /// the search keeps the timelines (a search minimising makespan prunes by nothing
+    /// else, and one minimising cost keeps no makespan).
+    pub(super) value: f64,
     pub(super) cursor: Cursor,
+    /// The partial plan's length (see [`Frame::plan_len`]).
+    pub(super) steps: u32,
     /// Whether this node's compound tasks get the loop check
     /// ([`SearchConfig::loop_check`]): the agenda's tasks carry the depth of the node
     /// whose decomposition introduced each, or [`ROOT_ORIGIN`], which the check follows
@@ -39,7 +45,19 @@ pub(super) struct Frame<G> {
     /// shared with the decompositions below it; `None` until first needed.
     ///
     /// [`SearchConfig::descent_order`]: super::SearchConfig::descent_order
-    pub(super) descents: Option<super::descent::SharedDescents>,
+    pub(super) descents: Option<super::descent::MemoId>,
+}
+
+impl<G> Frame<G> {
+    /// The number of steps of the partial plan.
+    pub(super) fn plan_len(&self) -> usize {
+        self.steps as usize
+    }
+}
+
+/// A plan's length as a frame keeps it: a plan of 2^32 steps would not fit in memory.
+pub(super) fn steps(len: usize) -> u32 {
+    u32::try_from(len).unwrap_or(u32::MAX)
 }
 
 /// What the depth-first search stopped on.
@@ -98,16 +116,16 @@ impl<P: PathPlanner> Search<'_, P> {
                 }
                 self.stats.plans_found += 1;
                 let frame = &self.frames[top];
-                let bound = if self.timeline.is_some() { frame.makespan } else { frame.cost };
+                let bound = frame.value;
                 // Interleaved and without branch and bound, the search ends at its first
                 // plan: the steps are moved out (a hierarchical search may go on).
                 let last = !self.config.improve && self.coupling == Coupling::Interleaved;
                 let steps = if last {
                     let mut steps = std::mem::take(&mut self.steps);
-                    steps.truncate(frame.plan_len);
+                    steps.truncate(frame.plan_len());
                     steps
                 } else {
-                    self.steps[..frame.plan_len].to_vec()
+                    self.steps[..frame.plan_len()].to_vec()
                 };
                 if self.config.record_tree {
                     self.tree = self.tree(top);
@@ -150,17 +168,18 @@ impl<P: PathPlanner> Search<'_, P> {
         self.restart_at = self.stats.nodes;
         self.restart_interval = self.restart_interval.saturating_add(self.restart_interval / 2);
         tracing::debug!(target: "htn", restarts = self.restarts, best = self.best_cost, "restart");
-        let (agenda, geometry) = (self.root_agenda.clone(), self.root_geometry.clone());
-        let cursor = self.new_cursor(&agenda, &geometry);
+        let (agenda, geometry) = (self.root_agenda, self.root_geometry.clone());
+        let cursor = self.new_cursor(agenda, &geometry);
+        let cells = self.cells.mark();
         self.frames.push(Frame {
             checkpoint: self.root,
             clock: TimelineCheckpoint::default(),
             geometry,
             agenda,
-            plan_len: 0,
-            cost: 0.0,
-            makespan: 0.0,
+            cells,
+            value: 0.0,
             cursor,
+            steps: 0,
             loop_check: self.config.loop_check,
             descents: None,
         });
@@ -201,10 +220,7 @@ impl<P: PathPlanner> Search<'_, P> {
         if self.frames[top].cursor.rank_pending {
             self.probe_rank(top);
         }
-        let mut frame = self.frames.pop()?;
-        let alternative = self.next_alternative(&mut frame, top);
-        self.frames.push(frame);
-        let Some(mut alt) = alternative else {
+        let Some(mut alt) = self.next_alternative(top) else {
             self.stats.backtracks += 1;
             tracing::debug!(target: "htn", depth = top, "backtrack: no alternative left");
             self.remember_failure(top);
@@ -215,13 +231,12 @@ impl<P: PathPlanner> Search<'_, P> {
             alt = self.probe_order(top, alt);
         }
         match self.expand(top, &alt) {
-            Expansion::Child(child) if self.known_failure(&child) => {
+            Expansion::Child if self.known_failure() => {
                 self.stats.backtracks += 1;
-                self.spare.push(child.cursor);
+                self.pop();
                 None
             }
-            Expansion::Child(child) => {
-                self.frames.push(child);
+            Expansion::Child => {
                 self.stats.nodes += 1;
                 self.stats.max_depth = self.stats.max_depth.max(self.frames.len() - 1);
                 self.stats.peak_stack = self.stats.peak_stack.max(self.frames.len());
@@ -232,10 +247,22 @@ impl<P: PathPlanner> Search<'_, P> {
         }
     }
 
-    /// Pops the top frame, keeping its cursor for reuse.
+    /// Pops the top frame.
     pub(super) fn pop(&mut self) {
         if let Some(frame) = self.frames.pop() {
-            self.spare.push(frame.cursor);
+            self.forget(&frame);
+        }
+    }
+
+    /// Forgets what `frame`, the top frame just popped, made: its cursor's runs of the
+    /// lanes, its cells, and its memo unless it shares the one of the frame below it.
+    fn forget(&mut self, frame: &Frame<P::Geometry>) {
+        self.lanes.truncate(&frame.cursor);
+        self.cells.release(frame.cells);
+        if let Some(memo) = frame.descents
+            && self.frames.last().and_then(|below| below.descents) != Some(memo)
+        {
+            self.memos.release(memo);
         }
     }
 
@@ -271,7 +298,7 @@ impl<P: PathPlanner> Search<'_, P> {
         self.stats.elapsed = self.started.elapsed();
         if let Some(plan) = &best {
             for (index, step) in plan.steps.iter().enumerate() {
-                let action = ActionRef { name: step.name, args: step.args.clone() };
+                let action = ActionRef { name: step.name, args: Args::from_slice(&step.args) };
                 self.planner.system(&SystemRequest::NextStep { index, action });
             }
         }
@@ -293,5 +320,21 @@ impl<P: PathPlanner> Search<'_, P> {
                 Err(Failure { kind, stats: self.stats, dead_end })
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_frame_without_geometry_stays_small() {
+        // One per depth of the search: a deep search's stack is mostly frames.
+        assert!(std::mem::size_of::<Cursor>() <= 64, "cursor of {} bytes", std::mem::size_of::<Cursor>());
+        assert!(
+            std::mem::size_of::<Frame<()>>() <= 112,
+            "frame of {} bytes",
+            std::mem::size_of::<Frame<()>>()
+        );
     }
 }

@@ -27,13 +27,9 @@ impl fmt::Debug for DisplaySyms<'_> {
 }
 
 /// What expanding one alternative gave.
-#[allow(
-    clippy::large_enum_variant,
-    reason = "a child is pushed onto the frame stack at once: boxing it would allocate per node"
-)]
-pub(super) enum Expansion<G> {
-    /// A child node.
-    Child(Frame<G>),
+pub(super) enum Expansion {
+    /// A child node, pushed onto the stack (made in place there, not moved).
+    Child,
     /// None: the geometry was refused, or the step cannot beat the best plan.
     Pruned,
     /// The search must stop (an unsupported request).
@@ -41,12 +37,19 @@ pub(super) enum Expansion<G> {
 }
 
 impl<P: PathPlanner> Search<'_, P> {
-    /// The child of node `top` for alternative `alt`.
-    pub(super) fn expand(&mut self, top: usize, alt: &Alternative) -> Expansion<P::Geometry> {
+    /// The child of node `top` for alternative `alt`, pushed.
+    pub(super) fn expand(&mut self, top: usize, alt: &Alternative) -> Expansion {
+        // The child's cells start here: they go when it is popped (or not pushed).
+        let cells = self.cells.mark();
         let frame = &self.frames[top];
-        let (task, route) = frame.cursor.candidates[alt.cand].clone();
+        let Some((task, route)) = self.lanes.task(&frame.cursor, alt.cand, frame.agenda, &self.cells) else {
+            return Expansion::Pruned;
+        };
+        // Owned: the child's cells are made while the task is needed.
+        let (task, route) = (task.clone(), route.clone());
         let sequential = self.config.sequential;
-        let binding: SmallVec<[Sym; 16]> = SmallVec::from_slice(frame.cursor.bindings.get(alt.binding));
+        let binding: SmallVec<[Sym; 16]> =
+            SmallVec::from_slice(self.lanes.binding(&frame.cursor, alt.binding));
         let mut child = match &task.def.body {
             TaskBody::Method(m) => {
                 let decomposition = &m.decompositions[alt.decomp];
@@ -62,21 +65,21 @@ impl<P: PathPlanner> Search<'_, P> {
                 (decomposition.subtasks)(&binding, &mut builder);
                 // The subtasks' cells are built onto the task's tail, with no copy, each
                 // marked as introduced here (the loop check follows that up).
-                let agenda = frame
-                    .agenda
-                    .replace_by(&route, sequential, |tail| builder.take_onto_from(tail, top as u32));
+                let agenda = frame.agenda.replace_by(&mut self.cells, &route, sequential, |cells, tail| {
+                    builder.take_onto_from(cells, tail, top as u32)
+                });
                 Frame {
                     checkpoint: frame.checkpoint,
                     clock: frame.clock,
                     geometry: frame.geometry.clone(),
                     agenda,
-                    plan_len: frame.plan_len,
-                    cost: frame.cost,
-                    makespan: frame.makespan,
+                    cells,
+                    value: frame.value,
                     cursor: Cursor::default(),
+                    steps: frame.steps,
                     loop_check: frame.loop_check,
                     // No step: the same state, so the same descents.
-                    descents: frame.descents.clone(),
+                    descents: frame.descents,
                 }
             }
             TaskBody::Operator(op) => {
@@ -104,13 +107,15 @@ impl<P: PathPlanner> Search<'_, P> {
                     }
                     Err(Refused::Blocked(blocker)) => {
                         tracing::debug!(target: "htn", depth = top, task = %task.display(self.objects), ?blocker, "refused");
-                        let plan_len = frame.plan_len;
+                        let plan_len = frame.plan_len();
                         self.note_dead_end(top, &task, blocker, plan_len);
                         return Expansion::Pruned;
                     }
                 };
                 let mut step = applied.step;
-                let total = self.frames[top].cost + step.cost;
+                // Minimising makespan, the frames keep it instead of the cost, which
+                // nothing then reads.
+                let total = self.frames[top].value + step.cost;
                 if self.timeline.is_none() && self.config.improve && total >= self.best_cost {
                     return Expansion::Pruned;
                 }
@@ -119,7 +124,7 @@ impl<P: PathPlanner> Search<'_, P> {
                     step.action_duration = op.duration.map_or(0.0, |d| d(&binding, &self.state));
                 }
                 effects_of(op, &binding, &self.state, &mut self.effects);
-                let mut makespan = self.frames[top].makespan;
+                let mut makespan = 0.0;
                 if let Some(timeline) = &mut self.timeline {
                     // On the state before the step: what it uses held then.
                     self.scratch.place(timeline, &mut step, &self.effects, &self.state);
@@ -140,28 +145,31 @@ impl<P: PathPlanner> Search<'_, P> {
                     // Every completion costs at least the best plan's: not worth trying.
                     return Expansion::Pruned;
                 }
-                self.steps.truncate(frame.plan_len);
-                self.requests.truncate(frame.plan_len);
-                self.probe_memo.step(frame.plan_len, &step);
+                self.steps.truncate(frame.plan_len());
+                self.probe_memo.step(frame.plan_len(), &step);
                 self.steps.push(step);
                 // Interleaved steps are never refined: their requests need no keeping.
-                self.requests.push(if interleaved { StepRequests::default() } else { requests });
-                let agenda = frame.agenda.replace_with(&route, &Agenda::default(), sequential);
+                if !interleaved {
+                    self.requests.truncate(frame.plan_len());
+                    self.requests.push(requests);
+                }
+                let agenda = frame.agenda.replace_with(&mut self.cells, &route, Agenda::EMPTY, sequential);
                 Frame {
                     checkpoint: self.state.checkpoint(),
                     clock: self.timeline.as_ref().map(Timeline::checkpoint).unwrap_or_default(),
                     geometry,
                     agenda,
-                    plan_len: self.steps.len(),
-                    cost: total,
-                    makespan,
+                    cells,
+                    value: if self.timeline.is_some() { makespan } else { total },
                     cursor: Cursor::default(),
+                    steps: super::dfs::steps(self.steps.len()),
                     loop_check: frame.loop_check,
                     descents: None,
                 }
             }
         };
-        child.cursor = self.new_cursor(&child.agenda, &child.geometry);
-        Expansion::Child(child)
+        child.cursor = self.new_cursor(child.agenda, &child.geometry);
+        self.frames.push(child);
+        Expansion::Child
     }
 }
