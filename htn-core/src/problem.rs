@@ -81,6 +81,13 @@ pub struct ProblemBuilder {
     goal: Vec<GoalLiteral>,
 }
 
+/// [`Fact::new`] of at most [`MAX_ARITY`] arguments, slot by slot (a copy of a length
+/// known only at run time would be a call).
+#[inline(always)]
+fn padded(args: &[Sym]) -> Fact {
+    Fact(std::array::from_fn(|i| args.get(i).copied().unwrap_or(Sym::NONE)))
+}
+
 fn names<'a>(it: impl Iterator<Item = &'a str>) -> String {
     it.collect::<Vec<_>>().join(", ")
 }
@@ -150,7 +157,21 @@ impl ProblemBuilder {
 
     /// Checks that `pred(args)` is a fact of the schema: a known predicate, its arity and
     /// argument types.
+    #[inline]
     fn check_atom(&self, pred: PredId, args: &[Sym]) -> Result<(), ProblemError> {
+        // Each argument of its parameter's type exactly: the common case, checked at once
+        // (a subtype, and every mistake, below).
+        if let Some(decl) = self.schema.predicates.get(pred.index())
+            && decl.params.len() == args.len()
+            && decl.params.iter().zip(args).all(|(&want, &a)| self.objects.type_of(a) == Some(want))
+        {
+            return Ok(());
+        }
+        self.check_atom_slowly(pred, args)
+    }
+
+    #[cold]
+    fn check_atom_slowly(&self, pred: PredId, args: &[Sym]) -> Result<(), ProblemError> {
         let decl =
             self.schema.predicates.get(pred.index()).ok_or_else(|| ProblemError::UnknownPredicate {
                 name: format!("#{}", pred.0),
@@ -160,9 +181,10 @@ impl ProblemBuilder {
     }
 
     /// Adds the initial fact `pred(args)`.
+    #[inline]
     pub fn fact(&mut self, pred: PredId, args: &[Sym]) -> Result<(), ProblemError> {
         self.check_atom(pred, args)?;
-        self.facts.push((pred, Fact::new(args)));
+        self.facts.push((pred, padded(args)));
         Ok(())
     }
 

@@ -379,6 +379,7 @@ impl Relation {
 
     /// Fills an empty relation with `facts`, sorted and without duplicates: each bucket
     /// allocated once at its size and filled in order.
+    #[inline(never)]
     fn fill(&mut self, facts: &[Fact]) {
         debug_assert_eq!(self.len, 0);
         self.len = facts.len();
@@ -387,9 +388,7 @@ impl Relation {
             self.first.slots(last.0[0]);
         }
         for run in facts.chunk_by(|a, b| a.0[0] == b.0[0]) {
-            let bucket = self.first.bucket_mut(run[0].0[0]);
-            bucket.reserve_exact(run.len());
-            bucket.extend_from_slice(run);
+            *self.first.bucket_mut(run[0].0[0]) = run.to_vec();
         }
         let mut counts: Vec<u32> = Vec::new();
         for (pos, index) in self.rest.iter_mut().enumerate() {
@@ -409,7 +408,7 @@ impl Relation {
             }
             for (i, &n) in counts.iter().enumerate() {
                 if n > 0 {
-                    index.bucket_mut(Sym(i as u32)).reserve_exact(n as usize);
+                    *index.bucket_mut(Sym(i as u32)) = Vec::with_capacity(n as usize);
                 }
             }
             for &f in facts {
@@ -424,6 +423,63 @@ impl Relation {
                 None => Some(Lookup::Hash(facts.iter().map(|&f| Key(f)).collect())),
             };
         }
+    }
+}
+
+/// How the facts of one predicate become words for sorting: when the arguments of each
+/// fit one word together (a problem's objects are numbered densely from 0, so a few bits
+/// each), in order, with only the padding past the arity, a fact is its arguments' bits
+/// end to end, the first highest: the words' order is the facts' ([`order`]), and a
+/// word is cheaper to compare and move.
+#[derive(Clone, Copy)]
+struct Packing {
+    arity: usize,
+    count: usize,
+    /// The OR of every argument (as many bits as the largest).
+    any: u32,
+    /// No fact has other than [`Sym::NONE`] past the arity.
+    padded: bool,
+}
+
+impl Packing {
+    #[inline]
+    fn see(&mut self, fact: &Fact) {
+        self.count += 1;
+        for s in &fact.0[..self.arity] {
+            self.any |= s.0;
+        }
+        for s in &fact.0[self.arity..] {
+            self.padded &= *s == Sym::NONE;
+        }
+    }
+
+    /// Bits per argument.
+    #[inline]
+    fn bits(&self) -> u32 {
+        u32::BITS - self.any.leading_zeros()
+    }
+
+    #[inline]
+    fn packs(&self) -> bool {
+        self.padded && self.bits() as usize * self.arity <= 64
+    }
+
+    #[inline]
+    fn pack(&self, fact: &Fact) -> u64 {
+        let bits = self.bits();
+        fact.0[..self.arity].iter().fold(0, |k, s| (k << bits) | u64::from(s.0))
+    }
+
+    #[inline]
+    fn unpack(&self, mut key: u64) -> Fact {
+        let bits = self.bits();
+        let mask = (1u64 << bits) - 1;
+        let mut fact = Fact([Sym::NONE; MAX_ARITY]);
+        for s in fact.0[..self.arity].iter_mut().rev() {
+            *s = Sym((key & mask) as u32);
+            key >>= bits;
+        }
+        fact
     }
 }
 
@@ -570,48 +626,71 @@ impl State {
     }
 
     fn add_sorted(&mut self, facts: Vec<(PredId, Fact)>, record: bool) {
-        // Grouped by predicate (stably, in one pass), then each group sorted: cheaper
-        // than one sort of the whole list.
-        let mut starts = vec![0usize; self.relations.len() + 1];
-        for (pred, _) in &facts {
-            starts[pred.index() + 1] += 1;
+        // Each predicate's facts as words (see `Packing`), grouped by predicate in one
+        // pass and each group sorted: cheaper than sorting the facts. The facts of a
+        // predicate whose arguments do not fit a word are sorted as facts.
+        let mut packing: Vec<Packing> = self
+            .relations
+            .iter()
+            .map(|r| Packing { arity: r.arity, count: 0, any: 0, padded: true })
+            .collect();
+        for (pred, fact) in &facts {
+            packing[pred.index()].see(fact);
         }
-        for i in 1..starts.len() {
-            starts[i] += starts[i - 1];
+        let mut starts = Vec::with_capacity(packing.len() + 1);
+        starts.push(0);
+        for p in &packing {
+            starts.push(starts[starts.len() - 1] + if p.packs() { p.count } else { 0 });
         }
-        let mut grouped = vec![Fact([Sym::NONE; MAX_ARITY]); facts.len()];
+        let mut keys = vec![0u64; starts[packing.len()]];
         let mut next = starts.clone();
+        let mut unpacked = Vec::new();
         for (pred, fact) in facts {
-            grouped[next[pred.index()]] = fact;
-            next[pred.index()] += 1;
+            let p = &packing[pred.index()];
+            if p.packs() {
+                keys[next[pred.index()]] = p.pack(&fact);
+                next[pred.index()] += 1;
+            } else {
+                unpacked.push((pred, fact));
+            }
         }
+        unpacked.sort_unstable_by(|a, b| a.0.cmp(&b.0).then_with(|| order(&a.1, &b.1)));
+        unpacked.dedup_by(|a, b| a.0 == b.0 && same(&a.1, &b.1));
+        let mut unpacked = unpacked.as_slice();
         if record {
-            self.trail.reserve(grouped.len());
+            self.trail.reserve(keys.len() + unpacked.len());
         }
-        for (p, range) in starts.windows(2).enumerate() {
-            let group = &mut grouped[range[0]..range[1]];
+        let mut group: Vec<Fact> = Vec::new();
+        for (p, packing) in packing.iter().enumerate() {
+            let pred = PredId(p as u16);
+            group.clear();
+            if packing.packs() {
+                let keys = &mut keys[starts[p]..starts[p + 1]];
+                keys.sort_unstable();
+                let mut last = None;
+                for &k in keys.iter() {
+                    if last != Some(k) {
+                        group.push(packing.unpack(k));
+                        last = Some(k);
+                    }
+                }
+            } else {
+                let n = unpacked.iter().take_while(|(q, _)| *q == pred).count();
+                group.extend(unpacked[..n].iter().map(|(_, f)| *f));
+                unpacked = &unpacked[n..];
+            }
             if group.is_empty() {
                 continue;
             }
-            group.sort_unstable_by(order);
-            let pred = PredId(p as u16);
             let relation = &mut self.relations[p];
             if relation.len != 0 {
-                for fact in group.iter() {
+                for fact in &group {
                     self.add(pred, &fact.0[..MAX_ARITY]);
                 }
                 continue;
             }
-            let mut kept = group.len();
-            if group.windows(2).any(|w| same(&w[0], &w[1])) {
-                let mut v = group.to_vec();
-                v.dedup_by(|a, b| same(a, b));
-                kept = v.len();
-                group[..kept].copy_from_slice(&v);
-            }
-            let group = &group[..kept];
-            relation.fill(group);
-            for fact in group {
+            relation.fill(&group);
+            for fact in &group {
                 self.fingerprint ^= hash_syms(relation.seed, &fact.0);
                 if record {
                     self.trail.push(Change::Added(pred, *fact));

@@ -60,6 +60,7 @@ impl Objects {
     }
 
     /// The type of `sym`.
+    #[inline]
     pub fn type_of(&self, sym: Sym) -> Option<ObjectType> {
         self.types.get(sym.index()).copied()
     }

@@ -1,5 +1,6 @@
 //! The quick way of reading an HDDL problem into a compiled domain: one pass over the
-//! bytes, names borrowed from the text, the domain's signatures from the tables
+//! bytes, each name interned as it is scanned (so that a name seen again is a number at
+//! once, and every later lookup an index), the domain's signatures from the tables
 //! `hddl_domain!` emits (its text is not parsed again). It reads the plain problems of
 //! the IPC (ASCII, sections written once, conjunctions of atoms) and declines anything
 //! else, and anything wrong, by returning `None`: [`load_problem`](super::hddl::load_problem)
@@ -7,93 +8,514 @@
 //! accepts, the careful reader accepts too, into the same problem (the same objects,
 //! facts and tasks in the same order).
 
-use std::borrow::Cow;
-
 use rustc_hash::FxHashMap;
 
 use super::ast::OBJECT;
 use super::hddl::{
-    CONST_PREDICATE, Compiled, HDDL_REQUIREMENTS, Loaded, Signatures, TYPE_PREDICATE, order_tree, to_network,
+    CONST_PREDICATE, Compiled, HDDL_REQUIREMENTS, Loaded, Order, Signatures, TYPE_PREDICATE, order_tree,
+    to_network,
 };
 use crate::problem::ProblemBuilder;
 use crate::schema::PredId;
 use crate::symbol::Sym;
+use crate::task::TaskDef;
 
-/// Whether the careful reader refuses `head` or reads it as a formula, never as an atom.
-fn not_atom(head: &str) -> bool {
-    // A `match`: compiled to a test of the length, then of the bytes.
-    matches!(
-        head,
-        "and"
-            | "not"
-            | "or"
-            | "imply"
-            | "exists"
-            | "forall"
-            | "when"
-            | "="
-            | "<"
-            | ">"
-            | "<="
-            | ">="
-            | "increase"
-            | "decrease"
-            | "either"
-    )
+/// The names the reader looks for, interned before the text so that each one's number
+/// is its position here. First the heads that the careful reader refuses or reads as a
+/// formula, never as an atom (see [`not_atom`]).
+const KEYWORDS: [&str; 31] = [
+    "and",
+    "not",
+    "or",
+    "imply",
+    "exists",
+    "forall",
+    "when",
+    "=",
+    "<",
+    ">",
+    "<=",
+    ">=",
+    "increase",
+    "decrease",
+    "either",
+    "define",
+    "problem",
+    ":domain",
+    ":requirements",
+    ":objects",
+    ":init",
+    ":goal",
+    ":htn",
+    "-",
+    ":parameters",
+    ":ordered-subtasks",
+    ":ordered-tasks",
+    ":subtasks",
+    ":tasks",
+    ":ordering",
+    OBJECT,
+];
+
+/// The heads below this number are [`not_atom`].
+const NOT_ATOMS: u32 = kw("define");
+
+/// The number of keyword `name` (a compile error if it is none).
+const fn kw(name: &str) -> u32 {
+    let mut i = 0;
+    while i < KEYWORDS.len() {
+        let k = KEYWORDS[i].as_bytes();
+        let n = name.as_bytes();
+        if k.len() == n.len() {
+            let mut j = 0;
+            while j < k.len() && k[j] == n[j] {
+                j += 1;
+            }
+            if j == k.len() {
+                return i as u32;
+            }
+        }
+        i += 1;
+    }
+    panic!("not a keyword")
 }
 
-#[derive(PartialEq)]
-enum Tok<'a> {
+const AND: u32 = kw("and");
+const NOT: u32 = kw("not");
+const BEFORE: u32 = kw("<");
+const AFTER: u32 = kw(">");
+const DEFINE: u32 = kw("define");
+const PROBLEM: u32 = kw("problem");
+const DOMAIN: u32 = kw(":domain");
+const REQUIREMENTS: u32 = kw(":requirements");
+const OBJECTS: u32 = kw(":objects");
+const INIT: u32 = kw(":init");
+const GOAL: u32 = kw(":goal");
+const HTN: u32 = kw(":htn");
+const MINUS: u32 = kw("-");
+const PARAMETERS: u32 = kw(":parameters");
+const ORDERED_SUBTASKS: u32 = kw(":ordered-subtasks");
+const ORDERED_TASKS: u32 = kw(":ordered-tasks");
+const SUBTASKS: u32 = kw(":subtasks");
+const TASKS: u32 = kw(":tasks");
+const ORDERING: u32 = kw(":ordering");
+const OBJECT_TYPE: u32 = kw(OBJECT);
+
+/// Whether the careful reader refuses head `name` or reads it as a formula, never as an atom.
+fn not_atom(name: u32) -> bool {
+    name < NOT_ATOMS
+}
+
+/// What a byte may be, outside a name.
+const SPACE: u8 = 0;
+const OPEN: u8 = 1;
+const CLOSE: u8 = 2;
+const COMMENT: u8 = 3;
+const NAME: u8 = 4;
+/// Left to the careful reader: other control characters, `!`, `"` (strings), `#` to
+/// `'`, `` ` ``, `{` to DEL, bytes beyond ASCII. A name ends at each of them (see
+/// [`stops`]).
+const BAD: u8 = 5;
+
+static CLASS: [u8; 256] = {
+    let mut t = [BAD; 256];
+    let mut c = 0x2a;
+    while c <= 0x7a {
+        t[c] = NAME;
+        c += 1;
+    }
+    t[b'`' as usize] = BAD;
+    t[b' ' as usize] = SPACE;
+    t[b'\t' as usize] = SPACE;
+    t[b'\n' as usize] = SPACE;
+    t[b'\r' as usize] = SPACE;
+    t[0x0b] = SPACE;
+    t[0x0c] = SPACE;
+    t[b'(' as usize] = OPEN;
+    t[b')' as usize] = CLOSE;
+    t[b';' as usize] = COMMENT;
+    t
+};
+
+/// `0x01` in each byte.
+const ONES: u64 = u64::MAX / 0xff;
+const HIGH: u64 = 0x80 * ONES;
+
+/// The high bit of each zero byte of `x`: exact up to the first one (above it, the
+/// borrow may mark others), which is all that is read of it.
+#[inline(always)]
+fn zeros(x: u64) -> u64 {
+    x.wrapping_sub(ONES) & !x & HIGH
+}
+
+/// The high bit of each byte of `x` (8 bytes of text, the first in the low byte) that is
+/// not a [`NAME`] byte, exact up to the first: below `*`, past `z`, `;` and `` ` ``.
+#[inline(always)]
+fn stops(x: u64) -> u64 {
+    // Subtracting 0x2a sets the high bit of a byte below it, adding 0x05 that of one
+    // past `z` (and a byte beyond ASCII has it); a borrow or carry only comes from a
+    // byte so marked.
+    let out = (x.wrapping_sub(0x2a * ONES) & !x) | x.wrapping_add(0x05 * ONES) | x;
+    (out & HIGH) | zeros(x ^ (0x3b * ONES)) | zeros(x ^ (0x60 * ONES))
+}
+
+/// The key of a name's bytes: each byte with its 0x20 bit set, which lowercases ASCII
+/// capitals and, among [`NAME`] bytes, makes no two others alike (the bytes it would
+/// make alike, `` ` `` and `{` to DEL, are not [`NAME`] bytes).
+#[inline(always)]
+fn fold(x: u64) -> u64 {
+    x | (0x20 * ONES)
+}
+
+/// The first `n` bytes of `x` (`n` below 8).
+#[inline(always)]
+fn first_bytes(x: u64, n: usize) -> u64 {
+    x & ((1u64 << (8 * n)) - 1)
+}
+
+/// The hash of a name's key words.
+#[inline(always)]
+fn hash_words(head: [u64; 2], rest: &[u64]) -> u64 {
+    let mix = |h: u64, w: u64| (h.rotate_left(29) ^ w).wrapping_mul(0xf135_7aea_2e62_a9c5);
+    rest.iter().fold(mix(head[0], head[1]), |h, &w| mix(h, w))
+}
+
+/// The 8 bytes of `chunk` from `at`.
+#[inline(always)]
+fn array8(chunk: &[u8; 16], at: usize) -> [u8; 8] {
+    std::array::from_fn(|k| chunk[at + k])
+}
+
+/// The 8 bytes of `b` from `i`, zeros past its end (a zero byte ends a name).
+#[inline(always)]
+fn word_at(b: &[u8], i: usize) -> u64 {
+    match b.get(i..i + 8).and_then(|w| <[u8; 8]>::try_from(w).ok()) {
+        Some(w) => u64::from_le_bytes(w),
+        None => word_at_end(b, i),
+    }
+}
+
+#[cold]
+fn word_at_end(b: &[u8], i: usize) -> u64 {
+    let rest = b.get(i..).unwrap_or_default();
+    let mut w = [0u8; 8];
+    let n = rest.len().min(8);
+    w[..n].copy_from_slice(&rest[..n]);
+    u64::from_le_bytes(w)
+}
+
+/// The key words of `name`'s bytes (all [`NAME`] bytes): at least two.
+fn key_words(name: &[u8]) -> Vec<u64> {
+    let mut words: Vec<u64> = name
+        .chunks(8)
+        .map(|c| {
+            let mut w = [0u8; 8];
+            w[..c.len()].copy_from_slice(c);
+            let w = fold(u64::from_le_bytes(w));
+            if c.len() == 8 { w } else { first_bytes(w, c.len()) }
+        })
+        .collect();
+    words.resize(words.len().max(2), 0);
+    words
+}
+
+/// One name of the table.
+struct Entry {
+    /// The key of its first 16 bytes (zeros past its end).
+    head: [u64; 2],
+    /// The key words after those, from here in [`Names::rest`].
+    rest: u32,
+    /// Its length in bytes, and where its text (lowercase) starts in [`Names::text`].
+    len: u32,
+    text: u32,
+    /// Not a variable, keyword or `-`.
+    plain: bool,
+}
+
+/// The names of a problem, each numbered once (the [`KEYWORDS`] first).
+///
+/// A name is looked up by its key ([`fold`]) in words of 8 bytes (the last padded with
+/// zeros), at least two: a name of the IPC is two words, compared in registers.
+struct Names {
+    /// Open addressing: a name's number plus one, 0 where free; a power of two long,
+    /// at most a quarter full.
+    slots: Vec<u32>,
+    /// `hash >> shift` is a name's first slot.
+    shift: u32,
+    entries: Vec<Entry>,
+    rest: Vec<u64>,
+    text: String,
+}
+
+impl Names {
+    fn new() -> Self {
+        let mut names = Self {
+            slots: vec![0; 256],
+            shift: 64 - 8,
+            entries: Vec::new(),
+            rest: Vec::new(),
+            text: String::new(),
+        };
+        for k in KEYWORDS {
+            names.intern(k);
+        }
+        names
+    }
+
+    fn len(&self) -> usize {
+        self.entries.len()
+    }
+
+    fn name(&self, id: u32) -> &str {
+        let e = &self.entries[id as usize];
+        &self.text[e.text as usize..][..e.len as usize]
+    }
+
+    /// The number of `name` (of [`NAME`] bytes), given so when it is new.
+    fn intern(&mut self, name: &str) -> u32 {
+        debug_assert!(name.bytes().all(|c| CLASS[c as usize] == NAME));
+        let words = key_words(name.as_bytes());
+        let head = [words[0], words[1]];
+        self.find_or_add(hash_words(head, &words[2..]), name.as_bytes(), head, &words[2..]).0
+    }
+
+    /// The number of the name of `len` bytes whose key words are `head` then `rest` (and
+    /// their hash `hash`), if it has one; and whether it is plain.
+    #[inline(always)]
+    fn find(&self, hash: u64, len: usize, head: [u64; 2], rest: &[u64]) -> Option<(u32, bool)> {
+        let mask = self.slots.len() - 1;
+        let mut at = (hash >> self.shift) as usize & mask;
+        loop {
+            let slot = *self.slots.get(at)?;
+            let e = self.entries.get((slot as usize).wrapping_sub(1))?;
+            if e.head == head && e.len as usize == len && (len <= 16 || self.same_rest(e, rest)) {
+                return Some((slot - 1, e.plain));
+            }
+            at = (at + 1) & mask;
+        }
+    }
+
+    /// The number of `name` (of [`NAME`] bytes), whose key words are `head` then `rest`
+    /// (and their hash `hash`), given so when it is new; and whether it is plain.
+    fn find_or_add(&mut self, hash: u64, name: &[u8], head: [u64; 2], rest: &[u64]) -> (u32, bool) {
+        if let Some(found) = self.find(hash, name.len(), head, rest) {
+            return found;
+        }
+        let mask = self.slots.len() - 1;
+        let mut at = (hash >> self.shift) as usize & mask;
+        while self.slots[at] != 0 {
+            at = (at + 1) & mask;
+        }
+        self.add(at, name, head, rest)
+    }
+
+    #[cold]
+    fn same_rest(&self, e: &Entry, rest: &[u64]) -> bool {
+        self.rest.get(e.rest as usize..e.rest as usize + rest.len()) == Some(rest)
+    }
+
+    /// A new name, in free slot `at`.
+    #[cold]
+    fn add(&mut self, at: usize, name: &[u8], head: [u64; 2], rest: &[u64]) -> (u32, bool) {
+        let id = self.entries.len() as u32;
+        let plain = !matches!(name, [b'?' | b':', ..] | [b'-']);
+        // The text's length is checked before any name is read: offsets fit 32 bits.
+        self.entries.push(Entry {
+            head,
+            rest: self.rest.len() as u32,
+            len: name.len() as u32,
+            text: self.text.len() as u32,
+            plain,
+        });
+        self.rest.extend_from_slice(rest);
+        // ASCII: each byte is its char.
+        self.text.extend(name.iter().map(|c| char::from(c.to_ascii_lowercase())));
+        self.slots[at] = id + 1;
+        if 4 * self.entries.len() > self.slots.len() {
+            self.grow();
+        }
+        (id, plain)
+    }
+
+    fn grow(&mut self) {
+        let size = 2 * self.slots.len();
+        self.shift -= 1;
+        self.slots = vec![0; size];
+        for (id, e) in self.entries.iter().enumerate() {
+            let rest = &self.rest[e.rest as usize..][..(e.len as usize).saturating_sub(9) / 8];
+            let mut at = (hash_words(e.head, rest) >> self.shift) as usize & (size - 1);
+            while self.slots[at] != 0 {
+                at = (at + 1) & (size - 1);
+            }
+            self.slots[at] = id as u32 + 1;
+        }
+    }
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Tok {
     Open,
     Close,
-    Name(&'a str),
+    /// A plain name: not a variable, keyword or `-`.
+    Name(u32),
+    /// Another name: a variable (`?x`), keyword (`:init`) or `-`.
+    Key(u32),
     End,
+    /// A byte left to the careful reader.
+    Bad,
+}
+
+impl Tok {
+    /// The name, plain or not.
+    fn any_name(self) -> Option<u32> {
+        match self {
+            Tok::Name(n) | Tok::Key(n) => Some(n),
+            _ => None,
+        }
+    }
+
+    fn of(id: u32, plain: bool) -> Self {
+        if plain { Tok::Name(id) } else { Tok::Key(id) }
+    }
 }
 
 struct Lex<'a> {
-    s: &'a str,
+    b: &'a [u8],
     i: usize,
-}
-
-fn space(c: u8) -> bool {
-    matches!(c, b' ' | b'\t' | b'\n' | b'\r' | 0x0b | 0x0c)
+    names: Names,
+    /// The key words past the first two of the name being read.
+    rest: Vec<u64>,
 }
 
 impl<'a> Lex<'a> {
-    fn next(&mut self) -> Tok<'a> {
-        let b = self.s.as_bytes();
-        while let Some(&c) = b.get(self.i) {
-            match c {
-                b'(' => {
-                    self.i += 1;
+    fn new(b: &'a [u8]) -> Self {
+        Self { b, i: 0, names: Names::new(), rest: Vec::new() }
+    }
+
+    #[inline(always)]
+    fn next(&mut self) -> Tok {
+        let b = self.b;
+        let mut i = self.i;
+        loop {
+            let Some(&c) = b.get(i) else {
+                self.i = i;
+                return Tok::End;
+            };
+            match CLASS[c as usize] {
+                SPACE => i += 1,
+                OPEN => {
+                    self.i = i + 1;
                     return Tok::Open;
                 }
-                b')' => {
-                    self.i += 1;
+                CLOSE => {
+                    self.i = i + 1;
                     return Tok::Close;
                 }
-                b';' => {
-                    while b.get(self.i).is_some_and(|&c| c != b'\n') {
-                        self.i += 1;
-                    }
+                NAME => {
+                    let (tok, end) = self.word(i);
+                    self.i = end;
+                    return tok;
                 }
-                c if space(c) => self.i += 1,
-                _ => {
-                    let start = self.i;
-                    while b.get(self.i).is_some_and(|&c| !space(c) && !matches!(c, b'(' | b')' | b';')) {
-                        self.i += 1;
-                    }
-                    return Tok::Name(&self.s[start..self.i]);
-                }
+                COMMENT => match comment(b, i) {
+                    Some(end) => i = end,
+                    None => return Tok::Bad,
+                },
+                _ => return Tok::Bad,
             }
         }
-        Tok::End
+    }
+
+    /// The name starting at `i`, 8 bytes at a time: its number (from its key) and where
+    /// it ends.
+    #[inline(always)]
+    fn word(&mut self, i: usize) -> (Tok, usize) {
+        let b = self.b;
+        // Both words at once (one bounds check), but near the end.
+        let Some(&chunk) = b.get(i..).and_then(|r| r.first_chunk::<16>()) else {
+            return self.word_near_end(i);
+        };
+        let (x, y) = (u64::from_le_bytes(array8(&chunk, 0)), u64::from_le_bytes(array8(&chunk, 8)));
+        let stop = stops(x);
+        let (head, len) = if stop != 0 {
+            // At least 1: the first byte is a name's.
+            let n = stop.trailing_zeros() as usize / 8;
+            ([first_bytes(fold(x), n), 0], n)
+        } else {
+            let stop = stops(y);
+            if stop == 0 {
+                return self.long_word(i, [fold(x), fold(y)]);
+            }
+            let n = stop.trailing_zeros() as usize / 8;
+            ([fold(x), first_bytes(fold(y), n)], 8 + n)
+        };
+        let hash = hash_words(head, &[]);
+        let tok = match self.names.find(hash, len, head, &[]) {
+            Some((id, plain)) => Tok::of(id, plain),
+            None => self.new_word(hash, i, len, head),
+        };
+        (tok, i + len)
+    }
+
+    /// [`Lex::word`] where fewer than 16 bytes are left (the zeros past the end stop the
+    /// name).
+    #[cold]
+    fn word_near_end(&mut self, i: usize) -> (Tok, usize) {
+        let b = self.b;
+        let x = word_at(b, i);
+        let stop = stops(x);
+        let (head, len) = if stop != 0 {
+            let n = stop.trailing_zeros() as usize / 8;
+            ([first_bytes(fold(x), n), 0], n)
+        } else {
+            // At most 7 more.
+            let n = (stops(word_at(b, i + 8)).trailing_zeros() as usize / 8).min(7);
+            ([fold(x), first_bytes(fold(word_at(b, i + 8)), n)], 8 + n)
+        };
+        let hash = hash_words(head, &[]);
+        let tok = match self.names.find(hash, len, head, &[]) {
+            Some((id, plain)) => Tok::of(id, plain),
+            None => self.new_word(hash, i, len, head),
+        };
+        (tok, i + len)
+    }
+
+    /// The name of `len` bytes at `i`, seen first (key `head`, hash `hash`).
+    #[cold]
+    fn new_word(&mut self, hash: u64, i: usize, len: usize, head: [u64; 2]) -> Tok {
+        let (id, plain) = self.names.find_or_add(hash, &self.b[i..i + len], head, &[]);
+        Tok::of(id, plain)
+    }
+
+    /// [`Lex::word`] for a name of 16 bytes or more, whose first 16 have key `head`.
+    #[cold]
+    fn long_word(&mut self, start: usize, head: [u64; 2]) -> (Tok, usize) {
+        let b = self.b;
+        let mut i = start + 16;
+        self.rest.clear();
+        loop {
+            let x = word_at(b, i);
+            let stop = stops(x);
+            if stop == 0 {
+                self.rest.push(fold(x));
+                i += 8;
+                continue;
+            }
+            let n = stop.trailing_zeros() as usize / 8;
+            if n > 0 {
+                self.rest.push(first_bytes(fold(x), n));
+            }
+            i += n;
+            break;
+        }
+        let (id, plain) =
+            self.names.find_or_add(hash_words(head, &self.rest), &b[start..i], head, &self.rest);
+        (Tok::of(id, plain), i)
     }
 
     /// A plain name: not a variable, keyword or `-`.
-    fn name(&mut self) -> Option<&'a str> {
+    fn name(&mut self) -> Option<u32> {
         match self.next() {
-            Tok::Name(n) if plain(n) => Some(n),
+            Tok::Name(n) => Some(n),
             _ => None,
         }
     }
@@ -107,7 +529,7 @@ impl<'a> Lex<'a> {
     }
 
     /// The rest of an atom after its `(`: `pred args... )`, arguments appended to `args`.
-    fn atom(&mut self, args: &mut Vec<&'a str>) -> Option<&'a str> {
+    fn atom(&mut self, args: &mut Vec<u32>) -> Option<u32> {
         let head = self.name()?;
         if not_atom(head) {
             return None;
@@ -115,37 +537,47 @@ impl<'a> Lex<'a> {
         loop {
             match self.next() {
                 Tok::Close => return Some(head),
-                Tok::Name(n) if plain(n) => args.push(n),
+                Tok::Name(n) => args.push(n),
                 _ => return None,
             }
         }
     }
 }
 
-fn plain(n: &str) -> bool {
-    // Bytes, not chars: the text is ASCII.
-    !matches!(n.as_bytes(), [b'?' | b':', ..] | [b'-'])
+/// Past the comment at `i`, to the end of its line, if it is ASCII without a string.
+#[cold]
+fn comment(b: &[u8], mut i: usize) -> Option<usize> {
+    while let Some(&c) = b.get(i) {
+        if c == b'\n' {
+            break;
+        }
+        if c >= 0x80 || c == b'"' {
+            return None;
+        }
+        i += 1;
+    }
+    Some(i)
 }
 
 /// Atoms read: (predicate or task, where its arguments start in the shared list).
-struct Atoms<'a> {
-    heads: Vec<(&'a str, usize)>,
-    args: Vec<&'a str>,
+struct Atoms {
+    heads: Vec<(u32, usize)>,
+    args: Vec<u32>,
 }
 
-impl<'a> Atoms<'a> {
+impl Atoms {
     fn new() -> Self {
         Self { heads: Vec::new(), args: Vec::new() }
     }
 
-    fn push(&mut self, lex: &mut Lex<'a>) -> Option<()> {
+    fn push(&mut self, lex: &mut Lex<'_>) -> Option<()> {
         let start = self.args.len();
         let head = lex.atom(&mut self.args)?;
         self.heads.push((head, start));
         Some(())
     }
 
-    fn iter(&self) -> impl Iterator<Item = (&str, &[&'a str])> {
+    fn iter(&self) -> impl Iterator<Item = (u32, &[u32])> {
         self.heads.iter().enumerate().map(|(i, (h, start))| {
             let end = self.heads.get(i + 1).map_or(self.args.len(), |n| n.1);
             (*h, &self.args[*start..end])
@@ -153,27 +585,32 @@ impl<'a> Atoms<'a> {
     }
 }
 
-/// A problem as read, names unresolved.
-struct Raw<'a> {
-    domain: Option<&'a str>,
-    objects: Vec<(&'a str, &'a str)>,
-    init: Atoms<'a>,
-    goal: Atoms<'a>,
+/// A problem as read, names as numbers.
+struct Raw {
+    domain: Option<u32>,
+    objects: Vec<(u32, u32)>,
+    init: Atoms,
+    goal: Atoms,
     positive: Vec<bool>,
-    tasks: Atoms<'a>,
-    ids: Vec<Option<&'a str>>,
-    ordering: Vec<(usize, usize)>,
+    tasks: Atoms,
+    ids: Vec<Option<u32>>,
+    /// The subtasks were `:ordered-subtasks` (or `-tasks`).
+    ordered: bool,
+    /// The pairs of `:ordering`, as subtask positions.
+    pairs: Vec<(usize, usize)>,
 }
 
-fn read(src: &str) -> Option<Raw<'_>> {
-    if !src.is_ascii() || src.contains('"') {
+fn read(src: &str) -> Option<(Raw, Names)> {
+    // Offsets into the names' table are 32 bits (the text's names and the domain's
+    // constants).
+    if src.len() > u32::MAX as usize / 2 {
         return None;
     }
-    let mut lex = Lex { s: src, i: 0 };
+    let mut lex = Lex::new(src.as_bytes());
     lex.open()?;
-    (lex.next() == Tok::Name("define")).then_some(())?;
+    (lex.next() == Tok::Name(DEFINE)).then_some(())?;
     lex.open()?;
-    (lex.next() == Tok::Name("problem")).then_some(())?;
+    (lex.next() == Tok::Name(PROBLEM)).then_some(())?;
     lex.name()?;
     lex.close()?;
     // About what the IPC's problems hold per byte of text: grown at most once or twice.
@@ -188,57 +625,59 @@ fn read(src: &str) -> Option<Raw<'_>> {
         positive: Vec::new(),
         tasks: Atoms::new(),
         ids: Vec::new(),
-        ordering: Vec::new(),
+        ordered: false,
+        pairs: Vec::new(),
     };
-    let mut seen: Vec<&'_ str> = Vec::new();
+    let mut seen: Vec<u32> = Vec::new();
     loop {
         match lex.next() {
             Tok::Close => break,
             Tok::Open => {}
             _ => return None,
         }
-        let Tok::Name(key) = lex.next() else { return None };
+        let key = lex.next().any_name()?;
         if seen.contains(&key) {
             return None;
         }
         match key {
-            ":domain" => {
+            DOMAIN => {
                 raw.domain = Some(lex.name()?);
                 lex.close()?;
             }
-            ":requirements" => loop {
+            REQUIREMENTS => loop {
                 match lex.next() {
                     Tok::Close => break,
-                    Tok::Name(n) if HDDL_REQUIREMENTS.contains(&n) => {}
+                    tok if tok.any_name().is_some_and(|n| HDDL_REQUIREMENTS.contains(&lex.names.name(n))) => {
+                    }
                     _ => return None,
                 }
             },
-            ":objects" => objects(&mut lex, &mut raw.objects)?,
-            ":init" => loop {
+            OBJECTS => objects(&mut lex, &mut raw.objects)?,
+            INIT => loop {
                 match lex.next() {
                     Tok::Close => break,
                     Tok::Open => raw.init.push(&mut lex)?,
                     _ => return None,
                 }
             },
-            ":goal" => {
+            GOAL => {
                 goal(&mut lex, &mut raw)?;
                 lex.close()?;
             }
-            ":htn" => htn(&mut lex, &mut raw)?,
+            HTN => htn(&mut lex, &mut raw)?,
             _ => return None,
         }
         seen.push(key);
     }
-    (lex.next() == Tok::End && raw.domain.is_some()).then_some(raw)
+    (lex.next() == Tok::End && raw.domain.is_some()).then_some((raw, lex.names))
 }
 
-fn objects<'a>(lex: &mut Lex<'a>, out: &mut Vec<(&'a str, &'a str)>) -> Option<()> {
+fn objects(lex: &mut Lex<'_>, out: &mut Vec<(u32, u32)>) -> Option<()> {
     let mut pending = 0;
     loop {
         match lex.next() {
             Tok::Close => break,
-            Tok::Name("-") => {
+            Tok::Key(MINUS) => {
                 if pending == 0 {
                     return None;
                 }
@@ -249,8 +688,8 @@ fn objects<'a>(lex: &mut Lex<'a>, out: &mut Vec<(&'a str, &'a str)>) -> Option<(
                 }
                 pending = 0;
             }
-            Tok::Name(n) if plain(n) => {
-                out.push((n, OBJECT));
+            Tok::Name(n) => {
+                out.push((n, OBJECT_TYPE));
                 pending += 1;
             }
             _ => return None,
@@ -260,20 +699,20 @@ fn objects<'a>(lex: &mut Lex<'a>, out: &mut Vec<(&'a str, &'a str)>) -> Option<(
 }
 
 /// `(:goal` after its keyword: `(and literal ...)`, one literal or `()`.
-fn goal<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
+fn goal(lex: &mut Lex<'_>, raw: &mut Raw) -> Option<()> {
     lex.open()?;
-    let literal = |lex: &mut Lex<'a>, raw: &mut Raw<'a>, first: Tok<'a>| -> Option<()> {
-        let positive = first != Tok::Name("not");
+    let literal = |lex: &mut Lex<'_>, raw: &mut Raw, first: Tok| -> Option<()> {
+        let positive = first != Tok::Name(NOT);
         if positive {
             let Tok::Name(head) = first else { return None };
-            if not_atom(head) || !plain(head) {
+            if not_atom(head) {
                 return None;
             }
             let start = raw.goal.args.len();
             loop {
                 match lex.next() {
                     Tok::Close => break,
-                    Tok::Name(n) if plain(n) => raw.goal.args.push(n),
+                    Tok::Name(n) => raw.goal.args.push(n),
                     _ => return None,
                 }
             }
@@ -287,7 +726,7 @@ fn goal<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
         Some(())
     };
     conjunction(lex, |lex, first| {
-        if first == Tok::Close || first == Tok::Name("and") {
+        if first == Tok::Close || first == Tok::Name(AND) {
             return None;
         }
         literal(lex, raw, first)
@@ -296,13 +735,10 @@ fn goal<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
 
 /// After a formula's `(`: `)`, `and` with its parenthesised items, or one item. `item`
 /// reads an item on from its first token (its `(` read) through its `)`.
-fn conjunction<'a>(
-    lex: &mut Lex<'a>,
-    mut item: impl FnMut(&mut Lex<'a>, Tok<'a>) -> Option<()>,
-) -> Option<()> {
+fn conjunction<'a>(lex: &mut Lex<'a>, mut item: impl FnMut(&mut Lex<'a>, Tok) -> Option<()>) -> Option<()> {
     match lex.next() {
         Tok::Close => Some(()),
-        Tok::Name("and") => loop {
+        Tok::Name(AND) => loop {
             match lex.next() {
                 Tok::Close => return Some(()),
                 Tok::Open => {
@@ -317,58 +753,58 @@ fn conjunction<'a>(
 }
 
 /// `(:htn` after its keyword: `:parameters ()`, the subtasks, their `:ordering`.
-fn htn<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
+fn htn(lex: &mut Lex<'_>, raw: &mut Raw) -> Option<()> {
     let mut ordered = None;
-    let mut pairs: Vec<(&'a str, &'a str)> = Vec::new();
-    let mut keys: Vec<&'a str> = Vec::new();
+    let mut pairs: Vec<(u32, u32)> = Vec::new();
+    let mut keys: Vec<u32> = Vec::new();
     loop {
         let key = match lex.next() {
             Tok::Close => break,
-            Tok::Name(k) => k,
-            _ => return None,
+            tok => tok.any_name()?,
         };
         // A key given twice: the careful reader says what it makes of it.
         if keys.contains(&key) {
             return None;
         }
         match key {
-            ":parameters" => {
+            PARAMETERS => {
                 lex.open()?;
                 lex.close()?;
             }
-            ":ordered-subtasks" | ":ordered-tasks" | ":subtasks" | ":tasks" => {
+            ORDERED_SUBTASKS | ORDERED_TASKS | SUBTASKS | TASKS => {
                 if ordered.is_some() {
                     return None;
                 }
-                ordered = Some(key.starts_with(":ordered"));
+                ordered = Some(key == ORDERED_SUBTASKS || key == ORDERED_TASKS);
                 subtasks(lex, raw)?;
             }
-            ":ordering" => ordering(lex, &mut pairs)?,
+            ORDERING => ordering(lex, &mut pairs)?,
             _ => return None,
         }
         keys.push(key);
     }
-    let n = raw.ids.len();
-    if ordered == Some(true) {
-        raw.ordering.extend((1..n).map(|i| (i - 1, i)));
-    }
-    let index = |id: &str| raw.ids.iter().position(|i| *i == Some(id));
-    for (a, b) in &pairs {
-        let (a, b) = (index(a)?, index(b)?);
-        raw.ordering.push((a, b));
-    }
+    raw.ordered = ordered == Some(true);
+    // Each id's subtask, by the id's number; an id given twice is declined.
+    let mut at = vec![usize::MAX; lex.names.len()];
     for (i, id) in raw.ids.iter().enumerate() {
-        if let Some(id) = id
-            && raw.ids[..i].contains(&Some(id))
-        {
-            return None;
+        if let Some(id) = *id {
+            let slot = &mut at[id as usize];
+            if *slot != usize::MAX {
+                return None;
+            }
+            *slot = i;
         }
+    }
+    let index = |id: u32| at.get(id as usize).copied().filter(|&i| i != usize::MAX);
+    for &(a, b) in &pairs {
+        let (a, b) = (index(a)?, index(b)?);
+        raw.pairs.push((a, b));
     }
     Some(())
 }
 
 /// One subtask after its `(`: `id (task args))` or `task args)`.
-fn subtask<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
+fn subtask(lex: &mut Lex<'_>, raw: &mut Raw) -> Option<()> {
     let first = lex.name()?;
     if not_atom(first) {
         return None;
@@ -386,7 +822,7 @@ fn subtask<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
             loop {
                 match tok {
                     Tok::Close => break,
-                    Tok::Name(n) if plain(n) => raw.tasks.args.push(n),
+                    Tok::Name(n) => raw.tasks.args.push(n),
                     _ => return None,
                 }
                 tok = lex.next();
@@ -398,11 +834,11 @@ fn subtask<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
     Some(())
 }
 
-fn subtasks<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
+fn subtasks(lex: &mut Lex<'_>, raw: &mut Raw) -> Option<()> {
     lex.open()?;
     match lex.next() {
         Tok::Close => Some(()),
-        Tok::Name("and") => loop {
+        Tok::Name(AND) => loop {
             match lex.next() {
                 Tok::Close => return Some(()),
                 Tok::Open => subtask(lex, raw)?,
@@ -414,15 +850,15 @@ fn subtasks<'a>(lex: &mut Lex<'a>, raw: &mut Raw<'a>) -> Option<()> {
     }
 }
 
-fn ordering<'a>(lex: &mut Lex<'a>, out: &mut Vec<(&'a str, &'a str)>) -> Option<()> {
+fn ordering(lex: &mut Lex<'_>, out: &mut Vec<(u32, u32)>) -> Option<()> {
     lex.open()?;
-    let pair = |lex: &mut Lex<'a>, out: &mut Vec<(&'a str, &'a str)>, op: Tok<'a>| -> Option<()> {
+    let pair = |lex: &mut Lex<'_>, out: &mut Vec<(u32, u32)>, op: Tok| -> Option<()> {
         let Tok::Name(op) = op else { return None };
         let (a, b) = (lex.name()?, lex.name()?);
         lex.close()?;
         match op {
-            "<" => out.push((a, b)),
-            ">" => out.push((b, a)),
+            BEFORE => out.push((a, b)),
+            AFTER => out.push((b, a)),
             _ => return None,
         }
         Some(())
@@ -452,74 +888,94 @@ fn type_known(sig: &Signatures, ty: &str) -> bool {
     ty == OBJECT || sig.types.iter().any(|t| t.0 == ty || t.1 == ty)
 }
 
+/// Not looked up yet, in a table by name number.
+const UNSEEN: u32 = u32::MAX;
+/// Looked up, and not there.
+const UNKNOWN: u32 = u32::MAX - 1;
+
+/// A predicate or task looked up by its name's number, once: its entry in `found`.
+struct Lookups<T> {
+    by_name: Vec<u32>,
+    found: Vec<(T, Vec<u16>)>,
+}
+
+impl<T> Lookups<T> {
+    fn new(names: usize) -> Self {
+        Self { by_name: vec![UNSEEN; names], found: Vec::new() }
+    }
+
+    /// The entry of name `id`, looked up by `find` the first time.
+    #[inline(always)]
+    fn get(&mut self, id: u32, find: impl FnOnce() -> Option<(T, Vec<u16>)>) -> Option<&(T, Vec<u16>)> {
+        let slot = self.by_name.get_mut(id as usize)?;
+        if *slot == UNSEEN {
+            *slot = match find() {
+                Some(f) => {
+                    self.found.push(f);
+                    (self.found.len() - 1) as u32
+                }
+                None => UNKNOWN,
+            };
+        }
+        self.found.get(*slot as usize)
+    }
+}
+
 /// Reads `src` into `compiled` as [`load_problem`](super::hddl::load_problem) does, or
 /// `None` (see the module's documentation).
 pub(super) fn load(compiled: &Compiled, src: &str) -> Option<Loaded> {
-    // PDDL is case-insensitive: lowercased at once, so that every name is a slice.
-    let text = if src.bytes().any(|c| c.is_ascii_uppercase()) {
-        Cow::Owned(src.to_ascii_lowercase())
-    } else {
-        Cow::Borrowed(src)
-    };
-    let raw = read(&text)?;
+    let (raw, mut names) = read(src)?;
     let sig = compiled.signatures;
-    if raw.domain != Some(sig.name) {
+    if names.name(raw.domain?) != sig.name {
         return None;
     }
+    // The domain's constants, numbered like the problem's names (a constant of other
+    // bytes than a name's, which the problem could only name in a way declined, is left
+    // to the careful reader).
+    let mut constants = Vec::with_capacity(sig.constants.len());
+    for (c, _) in sig.constants {
+        constants.push(c.bytes().all(|c| CLASS[c as usize] == NAME).then(|| names.intern(c))?);
+    }
+    let names = &names;
     let mut types = Types::new(sig);
     // Every name the problem may use: constants, then objects, each once.
-    let mut declared: FxHashMap<&str, ()> = FxHashMap::default();
-    declared.reserve(sig.constants.len() + raw.objects.len());
-    for (c, _) in sig.constants {
-        declared.insert(c, ());
+    let mut declared = vec![false; names.len()];
+    for &c in &constants {
+        declared[c as usize] = true;
     }
-    for (o, ty) in &raw.objects {
-        if declared.insert(o, ()).is_some() || !type_known(sig, ty) {
+    for &(o, ty) in &raw.objects {
+        if std::mem::replace(&mut declared[o as usize], true) || !type_known(sig, names.name(ty)) {
             return None;
         }
     }
     let schema = compiled.domain.schema;
-    // The first declaration counts, as in the careful reader.
-    let mut preds: FxHashMap<&str, (PredId, Vec<u16>)> = FxHashMap::default();
-    for &(name, params) in sig.predicates.iter().rev() {
-        match schema.predicate_named(name) {
-            Some(p) => preds.insert(name, (p, params.iter().map(|t| types.id(t)).collect())),
-            None => preds.remove(name),
-        };
-    }
     let mut b = ProblemBuilder::new(schema).ok()?;
     // The problem's facts, and about two type facts per object.
     b.reserve_facts(raw.init.heads.len() + 2 * (sig.constants.len() + raw.objects.len()));
-    let constants = sig.constants.iter().map(|(n, ty)| (*n, *ty));
-    let objects = raw.objects.iter().map(|(n, ty)| (*n, *ty));
-    // The type facts of each type, walked up the hierarchy once; each object's type.
-    let mut chains: FxHashMap<&str, Vec<PredId>> = FxHashMap::default();
+    let constants = constants.iter().zip(sig.constants).map(|(&n, (_, ty))| (n, *ty));
+    let objects = raw.objects.iter().map(|&(n, ty)| (n, names.name(ty)));
+    // Each name's symbol; each symbol's type; the type facts of each type, walked up
+    // the hierarchy once.
+    let mut fits = Fits { objects: vec![(Sym::NONE, u16::MAX); names.len()] };
+    let mut chains: Vec<Option<Vec<PredId>>> = Vec::new();
     let mut name_buf = String::new();
-    let mut of_sym: Vec<u16> = Vec::with_capacity(sig.constants.len() + raw.objects.len());
-    for (i, (name, ty)) in constants.chain(objects).enumerate() {
+    for (i, (id, ty)) in constants.chain(objects).enumerate() {
+        let name = names.name(id);
         let sym = b.object_named(name, OBJECT).ok()?;
-        if of_sym.len() <= sym.index() {
-            of_sym.resize(sym.index() + 1, u16::MAX);
-        }
-        of_sym[sym.index()] = types.id(ty);
-        let chain = chains.entry(ty).or_insert_with(|| {
-            let mut out = Vec::new();
-            let mut ty = ty;
-            for _ in 0..=sig.types.len() {
-                name_buf.clear();
-                name_buf.push_str(TYPE_PREDICATE);
-                name_buf.push_str(ty);
-                if let Some(p) = schema.predicate_named(&name_buf) {
-                    out.push(p);
-                }
-                match sig.types.iter().find(|t| t.0 == ty) {
-                    Some(t) if ty != OBJECT => ty = t.1,
-                    _ => break,
-                }
+        let t = types.id(ty);
+        fits.objects[id as usize] = (sym, t);
+        let fresh;
+        let chain: &[PredId] = if t == u16::MAX {
+            // Shared by the types beyond `u16`'s numbers: each one's own.
+            fresh = type_chain(compiled, ty, &mut name_buf);
+            &fresh
+        } else {
+            if chains.len() <= t as usize {
+                chains.resize(t as usize + 1, None);
             }
-            out
-        });
-        for &p in chain.iter() {
+            chains[t as usize].get_or_insert_with(|| type_chain(compiled, ty, &mut name_buf))
+        };
+        for &p in chain {
             b.fact(p, &[sym]).ok()?;
         }
         if i < sig.constants.len() {
@@ -531,55 +987,103 @@ pub(super) fn load(compiled: &Compiled, src: &str) -> Option<Loaded> {
             }
         }
     }
+    let mut preds: Lookups<PredId> = Lookups::new(names.len());
     let mut syms = Vec::new();
-    let fits =
-        |b: &ProblemBuilder, types: &mut Types<'_>, params: &[u16], args: &[&str], syms: &mut Vec<Sym>| {
-            fits(b, types, &of_sym, params, args, syms)
-        };
     for (name, args) in raw.init.iter() {
-        let (p, params) = preds.get(name)?;
-        fits(&b, &mut types, params, args, &mut syms)?;
+        let (p, params) = preds.get(name, || predicate(compiled, &mut types, names.name(name)))?;
+        fits.check(&mut types, params, args, &mut syms)?;
         b.fact(*p, &syms).ok()?;
     }
     for ((name, args), &positive) in raw.goal.iter().zip(&raw.positive) {
-        let (p, params) = preds.get(name)?;
-        fits(&b, &mut types, params, args, &mut syms)?;
+        let (p, params) = preds.get(name, || predicate(compiled, &mut types, names.name(name)))?;
+        fits.check(&mut types, params, args, &mut syms)?;
         b.goal(*p, &syms, positive).ok()?;
     }
+    let mut defs: Lookups<&'static TaskDef> = Lookups::new(names.len());
     let mut tasks = Vec::with_capacity(raw.ids.len());
     for (name, args) in raw.tasks.iter() {
-        // Tasks before actions, as `HddlDomain::signature` looks them up.
-        let (_, params) = sig.tasks.iter().find(|t| t.0 == name)?;
-        let params: Vec<u16> = params.iter().map(|t| types.id(t)).collect();
-        fits(&b, &mut types, &params, args, &mut syms)?;
-        let def = compiled.domain.task(name)?;
+        let (def, params) = defs.get(name, || {
+            let name = names.name(name);
+            // Tasks before actions, as `HddlDomain::signature` looks them up.
+            let (_, params) = sig.tasks.iter().find(|t| t.0 == name)?;
+            let params = params.iter().map(|t| types.id(t)).collect();
+            Some((compiled.domain.task(name)?, params))
+        })?;
+        fits.check(&mut types, params, args, &mut syms)?;
         tasks.push(b.make_task(def, &syms).ok()?);
     }
-    let order = order_tree(tasks.len(), &raw.ordering)?;
-    b.network(to_network(&order, &tasks)).ok()?;
+    b.network(to_network(&order_of(tasks.len(), raw.ordered, &raw.pairs)?, &tasks)).ok()?;
     Some(Loaded { problem: b.build() })
 }
 
-/// The symbols of `args` into `syms`, if each is an object of its parameter's type.
-fn fits(
-    b: &ProblemBuilder,
-    types: &mut Types<'_>,
-    of_sym: &[u16],
-    params: &[u16],
-    args: &[&str],
-    syms: &mut Vec<Sym>,
-) -> Option<()> {
-    if params.len() != args.len() {
-        return None;
+/// The predicate called `name` and its parameters' types: its first declaration, as in
+/// the careful reader.
+fn predicate(compiled: &Compiled, types: &mut Types<'_>, name: &str) -> Option<(PredId, Vec<u16>)> {
+    let (_, params) = compiled.signatures.predicates.iter().find(|p| p.0 == name)?;
+    let p = compiled.domain.schema.predicate_named(name)?;
+    Some((p, params.iter().map(|t| types.id(t)).collect()))
+}
+
+/// The type predicates of an object of type `ty`: its own, its parent's, and so on up.
+fn type_chain(compiled: &Compiled, mut ty: &str, name_buf: &mut String) -> Vec<PredId> {
+    let (sig, schema) = (compiled.signatures, compiled.domain.schema);
+    let mut out = Vec::new();
+    for _ in 0..=sig.types.len() {
+        name_buf.clear();
+        name_buf.push_str(TYPE_PREDICATE);
+        name_buf.push_str(ty);
+        if let Some(p) = schema.predicate_named(name_buf) {
+            out.push(p);
+        }
+        match sig.types.iter().find(|t| t.0 == ty) {
+            Some(t) if ty != OBJECT => ty = t.1,
+            _ => break,
+        }
     }
-    syms.clear();
-    for (&want, a) in params.iter().zip(args) {
-        let sym = b.sym(a).ok()?;
-        let found = *of_sym.get(sym.index())?;
-        types.sub(found, want).then_some(())?;
-        syms.push(sym);
+    out
+}
+
+/// The order of `n` subtasks, [`order_tree`]'s: worked out at once for a list given in
+/// order or a set with no order (what `order_tree` makes of them, without its closure of
+/// `n` by `n`).
+fn order_of(n: usize, ordered: bool, pairs: &[(usize, usize)]) -> Option<Order> {
+    if pairs.is_empty() {
+        return Some(match n {
+            1 => Order::Task(0),
+            _ if ordered || n == 0 => Order::Ordered((0..n).map(Order::Task).collect()),
+            _ => Order::Unordered((0..n).map(Order::Task).collect()),
+        });
     }
-    Some(())
+    // As the careful reader lists them: the chain of ordered subtasks first.
+    let mut all: Vec<(usize, usize)> =
+        if ordered { (1..n).map(|i| (i - 1, i)).collect() } else { Vec::new() };
+    all.extend_from_slice(pairs);
+    order_tree(n, &all)
+}
+
+/// Checks a list of arguments, by the table of the objects.
+struct Fits {
+    /// Each name's symbol and type (`u16::MAX`, no type's, for a name that is no object).
+    objects: Vec<(Sym, u16)>,
+}
+
+impl Fits {
+    /// The symbols of `args` into `syms`, if each is an object of its parameter's type.
+    #[inline(always)]
+    fn check(&self, types: &mut Types<'_>, params: &[u16], args: &[u32], syms: &mut Vec<Sym>) -> Option<()> {
+        if params.len() != args.len() {
+            return None;
+        }
+        syms.clear();
+        for (&want, &a) in params.iter().zip(args) {
+            let (sym, found) = *self.objects.get(a as usize)?;
+            if found != want || found == u16::MAX {
+                types.sub(found, want).then_some(())?;
+            }
+            syms.push(sym);
+        }
+        Some(())
+    }
 }
 
 /// The type names seen, numbered, and which is below which, worked out when first asked.
@@ -607,6 +1111,7 @@ impl<'a> Types<'a> {
         i
     }
 
+    #[inline]
     fn sub(&mut self, ty: u16, ancestor: u16) -> bool {
         if ty == u16::MAX || ancestor == u16::MAX {
             return false;
@@ -619,5 +1124,134 @@ impl<'a> Types<'a> {
             .below
             .entry((ty, ancestor))
             .or_insert_with(|| is_subtype(sig, names[ty as usize], names[ancestor as usize]))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Tokens as text: what the reader before the interning made of `src` (lowercased
+    /// whole, split at spaces, parentheses and comments), `None` at a byte it left to
+    /// the careful reader.
+    fn plain_tokens(src: &str) -> Vec<Option<String>> {
+        let s = src.to_ascii_lowercase();
+        let b = s.as_bytes();
+        let (mut i, mut out) = (0, Vec::new());
+        while i < b.len() {
+            match b[i] {
+                b'(' | b')' => {
+                    out.push(Some((b[i] as char).to_string()));
+                    i += 1;
+                }
+                b';' => {
+                    while i < b.len() && b[i] != b'\n' {
+                        i += 1;
+                    }
+                }
+                c if c.is_ascii_whitespace() || c == 0x0b => i += 1,
+                _ => {
+                    let start = i;
+                    while i < b.len() && !b" \t\n\r\x0b\x0c();".contains(&b[i]) {
+                        i += 1;
+                    }
+                    out.push(Some(s[start..i].to_string()));
+                }
+            }
+        }
+        out
+    }
+
+    fn tokens(src: &str) -> Vec<Option<String>> {
+        let mut lex = Lex::new(src.as_bytes());
+        let mut out = Vec::new();
+        loop {
+            match lex.next() {
+                Tok::End => return out,
+                Tok::Open => out.push(Some("(".into())),
+                Tok::Close => out.push(Some(")".into())),
+                tok @ (Tok::Name(n) | Tok::Key(n)) => {
+                    let name = lex.names.name(n).to_string();
+                    let plain = !matches!(name.as_bytes(), [b'?' | b':', ..] | [b'-']);
+                    assert_eq!(matches!(tok, Tok::Name(_)), plain, "{name}");
+                    out.push(Some(name));
+                }
+                Tok::Bad => {
+                    out.push(None);
+                    return out;
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn names_of_every_length_and_case_read_as_the_plain_tokenizer_does() {
+        // Names across the 8- and 16-byte words (and the 16 bytes read at once), at the
+        // end of the text, before every kind of stop; the same name in two cases.
+        let alphabet = b"abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-?:<=>@[]^*+,./";
+        let stops = [" ", "\t", "\n", "\r\n", "(", ")", ";;; a comment (here)\n", "\x0b", "\x0c"];
+        let mut x: u64 = 0x2545_f491_4f6c_dd1d;
+        let mut rand = |n: usize| {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x % n as u64) as usize
+        };
+        for round in 0..300 {
+            let mut src = String::new();
+            for _ in 0..rand(12) + 1 {
+                let len = rand(40) + 1;
+                for _ in 0..len {
+                    src.push(alphabet[rand(alphabet.len())] as char);
+                }
+                if round % 7 == 0 {
+                    src.push_str(" WayPoint12 waypoint12 ");
+                }
+                src.push_str(stops[rand(stops.len())]);
+            }
+            // Ending in a name, with fewer than 16 bytes after its start.
+            src.push_str(&"Zz9".repeat(rand(6) + 1)[..rand(3) + 1]);
+            assert_eq!(tokens(&src), plain_tokens(&src), "{src:?}");
+        }
+    }
+
+    #[test]
+    fn a_name_is_one_number_whatever_its_case() {
+        let mut names = Names::new();
+        let long = "a_name_longer_than_sixteen_bytes";
+        let ids: Vec<u32> = (0..500).map(|i| names.intern(&format!("{long}{i}"))).collect();
+        let src: String = (0..500).map(|i| format!("{} ", format!("{long}{i}").to_uppercase())).collect();
+        let mut lex = Lex { names, ..Lex::new(src.as_bytes()) };
+        for &id in &ids {
+            assert!(lex.next() == Tok::Name(id));
+        }
+        assert!(lex.next() == Tok::End);
+        let prefix = lex.names.intern(&long[..16]);
+        assert_ne!(prefix, lex.names.intern(long));
+        assert_eq!(lex.names.name(prefix), &long[..16]);
+        assert_eq!(lex.names.intern("AND"), AND);
+    }
+
+    #[test]
+    fn bytes_of_no_plain_name_are_left_to_the_careful_reader() {
+        for bad in
+            ["a!b", "#a", "a`b", "{a}", "a|b", "a~b", "a\x7fb", "a\x01b", "caf\u{e9}", "\"a\"", "; \"\na"]
+        {
+            assert_eq!(tokens(&format!("(x {bad})")).last(), Some(&None), "{bad:?}");
+        }
+    }
+
+    #[test]
+    fn an_order_given_whole_is_order_trees() {
+        for n in 0..7 {
+            let chain: Vec<(usize, usize)> = (1..n).map(|i| (i - 1, i)).collect();
+            assert_eq!(order_of(n, true, &[]), order_tree(n, &chain), "{n} ordered");
+            assert_eq!(order_of(n, false, &[]), order_tree(n, &[]), "{n} unordered");
+            if n >= 2 {
+                let pairs = [(n - 1, 0)];
+                assert_eq!(order_of(n, false, &pairs), order_tree(n, &pairs), "{n}");
+                assert_eq!(order_of(n, true, &pairs), None, "{n}: a cycle");
+            }
+        }
     }
 }
