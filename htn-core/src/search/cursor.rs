@@ -42,7 +42,7 @@ impl Span {
 /// back to them, and it comes back once the nodes above have been popped), so each list
 /// is a stack: the top node's runs end each lane, and it refills them by truncating its
 /// lanes to where its runs start. A node costs a few entries of each lane, not an
-/// allocation per list, and popping one frees nothing.
+/// allocation per list, and popping one truncates them.
 #[derive(Default)]
 pub(super) struct Lanes {
     /// The candidates' routes in their nodes' agendas (where their tasks are).
@@ -141,7 +141,7 @@ pub(super) struct Cursor {
     /// Which ordering of descent ordering made `decomp_order` (see
     /// [`Search::load_ranked`]).
     ranked: u64,
-    /// The candidate tasks, with their routes.
+    /// The candidate tasks, by their routes in the node's agenda.
     pub(super) cands: Span,
     pub(super) cand: u32,
     /// The position of the decomposition being tried, in `decomp_order` if that is set
