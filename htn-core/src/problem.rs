@@ -110,6 +110,12 @@ impl ProblemBuilder {
         })
     }
 
+    /// Makes room for `additional` more objects (a reader that knows how many there are
+    /// saves the tables' growing).
+    pub fn reserve_objects(&mut self, additional: usize) {
+        self.objects.reserve(additional);
+    }
+
     /// Declares an object of type `ty`.
     pub fn object(&mut self, name: &str, ty: ObjectType) -> Result<Sym, ProblemError> {
         self.objects.add(name, ty)
@@ -157,7 +163,7 @@ impl ProblemBuilder {
 
     /// Checks that `pred(args)` is a fact of the schema: a known predicate, its arity and
     /// argument types.
-    #[inline]
+    #[inline(always)]
     fn check_atom(&self, pred: PredId, args: &[Sym]) -> Result<(), ProblemError> {
         // Each argument of its parameter's type exactly: the common case, checked at once
         // (a subtype, and every mistake, below).
@@ -181,7 +187,7 @@ impl ProblemBuilder {
     }
 
     /// Adds the initial fact `pred(args)`.
-    #[inline]
+    #[inline(always)]
     pub fn fact(&mut self, pred: PredId, args: &[Sym]) -> Result<(), ProblemError> {
         self.check_atom(pred, args)?;
         self.facts.push((pred, padded(args)));

@@ -379,8 +379,7 @@ impl Relation {
 
     /// Fills an empty relation with `facts`, sorted and without duplicates: each bucket
     /// allocated once at its size and filled in order.
-    #[inline(never)]
-    fn fill(&mut self, facts: &[Fact]) {
+    fn fill(&mut self, facts: &[Fact], counts: &mut Vec<u32>) {
         debug_assert_eq!(self.len, 0);
         self.len = facts.len();
         // Position 0: the facts of one value are consecutive, the largest value last.
@@ -390,17 +389,14 @@ impl Relation {
         for run in facts.chunk_by(|a, b| a.0[0] == b.0[0]) {
             *self.first.bucket_mut(run[0].0[0]) = run.to_vec();
         }
-        let mut counts: Vec<u32> = Vec::new();
         for (pos, index) in self.rest.iter_mut().enumerate() {
             let pos = pos + 1;
             counts.clear();
+            let top = facts.iter().map(|f| f.0[pos].index()).filter(|&i| i < DENSE).max();
+            counts.resize(top.map_or(0, |i| i + 1), 0);
             for f in facts {
-                let i = f.0[pos].index();
-                if i < DENSE {
-                    if counts.len() <= i {
-                        counts.resize(i + 1, 0);
-                    }
-                    counts[i] += 1;
+                if let Some(n) = counts.get_mut(f.0[pos].index()) {
+                    *n += 1;
                 }
             }
             if let Some(top) = counts.len().checked_sub(1) {
@@ -426,60 +422,111 @@ impl Relation {
     }
 }
 
-/// How the facts of one predicate become words for sorting: when the arguments of each
-/// fit one word together (a problem's objects are numbered densely from 0, so a few bits
-/// each), in order, with only the padding past the arity, a fact is its arguments' bits
-/// end to end, the first highest: the words' order is the facts' ([`order`]), and a
-/// word is cheaper to compare and move.
-#[derive(Clone, Copy)]
-struct Packing {
+/// The facts of one predicate in [`State::add_sorted`].
+struct Group {
     arity: usize,
     count: usize,
-    /// The OR of every argument (as many bits as the largest).
-    any: u32,
-    /// No fact has other than [`Sym::NONE`] past the arity.
+    /// Every fact has [`Sym::NONE`] past the arity.
     padded: bool,
 }
 
-impl Packing {
-    #[inline]
-    fn see(&mut self, fact: &Fact) {
-        self.count += 1;
-        for s in &fact.0[..self.arity] {
-            self.any |= s.0;
+/// A fact's first arguments as one number whose order is the facts' ([`order`]): for a
+/// predicate of at most [`SortKey::ARITY`] whose facts are padded, a fact is its key (the
+/// rest is padding), cheaper to compare and move.
+trait SortKey: Copy + Ord + Default {
+    const ARITY: usize;
+    fn of(fact: &Fact) -> Self;
+    fn fact(self) -> Fact;
+
+    /// Whether `fact`, of a predicate of `arity`, is padded past its key (and its arity).
+    #[inline(always)]
+    fn padded(fact: &Fact, arity: usize) -> bool {
+        arity <= Self::ARITY && fact.0[Self::ARITY..].iter().all(|s| *s == Sym::NONE)
+    }
+}
+
+impl SortKey for u64 {
+    const ARITY: usize = 2;
+
+    #[inline(always)]
+    fn of(fact: &Fact) -> Self {
+        pair(fact, 0)
+    }
+
+    #[inline(always)]
+    fn fact(self) -> Fact {
+        let n = Sym::NONE;
+        Fact([Sym((self >> 32) as u32), Sym(self as u32), n, n, n, n])
+    }
+}
+
+impl SortKey for u128 {
+    const ARITY: usize = 4;
+
+    #[inline(always)]
+    fn of(fact: &Fact) -> Self {
+        (u128::from(pair(fact, 0)) << 64) | u128::from(pair(fact, 2))
+    }
+
+    #[inline(always)]
+    fn fact(self) -> Fact {
+        let (a, b) = ((self >> 64) as u64, self as u64);
+        let n = Sym::NONE;
+        Fact([Sym((a >> 32) as u32), Sym(a as u32), Sym((b >> 32) as u32), Sym(b as u32), n, n])
+    }
+}
+
+/// The keys of the groups sorted as `K`, grouped by predicate.
+struct Keys<K> {
+    keys: Vec<K>,
+    /// Where each predicate's keys start (and the next one's, its end).
+    starts: Vec<usize>,
+    next: Vec<usize>,
+}
+
+impl<K: SortKey> Keys<K> {
+    fn new(groups: &[Group]) -> Self {
+        let mut starts = Vec::with_capacity(groups.len() + 1);
+        starts.push(0);
+        for g in groups {
+            let mine = g.padded && Self::mine(g);
+            starts.push(starts[starts.len() - 1] + if mine { g.count } else { 0 });
         }
-        for s in &fact.0[self.arity..] {
-            self.padded &= *s == Sym::NONE;
+        Self { keys: vec![K::default(); starts[groups.len()]], next: starts.clone(), starts }
+    }
+
+    /// Whether a padded group's keys are `K`s: the narrowest key for its arity.
+    fn mine(g: &Group) -> bool {
+        g.arity <= K::ARITY && (K::ARITY == 2 || g.arity > 2)
+    }
+
+    /// `fact` as a key of group `pred`, if its keys are `K`s.
+    #[inline(always)]
+    fn place(&mut self, pred: PredId, g: &Group, fact: &Fact) -> bool {
+        if !(g.padded && Self::mine(g)) {
+            return false;
         }
+        let at = &mut self.next[pred.index()];
+        self.keys[*at] = K::of(fact);
+        *at += 1;
+        true
     }
 
-    /// Bits per argument.
-    #[inline]
-    fn bits(&self) -> u32 {
-        u32::BITS - self.any.leading_zeros()
-    }
-
-    #[inline]
-    fn packs(&self) -> bool {
-        self.padded && self.bits() as usize * self.arity <= 64
-    }
-
-    #[inline]
-    fn pack(&self, fact: &Fact) -> u64 {
-        let bits = self.bits();
-        fact.0[..self.arity].iter().fold(0, |k, s| (k << bits) | u64::from(s.0))
-    }
-
-    #[inline]
-    fn unpack(&self, mut key: u64) -> Fact {
-        let bits = self.bits();
-        let mask = (1u64 << bits) - 1;
-        let mut fact = Fact([Sym::NONE; MAX_ARITY]);
-        for s in fact.0[..self.arity].iter_mut().rev() {
-            *s = Sym((key & mask) as u32);
-            key >>= bits;
+    /// Group `p`'s facts, sorted and each once, into `out`, if its keys are `K`s.
+    fn take(&mut self, p: usize, g: &Group, out: &mut Vec<Fact>) -> bool {
+        if !(g.padded && Self::mine(g)) {
+            return false;
         }
-        fact
+        let keys = &mut self.keys[self.starts[p]..self.starts[p + 1]];
+        keys.sort_unstable();
+        let mut last = None;
+        for &k in keys.iter() {
+            if last != Some(k) {
+                out.push(k.fact());
+                last = Some(k);
+            }
+        }
+        true
     }
 }
 
@@ -626,31 +673,22 @@ impl State {
     }
 
     fn add_sorted(&mut self, facts: Vec<(PredId, Fact)>, record: bool) {
-        // Each predicate's facts as words (see `Packing`), grouped by predicate in one
-        // pass and each group sorted: cheaper than sorting the facts. The facts of a
-        // predicate whose arguments do not fit a word are sorted as facts.
-        let mut packing: Vec<Packing> = self
-            .relations
-            .iter()
-            .map(|r| Packing { arity: r.arity, count: 0, any: 0, padded: true })
-            .collect();
+        // Grouped by predicate in one pass, each group sorted as keys (see `SortKey`):
+        // cheaper than sorting the facts. The facts of a predicate past `u128`'s arity,
+        // or one whose padding is not `Sym::NONE`, are sorted as facts.
+        let mut groups: Vec<Group> =
+            self.relations.iter().map(|r| Group { arity: r.arity, count: 0, padded: true }).collect();
         for (pred, fact) in &facts {
-            packing[pred.index()].see(fact);
+            let g = &mut groups[pred.index()];
+            g.count += 1;
+            g.padded &=
+                if g.arity <= u64::ARITY { u64::padded(fact, g.arity) } else { u128::padded(fact, g.arity) };
         }
-        let mut starts = Vec::with_capacity(packing.len() + 1);
-        starts.push(0);
-        for p in &packing {
-            starts.push(starts[starts.len() - 1] + if p.packs() { p.count } else { 0 });
-        }
-        let mut keys = vec![0u64; starts[packing.len()]];
-        let mut next = starts.clone();
+        let (mut narrow, mut wide) = (Keys::<u64>::new(&groups), Keys::<u128>::new(&groups));
         let mut unpacked = Vec::new();
         for (pred, fact) in facts {
-            let p = &packing[pred.index()];
-            if p.packs() {
-                keys[next[pred.index()]] = p.pack(&fact);
-                next[pred.index()] += 1;
-            } else {
+            let g = &groups[pred.index()];
+            if !(narrow.place(pred, g, &fact) || wide.place(pred, g, &fact)) {
                 unpacked.push((pred, fact));
             }
         }
@@ -658,23 +696,14 @@ impl State {
         unpacked.dedup_by(|a, b| a.0 == b.0 && same(&a.1, &b.1));
         let mut unpacked = unpacked.as_slice();
         if record {
-            self.trail.reserve(keys.len() + unpacked.len());
+            self.trail.reserve(narrow.keys.len() + wide.keys.len() + unpacked.len());
         }
-        let mut group: Vec<Fact> = Vec::new();
-        for (p, packing) in packing.iter().enumerate() {
+        let mut group: Vec<Fact> = Vec::with_capacity(groups.iter().map(|g| g.count).max().unwrap_or(0));
+        let mut counts = Vec::new();
+        for (p, g) in groups.iter().enumerate() {
             let pred = PredId(p as u16);
             group.clear();
-            if packing.packs() {
-                let keys = &mut keys[starts[p]..starts[p + 1]];
-                keys.sort_unstable();
-                let mut last = None;
-                for &k in keys.iter() {
-                    if last != Some(k) {
-                        group.push(packing.unpack(k));
-                        last = Some(k);
-                    }
-                }
-            } else {
+            if !(narrow.take(p, g, &mut group) || wide.take(p, g, &mut group)) {
                 let n = unpacked.iter().take_while(|(q, _)| *q == pred).count();
                 group.extend(unpacked[..n].iter().map(|(_, f)| *f));
                 unpacked = &unpacked[n..];
@@ -689,7 +718,7 @@ impl State {
                 }
                 continue;
             }
-            relation.fill(&group);
+            relation.fill(&group, &mut counts);
             for fact in &group {
                 self.fingerprint ^= hash_syms(relation.seed, &fact.0);
                 if record {
@@ -879,6 +908,59 @@ mod tests {
         assert!(mark > Checkpoint(1));
         assert_eq!(all.count(ON), 0);
         assert_eq!(all.count(CLEAR), 0);
+    }
+
+    #[test]
+    fn add_all_sorts_every_arity_and_padding_as_add_does() {
+        // Keys of one word (arity up to 2), of two (3 and 4), none (5); a fact whose
+        // padding is not `Sym::NONE`; values past the dense slots; duplicates.
+        static WIDE: Schema = Schema {
+            name: "w",
+            types: &[TypeDecl { name: "thing", parent: None, concept: None }],
+            predicates: &[
+                PredicateDecl { name: "p0", params: &[] },
+                PredicateDecl { name: "p1", params: &[T] },
+                PredicateDecl { name: "p3", params: &[T, T, T] },
+                PredicateDecl { name: "p4", params: &[T, T, T, T] },
+                PredicateDecl { name: "p5", params: &[T, T, T, T, T] },
+            ],
+        };
+        let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
+        let mut facts = Vec::new();
+        for i in 0..600u32 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let p = (x % 5) as usize;
+            let arity = WIDE.predicates[p].arity();
+            let v = |k: u32| {
+                if (x >> (k + 20)).is_multiple_of(50) { 70_000 + k } else { ((x >> (3 * k)) % 9) as u32 }
+            };
+            let mut fact = Fact::new(&(0..arity as u32).map(|k| s(v(k))).collect::<Vec<_>>());
+            if p == 1 && i == 300 {
+                fact.0[3] = s(4);
+            }
+            facts.push((PredId(p as u16), fact));
+        }
+        let (mut one, mut all) = (State::new(&WIDE).unwrap(), State::new(&WIDE).unwrap());
+        for &(p, f) in &facts {
+            one.add(p, &f.0);
+        }
+        all.add_all(facts.clone());
+        assert_eq!(one.fingerprint(), all.fingerprint());
+        for p in 0..5 {
+            let p = PredId(p);
+            assert_eq!(one.facts(p).collect::<Vec<_>>(), all.facts(p).collect::<Vec<_>>(), "{p:?}");
+            assert_eq!(one.count(p), all.count(p));
+            for &(q, f) in &facts {
+                if q == p {
+                    assert!(all.holds_fact(p, &f));
+                    for pos in 0..WIDE.predicates[p.index()].arity() {
+                        assert_eq!(one.with_arg(p, pos, f.0[pos]), all.with_arg(p, pos, f.0[pos]));
+                    }
+                }
+            }
+        }
     }
 
     #[test]

@@ -1,5 +1,9 @@
 //! Interned object symbols and their types.
 
+use std::collections::hash_map::Entry;
+use std::fmt;
+use std::sync::Arc;
+
 use rustc_hash::FxHashMap;
 
 use crate::error::ProblemError;
@@ -24,11 +28,20 @@ impl Sym {
 }
 
 /// The objects of a problem: names, types, and the name -> symbol index.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Default)]
 pub struct Objects {
-    names: Vec<Box<str>>,
+    /// Each name once, shared by the list and the index.
+    names: Vec<Arc<str>>,
     types: Vec<ObjectType>,
-    by_name: FxHashMap<Box<str>, Sym>,
+    by_name: FxHashMap<Arc<str>, Sym>,
+}
+
+impl fmt::Debug for Objects {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        // The index is the list's: its order is the hash map's, which depends on how
+        // the table grew.
+        f.debug_struct("Objects").field("names", &self.names).field("types", &self.types).finish()
+    }
 }
 
 impl Objects {
@@ -37,15 +50,24 @@ impl Objects {
         Self::default()
     }
 
+    /// Makes room for `additional` more objects.
+    pub fn reserve(&mut self, additional: usize) {
+        self.names.reserve(additional);
+        self.types.reserve(additional);
+        self.by_name.reserve(additional);
+    }
+
     /// Adds an object of type `ty`; a name may be declared once.
     pub fn add(&mut self, name: &str, ty: ObjectType) -> Result<Sym, ProblemError> {
-        if self.by_name.contains_key(name) {
-            return Err(ProblemError::DuplicateObject { name: name.to_owned() });
-        }
         let sym = Sym(u32::try_from(self.names.len()).map_err(|_| ProblemError::TooManyObjects)?);
-        self.names.push(name.into());
+        match self.by_name.entry(name.into()) {
+            Entry::Occupied(_) => return Err(ProblemError::DuplicateObject { name: name.to_owned() }),
+            Entry::Vacant(slot) => {
+                self.names.push(Arc::clone(slot.key()));
+                slot.insert(sym);
+            }
+        }
         self.types.push(ty);
-        self.by_name.insert(name.into(), sym);
         Ok(sym)
     }
 

@@ -159,6 +159,21 @@ fn stops(x: u64) -> u64 {
     (out & HIGH) | zeros(x ^ (0x3b * ONES)) | zeros(x ^ (0x60 * ONES))
 }
 
+/// The high bit of each byte of `x` below `*` or beyond ASCII, exact up to the first:
+/// where a name ends, nearly always (see [`stops`] for every end).
+#[inline(always)]
+fn ends(x: u64) -> u64 {
+    ((x.wrapping_sub(0x2a * ONES) & !x) | x) & HIGH
+}
+
+/// Whether bytes `raw` (a name's, zeros past its end) have one keyed as a name's but no
+/// name's: `` ` ``, `{` to DEL.
+#[inline(always)]
+fn unkeyed(raw: [u64; 2]) -> bool {
+    let bad = |x: u64| zeros(x ^ (0x60 * ONES)) | (x.wrapping_add(0x05 * ONES) & HIGH);
+    (bad(raw[0]) | bad(raw[1])) != 0
+}
+
 /// The key of a name's bytes: each byte with its 0x20 bit set, which lowercases ASCII
 /// capitals and, among [`NAME`] bytes, makes no two others alike (the bytes it would
 /// make alike, `` ` `` and `{` to DEL, are not [`NAME`] bytes).
@@ -204,42 +219,48 @@ fn word_at_end(b: &[u8], i: usize) -> u64 {
     u64::from_le_bytes(w)
 }
 
-/// The key words of `name`'s bytes (all [`NAME`] bytes): at least two.
-fn key_words(name: &[u8]) -> Vec<u64> {
-    let mut words: Vec<u64> = name
-        .chunks(8)
-        .map(|c| {
-            let mut w = [0u8; 8];
-            w[..c.len()].copy_from_slice(c);
-            let w = fold(u64::from_le_bytes(w));
-            if c.len() == 8 { w } else { first_bytes(w, c.len()) }
-        })
-        .collect();
-    words.resize(words.len().max(2), 0);
-    words
+/// The key of `name` (of [`NAME`] bytes) in words: its first two, and the rest.
+fn key(name: &[u8]) -> ([u64; 2], Vec<u64>) {
+    let word = |c: &[u8]| {
+        let mut w = [0u8; 8];
+        w[..c.len()].copy_from_slice(c);
+        let w = fold(u64::from_le_bytes(w));
+        if c.len() == 8 { w } else { first_bytes(w, c.len()) }
+    };
+    let mut words = name.chunks(8).map(word);
+    let head = [words.next().unwrap_or(0), words.next().unwrap_or(0)];
+    (head, words.collect())
 }
 
 /// One name of the table.
 struct Entry {
-    /// The key of its first 16 bytes (zeros past its end).
-    head: [u64; 2],
-    /// The key words after those, from here in [`Names::rest`].
+    /// The key words past its first two, from here in [`Names::rest`].
     rest: u32,
     /// Its length in bytes, and where its text (lowercase) starts in [`Names::text`].
     len: u32,
     text: u32,
-    /// Not a variable, keyword or `-`.
+}
+
+/// A slot of the table: the key of a name's first 16 bytes (zeros past its end, all
+/// zeros in a free slot: a name's first byte is not zero), its number, whether it is
+/// plain (not a variable, keyword or `-`), whether it has a byte whose key is also a
+/// byte of no name's (see [`Lex::word`]).
+#[derive(Clone, Copy, Default)]
+struct Slot {
+    head: [u64; 2],
+    id: u32,
     plain: bool,
+    shared_key: bool,
 }
 
 /// The names of a problem, each numbered once (the [`KEYWORDS`] first).
 ///
 /// A name is looked up by its key ([`fold`]) in words of 8 bytes (the last padded with
-/// zeros), at least two: a name of the IPC is two words, compared in registers.
+/// zeros), at least two: a name shorter than 16 bytes (every name of the IPC's problems
+/// nearly) is its first two words, compared in the slot.
 struct Names {
-    /// Open addressing: a name's number plus one, 0 where free; a power of two long,
-    /// at most a quarter full.
-    slots: Vec<u32>,
+    /// Open addressing, a power of two long, at most half full.
+    slots: Vec<Slot>,
     /// `hash >> shift` is a name's first slot.
     shift: u32,
     entries: Vec<Entry>,
@@ -248,18 +269,23 @@ struct Names {
 }
 
 impl Names {
-    fn new() -> Self {
-        let mut names = Self {
-            slots: vec![0; 256],
-            shift: 64 - 8,
-            entries: Vec::new(),
+    /// The table for a text of `len` bytes, its keywords in.
+    fn new(len: usize) -> Self {
+        // About as many names as the IPC's problems have for their length, and room
+        // for them: grown rarely.
+        let names = KEYWORDS.len() + 32 + len / 256;
+        let slots = (2 * names).next_power_of_two();
+        let mut table = Self {
+            slots: vec![Slot::default(); slots],
+            shift: 64 - slots.trailing_zeros(),
+            entries: Vec::with_capacity(names),
             rest: Vec::new(),
-            text: String::new(),
+            text: String::with_capacity(8 * names),
         };
         for k in KEYWORDS {
-            names.intern(k);
+            table.intern(k);
         }
-        names
+        table
     }
 
     fn len(&self) -> usize {
@@ -274,9 +300,8 @@ impl Names {
     /// The number of `name` (of [`NAME`] bytes), given so when it is new.
     fn intern(&mut self, name: &str) -> u32 {
         debug_assert!(name.bytes().all(|c| CLASS[c as usize] == NAME));
-        let words = key_words(name.as_bytes());
-        let head = [words[0], words[1]];
-        self.find_or_add(hash_words(head, &words[2..]), name.as_bytes(), head, &words[2..]).0
+        let (head, rest) = key(name.as_bytes());
+        self.find_or_add(hash_words(head, &rest), name, head, &rest).0
     }
 
     /// The number of the name of `len` bytes whose key words are `head` then `rest` (and
@@ -286,68 +311,92 @@ impl Names {
         let mask = self.slots.len() - 1;
         let mut at = (hash >> self.shift) as usize & mask;
         loop {
-            let slot = *self.slots.get(at)?;
-            let e = self.entries.get((slot as usize).wrapping_sub(1))?;
-            if e.head == head && e.len as usize == len && (len <= 16 || self.same_rest(e, rest)) {
-                return Some((slot - 1, e.plain));
+            let slot = self.slots.get(at)?;
+            if slot.head == head {
+                // Shorter than 16 bytes, a name is its head (it has a zero byte, which no
+                // name of 16 bytes or more has there).
+                if len < 16 || self.same_tail(slot.id, len, rest) {
+                    return Some((slot.id, slot.plain));
+                }
+            } else if slot.head[0] == 0 {
+                return None;
             }
             at = (at + 1) & mask;
         }
+    }
+
+    /// The slot of the name shorter than 16 bytes whose key words are `head` (and their
+    /// hash `hash`), if it has one.
+    #[inline(always)]
+    fn find_short(&self, hash: u64, head: [u64; 2]) -> Option<&Slot> {
+        let mask = self.slots.len() - 1;
+        let mut at = (hash >> self.shift) as usize & mask;
+        loop {
+            let slot = self.slots.get(at)?;
+            if slot.head == head {
+                return Some(slot);
+            }
+            if slot.head[0] == 0 {
+                return None;
+            }
+            at = (at + 1) & mask;
+        }
+    }
+
+    /// Whether name `id`, of the same first 16 bytes as one of `len` bytes whose key
+    /// words past those are `rest`, is that name.
+    #[cold]
+    fn same_tail(&self, id: u32, len: usize, rest: &[u64]) -> bool {
+        let e = &self.entries[id as usize];
+        e.len as usize == len && self.rest.get(e.rest as usize..e.rest as usize + rest.len()) == Some(rest)
     }
 
     /// The number of `name` (of [`NAME`] bytes), whose key words are `head` then `rest`
     /// (and their hash `hash`), given so when it is new; and whether it is plain.
-    fn find_or_add(&mut self, hash: u64, name: &[u8], head: [u64; 2], rest: &[u64]) -> (u32, bool) {
+    fn find_or_add(&mut self, hash: u64, name: &str, head: [u64; 2], rest: &[u64]) -> (u32, bool) {
         if let Some(found) = self.find(hash, name.len(), head, rest) {
             return found;
         }
-        let mask = self.slots.len() - 1;
-        let mut at = (hash >> self.shift) as usize & mask;
-        while self.slots[at] != 0 {
-            at = (at + 1) & mask;
-        }
-        self.add(at, name, head, rest)
-    }
-
-    #[cold]
-    fn same_rest(&self, e: &Entry, rest: &[u64]) -> bool {
-        self.rest.get(e.rest as usize..e.rest as usize + rest.len()) == Some(rest)
-    }
-
-    /// A new name, in free slot `at`.
-    #[cold]
-    fn add(&mut self, at: usize, name: &[u8], head: [u64; 2], rest: &[u64]) -> (u32, bool) {
         let id = self.entries.len() as u32;
-        let plain = !matches!(name, [b'?' | b':', ..] | [b'-']);
+        let plain = !matches!(name.as_bytes(), [b'?' | b':', ..] | [b'-']);
         // The text's length is checked before any name is read: offsets fit 32 bits.
         self.entries.push(Entry {
-            head,
             rest: self.rest.len() as u32,
             len: name.len() as u32,
             text: self.text.len() as u32,
-            plain,
         });
         self.rest.extend_from_slice(rest);
-        // ASCII: each byte is its char.
-        self.text.extend(name.iter().map(|c| char::from(c.to_ascii_lowercase())));
-        self.slots[at] = id + 1;
-        if 4 * self.entries.len() > self.slots.len() {
+        let start = self.text.len();
+        self.text.push_str(name);
+        self.text[start..].make_ascii_lowercase();
+        if 2 * self.entries.len() > self.slots.len() {
             self.grow();
         }
+        // `@`, `[` to `_`: keyed as `` ` ``, `{` to DEL.
+        let shared_key = name.bytes().any(|c| c == b'@' || (b'['..=b'_').contains(&c));
+        self.place(hash, Slot { head, id, plain, shared_key });
         (id, plain)
     }
 
+    /// `slot` into its first free slot.
+    fn place(&mut self, hash: u64, slot: Slot) {
+        let mask = self.slots.len() - 1;
+        let mut at = (hash >> self.shift) as usize & mask;
+        while self.slots[at].head[0] != 0 {
+            at = (at + 1) & mask;
+        }
+        self.slots[at] = slot;
+    }
+
+    #[cold]
     fn grow(&mut self) {
         let size = 2 * self.slots.len();
+        let old = std::mem::replace(&mut self.slots, vec![Slot::default(); size]);
         self.shift -= 1;
-        self.slots = vec![0; size];
-        for (id, e) in self.entries.iter().enumerate() {
+        for slot in old.into_iter().filter(|s| s.head[0] != 0) {
+            let e = &self.entries[slot.id as usize];
             let rest = &self.rest[e.rest as usize..][..(e.len as usize).saturating_sub(9) / 8];
-            let mut at = (hash_words(e.head, rest) >> self.shift) as usize & (size - 1);
-            while self.slots[at] != 0 {
-                at = (at + 1) & (size - 1);
-            }
-            self.slots[at] = id as u32 + 1;
+            self.place(hash_words(slot.head, rest), slot);
         }
     }
 }
@@ -380,6 +429,7 @@ impl Tok {
 }
 
 struct Lex<'a> {
+    s: &'a str,
     b: &'a [u8],
     i: usize,
     names: Names,
@@ -388,8 +438,8 @@ struct Lex<'a> {
 }
 
 impl<'a> Lex<'a> {
-    fn new(b: &'a [u8]) -> Self {
-        Self { b, i: 0, names: Names::new(), rest: Vec::new() }
+    fn new(s: &'a str) -> Self {
+        Self { s, b: s.as_bytes(), i: 0, names: Names::new(s.len()), rest: Vec::new() }
     }
 
     #[inline(always)]
@@ -425,10 +475,43 @@ impl<'a> Lex<'a> {
         }
     }
 
-    /// The name starting at `i`, 8 bytes at a time: its number (from its key) and where
-    /// it ends.
+    /// The name starting at `i`: its number and where it ends.
+    ///
+    /// Most names are shorter than 16 bytes and seen before: its bytes are taken to
+    /// the first below `*` or beyond ASCII (where nearly every name ends) and looked up
+    /// by their key. A name found has no other bytes than a name's (every name in the
+    /// table was read by [`Lex::exact_word`]), which a key tells apart but for the bytes
+    /// of no name keyed as `@`, `[` to `_` are: checked for a name that has these. Any
+    /// other case, read by [`Lex::exact_word`].
     #[inline(always)]
     fn word(&mut self, i: usize) -> (Tok, usize) {
+        let Some(&chunk) = self.b.get(i..).and_then(|r| r.first_chunk::<16>()) else {
+            return self.word_near_end(i);
+        };
+        let (x, y) = (u64::from_le_bytes(array8(&chunk, 0)), u64::from_le_bytes(array8(&chunk, 8)));
+        let stop = ends(x);
+        let (raw, head, len) = if stop != 0 {
+            // At least 1: the first byte is a name's.
+            let n = stop.trailing_zeros() as usize / 8;
+            ([first_bytes(x, n), 0], [first_bytes(fold(x), n), 0], n)
+        } else {
+            let stop = ends(y);
+            if stop == 0 {
+                return self.exact_word(i);
+            }
+            let n = stop.trailing_zeros() as usize / 8;
+            ([x, first_bytes(y, n)], [fold(x), first_bytes(fold(y), n)], 8 + n)
+        };
+        match self.names.find_short(hash_words(head, &[]), head) {
+            Some(slot) if !slot.shared_key || !unkeyed(raw) => (Tok::of(slot.id, slot.plain), i + len),
+            _ => self.exact_word(i),
+        }
+    }
+
+    /// The name starting at `i`, 8 bytes at a time: its number (from its key) and where
+    /// it ends.
+    #[inline(never)]
+    fn exact_word(&mut self, i: usize) -> (Tok, usize) {
         let b = self.b;
         // Both words at once (one bounds check), but near the end.
         let Some(&chunk) = b.get(i..).and_then(|r| r.first_chunk::<16>()) else {
@@ -482,7 +565,8 @@ impl<'a> Lex<'a> {
     /// The name of `len` bytes at `i`, seen first (key `head`, hash `hash`).
     #[cold]
     fn new_word(&mut self, hash: u64, i: usize, len: usize, head: [u64; 2]) -> Tok {
-        let (id, plain) = self.names.find_or_add(hash, &self.b[i..i + len], head, &[]);
+        // At ASCII bytes (see `CLASS`): the ends are chars'.
+        let (id, plain) = self.names.find_or_add(hash, &self.s[i..i + len], head, &[]);
         Tok::of(id, plain)
     }
 
@@ -508,7 +592,7 @@ impl<'a> Lex<'a> {
             break;
         }
         let (id, plain) =
-            self.names.find_or_add(hash_words(head, &self.rest), &b[start..i], head, &self.rest);
+            self.names.find_or_add(hash_words(head, &self.rest), &self.s[start..i], head, &self.rest);
         (Tok::of(id, plain), i)
     }
 
@@ -561,7 +645,7 @@ fn comment(b: &[u8], mut i: usize) -> Option<usize> {
 
 /// Atoms read: (predicate or task, where its arguments start in the shared list).
 struct Atoms {
-    heads: Vec<(u32, usize)>,
+    heads: Vec<(u32, u32)>,
     args: Vec<u32>,
 }
 
@@ -571,16 +655,16 @@ impl Atoms {
     }
 
     fn push(&mut self, lex: &mut Lex<'_>) -> Option<()> {
-        let start = self.args.len();
+        let start = self.args.len() as u32;
         let head = lex.atom(&mut self.args)?;
         self.heads.push((head, start));
         Some(())
     }
 
     fn iter(&self) -> impl Iterator<Item = (u32, &[u32])> {
-        self.heads.iter().enumerate().map(|(i, (h, start))| {
-            let end = self.heads.get(i + 1).map_or(self.args.len(), |n| n.1);
-            (*h, &self.args[*start..end])
+        self.heads.iter().enumerate().map(|(i, &(h, start))| {
+            let end = self.heads.get(i + 1).map_or(self.args.len(), |n| n.1 as usize);
+            (h, &self.args[start as usize..end])
         })
     }
 }
@@ -606,7 +690,7 @@ fn read(src: &str) -> Option<(Raw, Names)> {
     if src.len() > u32::MAX as usize / 2 {
         return None;
     }
-    let mut lex = Lex::new(src.as_bytes());
+    let mut lex = Lex::new(src);
     lex.open()?;
     (lex.next() == Tok::Name(DEFINE)).then_some(())?;
     lex.open()?;
@@ -615,8 +699,8 @@ fn read(src: &str) -> Option<(Raw, Names)> {
     lex.close()?;
     // About what the IPC's problems hold per byte of text: grown at most once or twice.
     let mut init = Atoms::new();
-    init.heads.reserve(src.len() / 48);
-    init.args.reserve(src.len() / 16);
+    init.heads.reserve(src.len() / 32);
+    init.args.reserve(src.len() / 10);
     let mut raw = Raw {
         domain: None,
         objects: Vec::new(),
@@ -708,7 +792,7 @@ fn goal(lex: &mut Lex<'_>, raw: &mut Raw) -> Option<()> {
             if not_atom(head) {
                 return None;
             }
-            let start = raw.goal.args.len();
+            let start = raw.goal.args.len() as u32;
             loop {
                 match lex.next() {
                     Tok::Close => break,
@@ -809,7 +893,7 @@ fn subtask(lex: &mut Lex<'_>, raw: &mut Raw) -> Option<()> {
     if not_atom(first) {
         return None;
     }
-    let start = raw.tasks.args.len();
+    let start = raw.tasks.args.len() as u32;
     match lex.next() {
         Tok::Open => {
             let head = lex.atom(&mut raw.tasks.args)?;
@@ -952,6 +1036,7 @@ pub(super) fn load(compiled: &Compiled, src: &str) -> Option<Loaded> {
     let mut b = ProblemBuilder::new(schema).ok()?;
     // The problem's facts, and about two type facts per object.
     b.reserve_facts(raw.init.heads.len() + 2 * (sig.constants.len() + raw.objects.len()));
+    b.reserve_objects(sig.constants.len() + raw.objects.len());
     let constants = constants.iter().zip(sig.constants).map(|(&n, (_, ty))| (n, *ty));
     let objects = raw.objects.iter().map(|&(n, ty)| (n, names.name(ty)));
     // Each name's symbol; each symbol's type; the type facts of each type, walked up
@@ -988,16 +1073,14 @@ pub(super) fn load(compiled: &Compiled, src: &str) -> Option<Loaded> {
         }
     }
     let mut preds: Lookups<PredId> = Lookups::new(names.len());
-    let mut syms = Vec::new();
+    let mut syms = Syms::default();
     for (name, args) in raw.init.iter() {
         let (p, params) = preds.get(name, || predicate(compiled, &mut types, names.name(name)))?;
-        fits.check(&mut types, params, args, &mut syms)?;
-        b.fact(*p, &syms).ok()?;
+        b.fact(*p, fits.check(&mut types, params, args, &mut syms)?).ok()?;
     }
     for ((name, args), &positive) in raw.goal.iter().zip(&raw.positive) {
         let (p, params) = preds.get(name, || predicate(compiled, &mut types, names.name(name)))?;
-        fits.check(&mut types, params, args, &mut syms)?;
-        b.goal(*p, &syms, positive).ok()?;
+        b.goal(*p, fits.check(&mut types, params, args, &mut syms)?, positive).ok()?;
     }
     let mut defs: Lookups<&'static TaskDef> = Lookups::new(names.len());
     let mut tasks = Vec::with_capacity(raw.ids.len());
@@ -1009,8 +1092,7 @@ pub(super) fn load(compiled: &Compiled, src: &str) -> Option<Loaded> {
             let params = params.iter().map(|t| types.id(t)).collect();
             Some((compiled.domain.task(name)?, params))
         })?;
-        fits.check(&mut types, params, args, &mut syms)?;
-        tasks.push(b.make_task(def, &syms).ok()?);
+        tasks.push(b.make_task(def, fits.check(&mut types, params, args, &mut syms)?).ok()?);
     }
     b.network(to_network(&order_of(tasks.len(), raw.ordered, &raw.pairs)?, &tasks)).ok()?;
     Some(Loaded { problem: b.build() })
@@ -1061,6 +1143,15 @@ fn order_of(n: usize, ordered: bool, pairs: &[(usize, usize)]) -> Option<Order> 
     order_tree(n, &all)
 }
 
+/// Room for the arguments of an atom or a task.
+struct Syms([Sym; 16]);
+
+impl Default for Syms {
+    fn default() -> Self {
+        Self([Sym::NONE; 16])
+    }
+}
+
 /// Checks a list of arguments, by the table of the objects.
 struct Fits {
     /// Each name's symbol and type (`u16::MAX`, no type's, for a name that is no object).
@@ -1068,21 +1159,27 @@ struct Fits {
 }
 
 impl Fits {
-    /// The symbols of `args` into `syms`, if each is an object of its parameter's type.
+    /// The symbols of `args`, if each is an object of its parameter's type.
     #[inline(always)]
-    fn check(&self, types: &mut Types<'_>, params: &[u16], args: &[u32], syms: &mut Vec<Sym>) -> Option<()> {
-        if params.len() != args.len() {
+    fn check<'s>(
+        &self,
+        types: &mut Types<'_>,
+        params: &[u16],
+        args: &[u32],
+        syms: &'s mut Syms,
+    ) -> Option<&'s [Sym]> {
+        // No more than a schema's predicates and tasks have (more are refused).
+        if params.len() != args.len() || args.len() > syms.0.len() {
             return None;
         }
-        syms.clear();
-        for (&want, &a) in params.iter().zip(args) {
+        for ((&want, &a), slot) in params.iter().zip(args).zip(&mut syms.0) {
             let (sym, found) = *self.objects.get(a as usize)?;
             if found != want || found == u16::MAX {
                 types.sub(found, want).then_some(())?;
             }
-            syms.push(sym);
+            *slot = sym;
         }
-        Some(())
+        Some(&syms.0[..args.len()])
     }
 }
 
@@ -1163,7 +1260,7 @@ mod tests {
     }
 
     fn tokens(src: &str) -> Vec<Option<String>> {
-        let mut lex = Lex::new(src.as_bytes());
+        let mut lex = Lex::new(src);
         let mut out = Vec::new();
         loop {
             match lex.next() {
@@ -1217,11 +1314,11 @@ mod tests {
 
     #[test]
     fn a_name_is_one_number_whatever_its_case() {
-        let mut names = Names::new();
+        let mut names = Names::new(0);
         let long = "a_name_longer_than_sixteen_bytes";
         let ids: Vec<u32> = (0..500).map(|i| names.intern(&format!("{long}{i}"))).collect();
         let src: String = (0..500).map(|i| format!("{} ", format!("{long}{i}").to_uppercase())).collect();
-        let mut lex = Lex { names, ..Lex::new(src.as_bytes()) };
+        let mut lex = Lex { names, ..Lex::new(&src) };
         for &id in &ids {
             assert!(lex.next() == Tok::Name(id));
         }
@@ -1239,6 +1336,18 @@ mod tests {
         {
             assert_eq!(tokens(&format!("(x {bad})")).last(), Some(&None), "{bad:?}");
         }
+    }
+
+    #[test]
+    fn a_name_seen_before_is_told_from_a_byte_keyed_like_one_of_its() {
+        // Each pair has the same key: the second is no name (declined), or ends at `;`.
+        for (seen, other) in [("a_b", "a\x7fb"), ("a[", "a{"), ("x@y", "x`y"), ("a^", "a~"), ("a]", "a}")] {
+            let src = format!("({seen} {seen} {other})");
+            assert_eq!(tokens(&src).last(), Some(&None), "{src:?}");
+        }
+        let src = "(ab AB ab;ab\n ab)";
+        assert_eq!(tokens(src), plain_tokens(src));
+        assert_eq!(tokens(src).len(), 6);
     }
 
     #[test]
