@@ -19,6 +19,8 @@ limit=${2:-60}
 anytime=()
 [ -n "${3:-}" ] && anytime=(--anytime "$3")
 verifier=${PANDAPIPARSER:-/work/tools-build/pandaPIparser}
+# The build script's folder names the program inside it (a folder is "executable" too).
+[ -d "$verifier" ] && verifier=$verifier/pandaPIparser
 cargo build -q --release --example hddl
 bin=${CARGO_TARGET_DIR:-target}/release/examples/hddl
 work=$(mktemp -d)

@@ -33,6 +33,8 @@ for p in "$src"/*.hddl; do
   case "$(basename "$p")" in domain*) ;; *) problems+=("$p") ;; esac
 done
 verifier=${PANDAPIPARSER:-/work/tools-build/pandaPIparser}
+# The build script's folder names the program inside it (a folder is "executable" too).
+[ -d "$verifier" ] && verifier=$verifier/pandaPIparser
 cargo build -q --release --example hddl
 bin=${CARGO_TARGET_DIR:-target}/release/examples/hddl
 work=$(mktemp -d)
