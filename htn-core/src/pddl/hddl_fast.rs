@@ -531,12 +531,7 @@ impl<'a> Lex<'a> {
             let n = stop.trailing_zeros() as usize / 8;
             ([fold(x), first_bytes(fold(y), n)], 8 + n)
         };
-        let hash = hash_words(head, &[]);
-        let tok = match self.names.find(hash, len, head, &[]) {
-            Some((id, plain)) => Tok::of(id, plain),
-            None => self.new_word(hash, i, len, head),
-        };
-        (tok, i + len)
+        self.short_word(i, len, head)
     }
 
     /// [`Lex::word`] where fewer than 16 bytes are left (the zeros past the end stop the
@@ -554,6 +549,12 @@ impl<'a> Lex<'a> {
             let n = (stops(word_at(b, i + 8)).trailing_zeros() as usize / 8).min(7);
             ([fold(x), first_bytes(fold(word_at(b, i + 8)), n)], 8 + n)
         };
+        self.short_word(i, len, head)
+    }
+
+    /// The name of `len` bytes at `i` (under 16, key `head`): its number, found or added,
+    /// and where it ends.
+    fn short_word(&mut self, i: usize, len: usize, head: [u64; 2]) -> (Tok, usize) {
         let hash = hash_words(head, &[]);
         let tok = match self.names.find(hash, len, head, &[]) {
             Some((id, plain)) => Tok::of(id, plain),
