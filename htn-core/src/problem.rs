@@ -76,6 +76,8 @@ pub struct ProblemBuilder {
     /// (sorted first: inserted one by one in a problem file's order, each would shift
     /// its index buckets).
     facts: Vec<(PredId, Fact)>,
+    /// How many of `facts` each predicate has (each is padded: [`padded`]).
+    per_predicate: Vec<u32>,
     tasks: Vec<Network>,
     unordered: bool,
     goal: Vec<GoalLiteral>,
@@ -104,6 +106,7 @@ impl ProblemBuilder {
             objects: Objects::new(),
             state,
             facts: Vec::new(),
+            per_predicate: vec![0; schema.predicates.len()],
             tasks: Vec::new(),
             unordered: false,
             goal: Vec::new(),
@@ -191,6 +194,10 @@ impl ProblemBuilder {
     pub fn fact(&mut self, pred: PredId, args: &[Sym]) -> Result<(), ProblemError> {
         self.check_atom(pred, args)?;
         self.facts.push((pred, padded(args)));
+        // `check_atom` found the predicate.
+        if let Some(n) = self.per_predicate.get_mut(pred.index()) {
+            *n += 1;
+        }
         Ok(())
     }
 
@@ -269,7 +276,11 @@ impl ProblemBuilder {
 
     /// The problem.
     pub fn build(mut self) -> Problem {
-        self.state.add_all_committed(std::mem::take(&mut self.facts));
+        self.state.add_all_committed(
+            std::mem::take(&mut self.facts),
+            &self.per_predicate,
+            self.objects.len(),
+        );
         let tasks =
             if self.unordered { Network::Unordered(self.tasks) } else { Network::Ordered(self.tasks) };
         Problem { schema: self.schema, objects: self.objects, state: self.state, tasks, goal: self.goal }

@@ -221,6 +221,50 @@ impl Bits {
         Some(bits)
     }
 
+    /// [`Bits::new`] of `facts` (a fill's): for the arities of most predicates, with
+    /// their loops unrolled.
+    fn of_facts(arity: usize, facts: &[Fact]) -> Option<Self> {
+        match arity {
+            1 => Self::of_arity::<1>(facts),
+            2 => Self::of_arity::<2>(facts),
+            3 => Self::of_arity::<3>(facts),
+            _ => Self::new(arity, facts.iter()),
+        }
+    }
+
+    /// [`Bits::new`] of `facts`, of a predicate of arity `A`.
+    fn of_arity<const A: usize>(facts: &[Fact]) -> Option<Self> {
+        let (mut low, mut high) = ([u32::MAX; A], [0u32; A]);
+        for f in facts {
+            for pos in 0..A {
+                low[pos] = low[pos].min(f.0[pos].0);
+                high[pos] = high[pos].max(f.0[pos].0);
+            }
+        }
+        let (mut span, mut stride) = ([1u32; MAX_ARITY], [0usize; MAX_ARITY]);
+        let mut size: usize = 1;
+        for pos in (0..A).rev() {
+            span[pos] = high[pos].checked_sub(low[pos])?.checked_add(1)?;
+            stride[pos] = size;
+            size = size.checked_mul(span[pos] as usize).filter(|&n| n <= MAX_BITS)?;
+        }
+        let mut all_low = [Sym::NONE.0; MAX_ARITY];
+        all_low[..A].copy_from_slice(&low);
+        let mut bits = Self { low: all_low, span, stride, words: vec![0; size.div_ceil(64)] };
+        for f in facts {
+            // As `at`: inside the box at the arity's positions, the padding past it.
+            if f.0[A..].iter().any(|s| *s != Sym::NONE) {
+                return None;
+            }
+            let mut at = 0;
+            for pos in 0..A {
+                at += (f.0[pos].0 - low[pos]) as usize * stride[pos];
+            }
+            bits.words[at / 64] |= 1 << (at % 64);
+        }
+        Some(bits)
+    }
+
     /// The bit of `fact`, if inside the box (and so padded).
     #[inline(always)]
     fn at(&self, fact: &Fact) -> Option<usize> {
@@ -387,34 +431,46 @@ impl Relation {
             self.first.slots(last.0[0]);
         }
         for run in facts.chunk_by(|a, b| a.0[0] == b.0[0]) {
-            *self.first.bucket_mut(run[0].0[0]) = run.to_vec();
+            // One fact (every run of a unary predicate's): no copy of a length.
+            *self.first.bucket_mut(run[0].0[0]) = if let [one] = run { vec![*one] } else { run.to_vec() };
         }
+        // `counts` is all zeros between calls, and grows to the largest value seen.
         for (pos, index) in self.rest.iter_mut().enumerate() {
             let pos = pos + 1;
-            counts.clear();
-            let top = facts.iter().map(|f| f.0[pos].index()).filter(|&i| i < DENSE).max();
-            counts.resize(top.map_or(0, |i| i + 1), 0);
+            // One past the largest dense value (0: none).
+            let mut end = 0;
             for f in facts {
-                if let Some(n) = counts.get_mut(f.0[pos].index()) {
-                    *n += 1;
+                let i = f.0[pos].index();
+                if i < DENSE {
+                    if counts.len() <= i {
+                        counts.resize(i + 1, 0);
+                    }
+                    counts[i] += 1;
+                    end = end.max(i + 1);
                 }
             }
-            if let Some(top) = counts.len().checked_sub(1) {
+            if let Some(top) = end.checked_sub(1) {
                 index.slots(Sym(top as u32));
-            }
-            for (i, &n) in counts.iter().enumerate() {
-                if n > 0 {
-                    *index.bucket_mut(Sym(i as u32)) = Vec::with_capacity(n as usize);
+                for (i, n) in counts[..=top].iter_mut().enumerate() {
+                    if *n > 0 {
+                        *index.bucket_mut(Sym(i as u32)) = Vec::with_capacity(*n as usize);
+                        *n = 0;
+                    }
                 }
             }
-            for &f in facts {
-                index.bucket_mut(f.0[pos]).push(f);
+            // Every dense bucket now at its size, and `low` set.
+            for f in facts {
+                let value = f.0[pos];
+                match index.dense.get_mut(value.index()) {
+                    Some(bucket) => bucket.push(*f),
+                    None => index.bucket_mut(value).push(*f),
+                }
             }
         }
         if self.len >= HASHED || self.set.is_some() {
             // Whatever was there held no fact: made anew (from the sorted slice, quicker
             // to walk than the buckets).
-            self.set = match Bits::new(self.arity, facts.iter()) {
+            self.set = match Bits::of_facts(self.arity, facts) {
                 Some(bits) => Some(Lookup::Bits(bits)),
                 None => Some(Lookup::Hash(facts.iter().map(|&f| Key(f)).collect())),
             };
@@ -428,15 +484,21 @@ struct Group {
     count: usize,
     /// Every fact has [`Sym::NONE`] past the arity.
     padded: bool,
+    /// Every argument is below `1 << 16` (for an arity of 3 or 4).
+    small: bool,
 }
 
 /// A fact's first arguments as one number whose order is the facts' ([`order`]): for a
 /// predicate of at most [`SortKey::ARITY`] whose facts are padded, a fact is its key (the
 /// rest is padding), cheaper to compare and move.
 trait SortKey: Copy + Ord + Default {
+    /// How many arguments a key holds: the padding starts there.
     const ARITY: usize;
+
+    /// Whether the keys of group `g` are these: the narrowest that holds its facts.
+    fn mine(g: &Group) -> bool;
     fn of(fact: &Fact) -> Self;
-    fn fact(self) -> Fact;
+    fn fact(self, arity: usize) -> Fact;
 
     /// Whether `fact`, of a predicate of `arity`, is padded past its key (and its arity).
     #[inline(always)]
@@ -445,8 +507,14 @@ trait SortKey: Copy + Ord + Default {
     }
 }
 
+/// Arity up to 2: the two arguments as they are.
 impl SortKey for u64 {
     const ARITY: usize = 2;
+
+    #[inline(always)]
+    fn mine(g: &Group) -> bool {
+        g.padded && g.arity <= 2
+    }
 
     #[inline(always)]
     fn of(fact: &Fact) -> Self {
@@ -454,14 +522,46 @@ impl SortKey for u64 {
     }
 
     #[inline(always)]
-    fn fact(self) -> Fact {
+    fn fact(self, _: usize) -> Fact {
         let n = Sym::NONE;
         Fact([Sym((self >> 32) as u32), Sym(self as u32), n, n, n, n])
     }
 }
 
+/// Arity 3 or 4, every argument below `1 << 16` (a problem's objects are numbered
+/// densely from 0): 16 bits each (a fourth of arity 3, the padding, 16 bits of it).
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Default)]
+struct Quad(u64);
+
+impl SortKey for Quad {
+    const ARITY: usize = 4;
+
+    #[inline(always)]
+    fn mine(g: &Group) -> bool {
+        g.padded && g.arity > 2 && g.arity <= 4 && g.small
+    }
+
+    #[inline(always)]
+    fn of(fact: &Fact) -> Self {
+        let f = |i: usize| u64::from(fact.0[i].0 & 0xffff);
+        Quad((f(0) << 48) | (f(1) << 32) | (f(2) << 16) | f(3))
+    }
+
+    #[inline(always)]
+    fn fact(self, arity: usize) -> Fact {
+        let f = |i: u32| Sym(((self.0 >> (48 - 16 * i)) & 0xffff) as u32);
+        Fact([f(0), f(1), f(2), if arity == 4 { f(3) } else { Sym::NONE }, Sym::NONE, Sym::NONE])
+    }
+}
+
+/// Arity 3 or 4 otherwise: the four arguments as they are.
 impl SortKey for u128 {
     const ARITY: usize = 4;
+
+    #[inline(always)]
+    fn mine(g: &Group) -> bool {
+        g.padded && g.arity > 2 && g.arity <= 4 && !g.small
+    }
 
     #[inline(always)]
     fn of(fact: &Fact) -> Self {
@@ -469,7 +569,7 @@ impl SortKey for u128 {
     }
 
     #[inline(always)]
-    fn fact(self) -> Fact {
+    fn fact(self, _: usize) -> Fact {
         let (a, b) = ((self >> 64) as u64, self as u64);
         let n = Sym::NONE;
         Fact([Sym((a >> 32) as u32), Sym(a as u32), Sym((b >> 32) as u32), Sym(b as u32), n, n])
@@ -489,21 +589,15 @@ impl<K: SortKey> Keys<K> {
         let mut starts = Vec::with_capacity(groups.len() + 1);
         starts.push(0);
         for g in groups {
-            let mine = g.padded && Self::mine(g);
-            starts.push(starts[starts.len() - 1] + if mine { g.count } else { 0 });
+            starts.push(starts[starts.len() - 1] + if K::mine(g) { g.count } else { 0 });
         }
         Self { keys: vec![K::default(); starts[groups.len()]], next: starts.clone(), starts }
-    }
-
-    /// Whether a padded group's keys are `K`s: the narrowest key for its arity.
-    fn mine(g: &Group) -> bool {
-        g.arity <= K::ARITY && (K::ARITY == 2 || g.arity > 2)
     }
 
     /// `fact` as a key of group `pred`, if its keys are `K`s.
     #[inline(always)]
     fn place(&mut self, pred: PredId, g: &Group, fact: &Fact) -> bool {
-        if !(g.padded && Self::mine(g)) {
+        if !K::mine(g) {
             return false;
         }
         let at = &mut self.next[pred.index()];
@@ -514,7 +608,7 @@ impl<K: SortKey> Keys<K> {
 
     /// Group `p`'s facts, sorted and each once, into `out`, if its keys are `K`s.
     fn take(&mut self, p: usize, g: &Group, out: &mut Vec<Fact>) -> bool {
-        if !(g.padded && Self::mine(g)) {
+        if !K::mine(g) {
             return false;
         }
         let keys = &mut self.keys[self.starts[p]..self.starts[p + 1]];
@@ -522,7 +616,7 @@ impl<K: SortKey> Keys<K> {
         let mut last = None;
         for &k in keys.iter() {
             if last != Some(k) {
-                out.push(k.fact());
+                out.push(k.fact(g.arity));
                 last = Some(k);
             }
         }
@@ -662,33 +756,57 @@ impl State {
     /// relation's indexes are built in order, each bucket allocated once at its size,
     /// instead of by shifting insertions.
     pub fn add_all(&mut self, facts: Vec<(PredId, Fact)>) {
-        self.add_sorted(facts, true);
+        self.add_sorted(facts, None, true);
     }
 
     /// [`State::add_all`] then [`State::commit`], without recording on the trail the
     /// changes that the commit forgets.
-    pub(crate) fn add_all_committed(&mut self, facts: Vec<(PredId, Fact)>) {
-        self.add_sorted(facts, false);
+    /// `counts`: how many of `facts` each predicate has, each padded with [`Sym::NONE`]
+    /// past its arity (as [`Fact::new`] of as many arguments does).
+    /// `below`: a bound of every argument of `facts` (the objects' number).
+    pub(crate) fn add_all_committed(&mut self, facts: Vec<(PredId, Fact)>, counts: &[u32], below: usize) {
+        self.add_sorted(facts, Some((counts, below)), false);
         self.commit();
     }
 
-    fn add_sorted(&mut self, facts: Vec<(PredId, Fact)>, record: bool) {
+    /// `counts` as in [`State::add_all_committed`], or none (worked out here).
+    fn add_sorted(&mut self, facts: Vec<(PredId, Fact)>, counts: Option<(&[u32], usize)>, record: bool) {
         // Grouped by predicate in one pass, each group sorted as keys (see `SortKey`):
         // cheaper than sorting the facts. The facts of a predicate past `u128`'s arity,
         // or one whose padding is not `Sym::NONE`, are sorted as facts.
-        let mut groups: Vec<Group> =
-            self.relations.iter().map(|r| Group { arity: r.arity, count: 0, padded: true }).collect();
-        for (pred, fact) in &facts {
-            let g = &mut groups[pred.index()];
-            g.count += 1;
-            g.padded &=
-                if g.arity <= u64::ARITY { u64::padded(fact, g.arity) } else { u128::padded(fact, g.arity) };
+        let mut groups: Vec<Group> = self
+            .relations
+            .iter()
+            .map(|r| Group { arity: r.arity, count: 0, padded: r.arity <= 4, small: true })
+            .collect();
+        match counts {
+            // Padded past the arity: past a key's arguments.
+            Some((counts, below)) => {
+                for (g, &n) in groups.iter_mut().zip(counts) {
+                    g.count = n as usize;
+                    g.small = below <= 1 << 16;
+                }
+            }
+            None => {
+                for (pred, fact) in &facts {
+                    let g = &mut groups[pred.index()];
+                    g.count += 1;
+                    if g.arity <= u64::ARITY {
+                        g.padded &= u64::padded(fact, g.arity);
+                    } else {
+                        g.padded &= u128::padded(fact, g.arity);
+                        g.small &= fact.0[..g.arity.min(4)].iter().all(|s| s.0 < 1 << 16);
+                    }
+                }
+            }
         }
-        let (mut narrow, mut wide) = (Keys::<u64>::new(&groups), Keys::<u128>::new(&groups));
+        let mut narrow = Keys::<u64>::new(&groups);
+        let mut quad = Keys::<Quad>::new(&groups);
+        let mut wide = Keys::<u128>::new(&groups);
         let mut unpacked = Vec::new();
         for (pred, fact) in facts {
             let g = &groups[pred.index()];
-            if !(narrow.place(pred, g, &fact) || wide.place(pred, g, &fact)) {
+            if !(narrow.place(pred, g, &fact) || quad.place(pred, g, &fact) || wide.place(pred, g, &fact)) {
                 unpacked.push((pred, fact));
             }
         }
@@ -696,14 +814,15 @@ impl State {
         unpacked.dedup_by(|a, b| a.0 == b.0 && same(&a.1, &b.1));
         let mut unpacked = unpacked.as_slice();
         if record {
-            self.trail.reserve(narrow.keys.len() + wide.keys.len() + unpacked.len());
+            self.trail.reserve(narrow.keys.len() + quad.keys.len() + wide.keys.len() + unpacked.len());
         }
         let mut group: Vec<Fact> = Vec::with_capacity(groups.iter().map(|g| g.count).max().unwrap_or(0));
         let mut counts = Vec::new();
         for (p, g) in groups.iter().enumerate() {
             let pred = PredId(p as u16);
             group.clear();
-            if !(narrow.take(p, g, &mut group) || wide.take(p, g, &mut group)) {
+            if !(narrow.take(p, g, &mut group) || quad.take(p, g, &mut group) || wide.take(p, g, &mut group))
+            {
                 let n = unpacked.iter().take_while(|(q, _)| *q == pred).count();
                 group.extend(unpacked[..n].iter().map(|(_, f)| *f));
                 unpacked = &unpacked[n..];
@@ -912,8 +1031,14 @@ mod tests {
 
     #[test]
     fn add_all_sorts_every_arity_and_padding_as_add_does() {
-        // Keys of one word (arity up to 2), of two (3 and 4), none (5); a fact whose
-        // padding is not `Sym::NONE`; values past the dense slots; duplicates.
+        add_all_sorts_as_add_does(true);
+        add_all_sorts_as_add_does(false);
+    }
+
+    /// Keys of one word (arity up to 2; 3 and 4 of small values), of two (3 and 4, with
+    /// `large` values past 16 bits and the dense slots), none (5); a fact whose padding
+    /// is not `Sym::NONE`; duplicates.
+    fn add_all_sorts_as_add_does(large: bool) {
         static WIDE: Schema = Schema {
             name: "w",
             types: &[TypeDecl { name: "thing", parent: None, concept: None }],
@@ -934,7 +1059,11 @@ mod tests {
             let p = (x % 5) as usize;
             let arity = WIDE.predicates[p].arity();
             let v = |k: u32| {
-                if (x >> (k + 20)).is_multiple_of(50) { 70_000 + k } else { ((x >> (3 * k)) % 9) as u32 }
+                if large && (x >> (k + 20)).is_multiple_of(50) {
+                    70_000 + k
+                } else {
+                    ((x >> (3 * k)) % 9) as u32
+                }
             };
             let mut fact = Fact::new(&(0..arity as u32).map(|k| s(v(k))).collect::<Vec<_>>());
             if p == 1 && i == 300 {

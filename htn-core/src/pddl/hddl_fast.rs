@@ -166,8 +166,9 @@ fn ends(x: u64) -> u64 {
     ((x.wrapping_sub(0x2a * ONES) & !x) | x) & HIGH
 }
 
-/// Whether bytes `raw` (a name's, zeros past its end) have one keyed as a name's but no
-/// name's: `` ` ``, `{` to DEL.
+/// Whether `raw` (zeros past its end) has `` ` `` or a byte from `{` on: among a name's
+/// bytes, one of no name's but keyed as a name's (as `@`, `[` to `_` are); among a key's,
+/// the key of one of these.
 #[inline(always)]
 fn unkeyed(raw: [u64; 2]) -> bool {
     let bad = |x: u64| zeros(x ^ (0x60 * ONES)) | (x.wrapping_add(0x05 * ONES) & HIGH);
@@ -357,6 +358,11 @@ impl Names {
         if let Some(found) = self.find(hash, name.len(), head, rest) {
             return found;
         }
+        self.add(hash, name, head, rest)
+    }
+
+    /// [`Names::find_or_add`] of a name not in the table.
+    fn add(&mut self, hash: u64, name: &str, head: [u64; 2], rest: &[u64]) -> (u32, bool) {
         let id = self.entries.len() as u32;
         let plain = !matches!(name.as_bytes(), [b'?' | b':', ..] | [b'-']);
         // The text's length is checked before any name is read: offsets fit 32 bits.
@@ -365,7 +371,9 @@ impl Names {
             len: name.len() as u32,
             text: self.text.len() as u32,
         });
-        self.rest.extend_from_slice(rest);
+        if !rest.is_empty() {
+            self.rest.extend_from_slice(rest);
+        }
         let start = self.text.len();
         self.text.push_str(name);
         self.text[start..].make_ascii_lowercase();
@@ -373,7 +381,7 @@ impl Names {
             self.grow();
         }
         // `@`, `[` to `_`: keyed as `` ` ``, `{` to DEL.
-        let shared_key = name.bytes().any(|c| c == b'@' || (b'['..=b'_').contains(&c));
+        let shared_key = unkeyed(head) || rest.iter().any(|&w| unkeyed([w, 0]));
         self.place(hash, Slot { head, id, plain, shared_key });
         (id, plain)
     }
@@ -451,8 +459,18 @@ impl<'a> Lex<'a> {
                 self.i = i;
                 return Tok::End;
             };
-            match CLASS[c as usize] {
-                SPACE => i += 1,
+            // The commonest first, tested in turn.
+            let class = CLASS[c as usize];
+            if class == NAME {
+                let (tok, end) = self.word(i);
+                self.i = end;
+                return tok;
+            }
+            if class == SPACE {
+                i += 1;
+                continue;
+            }
+            match class {
                 OPEN => {
                     self.i = i + 1;
                     return Tok::Open;
@@ -460,11 +478,6 @@ impl<'a> Lex<'a> {
                 CLOSE => {
                     self.i = i + 1;
                     return Tok::Close;
-                }
-                NAME => {
-                    let (tok, end) = self.word(i);
-                    self.i = end;
-                    return tok;
                 }
                 COMMENT => match comment(b, i) {
                     Some(end) => i = end,
@@ -477,12 +490,13 @@ impl<'a> Lex<'a> {
 
     /// The name starting at `i`: its number and where it ends.
     ///
-    /// Most names are shorter than 16 bytes and seen before: its bytes are taken to
-    /// the first below `*` or beyond ASCII (where nearly every name ends) and looked up
-    /// by their key. A name found has no other bytes than a name's (every name in the
-    /// table was read by [`Lex::exact_word`]), which a key tells apart but for the bytes
-    /// of no name keyed as `@`, `[` to `_` are: checked for a name that has these. Any
-    /// other case, read by [`Lex::exact_word`].
+    /// Most names are shorter than 16 bytes and seen before. The bytes up to the first
+    /// below `*` or beyond ASCII (where nearly every name ends) are looked up by their
+    /// key: a name of the table has only a name's bytes, which their keys tell apart from
+    /// any other bytes but `` ` ``, `{` to DEL (keyed as `@`, `[` to `_` are), looked for
+    /// when the name has one of those. A name not in the table and without those bytes
+    /// (nor a `;`, which would end it) is new; any other case is read by
+    /// [`Lex::exact_word`], to the first byte that is not a name's.
     #[inline(always)]
     fn word(&mut self, i: usize) -> (Tok, usize) {
         let Some(&chunk) = self.b.get(i..).and_then(|r| r.first_chunk::<16>()) else {
@@ -502,14 +516,31 @@ impl<'a> Lex<'a> {
             let n = stop.trailing_zeros() as usize / 8;
             ([x, first_bytes(y, n)], [fold(x), first_bytes(fold(y), n)], 8 + n)
         };
-        match self.names.find_short(hash_words(head, &[]), head) {
+        let hash = hash_words(head, &[]);
+        match self.names.find_short(hash, head) {
             Some(slot) if !slot.shared_key || !unkeyed(raw) => (Tok::of(slot.id, slot.plain), i + len),
+            None => self.new_short(i, raw, head, len, hash),
             _ => self.exact_word(i),
         }
     }
 
-    /// The name starting at `i`, 8 bytes at a time: its number (from its key) and where
-    /// it ends.
+    /// [`Lex::word`] for bytes `raw` at `i` (key `head`, hash `hash`), shorter than 16,
+    /// that no name of the table has: a new name, if no byte of these ends it or is no
+    /// name's.
+    #[cold]
+    #[inline(never)]
+    fn new_short(&mut self, i: usize, raw: [u64; 2], head: [u64; 2], len: usize, hash: u64) -> (Tok, usize) {
+        let semi = zeros(raw[0] ^ (0x3b * ONES)) | zeros(raw[1] ^ (0x3b * ONES));
+        if unkeyed(raw) || semi != 0 {
+            return self.exact_word(i);
+        }
+        // At ASCII bytes (see `CLASS`): the ends are chars'.
+        let (id, plain) = self.names.add(hash, &self.s[i..i + len], head, &[]);
+        (Tok::of(id, plain), i + len)
+    }
+
+    /// The name starting at `i`, to the first byte that is not a name's ([`stops`]), 8
+    /// bytes at a time: its number (from its key) and where it ends.
     #[inline(never)]
     fn exact_word(&mut self, i: usize) -> (Tok, usize) {
         let b = self.b;
@@ -611,6 +642,48 @@ impl<'a> Lex<'a> {
 
     fn open(&mut self) -> Option<()> {
         (self.next() == Tok::Open).then_some(())
+    }
+
+    /// Atoms to a `)` (`:init`'s), appended to `atoms`: [`Atoms::push`] in one loop.
+    fn atoms(&mut self, atoms: &mut Atoms) -> Option<()> {
+        loop {
+            // Nearly always a line each.
+            if let Some(b"\n(") = self.b.get(self.i..self.i + 2) {
+                self.i += 2;
+            } else {
+                match self.next() {
+                    Tok::Close => return Some(()),
+                    Tok::Open => {}
+                    _ => return None,
+                }
+            }
+            let start = atoms.args.len() as u32;
+            // Nearly always right after the `(`.
+            let head = match self.b.get(self.i) {
+                Some(&c) if CLASS[c as usize] == NAME => {
+                    let (tok, end) = self.word(self.i);
+                    self.i = end;
+                    let Tok::Name(head) = tok else { return None };
+                    head
+                }
+                _ => self.name()?,
+            };
+            if not_atom(head) {
+                return None;
+            }
+            loop {
+                if self.b.get(self.i) == Some(&b')') {
+                    self.i += 1;
+                    break;
+                }
+                match self.next() {
+                    Tok::Close => break,
+                    Tok::Name(n) => atoms.args.push(n),
+                    _ => return None,
+                }
+            }
+            atoms.heads.push((head, start));
+        }
     }
 
     /// The rest of an atom after its `(`: `pred args... )`, arguments appended to `args`.
@@ -738,13 +811,7 @@ fn read(src: &str) -> Option<(Raw, Names)> {
                 }
             },
             OBJECTS => objects(&mut lex, &mut raw.objects)?,
-            INIT => loop {
-                match lex.next() {
-                    Tok::Close => break,
-                    Tok::Open => raw.init.push(&mut lex)?,
-                    _ => return None,
-                }
-            },
+            INIT => lex.atoms(&mut raw.init)?,
             GOAL => {
                 goal(&mut lex, &mut raw)?;
                 lex.close()?;
@@ -981,28 +1048,59 @@ const UNKNOWN: u32 = u32::MAX - 1;
 /// A predicate or task looked up by its name's number, once: its entry in `found`.
 struct Lookups<T> {
     by_name: Vec<u32>,
-    found: Vec<(T, Vec<u16>)>,
+    found: Vec<(T, Params)>,
+}
+
+/// The types of the parameters of a predicate or task (no more than [`Syms`] holds).
+struct Params {
+    len: usize,
+    types: [u16; 16],
+}
+
+impl Params {
+    /// The types of `params`, if they are few enough.
+    fn of(types: &mut Types<'_>, params: &[&'static str]) -> Option<Self> {
+        let mut out = Self { len: params.len(), types: [0; 16] };
+        for (slot, t) in out.types.get_mut(..params.len())?.iter_mut().zip(params) {
+            *slot = types.id(t);
+        }
+        Some(out)
+    }
+
+    #[inline(always)]
+    fn get(&self) -> &[u16] {
+        &self.types[..self.len.min(16)]
+    }
 }
 
 impl<T> Lookups<T> {
     fn new(names: usize) -> Self {
-        Self { by_name: vec![UNSEEN; names], found: Vec::new() }
+        Self { by_name: vec![UNSEEN; names], found: Vec::with_capacity(32) }
     }
 
-    /// The entry of name `id`, looked up by `find` the first time.
+    /// The entry of name `id` and its parameters' types, looked up by `find` the first
+    /// time.
     #[inline(always)]
-    fn get(&mut self, id: u32, find: impl FnOnce() -> Option<(T, Vec<u16>)>) -> Option<&(T, Vec<u16>)> {
-        let slot = self.by_name.get_mut(id as usize)?;
-        if *slot == UNSEEN {
-            *slot = match find() {
-                Some(f) => {
-                    self.found.push(f);
-                    (self.found.len() - 1) as u32
-                }
-                None => UNKNOWN,
-            };
+    fn get(&mut self, id: u32, find: impl FnOnce() -> Option<(T, Params)>) -> Option<(&T, &[u16])> {
+        let slot = *self.by_name.get(id as usize)?;
+        if slot == UNSEEN {
+            return self.first(id, find);
         }
-        self.found.get(*slot as usize)
+        self.found.get(slot as usize).map(|(t, p)| (t, p.get()))
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn first(&mut self, id: u32, find: impl FnOnce() -> Option<(T, Params)>) -> Option<(&T, &[u16])> {
+        let slot = match find() {
+            Some(f) => {
+                self.found.push(f);
+                (self.found.len() - 1) as u32
+            }
+            None => UNKNOWN,
+        };
+        self.by_name[id as usize] = slot;
+        self.found.get(slot as usize).map(|(t, p)| (t, p.get()))
     }
 }
 
@@ -1045,10 +1143,18 @@ pub(super) fn load(compiled: &Compiled, src: &str) -> Option<Loaded> {
     let mut fits = Fits { objects: vec![(Sym::NONE, u16::MAX); names.len()] };
     let mut chains: Vec<Option<Vec<PredId>>> = Vec::new();
     let mut name_buf = String::new();
+    // Every object is of the schema's type `object` (`hddl_domain!` makes HDDL's types
+    // predicates); objects of a type are declared together.
+    let object = schema.type_named(OBJECT)?;
+    let mut last: Option<(&str, u16)> = None;
     for (i, (id, ty)) in constants.chain(objects).enumerate() {
         let name = names.name(id);
-        let sym = b.object_named(name, OBJECT).ok()?;
-        let t = types.id(ty);
+        let sym = b.object(name, object).ok()?;
+        let t = match last {
+            Some((l, t)) if std::ptr::eq(l, ty) => t,
+            _ => types.id(ty),
+        };
+        last = Some((ty, t));
         fits.objects[id as usize] = (sym, t);
         let fresh;
         let chain: &[PredId] = if t == u16::MAX {
@@ -1090,8 +1196,7 @@ pub(super) fn load(compiled: &Compiled, src: &str) -> Option<Loaded> {
             let name = names.name(name);
             // Tasks before actions, as `HddlDomain::signature` looks them up.
             let (_, params) = sig.tasks.iter().find(|t| t.0 == name)?;
-            let params = params.iter().map(|t| types.id(t)).collect();
-            Some((compiled.domain.task(name)?, params))
+            Some((compiled.domain.task(name)?, Params::of(&mut types, params)?))
         })?;
         tasks.push(b.make_task(def, fits.check(&mut types, params, args, &mut syms)?).ok()?);
     }
@@ -1101,10 +1206,10 @@ pub(super) fn load(compiled: &Compiled, src: &str) -> Option<Loaded> {
 
 /// The predicate called `name` and its parameters' types: its first declaration, as in
 /// the careful reader.
-fn predicate(compiled: &Compiled, types: &mut Types<'_>, name: &str) -> Option<(PredId, Vec<u16>)> {
+fn predicate(compiled: &Compiled, types: &mut Types<'_>, name: &str) -> Option<(PredId, Params)> {
     let (_, params) = compiled.signatures.predicates.iter().find(|p| p.0 == name)?;
     let p = compiled.domain.schema.predicate_named(name)?;
-    Some((p, params.iter().map(|t| types.id(t)).collect()))
+    Some((p, Params::of(types, params)?))
 }
 
 /// The type predicates of an object of type `ty`: its own, its parent's, and so on up.
