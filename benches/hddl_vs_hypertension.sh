@@ -17,10 +17,15 @@
 #
 # Each pair runs ours, then theirs, each process timed whole (start-up, reading, planning,
 # the plan written to the standard output, sent to /dev/null), after one warm-up run of
-# each (a problem where a warm-up takes over 2 s gets 3 pairs). The table gives the medians, the median of the pair-by-pair ratios (ours / theirs)
-# with its range, and both plans' lengths; one more run of each writes its plan, which
-# pandaPIparser -V checks ($PANDAPIPARSER, else /work/tools-build/pandaPIparser; built by
-# ../shared/tools/build-pandapiparser.sh). CI does not run this script.
+# each (a problem where a warm-up takes over 2 s gets 3 pairs). Where `perf` can count
+# (linux-perf, perf_event_paranoid <= 2), a run's time is that of its process alone, from
+# exec to exit (perf stat's duration_time, and its task-clock as the cpu time); elsewhere
+# it is the wall time around `timeout PROGRAM`, which adds the same 5-6 ms of fork and exec
+# of `timeout` to both sides and so pulls every ratio towards 1. The table gives the
+# medians, the median of the pair-by-pair ratios (ours / theirs) with its range, the
+# median of the pairs' cpu ratios, and both plans' lengths; one more run of each writes its
+# plan, which pandaPIparser -V checks ($PANDAPIPARSER, else /work/tools-build/pandaPIparser;
+# built by ../shared/tools/build-pandapiparser.sh). CI does not run this script.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 usage="usage: benches/hddl_vs_hypertension.sh FOLDER HT_DIR [PAIRS [LIMIT_S]]"
@@ -42,6 +47,23 @@ trap 'rm -rf "$work"' EXIT
 
 # Microseconds, from bash itself: a `date` process would add its own start-up to a run.
 now() { local t=${EPOCHREALTIME/[.,]/}; echo "$t"; }
+# timed OUT PROGRAM ARGS...: runs PROGRAM under the limit, output to /dev/null, and writes
+# "WALL_US CPU_US" to OUT (CPU_US is "-" without perf).
+if perf stat -x, -o /dev/null -e duration_time,task-clock true 2>/dev/null; then
+  timed() {
+    local out=$1; shift
+    timeout "$limit" perf stat -x, -o "$out.perf" -e duration_time,task-clock "$@" >/dev/null 2>&1 || true
+    awk -F, '/duration_time/ {w = $1 / 1000} /task-clock/ {c = $1 * 1000} END {printf "%d %d\n", w, c}' "$out.perf" >"$out"
+  }
+  clock="process alone (perf stat)"
+else
+  timed() {
+    local out=$1 t0 t1; shift
+    t0=$(now); timeout "$limit" "$@" >/dev/null 2>&1 || true; t1=$(now)
+    echo "$((t1 - t0)) -" >"$out"
+  }
+  clock="wall time around timeout (no perf)"
+fi
 median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
 actions() { awk '/^==>/{on=1;next} /^root/{on=0} on && NF' "$1" | wc -l; }
 verified() {
@@ -53,8 +75,10 @@ verified() {
   fi
 }
 
-echo "| problem | ours ms | HyperTensioN ms | ours / theirs, median of pairs (range) | ours actions | their actions | verified (ours, theirs) |"
-echo "|---|---:|---:|---|---:|---:|---|"
+echo "times: $clock"
+echo
+echo "| problem | ours ms | HyperTensioN ms | ours / theirs, median of pairs (range) | cpu, ours / theirs | ours actions | their actions | verified (ours, theirs) |"
+echo "|---|---:|---:|---|---:|---:|---:|---|"
 faster=0; total=0; ours_actions=0; their_actions=0
 for p in "${problems[@]}"; do
   stem=$(basename "$p" .hddl)
@@ -68,7 +92,7 @@ for p in "${problems[@]}"; do
     timeout "$limit" "$bin" "$src/domain.hddl" "$p" >"$work/ours.plan" 2>/dev/null || true
     t1=$(now)
     na=$(actions "$work/ours.plan")
-    printf "| %s | %.1f | not solved in %s s | | %s | | %s, |\n" "$stem" "$(echo "($t1 - $t0) / 1000" | bc -l)" \
+    printf "| %s | %.1f | not solved in %s s | | | %s | | %s, |\n" "$stem" "$(echo "($t1 - $t0) / 1000" | bc -l)" \
       "$limit" "$na" "$(verified "$p" "$work/ours.plan")"
     faster=$((faster + 1))
     continue
@@ -77,26 +101,25 @@ for p in "${problems[@]}"; do
   # A problem one of them takes seconds on (HyperTensioN's p30) gets 3 pairs.
   n=$pairs
   if [ $((w1 - w0)) -gt 2000000 ] && [ "$n" -gt 3 ]; then n=3; fi
-  : >"$work/a"; : >"$work/b"; : >"$work/r"
+  : >"$work/a"; : >"$work/b"; : >"$work/r"; : >"$work/c"
   for _ in $(seq "$n"); do
-    t0=$(now)
-    timeout "$limit" "$bin" "$src/domain.hddl" "$p" >/dev/null 2>&1 || true
-    t1=$(now)
-    timeout "$limit" "$ht/$stem" >/dev/null 2>&1 || true
-    t2=$(now)
-    a=$((t1 - t0)); b=$((t2 - t1))
+    timed "$work/ta" "$bin" "$src/domain.hddl" "$p"
+    timed "$work/tb" "$ht/$stem"
+    read -r a ca <"$work/ta"; read -r b cb <"$work/tb"
     echo "$a" >>"$work/a"; echo "$b" >>"$work/b"
-    echo "$a $b" | awk '{printf "%.4f\n", $1 / $2}' >>"$work/r"
+    echo "$a $b" | awk '{if ($2 > 0) printf "%.4f\n", $1 / $2; else print "inf"}' >>"$work/r"
+    if [ "$ca" != - ]; then echo "$ca $cb" | awk '{if ($2 > 0) printf "%.4f\n", $1 / $2; else print "inf"}' >>"$work/c"; fi
   done
   am=$(median <"$work/a"); bm=$(median <"$work/b"); rm=$(median <"$work/r")
+  cm=-; if [ -s "$work/c" ]; then cm=$(median <"$work/c" | awk '{printf "%.2f", $1}'); fi
   lo=$(sort -g "$work/r" | head -1); hi=$(sort -g "$work/r" | tail -1)
   timeout "$limit" "$bin" "$src/domain.hddl" "$p" >"$work/ours.plan" 2>/dev/null || true
   timeout "$limit" "$ht/$stem" >"$work/theirs.plan" 2>/dev/null || true
   na=$(actions "$work/ours.plan"); nb=$(actions "$work/theirs.plan")
   ours_actions=$((ours_actions + na)); their_actions=$((their_actions + nb))
   if awk -v r="$rm" 'BEGIN {exit !(r < 1)}'; then faster=$((faster + 1)); fi
-  printf "| %s | %.1f | %.1f | %.2f (%.2f-%.2f) | %s | %s | %s, %s |\n" "$stem" "$(echo "$am / 1000" | bc -l)" \
-    "$(echo "$bm / 1000" | bc -l)" "$rm" "$lo" "$hi" "$na" "$nb" \
+  printf "| %s | %.1f | %.1f | %.2f (%.2f-%.2f) | %s | %s | %s | %s, %s |\n" "$stem" "$(echo "$am / 1000" | bc -l)" \
+    "$(echo "$bm / 1000" | bc -l)" "$rm" "$lo" "$hi" "$cm" "$na" "$nb" \
     "$(verified "$p" "$work/ours.plan")" "$(verified "$p" "$work/theirs.plan")"
 done
 echo

@@ -213,6 +213,11 @@ fn the_quick_reader_reads_what_the_careful_one_does() {
         p1.replace(":ordered-subtasks (and (t1 (deliver-all pk1 pk2 loc-b)))", ":tasks ()"),
         p1.replace("(at truck1 depot))))", "(not (at truck1 loc-a)))))"),
         p1.replace("(:goal (and (delivered pk1) (delivered pk2) (at truck1 depot)))", ""),
+        // Another domain's name (the careful reader does not check it either), and no
+        // constraints, as the IPC's problems write them.
+        p1.replace("(:domain mini-logistics)", "(:domain other)"),
+        p1.replace(":ordered-subtasks (and", ":constraints ( ) :ordered-subtasks (and"),
+        p1.replace(":ordered-subtasks (and", ":constraints (and) :ordered-subtasks (and"),
     ];
     for v in &variants {
         same_reading(&logistics::HDDL, v, true);
@@ -222,7 +227,9 @@ fn the_quick_reader_reads_what_the_careful_one_does() {
         p1.replace("(at cart1 loc-a)", "(at cart1 loc-z)"),
         p1.replace("(at cart1 loc-a)", "(at loc-a cart1)"),
         p1.replace("(at cart1 loc-a)", "(at cart1)"),
-        p1.replace("(:domain mini-logistics)", "(:domain other)"),
+        p1.replace("(:domain mini-logistics)", "(:domain)"),
+        p1.replace(":ordered-subtasks (and", ":constraints (and (ready)) :ordered-subtasks (and"),
+        p1.replace(":ordered-subtasks (and", ":constraints () :constraints () :ordered-subtasks (and"),
         p1.replace("pk1 pk2 - package", "pk1 pk2 - parcel"),
         p1.replace("pk1 pk2 - package", "pk1 pk1 - package"),
         p1.replace("(t1 (deliver-all pk1 pk2 loc-b))", "(t1 (deliver-all pk1 loc-b))"),

@@ -23,7 +23,7 @@ use crate::task::TaskDef;
 /// The names the reader looks for, interned before the text so that each one's number
 /// is its position here. First the heads that the careful reader refuses or reads as a
 /// formula, never as an atom (see [`not_atom`]).
-const KEYWORDS: [&str; 31] = [
+const KEYWORDS: [&str; 32] = [
     "and",
     "not",
     "or",
@@ -54,6 +54,7 @@ const KEYWORDS: [&str; 31] = [
     ":subtasks",
     ":tasks",
     ":ordering",
+    ":constraints",
     OBJECT,
 ];
 
@@ -99,6 +100,7 @@ const ORDERED_TASKS: u32 = kw(":ordered-tasks");
 const SUBTASKS: u32 = kw(":subtasks");
 const TASKS: u32 = kw(":tasks");
 const ORDERING: u32 = kw(":ordering");
+const CONSTRAINTS: u32 = kw(":constraints");
 const OBJECT_TYPE: u32 = kw(OBJECT);
 
 /// Whether the careful reader refuses head `name` or reads it as a formula, never as an atom.
@@ -931,6 +933,16 @@ fn htn(lex: &mut Lex<'_>, raw: &mut Raw) -> Option<()> {
                 subtasks(lex, raw)?;
             }
             ORDERING => ordering(lex, &mut pairs)?,
+            // None at all, `()` or `(and)`, as in 20 of the IPC's problems; the careful
+            // reader refuses any constraint.
+            CONSTRAINTS => {
+                lex.open()?;
+                match lex.next() {
+                    Tok::Close => {}
+                    Tok::Name(AND) => lex.close()?,
+                    _ => return None,
+                }
+            }
             _ => return None,
         }
         keys.push(key);
@@ -1109,9 +1121,9 @@ impl<T> Lookups<T> {
 pub(super) fn load(compiled: &Compiled, src: &str) -> Option<Loaded> {
     let (raw, mut names) = read(src)?;
     let sig = compiled.signatures;
-    if names.name(raw.domain?) != sig.name {
-        return None;
-    }
+    // The domain the problem names is not checked, as the careful reader does not (the
+    // IPC's partial-order Transport problems name `domain_htn`).
+    raw.domain?;
     // The domain's constants, numbered like the problem's names (a constant of other
     // bytes than a name's, which the problem could only name in a way declined, is left
     // to the careful reader).
