@@ -227,22 +227,27 @@ pub struct Usage(pub String);
 /// Ends the program: `Ok(true)` (everything solved) is 0, `Ok(false)` 1; an error is
 /// printed as `error: ...` on stderr and is 1, or 2 for a [`Usage`] error.
 pub fn finish(result: Result<bool>, console: &mut Console) -> ExitCode {
+    ExitCode::from(exit_status(result, console))
+}
+
+/// [`finish`]'s work, its exit status as a number (for a `main` of C's signature).
+pub fn exit_status(result: Result<bool>, console: &mut Console) -> u8 {
     console.finish_progress();
     if let Err(e) = console.flush() {
         // Nothing can be said on stdout any more; stderr may still be open.
         let _ = writeln!(io::stderr().lock(), "error: writing the standard output: {e}");
-        return ExitCode::from(EXIT_FAILED);
+        return EXIT_FAILED;
     }
     match result {
-        Ok(true) => ExitCode::from(EXIT_SOLVED),
-        Ok(false) => ExitCode::from(EXIT_FAILED),
+        Ok(true) => EXIT_SOLVED,
+        Ok(false) => EXIT_FAILED,
         Err(e) => {
             let _ = writeln!(io::stderr().lock(), "error: {e:#}");
             if e.downcast_ref::<Usage>().is_some() {
                 let _ = writeln!(io::stderr().lock(), "\nFor more information, try '--help'.");
-                ExitCode::from(EXIT_USAGE)
+                EXIT_USAGE
             } else {
-                ExitCode::from(EXIT_FAILED)
+                EXIT_FAILED
             }
         }
     }

@@ -10,7 +10,10 @@
 //! script compiles every `domain*.hddl` under `HTN_HDDL_BENCHMARKS` (default
 //! `../shared/benchmarks/hddl-ipc2020`) and the example picks the one whose text equals
 //! DOMAIN's. Problems are read at run time. Exit codes: 0 planned, 1 no plan or a bad
-//! input, 2 usage.
+//! input, 2 usage (101 a panic, as for any Rust program).
+
+// The example's `main` is C's (see `main` below): std's own start-up is skipped.
+#![no_main]
 
 #[path = "../common/cli.rs"]
 mod cli;
@@ -167,7 +170,27 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
     Ok(true)
 }
 
-fn main() -> std::process::ExitCode {
+/// The process's entry, called by the C runtime in place of std's start-up, which probes
+/// the main thread's stack (glibc reads and parses `/proc/self/maps` for it) and maps a
+/// signal stack to report a stack overflow: together a sixth of a small problem's whole
+/// run here (Rover-GTOHP p01, cpu time, paired runs). What of it this program needs is
+/// done here: SIGPIPE ignored (a closed stdout is then an error the console settles, as
+/// under std), and a panic's exit status std's 101, not an abort. Arguments and the
+/// environment need nothing (std reads them from the C runtime either way). A stack
+/// overflow ends in a plain SIGSEGV, without std's message.
+#[unsafe(no_mangle)]
+extern "C" fn main(_argc: std::ffi::c_int, _argv: *const *const std::ffi::c_char) -> std::ffi::c_int {
+    #[cfg(unix)]
+    // SAFETY: `signal` with `SIG_IGN` only sets a disposition, here before any other
+    // thread exists.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_IGN);
+    }
+    std::panic::catch_unwind(plan_and_report).map_or(101, std::ffi::c_int::from)
+}
+
+/// Reads the command line, plans, writes the plan: the exit status.
+fn plan_and_report() -> u8 {
     // `RUST_LOG=htn=debug` traces the search (decompositions, steps, backtracks). Without
     // it no subscriber is built: setting one up is a measurable part of a small problem's
     // whole-process time.
@@ -180,5 +203,5 @@ fn main() -> std::process::ExitCode {
     let args = Args::parse();
     let mut console = cli::Console::new();
     let result = run(&args, &mut console);
-    cli::finish(result, &mut console)
+    cli::exit_status(result, &mut console)
 }
