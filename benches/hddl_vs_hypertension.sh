@@ -17,15 +17,14 @@
 #
 # Each pair runs ours, then theirs, each process timed whole (start-up, reading, planning,
 # the plan written to the standard output, sent to /dev/null), after one warm-up run of
-# each (a problem where a warm-up takes over 2 s gets 3 pairs). Where `perf` can count
-# (linux-perf, perf_event_paranoid <= 2), a run's time is that of its process alone, from
-# exec to exit (perf stat's duration_time, and its task-clock as the cpu time); elsewhere
-# it is the wall time around `timeout PROGRAM`, which adds the same 5-6 ms of fork and exec
-# of `timeout` to both sides and so pulls every ratio towards 1. The table gives the
-# medians, the median of the pair-by-pair ratios (ours / theirs) with its range, the
-# median of the pairs' cpu ratios, and both plans' lengths; one more run of each writes its
-# plan, which pandaPIparser -V checks ($PANDAPIPARSER, else /work/tools-build/pandaPIparser;
-# built by ../shared/tools/build-pandapiparser.sh). CI does not run this script.
+# each (a problem where a warm-up takes over 2 s gets 3 pairs): its wall time, from a
+# shell that starts it as any shell does (see `wall`), then, where `perf` can count
+# (linux-perf, perf_event_paranoid <= 2), its cpu time in a second run of each. Every run
+# is stopped after LIMIT_S seconds of cpu. The table gives the wall medians, the median of
+# the pair-by-pair ratios (ours / theirs) with its range, the median of the pairs' cpu
+# ratios, and both plans' lengths; one more run of each writes its plan, which
+# pandaPIparser -V checks ($PANDAPIPARSER, else /work/tools-build/pandaPIparser; built by
+# ../shared/tools/build-pandapiparser.sh). CI does not run this script.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 usage="usage: benches/hddl_vs_hypertension.sh FOLDER HT_DIR [PAIRS [LIMIT_S]]"
@@ -47,22 +46,28 @@ trap 'rm -rf "$work"' EXIT
 
 # Microseconds, from bash itself: a `date` process would add its own start-up to a run.
 now() { local t=${EPOCHREALTIME/[.,]/}; echo "$t"; }
-# timed OUT PROGRAM ARGS...: runs PROGRAM under the limit, output to /dev/null, and writes
-# "WALL_US CPU_US" to OUT (CPU_US is "-" without perf).
-if perf stat -x, -o /dev/null -e duration_time,task-clock true 2>/dev/null; then
-  timed() {
+# wall OUT PROGRAM ARGS...: PROGRAM's wall time in microseconds, to OUT. The clock is read
+# in this shell (no command substitution), and a subshell sets the limit (cpu seconds) and
+# becomes the program: one fork and one exec between the readings, as for any program
+# started from a shell (`timeout PROGRAM` would add the fork and exec of `timeout`, 5-6 ms
+# here, to both sides and pull every ratio towards 1).
+wall() {
+  local out=$1 t0 t1; shift
+  t0=${EPOCHREALTIME/[.,]/}
+  (ulimit -t "$limit"; exec "$@") >/dev/null 2>&1 || true
+  t1=${EPOCHREALTIME/[.,]/}
+  echo "$((t1 - t0))" >"$out"
+}
+# cpu OUT PROGRAM ARGS...: PROGRAM's cpu time in microseconds (perf stat's task-clock), to
+# OUT; "-" where perf cannot count (not installed, or perf_event_paranoid above 2).
+if perf stat -x, -o /dev/null -e task-clock true 2>/dev/null; then
+  cpu() {
     local out=$1; shift
-    timeout "$limit" perf stat -x, -o "$out.perf" -e duration_time,task-clock "$@" >/dev/null 2>&1 || true
-    awk -F, '/duration_time/ {w = $1 / 1000} /task-clock/ {c = $1 * 1000} END {printf "%d %d\n", w, c}' "$out.perf" >"$out"
+    (ulimit -t "$limit"; exec perf stat -x, -o "$out.perf" -e task-clock "$@") >/dev/null 2>&1 || true
+    awk -F, '/task-clock/ {printf "%d\n", $1 * 1000}' "$out.perf" >"$out"
   }
-  clock="process alone (perf stat)"
 else
-  timed() {
-    local out=$1 t0 t1; shift
-    t0=$(now); timeout "$limit" "$@" >/dev/null 2>&1 || true; t1=$(now)
-    echo "$((t1 - t0)) -" >"$out"
-  }
-  clock="wall time around timeout (no perf)"
+  cpu() { echo - >"$1"; }
 fi
 median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
 actions() { awk '/^==>/{on=1;next} /^root/{on=0} on && NF' "$1" | wc -l; }
@@ -75,8 +80,6 @@ verified() {
   fi
 }
 
-echo "times: $clock"
-echo
 echo "| problem | ours ms | HyperTensioN ms | ours / theirs, median of pairs (range) | cpu, ours / theirs | ours actions | their actions | verified (ours, theirs) |"
 echo "|---|---:|---:|---|---:|---:|---:|---|"
 faster=0; total=0; ours_actions=0; their_actions=0
@@ -103,9 +106,11 @@ for p in "${problems[@]}"; do
   if [ $((w1 - w0)) -gt 2000000 ] && [ "$n" -gt 3 ]; then n=3; fi
   : >"$work/a"; : >"$work/b"; : >"$work/r"; : >"$work/c"
   for _ in $(seq "$n"); do
-    timed "$work/ta" "$bin" "$src/domain.hddl" "$p"
-    timed "$work/tb" "$ht/$stem"
-    read -r a ca <"$work/ta"; read -r b cb <"$work/tb"
+    wall "$work/ta" "$bin" "$src/domain.hddl" "$p"
+    wall "$work/tb" "$ht/$stem"
+    cpu "$work/ca" "$bin" "$src/domain.hddl" "$p"
+    cpu "$work/cb" "$ht/$stem"
+    read -r a <"$work/ta"; read -r b <"$work/tb"; read -r ca <"$work/ca"; read -r cb <"$work/cb"
     echo "$a" >>"$work/a"; echo "$b" >>"$work/b"
     echo "$a $b" | awk '{if ($2 > 0) printf "%.4f\n", $1 / $2; else print "inf"}' >>"$work/r"
     if [ "$ca" != - ]; then echo "$ca $cb" | awk '{if ($2 > 0) printf "%.4f\n", $1 / $2; else print "inf"}' >>"$work/c"; fi

@@ -427,3 +427,34 @@ fn the_search_backtracks_from_a_decomposition_that_misses_the_goal() {
         hops_plan(&report_with_goal("(not (at r0 w5))"), SearchConfig::default()).expect("a plan");
     assert_eq!(steps.last().map(String::as_str), Some("(transmit r0 w2 w1)"), "{steps:?}");
 }
+
+/// Every fact of `state`, predicate by predicate, in the state's order, and its
+/// fingerprint.
+fn all_facts(state: &htn::state::State) -> (Vec<Vec<htn::state::Fact>>, u64) {
+    let facts = (0..state.predicate_count())
+        .map(|p| state.facts(htn::schema::PredId(p as u16)).copied().collect())
+        .collect();
+    (facts, state.fingerprint())
+}
+
+#[test]
+fn planning_in_place_plans_the_same_and_leaves_the_state_as_it_was() {
+    let mut loaded = load_problem(&roads::HDDL, include_str!("hddl/roads-p1.hddl")).expect("the problem");
+    let before = all_facts(&loaded.problem.state);
+    let config = SearchConfig { node_limit: 20_000, loop_check: true, ..SearchConfig::default() };
+    let mut planner = Planner::new(NoGeometry).with_config(config);
+    let copied = planner.plan(&loaded.problem, ()).expect("a plan");
+    assert!(copied.plan.steps.len() > 1);
+    // Twice: the second search starts from the state the first one left.
+    for _ in 0..2 {
+        let in_place = planner.plan_in_place(&mut loaded.problem, ()).expect("a plan");
+        assert_eq!(in_place.to_string(), copied.to_string());
+        assert_eq!(in_place.stats.nodes, copied.stats.nodes);
+        assert_eq!(all_facts(&loaded.problem.state), before);
+        assert_eq!(loaded.problem.state.trail_len(), 0);
+    }
+    // A search stopped by its limit, in the middle of its steps, leaves it as it was too.
+    planner.config.node_limit = 3;
+    planner.plan_in_place(&mut loaded.problem, ()).expect_err("stopped");
+    assert_eq!(all_facts(&loaded.problem.state), before);
+}

@@ -84,7 +84,7 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
     let text = cli::read_text(&args.domain)?;
     let domain = compiled(&args.domain, &text)?;
     let src = cli::read_text(&args.problem)?;
-    let loaded =
+    let mut loaded =
         hddl::load_problem(domain, &src).map_err(|e| anyhow::anyhow!("{}", e.with_file(&args.problem)))?;
     // Left recursions (Transport's get_to) need the loop check; nodes that failed are
     // not searched again when another path reaches them. Unordered tasks are searched in
@@ -125,7 +125,8 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
         planner.config.time_limit = left / (STAGES.len() - stage) as u32;
         planner.config.sequential = sequential;
         planner.config.commit_candidate = commit_candidate;
-        result = Some(planner.plan(&loaded.problem, ()));
+        // On the problem's own state (undone after each search), not a copy of it.
+        result = Some(planner.plan_in_place(&mut loaded.problem, ()));
     }
     let Some(result) = result else { bail!("no search stage ran") };
     let mut solution = match result {
@@ -141,7 +142,7 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
         planner.config.improve = true;
         planner.config.restart_nodes = RESTART_NODES;
         planner.config.time_limit = Duration::from_millis(ms).min(whole.saturating_sub(budget.elapsed()));
-        if let Ok(better) = planner.plan(&loaded.problem, ())
+        if let Ok(better) = planner.plan_in_place(&mut loaded.problem, ())
             && better.plan.len() < solution.plan.len()
         {
             solution = better;

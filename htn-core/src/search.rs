@@ -47,7 +47,7 @@ pub use config::{Coupling, LowerBound, MethodSemantics, Objective, SearchConfig}
 pub use dead_end::{Blocker, DeadEnd};
 pub use outcome::{Failure, FailureKind, Solution, UnsupportedRequest};
 
-use crate::network::{Agenda, Cells};
+use crate::network::{Agenda, Cells, Network};
 use crate::path_planner::PathPlanner;
 use crate::plan::{Stats, Step};
 use crate::problem::{Domain, Problem};
@@ -87,7 +87,8 @@ struct Search<'a, P: PathPlanner> {
     objects: &'a Objects,
     /// What must hold when the agenda is empty ([`Problem::goal`](crate::Problem::goal)).
     goal: &'a [crate::GoalLiteral],
-    state: State,
+    /// The state the search applies its steps to and undoes them on.
+    state: &'a mut State,
     stats: Stats,
     /// The steps of the current partial plan (and stale ones beyond it, overwritten).
     steps: Vec<Step<P::Path>>,
@@ -188,15 +189,46 @@ impl<P: PathPlanner> Planner<P> {
     /// with [`FailureKind::Unsupported`]: the domain asks for what the path planner cannot
     /// do, which no other binding or pose would mend.
     pub fn plan(&mut self, problem: &Problem, geometry: P::Geometry) -> Result<Solution<P::Path>, Failure> {
+        let mut state = problem.state.clone();
+        self.search(&problem.tasks, &problem.objects, &problem.goal, &mut state, geometry)
+    }
+
+    /// [`plan`](Self::plan), applying and undoing the search's steps on the problem's own
+    /// state instead of on a copy: the state is as it was when this returns, whatever the
+    /// outcome, so that the next search of the problem starts from it too. Copying a large
+    /// initial state (and freeing the copy) is a measurable part of a short search.
+    pub fn plan_in_place(
+        &mut self,
+        problem: &mut Problem,
+        geometry: P::Geometry,
+    ) -> Result<Solution<P::Path>, Failure> {
+        let root = problem.state.checkpoint();
+        let result =
+            self.search(&problem.tasks, &problem.objects, &problem.goal, &mut problem.state, geometry);
+        problem.state.undo_to(root);
+        result
+    }
+
+    /// The search of [`plan`](Self::plan) and [`plan_in_place`](Self::plan_in_place) on
+    /// `state`, where it leaves its last steps.
+    fn search(
+        &mut self,
+        tasks: &Network,
+        objects: &Objects,
+        goal: &[crate::GoalLiteral],
+        state: &mut State,
+        geometry: P::Geometry,
+    ) -> Result<Solution<P::Path>, Failure> {
         let mut cells = Cells::with_capacity(2 * RESERVED_DEPTH);
-        let agenda = Agenda::from_network(&mut cells, &problem.tasks, Agenda::EMPTY);
+        let agenda = Agenda::from_network(&mut cells, tasks, Agenda::EMPTY);
+        let root = state.checkpoint();
         let mut search = Search {
             planner: &mut self.path_planner,
             config: &self.config,
             coupling: self.coupling,
-            objects: &problem.objects,
-            goal: &problem.goal,
-            state: problem.state.clone(),
+            objects,
+            goal,
+            state,
             stats: Stats { nodes: 1, ..Stats::default() },
             // Reserved ahead: a deep search's stack would otherwise be copied each time it
             // doubles. Large reservations are mapped lazily, so pages it never reaches
@@ -218,7 +250,7 @@ impl<P: PathPlanner> Planner<P> {
             timeline: (self.config.objective == Objective::Makespan)
                 .then(|| Timeline::new(self.config.separation)),
             scratch: Scratch::default(),
-            root: problem.state.checkpoint(),
+            root,
             tree: Vec::new(),
             bound: self.lower_bound.as_ref().filter(|_| self.config.objective == Objective::Cost),
             root_agenda: agenda,
@@ -231,7 +263,7 @@ impl<P: PathPlanner> Planner<P> {
             restart_interval: self.config.restart_nodes,
             rng: self.config.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1,
             probing: 0,
-            roots: problem.tasks.tasks().into_iter().cloned().collect(),
+            roots: tasks.tasks().into_iter().cloned().collect(),
             probe_stopped: false,
             probe_memo: probe::ProbeMemo::default(),
             failures: memo::Failures::for_search(&self.config, self.coupling),

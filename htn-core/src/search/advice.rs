@@ -80,7 +80,7 @@ impl<P: PathPlanner> Search<'_, P> {
             {
                 for d in m.decompositions {
                     bindings.reset(d.variables);
-                    (d.bindings)(&task.args, &self.state, bindings);
+                    (d.bindings)(&task.args, self.state, bindings);
                     if bindings.is_empty() {
                         continue;
                     }

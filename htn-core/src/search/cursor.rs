@@ -322,7 +322,7 @@ impl<P: PathPlanner> Search<'_, P> {
         match &def.body {
             TaskBody::Operator(op) => {
                 self.lanes.bindings.reset(op.variables);
-                (op.bindings)(&task.args, &self.state, &mut self.lanes.bindings);
+                (op.bindings)(&task.args, self.state, &mut self.lanes.bindings);
             }
             TaskBody::Method(_)
                 if frame.loop_check && self.repeats_ancestor(origin, frame.plan_len(), task) =>
@@ -369,7 +369,7 @@ impl<P: PathPlanner> Search<'_, P> {
                         self.lanes.order = order;
                     } else {
                         self.lanes.bindings.reset(d.variables);
-                        (d.bindings)(&task.args, &self.state, &mut self.lanes.bindings);
+                        (d.bindings)(&task.args, self.state, &mut self.lanes.bindings);
                     }
                     let bindings = &self.lanes.bindings;
                     if by_descent {

@@ -156,7 +156,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 None => (None, &[][..], None),
             },
         };
-        let Diagnosis { literal, after } = Diagnosis::of(literals, diagnose, &task.args, &self.state);
+        let Diagnosis { literal, after } = Diagnosis::of(literals, diagnose, &task.args, self.state);
         self.note_dead_end(depth, task, Blocker::Preconditions { decomposition, literal, after }, actions);
     }
 }

@@ -430,7 +430,7 @@ impl<P: PathPlanner> Search<'_, P> {
         match &def.body {
             TaskBody::Operator(op) => {
                 scratch.reset(op.variables);
-                (op.bindings)(args, &self.state, scratch);
+                (op.bindings)(args, self.state, scratch);
                 if scratch.is_empty() { First::Blocked } else { First::Now }
             }
             TaskBody::Method(_) => First::Compound(t),
@@ -497,7 +497,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 Some(range) => &keys[range],
                 None => {
                     bindings.reset(d.variables);
-                    (d.bindings)(&task.args, &self.state, bindings);
+                    (d.bindings)(&task.args, self.state, bindings);
                     loose.clear();
                     if keyed {
                         let shapes = shapes(m);
@@ -535,7 +535,7 @@ impl<P: PathPlanner> Search<'_, P> {
             for (i, (d, shape)) in m.decompositions.iter().zip(shapes.iter()).enumerate() {
                 let b = &mut bindings[i];
                 b.reset(d.variables);
-                (d.bindings)(&task.args, &self.state, b);
+                (d.bindings)(&task.args, self.state, b);
                 let from = keys.len();
                 starts.push(from);
                 self.keys_of(memo, shape, d, b, scratch, keys);
@@ -582,7 +582,7 @@ impl<P: PathPlanner> Search<'_, P> {
             let shapes = shapes(m);
             for (d, shape) in m.decompositions.iter().zip(shapes.iter()) {
                 bindings.reset(d.variables);
-                (d.bindings)(&x.args, &self.state, bindings);
+                (d.bindings)(&x.args, self.state, bindings);
                 for b in 0..bindings.len() {
                     match self.first_of(shape, d, bindings.get(b), scratch) {
                         First::Now => memo.value[start + i] = 0,

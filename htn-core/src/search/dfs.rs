@@ -107,7 +107,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 continue;
             }
             if self.frames[top].agenda.is_empty() {
-                if !crate::problem::goal_holds(self.goal, &self.state) {
+                if !crate::problem::goal_holds(self.goal, self.state) {
                     // Every task is done but the goal is not reached: a dead end.
                     self.stats.backtracks += 1;
                     self.remember_failure(top);
@@ -293,7 +293,7 @@ impl<P: PathPlanner> Search<'_, P> {
         if let Some(plan) = best.as_mut().filter(|p| !timed && !instantaneous(&p.steps, separation)) {
             // The search is over: its state goes back to the start to replay the plan.
             self.state.undo_to(self.root);
-            schedule(&mut plan.steps, &mut self.state, self.config.separation);
+            schedule(&mut plan.steps, self.state, self.config.separation);
         }
         self.stats.elapsed = self.started.elapsed();
         if let Some(plan) = &best {

@@ -121,16 +121,16 @@ impl<P: PathPlanner> Search<'_, P> {
                 }
                 tracing::debug!(target: "htn", depth = top, action = %task.display(self.objects), cost = step.cost, "apply");
                 if self.timeline.is_some() {
-                    step.action_duration = op.duration.map_or(0.0, |d| d(&binding, &self.state));
+                    step.action_duration = op.duration.map_or(0.0, |d| d(&binding, self.state));
                 }
-                effects_of(op, &binding, &self.state, &mut self.effects);
+                effects_of(op, &binding, self.state, &mut self.effects);
                 let mut makespan = 0.0;
                 if let Some(timeline) = &mut self.timeline {
                     // On the state before the step: what it uses held then.
-                    self.scratch.place(timeline, &mut step, &self.effects, &self.state);
+                    self.scratch.place(timeline, &mut step, &self.effects, self.state);
                     makespan = timeline.makespan();
                 }
-                self.effects.apply(&mut self.state);
+                self.effects.apply(self.state);
                 if self.timeline.is_some() {
                     // The state and timelines go back to the frame's on the next alternative.
                     if self.config.improve && makespan >= self.best_cost {
@@ -140,7 +140,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 let frame = &self.frames[top];
                 let geometry = applied.geometry.unwrap_or_else(|| frame.geometry.clone());
                 if let Some(bound) = self.bound.filter(|_| self.config.improve && self.best_cost.is_finite())
-                    && total + bound.at(&self.state, &geometry) >= self.best_cost
+                    && total + bound.at(self.state, &geometry) >= self.best_cost
                 {
                     // Every completion costs at least the best plan's: not worth trying.
                     return Expansion::Pruned;
