@@ -47,7 +47,9 @@ if i >= 0:
 open(sys.argv[2], 'w').write(s)
 EOF
 }
-now() { date +%s%N; }
+# Microseconds, read in this shell: no `date` process (nor command substitution) between a
+# program and the clock.
+now_us() { now=${EPOCHREALTIME/[.,]/}; }
 median() { sort -n | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
 
 echo "| problem | HDDL actions | HDDL ms (search) | DSL steps | DSL ms (search) | HDDL / DSL time | HDDL verified | DSL verified |"
@@ -58,13 +60,13 @@ for p in "${problems[@]}"; do
   strips "$p" "$work/$stem.pddl"
   : >"$work/h.ms"; : >"$work/d.ms"
   for _ in $(seq "$runs"); do
-    t0=$(now)
+    now_us; t0=$now
     "$bin/hddl" "$src/domain.hddl" "$p" --out "$work/$stem.hddl.plan" >/dev/null 2>"$work/$stem.hddl.err"
-    t1=$(now)
+    now_us; t1=$now
     "$bin/rover" --variant task-only --no-scale --no-geometric "$work/$stem.pddl" --out "$work/dsl" >"$work/$stem.table"
-    t2=$(now)
-    echo "$(( (t1 - t0) / 1000 ))" >>"$work/h.ms"
-    echo "$(( (t2 - t1) / 1000 ))" >>"$work/d.ms"
+    now_us; t2=$now
+    echo "$((t1 - t0))" >>"$work/h.ms"
+    echo "$((t2 - t1))" >>"$work/d.ms"
   done
   h=$(median <"$work/h.ms"); d=$(median <"$work/d.ms")
   ratio=$(echo "$h / $d" | bc -l)

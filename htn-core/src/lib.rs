@@ -72,6 +72,7 @@ pub mod contract;
 #[doc(hidden)]
 pub mod dsl;
 pub mod error;
+mod group;
 pub mod interface;
 pub mod network;
 pub mod object;

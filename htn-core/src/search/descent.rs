@@ -29,6 +29,7 @@ use std::rc::Rc;
 use rustc_hash::FxHashMap;
 
 use super::Search;
+use crate::group::Groups;
 use crate::network::{Network, NetworkBuilder};
 use crate::path_planner::PathPlanner;
 use crate::symbol::Sym;
@@ -294,6 +295,8 @@ struct Explore {
     /// (task, parent), indices from the exploration's first task: the task is the first
     /// subtask of one of the parent's alternatives.
     edges: Vec<(usize, usize)>,
+    /// The parents of each task (`edges` grouped by task).
+    parents: Groups<usize>,
     heap: BinaryHeap<Reverse<(u32, usize)>>,
 }
 
@@ -572,7 +575,7 @@ impl<P: PathPlanner> Search<'_, P> {
 
     /// Explores from `ex.tasks[0]` (memo index `start`), then settles `value[start..]`.
     fn explore(&self, memo: &mut Descents, start: usize, ex: &mut Explore) {
-        let Explore { scratch, bindings, tasks, edges, heap } = ex;
+        let Explore { scratch, bindings, tasks, edges, parents, heap } = ex;
         let mut next = 0;
         while next < tasks.len() {
             let x = Task { def: tasks[next].def, args: Args::from_slice(&tasks[next].args) };
@@ -608,16 +611,14 @@ impl<P: PathPlanner> Search<'_, P> {
             }
         }
         let value = &mut memo.value[start..];
-        // Unit steps from each task to the tasks it is the first subtask of (the edges
-        // by task, so that each task's are a range).
-        edges.sort_unstable();
+        // Unit steps from each task to the tasks it is the first subtask of.
+        parents.regroup(value.len(), edges);
         heap.extend(value.iter().enumerate().filter(|(_, v)| **v != NEVER).map(|(i, &v)| Reverse((v, i))));
         while let Some(Reverse((v, i))) = heap.pop() {
             if v > value[i] {
                 continue;
             }
-            let from = edges.partition_point(|e| e.0 < i);
-            for &(_, p) in edges[from..].iter().take_while(|e| e.0 == i) {
+            for &p in parents.of(i) {
                 if v + 1 < value[p] {
                     value[p] = v + 1;
                     heap.push(Reverse((v + 1, p)));

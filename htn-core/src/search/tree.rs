@@ -7,6 +7,7 @@
 //! (`Agenda::task_at`), so a chosen task's parent is the tree node made at that depth.
 
 use super::Search;
+use crate::group::Groups;
 use crate::path_planner::PathPlanner;
 use crate::plan::{TreeChild, TreeNode};
 use crate::task::{Args, TaskBody};
@@ -16,6 +17,12 @@ use crate::task::{Args, TaskBody};
 enum Kid {
     Step(u32),
     Node(u32),
+}
+
+impl Default for Kid {
+    fn default() -> Self {
+        Kid::Step(0)
+    }
 }
 
 /// The parent of a kid that has none: the problem's own tasks.
@@ -33,7 +40,7 @@ impl<P: PathPlanner> Search<'_, P> {
         }
         let mut nodes: Vec<Option<Box<TreeNode>>> = Vec::new();
         // Every chosen task, in the order the search took it, with its parent's node.
-        let mut kids: Vec<(u32, Kid)> = Vec::with_capacity(top);
+        let mut kids: Vec<(usize, Kid)> = Vec::with_capacity(top);
         // The arena index of the node each depth's decomposition made (ROOT: none).
         let mut node_at: Vec<u32> = Vec::with_capacity(top);
         for frame in &self.frames[..top] {
@@ -59,43 +66,28 @@ impl<P: PathPlanner> Search<'_, P> {
                 }
             };
             // The problem's own tasks (ROOT_ORIGIN, beyond every depth) are roots.
-            kids.push((node_at.get(origin as usize).copied().unwrap_or(ROOT), kid));
+            kids.push((node_at.get(origin as usize).copied().unwrap_or(ROOT) as usize, kid));
         }
-        // Each node's kids, grouped by node in the order taken: counts, then offsets.
-        let mut start = vec![0u32; nodes.len() + 1];
-        let mut root_count = 0;
-        for &(parent, _) in &kids {
-            match start.get_mut(parent as usize + 1) {
-                Some(n) => *n += 1,
-                None => root_count += 1,
-            }
+        // Each node's kids, grouped by node in the order taken; the roots' after the last
+        // node's.
+        let roots_key = nodes.len();
+        for (parent, _) in &mut kids {
+            *parent = (*parent).min(roots_key);
         }
-        for i in 1..start.len() {
-            start[i] += start[i - 1];
-        }
-        let mut fill = start.clone();
-        let mut grouped = vec![Kid::Step(0); kids.len()];
-        let mut roots = Vec::with_capacity(root_count);
-        for &(parent, kid) in &kids {
-            match fill.get_mut(parent as usize) {
-                Some(at) => {
-                    grouped[*at as usize] = kid;
-                    *at += 1;
-                }
-                None => roots.push(kid),
-            }
-        }
+        let mut grouped = Groups::default();
+        grouped.regroup(roots_key + 1, &kids);
         // A node's children come after it in the arena: complete them from the end.
         for i in (0..nodes.len()).rev() {
-            let group = &grouped[start[i] as usize..start[i + 1] as usize];
+            let group = grouped.of(i);
             let mut children = Vec::with_capacity(group.len());
             children.extend(group.iter().filter_map(|&k| assemble(k, &mut nodes)));
             if let Some(node) = nodes[i].as_mut() {
                 node.children = children;
             }
         }
+        let roots = grouped.of(roots_key);
         let mut tree = Vec::with_capacity(roots.len());
-        tree.extend(roots.into_iter().filter_map(|k| assemble(k, &mut nodes)));
+        tree.extend(roots.iter().filter_map(|&k| assemble(k, &mut nodes)));
         tree
     }
 }
