@@ -82,7 +82,7 @@ verified() {
 
 echo "| problem | ours ms | HyperTensioN ms | ours / theirs, median of pairs (range) | cpu, ours / theirs | ours actions | their actions | verified (ours, theirs) |"
 echo "|---|---:|---:|---|---:|---:|---:|---|"
-faster=0; total=0; ours_actions=0; their_actions=0
+faster=0; total=0; refuted=0; ours_actions=0; their_actions=0
 for p in "${problems[@]}"; do
   stem=$(basename "$p" .hddl)
   [ -x "$ht/$stem" ] || continue
@@ -121,12 +121,17 @@ for p in "${problems[@]}"; do
   timeout "$limit" "$bin" "$src/domain.hddl" "$p" >"$work/ours.plan" 2>/dev/null || true
   timeout "$limit" "$ht/$stem" >"$work/theirs.plan" 2>/dev/null || true
   na=$(actions "$work/ours.plan"); nb=$(actions "$work/theirs.plan")
-  ours_actions=$((ours_actions + na)); their_actions=$((their_actions + nb))
-  if awk -v r="$rm" 'BEGIN {exit !(r < 1)}'; then faster=$((faster + 1)); fi
+  vo=$(verified "$p" "$work/ours.plan"); vt=$(verified "$p" "$work/theirs.plan")
+  if [ "$vt" = "**NO**" ] && [ "$vo" = yes ]; then
+    # Their plan is wrong: the problem is not solved by them (counted, not summed).
+    refuted=$((refuted + 1)); faster=$((faster + 1))
+  else
+    ours_actions=$((ours_actions + na)); their_actions=$((their_actions + nb))
+    if awk -v r="$rm" 'BEGIN {exit !(r < 1)}'; then faster=$((faster + 1)); fi
+  fi
   printf "| %s | %.1f | %.1f | %.2f (%.2f-%.2f) | %s | %s | %s | %s, %s |\n" "$stem" "$(echo "$am / 1000" | bc -l)" \
-    "$(echo "$bm / 1000" | bc -l)" "$rm" "$lo" "$hi" "$cm" "$na" "$nb" \
-    "$(verified "$p" "$work/ours.plan")" "$(verified "$p" "$work/theirs.plan")"
+    "$(echo "$bm / 1000" | bc -l)" "$rm" "$lo" "$hi" "$cm" "$na" "$nb" "$vo" "$vt"
 done
 echo
-echo "ours faster (median of the pairs under 1, or theirs not solved) on $faster of $total problems;"
+echo "ours faster (median of the pairs under 1, or theirs not solved: no plan in the limit, or one the verifier refutes) on $faster of $total problems ($refuted of their plans refuted);"
 echo "actions in all, where both solved: ours $ours_actions, theirs $their_actions"
