@@ -246,6 +246,17 @@ fn the_quick_reader_reads_what_the_careful_one_does() {
     same_reading(&roads::HDDL, include_str!("hddl/roads-maze.hddl"), true);
     same_reading(&hops::HDDL, include_str!("hddl/hops-p1.hddl"), true);
     same_reading(&hops::HDDL, include_str!("hddl/hops-p2.hddl"), true);
+    // Heads the careful reader refuses as atoms, even where the domain has such a
+    // predicate: the quick reader declines them too.
+    let words = include_str!("hddl/words-p1.hddl");
+    same_reading(&words::HDDL, words, true);
+    for head in ["assign", "scale-up"] {
+        same_reading(&words::HDDL, &words.replace("(:init (done a))", &format!("(:init ({head} a))")), false);
+    }
+}
+
+mod words {
+    htn::hddl_domain!("tests/hddl/words.hddl");
 }
 
 mod roads {

@@ -15,30 +15,23 @@ use super::hddl::{
     CONST_PREDICATE, Compiled, HDDL_REQUIREMENTS, Loaded, Order, Signatures, TYPE_PREDICATE, order_tree,
     to_network,
 };
+use super::parse::UNSUPPORTED_FORMULAS;
 use crate::problem::ProblemBuilder;
 use crate::schema::PredId;
 use crate::symbol::Sym;
 use crate::task::TaskDef;
 
 /// The names the reader looks for, interned before the text so that each one's number
-/// is its position here. First the heads that the careful reader refuses or reads as a
-/// formula, never as an atom (see [`not_atom`]).
-const KEYWORDS: [&str; 32] = [
-    "and",
-    "not",
-    "or",
-    "imply",
-    "exists",
-    "forall",
-    "when",
-    "=",
-    "<",
-    ">",
-    "<=",
-    ">=",
-    "increase",
-    "decrease",
-    "either",
+/// is its position here. First the heads that the careful reader refuses as an atom
+/// ([`UNSUPPORTED_FORMULAS`], the same list) or reads as a formula (see [`not_atom`]).
+const KEYWORDS: [&str; UNSUPPORTED_FORMULAS.len() + FORMULAS.len() + WORDS.len()] =
+    concat_words([UNSUPPORTED_FORMULAS, &FORMULAS, &WORDS]);
+
+/// The heads the careful reader reads as formulas, which are no atoms either.
+const FORMULAS: [&str; 3] = ["and", "not", "either"];
+
+/// The other names the reader looks for: sections, keys, the root type.
+const WORDS: [&str; 17] = [
     "define",
     "problem",
     ":domain",
@@ -57,6 +50,23 @@ const KEYWORDS: [&str; 32] = [
     ":constraints",
     OBJECT,
 ];
+
+/// `parts`, one after the other (`N` names in all: a compile error otherwise).
+const fn concat_words<const N: usize>(parts: [&[&'static str]; 3]) -> [&'static str; N] {
+    let mut out = [""; N];
+    let (mut n, mut p) = (0, 0);
+    while p < parts.len() {
+        let mut i = 0;
+        while i < parts[p].len() {
+            out[n] = parts[p][i];
+            n += 1;
+            i += 1;
+        }
+        p += 1;
+    }
+    assert!(n == N, "the keyword count");
+    out
+}
 
 /// The heads below this number are [`not_atom`].
 const NOT_ATOMS: u32 = kw("define");

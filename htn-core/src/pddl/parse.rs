@@ -37,7 +37,9 @@ const OTHER_REQUIREMENTS: &[&str] = &[
     ":constraints",
     ":action-costs",
 ];
-const UNSUPPORTED_FORMULAS: &[&str] = &[
+/// Formula heads refused where an atom is expected (also the quick HDDL reader's:
+/// `hddl_fast::KEYWORDS`).
+pub(super) const UNSUPPORTED_FORMULAS: &[&str] = &[
     "or",
     "imply",
     "exists",
