@@ -76,18 +76,11 @@ pub struct ProblemBuilder {
     /// (sorted first: inserted one by one in a problem file's order, each would shift
     /// its index buckets).
     facts: Vec<(PredId, Fact)>,
-    /// How many of `facts` each predicate has (each is padded: [`padded`]).
+    /// How many of `facts` each predicate has.
     per_predicate: Vec<u32>,
     tasks: Vec<Network>,
     unordered: bool,
     goal: Vec<GoalLiteral>,
-}
-
-/// [`Fact::new`] of at most [`MAX_ARITY`] arguments, slot by slot (a copy of a length
-/// known only at run time would be a call).
-#[inline(always)]
-fn padded(args: &[Sym]) -> Fact {
-    Fact(std::array::from_fn(|i| args.get(i).copied().unwrap_or(Sym::NONE)))
 }
 
 fn names<'a>(it: impl Iterator<Item = &'a str>) -> String {
@@ -193,7 +186,7 @@ impl ProblemBuilder {
     #[inline(always)]
     pub fn fact(&mut self, pred: PredId, args: &[Sym]) -> Result<(), ProblemError> {
         self.check_atom(pred, args)?;
-        self.facts.push((pred, padded(args)));
+        self.facts.push((pred, Fact::new(args)));
         // `check_atom` found the predicate.
         if let Some(n) = self.per_predicate.get_mut(pred.index()) {
             *n += 1;

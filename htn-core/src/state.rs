@@ -19,12 +19,10 @@ pub struct Fact(pub [Sym; MAX_ARITY]);
 impl Fact {
     /// The fact with these arguments (at most [`MAX_ARITY`]; extra ones are ignored, and
     /// schemas with larger arities are refused when a [`State`] is made).
-    #[inline]
+    #[inline(always)]
     pub fn new(args: &[Sym]) -> Self {
-        let mut slots = [Sym::NONE; MAX_ARITY];
-        let n = args.len().min(MAX_ARITY);
-        slots[..n].copy_from_slice(&args[..n]);
-        Fact(slots)
+        // Slot by slot: a copy of a length known only at run time would be a call.
+        Fact(std::array::from_fn(|i| args.get(i).copied().unwrap_or(Sym::NONE)))
     }
 
     /// Argument `i`.
