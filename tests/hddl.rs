@@ -469,3 +469,39 @@ fn planning_in_place_plans_the_same_and_leaves_the_state_as_it_was() {
     planner.plan_in_place(&mut loaded.problem, ()).expect_err("stopped");
     assert_eq!(all_facts(&loaded.problem.state), before);
 }
+
+mod fleet {
+    htn::hddl_domain!("tests/hddl/fleet.hddl");
+}
+
+/// A plan for `fleet-p1.hddl` under descent ordering, keeping explorations as asked: its
+/// actions and the search's statistics.
+fn fleet_plan(keep_explorations: bool) -> (Vec<String>, htn::Stats) {
+    let loaded = load_problem(&fleet::HDDL, include_str!("hddl/fleet-p1.hddl")).expect("a problem");
+    let config = SearchConfig {
+        node_limit: 100_000,
+        loop_check: true,
+        descent_order: true,
+        keep_explorations,
+        ..SearchConfig::default()
+    };
+    let solution = Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ()).expect("a plan");
+    let steps = solution.plan.steps.iter().map(|s| s.display(&solution.objects).to_string()).collect();
+    (steps, solution.stats)
+}
+
+#[test]
+fn kept_explorations_change_nothing_but_how_often_the_search_explores() {
+    let (kept_steps, kept) = fleet_plan(true);
+    let (fresh_steps, fresh) = fleet_plan(false);
+    // Each delivery asks every truck's distance to its package; after one truck drove,
+    // the other two's stand, and are taken from the explorations of an earlier state.
+    assert!(kept.descents_kept > 0, "{kept:?}");
+    assert_eq!(fresh.descents_kept, 0, "{fresh:?}");
+    // A stale descent (a truck that moved, read where it was) would send another truck
+    // or another road: the same plan, node for node, is the check that none was taken.
+    assert_eq!(kept_steps, fresh_steps);
+    assert_eq!(kept.nodes, fresh.nodes);
+    // Each package goes with the truck nearest it: p1, at l01, with t1 from l00.
+    assert_eq!(kept_steps.first().map(String::as_str), Some("(drive t1 l00 l01)"), "{kept_steps:?}");
+}

@@ -90,6 +90,7 @@ pub mod state;
 pub mod symbol;
 pub mod task;
 pub mod vocabulary;
+mod watch;
 
 pub use contract::{ConstraintRefusal, ContractError, OperatorForm, Section, UnsupportedConstraint};
 pub use error::ProblemError;

@@ -238,6 +238,10 @@ pub struct Stats {
     pub max_depth: usize,
     /// Most nodes held on the search stack at once.
     pub peak_stack: usize,
+    /// Descents that descent ordering took from an exploration kept from an earlier
+    /// state instead of exploring again
+    /// ([`SearchConfig::keep_explorations`](crate::search::SearchConfig::keep_explorations)).
+    pub descents_kept: u64,
     /// Wall time of the search.
     pub elapsed: Duration,
 }

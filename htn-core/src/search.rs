@@ -120,6 +120,8 @@ struct Search<'a, P: PathPlanner> {
     cells: Cells,
     /// The memos of descent ordering, by node.
     memos: descent::Memos,
+    /// Descent ordering's explorations, kept past their state.
+    kept: std::cell::RefCell<descent::Kept>,
     root_geometry: P::Geometry,
     /// Restarts so far; after the first, the advice's orderings are perturbed.
     restarts: u32,
@@ -257,6 +259,7 @@ impl<P: PathPlanner> Planner<P> {
             // The root's cells are kept by every restart: the root frame's start after them.
             cells,
             memos: descent::Memos::default(),
+            kept: Default::default(),
             root_geometry: geometry.clone(),
             restarts: 0,
             restart_at: 0,
@@ -268,6 +271,9 @@ impl<P: PathPlanner> Planner<P> {
             probe_memo: probe::ProbeMemo::default(),
             failures: memo::Failures::for_search(&self.config, self.coupling),
         };
+        // Descent ordering turns it on when keeping explorations pays (see `descent`); a
+        // search before this one may have left it on.
+        search.state.watch.disable();
         search.planner.system(&SystemRequest::Init);
         let cursor = search.new_cursor(agenda, &geometry);
         let cells = search.cells.mark();

@@ -8,6 +8,7 @@ use rustc_hash::{FxHashMap, FxHashSet};
 
 use crate::schema::{FunId, PredId, Schema};
 use crate::symbol::Sym;
+use crate::watch::Watch;
 
 /// The largest arity a predicate may have.
 pub const MAX_ARITY: usize = 6;
@@ -643,6 +644,8 @@ pub struct State {
     /// The XOR of the hashes of every fact and fluent value held, kept as they change:
     /// equal states have equal fingerprints, whatever the order of the changes.
     fingerprint: u64,
+    /// What descent ordering's explorations read, and which facts changed since.
+    pub(crate) watch: Watch,
 }
 
 static EMPTY: &[Fact] = &[];
@@ -682,6 +685,7 @@ impl State {
             values: FxHashMap::default(),
             old_values: Vec::new(),
             fingerprint: 0,
+            watch: Watch::default(),
         })
     }
 
@@ -744,6 +748,7 @@ impl State {
         let changed = relation.insert(fact);
         if changed {
             self.fingerprint ^= hash_syms(relation.seed, &fact.0);
+            self.watch.changed(pred, relation.arity, &fact);
             self.trail.push(Change::Added(pred, fact));
         }
         changed
@@ -838,6 +843,7 @@ impl State {
             relation.fill(&group, &mut counts);
             for fact in &group {
                 self.fingerprint ^= hash_syms(relation.seed, &fact.0);
+                self.watch.changed(pred, relation.arity, fact);
                 if record {
                     self.trail.push(Change::Added(pred, *fact));
                 }
@@ -852,6 +858,7 @@ impl State {
         let changed = relation.remove(&fact);
         if changed {
             self.fingerprint ^= hash_syms(relation.seed, &fact.0);
+            self.watch.changed(pred, relation.arity, &fact);
             self.trail.push(Change::Removed(pred, fact));
         }
         changed
@@ -870,11 +877,13 @@ impl State {
                     let relation = &mut self.relations[pred.index()];
                     relation.remove(&fact);
                     self.fingerprint ^= hash_syms(relation.seed, &fact.0);
+                    self.watch.changed(pred, relation.arity, &fact);
                 }
                 Some(Change::Removed(pred, fact)) => {
                     let relation = &mut self.relations[pred.index()];
                     relation.insert(fact);
                     self.fingerprint ^= hash_syms(relation.seed, &fact.0);
+                    self.watch.changed(pred, relation.arity, &fact);
                 }
                 Some(Change::Value(fun, fact)) => {
                     let old = self.old_values.pop().flatten();
@@ -883,6 +892,7 @@ impl State {
                         None => self.values.remove(&(fun, fact)),
                     };
                     self.fingerprint ^= value_hash(fun, &fact, now) ^ value_hash(fun, &fact, old);
+                    self.watch.fluent_changed(fun);
                 }
                 None => break,
             }
@@ -913,6 +923,7 @@ impl State {
         let old = self.values.insert((fun, fact), value);
         if old != Some(value) {
             self.fingerprint ^= value_hash(fun, &fact, old) ^ value_hash(fun, &fact, Some(value));
+            self.watch.fluent_changed(fun);
             self.trail.push(Change::Value(fun, fact));
             self.old_values.push(old);
         }

@@ -122,6 +122,15 @@ pub struct SearchConfig {
     /// plan is found first, not which exist; does not apply to a decomposition with an
     /// `order_by` hint (the path planner's advice orders those).
     pub descent_order: bool,
+    /// With [`SearchConfig::descent_order`]: an exploration is kept past its state, with
+    /// what it read of the state, and a later state that asks for a task it settled
+    /// takes that descent when none of the facts it read has changed since (after a
+    /// truck drives, the other trucks' distances stand). The orders are the same either
+    /// way, and so are the plans; only the time differs. The search starts keeping after
+    /// a few explorations, and stops when several in a row find nothing to take
+    /// ([`Stats::descents_kept`](crate::plan::Stats::descents_kept) tells how many were
+    /// taken). False explores afresh in every state.
+    pub keep_explorations: bool,
     /// Unordered tasks are not interleaved: a task taken from an unordered group is
     /// finished (its whole decomposition) before a sibling starts, so the search orders
     /// the group's tasks one after another, as a linearising planner does, instead of
@@ -165,6 +174,7 @@ impl Default for SearchConfig {
             loop_check: false,
             commit_candidate: false,
             descent_order: false,
+            keep_explorations: true,
             sequential: false,
             memo_failures: false,
         }

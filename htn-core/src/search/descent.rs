@@ -13,6 +13,13 @@
 //! action goes first: the road towards the vehicle, the vehicle nearest the package, a
 //! method that acts now before one that recurses.
 //!
+//! An exploration depends only on the facts it read, so it is kept past its state
+//! ([`Kept`]): by root task, the descents it settled and the state buckets it read (see
+//! [`crate::watch`]). A later state that needs the same root, and where none of those
+//! buckets changed, takes the kept descents instead of exploring again: after a truck
+//! drives, the other trucks' distances to a package are those of the last state that
+//! asked.
+//!
 //! Ordering a node's decompositions keys every binding of each, and keeps their bindings
 //! and keys: loading a decomposition reuses them unless another node has ordered its own
 //! since (see [`Search::load_ranked`]), instead of computing them again. The memo is
@@ -34,6 +41,7 @@ use crate::network::{Network, NetworkBuilder};
 use crate::path_planner::PathPlanner;
 use crate::symbol::Sym;
 use crate::task::{Args, Bindings, DecompositionDef, MethodDef, Task, TaskBody, TaskDef};
+use crate::watch::Read;
 
 /// No first action can be reached: the alternative cannot start in this state.
 pub(super) const NEVER: u32 = u32::MAX;
@@ -53,6 +61,44 @@ pub(super) struct Descents {
     long: Option<Box<FxHashMap<(usize, Args), u32>>>,
     /// Each task's descent, in the order seen.
     value: Vec<u32>,
+}
+
+/// How many tasks [`Kept`] holds descents of; past that it forgets them all and starts again
+/// (a bound on memory, whatever the search's length).
+const KEPT: usize = 1 << 16;
+
+/// Explorations kept past their state: each one's reads, end to end in one list, and
+/// the descents they settled, by task.
+#[derive(Default)]
+pub(super) struct Kept {
+    /// By task: the last exploration that settled it, and its descent then.
+    by_task: FxHashMap<Key, (u32, u32)>,
+    /// Where each exploration's reads end.
+    ends: Vec<u32>,
+    /// Each bucket an exploration read, with its version then.
+    reads: Vec<Read>,
+    /// Explorations made in all.
+    explored: u64,
+    /// Explorations made since one was served from here.
+    unserved: u32,
+    /// Descents taken from here, in all.
+    pub(super) served: u64,
+}
+
+/// The exploration at which keeping them starts.
+const WARM_UP: u64 = 8;
+
+/// How many explorations in a row no kept one serves before keeping stops.
+const GIVE_UP: u32 = 16;
+
+impl Kept {
+    /// The reads of exploration `i`.
+    fn reads(&self, i: u32) -> Option<&[Read]> {
+        let i = i as usize;
+        let end = *self.ends.get(i)?;
+        let from = i.checked_sub(1).map_or(0, |p| self.ends[p]);
+        self.reads.get(from as usize..end as usize)
+    }
 }
 
 /// The tasks a memo first has room for.
@@ -563,19 +609,102 @@ impl<P: PathPlanner> Search<'_, P> {
             Seen::New(start) => start,
             Seen::Absent => return NEVER,
         };
+        if let Compound::Inline(key) = &task
+            && self.reuse(memo, key, start)
+        {
+            return memo.value[start];
+        }
+        self.count_exploration();
         // The buffers of the last exploration, reused (explorations do not nest).
         EXPLORING.with_borrow_mut(|ex| {
             ex.tasks.push(task.task());
-            self.explore(memo, start, ex);
+            let noting = self.state.watch.start();
+            let leaned = self.explore(memo, start, ex);
+            if noting {
+                // One that took a descent settled before depends on what that one read
+                // too: not kept (rare; the next state explores again).
+                self.keep(memo, start, ex, !leaned);
+            }
             ex.tasks.clear();
             ex.edges.clear();
         });
         memo.value[start]
     }
 
+    /// Counts an exploration that no kept one could serve. Keeping starts at the
+    /// [`WARM_UP`]th (a search that explores less would only pay for it), and stops after
+    /// [`GIVE_UP`] in a row: in this search, states do not repeat what explorations read,
+    /// and keeping costs more than it saves.
+    fn count_exploration(&self) {
+        let mut kept = self.kept.borrow_mut();
+        kept.explored += 1;
+        if kept.explored == WARM_UP && self.config.keep_explorations {
+            self.state.watch.enable(self.state.predicate_count());
+        }
+        if kept.explored >= WARM_UP {
+            kept.unserved += 1;
+            if kept.unserved == GIVE_UP {
+                self.state.watch.disable();
+                *kept = Kept {
+                    explored: kept.explored,
+                    unserved: GIVE_UP,
+                    served: kept.served,
+                    ..Kept::default()
+                };
+            }
+        }
+    }
+
+    /// Settles `key` (memo index `start`) from the last kept exploration that settled
+    /// it, if none of the buckets that one read has changed.
+    fn reuse(&self, memo: &mut Descents, key: &Key, start: usize) -> bool {
+        let mut kept = self.kept.borrow_mut();
+        let Some(&(id, value)) = kept.by_task.get(key) else { return false };
+        if !kept.reads(id).is_some_and(|reads| self.state.watch.unchanged(reads)) {
+            return false;
+        }
+        memo.value[start] = value;
+        kept.unserved = 0;
+        kept.served += 1;
+        true
+    }
+
+    /// Stops noting reads, and keeps (if `keep`) the exploration just made from
+    /// `ex.tasks[0]` (memo index `start`) with the reads noted since it started. Each task
+    /// it saw had all its first subtasks explored too (unless the exploration was cut
+    /// short, and then only its root is kept), so each one's descent is the one an
+    /// exploration from it would find.
+    fn keep(&self, memo: &Descents, start: usize, ex: &Explore, keep: bool) {
+        let mut kept = self.kept.borrow_mut();
+        let whole = ex.tasks.len() < EXPLORE;
+        let count = if whole { ex.tasks.len() } else { 1 };
+        if kept.by_task.len() + count > KEPT {
+            let Kept { by_task, ends, reads, .. } = &mut *kept;
+            by_task.clear();
+            ends.clear();
+            reads.clear();
+        }
+        let Kept { by_task, ends, reads, .. } = &mut *kept;
+        let from = reads.len();
+        self.state.watch.stop(reads);
+        if !keep {
+            reads.truncate(from);
+            return;
+        }
+        let id = ends.len() as u32;
+        ends.push(reads.len() as u32);
+        for (t, &v) in ex.tasks.iter().take(count).zip(&memo.value[start..]) {
+            if let Some(k) = Key::new(t.def, &t.args) {
+                by_task.insert(k, (id, v));
+            }
+        }
+    }
+
     /// Explores from `ex.tasks[0]` (memo index `start`), then settles `value[start..]`.
-    fn explore(&self, memo: &mut Descents, start: usize, ex: &mut Explore) {
+    /// Returns whether it took a descent the memo had settled before.
+    fn explore(&self, memo: &mut Descents, start: usize, ex: &mut Explore) -> bool {
         let Explore { scratch, bindings, tasks, edges, parents, heap } = ex;
+        let mut leaned = false;
         let mut next = 0;
         while next < tasks.len() {
             let x = Task { def: tasks[next].def, args: Args::from_slice(&tasks[next].args) };
@@ -593,6 +722,7 @@ impl<P: PathPlanner> Search<'_, P> {
                         First::Compound(y) => match memo.see(&y, tasks.len() < EXPLORE) {
                             Seen::At(j) if j < start => {
                                 // Settled by an earlier exploration.
+                                leaned = true;
                                 let v = memo.value[j].saturating_add(1);
                                 memo.value[start + i] = memo.value[start + i].min(v);
                             }
@@ -625,5 +755,6 @@ impl<P: PathPlanner> Search<'_, P> {
                 }
             }
         }
+        leaned
     }
 }

@@ -296,6 +296,7 @@ impl<P: PathPlanner> Search<'_, P> {
             schedule(&mut plan.steps, self.state, self.config.separation);
         }
         self.stats.elapsed = self.started.elapsed();
+        self.stats.descents_kept = self.kept.borrow().served;
         if let Some(plan) = &best {
             for (index, step) in plan.steps.iter().enumerate() {
                 let action = ActionRef { name: step.name, args: Args::from_slice(&step.args) };
