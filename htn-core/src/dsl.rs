@@ -146,17 +146,12 @@ impl Source for State {
             .iter()
             .enumerate()
             .filter_map(|(pos, t)| match *t {
-                Term::Bound(s) => Some((pos, s, self.with_arg(pred, pos, s))),
+                Term::Bound(s) => Some(self.with_arg(pred, pos, s)),
                 _ => None,
             })
-            .min_by_key(|(_, _, bucket)| bucket.len());
-        // What the scan sees is in the bucket it filters.
-        match smallest {
-            Some((pos, s, _)) => self.watch.read(pred, pos, s),
-            None => self.watch.read_all(pred),
-        }
+            .min_by_key(|bucket| bucket.len());
         let facts = match smallest {
-            Some((_, _, bucket)) => Either::Left(bucket.iter()),
+            Some(bucket) => Either::Left(bucket.iter()),
             None => Either::Right(self.facts(pred)),
         };
         facts.filter(move |f| matches(f, terms))
@@ -168,7 +163,6 @@ impl Source for State {
         pred: PredId,
         _: &'a [Term],
     ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
-        self.watch.read_all(pred);
         self.facts(pred)
     }
 
@@ -180,20 +174,16 @@ impl Source for State {
         value: Sym,
         _: &'a [Term],
     ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
-        self.watch.read(pred, pos, value);
         self.with_arg(pred, pos, value).iter()
     }
 
     #[inline(always)]
     fn holds(&self, pred: PredId, fact: &Fact) -> bool {
-        // A ground fact is in its first argument's bucket.
-        self.watch.read(pred, 0, fact.0[0]);
         self.holds_fact(pred, fact)
     }
 
     #[inline(always)]
     fn absent(&self, pred: PredId, fact: &Fact) -> bool {
-        self.watch.read(pred, 0, fact.0[0]);
         !self.holds_fact(pred, fact)
     }
 
@@ -214,7 +204,6 @@ impl Source for State {
 
     #[inline]
     fn value(&self, fun: FunId, fact: &Fact) -> f64 {
-        self.watch.read_fluent(fun);
         self.value_of(fun, fact).unwrap_or(f64::NAN)
     }
 

@@ -692,29 +692,34 @@ impl State {
     /// Whether the ground atom `pred(args)` holds.
     #[inline]
     pub fn holds(&self, pred: PredId, args: &[Sym]) -> bool {
-        self.relations[pred.index()].contains(&Fact::new(args))
+        self.holds_fact(pred, &Fact::new(args))
     }
 
     /// Whether `fact` of `pred` holds.
-    #[inline]
+    #[inline(always)]
     pub fn holds_fact(&self, pred: PredId, fact: &Fact) -> bool {
+        // A ground fact is in its first argument's bucket.
+        self.watch.read(pred, 0, fact.0[0]);
         self.relations[pred.index()].contains(fact)
     }
 
     /// The facts of `pred` whose argument `pos` is `value`, in sorted order.
-    #[inline]
+    #[inline(always)]
     pub fn with_arg(&self, pred: PredId, pos: usize, value: Sym) -> &[Fact] {
+        self.watch.read(pred, pos, value);
         let relation = &self.relations[pred.index()];
         if pos < relation.arity { relation.index(pos).get(value) } else { EMPTY }
     }
 
     /// Every fact of `pred`, in sorted order.
     pub fn facts(&self, pred: PredId) -> impl Iterator<Item = &Fact> + '_ {
+        self.watch.read_all(pred);
         self.relations[pred.index()].first.iter()
     }
 
     /// Number of facts of `pred`.
     pub fn count(&self, pred: PredId) -> usize {
+        self.watch.read_all(pred);
         self.relations[pred.index()].len
     }
 
@@ -727,7 +732,6 @@ impl State {
         pred: PredId,
         pattern: &'a [Option<Sym>],
     ) -> impl Iterator<Item = &'a Fact> + 'a {
-        let relation = &self.relations[pred.index()];
         let smallest = pattern
             .iter()
             .enumerate()
@@ -735,7 +739,7 @@ impl State {
             .min_by_key(|bucket| bucket.len());
         let candidates = match smallest {
             Some(bucket) => Candidates::Bucket(bucket.iter()),
-            None => Candidates::All(relation.first.iter()),
+            None => Candidates::All(self.facts(pred)),
         };
         candidates
             .filter(move |fact| pattern.iter().enumerate().all(|(pos, v)| v.is_none_or(|v| fact.0[pos] == v)))
@@ -908,12 +912,13 @@ impl State {
     /// The value of fluent `fun` at `args`, if defined.
     #[inline]
     pub fn value(&self, fun: FunId, args: &[Sym]) -> Option<f64> {
-        self.values.get(&(fun, Fact::new(args))).copied()
+        self.value_of(fun, &Fact::new(args))
     }
 
     /// The value of fluent `fun` at `fact`'s arguments, if defined.
     #[inline]
     pub fn value_of(&self, fun: FunId, fact: &Fact) -> Option<f64> {
+        self.watch.read_fluent(fun);
         self.values.get(&(fun, *fact)).copied()
     }
 
@@ -931,6 +936,7 @@ impl State {
 
     /// Every defined fluent value, in no particular order.
     pub fn values(&self) -> impl Iterator<Item = (FunId, &Fact, f64)> + '_ {
+        self.watch.read_every_fluent();
         self.values.iter().map(|((fun, fact), v)| (*fun, fact, *v))
     }
 
@@ -1007,6 +1013,37 @@ mod tests {
 
     fn s(i: u32) -> Sym {
         Sym(i)
+    }
+
+    #[test]
+    fn a_query_of_the_state_is_watched_and_its_facts_changes_seen() {
+        let mut st = State::new(&SCHEMA).unwrap();
+        st.add(ON, &[s(1), s(2)]);
+        st.add(CLEAR, &[s(3)]);
+        st.watch.enable(st.predicate_count());
+        // Both predicates change once (their first change is seen by every read).
+        st.remove(ON, &[s(1), s(2)]);
+        st.add(CLEAR, &[s(4)]);
+        // A hand-written binding function reads through the query methods.
+        let read = |st: &State| {
+            assert!(st.watch.start());
+            let on = st.with_arg(ON, 0, s(1)).len();
+            let clear = st.holds(CLEAR, &[s(3)]);
+            let mut reads = Vec::new();
+            st.watch.stop(&mut reads);
+            (on, clear, reads)
+        };
+        let (_, _, reads) = read(&st);
+        st.add(ON, &[s(5), s(6)]);
+        st.add(CLEAR, &[s(7)]);
+        assert!(st.watch.unchanged(&reads), "facts it could not see");
+        st.add(ON, &[s(1), s(6)]);
+        assert!(!st.watch.unchanged(&reads), "a fact of the bucket it scanned");
+        let (_, _, reads) = read(&st);
+        let mark = st.checkpoint();
+        st.remove(CLEAR, &[s(3)]);
+        st.undo_to(mark);
+        assert!(!st.watch.unchanged(&reads), "undone, but changed in between: stale");
     }
 
     #[test]

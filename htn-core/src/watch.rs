@@ -12,6 +12,9 @@
 //! and the read would see what it saw. Two buckets sharing a slot only make a result
 //! look stale when it is not; undoing a change bumps again, for the same reason.
 //!
+//! Reads are noted where the state answers them (its query methods), so a search's own
+//! matching code and a hand-written binding function are both seen.
+//!
 //! A predicate that has not changed since versions were kept (a road map, a rover's
 //! equipment) is not noted: most reads are of those, and noting them would only fill
 //! the lists and the table. Its first change bumps a slot that every list holds, so
@@ -20,7 +23,7 @@
 use std::cell::{Cell, RefCell};
 
 use crate::schema::{FunId, PredId};
-use crate::state::Fact;
+use crate::state::{Fact, mix};
 use crate::symbol::Sym;
 
 /// The table's slots (a power of two). Far more than the buckets of changing predicates
@@ -30,6 +33,9 @@ const SLOTS: usize = 1 << 10;
 
 /// The slot bumped when a predicate changes for the first time, held by every list.
 const FIRST_CHANGE: Slot = 0;
+
+/// The slot bumped when any fluent changes (a read of them all).
+const EVERY_FLUENT: Slot = 1;
 
 /// The argument position that stands for every fact of a predicate.
 const WHOLE: u32 = 0xff;
@@ -79,7 +85,7 @@ pub(crate) struct Watch {
 #[inline(always)]
 fn slot(id: u32, pos: u32, value: Sym) -> Slot {
     let x = (u64::from(id) << 40) ^ (u64::from(pos) << 32) ^ u64::from(value.0);
-    (x.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (64 - SLOTS.trailing_zeros())) as Slot
+    (mix(x) >> (64 - SLOTS.trailing_zeros())) as Slot
 }
 
 impl Default for Watch {
@@ -157,7 +163,9 @@ impl Watch {
     #[inline]
     pub(crate) fn fluent_changed(&mut self, fun: FunId) {
         if self.on.get() {
-            bump(self.versions.get_mut(), slot(FLUENT | u32::from(fun.0), WHOLE, Sym::NONE));
+            let versions = self.versions.get_mut();
+            bump(versions, slot(FLUENT | u32::from(fun.0), WHOLE, Sym::NONE));
+            bump(versions, EVERY_FLUENT);
         }
     }
 
@@ -198,6 +206,14 @@ impl Watch {
     #[inline(never)]
     fn note_fluent(&self, fun: FunId) {
         self.note(slot(FLUENT | u32::from(fun.0), WHOLE, Sym::NONE));
+    }
+
+    /// Notes a read of every fluent's values.
+    #[inline]
+    pub(crate) fn read_every_fluent(&self) {
+        if self.noting.get() {
+            self.note(EVERY_FLUENT);
+        }
     }
 
     /// Starts noting reads (false, noting nothing, while versions are off).

@@ -14,11 +14,11 @@
 //! method that acts now before one that recurses.
 //!
 //! An exploration depends only on the facts it read, so it is kept past its state
-//! ([`Kept`]): by root task, the descents it settled and the state buckets it read (see
-//! [`crate::watch`]). A later state that needs the same root, and where none of those
-//! buckets changed, takes the kept descents instead of exploring again: after a truck
-//! drives, the other trucks' distances to a package are those of the last state that
-//! asked.
+//! ([`Kept`]): the descents it settled, by task, and the state buckets it read (see
+//! [`crate::watch`]). A later state that asks for one of those tasks, where none of
+//! those buckets changed, takes its descent instead of exploring again: after a truck
+//! drives, the other trucks' distances to a package stand
+//! ([`SearchConfig::keep_explorations`](super::SearchConfig::keep_explorations)).
 //!
 //! Ordering a node's decompositions keys every binding of each, and keeps their bindings
 //! and keys: loading a decomposition reuses them unless another node has ordered its own
@@ -642,7 +642,7 @@ impl<P: PathPlanner> Search<'_, P> {
             self.state.watch.enable(self.state.predicate_count());
         }
         if kept.explored >= WARM_UP {
-            kept.unserved += 1;
+            kept.unserved = kept.unserved.saturating_add(1);
             if kept.unserved == GIVE_UP {
                 self.state.watch.disable();
                 *kept = Kept {
