@@ -273,7 +273,12 @@ impl<P: PathPlanner> Planner<P> {
         };
         // Descent ordering turns it on when keeping explorations pays (see `descent`); a
         // search before this one may have left it on.
-        search.state.watch.disable();
+        if search.config.descent_order && search.config.keep_explorations {
+            let predicates = search.state.predicate_count();
+            search.state.watch.prepare(predicates);
+        } else {
+            search.state.watch.disable();
+        }
         search.planner.system(&SystemRequest::Init);
         let cursor = search.new_cursor(agenda, &geometry);
         let cells = search.cells.mark();

@@ -1020,7 +1020,8 @@ mod tests {
         let mut st = State::new(&SCHEMA).unwrap();
         st.add(ON, &[s(1), s(2)]);
         st.add(CLEAR, &[s(3)]);
-        st.watch.enable(st.predicate_count());
+        st.watch.prepare(st.predicate_count());
+        st.watch.enable();
         // Both predicates change once (their first change is seen by every read).
         st.remove(ON, &[s(1), s(2)]);
         st.add(CLEAR, &[s(4)]);

@@ -20,7 +20,8 @@
 //! the lists and the table. Its first change bumps a slot that every list holds, so
 //! every result read before looks stale then.
 
-use std::cell::{Cell, RefCell};
+use std::sync::atomic::Ordering::Relaxed;
+use std::sync::atomic::{AtomicBool, AtomicU8, AtomicU64};
 
 use crate::schema::{FunId, PredId};
 use crate::state::{Fact, mix};
@@ -49,37 +50,37 @@ pub(crate) type Slot = u16;
 /// A read: the slot noted, and its version then.
 pub(crate) type Read = (Slot, u32);
 
-/// How far a predicate has been watched.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Watched {
-    /// Not changed since versions were kept: its reads are not noted.
-    Unchanged,
-    /// Changed, but none of its reads was noted since: its changes need bump nothing.
-    Changing,
-    /// Changed, and read since: its changes bump their slots.
-    Read,
-}
+/// How far a predicate has been watched: not changed since versions were kept (its
+/// reads are not noted).
+const UNCHANGED: u8 = 0;
+/// Changed, but none of its reads was noted since: its changes need bump nothing.
+const CHANGING: u8 = 1;
+/// Changed, and read since: its changes bump their slots.
+const READ: u8 = 2;
 
 /// The version table and the reads being noted.
 ///
-/// Off until [`Watch::enable`], and after [`Watch::disable`]: a state nobody
-/// watches bumps nothing and notes nothing, and every read looks stale. Versions are 32
-/// bits: a slot would have to change 2^32 times between a read and its check to look
-/// unchanged, far past any search's limits.
-#[derive(Clone, Debug)]
+/// Off until [`Watch::enable`] (after [`Watch::prepare`]), and after [`Watch::disable`]:
+/// a state nobody watches bumps nothing and notes nothing, and every read looks stale.
+/// Versions are 32 bits: a slot would have to change 2^32 times between a read and its
+/// check to look unchanged, far past any search's limits.
+///
+/// The flags and bits are atomics so that a [`State`](crate::state::State) stays `Sync`;
+/// they are only ever written by the one search that holds the state mutably, so plain
+/// (relaxed) loads and stores serve, without read-modify-write instructions.
+#[derive(Debug)]
 pub(crate) struct Watch {
     /// Whether versions are kept.
-    on: Cell<bool>,
-    /// By slot (a cell, so that a search may start keeping them when it finds it pays;
-    /// changes, made through `&mut`, reach it without a borrow).
-    versions: RefCell<Vec<u32>>,
-    /// By predicate.
-    predicates: RefCell<Vec<Watched>>,
+    on: AtomicBool,
+    /// By slot; empty until prepared.
+    versions: Vec<u32>,
+    /// By predicate: [`UNCHANGED`], [`CHANGING`] or [`READ`].
+    predicates: Vec<AtomicU8>,
     /// Whether reads are being noted.
-    noting: Cell<bool>,
+    noting: AtomicBool,
     /// The slots read since noting began, one bit each (a read is a bit set: no list to
     /// grow or sort).
-    noted: [Cell<u64>; SLOTS / 64],
+    noted: [AtomicU64; SLOTS / 64],
 }
 
 #[inline(always)]
@@ -91,11 +92,23 @@ fn slot(id: u32, pos: u32, value: Sym) -> Slot {
 impl Default for Watch {
     fn default() -> Self {
         Self {
-            on: Cell::new(false),
-            versions: RefCell::default(),
-            predicates: RefCell::default(),
-            noting: Cell::new(false),
-            noted: std::array::from_fn(|_| Cell::new(0)),
+            on: AtomicBool::new(false),
+            versions: Vec::new(),
+            predicates: Vec::new(),
+            noting: AtomicBool::new(false),
+            noted: std::array::from_fn(|_| AtomicU64::new(0)),
+        }
+    }
+}
+
+impl Clone for Watch {
+    fn clone(&self) -> Self {
+        Self {
+            on: AtomicBool::new(self.on.load(Relaxed)),
+            versions: self.versions.clone(),
+            predicates: self.predicates.iter().map(|p| AtomicU8::new(p.load(Relaxed))).collect(),
+            noting: AtomicBool::new(self.noting.load(Relaxed)),
+            noted: std::array::from_fn(|i| AtomicU64::new(self.noted[i].load(Relaxed))),
         }
     }
 }
@@ -108,47 +121,53 @@ fn bump(versions: &mut [u32], s: Slot) {
 }
 
 impl Watch {
-    /// Notes the read of slot `s` (out of line, from the generated matching code: the
-    /// test of `noting` is all it inlines).
+    /// Notes the read of slot `s`.
     #[inline]
     fn note(&self, s: Slot) {
         let word = &self.noted[usize::from(s) / 64];
-        word.set(word.get() | 1 << (s % 64));
+        word.store(word.load(Relaxed) | 1 << (s % 64), Relaxed);
     }
 
-    /// Starts keeping versions afresh, for a state of `predicates` predicates: a read
+    /// Gets ready to keep versions, off, for a state of `predicates` predicates: a read
     /// noted before must not be checked again (a search's reads die with it).
-    pub(crate) fn enable(&self, predicates: usize) {
-        let mut versions = self.versions.borrow_mut();
-        versions.clear();
-        versions.resize(SLOTS, 0);
-        let mut watched = self.predicates.borrow_mut();
-        watched.clear();
-        watched.resize(predicates, Watched::Unchanged);
-        self.on.set(true);
+    pub(crate) fn prepare(&mut self, predicates: usize) {
+        self.on.store(false, Relaxed);
+        self.versions.clear();
+        self.versions.resize(SLOTS, 0);
+        self.predicates.clear();
+        self.predicates.resize_with(predicates, || AtomicU8::new(UNCHANGED));
     }
 
-    /// Stops keeping versions until the next [`Watch::enable`]: every read looks stale.
+    /// Starts keeping versions (when prepared): from now on every change is seen, and a
+    /// predicate counts as unchanged until its next change.
+    pub(crate) fn enable(&self) {
+        if !self.versions.is_empty() {
+            self.on.store(true, Relaxed);
+        }
+    }
+
+    /// Stops keeping versions: every read looks stale.
     pub(crate) fn disable(&self) {
-        self.on.set(false);
+        self.on.store(false, Relaxed);
     }
 
     /// Fact `fact` of `pred` (of `arity` arguments) was added or removed.
     #[inline]
     pub(crate) fn changed(&mut self, pred: PredId, arity: usize, fact: &Fact) {
-        if !self.on.get() {
+        if !*self.on.get_mut() {
             return;
         }
-        let versions = self.versions.get_mut();
-        let Some(watched) = self.predicates.get_mut().get_mut(usize::from(pred.0)) else { return };
+        let Some(watched) = self.predicates.get_mut(usize::from(pred.0)) else { return };
+        let watched = watched.get_mut();
+        let versions = &mut self.versions;
         match *watched {
-            Watched::Read => {}
-            Watched::Changing => return,
-            Watched::Unchanged => {
-                *watched = Watched::Changing;
+            READ => {}
+            UNCHANGED => {
+                *watched = CHANGING;
                 bump(versions, FIRST_CHANGE);
                 return;
             }
+            _ => return,
         }
         let id = u32::from(pred.0);
         bump(versions, slot(id, WHOLE, Sym::NONE));
@@ -162,17 +181,16 @@ impl Watch {
     /// A value of fluent `fun` changed.
     #[inline]
     pub(crate) fn fluent_changed(&mut self, fun: FunId) {
-        if self.on.get() {
-            let versions = self.versions.get_mut();
-            bump(versions, slot(FLUENT | u32::from(fun.0), WHOLE, Sym::NONE));
-            bump(versions, EVERY_FLUENT);
+        if *self.on.get_mut() {
+            bump(&mut self.versions, slot(FLUENT | u32::from(fun.0), WHOLE, Sym::NONE));
+            bump(&mut self.versions, EVERY_FLUENT);
         }
     }
 
     /// Notes a read of the facts of `pred` with `value` at `pos`.
     #[inline(always)]
     pub(crate) fn read(&self, pred: PredId, pos: usize, value: Sym) {
-        if self.noting.get() {
+        if self.noting.load(Relaxed) {
             self.note_fact(pred, pos as u32, value);
         }
     }
@@ -180,17 +198,17 @@ impl Watch {
     /// Notes a read of every fact of `pred`.
     #[inline(always)]
     pub(crate) fn read_all(&self, pred: PredId) {
-        if self.noting.get() {
+        if self.noting.load(Relaxed) {
             self.note_fact(pred, WHOLE, Sym::NONE);
         }
     }
 
+    /// Out of line: the test of `noting` is all that the matching code inlines.
     #[inline(never)]
     fn note_fact(&self, pred: PredId, pos: u32, value: Sym) {
-        let mut predicates = self.predicates.borrow_mut();
-        let Some(watched) = predicates.get_mut(usize::from(pred.0)) else { return };
-        if *watched != Watched::Unchanged {
-            *watched = Watched::Read;
+        let Some(watched) = self.predicates.get(usize::from(pred.0)) else { return };
+        if watched.load(Relaxed) != UNCHANGED {
+            watched.store(READ, Relaxed);
             self.note(slot(u32::from(pred.0), pos, value));
         }
     }
@@ -198,7 +216,7 @@ impl Watch {
     /// Notes a read of fluent `fun`.
     #[inline(always)]
     pub(crate) fn read_fluent(&self, fun: FunId) {
-        if self.noting.get() {
+        if self.noting.load(Relaxed) {
             self.note_fluent(fun);
         }
     }
@@ -211,17 +229,17 @@ impl Watch {
     /// Notes a read of every fluent's values.
     #[inline]
     pub(crate) fn read_every_fluent(&self) {
-        if self.noting.get() {
+        if self.noting.load(Relaxed) {
             self.note(EVERY_FLUENT);
         }
     }
 
     /// Starts noting reads (false, noting nothing, while versions are off).
     pub(crate) fn start(&self) -> bool {
-        if !self.on.get() {
+        if !self.on.load(Relaxed) {
             return false;
         }
-        self.noting.set(true);
+        self.noting.store(true, Relaxed);
         self.note(FIRST_CHANGE);
         true
     }
@@ -229,13 +247,13 @@ impl Watch {
     /// Stops noting, and appends to `out` each slot read since [`Watch::start`], once,
     /// in order, with its version now.
     pub(crate) fn stop(&self, out: &mut Vec<Read>) {
-        self.noting.set(false);
-        let versions = self.versions.borrow();
+        self.noting.store(false, Relaxed);
         for (w, word) in self.noted.iter().enumerate() {
-            let mut bits = word.replace(0);
+            let mut bits = word.load(Relaxed);
+            word.store(0, Relaxed);
             while bits != 0 {
                 let s = (w * 64) as Slot + bits.trailing_zeros() as Slot;
-                out.push((s, versions.get(usize::from(s)).copied().unwrap_or(0)));
+                out.push((s, self.versions.get(usize::from(s)).copied().unwrap_or(0)));
                 bits &= bits - 1;
             }
         }
@@ -244,8 +262,7 @@ impl Watch {
     /// Whether no slot of `reads` has changed since it was read.
     #[inline]
     pub(crate) fn unchanged(&self, reads: &[Read]) -> bool {
-        let versions = self.versions.borrow();
-        self.on.get() && reads.iter().all(|&(s, v)| versions.get(usize::from(s)) == Some(&v))
+        self.on.load(Relaxed) && reads.iter().all(|&(s, v)| self.versions.get(usize::from(s)) == Some(&v))
     }
 }
 
@@ -261,7 +278,8 @@ mod tests {
     fn a_read_is_stale_once_a_fact_it_could_see_changes() {
         let (at, road) = (PredId(0), PredId(1));
         let mut w = Watch::default();
-        w.enable(8);
+        w.prepare(8);
+        w.enable();
         w.changed(at, 2, &fact(&[3, 1]));
         w.changed(road, 2, &fact(&[7, 1]));
         assert!(w.start());
@@ -282,7 +300,8 @@ mod tests {
     fn a_read_of_a_whole_predicate_sees_every_change_of_it() {
         let p = PredId(2);
         let mut w = Watch::default();
-        w.enable(8);
+        w.prepare(8);
+        w.enable();
         w.changed(p, 3, &fact(&[4, 5, 6]));
         w.start();
         w.read_all(p);
@@ -296,7 +315,8 @@ mod tests {
     fn an_arity_zero_fact_is_seen_by_a_test_of_it() {
         let p = PredId(5);
         let mut w = Watch::default();
-        w.enable(8);
+        w.prepare(8);
+        w.enable();
         w.changed(p, 0, &fact(&[]));
         w.start();
         w.read(p, 0, Sym::NONE);
@@ -310,7 +330,8 @@ mod tests {
     fn a_predicate_that_never_changed_is_not_noted_until_it_does() {
         let (road, at) = (PredId(1), PredId(0));
         let mut w = Watch::default();
-        w.enable(8);
+        w.prepare(8);
+        w.enable();
         w.changed(at, 2, &fact(&[3, 1]));
         w.start();
         w.read(road, 0, Sym(7));
@@ -324,18 +345,26 @@ mod tests {
     }
 
     #[test]
+    fn a_state_stays_shareable_between_threads() {
+        fn sync<T: Sync + Send>() {}
+        sync::<Watch>();
+        sync::<crate::state::State>();
+    }
+
+    #[test]
     fn nothing_is_noted_or_unchanged_while_off() {
         let w = Watch::default();
         assert!(!w.start());
         w.read(PredId(0), 0, Sym(1));
-        assert!(w.noted.iter().all(|b| b.get() == 0));
+        assert!(w.noted.iter().all(|b| b.load(Relaxed) == 0));
         assert!(!w.unchanged(&[]));
     }
 
     #[test]
     fn every_read_is_stale_once_disabled() {
-        let w = Watch::default();
-        w.enable(8);
+        let mut w = Watch::default();
+        w.prepare(8);
+        w.enable();
         w.start();
         let mut reads = Vec::new();
         w.stop(&mut reads);

@@ -639,7 +639,7 @@ impl<P: PathPlanner> Search<'_, P> {
         let mut kept = self.kept.borrow_mut();
         kept.explored += 1;
         if kept.explored == WARM_UP && self.config.keep_explorations {
-            self.state.watch.enable(self.state.predicate_count());
+            self.state.watch.enable();
         }
         if kept.explored >= WARM_UP {
             kept.unserved = kept.unserved.saturating_add(1);
