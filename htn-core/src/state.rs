@@ -195,6 +195,8 @@ struct Bits {
 
 impl Bits {
     /// The box of `facts`, if it has at most [`MAX_BITS`] and every fact is padded.
+    /// Inlined, so that a caller's constant arity unrolls its loops.
+    #[inline(always)]
     fn new<'a>(arity: usize, facts: impl Iterator<Item = &'a Fact> + Clone) -> Option<Self> {
         let (mut low, mut high) = ([Sym::NONE.0; MAX_ARITY], [Sym::NONE.0; MAX_ARITY]);
         low[..arity].fill(u32::MAX);
@@ -221,47 +223,14 @@ impl Bits {
     }
 
     /// [`Bits::new`] of `facts` (a fill's): for the arities of most predicates, with
-    /// their loops unrolled.
+    /// the arity a constant (its loops unrolled).
     fn of_facts(arity: usize, facts: &[Fact]) -> Option<Self> {
         match arity {
-            1 => Self::of_arity::<1>(facts),
-            2 => Self::of_arity::<2>(facts),
-            3 => Self::of_arity::<3>(facts),
+            1 => Self::new(1, facts.iter()),
+            2 => Self::new(2, facts.iter()),
+            3 => Self::new(3, facts.iter()),
             _ => Self::new(arity, facts.iter()),
         }
-    }
-
-    /// [`Bits::new`] of `facts`, of a predicate of arity `A`.
-    fn of_arity<const A: usize>(facts: &[Fact]) -> Option<Self> {
-        let (mut low, mut high) = ([u32::MAX; A], [0u32; A]);
-        for f in facts {
-            for pos in 0..A {
-                low[pos] = low[pos].min(f.0[pos].0);
-                high[pos] = high[pos].max(f.0[pos].0);
-            }
-        }
-        let (mut span, mut stride) = ([1u32; MAX_ARITY], [0usize; MAX_ARITY]);
-        let mut size: usize = 1;
-        for pos in (0..A).rev() {
-            span[pos] = high[pos].checked_sub(low[pos])?.checked_add(1)?;
-            stride[pos] = size;
-            size = size.checked_mul(span[pos] as usize).filter(|&n| n <= MAX_BITS)?;
-        }
-        let mut all_low = [Sym::NONE.0; MAX_ARITY];
-        all_low[..A].copy_from_slice(&low);
-        let mut bits = Self { low: all_low, span, stride, words: vec![0; size.div_ceil(64)] };
-        for f in facts {
-            // As `at`: inside the box at the arity's positions, the padding past it.
-            if f.0[A..].iter().any(|s| *s != Sym::NONE) {
-                return None;
-            }
-            let mut at = 0;
-            for pos in 0..A {
-                at += (f.0[pos].0 - low[pos]) as usize * stride[pos];
-            }
-            bits.words[at / 64] |= 1 << (at % 64);
-        }
-        Some(bits)
     }
 
     /// The bit of `fact`, if inside the box (and so padded).
