@@ -274,19 +274,33 @@ mod tests {
         Fact::new(&args.iter().map(|&a| Sym(a)).collect::<Vec<_>>())
     }
 
-    #[test]
-    fn a_read_is_stale_once_a_fact_it_could_see_changes() {
-        let (at, road) = (PredId(0), PredId(1));
+    /// A watch kept on, for eight predicates.
+    fn on() -> Watch {
         let mut w = Watch::default();
         w.prepare(8);
         w.enable();
-        w.changed(at, 2, &fact(&[3, 1]));
-        w.changed(road, 2, &fact(&[7, 1]));
+        w
+    }
+
+    /// The reads `read` notes on `w`.
+    fn reads_of(w: &Watch, read: impl FnOnce(&Watch)) -> Vec<Read> {
         assert!(w.start());
-        w.read(at, 0, Sym(3));
-        w.read(road, 1, Sym(7));
+        read(w);
         let mut reads = Vec::new();
         w.stop(&mut reads);
+        reads
+    }
+
+    #[test]
+    fn a_read_is_stale_once_a_fact_it_could_see_changes() {
+        let (at, road) = (PredId(0), PredId(1));
+        let mut w = on();
+        w.changed(at, 2, &fact(&[3, 1]));
+        w.changed(road, 2, &fact(&[7, 1]));
+        let reads = reads_of(&w, |w| {
+            w.read(at, 0, Sym(3));
+            w.read(road, 1, Sym(7));
+        });
         assert!(w.unchanged(&reads));
         // A change elsewhere: another vehicle moves, a road's other end is read.
         w.changed(at, 2, &fact(&[4, 9]));
@@ -299,14 +313,9 @@ mod tests {
     #[test]
     fn a_read_of_a_whole_predicate_sees_every_change_of_it() {
         let p = PredId(2);
-        let mut w = Watch::default();
-        w.prepare(8);
-        w.enable();
+        let mut w = on();
         w.changed(p, 3, &fact(&[4, 5, 6]));
-        w.start();
-        w.read_all(p);
-        let mut reads = Vec::new();
-        w.stop(&mut reads);
+        let reads = reads_of(&w, |w| w.read_all(p));
         w.changed(p, 3, &fact(&[1, 2, 3]));
         assert!(!w.unchanged(&reads));
     }
@@ -314,14 +323,9 @@ mod tests {
     #[test]
     fn an_arity_zero_fact_is_seen_by_a_test_of_it() {
         let p = PredId(5);
-        let mut w = Watch::default();
-        w.prepare(8);
-        w.enable();
+        let mut w = on();
         w.changed(p, 0, &fact(&[]));
-        w.start();
-        w.read(p, 0, Sym::NONE);
-        let mut reads = Vec::new();
-        w.stop(&mut reads);
+        let reads = reads_of(&w, |w| w.read(p, 0, Sym::NONE));
         w.changed(p, 0, &fact(&[]));
         assert!(!w.unchanged(&reads));
     }
@@ -329,14 +333,9 @@ mod tests {
     #[test]
     fn a_predicate_that_never_changed_is_not_noted_until_it_does() {
         let (road, at) = (PredId(1), PredId(0));
-        let mut w = Watch::default();
-        w.prepare(8);
-        w.enable();
+        let mut w = on();
         w.changed(at, 2, &fact(&[3, 1]));
-        w.start();
-        w.read(road, 0, Sym(7));
-        let mut reads = Vec::new();
-        w.stop(&mut reads);
+        let reads = reads_of(&w, |w| w.read(road, 0, Sym(7)));
         assert_eq!(reads.len(), 1, "only the first-change slot: {reads:?}");
         w.changed(at, 2, &fact(&[3, 2]));
         assert!(w.unchanged(&reads), "a changing predicate it did not read");
@@ -362,12 +361,8 @@ mod tests {
 
     #[test]
     fn every_read_is_stale_once_disabled() {
-        let mut w = Watch::default();
-        w.prepare(8);
-        w.enable();
-        w.start();
-        let mut reads = Vec::new();
-        w.stop(&mut reads);
+        let w = on();
+        let reads = reads_of(&w, |_| {});
         assert!(w.unchanged(&reads));
         w.disable();
         assert!(!w.unchanged(&reads));
