@@ -263,13 +263,18 @@ mod roads {
     htn::hddl_domain!("tests/hddl/roads.hddl");
 }
 
+/// The actions of `solution`'s plan, as the IPC format writes them.
+fn actions(solution: &htn::Solution<()>) -> Vec<String> {
+    solution.plan.steps.iter().map(|s| s.display(&solution.objects).to_string()).collect()
+}
+
 /// The drives of a plan for `roads-p1.hddl` under `loop_check`, or the failure.
 fn roads_plan(loop_check: bool) -> Result<Vec<String>, String> {
     let loaded = load_problem(&roads::HDDL, include_str!("hddl/roads-p1.hddl")).map_err(|e| e.to_string())?;
     let config = SearchConfig { node_limit: 20_000, loop_check, ..SearchConfig::default() };
     let solution =
         Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ()).map_err(|f| f.to_string())?;
-    Ok(solution.plan.steps.iter().map(|s| s.display(&solution.objects).to_string()).collect())
+    Ok(actions(&solution))
 }
 
 #[test]
@@ -319,7 +324,7 @@ fn roads_descent(src: &str, descent_order: bool) -> Result<(Vec<String>, u64), h
     let config =
         SearchConfig { node_limit: 20_000, loop_check: true, descent_order, ..SearchConfig::default() };
     let solution = Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ())?;
-    let steps = solution.plan.steps.iter().map(|s| s.display(&solution.objects).to_string()).collect();
+    let steps = actions(&solution);
     Ok((steps, solution.stats.nodes))
 }
 
@@ -334,7 +339,7 @@ fn hops_plan(src: &str, config: SearchConfig) -> Result<(Vec<String>, u64), htn:
     let config = SearchConfig { node_limit: 100_000, loop_check: true, ..config };
     let solution =
         Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ()).map_err(|f| f.kind)?;
-    let steps = solution.plan.steps.iter().map(|s| s.display(&solution.objects).to_string()).collect();
+    let steps = actions(&solution);
     Ok((steps, solution.stats.nodes))
 }
 
@@ -486,7 +491,7 @@ fn fleet_plan(keep_explorations: bool) -> (Vec<String>, htn::Stats) {
         ..SearchConfig::default()
     };
     let solution = Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ()).expect("a plan");
-    let steps = solution.plan.steps.iter().map(|s| s.display(&solution.objects).to_string()).collect();
+    let steps = actions(&solution);
     (steps, solution.stats)
 }
 
