@@ -636,9 +636,12 @@ impl<P: PathPlanner> Search<'_, P> {
     /// [`GIVE_UP`] in a row: in this search, states do not repeat what explorations read,
     /// and keeping costs more than it saves.
     fn count_exploration(&self) {
+        if !self.config.keep_explorations {
+            return;
+        }
         let mut kept = self.kept.borrow_mut();
         kept.explored += 1;
-        if kept.explored == WARM_UP && self.config.keep_explorations {
+        if kept.explored == WARM_UP {
             self.state.watch.enable();
         }
         if kept.explored >= WARM_UP {
