@@ -94,6 +94,8 @@ mod watch;
 
 pub use contract::{ConstraintRefusal, ContractError, OperatorForm, Section, UnsupportedConstraint};
 pub use error::ProblemError;
+/// The most arguments a predicate may have (the language's limit, `htn_lang::MAX_ARITY`).
+pub use htn_lang::MAX_ARITY;
 pub use interface::{Counts, Logged, Message, MessageLog, Reply};
 pub use network::{Network, NetworkBuilder};
 pub use object::{Atom, Fluent, HasHeading, HasMaxSpeed, HasPosition, HasSpeed, Object, Robot, TypedTask};

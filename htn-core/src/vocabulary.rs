@@ -2,77 +2,16 @@
 //! that constrain them (the seed's "vocabulaire commun").
 //!
 //! Values are SI: metres, radians, seconds, metres per second. The domain language
-//! converts units (`90 deg`, `10.0 s`) at compile time.
+//! converts units (`90 deg`, `10.0 s`) at compile time. The concepts' and properties'
+//! names, and the units, are the language's (`htn_lang::vocabulary`, `htn_lang::units`).
 
 use std::fmt;
 
+pub use htn_lang::vocabulary::{Concept, Property};
+
+use htn_lang::units::Dim;
+
 use crate::symbol::Sym;
-
-/// What a geometric object is, for the path planner.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Concept {
-    /// A mobile agent: has a position, a heading, a speed and a maximum speed.
-    Robot,
-    /// A point of interest (an objective, a waypoint): has a position.
-    Place,
-    /// An area (a zone to sweep): has a position (its representative point).
-    Zone,
-}
-
-impl Concept {
-    /// Whether objects of this concept have `property`.
-    pub const fn has(self, property: Property) -> bool {
-        match self {
-            Concept::Robot => true,
-            Concept::Place | Concept::Zone => matches!(property, Property::Position),
-        }
-    }
-
-    /// The concept's name in the domain language.
-    pub const fn name(self) -> &'static str {
-        match self {
-            Concept::Robot => "robot",
-            Concept::Place => "place",
-            Concept::Zone => "zone",
-        }
-    }
-}
-
-/// A property of a concept (`r.pos`, `r.heading`, ...).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Property {
-    /// `pos`: a point in the plane.
-    Position,
-    /// `heading`: an angle, radians, counter-clockwise from +x.
-    Heading,
-    /// `speed`: metres per second.
-    Speed,
-    /// `max_speed`: metres per second.
-    MaxSpeed,
-}
-
-impl Property {
-    /// Every property, in the order the domain language lists them.
-    pub const ALL: [Property; 4] =
-        [Property::Position, Property::Heading, Property::Speed, Property::MaxSpeed];
-
-    /// The property's name in the domain language (`pos`, `heading`, ...).
-    pub const fn name(self) -> &'static str {
-        match self {
-            Property::Position => "pos",
-            Property::Heading => "heading",
-            Property::Speed => "speed",
-            Property::MaxSpeed => "max_speed",
-        }
-    }
-
-    /// The property called `name` in the domain language.
-    pub fn named(name: &str) -> Option<Property> {
-        Property::ALL.into_iter().find(|p| p.name() == name)
-    }
-}
 
 /// A property of one object: `r.heading` once `r` is bound.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
@@ -229,14 +168,10 @@ impl Constraint {
 /// The unit a quantity is written in, and the factor from SI to it.
 fn unit_of(q: &Quantity) -> (&'static str, f64) {
     match q {
-        Quantity::Property(p) => match p.property {
-            Property::Position => ("", 1.0),
-            Property::Heading => (" deg", 180.0 / std::f64::consts::PI),
-            Property::Speed | Property::MaxSpeed => (" m/s", 1.0),
-        },
-        Quantity::Distance(..) => (" m", 1.0),
-        Quantity::Angle { .. } => (" deg", 180.0 / std::f64::consts::PI),
-        Quantity::Duration => (" s", 1.0),
+        Quantity::Property(p) => p.property.dim().shown(),
+        Quantity::Distance(..) => Dim::Length.shown(),
+        Quantity::Angle { .. } => Dim::Angle.shown(),
+        Quantity::Duration => Dim::Time.shown(),
     }
 }
 
@@ -389,14 +324,5 @@ mod tests {
         let max = Quantity::Property(PropertyRef::new(Sym(0), Property::MaxSpeed));
         assert_eq!(show(Constraint::equals(speed, max, 0.0)), "r1.speed == r1.max_speed");
         assert_eq!(show(Constraint::reach(Sym(0), Sym(1))), "distance(r1.pos, A.pos) == 0 m");
-    }
-
-    #[test]
-    fn concepts_have_properties() {
-        assert!(Concept::Robot.has(Property::MaxSpeed));
-        assert!(Concept::Zone.has(Property::Position));
-        assert!(!Concept::Place.has(Property::Heading));
-        assert_eq!(Property::named("max_speed"), Some(Property::MaxSpeed));
-        assert_eq!(Property::named("poss"), None);
     }
 }

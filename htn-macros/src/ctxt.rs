@@ -59,34 +59,6 @@ impl Errors {
     }
 }
 
-/// The closest of `candidates` to `name` (edit distance at most a third of its length),
-/// for "did you mean" hints.
-pub fn closest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
-    let len = name.chars().count();
-    let limit = (len / 3).max(1);
-    candidates
-        .into_iter()
-        .map(|c| (distance(name, c), c))
-        .filter(|&(d, _)| d <= limit && d < len)
-        .min_by_key(|&(d, _)| d)
-        .map(|(_, c)| c)
-}
-
-fn distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut prev = row[0];
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let cur = row[j + 1];
-            row[j + 1] = (prev + usize::from(ca != cb)).min(row[j] + 1).min(row[j + 1] + 1);
-            prev = cur;
-        }
-    }
-    row[b.len()]
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -99,14 +71,5 @@ mod tests {
         e.error(Span::call_site(), "two");
         let all: Vec<String> = e.finish().unwrap_err().into_iter().map(|e| e.to_string()).collect();
         assert_eq!(all, ["one", "two"]);
-    }
-
-    #[test]
-    fn suggestions() {
-        assert_eq!(closest("poss", ["pos", "heading", "speed"]), Some("pos"));
-        assert_eq!(closest("xyz", ["pos", "heading"]), None);
-        assert_eq!(closest("atitude", ["pre", "attitude"]), Some("attitude"));
-        assert_eq!(closest("zz", ["r", "z"]), Some("z"));
-        assert_eq!(closest("x", ["r", "z"]), None, "no guess for one-letter names");
     }
 }

@@ -1,5 +1,5 @@
 //! `hddl_domain!("domain.hddl")`: an HDDL domain, read and checked at build time
-//! (`htn_core::pddl::hddl`), lowered to the input of `domain!`, `operator!` and `method!`
+//! (`htn_lang::pddl::hddl`), lowered to the input of `domain!`, `operator!` and `method!`
 //! and expanded by them, so that HDDL domains and Rust ones share one code generator.
 //!
 //! The lowering:
@@ -14,17 +14,17 @@
 //! - preconditions are reordered for the binding semantics of the DSL (variables bound
 //!   left to right): positive atoms as written, each negated atom or equality as soon as
 //!   its variables are bound, parameters that nothing binds enumerated by type;
-//! - a partial order is read as series-parallel nesting (`htn_core::pddl::hddl::order_tree`).
+//! - a partial order is read as series-parallel nesting (`htn_lang::hddl::order_tree`).
 //!
 //! Every HDDL mistake is a compile error at the macro's string naming `file:line:column`.
 
 use std::collections::{HashMap, HashSet};
 use std::path::PathBuf;
 
-use htn_core::pddl::hddl::{
+use htn_lang::hddl::{
     CONST_PREDICATE, Condition, HddlDomain, MethodDecl, Order, Subtask, TYPE_PREDICATE, order_tree,
 };
-use htn_core::pddl::{Domain, Name, OBJECT, TypedName};
+use htn_lang::pddl::{Domain, Name, OBJECT, TypedName};
 use proc_macro2::{Span, TokenStream};
 use quote::{format_ident, quote};
 use syn::{Ident, LitStr};
@@ -101,9 +101,9 @@ fn compile(lit: &LitStr, here: Option<PathBuf>) -> syn::Result<TokenStream> {
     let shown = lit.value();
     let text = std::fs::read(&path)
         .map_err(|e| syn::Error::new(lit.span(), format!("cannot read `{}`: {e}", path.display())))?;
-    let at = |e: htn_core::pddl::PddlError| syn::Error::new(lit.span(), e.with_file(&shown).to_string());
-    let src = htn_core::pddl::decode(&text).map_err(at)?;
-    let domain = htn_core::pddl::hddl::parse_domain(src).map_err(at)?;
+    let at = |e: htn_lang::pddl::PddlError| syn::Error::new(lit.span(), e.with_file(&shown).to_string());
+    let src = htn_lang::sexpr::decode(&text).map_err(at)?;
+    let domain = htn_lang::hddl::parse_domain(src).map_err(at)?;
     domain.check().map_err(at)?;
     let lowered = Lowering::new(&domain).map_err(at)?;
     let path_text = path.to_string_lossy().into_owned();
@@ -125,7 +125,7 @@ struct Pre {
 }
 
 impl<'a> Lowering<'a> {
-    fn new(d: &'a HddlDomain) -> Result<Self, htn_core::pddl::PddlError> {
+    fn new(d: &'a HddlDomain) -> Result<Self, htn_lang::pddl::PddlError> {
         let mut preds = HashMap::new();
         for p in &d.pddl.predicates {
             preds.insert(p.name.clone(), ident(&mangle(&p.name)));
@@ -141,9 +141,9 @@ impl<'a> Lowering<'a> {
         }
         for t in &d.tasks {
             if !d.methods.iter().any(|m| m.task.predicate == t.name) {
-                return Err(htn_core::pddl::PddlError::new(
+                return Err(htn_lang::pddl::PddlError::new(
                     t.span,
-                    htn_core::pddl::PddlErrorKind::Htn {
+                    htn_lang::pddl::PddlErrorKind::Htn {
                         message: format!(
                             "task `{}` has no method: add a `(:method ...)` that refines it",
                             t.name
@@ -226,7 +226,7 @@ impl<'a> Lowering<'a> {
         }
     }
 
-    /// The domain's names and types as `htn_core::pddl::hddl::Signatures`, in the order
+    /// The domain's names and types as `htn_lang::hddl::Signatures`, in the order
     /// of the file (the problem reader's lookups take the first of a name, as the
     /// careful reader's do).
     fn signatures(&self) -> TokenStream {
@@ -417,7 +417,7 @@ impl<'a> Lowering<'a> {
         }
     }
 
-    fn operator(&self, a: &htn_core::pddl::Action) -> TokenStream {
+    fn operator(&self, a: &htn_lang::pddl::Action) -> TokenStream {
         let id = &self.tasks[&a.name];
         let name = &a.name;
         let mut pre = Pre { out: Vec::new(), known: HashMap::new() };
@@ -437,7 +437,7 @@ impl<'a> Lowering<'a> {
         for c in effect_args.iter().filter(|n| !n.is_variable()) {
             self.arg(&mut pre, c);
         }
-        let effect = |e: &htn_core::pddl::Atom| {
+        let effect = |e: &htn_lang::pddl::Atom| {
             let p = &self.preds[&e.predicate];
             let args: Vec<Ident> = e
                 .args
@@ -464,7 +464,7 @@ impl<'a> Lowering<'a> {
         }
     }
 
-    fn method(&self, t: &htn_core::pddl::hddl::TaskDecl) -> TokenStream {
+    fn method(&self, t: &htn_lang::hddl::TaskDecl) -> TokenStream {
         let id = &self.tasks[&t.name];
         let name = &t.name;
         let params: Vec<Ident> = (0..t.params.len()).map(|i| format_ident!("__a{}", i)).collect();
@@ -483,12 +483,7 @@ impl<'a> Lowering<'a> {
         }
     }
 
-    fn decomposition(
-        &self,
-        t: &htn_core::pddl::hddl::TaskDecl,
-        params: &[Ident],
-        m: &MethodDecl,
-    ) -> TokenStream {
+    fn decomposition(&self, t: &htn_lang::hddl::TaskDecl, params: &[Ident], m: &MethodDecl) -> TokenStream {
         let mut pre = Pre { out: Vec::new(), known: HashMap::new() };
         let mut extra = Vec::new();
         for (i, a) in m.task.args.iter().enumerate() {
@@ -559,7 +554,7 @@ impl<'a> Lowering<'a> {
         let n = m.network.subtasks.len();
         let order = order_tree(n, &m.network.ordering);
         let first = order.as_ref().and_then(first_task);
-        let after = htn_core::pddl::hddl::ordering_closure(n, &m.network.ordering);
+        let after = htn_lang::hddl::ordering_closure(n, &m.network.ordering);
         let mut out = Vec::new();
         for (i, s) in m.network.subtasks.iter().enumerate() {
             let Some((action, map)) = self.first_action(s) else { continue };
@@ -602,7 +597,7 @@ impl<'a> Lowering<'a> {
     fn first_action(
         &self,
         s: &'a Subtask,
-    ) -> Option<(&'a htn_core::pddl::Action, HashMap<&'a str, &'a Name>)> {
+    ) -> Option<(&'a htn_lang::pddl::Action, HashMap<&'a str, &'a Name>)> {
         if let Some(action) = self.d.pddl.action(&s.task.predicate) {
             if action.params.len() != s.task.args.len() {
                 return None;

@@ -113,7 +113,6 @@ mod check;
 mod ctxt;
 mod expand;
 mod hddl;
-mod units;
 
 use proc_macro::TokenStream;
 

@@ -1,4 +1,6 @@
-//! A reader for PDDL domains and problems: STRIPS with `:typing`.
+//! A reader for PDDL domains and problems: STRIPS with `:typing`. The syntax (trees,
+//! readers, checks, errors) is `htn_lang`'s, re-exported here; this module reads files
+//! and loads the trees into the model ([`load_into`]).
 //!
 //! Scope: `(:requirements ...)` with `:strips`, `:typing` and
 //! `:negative-preconditions`; `(:types ...)` with parents; `(:constants ...)`;
@@ -26,23 +28,18 @@
 //! Parsing checks syntax only; [`Domain::check`] and [`Problem::check`] check
 //! names, arities and types.
 
-mod ast;
-mod error;
 pub mod hddl;
-mod hddl_fast;
-mod parse;
-pub mod sexpr;
 mod to_htn;
 
 use std::path::Path;
 
-pub use ast::{
+pub use htn_lang::pddl::{
     Action, Atom, Domain, GroundAtom, GroundLiteral, GroundValue, Literal, Metric, Name, OBJECT,
-    Optimization, PredicateDecl, Problem, SUGGESTED_ERRORS, Span, TypeDecl, TypedName,
+    Optimization, PddlError, PddlErrorKind, PredicateDecl, Problem, SUGGESTED_ERRORS, SUPPORTED_REQUIREMENTS,
+    Span, TypeDecl, TypedName, parse_domain, parse_problem,
 };
-pub use error::{PddlError, PddlErrorKind};
-pub use parse::{SUPPORTED_REQUIREMENTS, parse_domain, parse_problem};
-pub use sexpr::{MAX_NESTING, decode};
+pub use htn_lang::sexpr;
+pub use htn_lang::sexpr::{MAX_NESTING, decode};
 pub use to_htn::{Skipped, load_into, load_values};
 
 /// The bytes of `path`; the text is decoded by the caller with [`decode`], so

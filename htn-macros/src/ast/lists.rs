@@ -182,7 +182,7 @@ pub fn parse_entries(
         let key = input.call(Ident::parse_any)?;
         let name = key.to_string();
         if !keys.contains(&name.as_str()) {
-            let hint = crate::ctxt::closest(&name, keys.iter().copied())
+            let hint = htn_lang::did_you_mean::closest(&name, keys.iter().copied())
                 .map(|c| format!(" (did you mean `{c}`?)"))
                 .unwrap_or_default();
             return Err(syn::Error::new(

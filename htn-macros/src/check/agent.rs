@@ -3,14 +3,14 @@
 use proc_macro2::Span;
 use syn::Ident;
 
-use super::constraints::{C, Q};
+use super::constraints::{C, Q, robot_only};
 use super::scope::{Scope, bound};
 use crate::ctxt::Errors;
 
 /// Whether the constraints use a robot-only property of `var` (then rustc already
 /// checks that `var` is a robot, through that property).
 pub fn uses_robot_property(constraints: &[C], var: &Ident) -> bool {
-    constraints.iter().flat_map(C::props).any(|p| p.prop.robot_only() && p.var == *var)
+    constraints.iter().flat_map(C::props).any(|p| robot_only(p.prop) && p.var == *var)
 }
 
 /// The agent: named with `agent:`, or the one object whose robot properties
@@ -32,7 +32,7 @@ pub fn agent(
     let mut robots: Vec<&Ident> = Vec::new();
     for c in constraints {
         for p in c.props() {
-            if p.prop.robot_only() && !robots.contains(&&p.var) {
+            if robot_only(p.prop) && !robots.contains(&&p.var) {
                 robots.push(&p.var);
             }
         }

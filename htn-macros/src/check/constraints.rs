@@ -6,8 +6,11 @@ use syn::Ident;
 
 use super::scope::{Scope, bound};
 use crate::ast::{self, Cmp, Operand, Quantity, Rhs, Value};
-use crate::ctxt::{Errors, closest};
-use crate::units::{self, Dim};
+use htn_lang::did_you_mean::closest;
+use htn_lang::units::{self, Dim};
+use htn_lang::vocabulary::{Concept, Property};
+
+use crate::ctxt::Errors;
 
 /// A checked property use: `var.prop`.
 #[derive(Clone)]
@@ -18,35 +21,9 @@ pub struct Prop {
     pub span: Span,
 }
 
-/// The concept properties of the vocabulary.
-#[derive(Clone, Copy, PartialEq, Eq, Debug)]
-pub enum Property {
-    Position,
-    Heading,
-    Speed,
-    MaxSpeed,
-}
-
-impl Property {
-    const ALL: [(&'static str, Property); 4] = [
-        ("pos", Property::Position),
-        ("heading", Property::Heading),
-        ("speed", Property::Speed),
-        ("max_speed", Property::MaxSpeed),
-    ];
-
-    fn dim(self) -> Dim {
-        match self {
-            Property::Position => Dim::Position,
-            Property::Heading => Dim::Angle,
-            Property::Speed | Property::MaxSpeed => Dim::Speed,
-        }
-    }
-
-    /// Only robots have it.
-    pub fn robot_only(self) -> bool {
-        self != Property::Position
-    }
+/// Only robots have it.
+pub fn robot_only(p: Property) -> bool {
+    !Concept::Place.has(p)
 }
 
 /// A checked quantity.
@@ -106,10 +83,10 @@ pub enum Section {
 
 fn prop(errors: &mut Errors, scope: &Scope, p: &ast::PropRef, what: &str) -> Option<Prop> {
     let name = p.prop.to_string();
-    let property = Property::ALL.iter().find(|(n, _)| *n == name).map(|&(_, p)| p);
+    let property = Property::named(&name);
     let ok = bound(errors, scope, &p.var, what);
     let Some(property) = property else {
-        let hint = closest(&name, Property::ALL.iter().map(|(n, _)| *n))
+        let hint = closest(&name, Property::ALL.map(Property::name))
             .map(|c| format!(" (did you mean `{c}`?)"))
             .unwrap_or_default();
         errors.error(

@@ -18,7 +18,7 @@ mod scope;
 mod tests;
 
 pub use agent::{agent, own_motion, uses_robot_property};
-pub use constraints::{C, Num, Prop, Property, Q, Section, constraint, durations, order_by};
+pub use constraints::{C, Num, Prop, Q, Section, constraint, durations, order_by};
 pub use effects::effects;
 pub use preconditions::{Lit, Task, Term, preconditions, tasks};
 #[cfg(test)]

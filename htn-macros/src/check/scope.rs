@@ -4,7 +4,9 @@
 use syn::Ident;
 
 use crate::ast::{self, Arg, Call};
-use crate::ctxt::{Errors, closest};
+use htn_lang::did_you_mean::closest;
+
+use crate::ctxt::Errors;
 
 /// A variable in scope: its name and its slot in the binding row.
 #[derive(Clone)]

@@ -3,7 +3,9 @@
 use proc_macro2::{Literal as Lit2, TokenStream};
 use quote::{quote, quote_spanned};
 
-use crate::check::{C, Num, Prop, Property, Q};
+use htn_lang::vocabulary::Property;
+
+use crate::check::{C, Num, Prop, Q};
 
 fn prop(p: &Prop) -> TokenStream {
     let f = match p.prop {

@@ -7,12 +7,11 @@ use syn::Ident;
 use super::items::{tuple_fields, typed_item, value_impls};
 use super::runtime;
 use crate::ast::{Attrs, DomainDef, PredicateDef};
-use crate::ctxt::{Errors, closest};
+use htn_lang::MAX_ARITY;
+use htn_lang::did_you_mean::closest;
+use htn_lang::vocabulary::Concept;
 
-/// The most arguments a predicate may have (`htn_core::MAX_ARITY`).
-const MAX_ARITY: usize = 6;
-
-const CONCEPTS: [(&str, &str); 3] = [("robot", "Robot"), ("place", "Place"), ("zone", "Zone")];
+use crate::ctxt::Errors;
 
 /// `Rover` -> `rover`, `SideSensor` -> `side_sensor`.
 pub fn snake_case(name: &str) -> String {
@@ -64,10 +63,10 @@ pub fn domain(input: TokenStream) -> TokenStream {
         seen.push((problem_name.clone(), name));
         let concept = match &t.concept {
             None => None,
-            Some(c) => match CONCEPTS.iter().find(|(n, _)| *c == n) {
-                Some(&(n, variant)) => Some((n, format_ident!("{}", variant))),
+            Some(c) => match Concept::named(&c.to_string()) {
+                Some(concept) => Some(concept),
                 None => {
-                    let hint = closest(&c.to_string(), CONCEPTS.iter().map(|(n, _)| *n))
+                    let hint = closest(&c.to_string(), Concept::ALL.map(Concept::name))
                         .map(|h| format!(" (did you mean `{h}`?)"))
                         .unwrap_or_default();
                     errors.error(
@@ -76,18 +75,21 @@ pub fn domain(input: TokenStream) -> TokenStream {
                     );
                     // Emitted as the concept meant (else a robot, which has every
                     // property), so the type's uses raise no second error.
-                    let meant = closest(&c.to_string(), CONCEPTS.iter().map(|(n, _)| *n)).unwrap_or("robot");
-                    CONCEPTS.iter().find(|(n, _)| *n == meant).map(|&(n, v)| (n, format_ident!("{}", v)))
+                    let meant = closest(&c.to_string(), Concept::ALL.map(Concept::name));
+                    Some(meant.and_then(Concept::named).unwrap_or(Concept::Robot))
                 }
             },
         };
-        let concept_tokens = match &concept {
-            Some((_, v)) => quote!(::core::option::Option::Some(__htn::Concept::#v)),
+        let concept_tokens = match concept {
+            Some(c) => {
+                let v = format_ident!("{c:?}");
+                quote!(::core::option::Option::Some(__htn::Concept::#v))
+            }
             None => quote!(::core::option::Option::None),
         };
         let impl_span = t.concept.as_ref().map_or(name.span(), Ident::span);
-        let concept_impls = match concept.as_ref().map(|(n, _)| *n) {
-            Some("robot") => quote_spanned! {impl_span=>
+        let concept_impls = match concept {
+            Some(Concept::Robot) => quote_spanned! {impl_span=>
                 impl __htn::HasPosition for #name {}
                 impl __htn::HasHeading for #name {}
                 impl __htn::HasSpeed for #name {}
@@ -98,7 +100,7 @@ pub fn domain(input: TokenStream) -> TokenStream {
             None => quote!(),
         };
         let docs = &t.attrs.docs;
-        let concept_doc = concept.as_ref().map_or_else(String::new, |(n, _)| format!(" (concept: {n})"));
+        let concept_doc = concept.map_or_else(String::new, |c| format!(" (concept: {})", c.name()));
         let title = format!(" Object type `{problem_name}`{concept_doc}: a typed object of a problem.");
         let doc_sep = if docs.is_empty() { quote!() } else { quote!(#[doc = ""]) };
         // Spanned at the name, so that rustc's "defined here" notes point at it.

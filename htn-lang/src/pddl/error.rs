@@ -5,6 +5,7 @@ use std::fmt;
 use std::path::PathBuf;
 
 use super::ast::Span;
+use crate::did_you_mean::closest;
 
 /// An error found while reading or checking a PDDL domain or problem.
 ///
@@ -57,6 +58,7 @@ impl std::error::Error for PddlError {}
 
 /// What went wrong, with enough detail for a caller to react programmatically.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
 pub enum PddlErrorKind {
     /// The file could not be read.
     #[error("cannot read the file: {message}")]
@@ -97,7 +99,7 @@ pub enum PddlErrorKind {
          merged into one) or check for runaway parentheses"
     )]
     TooDeep {
-        /// The limit, [`MAX_NESTING`](super::sexpr::MAX_NESTING).
+        /// The limit, [`MAX_NESTING`](crate::sexpr::MAX_NESTING).
         limit: usize,
     },
     /// A `)` with no matching `(`.
@@ -223,7 +225,7 @@ pub enum PddlErrorKind {
     /// The problem does not fit the compiled HTN domain it is loaded into.
     #[error("{message}")]
     Htn {
-        /// What does not fit, from [`ProblemError`](crate::ProblemError).
+        /// What does not fit, from the model the tree is loaded into (`htn_core::ProblemError`).
         message: String,
     },
     /// The problem names a different domain.
@@ -250,26 +252,9 @@ fn suggest(s: &Option<String>) -> String {
     }
 }
 
-/// Names longer than this get no suggestion: a typo is in a name someone
-/// typed, and the edit distance costs the product of the two lengths.
-const SUGGEST_MAX_LEN: usize = 64;
-
-/// The candidate closest to `name` by edit distance, if it is close enough to
-/// be a plausible typo (at most a third of the name's length, at least 1).
-pub(crate) fn closest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<String> {
-    let len = name.chars().count();
-    if len > SUGGEST_MAX_LEN {
-        return None;
-    }
-    let limit = (len / 3).max(1);
-    candidates
-        .into_iter()
-        // The distance is at least the difference in length.
-        .filter(|c| c.len().abs_diff(name.len()) <= limit * 4 && c.chars().count().abs_diff(len) <= limit)
-        .map(|c| (strsim::levenshtein(name, c), c))
-        .filter(|(d, _)| *d <= limit)
-        .min()
-        .map(|(_, c)| c.to_string())
+/// [`closest`] as an error's suggestion.
+pub(crate) fn closest_name<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<String> {
+    closest(name, candidates).map(str::to_owned)
 }
 
 #[cfg(test)]
@@ -293,7 +278,7 @@ mod tests {
 
     #[test]
     fn closest_finds_typos_only() {
-        assert_eq!(closest(":object", [":objects", ":init"]), Some(":objects".into()));
-        assert_eq!(closest("zzz", ["rover", "waypoint"]), None);
+        assert_eq!(closest_name(":object", [":objects", ":init"]), Some(":objects".into()));
+        assert_eq!(closest_name("zzz", ["rover", "waypoint"]), None);
     }
 }

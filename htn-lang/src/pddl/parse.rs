@@ -4,8 +4,8 @@ use super::ast::{
     Action, Atom, Domain, GroundAtom, GroundLiteral, Literal, Metric, Name, OBJECT, Optimization,
     PredicateDecl, Problem, Span, TypeDecl, TypedName,
 };
-use super::error::{PddlError, PddlErrorKind, closest};
-use super::sexpr::{SExpr, parse_one};
+use super::error::{PddlError, PddlErrorKind, closest_name};
+use crate::sexpr::{SExpr, parse_one};
 
 /// Requirement flags this reader accepts.
 pub const SUPPORTED_REQUIREMENTS: &[&str] = &[":strips", ":typing", ":negative-preconditions"];
@@ -38,8 +38,8 @@ const OTHER_REQUIREMENTS: &[&str] = &[
     ":action-costs",
 ];
 /// Formula heads refused where an atom is expected (also the quick HDDL reader's:
-/// `hddl_fast::KEYWORDS`).
-pub(super) const UNSUPPORTED_FORMULAS: &[&str] = &[
+/// `htn_core::pddl::hddl`, which declines a problem using one).
+pub const UNSUPPORTED_FORMULAS: &[&str] = &[
     "or",
     "imply",
     "exists",
@@ -57,18 +57,18 @@ pub(super) const UNSUPPORTED_FORMULAS: &[&str] = &[
     "scale-down",
 ];
 
-pub(super) type Result<T> = std::result::Result<T, PddlError>;
+pub(crate) type Result<T> = std::result::Result<T, PddlError>;
 
-pub(super) fn err<T>(span: Span, kind: PddlErrorKind) -> Result<T> {
+pub(crate) fn err<T>(span: Span, kind: PddlErrorKind) -> Result<T> {
     Err(PddlError::new(span, kind))
 }
 
-pub(super) fn expected<T>(span: Span, expected: impl Into<String>, found: String, hint: &str) -> Result<T> {
+pub(crate) fn expected<T>(span: Span, expected: impl Into<String>, found: String, hint: &str) -> Result<T> {
     err(span, PddlErrorKind::Expected { expected: expected.into(), found, hint: hint.to_string() })
 }
 
 /// The items of a list, or an error saying `what` was expected.
-pub(super) fn list<'a>(e: &'a SExpr, what: &str, hint: &str) -> Result<&'a [SExpr]> {
+pub(crate) fn list<'a>(e: &'a SExpr, what: &str, hint: &str) -> Result<&'a [SExpr]> {
     match e {
         SExpr::List { items, .. } => Ok(items),
         SExpr::Atom { .. } => expected(e.span(), what, e.describe(), hint),
@@ -76,7 +76,7 @@ pub(super) fn list<'a>(e: &'a SExpr, what: &str, hint: &str) -> Result<&'a [SExp
 }
 
 /// A name (not a list), checked to be a variable or not as `var` says.
-pub(super) fn name(e: &SExpr, what: &str, var: Option<bool>) -> Result<Name> {
+pub(crate) fn name(e: &SExpr, what: &str, var: Option<bool>) -> Result<Name> {
     match e {
         SExpr::Atom { text, span } => {
             let is_var = text.starts_with('?');
@@ -95,7 +95,7 @@ pub(super) fn name(e: &SExpr, what: &str, var: Option<bool>) -> Result<Name> {
 
 /// The element at `i` of `items`, or an "expected ..., found `)`" error at the
 /// closing parenthesis of `parent`.
-pub(super) fn nth<'a>(items: &'a [SExpr], i: usize, parent: &SExpr, what: &str) -> Result<&'a SExpr> {
+pub(crate) fn nth<'a>(items: &'a [SExpr], i: usize, parent: &SExpr, what: &str) -> Result<&'a SExpr> {
     match items.get(i) {
         Some(e) => Ok(e),
         None => expected(parent.end(), what, "`)`".into(), ""),
@@ -103,7 +103,7 @@ pub(super) fn nth<'a>(items: &'a [SExpr], i: usize, parent: &SExpr, what: &str) 
 }
 
 /// Parses a typed list: `a b - t c - u d` (untyped names get [`OBJECT`]).
-pub(super) fn typed_list(items: &[SExpr], var: bool, what: &str) -> Result<Vec<TypedName>> {
+pub(crate) fn typed_list(items: &[SExpr], var: bool, what: &str) -> Result<Vec<TypedName>> {
     let mut out = Vec::new();
     let mut pending: Vec<Name> = Vec::new();
     let mut i = 0;
@@ -145,7 +145,7 @@ pub(super) fn typed_list(items: &[SExpr], var: bool, what: &str) -> Result<Vec<T
 }
 
 /// Checks `(define (KIND NAME) ...)` and returns the name and the sections.
-pub(super) fn define<'a>(e: &'a SExpr, kind: &str) -> Result<(Name, &'a [SExpr])> {
+pub(crate) fn define<'a>(e: &'a SExpr, kind: &str) -> Result<(Name, &'a [SExpr])> {
     let items = list(e, "`(define`", "")?;
     match items.first().and_then(SExpr::as_atom) {
         Some("define") => {}
@@ -191,7 +191,7 @@ fn section<'a>(e: &'a SExpr, known: &[&str], unsupported: &[&str]) -> Result<(&'
         }
         _ => {
             let found = e.describe();
-            match head.and_then(|h| closest(h, known.iter().copied())) {
+            match head.and_then(|h| closest_name(h, known.iter().copied())) {
                 Some(s) => {
                     expected(e.span(), format!("`({s}`"), found, &format!("the sections are {listing}"))
                 }
@@ -215,13 +215,14 @@ fn requirements(items: &[SExpr]) -> Result<Vec<Name>> {
         }
         if !SUPPORTED_REQUIREMENTS.contains(&n.name.as_str()) {
             let known = SUPPORTED_REQUIREMENTS.iter().chain(OTHER_REQUIREMENTS).copied();
-            let hint =
-                match closest(&n.name, known).filter(|_| !OTHER_REQUIREMENTS.contains(&n.name.as_str())) {
-                    Some(s) => format!(
-                        "did you mean `{s}`? supported flags are :strips, :typing and :negative-preconditions"
-                    ),
-                    None => "supported flags are :strips, :typing and :negative-preconditions".into(),
-                };
+            let hint = match closest_name(&n.name, known)
+                .filter(|_| !OTHER_REQUIREMENTS.contains(&n.name.as_str()))
+            {
+                Some(s) => format!(
+                    "did you mean `{s}`? supported flags are :strips, :typing and :negative-preconditions"
+                ),
+                None => "supported flags are :strips, :typing and :negative-preconditions".into(),
+            };
             return err(n.span, PddlErrorKind::Unsupported { feature: format!("`{}`", n.name), hint });
         }
         out.push(n);
@@ -245,7 +246,7 @@ fn reject_unsupported(e: &SExpr) -> Result<()> {
 }
 
 /// `(pred arg ...)`; `var` says whether variables are allowed (None: both).
-pub(super) fn atom(e: &SExpr, var: Option<bool>) -> Result<(String, Vec<Name>, Span)> {
+pub(crate) fn atom(e: &SExpr, var: Option<bool>) -> Result<(String, Vec<Name>, Span)> {
     reject_unsupported(e)?;
     let items = list(e, "an atom `(predicate arg ...)`", "")?;
     let Some(first) = items.first() else {
@@ -302,7 +303,7 @@ fn ground_value(e: &SExpr) -> Result<super::ast::GroundValue> {
 /// literal, in source order; the literal span is that of the `(not` when
 /// negated. Iterative: the nesting is bounded by the reader, but a walk over
 /// it needs no stack frames of its own.
-pub(super) fn conjunction(e: &SExpr, f: &mut dyn FnMut(bool, &SExpr, Span) -> Result<()>) -> Result<()> {
+pub(crate) fn conjunction(e: &SExpr, f: &mut dyn FnMut(bool, &SExpr, Span) -> Result<()>) -> Result<()> {
     let mut todo: Vec<&SExpr> = vec![e];
     while let Some(e) = todo.pop() {
         reject_unsupported(e)?;
@@ -369,7 +370,7 @@ fn metric(items: &[SExpr], whole: &SExpr) -> Result<Metric> {
         _ => {
             let hint = dir
                 .as_atom()
-                .and_then(|d| closest(d, ["minimize", "maximize"]))
+                .and_then(|d| closest_name(d, ["minimize", "maximize"]))
                 .map(|s| format!("did you mean `{s}`?"))
                 .unwrap_or_else(|| "write `(:metric minimize (total-cost))`".into());
             return expected(dir.span(), what, dir.describe(), &hint);
@@ -384,7 +385,7 @@ fn metric(items: &[SExpr], whole: &SExpr) -> Result<Metric> {
     Ok(Metric { optimization, expression, span: whole.span() })
 }
 
-pub(super) fn action(items: &[SExpr], whole: &SExpr) -> Result<Action> {
+pub(crate) fn action(items: &[SExpr], whole: &SExpr) -> Result<Action> {
     let n = name(nth(items, 0, whole, "the action's name")?, "the action's name", Some(false))?;
     let mut act = Action {
         name: n.name,
@@ -409,7 +410,7 @@ pub(super) fn action(items: &[SExpr], whole: &SExpr) -> Result<Action> {
             _ => {
                 let hint = key
                     .as_atom()
-                    .and_then(|k| closest(k, [":parameters", ":precondition", ":effect"]))
+                    .and_then(|k| closest_name(k, [":parameters", ":precondition", ":effect"]))
                     .map(|s| format!("did you mean `{s}`?"))
                     .unwrap_or_default();
                 return expected(key.span(), what, key.describe(), &hint);
@@ -459,7 +460,7 @@ pub fn parse_domain(src: &str) -> Result<Domain> {
 
 /// Reads one section of a domain into `d` (requirement flags checked by `flags`): shared
 /// with the HDDL reader, whose domains have these sections too.
-pub(super) fn domain_section(
+pub(crate) fn domain_section(
     d: &mut Domain,
     s: &SExpr,
     flags: fn(&[SExpr]) -> Result<Vec<Name>>,
@@ -532,7 +533,7 @@ pub fn parse_problem(src: &str) -> Result<Problem> {
 }
 
 /// The atoms of `(:init ...)` into `p`: shared with the HDDL reader.
-pub(super) fn init(p: &mut Problem, items: &[SExpr]) -> Result<()> {
+pub(crate) fn init(p: &mut Problem, items: &[SExpr]) -> Result<()> {
     for e in items {
         if e.head() == Some("=") {
             p.values.push(ground_value(e)?);
@@ -553,7 +554,7 @@ pub(super) fn init(p: &mut Problem, items: &[SExpr]) -> Result<()> {
 }
 
 /// The conjunction of `(:goal ...)` (section `s`) into `p`: shared with the HDDL reader.
-pub(super) fn goal(p: &mut Problem, items: &[SExpr], s: &SExpr) -> Result<()> {
+pub(crate) fn goal(p: &mut Problem, items: &[SExpr], s: &SExpr) -> Result<()> {
     let goal = nth(items, 0, s, "a goal formula")?;
     if let Some(extra) = items.get(1) {
         return expected(extra.span(), "`)`", extra.describe(), "wrap several goals in `(and ...)`");

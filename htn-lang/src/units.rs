@@ -1,5 +1,6 @@
-//! Dimensions and units of the geometric vocabulary. Values are converted to SI
-//! (metres, radians, seconds, metres per second) at compile time.
+//! Dimensions and units of the geometric vocabulary. Values are SI (metres, radians,
+//! seconds, metres per second); the domain language converts `90 deg` or `10 ms` to SI
+//! at compile time with [`unit`].
 
 use std::fmt;
 
@@ -38,6 +39,18 @@ impl Dim {
             Dim::Time => "`s` (the default), `ms`, `min`, `h`",
             Dim::Speed => "`m/s` (the default), `km/h`",
             Dim::Position => "none",
+        }
+    }
+
+    /// The unit a value of this dimension is shown in, as a suffix (` deg`), and the
+    /// factor from SI to it: what messages and displays of constraints write.
+    pub fn shown(self) -> (&'static str, f64) {
+        match self {
+            Dim::Length => (" m", 1.0),
+            Dim::Angle => (" deg", 180.0 / std::f64::consts::PI),
+            Dim::Time => (" s", 1.0),
+            Dim::Speed => (" m/s", 1.0),
+            Dim::Position => ("", 1.0),
         }
     }
 

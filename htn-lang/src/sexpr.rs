@@ -11,8 +11,8 @@
 //! derived `Drop`, `Clone` and `PartialEq`, the formula readers) stay within a
 //! small, known stack depth whatever the input.
 
-use super::ast::Span;
-use super::error::{PddlError, PddlErrorKind};
+use crate::pddl::Span;
+use crate::pddl::{PddlError, PddlErrorKind};
 
 /// One s-expression: a name (symbol, variable, keyword or number) or a
 /// parenthesised list.

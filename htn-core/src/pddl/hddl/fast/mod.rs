@@ -3,19 +3,19 @@
 //! once, and every later lookup an index), the domain's signatures from the tables
 //! `hddl_domain!` emits (its text is not parsed again). It reads the plain problems of
 //! the IPC (ASCII, sections written once, conjunctions of atoms) and declines anything
-//! else, and anything wrong, by returning `None`: [`load_problem`](super::hddl::load_problem)
+//! else, and anything wrong, by returning `None`: [`load_problem`](super::load_problem)
 //! then reads the problem the careful way, which says what is wrong and where. What it
 //! accepts, the careful reader accepts too, into the same problem (the same objects,
 //! facts and tasks in the same order).
 
 use rustc_hash::FxHashMap;
 
-use super::ast::OBJECT;
-use super::hddl::{
+use htn_lang::pddl::{OBJECT, UNSUPPORTED_FORMULAS};
+
+use super::load::to_network;
+use super::{
     CONST_PREDICATE, Compiled, HDDL_REQUIREMENTS, Loaded, Order, Signatures, TYPE_PREDICATE, order_tree,
-    to_network,
 };
-use super::parse::UNSUPPORTED_FORMULAS;
 use crate::problem::ProblemBuilder;
 use crate::schema::PredId;
 use crate::symbol::Sym;
@@ -1126,7 +1126,7 @@ impl<T> Lookups<T> {
     }
 }
 
-/// Reads `src` into `compiled` as [`load_problem`](super::hddl::load_problem) does, or
+/// Reads `src` into `compiled` as [`load_problem`](super::load_problem) does, or
 /// `None` (see the module's documentation).
 pub(super) fn load(compiled: &Compiled, src: &str) -> Option<Loaded> {
     let (raw, mut names) = read(src)?;

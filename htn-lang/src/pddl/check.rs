@@ -1,261 +1,13 @@
-//! The typed syntax tree of a STRIPS + `:typing` domain and problem, and the
-//! checks of a problem against its domain.
-//!
-//! All names are lowercase (PDDL is case-insensitive). Every element carries
-//! the [`Span`] where it starts in the source text.
+//! The checks of a domain, and of a problem against its domain: names, arities and
+//! types, every error at its position with a did-you-mean where one is close.
 
 use std::collections::{HashMap, HashSet};
 
-use super::error::{PddlError, PddlErrorKind, closest};
-
-/// The root type every type descends from.
-pub const OBJECT: &str = "object";
-
-/// A position in the source text: 1-based line and column (columns count
-/// characters; a tab is one column).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
-pub struct Span {
-    /// 1-based line.
-    pub line: u32,
-    /// 1-based column.
-    pub col: u32,
-}
-
-/// A name with its position: a requirement flag, an object, a constant, or a
-/// variable (with its leading `?`).
-#[derive(Debug, Clone, PartialEq, Eq, Hash, Default)]
-pub struct Name {
-    /// The lowercased name.
-    pub name: String,
-    /// Where it starts.
-    pub span: Span,
-}
-
-impl Name {
-    /// Whether this is a variable (`?x`).
-    pub fn is_variable(&self) -> bool {
-        self.name.starts_with('?')
-    }
-}
-
-/// A name with its declared type: a parameter (`?x - rover`), an object or a
-/// constant (`rover0 - rover`). Untyped names have type [`OBJECT`].
-#[derive(Debug, Clone, PartialEq, Eq, Hash)]
-pub struct TypedName {
-    /// The name (variables keep their `?`).
-    pub name: String,
-    /// Its type.
-    pub ty: String,
-    /// Where the name is.
-    pub span: Span,
-    /// Where the type name is (the name's own span when untyped).
-    pub ty_span: Span,
-}
-
-/// A type declaration: `rover - vehicle`; the parent is [`OBJECT`] when omitted.
-#[derive(Debug, Clone, PartialEq, Eq, Hash)]
-pub struct TypeDecl {
-    /// The type.
-    pub name: String,
-    /// Its parent type.
-    pub parent: String,
-    /// Where the type name is.
-    pub span: Span,
-}
-
-/// A predicate declaration: `(at ?x - rover ?y - waypoint)`.
-#[derive(Debug, Clone, PartialEq, Eq, Hash)]
-pub struct PredicateDecl {
-    /// The predicate.
-    pub name: String,
-    /// Its typed parameters.
-    pub params: Vec<TypedName>,
-    /// Where the declaration's `(` is.
-    pub span: Span,
-}
-
-/// An atom in an action schema; its arguments are variables (`?x`) or domain
-/// constants.
-#[derive(Debug, Clone, PartialEq, Eq, Hash)]
-pub struct Atom {
-    /// The predicate.
-    pub predicate: String,
-    /// The arguments.
-    pub args: Vec<Name>,
-    /// Where the atom's `(` is.
-    pub span: Span,
-}
-
-/// A possibly negated atom of a precondition: `(at ?x ?y)` or `(not (at ?x ?y))`.
-#[derive(Debug, Clone, PartialEq, Eq, Hash)]
-pub struct Literal {
-    /// `false` for `(not ...)`.
-    pub positive: bool,
-    /// The atom.
-    pub atom: Atom,
-    /// Where the literal starts (the `(not` when negated).
-    pub span: Span,
-}
-
-/// A STRIPS action schema.
-#[derive(Debug, Clone, PartialEq, Eq, Hash)]
-pub struct Action {
-    /// The action's name.
-    pub name: String,
-    /// Its typed parameters.
-    pub params: Vec<TypedName>,
-    /// The conjunction of literals that must hold.
-    pub precondition: Vec<Literal>,
-    /// Atoms made true.
-    pub add: Vec<Atom>,
-    /// Atoms made false (applied before the additions).
-    pub del: Vec<Atom>,
-    /// Where the `(:action` is.
-    pub span: Span,
-}
-
-/// A domain: `(define (domain NAME) ...)`.
-#[derive(Debug, Clone, PartialEq, Eq, Default)]
-pub struct Domain {
-    /// The domain's name.
-    pub name: String,
-    /// Requirement flags, e.g. `:typing` (with their colon).
-    pub requirements: Vec<Name>,
-    /// Declared types with their parents.
-    pub types: Vec<TypeDecl>,
-    /// Typed constants.
-    pub constants: Vec<TypedName>,
-    /// Predicate declarations.
-    pub predicates: Vec<PredicateDecl>,
-    /// Action schemas.
-    pub actions: Vec<Action>,
-    /// Where the `(define` is.
-    pub span: Span,
-}
-
-/// A ground atom of a problem's `:init` or `:goal`: `(at rover0 waypoint3)`.
-#[derive(Debug, Clone, PartialEq, Eq, Hash)]
-pub struct GroundAtom {
-    /// The predicate.
-    pub predicate: String,
-    /// The objects (or domain constants).
-    pub args: Vec<Name>,
-    /// Where the atom's `(` is.
-    pub span: Span,
-}
-
-/// A numeric fluent's initial value (PDDL 2.1): `(= (energy rover0) 50)`.
-#[derive(Debug, Clone, PartialEq, Eq, Hash)]
-pub struct GroundValue {
-    /// The function's name.
-    pub function: String,
-    /// The objects.
-    pub args: Vec<Name>,
-    /// The number as written (checked to be one: see [`GroundValue::number`]).
-    pub value: String,
-    /// Where the `(=` is.
-    pub span: Span,
-}
-
-impl GroundValue {
-    /// The value.
-    pub fn number(&self) -> f64 {
-        self.value.parse().unwrap_or(f64::NAN)
-    }
-}
-
-/// A possibly negated ground atom of a goal.
-#[derive(Debug, Clone, PartialEq, Eq, Hash)]
-pub struct GroundLiteral {
-    /// `false` for `(not ...)`.
-    pub positive: bool,
-    /// The atom.
-    pub atom: GroundAtom,
-    /// Where the literal starts (the `(not` when negated).
-    pub span: Span,
-}
-
-/// A problem: `(define (problem NAME) (:domain D) ...)`.
-#[derive(Debug, Clone, PartialEq, Eq, Default)]
-pub struct Problem {
-    /// The problem's name.
-    pub name: String,
-    /// The domain it is for, as written in `(:domain ...)`.
-    pub domain: Name,
-    /// Requirement flags, when the problem lists any.
-    pub requirements: Vec<Name>,
-    /// Typed objects.
-    pub objects: Vec<TypedName>,
-    /// The initial state.
-    pub init: Vec<GroundAtom>,
-    /// The numeric fluents' initial values (PDDL 2.1 `(= (f o) v)` in `:init`).
-    pub values: Vec<GroundValue>,
-    /// The goal: a conjunction of literals.
-    pub goal: Vec<GroundLiteral>,
-    /// The plan metric, when the problem gives `(:metric ...)`. It is read
-    /// and kept for the caller; the planner itself does not optimise it.
-    pub metric: Option<Metric>,
-    /// Where the `(define` is.
-    pub span: Span,
-}
-
-/// Whether a [`Metric`] is to be made small or large.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Optimization {
-    /// `minimize`
-    Minimize,
-    /// `maximize`
-    Maximize,
-}
-
-/// A problem's `(:metric minimize (total-cost))`.
-#[derive(Debug, Clone, PartialEq, Eq, Hash)]
-pub struct Metric {
-    /// Minimise or maximise.
-    pub optimization: Optimization,
-    /// The expression as normalised text (lowercase, single spaces), e.g.
-    /// `(total-cost)` or `(+ (* 2 (fuel-used)) (total-time))`.
-    pub expression: String,
-    /// Where the `(:metric` is.
-    pub span: Span,
-}
+use super::ast::{Action, Atom, Domain, Name, OBJECT, PredicateDecl, Problem, Span, TypedName};
+use super::error::{PddlError, PddlErrorKind};
+use crate::pddl::error::closest_name;
 
 impl Domain {
-    /// The predicate declaration named `name`.
-    pub fn predicate(&self, name: &str) -> Option<&PredicateDecl> {
-        self.predicates.iter().find(|p| p.name == name)
-    }
-
-    /// The action schema named `name`.
-    pub fn action(&self, name: &str) -> Option<&Action> {
-        self.actions.iter().find(|a| a.name == name)
-    }
-
-    /// Whether `name` is a known type: [`OBJECT`], a declared type, or a type
-    /// named as some declared type's parent.
-    pub fn has_type(&self, name: &str) -> bool {
-        name == OBJECT || self.types.iter().any(|t| t.name == name || t.parent == name)
-    }
-
-    /// Whether `ty` is `ancestor` or descends from it.
-    pub fn is_subtype(&self, ty: &str, ancestor: &str) -> bool {
-        if ancestor == OBJECT {
-            return true;
-        }
-        let mut cur = ty;
-        // Bounded walk: a cyclic hierarchy cannot loop forever.
-        for _ in 0..=self.types.len() {
-            if cur == ancestor {
-                return true;
-            }
-            match self.types.iter().find(|t| t.name == cur) {
-                Some(t) => cur = &t.parent,
-                None => return false,
-            }
-        }
-        false
-    }
-
     fn type_names(&self) -> impl Iterator<Item = &str> {
         std::iter::once(OBJECT).chain(self.types.iter().map(|t| t.name.as_str()))
     }
@@ -330,13 +82,13 @@ impl Domain {
         for e in errs.iter_mut().take(SUGGESTED_ERRORS) {
             match &mut *e.kind {
                 PddlErrorKind::UnknownType { name, suggestion } => {
-                    *suggestion = closest(name, self.type_names())
+                    *suggestion = closest_name(name, self.type_names())
                 }
                 PddlErrorKind::UnknownPredicate { name, suggestion } => {
-                    *suggestion = closest(name, self.predicates.iter().map(|p| p.name.as_str()))
+                    *suggestion = closest_name(name, self.predicates.iter().map(|p| p.name.as_str()))
                 }
                 PddlErrorKind::UnknownObject { name, suggestion } => {
-                    *suggestion = closest(name, objects.iter().copied())
+                    *suggestion = closest_name(name, objects.iter().copied())
                 }
                 _ => {}
             }
@@ -405,12 +157,6 @@ impl Domain {
 }
 
 impl Problem {
-    /// The declared type of an object of this problem or a constant of
-    /// `domain`.
-    pub fn object_type<'a>(&'a self, domain: &'a Domain, name: &str) -> Option<&'a str> {
-        self.objects.iter().chain(domain.constants.iter()).find(|o| o.name == name).map(|o| o.ty.as_str())
-    }
-
     /// Checks the problem against `domain` and returns the first error found
     /// (in source order): the domain name differs; an object's type is
     /// unknown; an object is declared twice (or clashes with a constant); an
@@ -581,26 +327,4 @@ fn wrong_type(arg: &Name, ty: &str, decl: &PredicateDecl, index: usize, param: &
             expected: param.ty.clone(),
         },
     )
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn decl(name: &str, parent: &str) -> TypeDecl {
-        TypeDecl { name: name.into(), parent: parent.into(), span: Span::default() }
-    }
-
-    #[test]
-    fn subtyping_follows_parents_and_survives_cycles() {
-        let d = Domain {
-            types: vec![decl("rover", "vehicle"), decl("vehicle", OBJECT), decl("a", "b"), decl("b", "a")],
-            ..Domain::default()
-        };
-        assert!(d.is_subtype("rover", "vehicle"));
-        assert!(d.is_subtype("rover", OBJECT));
-        assert!(!d.is_subtype("vehicle", "rover"));
-        assert!(!d.is_subtype("a", "rover"));
-        assert!(d.has_type("vehicle") && !d.has_type("lander"));
-    }
 }
