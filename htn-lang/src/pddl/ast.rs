@@ -230,27 +230,43 @@ impl Domain {
     /// Whether `name` is a known type: [`OBJECT`], a declared type, or a type
     /// named as some declared type's parent.
     pub fn has_type(&self, name: &str) -> bool {
-        name == OBJECT || self.types.iter().any(|t| t.name == name || t.parent == name)
+        has_type(self.types.iter().map(|t| (t.name.as_str(), t.parent.as_str())), name)
     }
 
     /// Whether `ty` is `ancestor` or descends from it.
     pub fn is_subtype(&self, ty: &str, ancestor: &str) -> bool {
-        if ancestor == OBJECT {
+        is_subtype(self.types.iter().map(|t| (t.name.as_str(), t.parent.as_str())), ty, ancestor)
+    }
+}
+
+/// Whether `name` is a known type of a hierarchy of `(type, parent)` pairs: [`OBJECT`],
+/// a declared type, or a type named as some declared type's parent.
+pub fn has_type<'a>(mut types: impl Iterator<Item = (&'a str, &'a str)>, name: &str) -> bool {
+    name == OBJECT || types.any(|(t, parent)| t == name || parent == name)
+}
+
+/// Whether `ty` is `ancestor` or descends from it in a hierarchy of `(type, parent)`
+/// pairs (the first pair of a type counts). The walk is bounded by the number of pairs,
+/// so that a cyclic hierarchy cannot loop forever.
+pub fn is_subtype<'a>(
+    types: impl ExactSizeIterator<Item = (&'a str, &'a str)> + Clone,
+    ty: &str,
+    ancestor: &str,
+) -> bool {
+    if ancestor == OBJECT {
+        return true;
+    }
+    let mut cur = ty;
+    for _ in 0..=types.len() {
+        if cur == ancestor {
             return true;
         }
-        let mut cur = ty;
-        // Bounded walk: a cyclic hierarchy cannot loop forever.
-        for _ in 0..=self.types.len() {
-            if cur == ancestor {
-                return true;
-            }
-            match self.types.iter().find(|t| t.name == cur) {
-                Some(t) => cur = &t.parent,
-                None => return false,
-            }
+        match types.clone().find(|&(t, _)| t == cur) {
+            Some((_, parent)) => cur = parent,
+            None => return false,
         }
-        false
     }
+    false
 }
 
 impl Problem {
