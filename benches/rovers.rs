@@ -26,7 +26,7 @@ mod vocabulary;
 type GoalTask = fn(&str) -> Option<&'static htn::TaskDef>;
 
 fn search_time(loaded: &load::Loaded) -> Duration {
-    let config = SearchConfig { rank_candidates: true, ..SearchConfig::default() };
+    let config = SearchConfig::first_plan();
     let mut planner = Planner::new(rebuild(loaded)).with_config(config);
     let started = Instant::now();
     let solution = planner.plan(&loaded.problem, loaded.positions.clone()).expect("a plan");

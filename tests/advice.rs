@@ -175,7 +175,7 @@ fn bindings_the_path_planner_finds_unreachable_are_never_tried() {
     assert_eq!(plan.steps[0].display(&problem.objects).to_string(), "(visit r near)");
     // Without advice, state order: `across` first (refused by the attitude request, but the
     // line planner here says yes to any reach, so the plan goes across).
-    let config = SearchConfig { advice: false, ..SearchConfig::default() };
+    let config = SearchConfig::default().with_advice(false);
     let naive =
         Planner::new(Line { positions: positions.clone() }).with_config(config).plan(&problem, 0.0).unwrap();
     assert_eq!(naive.plan.steps[0].display(&problem.objects).to_string(), "(visit r across)");
@@ -213,7 +213,7 @@ fn ranking_orders_unordered_tasks_nearest_first_within_its_window() {
         positions[s.sym().index()] = x;
     }
     let order = |limit: usize| {
-        let config = SearchConfig { rank_candidates: true, rank_limit: limit, ..SearchConfig::default() };
+        let config = SearchConfig::first_plan().with_rank_limit(limit);
         let plan = Planner::new(Line { positions: positions.clone() })
             .with_config(config)
             .plan(&problem, 0.0)

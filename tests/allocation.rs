@@ -61,7 +61,7 @@ fn planned(objective: Objective) -> (htn::Plan<htn::geometric::Trajectory>, htn:
     let problem = b.build();
     let geo = GeometricPlanner::new(GeoPlanner::new(world), &problem).expect("coherent");
     let start = geo.initial();
-    let config = SearchConfig { objective, ..SearchConfig::default() };
+    let config = SearchConfig::default().with_objective(objective);
     let mut planner = Planner::for_domain(geo, &DOMAIN).expect("a plannable domain").with_config(config);
     let solution = planner.plan(&problem, start).expect("a plan");
     (solution.plan, problem)

@@ -13,7 +13,9 @@ use std::sync::atomic::AtomicBool;
 use common::jumps::Jumps;
 use delivery_hand::*;
 use htn::prelude::*;
-use htn::{Blocker, Coupling, FailureKind, ImpossibleKind, MethodSemantics, ProblemError, RequestKind};
+use htn::{
+    Blocker, Coupling, FailureKind, ImpossibleKind, Improvement, MethodSemantics, ProblemError, RequestKind,
+};
 
 fn refusing_r1_at_c(w: &Scenario) -> Jumps {
     Jumps { refused: [(w.r1, w.c)].into_iter().collect(), ..Jumps::default() }
@@ -67,7 +69,7 @@ fn first_applicable_semantics_commits_to_express_and_explains_the_failure() {
     // Ordered: p1 then p2 (unordered, SHOP2 would interleave and let r2 take p2 while r1
     // is busy, a valid plan).
     let w = scenario(false, false);
-    let config = SearchConfig { methods: MethodSemantics::FirstApplicable, ..SearchConfig::default() };
+    let config = SearchConfig::default().with_methods(MethodSemantics::FirstApplicable);
     let failure = Planner::new(refusing_r1_at_c(&w))
         .with_config(config)
         .plan(&w.problem, w.geometry.clone())
@@ -113,7 +115,7 @@ fn a_symbolic_dead_end_names_the_task_and_decomposition() {
 #[test]
 fn node_limit_stops_the_search() {
     let w = scenario(true, false);
-    let config = SearchConfig { node_limit: 3, ..SearchConfig::default() };
+    let config = SearchConfig::default().with_node_limit(3);
     let failure = Planner::new(refusing_r1_at_c(&w))
         .with_config(config)
         .plan(&w.problem, w.geometry.clone())
@@ -126,7 +128,7 @@ fn node_limit_stops_the_search() {
 #[test]
 fn a_raised_cancel_flag_stops_the_search() {
     let w = scenario(true, false);
-    let config = SearchConfig { cancel: Some(Arc::new(AtomicBool::new(true))), ..SearchConfig::default() };
+    let config = SearchConfig::default().with_cancel(Arc::new(AtomicBool::new(true)));
     let failure = Planner::new(refusing_r1_at_c(&w))
         .with_config(config)
         .plan(&w.problem, w.geometry.clone())
@@ -141,7 +143,7 @@ fn branch_and_bound_finds_a_cheaper_plan() {
     let w = scenario(true, true);
     let first = Planner::new(Jumps::default()).plan(&w.problem, w.geometry.clone()).unwrap();
     assert_eq!(first.plan.cost(), 8.0);
-    let config = SearchConfig { improve: true, ..SearchConfig::default() };
+    let config = SearchConfig::default().with_improvement(Improvement::BranchAndBound);
     let best =
         Planner::new(Jumps::default()).with_config(config).plan(&w.problem, w.geometry.clone()).unwrap();
     assert_eq!(best.plan.cost(), 7.0);

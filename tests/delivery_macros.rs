@@ -12,7 +12,7 @@ mod common {
 
 use common::jumps::Jumps;
 use htn::prelude::*;
-use htn::{MethodSemantics, Problem, Solution};
+use htn::{Improvement, MethodSemantics, Problem, Solution};
 
 struct World {
     problem: Problem,
@@ -117,21 +117,21 @@ fn ordered_tasks_give_the_same_plan() {
 
 #[test]
 fn first_applicable_semantics_fails_the_same_way() {
-    let config = SearchConfig { methods: MethodSemantics::FirstApplicable, ..SearchConfig::default() };
+    let config = SearchConfig::default().with_methods(MethodSemantics::FirstApplicable);
     let out = same_plans(false, false, true, config);
     assert!(out.contains("no plan exists") && out.contains("(drop r1 p2 c)"), "{out}");
 }
 
 #[test]
 fn branch_and_bound_finds_the_same_cheaper_plan() {
-    let config = SearchConfig { improve: true, ..SearchConfig::default() };
+    let config = SearchConfig::default().with_improvement(Improvement::BranchAndBound);
     let out = same_plans(true, true, false, config);
     assert!(out.contains("cost 7"), "{out}");
 }
 
 #[test]
 fn node_limits_stop_both_at_the_same_point() {
-    let config = SearchConfig { node_limit: 3, ..SearchConfig::default() };
+    let config = SearchConfig::default().with_node_limit(3);
     let out = same_plans(true, false, true, config);
     assert!(out.contains("node limit"), "{out}");
 }

@@ -3,7 +3,7 @@
 //! as expressions, and the timelines (rovers overlap; a shared channel serialises).
 
 use htn::prelude::*;
-use htn::{Objective, Plan};
+use htn::{Improvement, Objective, Plan};
 
 htn::domain! {
     name: "energy",
@@ -143,7 +143,9 @@ fn energy_is_checked_spent_and_recharged_with_a_duration_read_from_the_fluents()
 #[test]
 fn makespan_is_an_objective_for_branch_and_bound() {
     let w = world(50.0);
-    let config = SearchConfig { improve: true, objective: Objective::Makespan, ..SearchConfig::default() };
+    let config = SearchConfig::default()
+        .with_improvement(Improvement::BranchAndBound)
+        .with_objective(Objective::Makespan);
     let solution = Planner::new(NoGeometry).with_config(config).plan(&w.problem, ()).expect("a plan");
     assert!(solution.complete);
     assert_eq!(solution.plan.makespan(), 45.0, "the two sends cannot overlap: 45 s is the least");

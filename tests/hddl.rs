@@ -3,7 +3,7 @@
 //! supports; the plan below was also accepted by `pandaPIparser -V`.
 
 use htn::pddl::hddl::{self, Order, load_problem, order_tree, write_plan};
-use htn::{NoGeometry, Planner, SearchConfig};
+use htn::{DescentOrder, NoGeometry, Planner, SearchConfig};
 
 mod logistics {
     htn::hddl_domain!("tests/hddl/logistics.hddl");
@@ -13,7 +13,7 @@ const P1: &str = include_str!("hddl/logistics-p1.hddl");
 
 fn plan(src: &str) -> Result<String, String> {
     let loaded = load_problem(&logistics::HDDL, src).map_err(|e| e.to_string())?;
-    let config = SearchConfig { record_tree: true, node_limit: 100_000, ..SearchConfig::default() };
+    let config = SearchConfig::default().with_record_tree(true).with_node_limit(100_000);
     let solution =
         Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ()).map_err(|f| f.to_string())?;
     assert!(
@@ -271,7 +271,7 @@ fn actions(solution: &htn::Solution<()>) -> Vec<String> {
 /// The drives of a plan for `roads-p1.hddl` under `loop_check`, or the failure.
 fn roads_plan(loop_check: bool) -> Result<Vec<String>, String> {
     let loaded = load_problem(&roads::HDDL, include_str!("hddl/roads-p1.hddl")).map_err(|e| e.to_string())?;
-    let config = SearchConfig { node_limit: 20_000, loop_check, ..SearchConfig::default() };
+    let config = SearchConfig::default().with_node_limit(20_000).with_loop_check(loop_check);
     let solution =
         Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ()).map_err(|f| f.to_string())?;
     Ok(actions(&solution))
@@ -303,12 +303,10 @@ fn committing_to_the_first_unordered_task_misses_plans_that_start_with_another()
       (:init (at truck a) (road a b)))";
     let loaded = load_problem(&roads::HDDL, src).expect("a problem");
     let run = |commit_candidate| {
-        let config = SearchConfig {
-            node_limit: 20_000,
-            loop_check: true,
-            commit_candidate,
-            ..SearchConfig::default()
-        };
+        let config = SearchConfig::default()
+            .with_node_limit(20_000)
+            .with_loop_check(true)
+            .with_commit_candidate(commit_candidate);
         Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ())
     };
     let err = run(true).expect_err("committed to get_to(b) first");
@@ -321,8 +319,9 @@ fn committing_to_the_first_unordered_task_misses_plans_that_start_with_another()
 /// ordering as asked: its actions and the nodes the search created, or the failure.
 fn roads_descent(src: &str, descent_order: bool) -> Result<(Vec<String>, u64), htn::Failure> {
     let loaded = load_problem(&roads::HDDL, src).expect("a problem");
+    let descent = if descent_order { DescentOrder::Kept } else { DescentOrder::Off };
     let config =
-        SearchConfig { node_limit: 20_000, loop_check: true, descent_order, ..SearchConfig::default() };
+        SearchConfig::default().with_node_limit(20_000).with_loop_check(true).with_descent_order(descent);
     let solution = Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ())?;
     let steps = actions(&solution);
     Ok((steps, solution.stats.nodes))
@@ -336,7 +335,7 @@ mod hops {
 /// check on and `config`'s unordered-task options, or the failure's kind.
 fn hops_plan(src: &str, config: SearchConfig) -> Result<(Vec<String>, u64), htn::FailureKind> {
     let loaded = load_problem(&hops::HDDL, src).expect("a problem");
-    let config = SearchConfig { node_limit: 100_000, loop_check: true, ..config };
+    let config = config.with_node_limit(100_000).with_loop_check(true);
     let solution =
         Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ()).map_err(|f| f.kind)?;
     let steps = actions(&solution);
@@ -384,11 +383,10 @@ fn unordered_tasks_one_after_another_plan_where_interleaving_them_wanders() {
     // start in its task's middle, and the depth-first search wanders among those
     // interleavings (as on IPC 2020 partial-order Rover pfile06, 08, 12, 13, 15-20).
     let src = include_str!("hddl/hops-p1.hddl");
-    let committed = SearchConfig { commit_candidate: true, ..SearchConfig::default() };
+    let committed = SearchConfig::default().with_commit_candidate(true);
     let err = hops_plan(src, committed.clone()).expect_err("lost among interleavings");
     assert_eq!(err, htn::FailureKind::NodeLimit(100_000));
-    let (steps, nodes) =
-        hops_plan(src, SearchConfig { sequential: true, ..committed }).expect("one get after another");
+    let (steps, nodes) = hops_plan(src, committed.with_sequential(true)).expect("one get after another");
     assert!(nodes < 1_000, "{nodes} nodes");
     let transmits = steps.iter().filter(|s| s.starts_with("(transmit")).count();
     assert_eq!(transmits, 8, "every get reported: {steps:?}");
@@ -406,8 +404,7 @@ fn nodes_that_failed_are_not_searched_again() {
     let src = include_str!("hddl/hops-p2.hddl");
     let err = hops_plan(src, SearchConfig::default()).expect_err("the same failures over and over");
     assert_eq!(err, htn::FailureKind::NodeLimit(100_000));
-    let (steps, nodes) =
-        hops_plan(src, SearchConfig { memo_failures: true, ..SearchConfig::default() }).expect("a plan");
+    let (steps, nodes) = hops_plan(src, SearchConfig::default().with_memo_failures(true)).expect("a plan");
     assert!(nodes < 5_000, "{nodes} nodes");
     assert_eq!(steps.iter().filter(|s| s.starts_with("(transmit")).count(), 5, "{steps:?}");
 }
@@ -457,7 +454,7 @@ fn all_facts(state: &htn::state::State) -> (Vec<Vec<htn::state::Fact>>, u64) {
 fn planning_in_place_plans_the_same_and_leaves_the_state_as_it_was() {
     let mut loaded = load_problem(&roads::HDDL, include_str!("hddl/roads-p1.hddl")).expect("the problem");
     let before = all_facts(&loaded.problem.state);
-    let config = SearchConfig { node_limit: 20_000, loop_check: true, ..SearchConfig::default() };
+    let config = SearchConfig::default().with_node_limit(20_000).with_loop_check(true);
     let mut planner = Planner::new(NoGeometry).with_config(config);
     let copied = planner.plan(&loaded.problem, ()).expect("a plan");
     assert!(copied.plan.steps.len() > 1);
@@ -470,7 +467,7 @@ fn planning_in_place_plans_the_same_and_leaves_the_state_as_it_was() {
         assert_eq!(loaded.problem.state.trail_len(), 0);
     }
     // A search stopped by its limit, in the middle of its steps, leaves it as it was too.
-    planner.config.node_limit = 3;
+    planner.config.limits.node_limit = 3;
     planner.plan_in_place(&mut loaded.problem, ()).expect_err("stopped");
     assert_eq!(all_facts(&loaded.problem.state), before);
 }
@@ -483,13 +480,9 @@ mod fleet {
 /// actions and the search's statistics.
 fn fleet_plan(keep_explorations: bool) -> (Vec<String>, htn::Stats) {
     let loaded = load_problem(&fleet::HDDL, include_str!("hddl/fleet-p1.hddl")).expect("a problem");
-    let config = SearchConfig {
-        node_limit: 100_000,
-        loop_check: true,
-        descent_order: true,
-        keep_explorations,
-        ..SearchConfig::default()
-    };
+    let descent = if keep_explorations { DescentOrder::Kept } else { DescentOrder::Fresh };
+    let config =
+        SearchConfig::default().with_node_limit(100_000).with_loop_check(true).with_descent_order(descent);
     let solution = Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ()).expect("a plan");
     let steps = actions(&solution);
     (steps, solution.stats)

@@ -240,7 +240,7 @@ fn the_warehouse_mission_plans_on_its_occupancy_map() {
     assert_eq!(m.backend, geo_planner::Backend::Navmesh);
     assert!(m.world.obstacles().iter().any(|o| o.name.as_deref() == Some("new pallet")));
     let geo = htn::geometric::GeometricPlanner::new(m.geo_planner(), &m.problem).unwrap();
-    let config = htn::SearchConfig { rank_candidates: true, ..htn::SearchConfig::default() };
+    let config = htn::SearchConfig::first_plan();
     let planned = report::plan_with(&m, geo, config).unwrap().expect("a plan");
     let steps = &planned.report.steps;
     let robots: std::collections::BTreeSet<_> = steps.iter().filter_map(|s| s.robot.clone()).collect();

@@ -15,7 +15,7 @@ fn seed() -> file::Mission {
 }
 
 fn mission(m: file::Mission) -> Mission<'static> {
-    let config = SearchConfig { rank_candidates: true, ..SearchConfig::default() };
+    let config = SearchConfig::first_plan();
     Mission { domain: &domain::DOMAIN, problem: m.problem, world: m.world, config }
 }
 
@@ -40,7 +40,7 @@ fn the_tree_holds_every_step_once_under_the_mission_tasks() {
         htn::geometric::GeometricPlanner::new(geo_planner::GeoPlanner::new(m.world.clone()), &m.problem)
             .unwrap();
     let start = geo.initial();
-    let config = SearchConfig { record_tree: true, rank_candidates: true, ..SearchConfig::default() };
+    let config = SearchConfig::first_plan().with_record_tree(true);
     let mut planner = Planner::for_domain(geo, &domain::DOMAIN).unwrap().with_config(config);
     let plan = planner.plan(&m.problem, start.clone()).unwrap().plan;
     let mut steps = Vec::new();

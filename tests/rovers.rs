@@ -57,7 +57,7 @@ fn hybrid_plans_for_all_twenty_problems_validate() {
     for i in 1..=20 {
         let path = dir.join(format!("p{i:02}.pddl"));
         let loaded = load::load(&domain, &path, load::Variant::Hybrid, hybrid::goal_task).unwrap();
-        let config = htn::SearchConfig { rank_candidates: true, ..Default::default() };
+        let config = htn::SearchConfig::first_plan();
         let mut planner = Planner::new(loaded.planner).with_config(config);
         let solution = planner
             .plan(&loaded.problem, loaded.positions.clone())
@@ -119,7 +119,7 @@ fn the_dsl_and_hand_written_hybrid_domains_give_the_same_plans() {
             .into_iter()
             .map(|goal_task| {
                 let loaded = load::load(&domain, &path, load::Variant::Hybrid, goal_task).unwrap();
-                let config = htn::SearchConfig { rank_candidates: true, ..Default::default() };
+                let config = htn::SearchConfig::first_plan();
                 let solution = Planner::new(loaded.planner)
                     .with_config(config)
                     .plan(&loaded.problem, loaded.positions.clone())

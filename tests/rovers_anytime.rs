@@ -26,7 +26,7 @@ mod vocabulary;
 use std::path::{Path, PathBuf};
 
 use common::strips::check_plan_files;
-use htn::{FailureKind, Planner, SearchConfig, Solution};
+use htn::{FailureKind, Improvement, Planner, SearchConfig, Solution};
 
 fn data() -> PathBuf {
     PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data/rovers-ipc2002"))
@@ -54,11 +54,11 @@ fn plan(n: u32, config: SearchConfig, bounded: bool) -> (Solution<Vec<htn::Sym>>
 }
 
 fn first() -> SearchConfig {
-    SearchConfig { rank_candidates: true, ..SearchConfig::default() }
+    SearchConfig::first_plan()
 }
 
 fn anytime(nodes: u64) -> SearchConfig {
-    SearchConfig { improve: true, node_limit: nodes, restart_nodes: 2_000, ..first() }
+    first().with_improvement(Improvement::restarting(2_000)).with_node_limit(nodes)
 }
 
 #[test]
@@ -109,7 +109,7 @@ fn the_anytime_search_reaches_the_known_optima_of_p03_and_p12() {
 fn branch_and_bound_with_the_bound_proves_p04_optimal() {
     // Without restarts the depth-first branch and bound exhausts p04's space: 8 steps is
     // the optimum of the domain's decompositions (and of the PDDL problem).
-    let config = SearchConfig { restart_nodes: 0, ..anytime(2_000_000) };
+    let config = anytime(2_000_000).with_improvement(Improvement::BranchAndBound);
     let (solution, len) = plan(4, config, true);
     assert!(solution.complete, "the space was not exhausted in {} nodes", solution.stats.nodes);
     assert_eq!(len, 8);
@@ -140,12 +140,8 @@ fn temporal_plan(n: u32, base: &SearchConfig) -> Option<(f64, bool)> {
 fn anytime_on_makespan_improves_temporal_plans_and_they_stay_valid() {
     for n in [1, 3, 4, 7] {
         let Some((first, _)) = temporal_plan(n, &SearchConfig::default()) else { return };
-        let anytime = SearchConfig {
-            improve: true,
-            node_limit: 20_000,
-            restart_nodes: 2_000,
-            ..SearchConfig::default()
-        };
+        let anytime =
+            SearchConfig::default().with_improvement(Improvement::restarting(2_000)).with_node_limit(20_000);
         let (best, complete) = temporal_plan(n, &anytime).unwrap();
         assert!(best <= first + 1e-9, "p{n:02}: makespan {best} after improving, {first} first");
         if n == 3 {

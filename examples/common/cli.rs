@@ -143,11 +143,9 @@ impl Budget {
         doing: impl Display,
     ) -> Result<SearchConfig, OutOfTime> {
         self.check(&doing)?;
-        Ok(SearchConfig {
-            node_limit: self.nodes(defaults),
-            time_limit: self.remaining().unwrap_or(defaults.time),
-            ..base
-        })
+        Ok(base
+            .with_node_limit(self.nodes(defaults))
+            .with_time_limit(self.remaining().unwrap_or(defaults.time)))
     }
 
     /// The geometric planner's budget for work that shares the run's deadline (graph
@@ -196,6 +194,7 @@ impl Budget {
             FailureKind::Cancelled => "search cancelled".to_owned(),
             // The domain asks what the path planner cannot plan: its own words say which.
             FailureKind::Unsupported(request) => request.to_string(),
+            kind => kind.to_string(),
         };
         match &failure.dead_end {
             Some(d) => format!("{head}; {d}"),

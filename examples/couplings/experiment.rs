@@ -139,7 +139,7 @@ pub struct Run {
 /// Plans `instance` with `column`'s coupling, with the experiment's limits (5,000,000
 /// nodes, the default time).
 pub fn run(instance: &Instance, column: Column) -> Result<Run, htn::Failure> {
-    run_with(instance, column, SearchConfig { node_limit: 5_000_000, ..SearchConfig::default() })
+    run_with(instance, column, SearchConfig::default().with_node_limit(5_000_000))
 }
 
 /// Plans `instance` with `column`'s coupling and `limits`' node and time limits (its
@@ -148,7 +148,7 @@ pub fn run_with(instance: &Instance, column: Column, limits: SearchConfig) -> Re
     let geo = GeometricPlanner::new(GeoPlanner::new(instance.world.clone()), &instance.problem)
         .expect("problem and world agree");
     let start = geo.initial();
-    let config = SearchConfig { advice: column == Column::InterleavedWithAdvice, ..limits };
+    let config = limits.with_advice(column == Column::InterleavedWithAdvice);
     let mut planner = Planner::for_domain(Logged::new(geo, &instance.problem.objects), &DOMAIN)
         .expect("the geometric planner plans every constraint of the domain")
         .with_coupling(column.coupling())

@@ -33,7 +33,7 @@ use clap::Parser;
 use geo_planner::generate::SplitMix64;
 use geo_planner::{Backend, Pose, Robot, World};
 use htn::geometric::GeometricPlanner;
-use htn::{Objective, SearchConfig};
+use htn::{Improvement, Objective, SearchConfig};
 use nalgebra::Point2;
 
 /// Command line of the fleet example.
@@ -98,11 +98,10 @@ fn main() -> Result<()> {
             Minimise::Makespan => Objective::Makespan,
             Minimise::Cost => Objective::Cost,
         };
-        let mut config = SearchConfig { rank_candidates: true, objective, ..SearchConfig::default() };
+        let mut config = SearchConfig::first_plan().with_objective(objective);
         if let Some(ms) = args.anytime {
-            config.improve = true;
-            config.restart_nodes = RESTART_NODES;
-            config.time_limit = Duration::from_millis(ms);
+            config.improvement = Improvement::restarting(RESTART_NODES);
+            config.limits.time_limit = Duration::from_millis(ms);
         }
         let planned = match report::plan_with(&mission, geo, config)? {
             Ok(planned) => planned,

@@ -24,7 +24,7 @@ use std::time::Duration;
 use anyhow::{Result, bail};
 use clap::Parser;
 use htn::pddl::hddl::{self, Compiled};
-use htn::{Failure, FailureKind, NoGeometry, Planner, SearchConfig};
+use htn::{Failure, FailureKind, Improvement, NoGeometry, Planner, SearchConfig};
 
 include!(concat!(env!("OUT_DIR"), "/hddl_domains.rs"));
 
@@ -52,7 +52,8 @@ struct Args {
 const RESTART_NODES: u64 = 2_000;
 
 /// The search stages, in turn while none finds a plan: what is searched, then
-/// [`SearchConfig::sequential`] and [`SearchConfig::commit_candidate`].
+/// [`Pruning::sequential`](htn::Pruning::sequential) and
+/// [`Pruning::commit_candidate`](htn::Pruning::commit_candidate).
 const STAGES: [(&str, bool, bool); 3] = [
     ("unordered tasks one after another, committed to in turn", true, true),
     ("interleaved unordered tasks, committed to in turn", false, true),
@@ -93,16 +94,10 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
     // them; then interleaved, still committed; then every interleaving.
     let config = budget.search_config(
         DEFAULTS,
-        SearchConfig {
-            record_tree: true,
-            loop_check: true,
-            memo_failures: true,
-            descent_order: true,
-            ..SearchConfig::default()
-        },
+        SearchConfig::hddl(),
         format!("planning {}", args.problem.display()),
     )?;
-    let whole = config.time_limit;
+    let whole = config.limits.time_limit;
     let mut planner = Planner::new(NoGeometry).with_config(config);
     let mut result = None;
     for (stage, &(what, sequential, commit_candidate)) in STAGES.iter().enumerate() {
@@ -122,9 +117,9 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
         // Each stage gets an equal share of the time left, so a stage that times out
         // leaves the later ones theirs.
         let left = whole.saturating_sub(budget.elapsed());
-        planner.config.time_limit = left / (STAGES.len() - stage) as u32;
-        planner.config.sequential = sequential;
-        planner.config.commit_candidate = commit_candidate;
+        planner.config.limits.time_limit = left / (STAGES.len() - stage) as u32;
+        planner.config.pruning.sequential = sequential;
+        planner.config.pruning.commit_candidate = commit_candidate;
         // On the problem's own state (undone after each search), not a copy of it.
         result = Some(planner.plan_in_place(&mut loaded.problem, ()));
     }
@@ -137,11 +132,12 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
         }
     };
     if let Some(ms) = args.anytime {
-        // Branch and bound starts again from the root (the failure memory is off while
-        // improving: a bound makes a node's outcome depend on the path).
-        planner.config.improve = true;
-        planner.config.restart_nodes = RESTART_NODES;
-        planner.config.time_limit = Duration::from_millis(ms).min(whole.saturating_sub(budget.elapsed()));
+        // Branch and bound starts again from the root (without the failure memory: a
+        // bound makes a node's outcome depend on the path).
+        planner.config.improvement = Improvement::restarting(RESTART_NODES);
+        planner.config.pruning.memo_failures = false;
+        planner.config.limits.time_limit =
+            Duration::from_millis(ms).min(whole.saturating_sub(budget.elapsed()));
         if let Ok(better) = planner.plan_in_place(&mut loaded.problem, ())
             && better.plan.len() < solution.plan.len()
         {

@@ -125,7 +125,7 @@ fn run(args: &Args, budget: &cli::Budget, console: &mut cli::Console) -> Result<
     }
 
     console.step("searching");
-    let base = SearchConfig { rank_candidates: true, ..SearchConfig::default() };
+    let base = SearchConfig::first_plan();
     let config = budget.search_config(SEARCH, base, "the search")?;
     let planned = match report::plan_with(&mission, geo, config.clone())? {
         Ok(planned) => planned,

@@ -191,7 +191,7 @@ pub struct Planned {
 /// cannot plan; the inner one that there is no plan, and why.
 pub fn plan(mission: &Mission) -> anyhow::Result<Result<Planned, Box<Failure>>> {
     let geo = GeometricPlanner::new(GeoPlanner::new(mission.world.clone()), &mission.problem)?;
-    plan_with(mission, geo, SearchConfig { rank_candidates: true, ..SearchConfig::default() })
+    plan_with(mission, geo, SearchConfig::first_plan())
 }
 
 /// Plans a mission on a geometric planner already set up (its graphs possibly prepared
@@ -202,7 +202,7 @@ pub fn plan_with(
     config: SearchConfig,
 ) -> anyhow::Result<Result<Planned, Box<Failure>>> {
     let start = geo.initial();
-    let separation = config.separation;
+    let separation = config.output.separation;
     let mut planner =
         Planner::for_domain(Logged::new(geo, &mission.problem.objects), &DOMAIN)?.with_config(config);
     let solution = match planner.plan(&mission.problem, start.clone()) {

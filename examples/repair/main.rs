@@ -39,7 +39,7 @@ struct Args {
 }
 
 fn config() -> SearchConfig {
-    SearchConfig { rank_candidates: true, ..SearchConfig::default() }
+    SearchConfig::first_plan()
 }
 
 fn main() -> Result<()> {

@@ -35,7 +35,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
 use clap::{Parser, ValueEnum};
-use htn::{Planner, SearchConfig, pddl};
+use htn::{Improvement, Planner, SearchConfig, pddl};
 
 use cli::{Budget, Console, SearchDefaults};
 use load::Variant;
@@ -173,7 +173,7 @@ fn run(
     }
     // `--improve-nodes` is the hybrid variant's (as before `--anytime`); `--anytime` both's.
     let improve = if variant == Variant::Hybrid { improve } else { Improve { nodes: 0, ..improve } };
-    let base = SearchConfig { rank_candidates: variant == Variant::Hybrid, ..improve.config() };
+    let base = improve.config().with_rank_candidates(variant == Variant::Hybrid);
     let defaults = if variant == Variant::Hybrid { HYBRID } else { TASK_ONLY };
     let config = budget.search_config(defaults, base, &doing).map(|c| improve.limit(c));
     let config = match config {
@@ -221,20 +221,22 @@ impl Improve {
 
     /// The search's options (limits set apart).
     fn config(self) -> SearchConfig {
-        SearchConfig {
-            improve: self.on(),
-            restart_nodes: if self.anytime.is_some() { RESTART_NODES } else { 0 },
-            ..SearchConfig::default()
-        }
+        SearchConfig::default().with_improvement(if self.anytime.is_some() {
+            Improvement::restarting(RESTART_NODES)
+        } else if self.on() {
+            Improvement::BranchAndBound
+        } else {
+            Improvement::FirstPlan
+        })
     }
 
     /// `config`'s limits cut to the improvement's budgets.
     fn limit(self, mut config: SearchConfig) -> SearchConfig {
         if self.nodes > 0 {
-            config.node_limit = self.nodes.min(config.node_limit);
+            config.limits.node_limit = self.nodes.min(config.limits.node_limit);
         }
         if let Some(t) = self.anytime {
-            config.time_limit = t.min(config.time_limit);
+            config.limits.time_limit = t.min(config.limits.time_limit);
         }
         config
     }
@@ -312,11 +314,10 @@ fn main() -> ExitCode {
 fn run_temporal(args: &Args) -> Result<bool> {
     check_problem_paths(&args.problems)?;
     let improve = Improve::of(args);
-    let base = SearchConfig {
-        node_limit: args.limits.node_limit.unwrap_or(TASK_ONLY.nodes),
-        time_limit: args.limits.time_limit.or(improve.anytime).unwrap_or(TASK_ONLY.time),
-        ..improve.config()
-    };
+    let base = improve
+        .config()
+        .with_node_limit(args.limits.node_limit.unwrap_or(TASK_ONLY.nodes))
+        .with_time_limit(args.limits.time_limit.or(improve.anytime).unwrap_or(TASK_ONLY.time));
     let base = improve.limit(base);
     let outcomes = temporal::run(&args.problems, args.out.as_deref(), &base)?;
     print!("{}", temporal::table(&outcomes));

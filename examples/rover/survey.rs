@@ -246,12 +246,8 @@ pub fn hybrid(inst: &Instance, limits: &SearchConfig, nearest_first: bool) -> Ou
     let preprocessing = built.elapsed();
     let geo = GeometricPlanner::new(geo, &problem).expect("coherent");
     let start = geo.initial();
-    let config = SearchConfig {
-        rank_candidates: nearest_first,
-        rank_limit: 256,
-        advice: nearest_first,
-        ..limits.clone()
-    };
+    let config =
+        limits.clone().with_rank_candidates(nearest_first).with_rank_limit(256).with_advice(nearest_first);
     let started = Instant::now();
     let result = Planner::new(geo).with_config(config).plan(&problem, start);
     let time = started.elapsed();

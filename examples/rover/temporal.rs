@@ -108,13 +108,13 @@ pub fn solve(path: &Path, base: &SearchConfig) -> Result<(Loaded, Result<htn::So
     let ways = [Goals::Unordered, Goals::Ordered];
     let started = Instant::now();
     for (i, &goals) in ways.iter().enumerate() {
-        if !base.improve && best.as_ref().is_some_and(|(_, r)| r.is_ok()) {
+        if !base.improvement.improves() && best.as_ref().is_some_and(|(_, r)| r.is_ok()) {
             break;
         }
         let mut limits = base.clone();
-        if base.improve {
-            let left = base.time_limit.saturating_sub(started.elapsed());
-            limits.time_limit = left / (ways.len() - i) as u32;
+        if base.improvement.improves() {
+            let left = base.limits.time_limit.saturating_sub(started.elapsed());
+            limits.limits.time_limit = left / (ways.len() - i) as u32;
         }
         let loaded = match best.take() {
             // A failure is replaced by whatever this way gives: its problem is not kept.
@@ -126,12 +126,12 @@ pub fn solve(path: &Path, base: &SearchConfig) -> Result<(Loaded, Result<htn::So
             }
             None => load_goals(path, goals)?,
         };
-        if !base.improve && goals == Goals::Unordered {
+        if !base.improvement.improves() && goals == Goals::Unordered {
             // Unordered goals give the better first plans, but where the robots' energy
             // runs short (p20) the search wanders among goal orders: past this many nodes
             // the goals in order are quicker to plan.
             let per_goal = UNORDERED_FIRST_NODES_PER_GOAL.saturating_mul(loaded.goals as u64);
-            limits.node_limit = limits.node_limit.min(per_goal);
+            limits.limits.node_limit = limits.limits.node_limit.min(per_goal);
         }
         let result = Planner::new(NoGeometry).with_config(config(limits)).plan(&loaded.problem, ());
         let better = match (&best, &result) {
@@ -213,7 +213,7 @@ fn add_next_hops(builder: &mut ProblemBuilder, parsed: &pddl::Problem) -> Result
 
 /// The search's limits for temporal problems.
 pub fn config(base: SearchConfig) -> SearchConfig {
-    SearchConfig { objective: Objective::Makespan, separation: SEPARATION, rank_candidates: true, ..base }
+    base.with_objective(Objective::Makespan).with_separation(SEPARATION).with_rank_candidates(true)
 }
 
 /// The plan in the IPC temporal format, by start time.

@@ -148,6 +148,7 @@ impl fmt::Display for UnsupportedConstraint {
 #[error("{} of domain `{domain}` cannot be planned by {planner}:\n  {}",
     if .unsupported.len() == 1 { "a constraint".to_owned() } else { format!("{} constraints", .unsupported.len()) },
     .unsupported.iter().map(ToString::to_string).collect::<Vec<_>>().join("\n  "))]
+#[non_exhaustive]
 pub struct ContractError {
     /// The domain's name.
     pub domain: &'static str,

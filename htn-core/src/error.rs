@@ -4,6 +4,7 @@ use thiserror::Error;
 
 /// A problem that does not fit its domain: what is wrong, and where.
 #[derive(Clone, Debug, PartialEq, Eq, Error)]
+#[non_exhaustive]
 pub enum ProblemError {
     /// Two objects share a name.
     #[error("object `{name}` is declared twice; give each object its own name")]

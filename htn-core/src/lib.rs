@@ -106,8 +106,9 @@ pub use request::{
 pub use schedule::{Key, Named, Timeline, Timing, schedule, schedule_after};
 pub use schema::{FunId, FunctionDecl, ObjectType, PredId, PredicateDecl, Schema, TypeDecl};
 pub use search::{
-    Blocker, Coupling, DeadEnd, Failure, FailureKind, LowerBound, MethodSemantics, Objective, Planner,
-    SearchConfig, Solution, UnsupportedRequest,
+    ANYTIME_RESTART_NODES, Blocker, ConfigError, Coupling, DeadEnd, DescentOrder, Failure, FailureKind,
+    Improvement, LowerBound, MethodSemantics, Objective, PlanOutput, Planner, Pruning, Restarts,
+    SearchConfig, SearchLimits, SearchOrder, Solution, UnsupportedRequest,
 };
 pub use state::{Fact, State};
 pub use symbol::{Objects, Sym};

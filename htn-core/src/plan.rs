@@ -103,7 +103,7 @@ pub struct Plan<Path> {
     /// Which decomposition produced which steps: the problem's tasks in the order the
     /// search took them, each a step (a primitive task) or the method's decomposition
     /// with its own children. Empty unless
-    /// [`SearchConfig::record_tree`](crate::SearchConfig::record_tree) asked for it.
+    /// [`PlanOutput::record_tree`](crate::PlanOutput::record_tree) asked for it.
     pub tree: Vec<TreeChild>,
 }
 
@@ -240,7 +240,7 @@ pub struct Stats {
     pub peak_stack: usize,
     /// Descents that descent ordering took from an exploration kept from an earlier
     /// state instead of exploring again
-    /// ([`SearchConfig::keep_explorations`](crate::search::SearchConfig::keep_explorations)).
+    /// ([`DescentOrder::Kept`](crate::search::DescentOrder::Kept)).
     pub descents_kept: u64,
     /// Wall time of the search.
     pub elapsed: Duration,

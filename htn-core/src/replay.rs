@@ -17,6 +17,7 @@ use crate::task::{Args, Bindings, Diagnosis, DisplayTask, Effects, TaskBody};
 
 /// Why a step no longer holds.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum Broken {
     /// Its symbolic precondition has no binding with the step's arguments.
     Symbolic {
@@ -38,6 +39,7 @@ pub enum Broken {
 
 /// The first step of a replay that no longer holds.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct ReplayError {
     /// Its index among the steps replayed.
     pub index: usize,

@@ -8,8 +8,8 @@
 //! state (one per node) and the task list (persistent).
 //!
 //! The submodules follow the algorithm:
-//! - `config`: what the search is asked to do ([`SearchConfig`], [`MethodSemantics`],
-//!   [`Coupling`]);
+//! - `config`: what the search is asked to do ([`SearchConfig`] and its groups,
+//!   [`MethodSemantics`], [`Coupling`]) and which options contradict each other;
 //! - `dfs`: the depth-first loop over search nodes, its limits, and the interleaved
 //!   coupling's branch and bound;
 //! - `cursor`: where a node stands among its alternatives (candidate task,
@@ -43,7 +43,10 @@ mod tree;
 
 use std::time::Instant;
 
-pub use config::{Coupling, LowerBound, MethodSemantics, Objective, SearchConfig};
+pub use config::{
+    ANYTIME_RESTART_NODES, ConfigError, Coupling, DescentOrder, Improvement, LowerBound, MethodSemantics,
+    Objective, PlanOutput, Pruning, Restarts, SearchConfig, SearchLimits, SearchOrder,
+};
 pub use dead_end::{Blocker, DeadEnd};
 pub use outcome::{Failure, FailureKind, Solution, UnsupportedRequest};
 
@@ -114,7 +117,7 @@ struct Search<'a, P: PathPlanner> {
     tree: Vec<crate::plan::TreeChild>,
     /// The domain's lower bound on the cost still to pay (branch and bound on cost).
     bound: Option<&'a LowerBound<P::Geometry>>,
-    /// Restarts ([`SearchConfig::restart_nodes`]): the root's agenda and geometry.
+    /// Restarts ([`Restarts`]): the root's agenda and geometry.
     root_agenda: Agenda,
     /// The cells of every agenda of the search.
     cells: Cells,
@@ -138,7 +141,7 @@ struct Search<'a, P: PathPlanner> {
     probe_stopped: bool,
     /// Probes already made (see `probe::ProbeMemo`).
     probe_memo: probe::ProbeMemo,
-    /// The nodes known to fail ([`SearchConfig::memo_failures`]), when remembered.
+    /// The nodes known to fail ([`Pruning::memo_failures`]), when remembered.
     failures: Option<memo::Failures>,
 }
 
@@ -221,6 +224,9 @@ impl<P: PathPlanner> Planner<P> {
         state: &mut State,
         geometry: P::Geometry,
     ) -> Result<Solution<P::Path>, Failure> {
+        if let Err(e) = self.config.check(self.coupling) {
+            return Err(Failure { kind: FailureKind::Config(e), stats: Stats::default(), dead_end: None });
+        }
         let mut cells = Cells::with_capacity(2 * RESERVED_DEPTH);
         let agenda = Agenda::from_network(&mut cells, tasks, Agenda::EMPTY);
         let root = state.checkpoint();
@@ -244,13 +250,13 @@ impl<P: PathPlanner> Planner<P> {
             frames: Vec::with_capacity(RESERVED_DEPTH),
             lanes: Lanes::with_depth(RESERVED_DEPTH),
             effects: Effects::default(),
-            refusals: Refusals::new(self.config.advice),
+            refusals: Refusals::new(self.config.order.advice),
             dead_end: None,
             started: Instant::now(),
             iterations: 0,
             best_cost: f64::INFINITY,
             timeline: (self.config.objective == Objective::Makespan)
-                .then(|| Timeline::new(self.config.separation)),
+                .then(|| Timeline::new(self.config.output.separation)),
             scratch: Scratch::default(),
             root,
             tree: Vec::new(),
@@ -263,8 +269,8 @@ impl<P: PathPlanner> Planner<P> {
             root_geometry: geometry.clone(),
             restarts: 0,
             restart_at: 0,
-            restart_interval: self.config.restart_nodes,
-            rng: self.config.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1,
+            restart_interval: self.config.improvement.restart_nodes(),
+            rng: self.config.improvement.seed().wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1,
             probing: 0,
             roots: tasks.tasks().into_iter().cloned().collect(),
             probe_stopped: false,
@@ -273,7 +279,7 @@ impl<P: PathPlanner> Planner<P> {
         };
         // Descent ordering turns it on when keeping explorations pays (see `descent`); a
         // search before this one may have left it on.
-        if search.config.descent_order && search.config.keep_explorations {
+        if search.config.order.descent_order == DescentOrder::Kept {
             let predicates = search.state.predicate_count();
             search.state.watch.prepare(predicates);
         } else {
@@ -292,7 +298,7 @@ impl<P: PathPlanner> Planner<P> {
             value: 0.0,
             cursor,
             steps: 0,
-            loop_check: search.config.loop_check,
+            loop_check: search.config.pruning.loop_check,
             descents: None,
         });
         match self.coupling {

@@ -244,7 +244,7 @@ fn a_refusal_is_remembered_across_poses_only_if_its_kind_says_so() {
         // Without advice, every refusal is remembered for its own pose only.
         let mut naive = yard(&s);
         naive.refuse.push((None, s.g, kind));
-        let config = SearchConfig { advice: false, ..SearchConfig::default() };
+        let config = SearchConfig::default().with_advice(false);
         let mut naive = Planner::new(naive).with_config(config);
         naive.plan(&s.problem, s.home).expect_err("refused");
         assert_eq!(naive.path_planner.asked_for(s.g), [s.a, s.b], "{kind:?} without advice");
@@ -280,6 +280,28 @@ fn an_unsupported_request_stops_the_search_and_names_the_operator_and_constraint
             "{text}"
         );
     }
+}
+
+#[test]
+fn contradictory_options_are_a_failure_before_any_search() {
+    let s = surveyed();
+    let memo_improving = SearchConfig::default()
+        .with_memo_failures(true)
+        .with_improvement(htn_core::Improvement::BranchAndBound);
+    let mut planner = Planner::new(yard(&s)).with_config(memo_improving);
+    let failure = planner.plan(&s.problem, s.home).expect_err("refused");
+    assert_eq!(failure.kind, FailureKind::Config(htn_core::ConfigError::MemoWhileImproving));
+    assert_eq!(failure.stats.nodes, 0, "no node searched");
+    assert!(failure.to_string().contains("memo_failures"), "{failure}");
+    // The memory alone is fine under the interleaved coupling, not under the hierarchical.
+    planner.config.improvement = htn_core::Improvement::FirstPlan;
+    planner.plan(&s.problem, s.home).expect("a plan");
+    let mut planner = planner.with_coupling(Coupling::Hierarchical);
+    let failure = planner.plan(&s.problem, s.home).expect_err("refused");
+    assert_eq!(
+        failure.kind,
+        FailureKind::Config(htn_core::ConfigError::MemoUnderHierarchy(Coupling::Hierarchical))
+    );
 }
 
 #[test]

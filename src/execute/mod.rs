@@ -163,7 +163,7 @@ impl<'a> Executor<'a> {
     pub fn new(mission: &'a Mission<'a>) -> Result<Self, ExecuteError> {
         let geo = planner_on(&mission.world, &mission.problem)?;
         let poses = geo.initial();
-        let config = SearchConfig { record_tree: true, ..mission.config.clone() };
+        let config = mission.config.clone().with_record_tree(true);
         let mut planner = Planner::for_domain(geo, mission.domain)?.with_config(config);
         let solution =
             planner.plan(&mission.problem, poses.clone()).map_err(|f| ExecuteError::NoPlan(Box::new(f)))?;
@@ -190,7 +190,7 @@ impl<'a> Executor<'a> {
 
     /// The search options of repairs.
     pub(crate) fn config(&self) -> SearchConfig {
-        SearchConfig { record_tree: true, ..self.mission.config.clone() }
+        self.mission.config.clone().with_record_tree(true)
     }
 
     /// The steps still to run.

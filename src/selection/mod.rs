@@ -220,7 +220,7 @@ impl<'a, P: PathPlanner> Context<'a, P> {
         budgets: &'a Budgets,
     ) -> Result<Self, SelectionError> {
         validate(goals, budgets)?;
-        planner.config.record_tree = true;
+        planner.config.output.record_tree = true;
         Ok(Self {
             planner,
             problem,

@@ -1027,7 +1027,7 @@ impl Loaded {
 /// The plan in the IPC 2020 HTN format that `pandaPIparser -V` verifies: `==>`, one
 /// `id action args` line per step (ids are step indices), `root ids`, one
 /// `id task args -> method child-ids` line per decomposition, `<==`. Needs the plan's
-/// decomposition tree ([`SearchConfig::record_tree`](crate::SearchConfig::record_tree)).
+/// decomposition tree ([`PlanOutput::record_tree`](crate::PlanOutput::record_tree)).
 pub fn write_plan<P>(plan: &Plan<P>, objects: &crate::Objects) -> String {
     // About a line of 40 bytes per step and per decomposition.
     let mut out = String::with_capacity(64 + 80 * plan.steps.len());

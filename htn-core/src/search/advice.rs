@@ -43,7 +43,7 @@ pub(super) fn nearest_first(keyed: &mut [(f64, u32)]) {
 
 impl<P: PathPlanner> Search<'_, P> {
     /// Orders the cursor's candidates nearest first (see
-    /// [`SearchConfig::rank_candidates`](super::SearchConfig::rank_candidates)).
+    /// [`SearchOrder::rank_candidates`](super::SearchOrder::rank_candidates)).
     pub(super) fn rank(&mut self, c: &mut Cursor, agenda: Agenda, geometry: &P::Geometry) {
         self.lanes.fill_candidates(c, agenda, &self.cells);
         c.all_candidates = true;
@@ -66,7 +66,7 @@ impl<P: PathPlanner> Search<'_, P> {
         // bounding the information requests per node); the others follow in list order.
         // A candidate's key is the nearest binding of its first applicable decomposition.
         let count = candidates.len();
-        let window = count.min(self.config.rank_limit);
+        let window = count.min(self.config.order.rank_limit);
         let mut keyed: Vec<(f64, u32)> = Vec::with_capacity(count);
         let mut measured: Vec<(f64, u32)> = Vec::new();
         // The node's rows of the bindings lane, unused until it loads, hold each

@@ -148,9 +148,9 @@ pub(super) struct Cursor {
     /// (see [`Cursor::decomposition`]).
     decomp: u32,
     /// The order to try the current candidate's decompositions in, when descent
-    /// ordering ranked them ([`SearchConfig::descent_order`]); empty: their own order.
+    /// ordering ranked them ([`DescentOrder`]); empty: their own order.
     ///
-    /// [`SearchConfig::descent_order`]: super::SearchConfig::descent_order
+    /// [`DescentOrder`]: super::DescentOrder
     decomp_order: Span,
     /// Where the loaded bindings start in the bindings lane, and their width.
     rows: u32,
@@ -222,9 +222,9 @@ impl<P: PathPlanner> Search<'_, P> {
     /// at the ends of the lanes.
     pub(super) fn new_cursor(&mut self, agenda: Agenda, geometry: &P::Geometry) -> Cursor {
         let mut c = Cursor::first(agenda, &self.cells, &mut self.lanes);
-        if self.config.rank_candidates && self.timeline.is_some() {
+        if self.config.order.rank_candidates && self.timeline.is_some() {
             self.rank_by_time(&mut c, agenda);
-        } else if self.config.rank_candidates && self.config.advice {
+        } else if self.config.order.rank_candidates && self.config.order.advice {
             self.rank(&mut c, agenda, geometry);
         }
         c
@@ -256,10 +256,10 @@ impl<P: PathPlanner> Search<'_, P> {
                 }
                 c.loaded = false;
                 let more_decompositions = c.decomp + 1 < u32::from(c.decomps)
-                    && !(self.config.methods == MethodSemantics::FirstApplicable && c.applicable);
+                    && !(self.config.order.methods == MethodSemantics::FirstApplicable && c.applicable);
                 if more_decompositions {
                     c.decomp += 1;
-                } else if self.config.commit_candidate && c.applicable {
+                } else if self.config.pruning.commit_candidate && c.applicable {
                     // Committed to a task that could progress: no other goes first here.
                     c.all_candidates = true;
                     c.cand = c.cands.len;
@@ -313,7 +313,7 @@ impl<P: PathPlanner> Search<'_, P> {
         };
         // The memo of this node's state, shared with the decompositions below it.
         let descents = match &def.body {
-            TaskBody::Method(_) if self.config.descent_order => {
+            TaskBody::Method(_) if self.config.order.descent_order.on() => {
                 Some(*self.frames[top].descents.get_or_insert_with(|| self.memos.open()))
             }
             _ => None,
@@ -375,7 +375,7 @@ impl<P: PathPlanner> Search<'_, P> {
                     if by_descent {
                         // Ordered above (an empty order: all of them, in their own).
                     } else if let Some(order_by) =
-                        d.order_by.filter(|_| bindings.len() > 1 && self.config.advice)
+                        d.order_by.filter(|_| bindings.len() > 1 && self.config.order.advice)
                     {
                         // Nearest first; a binding whose hint is unreachable is pruned.
                         // Minimising makespan, the bindings are then probed for when each

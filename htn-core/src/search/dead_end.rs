@@ -11,6 +11,7 @@ use crate::task::{Args, Diagnosis, DisplayTask, Task, TaskBody};
 
 /// What stopped the search at its deepest point.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum Blocker {
     /// No binding satisfied the operator's symbolic preconditions, or no decomposition's
     /// precondition held for the method (`decomposition`: the last one tried).

@@ -1,4 +1,4 @@
-//! Descent ordering ([`SearchConfig::descent_order`](super::SearchConfig::descent_order)):
+//! Descent ordering ([`DescentOrder`](super::DescentOrder)):
 //! a compound task's alternatives tried by how many compound tasks must be decomposed,
 //! one inside the other, before the first action can be applied, computed in the node's
 //! state; those whose first task can never start there are not tried.
@@ -18,7 +18,7 @@
 //! [`crate::watch`]). A later state that asks for one of those tasks, where none of
 //! those buckets changed, takes its descent instead of exploring again: after a truck
 //! drives, the other trucks' distances to a package stand
-//! ([`SearchConfig::keep_explorations`](super::SearchConfig::keep_explorations)).
+//! ([`DescentOrder::Kept`](super::DescentOrder::Kept)).
 //!
 //! Ordering a node's decompositions keys every binding of each, and keeps their bindings
 //! and keys: loading a decomposition reuses them unless another node has ordered its own
@@ -35,7 +35,7 @@ use std::rc::Rc;
 
 use rustc_hash::FxHashMap;
 
-use super::Search;
+use super::{DescentOrder, Search};
 use crate::group::Groups;
 use crate::network::{Network, NetworkBuilder};
 use crate::path_planner::PathPlanner;
@@ -636,7 +636,7 @@ impl<P: PathPlanner> Search<'_, P> {
     /// [`GIVE_UP`] in a row: in this search, states do not repeat what explorations read,
     /// and keeping costs more than it saves.
     fn count_exploration(&self) {
-        if !self.config.keep_explorations {
+        if self.config.order.descent_order != DescentOrder::Kept {
             return;
         }
         let mut kept = self.kept.borrow_mut();

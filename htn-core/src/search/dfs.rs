@@ -34,17 +34,17 @@ pub(super) struct Frame<G> {
     /// The partial plan's length (see [`Frame::plan_len`]).
     pub(super) steps: u32,
     /// Whether this node's compound tasks get the loop check
-    /// ([`SearchConfig::loop_check`]): the agenda's tasks carry the depth of the node
+    /// ([`Pruning::loop_check`]): the agenda's tasks carry the depth of the node
     /// whose decomposition introduced each, or [`ROOT_ORIGIN`], which the check follows
     /// up. Probes, off the search's path, are not checked.
     ///
-    /// [`SearchConfig::loop_check`]: super::SearchConfig::loop_check
+    /// [`Pruning::loop_check`]: super::Pruning::loop_check
     /// [`ROOT_ORIGIN`]: crate::network::ROOT_ORIGIN
     pub(super) loop_check: bool,
-    /// The descents computed in this node's state ([`SearchConfig::descent_order`]),
+    /// The descents computed in this node's state ([`DescentOrder`]),
     /// shared with the decompositions below it; `None` until first needed.
     ///
-    /// [`SearchConfig::descent_order`]: super::SearchConfig::descent_order
+    /// [`DescentOrder`]: super::DescentOrder
     pub(super) descents: Option<super::descent::MemoId>,
 }
 
@@ -79,7 +79,7 @@ impl<P: PathPlanner> Search<'_, P> {
             match self.next_plan() {
                 Next::Plan(steps, cost) => {
                     best = Some(Plan { steps, tree: std::mem::take(&mut self.tree) });
-                    if !self.config.improve {
+                    if !self.config.improvement.improves() {
                         return self.finish(best, None);
                     }
                     self.best_cost = cost;
@@ -96,7 +96,7 @@ impl<P: PathPlanner> Search<'_, P> {
         while let Some(top) = self.frames.len().checked_sub(1) {
             self.iterations += 1;
             if (self.iterations % 256 == 1
-                || self.stats.nodes >= self.config.node_limit
+                || self.stats.nodes >= self.config.limits.node_limit
                 || self.probe_stopped)
                 && let Some(stop) = self.stop_reason()
             {
@@ -119,7 +119,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 let bound = frame.value;
                 // Interleaved and without branch and bound, the search ends at its first
                 // plan: the steps are moved out (a hierarchical search may go on).
-                let last = !self.config.improve && self.coupling == Coupling::Interleaved;
+                let last = !self.config.improvement.improves() && self.coupling == Coupling::Interleaved;
                 let steps = if last {
                     let mut steps = std::mem::take(&mut self.steps);
                     steps.truncate(frame.plan_len());
@@ -127,7 +127,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 } else {
                     self.steps[..frame.plan_len()].to_vec()
                 };
-                if self.config.record_tree {
+                if self.config.output.record_tree {
                     self.tree = self.tree(top);
                 }
                 self.pop();
@@ -141,11 +141,11 @@ impl<P: PathPlanner> Search<'_, P> {
     }
 
     /// Whether the search should start again from the root
-    /// ([`SearchConfig::restart_nodes`](super::SearchConfig::restart_nodes)): improving
+    /// ([`Restarts`](super::Restarts)): improving
     /// under interleaved coupling, a plan in hand, and no better one for the interval.
     fn restart_due(&self) -> bool {
         self.restart_interval > 0
-            && self.config.improve
+            && self.config.improvement.improves()
             && self.coupling == Coupling::Interleaved
             && self.best_cost.is_finite()
             && self.stats.nodes >= self.restart_at.saturating_add(self.restart_interval)
@@ -180,7 +180,7 @@ impl<P: PathPlanner> Search<'_, P> {
             value: 0.0,
             cursor,
             steps: 0,
-            loop_check: self.config.loop_check,
+            loop_check: self.config.pruning.loop_check,
             descents: None,
         });
     }
@@ -267,13 +267,13 @@ impl<P: PathPlanner> Search<'_, P> {
     }
 
     pub(super) fn stop_reason(&self) -> Option<FailureKind> {
-        if self.stats.nodes >= self.config.node_limit {
-            return Some(FailureKind::NodeLimit(self.config.node_limit));
+        if self.stats.nodes >= self.config.limits.node_limit {
+            return Some(FailureKind::NodeLimit(self.config.limits.node_limit));
         }
-        if self.started.elapsed() >= self.config.time_limit {
-            return Some(FailureKind::TimeLimit(self.config.time_limit));
+        if self.started.elapsed() >= self.config.limits.time_limit {
+            return Some(FailureKind::TimeLimit(self.config.limits.time_limit));
         }
-        if self.config.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed)) {
+        if self.config.limits.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed)) {
             return Some(FailureKind::Cancelled);
         }
         None
@@ -289,11 +289,11 @@ impl<P: PathPlanner> Search<'_, P> {
         // Interleaved steps kept on the timelines were placed as they were applied, as the
         // schedule would place them again; otherwise the plan is scheduled now.
         let timed = self.timeline.is_some() && self.coupling == Coupling::Interleaved;
-        let separation = self.config.separation;
+        let separation = self.config.output.separation;
         if let Some(plan) = best.as_mut().filter(|p| !timed && !instantaneous(&p.steps, separation)) {
             // The search is over: its state goes back to the start to replay the plan.
             self.state.undo_to(self.root);
-            schedule(&mut plan.steps, self.state, self.config.separation);
+            schedule(&mut plan.steps, self.state, self.config.output.separation);
         }
         self.stats.elapsed = self.started.elapsed();
         self.stats.descents_kept = self.kept.borrow().served;

@@ -47,7 +47,7 @@ impl<P: PathPlanner> Search<'_, P> {
         };
         // Owned: the child's cells are made while the task is needed.
         let (task, route) = (task.clone(), route.clone());
-        let sequential = self.config.sequential;
+        let sequential = self.config.pruning.sequential;
         let binding: SmallVec<[Sym; 16]> =
             SmallVec::from_slice(self.lanes.binding(&frame.cursor, alt.binding));
         let mut child = match &task.def.body {
@@ -116,7 +116,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 // Minimising makespan, the frames keep it instead of the cost, which
                 // nothing then reads.
                 let total = self.frames[top].value + step.cost;
-                if self.timeline.is_none() && self.config.improve && total >= self.best_cost {
+                if self.timeline.is_none() && self.config.improvement.improves() && total >= self.best_cost {
                     return Expansion::Pruned;
                 }
                 tracing::debug!(target: "htn", depth = top, action = %task.display(self.objects), cost = step.cost, "apply");
@@ -133,13 +133,14 @@ impl<P: PathPlanner> Search<'_, P> {
                 self.effects.apply(self.state);
                 if self.timeline.is_some() {
                     // The state and timelines go back to the frame's on the next alternative.
-                    if self.config.improve && makespan >= self.best_cost {
+                    if self.config.improvement.improves() && makespan >= self.best_cost {
                         return Expansion::Pruned;
                     }
                 }
                 let frame = &self.frames[top];
                 let geometry = applied.geometry.unwrap_or_else(|| frame.geometry.clone());
-                if let Some(bound) = self.bound.filter(|_| self.config.improve && self.best_cost.is_finite())
+                if let Some(bound) =
+                    self.bound.filter(|_| self.config.improvement.improves() && self.best_cost.is_finite())
                     && total + bound.at(self.state, &geometry) >= self.best_cost
                 {
                     // Every completion costs at least the best plan's: not worth trying.

@@ -1,4 +1,4 @@
-//! The loop check ([`SearchConfig::loop_check`](super::SearchConfig::loop_check)): whether
+//! The loop check ([`Pruning::loop_check`](super::Pruning::loop_check)): whether
 //! a compound task repeats an ancestor of its own, in the same state.
 
 use super::Search;

@@ -1,4 +1,4 @@
-//! The failure memory ([`SearchConfig::memo_failures`](super::SearchConfig::memo_failures)):
+//! The failure memory ([`Pruning::memo_failures`](super::Pruning::memo_failures)):
 //! nodes whose every alternative failed, by state and tasks left, so that a node reached
 //! again by another path (a one-hop move written two ways, steps that commute) is not
 //! searched again.
@@ -22,8 +22,8 @@ impl Failures {
     /// outcome depends on more than its state and tasks: a bound (branch and bound, the
     /// timelines) or geometry checked after the search (hierarchical couplings).
     pub(super) fn for_search(config: &SearchConfig, coupling: Coupling) -> Option<Self> {
-        let applies = config.memo_failures
-            && !config.improve
+        let applies = config.pruning.memo_failures
+            && !config.improvement.improves()
             && config.objective == Objective::Cost
             && coupling == Coupling::Interleaved;
         applies.then(Self::default)

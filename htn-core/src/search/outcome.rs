@@ -34,6 +34,7 @@ impl<Path> fmt::Display for Solution<Path> {
 
 /// Why a search stopped without a plan.
 #[derive(Clone, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum FailureKind {
     /// Every decomposition was tried: the task network has no plan.
     NoPlan,
@@ -52,6 +53,9 @@ pub enum FailureKind {
     /// refuses most of these before any search. (An information request refused so only
     /// loses its ordering hint.)
     Unsupported(Box<UnsupportedRequest>),
+    /// The search did not start: options of its [`SearchConfig`](super::SearchConfig)
+    /// contradict each other.
+    Config(super::ConfigError),
 }
 
 /// A planning request the path planner cannot serve, as [`FailureKind::Unsupported`]
@@ -99,21 +103,29 @@ pub struct Failure {
     pub dead_end: Option<Box<DeadEnd>>,
 }
 
-impl fmt::Display for Failure {
+/// Why the search stopped, in a sentence (without the dead end: [`Failure`]'s adds it).
+impl fmt::Display for FailureKind {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match &self.kind {
-            FailureKind::NoPlan => write!(f, "no plan exists for the task network")?,
+        match self {
+            FailureKind::NoPlan => write!(f, "no plan exists for the task network"),
             FailureKind::NodeLimit(n) => write!(
                 f,
-                "node limit reached ({n} nodes) before a plan was found; raise `SearchConfig::node_limit`"
-            )?,
+                "node limit reached ({n} nodes) before a plan was found; raise `SearchConfig::limits.node_limit`"
+            ),
             FailureKind::TimeLimit(t) => write!(
                 f,
-                "time limit reached ({t:?}) before a plan was found; raise `SearchConfig::time_limit`"
-            )?,
-            FailureKind::Cancelled => write!(f, "search cancelled")?,
-            FailureKind::Unsupported(request) => write!(f, "{request}")?,
+                "time limit reached ({t:?}) before a plan was found; raise `SearchConfig::limits.time_limit`"
+            ),
+            FailureKind::Cancelled => write!(f, "search cancelled"),
+            FailureKind::Unsupported(request) => write!(f, "{request}"),
+            FailureKind::Config(e) => write!(f, "{e}"),
         }
+    }
+}
+
+impl fmt::Display for Failure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.kind)?;
         if let Some(d) = &self.dead_end {
             write!(f, "; {d}")?;
         }

@@ -58,7 +58,7 @@ impl<P: PathPlanner> Search<'_, P> {
     /// The bound a probe stops at, the best finish before it: none when improving, where
     /// perturbed orders rank every binding by its full finish.
     fn cut_at(&self, best: f64) -> f64 {
-        if self.config.improve { f64::INFINITY } else { best }
+        if self.config.improvement.improves() { f64::INFINITY } else { best }
     }
 
     /// When the decomposition of `alt` at node `top` would be done: its subtasks alone
@@ -92,7 +92,7 @@ impl<P: PathPlanner> Search<'_, P> {
         let frame = &self.frames[top];
         // Remembered outcomes hold while nothing prunes by a plan found and orders are
         // not perturbed.
-        let memo = !self.config.improve && self.restarts == 0;
+        let memo = !self.config.improvement.improves() && self.restarts == 0;
         let key = self.probe_memo.key(frame.plan_len(), agenda.fingerprint(&self.cells));
         if memo && let Some(known) = self.probe_memo.get(key) {
             return known;
@@ -188,7 +188,7 @@ impl<P: PathPlanner> Search<'_, P> {
         }
     }
 
-    /// Makespan allocation of goals ([`SearchConfig::rank_candidates`] under
+    /// Makespan allocation of goals ([`SearchOrder::rank_candidates`] under
     /// [`Objective::Makespan`](super::Objective::Makespan)): a task under way (not one
     /// of the problem's own) goes on before another is started, in list order; when
     /// only the problem's own tasks may go next, they are probed and tried earliest

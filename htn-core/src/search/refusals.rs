@@ -36,7 +36,7 @@ struct Refusal<G> {
 pub(crate) struct Refusals<G> {
     by_question: FxHashMap<u64, Vec<Refusal<G>>>,
     /// Whether pose-independent refusals are answered from memory from every pose (the
-    /// repair half of [`SearchConfig::advice`](super::SearchConfig::advice)).
+    /// repair half of [`SearchOrder::advice`](super::SearchOrder::advice)).
     across_poses: bool,
 }
 

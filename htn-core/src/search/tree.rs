@@ -35,7 +35,7 @@ impl<P: PathPlanner> Search<'_, P> {
     /// and each child list at its size (a deep plan has thousands: no clones, no copies,
     /// no growing lists).
     pub(super) fn tree(&self, top: usize) -> Vec<TreeChild> {
-        if !self.config.record_tree {
+        if !self.config.output.record_tree {
             return Vec::new();
         }
         let mut nodes: Vec<Option<Box<TreeNode>>> = Vec::new();
