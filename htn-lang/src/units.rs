@@ -1,6 +1,6 @@
 //! Dimensions and units of the geometric vocabulary. Values are SI (metres, radians,
 //! seconds, metres per second); the domain language converts `90 deg` or `10 ms` to SI
-//! at compile time with [`unit`].
+//! at compile time with [`unit()`].
 
 use std::fmt;
 

@@ -20,7 +20,7 @@ pub fn types_meet(d: &Domain, a: &str, b: &str) -> bool {
 }
 
 impl HddlProblem {
-    /// Checks objects, `:init` and `:goal` against `domain` ([`Problem::check`]), but not
+    /// Checks objects, `:init` and `:goal` against `domain` ([`Problem::check`](crate::pddl::Problem::check)), but not
     /// the domain's name: the IPC 2020 files themselves name other domains (partial-order
     /// Transport's problems say `domain_htn`), and pandaPIparser reads them all.
     pub fn check(&self, domain: &HddlDomain) -> Result<()> {

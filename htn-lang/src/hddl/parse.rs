@@ -318,7 +318,8 @@ pub fn parse_domain(src: &str) -> Result<HddlDomain> {
     Ok(d)
 }
 
-/// Parses an HDDL problem (syntax only; [`load_problem`] checks it against a domain).
+/// Parses an HDDL problem (syntax only; `htn_core::pddl::hddl::load_problem` checks it
+/// against a domain).
 pub fn parse_problem(src: &str) -> Result<HddlProblem> {
     let root = parse_one(src)?;
     let (n, sections) = define(&root, "problem")?;
