@@ -77,7 +77,6 @@ pub use htn_macros::{domain, hddl_domain, method, operator};
 pub use nalgebra;
 pub use nalgebra::{Point2, Vector2};
 
-pub mod execute;
-pub mod geometric;
-pub mod selection;
-pub mod waypoints;
+pub use htn_exec as execute;
+pub use htn_geo::{geometric, waypoints};
+pub use htn_select as selection;

@@ -29,7 +29,7 @@ fn assert_valid(run: &Run) {
     assert!(run.stopped.is_none(), "{:?}", run.stopped);
     assert!(run.goals_reached);
     for r in &run.repairs {
-        assert_eq!(r.valid, Ok(()), "{}", r.explanation);
+        assert!(r.valid.is_ok(), "{}: {:?}", r.explanation, r.valid);
     }
 }
 
@@ -155,7 +155,7 @@ fn an_event_during_a_behaviour_leg_stops_the_robot_or_lets_it_finish() {
     assert!(run.stopped.is_some() || run.goals_reached);
     for r in &run.repairs {
         if r.strategy != Strategy::Impossible {
-            assert_eq!(r.valid, Ok(()));
+            assert!(r.valid.is_ok(), "{:?}", r.valid);
         }
     }
 }

@@ -12,7 +12,7 @@ use htn_core::{Step, Sym};
 use rustc_hash::FxHashMap;
 
 use super::{Executor, Ran};
-use crate::geometric::{Poses, Trajectory};
+use htn_geo::geometric::{Poses, Trajectory};
 
 /// Something the monitor saw about one remaining step.
 #[derive(Clone, Debug, PartialEq)]

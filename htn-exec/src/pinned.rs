@@ -16,7 +16,7 @@ use htn_core::{
 use nalgebra::Point2;
 
 use super::monitor::{Graphs, reusable};
-use crate::geometric::{GeometricPlanner, Poses, Trajectory};
+use htn_geo::geometric::{GeometricPlanner, Poses, Trajectory};
 
 /// The old end pose of the step being replayed, for its robot standing at `from`.
 #[derive(Clone, Copy, Debug)]

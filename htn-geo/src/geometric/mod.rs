@@ -402,7 +402,7 @@ impl GeometricPlanner {
     /// earlier answer to the same request chose: it satisfies the request's constraints,
     /// which name only fixed places) when it is still free and reachable, so that a robot
     /// driven around a new obstacle still ends where its later steps start.
-    pub(crate) fn attitude_at(
+    pub fn attitude_at(
         &mut self,
         poses: &Poses,
         request: &AttitudeRequest,

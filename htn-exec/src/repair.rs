@@ -7,12 +7,13 @@
 
 use std::time::{Duration, Instant};
 
-use htn_core::replay::replay;
-use htn_core::{Network, Plan, Planner, Problem, Step, Task, TaskBody, TreeChild, TreeNode};
+use htn_core::replay::{ReplayError, replay};
+use htn_core::{Failure, Network, Plan, Planner, Problem, Step, Task, TaskBody, TreeChild, TreeNode};
+use thiserror::Error;
 
 use super::monitor::{Finding, Graphs, Watch, graphs, reusable};
-use super::{Executor, planner_on};
-use crate::geometric::{Poses, Trajectory};
+use super::{ExecuteError, Executor, planner_on};
+use htn_geo::geometric::{InterfaceError, Poses, Trajectory};
 
 /// How a plan was mended.
 #[derive(Clone, Debug, PartialEq)]
@@ -27,6 +28,52 @@ pub enum Strategy {
     Replanned,
     /// Neither repair nor replanning found a plan: the mission stops.
     Impossible,
+}
+
+/// Why a plan cannot be mended or does not hold from the current state.
+#[derive(Clone, Debug, Error)]
+#[non_exhaustive]
+pub enum RepairError {
+    /// Neither repair nor replanning found a plan.
+    #[error("no plan")]
+    NoPlan,
+    /// The problem and the changed world disagree.
+    #[error(transparent)]
+    Interface(#[from] InterfaceError),
+    /// The path planner of the changed world cannot be made (see [`ExecuteError`]).
+    #[error("{0}")]
+    Planner(String),
+    /// The search found no plan for the tasks to mend.
+    #[error(transparent)]
+    Search(#[from] Failure),
+    /// A step no longer replays from the current state.
+    #[error(transparent)]
+    Replay(#[from] ReplayError),
+    /// A step's motion is no longer free of the world's obstacles, or starts where no
+    /// robot is.
+    #[error("{step}: {reason}")]
+    Motion {
+        /// The step, with object names.
+        step: String,
+        /// Why its motion fails.
+        reason: String,
+    },
+    /// The decomposition tree does not hold every step exactly once.
+    #[error("the decomposition tree does not hold every step once")]
+    Tree,
+    /// A goal has no subtree in the decomposition tree.
+    #[error("a goal has no subtree")]
+    Goal,
+}
+
+impl From<ExecuteError> for RepairError {
+    fn from(e: ExecuteError) -> Self {
+        match e {
+            ExecuteError::Interface(e) => Self::Interface(e),
+            // The other refusals hold values that cannot be cloned (a world's error).
+            other => Self::Planner(other.to_string()),
+        }
+    }
 }
 
 /// One repair: what broke, what was done, how long it took, how much of the plan stayed.
@@ -48,7 +95,7 @@ pub struct Repair {
     pub assignments: f64,
     /// Whether the repaired plan replays from the current state (every request asked
     /// again on the changed world) and covers every goal; else why not.
-    pub valid: Result<(), String>,
+    pub valid: Result<(), RepairError>,
     /// Replanning from scratch on the same state, for comparison (when asked).
     pub replan: Option<Replan>,
 }
@@ -169,11 +216,10 @@ fn replay_kept(
     state: &mut htn_core::State,
     poses: &mut Poses,
     steps: &[Step<Trajectory>],
-) -> Result<Vec<Step<Trajectory>>, String> {
+) -> Result<Vec<Step<Trajectory>>, ReplayError> {
     let objects = ex.mission().problem.objects.clone();
     super::pinned::replay_pinned(&mut ex.geo, &objects, state, poses, steps, graphs, |_, _| ())
         .map(|r| r.steps)
-        .map_err(|e| e.to_string())
 }
 
 /// Plans `tasks` (in order) from `state`/`poses` on the executor's planner.
@@ -182,7 +228,7 @@ fn plan_tasks(
     state: &htn_core::State,
     poses: &Poses,
     tasks: Vec<Task>,
-) -> Result<Plan<Trajectory>, String> {
+) -> Result<Plan<Trajectory>, RepairError> {
     let mission = ex.mission();
     let problem = Problem {
         schema: mission.problem.schema,
@@ -194,13 +240,12 @@ fn plan_tasks(
     };
     // Stands in while the search owns the planner (no graph is built for it).
     let placeholder =
-        crate::geometric::GeometricPlanner::new(geo_planner::GeoPlanner::new(ex.world.clone()), &problem)
-            .map_err(|e| e.to_string())?;
+        htn_geo::geometric::GeometricPlanner::new(geo_planner::GeoPlanner::new(ex.world.clone()), &problem)?;
     let geo = std::mem::replace(&mut ex.geo, placeholder);
     let mut planner = Planner::new(geo).with_config(ex.config());
     let result = planner.plan(&problem, poses.clone());
     ex.geo = planner.path_planner;
-    result.map(|s| s.plan).map_err(|f| f.to_string())
+    Ok(result?.plan)
 }
 
 /// Share of `old` steps found (same action and arguments) in `new`, each matched once.
@@ -249,7 +294,7 @@ fn joined(ex: &Executor<'_>, remaining: Vec<Step<Trajectory>>, tree: Vec<TreeChi
 
 /// The rest of `ex`'s plan re-planned from scratch (every unexecuted subtree and every
 /// new goal, in plan order), with the tree's executed part kept.
-pub fn replan(ex: &mut Executor<'_>) -> Result<Plan<Trajectory>, String> {
+pub fn replan(ex: &mut Executor<'_>) -> Result<Plan<Trajectory>, RepairError> {
     let done = ex.done;
     let mut tasks = Vec::new();
     frontier(&ex.plan.tree, &ex.plan, done, &mut tasks);
@@ -365,7 +410,7 @@ pub fn repair(ex: &mut Executor<'_>, watch: &Watch) -> Repair {
             elapsed,
             stability: 0.0,
             assignments: 0.0,
-            valid: Err("no plan".to_owned()),
+            valid: Err(RepairError::NoPlan),
             replan: None,
         };
     };
@@ -436,27 +481,28 @@ fn advice(ex: &Executor<'_>, old: &[Step<Trajectory>], new: Option<&Plan<Traject
 /// Re-checks the plan's remaining steps from the current state by replaying them on a
 /// fresh path planner of the current world (every request asked again), their motions
 /// free of the world's obstacles, and every goal covered by the tree.
-pub fn check(ex: &Executor<'_>) -> Result<(), String> {
-    let mut fresh = planner_on(&ex.world, &ex.mission().problem).map_err(|e| e.to_string())?;
+pub fn check(ex: &Executor<'_>) -> Result<(), RepairError> {
+    let mut fresh = planner_on(&ex.world, &ex.mission().problem)?;
     let (mut state, mut poses) = (ex.state.clone(), ex.poses.clone());
     let objects = &ex.mission().problem.objects;
     let steps = ex.remaining();
-    replay(&mut fresh, objects, &mut state, &mut poses, steps, |_, _, _| None).map_err(|e| e.to_string())?;
+    replay(&mut fresh, objects, &mut state, &mut poses, steps, |_, _, _| None)?;
     let graphs = graphs(ex);
     let mut at = ex.poses.clone();
     for s in steps {
-        at = reusable(s, &at, &graphs).map_err(|w| {
-            format!("{}: {}", ex.name(s), w.unwrap_or_else(|| "starts where no robot is".to_owned()))
+        at = reusable(s, &at, &graphs).map_err(|w| RepairError::Motion {
+            step: ex.name(s),
+            reason: w.unwrap_or_else(|| "starts where no robot is".to_owned()),
         })?;
     }
     let mut all = Vec::new();
     ex.plan.tree.iter().for_each(|c| c.steps_into(&mut all));
     all.sort_unstable();
     if !all.iter().copied().eq(0..ex.plan.steps.len()) {
-        return Err("the decomposition tree does not hold every step once".to_owned());
+        return Err(RepairError::Tree);
     }
     if !pending(ex).is_empty() {
-        return Err("a goal has no subtree".to_owned());
+        return Err(RepairError::Goal);
     }
     Ok(())
 }

@@ -17,9 +17,9 @@ use geo_planner::{GeoPlanner, World};
 use htn_core::{Domain, Plan, Planner, Problem, SearchConfig, State, Step, Task, TaskBody, TreeChild};
 use nalgebra::Point2;
 
-use crate::geometric::{GeometricPlanner, Poses, Trajectory};
+use htn_geo::geometric::{GeometricPlanner, Poses, Trajectory};
 pub use monitor::{Finding, Watch};
-pub use repair::{Repair, Strategy};
+pub use repair::{Repair, RepairError, Strategy};
 pub use scenario::{Event, Scenario, ScenarioError};
 
 /// What the executor works on: the domain, the mission as planned, its world, and the
@@ -128,7 +128,7 @@ pub enum ExecuteError {
     },
     /// The problem and the world disagree.
     #[error(transparent)]
-    Interface(#[from] crate::geometric::InterfaceError),
+    Interface(#[from] htn_geo::geometric::InterfaceError),
     /// The domain asks what the geometric planner cannot plan.
     #[error(transparent)]
     Contract(#[from] htn_core::ContractError),

@@ -207,11 +207,20 @@ pub(crate) struct Context<'a, P: PathPlanner> {
     pub state: State,
     /// What each set of routes planned gave: the breaches, or why there is no plan.
     pub memo: HashMap<Vec<Vec<usize>>, Result<Vec<Breach>, String>>,
+    /// The caller's `record_tree`, given back when the selection ends.
+    record_tree: bool,
+}
+
+impl<P: PathPlanner> Drop for Context<'_, P> {
+    fn drop(&mut self) {
+        self.planner.config.record_tree = self.record_tree;
+    }
 }
 
 impl<'a, P: PathPlanner> Context<'a, P> {
     /// The context of a selection, its goals and budgets checked; the planner records
-    /// decomposition trees (a goal's end is read there).
+    /// decomposition trees while the context lives (a goal's end is read there), and
+    /// records them as the caller asked after.
     pub fn new(
         planner: &'a mut Planner<P>,
         problem: &'a Problem,
@@ -220,7 +229,7 @@ impl<'a, P: PathPlanner> Context<'a, P> {
         budgets: &'a Budgets,
     ) -> Result<Self, SelectionError> {
         validate(goals, budgets)?;
-        planner.config.record_tree = true;
+        let record_tree = std::mem::replace(&mut planner.config.record_tree, true);
         Ok(Self {
             planner,
             problem,
@@ -230,6 +239,7 @@ impl<'a, P: PathPlanner> Context<'a, P> {
             stats: SelectionStats::default(),
             state: problem.state.clone(),
             memo: HashMap::new(),
+            record_tree,
         })
     }
 
@@ -424,7 +434,8 @@ fn validate(goals: &[Goal], budgets: &Budgets) -> Result<(), SelectionError> {
 /// Chooses the goals to pursue and plans them: see the [module](self). The problem
 /// gives the objects and the start state; its own task network is not planned (the
 /// goals are). The planner's [`SearchConfig`](htn_core::SearchConfig) bounds each plan;
-/// `record_tree` is turned on (a goal's end is read in the tree).
+/// `record_tree` is on while it runs (a goal's end is read in the tree) and as the caller
+/// set it after.
 pub fn select<P: PathPlanner>(
     planner: &mut Planner<P>,
     problem: &Problem,
