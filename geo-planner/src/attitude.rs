@@ -218,11 +218,11 @@ pub(crate) struct Resolved {
 }
 
 fn bad(detail: impl Into<String>) -> Impossible {
-    Impossible::new(ImpossibleKind::InvalidRequest, detail)
+    Impossible::new(ImpossibleKind::Unsupported, detail)
 }
 
 fn empty(detail: impl Into<String>) -> Impossible {
-    Impossible::new(ImpossibleKind::RegionEmpty, detail)
+    Impossible::new(ImpossibleKind::EmptyRegion, detail)
 }
 
 fn angle_arc(name: &str, g: &AngleGoal) -> Result<Arc, Impossible> {
@@ -430,14 +430,14 @@ mod tests {
     fn contradictions() {
         let c = Some(Point2::new(0.0, 0.0));
         let e = Resolved::new(&AttitudeGoal::around(Point2::new(0., 0.), 3.0, 2.0), c, 1.0);
-        assert_eq!(e.unwrap_err().kind, ImpossibleKind::RegionEmpty);
+        assert_eq!(e.unwrap_err().kind, ImpossibleKind::EmptyRegion);
         let e = Resolved::new(
             &AttitudeGoal::reach(Point2::new(0., 0.)).with_bearing(AngleGoal::degrees(90., 5.)),
             c,
             1.0,
         );
-        assert_eq!(e.unwrap_err().kind, ImpossibleKind::RegionEmpty);
+        assert_eq!(e.unwrap_err().kind, ImpossibleKind::EmptyRegion);
         let e = Resolved::new(&AttitudeGoal::anywhere().with_speed(SpeedGoal::Exactly(2.0)), None, 1.0);
-        assert_eq!(e.unwrap_err().kind, ImpossibleKind::RegionEmpty);
+        assert_eq!(e.unwrap_err().kind, ImpossibleKind::EmptyRegion);
     }
 }

@@ -133,40 +133,61 @@ pub enum WorldError {
     },
 }
 
-/// Why a request cannot be satisfied. Exhaustive on purpose: the HTN interface maps each
-/// kind to its own `htn_core::ImpossibleKind`, one to one.
+/// Why a request cannot be satisfied: the same kinds, with the same names, as the task
+/// planner's `htn_core::ImpossibleKind` (the HTN bridge maps them one to one). Exhaustive
+/// on purpose: a new kind must be added on both sides, and the bridge's match says so.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ImpossibleKind {
-    /// The request is malformed: unknown robot or place, NaN, negative duration...
-    InvalidRequest,
     /// The constraints contradict each other (e.g. `min > max`, speed above max speed).
-    RegionEmpty,
+    #[serde(alias = "region_empty")]
+    EmptyRegion,
     /// The goal region exists but lies entirely inside obstacles or outside the bounds.
     RegionBlocked,
-    /// Free goal poses exist but no collision-free path reaches them.
-    Unreachable,
     /// The robot's current position is in collision (inside an inflated obstacle or
     /// out of the bounds).
     StartBlocked,
-    /// The straight behaviour leg collides from every admissible start pose tried.
-    LegBlocked,
+    /// Free goal poses exist but no collision-free path reaches them.
+    Unreachable,
+    /// The behaviour (its straight leg) collides from every admissible start pose tried.
+    #[serde(alias = "leg_blocked")]
+    BehaviourBlocked,
+    /// The request is malformed or names what the planner does not know: unknown robot
+    /// or place, NaN, negative duration...
+    #[serde(alias = "invalid_request")]
+    Unsupported,
 }
 
-/// A request that cannot be satisfied, with the reason kind and a human-readable detail.
+impl ImpossibleKind {
+    /// The kind as [`Impossible`]'s message spells it: the names these kinds had before
+    /// they took the task planner's, so that printed refusals stay as they were.
+    fn label(self) -> &'static str {
+        match self {
+            Self::EmptyRegion => "RegionEmpty",
+            Self::RegionBlocked => "RegionBlocked",
+            Self::StartBlocked => "StartBlocked",
+            Self::Unreachable => "Unreachable",
+            Self::BehaviourBlocked => "LegBlocked",
+            Self::Unsupported => "InvalidRequest",
+        }
+    }
+}
+
+/// A request that cannot be satisfied, with the reason kind and a human-readable reason.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, Error, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-#[error("impossible ({kind:?}): {detail}")]
+#[error("impossible ({}): {reason}", kind.label())]
 pub struct Impossible {
     /// The reason kind, for programs.
     pub kind: ImpossibleKind,
     /// The reason, for people.
-    pub detail: String,
+    #[serde(alias = "detail")]
+    pub reason: String,
 }
 
 impl Impossible {
     /// Builds an `Impossible` answer.
-    pub fn new(kind: ImpossibleKind, detail: impl Into<String>) -> Self {
-        Self { kind, detail: detail.into() }
+    pub fn new(kind: ImpossibleKind, reason: impl Into<String>) -> Self {
+        Self { kind, reason: reason.into() }
     }
 }

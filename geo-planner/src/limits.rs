@@ -180,6 +180,7 @@ impl fmt::Display for Stopped {
 
 /// A budgeted request that was refused or stopped.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum QueryError {
     /// The answer: the request cannot be satisfied (cached like any answer).
     #[error(transparent)]
@@ -192,6 +193,7 @@ pub enum QueryError {
 
 /// A budgeted graph build that failed or stopped.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum BuildError {
     /// The world or the radius cannot be used.
     #[error(transparent)]

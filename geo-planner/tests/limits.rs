@@ -111,7 +111,7 @@ fn refusals_stay_refusals_under_a_budget() {
     let s = pl.world().robot("r").unwrap().start;
     let ample = Budget::with_time_limit(Duration::from_secs(3600));
     let e = pl.within(&ample).attitude("nobody", &s, &AttitudeGoal::reach("o")).unwrap_err();
-    assert!(matches!(e, QueryError::Impossible(ref i) if i.detail.contains("nobody")), "{e:?}");
+    assert!(matches!(e, QueryError::Impossible(ref i) if i.reason.contains("nobody")), "{e:?}");
     let e = pl.within(&ample).shortest_path("r", &s.pose.position, &p(10., 10.)).unwrap_err();
     assert!(matches!(e, QueryError::Impossible(_)), "{e:?}");
     assert_eq!(pl.impossible_requests().len(), 2, "refusals are cached as without a budget");

@@ -262,7 +262,7 @@ proptest! {
                     check_end(&m.end)?;
                     prop_assert!(m.length >= (m.end.pose.position - from.pose.position).norm() - 1e-9);
                 }
-                Err(e) => prop_assert!(matches!(e.kind, ImpossibleKind::RegionBlocked | ImpossibleKind::Unreachable | ImpossibleKind::RegionEmpty), "{e}"),
+                Err(e) => prop_assert!(matches!(e.kind, ImpossibleKind::RegionBlocked | ImpossibleKind::Unreachable | ImpossibleKind::EmptyRegion), "{e}"),
             },
             Some(d) => match planner.attitude_then_behaviour("r0", &from, &goal, &Behaviour::straight(d)) {
                 Ok(m) => {
@@ -273,7 +273,7 @@ proptest! {
                     prop_assert!(((e - s).norm() - d * robot.max_speed).abs() < 1e-9);
                     prop_assert!(b.contains(&e, robot.radius - 1e-9));
                 }
-                Err(e) => prop_assert!(matches!(e.kind, ImpossibleKind::RegionBlocked | ImpossibleKind::Unreachable | ImpossibleKind::RegionEmpty | ImpossibleKind::LegBlocked), "{e}"),
+                Err(e) => prop_assert!(matches!(e.kind, ImpossibleKind::RegionBlocked | ImpossibleKind::Unreachable | ImpossibleKind::EmptyRegion | ImpossibleKind::BehaviourBlocked), "{e}"),
             },
         }
     }

@@ -86,19 +86,19 @@ fn impossible_kinds() {
     let pl = planner();
     let s = start(&pl);
     let kind = |g: AttitudeGoal| pl.attitude("r", &s, &g).unwrap_err().kind;
-    assert_eq!(kind(AttitudeGoal::around("east", 8.0, 5.0)), ImpossibleKind::RegionEmpty);
+    assert_eq!(kind(AttitudeGoal::around("east", 8.0, 5.0)), ImpossibleKind::EmptyRegion);
     assert_eq!(
         kind(AttitudeGoal::anywhere().with_speed(SpeedGoal::Exactly(9.0))),
-        ImpossibleKind::RegionEmpty
+        ImpossibleKind::EmptyRegion
     );
     assert_eq!(kind(AttitudeGoal::reach("in_box")), ImpossibleKind::RegionBlocked);
     assert_eq!(kind(AttitudeGoal::around("in_box", 0.0, 5.0)), ImpossibleKind::RegionBlocked);
     assert_eq!(kind(AttitudeGoal::reach("sealed")), ImpossibleKind::Unreachable);
-    assert_eq!(kind(AttitudeGoal::reach("nowhere")), ImpossibleKind::InvalidRequest);
-    assert_eq!(kind(AttitudeGoal::reach(p(f64::NAN, 1.0))), ImpossibleKind::InvalidRequest);
+    assert_eq!(kind(AttitudeGoal::reach("nowhere")), ImpossibleKind::Unsupported);
+    assert_eq!(kind(AttitudeGoal::reach(p(f64::NAN, 1.0))), ImpossibleKind::Unsupported);
     assert_eq!(
         pl.attitude("ghost", &s, &AttitudeGoal::reach("east")).unwrap_err().kind,
-        ImpossibleKind::InvalidRequest
+        ImpossibleKind::Unsupported
     );
     let inside = RobotState::at(p(50., 50.), 0.0);
     assert_eq!(
@@ -114,7 +114,7 @@ fn impossible_kinds() {
             &Behaviour::straight(100.0),
         )
         .unwrap_err();
-    assert_eq!(e.kind, ImpossibleKind::LegBlocked);
+    assert_eq!(e.kind, ImpossibleKind::BehaviourBlocked);
     assert!(pl.stats().impossible_stored >= 8);
     assert!(!pl.impossible_requests().is_empty());
 }
@@ -146,11 +146,11 @@ fn standalone_behaviour() {
     let ok = pl.behaviour("r", &s, &Behaviour::straight(10.0)).unwrap();
     assert!((ok.end.pose.position - p(30., 50.)).norm() < 1e-9);
     let e = pl.behaviour("r", &s, &Behaviour::straight(20.0)).unwrap_err();
-    assert_eq!(e.kind, ImpossibleKind::LegBlocked);
+    assert_eq!(e.kind, ImpossibleKind::BehaviourBlocked);
     let e = pl.behaviour("r", &s, &Behaviour::straight(-1.0)).unwrap_err();
-    assert_eq!(e.kind, ImpossibleKind::InvalidRequest);
+    assert_eq!(e.kind, ImpossibleKind::Unsupported);
     let e = pl.behaviour("r", &s, &Behaviour::straight_at(1.0, 5.0)).unwrap_err();
-    assert_eq!(e.kind, ImpossibleKind::RegionEmpty);
+    assert_eq!(e.kind, ImpossibleKind::EmptyRegion);
 }
 
 #[test]
@@ -191,7 +191,7 @@ fn behaviour_anywhere_moves_to_a_free_leg() {
     let s = RobotState { speed: 2.0, ..pl.world().robot("r").unwrap().start };
     assert_eq!(
         pl.behaviour("r", &s, &Behaviour::straight(10.0)).unwrap_err().kind,
-        ImpossibleKind::LegBlocked
+        ImpossibleKind::BehaviourBlocked
     );
     let goal = AttitudeGoal::anywhere().with_heading(AngleGoal::degrees(0.0, 0.0)).with_speed(SpeedGoal::Max);
     let m = pl.attitude_then_behaviour("r", &s, &goal, &Behaviour::straight(10.0)).unwrap();

@@ -292,10 +292,10 @@ fn a_1e300_heading_is_wrapped_in_the_world_and_in_messages() {
     let mut far = start;
     far.pose.heading = 1e300;
     let e = planner.behaviour("r", &far, &Behaviour::straight_at(50.0, 1.0)).unwrap_err();
-    says(&e.detail, &["the 50 m leg at heading ", "° from (5, 1) collides"]);
+    says(&e.reason, &["the 50 m leg at heading ", "° from (5, 1) collides"]);
     let deg: f64 =
-        e.detail.split("heading ").nth(1).and_then(|r| r.split('°').next()).unwrap().parse().unwrap();
-    assert!(deg > -180.0 && deg <= 180.0, "{}", e.detail);
+        e.reason.split("heading ").nth(1).and_then(|r| r.split('°').next()).unwrap().parse().unwrap();
+    assert!(deg > -180.0 && deg <= 180.0, "{}", e.reason);
     let leg = planner.behaviour("r", &start, &Behaviour::straight(0.5)).unwrap();
     assert!(leg.end.pose.heading.abs() <= std::f64::consts::PI);
 }

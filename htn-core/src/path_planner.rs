@@ -27,7 +27,8 @@ pub struct Satisfied<Geometry, Path> {
     pub geometry: Geometry,
 }
 
-/// Why a geometric request cannot be satisfied.
+/// Why a geometric request cannot be satisfied. geo-planner's `ImpossibleKind` has the
+/// same kinds by the same names (the bridge maps them one to one).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ImpossibleKind {
@@ -43,7 +44,7 @@ pub enum ImpossibleKind {
     /// The behaviour (e.g. a straight leg) collides or leaves the map.
     BehaviourBlocked,
     /// The request names an object the path planner does not know, or a property it
-    /// cannot measure.
+    /// cannot measure, or is malformed (a NaN, a negative duration).
     Unsupported,
 }
 

@@ -117,6 +117,7 @@ pub struct Executor<'a> {
 
 /// Everything the executor can refuse before running.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ExecuteError {
     /// The world, changed by an event, is no longer a valid map.
     #[error("event {event}: {source}")]

@@ -101,6 +101,7 @@ impl Event {
 
 /// A scenario file that cannot be used.
 #[derive(Clone, Debug, Error, PartialEq)]
+#[non_exhaustive]
 pub enum ScenarioError {
     /// Not TOML, or not a scenario (an unknown key or kind: the message lists the known
     /// ones, with a did-you-mean).

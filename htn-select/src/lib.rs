@@ -154,6 +154,7 @@ pub struct Selection<Path> {
 
 /// A selection refused before any search.
 #[derive(Debug, Error, PartialEq)]
+#[non_exhaustive]
 pub enum SelectionError {
     /// A utility is negative, infinite or NaN.
     #[error("goal {goal} has utility {value}: a utility is a finite number >= 0")]

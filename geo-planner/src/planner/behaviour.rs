@@ -48,7 +48,7 @@ impl GeoPlanner {
             let b = a + dir(h) * length;
             if !g.cs.segment_free(a, b) {
                 return Err(Impossible::new(
-                    ImpossibleKind::LegBlocked,
+                    ImpossibleKind::BehaviourBlocked,
                     format!(
                         "the {length} m leg at heading {}° from ({}, {}) collides",
                         h.to_degrees(),
@@ -71,7 +71,7 @@ pub(crate) fn leg_length(robot: &Robot, b: &Behaviour, speed: f64) -> Result<f64
     }
     if !speed.is_finite() || speed < 0.0 || speed > robot.max_speed {
         return Err(Impossible::new(
-            ImpossibleKind::RegionEmpty,
+            ImpossibleKind::EmptyRegion,
             format!("leg speed {speed} outside [0, max_speed {}]", robot.max_speed),
         ));
     }

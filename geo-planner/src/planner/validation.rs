@@ -1,4 +1,4 @@
-//! Checks on request inputs: a malformed request is an [`ImpossibleKind::InvalidRequest`]
+//! Checks on request inputs: a malformed request is an [`ImpossibleKind::Unsupported`]
 //! answer, never a panic.
 
 use crate::error::{Impossible, ImpossibleKind};
@@ -6,7 +6,7 @@ use crate::world::RobotState;
 
 /// A refusal for a malformed request.
 pub(crate) fn invalid(detail: impl Into<String>) -> Impossible {
-    Impossible::new(ImpossibleKind::InvalidRequest, detail)
+    Impossible::new(ImpossibleKind::Unsupported, detail)
 }
 
 /// The robot state a request starts from must be finite.

@@ -90,7 +90,7 @@ impl GeoPlanner {
         for t in targets {
             match self.attitude_in(c, robot, from, &AttitudeGoal::reach(t.clone())) {
                 Ok(m) => out.push(Some(m.length)),
-                Err(Refusal::No(e)) if e.kind != ImpossibleKind::InvalidRequest => out.push(None),
+                Err(Refusal::No(e)) if e.kind != ImpossibleKind::Unsupported => out.push(None),
                 Err(e) => return Err(e),
             }
         }
@@ -112,7 +112,7 @@ impl GeoPlanner {
     ) -> Result<(Motion, Option<Leg>), Refusal<C::Stop>> {
         let model = robot.model();
         let Some(turn) = model.turn_radius() else {
-            return Err(Impossible::new(ImpossibleKind::InvalidRequest, "internal: holonomic robot").into());
+            return Err(Impossible::new(ImpossibleKind::Unsupported, "internal: holonomic robot").into());
         };
         let g = self.graph_in(robot.radius + MARGIN, c)?;
         let cs = &g.cs;
@@ -181,11 +181,11 @@ impl GeoPlanner {
                 )
             } else if !any_heading {
                 (
-                    ImpossibleKind::RegionEmpty,
+                    ImpossibleKind::EmptyRegion,
                     "no heading satisfies the bearing and heading constraints together",
                 )
             } else {
-                (ImpossibleKind::LegBlocked, "every free goal pose tried has a colliding behaviour leg")
+                (ImpossibleKind::BehaviourBlocked, "every free goal pose tried has a colliding behaviour leg")
             };
             return Err(Impossible::new(kind, detail).into());
         }

@@ -369,6 +369,7 @@ pub struct Resolution {
 
 /// Two robots' disks cannot be kept apart by waiting or a detour.
 #[derive(Clone, Copy, Debug, PartialEq, Error)]
+#[non_exhaustive]
 pub enum MeetError {
     /// Neither may wait for the other, and no detour goes round: one stands in the
     /// other's way for good where no path avoids it (a pose the other must reach, starts

@@ -64,6 +64,7 @@ fn lines(points: &[Point2<f64>]) -> Vec<Segment> {
 
 /// The problem and the world disagree.
 #[derive(Clone, Debug, PartialEq, Eq, Error)]
+#[non_exhaustive]
 pub enum InterfaceError {
     /// An object of a geometric concept that the world does not have.
     #[error(
@@ -79,6 +80,7 @@ pub enum InterfaceError {
 
 /// Preparing the geometry before a search failed or ran out of time.
 #[derive(Clone, Debug, PartialEq, Error)]
+#[non_exhaustive]
 pub enum PrepareError {
     /// The budget ran out while a visibility graph was built (nothing half-built is
     /// kept: preparing again with more time starts afresh).
@@ -108,18 +110,18 @@ fn refuse(kind: ImpossibleKind, reason: impl Into<String>) -> Impossible {
     Impossible::new(kind, reason)
 }
 
-/// geo-planner's refusal kinds are the task planner's, one to one.
+/// geo-planner's refusal kinds are the task planner's, one to one and by the same names.
 fn from_geo(e: geo_planner::Impossible) -> Impossible {
     use geo_planner::ImpossibleKind as G;
     let kind = match e.kind {
-        G::InvalidRequest => ImpossibleKind::Unsupported,
-        G::RegionEmpty => ImpossibleKind::EmptyRegion,
+        G::EmptyRegion => ImpossibleKind::EmptyRegion,
         G::RegionBlocked => ImpossibleKind::RegionBlocked,
         G::StartBlocked => ImpossibleKind::StartBlocked,
         G::Unreachable => ImpossibleKind::Unreachable,
-        G::LegBlocked => ImpossibleKind::BehaviourBlocked,
+        G::BehaviourBlocked => ImpossibleKind::BehaviourBlocked,
+        G::Unsupported => ImpossibleKind::Unsupported,
     };
-    Impossible::new(kind, e.detail)
+    Impossible::new(kind, e.reason)
 }
 
 /// The objects of an operator's form, for the domain check.
@@ -286,6 +288,11 @@ impl GeometricPlanner {
         self.geo.within(budget).prepare().map_err(|e| match e {
             QueryError::Stopped(s) => PrepareError::Stopped(s),
             QueryError::Impossible(i) => PrepareError::Impossible(i),
+            // A refusal geo-planner adds later keeps its own words.
+            other => PrepareError::Impossible(geo_planner::Impossible::new(
+                geo_planner::ImpossibleKind::Unsupported,
+                other.to_string(),
+            )),
         })
     }
 
