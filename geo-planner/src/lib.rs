@@ -50,8 +50,6 @@
 //! * Kinematics ([`kinematics`], [`vehicle`]): holonomic robots with a turn-in-place
 //!   cost (the default), Dubins (forward only) and Reeds-Shepp (forward and reverse)
 //!   vehicles with a minimum turning radius, whose paths are [`Segment`]s (lines and arcs).
-//! * [`waypoint_graph`]: a plain graph planner over named waypoints with per-agent
-//!   edges (for symbolic domains such as IPC Rovers).
 //! * [`svg`]: pictures; [`generate`]: seeded random maps.
 //!
 //! Public types use nalgebra (`Point2<f64>`, `Isometry2<f64>` via [`Pose`]); parry's glam
@@ -79,7 +77,6 @@ pub mod svg;
 mod sweep;
 pub mod vehicle;
 pub mod visibility;
-pub mod waypoint_graph;
 pub mod world;
 
 pub use attitude::{AngleGoal, AttitudeGoal, DistanceRange, SpeedGoal, Target};

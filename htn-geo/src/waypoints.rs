@@ -220,3 +220,28 @@ impl PathPlanner for WaypointPlanner {
             .ok_or_else(|| Impossible::new(ImpossibleKind::Unreachable, "no traversable path"))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Per-robot directed edges, weights summed, one tree per (robot, source) reused.
+    #[test]
+    fn per_robot_directed_weighted() {
+        let (r1, r2, a, b, c) = (Sym(0), Sym(1), Sym(10), Sym(11), Sym(12));
+        let mut g = WaypointPlanner::new();
+        g.add_edge(r1, a, b, 5);
+        g.add_edge(r1, b, c, 5);
+        g.add_edge(r2, a, c, 6);
+        let (i1, i2) = (g.robot_index(r1).unwrap(), g.robot_index(r2).unwrap());
+        assert_eq!(g.shortest_path(i1, a, c), Some((vec![a, b, c], 10)));
+        assert_eq!(g.distance(i2, a, c), Some(6));
+        // Directed: no way back; another robot's edges are not this one's.
+        assert_eq!(g.distance(i1, c, a), None);
+        assert_eq!(g.distance(i2, a, b), None);
+        assert_eq!(g.distance(i1, a, a), Some(0));
+        assert_eq!(g.distance(i1, a, b), Some(5));
+        assert!(g.tree_hits >= 1);
+        assert_eq!(g.trees_built, 3);
+    }
+}
