@@ -1,5 +1,5 @@
-//! Online execution: a deterministic simulation that runs a plan step by step on the
-//! geometric planner's world, applies a [`Scenario`]'s events (obstacles, closed zones,
+//! `htn-exec`, online execution: a deterministic simulation that runs a plan step by
+//! step on the geometric planner's world, applies a [`Scenario`]'s events (obstacles, closed zones,
 //! slower robots, failed actions, new tasks), watches the rest of the plan after each
 //! one ([`monitor`]) and mends it ([`repair`]) from where the robots stand.
 //!
@@ -7,6 +7,66 @@
 //! re-decomposes the smallest subtree that holds the broken step and keeps the executed
 //! prefix and the other subtrees (the stable plan repair of Goldman, Kuter and Freedman,
 //! 2020), and replans the rest from scratch only when that fails.
+//!
+//! A rover visits two places; a rock falls on its way to the second one, and the plan is
+//! mended from where the rover stands:
+//!
+//! ```
+//! # extern crate htn_core as htn; // the macros name the runtime `::htn::__private`
+//! use geo_planner::{Pose, Robot, World};
+//! use htn_core::prelude::*;
+//! use htn_exec::{Executor, Mission, Ran, Scenario};
+//! use nalgebra::Point2;
+//!
+//! htn_macros::domain! {
+//!     name: "rounds",
+//!     types: { Rover: robot, Spot: place },
+//!     predicates: { seen(Spot) },
+//!     tasks: [look],
+//! }
+//!
+//! htn_macros::operator! {
+//!     pub look(r: Rover, s: Spot) { attitude: [reach(r, s)], add: [seen(s)] }
+//! }
+//!
+//! let mut b = ProblemBuilder::new(&SCHEMA)?;
+//! let r1 = b.add_object::<Rover>("r1")?;
+//! let a = b.add_object::<Spot>("A")?;
+//! let c = b.add_object::<Spot>("B")?;
+//! b.add_task(look(r1, a))?;
+//! b.add_task(look(r1, c))?;
+//! let problem = b.build();
+//!
+//! let p = Point2::new;
+//! let world = World::builder(p(0.0, 0.0), p(100.0, 100.0))
+//!     .robot(Robot::new("r1", 1.0, 2.0, Pose::new(p(10.0, 50.0), 0.0)))
+//!     .objective("A", p(30.0, 50.0))
+//!     .objective("B", p(90.0, 50.0))
+//!     .build()?;
+//!
+//! let mission = Mission { domain: &DOMAIN, problem, world, config: SearchConfig::default() };
+//! let scenario = Scenario::parse(
+//!     r#"
+//!     name = "a rock on the way to B"
+//!     [[event]]
+//!     kind = "obstacle"
+//!     t = 12.0
+//!     name = "rock"
+//!     vertices = [[55, 45], [65, 45], [65, 55], [55, 55]]
+//!     "#,
+//!     "rock.toml",
+//! )?;
+//! let run = Executor::new(&mission)?.run(&scenario)?;
+//! assert!(run.goals_reached);
+//! assert_eq!(run.repairs.len(), 1);
+//! assert!(run.repairs[0].valid.is_ok(), "{}", run.repairs[0].explanation);
+//! // The drive to B was stopped by the rock, then driven again around it.
+//! let done: Vec<(&str, &Ran)> = run.executed.iter().map(|e| (e.action.as_str(), &e.ran)).collect();
+//! let b = "(look r1 B)";
+//! assert_eq!(done, [("(look r1 A)", &Ran::Done), (b, &Ran::Interrupted), (b, &Ran::Done)]);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+#![warn(missing_docs)]
 
 pub mod monitor;
 mod pinned;

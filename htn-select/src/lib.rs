@@ -1,8 +1,55 @@
-//! Goal selection: more goals than time, energy or distance allows. Each goal is a task
-//! with a utility (and optionally a deadline); the mission has budgets (a deadline, a
-//! distance, each robot's energy as a numeric fluent). [`select`] chooses the subset of
+//! `htn-select`, goal selection: more goals than time, energy or distance allows. Each
+//! goal is a task with a utility (and optionally a deadline); the mission has budgets (a
+//! deadline, a distance, each robot's energy as a numeric fluent). [`select`] chooses the subset of
 //! goals of highest total utility whose plan keeps every budget, and says for each goal
 //! it dropped why, and what would make room for it.
+//!
+//! One rover, two spots one hop either side of home, a deadline that leaves time for one:
+//!
+//! ```
+//! # extern crate htn_core as htn; // the macros name the runtime `::htn::__private`
+//! use htn_core::prelude::*;
+//! use htn_geo::WaypointPlanner;
+//! use htn_select::{Budgets, Goal, Limits, select};
+//!
+//! htn_macros::domain! {
+//!     name: "errands",
+//!     types: { Rover: robot, Spot: place },
+//!     predicates: { seen(Spot) },
+//!     tasks: [look],
+//! }
+//!
+//! htn_macros::operator! {
+//!     pub look(r: Rover, s: Spot) { attitude: [reach(r, s)], add: [seen(s)] }
+//! }
+//!
+//! let mut b = ProblemBuilder::new(&SCHEMA)?;
+//! let r1 = b.add_object::<Rover>("r1")?;
+//! let home = b.add_object::<Spot>("home")?;
+//! let west = b.add_object::<Spot>("west")?;
+//! let east = b.add_object::<Spot>("east")?;
+//! let problem = b.build();
+//! let mut roads = WaypointPlanner::new();
+//! for spot in [west, east] {
+//!     roads.add_edge(r1.sym(), home.sym(), spot.sym(), 1);
+//!     roads.add_edge(r1.sym(), spot.sym(), home.sym(), 1);
+//! }
+//!
+//! // A hop takes a second: by the 2 s deadline the rover sees one spot, the one worth more.
+//! let goals = [
+//!     Goal { task: look(r1, west).task(), utility: 2.0, deadline: None },
+//!     Goal { task: look(r1, east).task(), utility: 3.0, deadline: None },
+//! ];
+//! let budgets = Budgets { deadline: Some(2.0), ..Budgets::default() };
+//! let mut planner = Planner::for_domain(roads, &DOMAIN)?;
+//! let start = vec![home.sym()];
+//! let chosen = select(&mut planner, &problem, &start, &goals, &budgets, &Limits::default())?;
+//! assert_eq!(chosen.chosen, [1]);
+//! assert_eq!(chosen.solution.expect("a plan").to_string(), "(look r1 east)\n");
+//! assert_eq!(chosen.dropped.len(), 1); // west, with why and what would make room for it
+//! assert!(!planner.config.record_tree, "the caller's configuration is left as it was");
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 //!
 //! How, anytime:
 //! 1. every goal is planned alone (the real planner): what fails is *unreachable*, what
@@ -25,6 +72,8 @@
 //! routes unordered with each other), so the plan checked is the route the model
 //! priced. [`plan_subset`] plans any subset the same way (the `oversubscribed` example
 //! finds the exact optimum with it, over every subset).
+
+#![warn(missing_docs)]
 
 mod explain;
 mod model;
@@ -219,31 +268,6 @@ impl<P: PathPlanner> Drop for Context<'_, P> {
 }
 
 impl<'a, P: PathPlanner> Context<'a, P> {
-    /// The context of a selection, its goals and budgets checked; the planner records
-    /// decomposition trees while the context lives (a goal's end is read there), and
-    /// records them as the caller asked after.
-    pub fn new(
-        planner: &'a mut Planner<P>,
-        problem: &'a Problem,
-        geometry: &'a P::Geometry,
-        goals: &'a [Goal],
-        budgets: &'a Budgets,
-    ) -> Result<Self, SelectionError> {
-        validate(goals, budgets)?;
-        let record_tree = std::mem::replace(&mut planner.config.record_tree, true);
-        Ok(Self {
-            planner,
-            problem,
-            geometry,
-            goals,
-            budgets,
-            stats: SelectionStats::default(),
-            state: problem.state.clone(),
-            memo: HashMap::new(),
-            record_tree,
-        })
-    }
-
     /// Plans `network` from the problem's start.
     pub fn plan(&mut self, network: Network) -> Result<Solution<P::Path>, Failure> {
         let problem = Problem {
@@ -446,8 +470,7 @@ pub fn select<P: PathPlanner>(
     limits: &Limits,
 ) -> Result<Selection<P::Path>, SelectionError> {
     let started = Instant::now();
-    let mut cx = Context::new(planner, problem, geometry, goals, budgets)?;
-    let model = Model::probe(&mut cx);
+    let SubsetPlanner { mut cx, model } = SubsetPlanner::new(planner, problem, geometry, goals, budgets)?;
     let greedy = model.greedy(&mut cx);
     let greedy_time = started.elapsed();
     let greedy_utility = model.utility(&greedy.chosen);
@@ -491,7 +514,21 @@ impl<'a, P: PathPlanner> SubsetPlanner<'a, P> {
         goals: &'a [Goal],
         budgets: &'a Budgets,
     ) -> Result<Self, SelectionError> {
-        let mut cx = Context::new(planner, problem, geometry, goals, budgets)?;
+        validate(goals, budgets)?;
+        // The planner records decomposition trees while the context lives (a goal's end
+        // is read there), and records them as the caller asked after.
+        let record_tree = std::mem::replace(&mut planner.config.record_tree, true);
+        let mut cx = Context {
+            planner,
+            problem,
+            geometry,
+            goals,
+            budgets,
+            stats: SelectionStats::default(),
+            state: problem.state.clone(),
+            memo: HashMap::new(),
+            record_tree,
+        };
         let model = Model::probe(&mut cx);
         Ok(Self { cx, model })
     }
