@@ -25,6 +25,18 @@ use std::collections::{BinaryHeap, HashMap};
 /// 0.2% of the world's size, so 50 doublings are far past any path).
 const MAX_GROWTHS: usize = 50;
 
+/// An attitude request once its goal is resolved: who moves, from where, to which region,
+/// and the behaviour's leg (its speed and length) when one must follow the motion.
+#[derive(Clone, Copy)]
+pub(crate) struct Ask<'a> {
+    pub(crate) robot: &'a Robot,
+    pub(crate) from: &'a RobotState,
+    pub(crate) res: &'a Resolved,
+    pub(crate) behaviour: Option<&'a Behaviour>,
+    pub(crate) leg_speed: Option<f64>,
+    pub(crate) leg_len: Option<f64>,
+}
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Stage {
     /// Closest region point of an anchor: the cost is exact if the segment is free.
@@ -118,16 +130,16 @@ impl GeoPlanner {
             (Some(b), Some(v)) => Some(leg_length(robot, b, v)?),
             _ => None,
         };
+        let ask = Ask { robot, from, res: &res, behaviour, leg_speed, leg_len };
         if robot.model().turn_radius().is_some() {
-            return self.solve_vehicle(c, robot, from, &res, behaviour, leg_speed, leg_len);
+            return self.solve_vehicle(c, &ask);
         }
         let g = self.paths_in(robot.radius, c)?;
         if g.mesh().is_none() {
             let tree = self.tree_in(&g, &from.pose.position, c)?;
             let mut seen = Seen::default();
             let all = f64::INFINITY;
-            return self
-                .solve_in(c, robot, from, &res, behaviour, leg_speed, leg_len, &g, &tree, all, &mut seen);
+            return self.solve_in(c, &ask, &g, &tree, all, &mut seen);
         }
         // On the mesh the exhaustive tree costs a search of the whole map: grow the tree
         // towards the region (a disc around the target holds it) out to a limit instead,
@@ -158,8 +170,7 @@ impl GeoPlanner {
             // every anchor for every region sample).
             let trusted = limit - 1e-6 * (1.0 + limit);
             let cut = if whole { f64::INFINITY } else { trusted };
-            let out =
-                self.solve_in(c, robot, from, &res, behaviour, leg_speed, leg_len, &g, &tree, cut, &mut seen);
+            let out = self.solve_in(c, &ask, &g, &tree, cut, &mut seen);
             let settled = match &out {
                 _ if whole => true,
                 Ok((m, _)) => m.length <= trusted,
@@ -182,21 +193,16 @@ impl GeoPlanner {
 
     /// The attitude search proper, on `tree` (whole or grown out to a limit), giving up
     /// once the cheapest candidate left costs more than `cut`.
-    #[allow(clippy::too_many_arguments)]
     fn solve_in<C: Checkpoint>(
         &self,
         c: &C,
-        robot: &Robot,
-        from: &RobotState,
-        res: &Resolved,
-        behaviour: Option<&Behaviour>,
-        leg_speed: Option<f64>,
-        leg_len: Option<f64>,
+        ask: &Ask<'_>,
         g: &Paths,
         tree: &ShortestPathTree,
         cut: f64,
         seen: &mut Seen,
     ) -> Result<(Motion, Option<Leg>), Refusal<C::Stop>> {
+        let Ask { robot, from, res, behaviour, leg_speed, leg_len } = *ask;
         let cs = &g.cs;
         let start = to_vec(&from.pose.position);
         let ext = &cs.extremities;
@@ -466,20 +472,10 @@ mod tests {
                 let g = pl.paths_in(robot.radius, &Unlimited).unwrap();
                 let tree = g.tree_from(s).unwrap();
                 let res = Resolved::new(&goal, Some(*t), robot.max_speed).unwrap();
+                let ask =
+                    Ask { robot, from: &from, res: &res, behaviour: None, leg_speed: None, leg_len: None };
                 let want = pl
-                    .solve_in(
-                        &Unlimited,
-                        robot,
-                        &from,
-                        &res,
-                        None,
-                        None,
-                        None,
-                        &g,
-                        &tree,
-                        f64::INFINITY,
-                        &mut Seen::default(),
-                    )
+                    .solve_in(&Unlimited, &ask, &g, &tree, f64::INFINITY, &mut Seen::default())
                     .map(|(m, _)| m.length)
                     .map_err(Refusal::into_impossible);
                 match (&got, &want) {

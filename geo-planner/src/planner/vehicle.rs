@@ -6,8 +6,9 @@
 use super::GeoPlanner;
 use super::answers::{Motion, Nearest};
 use super::behaviour::make_leg;
-use crate::attitude::{AttitudeGoal, Resolved, Target};
-use crate::behaviour::{Behaviour, Leg};
+use super::attitude::Ask;
+use crate::attitude::{AttitudeGoal, Target};
+use crate::behaviour::Leg;
 use crate::error::{Impossible, ImpossibleKind};
 use crate::geom::{angle_of, dir, to_point, wrap_angle};
 use crate::kinematics::curve_duration;
@@ -99,17 +100,12 @@ impl GeoPlanner {
 
     /// The attitude request for a vehicle with turning radius `turn_radius`: called by
     /// the attitude solver once the goal is resolved.
-    #[allow(clippy::too_many_arguments)]
     pub(crate) fn solve_vehicle<C: Checkpoint>(
         &self,
         c: &C,
-        robot: &Robot,
-        from: &RobotState,
-        res: &Resolved,
-        behaviour: Option<&Behaviour>,
-        leg_speed: Option<f64>,
-        leg_len: Option<f64>,
+        ask: &Ask<'_>,
     ) -> Result<(Motion, Option<Leg>), Refusal<C::Stop>> {
+        let Ask { robot, from, res, behaviour, leg_speed, leg_len } = *ask;
         let model = robot.model();
         let Some(turn) = model.turn_radius() else {
             return Err(Impossible::new(ImpossibleKind::Unsupported, "internal: holonomic robot").into());
