@@ -51,6 +51,39 @@ pub(crate) struct CSpace {
     pub(crate) extremities: Vec<Extremity>,
 }
 
+/// What is built on a configuration space (the visibility graph, the navigation mesh):
+/// [`built`] checks the radius and inflates the world the same way for each.
+pub(crate) trait OnCSpace: Sized {
+    /// A radius that is negative or not finite, refused in the structure's own words.
+    fn bad_radius(radius: f64) -> WorldError;
+
+    /// The structure on `cs` (`world` inflated by `radius`), asking `c` whether to go on.
+    fn on<C: Checkpoint>(
+        world: &World,
+        radius: f64,
+        cs: CSpace,
+        c: &C,
+    ) -> Result<Result<Self, WorldError>, C::Stop>;
+}
+
+/// `T` for a disk robot of `radius` on `world` (round corners in `arc_segments` segments
+/// per turn), asking `c` whether to go on: `Err` if stopped, `Ok(Err)` if the world or
+/// the radius cannot be used.
+pub(crate) fn built<T: OnCSpace, C: Checkpoint>(
+    world: &World,
+    radius: f64,
+    arc_segments: usize,
+    c: &C,
+) -> Result<Result<T, WorldError>, C::Stop> {
+    if !radius.is_finite() || radius < 0.0 {
+        return Ok(Err(T::bad_radius(radius)));
+    }
+    match CSpace::build_checked(world, radius, arc_segments, c)? {
+        Ok(cs) => T::on(world, radius, cs, c),
+        Err(e) => Ok(Err(e)),
+    }
+}
+
 impl CSpace {
     /// Inflates every obstacle of `world` by `radius` (>= 0).
     pub(crate) fn build(world: &World, radius: f64, arc_segments: usize) -> Result<Self, WorldError> {

@@ -2,7 +2,7 @@
 //! ("extremity") vertices of the inflated obstacles, edges only the bitangent segments
 //! between them that stay in free space. Start and goal points are joined per query.
 
-use crate::cspace::CSpace;
+use crate::cspace::{CSpace, OnCSpace, built};
 use crate::error::WorldError;
 use crate::geom::{to_point, to_vec};
 use crate::limits::{Budget, BuildError, Checkpoint, Unlimited, thousands};
@@ -53,6 +53,17 @@ pub struct VisibilityGraph {
     swept: usize,
 }
 
+/// The default builder ([`VisibilityGraph::build_with`], under a budget or not).
+impl OnCSpace for VisibilityGraph {
+    fn bad_radius(radius: f64) -> WorldError {
+        WorldError::NonPositive { item: "visibility graph".into(), field: "radius".into(), value: radius }
+    }
+
+    fn on<C: Checkpoint>(_: &World, _: f64, cs: CSpace, c: &C) -> Result<Result<Self, WorldError>, C::Stop> {
+        Self::build_bounded(cs, PER_VERTEX_BUDGET, c).map(Ok)
+    }
+}
+
 impl VisibilityGraph {
     /// Builds the graph for a robot of `radius` (>= 0; 0 is a point robot) with the
     /// default corner approximation ([`DEFAULT_ARC_SEGMENTS`](crate::DEFAULT_ARC_SEGMENTS)).
@@ -63,16 +74,7 @@ impl VisibilityGraph {
     /// Builds the graph, approximating round corners with at most `arc_segments`
     /// segments per full turn.
     pub fn build_with(world: &World, radius: f64, arc_segments: usize) -> Result<Self, WorldError> {
-        if !radius.is_finite() || radius < 0.0 {
-            return Err(WorldError::NonPositive {
-                item: "visibility graph".into(),
-                field: "radius".into(),
-                value: radius,
-            });
-        }
-        let cs = CSpace::build(world, radius, arc_segments)?;
-        let Ok(g) = Self::build_bounded(cs, PER_VERTEX_BUDGET, &Unlimited);
-        Ok(g)
+        Unlimited::done(built(world, radius, arc_segments, &Unlimited))
     }
 
     /// [`VisibilityGraph::build_with`] under a [`Budget`]: the deadline and the cancel
@@ -85,25 +87,7 @@ impl VisibilityGraph {
         arc_segments: usize,
         budget: &Budget,
     ) -> Result<Self, BuildError> {
-        Ok(Self::build_checked(world, radius, arc_segments, budget)??)
-    }
-
-    /// The default builder at a checkpoint: `Err` if stopped, `Ok(Err)` if the world or
-    /// the radius cannot be used.
-    pub(crate) fn build_checked<C: Checkpoint>(
-        world: &World,
-        radius: f64,
-        arc_segments: usize,
-        c: &C,
-    ) -> Result<Result<Self, WorldError>, C::Stop> {
-        if !radius.is_finite() || radius < 0.0 {
-            return Ok(Self::build_with(world, radius, arc_segments));
-        }
-        let cs = match CSpace::build_checked(world, radius, arc_segments, c)? {
-            Ok(cs) => cs,
-            Err(e) => return Ok(Err(e)),
-        };
-        Self::build_bounded(cs, PER_VERTEX_BUDGET, c).map(Ok)
+        Ok(built(world, radius, arc_segments, budget)??)
     }
 
     /// Builds the graph with an explicit [`BuildStrategy`]; every strategy yields the

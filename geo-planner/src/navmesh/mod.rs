@@ -29,7 +29,7 @@
 mod mesh;
 mod search;
 
-use crate::cspace::CSpace;
+use crate::cspace::{CSpace, OnCSpace, built};
 use crate::error::WorldError;
 use crate::geom::{to_point, to_vec};
 use crate::limits::{Checkpoint, Unlimited};
@@ -67,27 +67,23 @@ impl NavMesh {
 
     /// Builds the mesh with `arc_segments` segments per full turn of inflated corners.
     pub fn build_with(world: &World, radius: f64, arc_segments: usize) -> Result<Self, WorldError> {
-        Unlimited::done(Self::build_checked(world, radius, arc_segments, &Unlimited))
+        Unlimited::done(built(world, radius, arc_segments, &Unlimited))
+    }
+}
+
+/// Built by [`built`], which asks whether to go on while the obstacles are inflated; the
+/// mesh asks once more before the triangulation (which runs uninterrupted).
+impl OnCSpace for NavMesh {
+    fn bad_radius(radius: f64) -> WorldError {
+        WorldError::NonFinite { item: "robot radius".into(), field: format!("{radius}") }
     }
 
-    /// [`NavMesh::build_with`], asking `c` whether to go on while the obstacles are
-    /// inflated and before the triangulation (which runs uninterrupted).
-    pub(crate) fn build_checked<C: Checkpoint>(
+    fn on<C: Checkpoint>(
         world: &World,
         radius: f64,
-        arc_segments: usize,
+        cs: CSpace,
         c: &C,
     ) -> Result<Result<Self, WorldError>, C::Stop> {
-        if !radius.is_finite() || radius < 0.0 {
-            return Ok(Err(WorldError::NonFinite {
-                item: "robot radius".into(),
-                field: format!("{radius}"),
-            }));
-        }
-        let cs = match CSpace::build_checked(world, radius, arc_segments, c)? {
-            Ok(cs) => cs,
-            Err(e) => return Ok(Err(e)),
-        };
         c.check(|| format!("triangulating the free space of {} obstacle pieces", cs.pieces.len()))?;
         let rings: Vec<Vec<parry2d_f64::math::Vector>> = if radius == 0.0 {
             world.obstacles().iter().map(|o| o.vertices.iter().map(to_vec).collect()).collect()
@@ -99,7 +95,9 @@ impl NavMesh {
         };
         Ok(Ok(Self { bare: VisibilityGraph::bare(cs), mesh }))
     }
+}
 
+impl NavMesh {
     /// The robot radius the mesh was built for.
     pub fn radius(&self) -> f64 {
         self.cs().radius

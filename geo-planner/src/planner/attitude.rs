@@ -373,7 +373,10 @@ impl GeoPlanner {
                 "the goal region lies inside obstacles (inflated by the robot radius) or out of bounds",
             )
         } else if leg_blocked {
-            (ImpossibleKind::BehaviourBlocked, "every reachable goal pose tried has a colliding behaviour leg")
+            (
+                ImpossibleKind::BehaviourBlocked,
+                "every reachable goal pose tried has a colliding behaviour leg",
+            )
         } else if !any_reached {
             (ImpossibleKind::Unreachable, "free goal poses exist but none is reachable")
         } else {

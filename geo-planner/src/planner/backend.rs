@@ -7,6 +7,7 @@
 use super::GeoPlanner;
 use super::cache::lock;
 use super::validation::invalid;
+use crate::cspace::built;
 use crate::error::{Impossible, ImpossibleKind};
 use crate::limits::{Checkpoint, Refusal};
 use crate::navmesh::NavMesh;
@@ -112,7 +113,7 @@ impl GeoPlanner {
             return Ok(m.clone());
         }
         c.check(|| format!("building the navigation mesh for radius {radius}")).map_err(Refusal::Stopped)?;
-        let m = NavMesh::build_checked(&self.world, radius, self.config.arc_segments, c)
+        let m = built::<NavMesh, _>(&self.world, radius, self.config.arc_segments, c)
             .map_err(Refusal::Stopped)?
             .map_err(|e| invalid(e.to_string()))?;
         let m = Arc::new(m);

@@ -6,6 +6,7 @@
 use super::GeoPlanner;
 use super::answers::Answer;
 use super::validation::invalid;
+use crate::cspace::built;
 use crate::error::{Impossible, ImpossibleKind};
 use crate::limits::{Checkpoint, Refusal, Unlimited};
 use crate::shortest_path::ShortestPathTree;
@@ -46,7 +47,7 @@ impl GeoPlanner {
         if let Some(g) = graphs.get(&radius.to_bits()) {
             return Ok(g.clone());
         }
-        let g = VisibilityGraph::build_checked(&self.world, radius, self.config.arc_segments, c)
+        let g = built::<VisibilityGraph, _>(&self.world, radius, self.config.arc_segments, c)
             .map_err(Refusal::Stopped)?
             .map_err(|e| invalid(e.to_string()))?;
         let g = Arc::new(g);

@@ -5,8 +5,8 @@
 
 use super::GeoPlanner;
 use super::answers::{Motion, Nearest};
-use super::behaviour::make_leg;
 use super::attitude::Ask;
+use super::behaviour::make_leg;
 use crate::attitude::{AttitudeGoal, Target};
 use crate::behaviour::Leg;
 use crate::error::{Impossible, ImpossibleKind};

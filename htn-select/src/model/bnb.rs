@@ -187,4 +187,3 @@ impl<Path> Bnb<'_, '_, Path> {
         self.dfs(cx, depth + 1, routes, length, utility);
     }
 }
-
