@@ -47,7 +47,7 @@
 //! assert_eq!(chosen.chosen, [1]);
 //! assert_eq!(chosen.solution.expect("a plan").to_string(), "(look r1 east)\n");
 //! assert_eq!(chosen.dropped.len(), 1); // west, with why and what would make room for it
-//! assert!(!planner.config.record_tree, "the caller's configuration is left as it was");
+//! assert!(!planner.config.output.record_tree, "the caller's configuration is left as it was");
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
@@ -263,7 +263,7 @@ pub(crate) struct Context<'a, P: PathPlanner> {
 
 impl<P: PathPlanner> Drop for Context<'_, P> {
     fn drop(&mut self) {
-        self.planner.config.record_tree = self.record_tree;
+        self.planner.config.output.record_tree = self.record_tree;
     }
 }
 
@@ -517,7 +517,7 @@ impl<'a, P: PathPlanner> SubsetPlanner<'a, P> {
         validate(goals, budgets)?;
         // The planner records decomposition trees while the context lives (a goal's end
         // is read there), and records them as the caller asked after.
-        let record_tree = std::mem::replace(&mut planner.config.record_tree, true);
+        let record_tree = std::mem::replace(&mut planner.config.output.record_tree, true);
         let mut cx = Context {
             planner,
             problem,
