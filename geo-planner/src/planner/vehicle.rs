@@ -5,9 +5,10 @@
 
 use super::GeoPlanner;
 use super::answers::{Motion, Nearest};
+use super::attitude::Ask;
 use super::behaviour::make_leg;
-use crate::attitude::{AttitudeGoal, Resolved, Target};
-use crate::behaviour::{Behaviour, Leg};
+use crate::attitude::{AttitudeGoal, Target};
+use crate::behaviour::Leg;
 use crate::error::{Impossible, ImpossibleKind};
 use crate::geom::{angle_of, dir, to_point, wrap_angle};
 use crate::kinematics::curve_duration;
@@ -90,7 +91,7 @@ impl GeoPlanner {
         for t in targets {
             match self.attitude_in(c, robot, from, &AttitudeGoal::reach(t.clone())) {
                 Ok(m) => out.push(Some(m.length)),
-                Err(Refusal::No(e)) if e.kind != ImpossibleKind::InvalidRequest => out.push(None),
+                Err(Refusal::No(e)) if e.kind != ImpossibleKind::Unsupported => out.push(None),
                 Err(e) => return Err(e),
             }
         }
@@ -99,20 +100,15 @@ impl GeoPlanner {
 
     /// The attitude request for a vehicle with turning radius `turn_radius`: called by
     /// the attitude solver once the goal is resolved.
-    #[allow(clippy::too_many_arguments)]
     pub(crate) fn solve_vehicle<C: Checkpoint>(
         &self,
         c: &C,
-        robot: &Robot,
-        from: &RobotState,
-        res: &Resolved,
-        behaviour: Option<&Behaviour>,
-        leg_speed: Option<f64>,
-        leg_len: Option<f64>,
+        ask: &Ask<'_>,
     ) -> Result<(Motion, Option<Leg>), Refusal<C::Stop>> {
+        let Ask { robot, from, res, behaviour, leg_speed, leg_len } = *ask;
         let model = robot.model();
         let Some(turn) = model.turn_radius() else {
-            return Err(Impossible::new(ImpossibleKind::InvalidRequest, "internal: holonomic robot").into());
+            return Err(Impossible::new(ImpossibleKind::Unsupported, "internal: holonomic robot").into());
         };
         let g = self.graph_in(robot.radius + MARGIN, c)?;
         let cs = &g.cs;
@@ -181,11 +177,11 @@ impl GeoPlanner {
                 )
             } else if !any_heading {
                 (
-                    ImpossibleKind::RegionEmpty,
+                    ImpossibleKind::EmptyRegion,
                     "no heading satisfies the bearing and heading constraints together",
                 )
             } else {
-                (ImpossibleKind::LegBlocked, "every free goal pose tried has a colliding behaviour leg")
+                (ImpossibleKind::BehaviourBlocked, "every free goal pose tried has a colliding behaviour leg")
             };
             return Err(Impossible::new(kind, detail).into());
         }
