@@ -18,12 +18,9 @@ use std::time::{Duration, Instant};
 use htn::prelude::*;
 use htn::{Problem, TaskBody};
 
-#[path = "../tests/domains/delivery_hand.rs"]
-mod hand;
-#[path = "../tests/domains/delivery_macros.rs"]
-mod macros;
-#[path = "../tests/common/jumps.rs"]
-mod support;
+use htn_support::delivery::hand;
+use htn_support::delivery::macros;
+use htn_support::delivery::jumps as support;
 
 use support::Jumps;
 

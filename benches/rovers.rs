@@ -10,18 +10,11 @@ use std::time::{Duration, Instant};
 
 use htn::{Planner, SearchConfig};
 
-#[path = "../examples/rover/generate.rs"]
-mod generate;
-#[path = "../examples/rover/hybrid.rs"]
-mod hybrid;
-#[path = "../examples/rover/load.rs"]
-mod load;
-#[path = "../tests/domains/rovers_hybrid_hand.rs"]
-mod rovers_hybrid_hand;
-#[path = "../tests/domains/rovers_schema_hand.rs"]
-mod rovers_schema_hand;
-#[path = "../examples/rover/vocabulary.rs"]
-mod vocabulary;
+use htn_support::rovers::generate;
+use htn_support::rovers::hybrid;
+use htn_support::rovers::load;
+use htn_support::rovers::hand::hybrid as rovers_hybrid_hand;
+use htn_support::rovers::vocabulary;
 
 type GoalTask = fn(&str) -> Option<&'static htn::TaskDef>;
 

@@ -2,8 +2,7 @@
 //! built example and checks the exit code and that the message says what is wrong,
 //! where, and how to go on.
 
-#[path = "common/example_bin.rs"]
-mod example_bin;
+use htn_support::example_bin;
 
 use std::ffi::OsStr;
 use std::path::{Path, PathBuf};

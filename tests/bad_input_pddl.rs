@@ -2,7 +2,7 @@
 //! each case checks what the message says is wrong, where (`file:line:col`)
 //! and how to fix it.
 
-mod pddl_inputs;
+use htn_support::pddl_inputs;
 
 use std::path::PathBuf;
 

@@ -9,10 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::sync::OnceLock;
 
-mod common {
-    pub mod example_bin;
-}
-use common::example_bin::{self, Run};
+use htn_support::example_bin::{self, Run};
 
 /// The example binary, built once.
 fn rover_binary() -> &'static Path {

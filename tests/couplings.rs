@@ -1,8 +1,7 @@
 //! The seed's coupling table: the feedback and interleaved columns reproduced exactly,
 //! the hierarchical column of our model, and advice never costing planning requests.
 
-#[path = "../examples/couplings/experiment.rs"]
-mod experiment;
+use htn_support::couplings as experiment;
 
 use experiment::{Column, instance, run};
 

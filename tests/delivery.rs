@@ -1,16 +1,12 @@
 //! The hand-written delivery domain: unordered tasks, decompositions tried in order,
 //! backtracking over geometric refusals, limits and explanations.
 
-#[path = "domains/delivery_hand.rs"]
-mod delivery_hand;
-mod common {
-    pub mod jumps;
-}
+use htn_support::delivery::hand as delivery_hand;
 
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
-use common::jumps::Jumps;
+use htn_support::delivery::jumps::Jumps;
 use delivery_hand::*;
 use htn::prelude::*;
 use htn::{Blocker, Coupling, FailureKind, ImpossibleKind, MethodSemantics, ProblemError, RequestKind};

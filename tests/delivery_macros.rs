@@ -2,15 +2,10 @@
 //! same plans, costs and search statistics as the hand-written one
 //! (`domains/delivery_hand.rs`) on every scenario of `tests/delivery.rs`.
 
-#[path = "domains/delivery_hand.rs"]
-mod hand;
-#[path = "domains/delivery_macros.rs"]
-mod macros;
-mod common {
-    pub mod jumps;
-}
+use htn_support::delivery::hand;
+use htn_support::delivery::macros;
 
-use common::jumps::Jumps;
+use htn_support::delivery::jumps::Jumps;
 use htn::prelude::*;
 use htn::{MethodSemantics, Problem, Solution};
 

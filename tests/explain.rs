@@ -2,11 +2,7 @@
 //! satisfied, in the domain author's words, and the one before it that still held; a
 //! geometric refusal is still reported as such.
 
-#[path = "../examples/mission/domain.rs"]
-mod mission;
-mod common {
-    pub mod jumps;
-}
+use htn_support::mission::domain as mission;
 
 use htn::prelude::*;
 use htn::{Blocker, Failure, FailureKind, Problem};
@@ -232,7 +228,7 @@ fn the_geometric_blocker_is_still_reported() {
         b.add_task(photo(w.r1, w.w2)).unwrap();
     });
     let Ids { r1, w1, w2, .. } = w.ids;
-    let mut planner = common::jumps::Jumps::default();
+    let mut planner = htn_support::delivery::jumps::Jumps::default();
     planner.refused.insert((r1.sym(), w2.sym()));
     let geometry = vec![(r1.sym(), w1.sym())];
     let failure = Planner::new(planner).plan(&w.problem, geometry).unwrap_err();

@@ -3,7 +3,7 @@
 //! random mutations of valid Rovers files. No input may panic; every PDDL
 //! error must name a position inside the input.
 
-mod pddl_inputs;
+use htn_support::pddl_inputs;
 
 use std::path::{Path, PathBuf};
 

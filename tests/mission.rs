@@ -1,16 +1,10 @@
 //! The mission example's library side: mission files plan, the plan round-trips as JSON,
 //! an infeasible mission explains itself, and bad mission files say what is wrong.
 
-#[path = "../examples/mission/compare.rs"]
-mod compare;
-#[path = "../examples/mission/domain.rs"]
-mod domain;
-#[path = "../examples/mission/file.rs"]
-mod file;
-#[path = "../examples/mission/gantt.rs"]
-mod gantt;
-#[path = "../examples/mission/report.rs"]
-mod report;
+use htn_support::mission::compare;
+use htn_support::mission::file;
+use htn_support::mission::gantt;
+use htn_support::mission::report;
 
 use std::path::Path;
 

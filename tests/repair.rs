@@ -1,10 +1,8 @@
 //! Online execution and plan repair: the decomposition tree, every event kind, an
 //! impossible mission, an event during a behaviour leg, repairs re-checked by replay.
 
-#[path = "../examples/mission/domain.rs"]
-mod domain;
-#[path = "../examples/mission/file.rs"]
-mod file;
+use htn_support::mission::domain;
+use htn_support::mission::file;
 
 use htn::execute::{Executor, Mission, Ran, Run, Scenario, Strategy};
 use htn::{Planner, SearchConfig, TreeChild};

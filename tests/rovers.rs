@@ -1,24 +1,17 @@
 //! Every IPC-2002 Rovers problem is solved by the hybrid domain and each plan is valid
 //! for the PDDL domain, checked by the independent STRIPS checker.
 
-mod common;
+use htn_support::check as common;
 
-#[path = "../examples/rover/generate.rs"]
-mod generate;
-#[path = "../examples/rover/hybrid.rs"]
-mod hybrid;
-#[path = "../examples/rover/ipc.rs"]
-mod ipc;
-#[path = "../examples/rover/load.rs"]
-mod load;
-#[path = "domains/rovers_hybrid_hand.rs"]
-mod rovers_hybrid_hand;
-#[path = "domains/rovers_schema_hand.rs"]
-mod rovers_schema_hand;
-#[path = "../examples/rover/task_only.rs"]
-mod task_only;
-#[path = "../examples/rover/vocabulary.rs"]
-mod vocabulary;
+use htn_support::rovers::generate;
+use htn_support::rovers::hybrid;
+use htn_support::rovers::ipc;
+use htn_support::rovers::load;
+use htn_support::rovers::{domain_check, reach};
+use htn_support::rovers::hand::hybrid as rovers_hybrid_hand;
+use htn_support::rovers::hand::schema as rovers_schema_hand;
+use htn_support::rovers::task_only;
+use htn_support::rovers::vocabulary;
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -144,10 +137,10 @@ fn p20_without_a_way_to_waypoint23() -> String {
 }
 
 /// The unreachable goals of a problem text, and how long the check took.
-fn unreachable(src: &str) -> (Vec<load::reach::Unreachable>, Duration) {
+fn unreachable(src: &str) -> (Vec<reach::Unreachable>, Duration) {
     let parsed = htn::pddl::parse_problem(src).unwrap();
     let started = Instant::now();
-    let found = load::reach::unreachable_goals(&parsed);
+    let found = reach::unreachable_goals(&parsed);
     (found, started.elapsed())
 }
 
@@ -245,7 +238,7 @@ fn a_domain_that_differs_from_the_compiled_one_is_refused_with_the_differences()
     let compiled = htn::pddl::parse_domain(load::COMPILED_DOMAIN).unwrap();
     let differences = |edit: &dyn Fn(String) -> String| {
         let found = htn::pddl::parse_domain(&edit(load::COMPILED_DOMAIN.to_owned())).unwrap();
-        load::domain_check::differences("domain.pddl", &found, &compiled)
+        domain_check::differences("domain.pddl", &found, &compiled)
     };
     assert_eq!(differences(&|s| s), Vec::<String>::new());
     // Renamed parameters and reordered literals are the same domain.

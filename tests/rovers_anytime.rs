@@ -3,25 +3,13 @@
 //! so that the results do not depend on the machine; every plan is checked by the
 //! independent STRIPS checker.
 
-mod common {
-    pub mod strips;
-    pub mod temporal;
-}
+use htn_support::check as common;
 
-#[path = "../examples/rover/bound.rs"]
-mod bound;
-#[path = "../examples/rover/hybrid.rs"]
-mod hybrid;
-#[path = "../examples/rover/ipc.rs"]
-mod ipc;
-#[path = "../examples/rover/load.rs"]
-mod load;
-#[path = "../examples/rover/temporal.rs"]
-mod temporal;
-#[path = "../examples/rover/temporal_domain.rs"]
-mod temporal_domain;
-#[path = "../examples/rover/vocabulary.rs"]
-mod vocabulary;
+use htn_support::rovers::bound;
+use htn_support::rovers::hybrid;
+use htn_support::rovers::ipc;
+use htn_support::rovers::load;
+use htn_support::rovers::temporal;
 
 use std::path::{Path, PathBuf};
 

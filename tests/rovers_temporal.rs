@@ -4,19 +4,8 @@
 //! start, over all and at end, energy never short, one communication at a time on the
 //! lander's channel, goals reached. Skips when `../shared/benchmarks` is absent.
 
-mod common {
-    pub mod temporal;
-}
-#[path = "../examples/rover/hybrid.rs"]
-mod hybrid;
-#[path = "../examples/rover/load.rs"]
-mod load;
-#[path = "../examples/rover/temporal.rs"]
-mod temporal;
-#[path = "../examples/rover/temporal_domain.rs"]
-mod temporal_domain;
-#[path = "../examples/rover/vocabulary.rs"]
-mod vocabulary;
+use htn_support::check as common;
+use htn_support::rovers::temporal;
 
 use std::path::{Path, PathBuf};
 

@@ -2,10 +2,8 @@
 //! planner: a goal over budget alone, equal utilities, deadlines no plan meets, the best
 //! plan so far at a limit, the explanations' texts, and mission files with goals.
 
-#[path = "../examples/mission/domain.rs"]
-mod domain;
-#[path = "../examples/mission/file.rs"]
-mod file;
+use htn_support::mission::domain;
+use htn_support::mission::file;
 
 use htn::Planner;
 use htn::geometric::{GeometricPlanner, Poses};

@@ -2,12 +2,11 @@
 //! on the IPC-2002 Rovers set, and of the Rovers problem generator's witness
 //! plans (`examples/rover/generate.rs`) against it.
 
-mod common;
+use htn_support::check as common;
 
 // The generator is a module of the rover example; its witness plans are
 // checked here by the independent checker.
-#[path = "../examples/rover/generate.rs"]
-mod generate;
+use htn_support::rovers::generate;
 
 use std::path::PathBuf;
 

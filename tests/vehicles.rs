@@ -4,10 +4,8 @@
 //! parry against the raw obstacles), shared with geo-planner's tests but not the planner's
 //! code.
 
-#[path = "../examples/mission/domain.rs"]
-mod domain;
-#[path = "../geo-planner/tests/support/path_check.rs"]
-mod path_check;
+use htn_support::mission::domain;
+use htn_support::path_check;
 
 use domain::*;
 use geo_planner::vehicle::{Segment, samples};

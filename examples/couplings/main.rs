@@ -8,9 +8,8 @@
 //!
 //! Exit codes: 0 every run planned, 1 a run not planned (a limit names its flag), 2 usage.
 
-#[path = "../common/cli.rs"]
-mod cli;
-mod experiment;
+use htn_support::cli;
+use htn_support::couplings as experiment;
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;

@@ -16,14 +16,9 @@
 //! makespan, the sequential sum of the steps' durations, the waits and the detours.
 //! `--out DIR` also writes each mission's `mission-N.json`.
 
-#[path = "../common/cli.rs"]
-mod cli;
-#[path = "../mission/domain.rs"]
-mod domain;
-#[path = "../mission/file.rs"]
-mod file;
-#[path = "../mission/report.rs"]
-mod report;
+use htn_support::cli;
+use htn_support::mission::file;
+use htn_support::mission::report;
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};

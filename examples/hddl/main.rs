@@ -6,19 +6,16 @@
 //! ```
 //!
 //! HDDL domains become compiled Rust (the point: one code generator, checked at build
-//! time), so DOMAIN must be one of the domains compiled into this binary: the build
-//! script compiles every `domain*.hddl` under `HTN_HDDL_BENCHMARKS` (default
+//! time), so DOMAIN must be one of the domains compiled into this binary: htn-support's
+//! build script lists every `domain*.hddl` under `HTN_HDDL_BENCHMARKS` (default
 //! `../shared/benchmarks/hddl-ipc2020`) and the example picks the one whose text equals
 //! DOMAIN's. Problems are read at run time. Exit codes: 0 planned, 1 no plan or a bad
 //! input, 2 usage (101 a panic, as for any Rust program).
 
-// The example's `main` is C's (see `main` below): std's own start-up is skipped.
-#![no_main]
-
-#[path = "../common/cli.rs"]
-mod cli;
+use htn_support::cli;
 
 use std::path::{Path, PathBuf};
+use std::process::ExitCode;
 use std::time::Duration;
 
 use anyhow::{Result, bail};
@@ -26,7 +23,7 @@ use clap::Parser;
 use htn::pddl::hddl::{self, Compiled};
 use htn::{Failure, FailureKind, NoGeometry, Planner, SearchConfig};
 
-include!(concat!(env!("OUT_DIR"), "/hddl_domains.rs"));
+htn_support::compiled_hddl_domains!();
 
 /// Plans an HDDL problem with a compiled-in domain; prints the IPC plan.
 #[derive(Parser, Debug)]
@@ -164,34 +161,10 @@ fn run(args: &Args, console: &mut cli::Console) -> Result<bool> {
         budget.elapsed().as_secs_f64()
     );
     eprint!("{summary}");
-    // The process ends next and the system takes its memory back at once: freeing the
-    // problem, the plan and its tree first, block by block, is a measurable part of a
-    // small problem's run (as compilers skip it: clang's -disable-free).
-    std::mem::forget((loaded, solution, plan));
     Ok(true)
 }
 
-/// The process's entry, called by the C runtime in place of std's start-up, which probes
-/// the main thread's stack (glibc reads and parses `/proc/self/maps` for it) and maps a
-/// signal stack to report a stack overflow: together a sixth of a small problem's whole
-/// run here (Rover-GTOHP p01, cpu time, paired runs). What of it this program needs is
-/// done here: SIGPIPE ignored (a closed stdout is then an error the console settles, as
-/// under std), and a panic's exit status std's 101, not an abort. Arguments and the
-/// environment need nothing (std reads them from the C runtime either way). A stack
-/// overflow ends in a plain SIGSEGV, without std's message.
-#[unsafe(no_mangle)]
-extern "C" fn main(_argc: std::ffi::c_int, _argv: *const *const std::ffi::c_char) -> std::ffi::c_int {
-    #[cfg(unix)]
-    // SAFETY: `signal` with `SIG_IGN` only sets a disposition, here before any other
-    // thread exists.
-    unsafe {
-        libc::signal(libc::SIGPIPE, libc::SIG_IGN);
-    }
-    std::panic::catch_unwind(plan_and_report).map_or(101, std::ffi::c_int::from)
-}
-
-/// Reads the command line, plans, writes the plan: the exit status.
-fn plan_and_report() -> u8 {
+fn main() -> ExitCode {
     // `RUST_LOG=htn=debug` traces the search (decompositions, steps, backtracks). Without
     // it no subscriber is built: setting one up is a measurable part of a small problem's
     // whole-process time.
@@ -204,5 +177,5 @@ fn plan_and_report() -> u8 {
     let args = Args::parse();
     let mut console = cli::Console::new();
     let result = run(&args, &mut console);
-    cli::exit_status(result, &mut console)
+    cli::finish(result, &mut console)
 }

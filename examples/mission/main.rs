@@ -15,13 +15,8 @@
 //! shows the search. Exit codes: 0 planned, 1 no plan or a bad input (the message says
 //! what, where and how to fix it; a limit names its flag), 2 usage.
 
-#[path = "../common/cli.rs"]
-mod cli;
-mod compare;
-mod domain;
-mod file;
-mod gantt;
-mod report;
+use htn_support::cli;
+use htn_support::mission::{compare, file, gantt, report};
 
 use std::path::PathBuf;
 use std::process::ExitCode;

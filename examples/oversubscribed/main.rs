@@ -12,11 +12,9 @@
 //! routes) to find the exact optimum, and both are compared with the greedy first
 //! selection. The last line sums the instances whose optimum is known.
 
-#[path = "../mission/domain.rs"]
-mod domain;
-#[path = "../mission/file.rs"]
-mod file;
-mod generate;
+use htn_support::mission::domain;
+use htn_support::mission::file;
+use htn_support::mission::oversubscribed as generate;
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};

@@ -12,11 +12,9 @@
 //! by replaying it from the state it starts in, and repair is timed against replanning
 //! the rest from scratch on the same state. The last line sums the batch up.
 
-#[path = "../mission/domain.rs"]
-mod domain;
-#[path = "../mission/file.rs"]
-mod file;
-mod generate;
+use htn_support::mission::domain;
+use htn_support::mission::file;
+use htn_support::repair as generate;
 
 use std::fmt::Write as _;
 use std::path::PathBuf;

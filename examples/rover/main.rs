@@ -16,18 +16,8 @@
 //! code 0 when every problem asked is solved, 1 when one is not or an input is bad, 2 for
 //! usage errors (see the README's "Command line: limits and exit codes").
 
-mod bound;
-#[path = "../common/cli.rs"]
-mod cli;
-mod generate;
-mod hybrid;
-mod ipc;
-mod load;
-mod survey;
-mod task_only;
-mod temporal;
-mod temporal_domain;
-mod vocabulary;
+use htn_support::cli;
+use htn_support::rovers::{bound, generate, hybrid, ipc, load, survey, task_only, temporal};
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;

@@ -4,8 +4,7 @@
 //! samples must join up (G1: no jump in position or heading), and every sample's clearance
 //! to the *raw* obstacles, measured with parry, must be at least the robot radius.
 
-#[path = "support/path_check.rs"]
-mod path_check;
+use htn_support::path_check;
 
 use geo_planner::generate::{random_free_points, random_map};
 use geo_planner::vehicle::{Segment, dubins, samples};
