@@ -1,5 +1,5 @@
-//! The delivery domain written by hand (`tests/domains/delivery_hand.rs`) against the
-//! same domain written with the macros (`tests/domains/delivery_macros.rs`), in the same
+//! The delivery domain written by hand (`support/src/delivery/hand.rs`) against the
+//! same domain written with the macros (`support/src/delivery/macros.rs`), in the same
 //! run, on the same problems.
 //!
 //! `cargo bench -p htn --bench delivery` first prints a head-to-head table (median of

@@ -1,5 +1,5 @@
-//! The hybrid Rovers domain in the DSL (`examples/rover/hybrid.rs`) against the same
-//! domain written by hand (`tests/domains/rovers_hybrid_hand.rs`), in the same run, on
+//! The hybrid Rovers domain in the DSL (`support/src/rovers/hybrid.rs`) against the same
+//! domain written by hand (`support/src/rovers/hand/hybrid.rs`), in the same run, on
 //! the 20 IPC-2002 problems and on generated ones 4x and 8x p20's size.
 //!
 //! `cargo bench -p htn --bench rovers` prints the median search time of interleaved

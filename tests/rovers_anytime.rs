@@ -1,5 +1,5 @@
 //! The anytime search on IPC-2002 Rovers (`rover --anytime MS`): branch and bound with the
-//! Rovers lower bound (`examples/rover/bound.rs`) and restarts. Node limits, not time,
+//! Rovers lower bound (`support/src/rovers/bound.rs`) and restarts. Node limits, not time,
 //! so that the results do not depend on the machine; every plan is checked by the
 //! independent STRIPS checker.
 

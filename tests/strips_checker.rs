@@ -1,6 +1,6 @@
-//! Tests of the independent STRIPS plan checker (`tests/common/strips.rs`)
+//! Tests of the independent STRIPS plan checker (`support/src/check/strips.rs`)
 //! on the IPC-2002 Rovers set, and of the Rovers problem generator's witness
-//! plans (`examples/rover/generate.rs`) against it.
+//! plans (`support/src/rovers/generate.rs`) against it.
 
 use htn_support::check as common;
 

@@ -1,9 +1,8 @@
-//! An independent check of the paths of vehicles with a minimum turning radius, shared by
-//! geo-planner's tests and the facade's (`#[path]`-included, so it is test code, not the
-//! planner's): the segments are sampled densely, the heading change between consecutive
-//! samples must stay within the chord bound of radius R, the pieces must join up (G1),
-//! and every sample's clearance to the *raw* obstacles, measured with parry, must be at
-//! least the robot radius.
+//! An independent check of the paths of vehicles with a minimum turning radius, for the
+//! vehicle tests (test code, not the planner's): the segments are sampled densely, the
+//! heading change between consecutive samples must stay within the chord bound of radius
+//! R, the pieces must join up (G1), and every sample's clearance to the *raw* obstacles,
+//! measured with parry, must be at least the robot radius.
 
 use geo_planner::vehicle::{Segment, samples, segments_length};
 use geo_planner::{Motion, Pose, World};

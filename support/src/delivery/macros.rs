@@ -1,4 +1,4 @@
-//! The two-robot delivery domain of `delivery_hand.rs`, written in the domain language.
+//! The two-robot delivery domain of [`super::hand`], written in the domain language.
 //!
 //! Robots carry packages between places. `deliver(p, dest)` has three decompositions:
 //! `already` (nothing to do), `express` (the express robot carries it) and `carry` (any

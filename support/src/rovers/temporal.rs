@@ -16,7 +16,8 @@ use htn::{Network, Objective, Plan, Problem};
 use rustc_hash::FxHashMap;
 
 use super::load::goal_tasks;
-use super::temporal_domain::{FUNCTIONS, Rover, SCHEMA, can_traverse, goal_task, next_hop, visible};
+use super::temporal_domain::goal_task;
+use super::vocabulary::{FUNCTIONS, Rover, SCHEMA, can_traverse, next_hop, visible};
 
 /// The gap between a step and a step it waits for: VAL's default tolerance.
 pub const SEPARATION: f64 = 0.01;

@@ -14,48 +14,7 @@
 
 use htn::TaskDef;
 
-htn::domain! {
-    /// The temporal Rovers vocabulary, plus `next_hop` for shortest-path navigation.
-    name: "rover-time",
-    types: { Rover: robot, Waypoint, Store, Camera, Mode, Lander, Objective },
-    predicates: {
-        at(Rover, Waypoint),
-        at_lander(Lander, Waypoint),
-        can_traverse(Rover, Waypoint, Waypoint),
-        equipped_for_soil_analysis(Rover),
-        equipped_for_rock_analysis(Rover),
-        equipped_for_imaging(Rover),
-        empty(Store),
-        have_rock_analysis(Rover, Waypoint),
-        have_soil_analysis(Rover, Waypoint),
-        full(Store),
-        calibrated(Camera, Rover),
-        supports(Camera, Mode),
-        available(Rover),
-        visible(Waypoint, Waypoint),
-        have_image(Rover, Objective, Mode),
-        communicated_soil_data(Waypoint),
-        communicated_rock_data(Waypoint),
-        communicated_image_data(Objective, Mode),
-        at_soil_sample(Waypoint),
-        at_rock_sample(Waypoint),
-        visible_from(Objective, Waypoint),
-        store_of(Store, Rover),
-        calibration_target(Camera, Objective),
-        on_board(Camera, Rover),
-        channel_free(Lander),
-        in_sun(Waypoint),
-        /// `next_hop(r, from, to, mid)`: `mid` is the first waypoint of a shortest drive
-        /// of `r` from `from` to `to` (computed from `can_traverse` and `visible`).
-        next_hop(Rover, Waypoint, Waypoint, Waypoint),
-    },
-    functions: {
-        energy(Rover),
-        #[name = "recharge-rate"]
-        recharge_rate(Rover),
-    },
-    tasks: [get_soil_data, get_rock_data, get_image_data],
-}
+use super::vocabulary::*;
 
 htn::operator! {
     pub navigate(x: Rover, y: Waypoint, z: Waypoint) {

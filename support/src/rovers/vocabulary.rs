@@ -1,9 +1,10 @@
-//! The Rovers vocabulary (IPC-2002 STRIPS types and predicates), shared by both variants
-//! of the domain. Names match `domain.pddl`, so problems load by name.
+//! The Rovers vocabulary (IPC-2002 types, predicates and the temporal track's numeric
+//! fluents), shared by every Rovers domain: STRIPS hybrid and task-only, and temporal.
+//! Names match `domain.pddl`, so problems load by name.
 
 htn::domain! {
     /// The IPC-2002 Rovers vocabulary, plus `visited` for the task-only variant's
-    /// loop marking.
+    /// loop marking and `next_hop` for the temporal domain's shortest-path navigation.
     name: "rover",
     types: {
         /// A rover: the robot the path planner moves.
@@ -44,6 +45,20 @@ htn::domain! {
         channel_free(Lander),
         /// Task-only navigation: the waypoint is on the current walk.
         visited(Rover, Waypoint),
+        // Last, after the STRIPS predicates: the hand-written hybrid domain indexes those
+        // by hand.
+        /// Temporal: a rover recharges here.
+        in_sun(Waypoint),
+        /// `next_hop(r, from, to, mid)`: `mid` is the first waypoint of a shortest drive
+        /// of `r` from `from` to `to` (computed from `can_traverse` and `visible`).
+        next_hop(Rover, Waypoint, Waypoint, Waypoint),
+    },
+    functions: {
+        /// Temporal: a rover's charge.
+        energy(Rover),
+        /// Temporal: charge a rover gains per time unit in the sun.
+        #[name = "recharge-rate"]
+        recharge_rate(Rover),
     },
     tasks: [
         super::hybrid::get_soil_data,

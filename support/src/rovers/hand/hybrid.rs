@@ -1,5 +1,5 @@
 //! The hybrid Rovers domain written by hand against `htn-core` (the baseline the DSL
-//! version in `examples/rover/hybrid.rs` is benchmarked against).
+//! version in `support/src/rovers/hybrid.rs` is benchmarked against).
 //!
 //! Rovers as an HTN, hybrid variant: there is no `navigate`. Operators that need the rover
 //! at a waypoint say so as an attitude precondition, and the path planner (Dijkstra over

@@ -1,4 +1,4 @@
-//! The Rovers vocabulary written by hand (ids in the order of `examples/rover/vocabulary.rs`),
+//! The Rovers vocabulary written by hand (ids in the order of `support/src/rovers/vocabulary.rs`),
 //! for the hand-written baseline of the hybrid domain.
 
 use htn::prelude::*;
@@ -70,6 +70,10 @@ pub const ON_BOARD: PredId = PredId(23);
 pub const CHANNEL_FREE: PredId = PredId(24);
 /// The predicate `visited`.
 pub const VISITED: PredId = PredId(25);
+/// The predicate `in_sun`.
+pub const IN_SUN: PredId = PredId(26);
+/// The predicate `next_hop`.
+pub const NEXT_HOP: PredId = PredId(27);
 
 const fn p(name: &'static str, params: &'static [ObjectType]) -> PredicateDecl {
     PredicateDecl { name, params }
@@ -114,5 +118,7 @@ pub static SCHEMA: Schema = Schema {
         p("on_board", &[CAMERA, ROVER]),
         p("channel_free", &[LANDER]),
         p("visited", &[ROVER, WAYPOINT]),
+        p("in_sun", &[WAYPOINT]),
+        p("next_hop", &[ROVER, WAYPOINT, WAYPOINT, WAYPOINT]),
     ],
 };
