@@ -169,10 +169,7 @@ fn main() -> ExitCode {
     // it no subscriber is built: setting one up is a measurable part of a small problem's
     // whole-process time.
     if std::env::var_os("RUST_LOG").is_some() {
-        tracing_subscriber::fmt()
-            .with_env_filter(tracing_subscriber::EnvFilter::from_default_env())
-            .with_writer(std::io::stderr)
-            .init();
+        cli::trace_from_env();
     }
     let args = Args::parse();
     let mut console = cli::Console::new();

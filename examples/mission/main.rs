@@ -54,10 +54,7 @@ struct Args {
 const SEARCH: cli::SearchDefaults = cli::SearchDefaults { nodes: 10_000_000, time: Duration::from_secs(60) };
 
 fn main() -> ExitCode {
-    tracing_subscriber::fmt()
-        .with_env_filter(tracing_subscriber::EnvFilter::from_default_env())
-        .with_writer(std::io::stderr)
-        .init();
+    cli::trace_from_env();
     let args = Args::parse();
     let budget = args.limits.budget();
     let mut console = cli::Console::new();

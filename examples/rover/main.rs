@@ -284,10 +284,7 @@ fn cell(o: &Outcome) -> String {
 }
 
 fn main() -> ExitCode {
-    tracing_subscriber::fmt()
-        .with_env_filter(tracing_subscriber::EnvFilter::from_default_env())
-        .with_writer(std::io::stderr)
-        .init();
+    cli::trace_from_env();
     let args = Args::parse();
     let budget = args.limits.budget();
     let mut console = Console::new();

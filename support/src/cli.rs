@@ -251,6 +251,15 @@ fn exit_status(result: Result<bool>, console: &mut Console) -> u8 {
     }
 }
 
+/// Traces the search on stderr as `RUST_LOG` asks (`RUST_LOG=htn=debug`: decompositions,
+/// steps, backtracks).
+pub fn trace_from_env() {
+    tracing_subscriber::fmt()
+        .with_env_filter(tracing_subscriber::EnvFilter::from_default_env())
+        .with_writer(std::io::stderr)
+        .init();
+}
+
 /// Reads a text file (UTF-8, a leading byte order mark skipped); invalid UTF-8 is
 /// reported with its line, column and byte offset, as the PDDL reader reports it.
 pub fn read_text(path: &Path) -> Result<String> {

@@ -61,12 +61,6 @@ htn::operator! {
 }
 
 htn::method! {
-    /// Drops the sample if the store is full.
-    pub empty_store(r: Rover, s: Store) {
-        is_empty: { pre: [empty(s)], tasks: [] },
-        is_full: { pre: [full(s)], tasks: [drop(r, s)] },
-    }
-
     /// Sends the soil analysis of `w` from the nearest waypoint the lander can see.
     pub send_soil_data(r: Rover, w: Waypoint) {
         nearest_relay: {
@@ -144,23 +138,13 @@ htn::method! {
             tasks: [communicate_image_data(r, l, o, m, x, y)],
         },
     }
-
-    /// The goal `(communicated_image_data o m)`: a rover with a camera supporting `m`.
-    pub get_image_data(o: Objective, m: Mode) {
-        already_sent: { pre: [communicated_image_data(o, m)], tasks: [] },
-        shoot_and_send: {
-            pre: [equipped_for_imaging(r), on_board(i, r), supports(i, m)],
-            tasks: [shoot(r, o, i, m), send_image_data(r, o, m)],
-        },
-    }
 }
+
+// Written alike in other Rovers domains: see `super::methods`.
+rovers_methods!(empty_store);
+rovers_methods!(get_image_data);
 
 /// The task for a goal predicate, if it is a Rovers goal.
 pub fn goal_task(predicate: &str) -> Option<&'static TaskDef> {
-    match predicate {
-        "communicated_soil_data" => Some(get_soil_data::DEF),
-        "communicated_rock_data" => Some(get_rock_data::DEF),
-        "communicated_image_data" => Some(get_image_data::DEF),
-        _ => None,
-    }
+    super::goal_task_among(predicate, [get_soil_data::DEF, get_rock_data::DEF, get_image_data::DEF])
 }

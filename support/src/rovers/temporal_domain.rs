@@ -162,28 +162,6 @@ htn::method! {
         },
     }
 
-    /// Drops the sample if the store is full.
-    pub empty_store(r: Rover, s: Store) {
-        is_empty: { pre: [empty(s)], tasks: [] },
-        is_full: { pre: [full(s)], tasks: [drop(r, s)] },
-    }
-
-    /// Drives to a waypoint the lander sees and sends the soil analysis of `w`.
-    pub send_soil_data(r: Rover, w: Waypoint) {
-        relay: {
-            pre: [have_soil_analysis(r, w), at_lander(l, y), visible(x, y)],
-            tasks: [navigate_to(r, x), communicate_soil_data(r, l, w, x, y)],
-        },
-    }
-
-    /// Drives to a waypoint the lander sees and sends the rock analysis of `w`.
-    pub send_rock_data(r: Rover, w: Waypoint) {
-        relay: {
-            pre: [have_rock_analysis(r, w), at_lander(l, y), visible(x, y)],
-            tasks: [navigate_to(r, x), communicate_rock_data(r, l, w, x, y)],
-        },
-    }
-
     /// The goal `(communicated_soil_data w)`.
     pub get_soil_data(w: Waypoint) {
         already_sent: { pre: [communicated_soil_data(w)], tasks: [] },
@@ -202,31 +180,6 @@ htn::method! {
         },
     }
 
-    /// Nothing if calibrated; else drive to a waypoint that sees the camera's target.
-    pub calibrate_camera(r: Rover, i: Camera) {
-        already: { pre: [calibrated(i, r)], tasks: [] },
-        some_target: {
-            pre: [calibration_target(i, t), visible_from(t, w)],
-            tasks: [navigate_to(r, w), calibrate(r, i, t, w)],
-        },
-    }
-
-    /// Calibrates, drives to a waypoint that sees `o` and takes the image.
-    pub shoot(r: Rover, o: Objective, i: Camera, m: Mode) {
-        some_view: {
-            pre: [visible_from(o, p)],
-            tasks: [calibrate_camera(r, i), navigate_to(r, p), take_image(r, p, o, i, m)],
-        },
-    }
-
-    /// Drives to a waypoint the lander sees and sends the image.
-    pub send_image_data(r: Rover, o: Objective, m: Mode) {
-        relay: {
-            pre: [have_image(r, o, m), at_lander(l, y), visible(x, y)],
-            tasks: [navigate_to(r, x), communicate_image_data(r, l, o, m, x, y)],
-        },
-    }
-
     /// The goal `(communicated_image_data o m)`.
     pub get_image_data(o: Objective, m: Mode) {
         already_sent: { pre: [communicated_image_data(o, m)], tasks: [] },
@@ -237,12 +190,11 @@ htn::method! {
     }
 }
 
+// Written alike in other Rovers domains: see `super::methods`.
+rovers_methods!(empty_store);
+rovers_methods!(relays);
+
 /// The task for a goal predicate, if it is a Rovers goal.
 pub fn goal_task(predicate: &str) -> Option<&'static TaskDef> {
-    match predicate {
-        "communicated_soil_data" => Some(get_soil_data::DEF),
-        "communicated_rock_data" => Some(get_rock_data::DEF),
-        "communicated_image_data" => Some(get_image_data::DEF),
-        _ => None,
-    }
+    super::goal_task_among(predicate, [get_soil_data::DEF, get_rock_data::DEF, get_image_data::DEF])
 }

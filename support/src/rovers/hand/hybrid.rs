@@ -579,10 +579,5 @@ pub static DOMAIN: Domain = Domain {
 
 /// The task for a goal atom `(predicate args...)`, if it is a Rovers goal.
 pub fn goal_task(predicate: &str) -> Option<&'static TaskDef> {
-    match predicate {
-        "communicated_soil_data" => Some(&GET_SOIL_DATA),
-        "communicated_rock_data" => Some(&GET_ROCK_DATA),
-        "communicated_image_data" => Some(&GET_IMAGE_DATA),
-        _ => None,
-    }
+    super::super::goal_task_among(predicate, [&GET_SOIL_DATA, &GET_ROCK_DATA, &GET_IMAGE_DATA])
 }
