@@ -6,7 +6,7 @@
 #   e.g. bash benches/hddl.sh ../shared/benchmarks/hddl-ipc2020/total-order/Rover-GTOHP 60
 #
 # FOLDER holds domain.hddl and the problems (every other *.hddl). The domain must be
-# compiled into the example: its build script compiles every domain under
+# compiled into the example: htn-support's build script lists every domain under
 # HTN_HDDL_BENCHMARKS (default ../shared/benchmarks/hddl-ipc2020). The verifier is
 # $PANDAPIPARSER, else /work/tools-build/pandaPIparser, built (outside the repository) by
 #   bash ../shared/tools/build-pandapiparser.sh /work/tools-build
@@ -18,9 +18,7 @@ limit=${2:-60}
 # ANYTIME_MS: after each first plan, search that long for shorter ones (`--anytime`).
 anytime=()
 [ -n "${3:-}" ] && anytime=(--anytime "$3")
-verifier=${PANDAPIPARSER:-/work/tools-build/pandaPIparser}
-# The build script's folder names the program inside it (a folder is "executable" too).
-[ -d "$verifier" ] && verifier=$verifier/pandaPIparser
+. benches/hddl_verifier.sh
 cargo build -q --release --example hddl
 bin=${CARGO_TARGET_DIR:-target}/release/examples/hddl
 work=$(mktemp -d)

@@ -23,9 +23,7 @@ runs=${1:-5}
 shift || true
 src=../shared/benchmarks/hddl-ipc2020/total-order/Rover-GTOHP
 if [ $# -gt 0 ]; then problems=("$@"); else problems=("$src"/p*.hddl); fi
-verifier=${PANDAPIPARSER:-/work/tools-build/pandaPIparser}
-# The build script's folder names the program inside it (a folder is "executable" too).
-[ -d "$verifier" ] && verifier=$verifier/pandaPIparser
+. benches/hddl_verifier.sh
 validate=${VALIDATE:-/tmp/val/bin/Validate}
 cargo build -q --release --example hddl --example rover
 bin=${CARGO_TARGET_DIR:-target}/release/examples

@@ -36,9 +36,7 @@ problems=()
 for p in "$src"/*.hddl; do
   case "$(basename "$p")" in domain*) ;; *) problems+=("$p") ;; esac
 done
-verifier=${PANDAPIPARSER:-/work/tools-build/pandaPIparser}
-# The build script's folder names the program inside it (a folder is "executable" too).
-[ -d "$verifier" ] && verifier=$verifier/pandaPIparser
+. benches/hddl_verifier.sh
 cargo build -q --release --example hddl
 bin=${CARGO_TARGET_DIR:-target}/release/examples/hddl
 work=$(mktemp -d)
