@@ -94,6 +94,8 @@ mod watch;
 
 pub use contract::{ConstraintRefusal, ContractError, OperatorForm, Section, UnsupportedConstraint};
 pub use error::ProblemError;
+/// The most arguments a predicate may have (the language's limit, `htn_lang::MAX_ARITY`).
+pub use htn_lang::MAX_ARITY;
 pub use interface::{Counts, Logged, Message, MessageLog, Reply};
 pub use network::{Network, NetworkBuilder};
 pub use object::{Atom, Fluent, HasHeading, HasMaxSpeed, HasPosition, HasSpeed, Object, Robot, TypedTask};
@@ -106,8 +108,9 @@ pub use request::{
 pub use schedule::{Key, Named, Timeline, Timing, schedule, schedule_after};
 pub use schema::{FunId, FunctionDecl, ObjectType, PredId, PredicateDecl, Schema, TypeDecl};
 pub use search::{
-    Blocker, Coupling, DeadEnd, Failure, FailureKind, LowerBound, MethodSemantics, Objective, Planner,
-    SearchConfig, Solution, UnsupportedRequest,
+    ANYTIME_RESTART_NODES, Blocker, ConfigError, Coupling, DeadEnd, DescentOrder, Failure, FailureKind,
+    Improvement, LowerBound, MethodSemantics, Objective, PlanOutput, Planner, Pruning, Restarts,
+    SearchConfig, SearchLimits, SearchOrder, Solution, UnsupportedRequest,
 };
 pub use state::{Fact, State};
 pub use symbol::{Objects, Sym};
