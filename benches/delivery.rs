@@ -19,8 +19,8 @@ use htn::prelude::*;
 use htn::{Problem, TaskBody};
 
 use htn_support::delivery::hand;
-use htn_support::delivery::macros;
 use htn_support::delivery::jumps as support;
+use htn_support::delivery::macros;
 
 use support::Jumps;
 

@@ -11,9 +11,9 @@ use std::time::{Duration, Instant};
 use htn::{Planner, SearchConfig};
 
 use htn_support::rovers::generate;
+use htn_support::rovers::hand::hybrid as rovers_hybrid_hand;
 use htn_support::rovers::hybrid;
 use htn_support::rovers::load;
-use htn_support::rovers::hand::hybrid as rovers_hybrid_hand;
 use htn_support::rovers::vocabulary;
 
 type GoalTask = fn(&str) -> Option<&'static htn::TaskDef>;

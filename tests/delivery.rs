@@ -6,12 +6,12 @@ use htn_support::delivery::hand as delivery_hand;
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
-use htn_support::delivery::jumps::Jumps;
 use delivery_hand::*;
 use htn::prelude::*;
 use htn::{
     Blocker, Coupling, FailureKind, ImpossibleKind, Improvement, MethodSemantics, ProblemError, RequestKind,
 };
+use htn_support::delivery::jumps::Jumps;
 
 fn refusing_r1_at_c(w: &Scenario) -> Jumps {
     Jumps { refused: [(w.r1, w.c)].into_iter().collect(), ..Jumps::default() }

@@ -5,9 +5,9 @@
 use htn_support::delivery::hand;
 use htn_support::delivery::macros;
 
-use htn_support::delivery::jumps::Jumps;
 use htn::prelude::*;
 use htn::{Improvement, MethodSemantics, Problem, Solution};
+use htn_support::delivery::jumps::Jumps;
 
 struct World {
     problem: Problem,

@@ -4,14 +4,14 @@
 use htn_support::check as common;
 
 use htn_support::rovers::generate;
+use htn_support::rovers::hand::hybrid as rovers_hybrid_hand;
+use htn_support::rovers::hand::schema as rovers_schema_hand;
 use htn_support::rovers::hybrid;
 use htn_support::rovers::ipc;
 use htn_support::rovers::load;
-use htn_support::rovers::{domain_check, reach};
-use htn_support::rovers::hand::hybrid as rovers_hybrid_hand;
-use htn_support::rovers::hand::schema as rovers_schema_hand;
 use htn_support::rovers::task_only;
 use htn_support::rovers::vocabulary;
+use htn_support::rovers::{domain_check, reach};
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};

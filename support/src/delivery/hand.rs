@@ -6,7 +6,6 @@
 //! free robot does). Picking and dropping have an attitude precondition: the robot must
 //! reach the place, which the path planner may refuse.
 
-
 use htn::prelude::*;
 
 /// The object type `robot`.

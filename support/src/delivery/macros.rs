@@ -5,7 +5,6 @@
 //! free robot does). Picking and dropping have an attitude precondition: the robot must
 //! reach the place, which the path planner may refuse.
 
-
 htn::domain! {
     name: "delivery",
     types: {

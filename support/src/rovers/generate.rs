@@ -48,7 +48,6 @@
 //! has fewer feasible candidates (e.g. more soil goals than waypoints reached
 //! by soil-equipped rovers); [`Generated::goals`] gives the number written.
 
-
 use std::collections::VecDeque;
 use std::fmt::Write as _;
 

@@ -23,7 +23,10 @@ use htn::TaskDef;
 
 /// The task among a domain's `[soil, rock, image]` goal tasks that achieves a Rovers goal
 /// predicate, if it is one: what each domain's `goal_task` answers with its own tasks.
-pub fn goal_task_among(predicate: &str, [soil, rock, image]: [&'static TaskDef; 3]) -> Option<&'static TaskDef> {
+pub fn goal_task_among(
+    predicate: &str,
+    [soil, rock, image]: [&'static TaskDef; 3],
+) -> Option<&'static TaskDef> {
     match predicate {
         "communicated_soil_data" => Some(soil),
         "communicated_rock_data" => Some(rock),
