@@ -22,12 +22,6 @@ htn::operator! {
         add: [full(s), have_rock_analysis(x, p)],
     }
 
-    pub drop(x: Rover, y: Store) {
-        pre: [store_of(y, x), full(y)],
-        del: [full(y)],
-        add: [empty(y)],
-    }
-
     pub calibrate(r: Rover, i: Camera, t: Objective, w: Waypoint) {
         pre: [equipped_for_imaging(r), calibration_target(i, t), visible_from(t, w), on_board(i, r)],
         attitude: [reach(r, w)],
@@ -141,6 +135,7 @@ htn::method! {
 }
 
 // Written alike in other Rovers domains: see `super::methods`.
+rovers_methods!(drop);
 rovers_methods!(empty_store);
 rovers_methods!(get_image_data);
 

@@ -1,16 +1,25 @@
-//! Methods the Rovers domains write alike, declared in the calling domain's module by
-//! `rovers_methods!(...)`. A method names its subtasks (`drop`, `navigate_to`, `shoot`)
-//! and they are found where it is declared, so one text serves domains whose operators
-//! and navigation differ: `navigate_to` is a walk with loop marking in the task-only
-//! domain and a shortest-path drive with recharging in the temporal one. (`method!` has
-//! no way to take its subtasks from elsewhere, and Rust modules are not generic: hence
-//! a macro.)
+//! Tasks the Rovers domains write alike (methods, and the STRIPS `drop`), declared in
+//! the calling domain's module by `rovers_methods!(...)`. A method names its subtasks
+//! (`drop`, `navigate_to`, `shoot`) and they are found where it is declared, so one text
+//! serves domains whose operators and navigation differ: `navigate_to` is a walk with
+//! loop marking in the task-only domain and a shortest-path drive with recharging in the
+//! temporal one. (`method!` has no way to take its subtasks from elsewhere, and Rust
+//! modules are not generic: hence a macro.)
 
-/// Declares the named group of shared methods in the calling module: `empty_store`,
-/// `get_image_data` (shoot, then send), or `relays` (`send_soil_data`,
-/// `send_rock_data`, `calibrate_camera`, `shoot`, `send_image_data`, each going there by
-/// the domain's `navigate_to`).
+/// Declares the named group of shared tasks in the calling module: `drop` (the STRIPS
+/// operator), `empty_store`, `get_image_data` (shoot, then send), or `relays`
+/// (`send_soil_data`, `send_rock_data`, `calibrate_camera`, `shoot`, `send_image_data`,
+/// each going there by the domain's `navigate_to`).
 macro_rules! rovers_methods {
+    (drop) => {
+        htn::operator! {
+            pub drop(x: Rover, y: Store) {
+                pre: [store_of(y, x), full(y)],
+                del: [full(y)],
+                add: [empty(y)],
+            }
+        }
+    };
     (empty_store) => {
         htn::method! {
             /// Drops the sample if the store is full.

@@ -39,12 +39,6 @@ htn::operator! {
         add: [full(s), have_rock_analysis(x, p)],
     }
 
-    pub drop(x: Rover, y: Store) {
-        pre: [store_of(y, x), full(y)],
-        del: [full(y)],
-        add: [empty(y)],
-    }
-
     pub calibrate(r: Rover, i: Camera, t: Objective, w: Waypoint) {
         pre: [at(r, w), equipped_for_imaging(r), calibration_target(i, t), visible_from(t, w), on_board(i, r)],
         add: [calibrated(i, r)],
@@ -108,6 +102,7 @@ htn::method! {
 }
 
 // Written alike in other Rovers domains: see `super::methods`.
+rovers_methods!(drop);
 rovers_methods!(empty_store);
 rovers_methods!(relays);
 rovers_methods!(get_image_data);

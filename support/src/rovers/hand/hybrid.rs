@@ -78,59 +78,30 @@ fn distance(a: Sym, b: Sym) -> Quantity {
 
 // ---- operators: arguments are bound by the methods; preconditions are checks ----
 
-/// The task `sample_soil`.
-pub static SAMPLE_SOIL: TaskDef = op(
-    "sample_soil",
-    &[ROVER, STORE, WAYPOINT],
-    |a, s, out| {
-        let (x, st, p) = (a[0], a[1], a[2]);
-        if all(
-            s,
-            &[
-                (AT_SOIL_SAMPLE, &[p]),
-                (EQUIPPED_FOR_SOIL_ANALYSIS, &[x]),
-                (STORE_OF, &[st, x]),
-                (EMPTY, &[st]),
-            ],
-        ) {
-            out.push(a);
-        }
-    },
-    Some(reach_2),
-    |b, fx| {
-        fx.delete(EMPTY, &[b[1]]);
-        fx.add(FULL, &[b[1]]);
-        fx.add(HAVE_SOIL_ANALYSIS, &[b[0], b[2]]);
-        fx.delete(AT_SOIL_SAMPLE, &[b[2]]);
-    },
-);
-
-/// The task `sample_rock`.
-pub static SAMPLE_ROCK: TaskDef = op(
-    "sample_rock",
-    &[ROVER, STORE, WAYPOINT],
-    |a, s, out| {
-        let (x, st, p) = (a[0], a[1], a[2]);
-        if all(
-            s,
-            &[
-                (AT_ROCK_SAMPLE, &[p]),
-                (EQUIPPED_FOR_ROCK_ANALYSIS, &[x]),
-                (STORE_OF, &[st, x]),
-                (EMPTY, &[st]),
-            ],
-        ) {
-            out.push(a);
-        }
-    },
-    Some(reach_2),
-    |b, fx| {
-        fx.delete(EMPTY, &[b[1]]);
-        fx.add(FULL, &[b[1]]);
-        fx.add(HAVE_ROCK_ANALYSIS, &[b[0], b[2]]);
-        fx.delete(AT_ROCK_SAMPLE, &[b[2]]);
-    },
-);
+macro_rules! sample {
+    ($name:literal, $static:ident, $sample_at:ident, $equipped:ident, $have:ident) => {
+        #[doc = concat!("The task `", $name, "`: an equipped rover with an empty store samples at `p`.")]
+        pub static $static: TaskDef = op(
+            $name,
+            &[ROVER, STORE, WAYPOINT],
+            |a, s, out| {
+                let (x, st, p) = (a[0], a[1], a[2]);
+                if all(s, &[($sample_at, &[p]), ($equipped, &[x]), (STORE_OF, &[st, x]), (EMPTY, &[st])]) {
+                    out.push(a);
+                }
+            },
+            Some(reach_2),
+            |b, fx| {
+                fx.delete(EMPTY, &[b[1]]);
+                fx.add(FULL, &[b[1]]);
+                fx.add($have, &[b[0], b[2]]);
+                fx.delete($sample_at, &[b[2]]);
+            },
+        );
+    };
+}
+sample!("sample_soil", SAMPLE_SOIL, AT_SOIL_SAMPLE, EQUIPPED_FOR_SOIL_ANALYSIS, HAVE_SOIL_ANALYSIS);
+sample!("sample_rock", SAMPLE_ROCK, AT_ROCK_SAMPLE, EQUIPPED_FOR_ROCK_ANALYSIS, HAVE_ROCK_ANALYSIS);
 
 /// The task `drop`.
 pub static DROP: TaskDef = op(
@@ -200,30 +171,34 @@ fn can_communicate(s: &State, r: Sym, l: Sym, x: Sym, y: Sym) -> bool {
     all(s, &[(AT_LANDER, &[l, y]), (VISIBLE, &[x, y]), (AVAILABLE, &[r]), (CHANNEL_FREE, &[l])])
 }
 
-/// The task `communicate_soil_data`.
-pub static COMMUNICATE_SOIL_DATA: TaskDef = op(
+macro_rules! communicate_analysis {
+    ($name:literal, $static:ident, $have:ident, $communicated:ident) => {
+        #[doc = concat!("The task `", $name, "`: the rover at `x`, seen from the lander at `y`, sends")]
+        /// the analysis of `p`. Binding: [r, l, p, x, y].
+        pub static $static: TaskDef = op(
+            $name,
+            &[ROVER, LANDER, WAYPOINT, WAYPOINT, WAYPOINT],
+            |a, s, out| {
+                if s.holds($have, &[a[0], a[2]]) && can_communicate(s, a[0], a[1], a[3], a[4]) {
+                    out.push(a);
+                }
+            },
+            Some(reach_3),
+            |b, fx| fx.add($communicated, &[b[2]]),
+        );
+    };
+}
+communicate_analysis!(
     "communicate_soil_data",
-    &[ROVER, LANDER, WAYPOINT, WAYPOINT, WAYPOINT],
-    |a, s, out| {
-        if s.holds(HAVE_SOIL_ANALYSIS, &[a[0], a[2]]) && can_communicate(s, a[0], a[1], a[3], a[4]) {
-            out.push(a);
-        }
-    },
-    Some(reach_3),
-    |b, fx| fx.add(COMMUNICATED_SOIL_DATA, &[b[2]]),
+    COMMUNICATE_SOIL_DATA,
+    HAVE_SOIL_ANALYSIS,
+    COMMUNICATED_SOIL_DATA
 );
-
-/// The task `communicate_rock_data`.
-pub static COMMUNICATE_ROCK_DATA: TaskDef = op(
+communicate_analysis!(
     "communicate_rock_data",
-    &[ROVER, LANDER, WAYPOINT, WAYPOINT, WAYPOINT],
-    |a, s, out| {
-        if s.holds(HAVE_ROCK_ANALYSIS, &[a[0], a[2]]) && can_communicate(s, a[0], a[1], a[3], a[4]) {
-            out.push(a);
-        }
-    },
-    Some(reach_3),
-    |b, fx| fx.add(COMMUNICATED_ROCK_DATA, &[b[2]]),
+    COMMUNICATE_ROCK_DATA,
+    HAVE_ROCK_ANALYSIS,
+    COMMUNICATED_ROCK_DATA
 );
 
 /// The task `communicate_image_data`.
