@@ -15,13 +15,8 @@
 //! shows the search. Exit codes: 0 planned, 1 no plan or a bad input (the message says
 //! what, where and how to fix it; a limit names its flag), 2 usage.
 
-#[path = "../common/cli.rs"]
-mod cli;
-mod compare;
-mod domain;
-mod file;
-mod gantt;
-mod report;
+use htn_support::cli;
+use htn_support::mission::{compare, file, gantt, report};
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -59,10 +54,7 @@ struct Args {
 const SEARCH: cli::SearchDefaults = cli::SearchDefaults { nodes: 10_000_000, time: Duration::from_secs(60) };
 
 fn main() -> ExitCode {
-    tracing_subscriber::fmt()
-        .with_env_filter(tracing_subscriber::EnvFilter::from_default_env())
-        .with_writer(std::io::stderr)
-        .init();
+    cli::trace_from_env();
     let args = Args::parse();
     let budget = args.limits.budget();
     let mut console = cli::Console::new();
