@@ -1,5 +1,5 @@
-//! The delivery domain written by hand (`tests/domains/delivery_hand.rs`) against the
-//! same domain written with the macros (`tests/domains/delivery_macros.rs`), in the same
+//! The delivery domain written by hand (`support/src/delivery/hand.rs`) against the
+//! same domain written with the macros (`support/src/delivery/macros.rs`), in the same
 //! run, on the same problems.
 //!
 //! `cargo bench -p htn --bench delivery` first prints a head-to-head table (median of
@@ -18,12 +18,9 @@ use std::time::{Duration, Instant};
 use htn::prelude::*;
 use htn::{Problem, TaskBody};
 
-#[path = "../tests/domains/delivery_hand.rs"]
-mod hand;
-#[path = "../tests/domains/delivery_macros.rs"]
-mod macros;
-#[path = "../tests/common/jumps.rs"]
-mod support;
+use htn_support::delivery::hand;
+use htn_support::delivery::jumps as support;
+use htn_support::delivery::macros;
 
 use support::Jumps;
 
