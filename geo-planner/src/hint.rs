@@ -3,6 +3,8 @@
 //! column and the offending line); [`did_you_mean`] finds the known key closest to the
 //! typo, so a reader can say `did you mean `speed`?` as well.
 
+use htn_lang::did_you_mean::Typos;
+
 /// `did you mean `KEY`?` for the first unknown field or variant named in a serde error
 /// message, when one of the keys it lists is a plausible typo of it (edit distance with
 /// transpositions at most a third of the name, at least 1); `None` otherwise.
@@ -21,15 +23,9 @@ pub fn did_you_mean(message: &str) -> Option<String> {
     let end = rest.find('`')?;
     let name = &rest[..end];
     let expected = rest[end + 1..].strip_prefix(", expected ")?.lines().next()?;
-    let limit = (name.chars().count() / 3).max(1);
-    expected
-        .split('`')
-        .skip(1)
-        .step_by(2)
-        .map(|known| (strsim::damerau_levenshtein(name, known), known))
-        .filter(|&(d, _)| d <= limit)
-        .min()
-        .map(|(_, known)| format!("did you mean `{known}`?"))
+    let keys = expected.split('`').skip(1).step_by(2);
+    htn_lang::did_you_mean::closest_by(name, keys, Typos::Keys)
+        .map(|known| format!("did you mean `{known}`?"))
 }
 
 /// A TOML reader's error as the toml crate words it (line, column, the offending line),
