@@ -66,6 +66,11 @@
 //! path planners ([`geometric::GeometricPlanner`] over [`geo`], the visibility-graph
 //! planner; [`waypoints::WaypointPlanner`] over waypoint graphs), and the constraint
 //! contract between them ([`contract`]: which constraint each planner plans).
+//!
+//! This crate holds no code of its own: [`htn_core`] is the search, [`geo`]
+//! (`geo-planner`) the 2-D path planner, `htn-geo` the bridge between them
+//! ([`geometric`], [`waypoints`]), `htn-exec` the online execution and repair
+//! ([`execute`]), `htn-select` the goal selection ([`selection`]).
 #![warn(missing_docs)]
 
 pub use geo_planner as geo;
