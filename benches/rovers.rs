@@ -1,5 +1,5 @@
-//! The hybrid Rovers domain in the DSL (`examples/rover/hybrid.rs`) against the same
-//! domain written by hand (`tests/domains/rovers_hybrid_hand.rs`), in the same run, on
+//! The hybrid Rovers domain in the DSL (`support/src/rovers/hybrid.rs`) against the same
+//! domain written by hand (`support/src/rovers/hand/hybrid.rs`), in the same run, on
 //! the 20 IPC-2002 problems and on generated ones 4x and 8x p20's size.
 //!
 //! `cargo bench -p htn --bench rovers` prints the median search time of interleaved
@@ -10,18 +10,11 @@ use std::time::{Duration, Instant};
 
 use htn::{Planner, SearchConfig};
 
-#[path = "../examples/rover/generate.rs"]
-mod generate;
-#[path = "../examples/rover/hybrid.rs"]
-mod hybrid;
-#[path = "../examples/rover/load.rs"]
-mod load;
-#[path = "../tests/domains/rovers_hybrid_hand.rs"]
-mod rovers_hybrid_hand;
-#[path = "../tests/domains/rovers_schema_hand.rs"]
-mod rovers_schema_hand;
-#[path = "../examples/rover/vocabulary.rs"]
-mod vocabulary;
+use htn_support::rovers::generate;
+use htn_support::rovers::hand::hybrid as rovers_hybrid_hand;
+use htn_support::rovers::hybrid;
+use htn_support::rovers::load;
+use htn_support::rovers::vocabulary;
 
 type GoalTask = fn(&str) -> Option<&'static htn::TaskDef>;
 

@@ -1,21 +1,17 @@
 //! The hand-written delivery domain: unordered tasks, decompositions tried in order,
 //! backtracking over geometric refusals, limits and explanations.
 
-#[path = "domains/delivery_hand.rs"]
-mod delivery_hand;
-mod common {
-    pub mod jumps;
-}
+use htn_support::delivery::hand as delivery_hand;
 
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
-use common::jumps::Jumps;
 use delivery_hand::*;
 use htn::prelude::*;
 use htn::{
     Blocker, Coupling, FailureKind, ImpossibleKind, Improvement, MethodSemantics, ProblemError, RequestKind,
 };
+use htn_support::delivery::jumps::Jumps;
 
 fn refusing_r1_at_c(w: &Scenario) -> Jumps {
     Jumps { refused: [(w.r1, w.c)].into_iter().collect(), ..Jumps::default() }

@@ -1,13 +1,12 @@
-//! Tests of the independent STRIPS plan checker (`tests/common/strips.rs`)
+//! Tests of the independent STRIPS plan checker (`support/src/check/strips.rs`)
 //! on the IPC-2002 Rovers set, and of the Rovers problem generator's witness
-//! plans (`examples/rover/generate.rs`) against it.
+//! plans (`support/src/rovers/generate.rs`) against it.
 
-mod common;
+use htn_support::check as common;
 
 // The generator is a module of the rover example; its witness plans are
 // checked here by the independent checker.
-#[path = "../examples/rover/generate.rs"]
-mod generate;
+use htn_support::rovers::generate;
 
 use std::path::PathBuf;
 
