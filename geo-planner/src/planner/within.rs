@@ -55,70 +55,38 @@ impl Within<'_> {
     pub fn graph_for(&self, robot: &str) -> Result<Arc<VisibilityGraph>, QueryError> {
         Ok(self.planner.graph_for_in(robot, self.budget)?)
     }
+}
 
+/// Each request's budgeted face: the planner's `*_in` with the same arguments under the
+/// budget, a refusal or a stop as a [`QueryError`]. One rule instead of a copy of every
+/// request's parameter list beside the planner's own method.
+macro_rules! under_budget {
+    ($($(#[$doc:meta])* $name:ident($($arg:ident: $ty:ty),*) -> $out:ty = $inner:ident;)*) => {
+        impl Within<'_> {
+            $(
+                $(#[$doc])*
+                pub fn $name(&self, $($arg: $ty),*) -> Result<$out, QueryError> {
+                    Ok(self.planner.$inner(self.budget, $($arg),*)?)
+                }
+            )*
+        }
+    };
+}
+
+under_budget! {
     /// [`GeoPlanner::shortest_path`] under the budget.
-    pub fn shortest_path(
-        &self,
-        robot: &str,
-        from: &Point2<f64>,
-        to: &Point2<f64>,
-    ) -> Result<Path, QueryError> {
-        Ok(self.planner.shortest_path_in(self.budget, robot, from, to)?)
-    }
-
+    shortest_path(robot: &str, from: &Point2<f64>, to: &Point2<f64>) -> Path = shortest_path_in;
     /// [`GeoPlanner::distances`] under the budget.
-    pub fn distances(
-        &self,
-        robot: &str,
-        from: &Point2<f64>,
-        targets: &[Target],
-    ) -> Result<Vec<Option<f64>>, QueryError> {
-        Ok(self.planner.distances_in(self.budget, robot, from, targets)?)
-    }
-
+    distances(robot: &str, from: &Point2<f64>, targets: &[Target]) -> Vec<Option<f64>> = distances_in;
     /// [`GeoPlanner::distance`] under the budget.
-    pub fn distance(&self, robot: &str, from: &Point2<f64>, target: &Target) -> Result<f64, QueryError> {
-        Ok(self.planner.distance_in(self.budget, robot, from, target)?)
-    }
-
+    distance(robot: &str, from: &Point2<f64>, target: &Target) -> f64 = distance_in;
     /// [`GeoPlanner::nearest`] under the budget.
-    pub fn nearest(
-        &self,
-        robot: &str,
-        from: &Point2<f64>,
-        candidates: &[Target],
-    ) -> Result<Nearest, QueryError> {
-        Ok(self.planner.nearest_in(self.budget, robot, from, candidates)?)
-    }
-
+    nearest(robot: &str, from: &Point2<f64>, candidates: &[Target]) -> Nearest = nearest_in;
     /// [`GeoPlanner::attitude`] under the budget.
-    pub fn attitude(
-        &self,
-        robot: &str,
-        from: &RobotState,
-        goal: &AttitudeGoal,
-    ) -> Result<Motion, QueryError> {
-        Ok(self.planner.attitude_in(self.budget, robot, from, goal)?)
-    }
-
+    attitude(robot: &str, from: &RobotState, goal: &AttitudeGoal) -> Motion = attitude_in;
     /// [`GeoPlanner::attitude_then_behaviour`] under the budget.
-    pub fn attitude_then_behaviour(
-        &self,
-        robot: &str,
-        from: &RobotState,
-        goal: &AttitudeGoal,
-        behaviour: &Behaviour,
-    ) -> Result<Manoeuvre, QueryError> {
-        Ok(self.planner.attitude_then_behaviour_in(self.budget, robot, from, goal, behaviour)?)
-    }
-
+    attitude_then_behaviour(robot: &str, from: &RobotState, goal: &AttitudeGoal, behaviour: &Behaviour)
+        -> Manoeuvre = attitude_then_behaviour_in;
     /// [`GeoPlanner::behaviour`] under the budget.
-    pub fn behaviour(
-        &self,
-        robot: &str,
-        from: &RobotState,
-        behaviour: &Behaviour,
-    ) -> Result<Leg, QueryError> {
-        Ok(self.planner.behaviour_in(self.budget, robot, from, behaviour)?)
-    }
+    behaviour(robot: &str, from: &RobotState, behaviour: &Behaviour) -> Leg = behaviour_in;
 }
