@@ -91,7 +91,7 @@ impl Loaded {
 /// are tried: the 19 Rovers problems that find one take at most 290 per goal (p19: 4,938
 /// for 17 goals), and p20's failure spent a fifth of the 20 problems' work at a flat
 /// 10,000 (now 7,000).
-const UNORDERED_FIRST_NODES_PER_GOAL: u64 = 350;
+pub const UNORDERED_FIRST_NODES_PER_GOAL: u64 = 350;
 
 /// Plans the problem at `path`: goals unordered ([`Goals`]), then in order; a first plan
 /// (`!base.improve`) is the first way's that finds one, improving (`base.improve`) tries
