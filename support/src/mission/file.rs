@@ -42,10 +42,10 @@ pub struct WorldSection {
     /// Obstacles (beside the map's).
     #[serde(default)]
     pub obstacles: Vec<Obstacle>,
-    /// Robots.
+    /// Robots, each also a `rover` object of the mission.
     #[serde(default)]
     pub robots: Vec<Robot>,
-    /// Places.
+    /// Places, each also an object of the mission: a point an `objective`, a zone a `zone`.
     #[serde(default)]
     pub places: Vec<Place>,
 }
