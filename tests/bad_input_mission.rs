@@ -281,7 +281,7 @@ fn twenty_thousand_squares_stop_at_the_time_limit() {
     let took = started.elapsed();
     // Reading 20,000 obstacles may itself use up a debug build's 2 s; either way the
     // run stops at the limit and names the flag. How soon it stops is a benchmark's
-    // business (README: 2.02 s in release); here only that it does not run on (today,
+    // business (docs/cli.md has the command); here only that it does not run on (today,
     // unbounded, it does not finish in minutes), with room for a loaded CI machine.
     run.expect(1, &["the --time-limit of 2 s ran out", "raise --time-limit"]);
     assert!(took < Duration::from_secs(60), "took {took:?}");

@@ -8,7 +8,7 @@
 //!
 //! Prints the plan as a table and writes `DIR/mission.svg` (the picture, with time ticks
 //! along the trajectories), `DIR/gantt.svg` (when each robot does what) and
-//! `DIR/mission.json` (the plan as data, schema in the README). `--compare-holonomic`
+//! `DIR/mission.json` (the plan as data, schema in docs/mission.md). `--compare-holonomic`
 //! also plans the mission with every robot turning on the spot and prints how much longer
 //! each step's path is for the file's vehicles (`seed_uav.toml`, `seed_car.toml`).
 //! `RUST_LOG=htn=debug`

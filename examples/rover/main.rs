@@ -14,7 +14,7 @@
 //! `--out DIR` writes `DIR/<stem>.plan` (hybrid) and `DIR/<stem>.task-only.plan` in the IPC
 //! plan format, each atomically; the old plan of a problem left unsolved is removed. Exit
 //! code 0 when every problem asked is solved, 1 when one is not or an input is bad, 2 for
-//! usage errors (see the README's "Command line: limits and exit codes").
+//! usage errors (see docs/cli.md).
 
 use htn_support::cli;
 use htn_support::rovers::{bound, generate, hybrid, ipc, load, survey, task_only, temporal};
