@@ -1,4 +1,4 @@
-//! Descent ordering ([`DescentOrder`](super::DescentOrder)):
+//! Descent ordering ([`DescentOrder`]):
 //! a compound task's alternatives tried by how many compound tasks must be decomposed,
 //! one inside the other, before the first action can be applied, computed in the node's
 //! state; those whose first task can never start there are not tried.
@@ -18,7 +18,7 @@
 //! [`crate::watch`]). A later state that asks for one of those tasks, where none of
 //! those buckets changed, takes its descent instead of exploring again: after a truck
 //! drives, the other trucks' distances to a package stand
-//! ([`DescentOrder::Kept`](super::DescentOrder::Kept)).
+//! ([`DescentOrder::Kept`]).
 //!
 //! Ordering a node's decompositions keys every binding of each, and keeps their bindings
 //! and keys: loading a decomposition reuses them unless another node has ordered its own

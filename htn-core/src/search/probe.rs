@@ -188,7 +188,7 @@ impl<P: PathPlanner> Search<'_, P> {
         }
     }
 
-    /// Makespan allocation of goals ([`SearchOrder::rank_candidates`] under
+    /// Makespan allocation of goals ([`SearchOrder::rank_candidates`](super::SearchOrder::rank_candidates) under
     /// [`Objective::Makespan`](super::Objective::Makespan)): a task under way (not one
     /// of the problem's own) goes on before another is started, in list order; when
     /// only the problem's own tasks may go next, they are probed and tried earliest
