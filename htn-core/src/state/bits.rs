@@ -1,7 +1,7 @@
 //! The bit set of a large relation whose facts span a small box of values.
 
-use super::fact::Fact;
 use super::MAX_ARITY;
+use super::fact::Fact;
 use crate::symbol::Sym;
 
 /// The largest box of [`Lookup::Bits`](super::relation::Lookup::Bits), in bits (8 KiB).

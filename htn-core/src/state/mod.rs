@@ -11,8 +11,8 @@ mod sort;
 use rustc_hash::FxHashMap;
 
 pub use fact::{Fact, MAX_ARITY};
-pub(crate) use hash::{hash_syms, mix};
 use hash::value_hash;
+pub(crate) use hash::{hash_syms, mix};
 use index::EMPTY;
 use relation::Relation;
 
@@ -54,7 +54,6 @@ pub struct State {
     /// What descent ordering's explorations read, and which facts changed since.
     pub(crate) watch: Watch,
 }
-
 
 /// The facts a [`State::select`] filters: one index bucket, or the whole relation.
 enum Candidates<'a, I> {

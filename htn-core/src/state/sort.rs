@@ -155,7 +155,12 @@ impl<K: SortKey> Keys<K> {
 
 impl State {
     /// `counts` as in [`State::add_all_committed`], or none (worked out here).
-    pub(super) fn add_sorted(&mut self, facts: Vec<(PredId, Fact)>, counts: Option<(&[u32], usize)>, record: bool) {
+    pub(super) fn add_sorted(
+        &mut self,
+        facts: Vec<(PredId, Fact)>,
+        counts: Option<(&[u32], usize)>,
+        record: bool,
+    ) {
         // Grouped by predicate in one pass, each group sorted as keys (see `SortKey`):
         // cheaper than sorting the facts. The facts of a predicate past `u128`'s arity,
         // or one whose padding is not `Sym::NONE`, are sorted as facts.

@@ -111,11 +111,7 @@ fn add_all_sorts_as_add_does(large: bool) {
         let p = (x % 5) as usize;
         let arity = WIDE.predicates[p].arity();
         let v = |k: u32| {
-            if large && (x >> (k + 20)).is_multiple_of(50) {
-                70_000 + k
-            } else {
-                ((x >> (3 * k)) % 9) as u32
-            }
+            if large && (x >> (k + 20)).is_multiple_of(50) { 70_000 + k } else { ((x >> (3 * k)) % 9) as u32 }
         };
         let mut fact = Fact::new(&(0..arity as u32).map(|k| s(v(k))).collect::<Vec<_>>());
         if p == 1 && i == 300 {
