@@ -2,8 +2,7 @@
 
 use crate::symbol::Sym;
 
-/// The largest arity a predicate may have.
-pub const MAX_ARITY: usize = 6;
+pub use htn_lang::MAX_ARITY;
 
 /// A ground atom's arguments, padded with [`Sym::NONE`] up to [`MAX_ARITY`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]

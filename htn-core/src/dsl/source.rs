@@ -1,0 +1,243 @@
+//! Where a generated precondition function reads facts ([`Source`]): the state when
+//! matching, a probe of it when explaining a dead end, a replay of one binding otherwise.
+
+use std::borrow::Borrow;
+use std::cell::Cell;
+
+use crate::schema::{FunId, PredId};
+use crate::state::{Fact, State};
+use crate::symbol::Sym;
+
+/// What a precondition literal says of one argument position.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Term {
+    /// Bound to this object by a parameter or an earlier literal.
+    Bound(Sym),
+    /// A new variable, binding slot `.0` of the binding row.
+    Bind(usize),
+    /// A new variable already bound at position `.0` of this literal.
+    Same(usize),
+    /// `_`: any object.
+    Any,
+}
+
+#[inline]
+pub(super) fn matches(fact: &Fact, terms: &[Term]) -> bool {
+    terms.iter().enumerate().all(|(pos, t)| match *t {
+        Term::Bound(s) => fact.0[pos] == s,
+        Term::Same(other) => fact.0[pos] == fact.0[other],
+        Term::Bind(_) | Term::Any => true,
+    })
+}
+
+enum Either<A, B> {
+    Left(A),
+    Right(B),
+}
+
+impl<T, A: Iterator<Item = T>, B: Iterator<Item = T>> Iterator for Either<A, B> {
+    type Item = T;
+
+    #[inline]
+    fn next(&mut self) -> Option<T> {
+        match self {
+            Either::Left(a) => a.next(),
+            Either::Right(b) => b.next(),
+        }
+    }
+}
+
+/// Where a generated precondition function reads facts: the [`State`] when matching,
+/// a [`Replay`](super::Replay) of one binding otherwise.
+pub trait Source {
+    /// The facts of `pred` matching `terms`.
+    fn scan<'a>(
+        &'a self,
+        pred: PredId,
+        terms: &'a [Term],
+    ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a;
+    /// The facts of `pred` matching `terms`, where no term is bound or repeated: every
+    /// fact of the predicate.
+    fn scan_all<'a>(
+        &'a self,
+        pred: PredId,
+        terms: &'a [Term],
+    ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a;
+    /// The facts of `pred` matching `terms`, where the only bound term is `value` at
+    /// `pos` and none is repeated: one index bucket, unfiltered.
+    fn scan_by<'a>(
+        &'a self,
+        pred: PredId,
+        pos: usize,
+        value: Sym,
+        terms: &'a [Term],
+    ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a;
+    /// Whether the ground `fact` of `pred` holds (positive literal).
+    fn holds(&self, pred: PredId, fact: &Fact) -> bool;
+    /// Whether the ground `fact` of `pred` does not hold (negative literal).
+    fn absent(&self, pred: PredId, fact: &Fact) -> bool;
+    /// Whether no fact of `pred` matches `terms` (negative literal with `_`).
+    fn none(&self, pred: PredId, terms: &[Term]) -> bool;
+    /// Whether some fact of `pred` matches `terms` (positive literal binding nothing new,
+    /// with `_`: tested once, not enumerated).
+    fn any(&self, pred: PredId, terms: &[Term]) -> bool;
+    /// Whether two objects are the same (`eq`) or differ (`!eq`).
+    fn compare(&self, a: Sym, b: Sym, eq: bool) -> bool;
+    /// The first `depth` literals hold together for the current partial binding (called
+    /// on entering each literal's body). A no-op except for a [`Probe`].
+    #[inline(always)]
+    fn reached(&self, _depth: usize) {}
+    /// The value of fluent `fun` at `fact` (NaN if undefined, or when replaying a binding
+    /// without a state: then no comparison holds, and [`Source::test`] passes anyway).
+    #[inline(always)]
+    fn value(&self, _fun: FunId, _fact: &Fact) -> f64 {
+        f64::NAN
+    }
+    /// Whether a numeric comparison that evaluated to `holds` passes: itself when
+    /// matching against a state; always when replaying a binding already matched.
+    #[inline(always)]
+    fn test(&self, _holds: bool) -> bool {
+        true
+    }
+}
+
+/// A source that reads a state: the [`State`] itself, or a [`Probe`] of it. Both read
+/// facts and fluents alike, so they share one [`Source`]; only [`Source::reached`] differs.
+pub trait StateSource {
+    /// The state read.
+    fn state(&self) -> &State;
+    /// As [`Source::reached`]: a no-op except for a [`Probe`].
+    #[inline(always)]
+    fn reached(&self, _depth: usize) {}
+}
+
+impl<T: StateSource> Source for T {
+    #[inline]
+    fn scan<'a>(
+        &'a self,
+        pred: PredId,
+        terms: &'a [Term],
+    ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
+        // The smallest index bucket among the bound arguments (every bucket is sorted,
+        // so the matches come in the same order whichever is filtered), or every fact of
+        // the predicate. The first bound one scanned all of a rover's `next_hop` facts
+        // to find the one of a (from, to) pair.
+        let smallest = terms
+            .iter()
+            .enumerate()
+            .filter_map(|(pos, t)| match *t {
+                Term::Bound(s) => Some(self.state().with_arg(pred, pos, s)),
+                _ => None,
+            })
+            .min_by_key(|bucket| bucket.len());
+        let facts = match smallest {
+            Some(bucket) => Either::Left(bucket.iter()),
+            None => Either::Right(self.state().facts(pred)),
+        };
+        facts.filter(move |f| matches(f, terms))
+    }
+
+    #[inline]
+    fn scan_all<'a>(
+        &'a self,
+        pred: PredId,
+        _: &'a [Term],
+    ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
+        self.state().facts(pred)
+    }
+
+    #[inline]
+    fn scan_by<'a>(
+        &'a self,
+        pred: PredId,
+        pos: usize,
+        value: Sym,
+        _: &'a [Term],
+    ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
+        self.state().with_arg(pred, pos, value).iter()
+    }
+
+    #[inline(always)]
+    fn holds(&self, pred: PredId, fact: &Fact) -> bool {
+        self.state().holds_fact(pred, fact)
+    }
+
+    #[inline(always)]
+    fn absent(&self, pred: PredId, fact: &Fact) -> bool {
+        !self.state().holds_fact(pred, fact)
+    }
+
+    #[inline]
+    fn none(&self, pred: PredId, terms: &[Term]) -> bool {
+        self.scan(pred, terms).next().is_none()
+    }
+
+    #[inline]
+    fn any(&self, pred: PredId, terms: &[Term]) -> bool {
+        self.scan(pred, terms).next().is_some()
+    }
+
+    #[inline]
+    fn compare(&self, a: Sym, b: Sym, eq: bool) -> bool {
+        (a == b) == eq
+    }
+
+    #[inline(always)]
+    fn reached(&self, depth: usize) {
+        StateSource::reached(self, depth);
+    }
+
+    #[inline]
+    fn value(&self, fun: FunId, fact: &Fact) -> f64 {
+        self.state().value_of(fun, fact).unwrap_or(f64::NAN)
+    }
+
+    #[inline]
+    fn test(&self, holds: bool) -> bool {
+        holds
+    }
+}
+
+impl StateSource for State {
+    #[inline(always)]
+    fn state(&self) -> &State {
+        self
+    }
+}
+
+/// The state, probed for a precondition that has no binding: matches like the [`State`]
+/// and records how many leading literals some partial binding satisfied (the
+/// [`DiagnoseFn`](crate::task::DiagnoseFn) of generated code). Used only to explain a dead
+/// end; matching itself never goes through it.
+pub struct Probe<'a> {
+    state: &'a State,
+    depth: Cell<usize>,
+}
+
+impl<'a> Probe<'a> {
+    /// Probes `state`.
+    #[inline]
+    pub fn new(state: &'a State) -> Self {
+        Self { state, depth: Cell::new(0) }
+    }
+
+    /// The most leading literals satisfied together so far.
+    #[inline]
+    pub fn depth(&self) -> usize {
+        self.depth.get()
+    }
+}
+
+impl StateSource for Probe<'_> {
+    #[inline(always)]
+    fn state(&self) -> &State {
+        self.state
+    }
+
+    #[inline]
+    fn reached(&self, depth: usize) {
+        if depth > self.depth.get() {
+            self.depth.set(depth);
+        }
+    }
+}
