@@ -89,6 +89,7 @@ pub mod search;
 pub mod state;
 pub mod symbol;
 pub mod task;
+mod timing;
 pub mod vocabulary;
 mod watch;
 

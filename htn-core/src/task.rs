@@ -10,10 +10,10 @@ use smallvec::SmallVec;
 
 use crate::network::NetworkBuilder;
 use crate::request::Constraints;
-use crate::schedule::Timing;
 use crate::schema::{FunId, ObjectType, PredId};
 use crate::state::{Fact, State};
 use crate::symbol::{Objects, Sym};
+use crate::timing::Timing;
 use crate::vocabulary::Quantity;
 
 /// A task's arguments, inline up to six.

@@ -5,10 +5,10 @@
 use std::borrow::Borrow;
 
 use super::source::{Source, Term};
-use crate::schedule::Key;
 use crate::schema::{FunId, PredId};
 use crate::state::{Fact, State};
 use crate::symbol::Sym;
+use crate::timing::Key;
 
 /// One binding, replayed: every scan yields the single fact the binding implies and
 /// every test passes.
