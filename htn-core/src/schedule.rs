@@ -52,7 +52,6 @@ use rustc_hash::FxHashMap;
 use smallvec::SmallVec;
 
 use crate::plan::Step;
-use crate::search::apply::effects_of;
 use crate::state::State;
 use crate::symbol::Sym;
 use crate::task::{Effects, TaskBody};
@@ -497,7 +496,7 @@ pub fn schedule_after<Path>(
     for (i, step) in steps.iter_mut().enumerate() {
         let TaskBody::Operator(op) = &step.def.body else { continue };
         step.action_duration = op.duration.map_or(0.0, |d| d(&step.binding, state));
-        effects_of(op, &step.binding, state, &mut effects);
+        op.effects_of(&step.binding, state, &mut effects);
         let release = not_before.get(i).copied().unwrap_or(0.0);
         scratch.place_after(&mut timeline, step, &effects, state, release);
         effects.apply(state);

@@ -322,6 +322,18 @@ pub struct OperatorDef {
     pub timing: Timing,
 }
 
+impl OperatorDef {
+    /// The effects of a step under `binding` in `state`, into `effects` (cleared first):
+    /// the symbolic ones, then the numeric ones resolved against `state`.
+    pub(crate) fn effects_of(&self, binding: &[Sym], state: &State, effects: &mut Effects) {
+        effects.clear();
+        (self.effects)(binding, effects);
+        if let Some(numeric) = self.numeric {
+            numeric(binding, state, effects);
+        }
+    }
+}
+
 /// One decomposition of a method: a precondition and a task network.
 #[derive(Debug)]
 pub struct DecompositionDef {

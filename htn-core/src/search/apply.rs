@@ -189,15 +189,6 @@ pub(crate) fn operator_step<P: PathPlanner>(
 /// effects resolved against the state before them), through the reusable buffer
 /// `effects`, which holds them afterwards.
 pub(crate) fn apply_effects(op: &OperatorDef, binding: &[Sym], effects: &mut Effects, state: &mut State) {
-    effects_of(op, binding, state, effects);
+    op.effects_of(binding, state, effects);
     effects.apply(state);
-}
-
-/// The effects of `op` under `binding` in `state`, into `effects` (cleared first).
-pub(crate) fn effects_of(op: &OperatorDef, binding: &[Sym], state: &State, effects: &mut Effects) {
-    effects.clear();
-    (op.effects)(binding, effects);
-    if let Some(numeric) = op.numeric {
-        numeric(binding, state, effects);
-    }
 }

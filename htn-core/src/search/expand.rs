@@ -6,7 +6,7 @@ use std::fmt;
 
 use smallvec::SmallVec;
 
-use super::apply::{Channel, Refused, StepRequests, effects_of, operator_step};
+use super::apply::{Channel, Refused, StepRequests, operator_step};
 use super::cursor::{Alternative, Cursor};
 use super::dfs::Frame;
 use super::outcome::FailureKind;
@@ -123,7 +123,7 @@ impl<P: PathPlanner> Search<'_, P> {
                 if self.timeline.is_some() {
                     step.action_duration = op.duration.map_or(0.0, |d| d(&binding, self.state));
                 }
-                effects_of(op, &binding, self.state, &mut self.effects);
+                op.effects_of(&binding, self.state, &mut self.effects);
                 let mut makespan = 0.0;
                 if let Some(timeline) = &mut self.timeline {
                     // On the state before the step: what it uses held then.
