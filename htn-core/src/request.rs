@@ -4,8 +4,7 @@ use std::fmt;
 
 use smallvec::SmallVec;
 
-use crate::symbol::Sym;
-use crate::task::Args;
+use crate::symbol::{Args, Sym};
 use crate::vocabulary::{Constraint, Quantity};
 
 /// A few constraints, inline: operators rarely state more than four per section.

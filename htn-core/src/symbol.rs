@@ -27,6 +27,9 @@ impl Sym {
     }
 }
 
+/// A task's arguments, inline up to six.
+pub type Args = smallvec::SmallVec<[Sym; 6]>;
+
 /// The objects of a problem: names, types, and the name -> symbol index.
 #[derive(Clone, Default)]
 pub struct Objects {

@@ -16,8 +16,7 @@ use crate::symbol::{Objects, Sym};
 use crate::timing::Timing;
 use crate::vocabulary::Quantity;
 
-/// A task's arguments, inline up to six.
-pub type Args = SmallVec<[Sym; 6]>;
+pub use crate::symbol::Args;
 
 /// A task: its definition and its (ground) arguments.
 pub struct Task {
