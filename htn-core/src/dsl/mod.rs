@@ -19,8 +19,7 @@
 //!   deepest dead end): the source is a [`Probe`] of the state, which matches like the
 //!   state and counts how many leading literals some partial binding satisfied (each
 //!   literal's body calls [`Source::reached`], a no-op for the other sources), and the
-//!   sink [`Discard`]. The state and the probe share one [`Source`] implementation
-//!   ([`StateSource`]).
+//!   sink [`Discard`].
 //!
 //! Writing each user token once, in one function, lets rustc check the whole operator
 //! with one set of types and report every mistake once, at the user's span.
@@ -33,7 +32,7 @@ use std::borrow::Borrow;
 
 pub use replay::{Evaluate, Reads, Replay};
 pub use sink::{Attitude, Behaviour, Discard, DurationOf, Numeric, Sink};
-pub use source::{Probe, Source, StateSource, Term};
+pub use source::{Probe, Source, Term};
 
 use crate::object::{Atom, Fluent, HasHeading, HasMaxSpeed, HasPosition, HasSpeed, Object, Robot};
 use crate::schema::{FunId, ObjectType, PredId};

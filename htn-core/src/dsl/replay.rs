@@ -24,13 +24,55 @@ impl<'a> Replay<'a> {
     }
 }
 
-impl Replay<'_> {
+impl Source for Replay<'_> {
     #[inline]
-    fn seen(&self, _: Key) {}
+    fn scan<'a>(&'a self, _: PredId, terms: &'a [Term]) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
+        std::iter::once(implied(self.row, terms))
+    }
 
     #[inline]
-    fn fluent(&self, _: FunId, _: &Fact) -> f64 {
-        f64::NAN
+    fn scan_all<'a>(
+        &'a self,
+        _: PredId,
+        terms: &'a [Term],
+    ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
+        std::iter::once(implied(self.row, terms))
+    }
+
+    #[inline]
+    fn scan_by<'a>(
+        &'a self,
+        _: PredId,
+        _: usize,
+        _: Sym,
+        terms: &'a [Term],
+    ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
+        std::iter::once(implied(self.row, terms))
+    }
+
+    #[inline]
+    fn holds(&self, _: PredId, _: &Fact) -> bool {
+        true
+    }
+
+    #[inline]
+    fn absent(&self, _: PredId, _: &Fact) -> bool {
+        true
+    }
+
+    #[inline]
+    fn none(&self, _: PredId, _: &[Term]) -> bool {
+        true
+    }
+
+    #[inline]
+    fn any(&self, _: PredId, _: &[Term]) -> bool {
+        true
+    }
+
+    #[inline]
+    fn compare(&self, _: Sym, _: Sym, _: bool) -> bool {
+        true
     }
 }
 
@@ -84,11 +126,10 @@ impl Evaluate<'_> {
     }
 }
 
-/// `Source` for a [`Replay`] or a wrapper of one (`$row`: where its binding is): every
-/// scan yields the fact the binding implies and every test passes, with the type's own
-/// `fluent` values and its `seen` hook on each fact, predicate and fluent read.
+/// `Source` for a wrapper of [`Replay`]: scans and tests as the replay, with the type's
+/// own `fluent` values and its `seen` hook on each fact, predicate and fluent read.
 macro_rules! replay_source {
-    ($ty:ident, $($row:ident).+) => {
+    ($ty:ident) => {
         impl Source for $ty<'_> {
             #[inline]
             fn scan<'a>(
@@ -96,7 +137,7 @@ macro_rules! replay_source {
                 pred: PredId,
                 terms: &'a [Term],
             ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
-                let fact = implied(self.$($row).+, terms);
+                let fact = implied(self.replay.row, terms);
                 self.seen(Key::Fact(pred, fact));
                 std::iter::once(fact)
             }
@@ -159,9 +200,8 @@ macro_rules! replay_source {
     };
 }
 
-replay_source!(Replay, row);
-replay_source!(Evaluate, replay.row);
-replay_source!(Reads, replay.row);
+replay_source!(Evaluate);
+replay_source!(Reads);
 
 /// The fact a binding `row` implies for `terms`.
 #[inline]

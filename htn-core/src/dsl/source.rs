@@ -101,17 +101,7 @@ pub trait Source {
     }
 }
 
-/// A source that reads a state: the [`State`] itself, or a [`Probe`] of it. Both read
-/// facts and fluents alike, so they share one [`Source`]; only [`Source::reached`] differs.
-pub trait StateSource {
-    /// The state read.
-    fn state(&self) -> &State;
-    /// As [`Source::reached`]: a no-op except for a [`Probe`].
-    #[inline(always)]
-    fn reached(&self, _depth: usize) {}
-}
-
-impl<T: StateSource> Source for T {
+impl Source for State {
     #[inline]
     fn scan<'a>(
         &'a self,
@@ -126,13 +116,13 @@ impl<T: StateSource> Source for T {
             .iter()
             .enumerate()
             .filter_map(|(pos, t)| match *t {
-                Term::Bound(s) => Some(self.state().with_arg(pred, pos, s)),
+                Term::Bound(s) => Some(self.with_arg(pred, pos, s)),
                 _ => None,
             })
             .min_by_key(|bucket| bucket.len());
         let facts = match smallest {
             Some(bucket) => Either::Left(bucket.iter()),
-            None => Either::Right(self.state().facts(pred)),
+            None => Either::Right(self.facts(pred)),
         };
         facts.filter(move |f| matches(f, terms))
     }
@@ -143,7 +133,7 @@ impl<T: StateSource> Source for T {
         pred: PredId,
         _: &'a [Term],
     ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
-        self.state().facts(pred)
+        self.facts(pred)
     }
 
     #[inline]
@@ -154,17 +144,17 @@ impl<T: StateSource> Source for T {
         value: Sym,
         _: &'a [Term],
     ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
-        self.state().with_arg(pred, pos, value).iter()
+        self.with_arg(pred, pos, value).iter()
     }
 
     #[inline(always)]
     fn holds(&self, pred: PredId, fact: &Fact) -> bool {
-        self.state().holds_fact(pred, fact)
+        self.holds_fact(pred, fact)
     }
 
     #[inline(always)]
     fn absent(&self, pred: PredId, fact: &Fact) -> bool {
-        !self.state().holds_fact(pred, fact)
+        !self.holds_fact(pred, fact)
     }
 
     #[inline]
@@ -182,26 +172,14 @@ impl<T: StateSource> Source for T {
         (a == b) == eq
     }
 
-    #[inline(always)]
-    fn reached(&self, depth: usize) {
-        StateSource::reached(self, depth);
-    }
-
     #[inline]
     fn value(&self, fun: FunId, fact: &Fact) -> f64 {
-        self.state().value_of(fun, fact).unwrap_or(f64::NAN)
+        self.value_of(fun, fact).unwrap_or(f64::NAN)
     }
 
     #[inline]
     fn test(&self, holds: bool) -> bool {
         holds
-    }
-}
-
-impl StateSource for State {
-    #[inline(always)]
-    fn state(&self) -> &State {
-        self
     }
 }
 
@@ -228,10 +206,59 @@ impl<'a> Probe<'a> {
     }
 }
 
-impl StateSource for Probe<'_> {
-    #[inline(always)]
-    fn state(&self) -> &State {
-        self.state
+impl Source for Probe<'_> {
+    #[inline]
+    fn scan<'a>(
+        &'a self,
+        pred: PredId,
+        terms: &'a [Term],
+    ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
+        Source::scan(self.state, pred, terms)
+    }
+
+    #[inline]
+    fn scan_all<'a>(
+        &'a self,
+        pred: PredId,
+        terms: &'a [Term],
+    ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
+        Source::scan_all(self.state, pred, terms)
+    }
+
+    #[inline]
+    fn scan_by<'a>(
+        &'a self,
+        pred: PredId,
+        pos: usize,
+        value: Sym,
+        terms: &'a [Term],
+    ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
+        Source::scan_by(self.state, pred, pos, value, terms)
+    }
+
+    #[inline]
+    fn holds(&self, pred: PredId, fact: &Fact) -> bool {
+        Source::holds(self.state, pred, fact)
+    }
+
+    #[inline]
+    fn absent(&self, pred: PredId, fact: &Fact) -> bool {
+        Source::absent(self.state, pred, fact)
+    }
+
+    #[inline]
+    fn none(&self, pred: PredId, terms: &[Term]) -> bool {
+        Source::none(self.state, pred, terms)
+    }
+
+    #[inline]
+    fn any(&self, pred: PredId, terms: &[Term]) -> bool {
+        Source::any(self.state, pred, terms)
+    }
+
+    #[inline]
+    fn compare(&self, a: Sym, b: Sym, eq: bool) -> bool {
+        (a == b) == eq
     }
 
     #[inline]
@@ -239,5 +266,15 @@ impl StateSource for Probe<'_> {
         if depth > self.depth.get() {
             self.depth.set(depth);
         }
+    }
+
+    #[inline]
+    fn value(&self, fun: FunId, fact: &Fact) -> f64 {
+        Source::value(self.state, fun, fact)
+    }
+
+    #[inline]
+    fn test(&self, holds: bool) -> bool {
+        holds
     }
 }
