@@ -206,55 +206,37 @@ impl<'a> Probe<'a> {
     }
 }
 
+/// Methods of [`Source`] that a [`Probe`] answers as its state does: each calls the
+/// state's own, written once here rather than once per method.
+macro_rules! as_the_state {
+    (scans: $($scan:ident($($arg:ident: $ty:ty),*);)*) => {$(
+        #[inline]
+        fn $scan<'a>(
+            &'a self,
+            pred: PredId,
+            $($arg: $ty,)*
+            terms: &'a [Term],
+        ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
+            Source::$scan(self.state, pred, $($arg,)* terms)
+        }
+    )*};
+    ($($name:ident($($arg:ident: $ty:ty),*) -> $ret:ty;)*) => {$(
+        #[inline]
+        fn $name(&self, $($arg: $ty),*) -> $ret {
+            Source::$name(self.state, $($arg),*)
+        }
+    )*};
+}
+
 impl Source for Probe<'_> {
-    #[inline]
-    fn scan<'a>(
-        &'a self,
-        pred: PredId,
-        terms: &'a [Term],
-    ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
-        Source::scan(self.state, pred, terms)
-    }
-
-    #[inline]
-    fn scan_all<'a>(
-        &'a self,
-        pred: PredId,
-        terms: &'a [Term],
-    ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
-        Source::scan_all(self.state, pred, terms)
-    }
-
-    #[inline]
-    fn scan_by<'a>(
-        &'a self,
-        pred: PredId,
-        pos: usize,
-        value: Sym,
-        terms: &'a [Term],
-    ) -> impl Iterator<Item = impl Borrow<Fact> + 'a> + 'a {
-        Source::scan_by(self.state, pred, pos, value, terms)
-    }
-
-    #[inline]
-    fn holds(&self, pred: PredId, fact: &Fact) -> bool {
-        Source::holds(self.state, pred, fact)
-    }
-
-    #[inline]
-    fn absent(&self, pred: PredId, fact: &Fact) -> bool {
-        Source::absent(self.state, pred, fact)
-    }
-
-    #[inline]
-    fn none(&self, pred: PredId, terms: &[Term]) -> bool {
-        Source::none(self.state, pred, terms)
-    }
-
-    #[inline]
-    fn any(&self, pred: PredId, terms: &[Term]) -> bool {
-        Source::any(self.state, pred, terms)
-    }
+    as_the_state!(scans: scan(); scan_all(); scan_by(pos: usize, value: Sym););
+    as_the_state!(
+        holds(pred: PredId, fact: &Fact) -> bool;
+        absent(pred: PredId, fact: &Fact) -> bool;
+        none(pred: PredId, terms: &[Term]) -> bool;
+        any(pred: PredId, terms: &[Term]) -> bool;
+        value(fun: FunId, fact: &Fact) -> f64;
+    );
 
     #[inline]
     fn compare(&self, a: Sym, b: Sym, eq: bool) -> bool {
@@ -266,11 +248,6 @@ impl Source for Probe<'_> {
         if depth > self.depth.get() {
             self.depth.set(depth);
         }
-    }
-
-    #[inline]
-    fn value(&self, fun: FunId, fact: &Fact) -> f64 {
-        Source::value(self.state, fun, fact)
     }
 
     #[inline]
