@@ -10,14 +10,13 @@ use smallvec::SmallVec;
 
 use crate::network::NetworkBuilder;
 use crate::request::Constraints;
-use crate::schedule::Timing;
 use crate::schema::{FunId, ObjectType, PredId};
 use crate::state::{Fact, State};
 use crate::symbol::{Objects, Sym};
+use crate::timing::Timing;
 use crate::vocabulary::Quantity;
 
-/// A task's arguments, inline up to six.
-pub type Args = SmallVec<[Sym; 6]>;
+pub use crate::symbol::Args;
 
 /// A task: its definition and its (ground) arguments.
 pub struct Task {
@@ -320,6 +319,18 @@ pub struct OperatorDef {
     /// their robot's other steps, for the timelines ([`Timing::WHOLE`]: over the whole
     /// step, one at a time).
     pub timing: Timing,
+}
+
+impl OperatorDef {
+    /// The effects of a step under `binding` in `state`, into `effects` (cleared first):
+    /// the symbolic ones, then the numeric ones resolved against `state`.
+    pub(crate) fn effects_of(&self, binding: &[Sym], state: &State, effects: &mut Effects) {
+        effects.clear();
+        (self.effects)(binding, effects);
+        if let Some(numeric) = self.numeric {
+            numeric(binding, state, effects);
+        }
+    }
 }
 
 /// One decomposition of a method: a precondition and a task network.
