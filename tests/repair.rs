@@ -64,6 +64,70 @@ fn the_tree_holds_every_step_once_under_the_mission_tasks() {
     assert!(plain.tree.is_empty());
 }
 
+/// The seed's first plan: photo r1 A, sample r1 A, calibrate r1 side_sensor, sweep r1 C,
+/// photo r1 B.
+fn seed_plan() -> htn::Plan<htn::geometric::Trajectory> {
+    let m = seed();
+    let geo =
+        htn::geometric::GeometricPlanner::new(geo_planner::GeoPlanner::new(m.world.clone()), &m.problem)
+            .unwrap();
+    let start = geo.initial();
+    let mut planner =
+        Planner::for_domain(geo, &domain::DOMAIN).unwrap().with_config(SearchConfig::first_plan());
+    planner.plan(&m.problem, start).unwrap().plan
+}
+
+#[test]
+fn stability_is_the_share_of_old_steps_found_with_their_arguments_each_once() {
+    use htn::execute::repair::stability;
+    let steps = seed_plan().steps;
+    let actions: Vec<String> = steps.iter().map(|s| format!("{} {:?}", s.name, s.args)).collect();
+    assert_eq!(steps.len(), 5, "{actions:?}");
+    assert_eq!((steps[0].name, steps[4].name), ("photo", "photo"), "{actions:?}");
+    assert_ne!(steps[0].args, steps[4].args, "{actions:?}");
+    assert_eq!(stability(&steps, &steps), 1.0);
+    // photo r1 B dropped: 4 of 5 kept.
+    assert_eq!(stability(&steps, &steps[..4]), 0.8);
+    // A step added keeps every old one.
+    assert_eq!(stability(&steps[..4], &steps), 1.0);
+    // photo r1 B replaced by a second photo r1 A: the same action with other arguments
+    // is not kept.
+    let mut other = steps.clone();
+    other[4].args = other[0].args.clone();
+    assert_eq!(stability(&steps, &other), 0.8);
+    // Matched by action and arguments both: photo r1 B is not photo r1 A, nor sample r1 A.
+    assert_eq!(stability(&steps[4..], &steps[..2]), 0.0);
+    // A new step matches one old step only: two old photo r1 A, one new.
+    let twice = [steps[0].clone(), steps[0].clone()];
+    assert_eq!(stability(&twice, &steps[..1]), 0.5);
+    assert_eq!(stability(&steps[..4], &steps[1..]), 0.75);
+    assert_eq!(stability(&[], &steps), 1.0);
+    assert_eq!(stability(&steps, &[]), 0.0);
+}
+
+#[test]
+fn a_mended_plan_keeps_every_step_once_in_its_tree() {
+    let run = run("[[event]]\nkind = \"fail\"\naction = \"(photo r1 A)\"\n");
+    assert_valid(&run);
+    assert_eq!(run.repairs[0].strategy, Strategy::Subtree("(photo_at A)".to_owned()));
+    let mut steps = Vec::new();
+    run.plan.tree.iter().for_each(|c| c.steps_into(&mut steps));
+    steps.sort_unstable();
+    assert_eq!(steps, (0..run.plan.len()).collect::<Vec<_>>());
+    let m = seed();
+    let mut roots: Vec<String> = run
+        .plan
+        .tree
+        .iter()
+        .filter_map(|c| match c {
+            TreeChild::Node(n) => Some(n.task.display(&m.problem.objects).to_string()),
+            TreeChild::Step(_) => None,
+        })
+        .collect();
+    roots.sort();
+    assert_eq!(roots, ["(photo_at A)", "(photo_at B)", "(sample_at A)", "(sweep_zone C)"]);
+}
+
 #[test]
 fn an_obstacle_on_the_way_to_b_is_seen_and_mended() {
     let run = run(include_str!("../examples/repair/rock.toml"));
