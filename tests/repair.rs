@@ -31,56 +31,49 @@ fn assert_valid(run: &Run) {
     }
 }
 
-#[test]
-fn the_tree_holds_every_step_once_under_the_mission_tasks() {
+/// The seed's plan under `config`; the first one is photo r1 A, sample r1 A, calibrate
+/// r1 side_sensor, sweep r1 C, photo r1 B.
+fn seed_plan(config: SearchConfig) -> htn::Plan<htn::geometric::Trajectory> {
     let m = seed();
     let geo =
         htn::geometric::GeometricPlanner::new(geo_planner::GeoPlanner::new(m.world.clone()), &m.problem)
             .unwrap();
     let start = geo.initial();
-    let config = SearchConfig::first_plan().with_record_tree(true);
     let mut planner = Planner::for_domain(geo, &domain::DOMAIN).unwrap().with_config(config);
-    let plan = planner.plan(&m.problem, start.clone()).unwrap().plan;
+    planner.plan(&m.problem, start).unwrap().plan
+}
+
+/// Every step of `plan` stands once in its tree, under the seed's four mission tasks.
+fn assert_tree_holds_each_step_once_under_the_mission_tasks(plan: &htn::Plan<htn::geometric::Trajectory>) {
     let mut steps = Vec::new();
     plan.tree.iter().for_each(|c| c.steps_into(&mut steps));
     steps.sort_unstable();
     assert_eq!(steps, (0..plan.len()).collect::<Vec<_>>());
-    let roots: Vec<String> = plan
+    let objects = seed().problem.objects;
+    let mut roots: Vec<String> = plan
         .tree
         .iter()
-        .map(|c| match c {
-            TreeChild::Node(n) => n.task.display(&m.problem.objects).to_string(),
-            TreeChild::Step(_) => String::new(),
+        .filter_map(|c| match c {
+            TreeChild::Node(n) => Some(n.task.display(&objects).to_string()),
+            TreeChild::Step(_) => None,
         })
         .collect();
-    for t in ["(photo_at A)", "(photo_at B)", "(sample_at A)", "(sweep_zone C)"] {
-        assert!(roots.contains(&t.to_owned()), "{roots:?}");
-    }
-    // Without asking, no tree.
-    let geo =
-        htn::geometric::GeometricPlanner::new(geo_planner::GeoPlanner::new(m.world.clone()), &m.problem)
-            .unwrap();
-    let plain = Planner::for_domain(geo, &domain::DOMAIN).unwrap().plan(&m.problem, start).unwrap().plan;
-    assert!(plain.tree.is_empty());
+    roots.sort();
+    assert_eq!(roots, ["(photo_at A)", "(photo_at B)", "(sample_at A)", "(sweep_zone C)"]);
 }
 
-/// The seed's first plan: photo r1 A, sample r1 A, calibrate r1 side_sensor, sweep r1 C,
-/// photo r1 B.
-fn seed_plan() -> htn::Plan<htn::geometric::Trajectory> {
-    let m = seed();
-    let geo =
-        htn::geometric::GeometricPlanner::new(geo_planner::GeoPlanner::new(m.world.clone()), &m.problem)
-            .unwrap();
-    let start = geo.initial();
-    let mut planner =
-        Planner::for_domain(geo, &domain::DOMAIN).unwrap().with_config(SearchConfig::first_plan());
-    planner.plan(&m.problem, start).unwrap().plan
+#[test]
+fn the_tree_holds_every_step_once_under_the_mission_tasks() {
+    let plan = seed_plan(SearchConfig::first_plan().with_record_tree(true));
+    assert_tree_holds_each_step_once_under_the_mission_tasks(&plan);
+    // Without asking, no tree.
+    assert!(seed_plan(SearchConfig::first_plan()).tree.is_empty());
 }
 
 #[test]
 fn stability_is_the_share_of_old_steps_found_with_their_arguments_each_once() {
     use htn::execute::repair::stability;
-    let steps = seed_plan().steps;
+    let steps = seed_plan(SearchConfig::first_plan()).steps;
     let actions: Vec<String> = steps.iter().map(|s| format!("{} {:?}", s.name, s.args)).collect();
     assert_eq!(steps.len(), 5, "{actions:?}");
     assert_eq!((steps[0].name, steps[4].name), ("photo", "photo"), "{actions:?}");
@@ -110,22 +103,7 @@ fn a_mended_plan_keeps_every_step_once_in_its_tree() {
     let run = run("[[event]]\nkind = \"fail\"\naction = \"(photo r1 A)\"\n");
     assert_valid(&run);
     assert_eq!(run.repairs[0].strategy, Strategy::Subtree("(photo_at A)".to_owned()));
-    let mut steps = Vec::new();
-    run.plan.tree.iter().for_each(|c| c.steps_into(&mut steps));
-    steps.sort_unstable();
-    assert_eq!(steps, (0..run.plan.len()).collect::<Vec<_>>());
-    let m = seed();
-    let mut roots: Vec<String> = run
-        .plan
-        .tree
-        .iter()
-        .filter_map(|c| match c {
-            TreeChild::Node(n) => Some(n.task.display(&m.problem.objects).to_string()),
-            TreeChild::Step(_) => None,
-        })
-        .collect();
-    roots.sort();
-    assert_eq!(roots, ["(photo_at A)", "(photo_at B)", "(sample_at A)", "(sweep_zone C)"]);
+    assert_tree_holds_each_step_once_under_the_mission_tasks(&run.plan);
 }
 
 #[test]
