@@ -275,7 +275,7 @@ impl<P: PathPlanner> Planner<P> {
             roots: tasks.tasks().into_iter().cloned().collect(),
             probe_stopped: false,
             probe_memo: probe::ProbeMemo::default(),
-            failures: memo::Failures::for_search(&self.config, self.coupling),
+            failures: memo::Failures::for_search(&self.config),
         };
         // Descent ordering turns it on when keeping explorations pays (see `descent`); a
         // search before this one may have left it on.

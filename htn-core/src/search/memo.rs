@@ -6,7 +6,7 @@
 use rustc_hash::FxHashSet;
 
 use super::dfs::Frame;
-use super::{Coupling, Objective, Search, SearchConfig};
+use super::{Search, SearchConfig};
 use crate::path_planner::PathPlanner;
 
 /// How many failed nodes are remembered at most (16 bytes each): past it, no more are
@@ -18,15 +18,12 @@ const CAPACITY: usize = 1 << 22;
 pub(super) struct Failures(FxHashSet<(u64, u64)>);
 
 impl Failures {
-    /// The memory for a search under `config` and `coupling`, or `None` where a node's
-    /// outcome depends on more than its state and tasks: a bound (branch and bound, the
-    /// timelines) or geometry checked after the search (hierarchical couplings).
-    pub(super) fn for_search(config: &SearchConfig, coupling: Coupling) -> Option<Self> {
-        let applies = config.pruning.memo_failures
-            && !config.improvement.improves()
-            && config.objective == Objective::Cost
-            && coupling == Coupling::Interleaved;
-        applies.then(Self::default)
+    /// The memory for a search under `config`, if it asks for one. Where a node's outcome
+    /// depends on more than its state and tasks (a bound: branch and bound, the timelines;
+    /// geometry checked after the search: hierarchical couplings), [`SearchConfig::check`]
+    /// has already refused the configuration before the search starts.
+    pub(super) fn for_search(config: &SearchConfig) -> Option<Self> {
+        config.pruning.memo_failures.then(Self::default)
     }
 }
 
