@@ -1,0 +1,226 @@
+#!/usr/bin/env bash
+# Mutation testing of the code that decides and the code that reports (never in .ci/run).
+#
+#   benches/mutants.sh [GROUP...] [--file GLOB] [--re REGEX] [--in-diff FILE | --base REV]
+#                      [--shard K/N] [--timeout SECONDS] [--fresh] [--list] [--table]
+#
+# Each GROUP (default: all, in the order below) names source files, optionally narrowed to
+# functions by a regex over cargo-mutants' mutant names, and the tests that judge them.
+# A mutant is judged by the tests named for its group only, so "missed" here means missed
+# by those tests: the table says which ones they were.
+#
+# Resumable: outcomes accumulate in target/mutants/ledger/GROUP.tsv (the last verdict on a
+# mutant wins); a run skips the mutants already caught or unviable there, so an interrupted
+# run goes on where it stopped, and --shard K/N (1-based) splits a group across runs or
+# machines. --fresh forgets a group's ledger first. Builds are incremental: the tree is
+# copied to the fixed folder target/mutants/tree (mtimes kept) and built into the fixed
+# target folder target/mutants/target with the `mutants` profile (no debug info).
+#
+# --table rewrites the table of docs/testing.md from the ledgers (it is also rewritten at
+# the end of every run). --list prints the mutants a run would test, and their count.
+# --in-diff FILE (a unified diff) or --base REV (the diff from REV to the work tree) keep
+# the mutants in changed lines only: the habit for an issue that adds semantics.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$PWD
+WORK=$ROOT/target/mutants
+MUTANTS_VERSION=27.1.0
+
+# --- The groups: files (globs from the workspace root), function filter, tests. ----------
+GROUPS_IN_ORDER=(apply schedule repair selection loaders geometry checkers)
+declare -A FILES RE TESTS ARGS
+FILES[apply]="htn-core/src/search/apply.rs htn-core/src/state/relation.rs htn-core/src/search/loops.rs"
+TESTS[apply]="htn-core htn"
+ARGS[apply]="--lib --test search --test dsl --test fluents"
+FILES[schedule]="htn-core/src/schedule.rs htn-core/src/timing.rs"
+TESTS[schedule]="htn-core htn"
+ARGS[schedule]="--lib --test mission --test fluents --test meet"
+FILES[repair]="htn-exec/src/repair.rs htn-exec/src/monitor.rs"
+TESTS[repair]="htn-exec htn"
+ARGS[repair]="--lib --test repair"
+FILES[selection]="htn-select/src/model.rs htn-select/src/model/bnb.rs htn-select/src/explain.rs"
+TESTS[selection]="htn-select htn"
+ARGS[selection]="--lib --test selection --test explain"
+FILES[loaders]="htn-lang/src/pddl/check.rs htn-lang/src/hddl/check.rs htn-lang/src/hddl/order.rs htn-core/src/pddl/hddl/write.rs"
+TESTS[loaders]="htn-lang htn-core htn"
+ARGS[loaders]="--lib --test hddl --test bad_input_pddl"
+FILES[geometry]="geo-planner/src/geom.rs geo-planner/src/polygon.rs geo-planner/src/inflate.rs geo-planner/src/attitude.rs"
+TESTS[geometry]="geo-planner"
+ARGS[geometry]=""
+FILES[checkers]="support/src/check/strips.rs support/src/check/temporal.rs"
+TESTS[checkers]="htn-support htn"
+ARGS[checkers]="--lib --test strips_checker --test rovers_temporal"
+
+usage() { sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+
+chosen=() extra=() diff_file="" base="" shard="" timeout="" fresh=0 list=0 table_only=0
+while (($#)); do
+    case $1 in
+        --file) extra+=(--file "$2"); shift 2 ;;
+        --re) extra+=(--re "$2"); shift 2 ;;
+        --in-diff) diff_file=$(realpath "$2"); shift 2 ;;
+        --base) base=$2; shift 2 ;;
+        --shard) shard=$2; shift 2 ;;
+        --timeout) timeout=$2; shift 2 ;;
+        --fresh) fresh=1; shift ;;
+        --list) list=1; shift ;;
+        --table) table_only=1; shift ;;
+        -h | --help) usage ;;
+        -*) echo "mutants.sh: unknown flag $1 (see --help)" >&2; exit 2 ;;
+        *)
+            [[ -v FILES[$1] ]] || { echo "mutants.sh: unknown group $1; groups: ${GROUPS_IN_ORDER[*]}" >&2; exit 2; }
+            chosen+=("$1"); shift ;;
+    esac
+done
+((${#chosen[@]})) || chosen=("${GROUPS_IN_ORDER[@]}")
+if [[ -n $shard ]]; then
+    [[ $shard =~ ^([0-9]+)/([0-9]+)$ ]] && ((BASH_REMATCH[1] >= 1 && BASH_REMATCH[1] <= BASH_REMATCH[2])) ||
+        { echo "mutants.sh: --shard takes K/N with 1 <= K <= N, not $shard" >&2; exit 2; }
+    shard="$((BASH_REMATCH[1] - 1))/${BASH_REMATCH[2]}" # cargo-mutants counts from 0
+fi
+mkdir -p "$WORK/ledger" "$WORK/out"
+if [[ -n $base ]]; then
+    diff_file=$WORK/base.diff
+    git diff "$base" -- '*.rs' >"$diff_file"
+fi
+
+# Selects a group's mutants for cargo-mutants (run in the tree copy or the source tree).
+group_filters() {
+    local g=$1 f
+    for f in ${FILES[$g]}; do printf '%s\n' --file "$f"; done
+    [[ -z ${RE[$g]:-} ]] || printf '%s\n' --re "${RE[$g]}"
+}
+
+# The group's mutants as cargo-mutants names them ("file:line:col: description").
+list_group() {
+    local g=$1
+    mapfile -t filters < <(group_filters "$g")
+    cargo mutants --list --workspace "${filters[@]}" "${extra[@]}" \
+        ${diff_file:+--in-diff "$diff_file"} 2>/dev/null
+}
+
+# The per-file table, from the ledgers, restricted to the mutants that exist now.
+write_table() {
+    local tmp=$WORK/table.md g
+    {
+        echo "| group | file | mutants | caught | missed | unviable | timeout | not yet run | caught of viable |"
+        echo "|---|---|---:|---:|---:|---:|---:|---:|---:|"
+        for g in "${GROUPS_IN_ORDER[@]}"; do
+            extra=() diff_file="" list_group "$g" >"$WORK/now-$g.txt"
+            touch "$WORK/ledger/$g.tsv"
+            awk -F'\t' -v g="$g" '
+                FNR == NR { verdict[$1] = $2; next }
+                {
+                    file = $0; sub(/:.*/, "", file)
+                    if (!(file in seen)) { seen[file] = 1; order[++n] = file }
+                    total[file]++
+                    v = ($0 in verdict) ? verdict[$0] : "pending"
+                    count[file, v]++
+                }
+                END {
+                    for (i = 1; i <= n; i++) {
+                        f = order[i]
+                        c = count[f, "caught"] + 0; m = count[f, "missed"] + 0
+                        u = count[f, "unviable"] + 0; t = count[f, "timeout"] + 0
+                        p = count[f, "pending"] + 0
+                        viable = c + m + t
+                        rate = viable ? sprintf("%.1f %%", 100 * (c + t) / viable) : "-"
+                        printf "| %s | `%s` | %d | %d | %d | %d | %d | %d | %s |\n", g, f, total[f], c, m, u, t, p, rate
+                    }
+                }' "$WORK/ledger/$g.tsv" "$WORK/now-$g.txt"
+        done
+    } >"$tmp"
+    python3 - "$ROOT/docs/testing.md" "$tmp" <<'PY'
+import sys
+doc, table = sys.argv[1], open(sys.argv[2]).read()
+start, end = "<!-- mutants table: begin -->", "<!-- mutants table: end -->"
+text = open(doc).read()
+if start not in text or end not in text:
+    sys.exit(f"mutants.sh: {doc} lacks the markers {start} / {end}")
+head, rest = text.split(start, 1)
+_, tail = rest.split(end, 1)
+open(doc, "w").write(f"{head}{start}\n{table}{end}{tail}")
+PY
+    echo "mutants.sh: table written to docs/testing.md"
+}
+
+if ((table_only)); then write_table; exit 0; fi
+if ((list)); then
+    for g in "${chosen[@]}"; do
+        list_group "$g" | sed "s/^/$g  /"
+    done | tee "$WORK/list.txt"
+    echo "$(wc -l <"$WORK/list.txt") mutants"
+    exit 0
+fi
+
+if ! cargo mutants --version 2>/dev/null | grep -q "$MUTANTS_VERSION"; then
+    echo "mutants.sh: installing cargo-mutants $MUTANTS_VERSION from crates.io" >&2
+    cargo install --locked cargo-mutants --version "$MUTANTS_VERSION"
+fi
+
+# The tree copy: files git knows (tracked or not ignored), mtimes kept so that cargo
+# rebuilds only what changed since the last run; files gone from the source go here too.
+sync_tree() {
+    local tree=$WORK/tree
+    mkdir -p "$tree"
+    git ls-files -z --cached --others --exclude-standard | sort -z >"$WORK/files.z"
+    (cd "$tree" && find . -path ./target -prune -o -type f -printf '%P\0' | sort -z) >"$WORK/tree-files.z"
+    comm -z -13 "$WORK/files.z" "$WORK/tree-files.z" | (cd "$tree" && xargs -0r rm -f --)
+    # Only newer files are copied, so an unchanged file keeps its mtime and its build.
+    while IFS= read -r -d '' f; do
+        [[ -e $f ]] || continue
+        if [[ ! -e $tree/$f || $f -nt $tree/$f || $tree/$f -nt $f ]]; then
+            mkdir -p "$tree/$(dirname "$f")"
+            cp -p "$f" "$tree/$f"
+        fi
+    done <"$WORK/files.z"
+}
+sync_tree
+
+export CARGO_TARGET_DIR=$WORK/target
+export PROPTEST_RNG_SEED=20261216 # the seed .ci/run uses: a verdict repeats
+
+# Adds the verdicts of a group's last cargo-mutants run (finished or not) to its ledger.
+merge_verdicts() {
+    local out=$1 ledger=$2 v
+    for v in caught missed unviable timeout; do
+        [[ -f $out/mutants.out/$v.txt ]] || continue
+        awk -v v="$v" '{ print $0 "\t" v }' "$out/mutants.out/$v.txt"
+    done >"$WORK/new.tsv"
+    # The last verdict on a mutant wins.
+    awk -F'\t' '{ verdict[$1] = $2; if (!($1 in seen)) { seen[$1] = 1; order[++n] = $1 } }
+        END { for (i = 1; i <= n; i++) print order[i] "\t" verdict[order[i]] }' \
+        "$ledger" "$WORK/new.tsv" >"$ledger.tmp" && mv "$ledger.tmp" "$ledger"
+}
+
+for g in "${chosen[@]}"; do
+    out=$WORK/out/$g
+    ledger=$WORK/ledger/$g.tsv
+    ((fresh)) && rm -rf "$ledger" "$out"
+    touch "$ledger"
+    merge_verdicts "$out" "$ledger" # an interrupted run's verdicts are kept
+    # What the ledger already settled, in the files cargo-mutants --iterate reads.
+    rm -rf "$out/mutants.out" "$out/mutants.out.old"
+    mkdir -p "$out/mutants.out"
+    awk -F'\t' '$2 == "caught" { print $1 }' "$ledger" >"$out/mutants.out/caught.txt"
+    awk -F'\t' '$2 == "unviable" { print $1 }' "$ledger" >"$out/mutants.out/unviable.txt"
+    : >"$out/mutants.out/previously_caught.txt"
+    mapfile -t filters < <(group_filters "$g")
+    # The test targets go to the build as well as to the run, so that a mutant relinks
+    # only the binaries that judge it.
+    test_args=()
+    for p in ${TESTS[$g]}; do test_args+=(--test-package "$p"); done
+    for a in ${ARGS[$g]}; do test_args+=("--cargo-test-arg=$a"); done
+    echo "== mutants.sh: group $g (tests: ${TESTS[$g]} ${ARGS[$g]})" >&2
+    status=0
+    (cd "$WORK/tree" && cargo mutants --in-place --iterate --workspace --profile mutants \
+        --output "$out" --baseline skip --no-shuffle --cap-lints true \
+        ${timeout:+--timeout "$timeout"} ${shard:+--shard "$shard"} \
+        ${diff_file:+--in-diff "$diff_file"} \
+        "${filters[@]}" "${extra[@]}" "${test_args[@]}") || status=$?
+    # cargo-mutants exits 2 when mutants were missed, 3 on timeouts: verdicts, not failures.
+    case $status in 0 | 2 | 3) ;; *) echo "mutants.sh: cargo-mutants failed ($status) on group $g" >&2 ;; esac
+    merge_verdicts "$out" "$ledger"
+    echo "== mutants.sh: group $g: $(cut -f2 "$ledger" | sort | uniq -c | tr '\n' ' ')" >&2
+done
+write_table
