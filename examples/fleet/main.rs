@@ -16,8 +16,8 @@
 //! makespan, the sequential sum of the steps' durations, the waits and the detours.
 //! `--out DIR` also writes each mission's `mission-N.json`.
 
-use htn_support::cli;
 use htn_support::mission::file;
+use htn_support::mission::fleet::FleetFigures;
 use htn_support::mission::report;
 
 use std::path::PathBuf;
@@ -110,19 +110,7 @@ fn main() -> Result<()> {
             eprintln!("warning: {n} robots: {e}");
         }
         let r = &planned.report;
-        let sum: f64 = r.steps.iter().map(|s| s.time.end - s.time.start).sum();
-        let waits: f64 = r.waits.iter().map(|w| w.seconds).sum();
-        println!(
-            "| {n} | {tasks} | {} | {} | {} | {} | {} | {} in {} | {} |",
-            r.steps.len(),
-            cli::fixed(elapsed.as_secs_f64() * 1e3, 1),
-            cli::fixed(r.totals.makespan, 1),
-            cli::fixed(sum, 1),
-            cli::fixed(sum / r.totals.makespan.max(1e-9), 1),
-            cli::fixed(waits, 1),
-            r.waits.len(),
-            r.detours.len()
-        );
+        println!("{}", FleetFigures::of(r).row(n, tasks, elapsed));
         if let Some(dir) = &args.out {
             let path = dir.join(format!("mission-{n}.json"));
             std::fs::write(&path, serde_json::to_string_pretty(r)?)

@@ -15,6 +15,7 @@
 use htn_support::mission::domain;
 use htn_support::mission::file;
 use htn_support::mission::oversubscribed as generate;
+use htn_support::mission::selection_table::{self as table, Row};
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -76,13 +77,10 @@ fn one(mission: &file::Mission, limits: &Limits) -> Result<()> {
         selection::select(&mut planner, &mission.problem, &start, &mission.goals, &mission.budgets, limits)?;
     let ms = t.elapsed().as_secs_f64() * 1e3;
     let objects = &mission.problem.objects;
+    let offered = table::offered(&mission.goals);
     println!(
-        "{}: {} goals, chose {} (utility {} of {}) in {ms:.1} ms",
-        mission.name,
-        mission.goals.len(),
-        s.chosen.len(),
-        s.utility,
-        mission.goals.iter().map(|g| g.utility).sum::<f64>()
+        "{}",
+        table::headline(&mission.name, mission.goals.len(), s.chosen.len(), s.utility, offered, ms)
     );
     for &g in &s.chosen {
         println!(
@@ -107,16 +105,6 @@ fn one(mission: &file::Mission, limits: &Limits) -> Result<()> {
         println!("  ({stop}: the best plan found is shown)");
     }
     Ok(())
-}
-
-/// One instance's figures.
-struct Row {
-    ours: f64,
-    greedy: f64,
-    optimum: Option<f64>,
-    ms: f64,
-    greedy_ms: f64,
-    stopped: bool,
 }
 
 fn compare(args: &Args, limits: &Limits) -> Result<()> {
@@ -147,8 +135,10 @@ fn compare(args: &Args, limits: &Limits) -> Result<()> {
             )?;
             let ms = t.elapsed().as_secs_f64() * 1e3;
             explained += s.dropped.len();
-            let optimum =
-                (goals <= args.exhaustive).then(|| exhaustive(&mut planner, &mission, &start)).transpose()?;
+            let optimum = (goals <= args.exhaustive)
+                .then(|| exhaustive(&mut planner, &mission, &start))
+                .transpose()?
+                .flatten();
             rows.push(Row {
                 ours: s.utility,
                 greedy: s.greedy_utility,
@@ -158,106 +148,25 @@ fn compare(args: &Args, limits: &Limits) -> Result<()> {
                 stopped: s.stopped.is_some(),
             });
         }
-        print_row(goals, robots, &rows, explained);
+        println!("{}", table::size_row(goals, robots, &rows, explained));
         all.extend(rows);
     }
-    let known: Vec<&Row> = all.iter().filter(|r| r.optimum.is_some()).collect();
-    let mean_ratio = mean(known.iter().map(|r| ratio(r.ours, r.optimum)));
-    let reached = known.iter().filter(|r| r.optimum.is_some_and(|o| r.ours >= o - 1e-9)).count();
-    let median_ms = median(known.iter().map(|r| r.ms).collect());
-    println!(
-        "all {} instances: median time {:.1} ms, mean utility ours / greedy {:.3}",
-        all.len(),
-        median(all.iter().map(|r| r.ms).collect()),
-        mean(all.iter().map(|r| ratio(r.ours, Some(r.greedy)).max(0.0)))
-    );
-    println!(
-        "selection: {} instances, mean utility ratio {mean_ratio:.3} (ours / optimum), optimum reached {reached}/{}, median time {median_ms:.1} ms",
-        known.len(),
-        known.len()
-    );
+    for line in table::summary(&all) {
+        println!("{line}");
+    }
     Ok(())
 }
 
 /// The best utility over every subset of the goals that are possible alone: subsets by
-/// decreasing utility, each planned until the first that keeps every budget.
+/// decreasing utility, each planned until the first that keeps every budget; `None` when
+/// too many goals are possible alone to plan every subset (`table::MAX_EXHAUSTIVE`).
 fn exhaustive(
     planner: &mut Planner<GeometricPlanner>,
     mission: &file::Mission,
     start: &htn::geometric::Poses,
-) -> Result<f64> {
+) -> Result<Option<f64>> {
     let mut subsets = SubsetPlanner::new(planner, &mission.problem, start, &mission.goals, &mission.budgets)?;
     let possible: Vec<usize> = (0..mission.goals.len()).filter(|&g| subsets.possible(g)).collect();
-    let mut all: Vec<(f64, u32)> = (0..1u32 << possible.len())
-        .map(|mask| {
-            let u = possible
-                .iter()
-                .enumerate()
-                .filter(|(k, _)| mask >> k & 1 == 1)
-                .map(|(_, &g)| mission.goals[g].utility)
-                .sum();
-            (u, mask)
-        })
-        .collect();
-    all.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.count_ones().cmp(&b.1.count_ones())));
-    for (u, mask) in all {
-        let subset: Vec<usize> =
-            possible.iter().enumerate().filter(|(k, _)| mask >> k & 1 == 1).map(|(_, &g)| g).collect();
-        if subset.is_empty() || subsets.plan(&subset).is_some() {
-            return Ok(u);
-        }
-    }
-    Ok(0.0)
-}
-
-fn ratio(ours: f64, of: Option<f64>) -> f64 {
-    match of {
-        Some(o) if o > 0.0 => ours / o,
-        _ => 1.0,
-    }
-}
-
-fn mean(values: impl Iterator<Item = f64>) -> f64 {
-    let v: Vec<f64> = values.collect();
-    if v.is_empty() { 0.0 } else { v.iter().sum::<f64>() / v.len() as f64 }
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    match v.len() {
-        0 => 0.0,
-        n if n % 2 == 1 => v[n / 2],
-        n => (v[n / 2 - 1] + v[n / 2]) / 2.0,
-    }
-}
-
-fn print_row(goals: usize, robots: usize, rows: &[Row], explained: usize) {
-    let known: Vec<&Row> = rows.iter().filter(|r| r.optimum.is_some()).collect();
-    let opt = if known.is_empty() {
-        "-".to_owned()
-    } else {
-        format!("{:.1}", mean(known.iter().filter_map(|r| r.optimum)))
-    };
-    let (vs_opt, greedy_opt, reached) = if known.is_empty() {
-        ("-".to_owned(), "-".to_owned(), "-".to_owned())
-    } else {
-        (
-            format!("{:.3}", mean(known.iter().map(|r| ratio(r.ours, r.optimum)))),
-            format!("{:.3}", mean(known.iter().map(|r| ratio(r.greedy, r.optimum)))),
-            format!(
-                "{}/{}",
-                known.iter().filter(|r| r.optimum.is_some_and(|o| r.ours >= o - 1e-9)).count(),
-                known.len()
-            ),
-        )
-    };
-    println!(
-        "| {goals} | {robots} | {} | {:.1} | {:.1} | {opt} | {vs_opt} | {greedy_opt} | {reached} | {:.1} | {:.1} | {} | {explained} |",
-        rows.len(),
-        mean(rows.iter().map(|r| r.ours)),
-        mean(rows.iter().map(|r| r.greedy)),
-        median(rows.iter().map(|r| r.ms).collect()),
-        median(rows.iter().map(|r| r.greedy_ms).collect()),
-        rows.iter().filter(|r| r.stopped).count(),
-    );
+    let utilities: Vec<f64> = mission.goals.iter().map(|g| g.utility).collect();
+    Ok(table::best_subset(&utilities, &possible, |subset| subsets.plan(subset).is_some()))
 }

@@ -17,7 +17,7 @@
 //! usage errors (see docs/cli.md).
 
 use htn_support::cli;
-use htn_support::rovers::{bound, generate, hybrid, ipc, load, survey, task_only, temporal};
+use htn_support::rovers::{bound, generate, hybrid, ipc, load, survey, table, task_only, temporal};
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -273,16 +273,11 @@ fn outcome<Path: ipc::Hops>(
     }
 }
 
-fn ms(t: Duration) -> String {
-    cli::fixed(t.as_secs_f64() * 1e3, 1)
-}
+use table::ms;
 
-fn cell(o: &Outcome) -> String {
-    if o.solved {
-        format!("yes | {} | {} | {} | {}", o.length, ms(o.time), o.nodes, o.requests)
-    } else {
-        format!("no | - | {} | {} | {}", ms(o.time), o.nodes, o.requests)
-    }
+/// The figures of a table cell.
+fn cell(o: &Outcome) -> table::Cell {
+    table::Cell { solved: o.solved, length: o.length, time: o.time, nodes: o.nodes, requests: o.requests }
 }
 
 fn main() -> ExitCode {
@@ -387,7 +382,7 @@ fn run_all(args: &Args, budget: &Budget, console: &mut Console) -> Result<bool> 
         rule += "---|---|---|---|---|";
     }
     console.line(format_args!("{header}\n{rule}"))?;
-    let mut totals = vec![(0usize, 0usize, Duration::ZERO, 0u64, 0u64); variants.len()];
+    let mut totals = vec![table::Total::default(); variants.len()];
     let mut notes = Vec::new();
     for (path, (src, goals)) in problems.iter().zip(&sources) {
         if console.closed() && args.out.is_none() {
@@ -407,13 +402,8 @@ fn run_all(args: &Args, budget: &Budget, console: &mut Console) -> Result<bool> 
                 save(&plan_file(dir, path, variant), &mut o)?;
             }
             all_solved &= o.solved;
-            row += &format!(" {} |", cell(&o));
-            let t = &mut totals[i];
-            t.0 += usize::from(o.solved);
-            t.1 += o.length;
-            t.2 += o.time;
-            t.3 += o.nodes;
-            t.4 += o.requests;
+            row += &format!(" {} |", cell(&o).text());
+            totals[i].add(&cell(&o));
             if !o.note.is_empty() {
                 let kind = if o.bad_input { "bad input: " } else { "" };
                 notes.push(format!("{stem} ({variant:?}): {kind}{}", o.note));
@@ -423,7 +413,7 @@ fn run_all(args: &Args, budget: &Budget, console: &mut Console) -> Result<bool> 
     }
     let mut row = format!("| **total** | {} |", problems.len());
     for t in &totals {
-        row += &format!(" {}/{} | {} | {} | {} | {} |", t.0, problems.len(), t.1, ms(t.2), t.3, t.4);
+        row += &t.text(problems.len());
     }
     console.line(format_args!("{row}\n"))?;
     for n in &notes {
@@ -527,18 +517,8 @@ fn seed_comparison(budget: &Budget, console: &mut Console) -> Result<bool> {
         let h = survey::hybrid(&inst, &limits, false);
         let a = survey::hybrid(&inst, &limits, true);
         console.step("");
-        let cell = |o: &survey::Outcome| {
-            if o.solved {
-                format!("{} | {}", ms(o.time), cli::fixed(o.distance, 0))
-            } else {
-                format!("{} (limit) | -", ms(o.time))
-            }
-        };
-        let ratio = if t.solved && a.solved {
-            format!("{}x", cli::fixed(t.distance / a.distance, 1))
-        } else {
-            "-".into()
-        };
+        let cell = table::comparison_cell;
+        let ratio = table::distance_ratio(&t, &a);
         console.line(format_args!(
             "| {} | {} | {} | {} | {} | {ratio} |",
             inst.objectives.len(),

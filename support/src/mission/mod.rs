@@ -1,10 +1,13 @@
 //! The seed's mission domain, its TOML mission files, and the reports of a plan (table,
-//! JSON, SVG, Gantt chart, the holonomic comparison), shared by the mission, fleet,
-//! repair and oversubscribed examples and their tests.
+//! JSON, SVG, Gantt chart, the holonomic comparison, the fleet and goal selection tables'
+//! figures), shared by the mission, fleet, repair and oversubscribed examples and their
+//! tests.
 
 pub mod compare;
 pub mod domain;
 pub mod file;
+pub mod fleet;
 pub mod gantt;
 pub mod oversubscribed;
 pub mod report;
+pub mod selection_table;

@@ -1,6 +1,6 @@
 //! IPC-2002 Rovers: the vocabulary, the STRIPS domain in its hybrid and task-only
 //! variants, the temporal domain, problem loading and generation, plan writing, bounds
-//! and reachability, and the seed's survey comparison.
+//! and reachability, the seed's survey comparison, and the figures of the rover tables.
 
 #[macro_use]
 mod methods;
@@ -14,6 +14,7 @@ pub mod ipc;
 pub mod load;
 pub mod reach;
 pub mod survey;
+pub mod table;
 pub mod task_only;
 pub mod temporal;
 pub mod temporal_domain;
