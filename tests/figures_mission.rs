@@ -1,0 +1,161 @@
+//! The figures the mission and fleet examples print, pinned on missions small enough to
+//! work out by hand: path lengths, durations, start and end times, the makespan, the
+//! search's node and request counts, a wait and what it does to the fleet table's row,
+//! and the holonomic comparison's percentages.
+
+use std::time::Duration;
+
+use htn_support::mission::fleet::FleetFigures;
+use htn_support::mission::{compare, file, report};
+
+/// One robot (radius 0.5 m, 1 m/s, facing +x) at (5, 15) and objective A at (25, 15), no
+/// obstacle: a photo of A, then a sample at A.
+const ONE_ROBOT: &str = r#"
+name = "one robot"
+
+[world]
+bounds = { min = [0, 0], max = [40, 30] }
+
+[[world.robots]]
+name = "r1"
+radius = 0.5
+max_speed = 1.0
+start = { pose = { position = [5, 15], heading = 0 }, speed = 0 }
+
+[[world.places]]
+name = "A"
+shape = { point = [25, 15] }
+
+[mission]
+objects = [{ name = "camera", type = "camera" }, { name = "drill", type = "drill" }]
+facts = [["has_camera", "r1", "camera"], ["has_drill", "r1", "drill"]]
+tasks = [["photo_at", "A"], ["sample_at", "A"]]
+"#;
+
+fn planned(text: &str) -> report::Planned {
+    let mission = file::parse(text).expect("a valid mission");
+    match report::plan(&mission).expect("a coherent mission") {
+        Ok(planned) => planned,
+        Err(failure) => panic!("no plan: {failure}"),
+    }
+}
+
+/// The photo needs 3 to 8 m from A facing it: the nearest such pose on the way is 8 m
+/// short of A, (17, 15), 12 m ahead, 12 s at 1 m/s, facing A already. The sample needs
+/// 1 m or less: (24, 15), 7 m and 7 s further. 19 m, 19 s, one robot: makespan 19 s.
+#[test]
+fn one_robot_photo_then_sample_has_its_lengths_times_and_makespan() {
+    let p = planned(ONE_ROBOT);
+    assert_eq!(
+        report::table(&p.report),
+        "| step | action | arguments | start pose | end pose | path (m) | duration (s) | start (s) | end (s) |\n\
+         |---|---|---|---|---|---|---|---|---|\n\
+         | 1 | photo | r1 A | (5.0, 15.0, 0°) | (17.0, 15.0, 0°) | 12.0 | 12.0 | 0.0 | 12.0 |\n\
+         | 2 | sample | r1 A | (17.0, 15.0, 0°) | (24.0, 15.0, 0°) | 7.0 | 7.0 | 12.0 | 19.0 |\n\
+         | **total** | 2 actions | | | | 19.0 | 19.0 | | makespan 19.0 |\n"
+    );
+    let t = &p.report.totals;
+    assert!((t.length - 19.0).abs() < 1e-6 && (t.makespan - 19.0).abs() < 1e-6, "{t:?}");
+    // Costs: photo 1 + 12 m, sample 5 + 7 m.
+    assert!((t.cost - 25.0).abs() < 1e-6, "{t:?}");
+    assert!(p.advice.is_empty(), "sampling first would make the photo back away from A");
+    assert!(p.report.waits.is_empty() && p.report.detours.is_empty());
+}
+
+/// Depth first, the root plus one node per child pushed: photo_at's `nearest_camera`
+/// (its `done` branch does not apply), the photo, sample_at's `nearest_drill`, the
+/// sample: 5 nodes, no backtrack. One attitude request per action, no behaviour request
+/// (neither action has one). The tasks are unordered (the file's default), so the root
+/// ranks its two candidates nearest first: one information request each (one rover to
+/// measure for each method's first decomposition); after that the photo, a primitive
+/// task, goes first unmeasured, and then one candidate is left. Ordered, nothing is
+/// ranked: no information request.
+#[test]
+fn one_robot_search_counts_its_nodes_and_requests() {
+    let counts = |text: &str| {
+        let s = planned(text).stats;
+        (s.nodes, s.backtracks, s.attitude_requests, s.behaviour_requests, s.information_requests)
+    };
+    assert_eq!(counts(ONE_ROBOT), (5, 0, 2, 0, 2));
+    assert_eq!(counts(&ONE_ROBOT.replace("[mission]\n", "[mission]\nordered = true\n")), (5, 0, 2, 0, 0));
+}
+
+/// r1 drives east from (5, 15) to photograph A at (33, 15) from (25, 15); r2 drives north
+/// from (15, 5) to sample B at (15, 26) from (15, 25). Both pass (15, 15) at t = 10 s. With
+/// one held back w seconds, the centres are sqrt(u² + (u - w)²) apart, at least w / √2;
+/// the disks (0.5 m each, 5 % margin) need 1.025 m: w >= 1.45 s, waits in 0.1 s steps:
+/// 1.5 s. Each motion is 20 m, 20 s; the sum is 40 s, the makespan 21.5 s.
+const CROSSING: &str = r#"
+name = "crossing"
+
+[world]
+bounds = { min = [0, 0], max = [40, 40] }
+
+[[world.robots]]
+name = "r1"
+radius = 0.5
+max_speed = 1.0
+start = { pose = { position = [5, 15], heading = 0 }, speed = 0 }
+
+[[world.robots]]
+name = "r2"
+radius = 0.5
+max_speed = 1.0
+start = { pose = { position = [15, 5], heading = 90 }, speed = 0 }
+
+[[world.places]]
+name = "A"
+shape = { point = [33, 15] }
+
+[[world.places]]
+name = "B"
+shape = { point = [15, 26] }
+
+[mission]
+objects = [{ name = "camera", type = "camera" }, { name = "drill", type = "drill" }]
+facts = [["has_camera", "r1", "camera"], ["has_drill", "r2", "drill"]]
+tasks = [["photo_at", "A"], ["sample_at", "B"]]
+"#;
+
+#[test]
+fn two_crossing_robots_one_waits_and_the_fleet_row_shows_it() {
+    let p = planned(CROSSING);
+    let r = &p.report;
+    assert!(p.meeting.is_none(), "{:?}", p.meeting);
+    assert_eq!(r.waits.len(), 1, "{:?}", r.waits);
+    assert!((r.waits[0].seconds - 1.5).abs() < 1e-9, "{:?}", r.waits);
+    assert!((r.totals.makespan - 21.5).abs() < 1e-6, "{:?}", r.totals);
+    let f = FleetFigures::of(r);
+    assert!((f.sequential - 40.0).abs() < 1e-6, "{f:?}");
+    // 40 / 21.5 = 1.86.
+    assert_eq!(
+        f.row(2, 2, Duration::from_millis(3)),
+        "| 2 | 2 | 2 | 3.0 | 21.5 | 40.0 | 1.9 | 1.5 in 1 | 0 |"
+    );
+}
+
+/// The holonomic comparison matches steps by action and arguments: a vehicle whose
+/// photo approach is 15 m instead of 12 m drives 25 % longer there and 3 / 19 = 15.8 %
+/// longer in all.
+#[test]
+fn the_holonomic_comparison_gives_each_step_its_percentage() {
+    let holonomic = planned(ONE_ROBOT).report;
+    let mut vehicle = holonomic.clone();
+    vehicle.steps[0].approach.as_mut().expect("the photo's approach").length = 15.0;
+    vehicle.totals.length += 3.0;
+    let c = compare::compare(&vehicle, &holonomic);
+    assert_eq!(
+        compare::table(&c),
+        "| step | action | holonomic (m) | this vehicle (m) | longer |\n\
+         |---|---|---|---|---|\n\
+         | 1 | photo r1 A | 12.0 | 15.0 | +25.0 % |\n\
+         | 2 | sample r1 A | 7.0 | 7.0 | +0.0 % |\n\
+         | **total** | | 19.0 | 22.0 | +15.8 % |\n"
+    );
+    // A step the other plan lacks has no holonomic length and no percentage.
+    let mut other = holonomic.clone();
+    other.steps[1].args[1] = "B".into();
+    let c = compare::compare(&holonomic, &other);
+    assert_eq!(c.rows[1].holonomic, None);
+    assert!(compare::table(&c).contains("| 2 | sample r1 A | - | 7.0 | - |"));
+}
