@@ -77,6 +77,12 @@ fn one_robot_search_counts_its_nodes_and_requests() {
         (s.nodes, s.backtracks, s.attitude_requests, s.behaviour_requests, s.information_requests)
     };
     assert_eq!(counts(ONE_ROBOT), (5, 0, 2, 0, 2));
+    let mut s = planned(ONE_ROBOT).stats;
+    s.elapsed = Duration::from_micros(2_460);
+    assert_eq!(
+        report::stats_line(&s),
+        "5 nodes, 0 backtracks, 2 attitude + 0 behaviour + 2 information requests, 2.5 ms"
+    );
     assert_eq!(counts(&ONE_ROBOT.replace("[mission]\n", "[mission]\nordered = true\n")), (5, 0, 2, 0, 0));
 }
 
@@ -132,6 +138,55 @@ fn two_crossing_robots_one_waits_and_the_fleet_row_shows_it() {
         f.row(2, 2, Duration::from_millis(3)),
         "| 2 | 2 | 2 | 3.0 | 21.5 | 40.0 | 1.9 | 1.5 in 1 | 0 |"
     );
+    let w = &r.waits[0];
+    assert_eq!(
+        report::wait_line(w),
+        format!("{} waits 1.5 s before step {} to let {} pass.", w.robot, w.step, w.other)
+    );
+    let detour = report::DetourReport { step: 3, robot: "r1".into(), other: "r2".into(), longer: 2.46 };
+    assert_eq!(report::detour_line(&detour), "r1 goes round r2 in step 3 (2.5 m longer).");
+}
+
+/// The tasks in the order C (45, 15) then A (25, 15), from (5, 15): C's photo pose is
+/// (37, 15), 32 m; then back to 8 m from A, (33, 15), 4 m more: 36 m. A first: 12 m to
+/// (17, 15), then 20 m to (37, 15): 32 m. The advice swaps steps 1 and 2 and saves 4 m.
+const FAR_FIRST: &str = r#"
+name = "far first"
+
+[world]
+bounds = { min = [0, 0], max = [60, 30] }
+
+[[world.robots]]
+name = "r1"
+radius = 0.5
+max_speed = 1.0
+start = { pose = { position = [5, 15], heading = 0 }, speed = 0 }
+
+[[world.places]]
+name = "A"
+shape = { point = [25, 15] }
+
+[[world.places]]
+name = "C"
+shape = { point = [45, 15] }
+
+[mission]
+ordered = true
+objects = [{ name = "camera", type = "camera" }]
+facts = [["has_camera", "r1", "camera"]]
+tasks = [["photo_at", "C"], ["photo_at", "A"]]
+"#;
+
+#[test]
+fn the_swap_advice_saves_the_hand_computed_metres() {
+    let p = planned(FAR_FIRST);
+    assert_eq!(p.advice.len(), 1);
+    assert_eq!(
+        report::advice_line(&p.advice[0]),
+        "Advice taken: swapping (photo r1 C) and (photo r1 A) (steps 1 and 2) saves 4.0 m."
+    );
+    assert!((p.advice[0].saves - 4.0).abs() < 1e-9, "{:?}", p.advice);
+    assert!((p.report.totals.length - 32.0).abs() < 1e-6 && (p.report.totals.makespan - 32.0).abs() < 1e-6);
 }
 
 /// The holonomic comparison matches steps by action and arguments: a vehicle whose

@@ -127,50 +127,22 @@ fn run(args: &Args, budget: &cli::Budget, console: &mut cli::Console) -> Result<
     let planning = loaded.elapsed();
     console.step("writing");
     for a in &planned.advice {
-        console.line(format_args!(
-            "Advice taken: swapping {} and {} (steps {} and {}) saves {} m.",
-            a.actions[0],
-            a.actions[1],
-            a.swapped.0 + 1,
-            a.swapped.1 + 1,
-            cli::fixed(a.saves, 1)
-        ))?;
+        console.line(report::advice_line(a))?;
     }
     if !planned.advice.is_empty() {
         console.line("")?;
     }
     console.line(report::table(&planned.report).trim_end())?;
     for w in &planned.report.waits {
-        console.line(format_args!(
-            "{} waits {} s before step {} to let {} pass.",
-            w.robot,
-            cli::fixed(w.seconds, 1),
-            w.step,
-            w.other
-        ))?;
+        console.line(report::wait_line(w))?;
     }
     for d in &planned.report.detours {
-        console.line(format_args!(
-            "{} goes round {} in step {} ({} m longer).",
-            d.robot,
-            d.other,
-            d.step,
-            cli::fixed(d.longer, 1)
-        ))?;
+        console.line(report::detour_line(d))?;
     }
     if let Some(e) = &planned.meeting {
         console.line(format_args!("Warning: {e}; the plan shown lets them meet."))?;
     }
-    let s = &planned.stats;
-    console.line(format_args!(
-        "\n{} nodes, {} backtracks, {} attitude + {} behaviour + {} information requests, {} ms",
-        s.nodes,
-        s.backtracks,
-        s.attitude_requests,
-        s.behaviour_requests,
-        s.information_requests,
-        cli::fixed(s.elapsed.as_secs_f64() * 1e3, 1)
-    ))?;
+    console.line(format_args!("\n{}", report::stats_line(&planned.stats)))?;
     if args.compare_holonomic {
         compare_holonomic(&mission, &planned.report, config, console)?;
     }

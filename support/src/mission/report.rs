@@ -344,6 +344,55 @@ pub fn table(report: &PlanReport) -> String {
     out
 }
 
+/// The line saying an optimisation advice was taken: `Advice taken: swapping A and B
+/// (steps i and j) saves X m.`, steps 1-based.
+pub fn advice_line(a: &htn::optimise::Advice) -> String {
+    format!(
+        "Advice taken: swapping {} and {} (steps {} and {}) saves {} m.",
+        a.actions[0],
+        a.actions[1],
+        a.swapped.0 + 1,
+        a.swapped.1 + 1,
+        crate::cli::fixed(a.saves, 1)
+    )
+}
+
+/// The line saying a robot waits: `r2 waits 1.5 s before step 2 to let r1 pass.`
+pub fn wait_line(w: &WaitReport) -> String {
+    format!(
+        "{} waits {} s before step {} to let {} pass.",
+        w.robot,
+        crate::cli::fixed(w.seconds, 1),
+        w.step,
+        w.other
+    )
+}
+
+/// The line saying a robot goes round another: `r1 goes round r2 in step 3 (2.5 m longer).`
+pub fn detour_line(d: &DetourReport) -> String {
+    format!(
+        "{} goes round {} in step {} ({} m longer).",
+        d.robot,
+        d.other,
+        d.step,
+        crate::cli::fixed(d.longer, 1)
+    )
+}
+
+/// The search's figures: `N nodes, B backtracks, A attitude + H behaviour + I information
+/// requests, T ms`.
+pub fn stats_line(s: &htn::Stats) -> String {
+    format!(
+        "{} nodes, {} backtracks, {} attitude + {} behaviour + {} information requests, {} ms",
+        s.nodes,
+        s.backtracks,
+        s.attitude_requests,
+        s.behaviour_requests,
+        s.information_requests,
+        crate::cli::fixed(s.elapsed.as_secs_f64() * 1e3, 1)
+    )
+}
+
 fn state(p: &PoseReport) -> Pose {
     Pose::new(Point2::new(p.x, p.y), p.heading_deg.to_radians())
 }
