@@ -6,31 +6,21 @@
 use std::time::Duration;
 
 use htn_support::mission::fleet::FleetFigures;
-use htn_support::mission::{compare, file, report};
+use htn_support::mission::{compare, file, report, small};
 
 /// One robot (radius 0.5 m, 1 m/s, facing +x) at (5, 15) and objective A at (25, 15), no
 /// obstacle: a photo of A, then a sample at A.
-const ONE_ROBOT: &str = r#"
-name = "one robot"
-
-[world]
-bounds = { min = [0, 0], max = [40, 30] }
-
-[[world.robots]]
-name = "r1"
-radius = 0.5
-max_speed = 1.0
-start = { pose = { position = [5, 15], heading = 0 }, speed = 0 }
-
-[[world.places]]
-name = "A"
-shape = { point = [25, 15] }
-
-[mission]
-objects = [{ name = "camera", type = "camera" }, { name = "drill", type = "drill" }]
+fn one_robot() -> String {
+    small::text(
+        "one robot",
+        [40.0, 30.0],
+        &[("r1", [5.0, 15.0], 0.0)],
+        &[("A", [25.0, 15.0])],
+        r#"objects = [{ name = "camera", type = "camera" }, { name = "drill", type = "drill" }]
 facts = [["has_camera", "r1", "camera"], ["has_drill", "r1", "drill"]]
-tasks = [["photo_at", "A"], ["sample_at", "A"]]
-"#;
+tasks = [["photo_at", "A"], ["sample_at", "A"]]"#,
+    )
+}
 
 fn planned(text: &str) -> report::Planned {
     let mission = file::parse(text).expect("a valid mission");
@@ -45,7 +35,7 @@ fn planned(text: &str) -> report::Planned {
 /// 1 m or less: (24, 15), 7 m and 7 s further. 19 m, 19 s, one robot: makespan 19 s.
 #[test]
 fn one_robot_photo_then_sample_has_its_lengths_times_and_makespan() {
-    let p = planned(ONE_ROBOT);
+    let p = planned(&one_robot());
     assert_eq!(
         report::table(&p.report),
         "| step | action | arguments | start pose | end pose | path (m) | duration (s) | start (s) | end (s) |\n\
@@ -76,14 +66,14 @@ fn one_robot_search_counts_its_nodes_and_requests() {
         let s = planned(text).stats;
         (s.nodes, s.backtracks, s.attitude_requests, s.behaviour_requests, s.information_requests)
     };
-    assert_eq!(counts(ONE_ROBOT), (5, 0, 2, 0, 2));
-    let mut s = planned(ONE_ROBOT).stats;
+    assert_eq!(counts(&one_robot()), (5, 0, 2, 0, 2));
+    let mut s = planned(&one_robot()).stats;
     s.elapsed = Duration::from_micros(2_460);
     assert_eq!(
         report::stats_line(&s),
         "5 nodes, 0 backtracks, 2 attitude + 0 behaviour + 2 information requests, 2.5 ms"
     );
-    assert_eq!(counts(&ONE_ROBOT.replace("[mission]\n", "[mission]\nordered = true\n")), (5, 0, 2, 0, 0));
+    assert_eq!(counts(&one_robot().replace("[mission]\n", "[mission]\nordered = true\n")), (5, 0, 2, 0, 0));
 }
 
 /// r1 drives east from (5, 15) to photograph A at (33, 15) from (25, 15); r2 drives north
@@ -91,41 +81,21 @@ fn one_robot_search_counts_its_nodes_and_requests() {
 /// one held back w seconds, the centres are sqrt(u² + (u - w)²) apart, at least w / √2;
 /// the disks (0.5 m each, 5 % margin) need 1.025 m: w >= 1.45 s, waits in 0.1 s steps:
 /// 1.5 s. Each motion is 20 m, 20 s; the sum is 40 s, the makespan 21.5 s.
-const CROSSING: &str = r#"
-name = "crossing"
-
-[world]
-bounds = { min = [0, 0], max = [40, 40] }
-
-[[world.robots]]
-name = "r1"
-radius = 0.5
-max_speed = 1.0
-start = { pose = { position = [5, 15], heading = 0 }, speed = 0 }
-
-[[world.robots]]
-name = "r2"
-radius = 0.5
-max_speed = 1.0
-start = { pose = { position = [15, 5], heading = 90 }, speed = 0 }
-
-[[world.places]]
-name = "A"
-shape = { point = [33, 15] }
-
-[[world.places]]
-name = "B"
-shape = { point = [15, 26] }
-
-[mission]
-objects = [{ name = "camera", type = "camera" }, { name = "drill", type = "drill" }]
+fn crossing() -> String {
+    small::text(
+        "crossing",
+        [40.0, 40.0],
+        &[("r1", [5.0, 15.0], 0.0), ("r2", [15.0, 5.0], std::f64::consts::FRAC_PI_2)],
+        &[("A", [33.0, 15.0]), ("B", [15.0, 26.0])],
+        r#"objects = [{ name = "camera", type = "camera" }, { name = "drill", type = "drill" }]
 facts = [["has_camera", "r1", "camera"], ["has_drill", "r2", "drill"]]
-tasks = [["photo_at", "A"], ["sample_at", "B"]]
-"#;
+tasks = [["photo_at", "A"], ["sample_at", "B"]]"#,
+    )
+}
 
 #[test]
 fn two_crossing_robots_one_waits_and_the_fleet_row_shows_it() {
-    let p = planned(CROSSING);
+    let p = planned(&crossing());
     let r = &p.report;
     assert!(p.meeting.is_none(), "{:?}", p.meeting);
     assert_eq!(r.waits.len(), 1, "{:?}", r.waits);
@@ -150,36 +120,22 @@ fn two_crossing_robots_one_waits_and_the_fleet_row_shows_it() {
 /// The tasks in the order C (45, 15) then A (25, 15), from (5, 15): C's photo pose is
 /// (37, 15), 32 m; then back to 8 m from A, (33, 15), 4 m more: 36 m. A first: 12 m to
 /// (17, 15), then 20 m to (37, 15): 32 m. The advice swaps steps 1 and 2 and saves 4 m.
-const FAR_FIRST: &str = r#"
-name = "far first"
-
-[world]
-bounds = { min = [0, 0], max = [60, 30] }
-
-[[world.robots]]
-name = "r1"
-radius = 0.5
-max_speed = 1.0
-start = { pose = { position = [5, 15], heading = 0 }, speed = 0 }
-
-[[world.places]]
-name = "A"
-shape = { point = [25, 15] }
-
-[[world.places]]
-name = "C"
-shape = { point = [45, 15] }
-
-[mission]
-ordered = true
+fn far_first() -> String {
+    small::text(
+        "far first",
+        [60.0, 30.0],
+        &[("r1", [5.0, 15.0], 0.0)],
+        &[("A", [25.0, 15.0]), ("C", [45.0, 15.0])],
+        r#"ordered = true
 objects = [{ name = "camera", type = "camera" }]
 facts = [["has_camera", "r1", "camera"]]
-tasks = [["photo_at", "C"], ["photo_at", "A"]]
-"#;
+tasks = [["photo_at", "C"], ["photo_at", "A"]]"#,
+    )
+}
 
 #[test]
 fn the_swap_advice_saves_the_hand_computed_metres() {
-    let p = planned(FAR_FIRST);
+    let p = planned(&far_first());
     assert_eq!(p.advice.len(), 1);
     assert_eq!(
         report::advice_line(&p.advice[0]),
@@ -194,7 +150,7 @@ fn the_swap_advice_saves_the_hand_computed_metres() {
 /// longer in all.
 #[test]
 fn the_holonomic_comparison_gives_each_step_its_percentage() {
-    let holonomic = planned(ONE_ROBOT).report;
+    let holonomic = planned(&one_robot()).report;
     let mut vehicle = holonomic.clone();
     vehicle.steps[0].approach.as_mut().expect("the photo's approach").length = 15.0;
     vehicle.totals.length += 3.0;

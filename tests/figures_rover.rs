@@ -7,30 +7,20 @@ use std::path::Path;
 
 use geo_planner::{Pose, Robot, World};
 use htn::{Planner, SearchConfig};
+use htn_support::pddl_inputs::ONE_SOIL_GOAL;
 use htn_support::rovers::{hybrid, ipc, load, survey, table, task_only};
 use nalgebra::Point2;
-
-/// rover0 at waypoint2; it drives waypoint2 - waypoint0 - waypoint1 (both ways); the
-/// lander sits at waypoint0 and sees waypoint1 and waypoint2; the soil sample is at
-/// waypoint1.
-const ONE_SOIL_GOAL: &str = "(define (problem one-soil) (:domain Rover)
-(:objects general - Lander colour - Mode rover0 - Rover rover0store - Store
-  waypoint0 waypoint1 waypoint2 - Waypoint camera0 - Camera objective0 - Objective)
-(:init
-  (visible waypoint1 waypoint0) (visible waypoint0 waypoint1)
-  (visible waypoint2 waypoint0) (visible waypoint0 waypoint2)
-  (at_soil_sample waypoint1) (at_lander general waypoint0) (channel_free general)
-  (at rover0 waypoint2) (available rover0) (store_of rover0store rover0) (empty rover0store)
-  (equipped_for_soil_analysis rover0)
-  (can_traverse rover0 waypoint2 waypoint0) (can_traverse rover0 waypoint0 waypoint2)
-  (can_traverse rover0 waypoint0 waypoint1) (can_traverse rover0 waypoint1 waypoint0)
-  (on_board camera0 rover0) (calibration_target camera0 objective0) (supports camera0 colour)
-  (visible_from objective0 waypoint0))
-(:goal (and (communicated_soil_data waypoint1))))";
 
 fn domain() -> htn::pddl::Domain {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/data/rovers-ipc2002/domain.pddl");
     load::domain(Path::new(path)).expect("the Rovers domain")
+}
+
+/// The one-soil-goal problem (`pddl_inputs::ONE_SOIL_GOAL`) loaded for `variant`.
+fn one_soil_goal(domain: &htn::pddl::Domain, variant: load::Variant) -> load::Loaded {
+    let goal_task = if variant == load::Variant::Hybrid { hybrid::goal_task } else { task_only::goal_task };
+    load::load_str(domain, ONE_SOIL_GOAL, Path::new("one-soil.pddl"), variant, goal_task)
+        .expect("a valid problem")
 }
 
 /// The IPC plan: navigate waypoint2 waypoint0, navigate waypoint0 waypoint1,
@@ -42,14 +32,7 @@ fn domain() -> htn::pddl::Domain {
 #[test]
 fn one_soil_goal_hybrid_has_its_length_nodes_and_requests() {
     let domain = domain();
-    let loaded = load::load_str(
-        &domain,
-        ONE_SOIL_GOAL,
-        Path::new("one-soil.pddl"),
-        load::Variant::Hybrid,
-        hybrid::goal_task,
-    )
-    .expect("a valid problem");
+    let loaded = one_soil_goal(&domain, load::Variant::Hybrid);
     let config = SearchConfig::first_plan().with_rank_candidates(true);
     let s = Planner::new(loaded.planner)
         .with_config(config)
@@ -78,14 +61,7 @@ fn one_soil_goal_hybrid_has_its_length_nodes_and_requests() {
 #[test]
 fn one_soil_goal_task_only_has_the_same_plan_and_no_request() {
     let domain = domain();
-    let loaded = load::load_str(
-        &domain,
-        ONE_SOIL_GOAL,
-        Path::new("one-soil.pddl"),
-        load::Variant::TaskOnly,
-        task_only::goal_task,
-    )
-    .expect("a valid problem");
+    let loaded = one_soil_goal(&domain, load::Variant::TaskOnly);
     let s = Planner::new(htn::NoGeometry).plan(&loaded.problem, ()).unwrap();
     let (text, length) = ipc::format(&s.plan, &loaded.problem.objects, &domain);
     assert_eq!(length, 4, "{text}");

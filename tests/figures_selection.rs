@@ -7,54 +7,27 @@ use htn::Planner;
 use htn::geometric::GeometricPlanner;
 use htn::selection::{self, Limits, Why};
 use htn_support::mission::selection_table as table;
-use htn_support::mission::{domain, file};
+use htn_support::mission::{domain, file, small};
 
 /// One rover at (5, 15), facing +x, 1 m/s, no obstacle. A photo needs 3 to 8 m from the
 /// place, facing it: A (25, 15) is 12 m ahead (to 8 m short of it), B (5, 35) 12 m to the
-/// left (turning costs time, not metres), C (45, 15) 32 m ahead. The budget is 30 m.
-const THREE_GOALS: &str = r#"
-name = "three goals"
-
-[world]
-bounds = { min = [0, 0], max = [60, 50] }
-
-[[world.robots]]
-name = "r1"
-radius = 0.5
-max_speed = 1.0
-start = { pose = { position = [5, 15], heading = 0 }, speed = 0 }
-
-[[world.places]]
-name = "A"
-shape = { point = [25, 15] }
-
-[[world.places]]
-name = "B"
-shape = { point = [5, 35] }
-
-[[world.places]]
-name = "C"
-shape = { point = [45, 15] }
-
-[mission]
-objects = [{ name = "camera", type = "camera" }]
+/// left (turning costs no metres), C (45, 15) 32 m ahead. The budget is 30 m.
+fn three_goals() -> String {
+    small::text(
+        "three goals",
+        [60.0, 50.0],
+        &[("r1", [5.0, 15.0], 0.0)],
+        &[("A", [25.0, 15.0]), ("B", [5.0, 35.0]), ("C", [45.0, 15.0])],
+        r#"objects = [{ name = "camera", type = "camera" }]
 facts = [["has_camera", "r1", "camera"]]
-
-[[mission.goals]]
-task = "photo r1 A"
-utility = 3
-
-[[mission.goals]]
-task = "photo r1 B"
-utility = 2
-
-[[mission.goals]]
-task = "photo r1 C"
-utility = 4
-
-[mission.budget]
-distance = 30
-"#;
+goals = [
+    { task = "photo r1 A", utility = 3 },
+    { task = "photo r1 B", utility = 2 },
+    { task = "photo r1 C", utility = 4 },
+]
+budget = { distance = 30 }"#,
+    )
+}
 
 /// C alone needs 32 m: 2 m over, whatever else is chosen. A and B together fit: 12 m to
 /// A's pose (17, 15), then from 23.32 m away (√(12² + 20²)) to 8 m from B, 15.32 m: 27.32
@@ -66,7 +39,7 @@ distance = 30
 /// plans A and B for real (27.32 m) and adds B.
 #[test]
 fn two_of_three_goals_fit_and_the_third_is_two_metres_over_alone() {
-    let m = file::parse(THREE_GOALS).unwrap_or_else(|e| panic!("{e:#}"));
+    let m = file::parse(&three_goals()).unwrap_or_else(|e| panic!("{e:#}"));
     let geo = GeometricPlanner::new(m.geo_planner(), &m.problem).unwrap();
     let start = geo.initial();
     let mut planner = Planner::for_domain(geo, &domain::DOMAIN).unwrap();
@@ -82,6 +55,7 @@ fn two_of_three_goals_fit_and_the_third_is_two_metres_over_alone() {
         "three goals: 3 goals, chose 2 (utility 5 of 9) in 1.3 ms"
     );
     let plan = &s.solution.as_ref().expect("the chosen goals' plan").plan;
+    assert_eq!(plan.steps.len(), 2);
     let metres = 12.0 + (544f64.sqrt() - 8.0);
     assert!((plan.length() - metres).abs() < 1e-6, "{} m, not {metres}", plan.length());
     assert_eq!(s.dropped.len(), 1);

@@ -4,37 +4,17 @@
 use std::time::Duration;
 
 use htn::SearchConfig;
+use htn_support::pddl_inputs;
 use htn_support::rovers::temporal::{self, Outcome};
 
-/// rover0 at waypoint2 drives waypoint2 - waypoint0 - waypoint1, samples the soil at
-/// waypoint1 and sends it to the lander at waypoint0, which it sees from there; 50 units
-/// of energy, enough for everything (8 + 8 + 3 + 4).
-const ONE_SOIL_GOAL: &str = "(define (problem one-soil) (:domain Rover)
-(:objects general - Lander colour - Mode rover0 - Rover rover0store - Store
-  waypoint0 waypoint1 waypoint2 - Waypoint camera0 - Camera objective0 - Objective)
-(:init
-  (visible waypoint1 waypoint0) (visible waypoint0 waypoint1)
-  (visible waypoint2 waypoint0) (visible waypoint0 waypoint2)
-  (at_soil_sample waypoint1) (at_lander general waypoint0) (channel_free general)
-  (at rover0 waypoint2) (available rover0) (store_of rover0store rover0) (empty rover0store)
-  (equipped_for_soil_analysis rover0)
-  (can_traverse rover0 waypoint2 waypoint0) (can_traverse rover0 waypoint0 waypoint2)
-  (can_traverse rover0 waypoint0 waypoint1) (can_traverse rover0 waypoint1 waypoint0)
-  (on_board camera0 rover0) (calibration_target camera0 objective0) (supports camera0 colour)
-  (visible_from objective0 waypoint0)
-  (= (energy rover0) 50) (= (recharge-rate rover0) 11))
-(:goal (and (communicated_soil_data waypoint1)))
-(:metric minimize (total-time)))";
-
-/// Two navigates (5 s each), sample_soil (10 s), communicate_soil_data (10 s), each
+/// The one-soil-goal problem (`pddl_inputs::ONE_SOIL_GOAL`): two navigates (5 s each), sample_soil (10 s), communicate_soil_data (10 s), each
 /// waiting for the one before plus VAL's 0.01 s separation: 5 + 0.01 + 5 + 0.01 + 10 +
 /// 0.01 + 10 = 30.03 s, 4 steps.
 #[test]
 fn one_soil_goal_has_its_makespan_and_steps() {
-    let dir = std::env::temp_dir().join(format!("htn-figures-temporal-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = pddl_inputs::scratch("figures-temporal");
     let path = dir.join("one-soil.pddl");
-    std::fs::write(&path, ONE_SOIL_GOAL).unwrap();
+    std::fs::write(&path, pddl_inputs::one_soil_goal_temporal()).unwrap();
     let base = SearchConfig::default().with_node_limit(100_000);
     let outcomes = temporal::run(std::slice::from_ref(&path), None, &base).unwrap();
     let _ = std::fs::remove_dir_all(&dir);

@@ -1,6 +1,7 @@
-//! Inputs shared by the PDDL bad-input and fuzz-corpus tests: the Rovers
+//! Inputs shared by the PDDL bad-input, fuzz-corpus and figures tests: the Rovers
 //! domain the fuzz targets use, the IPC-2002 Rovers benchmark files when
-//! present, and a scratch folder for files.
+//! present, a Rovers problem of one goal worked out by hand, and a scratch folder for
+//! files.
 
 use std::path::{Path, PathBuf};
 
@@ -12,6 +13,40 @@ pub const ROVERS_DOMAIN: &str = include_str!("../../fuzz/rovers-domain.pddl");
 /// The Rovers domain, parsed and checked.
 pub fn rovers_domain() -> Domain {
     domain_from_bytes(ROVERS_DOMAIN.as_bytes()).expect("the committed Rovers domain reads")
+}
+
+/// A Rovers problem of one soil goal: rover0 at waypoint2 drives waypoint2 - waypoint0 -
+/// waypoint1 (both ways), the lander sits at waypoint0 and sees waypoint1 and waypoint2,
+/// the soil sample is at waypoint1. The plan: two navigates, sample_soil,
+/// communicate_soil_data from waypoint1.
+pub const ONE_SOIL_GOAL: &str = "(define (problem one-soil) (:domain Rover)
+(:objects general - Lander colour - Mode rover0 - Rover rover0store - Store
+  waypoint0 waypoint1 waypoint2 - Waypoint camera0 - Camera objective0 - Objective)
+(:init
+  (visible waypoint1 waypoint0) (visible waypoint0 waypoint1)
+  (visible waypoint2 waypoint0) (visible waypoint0 waypoint2)
+  (at_soil_sample waypoint1) (at_lander general waypoint0) (channel_free general)
+  (at rover0 waypoint2) (available rover0) (store_of rover0store rover0) (empty rover0store)
+  (equipped_for_soil_analysis rover0)
+  (can_traverse rover0 waypoint2 waypoint0) (can_traverse rover0 waypoint0 waypoint2)
+  (can_traverse rover0 waypoint0 waypoint1) (can_traverse rover0 waypoint1 waypoint0)
+  (on_board camera0 rover0) (calibration_target camera0 objective0) (supports camera0 colour)
+  (visible_from objective0 waypoint0))
+(:goal (and (communicated_soil_data waypoint1))))";
+
+/// [`ONE_SOIL_GOAL`] for the temporal track: 50 units of energy (enough for two
+/// navigates, the sample and the message: 8 + 8 + 3 + 4), a recharge rate, and the
+/// makespan to minimise.
+pub fn one_soil_goal_temporal() -> String {
+    ONE_SOIL_GOAL
+        .replace(
+            "(visible_from objective0 waypoint0))",
+            "(visible_from objective0 waypoint0)\n  (= (energy rover0) 50) (= (recharge-rate rover0) 11))",
+        )
+        .replace(
+            "(communicated_soil_data waypoint1))))",
+            "(communicated_soil_data waypoint1)))\n(:metric minimize (total-time)))",
+        )
 }
 
 /// The folder of the IPC-2002 Rovers STRIPS files: `data/rovers-ipc2002` in the

@@ -1,7 +1,7 @@
 //! The seed's mission domain, its TOML mission files, and the reports of a plan (table,
 //! JSON, SVG, Gantt chart, the holonomic comparison, the fleet and goal selection tables'
 //! figures), shared by the mission, fleet, repair and oversubscribed examples and their
-//! tests.
+//! tests; and small obstacle-free missions for the tests.
 
 pub mod compare;
 pub mod domain;
@@ -11,3 +11,4 @@ pub mod gantt;
 pub mod oversubscribed;
 pub mod report;
 pub mod selection_table;
+pub mod small;
