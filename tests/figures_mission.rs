@@ -113,6 +113,15 @@ fn two_crossing_robots_one_waits_and_the_fleet_row_shows_it() {
         report::wait_line(w),
         format!("{} waits 1.5 s before step {} to let {} pass.", w.robot, w.step, w.other)
     );
+    // The same robots on parallel lanes 10 m apart (r2 from (5, 25) to sample (26, 25))
+    // never meet: no wait, both done at 20 s, twice as fast as one after the other.
+    let apart = crossing().replace("[15, 5]", "[5, 25]").replace("[15, 26]", "[26, 25]");
+    let apart = planned(&apart).report;
+    assert!(apart.waits.is_empty() && apart.detours.is_empty(), "{:?}", apart.waits);
+    assert_eq!(
+        FleetFigures::of(&apart).row(2, 2, Duration::from_millis(3)),
+        "| 2 | 2 | 2 | 3.0 | 20.0 | 40.0 | 2.0 | 0.0 in 0 | 0 |"
+    );
     let detour = report::DetourReport { step: 3, robot: "r1".into(), other: "r2".into(), longer: 2.46 };
     assert_eq!(report::detour_line(&detour), "r1 goes round r2 in step 3 (2.5 m longer).");
 }

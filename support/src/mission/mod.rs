@@ -7,6 +7,7 @@ pub mod compare;
 pub mod domain;
 pub mod file;
 pub mod fleet;
+pub mod fleet_mission;
 pub mod gantt;
 pub mod oversubscribed;
 pub mod report;
