@@ -179,3 +179,39 @@ fn the_holonomic_comparison_gives_each_step_its_percentage() {
     assert_eq!(c.rows[1].holonomic, None);
     assert!(compare::table(&c).contains("| 2 | sample r1 A | - | 7.0 | - |"));
 }
+
+/// A sweep of zone Z (the square 3..7 x 28..32, centre (5, 30)) by r1 at (5, 5): the
+/// sensor is calibrated first (no motion); the sweep's attitude asks 10 to 20 m from the
+/// centre with the zone abeam to the left at full speed. Turning is free, so any point of
+/// the annulus will do: the nearest, (5, 10), 5 m north, facing east. The behaviour is 10
+/// s straight at 1 m/s: to (15, 10). The step drives 5 + 10 = 15 m in 15 s. Nodes: the
+/// root, sweep_zone's `calibrate_first` (`calibrated_sensor` does not apply), calibrate,
+/// sweep: 4; one attitude and one behaviour request, the sweep's.
+#[test]
+fn a_sweep_adds_its_behaviour_leg_to_its_approach() {
+    let zone = "[[world.places]]\nname = \"Z\"\nshape = { zone = [[3, 28], [7, 28], [7, 32], [3, 32]] }\n\n[mission]";
+    let text = small::text(
+        "sweep",
+        [40.0, 40.0],
+        &[("r1", [5.0, 5.0], 0.0)],
+        &[],
+        r#"objects = [{ name = "sensor", type = "side_sensor" }]
+facts = [["has_side_sensor", "r1", "sensor"]]
+tasks = [["sweep_zone", "Z"]]"#,
+    )
+    .replace("[mission]", zone);
+    let p = planned(&text);
+    assert_eq!(
+        report::table(&p.report),
+        "| step | action | arguments | start pose | end pose | path (m) | duration (s) | start (s) | end (s) |\n\
+         |---|---|---|---|---|---|---|---|---|\n\
+         | 1 | calibrate | r1 sensor | (5.0, 5.0, 0°) | (5.0, 5.0, 0°) | 0.0 | 0.0 | 0.0 | 0.0 |\n\
+         | 2 | sweep | r1 Z | (5.0, 5.0, 0°) | (15.0, 10.0, 0°) | 15.0 | 15.0 | 0.0 | 15.0 |\n\
+         | **total** | 2 actions | | | | 15.0 | 15.0 | | makespan 15.0 |\n"
+    );
+    let s = &p.stats;
+    assert_eq!(
+        (s.nodes, s.backtracks, s.attitude_requests, s.behaviour_requests, s.information_requests),
+        (4, 0, 1, 1, 0)
+    );
+}
