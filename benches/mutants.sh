@@ -2,7 +2,7 @@
 # Mutation testing of the code that decides and the code that reports (never in .ci/run).
 #
 #   benches/mutants.sh [GROUP...] [--file GLOB] [--re REGEX] [--in-diff FILE | --base REV]
-#                      [--shard K/N] [--timeout SECONDS] [--fresh] [--list] [--table]
+#                      [--shard K/N] [--timeout SECONDS] [--fresh | --recheck] [--list] [--table]
 #
 # Each GROUP (default: all, in the order below) names source files, optionally narrowed to
 # functions by a regex over cargo-mutants' mutant names, and the tests that judge them.
@@ -10,9 +10,10 @@
 # by those tests: the table says which ones they were.
 #
 # Resumable: outcomes accumulate in target/mutants/ledger/GROUP.tsv (the last verdict on a
-# mutant wins); a run skips the mutants already caught or unviable there, so an interrupted
-# run goes on where it stopped, and --shard K/N (1-based) splits a group across runs or
-# machines. --fresh forgets a group's ledger first. Builds are incremental: the tree is
+# mutant wins); a run skips the mutants that have a verdict there, so an interrupted run
+# goes on where it stopped, and --shard K/N (1-based) splits a group across runs or
+# machines. --recheck judges the missed and timed-out mutants again (after adding a
+# test); --fresh forgets a group's verdicts first. Builds are incremental: the tree is
 # copied to the fixed folder target/mutants/tree (mtimes kept) and built into the fixed
 # target folder target/mutants/target with the `mutants` profile (no debug info).
 #
@@ -27,33 +28,35 @@ WORK=$ROOT/target/mutants
 MUTANTS_VERSION=27.1.0
 
 # --- The groups: files (globs from the workspace root), function filter, tests. ----------
-GROUPS_IN_ORDER=(apply schedule repair selection loaders geometry checkers)
+GROUPS_IN_ORDER=(repair schedule selection geometry checkers loaders apply)
 declare -A FILES RE TESTS ARGS
-FILES[apply]="htn-core/src/search/apply.rs htn-core/src/state/relation.rs htn-core/src/search/loops.rs"
-TESTS[apply]="htn-core htn"
-ARGS[apply]="--lib --test search --test dsl --test fluents"
-FILES[schedule]="htn-core/src/schedule.rs htn-core/src/timing.rs"
-TESTS[schedule]="htn-core htn"
-ARGS[schedule]="--lib --test mission --test fluents --test meet"
+# Judged by the crate's own tests where they reach the code (a mutant then rebuilds one
+# crate, not the workspace above it); by the integration tests of the facade otherwise.
 FILES[repair]="htn-exec/src/repair.rs htn-exec/src/monitor.rs"
 TESTS[repair]="htn-exec htn"
-ARGS[repair]="--lib --test repair"
+ARGS[repair]="--test repair"
+FILES[schedule]="htn-core/src/schedule.rs htn-core/src/timing.rs"
+TESTS[schedule]="htn-core"
+ARGS[schedule]="--lib --test search"
 FILES[selection]="htn-select/src/model.rs htn-select/src/model/bnb.rs htn-select/src/explain.rs"
 TESTS[selection]="htn-select htn"
-ARGS[selection]="--lib --test selection --test explain"
-FILES[loaders]="htn-lang/src/pddl/check.rs htn-lang/src/hddl/check.rs htn-lang/src/hddl/order.rs htn-core/src/pddl/hddl/write.rs"
-TESTS[loaders]="htn-lang htn-core htn"
-ARGS[loaders]="--lib --test hddl --test bad_input_pddl"
+ARGS[selection]="--test selection --test explain"
 FILES[geometry]="geo-planner/src/geom.rs geo-planner/src/polygon.rs geo-planner/src/inflate.rs geo-planner/src/attitude.rs"
 TESTS[geometry]="geo-planner"
 ARGS[geometry]=""
 FILES[checkers]="support/src/check/strips.rs support/src/check/temporal.rs"
 TESTS[checkers]="htn-support htn"
-ARGS[checkers]="--lib --test strips_checker --test rovers_temporal"
+ARGS[checkers]="--test strips_checker --test rovers_temporal"
+FILES[loaders]="htn-lang/src/pddl/check.rs htn-lang/src/hddl/check.rs htn-lang/src/hddl/order.rs htn-core/src/pddl/hddl/write.rs"
+TESTS[loaders]="htn-lang htn-core"
+ARGS[loaders]="--lib"
+FILES[apply]="htn-core/src/search/apply.rs htn-core/src/state/relation.rs htn-core/src/search/loops.rs"
+TESTS[apply]="htn-core"
+ARGS[apply]="--lib --test search"
 
 usage() { sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 
-chosen=() extra=() diff_file="" base="" shard="" timeout="" fresh=0 list=0 table_only=0
+chosen=() extra=() diff_file="" base="" shard="" timeout="" fresh=0 recheck=0 list=0 table_only=0
 while (($#)); do
     case $1 in
         --file) extra+=(--file "$2"); shift 2 ;;
@@ -63,6 +66,7 @@ while (($#)); do
         --shard) shard=$2; shift 2 ;;
         --timeout) timeout=$2; shift 2 ;;
         --fresh) fresh=1; shift ;;
+        --recheck) recheck=1; shift ;;
         --list) list=1; shift ;;
         --table) table_only=1; shift ;;
         -h | --help) usage ;;
@@ -202,7 +206,10 @@ for g in "${chosen[@]}"; do
     # What the ledger already settled, in the files cargo-mutants --iterate reads.
     rm -rf "$out/mutants.out" "$out/mutants.out.old"
     mkdir -p "$out/mutants.out"
-    awk -F'\t' '$2 == "caught" { print $1 }' "$ledger" >"$out/mutants.out/caught.txt"
+    # A resumed run skips every mutant with a verdict; --recheck judges the missed and
+    # timed-out ones again (after a new test).
+    awk -F'\t' -v recheck="$recheck" '$2 == "caught" || (!recheck && ($2 == "missed" || $2 == "timeout")) { print $1 }' \
+        "$ledger" >"$out/mutants.out/caught.txt"
     awk -F'\t' '$2 == "unviable" { print $1 }' "$ledger" >"$out/mutants.out/unviable.txt"
     : >"$out/mutants.out/previously_caught.txt"
     mapfile -t filters < <(group_filters "$g")

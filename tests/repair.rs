@@ -110,13 +110,19 @@ fn a_mended_plan_keeps_every_step_once_in_its_tree() {
 fn an_obstacle_on_the_way_to_b_is_seen_and_mended() {
     let run = run(include_str!("../examples/repair/rock.toml"));
     assert_valid(&run);
+    assert_eq!(run.repairs.len(), 1);
     let r = &run.repairs[0];
-    assert!(
-        r.findings.iter().any(|f| f.action == "(photo r1 B)" && f.what.contains("new rock")),
-        "{:?}",
-        r.findings
+    let findings: Vec<(usize, &str, &str)> =
+        r.findings.iter().map(|f| (f.step, f.action.as_str(), f.what.as_str())).collect();
+    assert_eq!(findings, [(4, "(photo r1 B)", "its approach is blocked by `new rock`; asked again")]);
+    // The way to B is asked again around the rock and the rest holds: every step kept.
+    assert_eq!(r.strategy, Strategy::Kept);
+    assert_eq!(r.explanation, "no step broken: every remaining step kept");
+    assert_eq!((r.stability, r.assignments), (1.0, 1.0));
+    assert_eq!(
+        r.advice,
+        ["(photo r1 B): pose (72.5, 12.7) replaced by the nearest free one, (75.7, 16.8), 5.3 m away"]
     );
-    assert!(r.stability >= 0.8);
 }
 
 #[test]
@@ -251,5 +257,192 @@ fn a_robot_driven_around_a_new_rock_still_ends_where_its_later_steps_start() {
             old.approach.as_ref().map(|m| &m.path.points),
             new.approach.as_ref().map(|m| &m.path.points)
         );
+    }
+}
+
+/// `ex` with `polygon` added to its world behind the events' back: no event names it, so
+/// the monitor knows of no fresh obstacle.
+fn with_unnamed_obstacle(ex: &mut Executor<'_>, polygon: &[[f64; 2]]) {
+    let mut spec = ex.world.spec().clone();
+    spec.obstacles.push(geo_planner::world::Obstacle {
+        name: None,
+        vertices: polygon.iter().map(|&[x, y]| nalgebra::Point2::new(x, y)).collect(),
+    });
+    ex.world = geo_planner::World::new(spec).unwrap();
+    ex.geo = htn::execute::planner_on(&ex.world, &ex.mission().problem).unwrap();
+}
+
+/// (step, action, what) of each finding.
+fn findings(watch: &htn::execute::Watch) -> Vec<(usize, String, String)> {
+    watch.findings.iter().map(|f| (f.step, f.action.clone(), f.what.clone())).collect()
+}
+
+#[test]
+fn the_monitor_names_the_blocked_step_by_its_place_in_the_plan_and_what_blocks_it() {
+    let m = mission(seed());
+    let mut ex = Executor::new(&m).unwrap();
+    // The rock of examples/repair/rock.toml, on the last step's way to B (step 4 of 5),
+    // with no event to name it.
+    with_unnamed_obstacle(&mut ex, &[[64.0, 6.0], [72.0, 4.0], [74.0, 12.0], [66.0, 14.0]]);
+    let watch = htn::execute::monitor::watch(&mut ex);
+    assert_eq!(watch.broken, None, "its approach is asked again and found");
+    assert_eq!(
+        findings(&watch),
+        [(4, "(photo r1 B)".to_owned(), "its approach is blocked; asked again".to_owned())]
+    );
+    // Named by the event that brought it, the finding says so.
+    ex.fresh = vec!["new rock".to_owned(), "old wall".to_owned()];
+    let watch = htn::execute::monitor::watch(&mut ex);
+    assert_eq!(
+        findings(&watch),
+        [(
+            4,
+            "(photo r1 B)".to_owned(),
+            "its approach is blocked by `new rock`, `old wall`; asked again".to_owned()
+        )]
+    );
+}
+
+#[test]
+fn the_monitor_sees_a_robot_that_is_not_where_its_next_motion_starts() {
+    let m = mission(seed());
+    let mut ex = Executor::new(&m).unwrap();
+    let start = ex.poses[0].pose.position;
+    ex.poses[0].pose.position = start + nalgebra::Vector2::new(1.0, 0.0);
+    let watch = htn::execute::monitor::watch(&mut ex);
+    assert_eq!(watch.broken, None);
+    assert_eq!(
+        findings(&watch),
+        [(0, "(photo r1 A)".to_owned(), "it starts elsewhere than planned; asked again".to_owned())]
+    );
+    // Where it was planned to start, nothing to say.
+    ex.poses[0].pose.position = start;
+    assert_eq!(findings(&htn::execute::monitor::watch(&mut ex)), []);
+}
+
+#[test]
+fn the_monitor_breaks_the_plan_at_the_first_step_that_no_longer_replays() {
+    let m = mission(seed());
+    let mut ex = Executor::new(&m).unwrap();
+    // B walled in: no pose sees it, so step 4, photo r1 B, cannot be asked again.
+    with_unnamed_obstacle(&mut ex, &[[70.0, 1.0], [95.0, 1.0], [95.0, 22.0], [70.0, 22.0]]);
+    let watch = htn::execute::monitor::watch(&mut ex);
+    assert_eq!(watch.broken, Some(4));
+    let reason = watch.reason.as_deref().unwrap();
+    assert!(reason.starts_with("(photo r1 B): the attitude request"), "{reason}");
+    assert!(watch.replayed.is_none());
+}
+
+#[test]
+fn a_failed_later_action_is_redone_by_the_innermost_subtree_that_holds_it() {
+    for (action, task) in [("(sample r1 A)", "(sample_at A)"), ("(photo r1 B)", "(photo_at B)")] {
+        let run = run(&format!("[[event]]\nkind = \"fail\"\naction = \"{action}\"\n"));
+        assert_valid(&run);
+        assert_eq!(run.repairs.len(), 1);
+        let r = &run.repairs[0];
+        assert_eq!(r.strategy, Strategy::Subtree(task.to_owned()));
+        let why = format!("{action} failed: its effects are missing, so its task is not done");
+        assert_eq!(r.explanation, format!("{why}: re-decomposed {task}, the rest kept"));
+        assert_eq!((r.stability, r.assignments), (1.0, 1.0));
+        let ran: Vec<(&str, &Ran)> = run.executed.iter().map(|e| (e.action.as_str(), &e.ran)).collect();
+        let failed = ran.iter().position(|(a, r)| *a == action && **r == Ran::Failed).unwrap();
+        assert_eq!(ran[failed + 1], (action, &Ran::Done), "redone at once: {ran:?}");
+        assert_tree_holds_each_step_once_under_the_mission_tasks(&run.plan);
+    }
+}
+
+/// The seed's mission with its goals nested one level deeper: `(survey_at A)` (a photo
+/// and a sample of A, each by its own method), then the sweep of C and the photo of B.
+fn nested_seed() -> Mission<'static> {
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/mission/seed.toml")).unwrap();
+    let (head, _) = text.split_once("tasks = [").unwrap();
+    let text =
+        format!("{head}tasks = [[\"survey_at\", \"A\"], [\"sweep_zone\", \"C\"], [\"photo_at\", \"B\"]]\n");
+    mission(file::parse(&text).unwrap())
+}
+
+/// The tree as nested task names, steps by their index: `(survey_at A)[(photo_at A)[0] ...]`.
+fn tree_outline(plan: &htn::Plan<htn::geometric::Trajectory>, objects: &htn::Objects) -> String {
+    fn outline(c: &TreeChild, objects: &htn::Objects) -> String {
+        match c {
+            TreeChild::Step(i) => i.to_string(),
+            TreeChild::Node(n) => {
+                let inner: Vec<String> = n.children.iter().map(|k| outline(k, objects)).collect();
+                format!("{}[{}]", n.task.display(objects), inner.join(" "))
+            }
+        }
+    }
+    plan.tree.iter().map(|c| outline(c, objects)).collect::<Vec<_>>().join(" ")
+}
+
+#[test]
+fn a_failed_action_in_a_nested_tree_is_redone_by_its_innermost_subtree_and_the_tree_keeps_its_shape() {
+    let m = nested_seed();
+    let objects = &m.problem.objects;
+    let shape = "(survey_at A)[(photo_at A)[0] (sample_at A)[1]] (sweep_zone C)[2 3] (photo_at B)[4]";
+    assert_eq!(tree_outline(&Executor::new(&m).unwrap().plan, objects), shape);
+    // The photo of A fails: its own subtree is redone, not the survey around it.
+    let scenario =
+        Scenario::parse("[[event]]\nkind = \"fail\"\naction = \"(photo r1 A)\"\n", "t.toml").unwrap();
+    let run = Executor::new(&m).unwrap().run(&scenario).unwrap();
+    assert_valid(&run);
+    assert_eq!(run.repairs[0].strategy, Strategy::Subtree("(photo_at A)".to_owned()));
+    assert_eq!(tree_outline(&run.plan, objects), shape);
+    // The sample of A fails after the photo ran: the survey cannot be redone (its photo
+    // is done), the sample's subtree can.
+    let scenario =
+        Scenario::parse("[[event]]\nkind = \"fail\"\naction = \"(sample r1 A)\"\n", "t.toml").unwrap();
+    let run = Executor::new(&m).unwrap().run(&scenario).unwrap();
+    assert_valid(&run);
+    assert_eq!(run.repairs[0].strategy, Strategy::Subtree("(sample_at A)".to_owned()));
+    assert_eq!(tree_outline(&run.plan, objects), shape);
+}
+
+#[test]
+fn replanning_keeps_the_tree_of_what_ran_and_replans_each_subtree_not_begun() {
+    let m = nested_seed();
+    let objects = &m.problem.objects;
+    let mut ex = Executor::new(&m).unwrap();
+    // The photo of A has run: the robot is where it took it.
+    ex.poses[0] = ex.plan.steps[0].approach.as_ref().unwrap().path.end;
+    ex.done = 1;
+    let plan = htn::execute::repair::replan(&mut ex).unwrap();
+    let names: Vec<String> = plan.steps.iter().map(|s| ex.name(s)).collect();
+    assert_eq!(
+        names,
+        ["(photo r1 A)", "(sample r1 A)", "(calibrate r1 side_sensor)", "(sweep r1 C)", "(photo r1 B)"]
+    );
+    // The survey was under way: its part that ran stays under it, its sample (not begun)
+    // is a task of its own again, and so are the sweep and the photo of B.
+    assert_eq!(
+        tree_outline(&plan, objects),
+        "(survey_at A)[(photo_at A)[0]] (sample_at A)[1] (sweep_zone C)[2 3] (photo_at B)[4]"
+    );
+}
+
+#[test]
+fn the_check_of_a_plan_refuses_a_blocked_motion_a_step_out_of_the_tree_and_a_goal_without_subtree() {
+    use htn::execute::RepairError;
+    use htn::execute::repair::check;
+    let m = mission(seed());
+    let mut ex = Executor::new(&m).unwrap();
+    assert!(check(&ex).is_ok());
+    let plan = ex.plan.clone();
+    // The last root, (photo_at B) over step 4, gone from the tree.
+    ex.plan.tree.pop();
+    assert!(matches!(check(&ex), Err(RepairError::Tree)), "{:?}", check(&ex));
+    ex.plan = plan.clone();
+    // A goal that arrived and has no subtree yet.
+    ex.goals.push(ex.goals[0].clone());
+    assert!(matches!(check(&ex), Err(RepairError::Goal)), "{:?}", check(&ex));
+    ex.goals.pop();
+    // A rock on the way to B that the plan's motion was not asked around.
+    with_unnamed_obstacle(&mut ex, &[[64.0, 6.0], [72.0, 4.0], [74.0, 12.0], [66.0, 14.0]]);
+    match check(&ex) {
+        Err(RepairError::Motion { step, reason }) => {
+            assert_eq!((step.as_str(), reason.as_str()), ("(photo r1 B)", "its approach is blocked"))
+        }
+        other => panic!("{other:?}"),
     }
 }

@@ -31,7 +31,7 @@ htn::domain! {
         /// motions spend `energy_per_metre`, photos and samples their own.
         energy(Rover),
     },
-    tasks: [photo, sample, calibrate, sweep, photo_at, sample_at, sweep_zone],
+    tasks: [photo, sample, calibrate, sweep, photo_at, sample_at, sweep_zone, survey_at],
 }
 
 htn::operator! {
@@ -111,5 +111,11 @@ htn::method! {
             order_by: distance(r.pos, z.pos),
             tasks: [calibrate(r, s), sweep(r, z)],
         },
+    }
+
+    /// A photograph and a soil sample of `o`, each by its own method: a task over tasks,
+    /// so that a plan's tree has a level between its goals and its steps.
+    pub survey_at(o: Objective) {
+        photo_then_sample: { pre: [], tasks: [photo_at(o), sample_at(o)] },
     }
 }
