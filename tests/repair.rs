@@ -437,6 +437,11 @@ fn the_check_of_a_plan_refuses_a_blocked_motion_a_step_out_of_the_tree_and_a_goa
     ex.goals.push(ex.goals[0].clone());
     assert!(matches!(check(&ex), Err(RepairError::Goal)), "{:?}", check(&ex));
     ex.goals.pop();
+    // As many goals as subtrees, but (photo_at A) twice and its subtree once: one has none.
+    let goals = ex.goals.clone();
+    ex.goals[1] = ex.goals[0].clone();
+    assert!(matches!(check(&ex), Err(RepairError::Goal)), "{:?}", check(&ex));
+    ex.goals = goals;
     // A rock on the way to B that the plan's motion was not asked around.
     with_unnamed_obstacle(&mut ex, &[[64.0, 6.0], [72.0, 4.0], [74.0, 12.0], [66.0, 14.0]]);
     match check(&ex) {
@@ -445,4 +450,52 @@ fn the_check_of_a_plan_refuses_a_blocked_motion_a_step_out_of_the_tree_and_a_goa
         }
         other => panic!("{other:?}"),
     }
+}
+
+/// The seed's mission with a second rover, `r2`, with a camera only, parked in a pocket of
+/// rock east of B that opens to the west: the nearest camera to B, so the plan gives it
+/// the photo of B.
+fn two_rovers() -> Mission<'static> {
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/mission/seed.toml")).unwrap();
+    let text = text
+        .replace(
+            "[[world.places]]\nname = \"A\"",
+            "[[world.obstacles]]\nname = \"pocket\"\n\
+             vertices = [[86, 0.5], [99.5, 0.5], [99.5, 9.5], [86, 9.5], [86, 8], [98, 8], [98, 2], [86, 2]]\n\n\
+             [[world.robots]]\nname = \"r2\"\nradius = 1.0\nmax_speed = 2.0\nturn_rate = 1.0\n\
+             start = { pose = { position = [94, 5], heading = 3.14159 }, speed = 0 }\n\n\
+             [[world.places]]\nname = \"A\"",
+        )
+        .replace(
+            "{ name = \"camera\", type = \"camera\" },",
+            "{ name = \"camera\", type = \"camera\" },\n    { name = \"camera2\", type = \"camera\" },",
+        )
+        .replace(
+            "[\"has_camera\", \"r1\", \"camera\"],",
+            "[\"has_camera\", \"r1\", \"camera\"],\n    [\"has_camera\", \"r2\", \"camera2\"],",
+        );
+    mission(file::parse(&text).unwrap())
+}
+
+#[test]
+fn a_repair_that_gives_one_of_four_tasks_to_another_robot_keeps_three_quarters_of_the_assignments() {
+    let m = two_rovers();
+    let ex = Executor::new(&m).unwrap();
+    let names: Vec<String> = ex.plan.steps.iter().map(|s| ex.name(s)).collect();
+    assert!(names.contains(&"(photo r2 B)".to_owned()), "{names:?}");
+    // The pocket's mouth closes before anyone moves: r2 is walled in.
+    let scenario = Scenario::parse(
+        "[[event]]\nkind = \"obstacle\"\nt = 0\nname = \"landslide\"\nvertices = [[84, 1], [87, 1], [87, 9], [84, 9]]\n",
+        "t.toml",
+    )
+    .unwrap();
+    let run = ex.run(&scenario).unwrap();
+    assert_valid(&run);
+    let r = &run.repairs[0];
+    assert_eq!(r.strategy, Strategy::Subtree("(photo_at B)".to_owned()));
+    // (photo_at A, r1), (sample_at A, r1), (sweep_zone C, r1) kept; (photo_at B, r2) now r1's.
+    assert_eq!(r.assignments, 0.75);
+    // Of the five steps, the photo of B by r2 is replaced by one by r1.
+    assert_eq!(r.stability, 0.8);
 }
