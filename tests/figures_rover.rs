@@ -8,7 +8,7 @@ use std::path::Path;
 use geo_planner::{Pose, Robot, World};
 use htn::{Planner, SearchConfig};
 use htn_support::pddl_inputs::ONE_SOIL_GOAL;
-use htn_support::rovers::{hybrid, ipc, load, survey, table, task_only};
+use htn_support::rovers::{generate, hybrid, ipc, load, survey, table, task_only};
 use nalgebra::Point2;
 
 fn domain() -> htn::pddl::Domain {
@@ -33,6 +33,7 @@ fn one_soil_goal(domain: &htn::pddl::Domain, variant: load::Variant) -> load::Lo
 fn one_soil_goal_hybrid_has_its_length_nodes_and_requests() {
     let domain = domain();
     let loaded = one_soil_goal(&domain, load::Variant::Hybrid);
+    assert_eq!(loaded.goals, 1);
     let config = SearchConfig::first_plan().with_rank_candidates(true);
     let s = Planner::new(loaded.planner)
         .with_config(config)
@@ -98,4 +99,18 @@ fn the_seed_comparison_on_a_three_point_roadmap() {
     assert!((a.distance - 10.0).abs() < 1e-9, "{}", a.distance);
     assert_eq!(t.trajectory, [Point2::new(5.0, 5.0), Point2::new(5.0, 15.0), Point2::new(15.0, 5.0)]);
     assert_eq!(table::distance_ratio(&t, &a), "2.4x");
+}
+
+/// The generated table's rovers, waypoints and goals: `scale` times p20's 8 rovers, 25
+/// waypoints and 20 goals (6 soil, 9 rock, 5 image), the goals counted in the generated
+/// text as the example counts them.
+#[test]
+fn the_generated_problems_are_scale_times_p20() {
+    for scale in [1, 2] {
+        let params = generate::preset(scale);
+        let n = scale as usize;
+        assert_eq!((params.rovers, params.waypoints), (8 * n, 25 * n));
+        let goals = htn::pddl::parse_problem(&generate::generate(&params)).map(|p| p.goal.len());
+        assert_eq!(goals.ok(), Some(20 * n), "scale {scale}");
+    }
 }
