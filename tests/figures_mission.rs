@@ -22,6 +22,10 @@ tasks = [["photo_at", "A"], ["sample_at", "A"]]"#,
     )
 }
 
+/// The first two lines of a plan table.
+const TABLE_HEAD: &str = "| step | action | arguments | start pose | end pose | path (m) | duration (s) | start (s) | end (s) |\n\
+                          |---|---|---|---|---|---|---|---|---|\n";
+
 fn planned(text: &str) -> report::Planned {
     let mission = file::parse(text).expect("a valid mission");
     match report::plan(&mission).expect("a coherent mission") {
@@ -38,11 +42,10 @@ fn one_robot_photo_then_sample_has_its_lengths_times_and_makespan() {
     let p = planned(&one_robot());
     assert_eq!(
         report::table(&p.report),
-        "| step | action | arguments | start pose | end pose | path (m) | duration (s) | start (s) | end (s) |\n\
-         |---|---|---|---|---|---|---|---|---|\n\
-         | 1 | photo | r1 A | (5.0, 15.0, 0°) | (17.0, 15.0, 0°) | 12.0 | 12.0 | 0.0 | 12.0 |\n\
-         | 2 | sample | r1 A | (17.0, 15.0, 0°) | (24.0, 15.0, 0°) | 7.0 | 7.0 | 12.0 | 19.0 |\n\
-         | **total** | 2 actions | | | | 19.0 | 19.0 | | makespan 19.0 |\n"
+        TABLE_HEAD.to_owned()
+            + "| 1 | photo | r1 A | (5.0, 15.0, 0°) | (17.0, 15.0, 0°) | 12.0 | 12.0 | 0.0 | 12.0 |\n\
+             | 2 | sample | r1 A | (17.0, 15.0, 0°) | (24.0, 15.0, 0°) | 7.0 | 7.0 | 12.0 | 19.0 |\n\
+             | **total** | 2 actions | | | | 19.0 | 19.0 | | makespan 19.0 |\n"
     );
     let t = &p.report.totals;
     assert!((t.length - 19.0).abs() < 1e-6 && (t.makespan - 19.0).abs() < 1e-6, "{t:?}");
@@ -203,11 +206,10 @@ tasks = [["sweep_zone", "Z"]]"#,
     let p = planned(&text);
     assert_eq!(
         report::table(&p.report),
-        "| step | action | arguments | start pose | end pose | path (m) | duration (s) | start (s) | end (s) |\n\
-         |---|---|---|---|---|---|---|---|---|\n\
-         | 1 | calibrate | r1 sensor | (5.0, 5.0, 0°) | (5.0, 5.0, 0°) | 0.0 | 0.0 | 0.0 | 0.0 |\n\
-         | 2 | sweep | r1 Z | (5.0, 5.0, 0°) | (15.0, 10.0, 0°) | 15.0 | 15.0 | 0.0 | 15.0 |\n\
-         | **total** | 2 actions | | | | 15.0 | 15.0 | | makespan 15.0 |\n"
+        TABLE_HEAD.to_owned()
+            + "| 1 | calibrate | r1 sensor | (5.0, 5.0, 0°) | (5.0, 5.0, 0°) | 0.0 | 0.0 | 0.0 | 0.0 |\n\
+             | 2 | sweep | r1 Z | (5.0, 5.0, 0°) | (15.0, 10.0, 0°) | 15.0 | 15.0 | 0.0 | 15.0 |\n\
+             | **total** | 2 actions | | | | 15.0 | 15.0 | | makespan 15.0 |\n"
     );
     let s = &p.stats;
     assert_eq!(
