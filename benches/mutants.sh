@@ -28,13 +28,16 @@ WORK=$ROOT/target/mutants
 MUTANTS_VERSION=27.1.0
 
 # --- The groups: files (globs from the workspace root), function filter, tests. ----------
-GROUPS_IN_ORDER=(repair schedule selection geometry checkers loaders apply)
+GROUPS_IN_ORDER=(repair figures schedule selection geometry checkers loaders apply)
 declare -A FILES RE TESTS ARGS
 # Judged by the crate's own tests where they reach the code (a mutant then rebuilds one
 # crate, not the workspace above it); by the integration tests of the facade otherwise.
 FILES[repair]="htn-exec/src/repair.rs htn-exec/src/monitor.rs"
 TESTS[repair]="htn-exec htn"
 ARGS[repair]="--test repair"
+FILES[figures]="support/src/mission/fleet.rs support/src/mission/selection_table.rs support/src/mission/report.rs support/src/rovers/table.rs"
+TESTS[figures]="htn-support htn"
+ARGS[figures]="--lib --test figures_mission --test figures_selection --test figures_rover --test figures_temporal"
 FILES[schedule]="htn-core/src/schedule.rs htn-core/src/timing.rs"
 TESTS[schedule]="htn-core"
 ARGS[schedule]="--lib --test search"

@@ -482,8 +482,10 @@ fn two_rovers() -> Mission<'static> {
 fn a_repair_that_gives_one_of_four_tasks_to_another_robot_keeps_three_quarters_of_the_assignments() {
     let m = two_rovers();
     let ex = Executor::new(&m).unwrap();
-    let names: Vec<String> = ex.plan.steps.iter().map(|s| ex.name(s)).collect();
-    assert!(names.contains(&"(photo r2 B)".to_owned()), "{names:?}");
+    let objects = &m.problem.objects;
+    let shape = "(photo_at B)[0] (photo_at A)[1] (sample_at A)[2] (sweep_zone C)[3 4]";
+    assert_eq!(tree_outline(&ex.plan, objects), shape);
+    assert_eq!(ex.name(&ex.plan.steps[0]), "(photo r2 B)");
     // The pocket's mouth closes before anyone moves: r2 is walled in.
     let scenario = Scenario::parse(
         "[[event]]\nkind = \"obstacle\"\nt = 0\nname = \"landslide\"\nvertices = [[84, 1], [87, 1], [87, 9], [84, 9]]\n",
@@ -496,6 +498,8 @@ fn a_repair_that_gives_one_of_four_tasks_to_another_robot_keeps_three_quarters_o
     assert_eq!(r.strategy, Strategy::Subtree("(photo_at B)".to_owned()));
     // (photo_at A, r1), (sample_at A, r1), (sweep_zone C, r1) kept; (photo_at B, r2) now r1's.
     assert_eq!(r.assignments, 0.75);
-    // Of the five steps, the photo of B by r2 is replaced by one by r1.
+    // Of the five steps, the photo of B by r2 is replaced by one by r1, in its place.
     assert_eq!(r.stability, 0.8);
+    assert_eq!(tree_outline(&run.plan, objects), shape);
+    assert_eq!(run.executed[0].action, "(photo r1 B)");
 }
