@@ -452,10 +452,10 @@ fn the_check_of_a_plan_refuses_a_blocked_motion_a_step_out_of_the_tree_and_a_goa
     }
 }
 
-/// The seed's mission with a second rover, `r2`, with a camera only, parked in a pocket of
-/// rock east of B that opens to the west: the nearest camera to B, so the plan gives it
-/// the photo of B.
-fn two_rovers() -> Mission<'static> {
+/// The seed's mission with a second rover, `r2`, with a camera (and a drill if `drill`),
+/// parked in a pocket of rock east of B that opens to the west: the nearest camera to B,
+/// so the plan gives it the photo of B (r1 stays the nearest drill to A).
+fn two_rovers(drill: bool) -> Mission<'static> {
     let text =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/mission/seed.toml")).unwrap();
     let text = text
@@ -475,12 +475,24 @@ fn two_rovers() -> Mission<'static> {
             "[\"has_camera\", \"r1\", \"camera\"],",
             "[\"has_camera\", \"r1\", \"camera\"],\n    [\"has_camera\", \"r2\", \"camera2\"],",
         );
+    let text = if drill {
+        text.replace(
+            "{ name = \"drill\", type = \"drill\" },",
+            "{ name = \"drill\", type = \"drill\" },\n    { name = \"drill2\", type = \"drill\" },",
+        )
+        .replace(
+            "[\"has_drill\", \"r1\", \"drill\"],",
+            "[\"has_drill\", \"r1\", \"drill\"],\n    [\"has_drill\", \"r2\", \"drill2\"],",
+        )
+    } else {
+        text
+    };
     mission(file::parse(&text).unwrap())
 }
 
 #[test]
 fn a_repair_that_gives_one_of_four_tasks_to_another_robot_keeps_three_quarters_of_the_assignments() {
-    let m = two_rovers();
+    let m = two_rovers(false);
     let ex = Executor::new(&m).unwrap();
     let objects = &m.problem.objects;
     let shape = "(photo_at B)[0] (photo_at A)[1] (sample_at A)[2] (sweep_zone C)[3 4]";
@@ -502,4 +514,67 @@ fn a_repair_that_gives_one_of_four_tasks_to_another_robot_keeps_three_quarters_o
     assert_eq!(r.stability, 0.8);
     assert_eq!(tree_outline(&run.plan, objects), shape);
     assert_eq!(run.executed[0].action, "(photo r1 B)");
+}
+
+#[test]
+fn a_step_broken_behind_a_step_still_to_run_is_mended_in_its_place_and_the_steps_around_it_kept() {
+    use htn_support::mission::domain::has_camera;
+    let m = two_rovers(false);
+    let objects = &m.problem.objects;
+    let mut ex = Executor::new(&m).unwrap();
+    let shape = "(photo_at B)[0] (photo_at A)[1] (sample_at A)[2] (sweep_zone C)[3 4]";
+    assert_eq!(tree_outline(&ex.plan, objects), shape);
+    // r1's camera is lost before anything runs: its photo of A (step 1) no longer
+    // replays, r2's photo of B before it (step 0) and r1's steps after it still do.
+    let (r1, camera) = (objects.get("r1").unwrap(), objects.get("camera").unwrap());
+    assert!(ex.state.remove(has_camera::ID, &[r1, camera]));
+    let watch = htn::execute::monitor::watch(&mut ex);
+    assert_eq!(watch.broken, Some(1));
+    let r = htn::execute::repair::repair(&mut ex, &watch);
+    assert_eq!(r.strategy, Strategy::Subtree("(photo_at A)".to_owned()));
+    assert!(r.valid.is_ok(), "{:?}", r.valid);
+    let names: Vec<String> = ex.plan.steps.iter().map(|s| ex.name(s)).collect();
+    assert_eq!(
+        names,
+        ["(photo r2 B)", "(photo r2 A)", "(sample r1 A)", "(calibrate r1 side_sensor)", "(sweep r1 C)"]
+    );
+    assert_eq!(tree_outline(&ex.plan, objects), shape);
+    // 4 of 5 steps kept; (photo_at A) moved from r1 to r2, 3 of 4 assignments kept.
+    assert_eq!((r.stability, r.assignments), (0.8, 0.75));
+}
+
+#[test]
+fn after_a_step_ran_a_later_broken_step_is_mended_in_its_place_between_kept_steps() {
+    use htn_support::mission::domain::has_drill;
+    let m = two_rovers(true);
+    let objects = &m.problem.objects;
+    let mut ex = Executor::new(&m).unwrap();
+    let names = |ex: &Executor<'_>| -> Vec<String> { ex.plan.steps.iter().map(|s| ex.name(s)).collect() };
+    assert_eq!(
+        names(&ex),
+        ["(photo r2 B)", "(photo r1 A)", "(sample r1 A)", "(calibrate r1 side_sensor)", "(sweep r1 C)"]
+    );
+    // r2's photo of B has run; then r1 loses its drill: step 2 breaks, step 1 before it
+    // and steps 3 and 4 after it still replay.
+    let r2 = ex.geo.robot_index(objects.get("r2").unwrap()).unwrap();
+    ex.poses[r2] = ex.plan.steps[0].approach.as_ref().unwrap().path.end;
+    ex.done = 1;
+    let (r1, drill) = (objects.get("r1").unwrap(), objects.get("drill").unwrap());
+    assert!(ex.state.remove(has_drill::ID, &[r1, drill]));
+    let watch = htn::execute::monitor::watch(&mut ex);
+    assert_eq!(watch.broken, Some(2));
+    let r = htn::execute::repair::repair(&mut ex, &watch);
+    assert_eq!(r.strategy, Strategy::Subtree("(sample_at A)".to_owned()));
+    assert!(r.valid.is_ok(), "{:?}", r.valid);
+    assert_eq!(
+        names(&ex),
+        ["(photo r2 B)", "(photo r1 A)", "(sample r2 A)", "(calibrate r1 side_sensor)", "(sweep r1 C)"]
+    );
+    assert_eq!(
+        tree_outline(&ex.plan, objects),
+        "(photo_at B)[0] (photo_at A)[1] (sample_at A)[2] (sweep_zone C)[3 4]"
+    );
+    // Of the 4 remaining steps 3 kept; of the 3 remaining tasks' robots, (sample_at A) moved.
+    assert_eq!(r.stability, 0.75);
+    assert_eq!(r.assignments, 2.0 / 3.0);
 }
