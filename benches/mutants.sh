@@ -2,7 +2,8 @@
 # Mutation testing of the code that decides and the code that reports (never in .ci/run).
 #
 #   benches/mutants.sh [GROUP...] [--file GLOB] [--re REGEX] [--in-diff FILE | --base REV]
-#                      [--shard K/N] [--timeout SECONDS] [--fresh | --recheck] [--list] [--table]
+#                      [--shard K/N] [--timeout SECONDS] [--fresh | --recheck] [--lane NAME]
+#                      [--list] [--table]
 #
 # Each GROUP (default: all, in the order below) names source files, optionally narrowed to
 # functions by a regex over cargo-mutants' mutant names, and the tests that judge them.
@@ -16,6 +17,8 @@
 # test); --fresh forgets a group's verdicts first. Builds are incremental: the tree is
 # copied to the fixed folder target/mutants/tree (mtimes kept) and built into the fixed
 # target folder target/mutants/target with the `mutants` profile (no debug info).
+# --lane NAME gives a run its own copy and target folder (tree-NAME, target-NAME), so that
+# two runs on different groups go on side by side.
 #
 # --table rewrites the table of docs/testing.md from the ledgers (it is also rewritten at
 # the end of every run). --list prints the mutants a run would test, and their count.
@@ -59,7 +62,7 @@ ARGS[apply]="--lib --test search"
 
 usage() { sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 
-chosen=() extra=() diff_file="" base="" shard="" timeout="" fresh=0 recheck=0 list=0 table_only=0
+chosen=() extra=() diff_file="" base="" shard="" timeout="" fresh=0 recheck=0 list=0 table_only=0 lane=""
 while (($#)); do
     case $1 in
         --file) extra+=(--file "$2"); shift 2 ;;
@@ -70,6 +73,7 @@ while (($#)); do
         --timeout) timeout=$2; shift 2 ;;
         --fresh) fresh=1; shift ;;
         --recheck) recheck=1; shift ;;
+        --lane) lane=$2; shift 2 ;;
         --list) list=1; shift ;;
         --table) table_only=1; shift ;;
         -h | --help) usage ;;
@@ -85,9 +89,14 @@ if [[ -n $shard ]]; then
         { echo "mutants.sh: --shard takes K/N with 1 <= K <= N, not $shard" >&2; exit 2; }
     shard="$((BASH_REMATCH[1] - 1))/${BASH_REMATCH[2]}" # cargo-mutants counts from 0
 fi
-mkdir -p "$WORK/ledger" "$WORK/out"
+# A lane has its own tree copy and target folder, so that two runs on different groups go
+# on side by side (a mutant's build is mostly one crate after another, on one core).
+[[ -z $lane || $lane =~ ^[a-z0-9]+$ ]] || { echo "mutants.sh: --lane takes a short lowercase name" >&2; exit 2; }
+TREE=$WORK/tree${lane:+-$lane}
+SCRATCH=$WORK/scratch${lane:+-$lane}
+mkdir -p "$WORK/ledger" "$WORK/out" "$SCRATCH"
 if [[ -n $base ]]; then
-    diff_file=$WORK/base.diff
+    diff_file=$SCRATCH/base.diff
     git diff "$base" -- '*.rs' >"$diff_file"
 fi
 
@@ -108,7 +117,7 @@ list_group() {
 
 # The per-file table, from the ledgers, restricted to the mutants that exist now.
 write_table() {
-    local tmp=$WORK/table.md g
+    local tmp=$SCRATCH/table.md g
     {
         echo "| group | file | mutants | caught | missed | unviable | timeout | not yet run | caught of viable |"
         echo "|---|---|---:|---:|---:|---:|---:|---:|---:|"
@@ -155,8 +164,8 @@ if ((table_only)); then write_table; exit 0; fi
 if ((list)); then
     for g in "${chosen[@]}"; do
         list_group "$g" | sed "s/^/$g  /"
-    done | tee "$WORK/list.txt"
-    echo "$(wc -l <"$WORK/list.txt") mutants"
+    done | tee "$SCRATCH/list.txt"
+    echo "$(wc -l <"$SCRATCH/list.txt") mutants"
     exit 0
 fi
 
@@ -168,11 +177,11 @@ fi
 # The tree copy: files git knows (tracked or not ignored), mtimes kept so that cargo
 # rebuilds only what changed since the last run; files gone from the source go here too.
 sync_tree() {
-    local tree=$WORK/tree
+    local tree=$TREE
     mkdir -p "$tree"
-    git ls-files -z --cached --others --exclude-standard | sort -z >"$WORK/files.z"
-    (cd "$tree" && find . -path ./target -prune -o -type f -printf '%P\0' | sort -z) >"$WORK/tree-files.z"
-    comm -z -13 "$WORK/files.z" "$WORK/tree-files.z" | (cd "$tree" && xargs -0r rm -f --)
+    git ls-files -z --cached --others --exclude-standard | sort -z >"$SCRATCH/files.z"
+    (cd "$tree" && find . -path ./target -prune -o -type f -printf '%P\0' | sort -z) >"$SCRATCH/tree-files.z"
+    comm -z -13 "$SCRATCH/files.z" "$SCRATCH/tree-files.z" | (cd "$tree" && xargs -0r rm -f --)
     # Only newer files are copied, so an unchanged file keeps its mtime and its build.
     while IFS= read -r -d '' f; do
         [[ -e $f ]] || continue
@@ -180,11 +189,11 @@ sync_tree() {
             mkdir -p "$tree/$(dirname "$f")"
             cp -p "$f" "$tree/$f"
         fi
-    done <"$WORK/files.z"
+    done <"$SCRATCH/files.z"
 }
 sync_tree
 
-export CARGO_TARGET_DIR=$WORK/target
+export CARGO_TARGET_DIR=$WORK/target${lane:+-$lane}
 export PROPTEST_RNG_SEED=20261216 # the seed .ci/run uses: a verdict repeats
 
 # Adds the verdicts of a group's last cargo-mutants run (finished or not) to its ledger.
@@ -193,11 +202,11 @@ merge_verdicts() {
     for v in caught missed unviable timeout; do
         [[ -f $out/mutants.out/$v.txt ]] || continue
         awk -v v="$v" '{ print $0 "\t" v }' "$out/mutants.out/$v.txt"
-    done >"$WORK/new.tsv"
+    done >"$SCRATCH/new.tsv"
     # The last verdict on a mutant wins.
     awk -F'\t' '{ verdict[$1] = $2; if (!($1 in seen)) { seen[$1] = 1; order[++n] = $1 } }
         END { for (i = 1; i <= n; i++) print order[i] "\t" verdict[order[i]] }' \
-        "$ledger" "$WORK/new.tsv" >"$ledger.tmp" && mv "$ledger.tmp" "$ledger"
+        "$ledger" "$SCRATCH/new.tsv" >"$ledger.tmp" && mv "$ledger.tmp" "$ledger"
 }
 
 for g in "${chosen[@]}"; do
@@ -223,7 +232,7 @@ for g in "${chosen[@]}"; do
     for a in ${ARGS[$g]}; do test_args+=("--cargo-test-arg=$a"); done
     echo "== mutants.sh: group $g (tests: ${TESTS[$g]} ${ARGS[$g]})" >&2
     status=0
-    (cd "$WORK/tree" && cargo mutants --in-place --iterate --workspace --profile mutants \
+    (cd "$TREE" && cargo mutants --in-place --iterate --workspace --profile mutants \
         --output "$out" --baseline skip --no-shuffle --cap-lints true \
         ${timeout:+--timeout "$timeout"} ${shard:+--shard "$shard"} \
         ${diff_file:+--in-diff "$diff_file"} \
