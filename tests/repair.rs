@@ -578,3 +578,31 @@ fn after_a_step_ran_a_later_broken_step_is_mended_in_its_place_between_kept_step
     assert_eq!(r.stability, 0.75);
     assert_eq!(r.assignments, 2.0 / 3.0);
 }
+
+#[test]
+fn a_broken_plan_with_a_goal_not_yet_planned_is_replanned_whole_not_mended_by_a_subtree() {
+    use htn_support::mission::domain::has_camera;
+    let m = two_rovers(false);
+    let objects = &m.problem.objects;
+    let mut ex = Executor::new(&m).unwrap();
+    let (r1, camera) = (objects.get("r1").unwrap(), objects.get("camera").unwrap());
+    assert!(ex.state.remove(has_camera::ID, &[r1, camera]));
+    // A goal has arrived too: a second photo of B (the plan has one subtree for one).
+    let photo_b = ex.goals.iter().find(|g| g.display(objects).to_string() == "(photo_at B)").unwrap().clone();
+    ex.goals.push(photo_b);
+    let watch = htn::execute::monitor::watch(&mut ex);
+    assert_eq!(watch.broken, Some(1));
+    let r = htn::execute::repair::repair(&mut ex, &watch);
+    assert_eq!(r.strategy, Strategy::Replanned, "{}", r.explanation);
+    assert!(r.valid.is_ok(), "{:?}", r.valid);
+    let names: Vec<String> = ex.plan.steps.iter().map(|s| ex.name(s)).collect();
+    assert_eq!(
+        names,
+        ["(photo r2 B)", "(photo r2 A)", "(sample r1 A)", "(calibrate r1 side_sensor)", "(sweep r1 C)"]
+    );
+    // The second photo of B finds B photographed: its subtree holds no step.
+    assert_eq!(
+        tree_outline(&ex.plan, objects),
+        "(photo_at B)[0] (photo_at A)[1] (sample_at A)[2] (sweep_zone C)[3 4] (photo_at B)[]"
+    );
+}

@@ -551,6 +551,36 @@ mod tests {
     }
 
     #[test]
+    fn a_robot_is_free_when_its_last_step_ends_and_undo_gives_it_back_its_clock() {
+        let mut t = Timeline::new(0.0);
+        assert_eq!((t.robot_free(Sym(1)), t.robot_free(Sym(2))), (0.0, 0.0), "no step yet");
+        t.place(&step(1, &[], &[fact(1)], 5.0));
+        assert_eq!((t.robot_free(Sym(1)), t.robot_free(Sym(2))), (5.0, 0.0));
+        let cp = t.checkpoint();
+        t.place(&step(1, &[], &[fact(2)], 1.0));
+        t.place(&step(2, &[], &[fact(3)], 2.0));
+        assert_eq!((t.robot_free(Sym(1)), t.robot_free(Sym(2))), (6.0, 2.0));
+        t.undo_to(cp);
+        // Robot 1 is back at the end of its first step, robot 2 at no step at all.
+        assert_eq!((t.robot_free(Sym(1)), t.robot_free(Sym(2))), (5.0, 0.0));
+        assert_eq!(t.earliest(&step(1, &[], &[fact(4)], 1.0)), 5.0);
+        assert_eq!(t.earliest(&step(2, &[], &[fact(4)], 1.0)), 0.0);
+    }
+
+    #[test]
+    fn a_change_waits_for_a_step_that_read_everything_and_a_reader_of_nothing_does_not() {
+        let mut t = Timeline::new(0.0);
+        let blind = Placement { reads: None, ..step(1, &[], &[], 4.0) };
+        assert_eq!(t.place(&blind), (0.0, 4.0));
+        // Another robot's change may not happen under a step that relied on everything.
+        assert_eq!(t.earliest(&step(2, &[], &[fact(1)], 1.0)), 4.0);
+        // Nor may a use (it takes the fact and gives it back).
+        assert_eq!(t.earliest(&using(3, &[], &[], &[fact(2)], 1.0)), 4.0);
+        // A step that changes nothing and reads nothing goes at once.
+        assert_eq!(t.earliest(&step(4, &[], &[], 1.0)), 0.0);
+    }
+
+    #[test]
     fn absence_with_any_and_unknown_reads_are_conservative() {
         let mut t = Timeline::new(0.0);
         t.place(&step(1, &[], &[fact(7)], 3.0));
