@@ -621,6 +621,24 @@ mod tests {
     }
 
     #[test]
+    fn a_use_fits_a_gap_exactly_as_long_as_it_and_keeps_the_separation_from_the_uses_around() {
+        let channel = [fact(9)];
+        let mut t = Timeline::new(0.5);
+        t.place(&step(1, &[], &[fact(1)], 20.0));
+        assert_eq!(t.place(&using(1, &[fact(1)], &[], &channel, 10.0)), (20.5, 30.5));
+        // 20 s and the 0.5 s separation fill [0, 20.5) exactly.
+        assert_eq!(t.place(&using(2, &[], &[], &channel, 20.0)), (0.0, 20.0));
+        // Not before 30.2: within 0.5 s of the end of the use at 30.5, so after 31.
+        assert_eq!(t.place_after(&using(3, &[], &[], &channel, 1.0), 30.2), (31.0, 32.0));
+
+        let mut t = Timeline::new(0.0);
+        t.place(&step(1, &[], &[fact(1)], 3.5));
+        assert_eq!(t.place(&using(1, &[fact(1)], &[], &channel, 1.5)), (3.5, 5.0));
+        // From 1, 3 s would run into the use at 3.5: after it.
+        assert_eq!(t.place_after(&using(2, &[], &[], &channel, 3.0), 1.0), (5.0, 8.0));
+    }
+
+    #[test]
     fn a_use_that_changes_what_a_later_placed_step_reads_does_not_go_back() {
         let mut t = Timeline::new(0.0);
         let channel = [fact(9)];
