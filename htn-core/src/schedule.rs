@@ -639,6 +639,28 @@ mod tests {
     }
 
     #[test]
+    fn the_uses_of_a_key_stay_in_time_order_whatever_the_order_they_are_placed_in() {
+        let channel = [fact(9)];
+        let mut t = Timeline::new(0.0);
+        t.place(&step(1, &[], &[fact(1)], 10.0));
+        assert_eq!(t.place(&using(1, &[fact(1)], &[], &channel, 10.0)), (10.0, 20.0));
+        assert_eq!(t.place(&using(2, &[], &[], &channel, 5.0)), (0.0, 5.0), "the gap before");
+        assert_eq!(t.place(&using(3, &[], &[], &channel, 3.0)), (5.0, 8.0), "after it, still before");
+        // Free on [8, 10) only: past the uses at 0 and 5, in that order.
+        assert_eq!(t.place(&using(4, &[], &[], &channel, 1.0)), (8.0, 9.0));
+    }
+
+    #[test]
+    fn a_step_that_reads_everything_waits_for_changes_only() {
+        let mut t = Timeline::new(0.0);
+        assert_eq!(t.place(&step(1, &[fact(1)], &[], 5.0)), (0.0, 5.0), "a reader, no change");
+        let blind = Placement { reads: None, ..step(2, &[], &[], 1.0) };
+        assert_eq!(t.earliest(&blind), 0.0);
+        t.place(&step(3, &[], &[fact(2)], 2.0));
+        assert_eq!(t.earliest(&blind), 2.0, "after the change");
+    }
+
+    #[test]
     fn a_use_that_changes_what_a_later_placed_step_reads_does_not_go_back() {
         let mut t = Timeline::new(0.0);
         let channel = [fact(9)];
