@@ -43,7 +43,7 @@ TESTS[figures]="htn-support htn"
 ARGS[figures]="--lib --test figures_mission --test figures_selection --test figures_rover --test figures_temporal"
 FILES[schedule]="htn-core/src/schedule.rs htn-core/src/timing.rs"
 TESTS[schedule]="htn-core"
-ARGS[schedule]="--lib --test search"
+ARGS[schedule]="--lib --test search --test schedule"
 FILES[selection]="htn-select/src/model.rs htn-select/src/model/bnb.rs htn-select/src/explain.rs"
 TESTS[selection]="htn-select htn"
 ARGS[selection]="--test selection --test explain"
@@ -58,7 +58,7 @@ TESTS[loaders]="htn-lang htn-core"
 ARGS[loaders]="--lib"
 FILES[apply]="htn-core/src/search/apply.rs htn-core/src/state/relation.rs htn-core/src/search/loops.rs"
 TESTS[apply]="htn-core"
-ARGS[apply]="--lib --test search"
+ARGS[apply]="--lib --test search --test schedule"
 
 usage() { sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 

@@ -1,0 +1,131 @@
+//! `schedule` on hand-written steps: what a step's effects make it change or use, who
+//! waits for whom, and the makespan, each by hand.
+
+use htn_core::prelude::*;
+use htn_core::schedule::schedule;
+use htn_core::{ReadsFn, Step, Sym, ValueFn};
+
+const ROBOT: ObjectType = ObjectType(0);
+const THING: ObjectType = ObjectType(1);
+/// `free(c)`: the channel `c` is free (a send takes it and gives it back).
+const FREE: PredId = PredId(0);
+/// `done(t)`.
+const DONE: PredId = PredId(1);
+
+static SCHEMA: Schema = Schema {
+    name: "yard",
+    types: &[
+        TypeDecl { name: "robot", parent: None, concept: Some(Concept::Robot) },
+        TypeDecl { name: "thing", parent: None, concept: None },
+    ],
+    predicates: &[
+        PredicateDecl { name: "free", params: &[THING] },
+        PredicateDecl { name: "done", params: &[THING] },
+    ],
+};
+
+/// `(!send r c)`, 10 s: deletes and adds `free(c)`, so it uses the channel when it is free.
+struct Send;
+impl Operator for Send {
+    const NAME: &'static str = "!send";
+    const PARAMS: &'static [ObjectType] = &[ROBOT, THING];
+    const VARIABLES: usize = 2;
+    const AGENT: Option<usize> = Some(0);
+    const READS: Option<ReadsFn> = Some(|_, _| {});
+    const DURATION: Option<ValueFn> = Some(|_, _| 10.0);
+    fn bindings(args: &[Sym], _: &State, out: &mut Bindings) {
+        out.push(args);
+    }
+    fn effects(b: &[Sym], fx: &mut Effects) {
+        fx.delete(FREE, &[b[1]]);
+        fx.add(FREE, &[b[1]]);
+    }
+}
+static SEND: TaskDef = TaskDef::operator::<Send>();
+
+/// `(!mark r t)`, 2 s: adds `done(t)`; reads nothing.
+struct Mark;
+impl Operator for Mark {
+    const NAME: &'static str = "!mark";
+    const PARAMS: &'static [ObjectType] = &[ROBOT, THING];
+    const VARIABLES: usize = 2;
+    const AGENT: Option<usize> = Some(0);
+    const READS: Option<ReadsFn> = Some(|_, _| {});
+    const DURATION: Option<ValueFn> = Some(|_, _| 2.0);
+    fn bindings(args: &[Sym], _: &State, out: &mut Bindings) {
+        out.push(args);
+    }
+    fn effects(b: &[Sym], fx: &mut Effects) {
+        fx.add(DONE, &[b[1]]);
+    }
+}
+static MARK: TaskDef = TaskDef::operator::<Mark>();
+
+fn step(def: &'static TaskDef, args: &[Sym]) -> Step<()> {
+    Step {
+        def,
+        name: def.name,
+        args: args.into(),
+        binding: args.into(),
+        cost: 0.0,
+        approach: None,
+        behaviour: None,
+        action_duration: 0.0,
+        start: 0.0,
+        end: 0.0,
+    }
+}
+
+fn spans(steps: &[Step<()>]) -> Vec<(f64, f64)> {
+    steps.iter().map(|s| (s.start, s.end)).collect()
+}
+
+/// r1 marks five things (10 s), then sends on `channel`; r2 sends next in the plan.
+fn busy_then_send(r1: Sym, r2: Sym, channel: Sym) -> Vec<Step<()>> {
+    let mut steps: Vec<Step<()>> = (0..5).map(|i| step(&MARK, &[r1, Sym(10 + i)])).collect();
+    steps.push(step(&SEND, &[r1, channel]));
+    steps.push(step(&SEND, &[r2, channel]));
+    steps
+}
+
+#[test]
+fn a_send_on_a_free_channel_uses_it_and_fills_the_gap_before_an_earlier_send() {
+    let (r1, r2, channel) = (Sym(0), Sym(1), Sym(2));
+    let mut state = State::new(&SCHEMA).unwrap();
+    state.add(FREE, &[channel]);
+    let mut steps = busy_then_send(r1, r2, channel);
+    assert_eq!(schedule(&mut steps, &mut state, 0.0), 20.0);
+    let spans = spans(&steps);
+    assert_eq!(spans[..5], [(0.0, 2.0), (2.0, 4.0), (4.0, 6.0), (6.0, 8.0), (8.0, 10.0)]);
+    // r1 sends when its marks are done; r2's send takes the channel while it is idle.
+    assert_eq!(spans[5..], [(10.0, 20.0), (0.0, 10.0)]);
+    assert_eq!(
+        steps.iter().map(|s| s.action_duration).collect::<Vec<_>>(),
+        [2.0, 2.0, 2.0, 2.0, 2.0, 10.0, 10.0]
+    );
+    // The state is given back as it was.
+    assert!(state.holds(FREE, &[channel]) && !state.holds(DONE, &[Sym(10)]));
+}
+
+#[test]
+fn a_send_on_a_channel_that_is_not_free_changes_it_and_waits_its_turn() {
+    let (r1, r2, channel) = (Sym(0), Sym(1), Sym(2));
+    // Not free: a send deletes and adds `free(c)` without taking it from anyone, so it
+    // changes the channel, and the next send in the plan waits for its end.
+    let mut state = State::new(&SCHEMA).unwrap();
+    let mut steps = busy_then_send(r1, r2, channel);
+    assert_eq!(schedule(&mut steps, &mut state, 0.0), 30.0);
+    assert_eq!(spans(&steps)[5..], [(10.0, 20.0), (20.0, 30.0)]);
+}
+
+#[test]
+fn two_robots_marking_one_thing_take_turns_and_marking_two_things_go_at_once() {
+    let (r1, r2, t, u) = (Sym(0), Sym(1), Sym(3), Sym(4));
+    let mut state = State::new(&SCHEMA).unwrap();
+    let mut steps = vec![step(&MARK, &[r1, t]), step(&MARK, &[r2, t]), step(&MARK, &[r2, u])];
+    assert_eq!(schedule(&mut steps, &mut state, 0.5), 7.0);
+    assert_eq!(spans(&steps), [(0.0, 2.0), (2.5, 4.5), (5.0, 7.0)]);
+    let mut steps = vec![step(&MARK, &[r1, t]), step(&MARK, &[r2, u])];
+    assert_eq!(schedule(&mut steps, &mut state, 0.5), 2.0);
+    assert_eq!(spans(&steps), [(0.0, 2.0), (0.0, 2.0)]);
+}
