@@ -25,6 +25,9 @@
 # --in-diff FILE (a unified diff) or --base REV (the diff from REV to the work tree) keep
 # the mutants in changed lines only: the habit for an issue that adds semantics.
 set -euo pipefail
+# The whole script is read before it runs (one brace group), so that editing it while a
+# long run goes on cannot change what that run does.
+{
 cd "$(dirname "$0")/.."
 ROOT=$PWD
 WORK=$ROOT/target/mutants
@@ -243,3 +246,5 @@ for g in "${chosen[@]}"; do
     echo "== mutants.sh: group $g: $(cut -f2 "$ledger" | sort | uniq -c | tr '\n' ' ')" >&2
 done
 write_table
+exit 0
+}

@@ -2,8 +2,8 @@
 //! waits for whom, and the makespan, each by hand.
 
 use htn_core::prelude::*;
-use htn_core::schedule::schedule;
-use htn_core::{ReadsFn, Step, Sym, ValueFn};
+use htn_core::schedule::{Named, Timing, schedule, schedule_after};
+use htn_core::{Motion, ReadsFn, Step, Sym, ValueFn};
 
 const ROBOT: ObjectType = ObjectType(0);
 const THING: ObjectType = ObjectType(1);
@@ -60,6 +60,42 @@ impl Operator for Mark {
     }
 }
 static MARK: TaskDef = TaskDef::operator::<Mark>();
+
+/// `(!touch r t)`: adds `done(t)` and takes no time.
+struct Touch;
+impl Operator for Touch {
+    const NAME: &'static str = "!touch";
+    const PARAMS: &'static [ObjectType] = &[ROBOT, THING];
+    const VARIABLES: usize = 2;
+    const AGENT: Option<usize> = Some(0);
+    const READS: Option<ReadsFn> = Some(|_, _| {});
+    fn bindings(args: &[Sym], _: &State, out: &mut Bindings) {
+        out.push(args);
+    }
+    fn effects(b: &[Sym], fx: &mut Effects) {
+        fx.add(DONE, &[b[1]]);
+    }
+}
+static TOUCH: TaskDef = TaskDef::operator::<Touch>();
+
+/// `(!open r t)`, 10 s: adds `done(t)` at its start (PDDL's `at start`).
+struct Open;
+impl Operator for Open {
+    const NAME: &'static str = "!open";
+    const PARAMS: &'static [ObjectType] = &[ROBOT, THING];
+    const VARIABLES: usize = 2;
+    const AGENT: Option<usize> = Some(0);
+    const READS: Option<ReadsFn> = Some(|_, _| {});
+    const DURATION: Option<ValueFn> = Some(|_, _| 10.0);
+    const TIMING: Timing = Timing { at_start: &[Named::Predicate(DONE)], overlaps: false };
+    fn bindings(args: &[Sym], _: &State, out: &mut Bindings) {
+        out.push(args);
+    }
+    fn effects(b: &[Sym], fx: &mut Effects) {
+        fx.add(DONE, &[b[1]]);
+    }
+}
+static OPEN: TaskDef = TaskDef::operator::<Open>();
 
 fn step(def: &'static TaskDef, args: &[Sym]) -> Step<()> {
     Step {
@@ -128,4 +164,37 @@ fn two_robots_marking_one_thing_take_turns_and_marking_two_things_go_at_once() {
     let mut steps = vec![step(&MARK, &[r1, t]), step(&MARK, &[r2, u])];
     assert_eq!(schedule(&mut steps, &mut state, 0.5), 2.0);
     assert_eq!(spans(&steps), [(0.0, 2.0), (0.0, 2.0)]);
+}
+
+#[test]
+fn steps_that_take_no_time_are_kept_apart_by_the_separation_and_by_a_release_time() {
+    let (r1, r2, t) = (Sym(0), Sym(1), Sym(3));
+    let mut state = State::new(&SCHEMA).unwrap();
+    let mut steps = vec![step(&TOUCH, &[r1, t]), step(&TOUCH, &[r2, t])];
+    assert_eq!(schedule(&mut steps, &mut state, 0.0), 0.0);
+    assert_eq!(spans(&steps), [(0.0, 0.0), (0.0, 0.0)]);
+    // 0.5 s between a change and the next change of the same fact.
+    assert_eq!(schedule(&mut steps, &mut state, 0.5), 0.5);
+    assert_eq!(spans(&steps), [(0.0, 0.0), (0.5, 0.5)]);
+    // r1 may not touch before 5 s: r2's touch, after it, waits too.
+    assert_eq!(schedule_after(&mut steps, &mut state, 0.0, &[5.0]), 5.0);
+    assert_eq!(spans(&steps), [(5.0, 5.0), (5.0, 5.0)]);
+    // A touch that drives there first lasts its motion.
+    steps[0].approach = Some(Motion { path: (), length: 6.0, duration: 3.0, cost: 6.0 });
+    assert_eq!(schedule(&mut steps, &mut state, 0.0), 3.0);
+    assert_eq!(spans(&steps), [(0.0, 3.0), (3.0, 3.0)]);
+}
+
+#[test]
+fn what_a_step_changes_at_its_start_is_free_to_change_again_from_its_start() {
+    let (r1, r2, t) = (Sym(0), Sym(1), Sym(3));
+    let mut state = State::new(&SCHEMA).unwrap();
+    let mut steps = vec![step(&OPEN, &[r1, t]), step(&MARK, &[r2, t])];
+    assert_eq!(schedule(&mut steps, &mut state, 0.5), 10.0);
+    // r1 opens t at 0: r2 may mark it from 0.5, while r1's step runs.
+    assert_eq!(spans(&steps), [(0.0, 10.0), (0.5, 2.5)]);
+    // Marked over its whole step, t is changed again only after it.
+    let mut steps = vec![step(&MARK, &[r1, t]), step(&OPEN, &[r2, t])];
+    assert_eq!(schedule(&mut steps, &mut state, 0.5), 12.5);
+    assert_eq!(spans(&steps), [(0.0, 2.0), (2.5, 12.5)]);
 }
