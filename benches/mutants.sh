@@ -63,7 +63,7 @@ FILES[apply]="htn-core/src/search/apply.rs htn-core/src/state/relation.rs htn-co
 TESTS[apply]="htn-core"
 ARGS[apply]="--lib --test search --test schedule"
 
-usage() { sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 2; }
 
 chosen=() extra=() diff_file="" base="" shard="" timeout="" fresh=0 recheck=0 list=0 table_only=0 lane=""
 while (($#)); do
