@@ -3,7 +3,7 @@
 
 use htn_core::prelude::*;
 use htn_core::schedule::{Named, Timing, schedule, schedule_after};
-use htn_core::{Motion, ReadsFn, Step, Sym, ValueFn};
+use htn_core::{FunId, Motion, ReadsFn, Step, Sym, ValueFn};
 
 const ROBOT: ObjectType = ObjectType(0);
 const THING: ObjectType = ObjectType(1);
@@ -11,6 +11,8 @@ const THING: ObjectType = ObjectType(1);
 const FREE: PredId = PredId(0);
 /// `done(t)`.
 const DONE: PredId = PredId(1);
+/// `energy(r)`.
+const ENERGY: FunId = FunId(0);
 
 static SCHEMA: Schema = Schema {
     name: "yard",
@@ -78,7 +80,8 @@ impl Operator for Touch {
 }
 static TOUCH: TaskDef = TaskDef::operator::<Touch>();
 
-/// `(!open r t)`, 10 s: adds `done(t)` at its start (PDDL's `at start`).
+/// `(!open r t)`, 10 s: at its start (PDDL's `at start`) adds `done(t)` and sets
+/// `energy(r)`; over the whole step adds `free(t)`.
 struct Open;
 impl Operator for Open {
     const NAME: &'static str = "!open";
@@ -87,15 +90,36 @@ impl Operator for Open {
     const AGENT: Option<usize> = Some(0);
     const READS: Option<ReadsFn> = Some(|_, _| {});
     const DURATION: Option<ValueFn> = Some(|_, _| 10.0);
-    const TIMING: Timing = Timing { at_start: &[Named::Predicate(DONE)], overlaps: false };
+    const TIMING: Timing =
+        Timing { at_start: &[Named::Predicate(DONE), Named::Function(ENERGY)], overlaps: false };
     fn bindings(args: &[Sym], _: &State, out: &mut Bindings) {
         out.push(args);
     }
     fn effects(b: &[Sym], fx: &mut Effects) {
         fx.add(DONE, &[b[1]]);
+        fx.add(FREE, &[b[1]]);
+        fx.assign(ENERGY, &[b[0]], 1.0);
     }
 }
 static OPEN: TaskDef = TaskDef::operator::<Open>();
+
+/// `(!charge r other)`, 2 s: sets `energy(other)`.
+struct Charge;
+impl Operator for Charge {
+    const NAME: &'static str = "!charge";
+    const PARAMS: &'static [ObjectType] = &[ROBOT, ROBOT];
+    const VARIABLES: usize = 2;
+    const AGENT: Option<usize> = Some(0);
+    const READS: Option<ReadsFn> = Some(|_, _| {});
+    const DURATION: Option<ValueFn> = Some(|_, _| 2.0);
+    fn bindings(args: &[Sym], _: &State, out: &mut Bindings) {
+        out.push(args);
+    }
+    fn effects(b: &[Sym], fx: &mut Effects) {
+        fx.assign(ENERGY, &[b[1]], 5.0);
+    }
+}
+static CHARGE: TaskDef = TaskDef::operator::<Charge>();
 
 fn step(def: &'static TaskDef, args: &[Sym]) -> Step<()> {
     Step {
@@ -192,6 +216,14 @@ fn what_a_step_changes_at_its_start_is_free_to_change_again_from_its_start() {
     let mut steps = vec![step(&OPEN, &[r1, t]), step(&MARK, &[r2, t])];
     assert_eq!(schedule(&mut steps, &mut state, 0.5), 10.0);
     // r1 opens t at 0: r2 may mark it from 0.5, while r1's step runs.
+    assert_eq!(spans(&steps), [(0.0, 10.0), (0.5, 2.5)]);
+    // What it changes over its whole step, `free(t)`, is used only after it.
+    let mut steps = vec![step(&OPEN, &[r1, t]), step(&SEND, &[r2, t])];
+    schedule(&mut steps, &mut state, 0.5);
+    assert_eq!(spans(&steps), [(0.0, 10.0), (10.5, 20.5)]);
+    // r1's energy, set at the start, may be set again from then.
+    let mut steps = vec![step(&OPEN, &[r1, t]), step(&CHARGE, &[r2, r1])];
+    schedule(&mut steps, &mut state, 0.5);
     assert_eq!(spans(&steps), [(0.0, 10.0), (0.5, 2.5)]);
     // Marked over its whole step, t is changed again only after it.
     let mut steps = vec![step(&MARK, &[r1, t]), step(&OPEN, &[r2, t])];
