@@ -3,7 +3,7 @@
 
 use htn_core::prelude::*;
 use htn_core::schedule::{Named, Timing, schedule, schedule_after};
-use htn_core::{FunId, Motion, ReadsFn, Step, Sym, ValueFn};
+use htn_core::{DecompositionDef, FunId, Motion, NoGeometry, ReadsFn, Step, Sym, ValueFn};
 
 const ROBOT: ObjectType = ObjectType(0);
 const THING: ObjectType = ObjectType(1);
@@ -11,6 +11,8 @@ const THING: ObjectType = ObjectType(1);
 const FREE: PredId = PredId(0);
 /// `done(t)`.
 const DONE: PredId = PredId(1);
+/// `idle(r)`: `r` takes jobs.
+const IDLE: PredId = PredId(2);
 /// `energy(r)`.
 const ENERGY: FunId = FunId(0);
 
@@ -23,6 +25,7 @@ static SCHEMA: Schema = Schema {
     predicates: &[
         PredicateDecl { name: "free", params: &[THING] },
         PredicateDecl { name: "done", params: &[THING] },
+        PredicateDecl { name: "idle", params: &[ROBOT] },
     ],
 };
 
@@ -120,6 +123,29 @@ impl Operator for Charge {
     }
 }
 static CHARGE: TaskDef = TaskDef::operator::<Charge>();
+
+/// `(job t)`: some robot that takes jobs (state order) marks `t`.
+struct Job;
+impl Method for Job {
+    const NAME: &'static str = "job";
+    const PARAMS: &'static [ObjectType] = &[THING];
+    const DECOMPOSITIONS: &'static [DecompositionDef] = &[DecompositionDef {
+        label: "by_a_robot",
+        variables: 2,
+        bindings: |args, state, out| {
+            for f in state.facts(IDLE) {
+                out.push(&[args[0], f.arg(0)]);
+            }
+        },
+        subtasks: |b, net| {
+            net.task(&MARK, &[b[1], b[0]]);
+        },
+        order_by: None,
+        literals: &[],
+        diagnose: None,
+    }];
+}
+static JOB: TaskDef = TaskDef::method::<Job>();
 
 fn step(def: &'static TaskDef, args: &[Sym]) -> Step<()> {
     Step {
@@ -229,4 +255,24 @@ fn what_a_step_changes_at_its_start_is_free_to_change_again_from_its_start() {
     let mut steps = vec![step(&MARK, &[r1, t]), step(&OPEN, &[r2, t])];
     assert_eq!(schedule(&mut steps, &mut state, 0.5), 12.5);
     assert_eq!(spans(&steps), [(0.0, 2.0), (2.5, 12.5)]);
+}
+
+#[test]
+fn minimising_the_makespan_gives_the_second_job_to_the_robot_free_first() {
+    let mut p = ProblemBuilder::new(&SCHEMA).unwrap();
+    let (r1, r2) = (p.object("r1", ROBOT).unwrap(), p.object("r2", ROBOT).unwrap());
+    let (t1, t2) = (p.object("t1", THING).unwrap(), p.object("t2", THING).unwrap());
+    p.fact(IDLE, &[r1]).unwrap();
+    p.fact(IDLE, &[r2]).unwrap();
+    p.task(&JOB, &[t1]).unwrap();
+    p.task(&JOB, &[t2]).unwrap();
+    let problem = p.build();
+    // The first plan takes robots in state order: r1 marks both, one after the other.
+    let first = Planner::new(NoGeometry).with_config(SearchConfig::first_plan()).plan(&problem, ()).unwrap();
+    assert_eq!(first.plan.display(&problem.objects).to_string(), "(!mark r1 t1)\n(!mark r1 t2)\n");
+    assert_eq!(first.plan.makespan(), 4.0);
+    // By makespan, r1 is busy until 2 when t2 comes: r2, free at 0, marks it beside r1.
+    let quick = Planner::new(NoGeometry).with_config(SearchConfig::makespan()).plan(&problem, ()).unwrap();
+    assert_eq!(quick.plan.display(&problem.objects).to_string(), "(!mark r1 t1)\n(!mark r2 t2)\n");
+    assert_eq!(quick.plan.makespan(), 2.0);
 }
