@@ -34,16 +34,21 @@ WORK=$ROOT/target/mutants
 MUTANTS_VERSION=27.1.0
 
 # --- The groups: files (globs from the workspace root), function filter, tests. ----------
-GROUPS_IN_ORDER=(repair figures schedule selection geometry checkers loaders apply)
-declare -A FILES RE TESTS ARGS
+GROUPS_IN_ORDER=(repair figures report schedule selection geometry checkers loaders apply)
+declare -A FILES RE EXCLUDE TESTS ARGS
 # Judged by the crate's own tests where they reach the code (a mutant then rebuilds one
 # crate, not the workspace above it); by the integration tests of the facade otherwise.
 FILES[repair]="htn-exec/src/repair.rs htn-exec/src/monitor.rs"
 TESTS[repair]="htn-exec htn"
 ARGS[repair]="--test repair"
-FILES[figures]="support/src/mission/fleet.rs support/src/mission/selection_table.rs support/src/mission/report.rs support/src/rovers/table.rs"
-TESTS[figures]="htn-support htn"
-ARGS[figures]="--lib --test figures_mission --test figures_selection --test figures_rover --test figures_temporal"
+FILES[figures]="support/src/mission/fleet.rs support/src/mission/selection_table.rs support/src/rovers/table.rs"
+TESTS[figures]="htn-support"
+ARGS[figures]="--lib"
+# The mission report's figures; its SVG and trajectory drawing are not figures.
+FILES[report]="support/src/mission/report.rs"
+EXCLUDE[report]='(in|replace) (svg|trajectory|plan|plan_with|state|giving_way)\b'
+TESTS[report]="htn-support htn"
+ARGS[report]="--lib --test figures_mission"
 FILES[schedule]="htn-core/src/schedule.rs htn-core/src/timing.rs"
 TESTS[schedule]="htn-core"
 ARGS[schedule]="--lib --test search --test schedule"
@@ -108,6 +113,7 @@ group_filters() {
     local g=$1 f
     for f in ${FILES[$g]}; do printf '%s\n' --file "$f"; done
     [[ -z ${RE[$g]:-} ]] || printf '%s\n' --re "${RE[$g]}"
+    [[ -z ${EXCLUDE[$g]:-} ]] || printf '%s\n' --exclude-re "${EXCLUDE[$g]}"
 }
 
 # The group's mutants as cargo-mutants names them ("file:line:col: description").
