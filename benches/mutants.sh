@@ -127,14 +127,17 @@ list_group() {
 # The per-file table, from the ledgers, restricted to the mutants that exist now.
 write_table() {
     local tmp=$SCRATCH/table.md g
+    # The table counts every mutant of a group, whatever this run's filters.
+    local -a extra=()
+    local diff_file=""
     {
         echo "| group | file | mutants | caught | missed | unviable | timeout | not yet run | caught of viable |"
         echo "|---|---|---:|---:|---:|---:|---:|---:|---:|"
         for g in "${GROUPS_IN_ORDER[@]}"; do
-            extra=() diff_file="" list_group "$g" >"$WORK/now-$g.txt"
+            list_group "$g" >"$WORK/now-$g.txt"
             touch "$WORK/ledger/$g.tsv"
             awk -F'\t' -v g="$g" '
-                FNR == NR { verdict[$1] = $2; next }
+                FILENAME == ARGV[1] { verdict[$1] = $2; next }
                 {
                     file = $0; sub(/:.*/, "", file)
                     if (!(file in seen)) { seen[file] = 1; order[++n] = file }
@@ -153,7 +156,12 @@ write_table() {
                         printf "| %s | `%s` | %d | %d | %d | %d | %d | %d | %s |\n", g, f, total[f], c, m, u, t, p, rate
                     }
                 }' "$WORK/ledger/$g.tsv" "$WORK/now-$g.txt"
-        done
+        done | tee "$tmp.rows"
+        # The whole list, and which tree the verdicts were last taken on.
+        awk -F' [|] ' '/^[|] [a-z]/ { m += $3; c += $4; x += $5; u += $6; t += $7; p += $8 }
+            END { v = c + x + t; printf "| all | | %d | %d | %d | %d | %d | %d | %s |\n", m, c, x, u, t, p, v ? sprintf("%.1f %%", 100 * (c + t) / v) : "-" }' "$tmp.rows"
+        echo
+        echo "Verdicts kept in \`target/mutants/ledger/\` when the table was written, on the tree of commit $(git rev-parse --short HEAD)$(git diff --quiet -- '*.rs' || echo ' with changes')."
     } >"$tmp"
     python3 - "$ROOT/docs/testing.md" "$tmp" <<'PY'
 import sys
