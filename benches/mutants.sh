@@ -42,8 +42,8 @@ FILES[repair]="htn-exec/src/repair.rs htn-exec/src/monitor.rs"
 TESTS[repair]="htn-exec htn"
 ARGS[repair]="--test repair"
 FILES[figures]="support/src/mission/fleet.rs support/src/mission/selection_table.rs support/src/rovers/table.rs"
-TESTS[figures]="htn-support"
-ARGS[figures]="--lib"
+TESTS[figures]="htn-support htn"
+ARGS[figures]="--lib --test figures_selection --test figures_rover"
 # The mission report's figures; its SVG and trajectory drawing are not figures.
 FILES[report]="support/src/mission/report.rs"
 EXCLUDE[report]='(in|replace) (svg|trajectory|plan|plan_with|state|giving_way)\b'
