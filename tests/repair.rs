@@ -577,6 +577,24 @@ fn after_a_step_ran_a_later_broken_step_is_mended_in_its_place_between_kept_step
     // Of the 4 remaining steps 3 kept; of the 3 remaining tasks' robots, (sample_at A) moved.
     assert_eq!(r.stability, 0.75);
     assert_eq!(r.assignments, 2.0 / 3.0);
+
+    // Before anything ran: two steps still to run before the broken one keep their places.
+    let mut ex = Executor::new(&m).unwrap();
+    assert!(ex.state.remove(has_drill::ID, &[r1, drill]));
+    let watch = htn::execute::monitor::watch(&mut ex);
+    assert_eq!(watch.broken, Some(2));
+    let r = htn::execute::repair::repair(&mut ex, &watch);
+    assert_eq!(r.strategy, Strategy::Subtree("(sample_at A)".to_owned()));
+    assert!(r.valid.is_ok(), "{:?}", r.valid);
+    assert_eq!(
+        names(&ex),
+        ["(photo r2 B)", "(photo r1 A)", "(sample r2 A)", "(calibrate r1 side_sensor)", "(sweep r1 C)"]
+    );
+    assert_eq!(
+        tree_outline(&ex.plan, objects),
+        "(photo_at B)[0] (photo_at A)[1] (sample_at A)[2] (sweep_zone C)[3 4]"
+    );
+    assert_eq!((r.stability, r.assignments), (0.8, 0.75));
 }
 
 #[test]
