@@ -219,6 +219,13 @@ mod tests {
         assert_eq!(asked, [vec![0, 2], vec![0]]);
         assert_eq!(best_subset(&[5.0], &[0], |_| false), Some(0.0), "only the empty subset fits");
         assert_eq!(best_subset(&[1.0; 21], &(0..21).collect::<Vec<_>>(), |_| true), None);
+        // 20 goals are still enumerated: all of them, asked first, are accepted.
+        let mut asked = 0;
+        let all = best_subset(&[1.0; 20], &(0..20).collect::<Vec<_>>(), |_| {
+            asked += 1;
+            true
+        });
+        assert_eq!((all, asked), (Some(20.0), 1));
     }
 
     /// Equal utilities: the subset with fewer goals is asked first.
