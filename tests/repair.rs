@@ -624,3 +624,16 @@ fn a_broken_plan_with_a_goal_not_yet_planned_is_replanned_whole_not_mended_by_a_
         "(photo_at B)[0] (photo_at A)[1] (sample_at A)[2] (sweep_zone C)[3 4] (photo_at B)[]"
     );
 }
+
+#[test]
+fn advice_names_each_moved_viewpoint_once_against_the_same_step_of_the_old_plan() {
+    // The rock of examples/repair/rock.toml before anything runs: only the photo of B's
+    // viewpoint moves; the photo and the sample of A, same name or same arguments, do not.
+    let run = run(&include_str!("../examples/repair/rock.toml").replace("t = 30.0", "t = 0.0"));
+    assert_valid(&run);
+    assert_eq!(run.repairs.len(), 1);
+    assert_eq!(
+        run.repairs[0].advice,
+        ["(photo r1 B): pose (72.5, 12.7) replaced by the nearest free one, (75.7, 16.8), 5.3 m away"]
+    );
+}
