@@ -371,3 +371,16 @@ fn a_step_keeps_the_binding_the_search_chose_and_optimise_replays_it() {
     assert_eq!(optimised.plan.length(), 10.0);
     assert_eq!(optimised.advice.len(), 1);
 }
+
+#[test]
+fn every_request_sent_is_counted_once_under_the_interleaved_and_the_hierarchical_coupling() {
+    for coupling in [Coupling::Interleaved, Coupling::Hierarchical] {
+        let s = surveyed();
+        let mut planner = Planner::new(yard(&s)).with_coupling(coupling);
+        let solution = planner.plan(&s.problem, s.home).expect("a plan");
+        assert_eq!(solution.plan.display(&s.problem.objects).to_string(), "(!goto r a)\n(!goto r g)\n");
+        // home to a, then a to g: two requests, each counted once.
+        assert_eq!(planner.path_planner.asked, [(s.home, s.a), (s.a, s.g)], "{coupling:?}");
+        assert_eq!(solution.stats.attitude_requests, 2, "{coupling:?}");
+    }
+}
