@@ -127,6 +127,57 @@ impl Operator for Photo {
 }
 static PHOTO: TaskDef = TaskDef::operator::<Photo>();
 
+/// `(again k)`: itself again (in the same state: a loop), or else show `k`.
+struct Again;
+impl Method for Again {
+    const NAME: &'static str = "again";
+    const PARAMS: &'static [ObjectType] = &[KEY];
+    const DECOMPOSITIONS: &'static [DecompositionDef] = &[
+        DecompositionDef {
+            label: "itself",
+            variables: 1,
+            bindings: |args, _, out| out.push(args),
+            subtasks: |b, net| {
+                net.task(&AGAIN, &[b[0]]);
+            },
+            order_by: None,
+            literals: &[],
+            diagnose: None,
+        },
+        DecompositionDef {
+            label: "show",
+            variables: 1,
+            bindings: |args, _, out| out.push(args),
+            subtasks: |b, net| {
+                net.task(&SHOW, &[b[0]]);
+            },
+            order_by: None,
+            literals: &[],
+            diagnose: None,
+        },
+    ];
+}
+static AGAIN: TaskDef = TaskDef::method::<Again>();
+
+/// `(around k)`: `(again k)`, one level down (another task on the same arguments).
+struct Around;
+impl Method for Around {
+    const NAME: &'static str = "around";
+    const PARAMS: &'static [ObjectType] = &[KEY];
+    const DECOMPOSITIONS: &'static [DecompositionDef] = &[DecompositionDef {
+        label: "again",
+        variables: 1,
+        bindings: |args, _, out| out.push(args),
+        subtasks: |b, net| {
+            net.task(&AGAIN, &[b[0]]);
+        },
+        order_by: None,
+        literals: &[],
+        diagnose: None,
+    }];
+}
+static AROUND: TaskDef = TaskDef::method::<Around>();
+
 /// Places on a line; the robot jumps to the goal of a reach, at a cost of the distance.
 /// Geometry: the place the robot stands at. `refuse` lists `(from, goal, kind)`: a
 /// request for `goal` from `from` (`None`: anywhere) is refused with `kind`.
@@ -220,6 +271,7 @@ fn a_refusal_of_the_start_pose_is_asked_again_from_another_pose() {
     let solution = planner.plan(&s.problem, s.home).expect("going to g from b is fine");
     assert_eq!(solution.plan.display(&s.problem.objects).to_string(), "(!goto r b)\n(!goto r g)\n");
     assert_eq!(planner.path_planner.asked_for(s.g), [s.a, s.b], "asked from a, refused, then from b");
+    assert_eq!((solution.stats.attitude_requests, solution.stats.impossible), (4, 1), "{:?}", solution.stats);
 }
 
 #[test]
@@ -383,4 +435,57 @@ fn every_request_sent_is_counted_once_under_the_interleaved_and_the_hierarchical
         assert_eq!(planner.path_planner.asked, [(s.home, s.a), (s.a, s.g)], "{coupling:?}");
         assert_eq!(solution.stats.attitude_requests, 2, "{coupling:?}");
     }
+}
+
+#[test]
+fn the_loop_check_cuts_a_task_that_repeats_its_ancestor_in_the_same_state_and_nothing_else() {
+    let mut p = ProblemBuilder::new(&SCHEMA).unwrap();
+    let k = p.object("k", KEY).unwrap();
+    p.fact(HAS, &[k]).unwrap();
+    p.task(&AROUND, &[k]).unwrap();
+    let problem = p.build();
+    // (around k) -> (again k) -> (again k): the same task in the same state, cut; then
+    // (again k) shows k.
+    let checked = SearchConfig::default().with_loop_check(true).with_node_limit(1000);
+    let solution = Planner::new(NoGeometry).with_config(checked).plan(&problem, ()).expect("a plan");
+    assert_eq!(solution.plan.display(&problem.objects).to_string(), "(!show k)\n");
+    // Without the check, (again k) descends into itself until the node limit.
+    let unchecked = SearchConfig::default().with_loop_check(false).with_node_limit(1000);
+    let failure = Planner::new(NoGeometry).with_config(unchecked).plan(&problem, ()).expect_err("a loop");
+    assert_eq!(failure.kind, FailureKind::NodeLimit(1000));
+}
+
+#[test]
+fn a_replayed_plan_applies_each_step_s_effects_and_refuses_a_step_whose_precondition_fails() {
+    let mut p = ProblemBuilder::new(&SCHEMA).unwrap();
+    let k = p.object("k", KEY).unwrap();
+    p.fact(HAS, &[k]).unwrap();
+    p.task(&SHOW, &[k]).unwrap();
+    p.task(&SPEND, &[k]).unwrap();
+    let problem = p.build();
+    let plan = Planner::new(NoGeometry).plan(&problem, ()).expect("show, then spend").plan;
+    let mut state = problem.state.clone();
+    htn_core::replay::replay(
+        &mut NoGeometry,
+        &problem.objects,
+        &mut state,
+        &mut (),
+        &plan.steps,
+        |_, _, _| None,
+    )
+    .expect("it replays");
+    assert!(!state.holds(HAS, &[k]), "spent");
+    // Spent first, the key can no longer be shown: the second step is refused.
+    let backwards: Vec<_> = plan.steps.iter().rev().cloned().collect();
+    let mut state = problem.state.clone();
+    let e = htn_core::replay::replay(
+        &mut NoGeometry,
+        &problem.objects,
+        &mut state,
+        &mut (),
+        &backwards,
+        |_, _, _| None,
+    )
+    .expect_err("show after spend");
+    assert_eq!(e.index, 1);
 }
