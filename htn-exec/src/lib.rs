@@ -68,10 +68,15 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod executive;
+// The macros of the tests name the runtime `::htn::__private`.
+#[cfg(test)]
+extern crate htn_core as htn;
 pub mod monitor;
 mod pinned;
 pub mod repair;
 pub mod scenario;
+mod simulate;
 
 use geo_planner::{GeoPlanner, World};
 use htn_core::{Domain, Plan, Planner, Problem, SearchConfig, State, Step, Task, TaskBody, TreeChild};
@@ -173,6 +178,8 @@ pub struct Executor<'a> {
     /// Also replan from scratch at each event, timed, for comparison ([`Repair::replan`]).
     pub compare: bool,
     executed: Vec<Executed>,
+    /// The time a repair's searches may take, when bounded ([`Executive::with_budget`]).
+    budget: Option<std::time::Duration>,
 }
 
 /// Everything the executor can refuse before running.
@@ -241,6 +248,7 @@ impl<'a> Executor<'a> {
             fresh: Vec::new(),
             compare: false,
             executed: Vec::new(),
+            budget: None,
         })
     }
 
@@ -251,7 +259,11 @@ impl<'a> Executor<'a> {
 
     /// The search options of repairs.
     pub(crate) fn config(&self) -> SearchConfig {
-        self.mission.config.clone().with_record_tree(true)
+        let mut config = self.mission.config.clone().with_record_tree(true);
+        if let Some(budget) = self.budget {
+            config.limits.time_limit = config.limits.time_limit.min(budget);
+        }
+        config
     }
 
     /// The steps still to run.
@@ -264,83 +276,13 @@ impl<'a> Executor<'a> {
         step.display(&self.mission.problem.objects).to_string()
     }
 
-    /// Runs the plan to its end, applying `scenario`'s events, watching and repairing
-    /// after each. Bounded: each step runs at most once per event, plus once.
-    pub fn run(mut self, scenario: &Scenario) -> Result<Run, ExecuteError> {
-        let mut timed: Vec<&Event> = scenario.events.iter().filter(|e| e.time().is_some()).collect();
-        timed.sort_by(|a, b| a.time().unwrap_or(0.0).total_cmp(&b.time().unwrap_or(0.0)));
-        let mut fails: Vec<&Event> = scenario.events.iter().filter(|e| e.time().is_none()).collect();
-        let mut timed = timed.into_iter().peekable();
-        let mut repairs = Vec::new();
-        let budget = (scenario.events.len() + 1) * (self.plan.steps.len() + 8) * 4;
-        for _ in 0..budget {
-            let step_end = self.remaining().first().map(|s| self.clock + s.duration());
-            // The next timed event, if it comes before the next step ends (or no step is left).
-            let due = timed.peek().is_some_and(|e| step_end.is_none_or(|end| e.time().unwrap_or(0.0) < end));
-            let event = if due {
-                let Some(event) = timed.next() else { break };
-                let t = event.time().unwrap_or(self.clock).max(self.clock);
-                if self.clock < t && !self.remaining().is_empty() {
-                    self.progress(t, event)?;
-                }
-                self.clock = t;
-                self.apply(event)?;
-                event.describe()
-            } else if let Some(step) = self.remaining().first() {
-                let name = self.name(step);
-                match fails.iter().position(|f| matches!(f, Event::Fail { action, .. } if *action == name)) {
-                    Some(i) => {
-                        let event = fails.remove(i);
-                        let Event::Fail { effects, .. } = event else { continue };
-                        self.run_step(if *effects { Ran::FailedInPlace } else { Ran::Failed });
-                        event.describe()
-                    }
-                    None => {
-                        self.run_step(Ran::Done);
-                        continue;
-                    }
-                }
-            } else {
-                break;
-            };
-            // When compared, replanning and the repair each get a fresh path planner of the
-            // current world (graphs built, no request asked yet): neither is answered from
-            // the other's history nor from the first plan's.
-            let compared = if self.compare {
-                self.geo = planner_on(&self.world, &self.mission.problem)?;
-                let old = self.remaining().to_vec();
-                let replan = repair::measure_replan(&mut self, &old);
-                self.geo = planner_on(&self.world, &self.mission.problem)?;
-                Some(replan)
-            } else {
-                None
-            };
-            let watching = std::time::Instant::now();
-            let watch = monitor::watch(&mut self);
-            // The monitor's replay already re-asked what the world changed: when the repair
-            // keeps its result, that work is the repair's, so it is counted in.
-            let watched = watching.elapsed();
-            let mut repair = repair::repair(&mut self, &watch);
-            repair.replan = compared;
-            repair.elapsed += watched;
-            self.fresh.clear();
-            let failed = repair.strategy == Strategy::Impossible;
-            let reason = repair.explanation.clone();
-            repairs.push(repair);
-            if failed {
-                return Ok(self.finish(repairs, Some(Stopped { event, reason })));
-            }
-        }
-        Ok(self.finish(repairs, None))
-    }
-
-    fn finish(self, repairs: Vec<Repair>, stopped: Option<Stopped>) -> Run {
+    pub(crate) fn finish(self, repairs: Vec<Repair>, stopped: Option<Stopped>) -> Run {
         let goals_reached = stopped.is_none() && self.done == self.plan.steps.len() && self.covers_goals();
         Run { executed: self.executed, repairs, stopped, plan: self.plan, goals_reached, clock: self.clock }
     }
 
     /// Whether the tree has one root per goal (same task) and every step in it.
-    fn covers_goals(&self) -> bool {
+    pub(crate) fn covers_goals(&self) -> bool {
         let mut roots: Vec<Task> = self
             .plan
             .tree
@@ -366,74 +308,8 @@ impl<'a> Executor<'a> {
         all_goals && steps.iter().copied().eq(0..self.plan.steps.len())
     }
 
-    /// Runs the next step to its end (or fails it as `ran` says).
-    fn run_step(&mut self, ran: Ran) {
-        let Some(step) = self.plan.steps.get(self.done).cloned() else { return };
-        let start = self.clock;
-        let moved = ran != Ran::FailedInPlace;
-        if moved {
-            self.clock += step.duration();
-            for m in step.approach.iter().chain(&step.behaviour) {
-                if let Some(i) = self.geo.robot_index(m.path.robot) {
-                    self.poses[i] = m.path.end;
-                }
-            }
-        }
-        if ran != Ran::Failed {
-            apply_effects(&step, &mut self.state);
-        }
-        self.executed.push(Executed { action: self.name(&step), start, end: self.clock, ran: ran.clone() });
-        if ran != Ran::Failed {
-            self.done += 1;
-        }
-    }
-
-    /// The next step has run from the clock until `t`, when `event` happens: it goes on
-    /// to its end unless the event blocks the rest of its motion, in which case the
-    /// robot stops where it is at `t`.
-    fn progress(&mut self, t: f64, event: &Event) -> Result<(), ExecuteError> {
-        let Some(step) = self.plan.steps.get(self.done).cloned() else { return Ok(()) };
-        let polygon = match event {
-            Event::Obstacle { vertices, .. } | Event::Forbid { vertices, .. } => vertices,
-            _ => return Ok(()),
-        };
-        let mut world = self.world.spec().clone();
-        world.obstacles.push(geo_planner::world::Obstacle {
-            name: None,
-            vertices: polygon.iter().map(|v| Point2::new(v[0], v[1])).collect(),
-        });
-        let world =
-            World::new(world).map_err(|source| ExecuteError::World { event: event.describe(), source })?;
-        let Some((robot, at, rest)) = where_at(&step, t - self.clock) else { return Ok(()) };
-        let Some(r) = self.world.robot(&robot_name(&self.geo, robot, &self.mission.problem)) else {
-            return Ok(());
-        };
-        let blocked = match geo_planner::VisibilityGraph::build_with(&world, r.radius, 8) {
-            Ok(graph) => {
-                let mut pts = vec![at.pose.position];
-                pts.extend(rest);
-                pts.windows(2).any(|w| !graph.segment_free(&w[0], &w[1]))
-            }
-            Err(_) => false,
-        };
-        if blocked {
-            if let Some(i) = self.geo.robot_index(robot) {
-                self.poses[i] = at;
-            }
-            self.executed.push(Executed {
-                action: self.name(&step),
-                start: self.clock,
-                end: t,
-                ran: Ran::Interrupted,
-            });
-        } else {
-            self.run_step(Ran::Done);
-        }
-        Ok(())
-    }
-
     /// Changes the world (or the goals) as `event` says.
-    fn apply(&mut self, event: &Event) -> Result<(), ExecuteError> {
+    pub(crate) fn apply(&mut self, event: &Event) -> Result<(), ExecuteError> {
         let mut spec = self.world.spec().clone();
         match event {
             Event::Obstacle { name, vertices, .. } | Event::Forbid { name, vertices, .. } => {
@@ -464,7 +340,7 @@ impl<'a> Executor<'a> {
         Ok(())
     }
 
-    fn goal_task(&self, event: &Event, words: &[String]) -> Result<Task, ExecuteError> {
+    pub(crate) fn goal_task(&self, event: &Event, words: &[String]) -> Result<Task, ExecuteError> {
         let domain = self.mission.domain;
         let objects = &self.mission.problem.objects;
         let (name, args) = words.split_first().ok_or_else(|| unknown(event, "task", "", &[]))?;
@@ -504,11 +380,6 @@ fn unknown(event: &Event, what: &str, name: &str, known: &[String]) -> ExecuteEr
     }
 }
 
-/// The name of robot `sym`.
-fn robot_name(_geo: &GeometricPlanner, sym: htn_core::Sym, problem: &Problem) -> String {
-    problem.objects.name(sym).to_owned()
-}
-
 /// Applies `step`'s effects to `state`.
 pub(crate) fn apply_effects(step: &Step<Trajectory>, state: &mut State) {
     if let TaskBody::Operator(op) = &step.def.body {
@@ -516,39 +387,4 @@ pub(crate) fn apply_effects(step: &Step<Trajectory>, state: &mut State) {
         (op.effects)(&step.binding, &mut effects);
         effects.apply(state);
     }
-}
-
-/// Where `step`'s robot is `dt` seconds into the step, and the points it still has to
-/// drive through (uniform speed along each motion).
-fn where_at(
-    step: &Step<Trajectory>,
-    dt: f64,
-) -> Option<(htn_core::Sym, geo_planner::RobotState, Vec<Point2<f64>>)> {
-    let mut left = dt;
-    let motions: Vec<_> = step.approach.iter().chain(&step.behaviour).collect();
-    for (k, m) in motions.iter().enumerate() {
-        if left <= m.duration || k + 1 == motions.len() {
-            let f = if m.duration > 0.0 { (left / m.duration).clamp(0.0, 1.0) } else { 1.0 };
-            let pts = &m.path.points;
-            let lengths: Vec<f64> = pts.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
-            let total: f64 = lengths.iter().sum();
-            let mut target = f * total;
-            for (i, l) in lengths.iter().enumerate() {
-                if target <= *l && *l > 0.0 {
-                    let dir = pts[i + 1] - pts[i];
-                    let p = pts[i] + dir * (target / l);
-                    let state = geo_planner::RobotState::at(p, dir.y.atan2(dir.x));
-                    let mut rest: Vec<Point2<f64>> = pts[i + 1..].to_vec();
-                    for later in &motions[k + 1..] {
-                        rest.extend(later.path.points.iter().copied());
-                    }
-                    return Some((m.path.robot, state, rest));
-                }
-                target -= l;
-            }
-            return Some((m.path.robot, m.path.end, Vec::new()));
-        }
-        left -= m.duration;
-    }
-    None
 }

@@ -110,7 +110,7 @@ pub struct Replan {
 }
 
 /// The step indices below `child`.
-fn steps(child: &TreeChild) -> Vec<usize> {
+pub(crate) fn steps(child: &TreeChild) -> Vec<usize> {
     let mut v = Vec::new();
     child.steps_into(&mut v);
     v
@@ -147,7 +147,7 @@ fn node_at<'t>(tree: &'t [TreeChild], path: &[usize]) -> Option<&'t TreeNode> {
 
 /// `tree` with step indices mapped (a step mapped to `None` is dropped, and a node left
 /// empty with it) and the node at `at` replaced by `with`.
-fn rebuild(
+pub(crate) fn rebuild(
     tree: &[TreeChild],
     map: &dyn Fn(usize) -> Option<usize>,
     at: Option<&[usize]>,
