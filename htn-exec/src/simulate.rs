@@ -58,8 +58,14 @@ impl Executor<'_> {
                 }
                 flights.push(Flight { step: d.step, robot: d.robot, end: d.end });
             }
-            // A step an observation stopped is no longer driven.
-            flights.retain(|f| exec.step(f.step).is_some_and(|v| v.status.in_flight()));
+            // A step an observation stopped is no longer driven; one a delay slowed ends later.
+            flights.retain_mut(|f| match exec.step(f.step) {
+                Some(v) if v.status.in_flight() => {
+                    f.end = v.end;
+                    true
+                }
+                _ => false,
+            });
             let landing = flights.iter().enumerate().min_by(|a, b| a.1.end.total_cmp(&b.1.end));
             let event_t = timed.peek().and_then(|e| e.time());
             let revised = match (landing, event_t) {

@@ -43,7 +43,8 @@ impl Executive<'_> {
             self.ex.poses[i] = end;
         }
         apply_effects(&step, &mut self.ex.state);
-        self.slots[to] = Slot { status: Status::Dispatched, start: Some(t), before, ..self.slots[to] };
+        let due = Some(t + (step.end - step.start).max(step.duration()));
+        self.slots[to] = Slot { status: Status::Dispatched, start: Some(t), due, before, ..self.slots[to] };
         self.ex.done += 1;
     }
 
@@ -63,7 +64,7 @@ impl Executive<'_> {
         self.move_step(k, last);
         self.ex.done -= 1;
         self.slots[last] =
-            Slot { id: UNNAMED, status: Status::Pending, start: None, end: None, before: None };
+            Slot { id: UNNAMED, status: Status::Pending, start: None, end: None, due: None, before: None };
         if let Some(i) = robot.and_then(|r| self.ex.geo.robot_index(r))
             && let Some(pose) = pose
         {

@@ -82,7 +82,7 @@ impl Executive<'_> {
             robot: view.robot.unwrap_or_default(),
             action: view.action,
             start,
-            end: start + (step.end - step.start).max(step.duration()),
+            end: view.end,
             trajectory,
             behaviour,
         }

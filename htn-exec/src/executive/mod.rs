@@ -93,6 +93,8 @@ struct Slot {
     start: Option<f64>,
     /// When it was reported done (or failed).
     end: Option<f64>,
+    /// While in flight: when it is expected to end.
+    due: Option<f64>,
     /// Its robot's pose before it was dispatched.
     before: Option<geo_planner::RobotState>,
 }
@@ -130,6 +132,7 @@ impl<'a> Executive<'a> {
                 status: Status::Pending,
                 start: None,
                 end: None,
+                due: None,
                 before: None,
             })
             .collect();
@@ -228,7 +231,7 @@ impl<'a> Executive<'a> {
 
     fn view(&self, s: &Step<Trajectory>, slot: &Slot) -> StepView {
         let start = slot.start.unwrap_or(s.start);
-        let end = slot.end.unwrap_or(start + (s.end - s.start));
+        let end = slot.end.or(slot.due).unwrap_or(start + (s.end - s.start));
         StepView {
             step: slot.id,
             robot: self.robot_of(s).map(|r| self.ex.mission().problem.objects.name(r).to_owned()),

@@ -118,6 +118,10 @@ impl Executive<'_> {
         self.time = time;
         let stopped = match &event {
             Event::Obstacle { .. } | Event::Forbid { .. } => self.interrupt(),
+            Event::Delay { robot, factor, .. } => {
+                self.slow_down(robot, *factor);
+                Vec::new()
+            }
             _ => Vec::new(),
         };
         Ok(self.revise(&event.describe(), stopped))
@@ -138,11 +142,38 @@ impl Executive<'_> {
             let Ok(graph) = self.ex.geo.geo.graph_for(&name) else { continue };
             let mut pts = vec![at.pose.position];
             pts.extend(rest);
+
             if pts.windows(2).any(|w| !graph.segment_free(&w[0], &w[1])) {
                 stopped.push(self.uncommit(k, Some(at), Ran::Interrupted));
             }
         }
         stopped
+    }
+
+    /// `robot`'s step in flight drives what is left of it `factor` times slower: it is
+    /// expected to end that much later; its pending steps' motions, where the repair
+    /// keeps them, take `factor` times longer (those it asks again are planned at the
+    /// new speed).
+    fn slow_down(&mut self, robot: &str, factor: f64) {
+        let sym = self.ex.mission().problem.objects.get(robot);
+        for k in self.ex.done..self.ex.plan.steps.len() {
+            if sym.is_some() && self.robot_of(&self.ex.plan.steps[k]) == sym {
+                let step = &mut self.ex.plan.steps[k];
+                for m in step.approach.iter_mut().chain(step.behaviour.iter_mut()) {
+                    m.duration *= factor;
+                }
+            }
+        }
+        for k in 0..self.ex.done {
+            let slot = self.slots[k];
+            if slot.status.in_flight()
+                && sym.is_some()
+                && self.robot_of(&self.ex.plan.steps[k]) == sym
+                && let Some(due) = slot.due
+            {
+                self.slots[k].due = Some(self.time + (due - self.time).max(0.0) * factor);
+            }
+        }
     }
 
     /// Drops `task` from the goals and its steps not yet dispatched from the plan (their

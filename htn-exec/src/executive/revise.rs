@@ -128,7 +128,7 @@ impl Executive<'_> {
                     StepId(next - 1)
                 }
             };
-            slots.push(Slot { id, status: Status::Pending, start: None, end: None, before: None });
+            slots.push(Slot { id, status: Status::Pending, start: None, end: None, due: None, before: None });
         }
         self.next_id = next;
         let mut removed = Vec::new();
