@@ -121,3 +121,25 @@ fn the_warehouse_robots_drive_at_the_same_time() {
     );
     assert_eq!((run.clock * 100.0).round() / 100.0, 97.36);
 }
+
+#[test]
+fn a_zero_time_photo_of_one_robot_does_not_hold_up_the_other_robot_at_0_s() {
+    // The schedule ends the picker's photo (0 s long) at 0 s and starts the sampler's
+    // first sample at 0 s; the sample does not wait for the photo (no fact, no robot in
+    // common), so both go at once.
+    let m = file::load(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/mission/warehouse.toml"
+    )))
+    .unwrap();
+    let mission = Mission {
+        domain: &domain::DOMAIN,
+        problem: m.problem,
+        world: m.world,
+        config: SearchConfig::first_plan(),
+    };
+    let mut exec = htn::execute::executive::Executive::new(&mission).unwrap();
+    let go: Vec<(u64, String)> =
+        exec.dispatch(0.0).unwrap().into_iter().map(|d| (d.step.0, d.action)).collect();
+    assert_eq!(go, [(0, "(photo picker shelf_end)".to_owned()), (3, "(sample sampler corner)".to_owned())]);
+}

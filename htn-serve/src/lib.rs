@@ -44,8 +44,9 @@
 //! let lines: Vec<serde_json::Value> =
 //!     String::from_utf8(output)?.lines().map(serde_json::from_str).collect::<Result<_, _>>()?;
 //! let types: Vec<&str> = lines.iter().map(|l| l["type"].as_str().unwrap()).collect();
-//! assert_eq!(types, ["ack", "ack", "dispatch", "ack", "ack", "finished"]);
-//! assert_eq!(lines[2]["action"], "(look r1 A)");
+//! // Pushes come before the ack of the message that caused them.
+//! assert_eq!(types, ["ack", "dispatch", "ack", "ack", "finished", "ack"]);
+//! assert_eq!(lines[1]["action"], "(look r1 A)");
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 #![warn(missing_docs)]

@@ -103,8 +103,8 @@ impl<'a> Session<'a> {
         }
     }
 
-    /// Handles one line from connection `conn`: its answer for `conn` first, then the
-    /// pushes for the subscribers, each as one JSON text.
+    /// Handles one line from connection `conn`: the pushes it causes for the subscribers,
+    /// then its answer for `conn`, each as one JSON text.
     pub fn handle(&mut self, conn: Conn, line: &str) -> Vec<(Conn, String)> {
         let message = match protocol::parse(line) {
             Ok(m) => m,
@@ -134,11 +134,13 @@ impl<'a> Session<'a> {
             }
             self.acks.insert(message.id.to_string(), applied.ack.clone());
         }
-        let mut out = vec![(conn, applied.ack.to_string())];
+        // The pushes first: a client that reads up to its ack has seen all they caused.
+        let mut out = Vec::new();
         for push in &applied.pushes {
             let text = push.to_string();
             out.extend(self.subscribers.iter().map(|&c| (c, text.clone())));
         }
+        out.push((conn, applied.ack.to_string()));
         out
     }
 

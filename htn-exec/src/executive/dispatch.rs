@@ -30,8 +30,7 @@ pub struct Dispatch {
 
 impl Executive<'_> {
     /// Moves the clock to `t` and dispatches every step that may start: its scheduled
-    /// start has come, every step the schedule puts before it is done, and its robot is
-    /// free. Several robots may each get a step; a robot gets one at a time.
+    /// start has come, every step it waits for is done, and its robot is free. Several robots may each get a step; a robot gets one at a time.
     pub fn dispatch(&mut self, t: f64) -> Result<Vec<Dispatch>, ExecutiveError> {
         self.advance(t)?;
         let mut out = Vec::new();
@@ -64,8 +63,7 @@ impl Executive<'_> {
                 status.in_flight() || (i >= self.ex.done && i < j)
             }
         };
-        let waits = |i: usize| steps[i].end <= step.start + EPS && !self.complete(i);
-        !(0..j).any(|i| busy(i) || waits(i))
+        self.ready(j) && !(0..j).any(busy)
     }
 
     /// The message for the committed step at `i`.

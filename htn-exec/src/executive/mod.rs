@@ -57,6 +57,7 @@
 //! ```
 
 mod commit;
+mod depend;
 mod dispatch;
 mod error;
 mod feedback;
@@ -115,6 +116,8 @@ pub struct Executive<'a> {
     tolerance: f64,
     stopped: Option<String>,
     repairs: Vec<Repair>,
+    /// The steps each step waits for ([`Executive::depend`]).
+    preds: std::collections::HashMap<StepId, Vec<StepId>>,
 }
 
 impl<'a> Executive<'a> {
@@ -136,7 +139,7 @@ impl<'a> Executive<'a> {
                 before: None,
             })
             .collect();
-        Self {
+        let mut exec = Self {
             ex,
             slots,
             dropped: Vec::new(),
@@ -146,7 +149,10 @@ impl<'a> Executive<'a> {
             tolerance: 0.5,
             stopped: None,
             repairs: Vec::new(),
-        }
+            preds: std::collections::HashMap::new(),
+        };
+        exec.depend();
+        exec
     }
 
     /// The same with a pose tolerance of `metres` (default 0.5).

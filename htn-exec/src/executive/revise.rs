@@ -28,6 +28,10 @@ pub struct Revision {
     pub robots: Vec<String>,
     /// What broke and what was done, in words.
     pub explanation: String,
+    /// Whether the new plan passed the independent check (every remaining step replayed
+    /// from the committed state on a fresh path planner of the current world, its
+    /// motions free, every goal covered), as [`repair::check`] says.
+    pub valid: bool,
 }
 
 /// What a change led to.
@@ -131,6 +135,17 @@ impl Executive<'_> {
             slots.push(Slot { id, status: Status::Pending, start: None, end: None, due: None, before: None });
         }
         self.next_id = next;
+        let stopped: Vec<String> = self
+            .dropped
+            .iter()
+            .filter(|v| gone.iter().any(|(id, _)| *id == v.step))
+            .map(|v| v.action.clone())
+            .collect();
+        let mut explanation = format!("{what}: ");
+        if !stopped.is_empty() {
+            explanation += &format!("stopped in flight: {}; ", stopped.join(", "));
+        }
+        explanation += &mended.explanation;
         let mut removed = Vec::new();
         for (id, robot) in gone {
             removed.push(id);
@@ -143,6 +158,7 @@ impl Executive<'_> {
         self.slots.truncate(done);
         self.slots.extend(slots);
         self.reschedule();
+        self.depend();
         let objects = &self.ex.mission().problem.objects;
         let mut robots: Vec<String> = robots.into_iter().map(|r| objects.name(r).to_owned()).collect();
         robots.sort();
@@ -155,7 +171,8 @@ impl Executive<'_> {
             added,
             stability: mended.stability,
             robots,
-            explanation: mended.explanation.clone(),
+            explanation,
+            valid: mended.valid.is_ok(),
         };
         self.repairs.push(mended);
         Revised::Revision(revision)

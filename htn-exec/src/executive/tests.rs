@@ -125,6 +125,8 @@ fn a_rock_on_one_robots_next_step_gives_revision_1_and_leaves_the_other_robot_al
     assert_eq!((rev.kept, rev.removed, rev.added), (vec![StepId(1), StepId(3)], vec![], vec![]));
     assert_eq!(rev.stability, 1.0);
     assert_eq!(rev.robots, ["r1"], "only r1's drive to B goes round the rock");
+    assert_eq!(rev.explanation, "obstacle `rock` at 5 s: no step broken: every remaining step kept");
+    assert!(rev.valid);
     // Both first steps are still in flight, untouched.
     assert_eq!(
         statuses(&exec),
@@ -149,6 +151,7 @@ fn a_failed_step_leaves_the_plan_and_comes_back_with_a_new_id() {
         (vec![StepId(1), StepId(3)], vec![StepId(2)], vec![StepId(4)])
     );
     assert_eq!(rev.robots, ["r2"]);
+    assert!(rev.explanation.starts_with("(look r2 C) failed: "), "{}", rev.explanation);
     assert_eq!(
         statuses(&exec),
         [
