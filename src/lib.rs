@@ -70,7 +70,9 @@
 //! This crate holds no code of its own: [`htn_core`] is the search, [`geo`]
 //! (`geo-planner`) the 2-D path planner, `htn-geo` the bridge between them
 //! ([`geometric`], [`waypoints`]), `htn-exec` the online execution and repair
-//! ([`execute`]), `htn-select` the goal selection ([`selection`]).
+//! ([`execute`], with its live executive, [`execute::executive`]), `htn-serve` the
+//! executive behind a protocol ([`serve`]: stdio and WebSocket servers, the journal),
+//! `htn-select` the goal selection ([`selection`]).
 #![warn(missing_docs)]
 
 pub use geo_planner as geo;
@@ -85,3 +87,4 @@ pub use nalgebra::{Point2, Vector2};
 pub use htn_exec as execute;
 pub use htn_geo::{geometric, waypoints};
 pub use htn_select as selection;
+pub use htn_serve as serve;
