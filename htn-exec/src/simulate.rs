@@ -30,8 +30,16 @@ impl Executor<'_> {
         let mut stopped = None;
         let budget = (scenario.events.len() + 1) * (steps + 8) * 8;
         'moments: for _ in 0..budget {
-            // Events first at a moment (steps ending then are done before, see below),
-            // then what may start.
+            // At a moment: the steps ending then are done (below, when the moment was
+            // chosen), then its events happen, then what may start starts.
+            while let Some(event) = timed.next_if(|e| e.time().is_some_and(|t| t <= now)) {
+                let Some(observation) = Observation::from_event(event) else { continue };
+                let revised = exec.observe(now, &observation).map_err(|e| refused(&event.describe(), e))?;
+                if let Revised::Failed { .. } = revised {
+                    stopped = Some(event.describe());
+                    break 'moments;
+                }
+            }
             for d in exec.dispatch(now).map_err(|e| refused(&format!("dispatch at {now} s"), e))? {
                 let started = Report {
                     robot: d.robot.clone(),
@@ -89,12 +97,9 @@ impl Executor<'_> {
                     revised.map(|r| (r, event.map(Event::describe).unwrap_or(action)))
                 }
                 (_, Some(t)) => {
-                    let Some(event) = timed.next() else { break };
+                    // Its events happen at the top of the next moment.
                     now = now.max(t);
-                    let Some(observation) = Observation::from_event(event) else { continue };
-                    let revised =
-                        exec.observe(now, &observation).map_err(|e| refused(&event.describe(), e))?;
-                    Some((revised, event.describe()))
+                    None
                 }
                 _ => {
                     // Nothing in flight and no event: the next scheduled start, if any.
