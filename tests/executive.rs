@@ -31,20 +31,34 @@ fn step(action: &str, start: f64, end: f64) -> (String, f64, f64, Ran) {
     (action.to_owned(), start, end, Ran::Done)
 }
 
+/// The seed's five steps done one after another, ending at `ends`.
+fn seed_steps(ends: [f64; 5]) -> Vec<(String, f64, f64, Ran)> {
+    let actions =
+        ["(photo r1 A)", "(sample r1 A)", "(calibrate r1 side_sensor)", "(sweep r1 C)", "(photo r1 B)"];
+    let starts = std::iter::once(0.0).chain(ends);
+    actions.iter().zip(starts).zip(ends).map(|((a, start), end)| step(a, start, end)).collect()
+}
+
+/// The two-robot warehouse mission.
+fn warehouse() -> Mission<'static> {
+    let m = file::load(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/mission/warehouse.toml"
+    )))
+    .unwrap();
+    Mission {
+        domain: &domain::DOMAIN,
+        problem: m.problem,
+        world: m.world,
+        config: SearchConfig::first_plan(),
+    }
+}
+
 #[test]
 fn each_step_starts_when_the_one_before_it_ends() {
     let run = run("");
     assert!(run.goals_reached);
-    assert_eq!(
-        executed(&run),
-        [
-            step("(photo r1 A)", 0.0, 21.42),
-            step("(sample r1 A)", 21.42, 24.92),
-            step("(calibrate r1 side_sensor)", 24.92, 24.92),
-            step("(sweep r1 C)", 24.92, 48.51),
-            step("(photo r1 B)", 48.51, 61.8),
-        ]
-    );
+    assert_eq!(executed(&run), seed_steps([21.42, 24.92, 24.92, 48.51, 61.8]));
 }
 
 #[test]
@@ -55,16 +69,7 @@ fn a_rock_seen_during_the_sweep_leaves_it_alone_and_the_drive_to_b_starts_when_i
     let run = run(include_str!("../examples/repair/rock.toml"));
     assert!(run.goals_reached);
     assert_eq!(run.repairs.len(), 1);
-    assert_eq!(
-        executed(&run),
-        [
-            step("(photo r1 A)", 0.0, 21.42),
-            step("(sample r1 A)", 21.42, 24.92),
-            step("(calibrate r1 side_sensor)", 24.92, 24.92),
-            step("(sweep r1 C)", 24.92, 48.51),
-            step("(photo r1 B)", 48.51, 66.58),
-        ]
-    );
+    assert_eq!(executed(&run), seed_steps([21.42, 24.92, 24.92, 48.51, 66.58]));
 }
 
 #[test]
@@ -78,16 +83,7 @@ fn a_robot_slower_from_5_s_ends_its_step_in_flight_later_and_drives_the_rest_at_
     );
     assert!(run.goals_reached);
     assert_eq!(run.repairs.len(), 2);
-    assert_eq!(
-        executed(&run),
-        [
-            step("(photo r1 A)", 0.0, 37.84),
-            step("(sample r1 A)", 37.84, 44.84),
-            step("(calibrate r1 side_sensor)", 44.84, 44.84),
-            step("(sweep r1 C)", 44.84, 92.02),
-            step("(photo r1 B)", 92.02, 118.6),
-        ]
-    );
+    assert_eq!(executed(&run), seed_steps([37.84, 44.84, 44.84, 92.02, 118.6]));
 }
 
 #[test]
@@ -96,17 +92,7 @@ fn the_warehouse_robots_drive_at_the_same_time() {
     // end and sweeps the loading bay (0..39.93); each robot's next step starts when its
     // own last one ends: the mission ends at 97.36 s, not at the 163.46 s of the steps
     // one after another.
-    let m = file::load(std::path::Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/examples/mission/warehouse.toml"
-    )))
-    .unwrap();
-    let mission = Mission {
-        domain: &domain::DOMAIN,
-        problem: m.problem,
-        world: m.world,
-        config: SearchConfig::first_plan(),
-    };
+    let mission = warehouse();
     let run = Executor::new(&mission).unwrap().run(&Scenario::default()).unwrap();
     assert!(run.goals_reached);
     assert_eq!(
@@ -127,17 +113,7 @@ fn a_zero_time_photo_of_one_robot_does_not_hold_up_the_other_robot_at_0_s() {
     // The schedule ends the picker's photo (0 s long) at 0 s and starts the sampler's
     // first sample at 0 s; the sample does not wait for the photo (no fact, no robot in
     // common), so both go at once.
-    let m = file::load(std::path::Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/examples/mission/warehouse.toml"
-    )))
-    .unwrap();
-    let mission = Mission {
-        domain: &domain::DOMAIN,
-        problem: m.problem,
-        world: m.world,
-        config: SearchConfig::first_plan(),
-    };
+    let mission = warehouse();
     let mut exec = htn::execute::executive::Executive::new(&mission).unwrap();
     let go: Vec<(u64, String)> =
         exec.dispatch(0.0).unwrap().into_iter().map(|d| (d.step.0, d.action)).collect();

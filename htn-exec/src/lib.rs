@@ -1,7 +1,10 @@
-//! `htn-exec`, online execution: a deterministic simulation that runs a plan step by
-//! step on the geometric planner's world, applies a [`Scenario`]'s events (obstacles, closed zones,
-//! slower robots, failed actions, new tasks), watches the rest of the plan after each
-//! one ([`monitor`]) and mends it ([`repair`]) from where the robots stand.
+//! `htn-exec`, online execution: the live [`executive`] (the plan inside a robot
+//! stack's control loop: dispatch at a time the caller gives, feedback, observations, a
+//! numbered revision after each change), and a deterministic simulation, its client,
+//! that runs a plan on the geometric planner's world with every robot on the schedule,
+//! applies a [`Scenario`]'s events (obstacles, closed zones, slower robots, failed
+//! actions, new tasks), watches the rest of the plan after each one ([`monitor`]) and
+//! mends it ([`repair`]) from where the robots stand.
 //!
 //! The plan is kept with its decomposition tree ([`Plan::tree`]): a repair
 //! re-decomposes the smallest subtree that holds the broken step and keeps the executed

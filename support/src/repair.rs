@@ -118,12 +118,11 @@ pub fn scenario(
 ) -> Scenario {
     let mut rng = Rng::new(seed);
     let objects = &problem.objects;
-    let mut starts = Vec::new();
-    let mut t = 0.0;
-    for s in &plan.steps {
-        starts.push(t);
-        t += s.duration();
-    }
+    // When each step starts on the schedule: the robots drive at once, so a step late in
+    // the plan may start early.
+    let starts: Vec<f64> = plan.steps.iter().map(|s| s.start).collect();
+    // When the plan ends.
+    let t = plan.steps.iter().map(|s| s.end).fold(0.0, f64::max);
     let place_of = |s: &htn::Step<Trajectory>| -> Option<Point2<f64>> {
         let name = objects.name(*s.args.get(1)?);
         world.places().iter().find(|p| p.name == name).map(|p| p.point())
