@@ -96,6 +96,9 @@ fn connection(
     log: &(dyn Fn(&str) + Sync),
 ) -> io::Result<()> {
     stream.set_nonblocking(false)?;
+    // A push and the ack after it are two small writes: without this, the second waits
+    // for the client's delayed ack of the first (40 ms on Linux).
+    stream.set_nodelay(true)?;
     stream.set_read_timeout(Some(HANDSHAKE))?;
     let (upgrade, first) = peek_head(&stream)?;
     if !upgrade {

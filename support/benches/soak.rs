@@ -53,6 +53,7 @@ fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
 
 fn connect(addr: &str) -> WebSocket<TcpStream> {
     let stream = TcpStream::connect(addr).expect("connects");
+    stream.set_nodelay(true).unwrap();
     stream.set_read_timeout(Some(Duration::from_secs(30))).unwrap();
     tungstenite::client::client(format!("ws://{addr}/"), stream).expect("handshake").0
 }
