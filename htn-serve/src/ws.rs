@@ -10,6 +10,7 @@ use std::sync::mpsc::{self, Receiver, Sender};
 use std::sync::{Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
+use tungstenite::protocol::WebSocketConfig;
 use tungstenite::{Message as Frame, WebSocket};
 
 use crate::protocol::{MAX_MESSAGE, ProtocolError, error};
@@ -20,6 +21,9 @@ pub const MAX_CONNECTIONS: usize = 256;
 
 /// How long a connection thread waits for a frame before it sends what others pushed.
 const POLL: Duration = Duration::from_millis(2);
+
+/// The largest frame read (bytes): 16 times the message limit.
+const READ_LIMIT: usize = 16 * MAX_MESSAGE;
 
 /// How long a client may take to send its HTTP request.
 const HANDSHAKE: Duration = Duration::from_secs(5);
@@ -104,7 +108,12 @@ fn connection(
     if !upgrade {
         return plain_http(stream, &first);
     }
-    let mut ws = tungstenite::accept(stream).map_err(|e| io::Error::other(e.to_string()))?;
+    // Frames up to READ_LIMIT are read and, over MAX_MESSAGE, refused as too large; a
+    // larger one closes the connection (memory stays bounded).
+    let config =
+        WebSocketConfig::default().max_message_size(Some(READ_LIMIT)).max_frame_size(Some(READ_LIMIT));
+    let mut ws =
+        tungstenite::accept_with_config(stream, Some(config)).map_err(|e| io::Error::other(e.to_string()))?;
     ws.get_ref().set_read_timeout(Some(POLL))?;
     let conn = shared.next.fetch_add(1, Ordering::Relaxed);
     let (tx, rx) = mpsc::channel();
