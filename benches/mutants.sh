@@ -2,7 +2,8 @@
 # Mutation testing of the code that decides and the code that reports (never in .ci/run).
 #
 #   benches/mutants.sh [GROUP...] [--file GLOB] [--re REGEX] [--in-diff FILE | --base REV]
-#                      [--shard K/N] [--timeout SECONDS] [--fresh | --recheck] [--list] [--table]
+#                      [--shard K/N] [--timeout SECONDS] [--fresh | --recheck] [--lane NAME]
+#                      [--list] [--table]
 #
 # Each GROUP (default: all, in the order below) names source files, optionally narrowed to
 # functions by a regex over cargo-mutants' mutant names, and the tests that judge them.
@@ -16,31 +17,41 @@
 # test); --fresh forgets a group's verdicts first. Builds are incremental: the tree is
 # copied to the fixed folder target/mutants/tree (mtimes kept) and built into the fixed
 # target folder target/mutants/target with the `mutants` profile (no debug info).
+# --lane NAME gives a run its own copy and target folder (tree-NAME, target-NAME), so that
+# two runs on different groups go on side by side.
 #
 # --table rewrites the table of docs/testing.md from the ledgers (it is also rewritten at
 # the end of every run). --list prints the mutants a run would test, and their count.
 # --in-diff FILE (a unified diff) or --base REV (the diff from REV to the work tree) keep
 # the mutants in changed lines only: the habit for an issue that adds semantics.
 set -euo pipefail
+# The whole script is read before it runs (one brace group), so that editing it while a
+# long run goes on cannot change what that run does.
+{
 cd "$(dirname "$0")/.."
 ROOT=$PWD
 WORK=$ROOT/target/mutants
 MUTANTS_VERSION=27.1.0
 
 # --- The groups: files (globs from the workspace root), function filter, tests. ----------
-GROUPS_IN_ORDER=(repair figures schedule selection geometry checkers loaders apply)
-declare -A FILES RE TESTS ARGS
+GROUPS_IN_ORDER=(repair figures report schedule selection geometry checkers loaders apply)
+declare -A FILES RE EXCLUDE TESTS ARGS
 # Judged by the crate's own tests where they reach the code (a mutant then rebuilds one
 # crate, not the workspace above it); by the integration tests of the facade otherwise.
 FILES[repair]="htn-exec/src/repair.rs htn-exec/src/monitor.rs"
 TESTS[repair]="htn-exec htn"
 ARGS[repair]="--test repair"
-FILES[figures]="support/src/mission/fleet.rs support/src/mission/selection_table.rs support/src/mission/report.rs support/src/rovers/table.rs"
+FILES[figures]="support/src/mission/fleet.rs support/src/mission/selection_table.rs support/src/rovers/table.rs"
 TESTS[figures]="htn-support htn"
-ARGS[figures]="--lib --test figures_mission --test figures_selection --test figures_rover --test figures_temporal"
+ARGS[figures]="--lib --test figures_selection --test figures_rover"
+# The mission report's figures; its SVG and trajectory drawing are not figures.
+FILES[report]="support/src/mission/report.rs"
+EXCLUDE[report]='(in|replace) (svg|trajectory|plan|plan_with|state|giving_way)\b'
+TESTS[report]="htn-support htn"
+ARGS[report]="--lib --test figures_mission"
 FILES[schedule]="htn-core/src/schedule.rs htn-core/src/timing.rs"
 TESTS[schedule]="htn-core"
-ARGS[schedule]="--lib --test search"
+ARGS[schedule]="--lib --test search --test schedule"
 FILES[selection]="htn-select/src/model.rs htn-select/src/model/bnb.rs htn-select/src/explain.rs"
 TESTS[selection]="htn-select htn"
 ARGS[selection]="--test selection --test explain"
@@ -55,11 +66,11 @@ TESTS[loaders]="htn-lang htn-core"
 ARGS[loaders]="--lib"
 FILES[apply]="htn-core/src/search/apply.rs htn-core/src/state/relation.rs htn-core/src/search/loops.rs"
 TESTS[apply]="htn-core"
-ARGS[apply]="--lib --test search"
+ARGS[apply]="--lib --test search --test schedule"
 
-usage() { sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 2; }
 
-chosen=() extra=() diff_file="" base="" shard="" timeout="" fresh=0 recheck=0 list=0 table_only=0
+chosen=() extra=() diff_file="" base="" shard="" timeout="" fresh=0 recheck=0 list=0 table_only=0 lane=""
 while (($#)); do
     case $1 in
         --file) extra+=(--file "$2"); shift 2 ;;
@@ -70,6 +81,7 @@ while (($#)); do
         --timeout) timeout=$2; shift 2 ;;
         --fresh) fresh=1; shift ;;
         --recheck) recheck=1; shift ;;
+        --lane) lane=$2; shift 2 ;;
         --list) list=1; shift ;;
         --table) table_only=1; shift ;;
         -h | --help) usage ;;
@@ -85,9 +97,14 @@ if [[ -n $shard ]]; then
         { echo "mutants.sh: --shard takes K/N with 1 <= K <= N, not $shard" >&2; exit 2; }
     shard="$((BASH_REMATCH[1] - 1))/${BASH_REMATCH[2]}" # cargo-mutants counts from 0
 fi
-mkdir -p "$WORK/ledger" "$WORK/out"
+# A lane has its own tree copy and target folder, so that two runs on different groups go
+# on side by side (a mutant's build is mostly one crate after another, on one core).
+[[ -z $lane || $lane =~ ^[a-z0-9]+$ ]] || { echo "mutants.sh: --lane takes a short lowercase name" >&2; exit 2; }
+TREE=$WORK/tree${lane:+-$lane}
+SCRATCH=$WORK/scratch${lane:+-$lane}
+mkdir -p "$WORK/ledger" "$WORK/out" "$SCRATCH"
 if [[ -n $base ]]; then
-    diff_file=$WORK/base.diff
+    diff_file=$SCRATCH/base.diff
     git diff "$base" -- '*.rs' >"$diff_file"
 fi
 
@@ -96,6 +113,7 @@ group_filters() {
     local g=$1 f
     for f in ${FILES[$g]}; do printf '%s\n' --file "$f"; done
     [[ -z ${RE[$g]:-} ]] || printf '%s\n' --re "${RE[$g]}"
+    [[ -z ${EXCLUDE[$g]:-} ]] || printf '%s\n' --exclude-re "${EXCLUDE[$g]}"
 }
 
 # The group's mutants as cargo-mutants names them ("file:line:col: description").
@@ -108,15 +126,18 @@ list_group() {
 
 # The per-file table, from the ledgers, restricted to the mutants that exist now.
 write_table() {
-    local tmp=$WORK/table.md g
+    local tmp=$SCRATCH/table.md g
+    # The table counts every mutant of a group, whatever this run's filters.
+    local -a extra=()
+    local diff_file=""
     {
         echo "| group | file | mutants | caught | missed | unviable | timeout | not yet run | caught of viable |"
         echo "|---|---|---:|---:|---:|---:|---:|---:|---:|"
         for g in "${GROUPS_IN_ORDER[@]}"; do
-            extra=() diff_file="" list_group "$g" >"$WORK/now-$g.txt"
+            list_group "$g" >"$WORK/now-$g.txt"
             touch "$WORK/ledger/$g.tsv"
             awk -F'\t' -v g="$g" '
-                FNR == NR { verdict[$1] = $2; next }
+                FILENAME == ARGV[1] { verdict[$1] = $2; next }
                 {
                     file = $0; sub(/:.*/, "", file)
                     if (!(file in seen)) { seen[file] = 1; order[++n] = file }
@@ -135,7 +156,12 @@ write_table() {
                         printf "| %s | `%s` | %d | %d | %d | %d | %d | %d | %s |\n", g, f, total[f], c, m, u, t, p, rate
                     }
                 }' "$WORK/ledger/$g.tsv" "$WORK/now-$g.txt"
-        done
+        done | tee "$tmp.rows"
+        # The whole list, and which tree the verdicts were last taken on.
+        awk -F' [|] ' '/^[|] [a-z]/ { m += $3; c += $4; x += $5; u += $6; t += $7; p += $8 }
+            END { v = c + x + t; printf "| all | | %d | %d | %d | %d | %d | %d | %s |\n", m, c, x, u, t, p, v ? sprintf("%.1f %%", 100 * (c + t) / v) : "-" }' "$tmp.rows"
+        echo
+        echo "Verdicts kept in \`target/mutants/ledger/\` when the table was written, on the tree of commit $(git rev-parse --short HEAD)$(git diff --quiet -- '*.rs' || echo ' with changes')."
     } >"$tmp"
     python3 - "$ROOT/docs/testing.md" "$tmp" <<'PY'
 import sys
@@ -155,8 +181,8 @@ if ((table_only)); then write_table; exit 0; fi
 if ((list)); then
     for g in "${chosen[@]}"; do
         list_group "$g" | sed "s/^/$g  /"
-    done | tee "$WORK/list.txt"
-    echo "$(wc -l <"$WORK/list.txt") mutants"
+    done | tee "$SCRATCH/list.txt"
+    echo "$(wc -l <"$SCRATCH/list.txt") mutants"
     exit 0
 fi
 
@@ -168,11 +194,11 @@ fi
 # The tree copy: files git knows (tracked or not ignored), mtimes kept so that cargo
 # rebuilds only what changed since the last run; files gone from the source go here too.
 sync_tree() {
-    local tree=$WORK/tree
+    local tree=$TREE
     mkdir -p "$tree"
-    git ls-files -z --cached --others --exclude-standard | sort -z >"$WORK/files.z"
-    (cd "$tree" && find . -path ./target -prune -o -type f -printf '%P\0' | sort -z) >"$WORK/tree-files.z"
-    comm -z -13 "$WORK/files.z" "$WORK/tree-files.z" | (cd "$tree" && xargs -0r rm -f --)
+    git ls-files -z --cached --others --exclude-standard | sort -z >"$SCRATCH/files.z"
+    (cd "$tree" && find . -path ./target -prune -o -type f -printf '%P\0' | sort -z) >"$SCRATCH/tree-files.z"
+    comm -z -13 "$SCRATCH/files.z" "$SCRATCH/tree-files.z" | (cd "$tree" && xargs -0r rm -f --)
     # Only newer files are copied, so an unchanged file keeps its mtime and its build.
     while IFS= read -r -d '' f; do
         [[ -e $f ]] || continue
@@ -180,11 +206,11 @@ sync_tree() {
             mkdir -p "$tree/$(dirname "$f")"
             cp -p "$f" "$tree/$f"
         fi
-    done <"$WORK/files.z"
+    done <"$SCRATCH/files.z"
 }
 sync_tree
 
-export CARGO_TARGET_DIR=$WORK/target
+export CARGO_TARGET_DIR=$WORK/target${lane:+-$lane}
 export PROPTEST_RNG_SEED=20261216 # the seed .ci/run uses: a verdict repeats
 
 # Adds the verdicts of a group's last cargo-mutants run (finished or not) to its ledger.
@@ -193,11 +219,11 @@ merge_verdicts() {
     for v in caught missed unviable timeout; do
         [[ -f $out/mutants.out/$v.txt ]] || continue
         awk -v v="$v" '{ print $0 "\t" v }' "$out/mutants.out/$v.txt"
-    done >"$WORK/new.tsv"
+    done >"$SCRATCH/new.tsv"
     # The last verdict on a mutant wins.
     awk -F'\t' '{ verdict[$1] = $2; if (!($1 in seen)) { seen[$1] = 1; order[++n] = $1 } }
         END { for (i = 1; i <= n; i++) print order[i] "\t" verdict[order[i]] }' \
-        "$ledger" "$WORK/new.tsv" >"$ledger.tmp" && mv "$ledger.tmp" "$ledger"
+        "$ledger" "$SCRATCH/new.tsv" >"$ledger.tmp" && mv "$ledger.tmp" "$ledger"
 }
 
 for g in "${chosen[@]}"; do
@@ -223,7 +249,7 @@ for g in "${chosen[@]}"; do
     for a in ${ARGS[$g]}; do test_args+=("--cargo-test-arg=$a"); done
     echo "== mutants.sh: group $g (tests: ${TESTS[$g]} ${ARGS[$g]})" >&2
     status=0
-    (cd "$WORK/tree" && cargo mutants --in-place --iterate --workspace --profile mutants \
+    (cd "$TREE" && cargo mutants --in-place --iterate --workspace --profile mutants \
         --output "$out" --baseline skip --no-shuffle --cap-lints true \
         ${timeout:+--timeout "$timeout"} ${shard:+--shard "$shard"} \
         ${diff_file:+--in-diff "$diff_file"} \
@@ -234,3 +260,5 @@ for g in "${chosen[@]}"; do
     echo "== mutants.sh: group $g: $(cut -f2 "$ledger" | sort | uniq -c | tr '\n' ' ')" >&2
 done
 write_table
+exit 0
+}

@@ -551,6 +551,36 @@ mod tests {
     }
 
     #[test]
+    fn a_robot_is_free_when_its_last_step_ends_and_undo_gives_it_back_its_clock() {
+        let mut t = Timeline::new(0.0);
+        assert_eq!((t.robot_free(Sym(1)), t.robot_free(Sym(2))), (0.0, 0.0), "no step yet");
+        t.place(&step(1, &[], &[fact(1)], 5.0));
+        assert_eq!((t.robot_free(Sym(1)), t.robot_free(Sym(2))), (5.0, 0.0));
+        let cp = t.checkpoint();
+        t.place(&step(1, &[], &[fact(2)], 1.0));
+        t.place(&step(2, &[], &[fact(3)], 2.0));
+        assert_eq!((t.robot_free(Sym(1)), t.robot_free(Sym(2))), (6.0, 2.0));
+        t.undo_to(cp);
+        // Robot 1 is back at the end of its first step, robot 2 at no step at all.
+        assert_eq!((t.robot_free(Sym(1)), t.robot_free(Sym(2))), (5.0, 0.0));
+        assert_eq!(t.earliest(&step(1, &[], &[fact(4)], 1.0)), 5.0);
+        assert_eq!(t.earliest(&step(2, &[], &[fact(4)], 1.0)), 0.0);
+    }
+
+    #[test]
+    fn a_change_waits_for_a_step_that_read_everything_and_a_reader_of_nothing_does_not() {
+        let mut t = Timeline::new(0.0);
+        let blind = Placement { reads: None, ..step(1, &[], &[], 4.0) };
+        assert_eq!(t.place(&blind), (0.0, 4.0));
+        // Another robot's change may not happen under a step that relied on everything.
+        assert_eq!(t.earliest(&step(2, &[], &[fact(1)], 1.0)), 4.0);
+        // Nor may a use (it takes the fact and gives it back).
+        assert_eq!(t.earliest(&using(3, &[], &[], &[fact(2)], 1.0)), 4.0);
+        // A step that changes nothing and reads nothing goes at once.
+        assert_eq!(t.earliest(&step(4, &[], &[], 1.0)), 0.0);
+    }
+
+    #[test]
     fn absence_with_any_and_unknown_reads_are_conservative() {
         let mut t = Timeline::new(0.0);
         t.place(&step(1, &[], &[fact(7)], 3.0));
@@ -588,6 +618,46 @@ mod tests {
         t.place(&using(5, &[], &[], &channel, 100.0));
         t.undo_to(cp);
         assert_eq!(t.earliest(&using(5, &[], &[], &[fact(9)], 1.0)), 43.0, "undo restores the uses");
+    }
+
+    #[test]
+    fn a_use_fits_a_gap_exactly_as_long_as_it_and_keeps_the_separation_from_the_uses_around() {
+        let channel = [fact(9)];
+        let mut t = Timeline::new(0.5);
+        t.place(&step(1, &[], &[fact(1)], 20.0));
+        assert_eq!(t.place(&using(1, &[fact(1)], &[], &channel, 10.0)), (20.5, 30.5));
+        // 20 s and the 0.5 s separation fill [0, 20.5) exactly.
+        assert_eq!(t.place(&using(2, &[], &[], &channel, 20.0)), (0.0, 20.0));
+        // Not before 30.2: within 0.5 s of the end of the use at 30.5, so after 31.
+        assert_eq!(t.place_after(&using(3, &[], &[], &channel, 1.0), 30.2), (31.0, 32.0));
+
+        let mut t = Timeline::new(0.0);
+        t.place(&step(1, &[], &[fact(1)], 3.5));
+        assert_eq!(t.place(&using(1, &[fact(1)], &[], &channel, 1.5)), (3.5, 5.0));
+        // From 1, 3 s would run into the use at 3.5: after it.
+        assert_eq!(t.place_after(&using(2, &[], &[], &channel, 3.0), 1.0), (5.0, 8.0));
+    }
+
+    #[test]
+    fn the_uses_of_a_key_stay_in_time_order_whatever_the_order_they_are_placed_in() {
+        let channel = [fact(9)];
+        let mut t = Timeline::new(0.0);
+        t.place(&step(1, &[], &[fact(1)], 10.0));
+        assert_eq!(t.place(&using(1, &[fact(1)], &[], &channel, 10.0)), (10.0, 20.0));
+        assert_eq!(t.place(&using(2, &[], &[], &channel, 5.0)), (0.0, 5.0), "the gap before");
+        assert_eq!(t.place(&using(3, &[], &[], &channel, 3.0)), (5.0, 8.0), "after it, still before");
+        // Free on [8, 10) only: past the uses at 0 and 5, in that order.
+        assert_eq!(t.place(&using(4, &[], &[], &channel, 1.0)), (8.0, 9.0));
+    }
+
+    #[test]
+    fn a_step_that_reads_everything_waits_for_changes_only() {
+        let mut t = Timeline::new(0.0);
+        assert_eq!(t.place(&step(1, &[fact(1)], &[], 5.0)), (0.0, 5.0), "a reader, no change");
+        let blind = Placement { reads: None, ..step(2, &[], &[], 1.0) };
+        assert_eq!(t.earliest(&blind), 0.0);
+        t.place(&step(3, &[], &[fact(2)], 2.0));
+        assert_eq!(t.earliest(&blind), 2.0, "after the change");
     }
 
     #[test]
