@@ -489,3 +489,20 @@ fn a_replayed_plan_applies_each_step_s_effects_and_refuses_a_step_whose_precondi
     .expect_err("show after spend");
     assert_eq!(e.index, 1);
 }
+
+#[test]
+fn a_plan_is_written_in_the_ipc_format_with_its_decompositions_numbered_after_its_steps() {
+    let mut p = ProblemBuilder::new(&SCHEMA).unwrap();
+    let k = p.object("k", KEY).unwrap();
+    p.fact(HAS, &[k]).unwrap();
+    p.task(&AROUND, &[k]).unwrap();
+    p.task(&SHOW, &[k]).unwrap();
+    let problem = p.build();
+    let config = SearchConfig::default().with_loop_check(true).with_record_tree(true);
+    let plan = Planner::new(NoGeometry).with_config(config).plan(&problem, ()).expect("a plan").plan;
+    // Steps 0 and 1; (around k) is 2, the (again k) under it 3; the second root is a step.
+    assert_eq!(
+        htn_core::pddl::hddl::write_plan(&plan, &problem.objects),
+        "==>\n0 !show k\n1 !show k\nroot 2 1\n2 around k -> again 3\n3 again k -> show 0\n<==\n"
+    );
+}
