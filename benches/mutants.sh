@@ -46,7 +46,7 @@ TESTS[figures]="htn-support htn"
 ARGS[figures]="--lib --test figures_selection --test figures_rover"
 # The mission report's figures; its SVG and trajectory drawing are not figures.
 FILES[report]="support/src/mission/report.rs"
-EXCLUDE[report]='(in|replace) (svg|trajectory|plan|plan_with|state|giving_way)\b'
+EXCLUDE[report]='(in|replace) (svg|trajectory|plan|plan_with|state|giving_way)\b|struct SvgOptions'
 TESTS[report]="htn-support htn"
 ARGS[report]="--lib --test figures_mission"
 FILES[schedule]="htn-core/src/schedule.rs htn-core/src/timing.rs"
