@@ -44,9 +44,9 @@ ARGS[repair]="--test repair"
 FILES[figures]="support/src/mission/fleet.rs support/src/mission/selection_table.rs support/src/rovers/table.rs"
 TESTS[figures]="htn-support htn"
 ARGS[figures]="--lib --test figures_selection --test figures_rover"
-# The mission report's figures; its SVG and trajectory drawing are not figures.
+# The mission report's figures; the trajectories it samples for mission.json are not.
 FILES[report]="support/src/mission/report.rs"
-EXCLUDE[report]='(in|replace) (svg|trajectory|plan|plan_with|state|giving_way)\b|struct SvgOptions'
+EXCLUDE[report]='(in|replace) trajectory\b'
 TESTS[report]="htn-support htn"
 ARGS[report]="--lib --test figures_mission"
 FILES[schedule]="htn-core/src/schedule.rs htn-core/src/timing.rs"

@@ -4,6 +4,7 @@
 use htn_support::mission::compare;
 use htn_support::mission::file;
 use htn_support::mission::gantt;
+use htn_support::mission::map;
 use htn_support::mission::report;
 
 use std::path::Path;
@@ -36,7 +37,7 @@ fn the_seed_mission_plans_every_task_and_round_trips_as_json() {
     let back: report::PlanReport = serde_json::from_str(&json).unwrap();
     assert_eq!(back, planned.report);
     assert!(report::table(&planned.report).contains("| **total** | 5 actions |"));
-    let svg = report::svg(&m, &planned);
+    let svg = map::svg(&m, &planned);
     assert!(svg.starts_with("<svg") && svg.contains("sweep"));
 }
 
@@ -195,7 +196,7 @@ fn the_seed_mission_with_vehicles_plans_and_its_json_has_segments_and_samples() 
         let back: report::PlanReport =
             serde_json::from_str(&serde_json::to_string(&planned.report).unwrap()).unwrap();
         assert_eq!(back, planned.report, "{file}");
-        let svg = report::svg(&m, &planned);
+        let svg = map::svg(&m, &planned);
         assert!(svg.matches(" A").count() >= 2, "{file}: the approaches' arcs drawn as SVG arcs");
         // The comparison with robots that turn on the spot: the same actions, never
         // shorter for a vehicle that cannot.
@@ -254,7 +255,7 @@ fn the_warehouse_mission_plans_on_its_occupancy_map() {
             }
         }
     }
-    let svg = report::svg(&m, &planned);
+    let svg = map::svg(&m, &planned);
     assert!(svg.contains("data:image/png;base64,") && svg.contains(r#"id="navmesh""#));
     // The picker would drive into the sampler in the aisle: it waits, and the chart shows it.
     assert!(planned.meeting.is_none(), "{:?}", planned.meeting);
@@ -286,7 +287,7 @@ fn the_gantt_chart_has_a_row_per_robot_and_the_map_time_ticks() {
     assert_eq!(gantt::gantt(&plan, &robots).matches("stroke-dasharray").count(), 2);
     // Ticks every 10 s (about 12 over 89 s) along the moving robots' tracks.
     assert_eq!(gantt::tick_interval(89.2, 12.0), 10.0);
-    let map = gantt::with_time_ticks(&report::svg(&m, &planned), &m, &planned, report::MAP_WIDTH);
+    let map = gantt::with_time_ticks(&map::svg(&m, &planned), &m, &planned, map::MAP_WIDTH);
     assert!(map.ends_with("</svg>\n") && map.contains(r#"id="time-ticks""#));
     assert!(
         map.contains(">80s<") && map.contains(">40s<"),

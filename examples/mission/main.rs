@@ -16,7 +16,7 @@
 //! what, where and how to fix it; a limit names its flag), 2 usage.
 
 use htn_support::cli;
-use htn_support::mission::{compare, file, gantt, report};
+use htn_support::mission::{compare, file, gantt, map, report};
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -151,7 +151,7 @@ fn run(args: &Args, budget: &cli::Budget, console: &mut cli::Console) -> Result<
         cli::fixed(planning.as_secs_f64() * 1e3, 1),
         geo_backend(&mission)
     ))?;
-    let map = gantt::with_time_ticks(&report::svg(&mission, &planned), &mission, &planned, report::MAP_WIDTH);
+    let map = gantt::with_time_ticks(&map::svg(&mission, &planned), &mission, &planned, map::MAP_WIDTH);
     cli::write_atomic(&out.svg, map.as_bytes())?;
     let robots: Vec<String> = mission.world.robots().iter().map(|r| r.name.clone()).collect();
     cli::write_atomic(&out.gantt, gantt::gantt(&planned.report, &robots).as_bytes())?;

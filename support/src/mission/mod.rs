@@ -9,6 +9,7 @@ pub mod file;
 pub mod fleet;
 pub mod fleet_mission;
 pub mod gantt;
+pub mod map;
 pub mod oversubscribed;
 pub mod report;
 pub mod selection_table;
