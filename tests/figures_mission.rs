@@ -112,6 +112,11 @@ fn two_crossing_robots_one_waits_and_the_fleet_row_shows_it() {
         "| 2 | 2 | 2 | 3.0 | 21.5 | 40.0 | 1.9 | 1.5 in 1 | 0 |"
     );
     let w = &r.waits[0];
+    // The plan samples B first (step 1, r2) and photographs A second (step 2, r1): the
+    // later step is the one held back, so r1 waits for r2.
+    let actions: Vec<&str> = r.steps.iter().map(|s| s.action.as_str()).collect();
+    assert_eq!(actions, ["sample", "photo"]);
+    assert_eq!((w.step, w.robot.as_str(), w.other.as_str()), (2, "r1", "r2"));
     assert_eq!(
         report::wait_line(w),
         format!("{} waits 1.5 s before step {} to let {} pass.", w.robot, w.step, w.other)
