@@ -545,7 +545,6 @@ fn a_step_broken_behind_a_step_still_to_run_is_mended_in_its_place_and_the_steps
 
 #[test]
 fn after_a_step_ran_a_later_broken_step_is_mended_in_its_place_between_kept_steps() {
-    use htn_support::mission::domain::has_drill;
     let m = two_rovers(true);
     let objects = &m.problem.objects;
     let mut ex = Executor::new(&m).unwrap();
@@ -559,42 +558,37 @@ fn after_a_step_ran_a_later_broken_step_is_mended_in_its_place_between_kept_step
     let r2 = ex.geo.robot_index(objects.get("r2").unwrap()).unwrap();
     ex.poses[r2] = ex.plan.steps[0].approach.as_ref().unwrap().path.end;
     ex.done = 1;
+    let r = without_r1_s_drill_r2_samples_a(&mut ex);
+    // Of the 4 remaining steps 3 kept; of the 3 remaining tasks' robots, (sample_at A) moved.
+    assert_eq!((r.stability, r.assignments), (0.75, 2.0 / 3.0));
+    // Before anything ran: two steps still to run before the broken one keep their places.
+    let r = without_r1_s_drill_r2_samples_a(&mut Executor::new(&m).unwrap());
+    assert_eq!((r.stability, r.assignments), (0.8, 0.75));
+}
+
+/// r1 loses its drill: step 2, its sample of A, breaks and is re-decomposed in its place
+/// for r2, the steps around it kept.
+fn without_r1_s_drill_r2_samples_a(ex: &mut Executor<'_>) -> htn::execute::Repair {
+    use htn_support::mission::domain::has_drill;
+    let objects = &ex.mission().problem.objects;
     let (r1, drill) = (objects.get("r1").unwrap(), objects.get("drill").unwrap());
     assert!(ex.state.remove(has_drill::ID, &[r1, drill]));
-    let watch = htn::execute::monitor::watch(&mut ex);
+    let watch = htn::execute::monitor::watch(ex);
     assert_eq!(watch.broken, Some(2));
-    let r = htn::execute::repair::repair(&mut ex, &watch);
+    let r = htn::execute::repair::repair(ex, &watch);
     assert_eq!(r.strategy, Strategy::Subtree("(sample_at A)".to_owned()));
     assert!(r.valid.is_ok(), "{:?}", r.valid);
+    let names: Vec<String> = ex.plan.steps.iter().map(|s| ex.name(s)).collect();
     assert_eq!(
-        names(&ex),
+        names,
         ["(photo r2 B)", "(photo r1 A)", "(sample r2 A)", "(calibrate r1 side_sensor)", "(sweep r1 C)"]
     );
+    let objects = &ex.mission().problem.objects;
     assert_eq!(
         tree_outline(&ex.plan, objects),
         "(photo_at B)[0] (photo_at A)[1] (sample_at A)[2] (sweep_zone C)[3 4]"
     );
-    // Of the 4 remaining steps 3 kept; of the 3 remaining tasks' robots, (sample_at A) moved.
-    assert_eq!(r.stability, 0.75);
-    assert_eq!(r.assignments, 2.0 / 3.0);
-
-    // Before anything ran: two steps still to run before the broken one keep their places.
-    let mut ex = Executor::new(&m).unwrap();
-    assert!(ex.state.remove(has_drill::ID, &[r1, drill]));
-    let watch = htn::execute::monitor::watch(&mut ex);
-    assert_eq!(watch.broken, Some(2));
-    let r = htn::execute::repair::repair(&mut ex, &watch);
-    assert_eq!(r.strategy, Strategy::Subtree("(sample_at A)".to_owned()));
-    assert!(r.valid.is_ok(), "{:?}", r.valid);
-    assert_eq!(
-        names(&ex),
-        ["(photo r2 B)", "(photo r1 A)", "(sample r2 A)", "(calibrate r1 side_sensor)", "(sweep r1 C)"]
-    );
-    assert_eq!(
-        tree_outline(&ex.plan, objects),
-        "(photo_at B)[0] (photo_at A)[1] (sample_at A)[2] (sweep_zone C)[3 4]"
-    );
-    assert_eq!((r.stability, r.assignments), (0.8, 0.75));
+    r
 }
 
 #[test]
