@@ -199,10 +199,11 @@ sync_tree() {
     git ls-files -z --cached --others --exclude-standard | sort -z >"$SCRATCH/files.z"
     (cd "$tree" && find . -path ./target -prune -o -type f -printf '%P\0' | sort -z) >"$SCRATCH/tree-files.z"
     comm -z -13 "$SCRATCH/files.z" "$SCRATCH/tree-files.z" | (cd "$tree" && xargs -0r rm -f --)
-    # Only newer files are copied, so an unchanged file keeps its mtime and its build.
+    # Only files whose content differs are copied, so an unchanged file keeps its mtime
+    # and its build, and a mutant left behind by an interrupted run is undone.
     while IFS= read -r -d '' f; do
         [[ -e $f ]] || continue
-        if [[ ! -e $tree/$f || $f -nt $tree/$f || $tree/$f -nt $f ]]; then
+        if [[ ! -e $tree/$f ]] || ! cmp -s "$f" "$tree/$f"; then
             mkdir -p "$tree/$(dirname "$f")"
             cp -p "$f" "$tree/$f"
         fi
@@ -250,7 +251,7 @@ for g in "${chosen[@]}"; do
     echo "== mutants.sh: group $g (tests: ${TESTS[$g]} ${ARGS[$g]})" >&2
     status=0
     (cd "$TREE" && cargo mutants --in-place --iterate --workspace --profile mutants \
-        --output "$out" --baseline skip --no-shuffle --cap-lints true \
+        --output "$out" --baseline run --no-shuffle --cap-lints true \
         ${timeout:+--timeout "$timeout"} ${shard:+--shard "$shard"} \
         ${diff_file:+--in-diff "$diff_file"} \
         "${filters[@]}" "${extra[@]}" "${test_args[@]}") || status=$?
