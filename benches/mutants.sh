@@ -200,12 +200,13 @@ sync_tree() {
     (cd "$tree" && find . -path ./target -prune -o -type f -printf '%P\0' | sort -z) >"$SCRATCH/tree-files.z"
     comm -z -13 "$SCRATCH/files.z" "$SCRATCH/tree-files.z" | (cd "$tree" && xargs -0r rm -f --)
     # Only files whose content differs are copied, so an unchanged file keeps its mtime
-    # and its build, and a mutant left behind by an interrupted run is undone.
+    # and its build, and a mutant left behind by an interrupted run is undone (and rebuilt).
     while IFS= read -r -d '' f; do
         [[ -e $f ]] || continue
         if [[ ! -e $tree/$f ]] || ! cmp -s "$f" "$tree/$f"; then
             mkdir -p "$tree/$(dirname "$f")"
-            cp -p "$f" "$tree/$f"
+            # A fresh mtime: the build of what was there (a mutant, say) is then stale.
+            cp "$f" "$tree/$f"
         fi
     done <"$SCRATCH/files.z"
 }
