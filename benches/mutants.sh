@@ -256,6 +256,9 @@ for g in "${chosen[@]}"; do
         ${timeout:+--timeout "$timeout"} ${shard:+--shard "$shard"} \
         ${diff_file:+--in-diff "$diff_file"} \
         "${filters[@]}" "${extra[@]}" "${test_args[@]}") || status=$?
+    # The files it mutated are back as they were, with their old mtimes: touched, so that
+    # the next build does not take the last mutant's for theirs.
+    (cd "$TREE" && for f in ${FILES[$g]}; do [[ -e $f ]] && touch "$f"; done)
     # cargo-mutants exits 2 when mutants were missed, 3 on timeouts: verdicts, not failures.
     case $status in 0 | 2 | 3) ;; *) echo "mutants.sh: cargo-mutants failed ($status) on group $g" >&2 ;; esac
     merge_verdicts "$out" "$ledger"
