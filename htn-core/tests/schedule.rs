@@ -233,6 +233,10 @@ fn steps_that_take_no_time_are_kept_apart_by_the_separation_and_by_a_release_tim
     steps[0].approach = Some(Motion { path: (), length: 6.0, duration: 3.0, cost: 6.0 });
     assert_eq!(schedule(&mut steps, &mut state, 0.0), 3.0);
     assert_eq!(spans(&steps), [(0.0, 3.0), (3.0, 3.0)]);
+    // Alone, too: a step with a motion is not a step that takes no time.
+    steps.truncate(1);
+    assert_eq!(schedule(&mut steps, &mut state, 0.0), 3.0);
+    assert_eq!(spans(&steps), [(0.0, 3.0)]);
 }
 
 #[test]
