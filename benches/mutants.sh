@@ -7,6 +7,8 @@
 #
 # Each GROUP (default: all, in the order below) names source files, optionally narrowed to
 # functions by a regex over cargo-mutants' mutant names, and the tests that judge them.
+# --file GLOB (repeatable) mutates those files instead of the group's, judged by the
+# group's tests; --re REGEX keeps the mutants whose names match.
 # A mutant is judged by the tests named for its group only, so "missed" here means missed
 # by those tests: the table says which ones they were.
 #
@@ -70,10 +72,10 @@ ARGS[apply]="--lib --test search --test schedule"
 
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 2; }
 
-chosen=() extra=() diff_file="" base="" shard="" timeout="" fresh=0 recheck=0 list=0 table_only=0 lane=""
+chosen=() extra=() user_files=() diff_file="" base="" shard="" timeout="" fresh=0 recheck=0 list=0 table_only=0 lane=""
 while (($#)); do
     case $1 in
-        --file) extra+=(--file "$2"); shift 2 ;;
+        --file) user_files+=("$2"); shift 2 ;;
         --re) extra+=(--re "$2"); shift 2 ;;
         --in-diff) diff_file=$(realpath "$2"); shift 2 ;;
         --base) base=$2; shift 2 ;;
@@ -111,7 +113,11 @@ fi
 # Selects a group's mutants for cargo-mutants (run in the tree copy or the source tree).
 group_filters() {
     local g=$1 f
-    for f in ${FILES[$g]}; do printf '%s\n' --file "$f"; done
+    if ((${#user_files[@]})); then
+        for f in "${user_files[@]}"; do printf '%s\n' --file "$f"; done
+    else
+        for f in ${FILES[$g]}; do printf '%s\n' --file "$f"; done
+    fi
     [[ -z ${RE[$g]:-} ]] || printf '%s\n' --re "${RE[$g]}"
     [[ -z ${EXCLUDE[$g]:-} ]] || printf '%s\n' --exclude-re "${EXCLUDE[$g]}"
 }
@@ -128,7 +134,7 @@ list_group() {
 write_table() {
     local tmp=$SCRATCH/table.md g
     # The table counts every mutant of a group, whatever this run's filters.
-    local -a extra=()
+    local -a extra=() user_files=()
     local diff_file=""
     {
         echo "| group | file | mutants | caught | missed | unviable | timeout | not yet run | caught of viable |"
