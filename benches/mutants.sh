@@ -256,10 +256,21 @@ for g in "${chosen[@]}"; do
     for p in ${TESTS[$g]}; do test_args+=(--test-package "$p"); done
     for a in ${ARGS[$g]}; do test_args+=("--cargo-test-arg=$a"); done
     echo "== mutants.sh: group $g (tests: ${TESTS[$g]} ${ARGS[$g]})" >&2
+    # The baseline: the judges pass on the unmutated copy (else every mutant would look
+    # caught). Run here because cargo-mutants' own baseline tests the mutated package
+    # only, where the judges' targets may not be. Its time sets the per-mutant limit.
+    packages=()
+    for p in ${TESTS[$g]}; do packages+=(-p "$p"); done
+    started=$SECONDS
+    if ! (cd "$TREE" && cargo test --profile mutants "${packages[@]}" ${ARGS[$g]} >"$SCRATCH/baseline-$g.log" 2>&1); then
+        echo "mutants.sh: group $g: the unmutated copy fails its tests (see $SCRATCH/baseline-$g.log); skipped" >&2
+        continue
+    fi
+    limit=${timeout:-$((SECONDS - started > 12 ? 5 * (SECONDS - started) : 60))}
     status=0
     (cd "$TREE" && cargo mutants --in-place --iterate --workspace --profile mutants \
-        --output "$out" --baseline run --no-shuffle --cap-lints true \
-        ${timeout:+--timeout "$timeout"} ${shard:+--shard "$shard"} \
+        --output "$out" --baseline skip --timeout "$limit" --no-shuffle --cap-lints true \
+        ${shard:+--shard "$shard"} \
         ${diff_file:+--in-diff "$diff_file"} \
         "${filters[@]}" "${extra[@]}" "${test_args[@]}") || status=$?
     # The files it mutated are back as they were, with their old mtimes: touched, so that
