@@ -5,8 +5,8 @@
 #                      [--shard K/N] [--timeout SECONDS] [--fresh | --recheck] [--lane NAME]
 #                      [--list] [--table]
 #
-# Each GROUP (default: all, in the order below) names source files, optionally narrowed to
-# functions by a regex over cargo-mutants' mutant names, and the tests that judge them.
+# Each GROUP (default: all, in the order below) names source files, optionally leaving out
+# mutants by a regex over their names, and the tests that judge them.
 # --file GLOB (repeatable) mutates those files instead of the group's, judged by the
 # group's tests; --re REGEX keeps the mutants whose names match.
 # A mutant is judged by the tests named for its group only, so "missed" here means missed
@@ -17,8 +17,9 @@
 # goes on where it stopped, and --shard K/N (1-based) splits a group across runs or
 # machines. --recheck judges the missed and timed-out mutants again (after adding a
 # test); --fresh forgets a group's verdicts first. Builds are incremental: the tree is
-# copied to the fixed folder target/mutants/tree (mtimes kept) and built into the fixed
-# target folder target/mutants/target with the `mutants` profile (no debug info).
+# synced by content into the fixed folder target/mutants/tree and built into the fixed
+# target folder target/mutants/target with the `mutants` profile (no debug info); each
+# run first runs the group's tests on that unmutated copy, and skips the group if they fail.
 # --lane NAME gives a run its own copy and target folder (tree-NAME, target-NAME), so that
 # two runs on different groups go on side by side.
 #
@@ -35,9 +36,9 @@ ROOT=$PWD
 WORK=$ROOT/target/mutants
 MUTANTS_VERSION=27.1.0
 
-# --- The groups: files (globs from the workspace root), function filter, tests. ----------
+# --- The groups: files (globs from the workspace root), mutants left out, tests. ---------
 GROUPS_IN_ORDER=(repair figures report schedule selection geometry checkers loaders apply)
-declare -A FILES RE EXCLUDE TESTS ARGS
+declare -A FILES EXCLUDE TESTS ARGS
 # Judged by the crate's own tests where they reach the code (a mutant then rebuilds one
 # crate, not the workspace above it); by the integration tests of the facade otherwise.
 FILES[repair]="htn-exec/src/repair.rs htn-exec/src/monitor.rs"
@@ -118,7 +119,6 @@ group_filters() {
     else
         for f in ${FILES[$g]}; do printf '%s\n' --file "$f"; done
     fi
-    [[ -z ${RE[$g]:-} ]] || printf '%s\n' --re "${RE[$g]}"
     [[ -z ${EXCLUDE[$g]:-} ]] || printf '%s\n' --exclude-re "${EXCLUDE[$g]}"
 }
 
@@ -197,8 +197,8 @@ if ! cargo mutants --version 2>/dev/null | grep -q "$MUTANTS_VERSION"; then
     cargo install --locked cargo-mutants --version "$MUTANTS_VERSION"
 fi
 
-# The tree copy: files git knows (tracked or not ignored), mtimes kept so that cargo
-# rebuilds only what changed since the last run; files gone from the source go here too.
+# The tree copy: the files git knows (tracked or not ignored); files gone from the source
+# go from the copy too.
 sync_tree() {
     local tree=$TREE
     mkdir -p "$tree"

@@ -127,34 +127,31 @@ impl Operator for Photo {
 }
 static PHOTO: TaskDef = TaskDef::operator::<Photo>();
 
+/// A decomposition of a one-key task into the subtasks `subtasks` writes, for any key.
+const fn on_the_key(label: &'static str, subtasks: fn(&[Sym], &mut NetworkBuilder)) -> DecompositionDef {
+    DecompositionDef {
+        label,
+        variables: 1,
+        bindings: |args, _, out| out.push(args),
+        subtasks,
+        order_by: None,
+        literals: &[],
+        diagnose: None,
+    }
+}
+
 /// `(again k)`: itself again (in the same state: a loop), or else show `k`.
 struct Again;
 impl Method for Again {
     const NAME: &'static str = "again";
     const PARAMS: &'static [ObjectType] = &[KEY];
     const DECOMPOSITIONS: &'static [DecompositionDef] = &[
-        DecompositionDef {
-            label: "itself",
-            variables: 1,
-            bindings: |args, _, out| out.push(args),
-            subtasks: |b, net| {
-                net.task(&AGAIN, &[b[0]]);
-            },
-            order_by: None,
-            literals: &[],
-            diagnose: None,
-        },
-        DecompositionDef {
-            label: "show",
-            variables: 1,
-            bindings: |args, _, out| out.push(args),
-            subtasks: |b, net| {
-                net.task(&SHOW, &[b[0]]);
-            },
-            order_by: None,
-            literals: &[],
-            diagnose: None,
-        },
+        on_the_key("itself", |b, net| {
+            net.task(&AGAIN, &[b[0]]);
+        }),
+        on_the_key("show", |b, net| {
+            net.task(&SHOW, &[b[0]]);
+        }),
     ];
 }
 static AGAIN: TaskDef = TaskDef::method::<Again>();
@@ -164,17 +161,9 @@ struct Around;
 impl Method for Around {
     const NAME: &'static str = "around";
     const PARAMS: &'static [ObjectType] = &[KEY];
-    const DECOMPOSITIONS: &'static [DecompositionDef] = &[DecompositionDef {
-        label: "again",
-        variables: 1,
-        bindings: |args, _, out| out.push(args),
-        subtasks: |b, net| {
-            net.task(&AGAIN, &[b[0]]);
-        },
-        order_by: None,
-        literals: &[],
-        diagnose: None,
-    }];
+    const DECOMPOSITIONS: &'static [DecompositionDef] = &[on_the_key("again", |b, net| {
+        net.task(&AGAIN, &[b[0]]);
+    })];
 }
 static AROUND: TaskDef = TaskDef::method::<Around>();
 
