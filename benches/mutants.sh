@@ -126,8 +126,10 @@ group_filters() {
 list_group() {
     local g=$1
     mapfile -t filters < <(group_filters "$g")
+    # cargo-mutants' own words when it refuses (a diff out of date with the tree, say).
     cargo mutants --list --workspace "${filters[@]}" "${extra[@]}" \
-        ${diff_file:+--in-diff "$diff_file"} 2>/dev/null
+        ${diff_file:+--in-diff "$diff_file"} 2>"$SCRATCH/list.err" ||
+        { echo "mutants.sh: cargo-mutants cannot list group $g:" >&2; cat "$SCRATCH/list.err" >&2; return 1; }
 }
 
 # The per-file table, from the ledgers, restricted to the mutants that exist now.
