@@ -277,3 +277,34 @@ fn crossing_robots_wait_for_each_other() {
     assert!(after > before, "the wait costs time: {before} -> {after}");
     check_apart(&steps, &geo).expect("apart");
 }
+
+/// A mission random testing found (four robots, eight steps) on which waits used to
+/// chase each other past the limit.
+#[test]
+fn four_robots_on_a_found_mission_are_kept_apart() {
+    let m = Mission {
+        robots: vec![
+            (0.31815965318450923, 0.573016671219676),
+            (0.6894160904626735, 1.2363806830212583),
+            (0.5809321745620094, 0.7918179601986192),
+            (0.6057660778403148, 0.6372399483398067),
+        ],
+        spots: vec![
+            (7, 0.9148658185367329, -0.6031339023044384),
+            (8, -1.0160669802179092, 0.9002381234316625),
+            (9, -0.8723061803659832, -0.5997364210837993),
+            (11, -0.08849287121714672, -0.8884324081789758),
+            (13, 0.31843891585949224, -0.8480203286804845),
+            (14, 1.3836709356259276, 1.1117961555400873),
+        ],
+        tasks: vec![(1, 0, None), (1, 1, None), (1, 2, Some(3)), (2, 3, None), (2, 4, None), (3, 5, Some(0))],
+    };
+    let (mut steps, geo, mut state) = plan(&m);
+    // r0 passes r1's last spot before r1 stands there, and reaches r3's spot after r3
+    // left it, which r3 does once r1 has visited: a wait of r1 for r0 delays r3, and
+    // a wait of r0 for r3 makes r0 late for r1. Only going round ends it.
+    let done = resolve(&mut steps, &geo, &mut state, &MeetConfig::default()).expect("resolved");
+    assert!(!done.detours.is_empty(), "a detour: {done:?}");
+    check_order(&steps).expect("in order");
+    check_apart(&steps, &geo).expect("apart");
+}

@@ -297,20 +297,15 @@ struct Probe {
 }
 
 impl Tracks {
-    /// Whether disks `d` and `other` keep `probe.margin` apart from `from` until the
-    /// next step of `d` after `step` starts (its last: for good) once `steps` are
-    /// scheduled with `not_before`; `steps` keep their times.
-    #[allow(clippy::too_many_arguments)]
-    fn apart_after(
+    /// These tracks with the times `steps` get when scheduled with `not_before`;
+    /// `steps` keep their times.
+    fn rescheduled(
         &self,
         steps: &mut [Step<Trajectory>],
         state: &mut State,
         separation: f64,
         not_before: &[f64],
-        (d, other, step): (usize, usize, usize),
-        probe: &Probe,
-        from: f64,
-    ) -> bool {
+    ) -> Self {
         let before: Vec<(f64, f64)> = steps.iter().map(|s| (s.start, s.end)).collect();
         schedule_after(steps, state, separation, not_before);
         let mut trial = self.clone();
@@ -319,14 +314,29 @@ impl Tracks {
             s.start = start;
             s.end = end;
         }
-        let next = trial.moves[d].iter().find(|m| m.step > step).map(|m| trial.steps[m.step].0);
-        let stop = next.unwrap_or_else(|| trial.horizon());
-        let reach = trial.disks[d].radius + trial.disks[other].radius + probe.margin;
+        trial
+    }
+
+    /// Whether disks `d` and `other` keep `probe.margin` apart from `from` until the
+    /// next step of `d` after `step` starts (its last: for good).
+    fn apart_until_next(&self, (d, other, step): (usize, usize, usize), probe: &Probe, from: f64) -> bool {
+        let next = self.moves[d].iter().find(|m| m.step > step).map(|m| self.steps[m.step].0);
+        let stop = next.unwrap_or_else(|| self.horizon());
+        let reach = self.disks[d].radius + self.disks[other].radius + probe.margin;
         let samples = ((stop - from).max(0.0) / probe.dt).ceil() as usize;
         (0..=samples).all(|i| {
             let t = (from + i as f64 * probe.dt).min(stop);
-            (trial.position(d, t) - trial.position(other, t)).norm() >= reach
+            (self.position(d, t) - self.position(other, t)).norm() >= reach
         })
+    }
+
+    /// The disks some step of which starts at another time in `other` than here.
+    fn moved_in(&self, other: &Self) -> Vec<bool> {
+        let mut moved = vec![false; self.disks.len()];
+        for (d, list) in self.moves.iter().enumerate() {
+            moved[d] = list.iter().any(|m| self.steps[m.step].0 != other.steps[m.step].0);
+        }
+        moved
     }
 }
 
@@ -436,17 +446,24 @@ pub fn resolve(
     // avoids them all.
     let mut around: Vec<Vec<(usize, Point2<f64>)>> = vec![Vec::new(); steps.len()];
     let limit = config.waits_per_step.max(1) * steps.len().max(1);
+    // The waits made, as (the disk that waits, the one it lets pass, the step held).
+    let mut kept: Vec<(usize, usize, usize)> = Vec::new();
     let mut from = 0.0;
     while let Some(c) = tracks.first_conflict(from, tracks.sampling(margin), margin) {
         if done.waits.len() + done.detours.len() >= limit {
             return Err(MeetError::TooManyWaits { waits: done.waits.len() + done.detours.len() });
         }
-        let dt = tracks.sampling(margin);
+        let probe = Probe { dt: tracks.sampling(margin), margin, quantum };
         let (a, b) = c.disks;
         // Past the horizon plus the longest step, the other robot stands still for good
         // and no longer wait helps.
         let longest = steps.iter().map(|s| s.end - s.start).fold(0.0, f64::max);
+        // The shortest wait that keeps every wait made so far good, and the shortest
+        // that may undo one. A wait that only holds for its pair can chase the others
+        // for ever: one robot waits for a second, whose wait delays a third (through a
+        // step that reads what the second makes true), whom the first was waiting for.
         let mut best: Option<(f64, usize, usize, usize)> = None;
+        let mut undoing: Option<(f64, usize, usize, usize)> = None;
         for (d, other) in [(a, b), (b, a)] {
             // The robot moving now, or the one standing in the way, held back before it
             // came there.
@@ -455,44 +472,41 @@ pub fn resolve(
             for k in moving.into_iter().chain(arrived) {
                 let start = tracks.steps[tracks.moves[d][k].step].0;
                 let most = (tracks.horizon() - start).max(0.0) + longest + quantum;
-                let wait = tracks.least_wait(d, k, other, &Probe { dt, margin, quantum }, most);
-                if let Some((w, _)) = wait
-                    && best.is_none_or(|(bw, ..)| w < bw)
-                {
-                    // The wait was found with the other robot's track as it is; what the
-                    // other does may depend on the step held back, and move with it: the
-                    // wait holds if, rescheduled, the two keep apart until `d`'s next
-                    // step (for good after its last).
-                    let step = tracks.moves[d][k].step;
-                    let mut trial = not_before.clone();
-                    trial[step] = steps[step].start + w;
-                    if tracks.apart_after(
-                        steps,
-                        state,
-                        config.separation,
-                        &trial,
-                        (d, other, step),
-                        &Probe { dt, margin, quantum },
-                        from,
-                    ) {
-                        best = Some((w, d, other, k));
-                    }
+                let Some((w, _)) = tracks.least_wait(d, k, other, &probe, most) else { continue };
+                if best.is_some_and(|(bw, ..)| bw <= w) {
+                    continue;
+                }
+                // The wait was found with the other robot's track as it is; what the
+                // other does may depend on the step held back, and move with it: the
+                // wait holds if, rescheduled, the two keep apart until `d`'s next step
+                // (for good after its last).
+                let step = tracks.moves[d][k].step;
+                let mut held = not_before.clone();
+                held[step] = steps[step].start + w;
+                let trial = tracks.rescheduled(steps, state, config.separation, &held);
+                if !trial.apart_until_next((d, other, step), &probe, from) {
+                    continue;
+                }
+                let moved = trial.moved_in(&tracks);
+                let keeps = kept
+                    .iter()
+                    .filter(|(wd, wo, _)| moved[*wd] || moved[*wo])
+                    .all(|&(wd, wo, ws)| trial.apart_until_next((wd, wo, ws), &probe, trial.steps[ws].0));
+                if keeps {
+                    best = Some((w, d, other, k));
+                } else if undoing.is_none_or(|(uw, ..)| w < uw) {
+                    undoing = Some((w, d, other, k));
                 }
             }
         }
         let before: Vec<f64> = steps.iter().map(|s| s.start).collect();
-        if let Some((seconds, d, other, k)) = best {
-            let step = tracks.moves[d][k].step;
-            not_before[step] = steps[step].start + seconds;
-            done.waits.push(Wait {
-                step,
-                robot: disks[d].robot,
-                other: disks[other].robot,
-                seconds,
-                time: c.time,
-            });
+        // With no wait that keeps the others good, the moving robot goes round the one
+        // in its way; with no way round either, a wait that may undo an earlier one is
+        // still better than none.
+        let detour = if best.is_some() {
+            None
         } else {
-            let detour = [(a, b), (b, a)].into_iter().find_map(|(d, other)| {
+            [(a, b), (b, a)].into_iter().find_map(|(d, other)| {
                 let k = tracks.moving_at(d, c.time)?;
                 let step = tracks.moves[d][k].step;
                 // Round where the other stands now, or, moving, where it stops next, or
@@ -509,16 +523,29 @@ pub fn resolve(
                 let longer = go_round(geo, &mut steps[step], &blockers)?;
                 around[step].push((other, at));
                 Some(Detour { step, robot: disks[d].robot, other: disks[other].robot, longer })
+            })
+        };
+        let wait = best.or(undoing.filter(|_| detour.is_none()));
+        if let Some((seconds, d, other, k)) = wait {
+            let step = tracks.moves[d][k].step;
+            not_before[step] = steps[step].start + seconds;
+            kept.push((d, other, step));
+            done.waits.push(Wait {
+                step,
+                robot: disks[d].robot,
+                other: disks[other].robot,
+                seconds,
+                time: c.time,
             });
-            let Some(detour) = detour else {
-                return Err(MeetError::Blocked { a: disks[a].robot, b: disks[b].robot, time: c.time });
-            };
+        } else if let Some(detour) = detour {
             done.detours.push(detour);
+        } else {
+            return Err(MeetError::Blocked { a: disks[a].robot, b: disks[b].robot, time: c.time });
         }
         schedule_after(steps, state, config.separation, &not_before);
         // Later steps only start later: nothing before the earliest change moved (a
         // detour changes its step's motion, from its start).
-        let replanned = done.detours.last().filter(|_| best.is_none()).map(|d| before[d.step]);
+        let replanned = detour.map(|d| before[d.step]);
         from = before
             .iter()
             .zip(steps.iter())
@@ -526,7 +553,7 @@ pub fn resolve(
             .map(|(old, _)| *old)
             .chain(replanned)
             .fold(c.time, f64::min);
-        if best.is_some() {
+        if wait.is_some() {
             tracks.retime(steps);
         } else {
             tracks = Tracks::new(steps, &disks);
