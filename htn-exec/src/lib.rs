@@ -181,6 +181,10 @@ pub struct Executor<'a> {
     /// Also replan from scratch at each event, timed, for comparison ([`Repair::replan`]).
     pub compare: bool,
     executed: Vec<Executed>,
+    /// A step failed without its effects and no revision has mended that yet: the
+    /// monitor's next watch reports it (once: later watches look at the plan that
+    /// redoes it).
+    pub(crate) failure_to_mend: bool,
     /// The time a repair's searches may take, when bounded ([`Executive::with_budget`]).
     budget: Option<std::time::Duration>,
 }
@@ -224,6 +228,20 @@ pub fn planner_on(world: &World, problem: &Problem) -> Result<GeometricPlanner, 
     Ok(geo)
 }
 
+/// A path planner on `world` for `problem`, sharing `like`'s graphs where `world` has the
+/// same free space, its history fresh: what a new planner of a world that changed only
+/// in its robots costs without building a graph again.
+pub fn planner_like(
+    like: &GeometricPlanner,
+    world: &World,
+    problem: &Problem,
+) -> Result<GeometricPlanner, ExecuteError> {
+    let geo = GeometricPlanner::new(like.geo.on_world(world.clone()), problem)?;
+    // A graph that cannot be built shows up as the requests' refusals, named there.
+    let _ = geo.geo.prepare();
+    Ok(geo)
+}
+
 /// The tasks of a network, in order.
 fn tasks_of(network: &htn_core::Network) -> Vec<Task> {
     network.tasks().into_iter().cloned().collect()
@@ -249,6 +267,7 @@ impl<'a> Executor<'a> {
             done: 0,
             goals: tasks_of(&mission.problem.tasks),
             fresh: Vec::new(),
+            failure_to_mend: false,
             compare: false,
             executed: Vec::new(),
             budget: None,
@@ -339,7 +358,7 @@ impl<'a> Executor<'a> {
         self.world =
             World::new(spec).map_err(|source| ExecuteError::World { event: event.describe(), source })?;
         // The robots keep their poses, the world under them changes.
-        self.geo = planner_on(&self.world, &self.mission.problem)?;
+        self.geo = planner_like(&self.geo, &self.world, &self.mission.problem)?;
         Ok(())
     }
 

@@ -91,7 +91,8 @@ pub fn watch(ex: &mut Executor<'_>) -> Watch {
     let fresh = ex.fresh.join("`, `");
     let names: Vec<String> = ex.remaining().iter().map(|s| ex.name(s)).collect();
     // A step that failed without its effects stays first in the plan, to redo.
-    if let Some(last) = ex.executed_log().last()
+    if ex.failure_to_mend
+        && let Some(last) = ex.executed_log().last()
         && last.ran == Ran::Failed
         && names.first() == Some(&last.action)
     {

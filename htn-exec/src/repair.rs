@@ -12,7 +12,7 @@ use htn_core::{Failure, Network, Plan, Planner, Problem, Step, Task, TaskBody, T
 use thiserror::Error;
 
 use super::monitor::{Finding, Graphs, Watch, graphs, reusable};
-use super::{ExecuteError, Executor, planner_on};
+use super::{ExecuteError, Executor, planner_like};
 use htn_geo::geometric::{InterfaceError, Poses, Trajectory};
 
 /// How a plan was mended.
@@ -482,7 +482,7 @@ fn advice(ex: &Executor<'_>, old: &[Step<Trajectory>], new: Option<&Plan<Traject
 /// fresh path planner of the current world (every request asked again), their motions
 /// free of the world's obstacles, and every goal covered by the tree.
 pub fn check(ex: &Executor<'_>) -> Result<(), RepairError> {
-    let mut fresh = planner_on(&ex.world, &ex.mission().problem)?;
+    let mut fresh = planner_like(&ex.geo, &ex.world, &ex.mission().problem)?;
     let (mut state, mut poses) = (ex.state.clone(), ex.poses.clone());
     let objects = &ex.mission().problem.objects;
     let steps = ex.remaining();

@@ -58,6 +58,6 @@ mod stdio;
 mod ws;
 
 pub use journal::{Journal, JournalError};
-pub use session::{Conn, Session};
+pub use session::{Conn, REPAIRS_KEPT, Session};
 pub use stdio::serve_stdio;
 pub use ws::{MAX_CONNECTIONS, serve_listen};

@@ -10,6 +10,9 @@ use serde_json::{Map, Value, json};
 use crate::journal::{Entry, Journal, JournalError};
 use crate::protocol::{self, Message, PROTOCOL, ProtocolError, Request};
 
+/// How many of the executive's latest repair records a session keeps.
+pub const REPAIRS_KEPT: usize = 64;
+
 /// A connection, as the transport numbers it.
 pub type Conn = u64;
 
@@ -19,8 +22,8 @@ pub struct Session<'a> {
     mission: String,
     journal: Option<Journal>,
     /// The ack of every id whose message changed the mission (answered again, not applied
-    /// again, when the id comes back).
-    acks: HashMap<String, Value>,
+    /// again, when the id comes back), as sent: a text is a tenth of a `Value`'s memory.
+    acks: HashMap<String, Box<str>>,
     subscribers: BTreeSet<Conn>,
     finished_sent: bool,
 }
@@ -32,10 +35,12 @@ struct Applied {
 }
 
 impl<'a> Session<'a> {
-    /// A session of `exec` for the mission named `mission`, without a journal.
+    /// A session of `exec` for the mission named `mission`, without a journal. It keeps
+    /// the latest [`REPAIRS_KEPT`] repair records of `exec` only: every revision is
+    /// pushed and journaled, and a server runs for as long as its mission does.
     pub fn new(exec: Executive<'a>, mission: &str) -> Self {
         Self {
-            exec,
+            exec: exec.with_repairs_kept(REPAIRS_KEPT),
             mission: mission.to_owned(),
             journal: None,
             acks: HashMap::new(),
@@ -84,7 +89,7 @@ impl<'a> Session<'a> {
                     })?;
                     let applied =
                         self.apply(0, &message).map_err(|e| diverged(line, format!("refused now: {e}")))?;
-                    self.acks.insert(message.id.to_string(), applied.ack);
+                    self.acks.insert(message.id.to_string(), applied.ack.to_string().into());
                     expected = applied.pushes.into_iter().filter(is_revision).collect();
                     expected.reverse();
                 }
@@ -132,7 +137,7 @@ impl<'a> Session<'a> {
                 let e = ProtocolError::Executive(htn_exec::executive::ExecutiveError::Stopped(e.to_string()));
                 return vec![(conn, protocol::error(Some(&message.id), &e).to_string())];
             }
-            self.acks.insert(message.id.to_string(), applied.ack.clone());
+            self.acks.insert(message.id.to_string(), applied.ack.to_string().into());
         }
         // The pushes first: a client that reads up to its ack has seen all they caused.
         let mut out = Vec::new();

@@ -10,12 +10,15 @@
 //! ```text
 //! cargo bench -p htn-support --bench soak
 //! HTN_SOAK_MESSAGES=2000 HTN_SOAK_RATE=400 HTN_SOAK_SUBSCRIBERS=10 cargo bench -p htn-support --bench soak
+//! HTN_SOAK_ROCKS=0 cargo bench -p htn-support --bench soak   # no rocks: the world stays as it is
 //! ```
 //!
 //! The observations: a robot slower by a factor of 1 (a change that changes nothing, so
 //! that every one costs a whole watch and repair without the world filling up), and one
-//! in 50 a small rock at a random place of the map (some block a step to come, some are
-//! refused as they cover a robot). Never run by CI: it takes a minute.
+//! in 50 (`HTN_SOAK_ROCKS`; 0: none) a small rock at a random place of the map (some
+//! block a step to come, some are refused as they cover a robot). Each rock makes the
+//! world, and so its graphs, larger for good: the memory that grows with the rocks is
+//! the world's, the rest the server's. Never run by CI: it takes a minute.
 
 use std::net::{TcpListener, TcpStream};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -132,7 +135,10 @@ fn main() {
                 let mut ws = connect(&addr);
                 ws.get_ref().set_read_timeout(Some(Duration::from_millis(200))).unwrap();
                 ws.send(Frame::text(r#"{"type":"subscribe","id":"s"}"#)).unwrap();
-                let mut got = Vec::new();
+                // Room for every revision, written once (resident from the start): the
+                // memory measured grows with the server, not with this record.
+                let mut got = vec![(0, Instant::now()); messages as usize];
+                got.clear();
                 let started = Instant::now();
                 loop {
                     if let Some(v) = read(&mut ws)
@@ -157,7 +163,6 @@ fn main() {
         }
         // Let the subscribers subscribe.
         std::thread::sleep(Duration::from_millis(500));
-        memory[0].1 = rss_kb();
         let sent = drive(&addr, &robots, messages, rate, &mut memory);
         let last = sent.revision_sent.last().map_or(0, |r| r.0);
         last_revision.store(last, Ordering::Relaxed);
@@ -179,7 +184,15 @@ fn drive(
     memory: &mut Vec<(&'static str, u64)>,
 ) -> Sent {
     let mut ws = connect(addr);
-    let mut sent = Sent::default();
+    // Written once, as the subscribers' records are.
+    let mut sent = Sent {
+        revision_sent: vec![(0, Instant::now()); messages as usize],
+        acked: vec![0.0; messages as usize],
+        ..Sent::default()
+    };
+    sent.revision_sent.clear();
+    sent.acked.clear();
+    memory[0].1 = rss_kb();
     let mut next_id = 0u64;
     let mut flying: Vec<(u64, String, f64)> = Vec::new();
     let mut to_start: Vec<u64> = Vec::new();
@@ -248,6 +261,7 @@ fn drive(
     if let Some((p, _)) = exchange(&mut ws, json!({"type": "subscribe"}), &mut sent) {
         on(&p, &mut flying, &mut to_start, &mut finished);
     }
+    let rocks = setting("HTN_SOAK_ROCKS", 50);
     let mut quarter = 1;
     while sent.observations + sent.reports < messages && started.elapsed() < DEADLINE {
         let done = sent.observations + sent.reports;
@@ -263,9 +277,9 @@ fn drive(
             let (step, robot, _) = flying.remove(i);
             sent.reports += 1;
             json!({"type": "report", "robot": robot, "step": step, "status": "done", "time": now})
-        } else if finished || done % 2 == 0 {
+        } else if finished || done.is_multiple_of(2) {
             sent.observations += 1;
-            let event = if sent.observations % 50 == 0 {
+            let event = if rocks > 0 && sent.observations.is_multiple_of(rocks) {
                 let (x, y) = (1.0 + rng.unit() * 20.0, 1.0 + rng.unit() * 13.0);
                 json!({"kind": "obstacle", "name": format!("rock {}", sent.observations),
                        "vertices": [[x, y], [x + 0.2, y], [x + 0.2, y + 0.2], [x, y + 0.2]]})

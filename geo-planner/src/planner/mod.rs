@@ -65,6 +65,52 @@ impl GeoPlanner {
         }
     }
 
+    /// A planner of `world` with this one's configuration and a fresh history, sharing
+    /// this one's graphs and meshes when `world` has the same bounds and obstacles (its
+    /// robots or places changed, not the free space): a robot slowed down, or a check
+    /// on a planner that must not answer from this one's history, builds no graph again.
+    ///
+    /// ```
+    /// use geo_planner::{GeoPlanner, Pose, Robot, World};
+    /// use nalgebra::Point2;
+    ///
+    /// let p = Point2::new;
+    /// let world = World::builder(p(0.0, 0.0), p(20.0, 20.0))
+    ///     .rectangle("block", p(8.0, 8.0), p(12.0, 12.0))
+    ///     .robot(Robot::new("r1", 0.5, 1.0, Pose::new(p(2.0, 2.0), 0.0)))
+    ///     .build()?;
+    /// let planner = GeoPlanner::new(world.clone());
+    /// planner.prepare()?;
+    /// let mut spec = world.spec().clone();
+    /// spec.robots[0].max_speed = 0.5;
+    /// let slower = planner.on_world(World::new(spec)?);
+    /// assert_eq!(slower.world().robot("r1").map(|r| r.max_speed), Some(0.5));
+    /// slower.prepare()?;
+    /// assert_eq!(slower.stats().graph_builds, 0, "the graph is shared");
+    ///
+    /// // A rock changes the free space: its planner builds its own graph.
+    /// let mut spec = world.spec().clone();
+    /// spec.obstacles.push(geo_planner::world::Obstacle {
+    ///     name: Some("rock".into()),
+    ///     vertices: vec![p(15.0, 15.0), p(16.0, 15.0), p(16.0, 16.0)],
+    /// });
+    /// let rocky = planner.on_world(World::new(spec)?);
+    /// rocky.prepare()?;
+    /// assert_eq!(rocky.stats().graph_builds, 1);
+    /// assert!(rocky.graph_for("r1")?.node_count() > planner.graph_for("r1")?.node_count());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn on_world(&self, world: World) -> Self {
+        let planner = Self::with_config(world, self.config);
+        if planner.world.bounds() == self.world.bounds()
+            && planner.world.obstacles() == self.world.obstacles()
+        {
+            *lock(&planner.graphs) = lock(&self.graphs).clone();
+            *lock(&planner.meshes) = lock(&self.meshes).clone();
+        }
+        planner
+    }
+
     /// The world.
     pub fn world(&self) -> &World {
         &self.world

@@ -59,6 +59,7 @@ impl Executive<'_> {
         let view = StepView { status: Status::Failed, end: self.time, ..self.view(&step, &slot) };
         self.dropped.push(view);
         let start = slot.start.unwrap_or(self.time);
+        self.ex.failure_to_mend |= ran == Ran::Failed;
         self.ex.executed.push(Executed { action: self.ex.name(&step), start, end: self.time, ran });
         let last = self.ex.done - 1;
         self.move_step(k, last);

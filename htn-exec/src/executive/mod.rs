@@ -116,6 +116,8 @@ pub struct Executive<'a> {
     tolerance: f64,
     stopped: Option<String>,
     repairs: Vec<Repair>,
+    /// How many of the latest repairs `repairs` keeps.
+    repairs_kept: usize,
     /// The steps each step waits for ([`Executive::depend`]).
     preds: std::collections::HashMap<StepId, Vec<StepId>>,
 }
@@ -149,6 +151,7 @@ impl<'a> Executive<'a> {
             tolerance: 0.5,
             stopped: None,
             repairs: Vec::new(),
+            repairs_kept: usize::MAX,
             preds: std::collections::HashMap::new(),
         };
         exec.depend();
@@ -166,6 +169,22 @@ impl<'a> Executive<'a> {
     pub fn with_budget(mut self, budget: Duration) -> Self {
         self.ex.budget = Some(budget);
         self
+    }
+
+    /// The same keeping only the latest `n` repair records ([`Executive::repairs`]; at
+    /// least one): what a long-running server needs, whose revisions are journaled and
+    /// pushed, not read back. By default every one is kept, as a simulation's
+    /// [`Run`](crate::Run) reports them all.
+    pub fn with_repairs_kept(mut self, n: usize) -> Self {
+        self.repairs_kept = n.max(1);
+        self.keep_latest_repairs();
+        self
+    }
+
+    /// Drops the oldest repair records beyond [`Executive::with_repairs_kept`]'s count.
+    pub(super) fn keep_latest_repairs(&mut self) {
+        let over = self.repairs.len().saturating_sub(self.repairs_kept);
+        self.repairs.drain(..over);
     }
 
     /// Also replans from scratch at each revision, timed, for comparison
@@ -189,7 +208,8 @@ impl<'a> Executive<'a> {
         &self.ex
     }
 
-    /// Every repair so far, one per revision.
+    /// The repairs so far, one per revision, oldest first (the latest ones only, past
+    /// [`Executive::with_repairs_kept`]'s count).
     pub fn repairs(&self) -> &[Repair] {
         &self.repairs
     }

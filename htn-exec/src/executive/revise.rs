@@ -7,7 +7,7 @@ use htn_core::{Step, Sym};
 use htn_geo::geometric::Trajectory;
 
 use super::{Executive, Slot, Status, StepId, UNNAMED};
-use crate::{Strategy, monitor, planner_on, repair};
+use crate::{Strategy, monitor, planner_like, repair};
 
 /// A new plan: which pending steps it kept, removed and added, and why.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -75,7 +75,7 @@ impl Executive<'_> {
         // When compared, replanning and the repair each get a fresh path planner of the
         // current world: neither is answered from the other's history.
         let compared = if self.ex.compare {
-            let fresh = |ex: &crate::Executor<'_>| planner_on(&ex.world, &ex.mission().problem);
+            let fresh = |ex: &crate::Executor<'_>| planner_like(&ex.geo, &ex.world, &ex.mission().problem);
             match fresh(&self.ex) {
                 Ok(geo) => {
                     self.ex.geo = geo;
@@ -97,6 +97,7 @@ impl Executive<'_> {
         // keeps its result, that work is the repair's, so it is counted in.
         let watched = watching.elapsed();
         let mut mended = repair::repair(&mut self.ex, &watch);
+        self.ex.failure_to_mend = false;
         mended.replan = compared;
         mended.elapsed += watched;
         self.ex.fresh.clear();
@@ -104,6 +105,7 @@ impl Executive<'_> {
             let reason = format!("{what}: {}", mended.explanation);
             self.stopped = Some(reason.clone());
             self.repairs.push(mended);
+            self.keep_latest_repairs();
             return Revised::Failed { reason };
         }
         // Ids: a new pending step takes the id of the first old one with its action and
@@ -175,6 +177,7 @@ impl Executive<'_> {
             valid: mended.valid.is_ok(),
         };
         self.repairs.push(mended);
+        self.keep_latest_repairs();
         Revised::Revision(revision)
     }
 

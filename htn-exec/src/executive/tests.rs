@@ -207,3 +207,28 @@ fn a_cancelled_goal_loses_its_pending_steps() {
     assert_eq!(rev.robots, ["r2"]);
     assert_eq!(statuses(&exec), [(0, Status::Dispatched), (1, Status::Pending), (2, Status::Dispatched)]);
 }
+
+#[test]
+fn a_server_keeps_the_latest_repairs_only_and_a_slower_robot_builds_no_graph() {
+    let m = mission();
+    let mut exec = Executive::new(&m).unwrap().with_repairs_kept(2);
+    exec.dispatch(0.0).unwrap();
+    assert_eq!(exec.executor().geo.geo.stats().graph_builds, 1, "one radius, one graph");
+    // Revision 1 mends a failure; 2 and 3 follow r1 slowed down twice.
+    exec.report(&report("r2", 2, Reported::Started, 1.0)).unwrap();
+    let failed = Report { pose: Some([20.0, 10.0, 0.0]), ..report("r2", 2, Reported::Failed, 5.0) };
+    let Some(Revised::Revision(_)) = exec.report(&failed).unwrap() else { panic!("mended") };
+    let failure = exec.repairs()[0].explanation.clone();
+    for (i, factor) in [1.5, 2.0].into_iter().enumerate() {
+        let slower = Observation::Delay { robot: "r1".to_owned(), factor };
+        let Revised::Revision(rev) = exec.observe(6.0 + i as f64, &slower).unwrap() else { panic!("mended") };
+        assert_eq!(rev.revision, i as u64 + 2, "{rev:?}");
+    }
+    let kept: Vec<&str> = exec.repairs().iter().map(|r| r.explanation.as_str()).collect();
+    assert_ne!(failure, kept[0], "{kept:?}");
+    assert_eq!(kept, ["no step broken: every remaining step kept"; 2], "the failure's record is gone");
+    assert_eq!(exec.executor().geo.geo.world().robot("r1").map(|r| r.max_speed), Some(2.0 / 1.5 / 2.0));
+    // The planners of the slower worlds (each with a fresh history) share the first
+    // one's graph: they built none.
+    assert_eq!(exec.executor().geo.geo.stats().graph_builds, 0);
+}
