@@ -185,6 +185,9 @@ pub struct Executor<'a> {
     /// monitor's next watch reports it (once: later watches look at the plan that
     /// redoes it).
     pub(crate) failure_to_mend: bool,
+    /// The tasks that arrived during execution, with their utilities, in order: what
+    /// may be dropped when not all fit (the mission's own tasks may not).
+    pub(crate) arrived: Vec<(Task, f64)>,
     /// The time a repair's searches may take, when bounded ([`Executive::with_budget`]).
     budget: Option<std::time::Duration>,
 }
@@ -268,6 +271,7 @@ impl<'a> Executor<'a> {
             goals: tasks_of(&mission.problem.tasks),
             fresh: Vec::new(),
             failure_to_mend: false,
+            arrived: Vec::new(),
             compare: false,
             executed: Vec::new(),
             budget: None,
@@ -348,9 +352,10 @@ impl<'a> Executor<'a> {
                 };
                 r.max_speed /= factor;
             }
-            Event::Goal { task, .. } => {
+            Event::Goal { task, utility, .. } => {
                 let task = self.goal_task(event, task)?;
-                self.goals.push(task);
+                self.goals.push(task.clone());
+                self.arrived.push((task, utility.unwrap_or(1.0)));
                 return Ok(());
             }
             Event::Fail { .. } => return Ok(()),

@@ -81,6 +81,9 @@ impl From<ExecuteError> for RepairError {
 pub struct Repair {
     /// How.
     pub strategy: Strategy,
+    /// The tasks that arrived during execution and were dropped because not all fit
+    /// (the least worth first), as plans print tasks: `(photo_at D)`.
+    pub dropped: Vec<String>,
     /// The monitor's remarks.
     pub findings: Vec<Finding>,
     /// What broke and what was done, in words.
@@ -295,11 +298,22 @@ fn joined(ex: &Executor<'_>, remaining: Vec<Step<Trajectory>>, tree: Vec<TreeChi
 /// The rest of `ex`'s plan re-planned from scratch (every unexecuted subtree and every
 /// new goal, in plan order), with the tree's executed part kept.
 pub fn replan(ex: &mut Executor<'_>) -> Result<Plan<Trajectory>, RepairError> {
+    replan_without(ex, &[])
+}
+
+/// [`replan`] leaving out the untouched subtrees of the tasks `without`.
+fn replan_without(ex: &mut Executor<'_>, without: &[Task]) -> Result<Plan<Trajectory>, RepairError> {
     let done = ex.done;
     let mut tasks = Vec::new();
     frontier(&ex.plan.tree, &ex.plan, done, &mut tasks);
     tasks.sort_by_key(|(first, _)| *first);
     let mut tasks: Vec<Task> = tasks.into_iter().map(|(_, t)| t).collect();
+    // A dropped task's untouched subtree goes with it.
+    for gone in without {
+        if let Some(i) = tasks.iter().position(|t| t == gone) {
+            tasks.remove(i);
+        }
+    }
     tasks.extend(pending(ex));
     let (state, poses) = (ex.state.clone(), ex.poses.clone());
     let sub = plan_tasks(ex, &state, &poses, tasks)?;
@@ -348,7 +362,23 @@ fn subtree(ex: &mut Executor<'_>, graphs: &Graphs, path: &[usize]) -> Option<(Pl
     Some((joined(ex, remaining, tree), node.task.display(objects).to_string()))
 }
 
-/// Mends `ex`'s plan after what `watch` found, installs the result, and says how.
+/// The task that arrived during execution and none of whose steps ran (not planned yet,
+/// or planned and untouched) worth least, the latest of equal worth; `None` when there
+/// is none.
+fn least_worth(ex: &Executor<'_>) -> Option<Task> {
+    let mut untouched = Vec::new();
+    frontier(&ex.plan.tree, &ex.plan, ex.done, &mut untouched);
+    let pending = pending(ex);
+    let droppable = |t: &Task| pending.contains(t) || untouched.iter().any(|(_, u)| u == t);
+    let worth = |i: usize| ex.arrived[i].1;
+    (0..ex.arrived.len())
+        .filter(|&i| droppable(&ex.arrived[i].0))
+        .min_by(|&a, &b| worth(a).total_cmp(&worth(b)).then(b.cmp(&a)))
+        .map(|i| ex.arrived[i].0.clone())
+}
+
+/// Mends `ex`'s plan after what `watch` found, installs the result, and says how: when
+/// not all tasks that arrived fit, the least worth are dropped ([`Repair::dropped`]).
 pub fn repair(ex: &mut Executor<'_>, watch: &Watch) -> Repair {
     let started = Instant::now();
     let old: Vec<Step<Trajectory>> = ex.remaining().to_vec();
@@ -399,10 +429,28 @@ pub fn repair(ex: &mut Executor<'_>, watch: &Watch) -> Repair {
             Err(e) => why = format!("{why}; replanning the rest from scratch finds no plan: {e}"),
         }
     }
+    // New tasks that do not all fit: the least worth first (of equal worth, the latest),
+    // dropped one at a time until the rest plans. The mission's own tasks stay.
+    let (mut dropped, mut gone) = (Vec::new(), Vec::new());
+    while attempt.is_none()
+        && let Some(goal) = least_worth(ex)
+    {
+        dropped.push(goal.display(&ex.mission().problem.objects).to_string());
+        if let Some(i) = ex.goals.iter().rposition(|g| *g == goal) {
+            ex.goals.remove(i);
+        }
+        ex.arrived.retain(|(g, _)| *g != goal);
+        gone.push(goal);
+        match replan_without(ex, &gone) {
+            Ok(plan) => attempt = Some((plan, Strategy::Replanned)),
+            Err(e) => why = format!("{why}; without {}: no plan either: {e}", dropped.join(", ")),
+        }
+    }
     let elapsed = started.elapsed();
     let advice = advice(ex, &old, attempt.as_ref().map(|(p, _)| p));
     let Some((plan, strategy)) = attempt else {
         return Repair {
+            dropped,
             strategy: Strategy::Impossible,
             findings: watch.findings.clone(),
             explanation: why,
@@ -422,16 +470,21 @@ pub fn repair(ex: &mut Executor<'_>, watch: &Watch) -> Repair {
     } else {
         old_assign.iter().filter(|a| new_assign.contains(a)).count() as f64 / old_assign.len() as f64
     };
-    let explanation = match &strategy {
+    let mut explanation = match &strategy {
         Strategy::Kept => format!("{why}: every remaining step kept"),
         Strategy::Subtree(t) => format!("{why}: re-decomposed {t}, the rest kept"),
         Strategy::Appended(t) => format!("new task {t} planned after the remaining steps"),
+        Strategy::Replanned if !dropped.is_empty() => format!("{why}; the rest re-planned from scratch"),
         Strategy::Replanned => format!("{why}: no subtree mends it; the rest re-planned from scratch"),
         Strategy::Impossible => why.clone(),
     };
+    if !dropped.is_empty() {
+        explanation += &format!(" without the new task {}, which did not fit", dropped.join(", "));
+    }
     ex.plan = plan;
     let valid = check(ex);
     Repair {
+        dropped,
         strategy,
         findings: watch.findings.clone(),
         explanation,

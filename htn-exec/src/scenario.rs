@@ -71,6 +71,10 @@ pub enum Event {
         t: f64,
         /// The task's name, then its arguments.
         task: Vec<String>,
+        /// What it is worth beside the other new tasks (default 1): when not all of them
+        /// fit, the least worth is dropped first.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        utility: Option<f64>,
     },
 }
 
@@ -94,7 +98,7 @@ impl Event {
             Event::Delay { t, robot, factor } => format!("{robot} {factor}x slower from {t} s"),
             Event::Fail { action, effects: false } => format!("{action} fails"),
             Event::Fail { action, effects: true } => format!("{action} fails after its effects"),
-            Event::Goal { t, task } => format!("new task ({}) at {t} s", task.join(" ")),
+            Event::Goal { t, task, .. } => format!("new task ({}) at {t} s", task.join(" ")),
         }
     }
 }
@@ -160,6 +164,9 @@ impl Scenario {
                 }
                 Event::Goal { task, .. } if task.is_empty() => {
                     return Err(invalid("goal", "`task` needs a name: [\"photo_at\", \"D\"]".to_owned()));
+                }
+                Event::Goal { utility: Some(u), .. } if !(u.is_finite() && *u >= 0.0) => {
+                    return Err(invalid("goal", format!("`utility = {u}` must be a number, 0 or more")));
                 }
                 _ => {}
             }

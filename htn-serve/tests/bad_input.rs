@@ -188,6 +188,12 @@ fn cases() -> Vec<(String, &'static str, Value, &'static str)> {
             "unknown object `Q`",
         ),
         (
+            observe(r#"{"kind":"goal","task":["look","r1","A"],"utility":-1}"#),
+            "bad_observation",
+            o.clone(),
+            "`utility` must be a number, 0 or more",
+        ),
+        (
             observe(r#"{"kind":"cancel","task":["look","r2","A"]}"#),
             "bad_observation",
             o.clone(),

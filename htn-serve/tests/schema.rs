@@ -39,12 +39,14 @@ fn each_event_kind_schema_has_the_fields_the_parser_reads() {
     let events = schema("observe");
     let kinds = events["properties"]["event"]["oneOf"].as_array().unwrap();
     assert_eq!(kinds.len(), KINDS.len());
-    for ((kind, fields), s) in KINDS.iter().zip(kinds) {
+    for ((kind, fields, optional), s) in KINDS.iter().zip(kinds) {
         assert_eq!(s["properties"]["kind"]["const"], *kind);
-        let all: BTreeSet<String> =
+        let required: BTreeSet<String> =
             std::iter::once(&"kind").chain(fields.iter()).map(|f| f.to_string()).collect();
+        let all: BTreeSet<String> =
+            required.iter().cloned().chain(optional.iter().map(|f| f.to_string())).collect();
         assert_eq!(keys(&s["properties"]), all, "{kind}");
-        assert_eq!(strings(&s["required"]), all, "{kind}");
+        assert_eq!(strings(&s["required"]), required, "{kind}");
     }
 }
 

@@ -208,6 +208,7 @@ pub fn scenario(
                 Some(Event::Goal {
                     t: rng.range(0.0, t.max(1.0) * 0.8),
                     task: vec!["sample_at".to_owned(), p.to_owned()],
+                    utility: None,
                 })
             }
         };

@@ -39,6 +39,10 @@ pub enum Observation {
     Goal {
         /// The task's name, then its arguments.
         task: Vec<String>,
+        /// What it is worth beside the other new tasks (default 1): when not all of them
+        /// fit, the least worth is dropped first.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        utility: Option<f64>,
     },
     /// A task of the mission is no longer wanted: its steps not yet dispatched go.
     Cancel {
@@ -54,7 +58,7 @@ impl Observation {
             Observation::Obstacle { name, vertices } => Event::Obstacle { t, name, vertices },
             Observation::Forbid { name, vertices } => Event::Forbid { t, name, vertices },
             Observation::Delay { robot, factor } => Event::Delay { t, robot, factor },
-            Observation::Goal { task } => Event::Goal { t, task },
+            Observation::Goal { task, utility } => Event::Goal { t, task, utility },
             Observation::Cancel { .. } => return None,
         })
     }
@@ -65,7 +69,7 @@ impl Observation {
             Event::Obstacle { name, vertices, .. } => Observation::Obstacle { name, vertices },
             Event::Forbid { name, vertices, .. } => Observation::Forbid { name, vertices },
             Event::Delay { robot, factor, .. } => Observation::Delay { robot, factor },
-            Event::Goal { task, .. } => Observation::Goal { task },
+            Event::Goal { task, utility, .. } => Observation::Goal { task, utility },
             Event::Fail { .. } => return None,
         })
     }
@@ -82,8 +86,11 @@ impl Observation {
             Observation::Delay { factor, .. } if !(factor.is_finite() && *factor >= 1.0) => {
                 bad("`factor` must be 1 or more (2: half speed)")
             }
-            Observation::Goal { task } | Observation::Cancel { task } if task.is_empty() => {
+            Observation::Goal { task, .. } | Observation::Cancel { task } if task.is_empty() => {
                 bad("`task` needs a name: [\"photo_at\", \"D\"]")
+            }
+            Observation::Goal { utility: Some(u), .. } if !(u.is_finite() && *u >= 0.0) => {
+                bad("`utility` must be a number, 0 or more (default 1)")
             }
             _ => Ok(()),
         }
@@ -104,7 +111,7 @@ impl Executive<'_> {
         self.check_time(time)?;
         let Some(event) = observation.event(time) else {
             let Observation::Cancel { task } = observation else { return Err(ExecutiveError::BadTime(time)) };
-            let goal = Event::Goal { t: time, task: task.clone() };
+            let goal = Event::Goal { t: time, task: task.clone(), utility: None };
             let task = self.ex.goal_task(&goal, task).map_err(observation_error)?;
             let gone = self.cancel(&task)?;
             self.time = time;

@@ -28,6 +28,9 @@ pub struct Revision {
     pub robots: Vec<String>,
     /// What broke and what was done, in words.
     pub explanation: String,
+    /// The new tasks dropped because not all fit, the least worth first (as plans print
+    /// tasks: `(photo_at D)`); they are no longer goals of the mission.
+    pub goals_dropped: Vec<String>,
     /// Whether the new plan passed the independent check (every remaining step replayed
     /// from the committed state on a fresh path planner of the current world, its
     /// motions free, every goal covered), as [`repair::check`] says.
@@ -174,6 +177,7 @@ impl Executive<'_> {
             stability: mended.stability,
             robots,
             explanation,
+            goals_dropped: mended.dropped.clone(),
             valid: mended.valid.is_ok(),
         };
         self.repairs.push(mended);

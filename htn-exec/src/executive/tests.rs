@@ -27,6 +27,11 @@ mod rounds {
 }
 
 fn mission() -> Mission<'static> {
+    mission_with(&[])
+}
+
+/// The mission with more spots (name, x, y) on the map, in no task.
+fn mission_with(extra: &[(&str, f64, f64)]) -> Mission<'static> {
     let mut b = ProblemBuilder::new(&rounds::SCHEMA).unwrap();
     let r1 = b.add_object::<rounds::Rover>("r1").unwrap();
     let r2 = b.add_object::<rounds::Rover>("r2").unwrap();
@@ -36,16 +41,23 @@ fn mission() -> Mission<'static> {
         b.add_task(rounds::look(r, s)).unwrap();
     }
     let p = Point2::new;
-    let world = World::builder(p(0.0, 0.0), p(100.0, 100.0))
+    let mut world = World::builder(p(0.0, 0.0), p(100.0, 100.0))
         .robot(Robot::new("r1", 1.0, 2.0, Pose::new(p(10.0, 50.0), 0.0)))
         .robot(Robot::new("r2", 1.0, 2.0, Pose::new(p(10.0, 10.0), 0.0)))
         .objective("A", p(40.0, 50.0))
         .objective("B", p(90.0, 50.0))
         .objective("C", p(30.0, 10.0))
-        .objective("D", p(50.0, 10.0))
-        .build()
-        .unwrap();
-    Mission { domain: &rounds::DOMAIN, problem: b.build(), world, config: SearchConfig::default() }
+        .objective("D", p(50.0, 10.0));
+    for &(name, x, y) in extra {
+        b.add_object::<rounds::Spot>(name).unwrap();
+        world = world.objective(name, p(x, y));
+    }
+    Mission {
+        domain: &rounds::DOMAIN,
+        problem: b.build(),
+        world: world.build().unwrap(),
+        config: SearchConfig::default(),
+    }
 }
 
 fn report(robot: &str, step: u64, status: Reported, time: f64) -> Report {
@@ -231,4 +243,35 @@ fn a_server_keeps_the_latest_repairs_only_and_a_slower_robot_builds_no_graph() {
     // The planners of the slower worlds (each with a fresh history) share the first
     // one's graph: they built none.
     assert_eq!(exec.executor().geo.geo.stats().graph_builds, 0);
+}
+
+/// Two new tasks planned, then a zone closed round E: the plan holds only without the
+/// look at E. Dropped the least worth first: when E is worth less than F, E alone goes;
+/// worth more, F goes first (and does not help), then E.
+#[test]
+fn new_tasks_that_no_longer_fit_are_dropped_the_least_worth_first() {
+    for (e, f, dropped) in [(2.0, 3.0, vec!["(look r2 E)"]), (4.0, 3.0, vec!["(look r1 F)", "(look r2 E)"])] {
+        let m = mission_with(&[("E", 95.0, 95.0), ("F", 70.0, 80.0)]);
+        let mut exec = Executive::new(&m).unwrap();
+        exec.dispatch(0.0).unwrap();
+        let goal = |task: &[&str], utility: f64| Observation::Goal {
+            task: task.iter().map(|w| w.to_string()).collect(),
+            utility: Some(utility),
+        };
+        for (t, g) in [(1.0, goal(&["look", "r2", "E"], e)), (2.0, goal(&["look", "r1", "F"], f))] {
+            let Revised::Revision(rev) = exec.observe(t, &g).unwrap() else { panic!("planned") };
+            assert!(rev.goals_dropped.is_empty() && rev.added.len() == 1, "{rev:?}");
+        }
+        let zone = Observation::Forbid {
+            name: "corner".to_owned(),
+            vertices: vec![[85.0, 85.0], [100.0, 85.0], [100.0, 100.0], [85.0, 100.0]],
+        };
+        let Revised::Revision(rev) = exec.observe(3.0, &zone).unwrap() else { panic!("mended") };
+        assert_eq!(rev.goals_dropped, dropped, "{}", rev.explanation);
+        assert!(rev.valid);
+        let actions: Vec<String> = exec.steps().into_iter().map(|s| s.action).collect();
+        assert!(!actions.contains(&"(look r2 E)".to_owned()), "{actions:?}");
+        assert_eq!(actions.contains(&"(look r1 F)".to_owned()), dropped.len() == 1, "{actions:?}");
+        assert_eq!(exec.repairs().last().map(|r| r.dropped.clone()), Some(rev.goals_dropped.clone()));
+    }
 }

@@ -75,13 +75,13 @@ pub const TYPES: [(&str, &[&str], &[&str]); 5] = [
     ("observe", &["time", "event"], &[]),
 ];
 
-/// The event kinds and their fields (beside `kind`).
-pub const KINDS: [(&str, &[&str]); 5] = [
-    ("obstacle", &["name", "vertices"]),
-    ("forbid", &["name", "vertices"]),
-    ("delay", &["robot", "factor"]),
-    ("goal", &["task"]),
-    ("cancel", &["task"]),
+/// The event kinds, their required fields (beside `kind`) and optional ones.
+pub const KINDS: [(&str, &[&str], &[&str]); 5] = [
+    ("obstacle", &["name", "vertices"], &[]),
+    ("forbid", &["name", "vertices"], &[]),
+    ("delay", &["robot", "factor"], &[]),
+    ("goal", &["task"], &["utility"]),
+    ("cancel", &["task"], &[]),
 ];
 
 fn listed<'a>(names: impl IntoIterator<Item = &'a str>) -> String {
@@ -277,7 +277,7 @@ fn event(v: &Value) -> Result<Observation, ProtocolError> {
         }
         None => return Err(ProtocolError::MissingField { ty: "observe event".into(), field: "kind" }),
     };
-    let Some(&(_, needs)) = KINDS.iter().find(|k| k.0 == kind) else {
+    let Some(&(_, needs, optional)) = KINDS.iter().find(|k| k.0 == kind) else {
         let message = if kind == "fail" {
             "a failure is a report: {\"type\":\"report\",\"status\":\"failed\",...}".to_owned()
         } else {
@@ -295,7 +295,7 @@ fn event(v: &Value) -> Result<Observation, ProtocolError> {
         });
     };
     let at = format!("observe event {kind}");
-    fields(&at, object, &[&["kind"], needs])?;
+    fields(&at, object, &[&["kind"], needs, optional])?;
     for field in needs {
         if !object.contains_key(*field) {
             return Err(ProtocolError::MissingField { ty: at, field });
