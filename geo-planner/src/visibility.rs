@@ -2,6 +2,8 @@
 //! ("extremity") vertices of the inflated obstacles, edges only the bitangent segments
 //! between them that stay in free space. Start and goal points are joined per query.
 
+mod extend;
+
 use crate::cspace::{CSpace, OnCSpace, built};
 use crate::error::WorldError;
 use crate::geom::{to_point, to_vec};

@@ -69,6 +69,10 @@ impl GeoPlanner {
     /// this one's graphs and meshes when `world` has the same bounds and obstacles (its
     /// robots or places changed, not the free space): a robot slowed down, or a check
     /// on a planner that must not answer from this one's history, builds no graph again.
+    /// When `world` has this one's obstacles and more after them (a rock seen), each
+    /// graph is extended instead of built again: its old edges that no new obstacle
+    /// cuts are kept and only the new corners are cast (the same graph as a build);
+    /// the navigation meshes are built again when asked for.
     ///
     /// ```
     /// use geo_planner::{GeoPlanner, Pose, Robot, World};
@@ -88,25 +92,39 @@ impl GeoPlanner {
     /// slower.prepare()?;
     /// assert_eq!(slower.stats().graph_builds, 0, "the graph is shared");
     ///
-    /// // A rock changes the free space: its planner builds its own graph.
+    /// // A rock changes the free space: the graph is extended by its corners.
     /// let mut spec = world.spec().clone();
     /// spec.obstacles.push(geo_planner::world::Obstacle {
     ///     name: Some("rock".into()),
     ///     vertices: vec![p(15.0, 15.0), p(16.0, 15.0), p(16.0, 16.0)],
     /// });
-    /// let rocky = planner.on_world(World::new(spec)?);
+    /// let rocky = planner.on_world(World::new(spec.clone())?);
     /// rocky.prepare()?;
-    /// assert_eq!(rocky.stats().graph_builds, 1);
+    /// assert_eq!(rocky.stats().graph_builds, 0, "extended, not built");
+    /// let built = GeoPlanner::new(World::new(spec)?);
+    /// assert_eq!(rocky.graph_for("r1")?.edges(), built.graph_for("r1")?.edges());
     /// assert!(rocky.graph_for("r1")?.node_count() > planner.graph_for("r1")?.node_count());
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn on_world(&self, world: World) -> Self {
         let planner = Self::with_config(world, self.config);
-        if planner.world.bounds() == self.world.bounds()
-            && planner.world.obstacles() == self.world.obstacles()
-        {
+        if planner.world.bounds() != self.world.bounds() {
+            return planner;
+        }
+        let (old, new) = (self.world.obstacles(), planner.world.obstacles());
+        if new == old {
             *lock(&planner.graphs) = lock(&self.graphs).clone();
             *lock(&planner.meshes) = lock(&self.meshes).clone();
+        } else if new.starts_with(old) {
+            let graphs: Vec<(u64, Arc<VisibilityGraph>)> =
+                lock(&self.graphs).iter().map(|(k, g)| (*k, g.clone())).collect();
+            for (radius, graph) in graphs {
+                let space =
+                    crate::cspace::CSpace::build(&planner.world, graph.radius(), self.config.arc_segments);
+                if let Some(extended) = space.ok().and_then(|cs| graph.extended(cs)) {
+                    lock(&planner.graphs).insert(radius, Arc::new(extended));
+                }
+            }
         }
         planner
     }
