@@ -389,6 +389,9 @@ pub fn repair(ex: &mut Executor<'_>, watch: &Watch) -> Repair {
         ts.iter().map(|t| t.display(&ex.mission().problem.objects).to_string()).collect::<Vec<_>>().join(", ")
     };
     let mut attempt: Option<(Plan<Trajectory>, Strategy)> = None;
+    // Whether the broken step's subtrees were re-decomposed before replanning (not
+    // when new tasks wait: they are planned with the rest).
+    let mut tried_subtrees = false;
     let mut why = watch.reason.clone().unwrap_or_else(|| "no step broken".to_owned());
     match (watch.broken, &watch.replayed) {
         (None, Some(replayed)) => {
@@ -414,6 +417,7 @@ pub fn repair(ex: &mut Executor<'_>, watch: &Watch) -> Repair {
             }
         }
         (Some(broken), _) if goals.is_empty() => {
+            tried_subtrees = true;
             for path in ancestors(&ex.plan.tree, broken) {
                 if let Some((plan, task)) = subtree(ex, &graphs, &path) {
                     attempt = Some((plan, Strategy::Subtree(task)));
@@ -475,7 +479,12 @@ pub fn repair(ex: &mut Executor<'_>, watch: &Watch) -> Repair {
         Strategy::Subtree(t) => format!("{why}: re-decomposed {t}, the rest kept"),
         Strategy::Appended(t) => format!("new task {t} planned after the remaining steps"),
         Strategy::Replanned if !dropped.is_empty() => format!("{why}; the rest re-planned from scratch"),
-        Strategy::Replanned => format!("{why}: no subtree mends it; the rest re-planned from scratch"),
+        Strategy::Replanned if tried_subtrees => {
+            format!("{why}: no subtree mends it; the rest re-planned from scratch")
+        }
+        Strategy::Replanned => {
+            format!("{why}: the rest re-planned from scratch with the new task {}", names(ex, &goals))
+        }
         Strategy::Impossible => why.clone(),
     };
     if !dropped.is_empty() {
