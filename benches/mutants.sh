@@ -37,7 +37,7 @@ WORK=$ROOT/target/mutants
 MUTANTS_VERSION=27.1.0
 
 # --- The groups: files (globs from the workspace root), mutants left out, tests. ---------
-GROUPS_IN_ORDER=(repair figures report schedule selection geometry checkers loaders apply)
+GROUPS_IN_ORDER=(repair figures report schedule selection geometry checkers loaders apply executive protocol meet graphs)
 declare -A FILES EXCLUDE TESTS ARGS
 # Judged by the crate's own tests where they reach the code (a mutant then rebuilds one
 # crate, not the workspace above it); by the integration tests of the facade otherwise.
@@ -70,6 +70,24 @@ ARGS[loaders]="--lib --test search"
 FILES[apply]="htn-core/src/search/apply.rs htn-core/src/state/relation.rs htn-core/src/search/loops.rs"
 TESTS[apply]="htn-core"
 ARGS[apply]="--lib --test search --test schedule"
+# The live executive: dispatch, feedback, observations, revisions (its own unit tests and
+# the facade's executive and repair tests).
+FILES[executive]="htn-exec/src/executive/*.rs"
+EXCLUDE[executive]='executive/tests\.rs'
+TESTS[executive]="htn-exec htn"
+ARGS[executive]="--test executive --test repair"
+# The protocol, the session and the journal (htn-serve's bad-input, journal, schema tests).
+FILES[protocol]="htn-serve/src/protocol/*.rs htn-serve/src/session.rs htn-serve/src/journal.rs"
+TESTS[protocol]="htn-serve"
+ARGS[protocol]=""
+# Robots meeting along the schedule: waits, detours (tests/meet.rs' properties and cases).
+FILES[meet]="htn-geo/src/geometric/meet.rs"
+TESTS[meet]="htn-geo htn"
+ARGS[meet]="--test meet --test figures_mission"
+# Graphs carried over to a changed world (geo-planner's unit tests and doctests).
+FILES[graphs]="geo-planner/src/visibility/extend.rs geo-planner/src/planner/mod.rs"
+TESTS[graphs]="geo-planner"
+ARGS[graphs]=""
 
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 2; }
 
