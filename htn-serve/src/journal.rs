@@ -151,6 +151,17 @@ impl Journal {
     }
 }
 
+/// The entries of the journal in `dir` (of `mission`, with `digest`), read and never
+/// written (a replay), with the file's path as shown.
+pub fn read_entries(dir: &Path, mission: &str, digest: &str) -> Result<(String, Vec<Entry>), JournalError> {
+    let path = dir.join(FILE);
+    let shown = path.display().to_string();
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| JournalError::Io { path: shown.clone(), message: e.to_string() })?;
+    let entries = if text.is_empty() { Vec::new() } else { read(&shown, &text, mission, digest)? };
+    Ok((shown, entries))
+}
+
 /// The entries of a journal's `text`, its header checked.
 fn read(path: &str, text: &str, mission: &str, digest: &str) -> Result<Vec<Entry>, JournalError> {
     let lines: Vec<&str> = text.split_inclusive('\n').collect();

@@ -52,12 +52,15 @@
 #![warn(missing_docs)]
 
 pub mod journal;
+pub mod page;
 pub mod protocol;
+pub mod scene;
 mod session;
+pub mod simulate;
 mod stdio;
 mod ws;
 
 pub use journal::{Journal, JournalError};
 pub use session::{Conn, Session};
 pub use stdio::serve_stdio;
-pub use ws::{MAX_CONNECTIONS, serve_listen};
+pub use ws::{MAX_CONNECTIONS, Options, serve_listen, serve_listen_with};

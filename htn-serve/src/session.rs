@@ -7,7 +7,8 @@ use std::path::Path;
 use htn_exec::executive::{Executive, Report, Revised};
 use serde_json::{Map, Value, json};
 
-use crate::journal::{Entry, Journal, JournalError};
+use crate::journal::{self, Entry, Journal, JournalError};
+use crate::scene;
 use crate::protocol::{self, Message, PROTOCOL, ProtocolError, Request};
 
 /// A connection, as the transport numbers it.
@@ -22,7 +23,17 @@ pub struct Session<'a> {
     /// again, when the id comes back).
     acks: HashMap<String, Value>,
     subscribers: BTreeSet<Conn>,
+    /// The subscribers that also hear every accepted report and observation.
+    echo: BTreeSet<Conn>,
     finished_sent: bool,
+    /// The zones closed by a `forbid` (drawn apart from the obstacles).
+    closed: Vec<String>,
+    /// A replay's journal: the session shows it and refuses every change.
+    replay_of: Option<String>,
+    /// A replay's timeline: the plan before the journal's first message and after each.
+    timeline: Vec<Value>,
+    /// The speed of the simulated robot stack, if the server plays the robots itself.
+    simulate: Option<f64>,
 }
 
 /// What applying a message gave.
@@ -40,8 +51,42 @@ impl<'a> Session<'a> {
             journal: None,
             acks: HashMap::new(),
             subscribers: BTreeSet::new(),
+            echo: BTreeSet::new(),
             finished_sent: false,
+            closed: Vec::new(),
+            replay_of: None,
+            timeline: Vec::new(),
+            simulate: None,
         }
+    }
+
+    /// A replay of the journal in `dir` (of this mission, whose text has `digest`), read
+    /// and never written: the session is where the journal ends, answers `timeline` with
+    /// the plan after each of its messages, and refuses every change.
+    pub fn replaying(
+        exec: Executive<'a>,
+        mission: &str,
+        digest: &str,
+        dir: &Path,
+    ) -> Result<Self, JournalError> {
+        let (path, entries) = journal::read_entries(dir, mission, digest)?;
+        let mut session = Self::new(exec, mission);
+        session.replay_of = Some(path.clone());
+        session.snapshot(Value::Null, &[]);
+        session.replay(&path, &entries)?;
+        Ok(session)
+    }
+
+    /// Where a replay's timeline stands after `message` and its `revisions`.
+    fn snapshot(&mut self, message: Value, revisions: &[Value]) {
+        if self.replay_of.is_none() {
+            return;
+        }
+        let mut entry = scene::plan(&self.exec);
+        entry.insert("entry".into(), self.timeline.len().into());
+        entry.insert("message".into(), message);
+        entry.insert("revisions".into(), Value::Array(revisions.to_vec()));
+        self.timeline.push(Value::Object(entry));
     }
 
     /// A session journaled in `dir`: the journal there (of this mission, whose text has
@@ -86,6 +131,7 @@ impl<'a> Session<'a> {
                         self.apply(0, &message).map_err(|e| diverged(line, format!("refused now: {e}")))?;
                     self.acks.insert(message.id.to_string(), applied.ack);
                     expected = applied.pushes.into_iter().filter(is_revision).collect();
+                    self.snapshot(m.clone(), &expected);
                     expected.reverse();
                 }
                 Entry::Revision(r) => match expected.pop() {
@@ -115,8 +161,18 @@ impl<'a> Session<'a> {
         {
             return vec![(conn, ack.to_string())];
         }
-        if matches!(message.request, Request::Subscribe) {
+        if message.request.changes()
+            && let Some(path) = &self.replay_of
+        {
+            let why = format!("a replay of {path}: it shows the mission, nothing changes it");
+            let e = ProtocolError::Executive(htn_exec::executive::ExecutiveError::Stopped(why));
+            return vec![(conn, protocol::error(Some(&message.id), &e).to_string())];
+        }
+        if let Request::Subscribe { echo } = message.request {
             self.subscribers.insert(conn);
+            if echo {
+                self.echo.insert(conn);
+            }
         }
         let applied = match self.apply(conn, &message) {
             Ok(a) => a,
@@ -136,6 +192,11 @@ impl<'a> Session<'a> {
         }
         // The pushes first: a client that reads up to its ack has seen all they caused.
         let mut out = Vec::new();
+        if matches!(message.request, Request::Report { .. } | Request::Observe { .. }) {
+            let echo = json!({"type": "echo", "message": original(line), "revision": self.exec.revision()});
+            let text = echo.to_string();
+            out.extend(self.echo.iter().map(|&c| (c, text.clone())));
+        }
         for push in &applied.pushes {
             let text = push.to_string();
             out.extend(self.subscribers.iter().map(|&c| (c, text.clone())));
@@ -144,9 +205,20 @@ impl<'a> Session<'a> {
         out
     }
 
+    /// Says in `hello`'s ack that the server plays the robots itself at `speed`.
+    pub fn set_simulate(&mut self, speed: Option<f64>) {
+        self.simulate = speed;
+    }
+
+    /// How many connections are subscribed.
+    pub fn subscribers(&self) -> usize {
+        self.subscribers.len()
+    }
+
     /// Forgets connection `conn` (its subscription).
     pub fn close(&mut self, conn: Conn) {
         self.subscribers.remove(&conn);
+        self.echo.remove(&conn);
     }
 
     fn apply(&mut self, _conn: Conn, message: &Message) -> Result<Applied, ProtocolError> {
@@ -159,10 +231,30 @@ impl<'a> Session<'a> {
                 fields.insert("time".into(), self.exec.time().into());
                 fields.insert("robots".into(), serde_json::to_value(self.exec.robots()).unwrap_or_default());
                 fields.insert("steps".into(), serde_json::to_value(self.exec.steps()).unwrap_or_default());
+                if let Some(path) = &self.replay_of {
+                    fields.insert("replay".into(), path.clone().into());
+                }
+                if let Some(speed) = self.simulate {
+                    fields.insert("simulate".into(), speed.into());
+                }
                 return Ok(Applied { ack: protocol::ack(&message.id, fields), pushes: Vec::new() });
             }
-            Request::Subscribe => {
+            Request::Subscribe { .. } => {
                 fields.insert("revision".into(), self.exec.revision().into());
+                return Ok(Applied { ack: protocol::ack(&message.id, fields), pushes: Vec::new() });
+            }
+            Request::Scene => {
+                let fields = scene::scene(&self.exec, &self.closed);
+                return Ok(Applied { ack: protocol::ack(&message.id, fields), pushes: Vec::new() });
+            }
+            Request::Plan => {
+                let fields = scene::plan(&self.exec);
+                return Ok(Applied { ack: protocol::ack(&message.id, fields), pushes: Vec::new() });
+            }
+            Request::Timeline => {
+                let Some(path) = &self.replay_of else { return Err(ProtocolError::NotAReplay) };
+                fields.insert("journal".into(), path.clone().into());
+                fields.insert("entries".into(), Value::Array(self.timeline.clone()));
                 return Ok(Applied { ack: protocol::ack(&message.id, fields), pushes: Vec::new() });
             }
             Request::Tick { time } => {
@@ -188,6 +280,9 @@ impl<'a> Session<'a> {
             }
             Request::Observe { time, event } => {
                 let revised = self.exec.observe(*time, event)?;
+                if let htn_exec::executive::Observation::Forbid { name, .. } = event {
+                    self.closed.push(name.clone());
+                }
                 (Some(revised), self.dispatch_now())
             }
         };

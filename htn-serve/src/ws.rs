@@ -1,6 +1,6 @@
 //! The WebSocket transport: one JSON object per text frame. One listener serves both the
-//! WebSocket (a request that asks to upgrade) and plain HTTP GETs (answered here with a
-//! line saying where to connect; the mission-control page will be served the same way).
+//! WebSocket (a request that asks to upgrade) and plain HTTP GETs (the mission-control
+//! page and its assets, embedded in the binary: [`crate::page`]).
 
 use std::collections::HashMap;
 use std::io::{self, Read, Write};
@@ -14,7 +14,9 @@ use tungstenite::protocol::WebSocketConfig;
 use tungstenite::{Message as Frame, WebSocket};
 
 use crate::protocol::{MAX_MESSAGE, ProtocolError, error};
+use crate::page;
 use crate::session::{Conn, Session};
+use crate::simulate::Simulator;
 
 /// How many connections at once; one more is refused.
 pub const MAX_CONNECTIONS: usize = 256;
@@ -38,18 +40,54 @@ fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
     m.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
 }
 
+/// How [`serve_listen_with`] serves, beside the protocol.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Options {
+    /// Plays the robots itself ([`crate::simulate`]), its clock this many times the
+    /// wall clock, from the first subscription until the mission is over.
+    pub simulate: Option<f64>,
+}
+
 /// Serves `session` on `listener` until `stop` is set: a thread per connection (at most
 /// [`MAX_CONNECTIONS`]), every frame answered in order on its connection, the pushes sent
-/// to every subscribed connection. `log` hears of connections and refusals.
+/// to every subscribed connection; a plain GET gets the mission-control page. `log`
+/// hears of connections and refusals.
 pub fn serve_listen(
     session: &Mutex<Session<'_>>,
     listener: &TcpListener,
     stop: &AtomicBool,
     log: &(dyn Fn(&str) + Sync),
 ) -> io::Result<()> {
+    serve_listen_with(session, listener, stop, log, Options::default())
+}
+
+/// [`serve_listen`], with `options` (a simulated robot stack).
+pub fn serve_listen_with(
+    session: &Mutex<Session<'_>>,
+    listener: &TcpListener,
+    stop: &AtomicBool,
+    log: &(dyn Fn(&str) + Sync),
+    options: Options,
+) -> io::Result<()> {
     listener.set_nonblocking(true)?;
     let shared = Shared { session, outboxes: Mutex::new(HashMap::new()), next: AtomicU64::new(1) };
+    lock(session).set_simulate(options.simulate);
     std::thread::scope(|scope| {
+        if let Some(speed) = options.simulate {
+            let shared = &shared;
+            let conn = shared.next.fetch_add(1, Ordering::Relaxed);
+            scope.spawn(move || {
+                let deliver = |out: Vec<(Conn, String)>| {
+                    let outboxes = lock(&shared.outboxes);
+                    for (to, text) in out {
+                        if let Some(tx) = outboxes.get(&to) {
+                            let _ = tx.send(text);
+                        }
+                    }
+                };
+                Simulator::new(shared.session, conn, speed).run(stop, &deliver, log);
+            });
+        }
         while !stop.load(Ordering::Relaxed) {
             match listener.accept() {
                 Ok((stream, peer)) => {
@@ -126,21 +164,27 @@ fn connection(
     result
 }
 
-/// Answers a GET that does not ask for a WebSocket.
+/// Answers a GET that does not ask for a WebSocket: the page's assets, else 404.
 fn plain_http(mut stream: TcpStream, first: &str) -> io::Result<()> {
-    let (status, body) = if first.starts_with("GET / ") {
-        ("200 OK", "htn executive: connect a WebSocket to this address (one JSON object per text frame)\n")
-    } else {
-        ("404 Not Found", "not found: the executive answers GET / and WebSocket upgrades\n")
+    let target = first.strip_prefix("GET ").and_then(|r| r.split(' ').next());
+    let path = target.map(|t| t.split(['?', '#']).next().unwrap_or(t));
+    let (status, kind, body) = match path.and_then(page::asset) {
+        Some((kind, body)) => ("200 OK", kind, body),
+        None => (
+            "404 Not Found",
+            "text/plain; charset=utf-8",
+            "not found: the executive answers GET / (the mission-control page) and WebSocket upgrades\n",
+        ),
     };
     // The request is read (bounded) so that closing does not reset the connection.
     let mut sink = [0u8; 8192];
     let _ = stream.read(&mut sink);
     let reply = format!(
-        "HTTP/1.1 {status}\r\ncontent-type: text/plain; charset=utf-8\r\ncontent-length: {}\r\nconnection: close\r\n\r\n{body}",
+        "HTTP/1.1 {status}\r\ncontent-type: {kind}\r\ncontent-length: {}\r\ncache-control: no-cache\r\nconnection: close\r\n\r\n",
         body.len()
     );
-    stream.write_all(reply.as_bytes())
+    stream.write_all(reply.as_bytes())?;
+    stream.write_all(body.as_bytes())
 }
 
 fn frames(

@@ -64,6 +64,7 @@ mod feedback;
 mod observe;
 mod revise;
 mod step;
+mod view;
 
 use std::time::Duration;
 
@@ -78,6 +79,7 @@ pub use feedback::{Report, Reported};
 pub use observe::Observation;
 pub use revise::{Finished, Revised, Revision};
 pub use step::{RobotView, Status, StepId, StepView};
+pub use view::PlannedStep;
 
 /// Slack on scheduled times (s): a step due at 10 is dispatched at 10 - 1e-6.
 const EPS: f64 = 1e-6;

@@ -90,6 +90,11 @@ pub enum ProtocolError {
         /// The latest one.
         latest: u64,
     },
+    /// `timeline` asked of a server that runs the mission live.
+    #[error(
+        "timeline: this server runs the mission live; a journal is replayed by `htn serve MISSION.toml --listen ADDR --replay DIR`"
+    )]
+    NotAReplay,
     /// The executive refused it.
     #[error(transparent)]
     Executive(#[from] ExecutiveError),
@@ -108,6 +113,7 @@ impl ProtocolError {
             ProtocolError::WrongValue { .. } => "wrong_value",
             ProtocolError::Version { .. } => "unsupported_protocol",
             ProtocolError::UnknownRevision { .. } => "unknown_revision",
+            ProtocolError::NotAReplay => "not_a_replay",
             ProtocolError::Executive(e) => match e {
                 ExecutiveError::TimeBack { .. } => "time_back",
                 ExecutiveError::BadTime(_) => "bad_time",

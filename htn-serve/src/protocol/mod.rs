@@ -4,7 +4,7 @@
 //! each, in order, with `{"type":"ack","re":ID,...}` or
 //! `{"type":"error","re":ID,"code":...,"message":...}` (`re` null when the line could
 //! not be read as a message). Types: `hello`, `subscribe`, `tick`, `report`,
-//! `observe`; pushed to subscribers: `dispatch`, `revision`, `finished`, `failed`.
+//! `observe`, and for pictures of the mission `scene`, `plan`, `timeline`; pushed to subscribers: `dispatch`, `revision`, `finished`, `failed`.
 //! docs/executive.md describes each; docs/protocol/ has a JSON Schema per message.
 
 mod error;

@@ -17,7 +17,11 @@ pub enum Request {
         protocol: Option<u64>,
     },
     /// This connection receives the pushes from now on.
-    Subscribe,
+    Subscribe {
+        /// Also every accepted report and observation, as `echo` pushes (a picture of
+        /// the mission shows them; a robot stack needs not).
+        echo: bool,
+    },
     /// The clock moves to `time`.
     Tick {
         /// Seconds from the mission's start.
@@ -40,6 +44,15 @@ pub enum Request {
         /// The revision the robot acts on, if it says (checked to exist).
         revision: Option<u64>,
     },
+    /// The world as it is now: bounds, obstacles, closed zones, places, robots, the
+    /// roadmap (what a picture of the mission draws under the robots).
+    Scene,
+    /// The plan in time and space: every step with its motion, its waits and the
+    /// things it shares.
+    Plan,
+    /// A replay's timeline: the journal's messages, each with the plan after it (only
+    /// on a server started with `--replay`).
+    Timeline,
     /// Something seen or decided.
     Observe {
         /// When.
@@ -67,9 +80,12 @@ pub struct Message {
 }
 
 /// The message types, their required fields (beside `type` and `id`) and optional ones.
-pub const TYPES: [(&str, &[&str], &[&str]); 5] = [
+pub const TYPES: [(&str, &[&str], &[&str]); 8] = [
     ("hello", &[], &["protocol", "client"]),
-    ("subscribe", &[], &[]),
+    ("subscribe", &[], &["echo"]),
+    ("scene", &[], &[]),
+    ("plan", &[], &[]),
+    ("timeline", &[], &[]),
     ("tick", &["time"], &[]),
     ("report", &["robot", "step", "status", "time"], &["effects", "pose", "revision"]),
     ("observe", &["time", "event"], &[]),
@@ -189,7 +205,12 @@ fn request(object: &Map<String, Value>) -> Result<Request, ProtocolError> {
             }
             Request::Hello { protocol }
         }
-        "subscribe" => Request::Subscribe,
+        "subscribe" => Request::Subscribe {
+            echo: value::<Option<bool>>(ty, "echo", get("echo"), "true or false")?.unwrap_or(false),
+        },
+        "scene" => Request::Scene,
+        "plan" => Request::Plan,
+        "timeline" => Request::Timeline,
         "tick" => Request::Tick { time: value(ty, "time", get("time"), "a number of seconds")? },
         "report" => {
             let status = get("status");

@@ -2,14 +2,18 @@
 //!
 //! ```text
 //! htn serve MISSION.toml --stdio [--journal DIR]
-//! htn serve MISSION.toml --listen 127.0.0.1:PORT [--journal DIR]
+//! htn serve MISSION.toml --listen 127.0.0.1:PORT [--journal DIR] [--simulate SPEED]
+//! htn serve MISSION.toml --listen 127.0.0.1:PORT --replay DIR
 //! ```
 //!
 //! `serve` plans the mission and runs its live executive behind the protocol of
 //! docs/executive.md: one JSON object per line on stdin/stdout (`--stdio`, for a
 //! program that spawns it), or one per WebSocket text frame (`--listen`). With
 //! `--journal DIR`, every accepted message is on the disk before its ack, and a server
-//! started again on DIR is where the last one was. Logs go to stderr only.
+//! started again on DIR is where the last one was. The `--listen` port also serves the
+//! mission-control page (docs/mission-control.md) at `/`; `--simulate SPEED` plays the
+//! robots on the server's own clock, `--replay DIR` shows a journal to scrub through.
+//! Logs go to stderr only.
 
 use std::net::{SocketAddr, TcpListener};
 use std::path::PathBuf;
@@ -53,6 +57,14 @@ struct Serve {
     /// Journal every accepted message in DIR/journal.jsonl, and start from it.
     #[arg(long, value_name = "DIR")]
     journal: Option<PathBuf>,
+    /// Plays the robots on the server's own clock, SPEED times real time (1: real time),
+    /// from the first subscription until the mission is over.
+    #[arg(long, value_name = "SPEED", requires = "listen", conflicts_with = "replay")]
+    simulate: Option<f64>,
+    /// Shows the journal in DIR/journal.jsonl to scrub through (read, never written;
+    /// every change refused).
+    #[arg(long, value_name = "DIR", requires = "listen", conflicts_with = "journal")]
+    replay: Option<PathBuf>,
     /// How long one repair's searches may take, in seconds.
     #[arg(long, value_name = "S", default_value_t = 2.0)]
     budget: f64,
@@ -80,9 +92,16 @@ fn serve(args: &Serve) -> Result<()> {
         .with_context(|| format!("planning {}", args.mission.display()))?
         .with_budget(budget);
     let steps = exec.steps().len();
-    let mut session = match &args.journal {
-        Some(dir) => Session::with_journal(exec, &name, &journal::digest(&text), dir)?,
-        None => Session::new(exec, &name),
+    if let Some(speed) = args.simulate
+        && !(speed.is_finite() && speed > 0.0)
+    {
+        anyhow::bail!("--simulate must be a speed over 0 (1: real time, 4: four times faster), not {speed}");
+    }
+    let digest = journal::digest(&text);
+    let mut session = match (&args.journal, &args.replay) {
+        (Some(dir), _) => Session::with_journal(exec, &name, &digest, dir)?,
+        (None, Some(dir)) => Session::replaying(exec, &name, &digest, dir)?,
+        (None, None) => Session::new(exec, &name),
     };
     eprintln!(
         "htn serve: mission `{name}`: {steps} steps planned; at revision {}, time {} s{}",
@@ -92,10 +111,13 @@ fn serve(args: &Serve) -> Result<()> {
     );
     if let Some(addr) = args.listen {
         let listener = TcpListener::bind(addr).with_context(|| format!("listening on {addr}"))?;
-        eprintln!("htn serve: listening on ws://{}", listener.local_addr()?);
+        let at = listener.local_addr()?;
+        eprintln!("htn serve: listening on ws://{at}");
+        eprintln!("htn serve: mission control at http://{at}/");
         let session = Mutex::new(session);
         let stop = AtomicBool::new(false);
-        htn_serve::serve_listen(&session, &listener, &stop, &|line| eprintln!("htn serve: {line}"))?;
+        let options = htn_serve::Options { simulate: args.simulate };
+        htn_serve::serve_listen_with(&session, &listener, &stop, &|line| eprintln!("htn serve: {line}"), options)?;
     } else {
         let stdin = std::io::stdin().lock();
         let stdout = std::io::stdout().lock();

@@ -1,0 +1,64 @@
+// Replay: a server started with `--replay DIR` answers `timeline` with the journal's
+// messages, each with the plan after it. The scrubber picks a time; the page shows the
+// plan of the last message by then, the robots where it puts them, the log up to it.
+"use strict";
+
+const replay = {
+  entries: [], at: -1, time: 0, playing: false, horizon: 1, fullScene: null,
+
+  async start() {
+    const answer = await link.request({ type: "timeline" });
+    if (answer.type !== "ack") throw new Error(`timeline refused: ${answer.message}`);
+    this.entries = answer.entries;
+    this.fullScene = mc.scene;
+    for (const e of this.entries) {
+      this.horizon = Math.max(this.horizon, e.time);
+      for (const s of e.steps) this.horizon = Math.max(this.horizon, s.end);
+    }
+    const bar = document.getElementById("replay");
+    bar.hidden = false;
+    const scrub = document.getElementById("replay-scrub");
+    scrub.max = this.horizon;
+    scrub.addEventListener("input", () => this.seek(Number(scrub.value)));
+    document.getElementById("replay-play").addEventListener("click", () => {
+      this.playing = !this.playing;
+      document.getElementById("replay-play").textContent = this.playing ? "pause" : "play";
+    });
+    document.getElementById("toolbar").hidden = true;
+    this.seek(0);
+  },
+
+  // Each frame while playing: four seconds of the mission per second.
+  advance(dt) {
+    if (!this.playing) return;
+    const t = Math.min(this.time + dt * 4, this.horizon);
+    if (t >= this.horizon) this.playing = false;
+    document.getElementById("replay-scrub").value = t;
+    this.seek(t);
+  },
+
+  seek(t) {
+    this.time = t;
+    document.getElementById("replay-at").textContent = `${t.toFixed(1)} s of ${this.horizon.toFixed(1)} s, ${this.entries.length - 1} messages`;
+    let k = 0;
+    while (k + 1 < this.entries.length && this.entries[k + 1].time <= t) k++;
+    if (k === this.at) return;
+    this.at = k;
+    log.clear();
+    mc.revisions = [];
+    const later = new Set();
+    for (const e of this.entries.slice(k + 1)) {
+      const ev = e.message && e.message.event;
+      if (ev && (ev.kind === "obstacle" || ev.kind === "forbid")) later.add(ev.name);
+    }
+    for (const e of this.entries.slice(1, k + 1)) {
+      const m = e.message;
+      const steps = m.step !== undefined ? [m.step] : [];
+      log.add(m.time, m.type === "observe" ? "observe" : "report", log.describe(m), steps);
+      for (const r of e.revisions) mc.recordRevision(r, m.time);
+    }
+    const scene = Object.assign({}, this.fullScene, { obstacles: this.fullScene.obstacles.filter((o) => !later.has(o.name)) });
+    mc.setScene(scene);
+    mc.setPlan(this.entries[k]);
+  },
+};
