@@ -50,12 +50,30 @@ const actions = {
     return [[x - h, y - h], [x + h, y - h], [x + h, y + h], [x - h, y + h]];
   },
 
+  // A rock or zone on a robot would leave it nowhere to stand: refused here, with why.
+  onRobot(x, y, side) {
+    for (const [name, r] of map.robots) {
+      const p = r.pose || r.start;
+      const dx = Math.max(Math.abs(p[0] - x) - side / 2, 0), dy = Math.max(Math.abs(p[1] - y) - side / 2, 0);
+      if (Math.hypot(dx, dy) < r.radius + 0.1) return name;
+    }
+    return null;
+  },
+
+  refuseOnRobot(x, y, side, what) {
+    const robot = this.onRobot(x, y, side);
+    if (robot) log.add(mc.now(), "error", `not dropped: ${what} on ${robot} would leave it nowhere to stand; drop it ahead of it`, []);
+    return robot !== null;
+  },
+
   rock(x, y) {
+    if (this.refuseOnRobot(x, y, ROCK, "a rock")) return null;
     this.count += 1;
     return this.observe({ kind: "obstacle", name: `rock ${this.count}`, vertices: this.square(x, y, ROCK) });
   },
 
   forbid(x, y) {
+    if (this.refuseOnRobot(x, y, ZONE, "a closed zone")) return null;
     this.count += 1;
     return this.observe({ kind: "forbid", name: `zone ${this.count}`, vertices: this.square(x, y, ZONE) });
   },

@@ -103,6 +103,7 @@ const mc = (window.mc = {
     } else if (m.type === "echo") {
       const msg = m.message;
       if (msg.type === "report") {
+        this.observedAt = msg.time;
         const s = this.byId.get(msg.step);
         if (s) {
           s.status = msg.status;
@@ -112,12 +113,14 @@ const mc = (window.mc = {
       } else if (msg.type === "observe") {
         const e = msg.event;
         if (e.kind === "obstacle" || e.kind === "forbid") this.observed.add(e.name);
+        this.observedAt = msg.time;
         log.add(msg.time, "observe", log.describe(msg), []);
       }
       this.dirty = true;
     } else if (m.type === "revision") {
       const pushed = performance.now();
-      this.recordRevision(m, t);
+      // Its echo came first: the revision is of the observation's (or report's) time.
+      this.recordRevision(m, this.observedAt !== undefined ? this.observedAt : t);
       this.revision = m.revision;
       await this.refresh();
       if (this.pending) {
@@ -132,7 +135,7 @@ const mc = (window.mc = {
     } else if (m.type === "failed") {
       this.failed = m.reason;
       log.add(t, "failed", `failed: ${m.reason}`, []);
-      this.status(`failed: ${m.reason}`, "failed");
+      this.status("failed (see the log)", "failed");
     }
   },
 
