@@ -18,8 +18,9 @@ fn xy(p: &Point2<f64>) -> Value {
 /// The `scene` ack's fields: `bounds`, `obstacles` (each `name`, `vertices`, `closed`:
 /// whether it is a zone closed by a `forbid`), `places` (`name`, `point`, `zone`),
 /// `robots` (`name`, `radius`, `max_speed`, `pose`), `roadmap` (edges `[x1, y1, x2, y2]`)
-/// and `roadmap_cut` (whether edges were left out, over [`MAX_ROADMAP`]).
-pub fn scene(exec: &Executive<'_>, closed: &[String]) -> Map<String, Value> {
+/// and `roadmap_cut` (whether edges were left out, over [`MAX_ROADMAP`]); without
+/// `with_roadmap`, the last two are left out.
+pub fn scene(exec: &Executive<'_>, closed: &[String], with_roadmap: bool) -> Map<String, Value> {
     let ex = exec.executor();
     let world = &ex.world;
     let mut out = Map::new();
@@ -61,9 +62,11 @@ pub fn scene(exec: &Executive<'_>, closed: &[String]) -> Map<String, Value> {
         })
         .collect();
     out.insert("robots".into(), robots.into());
-    let (roadmap, cut) = roadmap(exec);
-    out.insert("roadmap".into(), roadmap.into());
-    out.insert("roadmap_cut".into(), cut.into());
+    if with_roadmap {
+        let (roadmap, cut) = roadmap(exec);
+        out.insert("roadmap".into(), roadmap.into());
+        out.insert("roadmap_cut".into(), cut.into());
+    }
     out
 }
 

@@ -243,8 +243,8 @@ impl<'a> Session<'a> {
                 fields.insert("revision".into(), self.exec.revision().into());
                 return Ok(Applied { ack: protocol::ack(&message.id, fields), pushes: Vec::new() });
             }
-            Request::Scene => {
-                let fields = scene::scene(&self.exec, &self.closed);
+            Request::Scene { roadmap } => {
+                let fields = scene::scene(&self.exec, &self.closed, *roadmap);
                 return Ok(Applied { ack: protocol::ack(&message.id, fields), pushes: Vec::new() });
             }
             Request::Plan => {

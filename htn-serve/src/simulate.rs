@@ -28,6 +28,10 @@ pub struct Simulator<'s, 'a> {
     speed: f64,
     next_id: u64,
     over: bool,
+    subscribed: bool,
+    queue: VecDeque<Value>,
+    /// Steps whose report was refused (a step no robot acts in, say): not tried again.
+    refused: Vec<Value>,
 }
 
 fn lock<'m, 'a>(m: &'m Mutex<Session<'a>>) -> std::sync::MutexGuard<'m, Session<'a>> {
@@ -38,7 +42,12 @@ impl<'s, 'a> Simulator<'s, 'a> {
     /// The simulator of `session`, speaking as connection `conn`, its clock `speed` times
     /// the wall clock (1: real time).
     pub fn new(session: &'s Mutex<Session<'a>>, conn: Conn, speed: f64) -> Self {
-        Self { session, conn, speed, next_id: 0, over: false }
+        Self { session, conn, speed, next_id: 0, over: false, subscribed: false, queue: VecDeque::new(), refused: Vec::new() }
+    }
+
+    /// Whether the mission is over (finished, failed, or every step done or failed).
+    pub fn over(&self) -> bool {
+        self.over
     }
 
     /// Runs until the mission is over or `stop` is set: waits for a first subscriber
@@ -48,15 +57,12 @@ impl<'s, 'a> Simulator<'s, 'a> {
         while !stop.load(Ordering::Relaxed) && lock(self.session).subscribers() == 0 {
             std::thread::sleep(FRAME);
         }
-        let mut queue = VecDeque::new();
-        queue.push_back(json!({"type": "subscribe"}));
-        self.send(&mut queue, deliver);
         let start = self.clock().unwrap_or(0.0);
         let wall = Instant::now();
         log(&format!("simulating the robots at {} times real time from {start} s", self.speed));
         while !stop.load(Ordering::Relaxed) && !self.over {
             let target = start + wall.elapsed().as_secs_f64() * self.speed;
-            self.frame(target, &mut queue, deliver);
+            self.frame(target, deliver);
             std::thread::sleep(FRAME);
         }
         if self.over {
@@ -65,8 +71,15 @@ impl<'s, 'a> Simulator<'s, 'a> {
     }
 
     /// One frame: the steps ending by `target` reported done, in the order they end,
-    /// then the clock ticked to `target`.
-    pub fn frame(&mut self, target: f64, queue: &mut VecDeque<Value>, deliver: &dyn Fn(Vec<(Conn, String)>)) {
+    /// then the clock ticked to `target` (or left where it is, if a client moved it
+    /// further); each step dispatched reported started at once. The first frame
+    /// subscribes the simulator (it hears of its dispatches as any robot stack does).
+    pub fn frame(&mut self, target: f64, deliver: &dyn Fn(Vec<(Conn, String)>)) {
+        if !self.subscribed {
+            self.subscribed = true;
+            self.queue.push_back(json!({"type": "subscribe"}));
+            self.send(deliver);
+        }
         for _ in 0..PER_FRAME {
             let Some((steps, now)) = self.state() else { return };
             if steps.iter().all(|s| s["status"] == "done" || s["status"] == "failed") {
@@ -75,30 +88,30 @@ impl<'s, 'a> Simulator<'s, 'a> {
             }
             let ending = steps
                 .iter()
-                .filter(|s| s["status"] == "started")
+                .filter(|s| s["status"] == "started" && !self.refused.contains(&s["step"]))
                 .filter_map(|s| Some((s["end"].as_f64()?, s)))
                 .filter(|(end, _)| *end <= target)
                 .min_by(|a, b| a.0.total_cmp(&b.0));
             let Some((end, s)) = ending else { break };
-            queue.push_back(json!({
+            self.queue.push_back(json!({
                 "type": "report", "robot": s["robot"], "step": s["step"], "status": "done",
                 "time": end.max(now),
             }));
-            self.send(queue, deliver);
+            self.send(deliver);
             if self.over {
                 return;
             }
         }
         let now = self.clock().unwrap_or(target);
-        queue.push_back(json!({"type": "tick", "time": target.max(now)}));
-        self.send(queue, deliver);
+        self.queue.push_back(json!({"type": "tick", "time": target.max(now)}));
+        self.send(deliver);
     }
 
     /// Sends what is queued, and what its answers call for (a dispatched step reported
     /// started), in order.
-    fn send(&mut self, queue: &mut VecDeque<Value>, deliver: &dyn Fn(Vec<(Conn, String)>)) {
+    fn send(&mut self, deliver: &dyn Fn(Vec<(Conn, String)>)) {
         for _ in 0..PER_FRAME {
-            let Some(mut message) = queue.pop_front() else { return };
+            let Some(mut message) = self.queue.pop_front() else { return };
             self.next_id += 1;
             message["id"] = json!(format!("sim-{}", self.next_id));
             let out = lock(self.session).handle(self.conn, &message.to_string());
@@ -107,9 +120,10 @@ impl<'s, 'a> Simulator<'s, 'a> {
             for (_, text) in mine {
                 let Ok(v) = serde_json::from_str::<Value>(&text) else { continue };
                 match v["type"].as_str() {
+                    Some("error") if message["type"] == "report" => self.refused.push(message["step"].clone()),
                     Some("dispatch") => {
                         let now = self.clock().unwrap_or(0.0);
-                        queue.push_back(json!({
+                        self.queue.push_back(json!({
                             "type": "report", "robot": v["robot"], "step": v["step"],
                             "status": "started", "time": v["start"].as_f64().unwrap_or(now).max(now),
                         }));

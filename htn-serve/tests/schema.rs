@@ -50,7 +50,7 @@ fn each_event_kind_schema_has_the_fields_the_parser_reads() {
 
 #[test]
 fn every_pushed_and_answer_message_has_its_schema() {
-    for name in ["ack", "error", "dispatch", "revision", "finished", "failed"] {
+    for name in ["ack", "error", "dispatch", "revision", "finished", "failed", "echo"] {
         assert_eq!(schema(name)["properties"]["type"]["const"], name);
     }
 }

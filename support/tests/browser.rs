@@ -399,16 +399,62 @@ fn runtime() -> tokio::runtime::Runtime {
     tokio::runtime::Builder::new_current_thread().enable_all().build().expect("a tokio runtime")
 }
 
-#[test]
-fn mission_control_in_headless_chromium() {
+/// The 32-robot fleet: frames per second over 10 s, then five rocks, each ahead of a
+/// robot under way, with the time from the click's observation to its revision drawn.
+async fn fleet_speed(client: &Client, addr: &str) -> Result<(), String> {
+    tokio::time::timeout(WAIT, client.goto(&format!("http://{addr}/")))
+        .await
+        .map_err(|_| "the page did not load in time")?
+        .map_err(|e| format!("loading the page: {e}"))?;
+    until(client, "return Boolean(window.mc && mc.ready && mc.steps.length > 0)", "the page shows the plan").await?;
+    let robots = drawn_robots(client).await?.len();
+    tokio::time::sleep(Duration::from_secs(11)).await;
+    let fps: Vec<u64> = serde_json::from_value(js(client, "return mc.fpsLog;").await?).map_err(|e| e.to_string())?;
+    let radio = client.find(Locator::Css("input[name=tool][value=rock]")).await.map_err(|e| e.to_string())?;
+    radio.click().await.map_err(|e| e.to_string())?;
+    for k in 1..=5 {
+        let started = Instant::now();
+        let ahead = loop {
+            if let Some(found) = target_ahead(client).await? {
+                break found;
+            }
+            if started.elapsed() > WAIT {
+                return Err("no robot with path enough ahead".into());
+            }
+            tokio::time::sleep(Duration::from_millis(100)).await;
+        };
+        click_at(client, ahead.px[0], ahead.px[1]).await?;
+        until(client, &format!("return mc.latencies.length >= {k} && !mc.dirty"), "a revision after the rock").await?;
+    }
+    let latencies = js(client, "return mc.latencies;").await?;
+    let errors = js(client, "return window.mcErrors;").await?;
+    let fleet = js(client, "return mc.steps.length;").await?;
+    eprintln!("| robots | steps | frames per second, each second of 10 |");
+    eprintln!("| {robots} | {fleet} | {fps:?} |");
+    eprintln!("| revision | observation to revision pushed (ms) | to the new plan drawn (ms) |");
+    for l in latencies.as_array().into_iter().flatten() {
+        eprintln!("| {} | {:.1} | {:.1} |", l["revision"], l["push"].as_f64().unwrap_or(0.0), l["drawn"].as_f64().unwrap_or(0.0));
+    }
+    if errors != json!([]) {
+        return Err(format!("the page met errors: {errors}"));
+    }
+    Ok(())
+}
+
+/// Runs `checks` against a page of `mission` in a fresh headless Chromium; a
+/// screenshot named `shot` either way; fails with what `checks` says.
+fn in_browser<F>(mission: &str, shot: &str, checks: F)
+where
+    F: for<'c> AsyncFnOnce(&'c Client, &'c str) -> Result<(), String>,
+{
     let (_driver, driver_url) = chromedriver();
-    let (_server, addr) = server(WAREHOUSE);
-    let profile = std::env::temp_dir().join(format!("htn-browser-{}", std::process::id()));
+    let (_server, addr) = server(mission);
+    let profile = std::env::temp_dir().join(format!("htn-browser-{}-{shot}", std::process::id()));
     let _ = std::fs::remove_dir_all(&profile);
     let result = runtime().block_on(async {
         let client = browser(&driver_url, &profile).await;
-        let result = mission_control(&client, &addr).await;
-        save_screenshot(&client, "mission-control.png").await;
+        let result = checks(&client, &addr).await;
+        save_screenshot(&client, shot).await;
         let _ = tokio::time::timeout(WAIT, client.close()).await;
         result
     });
@@ -417,3 +463,23 @@ fn mission_control_in_headless_chromium() {
         panic!("{e}");
     }
 }
+
+/// The speed measurement (prints a table; times are never asserted): `cargo test
+/// --release -p htn-support --test browser -- --ignored --nocapture`.
+#[test]
+#[ignore = "a measurement: run it with --release --ignored --nocapture"]
+fn fleet_of_32_in_headless_chromium() {
+    let dir = std::env::temp_dir().join(format!("htn-fleet-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary folder");
+    let path = dir.join("fleet-32.toml");
+    let text = htn_support::mission::fleet_mission::generated(32, 1).expect("the 32-robot mission");
+    std::fs::write(&path, text).expect("the mission file written");
+    in_browser(&path.display().to_string(), "fleet-32.png", fleet_speed);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn mission_control_in_headless_chromium() {
+    in_browser(WAREHOUSE, "mission-control.png", mission_control);
+}
+

@@ -68,9 +68,11 @@ const mc = (window.mc = {
   },
 
   async refresh() {
-    const [plan, scene] = await Promise.all([link.request({ type: "plan" }), link.request({ type: "scene" })]);
-    if (plan.type !== "ack" || scene.type !== "ack") throw new Error("the executive refused plan or scene");
-    this.setScene(scene);
+    // The roadmap does not change: asked for once.
+    const scene = { type: "scene", roadmap: !map.sceneDrawn };
+    const [plan, answer] = await Promise.all([link.request({ type: "plan" }), link.request(scene)]);
+    if (plan.type !== "ack" || answer.type !== "ack") throw new Error("the executive refused plan or scene");
+    this.setScene(answer);
     this.setPlan(plan);
     this.setClock(Math.max(plan.time, this.now()));
   },

@@ -46,7 +46,10 @@ pub enum Request {
     },
     /// The world as it is now: bounds, obstacles, closed zones, places, robots, the
     /// roadmap (what a picture of the mission draws under the robots).
-    Scene,
+    Scene {
+        /// Whether to send the roadmap too (it does not change: a page asks once).
+        roadmap: bool,
+    },
     /// The plan in time and space: every step with its motion, its waits and the
     /// things it shares.
     Plan,
@@ -83,7 +86,7 @@ pub struct Message {
 pub const TYPES: [(&str, &[&str], &[&str]); 8] = [
     ("hello", &[], &["protocol", "client"]),
     ("subscribe", &[], &["echo"]),
-    ("scene", &[], &[]),
+    ("scene", &[], &["roadmap"]),
     ("plan", &[], &[]),
     ("timeline", &[], &[]),
     ("tick", &["time"], &[]),
@@ -208,7 +211,9 @@ fn request(object: &Map<String, Value>) -> Result<Request, ProtocolError> {
         "subscribe" => Request::Subscribe {
             echo: value::<Option<bool>>(ty, "echo", get("echo"), "true or false")?.unwrap_or(false),
         },
-        "scene" => Request::Scene,
+        "scene" => Request::Scene {
+            roadmap: value::<Option<bool>>(ty, "roadmap", get("roadmap"), "true or false")?.unwrap_or(true),
+        },
         "plan" => Request::Plan,
         "timeline" => Request::Timeline,
         "tick" => Request::Tick { time: value(ty, "time", get("time"), "a number of seconds")? },
