@@ -77,7 +77,8 @@ impl<'a> Session<'a> {
         Ok(session)
     }
 
-    /// Where a replay's timeline stands after `message` and its `revisions`.
+    /// Where a replay's timeline stands after `message` and its `revisions` (the entry
+    /// numbers the journal's messages that changed what a picture shows).
     fn snapshot(&mut self, message: Value, revisions: &[Value]) {
         if self.replay_of.is_none() {
             return;
@@ -129,9 +130,14 @@ impl<'a> Session<'a> {
                     })?;
                     let applied =
                         self.apply(0, &message).map_err(|e| diverged(line, format!("refused now: {e}")))?;
+                    // A tick that started nothing changes nothing a timeline shows (a
+                    // simulated stack ticks twenty times a second).
+                    let idle = matches!(message.request, Request::Tick { .. }) && applied.pushes.is_empty();
                     self.acks.insert(message.id.to_string(), applied.ack);
                     expected = applied.pushes.into_iter().filter(is_revision).collect();
-                    self.snapshot(m.clone(), &expected);
+                    if !idle {
+                        self.snapshot(m.clone(), &expected);
+                    }
                     expected.reverse();
                 }
                 Entry::Revision(r) => match expected.pop() {

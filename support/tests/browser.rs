@@ -42,10 +42,11 @@ fn free_port() -> u16 {
     TcpListener::bind("127.0.0.1:0").and_then(|l| l.local_addr()).map(|a| a.port()).expect("a free port")
 }
 
-/// `htn serve MISSION --listen 127.0.0.1:0 --simulate 4`, and the address it listens on.
-fn server(mission: &str) -> (Killed, String) {
+/// `htn serve MISSION --listen 127.0.0.1:0 ARGS..`, and the address it listens on.
+fn server(mission: &str, args: &[&str]) -> (Killed, String) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_htn"))
-        .args(["serve", mission, "--listen", "127.0.0.1:0", "--simulate", "4"])
+        .args(["serve", mission, "--listen", "127.0.0.1:0"])
+        .args(args)
         .stdin(Stdio::null())
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
@@ -377,6 +378,47 @@ async fn mission_control(client: &Client, addr: &str) -> Result<(), String> {
     Ok(())
 }
 
+/// The replay of the journal the live run wrote: the scrubber at the end shows the rock
+/// and the revision, at the start neither, the robots where they started.
+async fn replay(client: &Client, addr: &str) -> Result<(), String> {
+    tokio::time::timeout(WAIT, client.goto(&format!("http://{addr}/")))
+        .await
+        .map_err(|_| "the replay did not load in time")?
+        .map_err(|e| format!("loading the replay: {e}"))?;
+    until(client, "return Boolean(window.mc && mc.ready && replay.entries.length > 1)", "the replay shows its timeline")
+        .await?;
+    let scrub = |to: &str| {
+        format!(
+            "const s = document.getElementById('replay-scrub'); s.value = {to}; s.dispatchEvent(new Event('input')); \
+             return [log.entries.map(e => e.text), mc.revisions.length, \
+             document.querySelectorAll('#layer-obstacles .observed').length, mc.steps.length];"
+        )
+    };
+    let end = js(client, &scrub("s.max")).await?;
+    let texts: Vec<String> = serde_json::from_value(end[0].clone()).map_err(|e| e.to_string())?;
+    if !texts.iter().any(|t| t == "observed: obstacle rock 1") || end[1] != json!(1) || end[2] != json!(1) {
+        return Err(format!("at its end the replay shows the rock and revision 1: {end}"));
+    }
+    let start = js(client, &scrub("0")).await?;
+    if start[0] != json!([]) || start[1] != json!(0) || start[2] != json!(0) || start[3] != json!(5) {
+        return Err(format!("at its start the replay shows the first plan, no rock, no revision: {start}"));
+    }
+    // A frame to draw the robots at 0 s.
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    let robots = drawn_robots(client).await?;
+    let expected = [("picker", [1.2, 7.2]), ("sampler", [15.7, 1.2])];
+    for ((name, at), (want, [x, y])) in robots.iter().zip(expected) {
+        if name != want || (at[0] - x).hypot(at[1] - y) > 0.05 {
+            return Err(format!("at 0 s the robots are where they start: {robots:?}"));
+        }
+    }
+    let errors = js(client, "return window.mcErrors;").await?;
+    if errors != json!([]) {
+        return Err(format!("the replay met errors: {errors}"));
+    }
+    Ok(())
+}
+
 fn screenshot_path(name: &str) -> PathBuf {
     let target = Path::new(env!("CARGO_TARGET_TMPDIR")).parent().unwrap_or(Path::new("target"));
     target.join("browser").join(name)
@@ -441,20 +483,18 @@ async fn fleet_speed(client: &Client, addr: &str) -> Result<(), String> {
     Ok(())
 }
 
-/// Runs `checks` against a page of `mission` in a fresh headless Chromium; a
-/// screenshot named `shot` either way; fails with what `checks` says.
-fn in_browser<F>(mission: &str, shot: &str, checks: F)
+/// A fresh headless Chromium's session, given to `run`; closed after, whatever `run`
+/// says; fails with what it says.
+fn in_browser<F>(name: &str, run: F)
 where
-    F: for<'c> AsyncFnOnce(&'c Client, &'c str) -> Result<(), String>,
+    F: AsyncFnOnce(&Client) -> Result<(), String>,
 {
     let (_driver, driver_url) = chromedriver();
-    let (_server, addr) = server(mission);
-    let profile = std::env::temp_dir().join(format!("htn-browser-{}-{shot}", std::process::id()));
+    let profile = std::env::temp_dir().join(format!("htn-browser-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&profile);
     let result = runtime().block_on(async {
         let client = browser(&driver_url, &profile).await;
-        let result = checks(&client, &addr).await;
-        save_screenshot(&client, shot).await;
+        let result = run(&client).await;
         let _ = tokio::time::timeout(WAIT, client.close()).await;
         result
     });
@@ -474,12 +514,32 @@ fn fleet_of_32_in_headless_chromium() {
     let path = dir.join("fleet-32.toml");
     let text = htn_support::mission::fleet_mission::generated(32, 1).expect("the 32-robot mission");
     std::fs::write(&path, text).expect("the mission file written");
-    in_browser(&path.display().to_string(), "fleet-32.png", fleet_speed);
+    let (_server, addr) = server(&path.display().to_string(), &["--simulate", "4"]);
+    in_browser("fleet", async |client| {
+        let result = fleet_speed(client, &addr).await;
+        save_screenshot(client, "fleet-32.png").await;
+        result
+    });
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The warehouse live (journaled), then the replay of its journal, in one browser.
 #[test]
 fn mission_control_in_headless_chromium() {
-    in_browser(WAREHOUSE, "mission-control.png", mission_control);
+    let journal = std::env::temp_dir().join(format!("htn-browser-journal-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&journal);
+    let dir = journal.display().to_string();
+    in_browser("warehouse", async |client| {
+        let live = server(WAREHOUSE, &["--simulate", "4", "--journal", &dir]);
+        let result = mission_control(client, &live.1).await;
+        save_screenshot(client, "mission-control.png").await;
+        result?;
+        drop(live);
+        let (_replay, addr) = server(WAREHOUSE, &["--replay", &dir]);
+        let result = replay(client, &addr).await;
+        save_screenshot(client, "replay.png").await;
+        result
+    });
+    let _ = std::fs::remove_dir_all(&journal);
 }
 

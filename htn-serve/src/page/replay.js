@@ -39,24 +39,41 @@ const replay = {
 
   seek(t) {
     this.time = t;
-    document.getElementById("replay-at").textContent = `${t.toFixed(1)} s of ${this.horizon.toFixed(1)} s, ${this.entries.length - 1} messages`;
+    document.getElementById("replay-at").textContent = `${t.toFixed(1)} s of ${this.horizon.toFixed(1)} s, ${this.entries.length - 1} changes`;
     let k = 0;
     while (k + 1 < this.entries.length && this.entries[k + 1].time <= t) k++;
     if (k === this.at) return;
     this.at = k;
     log.clear();
     mc.revisions = [];
+    mc.shown = null;
+    mc.observed = new Set();
     const later = new Set();
     for (const e of this.entries.slice(k + 1)) {
       const ev = e.message && e.message.event;
       if (ev && (ev.kind === "obstacle" || ev.kind === "forbid")) later.add(ev.name);
     }
-    for (const e of this.entries.slice(1, k + 1)) {
+    this.entries.slice(1, k + 1).forEach((e, i) => {
       const m = e.message;
+      const ev = m.event;
+      if (ev && (ev.kind === "obstacle" || ev.kind === "forbid")) mc.observed.add(ev.name);
       const steps = m.step !== undefined ? [m.step] : [];
-      log.add(m.time, m.type === "observe" ? "observe" : "report", log.describe(m), steps);
-      for (const r of e.revisions) mc.recordRevision(r, m.time);
-    }
+      if (m.type !== "tick") log.add(m.time, m.type === "observe" ? "observe" : "report", log.describe(m), steps);
+      // The steps a revision removed are those of the plan before it; the steps a
+      // message dispatched are those pending before it and dispatched after.
+      mc.byId = new Map(this.entries[i].steps.map((s) => [s.step, s]));
+      for (const s of e.steps) {
+        const was = mc.byId.get(s.step);
+        if (s.status !== "pending" && (!was || was.status === "pending")) {
+          log.add(s.start, "dispatch", `${s.robot}: step ${s.step} ${s.action} dispatched`, [s.step]);
+        }
+      }
+      for (const r of e.revisions) {
+        if (r.type === "revision") mc.recordRevision(r, m.time);
+        else log.add(m.time, "failed", `failed: ${r.reason}`, []);
+      }
+    });
+    mc.explain();
     const scene = Object.assign({}, this.fullScene, { obstacles: this.fullScene.obstacles.filter((o) => !later.has(o.name)) });
     mc.setScene(scene);
     mc.setPlan(this.entries[k]);
