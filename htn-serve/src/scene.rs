@@ -1,10 +1,10 @@
 //! The mission as a picture needs it: the world as it is now (`scene`) and the plan in
 //! time and space (`plan`), as the fields of their acks.
 
-use geo_planner::world::PlaceShape;
 use geo_planner::Backend;
-use nalgebra::Point2;
+use geo_planner::world::PlaceShape;
 use htn_exec::executive::Executive;
+use nalgebra::Point2;
 use serde_json::{Map, Value, json};
 
 /// The most roadmap edges a scene sends (a large map's mesh is cut there, and the ack

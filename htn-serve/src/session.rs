@@ -8,8 +8,8 @@ use htn_exec::executive::{Executive, Report, Revised};
 use serde_json::{Map, Value, json};
 
 use crate::journal::{self, Entry, Journal, JournalError};
-use crate::scene;
 use crate::protocol::{self, Message, PROTOCOL, ProtocolError, Request};
+use crate::scene;
 
 /// A connection, as the transport numbers it.
 pub type Conn = u64;

@@ -42,7 +42,16 @@ impl<'s, 'a> Simulator<'s, 'a> {
     /// The simulator of `session`, speaking as connection `conn`, its clock `speed` times
     /// the wall clock (1: real time).
     pub fn new(session: &'s Mutex<Session<'a>>, conn: Conn, speed: f64) -> Self {
-        Self { session, conn, speed, next_id: 0, over: false, subscribed: false, queue: VecDeque::new(), refused: Vec::new() }
+        Self {
+            session,
+            conn,
+            speed,
+            next_id: 0,
+            over: false,
+            subscribed: false,
+            queue: VecDeque::new(),
+            refused: Vec::new(),
+        }
     }
 
     /// Whether the mission is over (finished, failed, or every step done or failed).
@@ -53,7 +62,12 @@ impl<'s, 'a> Simulator<'s, 'a> {
     /// Runs until the mission is over or `stop` is set: waits for a first subscriber
     /// (the clock starts when someone watches), then ticks every [`FRAME`]. What its
     /// messages push to the other connections goes to `deliver`.
-    pub fn run(&mut self, stop: &AtomicBool, deliver: &dyn Fn(Vec<(Conn, String)>), log: &(dyn Fn(&str) + Sync)) {
+    pub fn run(
+        &mut self,
+        stop: &AtomicBool,
+        deliver: &dyn Fn(Vec<(Conn, String)>),
+        log: &(dyn Fn(&str) + Sync),
+    ) {
         while !stop.load(Ordering::Relaxed) && lock(self.session).subscribers() == 0 {
             std::thread::sleep(FRAME);
         }
@@ -120,7 +134,9 @@ impl<'s, 'a> Simulator<'s, 'a> {
             for (_, text) in mine {
                 let Ok(v) = serde_json::from_str::<Value>(&text) else { continue };
                 match v["type"].as_str() {
-                    Some("error") if message["type"] == "report" => self.refused.push(message["step"].clone()),
+                    Some("error") if message["type"] == "report" => {
+                        self.refused.push(message["step"].clone())
+                    }
                     Some("dispatch") => {
                         let now = self.clock().unwrap_or(0.0);
                         self.queue.push_back(json!({

@@ -13,8 +13,8 @@ use std::time::{Duration, Instant};
 use tungstenite::protocol::WebSocketConfig;
 use tungstenite::{Message as Frame, WebSocket};
 
-use crate::protocol::{MAX_MESSAGE, ProtocolError, error};
 use crate::page;
+use crate::protocol::{MAX_MESSAGE, ProtocolError, error};
 use crate::session::{Conn, Session};
 use crate::simulate::Simulator;
 

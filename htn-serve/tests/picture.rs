@@ -27,10 +27,14 @@ fn the_scene_is_the_world_as_it_is_with_the_roadmap_when_asked() {
     let scene = ask(&mut session, r#"{"type":"scene","id":1}"#);
     assert_eq!(scene["bounds"], json!({"min": [0.0, 0.0], "max": [100.0, 100.0]}));
     assert_eq!(scene["obstacles"], json!([]));
-    let names: Vec<&str> = scene["places"].as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
+    let names: Vec<&str> =
+        scene["places"].as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
     assert_eq!(names, ["A", "B", "C", "D"]);
     assert_eq!(scene["places"][0], json!({"name": "A", "point": [40.0, 50.0], "zone": null}));
-    assert_eq!(scene["robots"][0], json!({"name": "r1", "radius": 1.0, "max_speed": 2.0, "pose": [10.0, 50.0, 0.0]}));
+    assert_eq!(
+        scene["robots"][0],
+        json!({"name": "r1", "radius": 1.0, "max_speed": 2.0, "pose": [10.0, 50.0, 0.0]})
+    );
     assert!(scene["roadmap"].is_array(), "{scene}");
     assert_eq!(scene["roadmap_cut"], false);
     let bare = ask(&mut session, r#"{"type":"scene","id":2,"roadmap":false}"#);
@@ -62,7 +66,8 @@ fn the_plan_has_each_steps_trajectory_and_the_steps_it_waits_for() {
     let ends = |s: &Value| {
         let t = s["trajectory"].as_array().unwrap();
         let (a, b) = (&t[0], &t[t.len() - 1]);
-        [a[0].as_f64(), a[1].as_f64(), a[2].as_f64(), b[0].as_f64(), b[1].as_f64(), b[2].as_f64()].map(Option::unwrap)
+        [a[0].as_f64(), a[1].as_f64(), a[2].as_f64(), b[0].as_f64(), b[1].as_f64(), b[2].as_f64()]
+            .map(Option::unwrap)
     };
     // r1: (10, 50) to A (40, 50) at 2 m/s, 0..15 s; then to B (90, 50), 15..40 s.
     assert_eq!(ends(&steps[0]), [0.0, 10.0, 50.0, 15.0, 40.0, 50.0]);
@@ -83,10 +88,14 @@ fn a_subscriber_with_echo_hears_what_another_connection_reported_before_what_it_
     session.handle(1, r#"{"type":"report","id":2,"robot":"r2","step":2,"status":"started","time":0}"#);
     let report = r#"{"type":"report","id":3,"robot":"r2","step":2,"status":"done","time":10}"#;
     let out = session.handle(1, report);
-    let to_watcher: Vec<Value> = common::values(&out).into_iter().zip(&out).filter(|(_, o)| o.0 == 7).map(|(v, _)| v).collect();
+    let to_watcher: Vec<Value> =
+        common::values(&out).into_iter().zip(&out).filter(|(_, o)| o.0 == 7).map(|(v, _)| v).collect();
     let types: Vec<&str> = to_watcher.iter().map(|v| v["type"].as_str().unwrap()).collect();
     assert_eq!(types, ["echo", "dispatch"]);
-    assert_eq!(to_watcher[0], json!({"type": "echo", "message": serde_json::from_str::<Value>(report).unwrap(), "revision": 0}));
+    assert_eq!(
+        to_watcher[0],
+        json!({"type": "echo", "message": serde_json::from_str::<Value>(report).unwrap(), "revision": 0})
+    );
     assert_eq!(to_watcher[1]["step"], 3);
     // A tick is not echoed; a subscriber without echo hears none.
     session.handle(8, r#"{"type":"subscribe","id":"s"}"#);
@@ -135,7 +144,8 @@ fn a_replay_answers_its_timeline_and_refuses_every_change() {
     assert_eq!(entries[0]["message"], Value::Null);
     assert_eq!(entries[3]["message"]["event"]["name"], "rock");
     assert_eq!(entries[3]["revisions"][0]["type"], "revision");
-    let statuses: Vec<&str> = entries[2]["steps"].as_array().unwrap().iter().map(|s| s["status"].as_str().unwrap()).collect();
+    let statuses: Vec<&str> =
+        entries[2]["steps"].as_array().unwrap().iter().map(|s| s["status"].as_str().unwrap()).collect();
     assert_eq!(statuses, ["dispatched", "started", "pending", "pending"]);
     let e = ask(&mut replay, r#"{"type":"tick","id":5,"time":6}"#);
     assert_eq!(e["code"], "stopped", "{e}");
@@ -155,7 +165,12 @@ fn the_simulated_stack_drives_the_mission_to_its_end_on_the_schedule() {
     let statuses = || {
         let out = session.lock().unwrap().handle(1, r#"{"type":"hello","id":"h"}"#);
         let ack: Value = serde_json::from_str(&out[0].1).unwrap();
-        ack["steps"].as_array().unwrap().iter().map(|s| s["status"].as_str().unwrap().to_owned()).collect::<Vec<_>>()
+        ack["steps"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s["status"].as_str().unwrap().to_owned())
+            .collect::<Vec<_>>()
     };
     sim.frame(0.0, &deliver);
     assert_eq!(statuses(), ["started", "started", "pending", "pending"]);

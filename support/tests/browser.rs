@@ -157,7 +157,8 @@ async fn drawn_robots(client: &Client) -> Result<Vec<(String, [f64; 2])>, String
         let name = r[0].as_str().unwrap_or_default().to_owned();
         let t = r[1].as_str().unwrap_or_default();
         let flip = r[2].as_f64().unwrap_or(0.0);
-        let inner = t.strip_prefix("translate(").and_then(|s| s.split(')').next()).ok_or(format!("{name}: {t}"))?;
+        let inner =
+            t.strip_prefix("translate(").and_then(|s| s.split(')').next()).ok_or(format!("{name}: {t}"))?;
         let xy: Vec<f64> = inner.split(',').filter_map(|s| s.trim().parse().ok()).collect();
         let [x, y] = xy[..] else { return Err(format!("{name}: {t}")) };
         out.push((name, [x, flip - y]));
@@ -173,11 +174,17 @@ fn cross(o: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
 fn segments_meet(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> bool {
     let (d1, d2) = (cross(c, d, a), cross(c, d, b));
     let (d3, d4) = (cross(a, b, c), cross(a, b, d));
-    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0)) && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0)) {
+    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
+        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
+    {
         return true;
     }
     let on = |p: [f64; 2], q: [f64; 2], r: [f64; 2], c: f64| {
-        c.abs() < 1e-12 && r[0] >= p[0].min(q[0]) && r[0] <= p[0].max(q[0]) && r[1] >= p[1].min(q[1]) && r[1] <= p[1].max(q[1])
+        c.abs() < 1e-12
+            && r[0] >= p[0].min(q[0])
+            && r[0] <= p[0].max(q[0])
+            && r[1] >= p[1].min(q[1])
+            && r[1] <= p[1].max(q[1])
     };
     on(c, d, a, d1) || on(c, d, b, d2) || on(a, b, c, d3) || on(a, b, d, d4)
 }
@@ -196,7 +203,9 @@ fn inside(p: [f64; 2], poly: &[[f64; 2]]) -> bool {
 /// Whether the polyline touches the polygon (crosses an edge, or lies inside).
 fn polyline_meets(line: &[[f64; 2]], poly: &[[f64; 2]]) -> bool {
     line.iter().any(|p| inside(*p, poly))
-        || line.windows(2).any(|s| (0..poly.len()).any(|i| segments_meet(s[0], s[1], poly[i], poly[(i + 1) % poly.len()])))
+        || line
+            .windows(2)
+            .any(|s| (0..poly.len()).any(|i| segments_meet(s[0], s[1], poly[i], poly[(i + 1) % poly.len()])))
 }
 
 /// The polylines the page draws for `robot`, in world metres.
@@ -264,7 +273,11 @@ async fn target_ahead(client: &Client) -> Result<Option<Ahead>, String> {
                 continue;
             }
             if path.is_empty() {
-                let f = if w[1][0] > w[0][0] { ((t - w[0][0]) / (w[1][0] - w[0][0])).clamp(0.0, 1.0) } else { 0.0 };
+                let f = if w[1][0] > w[0][0] {
+                    ((t - w[0][0]) / (w[1][0] - w[0][0])).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
                 path.push([w[0][1] + f * (w[1][1] - w[0][1]), w[0][2] + f * (w[1][2] - w[0][2])]);
             }
             path.push([w[1][1], w[1][2]]);
@@ -304,7 +317,8 @@ async fn mission_control(client: &Client, addr: &str) -> Result<(), String> {
         .await
         .map_err(|_| "the page did not load in time")?
         .map_err(|e| format!("loading the page: {e}"))?;
-    until(client, "return Boolean(window.mc && mc.ready && mc.steps.length > 0)", "the page shows the plan").await?;
+    until(client, "return Boolean(window.mc && mc.ready && mc.steps.length > 0)", "the page shows the plan")
+        .await?;
     // The robots move: two reads of where the page draws them, 1 s apart.
     let first = drawn_robots(client).await?;
     tokio::time::sleep(Duration::from_secs(1)).await;
@@ -356,11 +370,16 @@ async fn mission_control(client: &Client, addr: &str) -> Result<(), String> {
          document.querySelectorAll('#gantt .bar.added').length, document.querySelectorAll('#log li.revision').length];")
     .await?;
     eprintln!("revision: {revision}");
-    if revision[0] != json!(1) || revision[2] != json!(true) || !revision[1].as_array().is_some_and(|r| r.contains(&json!(robot))) {
+    if revision[0] != json!(1)
+        || revision[2] != json!(true)
+        || !revision[1].as_array().is_some_and(|r| r.contains(&json!(robot)))
+    {
         return Err(format!("revision 1, valid, changing {robot}: {revision}"));
     }
     if revision[4].as_u64().unwrap_or(0) == 0 || revision[5] != json!(1) {
-        return Err(format!("the Gantt chart outlines the added steps and the log tells the revision: {revision}"));
+        return Err(format!(
+            "the Gantt chart outlines the added steps and the log tells the revision: {revision}"
+        ));
     }
     let after = drawn_trajectories(client, &robot).await?;
     if after.is_empty() {
@@ -385,8 +404,12 @@ async fn replay(client: &Client, addr: &str) -> Result<(), String> {
         .await
         .map_err(|_| "the replay did not load in time")?
         .map_err(|e| format!("loading the replay: {e}"))?;
-    until(client, "return Boolean(window.mc && mc.ready && replay.entries.length > 1)", "the replay shows its timeline")
-        .await?;
+    until(
+        client,
+        "return Boolean(window.mc && mc.ready && replay.entries.length > 1)",
+        "the replay shows its timeline",
+    )
+    .await?;
     let scrub = |to: &str| {
         format!(
             "const s = document.getElementById('replay-scrub'); s.value = {to}; s.dispatchEvent(new Event('input')); \
@@ -448,10 +471,12 @@ async fn fleet_speed(client: &Client, addr: &str) -> Result<(), String> {
         .await
         .map_err(|_| "the page did not load in time")?
         .map_err(|e| format!("loading the page: {e}"))?;
-    until(client, "return Boolean(window.mc && mc.ready && mc.steps.length > 0)", "the page shows the plan").await?;
+    until(client, "return Boolean(window.mc && mc.ready && mc.steps.length > 0)", "the page shows the plan")
+        .await?;
     let robots = drawn_robots(client).await?.len();
     tokio::time::sleep(Duration::from_secs(11)).await;
-    let fps: Vec<u64> = serde_json::from_value(js(client, "return mc.fpsLog;").await?).map_err(|e| e.to_string())?;
+    let fps: Vec<u64> =
+        serde_json::from_value(js(client, "return mc.fpsLog;").await?).map_err(|e| e.to_string())?;
     let radio = client.find(Locator::Css("input[name=tool][value=rock]")).await.map_err(|e| e.to_string())?;
     radio.click().await.map_err(|e| e.to_string())?;
     for k in 1..=5 {
@@ -466,7 +491,12 @@ async fn fleet_speed(client: &Client, addr: &str) -> Result<(), String> {
             tokio::time::sleep(Duration::from_millis(100)).await;
         };
         click_at(client, ahead.px[0], ahead.px[1]).await?;
-        until(client, &format!("return mc.latencies.length >= {k} && !mc.dirty"), "a revision after the rock").await?;
+        until(
+            client,
+            &format!("return mc.latencies.length >= {k} && !mc.dirty"),
+            "a revision after the rock",
+        )
+        .await?;
     }
     let latencies = js(client, "return mc.latencies;").await?;
     let errors = js(client, "return window.mcErrors;").await?;
@@ -475,7 +505,12 @@ async fn fleet_speed(client: &Client, addr: &str) -> Result<(), String> {
     eprintln!("| {robots} | {fleet} | {fps:?} |");
     eprintln!("| revision | observation to revision pushed (ms) | to the new plan drawn (ms) |");
     for l in latencies.as_array().into_iter().flatten() {
-        eprintln!("| {} | {:.1} | {:.1} |", l["revision"], l["push"].as_f64().unwrap_or(0.0), l["drawn"].as_f64().unwrap_or(0.0));
+        eprintln!(
+            "| {} | {:.1} | {:.1} |",
+            l["revision"],
+            l["push"].as_f64().unwrap_or(0.0),
+            l["drawn"].as_f64().unwrap_or(0.0)
+        );
     }
     if errors != json!([]) {
         return Err(format!("the page met errors: {errors}"));
@@ -542,4 +577,3 @@ fn mission_control_in_headless_chromium() {
     });
     let _ = std::fs::remove_dir_all(&journal);
 }
-

@@ -117,7 +117,13 @@ fn serve(args: &Serve) -> Result<()> {
         let session = Mutex::new(session);
         let stop = AtomicBool::new(false);
         let options = htn_serve::Options { simulate: args.simulate };
-        htn_serve::serve_listen_with(&session, &listener, &stop, &|line| eprintln!("htn serve: {line}"), options)?;
+        htn_serve::serve_listen_with(
+            &session,
+            &listener,
+            &stop,
+            &|line| eprintln!("htn serve: {line}"),
+            options,
+        )?;
     } else {
         let stdin = std::io::stdin().lock();
         let stdout = std::io::stdout().lock();
