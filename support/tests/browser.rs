@@ -311,14 +311,32 @@ async fn click_at(client: &Client, x: f64, y: f64) -> Result<(), String> {
         .map_err(|e| format!("click: {e}"))
 }
 
-/// The checks, in order; `Err` says which failed and how.
-async fn mission_control(client: &Client, addr: &str) -> Result<(), String> {
+/// Loads the page at `addr` and waits for it to show the plan.
+async fn open_page(client: &Client, addr: &str) -> Result<(), String> {
     tokio::time::timeout(WAIT, client.goto(&format!("http://{addr}/")))
         .await
         .map_err(|_| "the page did not load in time")?
         .map_err(|e| format!("loading the page: {e}"))?;
     until(client, "return Boolean(window.mc && mc.ready && mc.steps.length > 0)", "the page shows the plan")
         .await?;
+    Ok(())
+}
+
+/// Waits for a robot under way with path enough ahead (see [`target_ahead`]).
+async fn wait_target(client: &Client) -> Result<Ahead, String> {
+    let started = Instant::now();
+    while started.elapsed() < WAIT {
+        if let Some(found) = target_ahead(client).await? {
+            return Ok(found);
+        }
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+    Err(format!("no robot with {} m of path ahead within {WAIT:?}", AHEAD + 1.5))
+}
+
+/// The checks, in order; `Err` says which failed and how.
+async fn mission_control(client: &Client, addr: &str) -> Result<(), String> {
+    open_page(client, addr).await?;
     // The robots move: two reads of where the page draws them, 1 s apart.
     let first = drawn_robots(client).await?;
     tokio::time::sleep(Duration::from_secs(1)).await;
@@ -336,16 +354,7 @@ async fn mission_control(client: &Client, addr: &str) -> Result<(), String> {
     // The rock tool; a robot under way, a point on its path ahead of it; a click there.
     let radio = client.find(Locator::Css("input[name=tool][value=rock]")).await.map_err(|e| e.to_string())?;
     radio.click().await.map_err(|e| e.to_string())?;
-    let started = Instant::now();
-    let Ahead { robot, at, px: [x, y], path: before } = loop {
-        if let Some(found) = target_ahead(client).await? {
-            break found;
-        }
-        if started.elapsed() > WAIT {
-            return Err("no robot with 4.5 m of path ahead".into());
-        }
-        tokio::time::sleep(Duration::from_millis(100)).await;
-    };
+    let Ahead { robot, at, px: [x, y], path: before } = wait_target(client).await?;
     click_at(client, x, y).await?;
     eprintln!("a rock dropped at {at:?}, ahead of {robot}");
     until(
@@ -467,12 +476,7 @@ fn runtime() -> tokio::runtime::Runtime {
 /// The 32-robot fleet: frames per second over 10 s, then five rocks, each ahead of a
 /// robot under way, with the time from the click's observation to its revision drawn.
 async fn fleet_speed(client: &Client, addr: &str) -> Result<(), String> {
-    tokio::time::timeout(WAIT, client.goto(&format!("http://{addr}/")))
-        .await
-        .map_err(|_| "the page did not load in time")?
-        .map_err(|e| format!("loading the page: {e}"))?;
-    until(client, "return Boolean(window.mc && mc.ready && mc.steps.length > 0)", "the page shows the plan")
-        .await?;
+    open_page(client, addr).await?;
     let robots = drawn_robots(client).await?.len();
     tokio::time::sleep(Duration::from_secs(11)).await;
     let fps: Vec<u64> =
@@ -480,16 +484,7 @@ async fn fleet_speed(client: &Client, addr: &str) -> Result<(), String> {
     let radio = client.find(Locator::Css("input[name=tool][value=rock]")).await.map_err(|e| e.to_string())?;
     radio.click().await.map_err(|e| e.to_string())?;
     for k in 1..=5 {
-        let started = Instant::now();
-        let ahead = loop {
-            if let Some(found) = target_ahead(client).await? {
-                break found;
-            }
-            if started.elapsed() > WAIT {
-                return Err("no robot with path enough ahead".into());
-            }
-            tokio::time::sleep(Duration::from_millis(100)).await;
-        };
+        let ahead = wait_target(client).await?;
         click_at(client, ahead.px[0], ahead.px[1]).await?;
         until(
             client,
