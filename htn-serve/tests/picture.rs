@@ -191,3 +191,58 @@ fn the_simulated_stack_drives_the_mission_to_its_end_on_the_schedule() {
     assert_eq!(finished.len(), 1);
     assert_eq!(finished[0]["makespan"], 40.0);
 }
+
+/// r1 opens the gate (at 30 m, 15 s), r2 looks through it (from 10 m, 0 s): r2's look
+/// waits for r1's opening, and they share the gate.
+mod gate {
+    use geo_planner::{Pose, Robot, World};
+    use htn_core::prelude::*;
+    use htn_exec::Mission;
+    use nalgebra::Point2;
+
+    htn_macros::domain! {
+        name: "gate",
+        types: { Rover: robot, Gate: place },
+        predicates: { open(Gate), seen(Gate) },
+        tasks: [open_it, look],
+    }
+    htn_macros::operator! {
+        pub open_it(r: Rover, g: Gate) { attitude: [reach(r, g)], add: [open(g)] }
+    }
+    htn_macros::operator! {
+        pub look(r: Rover, g: Gate) { pre: [open(g)], attitude: [reach(r, g)], add: [seen(g)] }
+    }
+
+    pub fn mission() -> Mission<'static> {
+        let mut b = ProblemBuilder::new(&SCHEMA).unwrap();
+        let r1 = b.add_object::<Rover>("r1").unwrap();
+        let r2 = b.add_object::<Rover>("r2").unwrap();
+        let g = b.add_object::<Gate>("gate").unwrap();
+        b.add_task(open_it(r1, g)).unwrap();
+        b.add_task(look(r2, g)).unwrap();
+        let p = Point2::new;
+        let world = World::builder(p(0.0, 0.0), p(100.0, 100.0))
+            .robot(Robot::new("r1", 1.0, 2.0, Pose::new(p(10.0, 50.0), 0.0)))
+            .robot(Robot::new("r2", 1.0, 2.0, Pose::new(p(40.0, 70.0), 0.0)))
+            .objective("gate", p(40.0, 50.0))
+            .build()
+            .unwrap();
+        Mission { domain: &DOMAIN, problem: b.build(), world, config: SearchConfig::default() }
+    }
+}
+
+#[test]
+fn a_step_waiting_for_another_robots_step_names_it_and_what_they_share() {
+    let mission = gate::mission();
+    let mut session = Session::new(Executive::new(&mission).unwrap(), "gate");
+    let plan = ask(&mut session, r#"{"type":"plan","id":1}"#);
+    let steps: Vec<(&str, f64, &Value, &Value)> = plan["steps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| (s["action"].as_str().unwrap(), s["start"].as_f64().unwrap(), &s["waits"], &s["shared"]))
+        .collect();
+    let (empty, zero) = (json!([]), json!([0]));
+    let gate = json!(["gate"]);
+    assert_eq!(steps, [("(open_it r1 gate)", 0.0, &empty, &empty), ("(look r2 gate)", 15.0, &zero, &gate)]);
+}

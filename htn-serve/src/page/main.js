@@ -159,7 +159,12 @@ const mc = (window.mc = {
     if (this.replaying) replay.advance(this.lastStamp ? (stamp - this.lastStamp) / 1000 : 0);
     this.lastStamp = stamp;
     const t = this.now();
-    if (this.dirty) this.draw();
+    // Reports come in bursts with many robots: the chart and the trajectories are drawn
+    // again at most every 100 ms for them (a revision draws at once).
+    if (this.dirty && stamp - (this.drawnAt || 0) > 100) {
+      this.draw();
+      this.drawnAt = stamp;
+    }
     map.moveRobots(this.steps, t);
     gantt.moveNow(t);
     document.getElementById("clock").textContent = t.toFixed(1);
