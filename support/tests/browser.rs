@@ -476,6 +476,15 @@ fn runtime() -> tokio::runtime::Runtime {
 /// The 32-robot fleet: frames per second over 10 s, then five rocks, each ahead of a
 /// robot under way, with the time from the click's observation to its revision drawn.
 async fn fleet_speed(client: &Client, addr: &str) -> Result<(), String> {
+    // The browser's own pace on this machine now: an empty page counting its frames.
+    let empty = "data:text/html,<script>window.f=[];let n=0;(function t(){n++;requestAnimationFrame(t)})();\
+                 setInterval(()=>{f.push(n);n=0},1000)</script>";
+    tokio::time::timeout(WAIT, client.goto(empty))
+        .await
+        .map_err(|_| "no empty page")?
+        .map_err(|e| e.to_string())?;
+    tokio::time::sleep(Duration::from_millis(5500)).await;
+    let idle = js(client, "return window.f;").await?;
     open_page(client, addr).await?;
     let robots = drawn_robots(client).await?.len();
     tokio::time::sleep(Duration::from_secs(11)).await;
@@ -494,8 +503,11 @@ async fn fleet_speed(client: &Client, addr: &str) -> Result<(), String> {
         .await?;
     }
     let latencies = js(client, "return mc.latencies;").await?;
+    let spent = js(client, "return mc.spent;").await?;
+    eprintln!("the page's own time (ms, summed): {spent}");
     let errors = js(client, "return window.mcErrors;").await?;
     let fleet = js(client, "return mc.steps.length;").await?;
+    eprintln!("an empty page, frames per second, each second of 5: {idle}");
     eprintln!("| robots | steps | frames per second, each second of 10 |");
     eprintln!("| {robots} | {fleet} | {fps:?} |");
     eprintln!("| revision | observation to revision pushed (ms) | to the new plan drawn (ms) |");

@@ -7,8 +7,13 @@
 const gantt = {
   svg: null, now: null, x: (t) => t, left: 90, top: 18,
 
-  init(svg) {
+  init(svg, nowSvg) {
     this.svg = svg;
+    this.nowSvg = nowSvg;
+    svg.addEventListener("click", (e) => {
+      const step = e.target.dataset && e.target.dataset.step;
+      if (step !== undefined) mc.select(Number(step));
+    });
   },
 
   draw(steps, robots, revision, selected, t) {
@@ -43,8 +48,6 @@ const gantt = {
       label.setAttribute("font-size", Math.min(11, rowH));
       el("rect", { x: this.left, y: y(n), width: span, height: rowH, fill: i % 2 ? "#fafafa" : "#fff" }, svg);
     });
-    const kept = new Set(revision ? revision.kept : []);
-    const added = new Set(revision ? revision.added : []);
     const byRobot = new Map();
     for (const s of steps) {
       if (!byRobot.has(s.robot)) byRobot.set(s.robot, []);
@@ -72,22 +75,37 @@ const gantt = {
         fill: colour, class: cls, "data-step": s.step,
       }, svg);
       el("title", {}, r).textContent = `step ${s.step} ${s.action} [${s.start.toFixed(1)}, ${s.end.toFixed(1)}] ${s.status}`;
-      r.addEventListener("click", () => mc.select(s.step));
       return r;
     };
     for (const s of steps) {
-      let cls = `bar ${s.status}`;
-      if (added.has(s.step)) cls += " added";
-      else if (kept.has(s.step)) cls += " kept";
-      if (selected === s.step) cls += " selected";
-      bar(s, cls);
+      bar(s, this.barClass(s, revision, selected));
       if (s.shared && s.shared.length) {
         const m = el("circle", { cx: this.x(s.start), cy: y(s.robot) + rowH / 2, r: Math.max(2, rowH * 0.2), class: "shared" }, svg);
         el("title", {}, m).textContent = `shares ${s.shared.join(", ")} with step ${s.waits.join(", ")}`;
       }
     }
     for (const s of removed) bar(s, "bar removed");
-    this.now = el("line", { x1: this.x(t), x2: this.x(t), y1: this.top - 6, y2: height, class: "now" }, svg);
+    this.nowSvg.innerHTML = "";
+    this.now = el("line", { x1: this.x(t), x2: this.x(t), y1: this.top - 6, y2: height, class: "now" }, this.nowSvg);
+  },
+
+  // A bar's classes: its status, what the shown revision did to it, whether selected.
+  barClass(s, revision, selected) {
+    let cls = `bar ${s.status}`;
+    if (revision && revision.added.includes(s.step)) cls += " added";
+    else if (revision && revision.kept.includes(s.step)) cls += " kept";
+    if (selected === s.step) cls += " selected";
+    return cls;
+  },
+
+  // A step whose status or times alone changed: its bar's classes and extent, nothing
+  // else drawn again.
+  restyle(s, revision, selected) {
+    const bar = this.svg.querySelector(`rect.bar[data-step="${s.step}"]`);
+    if (!bar) return;
+    bar.setAttribute("class", this.barClass(s, revision, selected));
+    bar.setAttribute("x", this.x(s.start));
+    bar.setAttribute("width", Math.max(this.x(s.end) - this.x(s.start), 2));
   },
 
   moveNow(t) {

@@ -2,7 +2,7 @@
 // names the steps it touched, and a click on it selects them in the map and the chart.
 "use strict";
 
-const LOG_LIMIT = 500;
+const LOG_LIMIT = 300;
 
 const log = {
   list: null, entries: [],
@@ -23,6 +23,8 @@ const log = {
   add(time, kind, text, steps, revision) {
     const entry = { time, kind, text, steps: steps || [], revision };
     this.entries.push(entry);
+    // Kept at its end unless the reader scrolled up.
+    const atEnd = this.list.scrollHeight - this.list.scrollTop - this.list.clientHeight < 30;
     const li = document.createElement("li");
     li.className = kind;
     li.dataset.steps = entry.steps.join(",");
@@ -34,7 +36,13 @@ const log = {
     li.appendChild(document.createTextNode(text));
     this.list.appendChild(li);
     while (this.list.children.length > LOG_LIMIT) this.list.removeChild(this.list.firstChild);
-    this.list.scrollTop = this.list.scrollHeight;
+    if (atEnd && !this.scrolling) {
+      this.scrolling = true;
+      requestAnimationFrame(() => {
+        this.scrolling = false;
+        this.list.scrollTop = this.list.scrollHeight;
+      });
+    }
   },
 
   clear() {

@@ -7,8 +7,10 @@ const mc = (window.mc = {
   mission: "", revision: 0, speed: 0, replaying: false,
   clock: { base: 0, wall: performance.now() }, last: 0, finished: null, failed: null,
   scene: null, steps: [], byId: new Map(), observed: new Set(),
-  revisions: [], shown: null, selected: null, dirty: true,
+  revisions: [], shown: null, selected: null, dirty: true, touched: new Set(),
   frames: 0, fps: 0, fpsLog: [], latencies: [], pending: null,
+  // Where the page's time goes (ms, summed): drawing the plan, moving the robots.
+  spent: { draw: 0, draws: 0, move: 0, moves: 0 },
 
   // The mission's clock: the last time the executive told, run on at the simulation's
   // speed (a replay's: the scrubber's).
@@ -96,20 +98,27 @@ const mc = (window.mc = {
   async onPush(m) {
     const t = this.now();
     if (m.type === "dispatch") {
-      const s = this.byId.get(m.step) || { step: m.step, robot: m.robot, action: m.action, waits: [], shared: [] };
+      // A step of the plan drawn already only changes colour and extent; a new one is
+      // drawn with the rest.
+      const known = this.byId.get(m.step);
+      const s = known || { step: m.step, robot: m.robot, action: m.action, waits: [], shared: [] };
       Object.assign(s, { status: "dispatched", start: m.start, end: m.end, trajectory: m.trajectory });
-      if (!this.byId.has(m.step)) { this.steps.push(s); this.byId.set(m.step, s); }
+      if (known) this.touched.add(s);
+      else { this.steps.push(s); this.byId.set(m.step, s); this.dirty = true; }
       if (m.start > this.clock.base) this.setClock(Math.max(m.start, t));
       log.add(m.start, "dispatch", `${m.robot}: step ${m.step} ${m.action} dispatched`, [m.step]);
-      this.dirty = true;
     } else if (m.type === "echo") {
       const msg = m.message;
       if (msg.type === "report") {
         this.observedAt = msg.time;
         const s = this.byId.get(msg.step);
         if (s) {
+          // A step done when expected only changes colour; one done earlier or later
+          // moves what follows, drawn again.
+          if (msg.status !== "started" && Math.abs(s.end - msg.time) > 1e-6) this.dirty = true;
           s.status = msg.status;
           if (msg.status !== "started") s.end = msg.time;
+          this.touched.add(s);
         }
         log.add(msg.time, "report", log.describe(msg), [msg.step]);
       } else if (msg.type === "observe") {
@@ -118,7 +127,6 @@ const mc = (window.mc = {
         this.observedAt = msg.time;
         log.add(msg.time, "observe", log.describe(msg), []);
       }
-      this.dirty = true;
     } else if (m.type === "revision") {
       const pushed = performance.now();
       // Its echo came first: the revision is of the observation's (or report's) time.
@@ -148,10 +156,13 @@ const mc = (window.mc = {
   },
 
   draw() {
+    const started = performance.now();
     const t = this.now();
     map.drawPlan(this.steps, this.shown, this.selected);
     gantt.draw(this.steps, this.scene ? this.scene.robots : [], this.shown, this.selected, t);
     this.dirty = false;
+    this.spent.draw += performance.now() - started;
+    this.spent.draws += 1;
   },
 
   frame(stamp) {
@@ -165,16 +176,26 @@ const mc = (window.mc = {
       this.draw();
       this.drawnAt = stamp;
     }
+    if (!this.dirty && this.touched.size) {
+      for (const s of this.touched) {
+        gantt.restyle(s, this.shown, this.selected);
+        map.restyle(s);
+      }
+    }
+    if (!this.dirty) this.touched.clear();
+    const moving = performance.now();
     map.moveRobots(this.steps, t);
     gantt.moveNow(t);
+    this.spent.move += performance.now() - moving;
+    this.spent.moves += 1;
     document.getElementById("clock").textContent = t.toFixed(1);
     document.getElementById("revision").textContent = this.revision;
     requestAnimationFrame((s) => this.frame(s));
   },
 
   async start() {
-    map.init(document.getElementById("map"));
-    gantt.init(document.getElementById("gantt"));
+    map.init(document.getElementById("map-back"), document.getElementById("map-plan"), document.getElementById("map"));
+    gantt.init(document.getElementById("gantt"), document.getElementById("gantt-now"));
     log.init(document.getElementById("log"));
     link.onPush = (m) => this.onPush(m).catch((e) => console.error(e));
     link.onState = (state) => { if (state === "closed" && !this.finished) this.status("disconnected", "failed"); };

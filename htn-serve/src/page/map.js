@@ -32,19 +32,22 @@ function along(traj, t) {
 const map = {
   svg: null, world: null, flip: 0, robots: new Map(), sceneDrawn: false,
 
-  init(svg) {
+  init(back, plan, svg) {
+    this.back = back;
+    this.plan = plan;
     this.svg = svg;
-    svg.innerHTML = "";
-    const defs = el("defs", {}, svg);
+    for (const s of [back, plan, svg]) s.innerHTML = "";
+    const defs = el("defs", {}, back);
     const hatch = el("pattern", { id: "hatch-red", width: 0.4, height: 0.4, patternUnits: "userSpaceOnUse", patternTransform: "rotate(45)" }, defs);
     el("rect", { width: 0.4, height: 0.4, fill: "#ffebee" }, hatch);
     el("line", { x1: 0, y1: 0, x2: 0, y2: 0.4, stroke: "#c62828", "stroke-width": 0.12 }, hatch);
-    this.world = el("g", {}, svg);
     this.layers = {};
-    for (const name of ["roadmap", "zones", "obstacles", "places", "trajectories", "robots"]) {
-      this.layers[name] = el("g", { id: `layer-${name}` }, this.world);
+    for (const name of ["roadmap", "zones", "obstacles", "places"]) {
+      this.layers[name] = el("g", { id: `layer-${name}` }, back);
     }
-    this.labels = el("g", { id: "layer-labels" }, svg);
+    this.labels = el("g", { id: "layer-labels" }, back);
+    this.layers.trajectories = el("g", { id: "layer-trajectories" }, plan);
+    this.layers.robots = el("g", { id: "layer-robots" }, svg);
   },
 
   // World point to the SVG's user space (y up in the world, down in SVG).
@@ -73,7 +76,10 @@ const map = {
   drawScene(scene) {
     const b = scene.bounds;
     this.flip = b.min[1] + b.max[1];
-    this.svg.setAttribute("viewBox", `${b.min[0]} ${b.min[1]} ${b.max[0] - b.min[0]} ${b.max[1] - b.min[1]}`);
+    const box = `${b.min[0]} ${b.min[1]} ${b.max[0] - b.min[0]} ${b.max[1] - b.min[1]}`;
+    for (const s of [this.back, this.plan, this.svg]) s.setAttribute("viewBox", box);
+    // A robot drawn no smaller than a 150th of the map, to be seen on a large one.
+    this.least = Math.max(b.max[0] - b.min[0], b.max[1] - b.min[1]) / 150;
     if (!this.sceneDrawn) {
       // The roadmap does not change with the plan: one path, drawn once.
       const d = scene.roadmap.map((e) => `M${e[0]} ${this.y(e[1])}L${e[2]} ${this.y(e[3])}`).join("");
@@ -105,11 +111,20 @@ const map = {
     robots.forEach((r, i) => {
       if (this.robots.has(r.name)) return;
       const g = el("g", { class: "robot", "data-robot": r.name }, this.layers.robots);
-      el("circle", { r: r.radius, fill: robotColour(i) }, g);
-      el("line", { x1: 0, y1: 0, x2: r.radius * 1.4, y2: 0 }, g);
-      const label = el("text", { x: r.radius + 0.1, y: -r.radius - 0.1 }, g);
-      label.textContent = r.name;
-      this.robots.set(r.name, { g, label, colour: robotColour(i), pose: r.pose, start: r.pose });
+      const radius = Math.max(r.radius, this.least);
+      const scale = radius / r.radius;
+      el("circle", { r: radius, fill: robotColour(i), "stroke-width": 0.04 * scale }, g);
+      el("line", { x1: 0, y1: 0, x2: radius * 1.4, y2: 0, "stroke-width": 0.06 * scale }, g);
+      // Names beside a few robots; a fleet's would cover the map (and cost a text
+      // drawn every frame each): there the name is the robot's tooltip.
+      let label = null;
+      if (robots.length <= 12) {
+        label = el("text", { x: radius + 0.1, y: -radius - 0.1, "font-size": 0.5 * scale }, g);
+        label.textContent = r.name;
+      } else {
+        el("title", {}, g).textContent = r.name;
+      }
+      this.robots.set(r.name, { g, label, colour: robotColour(i), pose: r.pose, start: r.pose, radius: r.radius });
     });
   },
 
@@ -128,8 +143,18 @@ const map = {
       el("polyline", {
         points: s.trajectory.map((p) => `${p[1]},${this.y(p[2])}`).join(" "),
         class: cls, stroke: r ? r.colour : "#000", "data-step": s.step, "data-robot": s.robot || "",
+        "stroke-width": Math.max(0.07, this.least / 4) * (added.has(s.step) ? 1.7 : 1),
       }, layer);
     }
+  },
+
+  // A step whose status alone changed: its trajectory solid once under way, gone once
+  // over.
+  restyle(s) {
+    const line = this.layers.trajectories.querySelector(`polyline[data-step="${s.step}"]`);
+    if (!line) return;
+    if (s.status === "done" || s.status === "failed") line.remove();
+    else line.classList.toggle("ahead", s.status === "pending");
   },
 
   // Where `robot` is at `t`: on the trajectory of its step under way then, else where
@@ -158,7 +183,7 @@ const map = {
       r.pose = p;
       const deg = (-p[2] * 180) / Math.PI;
       r.g.setAttribute("transform", `translate(${p[0]},${this.y(p[1])}) rotate(${deg})`);
-      r.label.setAttribute("transform", `rotate(${-deg})`);
+      if (r.label) r.label.setAttribute("transform", `rotate(${-deg})`);
     }
   },
 };
