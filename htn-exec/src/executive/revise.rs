@@ -7,7 +7,7 @@ use htn_core::{Step, Sym};
 use htn_geo::geometric::Trajectory;
 
 use super::{Executive, Slot, Status, StepId, UNNAMED};
-use crate::{Strategy, monitor, planner_on, repair};
+use crate::{Strategy, monitor, planner_like, repair};
 
 /// A new plan: which pending steps it kept, removed and added, and why.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -28,6 +28,9 @@ pub struct Revision {
     pub robots: Vec<String>,
     /// What broke and what was done, in words.
     pub explanation: String,
+    /// The new tasks dropped because not all fit, the least worth first (as plans print
+    /// tasks: `(photo_at D)`); they are no longer goals of the mission.
+    pub goals_dropped: Vec<String>,
     /// Whether the new plan passed the independent check (every remaining step replayed
     /// from the committed state on a fresh path planner of the current world, its
     /// motions free, every goal covered), as [`repair::check`] says.
@@ -75,7 +78,7 @@ impl Executive<'_> {
         // When compared, replanning and the repair each get a fresh path planner of the
         // current world: neither is answered from the other's history.
         let compared = if self.ex.compare {
-            let fresh = |ex: &crate::Executor<'_>| planner_on(&ex.world, &ex.mission().problem);
+            let fresh = |ex: &crate::Executor<'_>| planner_like(&ex.geo, &ex.world, &ex.mission().problem);
             match fresh(&self.ex) {
                 Ok(geo) => {
                     self.ex.geo = geo;
@@ -97,6 +100,7 @@ impl Executive<'_> {
         // keeps its result, that work is the repair's, so it is counted in.
         let watched = watching.elapsed();
         let mut mended = repair::repair(&mut self.ex, &watch);
+        self.ex.failure_to_mend = false;
         mended.replan = compared;
         mended.elapsed += watched;
         self.ex.fresh.clear();
@@ -104,6 +108,7 @@ impl Executive<'_> {
             let reason = format!("{what}: {}", mended.explanation);
             self.stopped = Some(reason.clone());
             self.repairs.push(mended);
+            self.keep_latest_repairs();
             return Revised::Failed { reason };
         }
         // Ids: a new pending step takes the id of the first old one with its action and
@@ -172,9 +177,11 @@ impl Executive<'_> {
             stability: mended.stability,
             robots,
             explanation,
+            goals_dropped: mended.dropped.clone(),
             valid: mended.valid.is_ok(),
         };
         self.repairs.push(mended);
+        self.keep_latest_repairs();
         Revised::Revision(revision)
     }
 
