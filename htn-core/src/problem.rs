@@ -274,6 +274,7 @@ impl ProblemBuilder {
             &self.per_predicate,
             self.objects.len(),
         );
+        self.state.set_universe(self.schema, &self.objects);
         let tasks =
             if self.unordered { Network::Unordered(self.tasks) } else { Network::Ordered(self.tasks) };
         Problem { schema: self.schema, objects: self.objects, state: self.state, tasks, goal: self.goal }

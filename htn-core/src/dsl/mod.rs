@@ -98,6 +98,20 @@ pub fn obj<T: Object>(sym: Sym) -> T {
     T::from_sym(sym)
 }
 
+/// `forall(x: T, test)`: whether `test` holds of every object of type `T` (subtypes'
+/// included) in the source.
+#[inline(always)]
+pub fn forall<S: Source + ?Sized, T: Object>(source: &S, mut test: impl FnMut(T) -> bool) -> bool {
+    source.objects(T::TYPE).iter().all(|&o| test(T::from_sym(o)))
+}
+
+/// `exists(x: T, test)`: whether `test` holds of some object of type `T` (subtypes'
+/// included) in the source.
+#[inline(always)]
+pub fn exists<S: Source + ?Sized, T: Object>(source: &S, mut test: impl FnMut(T) -> bool) -> bool {
+    source.objects(T::TYPE).iter().any(|&o| test(T::from_sym(o)))
+}
+
 /// `x.pos`.
 #[inline(always)]
 pub fn pos<T: HasPosition>(x: T) -> PropertyRef {

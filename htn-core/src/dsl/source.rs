@@ -4,7 +4,7 @@
 use std::borrow::Borrow;
 use std::cell::Cell;
 
-use crate::schema::{FunId, PredId};
+use crate::schema::{FunId, ObjectType, PredId};
 use crate::state::{Fact, State};
 use crate::symbol::Sym;
 
@@ -99,6 +99,20 @@ pub trait Source {
     fn test(&self, _holds: bool) -> bool {
         true
     }
+    /// Whether a condition that binds nothing outside itself (`or(..)`, `forall(..)`,
+    /// `exists(..)`, `imply(..)`, a negated one) holds: `test` run against the state
+    /// when matching or probing; when replaying a binding already matched, it passes
+    /// without running (its own variables are in no binding row).
+    #[inline(always)]
+    fn check(&self, _test: impl FnOnce() -> bool) -> bool {
+        true
+    }
+    /// The objects of type `ty`, subtypes' included, which a quantifier ranges over
+    /// (only called from [`Source::check`]'s test, so a replay has none).
+    #[inline(always)]
+    fn objects(&self, _ty: ObjectType) -> &[Sym] {
+        &[]
+    }
 }
 
 impl Source for State {
@@ -181,6 +195,16 @@ impl Source for State {
     fn test(&self, holds: bool) -> bool {
         holds
     }
+
+    #[inline(always)]
+    fn check(&self, test: impl FnOnce() -> bool) -> bool {
+        test()
+    }
+
+    #[inline(always)]
+    fn objects(&self, ty: ObjectType) -> &[Sym] {
+        self.objects_of(ty)
+    }
 }
 
 /// The state, probed for a precondition that has no binding: matches like the [`State`]
@@ -253,5 +277,15 @@ impl Source for Probe<'_> {
     #[inline]
     fn test(&self, holds: bool) -> bool {
         holds
+    }
+
+    #[inline]
+    fn check(&self, test: impl FnOnce() -> bool) -> bool {
+        test()
+    }
+
+    #[inline]
+    fn objects(&self, ty: ObjectType) -> &[Sym] {
+        self.state.objects_of(ty)
     }
 }

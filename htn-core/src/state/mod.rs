@@ -16,7 +16,10 @@ pub(crate) use hash::{hash_syms, mix};
 use index::EMPTY;
 use relation::Relation;
 
-use crate::schema::{FunId, PredId, Schema};
+use std::sync::Arc;
+
+use crate::schema::{FunId, ObjectType, PredId, Schema};
+use crate::symbol::Objects;
 use crate::symbol::Sym;
 use crate::watch::Watch;
 
@@ -53,6 +56,10 @@ pub struct State {
     fingerprint: u64,
     /// What descent ordering's explorations read, and which facts changed since.
     pub(crate) watch: Watch,
+    /// The objects of each type, subtypes' included, by [`ObjectType`] index: what
+    /// `forall(x: T, ..)` and `exists(x: T, ..)` range over. Fixed for a problem, so
+    /// shared by every clone of its state.
+    universe: Arc<[Box<[Sym]>]>,
 }
 
 /// The facts a [`State::select`] filters: one index bucket, or the whole relation.
@@ -91,6 +98,7 @@ impl State {
             old_values: Vec::new(),
             fingerprint: 0,
             watch: Watch::default(),
+            universe: Arc::from(Vec::new()),
         })
     }
 
@@ -281,6 +289,22 @@ impl State {
     /// Number of predicates.
     pub fn predicate_count(&self) -> usize {
         self.relations.len()
+    }
+
+    /// The objects of type `ty` or of one of its subtypes, in declaration order (none
+    /// before [`State::set_universe`]; a problem's state has them).
+    #[inline]
+    pub fn objects_of(&self, ty: ObjectType) -> &[Sym] {
+        self.universe.get(ty.index()).map_or(&[], |objects| objects)
+    }
+
+    /// Records the objects of each type of `schema` (subtypes' included), which
+    /// quantified conditions range over.
+    pub fn set_universe(&mut self, schema: &Schema, objects: &Objects) {
+        let per_type = (0..schema.types.len())
+            .map(|ty| objects.of_type(schema, ObjectType(ty as u16)).collect::<Box<[Sym]>>())
+            .collect::<Vec<_>>();
+        self.universe = Arc::from(per_type);
     }
 
     /// The arity of `pred`.

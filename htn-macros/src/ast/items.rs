@@ -144,10 +144,11 @@ impl OperatorBody {
 
 /// The predicates of literals `pre`, for the fallback (see [`Syntax::lost_names`]).
 fn literal_names(pre: &[Literal]) -> impl Iterator<Item = &syn::Path> {
-    pre.iter().filter_map(|l| match l {
-        Literal::Atom { call, .. } => Some(&call.path),
-        Literal::Compare { .. } | Literal::Numeric(_) => None,
-    })
+    let mut out = Vec::new();
+    for l in pre {
+        l.names(&mut out);
+    }
+    out.into_iter()
 }
 
 /// The tasks of a network, nested ones included.

@@ -5,6 +5,7 @@ use syn::parse::{Parse, ParseStream};
 use syn::punctuated::Punctuated;
 use syn::{Ident, Token, parenthesized, token};
 
+use super::formulas::{Compound, peek_formula, refuse_geometry};
 use super::lists::{Syntax, parse_list};
 
 /// A literal's argument: a variable or `_`.
@@ -64,6 +65,19 @@ pub enum Literal {
     Compare { lhs: Ident, eq: bool, rhs: Ident },
     /// `energy(r) >= 8`: a comparison of numeric expressions over fluents.
     Numeric(Box<NumericLiteral>),
+    /// `or(..)`, `forall(x: T, ..)`, ..: a condition that binds nothing outside itself.
+    Formula(Box<Compound>),
+}
+
+impl Literal {
+    /// The predicates the literal names, nested ones included.
+    pub fn names<'a>(&'a self, out: &mut Vec<&'a syn::Path>) {
+        match self {
+            Literal::Atom { call, .. } => out.push(&call.path),
+            Literal::Formula(c) => c.formula.names(out),
+            Literal::Compare { .. } | Literal::Numeric(_) => {}
+        }
+    }
 }
 
 /// `lhs op rhs` over numbers, and its text as written.
@@ -150,6 +164,10 @@ impl Parse for Change {
 
 impl Parse for Literal {
     fn parse(input: ParseStream) -> syn::Result<Self> {
+        if peek_formula(input) {
+            return Ok(Literal::Formula(Box::new(input.parse()?)));
+        }
+        refuse_geometry(input)?;
         if input.peek(Ident) && (input.peek2(Token![==]) || input.peek2(Token![!=])) {
             let lhs: Ident = input.parse()?;
             let eq = if input.peek(Token![==]) {

@@ -123,8 +123,8 @@ impl Writer {
                 self.out.push_str(op);
                 self.prev = Prev::Glue;
             }
-            "," => {
-                self.out.push(',');
+            "," | ":" => {
+                self.out.push_str(op);
                 self.prev = Prev::Spaced;
             }
             "-" | "!" | "&" | "*"
@@ -195,6 +195,7 @@ mod tests {
                 "angle(a.pos, b.pos, a.heading) == 90deg +- 1deg",
             ),
             (quote!(r.speed == r.max_speed), "r.speed == r.max_speed"),
+            (quote!(forall(x: Robot, !p(x))), "forall(x: Robot, !p(x))"),
         ];
         for (tokens, expected) in cases {
             assert_eq!(written(&tokens), expected);

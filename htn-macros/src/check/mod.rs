@@ -11,6 +11,7 @@
 mod agent;
 mod constraints;
 mod effects;
+mod formulas;
 pub mod numeric;
 mod preconditions;
 mod scope;
@@ -20,6 +21,7 @@ mod tests;
 pub use agent::{agent, own_motion, uses_robot_property};
 pub use constraints::{C, Num, Prop, Q, Section, constraint, durations, order_by};
 pub use effects::effects;
+pub use formulas::Cond;
 pub use preconditions::{Lit, Task, Term, preconditions, tasks};
 #[cfg(test)]
 pub use scope::Scope;

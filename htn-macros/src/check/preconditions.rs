@@ -3,6 +3,7 @@
 use proc_macro2::Span;
 use syn::Ident;
 
+use super::formulas::Cond;
 use super::scope::{Scope, args};
 use crate::ast::{self, Arg, TaskItem};
 use crate::ctxt::Errors;
@@ -36,6 +37,12 @@ pub enum Lit {
         test: proc_macro2::TokenStream,
         text: String,
     },
+    /// A compound condition (`or(..)`, `forall(..)`, ..), binding nothing outside, and
+    /// its text.
+    Test {
+        cond: Cond,
+        text: String,
+    },
 }
 
 /// A checked subtask list entry.
@@ -47,69 +54,68 @@ pub enum Task {
 
 /// Checks a precondition, binding its new variables left to right.
 pub fn preconditions(errors: &mut Errors, scope: &mut Scope, pre: &[ast::Literal]) -> Vec<Lit> {
-    let mut out = Vec::new();
-    for lit in pre {
-        match lit {
-            ast::Literal::Compare { lhs, eq, rhs } => {
-                for v in [lhs, rhs] {
-                    if scope.slot(v).is_none() {
-                        errors.error(
-                            v.span(),
-                            format!(
-                                "`{v}` is not bound here: `==` and `!=` compare variables bound by the parameters or by earlier literals ({})",
-                                scope.names()
-                            ),
-                        );
-                    }
+    pre.iter().map(|lit| literal(errors, scope, lit)).collect()
+}
+
+/// Checks one literal, bringing the variables it binds into `scope`.
+pub fn literal(errors: &mut Errors, scope: &mut Scope, lit: &ast::Literal) -> Lit {
+    match lit {
+        ast::Literal::Compare { lhs, eq, rhs } => {
+            for v in [lhs, rhs] {
+                if scope.slot(v).is_none() {
+                    errors.error(
+                        v.span(),
+                        format!(
+                            "`{v}` is not bound here: `==` and `!=` compare variables bound by the parameters or by earlier literals ({})",
+                            scope.names()
+                        ),
+                    );
                 }
-                out.push(Lit::Compare { lhs: lhs.clone(), eq: *eq, rhs: rhs.clone() });
             }
-            ast::Literal::Numeric(n) => {
-                let test = super::numeric::comparison(errors, scope, &n.lhs, &n.op, &n.rhs);
-                out.push(Lit::Numeric { test, text: n.text.clone() });
-            }
-            ast::Literal::Atom { not, call } => {
-                let mut terms: Vec<Term> = Vec::new();
-                for arg in &call.args {
-                    let term = match arg {
-                        Arg::Any(u) => Term::Any(u.span),
-                        Arg::Var(v) => {
-                            if scope.slot(v).is_some() {
-                                Term::Bound(v.clone())
-                            } else if let Some(pos) =
-                                terms.iter().position(|t| matches!(t, Term::Bind(b, _) if b == v))
-                            {
-                                Term::Same(v.clone(), pos)
-                            } else if not.is_some() {
-                                errors.error(
-                                    v.span(),
-                                    format!("`{v}` is not bound here: a negated literal binds no variable; bind `{v}` in an earlier literal, or write `_` for \"any object\""),
-                                );
-                                Term::Any(v.span())
-                            } else {
-                                let slot = scope.len()
-                                    + terms.iter().filter(|t| matches!(t, Term::Bind(..))).count();
-                                Term::Bind(v.clone(), slot)
-                            }
+            Lit::Compare { lhs: lhs.clone(), eq: *eq, rhs: rhs.clone() }
+        }
+        ast::Literal::Numeric(n) => {
+            let test = super::numeric::comparison(errors, scope, &n.lhs, &n.op, &n.rhs);
+            Lit::Numeric { test, text: n.text.clone() }
+        }
+        ast::Literal::Formula(c) => {
+            Lit::Test { cond: super::formulas::compound(errors, scope, c), text: c.text.clone() }
+        }
+        ast::Literal::Atom { not, call } => {
+            let mut terms: Vec<Term> = Vec::new();
+            for arg in &call.args {
+                let term = match arg {
+                    Arg::Any(u) => Term::Any(u.span),
+                    Arg::Var(v) => {
+                        if scope.slot(v).is_some() {
+                            Term::Bound(v.clone())
+                        } else if let Some(pos) =
+                            terms.iter().position(|t| matches!(t, Term::Bind(b, _) if b == v))
+                        {
+                            Term::Same(v.clone(), pos)
+                        } else if not.is_some() {
+                            errors.error(
+                                v.span(),
+                                format!("`{v}` is not bound here: a negated literal binds no variable; bind `{v}` in an earlier literal, or write `_` for \"any object\""),
+                            );
+                            Term::Any(v.span())
+                        } else {
+                            let slot =
+                                scope.len() + terms.iter().filter(|t| matches!(t, Term::Bind(..))).count();
+                            Term::Bind(v.clone(), slot)
                         }
-                    };
-                    terms.push(term);
-                }
-                for t in &terms {
-                    if let Term::Bind(v, _) = t {
-                        scope.push(v.clone());
                     }
-                }
-                out.push(Lit::Atom {
-                    not: not.is_some(),
-                    path: call.path.clone(),
-                    paren: call.paren.span.join(),
-                    terms,
-                });
+                };
+                terms.push(term);
             }
+            for t in &terms {
+                if let Term::Bind(v, _) = t {
+                    scope.push(v.clone());
+                }
+            }
+            Lit::Atom { not: not.is_some(), path: call.path.clone(), paren: call.paren.span.join(), terms }
         }
     }
-    out
 }
 
 /// Checks a subtask list.

@@ -25,8 +25,9 @@ pub fn body_fn(
         (TokenStream::new(), TokenStream::new(), TokenStream::new())
     };
     let mut code = innermost;
+    let mut labels = 0;
     for (i, lit) in pre.iter().enumerate().rev() {
-        code = literal(i, lit, code);
+        code = literal(i, lit, code, true, &mut labels);
     }
     quote! {
         #[doc(hidden)]
@@ -57,14 +58,30 @@ pub fn call(path: &syn::Path, paren: Span, args: &[Ident]) -> TokenStream {
     quote!(#path #group)
 }
 
-pub fn literal(i: usize, lit: &Lit, inner: TokenStream) -> TokenStream {
+/// The code of literal `i` of a conjunction around `inner`, the code of the literals
+/// after it; `probe`: it is a literal of the precondition itself, whose progress a
+/// probe counts (not one inside a compound condition). `labels` numbers the labelled
+/// blocks of compound conditions.
+pub fn literal(i: usize, lit: &Lit, inner: TokenStream, probe: bool, labels: &mut usize) -> TokenStream {
     // Probing counts the literals a partial binding satisfies; a no-op when matching.
     let depth = i + 1;
-    let inner = quote! {
-        __s.reached(#depth);
-        #inner
+    let inner = if probe {
+        quote! {
+            __s.reached(#depth);
+            #inner
+        }
+    } else {
+        inner
     };
     match lit {
+        Lit::Test { cond, .. } => {
+            let test = super::formulas::test(cond, labels);
+            quote! {
+                if __s.check(|| #test) {
+                    #inner
+                }
+            }
+        }
         Lit::Numeric { test, .. } => quote! {
             if __s.test(#test) {
                 #inner

@@ -11,7 +11,7 @@ use crate::check::{Lit, Term};
 /// `!visited(r, _)`, `from != to`.
 fn literal_text(lit: &Lit) -> String {
     match lit {
-        Lit::Numeric { text, .. } => text.clone(),
+        Lit::Numeric { text, .. } | Lit::Test { text, .. } => text.clone(),
         Lit::Compare { lhs, eq, rhs } => format!("{lhs} {} {rhs}", if *eq { "==" } else { "!=" }),
         Lit::Atom { not, path, terms, .. } => {
             let args: Vec<String> = terms

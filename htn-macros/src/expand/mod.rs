@@ -13,6 +13,7 @@ mod constraint;
 mod diagnosis;
 mod domain;
 mod fallback;
+mod formulas;
 mod items;
 mod method;
 mod operator;

@@ -150,6 +150,13 @@ pub fn operator(op: Operator) -> TokenStream {
     let timing = quote!(__htn::Timing { at_start: &[#(#at_start),*], overlaps: #overlaps });
     let task_name = task_name(header);
     let diagnosis = diagnosis(name, &body_name, &pre);
+    // What a compound condition reads depends on the state, which a replay does not
+    // see: the step is then taken to read everything (the timelines' safe default).
+    let reads_fn = if pre.iter().any(|l| matches!(l, check::Lit::Test { .. })) {
+        quote!(::core::option::Option::None)
+    } else {
+        quote!(::core::option::Option::Some(|b, r| { #name::__htn_body(b, r, &mut __htn::dsl::Discard); }))
+    };
     let def = quote! {
         __htn::TaskDef {
             name: #task_name,
@@ -166,7 +173,7 @@ pub fn operator(op: Operator) -> TokenStream {
                 effects: |b, fx| { #name::__htn_body(b, &__htn::dsl::Replay::new(b), fx); },
                 cost: |_| -> f64 { const __COST: f64 = #cost; __COST },
                 #diagnosis
-                reads: ::core::option::Option::Some(|b, r| { #name::__htn_body(b, r, &mut __htn::dsl::Discard); }),
+                reads: #reads_fn,
                 duration: #duration_fn,
                 numeric: #numeric_fn,
                 timing: #timing,

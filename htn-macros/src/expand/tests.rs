@@ -101,3 +101,26 @@ fn methods_build_nested_networks() {
     assert!(out.contains("order_by : :: core :: option :: Option :: Some"), "{out}");
     assert!(out.contains("[__htn :: DecompositionDef ; 2usize]"), "{out}");
 }
+
+#[test]
+fn compound_conditions_are_tests_run_only_against_the_state() {
+    let plain = flat(operators(quote! {
+        pub go(r: Robot, w: Place) { pre: [at(r, x), !busy(r)], add: [at(r, w)] }
+    }));
+    // Where no compound condition is written, nothing of them is generated.
+    assert!(!plain.contains("check"), "{plain}");
+    assert!(plain.contains("reads : :: core :: option :: Option :: Some"), "{plain}");
+    let out = flat(operators(quote! {
+        pub go(r: Robot, w: Place) {
+            pre: [at(r, x), forall(o: Robot, or(docked(o), o == r)), !exists(o: Robot, at(o, w))],
+            add: [at(r, w)],
+        }
+    }));
+    assert!(!out.contains("compile_error"), "{out}");
+    assert!(out.contains("__s . check (|| __htn :: dsl :: forall (__s , | o : Robot |"), "{out}");
+    assert!(out.contains("__s . check (|| (! __htn :: dsl :: exists (__s , | o : Robot |"), "{out}");
+    // Bindings are the parameters and `x` only: the quantifiers' `o` is their own.
+    assert!(out.contains("variables : 3usize"), "{out}");
+    assert!(out.contains("reads : :: core :: option :: Option :: None"), "{out}");
+    assert!(out.contains(r#""forall(o: Robot, or(docked(o), o == r))""#), "{out}");
+}
