@@ -238,7 +238,8 @@ pub type ConstraintsFn = fn(&[Sym], &mut Constraints);
 pub type ReadsFn = fn(&[Sym], &crate::dsl::Reads<'_>);
 /// A value of a binding computed in a state: an operator's duration.
 pub type ValueFn = fn(&[Sym], &State) -> f64;
-/// The numeric effects of a binding, resolved against the state before the step.
+/// The effects of a binding that read the state before the step (numeric, conditional,
+/// universal), resolved against it.
 pub type NumericFn = fn(&[Sym], &State, &mut Effects);
 /// Explains a precondition that has no binding: `(task arguments, state)` to the number
 /// of leading literals some partial binding satisfies together, i.e. the index of the
@@ -313,7 +314,9 @@ pub struct OperatorDef {
     /// The operator's own duration under a binding, in the state it starts in (seconds,
     /// beyond its motions'); `None`: zero.
     pub duration: Option<ValueFn>,
-    /// The numeric effects of a binding (`decrease energy(r) by 8`), if any.
+    /// The effects of a binding that read the state before the step, if any: numeric
+    /// (`decrease energy(r) by 8`), conditional (`when(..) { .. }`) and universal
+    /// (`forall(x: T) { .. }`).
     pub numeric: Option<NumericFn>,
     /// When its steps read and change what they touch, and whether they may overlap
     /// their robot's other steps, for the timelines ([`Timing::WHOLE`]: over the whole
@@ -323,8 +326,9 @@ pub struct OperatorDef {
 
 impl OperatorDef {
     /// The effects of a step under `binding` in `state`, into `effects` (cleared first):
-    /// the symbolic ones, then the numeric ones resolved against `state`.
-    pub(crate) fn effects_of(&self, binding: &[Sym], state: &State, effects: &mut Effects) {
+    /// the symbolic ones, then those that read `state` (numeric, conditional and
+    /// universal effects), resolved against it.
+    pub fn effects_of(&self, binding: &[Sym], state: &State, effects: &mut Effects) {
         effects.clear();
         (self.effects)(binding, effects);
         if let Some(numeric) = self.numeric {

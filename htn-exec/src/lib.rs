@@ -387,7 +387,8 @@ fn unknown(event: &Event, what: &str, name: &str, known: &[String]) -> ExecuteEr
 pub(crate) fn apply_effects(step: &Step<Trajectory>, state: &mut State) {
     if let TaskBody::Operator(op) = &step.def.body {
         let mut effects = htn_core::Effects::default();
-        (op.effects)(&step.binding, &mut effects);
+        // Numeric, conditional and universal effects too, read in the state before.
+        op.effects_of(&step.binding, state, &mut effects);
         effects.apply(state);
     }
 }

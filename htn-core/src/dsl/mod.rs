@@ -112,6 +112,15 @@ pub fn exists<S: Source + ?Sized, T: Object>(source: &S, mut test: impl FnMut(T)
     source.objects(T::TYPE).iter().any(|&o| test(T::from_sym(o)))
 }
 
+/// `forall(x: T) { .. }` in effects: `body` for every object of type `T` (subtypes'
+/// included) in the source.
+#[inline(always)]
+pub fn each<S: Source + ?Sized, T: Object>(source: &S, mut body: impl FnMut(T)) {
+    for &o in source.objects(T::TYPE) {
+        body(T::from_sym(o));
+    }
+}
+
 /// `x.pos`.
 #[inline(always)]
 pub fn pos<T: HasPosition>(x: T) -> PropertyRef {

@@ -127,9 +127,10 @@ impl Evaluate<'_> {
 }
 
 /// `Source` for a wrapper of [`Replay`]: scans and tests as the replay, with the type's
-/// own `fluent` values and its `seen` hook on each fact, predicate and fluent read.
+/// own `fluent` values and its `seen` hook on each fact, predicate and fluent read, and
+/// `$state` the state it evaluates in (if any).
 macro_rules! replay_source {
-    ($ty:ident) => {
+    ($ty:ident, $state:expr) => {
         impl Source for $ty<'_> {
             #[inline]
             fn scan<'a>(
@@ -196,12 +197,18 @@ macro_rules! replay_source {
                 self.seen(Key::Value(fun, *fact));
                 self.fluent(fun, fact)
             }
+
+            #[inline]
+            fn state(&self) -> Option<&State> {
+                let state: fn(&Self) -> Option<&State> = $state;
+                state(self)
+            }
         }
     };
 }
 
-replay_source!(Evaluate);
-replay_source!(Reads);
+replay_source!(Evaluate, |s| Some(s.state));
+replay_source!(Reads, |_s| None);
 
 /// The fact a binding `row` implies for `terms`.
 #[inline]

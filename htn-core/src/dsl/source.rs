@@ -113,6 +113,12 @@ pub trait Source {
     fn objects(&self, _ty: ObjectType) -> &[Sym] {
         &[]
     }
+    /// The state a binding is evaluated in, if any ([`Evaluate`](super::Evaluate)'s):
+    /// what conditional and universal effects read.
+    #[inline(always)]
+    fn state(&self) -> Option<&State> {
+        None
+    }
 }
 
 impl Source for State {

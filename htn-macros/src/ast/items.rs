@@ -9,6 +9,7 @@ use syn::punctuated::Punctuated;
 use syn::{Attribute, Ident, LitStr, Token, Type, Visibility, braced, parenthesized, token};
 
 use super::constraints::{Quantity, Written, parse_quantity};
+use super::effects::EffectBlock;
 use super::lists::{Syntax, parse_braced, parse_entries, parse_list, parse_separated};
 use super::preconditions::{Call, Change, Literal, TaskItem};
 
@@ -104,6 +105,8 @@ pub struct OperatorBody {
     pub at_start: Vec<syn::Path>,
     /// Whether its steps may overlap their robot's other steps.
     pub overlaps: Option<syn::LitBool>,
+    /// Conditional and universal effects, in order.
+    pub blocks: Vec<EffectBlock>,
 }
 
 impl OperatorBody {
@@ -121,6 +124,8 @@ impl OperatorBody {
             "duration",
             "at_start",
             "overlaps",
+            "when",
+            "forall",
         ];
         parse_entries(tokens, syntax, "operator", &keys, |key, input, syntax| {
             match key.to_string().as_str() {
@@ -134,6 +139,7 @@ impl OperatorBody {
                 "duration" => body.duration = Some(input.parse()?),
                 "at_start" => body.at_start = parse_list(input, syntax, |i, _| i.parse())?,
                 "overlaps" => body.overlaps = Some(input.parse()?),
+                "when" | "forall" => body.blocks.push(EffectBlock::parse(key, input, syntax)?),
                 _ => body.cost = Some(input.parse()?),
             }
             Ok(())
@@ -164,7 +170,12 @@ fn task_names<'a>(items: &'a [TaskItem], out: &mut Vec<&'a syn::Path>) {
 impl OperatorBody {
     /// The predicates the body names.
     pub fn names(&self) -> Vec<&syn::Path> {
-        literal_names(&self.pre).chain(self.del.iter().chain(&self.add).map(|c| &c.path)).collect()
+        let mut out: Vec<&syn::Path> =
+            literal_names(&self.pre).chain(self.del.iter().chain(&self.add).map(|c| &c.path)).collect();
+        for b in &self.blocks {
+            b.names(&mut out);
+        }
+        out
     }
 }
 

@@ -168,8 +168,12 @@ pub fn parse_braced<T>(
     Ok(parse_separated(content.parse()?, syntax, f))
 }
 
+/// The keys that open a block rather than a section: `when(cond) { .. }`,
+/// `forall(x: T) { .. }`, followed by their parenthesis, not by `:`, and repeatable.
+const BLOCKS: [&str; 2] = ["when", "forall"];
+
 /// `key: value,` entries of a block, in any order, each at most once; `f` parses the
-/// value of a key.
+/// value of a key (for a key of [`BLOCKS`] among `keys`, what follows the key).
 pub fn parse_entries(
     tokens: TokenStream,
     syntax: &mut Syntax,
@@ -189,6 +193,10 @@ pub fn parse_entries(
                 key.span(),
                 format!("unknown {what} section `{name}`{hint}; expected one of: {}", keys.join(", ")),
             ));
+        }
+        // An effect block (`when(..) { .. }`, `forall(..) { .. }`): no `:`, repeatable.
+        if BLOCKS.contains(&name.as_str()) && input.peek(token::Paren) {
+            return f(&key, input, syntax);
         }
         if seen.contains(&name) {
             return Err(syn::Error::new(key.span(), format!("section `{name}` appears twice; merge them")));

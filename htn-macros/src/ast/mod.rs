@@ -6,6 +6,7 @@
 //! one mistake gives one error and the rest of the definition still compiles.
 
 mod constraints;
+mod effects;
 mod formulas;
 mod items;
 mod lists;
@@ -14,6 +15,7 @@ mod text;
 mod values;
 
 pub use constraints::{Cmp, Constraint, Operand, PropRef, Quantity, Rhs, Written};
+pub use effects::{EffectBlock, EffectBody};
 pub use formulas::{Compound, Formula};
 pub use items::{Attrs, DomainDef, Header, Method, Methods, Operator, Operators, Param, PredicateDef};
 pub use lists::Syntax;

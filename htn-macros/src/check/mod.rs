@@ -20,7 +20,7 @@ mod tests;
 
 pub use agent::{agent, own_motion, uses_robot_property};
 pub use constraints::{C, Num, Prop, Q, Section, constraint, durations, order_by};
-pub use effects::effects;
+pub use effects::{Atom, Block, Body, blocks, effects};
 pub use formulas::Cond;
 pub use preconditions::{Lit, Task, Term, preconditions, tasks};
 #[cfg(test)]

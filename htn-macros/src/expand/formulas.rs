@@ -19,7 +19,7 @@ fn label(labels: &mut usize) -> Lifetime {
 }
 
 /// The literals `lits` around `inner` (what runs for each binding of them).
-fn chain(lits: &[Lit], inner: TokenStream, labels: &mut usize) -> TokenStream {
+pub fn chain(lits: &[Lit], inner: TokenStream, labels: &mut usize) -> TokenStream {
     let mut code = inner;
     for (i, lit) in lits.iter().enumerate().rev() {
         code = literal(i, lit, code, false, labels);

@@ -12,6 +12,7 @@ mod body;
 mod constraint;
 mod diagnosis;
 mod domain;
+mod effects;
 mod fallback;
 mod formulas;
 mod items;

@@ -3,11 +3,11 @@
 use proc_macro2::{Literal as Lit2, TokenStream};
 use quote::{format_ident, quote, quote_spanned};
 
-use super::body::{body_fn, call, path_span};
+use super::body::{body_fn, path_span};
 use super::constraint::constraint;
 use super::diagnosis::diagnosis;
 use super::items::task_items;
-use super::{fallback, task_name, variables, with_errors};
+use super::{effects, fallback, task_name, variables, with_errors};
 use crate::ast::Operator;
 use crate::check::{self, C, Section};
 use crate::ctxt::Errors;
@@ -46,6 +46,7 @@ pub fn operator(op: Operator) -> TokenStream {
     check::durations(&mut errors, &body.behaviour);
     let changes: Vec<_> =
         body.change.iter().map(|c| check::numeric::change(&mut errors, &scope, c)).collect();
+    let blocks = check::blocks(&mut errors, &scope, &body.blocks);
     let duration = body.duration.as_ref().map(|d| check::numeric::expr(&mut errors, &scope, d));
     if let Some((_, a)) = &agent {
         check::own_motion(&mut errors, a, &behaviour);
@@ -58,14 +59,22 @@ pub fn operator(op: Operator) -> TokenStream {
 
     let name = &header.name;
     let vars = scope.vars();
-    let del = del.iter().map(|(path, paren, args)| {
-        let c = call(path, *paren, args);
-        quote_spanned!(path_span(path)=> __fx.delete_atom(#c);)
-    });
-    let add = add.iter().map(|(path, paren, args)| {
-        let c = call(path, *paren, args);
-        quote_spanned!(path_span(path)=> __fx.add_atom(#c);)
-    });
+    let atoms = effects::atoms(&del, &add);
+    // Conditional and universal effects read the state before the step: a probe of it.
+    let blocks = if blocks.is_empty() {
+        TokenStream::new()
+    } else {
+        let code = effects::blocks(&blocks, &mut 0);
+        let rt = super::runtime();
+        quote! {
+            if let ::core::option::Option::Some(__st) = __s.state() {
+                // A concrete source: its trait methods need the trait in scope.
+                use #rt::dsl::Source as _;
+                let __s = &__htn::dsl::Probe::new(__st);
+                #code
+            }
+        }
+    };
     let attitude_c = attitude.iter().map(constraint);
     let behaviour_c = behaviour.iter().map(constraint);
     let agent_check = agent
@@ -77,11 +86,11 @@ pub fn operator(op: Operator) -> TokenStream {
     let innermost = quote! {
         __o.push(&[#(__htn::dsl::sym(#vars)),*]);
         if let ::core::option::Option::Some(__fx) = __o.effects() {
-            #(#del)*
-            #(#add)*
+            #atoms
         }
         if let ::core::option::Option::Some(__fx) = __o.numeric() {
             #(#changes)*
+            #blocks
         }
         if let ::core::option::Option::Some(__d) = __o.duration() {
             *__d = #duration_value;
@@ -136,7 +145,7 @@ pub fn operator(op: Operator) -> TokenStream {
             __d.0
         }))
     };
-    let numeric_fn = if body.change.is_empty() {
+    let numeric_fn = if body.change.is_empty() && body.blocks.is_empty() {
         quote!(::core::option::Option::None)
     } else {
         quote!(::core::option::Option::Some(|b, s, fx| {
@@ -152,7 +161,7 @@ pub fn operator(op: Operator) -> TokenStream {
     let diagnosis = diagnosis(name, &body_name, &pre);
     // What a compound condition reads depends on the state, which a replay does not
     // see: the step is then taken to read everything (the timelines' safe default).
-    let reads_fn = if pre.iter().any(|l| matches!(l, check::Lit::Test { .. })) {
+    let reads_fn = if !body.blocks.is_empty() || pre.iter().any(|l| matches!(l, check::Lit::Test { .. })) {
         quote!(::core::option::Option::None)
     } else {
         quote!(::core::option::Option::Some(|b, r| { #name::__htn_body(b, r, &mut __htn::dsl::Discard); }))
