@@ -1,4 +1,5 @@
-// A predicate of 7 arguments: one error at its declaration; its uses still compile.
+// A predicate of 7 arguments: one error at its declaration; its uses (binding a
+// variable or `_` at the seventh position, in effects, in problems) add none.
 mod domain {
     htn::domain! {
         name: "ui",
@@ -7,7 +8,7 @@ mod domain {
             at(Rover, Waypoint),
             big(Rover, Waypoint, Waypoint, Waypoint, Waypoint, Waypoint, Waypoint),
         },
-        tasks: [super::ops::go],
+        tasks: [super::ops::go, super::ops::stay, super::ops::visit],
     }
 }
 
@@ -16,9 +17,20 @@ mod ops {
 
     htn::operator! {
         pub go(r: Rover, w: Waypoint) {
-            pre: [at(r, w), big(r, w, w, w, w, w, w)],
-            del: [big(r, w, w, w, w, w, w)],
+            pre: [at(r, w), big(r, w, w, w, w, w, x)],
+            del: [big(r, w, w, w, w, w, x)],
             add: [at(r, w)],
+        }
+
+        pub stay(r: Rover, w: Waypoint) {
+            pre: [or(at(r, w), big(r, w, w, w, w, w, _))],
+            when(at(r, w)) { add: [big(r, w, w, w, w, w, w)] },
+        }
+    }
+
+    htn::method! {
+        pub visit(r: Rover, w: Waypoint) {
+            near: { pre: [big(r, w, w, w, w, w, x)], tasks: [go(r, x)] },
         }
     }
 }

@@ -9,6 +9,7 @@
 //! the user's tokens.
 
 mod agent;
+mod arity;
 mod constraints;
 mod effects;
 mod formulas;
@@ -19,6 +20,7 @@ mod scope;
 mod tests;
 
 pub use agent::{agent, own_motion, uses_robot_property};
+pub use arity::{effects_over_arity, pre_over_arity};
 pub use constraints::{C, Num, Prop, Q, Section, constraint, durations, order_by};
 pub use effects::{Atom, Block, Body, blocks, effects};
 pub use formulas::Cond;

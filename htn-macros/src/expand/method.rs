@@ -20,7 +20,7 @@ pub fn method(m: Method) -> TokenStream {
     let decompositions = &m.body;
     let names: Vec<&syn::Path> =
         decompositions.iter().flat_map(|d| d.names()).chain(&m.syntax.lost_names).collect();
-    if m.syntax.incomplete {
+    if m.syntax.incomplete || decompositions.iter().any(|d| check::pre_over_arity(&d.pre)) {
         errors.extend(m.syntax.errors);
         return fallback::task(header, "method", errors, &names);
     }

@@ -18,7 +18,10 @@ pub fn operator(op: Operator) -> TokenStream {
     let mut scope = check::params(&mut errors, &header.params);
     let body = &op.body;
     let names: Vec<&syn::Path> = body.names().into_iter().chain(&op.syntax.lost_names).collect();
-    if op.syntax.incomplete {
+    if op.syntax.incomplete
+        || check::pre_over_arity(&body.pre)
+        || check::effects_over_arity(&body.add, &body.del, &body.blocks)
+    {
         errors.extend(op.syntax.errors);
         return fallback::task(header, "operator", errors, &names);
     }
