@@ -99,7 +99,9 @@ pub use error::ProblemError;
 pub use htn_lang::MAX_ARITY;
 pub use interface::{Counts, Logged, Message, MessageLog, Reply};
 pub use network::{Network, NetworkBuilder};
-pub use object::{Atom, Fluent, HasHeading, HasMaxSpeed, HasPosition, HasSpeed, Object, Robot, TypedTask};
+pub use object::{
+    Atom, Fluent, HasHeading, HasMaxSpeed, HasPosition, HasSpeed, IsA, Object, Robot, TypedTask,
+};
 pub use path_planner::{Answer, Impossible, ImpossibleKind, Motion, NoGeometry, PathPlanner, Satisfied};
 pub use plan::{Plan, Stats, Step, TreeChild, TreeNode};
 pub use problem::{Domain, GoalLiteral, Problem, ProblemBuilder};

@@ -50,6 +50,17 @@ pub trait Object: Copy + Eq + Ord + Hash + Debug + 'static {
     fn sym(self) -> Sym;
 }
 
+/// `Self` is `T` or a subtype of it (`Rover: Vehicle` in `domain!`'s types): an object
+/// of `Self` may stand where a `T` is expected, in a predicate, a fluent or a task.
+#[diagnostic::on_unimplemented(
+    message = "`{Self}` is not a `{T}`",
+    label = "expected a `{T}` (or an object of one of its subtypes), found a `{Self}`",
+    note = "a subtype is declared in `domain!`'s types: `Rover: Vehicle`"
+)]
+pub trait IsA<T: Object>: Object {}
+
+impl<T: Object> IsA<T> for T {}
+
 /// A typed ground atom: a predicate applied to typed objects (`at(r1, w3)`).
 #[diagnostic::on_unimplemented(
     message = "`{Self}` is not a predicate",

@@ -34,7 +34,7 @@ pub use replay::{Evaluate, Reads, Replay};
 pub use sink::{Attitude, Behaviour, Discard, DurationOf, Numeric, Sink};
 pub use source::{Probe, Source, Term};
 
-use crate::object::{Atom, Fluent, HasHeading, HasMaxSpeed, HasPosition, HasSpeed, Object, Robot};
+use crate::object::{Atom, Fluent, HasHeading, HasMaxSpeed, HasPosition, HasSpeed, IsA, Object, Robot};
 use crate::schema::{FunId, ObjectType, PredId};
 use crate::state::Fact;
 use crate::symbol::Sym;
@@ -90,6 +90,14 @@ pub fn pair<T: Object>(a: T, b: T) -> (Sym, Sym) {
 #[inline(always)]
 pub fn sym<T: Object>(x: T) -> Sym {
     x.sym()
+}
+
+/// `x` where its type or a supertype is expected (an argument of a predicate, a
+/// fluent or a task): the type expected is the one inference asks for, and `T` must be
+/// it or one of its subtypes.
+#[inline(always)]
+pub fn up<T: IsA<U>, U: Object>(x: T) -> U {
+    U::from_sym(x.sym())
 }
 
 /// The object `sym`, of the type inference asks for.

@@ -336,24 +336,30 @@ impl Parse for Methods {
     }
 }
 
-/// `Name: concept` or `Name` in `domain!`'s `types`.
+/// `Name`, `Name: concept`, `Name: Parent` or `Name: Parent + concept` in `domain!`'s
+/// `types`.
 pub struct TypeDef {
     pub attrs: Attrs,
     pub name: Ident,
-    pub concept: Option<Ident>,
+    /// The concept and the parent type, in any order, told apart by the expansion.
+    pub supers: Vec<Ident>,
 }
 
 impl Parse for TypeDef {
     fn parse(input: ParseStream) -> syn::Result<Self> {
         let attrs = Attrs::parse(input)?;
         let name: Ident = input.parse()?;
-        let concept = if input.peek(Token![:]) {
+        let mut supers = Vec::new();
+        if input.peek(Token![:]) {
             input.parse::<Token![:]>()?;
-            Some(input.call(Ident::parse_any)?)
-        } else {
-            None
-        };
-        Ok(TypeDef { attrs, name, concept })
+            supers.push(input.call(Ident::parse_any)?);
+            // Bounded: each round reads a `+` and a name.
+            while input.peek(Token![+]) {
+                input.parse::<Token![+]>()?;
+                supers.push(input.call(Ident::parse_any)?);
+            }
+        }
+        Ok(TypeDef { attrs, name, supers })
     }
 }
 

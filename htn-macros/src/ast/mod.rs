@@ -17,7 +17,9 @@ mod values;
 pub use constraints::{Cmp, Constraint, Operand, PropRef, Quantity, Rhs, Written};
 pub use effects::{EffectBlock, EffectBody};
 pub use formulas::{Compound, Formula};
-pub use items::{Attrs, DomainDef, Header, Method, Methods, Operator, Operators, Param, PredicateDef};
+pub use items::{
+    Attrs, DomainDef, Header, Method, Methods, Operator, Operators, Param, PredicateDef, TypeDef,
+};
 pub use lists::Syntax;
 pub use preconditions::{Arg, Call, Change, ChangeKind, Literal, TaskItem, path_text};
 pub use values::Value;

@@ -96,6 +96,8 @@ fn call_of(c: &syn::ExprCall) -> Option<Call> {
 /// `f(x, ..)` with its arguments checked in scope: the typed fluent, rustc-checked.
 fn fluent(errors: &mut Errors, scope: &Scope, call: &Call) -> TokenStream {
     let args = super::scope::args(errors, scope, call, "numeric expressions");
+    // As the expansion writes arguments: an object of a subtype stands for its supertype.
+    let args = args.iter().map(|v| quote_spanned!(v.span()=> __htn::dsl::up(#v)));
     let mut group = proc_macro2::Group::new(proc_macro2::Delimiter::Parenthesis, quote!(#(#args),*));
     group.set_span(call.paren.span.join());
     let path = &call.path;

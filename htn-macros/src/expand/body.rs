@@ -51,8 +51,15 @@ pub fn path_span(path: &syn::Path) -> Span {
     path.segments.first().map_or_else(Span::call_site, |s| s.ident.span())
 }
 
+/// A bound variable as an argument: `__htn::dsl::up(v)`, so that an object of a subtype
+/// may stand where its supertype is declared (rustc checks `IsA`, at the variable).
+pub fn arg(v: &Ident) -> TokenStream {
+    quote_spanned!(v.span()=> __htn::dsl::up(#v))
+}
+
 /// `path(args)` with the user's path, parenthesis and argument spans.
 pub fn call(path: &syn::Path, paren: Span, args: &[Ident]) -> TokenStream {
+    let args = args.iter().map(arg);
     let mut group = Group::new(Delimiter::Parenthesis, quote!(#(#args),*));
     group.set_span(paren);
     quote!(#path #group)
@@ -102,7 +109,8 @@ pub fn literal(i: usize, lit: &Lit, inner: TokenStream, probe: bool, labels: &mu
                 .iter()
                 .enumerate()
                 .map(|(pos, t)| match t {
-                    Term::Bound(v) | Term::Bind(v, _) | Term::Same(v, _) => quote!(#v),
+                    Term::Bound(v) => arg(v),
+                    Term::Bind(v, _) | Term::Same(v, _) => quote!(#v),
                     Term::Any(span) => quote_spanned!(*span=> __htn::dsl::obj(__f.0[#pos])),
                 })
                 .collect();

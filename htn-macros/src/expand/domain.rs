@@ -8,8 +8,6 @@ use super::items::{tuple_fields, typed_item, value_impls};
 use super::runtime;
 use crate::ast::{Attrs, DomainDef, PredicateDef};
 use htn_lang::MAX_ARITY;
-use htn_lang::did_you_mean::closest;
-use htn_lang::vocabulary::Concept;
 
 use crate::ctxt::Errors;
 
@@ -29,7 +27,7 @@ pub fn snake_case(name: &str) -> String {
     out
 }
 
-fn name_of(attrs: &Attrs, ident: &Ident, default: impl FnOnce(&str) -> String) -> String {
+pub fn name_of(attrs: &Attrs, ident: &Ident, default: impl FnOnce(&str) -> String) -> String {
     attrs.name.as_ref().map_or_else(|| default(ident.to_string().trim_start_matches("r#")), |n| n.value())
 }
 
@@ -43,116 +41,7 @@ pub fn domain(input: TokenStream) -> TokenStream {
     let mut errors = std::mem::take(&mut def.syntax.errors);
     let rt = runtime();
 
-    let mut type_items = Vec::new();
-    let mut type_decls = Vec::new();
-    let mut seen: Vec<(String, &Ident)> = Vec::new();
-    for t in &def.types {
-        let id = u16::try_from(type_decls.len()).unwrap_or(u16::MAX);
-        let name = &t.name;
-        let problem_name = name_of(&t.attrs, name, snake_case);
-        if seen.iter().any(|(_, other)| *other == name) {
-            // The first declaration stands: a second struct would only repeat the error.
-            errors.error(name.span(), format!("type `{name}` is declared twice"));
-            continue;
-        } else if let Some((_, other)) = seen.iter().find(|(n, _)| *n == problem_name) {
-            errors.error(
-                name.span(),
-                format!("types `{other}` and `{name}` are both called `{problem_name}` in problems; rename one with `#[name = \"...\"]`"),
-            );
-        }
-        seen.push((problem_name.clone(), name));
-        let concept = match &t.concept {
-            None => None,
-            Some(c) => match Concept::named(&c.to_string()) {
-                Some(concept) => Some(concept),
-                None => {
-                    let hint = closest(&c.to_string(), Concept::ALL.map(Concept::name))
-                        .map(|h| format!(" (did you mean `{h}`?)"))
-                        .unwrap_or_default();
-                    errors.error(
-                        c.span(),
-                        format!("unknown concept `{c}`{hint}; the concepts are `robot`, `place` and `zone` (or none: `{name}`)"),
-                    );
-                    // Emitted as the concept meant (else a robot, which has every
-                    // property), so the type's uses raise no second error.
-                    let meant = closest(&c.to_string(), Concept::ALL.map(Concept::name));
-                    Some(meant.and_then(Concept::named).unwrap_or(Concept::Robot))
-                }
-            },
-        };
-        let concept_tokens = match concept {
-            Some(c) => {
-                let v = format_ident!("{c:?}");
-                quote!(::core::option::Option::Some(__htn::Concept::#v))
-            }
-            None => quote!(::core::option::Option::None),
-        };
-        let impl_span = t.concept.as_ref().map_or(name.span(), Ident::span);
-        let concept_impls = match concept {
-            Some(Concept::Robot) => quote_spanned! {impl_span=>
-                impl __htn::HasPosition for #name {}
-                impl __htn::HasHeading for #name {}
-                impl __htn::HasSpeed for #name {}
-                impl __htn::HasMaxSpeed for #name {}
-                impl __htn::Robot for #name {}
-            },
-            Some(_) => quote_spanned!(impl_span=> impl __htn::HasPosition for #name {}),
-            None => quote!(),
-        };
-        let docs = &t.attrs.docs;
-        let concept_doc = concept.map_or_else(String::new, |c| format!(" (concept: {})", c.name()));
-        let title = format!(" Object type `{problem_name}`{concept_doc}: a typed object of a problem.");
-        let doc_sep = if docs.is_empty() { quote!() } else { quote!(#[doc = ""]) };
-        // Spanned at the name, so that rustc's "defined here" notes point at it.
-        let struct_item = quote_spanned! {name.span()=>
-            #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
-            pub struct #name(#rt::Sym);
-        };
-        type_items.push(quote! {
-            #(#docs)*
-            #doc_sep
-            #[doc = #title]
-            #struct_item
-
-            const _: () = {
-                use #rt as __htn;
-
-                impl #name {
-                    /// The type's id in the schema.
-                    pub const TYPE: __htn::ObjectType = __htn::ObjectType(#id);
-
-                    /// The object's symbol.
-                    pub const fn sym(self) -> __htn::Sym {
-                        self.0
-                    }
-                }
-
-                impl __htn::Object for #name {
-                    const TYPE: __htn::ObjectType = __htn::ObjectType(#id);
-                    const NAME: &'static str = #problem_name;
-                    const CONCEPT: ::core::option::Option<__htn::Concept> = #concept_tokens;
-
-                    #[inline(always)]
-                    fn from_sym(sym: __htn::Sym) -> Self {
-                        Self(sym)
-                    }
-
-                    #[inline(always)]
-                    fn sym(self) -> __htn::Sym {
-                        self.0
-                    }
-                }
-
-                #concept_impls
-            };
-        });
-        type_decls.push(quote! {
-            #rt::TypeDecl { name: #problem_name, parent: ::core::option::Option::None, concept: {
-                use #rt as __htn;
-                #concept_tokens
-            } }
-        });
-    }
+    let (type_items, type_decls) = super::types::types(&def.types, &rt, &mut errors);
 
     let mut seen_preds: Vec<String> = Vec::new();
     let mut seen_idents: Vec<&Ident> = Vec::new();

@@ -20,6 +20,7 @@ mod method;
 mod operator;
 #[cfg(test)]
 mod tests;
+mod types;
 mod variables;
 
 use proc_macro2::TokenStream;

@@ -1,0 +1,8 @@
+htn::domain! {
+    name: "ui",
+    types: { Rover: Drone, Drone: Rover },
+    predicates: {},
+    tasks: [],
+}
+
+fn main() {}
