@@ -20,7 +20,7 @@ fn matching_uses_the_indexes() {
     }));
     assert!(!out.contains("compile_error"), "{out}");
     // Fully bound: a hash lookup; one bound argument: its index; none: every fact.
-    assert!(out.contains("__htn :: dsl :: ground (& package_at (p , l))"), "{out}");
+    assert!(out.contains("__htn :: dsl :: ground (& package_at (__htn :: dsl :: up (p) , __htn :: dsl :: up (l)))"), "{out}");
     assert!(out.contains("__s . holds (__p0 , & __f0)"), "{out}");
     assert!(out.contains("__s . scan_by (__p1 , 0usize , __htn :: dsl :: sym (r) , & __t1)"), "{out}");
     assert!(out.contains("__s . any (__p2 , & __t2)"), "`free(_)` is tested once: {out}");
@@ -30,7 +30,7 @@ fn matching_uses_the_indexes() {
     assert!(out.contains("__o . push (& [__htn :: dsl :: sym (r) , __htn :: dsl :: sym (p) , __htn :: dsl :: sym (l) , __htn :: dsl :: sym (w) , __htn :: dsl :: sym (x)])"), "{out}");
     assert!(out.contains("variables : 5usize"), "{out}");
     assert!(out.contains("agent : :: core :: option :: Option :: Some (0usize)"), "{out}");
-    assert!(out.contains("__fx . delete_atom (package_at (p , l))"), "{out}");
+    assert!(out.contains("__fx . delete_atom (package_at (__htn :: dsl :: up (p) , __htn :: dsl :: up (l)))"), "{out}");
     // Explanations: the literals as written, and a probe through the same function.
     assert!(
         out.contains(
@@ -67,8 +67,8 @@ fn a_missing_comma_is_one_error_and_the_body_still_compiles() {
     }));
     assert_eq!(out.matches("compile_error").count(), 1, "{out}");
     assert!(out.contains("expected `,` before this entry"), "{out}");
-    assert!(out.contains("__htn :: dsl :: ground (& calibrated (c))"), "both literals are compiled: {out}");
-    assert!(out.contains("__fx . add_atom (seen (r))"), "{out}");
+    assert!(out.contains("__htn :: dsl :: ground (& calibrated (__htn :: dsl :: up (c)))"), "both literals are compiled: {out}");
+    assert!(out.contains("__fx . add_atom (seen (__htn :: dsl :: up (r)))"), "{out}");
 }
 
 #[test]
@@ -79,7 +79,7 @@ fn a_syntax_error_in_a_body_keeps_the_header() {
     }));
     assert!(out.contains("unknown operator section `pree` (did you mean `pre`?)"), "{out}");
     assert!(out.contains("pub struct look (pub Rover)"), "{out}");
-    assert!(out.contains("seen (r)"), "the next definition is still compiled: {out}");
+    assert!(out.contains("seen (__htn :: dsl :: up (r))"), "the next definition is still compiled: {out}");
 }
 
 #[test]
@@ -95,7 +95,7 @@ fn methods_build_nested_networks() {
         }
     }));
     assert!(!out.contains("compile_error"), "{out}");
-    assert!(out.contains("__n . push (go (r , a)) ; __n . unordered (| __n | { __n . push (go (r , b)) ; __n . ordered (| __n | {"), "{out}");
+    assert!(out.contains("__n . push (go (__htn :: dsl :: up (r) , __htn :: dsl :: up (a))) ; __n . unordered (| __n | { __n . push (go (__htn :: dsl :: up (r) , __htn :: dsl :: up (b))) ; __n . ordered (| __n | {"), "{out}");
     assert!(out.contains("label : \"first\" , variables : 4usize"), "{out}");
     assert!(out.contains("label : \"second\" , variables : 3usize"), "{out}");
     assert!(out.contains("order_by : :: core :: option :: Option :: Some"), "{out}");
