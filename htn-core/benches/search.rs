@@ -43,6 +43,7 @@ const FREE_DIAG: PredId = PredId(2);
 const QUEEN: PredId = PredId(3);
 
 static SCHEMA: Schema = Schema {
+    constants: &[],
     name: "queens",
     types: &[
         TypeDecl { name: "row", parent: None, concept: None },

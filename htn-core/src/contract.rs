@@ -28,7 +28,7 @@
 //!     }
 //! }
 //!
-//! static SCHEMA: Schema = Schema { name: "empty", types: &[], predicates: &[] };
+//! static SCHEMA: Schema = Schema { name: "empty", types: &[], predicates: &[], constants: &[] };
 //! static DOMAIN: Domain = Domain { schema: &SCHEMA, tasks: &[] };
 //! assert!(contract::check(&DOMAIN, &NoBehaviours).is_ok());
 //! ```

@@ -19,6 +19,7 @@
 //! const VISITED: PredId = PredId(0);
 //!
 //! static SCHEMA: Schema = Schema {
+//!     constants: &[],
 //!     name: "visits",
 //!     types: &[
 //!         TypeDecl { name: "robot", parent: None, concept: Some(Concept::Robot) },
@@ -109,7 +110,7 @@ pub use request::{
     ActionRef, AttitudeRequest, BehaviourRequest, Constraints, InformationRequest, RequestKind, SystemRequest,
 };
 pub use schedule::{Key, Named, Timeline, Timing, schedule, schedule_after};
-pub use schema::{FunId, FunctionDecl, ObjectType, PredId, PredicateDecl, Schema, TypeDecl};
+pub use schema::{ConstantDecl, FunId, FunctionDecl, ObjectType, PredId, PredicateDecl, Schema, TypeDecl};
 pub use search::{
     ANYTIME_RESTART_NODES, Blocker, ConfigError, Coupling, DeadEnd, DescentOrder, Failure, FailureKind,
     Improvement, LowerBound, MethodSemantics, Objective, PlanOutput, Planner, Pruning, Restarts,

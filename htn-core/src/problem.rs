@@ -88,15 +88,20 @@ fn names<'a>(it: impl Iterator<Item = &'a str>) -> String {
 }
 
 impl ProblemBuilder {
-    /// A problem over `schema`, with no object yet.
+    /// A problem over `schema`, whose objects are its constants so far.
     pub fn new(schema: &'static Schema) -> Result<Self, ProblemError> {
         if let Some(p) = schema.predicates.iter().find(|p| p.arity() > MAX_ARITY) {
             return Err(ProblemError::ArityTooLarge { name: p.name.to_owned(), arity: p.arity() });
         }
         let state = State::new(schema).ok_or(ProblemError::TooManyObjects)?;
+        // The domain's constants first: constant `i` is `Sym(i)`, as generated code says.
+        let mut objects = Objects::new();
+        for c in schema.constants {
+            objects.add(c.name, c.ty)?;
+        }
         Ok(Self {
             schema,
-            objects: Objects::new(),
+            objects,
             state,
             facts: Vec::new(),
             per_predicate: vec![0; schema.predicates.len()],

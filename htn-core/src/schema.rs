@@ -84,6 +84,18 @@ pub struct Schema {
     pub types: &'static [TypeDecl],
     /// Predicates, indexed by [`PredId`].
     pub predicates: &'static [PredicateDecl],
+    /// The domain's constants: objects every problem has, first, in this order (so
+    /// constant `i` is `Sym(i)`, which generated code names as a typed `const`).
+    pub constants: &'static [ConstantDecl],
+}
+
+/// The declaration of a domain constant: a named object of every problem.
+#[derive(Debug)]
+pub struct ConstantDecl {
+    /// The object's name, as problems spell it.
+    pub name: &'static str,
+    /// Its type.
+    pub ty: ObjectType,
 }
 
 impl Schema {
@@ -150,6 +162,7 @@ mod tests {
         TypeDecl { name: "store", parent: None, concept: None },
     ];
     static SCHEMA: Schema = Schema {
+        constants: &[],
         name: "t",
         types: TYPES,
         predicates: &[PredicateDecl { name: "at", params: &[ObjectType(1), ObjectType(0)] }],

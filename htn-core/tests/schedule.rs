@@ -17,6 +17,7 @@ const IDLE: PredId = PredId(2);
 const ENERGY: FunId = FunId(0);
 
 static SCHEMA: Schema = Schema {
+    constants: &[],
     name: "yard",
     types: &[
         TypeDecl { name: "robot", parent: None, concept: Some(Concept::Robot) },

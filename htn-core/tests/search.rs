@@ -23,6 +23,7 @@ const VIEW: PredId = PredId(2);
 const SEEN: PredId = PredId(3);
 
 static SCHEMA: Schema = Schema {
+    constants: &[],
     name: "yard",
     types: &[
         TypeDecl { name: "robot", parent: None, concept: Some(Concept::Robot) },

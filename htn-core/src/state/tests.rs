@@ -6,6 +6,7 @@ use crate::schema::{ObjectType, PredicateDecl, TypeDecl};
 
 const T: ObjectType = ObjectType(0);
 static SCHEMA: Schema = Schema {
+    constants: &[],
     name: "s",
     types: &[TypeDecl { name: "thing", parent: None, concept: None }],
     predicates: &[
@@ -92,6 +93,7 @@ fn add_all_sorts_every_arity_and_padding_as_add_does() {
 /// is not `Sym::NONE`; duplicates.
 fn add_all_sorts_as_add_does(large: bool) {
     static WIDE: Schema = Schema {
+        constants: &[],
         name: "w",
         types: &[TypeDecl { name: "thing", parent: None, concept: None }],
         predicates: &[

@@ -381,6 +381,23 @@ impl Parse for PredicateDef {
     }
 }
 
+/// `NAME: Type` in `domain!`'s `constants`.
+pub struct ConstantDef {
+    pub attrs: Attrs,
+    pub name: Ident,
+    pub ty: Type,
+}
+
+impl Parse for ConstantDef {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let attrs = Attrs::parse(input)?;
+        let name: Ident = input.parse()?;
+        input.parse::<Token![:]>()?;
+        let ty: Type = input.parse()?;
+        Ok(ConstantDef { attrs, name, ty })
+    }
+}
+
 /// The input of `domain!`: what parsed, and the syntax errors.
 pub struct DomainDef {
     pub attrs: Attrs,
@@ -389,6 +406,8 @@ pub struct DomainDef {
     pub predicates: Vec<PredicateDef>,
     /// Numeric fluents: `energy(Rover)`.
     pub functions: Vec<PredicateDef>,
+    /// Named objects of every problem: `BASE: Place`.
+    pub constants: Vec<ConstantDef>,
     pub tasks: Vec<syn::Path>,
     pub syntax: Syntax,
 }
@@ -403,16 +422,18 @@ impl Parse for DomainDef {
         let mut types = Vec::new();
         let mut predicates = Vec::new();
         let mut functions = Vec::new();
+        let mut constants = Vec::new();
         let mut tasks = Vec::new();
         let start = input.span();
         let mut syntax = Syntax::default();
-        let keys = ["name", "types", "predicates", "functions", "tasks"];
+        let keys = ["name", "types", "predicates", "functions", "constants", "tasks"];
         parse_entries(input.parse()?, &mut syntax, "domain", &keys, |key, input, syntax| {
             match key.to_string().as_str() {
                 "name" => name = Some(input.parse::<LitStr>()?),
                 "types" => types = parse_braced(input, syntax, |i, _| i.parse())?,
                 "predicates" => predicates = parse_braced(input, syntax, |i, _| i.parse())?,
                 "functions" => functions = parse_braced(input, syntax, |i, _| i.parse())?,
+                "constants" => constants = parse_braced(input, syntax, |i, _| i.parse())?,
                 _ => tasks = parse_list(input, syntax, |i, _| i.call(syn::Path::parse_mod_style))?,
             }
             Ok(())
@@ -422,6 +443,6 @@ impl Parse for DomainDef {
             None if syntax.errors.any() => LitStr::new("", start),
             None => return Err(syn::Error::new(start, "the domain needs a name: `name: \"delivery\",`")),
         };
-        Ok(DomainDef { attrs, name, types, predicates, functions, tasks, syntax })
+        Ok(DomainDef { attrs, name, types, predicates, functions, constants, tasks, syntax })
     }
 }

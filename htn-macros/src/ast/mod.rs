@@ -18,7 +18,7 @@ pub use constraints::{Cmp, Constraint, Operand, PropRef, Quantity, Rhs, Written}
 pub use effects::{EffectBlock, EffectBody};
 pub use formulas::{Compound, Formula};
 pub use items::{
-    Attrs, DomainDef, Header, Method, Methods, Operator, Operators, Param, PredicateDef, TypeDef,
+    Attrs, ConstantDef, DomainDef, Header, Method, Methods, Operator, Operators, Param, PredicateDef, TypeDef,
 };
 pub use lists::Syntax;
 pub use preconditions::{Arg, Call, Change, ChangeKind, Literal, TaskItem, path_text};

@@ -4,7 +4,7 @@ use proc_macro2::Span;
 use syn::Ident;
 
 use super::formulas::Cond;
-use super::scope::{Scope, args};
+use super::scope::{Scope, args, is_constant};
 use crate::ast::{self, Arg, TaskItem};
 use crate::ctxt::Errors;
 
@@ -62,7 +62,7 @@ pub fn literal(errors: &mut Errors, scope: &mut Scope, lit: &ast::Literal) -> Li
     match lit {
         ast::Literal::Compare { lhs, eq, rhs } => {
             for v in [lhs, rhs] {
-                if scope.slot(v).is_none() {
+                if scope.slot(v).is_none() && !is_constant(v) {
                     errors.error(
                         v.span(),
                         format!(
@@ -87,7 +87,7 @@ pub fn literal(errors: &mut Errors, scope: &mut Scope, lit: &ast::Literal) -> Li
                 let term = match arg {
                     Arg::Any(u) => Term::Any(u.span),
                     Arg::Var(v) => {
-                        if scope.slot(v).is_some() {
+                        if scope.slot(v).is_some() || is_constant(v) {
                             Term::Bound(v.clone())
                         } else if let Some(pos) =
                             terms.iter().position(|t| matches!(t, Term::Bind(b, _) if b == v))

@@ -61,8 +61,14 @@ pub fn params(errors: &mut Errors, params: &[ast::Param]) -> Scope {
     Scope::new(vars)
 }
 
+/// Whether `v` names a domain constant (`BASE`): a capital first, as Rust constants;
+/// variables start with a lowercase letter or `_`.
+pub fn is_constant(v: &Ident) -> bool {
+    v.to_string().starts_with(|c: char| c.is_uppercase())
+}
+
 pub fn bound(errors: &mut Errors, scope: &Scope, v: &Ident, what: &str) -> bool {
-    if scope.slot(v).is_some() {
+    if scope.slot(v).is_some() || is_constant(v) {
         return true;
     }
     let hint = closest(

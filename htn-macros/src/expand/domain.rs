@@ -50,6 +50,8 @@ pub fn domain(input: TokenStream) -> TokenStream {
     let (fun_items, fun_decls) =
         typed_items(&def.functions, Kind::Function, &rt, &mut errors, &mut seen_preds, &mut seen_idents);
 
+    let (const_items, const_decls) = constants(&def.constants, &rt, &mut errors);
+
     // On error, every item is still emitted, so that the code using them compiles and
     // the macro's errors are the only ones.
     let errors = errors.finish().err().map(|e| e.to_compile_error());
@@ -66,6 +68,7 @@ pub fn domain(input: TokenStream) -> TokenStream {
         #(#type_items)*
         #(#pred_items)*
         #(#fun_items)*
+        #(#const_items)*
 
         #[doc = #functions_doc]
         pub static FUNCTIONS: &[#rt::FunctionDecl] = &[#(#fun_decls),*];
@@ -76,6 +79,7 @@ pub fn domain(input: TokenStream) -> TokenStream {
             name: #domain_name,
             types: &[#(#type_decls),*],
             predicates: &[#(#pred_decls),*],
+            constants: &[#(#const_decls),*],
         };
 
         #(#docs)*
@@ -219,6 +223,49 @@ fn typed_items<'a>(
         let params = if supported { quote!(&#rt::dsl::#params_fn(&#name)) } else { quote!(&[]) };
         decls.push(quote! {
             #rt::#decl_type { name: #problem_name, params: #params }
+        });
+    }
+    (items, decls)
+}
+
+/// The domain's constants: `pub const BASE: Place`, the object `Sym(i)` of every problem
+/// (`ProblemBuilder::new` declares them first, in this order), and their declarations.
+fn constants(
+    defs: &[crate::ast::ConstantDef],
+    rt: &TokenStream,
+    errors: &mut Errors,
+) -> (Vec<TokenStream>, Vec<TokenStream>) {
+    let mut items = Vec::new();
+    let mut decls = Vec::new();
+    let mut seen: Vec<String> = Vec::new();
+    for c in defs {
+        let name = &c.name;
+        let problem_name = name_of(&c.attrs, name, str::to_lowercase);
+        if !name.to_string().starts_with(|ch: char| ch.is_uppercase()) {
+            // Preconditions tell constants from variables by their capital.
+            errors.error(
+                name.span(),
+                format!("a constant's name starts with a capital (`{}`), as Rust constants do: that is how preconditions tell it from a variable", name.to_string().to_uppercase()),
+            );
+        }
+        if seen.contains(&problem_name) {
+            errors.error(name.span(), format!("constant `{problem_name}` is declared twice"));
+            continue;
+        }
+        seen.push(problem_name.clone());
+        let i = u32::try_from(decls.len()).unwrap_or(u32::MAX);
+        let ty = &c.ty;
+        let docs = &c.attrs.docs;
+        let title = format!(" Constant `{problem_name}`: an object of every problem of the domain.");
+        let doc_sep = if docs.is_empty() { quote!() } else { quote!(#[doc = ""]) };
+        items.push(quote_spanned! {name.span()=>
+            #(#docs)*
+            #doc_sep
+            #[doc = #title]
+            pub const #name: #ty = <#ty>::__htn_constant(#rt::Sym(#i));
+        });
+        decls.push(quote! {
+            #rt::ConstantDecl { name: #problem_name, ty: #rt::dsl::object_type::<#ty>() }
         });
     }
     (items, decls)

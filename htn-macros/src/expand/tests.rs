@@ -20,7 +20,12 @@ fn matching_uses_the_indexes() {
     }));
     assert!(!out.contains("compile_error"), "{out}");
     // Fully bound: a hash lookup; one bound argument: its index; none: every fact.
-    assert!(out.contains("__htn :: dsl :: ground (& package_at (__htn :: dsl :: up (p) , __htn :: dsl :: up (l)))"), "{out}");
+    assert!(
+        out.contains(
+            "__htn :: dsl :: ground (& package_at (__htn :: dsl :: up (p) , __htn :: dsl :: up (l)))"
+        ),
+        "{out}"
+    );
     assert!(out.contains("__s . holds (__p0 , & __f0)"), "{out}");
     assert!(out.contains("__s . scan_by (__p1 , 0usize , __htn :: dsl :: sym (r) , & __t1)"), "{out}");
     assert!(out.contains("__s . any (__p2 , & __t2)"), "`free(_)` is tested once: {out}");
@@ -30,7 +35,10 @@ fn matching_uses_the_indexes() {
     assert!(out.contains("__o . push (& [__htn :: dsl :: sym (r) , __htn :: dsl :: sym (p) , __htn :: dsl :: sym (l) , __htn :: dsl :: sym (w) , __htn :: dsl :: sym (x)])"), "{out}");
     assert!(out.contains("variables : 5usize"), "{out}");
     assert!(out.contains("agent : :: core :: option :: Option :: Some (0usize)"), "{out}");
-    assert!(out.contains("__fx . delete_atom (package_at (__htn :: dsl :: up (p) , __htn :: dsl :: up (l)))"), "{out}");
+    assert!(
+        out.contains("__fx . delete_atom (package_at (__htn :: dsl :: up (p) , __htn :: dsl :: up (l)))"),
+        "{out}"
+    );
     // Explanations: the literals as written, and a probe through the same function.
     assert!(
         out.contains(
@@ -67,7 +75,10 @@ fn a_missing_comma_is_one_error_and_the_body_still_compiles() {
     }));
     assert_eq!(out.matches("compile_error").count(), 1, "{out}");
     assert!(out.contains("expected `,` before this entry"), "{out}");
-    assert!(out.contains("__htn :: dsl :: ground (& calibrated (__htn :: dsl :: up (c)))"), "both literals are compiled: {out}");
+    assert!(
+        out.contains("__htn :: dsl :: ground (& calibrated (__htn :: dsl :: up (c)))"),
+        "both literals are compiled: {out}"
+    );
     assert!(out.contains("__fx . add_atom (seen (__htn :: dsl :: up (r)))"), "{out}");
 }
 

@@ -98,6 +98,12 @@ pub fn types(
                     pub const fn sym(self) -> __htn::Sym {
                         self.0
                     }
+
+                    /// A domain constant, by its symbol (`domain!`'s `constants`).
+                    #[doc(hidden)]
+                    pub const fn __htn_constant(sym: __htn::Sym) -> Self {
+                        Self(sym)
+                    }
                 }
 
                 impl __htn::Object for #name {

@@ -26,6 +26,7 @@ pub const EXPRESS: PredId = PredId(3);
 
 /// The types and predicates.
 pub static SCHEMA: Schema = Schema {
+    constants: &[],
     name: "delivery",
     types: &[
         TypeDecl { name: "robot", parent: None, concept: Some(Concept::Robot) },

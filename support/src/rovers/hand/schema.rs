@@ -81,6 +81,7 @@ const fn p(name: &'static str, params: &'static [ObjectType]) -> PredicateDecl {
 
 /// The types and predicates.
 pub static SCHEMA: Schema = Schema {
+    constants: &[],
     name: "rover",
     types: &[
         TypeDecl { name: "rover", parent: None, concept: Some(Concept::Robot) },
