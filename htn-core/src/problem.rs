@@ -20,9 +20,12 @@ pub struct Domain {
 }
 
 impl Domain {
-    /// The task called `name`.
+    /// The task called `name`; else the one called so but for ASCII case (an HDDL
+    /// domain's tasks keep their spelling, `Drive`, which its problems' reader, as
+    /// PDDL's, reads case-insensitively: `drive`).
     pub fn task(&self, name: &str) -> Option<&'static TaskDef> {
-        self.tasks.iter().copied().find(|t| t.name == name)
+        let tasks = || self.tasks.iter().copied();
+        tasks().find(|t| t.name == name).or_else(|| tasks().find(|t| t.name.eq_ignore_ascii_case(name)))
     }
 }
 

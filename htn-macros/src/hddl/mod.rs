@@ -79,7 +79,7 @@ fn compile(lit: &LitStr, here: Option<PathBuf>) -> syn::Result<TokenStream> {
     let src = htn_lang::sexpr::decode(&text).map_err(at)?;
     let domain = htn_lang::hddl::parse_domain(src).map_err(at)?;
     domain.check().map_err(at)?;
-    let lowered = Lowering::new(&domain).map_err(at)?;
+    let lowered = Lowering::new(&domain, src).map_err(at)?;
     let path_text = path.to_string_lossy().into_owned();
     Ok(lowered.expand(&path_text))
 }
@@ -87,6 +87,8 @@ fn compile(lit: &LitStr, here: Option<PathBuf>) -> syn::Result<TokenStream> {
 /// The identifiers of the domain's items.
 struct Lowering<'a> {
     d: &'a HddlDomain,
+    /// The domain's text, for the names as spelled.
+    src: &'a str,
     preds: HashMap<String, Ident>,
     tasks: HashMap<String, Ident>,
 }
@@ -99,7 +101,7 @@ struct Pre {
 }
 
 impl<'a> Lowering<'a> {
-    fn new(d: &'a HddlDomain) -> Result<Self, htn_lang::pddl::PddlError> {
+    fn new(d: &'a HddlDomain, src: &'a str) -> Result<Self, htn_lang::pddl::PddlError> {
         let mut preds = HashMap::new();
         for p in &d.pddl.predicates {
             preds.insert(p.name.clone(), ident(&mangle(&p.name)));
@@ -126,7 +128,7 @@ impl<'a> Lowering<'a> {
                 ));
             }
         }
-        Ok(Lowering { d, preds, tasks })
+        Ok(Lowering { d, src, preds, tasks })
     }
 
     fn pddl(&self) -> &Domain {

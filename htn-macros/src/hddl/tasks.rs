@@ -9,13 +9,13 @@ use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 use syn::Ident;
 
-use super::names::{ident, mangle};
+use super::names::{ident, mangle, spelled};
 use super::{Lowering, Pre};
 
 impl<'a> Lowering<'a> {
     pub(super) fn operator(&self, a: &Action) -> TokenStream {
         let id = &self.tasks[&a.name];
-        let name = &a.name;
+        let name = spelled(self.src, a.span, &a.name);
         let mut pre = Pre { out: Vec::new(), known: HashMap::new() };
         let params: Vec<Ident> = a.params.iter().map(|p| ident(&format!("v_{}", mangle(&p.name)))).collect();
         for (p, i) in a.params.iter().zip(&params) {
@@ -62,7 +62,7 @@ impl<'a> Lowering<'a> {
 
     pub(super) fn method(&self, t: &TaskDecl) -> TokenStream {
         let id = &self.tasks[&t.name];
-        let name = &t.name;
+        let name = spelled(self.src, t.span, &t.name);
         let params: Vec<Ident> = (0..t.params.len()).map(|i| format_ident!("__a{}", i)).collect();
         let decompositions: Vec<TokenStream> = self
             .d
@@ -128,7 +128,7 @@ impl<'a> Lowering<'a> {
             other => vec![nest(&other, &tasks)],
         };
         let label = ident(&mangle(&m.name));
-        let name = &m.name;
+        let name = spelled(self.src, m.span, &m.name);
         quote! {
             #[name = #name]
             #label: { pre: [#(#lowered),*], tasks: [#(#items),*] }
