@@ -3,8 +3,19 @@
 use crate::pddl::{Atom, Domain, Literal, Name, Problem, Span, TypedName};
 
 /// Requirement flags an HDDL domain or problem may list.
-pub const HDDL_REQUIREMENTS: &[&str] =
-    &[":strips", ":typing", ":negative-preconditions", ":hierarchy", ":method-preconditions", ":equality"];
+pub const HDDL_REQUIREMENTS: &[&str] = &[
+    ":strips",
+    ":typing",
+    ":negative-preconditions",
+    ":hierarchy",
+    ":method-preconditions",
+    ":equality",
+    // In method preconditions (actions' stay conjunctions of literals).
+    ":universal-preconditions",
+    ":existential-preconditions",
+    ":quantified-preconditions",
+    ":disjunctive-preconditions",
+];
 
 /// The prefix of the schema's type predicates: `type:rover` holds of every rover (and
 /// of every object of a subtype), so that a method can enumerate the objects of a type.
@@ -39,6 +50,70 @@ pub enum Condition {
         /// Where the literal starts.
         span: Span,
     },
+    /// A compound condition: `(or ..)`, `(imply a b)`, `(forall (?x - t) ..)`,
+    /// `(exists (?x - t) ..)`, or a negated `and` or compound.
+    Formula {
+        /// What it says.
+        formula: Formula,
+        /// Where it starts.
+        span: Span,
+    },
+}
+
+/// A compound condition of a method precondition, over literals and equalities.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Formula {
+    /// A literal or an equality (never a [`Condition::Formula`]).
+    Leaf(Box<Condition>),
+    /// `(and ..)`.
+    And(Vec<Formula>),
+    /// `(or ..)`.
+    Or(Vec<Formula>),
+    /// `(not f)` of a compound `f`.
+    Not(Box<Formula>),
+    /// `(imply a b)`.
+    Imply(Box<Formula>, Box<Formula>),
+    /// `(forall (?x - t ..) f)`.
+    Forall(Vec<TypedName>, Box<Formula>),
+    /// `(exists (?x - t ..) f)`.
+    Exists(Vec<TypedName>, Box<Formula>),
+}
+
+impl Formula {
+    /// The variables the formula uses that none of its quantifiers binds, in order of
+    /// appearance (repeats included).
+    pub fn free_variables(&self) -> Vec<&Name> {
+        let mut out = Vec::new();
+        self.free_into(&mut Vec::new(), &mut out);
+        out
+    }
+
+    fn free_into<'a>(&'a self, bound: &mut Vec<&'a str>, out: &mut Vec<&'a Name>) {
+        match self {
+            Formula::Leaf(c) => {
+                let names: Vec<&Name> = match &**c {
+                    Condition::Atom(l) => l.atom.args.iter().collect(),
+                    Condition::Equal { a, b, .. } => vec![a, b],
+                    Condition::Formula { formula, .. } => return formula.free_into(bound, out),
+                };
+                out.extend(
+                    names.into_iter().filter(|n| n.is_variable() && !bound.contains(&n.name.as_str())),
+                );
+            }
+            Formula::And(fs) | Formula::Or(fs) => fs.iter().for_each(|f| f.free_into(bound, out)),
+            Formula::Not(f) => f.free_into(bound, out),
+            Formula::Imply(a, b) => {
+                a.free_into(bound, out);
+                b.free_into(bound, out);
+            }
+            Formula::Forall(vars, f) | Formula::Exists(vars, f) => {
+                let n = bound.len();
+                bound.extend(vars.iter().map(|v| v.name.as_str()));
+                f.free_into(bound, out);
+                bound.truncate(n);
+            }
+        }
+    }
 }
 
 /// One subtask of a network: `(t1 (navigate ?x ?from ?to))` or `(navigate ?x ?from ?to)`.

@@ -2,7 +2,7 @@
 
 use std::collections::HashMap;
 
-use super::ast::{Condition, HddlDomain, HddlProblem, MethodDecl, TaskDecl};
+use super::ast::{Condition, Formula, HddlDomain, HddlProblem, MethodDecl, TaskDecl};
 use super::parse::hddl_error;
 use crate::pddl::error::closest_name;
 use crate::pddl::parse::{Result, err};
@@ -74,6 +74,64 @@ impl HddlDomain {
     }
 
     /// Checks `what(args)` against its declared types `expected`.
+    /// Checks a precondition's literal, equality or compound condition, whose variables
+    /// are `params` (the method's, then those of the quantifiers around it).
+    fn check_condition(&self, params: &[TypedName], method: &str, c: &Condition) -> Result<()> {
+        match c {
+            Condition::Atom(l) => {
+                let Some(p) = self.pddl.predicate(&l.atom.predicate) else {
+                    let names = self.pddl.predicates.iter().map(|p| p.name.as_str());
+                    return err(
+                        l.atom.span,
+                        PddlErrorKind::UnknownPredicate {
+                            name: l.atom.predicate.clone(),
+                            suggestion: closest_name(&l.atom.predicate, names),
+                        },
+                    );
+                };
+                let types: Vec<&str> = p.params.iter().map(|p| p.ty.as_str()).collect();
+                self.check_args((params, method), (&p.name, &types, p.span), &l.atom.args, l.atom.span)
+            }
+            Condition::Equal { a, b, .. } => {
+                self.arg_type(params, a, method)?;
+                self.arg_type(params, b, method)?;
+                Ok(())
+            }
+            Condition::Formula { formula, .. } => self.check_formula(params, method, formula),
+        }
+    }
+
+    fn check_formula(&self, params: &[TypedName], method: &str, f: &Formula) -> Result<()> {
+        match f {
+            Formula::Leaf(c) => self.check_condition(params, method, c),
+            Formula::And(fs) | Formula::Or(fs) => {
+                fs.iter().try_for_each(|f| self.check_formula(params, method, f))
+            }
+            Formula::Not(f) => self.check_formula(params, method, f),
+            Formula::Imply(a, b) => {
+                self.check_formula(params, method, a)?;
+                self.check_formula(params, method, b)
+            }
+            Formula::Forall(vars, body) | Formula::Exists(vars, body) => {
+                for v in vars {
+                    if !type_known(&self.pddl, &v.ty) {
+                        let names = self.pddl.types.iter().map(|t| t.name.as_str());
+                        let hint = closest_name(&v.ty, names)
+                            .map(|s| format!("; did you mean `{s}`?"))
+                            .unwrap_or_default();
+                        return hddl_error(
+                            v.ty_span,
+                            format!("unknown type `{}` of `{}`{hint}", v.ty, v.name),
+                        );
+                    }
+                }
+                // The quantifier's variables first: they hide the method's of the name.
+                let inner: Vec<TypedName> = vars.iter().chain(params).cloned().collect();
+                self.check_formula(&inner, method, body)
+            }
+        }
+    }
+
     fn check_args(
         &self,
         (params, method): (&[TypedName], &str),
@@ -175,31 +233,7 @@ impl HddlDomain {
         let types: Vec<&str> = task.params.iter().map(|p| p.ty.as_str()).collect();
         self.check_args((&m.params, &m.name), (&task.name, &types, task.span), &m.task.args, m.task.span)?;
         for c in &m.precondition {
-            match c {
-                Condition::Atom(l) => {
-                    let Some(p) = self.pddl.predicate(&l.atom.predicate) else {
-                        let names = self.pddl.predicates.iter().map(|p| p.name.as_str());
-                        return err(
-                            l.atom.span,
-                            PddlErrorKind::UnknownPredicate {
-                                name: l.atom.predicate.clone(),
-                                suggestion: closest_name(&l.atom.predicate, names),
-                            },
-                        );
-                    };
-                    let types: Vec<&str> = p.params.iter().map(|p| p.ty.as_str()).collect();
-                    self.check_args(
-                        (&m.params, &m.name),
-                        (&p.name, &types, p.span),
-                        &l.atom.args,
-                        l.atom.span,
-                    )?;
-                }
-                Condition::Equal { a, b, .. } => {
-                    self.arg_type(&m.params, a, &m.name)?;
-                    self.arg_type(&m.params, b, &m.name)?;
-                }
-            }
+            self.check_condition(&m.params, &m.name, c)?;
         }
         for s in &m.network.subtasks {
             let Some((types, declared)) = self.signature(&s.task.predicate) else {

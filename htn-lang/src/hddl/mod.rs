@@ -17,7 +17,7 @@ mod order;
 mod parse;
 
 pub use ast::{
-    CONST_PREDICATE, Condition, HDDL_REQUIREMENTS, HddlDomain, HddlProblem, MethodDecl, Subtask,
+    CONST_PREDICATE, Condition, Formula, HDDL_REQUIREMENTS, HddlDomain, HddlProblem, MethodDecl, Subtask,
     TYPE_PREDICATE, TaskDecl, TaskNetwork,
 };
 pub use check::types_meet;

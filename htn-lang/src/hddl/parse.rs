@@ -4,7 +4,8 @@
 use std::collections::HashMap;
 
 use super::ast::{
-    Condition, HDDL_REQUIREMENTS, HddlDomain, HddlProblem, MethodDecl, Subtask, TaskDecl, TaskNetwork,
+    Condition, Formula, HDDL_REQUIREMENTS, HddlDomain, HddlProblem, MethodDecl, Subtask, TaskDecl,
+    TaskNetwork,
 };
 use super::order::order_tree;
 use crate::pddl::error::closest_name;
@@ -95,8 +96,65 @@ fn params(value: &SExpr) -> Result<Vec<TypedName>> {
     typed_list(ps, true, "a parameter `?name`")
 }
 
+/// The heads of compound conditions, read in method preconditions.
+const COMPOUND: &[&str] = &["or", "imply", "forall", "exists"];
+
+/// Whether `e` is a compound condition: `(or ..)`, `(imply ..)`, `(forall ..)`,
+/// `(exists ..)`, or a `not` of a compound or of an `and`.
+fn is_compound(e: &SExpr) -> bool {
+    match e.head() {
+        Some(h) if COMPOUND.contains(&h) => true,
+        Some("not") => e
+            .as_list()
+            .and_then(|i| i.get(1))
+            .is_some_and(|inner| matches!(inner.head(), Some("and" | "not")) || is_compound(inner)),
+        _ => false,
+    }
+}
+
+/// A condition of a compound one. Recursive, within the reader's nesting limit.
+fn formula(e: &SExpr) -> Result<Formula> {
+    let items = list(e, "a condition such as `(p ?x)`", "")?;
+    let parts = |from: usize| items[from..].iter().map(formula).collect::<Result<Vec<_>>>();
+    match e.head() {
+        Some("and") => Ok(Formula::And(parts(1)?)),
+        Some("or") => Ok(Formula::Or(parts(1)?)),
+        Some("not") if is_compound(e) => match &items[1..] {
+            [inner] => Ok(Formula::Not(Box::new(formula(inner)?))),
+            _ => expected(e.span(), "`(not f)`", e.describe(), "`not` takes one condition"),
+        },
+        Some("imply") => match &items[1..] {
+            [a, b] => Ok(Formula::Imply(Box::new(formula(a)?), Box::new(formula(b)?))),
+            _ => expected(e.span(), "`(imply a b)`", e.describe(), "`imply` takes two conditions"),
+        },
+        Some(q @ ("forall" | "exists")) => match &items[1..] {
+            [vars, body] => {
+                let vars = typed_list(
+                    list(vars, "a variable list `(?x - type ...)`", "")?,
+                    true,
+                    "a variable `?x`",
+                )?;
+                let body = Box::new(formula(body)?);
+                Ok(if q == "forall" { Formula::Forall(vars, body) } else { Formula::Exists(vars, body) })
+            }
+            _ => expected(e.span(), format!("`({q} (?x - type) condition)`"), e.describe(), ""),
+        },
+        _ => {
+            refuse_below(e)?;
+            let mut leaf = precondition(e)?;
+            match (leaf.pop(), leaf.is_empty()) {
+                (Some(c), true) => Ok(Formula::Leaf(Box::new(c))),
+                _ => expected(e.span(), "a literal or an equality", e.describe(), ""),
+            }
+        }
+    }
+}
+
 /// `(and e ...)`, `()` or a single `e`: the conjuncts.
 fn conjuncts(e: &SExpr) -> Result<Vec<&SExpr>> {
+    if is_compound(e) {
+        return Ok(vec![e]);
+    }
     refuse_unsupported(e)?;
     let items = list(e, "a formula such as `(and ...)`", "")?;
     Ok(match e.head() {
@@ -118,6 +176,10 @@ fn equality(items: &[SExpr], whole: &SExpr, positive: bool, span: Span) -> Resul
 fn precondition(e: &SExpr) -> Result<Vec<Condition>> {
     let mut out = Vec::new();
     for c in conjuncts(e)? {
+        if is_compound(c) {
+            out.push(Condition::Formula { formula: formula(c)?, span: c.span() });
+            continue;
+        }
         refuse_below(c)?;
         let (positive, inner) = if c.head() == Some("not") {
             match c.as_list() {

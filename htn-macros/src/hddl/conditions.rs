@@ -1,7 +1,7 @@
 //! Preconditions lowered for the binding semantics of the DSL: variables bound left to
 //! right, each negated atom or equality as soon as its variables are bound.
 
-use htn_lang::hddl::{Condition, MethodDecl, Subtask};
+use htn_lang::hddl::{Condition, Formula, MethodDecl, Subtask};
 use htn_lang::pddl::{Name, OBJECT, TypedName};
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
@@ -69,6 +69,9 @@ impl<'a> Lowering<'a> {
                 let ready = match pending[i] {
                     Condition::Atom(l) => l.atom.args.iter().all(|a| lw.is_bound(pre, a)),
                     Condition::Equal { a, b, .. } => lw.is_bound(pre, a) && lw.is_bound(pre, b),
+                    Condition::Formula { formula, .. } => {
+                        formula.free_variables().iter().all(|a| lw.is_bound(pre, a))
+                    }
                 };
                 if ready {
                     let c = pending.remove(i);
@@ -122,6 +125,9 @@ impl<'a> Lowering<'a> {
                 Condition::Equal { a, b, .. } => {
                     free.extend([a, b].into_iter().filter(|a| a.is_variable()).map(|a| a.name.as_str()))
                 }
+                Condition::Formula { formula, .. } => {
+                    free.extend(formula.free_variables().into_iter().map(|a| a.name.as_str()))
+                }
             }
         }
         free.extend(needed.iter().filter(|(a, _)| a.is_variable()).map(|(a, _)| a.name.as_str()));
@@ -162,6 +168,56 @@ impl<'a> Lowering<'a> {
             Condition::Equal { positive, a, b, .. } => {
                 let (a, b) = (self.arg(pre, a), self.arg(pre, b));
                 if *positive { quote!(#a == #b) } else { quote!(#a != #b) }
+            }
+            Condition::Formula { formula, .. } => self.formula(pre, formula),
+        }
+    }
+
+    /// A compound condition as the DSL's: `or(..)`, `imply(..)`, `!and(..)`; a
+    /// quantifier ranges over every `Object` and tests the type (`forall(x: Object,
+    /// imply(type:t(x), ..))`), since every HDDL object is of the one Rust type.
+    fn formula(&self, pre: &mut Pre, f: &Formula) -> TokenStream {
+        let obj = ident("Object");
+        match f {
+            Formula::Leaf(c) => self.lower_bound(pre, c),
+            // Empty: true and false, written with a variable of their own.
+            Formula::And(fs) if fs.is_empty() => quote!(forall(__v: #obj, __v == __v)),
+            Formula::Or(fs) if fs.is_empty() => quote!(exists(__v: #obj, __v != __v)),
+            Formula::And(fs) => {
+                let parts: Vec<TokenStream> = fs.iter().map(|f| self.formula(pre, f)).collect();
+                quote!(and(#(#parts),*))
+            }
+            Formula::Or(fs) => {
+                let parts: Vec<TokenStream> = fs.iter().map(|f| self.formula(pre, f)).collect();
+                quote!(or(#(#parts),*))
+            }
+            Formula::Not(f) => {
+                let inner = self.formula(pre, f);
+                quote!(!and(#inner))
+            }
+            Formula::Imply(a, b) => {
+                let (a, b) = (self.formula(pre, a), self.formula(pre, b));
+                quote!(imply(#a, #b))
+            }
+            Formula::Forall(vars, body) | Formula::Exists(vars, body) => {
+                // The quantifier's variables hide the method's of the same name.
+                let hidden: Vec<(String, (Ident, String))> =
+                    vars.iter().filter_map(|v| pre.known.remove_entry(&v.name)).collect();
+                let mut code = self.formula(pre, body);
+                pre.known.extend(hidden);
+                let forall = matches!(f, Formula::Forall(..));
+                for v in vars.iter().rev() {
+                    let id = ident(&format!("v_{}", mangle(&v.name)));
+                    let typed = v.ty != OBJECT;
+                    let ty = self.type_pred(&v.ty);
+                    code = match (forall, typed) {
+                        (true, true) => quote!(forall(#id: #obj, imply(#ty(#id), #code))),
+                        (false, true) => quote!(exists(#id: #obj, #ty(#id), #code)),
+                        (true, false) => quote!(forall(#id: #obj, #code)),
+                        (false, false) => quote!(exists(#id: #obj, #code)),
+                    };
+                }
+                code
             }
         }
     }
