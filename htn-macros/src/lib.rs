@@ -95,10 +95,12 @@
 //!
 //! # How it is built
 //!
-//! Parse (`ast/`: items, lists with error recovery, preconditions, constraints, values,
-//! the author's text) -> check (`check/`: scope, preconditions, effects, constraints,
+//! Parse (`ast/`: items, lists with error recovery, preconditions, compound conditions
+//! (`formulas`), effect blocks, constraints, values, the author's text) -> check
+//! (`check/`: scope, preconditions, compound conditions, effects, arity, constraints,
 //! agent; errors accumulate in `ctxt::Errors`; `units`) -> expand (`expand/`: operator,
-//! method, domain, body, constraint, diagnosis, variables; `fallback` items on error).
+//! method, domain, types, body, formulas, effects, constraint, diagnosis, variables;
+//! `fallback` items on error).
 //! Data flows one way: each stage reads the previous stage's output only.
 //! Each operator or decomposition compiles to one generic precondition function
 //! (nested loops over the state's indexes: `with_arg` on the first bound argument,

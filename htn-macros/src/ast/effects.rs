@@ -28,7 +28,7 @@ pub enum EffectBlock {
     /// satisfies it, in the state before the step.
     When { cond: Vec<Literal>, body: EffectBody },
     /// The body applies for every object of type `ty`.
-    Forall { var: Ident, ty: syn::Type, body: EffectBody },
+    Forall { var: Ident, ty: Box<syn::Type>, body: EffectBody },
 }
 
 impl EffectBody {
@@ -111,6 +111,6 @@ impl EffectBlock {
                 "a universal effect names its variable only, `forall(x: T) { .. }`; put a condition in a `when(..)` inside",
             ));
         }
-        Ok(EffectBlock::Forall { var, ty, body: EffectBody::parse(input, syntax)? })
+        Ok(EffectBlock::Forall { var, ty: Box::new(ty), body: EffectBody::parse(input, syntax)? })
     }
 }

@@ -23,7 +23,7 @@ pub enum Block {
     /// Applies `body` for each binding of `cond` in the state before the step.
     When { cond: Vec<Lit>, body: Body },
     /// Applies `body` for each object of the type.
-    Forall { var: Ident, ty: syn::Type, body: Body },
+    Forall { var: Ident, ty: Box<syn::Type>, body: Body },
 }
 
 /// The checked contents of an effect block.

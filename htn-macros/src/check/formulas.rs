@@ -25,9 +25,9 @@ pub enum Cond {
     /// conclusion (which sees those variables).
     Imply(Vec<Lit>, Box<Cond>),
     /// Every object of the type satisfies the body.
-    Forall(Ident, syn::Type, Box<Cond>),
+    Forall(Ident, Box<syn::Type>, Box<Cond>),
     /// Some object of the type satisfies the body.
-    Exists(Ident, syn::Type, Box<Cond>),
+    Exists(Ident, Box<syn::Type>, Box<Cond>),
 }
 
 /// Checks a compound condition in `scope` (which it leaves as it was).
@@ -71,9 +71,9 @@ fn formula(errors: &mut Errors, scope: &Scope, f: &Formula) -> Cond {
             inner.push(var.clone());
             let body = Cond::All(conjunction(errors, &mut inner, &body.iter().collect::<Vec<_>>()));
             if matches!(f, Formula::Forall { .. }) {
-                Cond::Forall(var.clone(), ty.clone(), Box::new(body))
+                Cond::Forall(var.clone(), Box::new(ty.clone()), Box::new(body))
             } else {
-                Cond::Exists(var.clone(), ty.clone(), Box::new(body))
+                Cond::Exists(var.clone(), Box::new(ty.clone()), Box::new(body))
             }
         }
     }
