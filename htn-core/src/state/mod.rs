@@ -301,10 +301,19 @@ impl State {
     /// Records the objects of each type of `schema` (subtypes' included), which
     /// quantified conditions range over.
     pub fn set_universe(&mut self, schema: &Schema, objects: &Objects) {
-        let per_type = (0..schema.types.len())
-            .map(|ty| objects.of_type(schema, ObjectType(ty as u16)).collect::<Box<[Sym]>>())
-            .collect::<Vec<_>>();
-        self.universe = Arc::from(per_type);
+        let n = schema.types.len();
+        let mut per_type: Vec<Vec<Sym>> = vec![Vec::new(); n];
+        // Each object into its type's list and its ancestors': one pass over the objects
+        // (a parent chain longer than the types is a cycle, cut there).
+        for o in objects.iter() {
+            let mut ty = objects.type_of(o);
+            for _ in 0..n {
+                let Some(t) = ty.filter(|t| t.index() < n) else { break };
+                per_type[t.index()].push(o);
+                ty = schema.types[t.index()].parent;
+            }
+        }
+        self.universe = Arc::from(per_type.into_iter().map(Vec::into_boxed_slice).collect::<Vec<_>>());
     }
 
     /// The arity of `pred`.

@@ -278,3 +278,28 @@ fn equal_states_have_equal_fingerprints_however_reached() {
     a.undo_to(Checkpoint(0));
     assert_eq!(a.fingerprint(), empty);
 }
+
+#[test]
+fn the_universe_lists_each_type_with_its_subtypes_objects() {
+    static TREE: Schema = Schema {
+        constants: &[],
+        name: "tree",
+        types: &[
+            TypeDecl { name: "vehicle", parent: None, concept: None },
+            TypeDecl { name: "rover", parent: Some(ObjectType(0)), concept: None },
+            TypeDecl { name: "drone", parent: Some(ObjectType(0)), concept: None },
+        ],
+        predicates: &[],
+    };
+    let mut objects = Objects::new();
+    let d1 = objects.add("d1", ObjectType(2)).unwrap();
+    let v1 = objects.add("v1", ObjectType(0)).unwrap();
+    let r1 = objects.add("r1", ObjectType(1)).unwrap();
+    let mut st = State::new(&TREE).unwrap();
+    assert!(st.objects_of(ObjectType(0)).is_empty(), "none before");
+    st.set_universe(&TREE, &objects);
+    assert_eq!(st.objects_of(ObjectType(0)), &[d1, v1, r1]);
+    assert_eq!(st.objects_of(ObjectType(1)), &[r1]);
+    assert_eq!(st.objects_of(ObjectType(2)), &[d1]);
+    assert!(st.objects_of(ObjectType(7)).is_empty(), "a type of another schema");
+}
