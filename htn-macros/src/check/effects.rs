@@ -48,15 +48,7 @@ fn block(errors: &mut Errors, scope: &Scope, b: &EffectBlock) -> Block {
             Block::When { cond, body: body(errors, &inner, b) }
         }
         EffectBlock::Forall { var, ty, body: b } => {
-            if inner.slot(var).is_some() {
-                errors.error(
-                    var.span(),
-                    format!(
-                        "`{var}` is already bound here: a quantifier names a variable of its own; rename it"
-                    ),
-                );
-            }
-            inner.push(var.clone());
+            inner.quantify(errors, var);
             Block::Forall { var: var.clone(), ty: ty.clone(), body: body(errors, &inner, b) }
         }
     }

@@ -60,15 +60,7 @@ fn formula(errors: &mut Errors, scope: &Scope, f: &Formula) -> Cond {
         }
         Formula::Forall { var, ty, body } | Formula::Exists { var, ty, body } => {
             let mut inner = scope.clone();
-            if inner.slot(var).is_some() {
-                errors.error(
-                    var.span(),
-                    format!(
-                        "`{var}` is already bound here: a quantifier names a variable of its own; rename it"
-                    ),
-                );
-            }
-            inner.push(var.clone());
+            inner.quantify(errors, var);
             let body = Cond::All(conjunction(errors, &mut inner, &body.iter().collect::<Vec<_>>()));
             if matches!(f, Formula::Forall { .. }) {
                 Cond::Forall(var.clone(), Box::new(ty.clone()), Box::new(body))

@@ -25,6 +25,18 @@ impl Scope {
         self.vars.push(var);
     }
 
+    /// Brings the variable of a quantifier into scope, refusing a name already bound
+    /// (it would hide the outer variable for the quantifier's body).
+    pub fn quantify(&mut self, errors: &mut Errors, var: &Ident) {
+        if self.slot(var).is_some() {
+            errors.error(
+                var.span(),
+                format!("`{var}` is already bound here: a quantifier names a variable of its own; rename it"),
+            );
+        }
+        self.push(var.clone());
+    }
+
     /// The slot of a variable in scope.
     pub fn slot(&self, name: &Ident) -> Option<usize> {
         self.vars.iter().position(|v| v == name)
