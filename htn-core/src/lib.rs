@@ -19,6 +19,7 @@
 //! const VISITED: PredId = PredId(0);
 //!
 //! static SCHEMA: Schema = Schema {
+//!     constants: &[],
 //!     name: "visits",
 //!     types: &[
 //!         TypeDecl { name: "robot", parent: None, concept: Some(Concept::Robot) },
@@ -99,7 +100,9 @@ pub use error::ProblemError;
 pub use htn_lang::MAX_ARITY;
 pub use interface::{Counts, Logged, Message, MessageLog, Reply};
 pub use network::{Network, NetworkBuilder};
-pub use object::{Atom, Fluent, HasHeading, HasMaxSpeed, HasPosition, HasSpeed, Object, Robot, TypedTask};
+pub use object::{
+    Atom, Fluent, HasHeading, HasMaxSpeed, HasPosition, HasSpeed, IsA, Object, Robot, TypedTask,
+};
 pub use path_planner::{Answer, Impossible, ImpossibleKind, Motion, NoGeometry, PathPlanner, Satisfied};
 pub use plan::{Plan, Stats, Step, TreeChild, TreeNode};
 pub use problem::{Domain, GoalLiteral, Problem, ProblemBuilder};
@@ -107,7 +110,7 @@ pub use request::{
     ActionRef, AttitudeRequest, BehaviourRequest, Constraints, InformationRequest, RequestKind, SystemRequest,
 };
 pub use schedule::{Key, Named, Timeline, Timing, schedule, schedule_after};
-pub use schema::{FunId, FunctionDecl, ObjectType, PredId, PredicateDecl, Schema, TypeDecl};
+pub use schema::{ConstantDecl, FunId, FunctionDecl, ObjectType, PredId, PredicateDecl, Schema, TypeDecl};
 pub use search::{
     ANYTIME_RESTART_NODES, Blocker, ConfigError, Coupling, DeadEnd, DescentOrder, Failure, FailureKind,
     Improvement, LowerBound, MethodSemantics, Objective, PlanOutput, Planner, Pruning, Restarts,

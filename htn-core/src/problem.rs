@@ -20,9 +20,12 @@ pub struct Domain {
 }
 
 impl Domain {
-    /// The task called `name`.
+    /// The task called `name`; else the one called so but for ASCII case (an HDDL
+    /// domain's tasks keep their spelling, `Drive`, which its problems' reader, as
+    /// PDDL's, reads case-insensitively: `drive`).
     pub fn task(&self, name: &str) -> Option<&'static TaskDef> {
-        self.tasks.iter().copied().find(|t| t.name == name)
+        let tasks = || self.tasks.iter().copied();
+        tasks().find(|t| t.name == name).or_else(|| tasks().find(|t| t.name.eq_ignore_ascii_case(name)))
     }
 }
 
@@ -88,15 +91,20 @@ fn names<'a>(it: impl Iterator<Item = &'a str>) -> String {
 }
 
 impl ProblemBuilder {
-    /// A problem over `schema`, with no object yet.
+    /// A problem over `schema`, whose objects are its constants so far.
     pub fn new(schema: &'static Schema) -> Result<Self, ProblemError> {
         if let Some(p) = schema.predicates.iter().find(|p| p.arity() > MAX_ARITY) {
             return Err(ProblemError::ArityTooLarge { name: p.name.to_owned(), arity: p.arity() });
         }
         let state = State::new(schema).ok_or(ProblemError::TooManyObjects)?;
+        // The domain's constants first: constant `i` is `Sym(i)`, as generated code says.
+        let mut objects = Objects::new();
+        for c in schema.constants {
+            objects.add(c.name, c.ty)?;
+        }
         Ok(Self {
             schema,
-            objects: Objects::new(),
+            objects,
             state,
             facts: Vec::new(),
             per_predicate: vec![0; schema.predicates.len()],
@@ -274,6 +282,7 @@ impl ProblemBuilder {
             &self.per_predicate,
             self.objects.len(),
         );
+        self.state.set_universe(self.schema, &self.objects);
         let tasks =
             if self.unordered { Network::Unordered(self.tasks) } else { Network::Ordered(self.tasks) };
         Problem { schema: self.schema, objects: self.objects, state: self.state, tasks, goal: self.goal }

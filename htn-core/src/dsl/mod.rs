@@ -34,7 +34,7 @@ pub use replay::{Evaluate, Reads, Replay};
 pub use sink::{Attitude, Behaviour, Discard, DurationOf, Numeric, Sink};
 pub use source::{Probe, Source, Term};
 
-use crate::object::{Atom, Fluent, HasHeading, HasMaxSpeed, HasPosition, HasSpeed, Object, Robot};
+use crate::object::{Atom, Fluent, HasHeading, HasMaxSpeed, HasPosition, HasSpeed, IsA, Object, Robot};
 use crate::schema::{FunId, ObjectType, PredId};
 use crate::state::Fact;
 use crate::symbol::Sym;
@@ -92,10 +92,41 @@ pub fn sym<T: Object>(x: T) -> Sym {
     x.sym()
 }
 
+/// `x` where its type or a supertype is expected (an argument of a predicate, a
+/// fluent or a task): the type expected is the one inference asks for, and `T` must be
+/// it or one of its subtypes.
+#[inline(always)]
+pub fn up<T: IsA<U>, U: Object>(x: T) -> U {
+    U::from_sym(x.sym())
+}
+
 /// The object `sym`, of the type inference asks for.
 #[inline(always)]
 pub fn obj<T: Object>(sym: Sym) -> T {
     T::from_sym(sym)
+}
+
+/// `forall(x: T, test)`: whether `test` holds of every object of type `T` (subtypes'
+/// included) in the source.
+#[inline(always)]
+pub fn forall<S: Source + ?Sized, T: Object>(source: &S, mut test: impl FnMut(T) -> bool) -> bool {
+    source.objects(T::TYPE).iter().all(|&o| test(T::from_sym(o)))
+}
+
+/// `exists(x: T, test)`: whether `test` holds of some object of type `T` (subtypes'
+/// included) in the source.
+#[inline(always)]
+pub fn exists<S: Source + ?Sized, T: Object>(source: &S, mut test: impl FnMut(T) -> bool) -> bool {
+    source.objects(T::TYPE).iter().any(|&o| test(T::from_sym(o)))
+}
+
+/// `forall(x: T) { .. }` in effects: `body` for every object of type `T` (subtypes'
+/// included) in the source.
+#[inline(always)]
+pub fn each<S: Source + ?Sized, T: Object>(source: &S, mut body: impl FnMut(T)) {
+    for &o in source.objects(T::TYPE) {
+        body(T::from_sym(o));
+    }
 }
 
 /// `x.pos`.

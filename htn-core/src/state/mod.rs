@@ -16,7 +16,10 @@ pub(crate) use hash::{hash_syms, mix};
 use index::EMPTY;
 use relation::Relation;
 
-use crate::schema::{FunId, PredId, Schema};
+use std::sync::Arc;
+
+use crate::schema::{FunId, ObjectType, PredId, Schema};
+use crate::symbol::Objects;
 use crate::symbol::Sym;
 use crate::watch::Watch;
 
@@ -53,6 +56,10 @@ pub struct State {
     fingerprint: u64,
     /// What descent ordering's explorations read, and which facts changed since.
     pub(crate) watch: Watch,
+    /// The objects of each type, subtypes' included, by [`ObjectType`] index: what
+    /// `forall(x: T, ..)` and `exists(x: T, ..)` range over. Fixed for a problem, so
+    /// shared by every clone of its state.
+    universe: Arc<[Box<[Sym]>]>,
 }
 
 /// The facts a [`State::select`] filters: one index bucket, or the whole relation.
@@ -91,6 +98,7 @@ impl State {
             old_values: Vec::new(),
             fingerprint: 0,
             watch: Watch::default(),
+            universe: Arc::from(Vec::new()),
         })
     }
 
@@ -281,6 +289,31 @@ impl State {
     /// Number of predicates.
     pub fn predicate_count(&self) -> usize {
         self.relations.len()
+    }
+
+    /// The objects of type `ty` or of one of its subtypes, in declaration order (none
+    /// before [`State::set_universe`]; a problem's state has them).
+    #[inline]
+    pub fn objects_of(&self, ty: ObjectType) -> &[Sym] {
+        self.universe.get(ty.index()).map_or(&[], |objects| objects)
+    }
+
+    /// Records the objects of each type of `schema` (subtypes' included), which
+    /// quantified conditions range over.
+    pub fn set_universe(&mut self, schema: &Schema, objects: &Objects) {
+        let n = schema.types.len();
+        let mut per_type: Vec<Vec<Sym>> = vec![Vec::new(); n];
+        // Each object into its type's list and its ancestors': one pass over the objects
+        // (a parent chain longer than the types is a cycle, cut there).
+        for o in objects.iter() {
+            let mut ty = objects.type_of(o);
+            for _ in 0..n {
+                let Some(t) = ty.filter(|t| t.index() < n) else { break };
+                per_type[t.index()].push(o);
+                ty = schema.types[t.index()].parent;
+            }
+        }
+        self.universe = Arc::from(per_type.into_iter().map(Vec::into_boxed_slice).collect::<Vec<_>>());
     }
 
     /// The arity of `pred`.

@@ -9,6 +9,7 @@ use syn::punctuated::Punctuated;
 use syn::{Attribute, Ident, LitStr, Token, Type, Visibility, braced, parenthesized, token};
 
 use super::constraints::{Quantity, Written, parse_quantity};
+use super::effects::EffectBlock;
 use super::lists::{Syntax, parse_braced, parse_entries, parse_list, parse_separated};
 use super::preconditions::{Call, Change, Literal, TaskItem};
 
@@ -104,6 +105,8 @@ pub struct OperatorBody {
     pub at_start: Vec<syn::Path>,
     /// Whether its steps may overlap their robot's other steps.
     pub overlaps: Option<syn::LitBool>,
+    /// Conditional and universal effects, in order.
+    pub blocks: Vec<EffectBlock>,
 }
 
 impl OperatorBody {
@@ -121,6 +124,8 @@ impl OperatorBody {
             "duration",
             "at_start",
             "overlaps",
+            "when",
+            "forall",
         ];
         parse_entries(tokens, syntax, "operator", &keys, |key, input, syntax| {
             match key.to_string().as_str() {
@@ -134,6 +139,7 @@ impl OperatorBody {
                 "duration" => body.duration = Some(input.parse()?),
                 "at_start" => body.at_start = parse_list(input, syntax, |i, _| i.parse())?,
                 "overlaps" => body.overlaps = Some(input.parse()?),
+                "when" | "forall" => body.blocks.push(EffectBlock::parse(key, input, syntax)?),
                 _ => body.cost = Some(input.parse()?),
             }
             Ok(())
@@ -144,10 +150,11 @@ impl OperatorBody {
 
 /// The predicates of literals `pre`, for the fallback (see [`Syntax::lost_names`]).
 fn literal_names(pre: &[Literal]) -> impl Iterator<Item = &syn::Path> {
-    pre.iter().filter_map(|l| match l {
-        Literal::Atom { call, .. } => Some(&call.path),
-        Literal::Compare { .. } | Literal::Numeric(_) => None,
-    })
+    let mut out = Vec::new();
+    for l in pre {
+        l.names(&mut out);
+    }
+    out.into_iter()
 }
 
 /// The tasks of a network, nested ones included.
@@ -163,7 +170,12 @@ fn task_names<'a>(items: &'a [TaskItem], out: &mut Vec<&'a syn::Path>) {
 impl OperatorBody {
     /// The predicates the body names.
     pub fn names(&self) -> Vec<&syn::Path> {
-        literal_names(&self.pre).chain(self.del.iter().chain(&self.add).map(|c| &c.path)).collect()
+        let mut out: Vec<&syn::Path> =
+            literal_names(&self.pre).chain(self.del.iter().chain(&self.add).map(|c| &c.path)).collect();
+        for b in &self.blocks {
+            b.names(&mut out);
+        }
+        out
     }
 }
 
@@ -324,24 +336,30 @@ impl Parse for Methods {
     }
 }
 
-/// `Name: concept` or `Name` in `domain!`'s `types`.
+/// `Name`, `Name: concept`, `Name: Parent` or `Name: Parent + concept` in `domain!`'s
+/// `types`.
 pub struct TypeDef {
     pub attrs: Attrs,
     pub name: Ident,
-    pub concept: Option<Ident>,
+    /// The concept and the parent type, in any order, told apart by the expansion.
+    pub supers: Vec<Ident>,
 }
 
 impl Parse for TypeDef {
     fn parse(input: ParseStream) -> syn::Result<Self> {
         let attrs = Attrs::parse(input)?;
         let name: Ident = input.parse()?;
-        let concept = if input.peek(Token![:]) {
+        let mut supers = Vec::new();
+        if input.peek(Token![:]) {
             input.parse::<Token![:]>()?;
-            Some(input.call(Ident::parse_any)?)
-        } else {
-            None
-        };
-        Ok(TypeDef { attrs, name, concept })
+            supers.push(input.call(Ident::parse_any)?);
+            // Bounded: each round reads a `+` and a name.
+            while input.peek(Token![+]) {
+                input.parse::<Token![+]>()?;
+                supers.push(input.call(Ident::parse_any)?);
+            }
+        }
+        Ok(TypeDef { attrs, name, supers })
     }
 }
 
@@ -363,6 +381,23 @@ impl Parse for PredicateDef {
     }
 }
 
+/// `NAME: Type` in `domain!`'s `constants`.
+pub struct ConstantDef {
+    pub attrs: Attrs,
+    pub name: Ident,
+    pub ty: Type,
+}
+
+impl Parse for ConstantDef {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let attrs = Attrs::parse(input)?;
+        let name: Ident = input.parse()?;
+        input.parse::<Token![:]>()?;
+        let ty: Type = input.parse()?;
+        Ok(ConstantDef { attrs, name, ty })
+    }
+}
+
 /// The input of `domain!`: what parsed, and the syntax errors.
 pub struct DomainDef {
     pub attrs: Attrs,
@@ -371,6 +406,8 @@ pub struct DomainDef {
     pub predicates: Vec<PredicateDef>,
     /// Numeric fluents: `energy(Rover)`.
     pub functions: Vec<PredicateDef>,
+    /// Named objects of every problem: `BASE: Place`.
+    pub constants: Vec<ConstantDef>,
     pub tasks: Vec<syn::Path>,
     pub syntax: Syntax,
 }
@@ -385,16 +422,18 @@ impl Parse for DomainDef {
         let mut types = Vec::new();
         let mut predicates = Vec::new();
         let mut functions = Vec::new();
+        let mut constants = Vec::new();
         let mut tasks = Vec::new();
         let start = input.span();
         let mut syntax = Syntax::default();
-        let keys = ["name", "types", "predicates", "functions", "tasks"];
+        let keys = ["name", "types", "predicates", "functions", "constants", "tasks"];
         parse_entries(input.parse()?, &mut syntax, "domain", &keys, |key, input, syntax| {
             match key.to_string().as_str() {
                 "name" => name = Some(input.parse::<LitStr>()?),
                 "types" => types = parse_braced(input, syntax, |i, _| i.parse())?,
                 "predicates" => predicates = parse_braced(input, syntax, |i, _| i.parse())?,
                 "functions" => functions = parse_braced(input, syntax, |i, _| i.parse())?,
+                "constants" => constants = parse_braced(input, syntax, |i, _| i.parse())?,
                 _ => tasks = parse_list(input, syntax, |i, _| i.call(syn::Path::parse_mod_style))?,
             }
             Ok(())
@@ -404,6 +443,6 @@ impl Parse for DomainDef {
             None if syntax.errors.any() => LitStr::new("", start),
             None => return Err(syn::Error::new(start, "the domain needs a name: `name: \"delivery\",`")),
         };
-        Ok(DomainDef { attrs, name, types, predicates, functions, tasks, syntax })
+        Ok(DomainDef { attrs, name, types, predicates, functions, constants, tasks, syntax })
     }
 }

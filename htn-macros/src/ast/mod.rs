@@ -6,6 +6,8 @@
 //! one mistake gives one error and the rest of the definition still compiles.
 
 mod constraints;
+mod effects;
+mod formulas;
 mod items;
 mod lists;
 mod preconditions;
@@ -13,7 +15,11 @@ mod text;
 mod values;
 
 pub use constraints::{Cmp, Constraint, Operand, PropRef, Quantity, Rhs, Written};
-pub use items::{Attrs, DomainDef, Header, Method, Methods, Operator, Operators, Param, PredicateDef};
+pub use effects::{EffectBlock, EffectBody};
+pub use formulas::{Compound, Formula};
+pub use items::{
+    Attrs, ConstantDef, DomainDef, Header, Method, Methods, Operator, Operators, Param, PredicateDef, TypeDef,
+};
 pub use lists::Syntax;
 pub use preconditions::{Arg, Call, Change, ChangeKind, Literal, TaskItem, path_text};
 pub use values::Value;

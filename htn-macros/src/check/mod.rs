@@ -9,8 +9,10 @@
 //! the user's tokens.
 
 mod agent;
+mod arity;
 mod constraints;
 mod effects;
+mod formulas;
 pub mod numeric;
 mod preconditions;
 mod scope;
@@ -18,8 +20,10 @@ mod scope;
 mod tests;
 
 pub use agent::{agent, own_motion, uses_robot_property};
+pub use arity::{effects_over_arity, pre_over_arity};
 pub use constraints::{C, Num, Prop, Q, Section, constraint, durations, order_by};
-pub use effects::effects;
+pub use effects::{Atom, Block, Body, blocks, effects};
+pub use formulas::Cond;
 pub use preconditions::{Lit, Task, Term, preconditions, tasks};
 #[cfg(test)]
 pub use scope::Scope;

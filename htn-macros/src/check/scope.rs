@@ -25,6 +25,18 @@ impl Scope {
         self.vars.push(var);
     }
 
+    /// Brings the variable of a quantifier into scope, refusing a name already bound
+    /// (it would hide the outer variable for the quantifier's body).
+    pub fn quantify(&mut self, errors: &mut Errors, var: &Ident) {
+        if self.slot(var).is_some() {
+            errors.error(
+                var.span(),
+                format!("`{var}` is already bound here: a quantifier names a variable of its own; rename it"),
+            );
+        }
+        self.push(var.clone());
+    }
+
     /// The slot of a variable in scope.
     pub fn slot(&self, name: &Ident) -> Option<usize> {
         self.vars.iter().position(|v| v == name)
@@ -61,8 +73,14 @@ pub fn params(errors: &mut Errors, params: &[ast::Param]) -> Scope {
     Scope::new(vars)
 }
 
+/// Whether `v` names a domain constant (`BASE`): a capital first, as Rust constants;
+/// variables start with a lowercase letter or `_`.
+pub fn is_constant(v: &Ident) -> bool {
+    v.to_string().starts_with(|c: char| c.is_uppercase())
+}
+
 pub fn bound(errors: &mut Errors, scope: &Scope, v: &Ident, what: &str) -> bool {
-    if scope.slot(v).is_some() {
+    if scope.slot(v).is_some() || is_constant(v) {
         return true;
     }
     let hint = closest(

@@ -25,8 +25,9 @@ pub fn body_fn(
         (TokenStream::new(), TokenStream::new(), TokenStream::new())
     };
     let mut code = innermost;
+    let mut labels = 0;
     for (i, lit) in pre.iter().enumerate().rev() {
-        code = literal(i, lit, code);
+        code = literal(i, lit, code, true, &mut labels);
     }
     quote! {
         #[doc(hidden)]
@@ -50,21 +51,44 @@ pub fn path_span(path: &syn::Path) -> Span {
     path.segments.first().map_or_else(Span::call_site, |s| s.ident.span())
 }
 
+/// A bound variable as an argument: `__htn::dsl::up(v)`, so that an object of a subtype
+/// may stand where its supertype is declared (rustc checks `IsA`, at the variable).
+pub fn arg(v: &Ident) -> TokenStream {
+    quote_spanned!(v.span()=> __htn::dsl::up(#v))
+}
+
 /// `path(args)` with the user's path, parenthesis and argument spans.
 pub fn call(path: &syn::Path, paren: Span, args: &[Ident]) -> TokenStream {
+    let args = args.iter().map(arg);
     let mut group = Group::new(Delimiter::Parenthesis, quote!(#(#args),*));
     group.set_span(paren);
     quote!(#path #group)
 }
 
-pub fn literal(i: usize, lit: &Lit, inner: TokenStream) -> TokenStream {
+/// The code of literal `i` of a conjunction around `inner`, the code of the literals
+/// after it; `probe`: it is a literal of the precondition itself, whose progress a
+/// probe counts (not one inside a compound condition). `labels` numbers the labelled
+/// blocks of compound conditions.
+pub fn literal(i: usize, lit: &Lit, inner: TokenStream, probe: bool, labels: &mut usize) -> TokenStream {
     // Probing counts the literals a partial binding satisfies; a no-op when matching.
     let depth = i + 1;
-    let inner = quote! {
-        __s.reached(#depth);
-        #inner
+    let inner = if probe {
+        quote! {
+            __s.reached(#depth);
+            #inner
+        }
+    } else {
+        inner
     };
     match lit {
+        Lit::Test { cond, .. } => {
+            let test = super::formulas::test(cond, labels);
+            quote! {
+                if __s.check(|| #test) {
+                    #inner
+                }
+            }
+        }
         Lit::Numeric { test, .. } => quote! {
             if __s.test(#test) {
                 #inner
@@ -85,7 +109,8 @@ pub fn literal(i: usize, lit: &Lit, inner: TokenStream) -> TokenStream {
                 .iter()
                 .enumerate()
                 .map(|(pos, t)| match t {
-                    Term::Bound(v) | Term::Bind(v, _) | Term::Same(v, _) => quote!(#v),
+                    Term::Bound(v) => arg(v),
+                    Term::Bind(v, _) | Term::Same(v, _) => quote!(#v),
                     Term::Any(span) => quote_spanned!(*span=> __htn::dsl::obj(__f.0[#pos])),
                 })
                 .collect();

@@ -8,8 +8,6 @@ use super::items::{tuple_fields, typed_item, value_impls};
 use super::runtime;
 use crate::ast::{Attrs, DomainDef, PredicateDef};
 use htn_lang::MAX_ARITY;
-use htn_lang::did_you_mean::closest;
-use htn_lang::vocabulary::Concept;
 
 use crate::ctxt::Errors;
 
@@ -29,7 +27,7 @@ pub fn snake_case(name: &str) -> String {
     out
 }
 
-fn name_of(attrs: &Attrs, ident: &Ident, default: impl FnOnce(&str) -> String) -> String {
+pub fn name_of(attrs: &Attrs, ident: &Ident, default: impl FnOnce(&str) -> String) -> String {
     attrs.name.as_ref().map_or_else(|| default(ident.to_string().trim_start_matches("r#")), |n| n.value())
 }
 
@@ -43,116 +41,7 @@ pub fn domain(input: TokenStream) -> TokenStream {
     let mut errors = std::mem::take(&mut def.syntax.errors);
     let rt = runtime();
 
-    let mut type_items = Vec::new();
-    let mut type_decls = Vec::new();
-    let mut seen: Vec<(String, &Ident)> = Vec::new();
-    for t in &def.types {
-        let id = u16::try_from(type_decls.len()).unwrap_or(u16::MAX);
-        let name = &t.name;
-        let problem_name = name_of(&t.attrs, name, snake_case);
-        if seen.iter().any(|(_, other)| *other == name) {
-            // The first declaration stands: a second struct would only repeat the error.
-            errors.error(name.span(), format!("type `{name}` is declared twice"));
-            continue;
-        } else if let Some((_, other)) = seen.iter().find(|(n, _)| *n == problem_name) {
-            errors.error(
-                name.span(),
-                format!("types `{other}` and `{name}` are both called `{problem_name}` in problems; rename one with `#[name = \"...\"]`"),
-            );
-        }
-        seen.push((problem_name.clone(), name));
-        let concept = match &t.concept {
-            None => None,
-            Some(c) => match Concept::named(&c.to_string()) {
-                Some(concept) => Some(concept),
-                None => {
-                    let hint = closest(&c.to_string(), Concept::ALL.map(Concept::name))
-                        .map(|h| format!(" (did you mean `{h}`?)"))
-                        .unwrap_or_default();
-                    errors.error(
-                        c.span(),
-                        format!("unknown concept `{c}`{hint}; the concepts are `robot`, `place` and `zone` (or none: `{name}`)"),
-                    );
-                    // Emitted as the concept meant (else a robot, which has every
-                    // property), so the type's uses raise no second error.
-                    let meant = closest(&c.to_string(), Concept::ALL.map(Concept::name));
-                    Some(meant.and_then(Concept::named).unwrap_or(Concept::Robot))
-                }
-            },
-        };
-        let concept_tokens = match concept {
-            Some(c) => {
-                let v = format_ident!("{c:?}");
-                quote!(::core::option::Option::Some(__htn::Concept::#v))
-            }
-            None => quote!(::core::option::Option::None),
-        };
-        let impl_span = t.concept.as_ref().map_or(name.span(), Ident::span);
-        let concept_impls = match concept {
-            Some(Concept::Robot) => quote_spanned! {impl_span=>
-                impl __htn::HasPosition for #name {}
-                impl __htn::HasHeading for #name {}
-                impl __htn::HasSpeed for #name {}
-                impl __htn::HasMaxSpeed for #name {}
-                impl __htn::Robot for #name {}
-            },
-            Some(_) => quote_spanned!(impl_span=> impl __htn::HasPosition for #name {}),
-            None => quote!(),
-        };
-        let docs = &t.attrs.docs;
-        let concept_doc = concept.map_or_else(String::new, |c| format!(" (concept: {})", c.name()));
-        let title = format!(" Object type `{problem_name}`{concept_doc}: a typed object of a problem.");
-        let doc_sep = if docs.is_empty() { quote!() } else { quote!(#[doc = ""]) };
-        // Spanned at the name, so that rustc's "defined here" notes point at it.
-        let struct_item = quote_spanned! {name.span()=>
-            #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
-            pub struct #name(#rt::Sym);
-        };
-        type_items.push(quote! {
-            #(#docs)*
-            #doc_sep
-            #[doc = #title]
-            #struct_item
-
-            const _: () = {
-                use #rt as __htn;
-
-                impl #name {
-                    /// The type's id in the schema.
-                    pub const TYPE: __htn::ObjectType = __htn::ObjectType(#id);
-
-                    /// The object's symbol.
-                    pub const fn sym(self) -> __htn::Sym {
-                        self.0
-                    }
-                }
-
-                impl __htn::Object for #name {
-                    const TYPE: __htn::ObjectType = __htn::ObjectType(#id);
-                    const NAME: &'static str = #problem_name;
-                    const CONCEPT: ::core::option::Option<__htn::Concept> = #concept_tokens;
-
-                    #[inline(always)]
-                    fn from_sym(sym: __htn::Sym) -> Self {
-                        Self(sym)
-                    }
-
-                    #[inline(always)]
-                    fn sym(self) -> __htn::Sym {
-                        self.0
-                    }
-                }
-
-                #concept_impls
-            };
-        });
-        type_decls.push(quote! {
-            #rt::TypeDecl { name: #problem_name, parent: ::core::option::Option::None, concept: {
-                use #rt as __htn;
-                #concept_tokens
-            } }
-        });
-    }
+    let (type_items, type_decls) = super::types::types(&def.types, &rt, &mut errors);
 
     let mut seen_preds: Vec<String> = Vec::new();
     let mut seen_idents: Vec<&Ident> = Vec::new();
@@ -160,6 +49,8 @@ pub fn domain(input: TokenStream) -> TokenStream {
         typed_items(&def.predicates, Kind::Predicate, &rt, &mut errors, &mut seen_preds, &mut seen_idents);
     let (fun_items, fun_decls) =
         typed_items(&def.functions, Kind::Function, &rt, &mut errors, &mut seen_preds, &mut seen_idents);
+
+    let (const_items, const_decls) = constants(&def.constants, &rt, &mut errors);
 
     // On error, every item is still emitted, so that the code using them compiles and
     // the macro's errors are the only ones.
@@ -177,6 +68,7 @@ pub fn domain(input: TokenStream) -> TokenStream {
         #(#type_items)*
         #(#pred_items)*
         #(#fun_items)*
+        #(#const_items)*
 
         #[doc = #functions_doc]
         pub static FUNCTIONS: &[#rt::FunctionDecl] = &[#(#fun_decls),*];
@@ -187,6 +79,7 @@ pub fn domain(input: TokenStream) -> TokenStream {
             name: #domain_name,
             types: &[#(#type_decls),*],
             predicates: &[#(#pred_decls),*],
+            constants: &[#(#const_decls),*],
         };
 
         #(#docs)*
@@ -330,6 +223,49 @@ fn typed_items<'a>(
         let params = if supported { quote!(&#rt::dsl::#params_fn(&#name)) } else { quote!(&[]) };
         decls.push(quote! {
             #rt::#decl_type { name: #problem_name, params: #params }
+        });
+    }
+    (items, decls)
+}
+
+/// The domain's constants: `pub const BASE: Place`, the object `Sym(i)` of every problem
+/// (`ProblemBuilder::new` declares them first, in this order), and their declarations.
+fn constants(
+    defs: &[crate::ast::ConstantDef],
+    rt: &TokenStream,
+    errors: &mut Errors,
+) -> (Vec<TokenStream>, Vec<TokenStream>) {
+    let mut items = Vec::new();
+    let mut decls = Vec::new();
+    let mut seen: Vec<String> = Vec::new();
+    for c in defs {
+        let name = &c.name;
+        let problem_name = name_of(&c.attrs, name, str::to_lowercase);
+        if !name.to_string().starts_with(|ch: char| ch.is_uppercase()) {
+            // Preconditions tell constants from variables by their capital.
+            errors.error(
+                name.span(),
+                format!("a constant's name starts with a capital (`{}`), as Rust constants do: that is how preconditions tell it from a variable", name.to_string().to_uppercase()),
+            );
+        }
+        if seen.contains(&problem_name) {
+            errors.error(name.span(), format!("constant `{problem_name}` is declared twice"));
+            continue;
+        }
+        seen.push(problem_name.clone());
+        let i = u32::try_from(decls.len()).unwrap_or(u32::MAX);
+        let ty = &c.ty;
+        let docs = &c.attrs.docs;
+        let title = format!(" Constant `{problem_name}`: an object of every problem of the domain.");
+        let doc_sep = if docs.is_empty() { quote!() } else { quote!(#[doc = ""]) };
+        items.push(quote_spanned! {name.span()=>
+            #(#docs)*
+            #doc_sep
+            #[doc = #title]
+            pub const #name: #ty = <#ty>::__htn_constant(#rt::Sym(#i));
+        });
+        decls.push(quote! {
+            #rt::ConstantDecl { name: #problem_name, ty: #rt::dsl::object_type::<#ty>() }
         });
     }
     (items, decls)

@@ -12,12 +12,15 @@ mod body;
 mod constraint;
 mod diagnosis;
 mod domain;
+mod effects;
 mod fallback;
+mod formulas;
 mod items;
 mod method;
 mod operator;
 #[cfg(test)]
 mod tests;
+mod types;
 mod variables;
 
 use proc_macro2::TokenStream;
