@@ -24,14 +24,8 @@ struct Priced<'i> {
 
 impl<'i> Priced<'i> {
     fn new(instance: &'i Instance, routes: &Routes, deadline: Instant) -> Self {
-        let mut priced = Self {
-            instance,
-            done: Vec::new(),
-            finish: Vec::new(),
-            makespan: 0.0,
-            evaluations: 0,
-            deadline,
-        };
+        let mut priced =
+            Self { instance, done: Vec::new(), finish: Vec::new(), makespan: 0.0, evaluations: 0, deadline };
         for r in 0..routes.routes.len() {
             priced.done.push(Vec::new());
             priced.finish.push(0.0);
