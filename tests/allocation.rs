@@ -1,6 +1,7 @@
 //! Allocation when minimising makespan: a method whose `order_by` hint ranks robots
 //! nearest first still gives a goal to the robot that would finish it first (probed on the
-//! timelines), planned on the real geometric planner.
+//! timelines), planned on the real geometric planner; and an allocation given to the
+//! search (`SearchConfig::with_allocation`) is followed, whatever the objective.
 
 use geo_planner::{GeoPlanner, Pose, Robot, World};
 use htn::geometric::GeometricPlanner;
@@ -41,10 +42,20 @@ use photos::*;
 /// photographs end at 5 + 10 + 5 + 10 + 5 + 10 = 45 s, while `far` could have the last
 /// one by 25 + 10 = 35 s.
 fn planned(objective: Objective) -> (htn::Plan<htn::geometric::Trajectory>, htn::Problem) {
+    planned_following(objective, &[])
+}
+
+/// [`planned`] following an allocation: each (spot, robot) assigns `photo_at(spot)`.
+fn planned_following(
+    objective: Objective,
+    assigned: &[(&str, &str)],
+) -> (htn::Plan<htn::geometric::Trajectory>, htn::Problem) {
     let p = |x: f64| Point2::new(x, 5.0);
     let mut world = World::builder(Point2::new(-5.0, 0.0), Point2::new(55.0, 10.0))
         .robot(Robot::new("near", 0.4, 1.0, Pose::new(p(0.0), 0.0)))
-        .robot(Robot::new("far", 0.4, 1.0, Pose::new(p(40.0), 0.0)));
+        .robot(Robot::new("far", 0.4, 1.0, Pose::new(p(40.0), 0.0)))
+        // No camera: never bound, out of the others' way.
+        .robot(Robot::new("blind", 0.4, 1.0, Pose::new(p(50.0), 0.0)));
     for (name, x) in [("a", 5.0), ("b", 10.0), ("c", 15.0)] {
         world = world.objective(name, p(x));
     }
@@ -54,6 +65,7 @@ fn planned(objective: Objective) -> (htn::Plan<htn::geometric::Trajectory>, htn:
         let r = b.add_object::<Rover>(name).unwrap();
         b.add_fact(camera(r)).unwrap();
     }
+    b.add_object::<Rover>("blind").unwrap();
     for name in ["a", "b", "c"] {
         let s = b.add_object::<Spot>(name).unwrap();
         b.add_task(photo_at(s)).unwrap();
@@ -61,7 +73,15 @@ fn planned(objective: Objective) -> (htn::Plan<htn::geometric::Trajectory>, htn:
     let problem = b.build();
     let geo = GeometricPlanner::new(GeoPlanner::new(world), &problem).expect("coherent");
     let start = geo.initial();
-    let config = SearchConfig::default().with_objective(objective);
+    let mut config = SearchConfig::default().with_objective(objective);
+    if !assigned.is_empty() {
+        let mut allocation = htn::Allocation::new();
+        for &(spot, robot) in assigned {
+            let (s, r) = (problem.objects.get(spot).unwrap(), problem.objects.get(robot).unwrap());
+            allocation.assign(&photo_at(Spot::from_sym(s)).task(), r);
+        }
+        config = config.with_allocation(allocation);
+    }
     let mut planner = Planner::for_domain(geo, &DOMAIN).expect("a plannable domain").with_config(config);
     let solution = planner.plan(&problem, start).expect("a plan");
     (solution.plan, problem)
@@ -87,4 +107,37 @@ fn minimising_makespan_the_robot_that_finishes_first_takes_it() {
     assert!(robots.contains(&"far".to_owned()), "{robots:?}");
     // `far` takes `c` (done by 35 s) while `near` does `a` and `b` (by 30 s).
     assert!(plan.makespan() < 36.0, "{}", plan.makespan());
+}
+
+/// (spot, robot) of each photograph, by spot.
+fn by_spot(plan: &htn::Plan<htn::geometric::Trajectory>, problem: &htn::Problem) -> Vec<(String, String)> {
+    let name = |s| problem.objects.name(s).to_owned();
+    let mut v: Vec<(String, String)> =
+        plan.steps.iter().map(|s| (name(s.args[1]), name(s.args[0]))).collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn an_allocation_is_followed_whatever_the_objective() {
+    let pairs =
+        |v: &[(&str, &str)]| v.iter().map(|(a, b)| (a.to_string(), b.to_string())).collect::<Vec<_>>();
+    // Minimising cost the nearest robot would take all three; assigned `b`, `far` does it,
+    // and then stands nearest `c` (5 m, `near` at `a` is 10 m away), which it takes too.
+    let (plan, problem) = planned_following(Objective::Cost, &[("b", "far")]);
+    assert_eq!(by_spot(&plan, &problem), pairs(&[("a", "near"), ("b", "far"), ("c", "far")]));
+    // Minimising makespan `far` would take `c`; assigned all three, `near` does them.
+    let all_near = [("a", "near"), ("b", "near"), ("c", "near")];
+    let (plan, problem) = planned_following(Objective::Makespan, &all_near);
+    assert_eq!(by_spot(&plan, &problem), pairs(&all_near));
+}
+
+#[test]
+fn a_task_assigned_to_a_robot_that_cannot_do_it_goes_to_another() {
+    // `b` assigned to the robot without a camera: no binding has it, so the others go
+    // in their own order (nearest first), as with no allocation.
+    let pairs =
+        |v: &[(&str, &str)]| v.iter().map(|(a, b)| (a.to_string(), b.to_string())).collect::<Vec<_>>();
+    let (plan, problem) = planned_following(Objective::Cost, &[("b", "blind")]);
+    assert_eq!(by_spot(&plan, &problem), pairs(&[("a", "near"), ("b", "near"), ("c", "near")]));
 }

@@ -112,8 +112,8 @@ pub use request::{
 pub use schedule::{Key, Named, Timeline, Timing, schedule, schedule_after};
 pub use schema::{ConstantDecl, FunId, FunctionDecl, ObjectType, PredId, PredicateDecl, Schema, TypeDecl};
 pub use search::{
-    ANYTIME_RESTART_NODES, Blocker, ConfigError, Coupling, DeadEnd, DescentOrder, Failure, FailureKind,
-    Improvement, LowerBound, MethodSemantics, Objective, PlanOutput, Planner, Pruning, Restarts,
+    ANYTIME_RESTART_NODES, Allocation, Blocker, ConfigError, Coupling, DeadEnd, DescentOrder, Failure,
+    FailureKind, Improvement, LowerBound, MethodSemantics, Objective, PlanOutput, Planner, Pruning, Restarts,
     SearchConfig, SearchLimits, SearchOrder, Solution, UnsupportedRequest,
 };
 pub use state::{Fact, State};

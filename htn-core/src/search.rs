@@ -26,6 +26,7 @@
 //! - `outcome`: what a search returns ([`Solution`], [`Failure`], [`FailureKind`]).
 
 mod advice;
+mod allocation;
 pub(crate) mod apply;
 mod config;
 mod cursor;
@@ -43,6 +44,7 @@ mod tree;
 
 use std::time::Instant;
 
+pub use allocation::Allocation;
 pub use config::{
     ANYTIME_RESTART_NODES, ConfigError, Coupling, DescentOrder, Improvement, LowerBound, MethodSemantics,
     Objective, PlanOutput, Pruning, Restarts, SearchConfig, SearchLimits, SearchOrder,

@@ -72,6 +72,11 @@ pub struct SearchConfig {
     pub pruning: Pruning,
     /// What the plan found carries besides its steps.
     pub output: PlanOutput,
+    /// An allocation to follow ([`Allocation`](super::Allocation)): a method's bindings
+    /// with a task's assigned robot are tried first, the others after in the order the
+    /// rest of this configuration gives them, and such a task is not probed (its robot
+    /// is decided). `None`: none.
+    pub allocation: Option<std::sync::Arc<super::Allocation>>,
 }
 
 /// When a search stops ([`SearchConfig::limits`]).
@@ -447,6 +452,13 @@ impl SearchConfig {
     #[must_use]
     pub fn with_objective(mut self, objective: Objective) -> Self {
         self.objective = objective;
+        self
+    }
+
+    /// The same options following `allocation` ([`SearchConfig::allocation`]).
+    #[must_use]
+    pub fn with_allocation(mut self, allocation: super::Allocation) -> Self {
+        self.allocation = Some(std::sync::Arc::new(allocation));
         self
     }
 

@@ -307,6 +307,7 @@ impl<P: PathPlanner> Search<'_, P> {
         let mut pruned: Option<Impossible> = None;
         let mut looping = false;
         let def = task.def;
+        let assigned = self.config.allocation.as_ref().and_then(|a| a.robot_for(task));
         c.decomps = match &def.body {
             TaskBody::Method(m) => u16::try_from(m.decompositions.len()).unwrap_or(u16::MAX),
             TaskBody::Operator(_) => 0,
@@ -421,6 +422,21 @@ impl<P: PathPlanner> Search<'_, P> {
                     }
                 }
             }
+        }
+        if let Some(robot) = assigned
+            && matches!(def.body, TaskBody::Method(_))
+            && self.lanes.bindings.len() > 1
+        {
+            // The assigned robot's bindings first, the others after in their order.
+            let start = c.order.start as usize;
+            if !ordered {
+                self.lanes.order.truncate(start);
+                self.lanes.order.extend(0..self.lanes.bindings.len() as u32);
+                ordered = true;
+            }
+            let bindings = &self.lanes.bindings;
+            self.lanes.order[start..].sort_by_key(|&i| !bindings.get(i as usize).contains(&robot));
+            c.probe_pending = false;
         }
         c.stride = self.lanes.bindings.stride() as u32;
         c.order = c.order.to(self.lanes.order.len());
