@@ -17,6 +17,11 @@ pub struct Instance {
     pub depots: Vec<usize>,
     /// The nodes to visit, each by one robot.
     pub tasks: Vec<usize>,
+    /// Per robot, how many seconds of its travel a second of `time` is (2: it drives at
+    /// half the pace the matrix was measured at); empty: 1 for every robot. Service
+    /// times are not scaled.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub pace: Vec<f64>,
 }
 
 /// An instance the solver cannot take, said with where.
@@ -68,6 +73,22 @@ pub enum InstanceError {
         /// How many nodes there are.
         nodes: usize,
     },
+    /// Paces given, but not one per robot.
+    #[error("{paces} paces for {robots} robots: give one per robot, or none")]
+    Pace {
+        /// How many robots.
+        robots: usize,
+        /// How many paces.
+        paces: usize,
+    },
+    /// A pace that is not a number > 0.
+    #[error("pace[{robot}] = {value} is not a number > 0")]
+    Speed {
+        /// The robot.
+        robot: usize,
+        /// The value.
+        value: f64,
+    },
     /// Tasks but no robot to do them.
     #[error("{tasks} tasks but no robot: give at least one depot")]
     NoRobot {
@@ -85,9 +106,22 @@ impl Instance {
         depots: Vec<usize>,
         tasks: Vec<usize>,
     ) -> Result<Self, InstanceError> {
-        let instance = Self { time, service, depots, tasks };
+        let instance = Self { time, service, depots, tasks, pace: Vec::new() };
         instance.check()?;
         Ok(instance)
+    }
+
+    /// The same with each robot's pace ([`Instance::pace`]), checked.
+    pub fn with_pace(mut self, pace: Vec<f64>) -> Result<Self, InstanceError> {
+        self.pace = pace;
+        self.check()?;
+        Ok(self)
+    }
+
+    /// Seconds robot `robot` takes from node `from` to node `to`.
+    #[inline]
+    pub fn travel(&self, robot: usize, from: usize, to: usize) -> f64 {
+        self.time[from][to] * self.pace.get(robot).copied().unwrap_or(1.0)
     }
 
     /// Checks an instance made field by field (or read from a file).
@@ -117,6 +151,12 @@ impl Instance {
         if self.depots.is_empty() && !self.tasks.is_empty() {
             return Err(InstanceError::NoRobot { tasks: self.tasks.len() });
         }
+        if !self.pace.is_empty() && self.pace.len() != self.depots.len() {
+            return Err(InstanceError::Pace { robots: self.depots.len(), paces: self.pace.len() });
+        }
+        if let Some(robot) = self.pace.iter().position(|p| !(p.is_finite() && *p > 0.0)) {
+            return Err(InstanceError::Speed { robot, value: self.pace[robot] });
+        }
         Ok(())
     }
 
@@ -125,7 +165,7 @@ impl Instance {
         let mut at = self.depots[robot];
         let mut t = 0.0;
         for &v in route {
-            t += self.time[at][v] + self.service[v];
+            t += self.travel(robot, at, v) + self.service[v];
             at = v;
         }
         t
@@ -170,6 +210,15 @@ mod tests {
         );
         let (t, s) = ok();
         assert_eq!(Instance::new(t, s, vec![], vec![1]), Err(InstanceError::NoRobot { tasks: 1 }));
+        let (t, s) = ok();
+        let slow = Instance::new(t, s, vec![0], vec![1]).unwrap();
+        assert_eq!(
+            slow.clone().with_pace(vec![2.0]).map(|i| i.finish(0, &[1])),
+            Ok(4.0),
+            "1 s driven in 2, 2 s served"
+        );
+        assert_eq!(slow.clone().with_pace(vec![2.0, 1.0]), Err(InstanceError::Pace { robots: 1, paces: 2 }));
+        assert_eq!(slow.with_pace(vec![0.0]), Err(InstanceError::Speed { robot: 0, value: 0.0 }));
         assert_eq!(
             InstanceError::NoRobot { tasks: 1 }.to_string(),
             "1 tasks but no robot: give at least one depot"

@@ -36,12 +36,12 @@ impl<'i> Priced<'i> {
     }
 
     fn retime(&mut self, routes: &Routes, r: usize) {
-        let (t, s) = (&self.instance.time, &self.instance.service);
+        let (inst, s) = (self.instance, &self.instance.service);
         let mut at = self.instance.depots[r];
         let mut clock = 0.0;
         self.done[r].clear();
         for &v in &routes.routes[r] {
-            clock += t[at][v] + s[v];
+            clock += inst.travel(r, at, v) + s[v];
             self.done[r].push(clock);
             at = v;
         }
@@ -107,7 +107,7 @@ pub(crate) fn improve_once(instance: &Instance, routes: &mut Routes, deadline: I
 
 /// A task moved to another robot's route, at any place.
 fn relocate(p: &mut Priced<'_>, routes: &mut Routes) -> bool {
-    let (t, s) = (&p.instance.time, &p.instance.service);
+    let (inst, s) = (p.instance, &p.instance.service);
     let robots = routes.routes.len();
     let mut improved = false;
     for a in 0..robots {
@@ -118,17 +118,19 @@ fn relocate(p: &mut Priced<'_>, routes: &mut Routes) -> bool {
             }
             let v = routes.routes[a][i];
             let prev = p.before(routes, a, i);
+            let ta = |x: usize, y: usize| inst.travel(a, x, y);
             let without = match routes.routes[a].get(i + 1) {
-                Some(&next) => p.finish[a] - t[prev][v] - s[v] - t[v][next] + t[prev][next],
-                None => p.finish[a] - t[prev][v] - s[v],
+                Some(&next) => p.finish[a] - ta(prev, v) - s[v] - ta(v, next) + ta(prev, next),
+                None => p.finish[a] - ta(prev, v) - s[v],
             };
             let mut moved = false;
             'robots: for b in (0..robots).filter(|&b| b != a) {
+                let tb = |x: usize, y: usize| inst.travel(b, x, y);
                 for k in 0..=routes.routes[b].len() {
                     let before = p.before(routes, b, k);
                     let with = match routes.routes[b].get(k) {
-                        Some(&next) => p.finish[b] - t[before][next] + t[before][v] + s[v] + t[v][next],
-                        None => p.finish[b] + t[before][v] + s[v],
+                        Some(&next) => p.finish[b] - tb(before, next) + tb(before, v) + s[v] + tb(v, next),
+                        None => p.finish[b] + tb(before, v) + s[v],
                     };
                     if p.better(a, without, b, with) {
                         routes.routes[a].remove(i);
@@ -150,13 +152,15 @@ fn relocate(p: &mut Priced<'_>, routes: &mut Routes) -> bool {
 
 /// Two tasks of two robots exchanged, each at the other's place.
 fn exchange(p: &mut Priced<'_>, routes: &mut Routes) -> bool {
-    let (t, s) = (&p.instance.time, &p.instance.service);
+    let (inst, s) = (p.instance, &p.instance.service);
     let robots = routes.routes.len();
     let mut improved = false;
     // The time a route spends at its `k`-th task (arriving, serving, leaving), were `x`
     // there instead.
     let around = |routes: &Routes, r: usize, k: usize, x: usize, prev: usize| -> f64 {
-        t[prev][x] + s[x] + routes.routes[r].get(k + 1).map_or(0.0, |&next| t[x][next])
+        inst.travel(r, prev, x)
+            + s[x]
+            + routes.routes[r].get(k + 1).map_or(0.0, |&next| inst.travel(r, x, next))
     };
     for a in 0..robots {
         for b in a + 1..robots {
@@ -185,14 +189,26 @@ fn exchange(p: &mut Priced<'_>, routes: &mut Routes) -> bool {
 /// Two robots' routes cut and their tails swapped (2-opt*): `a` keeps its first `i`
 /// tasks and goes on with `b`'s from its `j`-th, and the other way round.
 fn two_opt_star(p: &mut Priced<'_>, routes: &mut Routes) -> bool {
-    let (t, s) = (&p.instance.time, &p.instance.service);
+    let (inst, s) = (p.instance, &p.instance.service);
     let robots = routes.routes.len();
     let mut improved = false;
-    // The finish of `r`'s first `i` tasks followed by `o`'s from its `j`-th on.
+    // The finish of `r`'s first `i` tasks followed by `o`'s from its `j`-th on (the
+    // tail driven at `r`'s pace: its travel scaled from `o`'s).
     let joined = |p: &Priced<'_>, routes: &Routes, r: usize, i: usize, o: usize, j: usize| -> f64 {
         let head = p.done_before(r, i);
         match routes.routes[o].get(j) {
-            Some(&first) => head + t[p.before(routes, r, i)][first] + s[first] + (p.finish[o] - p.done[o][j]),
+            Some(&first) => {
+                let tail = &routes.routes[o][j..];
+                let travel: f64 = tail.windows(2).map(|w| inst.travel(r, w[0], w[1])).sum();
+                let served: f64 = tail.iter().map(|&v| s[v]).sum();
+                if inst.pace.is_empty() {
+                    head + inst.travel(r, p.before(routes, r, i), first)
+                        + s[first]
+                        + (p.finish[o] - p.done[o][j])
+                } else {
+                    head + inst.travel(r, p.before(routes, r, i), first) + travel + served
+                }
+            }
             None => head,
         }
     };

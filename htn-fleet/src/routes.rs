@@ -129,15 +129,15 @@ fn two_best(prices: &[(f64, usize)]) -> (usize, usize) {
 /// Where in `route` (of robot `robot`) node `v` finishes the route earliest: the finish
 /// and the index to insert at (the first of equal ones).
 pub(crate) fn best_place(instance: &Instance, robot: usize, route: &[usize], v: usize) -> (f64, usize) {
-    let t = &instance.time;
+    let t = |x: usize, y: usize| instance.travel(robot, x, y);
     let finish = instance.finish(robot, route);
     let depot = instance.depots[robot];
     let mut best = (f64::INFINITY, 0);
     for p in 0..=route.len() {
         let prev = if p == 0 { depot } else { route[p - 1] };
         let with = match route.get(p) {
-            Some(&next) => finish - t[prev][next] + t[prev][v] + instance.service[v] + t[v][next],
-            None => finish + t[prev][v] + instance.service[v],
+            Some(&next) => finish - t(prev, next) + t(prev, v) + instance.service[v] + t(v, next),
+            None => finish + t(prev, v) + instance.service[v],
         };
         if with < best.0 {
             best = (with, p);

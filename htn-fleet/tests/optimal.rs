@@ -58,8 +58,13 @@ proptest! {
     fn routes_visit_every_task_once_and_improving_never_makes_them_worse(
         depots in prop::collection::vec(point(), 1..4),
         tasks in prop::collection::vec((0.0f64..100.0, 0.0f64..100.0, 0.0f64..20.0), 0..7),
+        paces in prop::collection::vec(0.5f64..2.0, 3),
+        paced in any::<bool>(),
     ) {
-        let inst = instance(&depots, &tasks);
+        let mut inst = instance(&depots, &tasks);
+        if paced {
+            inst = inst.with_pace(paces[..depots.len()].to_vec()).unwrap();
+        }
         let first = regret_insertion(&inst);
         let limits = Limits { rounds: 50, ..Limits::default() };
         let improved = allocate(&inst, &limits);
