@@ -85,6 +85,7 @@ pub use nalgebra;
 pub use nalgebra::{Point2, Vector2};
 
 pub use htn_exec as execute;
+pub use htn_fleet as fleet;
 pub use htn_geo::{geometric, waypoints};
 pub use htn_select as selection;
 pub use htn_serve as serve;

@@ -2,7 +2,7 @@
 //! number of robots, beside the durations done one after the other.
 //!
 //! ```text
-//! cargo run --release --example fleet -- [--robots 2,4,8,16,32] [--seed S] [--objective makespan|cost] [--anytime MS] [--out DIR]
+//! cargo run --release --example fleet -- [--robots 2,4,8,16,32] [--seed S] [--objective makespan|cost] [--anytime MS] [--allocate] [--out DIR]
 //! ```
 //!
 //! Each mission is the mission example's domain on a generated map
@@ -15,8 +15,13 @@
 //! meet wait for each other, and a Markdown table
 //! prints: robots, tasks, planning time (from the loaded mission to the resolved plan),
 //! makespan, the sequential sum of the steps' durations, the waits and the detours.
+//! `--allocate` first allocates every task with `htn::fleet` (regret insertion, local
+//! search, large neighbourhood search for half a second, on the path planner's travel
+//! times) and plans following it: one route per robot, each task decomposed by the
+//! domain's methods with its assigned robot tried first (`htn_support::mission::allocate`).
 //! `--out DIR` also writes each mission's `mission-N.json`.
 
+use htn_support::mission::allocate;
 use htn_support::mission::file;
 use htn_support::mission::fleet::FleetFigures;
 use htn_support::mission::fleet_mission;
@@ -48,6 +53,9 @@ struct Args {
     /// the first plan's included; the best plan found is reported.
     #[arg(long, value_name = "MS")]
     anytime: Option<u64>,
+    /// Allocate the tasks first (`htn::fleet`), and plan following the allocation.
+    #[arg(long)]
+    allocate: bool,
     /// Where to write each mission's plan as JSON.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
@@ -81,10 +89,18 @@ fn main() -> Result<()> {
     );
     println!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     for &n in &args.robots {
-        let mission =
+        let mut mission =
             file::parse_from(&fleet_mission::generated(n, args.seed)?, &format!("<{n} generated robots>"))?;
         let tasks = mission.problem.tasks.tasks().len();
         let started = Instant::now();
+        let allocated = if args.allocate {
+            let limits = htn::fleet::Limits { time: Duration::from_millis(500), ..Default::default() };
+            let allocated = allocate::allocate(&mission, &limits)?;
+            mission.problem.tasks = allocated.network.clone();
+            Some(allocated)
+        } else {
+            None
+        };
         let geo = GeometricPlanner::new(mission.geo_planner(), &mission.problem)?;
         let objective = match args.objective {
             Minimise::Makespan => Objective::Makespan,
@@ -94,6 +110,9 @@ fn main() -> Result<()> {
         if let Some(ms) = args.anytime {
             config.improvement = Improvement::restarting(RESTART_NODES);
             config.limits.time_limit = Duration::from_millis(ms);
+        }
+        if let Some(a) = &allocated {
+            config = config.with_allocation(a.allocation.clone());
         }
         let planned = match report::plan_with(&mission, geo, config)? {
             Ok(planned) => planned,
@@ -107,6 +126,13 @@ fn main() -> Result<()> {
             eprintln!("warning: {n} robots: {e}");
         }
         let r = &planned.report;
+        if let Some(a) = &allocated {
+            eprintln!(
+                "{n} robots: allocated in {:.1} ms, its routes' makespan {:.1} s (straight to each place, at full speed)",
+                a.elapsed.as_secs_f64() * 1e3,
+                a.routes.makespan(&a.instance)
+            );
+        }
         println!("{}", FleetFigures::of(r).row(n, tasks, elapsed));
         if let Some(dir) = &args.out {
             let path = dir.join(format!("mission-{n}.json"));

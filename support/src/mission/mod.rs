@@ -3,6 +3,7 @@
 //! figures), shared by the mission, fleet, repair and oversubscribed examples and their
 //! tests; and small obstacle-free missions for the tests.
 
+pub mod allocate;
 pub mod compare;
 pub mod domain;
 pub mod file;
