@@ -8,6 +8,7 @@
 use std::collections::VecDeque;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::Receiver;
 use std::time::{Duration, Instant};
 
 use serde_json::{Value, json};
@@ -32,6 +33,8 @@ pub struct Simulator<'s, 'a> {
     queue: VecDeque<Value>,
     /// Steps whose report was refused (a step no robot acts in, say): not tried again.
     refused: Vec<Value>,
+    /// What the session pushes to the simulator's connection on others' messages.
+    inbox: Option<Receiver<String>>,
 }
 
 fn lock<'m, 'a>(m: &'m Mutex<Session<'a>>) -> std::sync::MutexGuard<'m, Session<'a>> {
@@ -51,7 +54,15 @@ impl<'s, 'a> Simulator<'s, 'a> {
             subscribed: false,
             queue: VecDeque::new(),
             refused: Vec::new(),
+            inbox: None,
         }
+    }
+
+    /// The same hearing what other clients' messages push to its connection (sent on
+    /// `inbox` by the transport): a mission failed by a page's rock ends the simulation.
+    pub fn with_inbox(mut self, inbox: Receiver<String>) -> Self {
+        self.inbox = Some(inbox);
+        self
     }
 
     /// Whether the mission is over (finished, failed, or every step done or failed).
@@ -84,45 +95,73 @@ impl<'s, 'a> Simulator<'s, 'a> {
         }
     }
 
-    /// One frame: the steps ending by `target` reported done, in the order they end,
-    /// then the clock ticked to `target` (or left where it is, if a client moved it
-    /// further); each step dispatched reported started at once. The first frame
-    /// subscribes the simulator (it hears of its dispatches as any robot stack does).
+    /// One frame: every step dispatched reported started, the steps ending by `target`
+    /// reported done (in the order they end), then the clock ticked to `target` (or
+    /// left where it is, if a client moved it further), then what that dispatched
+    /// started. The steps are read with `hello`, so a step dispatched by another
+    /// client's message (a rock the page dropped) is driven too. The first frame
+    /// subscribes the simulator.
     pub fn frame(&mut self, target: f64, deliver: &dyn Fn(Vec<(Conn, String)>)) {
         if !self.subscribed {
             self.subscribed = true;
             self.queue.push_back(json!({"type": "subscribe"}));
             self.send(deliver);
         }
+        self.hear();
+        self.settle(target, deliver);
+        if self.over {
+            return;
+        }
+        let now = self.clock().unwrap_or(target);
+        self.queue.push_back(json!({"type": "tick", "time": target.max(now)}));
+        self.send(deliver);
+        self.settle(target, deliver);
+    }
+
+    /// Reports, one at a time in time order, each step dispatched started and each
+    /// started one ending by `target` done.
+    fn settle(&mut self, target: f64, deliver: &dyn Fn(Vec<(Conn, String)>)) {
         for _ in 0..PER_FRAME {
+            if self.over {
+                return;
+            }
             let Some((steps, now)) = self.state() else { return };
             if steps.iter().all(|s| s["status"] == "done" || s["status"] == "failed") {
                 self.over = true;
                 return;
             }
-            let ending = steps
+            let next = steps
                 .iter()
-                .filter(|s| s["status"] == "started" && !self.refused.contains(&s["step"]))
-                .filter_map(|s| Some((s["end"].as_f64()?, s)))
-                .filter(|(end, _)| *end <= target)
+                .filter(|s| !self.refused.contains(&s["step"]))
+                .filter_map(|s| match s["status"].as_str()? {
+                    "dispatched" => Some((s["start"].as_f64()?.max(now), s, "started")),
+                    "started" => Some((s["end"].as_f64()?, s, "done")).filter(|n| n.0 <= target),
+                    _ => None,
+                })
                 .min_by(|a, b| a.0.total_cmp(&b.0));
-            let Some((end, s)) = ending else { break };
+            let Some((time, s, status)) = next else { return };
             self.queue.push_back(json!({
-                "type": "report", "robot": s["robot"], "step": s["step"], "status": "done",
-                "time": end.max(now),
+                "type": "report", "robot": s["robot"], "step": s["step"], "status": status,
+                "time": time.max(now),
             }));
             self.send(deliver);
-            if self.over {
-                return;
-            }
         }
-        let now = self.clock().unwrap_or(target);
-        self.queue.push_back(json!({"type": "tick", "time": target.max(now)}));
-        self.send(deliver);
     }
 
-    /// Sends what is queued, and what its answers call for (a dispatched step reported
-    /// started), in order.
+    /// What the other clients' messages pushed to the simulator: the mission's end.
+    fn hear(&mut self) {
+        let Some(inbox) = &self.inbox else { return };
+        while let Ok(text) = inbox.try_recv() {
+            if let Ok(v) = serde_json::from_str::<Value>(&text)
+                && matches!(v["type"].as_str(), Some("finished" | "failed"))
+            {
+                self.over = true;
+            }
+        }
+    }
+
+    /// Sends what is queued, in order; a report refused is not tried again, the end of
+    /// the mission ends the simulation.
     fn send(&mut self, deliver: &dyn Fn(Vec<(Conn, String)>)) {
         for _ in 0..PER_FRAME {
             let Some(mut message) = self.queue.pop_front() else { return };
@@ -136,13 +175,6 @@ impl<'s, 'a> Simulator<'s, 'a> {
                 match v["type"].as_str() {
                     Some("error") if message["type"] == "report" => {
                         self.refused.push(message["step"].clone())
-                    }
-                    Some("dispatch") => {
-                        let now = self.clock().unwrap_or(0.0);
-                        self.queue.push_back(json!({
-                            "type": "report", "robot": v["robot"], "step": v["step"],
-                            "status": "started", "time": v["start"].as_f64().unwrap_or(now).max(now),
-                        }));
                     }
                     Some("finished" | "failed") => self.over = true,
                     _ => {}

@@ -76,6 +76,8 @@ pub fn serve_listen_with(
         if let Some(speed) = options.simulate {
             let shared = &shared;
             let conn = shared.next.fetch_add(1, Ordering::Relaxed);
+            let (tx, inbox) = mpsc::channel();
+            lock(&shared.outboxes).insert(conn, tx);
             scope.spawn(move || {
                 let deliver = |out: Vec<(Conn, String)>| {
                     let outboxes = lock(&shared.outboxes);
@@ -85,7 +87,8 @@ pub fn serve_listen_with(
                         }
                     }
                 };
-                Simulator::new(shared.session, conn, speed).run(stop, &deliver, log);
+                Simulator::new(shared.session, conn, speed).with_inbox(inbox).run(stop, &deliver, log);
+                lock(&shared.outboxes).remove(&conn);
             });
         }
         while !stop.load(Ordering::Relaxed) {

@@ -177,8 +177,15 @@ fn the_simulated_stack_drives_the_mission_to_its_end_on_the_schedule() {
     // r2's first step ends at 10 s: done then, and its next one starts then.
     sim.frame(12.0, &deliver);
     assert_eq!(statuses(), ["started", "done", "started", "pending"]);
+    // Another client's rock on r2's way to D stops it at (35, 10); its new step,
+    // dispatched by that observation, is driven from the next frame.
+    let rock = r#"{"type":"observe","id":"o","time":12.5,"event":{"kind":"obstacle","name":"rock","vertices":[[41,9],[43,9],[43,11],[41,11]]}}"#;
+    session.lock().unwrap().handle(1, rock);
+    assert_eq!(statuses(), ["started", "done", "dispatched", "pending", "failed"]);
+    sim.frame(13.0, &deliver);
+    assert_eq!(statuses(), ["started", "done", "started", "pending", "failed"]);
     sim.frame(100.0, &deliver);
-    assert_eq!(statuses(), ["done", "done", "done", "done"]);
+    assert_eq!(statuses(), ["done", "done", "done", "done", "failed"]);
     assert!(sim.over());
     let pushed: Vec<Value> = common::values(&heard.lock().unwrap());
     let dispatched: Vec<(u64, f64)> = pushed
@@ -186,6 +193,7 @@ fn the_simulated_stack_drives_the_mission_to_its_end_on_the_schedule() {
         .filter(|p| p["type"] == "dispatch")
         .map(|p| (p["step"].as_u64().unwrap(), p["start"].as_f64().unwrap()))
         .collect();
+    // The simulator hears only what its own messages cause: not the rock's step 4.
     assert_eq!(dispatched, [(0, 0.0), (2, 0.0), (3, 10.0), (1, 15.0)]);
     let finished: Vec<&Value> = pushed.iter().filter(|p| p["type"] == "finished").collect();
     assert_eq!(finished.len(), 1);

@@ -245,7 +245,7 @@ struct Ahead {
 /// A robot under way, the point [`AHEAD`] metres along its path from where the page
 /// draws it (with at least 1.5 m of its path left after that point), and that point in
 /// the window's pixels. One round trip: the robots move while the test looks.
-async fn target_ahead(client: &Client) -> Result<Option<Ahead>, String> {
+async fn target_ahead(client: &Client, ahead: f64) -> Result<Option<Ahead>, String> {
     let v = js(
         client,
         "const t = mc.now(); const m = map.svg.getScreenCTM(); return [[m.a, m.b, m.c, m.d, m.e, m.f, map.flip], \
@@ -283,10 +283,10 @@ async fn target_ahead(client: &Client) -> Result<Option<Ahead>, String> {
             path.push([w[1][1], w[1][2]]);
         }
         let length: f64 = path.windows(2).map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1])).sum();
-        if length < AHEAD + 1.5 {
+        if length < ahead + 1.5 {
             continue;
         }
-        let mut left = AHEAD;
+        let mut left = ahead;
         for w in path.windows(2) {
             let d = (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]);
             if d >= left && d > 0.0 {
@@ -323,15 +323,23 @@ async fn open_page(client: &Client, addr: &str) -> Result<(), String> {
 }
 
 /// Waits for a robot under way with path enough ahead (see [`target_ahead`]).
-async fn wait_target(client: &Client) -> Result<Ahead, String> {
+async fn wait_target(client: &Client, ahead: f64) -> Result<Ahead, String> {
     let started = Instant::now();
     while started.elapsed() < WAIT {
-        if let Some(found) = target_ahead(client).await? {
+        if let Some(found) = target_ahead(client, ahead).await? {
             return Ok(found);
         }
         tokio::time::sleep(Duration::from_millis(100)).await;
     }
-    Err(format!("no robot with {} m of path ahead within {WAIT:?}", AHEAD + 1.5))
+    let steps = js(
+        client,
+        "return [mc.now(), mc.steps.map(s => [s.step, s.robot, s.status, s.start, s.end, s.trajectory.length])];",
+    )
+    .await?;
+    Err(format!(
+        "no robot with {} m of path ahead within {WAIT:?}: the clock and the steps {steps}",
+        ahead + 1.5
+    ))
 }
 
 /// The checks, in order; `Err` says which failed and how.
@@ -354,7 +362,7 @@ async fn mission_control(client: &Client, addr: &str) -> Result<(), String> {
     // The rock tool; a robot under way, a point on its path ahead of it; a click there.
     let radio = client.find(Locator::Css("input[name=tool][value=rock]")).await.map_err(|e| e.to_string())?;
     radio.click().await.map_err(|e| e.to_string())?;
-    let Ahead { robot, at, px: [x, y], path: before } = wait_target(client).await?;
+    let Ahead { robot, at, px: [x, y], path: before } = wait_target(client, AHEAD).await?;
     click_at(client, x, y).await?;
     eprintln!("a rock dropped at {at:?}, ahead of {robot}");
     until(
@@ -473,9 +481,10 @@ fn runtime() -> tokio::runtime::Runtime {
     tokio::runtime::Builder::new_current_thread().enable_all().build().expect("a tokio runtime")
 }
 
-/// The 32-robot fleet: frames per second over 10 s, then five rocks, each ahead of a
-/// robot under way, with the time from the click's observation to its revision drawn.
-async fn fleet_speed(client: &Client, addr: &str) -> Result<(), String> {
+/// Frames per second while the page is watched for `watch` seconds, then `rocks` rocks,
+/// each ahead of a robot under way, with the time from the click's observation to its
+/// revision pushed and drawn.
+async fn speed(client: &Client, addr: &str, watch: u64, rocks: usize, ahead: f64) -> Result<(), String> {
     // The browser's own pace on this machine now: an empty page counting its frames.
     let empty = "data:text/html,<script>window.f=[];let n=0;(function t(){n++;requestAnimationFrame(t)})();\
                  setInterval(()=>{f.push(n);n=0},1000)</script>";
@@ -487,14 +496,15 @@ async fn fleet_speed(client: &Client, addr: &str) -> Result<(), String> {
     let idle = js(client, "return window.f;").await?;
     open_page(client, addr).await?;
     let robots = drawn_robots(client).await?.len();
-    tokio::time::sleep(Duration::from_secs(11)).await;
+    tokio::time::sleep(Duration::from_secs(watch)).await;
     let fps: Vec<u64> =
         serde_json::from_value(js(client, "return mc.fpsLog;").await?).map_err(|e| e.to_string())?;
     let radio = client.find(Locator::Css("input[name=tool][value=rock]")).await.map_err(|e| e.to_string())?;
     radio.click().await.map_err(|e| e.to_string())?;
-    for k in 1..=5 {
-        let ahead = wait_target(client).await?;
-        click_at(client, ahead.px[0], ahead.px[1]).await?;
+    for k in 1..=rocks {
+        let target = wait_target(client, ahead).await?;
+        click_at(client, target.px[0], target.px[1]).await?;
+        eprintln!("rock {k} at {:?}, ahead of {}", target.at, target.robot);
         until(
             client,
             &format!("return mc.latencies.length >= {k} && !mc.dirty"),
@@ -508,7 +518,7 @@ async fn fleet_speed(client: &Client, addr: &str) -> Result<(), String> {
     let errors = js(client, "return window.mcErrors;").await?;
     let fleet = js(client, "return mc.steps.length;").await?;
     eprintln!("an empty page, frames per second, each second of 5: {idle}");
-    eprintln!("| robots | steps | frames per second, each second of 10 |");
+    eprintln!("| robots | steps | frames per second, each second |");
     eprintln!("| {robots} | {fleet} | {fps:?} |");
     eprintln!("| revision | observation to revision pushed (ms) | to the new plan drawn (ms) |");
     for l in latencies.as_array().into_iter().flatten() {
@@ -558,11 +568,19 @@ fn fleet_of_32_in_headless_chromium() {
     std::fs::write(&path, text).expect("the mission file written");
     let (_server, addr) = server(&path.display().to_string(), &["--simulate", "4"]);
     in_browser("fleet", async |client| {
-        let result = fleet_speed(client, &addr).await;
+        let result = speed(client, &addr, 11, 5, AHEAD).await;
         save_screenshot(client, "fleet-32.png").await;
         result
     });
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The same on the warehouse's two robots in real time, three rocks 2 m ahead.
+#[test]
+#[ignore = "a measurement: run it with --release --ignored --nocapture"]
+fn warehouse_revisions_in_headless_chromium() {
+    let (_server, addr) = server(WAREHOUSE, &["--simulate", "1"]);
+    in_browser("warehouse-speed", async |client| speed(client, &addr, 2, 3, 2.0).await);
 }
 
 /// The warehouse live (journaled), then the replay of its journal, in one browser.
