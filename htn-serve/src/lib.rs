@@ -2,8 +2,10 @@
 //! robot stack in any language drives it: typed JSON messages ([`protocol`]), a journal
 //! that loses nothing across a crash ([`journal`]), and two transports: one JSON object
 //! per line on stdin/stdout ([`serve_stdio`]) and one per WebSocket text frame
-//! ([`serve_listen`]). The `htn serve` command serves a mission file this way; these
-//! functions do the same for a user's own compiled domain.
+//! ([`serve_listen`]). The WebSocket port also serves the mission-control page
+//! ([`page`]), which draws the mission from the [`scene`] and the plan, and can play the
+//! robots itself ([`simulate`], [`serve_listen_with`]). The `htn serve` command serves a
+//! mission file this way; these functions do the same for a user's own compiled domain.
 //!
 //! ```
 //! # extern crate htn_core as htn; // the macros name the runtime `::htn::__private`
