@@ -415,6 +415,11 @@ async fn mission_control(client: &Client, addr: &str) -> Result<(), String> {
     }
     let measured = js(client, "return [mc.latencies, mc.fpsLog];").await?;
     eprintln!("observation to revision drawn (ms) and frames per second: {measured}");
+    // The forms: a goal, then the picker twice slower, each a revision told in the log.
+    let field = client.find(Locator::Css("#goal-task")).await.map_err(|e| e.to_string())?;
+    field.send_keys("photo_at corner").await.map_err(|e| e.to_string())?;
+    submit(client, "#goal-form button", 2, "observed: new goal (photo_at corner)").await?;
+    submit(client, "#slow-form button", 3, "observed: picker 2 times slower").await?;
     let errors = js(client, "return window.mcErrors;").await?;
     if errors != json!([]) {
         return Err(format!("the page met errors: {errors}"));
@@ -422,8 +427,20 @@ async fn mission_control(client: &Client, addr: &str) -> Result<(), String> {
     Ok(())
 }
 
-/// The replay of the journal the live run wrote: the scrubber at the end shows the rock
-/// and the revision, at the start neither, the robots where they started.
+/// Clicks `button`, then waits for the page to tell `told` in its log and to show
+/// revision `revision`.
+async fn submit(client: &Client, button: &str, revision: u64, told: &str) -> Result<(), String> {
+    let b = client.find(Locator::Css(button)).await.map_err(|e| e.to_string())?;
+    b.click().await.map_err(|e| e.to_string())?;
+    let script = format!(
+        "return log.entries.some(e => e.text === {told:?}) && mc.revisions.some(r => r.revision === {revision});"
+    );
+    until(client, &script, &format!("{told}, then revision {revision}")).await
+}
+
+/// The replay of the journal the live run wrote: the scrubber at the end shows the rock,
+/// the goal, the slower picker and their three revisions, at the start none, the robots
+/// where they started.
 async fn replay(client: &Client, addr: &str) -> Result<(), String> {
     tokio::time::timeout(WAIT, client.goto(&format!("http://{addr}/")))
         .await
@@ -444,8 +461,16 @@ async fn replay(client: &Client, addr: &str) -> Result<(), String> {
     };
     let end = js(client, &scrub("s.max")).await?;
     let texts: Vec<String> = serde_json::from_value(end[0].clone()).map_err(|e| e.to_string())?;
-    if !texts.iter().any(|t| t == "observed: obstacle rock 1") || end[1] != json!(1) || end[2] != json!(1) {
-        return Err(format!("at its end the replay shows the rock and revision 1: {end}"));
+    let told = |what: &str| texts.iter().any(|t| t == what);
+    let all = [
+        "observed: obstacle rock 1",
+        "observed: new goal (photo_at corner)",
+        "observed: picker 2 times slower",
+    ];
+    if !all.iter().all(|t| told(t)) || end[1] != json!(3) || end[2] != json!(1) {
+        return Err(format!(
+            "at its end the replay shows the rock, the goal, the slower picker, three revisions: {end}"
+        ));
     }
     let start = js(client, &scrub("0")).await?;
     if start[0] != json!([]) || start[1] != json!(0) || start[2] != json!(0) || start[3] != json!(5) {
