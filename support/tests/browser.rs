@@ -2,8 +2,9 @@
 //! 127.0.0.1, headless Chromium driven through chromedriver (WebDriver). The page loads
 //! with no error, the robots move, a click drops a rock in front of a robot, a revision
 //! appears and the robot's drawn trajectory goes around the rock. A screenshot is written
-//! to target/browser/ on every run. Without Chromium or chromedriver the test fails and
-//! says how to install them.
+//! to target/browser/ on every run. Without Chromium or chromedriver the test says so
+//! loudly and passes, unless `HTN_BROWSER_REQUIRED` is set (CI sets it): then it fails,
+//! saying how to install them. A fresh machine's `cargo test --workspace` passes.
 
 use std::io::{BufRead, BufReader};
 use std::net::{TcpListener, TcpStream};
@@ -71,15 +72,22 @@ fn server(mission: &str, args: &[&str]) -> (Killed, String) {
     }
 }
 
-/// chromedriver on a free port of 127.0.0.1, once it answers; fails with how to install
-/// it (and Chromium) when either is missing.
-fn chromedriver() -> (Killed, String) {
+/// chromedriver on a free port of 127.0.0.1, once it answers. When it or Chromium is
+/// missing: `None`, after one loud line on stderr, or a failure saying how to install
+/// them when `HTN_BROWSER_REQUIRED` is set (non-empty).
+fn chromedriver() -> Option<(Killed, String)> {
+    let required = std::env::var_os("HTN_BROWSER_REQUIRED").is_some_and(|v| !v.is_empty());
     for (path, what) in [(CHROMIUM, "Chromium"), (CHROMEDRIVER, "chromedriver")] {
-        assert!(
-            Path::new(path).exists(),
+        if Path::new(path).exists() {
+            continue;
+        }
+        let why = format!(
             "{what} is not at {path}: the browser test needs Debian's chromium and chromium-driver \
              (apt-get update && apt-get install -y chromium chromium-driver; .ci/run does it)"
         );
+        assert!(!required, "{why}");
+        eprintln!("BROWSER TEST NOT RUN: {why}; HTN_BROWSER_REQUIRED=1 makes this a failure");
+        return None;
     }
     let port = free_port();
     let child = Command::new(CHROMEDRIVER)
@@ -94,7 +102,7 @@ fn chromedriver() -> (Killed, String) {
         assert!(started.elapsed() < WAIT, "chromedriver did not listen on 127.0.0.1:{port} within {WAIT:?}");
         std::thread::sleep(Duration::from_millis(50));
     }
-    (Killed(child), format!("http://127.0.0.1:{port}"))
+    Some((Killed(child), format!("http://127.0.0.1:{port}")))
 }
 
 /// Headless Chromium of its own (a fresh profile), as the issue's flags say.
@@ -245,7 +253,7 @@ struct Ahead {
 /// A robot under way, the point [`AHEAD`] metres along its path from where the page
 /// draws it (with at least 1.5 m of its path left after that point), and that point in
 /// the window's pixels. One round trip: the robots move while the test looks.
-async fn target_ahead(client: &Client) -> Result<Option<Ahead>, String> {
+async fn target_ahead(client: &Client, ahead: f64) -> Result<Option<Ahead>, String> {
     let v = js(
         client,
         "const t = mc.now(); const m = map.svg.getScreenCTM(); return [[m.a, m.b, m.c, m.d, m.e, m.f, map.flip], \
@@ -283,10 +291,10 @@ async fn target_ahead(client: &Client) -> Result<Option<Ahead>, String> {
             path.push([w[1][1], w[1][2]]);
         }
         let length: f64 = path.windows(2).map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1])).sum();
-        if length < AHEAD + 1.5 {
+        if length < ahead + 1.5 {
             continue;
         }
-        let mut left = AHEAD;
+        let mut left = ahead;
         for w in path.windows(2) {
             let d = (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]);
             if d >= left && d > 0.0 {
@@ -323,15 +331,23 @@ async fn open_page(client: &Client, addr: &str) -> Result<(), String> {
 }
 
 /// Waits for a robot under way with path enough ahead (see [`target_ahead`]).
-async fn wait_target(client: &Client) -> Result<Ahead, String> {
+async fn wait_target(client: &Client, ahead: f64) -> Result<Ahead, String> {
     let started = Instant::now();
     while started.elapsed() < WAIT {
-        if let Some(found) = target_ahead(client).await? {
+        if let Some(found) = target_ahead(client, ahead).await? {
             return Ok(found);
         }
         tokio::time::sleep(Duration::from_millis(100)).await;
     }
-    Err(format!("no robot with {} m of path ahead within {WAIT:?}", AHEAD + 1.5))
+    let steps = js(
+        client,
+        "return [mc.now(), mc.steps.map(s => [s.step, s.robot, s.status, s.start, s.end, s.trajectory.length])];",
+    )
+    .await?;
+    Err(format!(
+        "no robot with {} m of path ahead within {WAIT:?}: the clock and the steps {steps}",
+        ahead + 1.5
+    ))
 }
 
 /// The checks, in order; `Err` says which failed and how.
@@ -354,7 +370,7 @@ async fn mission_control(client: &Client, addr: &str) -> Result<(), String> {
     // The rock tool; a robot under way, a point on its path ahead of it; a click there.
     let radio = client.find(Locator::Css("input[name=tool][value=rock]")).await.map_err(|e| e.to_string())?;
     radio.click().await.map_err(|e| e.to_string())?;
-    let Ahead { robot, at, px: [x, y], path: before } = wait_target(client).await?;
+    let Ahead { robot, at, px: [x, y], path: before } = wait_target(client, AHEAD).await?;
     click_at(client, x, y).await?;
     eprintln!("a rock dropped at {at:?}, ahead of {robot}");
     until(
@@ -399,6 +415,11 @@ async fn mission_control(client: &Client, addr: &str) -> Result<(), String> {
     }
     let measured = js(client, "return [mc.latencies, mc.fpsLog];").await?;
     eprintln!("observation to revision drawn (ms) and frames per second: {measured}");
+    // The forms: a goal, then the picker twice slower, each a revision told in the log.
+    let field = client.find(Locator::Css("#goal-task")).await.map_err(|e| e.to_string())?;
+    field.send_keys("photo_at corner").await.map_err(|e| e.to_string())?;
+    submit(client, "#goal-form button", 2, "observed: new goal (photo_at corner)").await?;
+    submit(client, "#slow-form button", 3, "observed: picker 2 times slower").await?;
     let errors = js(client, "return window.mcErrors;").await?;
     if errors != json!([]) {
         return Err(format!("the page met errors: {errors}"));
@@ -406,8 +427,20 @@ async fn mission_control(client: &Client, addr: &str) -> Result<(), String> {
     Ok(())
 }
 
-/// The replay of the journal the live run wrote: the scrubber at the end shows the rock
-/// and the revision, at the start neither, the robots where they started.
+/// Clicks `button`, then waits for the page to tell `told` in its log and to show
+/// revision `revision`.
+async fn submit(client: &Client, button: &str, revision: u64, told: &str) -> Result<(), String> {
+    let b = client.find(Locator::Css(button)).await.map_err(|e| e.to_string())?;
+    b.click().await.map_err(|e| e.to_string())?;
+    let script = format!(
+        "return log.entries.some(e => e.text === {told:?}) && mc.revisions.some(r => r.revision === {revision});"
+    );
+    until(client, &script, &format!("{told}, then revision {revision}")).await
+}
+
+/// The replay of the journal the live run wrote: the scrubber at the end shows the rock,
+/// the goal, the slower picker and their three revisions, at the start none, the robots
+/// where they started.
 async fn replay(client: &Client, addr: &str) -> Result<(), String> {
     tokio::time::timeout(WAIT, client.goto(&format!("http://{addr}/")))
         .await
@@ -428,8 +461,16 @@ async fn replay(client: &Client, addr: &str) -> Result<(), String> {
     };
     let end = js(client, &scrub("s.max")).await?;
     let texts: Vec<String> = serde_json::from_value(end[0].clone()).map_err(|e| e.to_string())?;
-    if !texts.iter().any(|t| t == "observed: obstacle rock 1") || end[1] != json!(1) || end[2] != json!(1) {
-        return Err(format!("at its end the replay shows the rock and revision 1: {end}"));
+    let told = |what: &str| texts.iter().any(|t| t == what);
+    let all = [
+        "observed: obstacle rock 1",
+        "observed: new goal (photo_at corner)",
+        "observed: picker 2 times slower",
+    ];
+    if !all.iter().all(|t| told(t)) || end[1] != json!(3) || end[2] != json!(1) {
+        return Err(format!(
+            "at its end the replay shows the rock, the goal, the slower picker, three revisions: {end}"
+        ));
     }
     let start = js(client, &scrub("0")).await?;
     if start[0] != json!([]) || start[1] != json!(0) || start[2] != json!(0) || start[3] != json!(5) {
@@ -473,9 +514,10 @@ fn runtime() -> tokio::runtime::Runtime {
     tokio::runtime::Builder::new_current_thread().enable_all().build().expect("a tokio runtime")
 }
 
-/// The 32-robot fleet: frames per second over 10 s, then five rocks, each ahead of a
-/// robot under way, with the time from the click's observation to its revision drawn.
-async fn fleet_speed(client: &Client, addr: &str) -> Result<(), String> {
+/// Frames per second while the page is watched for `watch` seconds, then `rocks` rocks,
+/// each ahead of a robot under way, with the time from the click's observation to its
+/// revision pushed and drawn.
+async fn speed(client: &Client, addr: &str, watch: u64, rocks: usize, ahead: f64) -> Result<(), String> {
     // The browser's own pace on this machine now: an empty page counting its frames.
     let empty = "data:text/html,<script>window.f=[];let n=0;(function t(){n++;requestAnimationFrame(t)})();\
                  setInterval(()=>{f.push(n);n=0},1000)</script>";
@@ -487,14 +529,15 @@ async fn fleet_speed(client: &Client, addr: &str) -> Result<(), String> {
     let idle = js(client, "return window.f;").await?;
     open_page(client, addr).await?;
     let robots = drawn_robots(client).await?.len();
-    tokio::time::sleep(Duration::from_secs(11)).await;
+    tokio::time::sleep(Duration::from_secs(watch)).await;
     let fps: Vec<u64> =
         serde_json::from_value(js(client, "return mc.fpsLog;").await?).map_err(|e| e.to_string())?;
     let radio = client.find(Locator::Css("input[name=tool][value=rock]")).await.map_err(|e| e.to_string())?;
     radio.click().await.map_err(|e| e.to_string())?;
-    for k in 1..=5 {
-        let ahead = wait_target(client).await?;
-        click_at(client, ahead.px[0], ahead.px[1]).await?;
+    for k in 1..=rocks {
+        let target = wait_target(client, ahead).await?;
+        click_at(client, target.px[0], target.px[1]).await?;
+        eprintln!("rock {k} at {:?}, ahead of {}", target.at, target.robot);
         until(
             client,
             &format!("return mc.latencies.length >= {k} && !mc.dirty"),
@@ -508,7 +551,7 @@ async fn fleet_speed(client: &Client, addr: &str) -> Result<(), String> {
     let errors = js(client, "return window.mcErrors;").await?;
     let fleet = js(client, "return mc.steps.length;").await?;
     eprintln!("an empty page, frames per second, each second of 5: {idle}");
-    eprintln!("| robots | steps | frames per second, each second of 10 |");
+    eprintln!("| robots | steps | frames per second, each second |");
     eprintln!("| {robots} | {fleet} | {fps:?} |");
     eprintln!("| revision | observation to revision pushed (ms) | to the new plan drawn (ms) |");
     for l in latencies.as_array().into_iter().flatten() {
@@ -531,7 +574,7 @@ fn in_browser<F>(name: &str, run: F)
 where
     F: AsyncFnOnce(&Client) -> Result<(), String>,
 {
-    let (_driver, driver_url) = chromedriver();
+    let Some((_driver, driver_url)) = chromedriver() else { return };
     let profile = std::env::temp_dir().join(format!("htn-browser-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&profile);
     let result = runtime().block_on(async {
@@ -558,11 +601,19 @@ fn fleet_of_32_in_headless_chromium() {
     std::fs::write(&path, text).expect("the mission file written");
     let (_server, addr) = server(&path.display().to_string(), &["--simulate", "4"]);
     in_browser("fleet", async |client| {
-        let result = fleet_speed(client, &addr).await;
+        let result = speed(client, &addr, 11, 5, AHEAD).await;
         save_screenshot(client, "fleet-32.png").await;
         result
     });
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The same on the warehouse's two robots in real time, three rocks 2 m ahead.
+#[test]
+#[ignore = "a measurement: run it with --release --ignored --nocapture"]
+fn warehouse_revisions_in_headless_chromium() {
+    let (_server, addr) = server(WAREHOUSE, &["--simulate", "1"]);
+    in_browser("warehouse-speed", async |client| speed(client, &addr, 2, 3, 2.0).await);
 }
 
 /// The warehouse live (journaled), then the replay of its journal, in one browser.
