@@ -69,9 +69,7 @@ fn each_zone_takes_the_first_condition_that_holds() {
     let mut b = ProblemBuilder::new(&SCHEMA).unwrap();
     let r: Vec<Robot> = (1..=3).map(|i| b.add_object::<Robot>(&format!("r{i}")).unwrap()).collect();
     let z: Vec<Zone> = (1..=6).map(|i| b.add_object::<Zone>(&format!("z{i}")).unwrap()).collect();
-    for fact in [docked(r[0])] {
-        b.add_fact(fact).unwrap();
-    }
+    b.add_fact(docked(r[0])).unwrap();
     for fact in [charged(r[0]), charged(r[1])] {
         b.add_fact(fact).unwrap();
     }
