@@ -40,12 +40,19 @@ fn twenty_thousand_squares_stop_at_a_one_second_limit() {
     let QueryError::Stopped(s) = e else { panic!("expected the limit error, got {e:?}") };
     assert_eq!(s.limit, Limit::TimeLimit(Duration::from_secs(1)));
     let msg = s.to_string();
-    for part in ["time limit of 1 s", "building the visibility graph for radius 0.3 m", "raise the limit"] {
+    for part in ["time limit of 1 s", "raise the limit"] {
         assert!(msg.contains(part), "{part:?} missing from: {msg}");
     }
+    // Where the second runs out depends on the machine: on a loaded one, still inflating
+    // the 20,000 squares (a fifth of a second alone); else building the graph.
     let progress = budget.progress();
-    assert!(progress.vertices_total() > 200_000, "{}", progress.vertices_total());
-    assert!(progress.vertices_done() < progress.vertices_total());
+    if msg.contains("while inflating the obstacles") {
+        assert_eq!(progress.vertices_total(), 0, "{msg}");
+    } else {
+        assert!(msg.contains("building the visibility graph for radius 0.3 m"), "{msg}");
+        assert!(progress.vertices_total() > 200_000, "{}", progress.vertices_total());
+        assert!(progress.vertices_done() < progress.vertices_total());
+    }
     assert_eq!(progress.graphs_built(), 0);
     // Nothing half-built was kept.
     assert_eq!(planner.stats().graph_builds, 0);
