@@ -186,34 +186,21 @@ fn exchange(p: &mut Priced<'_>, routes: &mut Routes) -> bool {
     improved
 }
 
-/// Two robots' routes cut and their tails swapped (2-opt*): `a` keeps its first `i`
-/// tasks and goes on with `b`'s from its `j`-th, and the other way round.
-fn two_opt_star(p: &mut Priced<'_>, routes: &mut Routes) -> bool {
-    let (inst, s) = (p.instance, &p.instance.service);
+/// Every pair of robots (`a < b`, or every `a != b` when `both_ways`) and every pair of
+/// cut points (`i` in `a`'s route, `j` in `b`'s, ends included), offered to `take`,
+/// which makes its move and says so when it is better; after a move the same `i` is
+/// offered again on the changed routes. Whether any move was taken; stops at the
+/// time limit.
+fn cuts(
+    p: &mut Priced<'_>,
+    routes: &mut Routes,
+    both_ways: bool,
+    mut take: impl FnMut(&mut Priced<'_>, &mut Routes, usize, usize, usize, usize) -> bool,
+) -> bool {
     let robots = routes.routes.len();
     let mut improved = false;
-    // The finish of `r`'s first `i` tasks followed by `o`'s from its `j`-th on (the
-    // tail driven at `r`'s pace: its travel scaled from `o`'s).
-    let joined = |p: &Priced<'_>, routes: &Routes, r: usize, i: usize, o: usize, j: usize| -> f64 {
-        let head = p.done_before(r, i);
-        match routes.routes[o].get(j) {
-            Some(&first) => {
-                let tail = &routes.routes[o][j..];
-                let travel: f64 = tail.windows(2).map(|w| inst.travel(r, w[0], w[1])).sum();
-                let served: f64 = tail.iter().map(|&v| s[v]).sum();
-                if inst.pace.is_empty() {
-                    head + inst.travel(r, p.before(routes, r, i), first)
-                        + s[first]
-                        + (p.finish[o] - p.done[o][j])
-                } else {
-                    head + inst.travel(r, p.before(routes, r, i), first) + travel + served
-                }
-            }
-            None => head,
-        }
-    };
     for a in 0..robots {
-        for b in a + 1..robots {
+        for b in (if both_ways { 0 } else { a + 1 }..robots).filter(|&b| b != a) {
             let mut i = 0;
             while i <= routes.routes[a].len() {
                 let mut cut = false;
@@ -221,14 +208,7 @@ fn two_opt_star(p: &mut Priced<'_>, routes: &mut Routes) -> bool {
                     if p.out_of_time() {
                         return improved;
                     }
-                    let fa = joined(p, routes, a, i, b, j);
-                    let fb = joined(p, routes, b, j, a, i);
-                    if p.better(a, fa, b, fb) {
-                        let tail_a = routes.routes[a].split_off(i);
-                        let tail_b = routes.routes[b].split_off(j);
-                        routes.routes[a].extend(tail_b);
-                        routes.routes[b].extend(tail_a);
-                        p.taken(routes, a, b);
+                    if take(p, routes, a, i, b, j) {
                         improved = true;
                         cut = true;
                         break;
@@ -243,45 +223,60 @@ fn two_opt_star(p: &mut Priced<'_>, routes: &mut Routes) -> bool {
     improved
 }
 
+/// Two robots' routes cut and their tails swapped (2-opt*): `a` keeps its first `i`
+/// tasks and goes on with `b`'s from its `j`-th, and the other way round.
+fn two_opt_star(p: &mut Priced<'_>, routes: &mut Routes) -> bool {
+    let (inst, s) = (p.instance, &p.instance.service);
+    // The finish of `r`'s first `i` tasks followed by `o`'s from its `j`-th on (the
+    // tail driven at `r`'s pace: with paces, its travel summed again at `r`'s).
+    let joined = |p: &Priced<'_>, routes: &Routes, r: usize, i: usize, o: usize, j: usize| -> f64 {
+        let head = p.done_before(r, i);
+        let Some(&first) = routes.routes[o].get(j) else { return head };
+        let to_tail = head + inst.travel(r, p.before(routes, r, i), first);
+        if inst.pace.is_empty() {
+            return to_tail + s[first] + (p.finish[o] - p.done[o][j]);
+        }
+        let tail = &routes.routes[o][j..];
+        let travel: f64 = tail.windows(2).map(|w| inst.travel(r, w[0], w[1])).sum();
+        let served: f64 = tail.iter().map(|&v| s[v]).sum();
+        to_tail + travel + served
+    };
+    cuts(p, routes, false, |p, routes, a, i, b, j| {
+        let fa = joined(p, routes, a, i, b, j);
+        let fb = joined(p, routes, b, j, a, i);
+        if !p.better(a, fa, b, fb) {
+            return false;
+        }
+        let tail_a = routes.routes[a].split_off(i);
+        let tail_b = routes.routes[b].split_off(j);
+        routes.routes[a].extend(tail_b);
+        routes.routes[b].extend(tail_a);
+        p.taken(routes, a, b);
+        true
+    })
+}
+
 /// Two robots' routes cut and crossed the other way: `a` keeps its first `i` tasks and
 /// goes on with `b`'s first `j` backwards; `b` takes `a`'s last ones backwards, then
 /// its own last ones (with `i = 0`, `j` = all: the routes swapped, one reversed).
 fn crossed(p: &mut Priced<'_>, routes: &mut Routes) -> bool {
-    let robots = routes.routes.len();
-    let mut improved = false;
     let (mut ta, mut tb) = (Vec::new(), Vec::new());
-    for a in 0..robots {
-        for b in (0..robots).filter(|&b| b != a) {
-            let mut i = 0;
-            while i <= routes.routes[a].len() {
-                let mut cut = false;
-                for j in 0..=routes.routes[b].len() {
-                    if p.out_of_time() {
-                        return improved;
-                    }
-                    ta.clear();
-                    ta.extend_from_slice(&routes.routes[a][..i]);
-                    ta.extend(routes.routes[b][..j].iter().rev());
-                    tb.clear();
-                    tb.extend(routes.routes[a][i..].iter().rev());
-                    tb.extend_from_slice(&routes.routes[b][j..]);
-                    let (fa, fb) = (p.instance.finish(a, &ta), p.instance.finish(b, &tb));
-                    if p.better(a, fa, b, fb) {
-                        std::mem::swap(&mut routes.routes[a], &mut ta);
-                        std::mem::swap(&mut routes.routes[b], &mut tb);
-                        p.taken(routes, a, b);
-                        improved = true;
-                        cut = true;
-                        break;
-                    }
-                }
-                if !cut {
-                    i += 1;
-                }
-            }
+    cuts(p, routes, true, |p, routes, a, i, b, j| {
+        ta.clear();
+        ta.extend_from_slice(&routes.routes[a][..i]);
+        ta.extend(routes.routes[b][..j].iter().rev());
+        tb.clear();
+        tb.extend(routes.routes[a][i..].iter().rev());
+        tb.extend_from_slice(&routes.routes[b][j..]);
+        let (fa, fb) = (p.instance.finish(a, &ta), p.instance.finish(b, &tb));
+        if !p.better(a, fa, b, fb) {
+            return false;
         }
-    }
-    improved
+        std::mem::swap(&mut routes.routes[a], &mut ta);
+        std::mem::swap(&mut routes.routes[b], &mut tb);
+        p.taken(routes, a, b);
+        true
+    })
 }
 
 /// Within one route: a task moved to another place, or a stretch reversed (2-opt).
