@@ -446,8 +446,6 @@ pub fn resolve(
     // avoids them all.
     let mut around: Vec<Vec<(usize, Point2<f64>)>> = vec![Vec::new(); steps.len()];
     let limit = config.waits_per_step.max(1) * steps.len().max(1);
-    // The waits made, as (the disk that waits, the one it lets pass, the step held).
-    let mut kept: Vec<(usize, usize, usize)> = Vec::new();
     let mut from = 0.0;
     while let Some(c) = tracks.first_conflict(from, tracks.sampling(margin), margin) {
         if done.waits.len() + done.detours.len() >= limit {
@@ -488,10 +486,13 @@ pub fn resolve(
                     continue;
                 }
                 let moved = trial.moved_in(&tracks);
-                let keeps = kept
+                let disk = |r: Sym| disks.iter().position(|d| d.robot == r);
+                let keeps = done
+                    .waits
                     .iter()
+                    .filter_map(|w| Some((disk(w.robot)?, disk(w.other)?, w.step)))
                     .filter(|(wd, wo, _)| moved[*wd] || moved[*wo])
-                    .all(|&(wd, wo, ws)| trial.apart_until_next((wd, wo, ws), &probe, trial.steps[ws].0));
+                    .all(|(wd, wo, ws)| trial.apart_until_next((wd, wo, ws), &probe, trial.steps[ws].0));
                 if keeps {
                     best = Some((w, d, other, k));
                 } else if undoing.is_none_or(|(uw, ..)| w < uw) {
@@ -529,7 +530,6 @@ pub fn resolve(
         if let Some((seconds, d, other, k)) = wait {
             let step = tracks.moves[d][k].step;
             not_before[step] = steps[step].start + seconds;
-            kept.push((d, other, step));
             done.waits.push(Wait {
                 step,
                 robot: disks[d].robot,
