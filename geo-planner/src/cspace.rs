@@ -33,6 +33,13 @@ impl Extremity {
         let s2 = orient(self.p, q, self.next);
         !((s1 > 0.0 && s2 < 0.0) || (s1 < 0.0 && s2 > 0.0))
     }
+
+    /// May the segment to `other` be a visibility edge: two distinct points, the line
+    /// tangent to the obstacle at each end (the bitangent filter)?
+    #[inline]
+    pub(crate) fn bitangent(&self, other: &Extremity) -> bool {
+        self.p != other.p && self.tangent_towards(other.p) && other.tangent_towards(self.p)
+    }
 }
 
 /// Inflated obstacles of one robot radius.

@@ -128,7 +128,7 @@ impl VisibilityGraph {
             let ei = cs.extremities[i];
             for j in (i + 1)..n {
                 let ej = cs.extremities[j];
-                if ei.p == ej.p || !ei.tangent_towards(ej.p) || !ej.tangent_towards(ei.p) {
+                if !ei.bitangent(&ej) {
                     continue;
                 }
                 if cs.segment_clear(ei.p, ej.p) {
@@ -177,7 +177,7 @@ impl VisibilityGraph {
             pending.clear();
             for j in (i + 1)..n {
                 let ej = cs.extremities[j];
-                if ei.p == ej.p || !ei.tangent_towards(ej.p) || !ej.tangent_towards(ei.p) {
+                if !ei.bitangent(&ej) {
                     continue;
                 }
                 if !swept {

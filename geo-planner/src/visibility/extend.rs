@@ -63,7 +63,7 @@ impl VisibilityGraph {
             // A pair of two new corners once, from its smaller end.
             for v in (0..n).filter(|&v| v != u && (carried[v] || v > u)) {
                 let ev = cs.extremities[v];
-                if eu.p == ev.p || !eu.tangent_towards(ev.p) || !ev.tangent_towards(eu.p) {
+                if !eu.bitangent(&ev) {
                     continue;
                 }
                 if cs.segment_clear(eu.p, ev.p) {
