@@ -6,13 +6,13 @@
 
 use std::collections::HashMap;
 
-use crate::symbol::Sym;
+use crate::symbol::{Args, Sym};
 use crate::task::Task;
 
 /// Which robot to try first for which task (by the task's name and arguments).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Allocation {
-    robots: HashMap<(&'static str, Vec<Sym>), Sym>,
+    robots: HashMap<(&'static str, Args), Sym>,
 }
 
 impl Allocation {
@@ -23,12 +23,13 @@ impl Allocation {
 
     /// `robot` first for `task` (a later call for the same task replaces it).
     pub fn assign(&mut self, task: &Task, robot: Sym) {
-        self.robots.insert((task.def.name, task.args.to_vec()), robot);
+        self.robots.insert((task.def.name, task.args.clone()), robot);
     }
 
-    /// The robot assigned to `task`, if any.
+    /// The robot assigned to `task`, if any (its arguments copied inline, not on the
+    /// heap: the search asks at every expansion of a method).
     pub fn robot_for(&self, task: &Task) -> Option<Sym> {
-        self.robots.get(&(task.def.name, task.args.to_vec())).copied()
+        self.robots.get(&(task.def.name, task.args.clone())).copied()
     }
 
     /// How many tasks are assigned.

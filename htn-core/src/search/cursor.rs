@@ -307,7 +307,11 @@ impl<P: PathPlanner> Search<'_, P> {
         let mut pruned: Option<Impossible> = None;
         let mut looping = false;
         let def = task.def;
-        let assigned = self.config.allocation.as_ref().and_then(|a| a.robot_for(task));
+        // Only a method's bindings are ordered by it.
+        let assigned = match def.body {
+            TaskBody::Method(_) => self.config.allocation.as_ref().and_then(|a| a.robot_for(task)),
+            TaskBody::Operator(_) => None,
+        };
         c.decomps = match &def.body {
             TaskBody::Method(m) => u16::try_from(m.decompositions.len()).unwrap_or(u16::MAX),
             TaskBody::Operator(_) => 0,
@@ -424,7 +428,6 @@ impl<P: PathPlanner> Search<'_, P> {
             }
         }
         if let Some(robot) = assigned
-            && matches!(def.body, TaskBody::Method(_))
             && self.lanes.bindings.len() > 1
         {
             // The assigned robot's bindings first, the others after in their order.
