@@ -42,18 +42,14 @@ pub fn allocate(mission: &Mission, limits: &Limits) -> Result<Allocated> {
         .iter()
         .map(|r| Ok((objects.get(&r.name).with_context(|| format!("robot {} is no object", r.name))?, r)))
         .collect::<Result<_>>()?;
-    let tasks: Vec<Task> = mission.problem.tasks.tasks().into_iter().cloned().collect();
-    let (placed, others): (Vec<(Task, nalgebra::Point2<f64>)>, Vec<Task>) = {
-        let mut placed = Vec::new();
-        let mut others = Vec::new();
-        for t in tasks {
-            match t.args.first().and_then(|&a| world.place(objects.name(a))) {
-                Some(place) => placed.push((t.clone(), place.point())),
-                None => others.push(t),
-            }
+    let mut placed: Vec<(Task, nalgebra::Point2<f64>)> = Vec::new();
+    let mut others: Vec<Task> = Vec::new();
+    for t in mission.problem.tasks.tasks().into_iter().cloned() {
+        match t.args.first().and_then(|&a| world.place(objects.name(a))) {
+            Some(place) => placed.push((t, place.point())),
+            None => others.push(t),
         }
-        (placed, others)
-    };
+    }
     // Distances on the graph of the widest robot (a path it can drive, the others can).
     let radius = robots.iter().map(|(_, r)| r.radius).fold(0.0, f64::max);
     let planner = mission.geo_planner();
