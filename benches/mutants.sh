@@ -81,7 +81,7 @@ FILES[protocol]="htn-serve/src/protocol/*.rs htn-serve/src/session.rs htn-serve/
 TESTS[protocol]="htn-serve"
 ARGS[protocol]=""
 # Robots meeting along the schedule: waits, detours (tests/meet.rs' properties and cases).
-FILES[meet]="htn-geo/src/geometric/meet.rs"
+FILES[meet]="htn-geo/src/geometric/meet.rs htn-geo/src/geometric/meet/resolve.rs"
 TESTS[meet]="htn-geo htn"
 ARGS[meet]="--test meet --test figures_mission"
 # Graphs carried over to a changed world (geo-planner's unit tests and doctests).
