@@ -13,7 +13,9 @@
 # by those tests: the table says which ones they were.
 #
 # Resumable: outcomes accumulate in target/mutants/ledger/GROUP.tsv (the last verdict on a
-# mutant wins); a run skips the mutants that have a verdict there, so an interrupted run
+# mutant wins), keyed by the mutant's description and its rank among the group's mutants
+# with that description (benches/mutants/ledger.py), so that a verdict survives lines
+# moved above it and its file moved within the group; a run skips the mutants that have a verdict there, so an interrupted run
 # goes on where it stopped, and --shard K/N (1-based) splits a group across runs or
 # machines. --recheck judges the missed and timed-out mutants again (after adding a
 # test); --fresh forgets a group's verdicts first. Builds are incremental: the tree is
@@ -35,6 +37,7 @@ cd "$(dirname "$0")/.."
 ROOT=$PWD
 WORK=$ROOT/target/mutants
 MUTANTS_VERSION=27.1.0
+LEDGER_PY=$ROOT/benches/mutants/ledger.py
 
 # --- The groups: files (globs from the workspace root), mutants left out, tests. ---------
 GROUPS_IN_ORDER=(repair figures report schedule selection geometry checkers loaders apply executive protocol meet graphs)
@@ -150,38 +153,23 @@ list_group() {
         { echo "mutants.sh: cargo-mutants cannot list group $g:" >&2; cat "$SCRATCH/list.err" >&2; return 1; }
 }
 
+# The group's every mutant, whatever this run's filters: the ledger's keys rank mutants
+# over the whole group.
+whole_group() {
+    local -a extra=() user_files=()
+    local diff_file=""
+    list_group "$1"
+}
+
 # The per-file table, from the ledgers, restricted to the mutants that exist now.
 write_table() {
     local tmp=$SCRATCH/table.md g
-    # The table counts every mutant of a group, whatever this run's filters.
-    local -a extra=() user_files=()
-    local diff_file=""
     {
         echo "| group | file | mutants | caught | missed | unviable | timeout | not yet run | caught of viable |"
         echo "|---|---|---:|---:|---:|---:|---:|---:|---:|"
         for g in "${GROUPS_IN_ORDER[@]}"; do
-            list_group "$g" >"$WORK/now-$g.txt"
-            touch "$WORK/ledger/$g.tsv"
-            awk -F'\t' -v g="$g" '
-                FILENAME == ARGV[1] { verdict[$1] = $2; next }
-                {
-                    file = $0; sub(/:.*/, "", file)
-                    if (!(file in seen)) { seen[file] = 1; order[++n] = file }
-                    total[file]++
-                    v = ($0 in verdict) ? verdict[$0] : "pending"
-                    count[file, v]++
-                }
-                END {
-                    for (i = 1; i <= n; i++) {
-                        f = order[i]
-                        c = count[f, "caught"] + 0; m = count[f, "missed"] + 0
-                        u = count[f, "unviable"] + 0; t = count[f, "timeout"] + 0
-                        p = count[f, "pending"] + 0
-                        viable = c + m + t
-                        rate = viable ? sprintf("%.1f %%", 100 * (c + t) / viable) : "-"
-                        printf "| %s | `%s` | %d | %d | %d | %d | %d | %d | %s |\n", g, f, total[f], c, m, u, t, p, rate
-                    }
-                }' "$WORK/ledger/$g.tsv" "$WORK/now-$g.txt"
+            whole_group "$g" >"$WORK/now-$g.txt"
+            python3 "$LEDGER_PY" rows "$g" "$WORK/ledger/$g.tsv" "$WORK/now-$g.txt"
         done | tee "$tmp.rows"
         # The whole list, and which tree the verdicts were last taken on.
         awk -F' [|] ' '/^[|] [a-z]/ { m += $3; c += $4; x += $5; u += $6; t += $7; p += $8 }
@@ -241,17 +229,10 @@ sync_tree
 export CARGO_TARGET_DIR=$WORK/target${lane:+-$lane}
 export PROPTEST_RNG_SEED=20261216 # the seed .ci/run uses: a verdict repeats
 
-# Adds the verdicts of a group's last cargo-mutants run (finished or not) to its ledger.
+# Adds the verdicts of a group's last cargo-mutants run (finished or not) to its ledger,
+# keyed by benches/mutants/ledger.py (by description and rank, not line and column).
 merge_verdicts() {
-    local out=$1 ledger=$2 v
-    for v in caught missed unviable timeout; do
-        [[ -f $out/mutants.out/$v.txt ]] || continue
-        awk -v v="$v" '{ print $0 "\t" v }' "$out/mutants.out/$v.txt"
-    done >"$SCRATCH/new.tsv"
-    # The last verdict on a mutant wins.
-    awk -F'\t' '{ verdict[$1] = $2; if (!($1 in seen)) { seen[$1] = 1; order[++n] = $1 } }
-        END { for (i = 1; i <= n; i++) print order[i] "\t" verdict[order[i]] }' \
-        "$ledger" "$SCRATCH/new.tsv" >"$ledger.tmp" && mv "$ledger.tmp" "$ledger"
+    python3 "$LEDGER_PY" merge "$2" "$3" "$1"
 }
 
 for g in "${chosen[@]}"; do
@@ -259,15 +240,14 @@ for g in "${chosen[@]}"; do
     ledger=$WORK/ledger/$g.tsv
     ((fresh)) && rm -rf "$ledger" "$out"
     touch "$ledger"
-    merge_verdicts "$out" "$ledger" # an interrupted run's verdicts are kept
+    whole_group "$g" >"$SCRATCH/now-$g.txt"
+    merge_verdicts "$out" "$ledger" "$SCRATCH/now-$g.txt" # an interrupted run's verdicts are kept
     # What the ledger already settled, in the files cargo-mutants --iterate reads.
     rm -rf "$out/mutants.out" "$out/mutants.out.old"
     mkdir -p "$out/mutants.out"
     # A resumed run skips every mutant with a verdict; --recheck judges the missed and
     # timed-out ones again (after a new test).
-    awk -F'\t' -v recheck="$recheck" '$2 == "caught" || (!recheck && ($2 == "missed" || $2 == "timeout")) { print $1 }' \
-        "$ledger" >"$out/mutants.out/caught.txt"
-    awk -F'\t' '$2 == "unviable" { print $1 }' "$ledger" >"$out/mutants.out/unviable.txt"
+    python3 "$LEDGER_PY" settled "$ledger" "$SCRATCH/now-$g.txt" "$recheck" "$out/mutants.out"
     : >"$out/mutants.out/previously_caught.txt"
     mapfile -t filters < <(group_filters "$g")
     # The test targets go to the build as well as to the run, so that a mutant relinks
@@ -298,7 +278,7 @@ for g in "${chosen[@]}"; do
     (cd "$TREE" && for f in ${FILES[$g]}; do [[ -e $f ]] && touch "$f"; done)
     # cargo-mutants exits 2 when mutants were missed, 3 on timeouts: verdicts, not failures.
     case $status in 0 | 2 | 3) ;; *) echo "mutants.sh: cargo-mutants failed ($status) on group $g" >&2 ;; esac
-    merge_verdicts "$out" "$ledger"
+    merge_verdicts "$out" "$ledger" "$SCRATCH/now-$g.txt"
     echo "== mutants.sh: group $g: $(cut -f2 "$ledger" | sort | uniq -c | tr '\n' ' ')" >&2
 done
 write_table
