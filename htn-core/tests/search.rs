@@ -76,6 +76,21 @@ impl Method for Survey {
 }
 static SURVEY: TaskDef = TaskDef::method::<Survey>();
 
+/// `(!dwell r)`: stay 3 s where the robot stands (a behaviour request, no attitude).
+struct Dwell;
+impl Operator for Dwell {
+    const NAME: &'static str = "!dwell";
+    const PARAMS: &'static [ObjectType] = &[ROBOT];
+    const VARIABLES: usize = 1;
+    const AGENT: Option<usize> = Some(0);
+    const BEHAVIOUR: Option<ConstraintsFn> = Some(|_, out| out.push(Constraint::duration(3.0)));
+    fn bindings(args: &[Sym], _: &State, out: &mut Bindings) {
+        out.push(args);
+    }
+    fn effects(_: &[Sym], _: &mut Effects) {}
+}
+static DWELL: TaskDef = TaskDef::operator::<Dwell>();
+
 /// `(!spend k)`: needs the key, and gives it away.
 struct Spend;
 impl Operator for Spend {
@@ -168,6 +183,34 @@ impl Method for Around {
 }
 static AROUND: TaskDef = TaskDef::method::<Around>();
 
+/// `(ping k)`: `(pong k)` (back to `(ping k)` in the same state, two levels down: a
+/// loop through another task), or else show `k`.
+struct Ping;
+impl Method for Ping {
+    const NAME: &'static str = "ping";
+    const PARAMS: &'static [ObjectType] = &[KEY];
+    const DECOMPOSITIONS: &'static [DecompositionDef] = &[
+        on_the_key("pong", |b, net| {
+            net.task(&PONG, &[b[0]]);
+        }),
+        on_the_key("show", |b, net| {
+            net.task(&SHOW, &[b[0]]);
+        }),
+    ];
+}
+static PING: TaskDef = TaskDef::method::<Ping>();
+
+/// `(pong k)`: `(ping k)`.
+struct Pong;
+impl Method for Pong {
+    const NAME: &'static str = "pong";
+    const PARAMS: &'static [ObjectType] = &[KEY];
+    const DECOMPOSITIONS: &'static [DecompositionDef] = &[on_the_key("ping", |b, net| {
+        net.task(&PING, &[b[0]]);
+    })];
+}
+static PONG: TaskDef = TaskDef::method::<Pong>();
+
 /// Places on a line; the robot jumps to the goal of a reach, at a cost of the distance.
 /// Geometry: the place the robot stands at. `refuse` lists `(from, goal, kind)`: a
 /// request for `goal` from `from` (`None`: anywhere) is refused with `kind`.
@@ -232,6 +275,11 @@ struct Surveyed {
 }
 
 fn surveyed() -> Surveyed {
+    surveyed_then(&[])
+}
+
+/// [`surveyed`], with the robot's tasks `then` after the survey.
+fn surveyed_then(then: &[&'static TaskDef]) -> Surveyed {
     let mut p = ProblemBuilder::new(&SCHEMA).unwrap();
     let r = p.object("r", ROBOT).unwrap();
     let home = p.object("home", PLACE).unwrap();
@@ -241,6 +289,9 @@ fn surveyed() -> Surveyed {
     p.fact(STANDPOINT, &[a]).unwrap();
     p.fact(STANDPOINT, &[b]).unwrap();
     p.task(&SURVEY, &[r, g]).unwrap();
+    for task in then {
+        p.task(task, &[r]).unwrap();
+    }
     Surveyed { problem: p.build(), home, a, b, g }
 }
 
@@ -417,13 +468,20 @@ fn a_step_keeps_the_binding_the_search_chose_and_optimise_replays_it() {
 #[test]
 fn every_request_sent_is_counted_once_under_the_interleaved_and_the_hierarchical_coupling() {
     for coupling in [Coupling::Interleaved, Coupling::Hierarchical] {
-        let s = surveyed();
+        let s = surveyed_then(&[&DWELL]);
         let mut planner = Planner::new(yard(&s)).with_coupling(coupling);
         let solution = planner.plan(&s.problem, s.home).expect("a plan");
-        assert_eq!(solution.plan.display(&s.problem.objects).to_string(), "(!goto r a)\n(!goto r g)\n");
-        // home to a, then a to g: two requests, each counted once.
+        assert_eq!(
+            solution.plan.display(&s.problem.objects).to_string(),
+            "(!goto r a)\n(!goto r g)\n(!dwell r)\n"
+        );
+        // home to a, then a to g: two attitude requests; the dwell: one behaviour request.
         assert_eq!(planner.path_planner.asked, [(s.home, s.a), (s.a, s.g)], "{coupling:?}");
-        assert_eq!(solution.stats.attitude_requests, 2, "{coupling:?}");
+        assert_eq!(
+            (solution.stats.attitude_requests, solution.stats.behaviour_requests),
+            (2, 1),
+            "{coupling:?}"
+        );
     }
 }
 
@@ -440,6 +498,29 @@ fn the_loop_check_cuts_a_task_that_repeats_its_ancestor_in_the_same_state_and_no
     let solution = Planner::new(NoGeometry).with_config(checked).plan(&problem, ()).expect("a plan");
     assert_eq!(solution.plan.display(&problem.objects).to_string(), "(!show k)\n");
     // Without the check, (again k) descends into itself until the node limit.
+    let unchecked = SearchConfig::default().with_loop_check(false).with_node_limit(1000);
+    let failure = Planner::new(NoGeometry).with_config(unchecked).plan(&problem, ()).expect_err("a loop");
+    assert_eq!(failure.kind, FailureKind::NodeLimit(1000));
+}
+
+#[test]
+fn the_loop_check_walks_up_through_other_tasks_to_the_repeated_ancestor() {
+    let mut p = ProblemBuilder::new(&SCHEMA).unwrap();
+    let k = p.object("k", KEY).unwrap();
+    p.fact(HAS, &[k]).unwrap();
+    p.task(&PING, &[k]).unwrap();
+    let problem = p.build();
+    // (ping k) -> (pong k) -> (ping k): cut, two levels up, so (pong k) fails and
+    // (ping k) shows k.
+    let checked = SearchConfig::default().with_loop_check(true).with_node_limit(1000).with_record_tree(true);
+    let solution = Planner::new(NoGeometry).with_config(checked).plan(&problem, ()).expect("a plan");
+    assert_eq!(
+        htn_core::pddl::hddl::write_plan(&solution.plan, &problem.objects),
+        "==>\n0 !show k\nroot 1\n1 ping k -> show 0\n<==\n"
+    );
+    // Nodes: ping, pong, the cut ping, then ping again and its show; backtracks: from
+    // the cut ping to pong, from pong to ping.
+    assert_eq!((solution.stats.nodes, solution.stats.backtracks), (5, 2), "{:?}", solution.stats);
     let unchecked = SearchConfig::default().with_loop_check(false).with_node_limit(1000);
     let failure = Planner::new(NoGeometry).with_config(unchecked).plan(&problem, ()).expect_err("a loop");
     assert_eq!(failure.kind, FailureKind::NodeLimit(1000));
