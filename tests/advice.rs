@@ -106,7 +106,7 @@ fn swapping_neighbours_shortens_the_tour_and_says_why() {
     let (problem, mut line) = problem();
     let solution = Planner::new(Line { positions: line.positions.clone() }).plan(&problem, 0.0).unwrap();
     assert_eq!(solution.plan.length(), 10.0 + 9.0 + 8.0);
-    let optimised = swap_adjacent(&mut line, &problem, &solution.plan, &0.0, 10);
+    let optimised = swap_adjacent(&mut line, &problem, &solution.plan, &0.0, (10, 0.0));
     let order: Vec<String> =
         optimised.plan.steps.iter().map(|s| s.display(&problem.objects).to_string()).collect();
     assert_eq!(order, ["(visit r one)", "(visit r nine)", "(visit r ten)"]);
@@ -135,7 +135,7 @@ fn a_cheaper_swap_that_breaks_a_precondition_is_not_taken() {
     positions[near.sym().index()] = 1.0;
     let plan = Planner::new(Line { positions: positions.clone() }).plan(&problem, 0.0).unwrap().plan;
     assert_eq!(plan.length(), 19.0);
-    let optimised = swap_adjacent(&mut Line { positions }, &problem, &plan, &0.0, 10);
+    let optimised = swap_adjacent(&mut Line { positions }, &problem, &plan, &0.0, (10, 0.0));
     assert!(optimised.advice.is_empty(), "{:?}", optimised.advice);
     assert_eq!(optimised.plan, plan);
 }

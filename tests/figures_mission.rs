@@ -222,3 +222,42 @@ tasks = [["sweep_zone", "Z"]]"#,
         (4, 0, 1, 1, 0)
     );
 }
+
+/// r1 calibrates the side sensor it shares with r2 (no motion, 0 s), and r2 sweeps zone
+/// Z with it: the sweep reads `calibrated(s)`, so it waits for the calibration, and
+/// starts `separation` seconds after it ends. Planned with 2 s, the sweep (20.4 s) runs
+/// from 2 s to 22.4 s; with none, from 0 to 20.4 s. The advice pass, which schedules a
+/// plan again when it exchanges steps, must keep that separation.
+#[test]
+fn a_step_waiting_for_another_robot_s_step_starts_the_separation_after_it() {
+    use htn::SearchConfig;
+    use htn::geometric::GeometricPlanner;
+    let text = small::text(
+        "shared sensor",
+        [60.0, 40.0],
+        &[("r1", [8.0, 15.0], 0.0), ("r2", [5.0, 15.0], 0.0)],
+        &[],
+        r#"objects = [{ name = "s", type = "side_sensor" }]
+facts = [["has_side_sensor", "r1", "s"], ["has_side_sensor", "r2", "s"]]
+tasks = [["calibrate", "r1", "s"], ["sweep", "r2", "Z"]]
+ordered = true"#,
+    )
+    .replace(
+        "\n[mission]",
+        "\n[[world.places]]\nname = \"Z\"\nshape = { zone = [[28, 26], [36, 26], [36, 32], [28, 32]] }\n\n[mission]",
+    );
+    let mission = file::parse(&text).expect("a valid mission");
+    let times = |separation: f64| {
+        let geo =
+            GeometricPlanner::new(geo_planner::GeoPlanner::new(mission.world.clone()), &mission.problem)
+                .expect("a planner");
+        let config = SearchConfig::first_plan().with_separation(separation);
+        let p = report::plan_with(&mission, geo, config).expect("coherent").expect("a plan");
+        let sweep = &p.report.steps[1];
+        assert_eq!((sweep.action.as_str(), p.advice.len()), ("sweep", 0));
+        let round = |x: f64| (x * 10.0).round() / 10.0;
+        (round(sweep.time.start), round(sweep.time.end), round(p.report.totals.makespan))
+    };
+    assert_eq!(times(0.0), (0.0, 20.4, 20.4));
+    assert_eq!(times(2.0), (2.0, 22.4, 22.4));
+}

@@ -58,12 +58,15 @@ where
 ///
 /// Validity is the actions' own: each precondition must hold where the action now
 /// stands (the task network's ordering is not re-checked, as a plan validator would not).
+/// A plan with an exchange is scheduled again with `separation` (the
+/// [`PlanOutput::separation`](crate::PlanOutput::separation) it was planned with); one
+/// without keeps its times.
 pub fn swap_adjacent<P: PathPlanner>(
     planner: &mut P,
     problem: &Problem,
     plan: &Plan<P::Path>,
     geometry: &P::Geometry,
-    passes: usize,
+    (passes, separation): (usize, f64),
 ) -> Optimised<P::Path> {
     let mut best = plan.steps.clone();
     // Where each step of the plan given now stands, to keep the tree's indices right.
@@ -102,7 +105,9 @@ pub fn swap_adjacent<P: PathPlanner>(
             break;
         }
     }
-    crate::schedule::schedule(&mut best, &mut problem.state.clone(), 0.0);
+    if !advice.is_empty() {
+        crate::schedule::schedule(&mut best, &mut problem.state.clone(), separation);
+    }
     let tree = plan.tree.iter().map(|c| c.remapped(&|i| position.get(i).copied().unwrap_or(i))).collect();
     Optimised { plan: Plan { steps: best, tree }, advice }
 }

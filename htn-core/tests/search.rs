@@ -458,7 +458,7 @@ fn a_step_keeps_the_binding_the_search_chose_and_optimise_replays_it() {
         |steps: &[Step<(Sym, Sym)>]| steps.iter().find(|s| std::ptr::eq(s.def, &PHOTO)).cloned().unwrap();
     assert_eq!(photo(&plan.steps).binding.as_slice(), [r, o, v2], "the second binding");
     assert_eq!(plan.length(), 19.0);
-    let optimised = swap_adjacent(&mut planner.path_planner, &problem, &plan, &home, 4);
+    let optimised = swap_adjacent(&mut planner.path_planner, &problem, &plan, &home, (4, 0.0));
     assert_eq!(optimised.plan.display(&problem.objects).to_string(), "(!photo r o)\n(!goto r far)\n");
     assert_eq!(photo(&optimised.plan.steps).binding.as_slice(), [r, o, v2]);
     assert_eq!(optimised.plan.length(), 10.0);

@@ -208,7 +208,8 @@ pub fn plan_with(
         Err(failure) => return Ok(Err(Box::new(failure))),
     };
     // Optimisation advice: exchanges of neighbouring actions that shorten the motion.
-    let mut optimised = swap_adjacent(&mut planner.path_planner, &mission.problem, &solution.plan, &start, 5);
+    let mut optimised =
+        swap_adjacent(&mut planner.path_planner, &mission.problem, &solution.plan, &start, (5, separation));
     let Logged { inner: geo, log, .. } = planner.path_planner;
     // Robots that would meet wait for each other (the schedule ignores where they are).
     let meet = MeetConfig { separation, ..MeetConfig::default() };
