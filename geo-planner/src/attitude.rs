@@ -396,6 +396,7 @@ impl Resolved {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::TAU;
 
     #[test]
     fn arcs() {
@@ -406,6 +407,28 @@ mod tests {
         let c = Arc { centre: 2.0, half: 0.1 };
         assert!(a.intersect(&c).is_none());
         assert!((a.closest(1.0) - 0.5).abs() < 1e-12);
+        // A full circle meets any arc in that arc, either way round.
+        let full = Arc { centre: 1.0, half: PI };
+        assert!(full.full() && !Arc { centre: 0.0, half: 3.0 }.full());
+        let i = full.intersect(&b).unwrap();
+        assert_eq!((i.centre, i.half), (0.8, 0.5));
+        let i = b.intersect(&full).unwrap();
+        assert_eq!((i.centre, i.half), (0.8, 0.5));
+    }
+
+    /// The headings tried in an arc: the one nearest the preferred heading, then the
+    /// centre, both ends and `n - 1` evenly between the ends; in a full circle, the
+    /// preferred one and `n` more evenly round from it.
+    #[test]
+    fn arc_samples_by_hand() {
+        let close = |got: Vec<f64>, want: &[f64]| {
+            assert_eq!(got.len(), want.len(), "{got:?}");
+            assert!(got.iter().zip(want).all(|(g, w)| (g - w).abs() < 1e-12), "{got:?} against {want:?}");
+        };
+        let a = Arc { centre: 1.0, half: 0.5 };
+        close(a.samples(0.0, 4), &[0.5, 1.0, 0.5, 1.5, 0.75, 1.0, 1.25]);
+        let full = Arc { centre: 0.0, half: PI };
+        close(full.samples(0.2, 3), &[0.2, 0.2 + PI / 2.0, 0.2 + PI - TAU, 0.2 - PI / 2.0]);
     }
 
     #[test]
