@@ -46,7 +46,7 @@ declare -A FILES EXCLUDE TESTS ARGS
 # crate, not the workspace above it); by the integration tests of the facade otherwise.
 FILES[repair]="htn-exec/src/repair.rs htn-exec/src/monitor.rs"
 TESTS[repair]="htn-exec htn"
-ARGS[repair]="--test repair"
+ARGS[repair]="--lib --test repair"
 FILES[figures]="support/src/mission/fleet.rs support/src/mission/selection_table.rs support/src/rovers/table.rs"
 TESTS[figures]="htn-support htn"
 ARGS[figures]="--lib --test figures_selection --test figures_rover"
@@ -60,13 +60,13 @@ TESTS[schedule]="htn-core"
 ARGS[schedule]="--lib --test search --test schedule"
 FILES[selection]="htn-select/src/model.rs htn-select/src/model/bnb.rs htn-select/src/explain.rs"
 TESTS[selection]="htn-select htn"
-ARGS[selection]="--test selection --test explain"
+ARGS[selection]="--lib --test selection --test explain"
 FILES[geometry]="geo-planner/src/geom.rs geo-planner/src/polygon.rs geo-planner/src/inflate.rs geo-planner/src/attitude.rs"
 TESTS[geometry]="geo-planner"
 ARGS[geometry]=""
 FILES[checkers]="support/src/check/strips.rs support/src/check/temporal.rs"
 TESTS[checkers]="htn-support htn"
-ARGS[checkers]="--test strips_checker --test rovers_temporal"
+ARGS[checkers]="--lib --test strips_checker --test rovers_temporal"
 FILES[loaders]="htn-lang/src/pddl/check.rs htn-lang/src/hddl/check.rs htn-lang/src/hddl/order.rs htn-core/src/pddl/hddl/write.rs"
 TESTS[loaders]="htn-lang htn-core"
 ARGS[loaders]="--lib --test search --test hddl_check --test pddl_check --test hddl_order"
@@ -78,7 +78,7 @@ ARGS[apply]="--lib --test search --test schedule"
 FILES[executive]="htn-exec/src/executive/*.rs"
 EXCLUDE[executive]='executive/tests\.rs'
 TESTS[executive]="htn-exec htn"
-ARGS[executive]="--test executive --test repair"
+ARGS[executive]="--lib --test executive --test repair"
 # The protocol, the session and the journal (htn-serve's bad-input, journal, schema tests).
 FILES[protocol]="htn-serve/src/protocol/*.rs htn-serve/src/session.rs htn-serve/src/journal.rs"
 TESTS[protocol]="htn-serve"
@@ -86,7 +86,7 @@ ARGS[protocol]=""
 # Robots meeting along the schedule: waits, detours (tests/meet.rs' properties and cases).
 FILES[meet]="htn-geo/src/geometric/meet.rs htn-geo/src/geometric/meet/resolve.rs"
 TESTS[meet]="htn-geo htn"
-ARGS[meet]="--test meet --test figures_mission"
+ARGS[meet]="--lib --test meet --test figures_mission"
 # Graphs carried over to a changed world (geo-planner's unit tests and doctests).
 FILES[graphs]="geo-planner/src/visibility/extend.rs geo-planner/src/planner/mod.rs"
 TESTS[graphs]="geo-planner"
@@ -250,11 +250,12 @@ for g in "${chosen[@]}"; do
     python3 "$LEDGER_PY" settled "$ledger" "$SCRATCH/now-$g.txt" "$recheck" "$out/mutants.out"
     : >"$out/mutants.out/previously_caught.txt"
     mapfile -t filters < <(group_filters "$g")
-    # The test targets go to the build as well as to the run, so that a mutant relinks
-    # only the binaries that judge it.
+    # The test targets go to the build as well as to the run (`--cargo-arg`: every cargo
+    # invocation; `--cargo-test-arg` would leave the build linking every test binary of
+    # the packages, minutes a mutant), so that a mutant relinks only its judges.
     test_args=()
     for p in ${TESTS[$g]}; do test_args+=(--test-package "$p"); done
-    for a in ${ARGS[$g]}; do test_args+=("--cargo-test-arg=$a"); done
+    for a in ${ARGS[$g]}; do test_args+=("--cargo-arg=$a"); done
     echo "== mutants.sh: group $g (tests: ${TESTS[$g]} ${ARGS[$g]})" >&2
     # The baseline: the judges pass on the unmutated copy (else every mutant would look
     # caught). Run here because cargo-mutants' own baseline tests the mutated package
