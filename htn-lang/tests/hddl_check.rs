@@ -190,3 +190,24 @@ fn a_problem_is_checked_against_the_domain_but_not_its_name() {
         "4:28: unknown object `c`: declare it in `(:objects ...)`"
     );
 }
+
+#[test]
+fn quantified_preconditions_are_checked_inside() {
+    let pre = ":precondition (and (at ?v ?a) (road ?a ?p))";
+    let with = |formula: &str| format!(":precondition (and (at ?v ?a) (road ?a ?p) {formula})");
+    // Well formed: a quantifier's variable hides nothing and is typed.
+    let d = domain(&DOMAIN.replacen(pre, &with("(forall (?x - place) (not (road ?x ?a)))"), 1));
+    d.check().expect("a valid quantified precondition");
+    assert_eq!(
+        refusal(pre, &with("(forall (?x - plac) (road ?x ?p))")),
+        "16:62: unknown type `plac` of `?x`; did you mean `place`?"
+    );
+    assert_eq!(
+        refusal(pre, &with("(exists (?x - place) (raod ?x ?p))")),
+        "16:69: unknown predicate `raod`: declare it in the domain's `(:predicates ...)`"
+    );
+    assert_eq!(
+        refusal(pre, &with("(or (at ?v ?a) (imply (road ?a ?p) (at ?p ?v)))")),
+        "16:87: `?p` is of type `place` but argument 1 of `at` must be of type `vehicle`: pass an object of type `vehicle` (or of a subtype)"
+    );
+}
