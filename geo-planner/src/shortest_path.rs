@@ -132,6 +132,40 @@ pub struct ShortestPathTree {
 }
 
 impl ShortestPathTree {
+    /// Dijkstra from `source`, linked to vertices by `links` (vertex, length), over the
+    /// vertices of `adjacency` (per vertex: neighbour, length). The vertices are dense
+    /// indices, so distances and parents are arrays and the queue holds plain pairs:
+    /// `pathfinding`'s generic `dijkstra_all` hashes every vertex it reaches and
+    /// allocates a successor list per vertex it expands, which made these trees most of
+    /// a live repair's check (one tree per remaining step; `support/benches/revision.rs`).
+    pub(crate) fn build(source: Point2<f64>, links: &[(u32, f64)], adjacency: &[Vec<(u32, f64)>]) -> Self {
+        use std::cmp::Reverse;
+        let n = adjacency.len();
+        let mut dist = vec![f64::INFINITY; n];
+        let mut parent = vec![SOURCE; n];
+        let mut queue = std::collections::BinaryHeap::with_capacity(n);
+        for &(w, d) in links {
+            if d < dist[w as usize] {
+                dist[w as usize] = d;
+                queue.push(Reverse((Cost(d), w)));
+            }
+        }
+        while let Some(Reverse((Cost(d), v))) = queue.pop() {
+            if d > dist[v as usize] {
+                continue; // stale: `v` was reached by a shorter way since
+            }
+            for &(w, length) in &adjacency[v as usize] {
+                let through = d + length;
+                if through < dist[w as usize] {
+                    dist[w as usize] = through;
+                    parent[w as usize] = v;
+                    queue.push(Reverse((Cost(through), w)));
+                }
+            }
+        }
+        Self { source, dist, parent }
+    }
+
     /// The source point.
     pub fn source(&self) -> Point2<f64> {
         self.source

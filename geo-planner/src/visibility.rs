@@ -14,7 +14,6 @@ use crate::world::World;
 use nalgebra::Point2;
 use parry2d_f64::math::Vector;
 use pathfinding::directed::astar::astar;
-use pathfinding::directed::dijkstra::dijkstra_all;
 
 /// Work units (Bvh nodes plus half-planes) a vertex may spend on segment casts, per
 /// `k log k`, before its remaining pairs go to the rotational sweep.
@@ -357,25 +356,8 @@ impl VisibilityGraph {
         if !self.is_free(from) {
             return None;
         }
-        let a = to_vec(from);
-        let start_links = self.connect(a);
-        let parents = dijkstra_all(&SOURCE, |&v| -> Vec<(u32, Cost)> {
-            if v == SOURCE {
-                start_links.iter().map(|&(w, d)| (w, Cost(d))).collect()
-            } else {
-                self.adj[v as usize].iter().map(|&(w, d)| (w, Cost(d))).collect()
-            }
-        });
-        let n = self.node_count();
-        let mut dist = vec![f64::INFINITY; n];
-        let mut parent = vec![SOURCE; n];
-        for (v, (p, c)) in parents {
-            if v != SOURCE {
-                dist[v as usize] = c.0;
-                parent[v as usize] = p;
-            }
-        }
-        Some(ShortestPathTree { source: *from, dist, parent })
+        let start_links = self.connect(to_vec(from));
+        Some(ShortestPathTree::build(*from, &start_links, &self.adj))
     }
 
     /// Best last vertex (or the source itself, `SOURCE`) and total length to reach `to`.
