@@ -275,3 +275,38 @@ fn new_tasks_that_no_longer_fit_are_dropped_the_least_worth_first() {
         assert_eq!(exec.repairs().last().map(|r| r.dropped.clone()), Some(rev.goals_dropped.clone()));
     }
 }
+
+/// A new task whose step already ran is not dropped, however little it is worth: E
+/// (worth 1) is looked at by r1 after B; then a zone closes round F (worth 5), which
+/// then no longer fits: F alone is dropped, E's look stays done.
+#[test]
+fn a_new_task_that_ran_is_never_dropped() {
+    let m = mission_with(&[("E", 95.0, 55.0), ("F", 95.0, 95.0)]);
+    let mut exec = Executive::new(&m).unwrap();
+    exec.dispatch(0.0).unwrap();
+    let goal = |task: &[&str], utility: f64| Observation::Goal {
+        task: task.iter().map(|w| w.to_string()).collect(),
+        utility: Some(utility),
+    };
+    for (t, g) in [(1.0, goal(&["look", "r1", "E"], 1.0)), (2.0, goal(&["look", "r2", "F"], 5.0))] {
+        let Revised::Revision(rev) = exec.observe(t, &g).unwrap() else { panic!("planned") };
+        assert!(rev.goals_dropped.is_empty() && rev.added.len() == 1, "{rev:?}");
+    }
+    let e = exec.steps().into_iter().find(|s| s.action == "(look r1 E)").expect("E planned").step;
+    // r1: A until 15 s, B until 40 s, E (7.1 m from B) until 43.5 s.
+    // A's start is told at 2 s, the clock having moved on with the goals.
+    for (step, start, end) in [(StepId(0), 2.0, 15.0), (StepId(1), 15.0, 40.0), (e, 40.0, 43.6)] {
+        exec.dispatch(start).unwrap();
+        exec.report(&report("r1", step.0, Reported::Started, start)).unwrap();
+        exec.report(&report("r1", step.0, Reported::Done, end)).unwrap();
+    }
+    let zone = Observation::Forbid {
+        name: "corner".to_owned(),
+        vertices: vec![[85.0, 85.0], [100.0, 85.0], [100.0, 100.0], [85.0, 100.0]],
+    };
+    let Revised::Revision(rev) = exec.observe(44.0, &zone).unwrap() else { panic!("mended") };
+    assert_eq!(rev.goals_dropped, ["(look r2 F)"], "{}", rev.explanation);
+    assert!(rev.valid);
+    let e_status = exec.steps().into_iter().find(|s| s.step == e).map(|s| s.status);
+    assert_eq!(e_status, Some(Status::Done));
+}
