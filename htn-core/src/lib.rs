@@ -109,7 +109,7 @@ pub use problem::{Domain, GoalLiteral, Problem, ProblemBuilder};
 pub use request::{
     ActionRef, AttitudeRequest, BehaviourRequest, Constraints, InformationRequest, RequestKind, SystemRequest,
 };
-pub use schedule::{Key, Named, Timeline, Timing, schedule, schedule_after};
+pub use schedule::{Key, Named, Timeline, Timing, dependents, schedule, schedule_after};
 pub use schema::{ConstantDecl, FunId, FunctionDecl, ObjectType, PredId, PredicateDecl, Schema, TypeDecl};
 pub use search::{
     ANYTIME_RESTART_NODES, Allocation, Blocker, ConfigError, Coupling, DeadEnd, DescentOrder, Failure,

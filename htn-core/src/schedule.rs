@@ -414,6 +414,23 @@ impl Scratch {
         self.place_after(timeline, step, effects, state, 0.0);
     }
 
+    /// Places `step` as [`Scratch::place_after`] does, its duration and effects taken
+    /// in `state`, and applies its effects to `state`.
+    fn place_applied<Path>(
+        &mut self,
+        timeline: &mut Timeline,
+        step: &mut Step<Path>,
+        effects: &mut Effects,
+        state: &mut State,
+        not_before: f64,
+    ) {
+        let TaskBody::Operator(op) = &step.def.body else { return };
+        step.action_duration = op.duration.map_or(0.0, |d| d(&step.binding, state));
+        op.effects_of(&step.binding, state, effects);
+        self.place_after(timeline, step, effects, state, not_before);
+        effects.apply(state);
+    }
+
     /// [`Scratch::place`], the step starting no earlier than `not_before`.
     fn place_after<Path>(
         &mut self,
@@ -494,15 +511,46 @@ pub fn schedule_after<Path>(
     let mut effects = Effects::default();
     let start = state.checkpoint();
     for (i, step) in steps.iter_mut().enumerate() {
-        let TaskBody::Operator(op) = &step.def.body else { continue };
-        step.action_duration = op.duration.map_or(0.0, |d| d(&step.binding, state));
-        op.effects_of(&step.binding, state, &mut effects);
         let release = not_before.get(i).copied().unwrap_or(0.0);
-        scratch.place_after(&mut timeline, step, &effects, state, release);
-        effects.apply(state);
+        scratch.place_applied(&mut timeline, step, &mut effects, state, release);
     }
     state.undo_to(start);
     timeline.makespan()
+}
+
+/// For each step `i` of `steps` (scheduled, with `not_before` as [`schedule_after`]),
+/// the later steps that wait for it: those that starting `i` `delay` seconds later
+/// (the others released as before) moves by more than half of that, through a fact it
+/// makes true, a thing both use, its robot or a step between them. Each probe goes on
+/// from the timelines of the steps before `i`, placed once, and is undone after, so
+/// the whole costs half of the `n` schedules it stands for, and no copy of the state.
+pub fn dependents<Path: Clone>(
+    steps: &[Step<Path>],
+    state: &mut State,
+    separation: f64,
+    not_before: &[f64],
+    delay: f64,
+) -> Vec<Vec<usize>> {
+    let n = steps.len();
+    let release = |k: usize| not_before.get(k).copied().unwrap_or(0.0);
+    let mut probe = steps.to_vec();
+    let mut timeline = Timeline::new(separation);
+    let (mut scratch, mut effects) = (Scratch::default(), Effects::default());
+    let start = state.checkpoint();
+    let mut out = vec![Vec::new(); n];
+    for i in 0..n {
+        let (timelines_before, state_before) = (timeline.checkpoint(), state.checkpoint());
+        for k in i..n {
+            let at = if k == i { steps[i].start + delay } else { release(k) };
+            scratch.place_applied(&mut timeline, &mut probe[k], &mut effects, state, at);
+        }
+        out[i] = (i + 1..n).filter(|&j| probe[j].start > steps[j].start + delay / 2.0).collect();
+        timeline.undo_to(timelines_before);
+        state.undo_to(state_before);
+        scratch.place_applied(&mut timeline, &mut probe[i], &mut effects, state, release(i));
+    }
+    state.undo_to(start);
+    out
 }
 
 #[cfg(test)]

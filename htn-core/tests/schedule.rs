@@ -281,3 +281,40 @@ fn minimising_the_makespan_gives_the_second_job_to_the_robot_free_first() {
     assert_eq!(quick.plan.display(&problem.objects).to_string(), "(!mark r1 t1)\n(!mark r2 t2)\n");
     assert_eq!(quick.plan.makespan(), 2.0);
 }
+
+/// Who waits for whom, by hand and against one delayed schedule per step: r1 marks five
+/// things one after another, then sends on the channel (not free: each send changes
+/// it); r2 sends after. Each mark waits for the marks before it (r1 does one thing at a
+/// time), r1's send for all five, r2's send for r1's send (the channel) and so for the
+/// marks too: a delay of any of them moves it.
+#[test]
+fn the_steps_that_wait_for_each_step_are_those_a_delay_of_it_moves() {
+    let (r1, r2, channel) = (Sym(0), Sym(1), Sym(2));
+    let mut state = State::new(&SCHEMA).unwrap();
+    let mut steps = busy_then_send(r1, r2, channel);
+    schedule(&mut steps, &mut state, 0.0);
+    let waiting = htn_core::dependents(&steps, &mut state, 0.0, &[], 1000.0);
+    assert_eq!(
+        waiting,
+        [
+            vec![1, 2, 3, 4, 5, 6],
+            vec![2, 3, 4, 5, 6],
+            vec![3, 4, 5, 6],
+            vec![4, 5, 6],
+            vec![5, 6],
+            vec![6],
+            vec![]
+        ]
+    );
+    // The same as delaying each step alone in a schedule of its own.
+    for (i, after) in waiting.iter().enumerate() {
+        let mut probe = steps.clone();
+        let mut not_before = vec![0.0; steps.len()];
+        not_before[i] = steps[i].start + 1000.0;
+        htn_core::schedule_after(&mut probe, &mut state, 0.0, &not_before);
+        let moved: Vec<usize> =
+            (i + 1..steps.len()).filter(|&j| probe[j].start > steps[j].start + 500.0).collect();
+        assert_eq!(&moved, after, "step {i}");
+    }
+    assert!(!state.holds(DONE, &[Sym(10)]), "the state is given back");
+}

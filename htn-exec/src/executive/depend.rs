@@ -16,21 +16,15 @@ impl Executive<'_> {
     /// Computes, for every step of the plan, the steps it waits for.
     pub(super) fn depend(&mut self) {
         let steps = &self.ex.plan.steps;
-        let n = steps.len();
         let separation = self.ex.config().output.separation;
-        let base: Vec<f64> = (0..n).map(|k| self.slots[k].start.unwrap_or(steps[k].start)).collect();
+        let base: Vec<f64> =
+            (0..steps.len()).map(|k| self.slots[k].start.unwrap_or(steps[k].start)).collect();
+        let mut state = self.ex.mission().problem.state.clone();
+        let waiting = htn_core::dependents(steps, &mut state, separation, &base, PROBE);
         let mut preds: HashMap<StepId, Vec<StepId>> = HashMap::new();
-        let mut probe = steps.clone();
-        for i in 0..n {
-            let mut not_before = base.clone();
-            not_before[i] = steps[i].start + PROBE;
-            let mut state = self.ex.mission().problem.state.clone();
-            probe.clone_from(steps);
-            htn_core::schedule::schedule_after(&mut probe, &mut state, separation, &not_before);
-            for j in i + 1..n {
-                if probe[j].start > steps[j].start + PROBE / 2.0 && self.slots[i].id != UNNAMED {
-                    preds.entry(self.slots[j].id).or_default().push(self.slots[i].id);
-                }
+        for (i, after) in waiting.iter().enumerate().filter(|&(i, _)| self.slots[i].id != UNNAMED) {
+            for &j in after {
+                preds.entry(self.slots[j].id).or_default().push(self.slots[i].id);
             }
         }
         self.preds = preds;
