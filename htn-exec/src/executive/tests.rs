@@ -69,6 +69,11 @@ fn summary(d: &[Dispatch]) -> Vec<(u64, &str, &str, f64, f64)> {
     d.iter().map(|d| (d.step.0, d.robot.as_str(), d.action.as_str(), d.start, d.end)).collect()
 }
 
+/// A `goal` observation of `task` worth `utility`.
+fn goal(task: &[&str], utility: f64) -> Observation {
+    Observation::Goal { task: task.iter().map(|w| w.to_string()).collect(), utility: Some(utility) }
+}
+
 fn statuses(exec: &Executive<'_>) -> Vec<(u64, Status)> {
     let mut v: Vec<(u64, Status)> = exec.steps().iter().map(|s| (s.step.0, s.status)).collect();
     v.sort_by_key(|s| s.0);
@@ -254,10 +259,6 @@ fn new_tasks_that_no_longer_fit_are_dropped_the_least_worth_first() {
         let m = mission_with(&[("E", 95.0, 95.0), ("F", 70.0, 80.0)]);
         let mut exec = Executive::new(&m).unwrap();
         exec.dispatch(0.0).unwrap();
-        let goal = |task: &[&str], utility: f64| Observation::Goal {
-            task: task.iter().map(|w| w.to_string()).collect(),
-            utility: Some(utility),
-        };
         for (t, g) in [(1.0, goal(&["look", "r2", "E"], e)), (2.0, goal(&["look", "r1", "F"], f))] {
             let Revised::Revision(rev) = exec.observe(t, &g).unwrap() else { panic!("planned") };
             assert!(rev.goals_dropped.is_empty() && rev.added.len() == 1, "{rev:?}");
@@ -284,10 +285,6 @@ fn a_new_task_that_ran_is_never_dropped() {
     let m = mission_with(&[("E", 95.0, 55.0), ("F", 95.0, 95.0)]);
     let mut exec = Executive::new(&m).unwrap();
     exec.dispatch(0.0).unwrap();
-    let goal = |task: &[&str], utility: f64| Observation::Goal {
-        task: task.iter().map(|w| w.to_string()).collect(),
-        utility: Some(utility),
-    };
     for (t, g) in [(1.0, goal(&["look", "r1", "E"], 1.0)), (2.0, goal(&["look", "r2", "F"], 5.0))] {
         let Revised::Revision(rev) = exec.observe(t, &g).unwrap() else { panic!("planned") };
         assert!(rev.goals_dropped.is_empty() && rev.added.len() == 1, "{rev:?}");
