@@ -25,6 +25,7 @@
 //! `v dt` of what a sample saw: asking a sampled clearance of `margin = v dt` proves the
 //! disks apart at every instant, not only at the samples.
 
+mod check;
 mod resolve;
 
 use geo_planner::vehicle::Segment;
@@ -33,6 +34,7 @@ use htn_core::{State, Step, Sym};
 use nalgebra::Point2;
 
 use super::{GeometricPlanner, Trajectory};
+pub use check::{Overlap, OverlapCheck, OverlapError, overlaps};
 pub use resolve::{Detour, MeetConfig, MeetError, Resolution, Wait, resolve};
 
 /// A robot as the meeting check sees it: a disk that starts somewhere.
