@@ -142,6 +142,12 @@ fn run(args: &Args, budget: &cli::Budget, console: &mut cli::Console) -> Result<
     if let Some(e) = &planned.meeting {
         console.line(format_args!("Warning: {e}; the plan shown lets them meet."))?;
     }
+    if mission.world.robots().len() > 1 {
+        console.line(report::meetings_line(&planned.report, &planned.overlaps))?;
+        for o in planned.overlaps.iter().flatten() {
+            console.line(report::overlap_line(o))?;
+        }
+    }
     console.line(format_args!("\n{}", report::stats_line(&planned.stats)))?;
     if args.compare_holonomic {
         compare_holonomic(&mission, &planned.report, config, console)?;

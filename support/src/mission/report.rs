@@ -5,7 +5,9 @@ use std::fmt::Write as _;
 
 use geo_planner::vehicle::{Segment, samples};
 use geo_planner::{GeoPlanner, RobotState};
-use htn::geometric::meet::{Detour, MeetConfig, MeetError, Wait, resolve};
+use htn::geometric::meet::{
+    Detour, MeetConfig, MeetError, OverlapCheck, OverlapError, Wait, overlaps, resolve,
+};
 use htn::geometric::{GeometricPlanner, Poses, Trajectory};
 use htn::optimise::swap_adjacent;
 use htn::{Failure, Logged, MessageLog, Plan, Planner, SearchConfig};
@@ -182,6 +184,24 @@ pub struct Planned {
     /// Why robots still meet, if no wait could keep them apart (the plan's times then
     /// hold the waits made so far).
     pub meeting: Option<MeetError>,
+    /// What the independent meeting check ([`overlaps`]) found on the plan as scheduled:
+    /// every two robots whose disks overlap, and when (none when the resolution held).
+    pub overlaps: Result<Vec<OverlapReport>, OverlapError>,
+}
+
+/// Two robots' disks overlapping in the plan, as the independent check saw it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OverlapReport {
+    /// One robot.
+    pub a: String,
+    /// The other.
+    pub b: String,
+    /// From when, s.
+    pub from: f64,
+    /// Until when, s.
+    pub to: f64,
+    /// How deep at most, m.
+    pub depth: f64,
 }
 
 /// Plans a mission: interleaved coupling, nearest tasks first. The outer error says the
@@ -217,6 +237,18 @@ pub fn plan_with(
         Ok(done) => (done, None),
         Err(e) => (Default::default(), Some(e)),
     };
+    let objects = &mission.problem.objects;
+    let overlaps = overlaps(&optimised.plan.steps, &geo.disks(), &OverlapCheck::default()).map(|found| {
+        let name = |r: htn::Sym| objects.name(r).to_owned();
+        let of = |o: &htn::geometric::meet::Overlap| OverlapReport {
+            a: name(o.robots.0),
+            b: name(o.robots.1),
+            from: o.from,
+            to: o.to,
+            depth: o.depth,
+        };
+        found.iter().map(of).collect()
+    });
     let mut report = report(mission, &optimised.plan, &geo, start);
     report.waits = done.waits.iter().map(|w| wait_report(w, mission)).collect();
     report.detours = done.detours.iter().map(|d| detour_report(d, mission)).collect();
@@ -228,6 +260,7 @@ pub fn plan_with(
         stats: solution.stats,
         advice: optimised.advice,
         meeting,
+        overlaps,
     }))
 }
 
@@ -375,6 +408,37 @@ pub fn detour_line(d: &DetourReport) -> String {
         d.other,
         d.step,
         crate::cli::fixed(d.longer, 1)
+    )
+}
+
+/// How the robots were kept apart, counted, and what the independent check found:
+/// `Meetings: W waits (S s), D detours (M m longer); overlap check: N overlaps.`
+pub fn meetings_line(report: &PlanReport, check: &Result<Vec<OverlapReport>, OverlapError>) -> String {
+    let waited: f64 = report.waits.iter().map(|w| w.seconds).sum();
+    let longer: f64 = report.detours.iter().map(|d| d.longer).sum();
+    let found = match check {
+        Ok(found) => format!("{} overlaps", found.len()),
+        Err(e) => format!("not run ({e})"),
+    };
+    format!(
+        "Meetings: {} waits ({} s), {} detours ({} m longer); overlap check: {found}.",
+        report.waits.len(),
+        crate::cli::fixed(waited, 1),
+        report.detours.len(),
+        crate::cli::fixed(longer, 1)
+    )
+}
+
+/// The line saying two robots overlap: `r1 and r2 overlap from 3.0 s to 4.5 s (up to
+/// 0.20 m).`
+pub fn overlap_line(o: &OverlapReport) -> String {
+    format!(
+        "{} and {} overlap from {} s to {} s (up to {} m).",
+        o.a,
+        o.b,
+        crate::cli::fixed(o.from, 1),
+        crate::cli::fixed(o.to, 1),
+        crate::cli::fixed(o.depth, 2)
     )
 }
 

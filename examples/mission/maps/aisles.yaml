@@ -1,0 +1,8 @@
+# The narrow-aisle warehouse (made by make_aisles.py): map_server format.
+image: aisles.png
+mode: trinary
+resolution: 0.05
+origin: [0.0, 0.0, 0.0]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.25
