@@ -5,7 +5,7 @@
 use geo_planner::vehicle::samples;
 use geo_planner::{GeoPlanner, Pose, Robot, World};
 use htn::Step;
-use htn::geometric::meet::{MeetConfig, MeetError, Tracks, resolve};
+use htn::geometric::meet::{MeetConfig, MeetError, OverlapCheck, Tracks, overlaps, resolve};
 use htn::geometric::{GeometricPlanner, Trajectory};
 use htn::prelude::*;
 use nalgebra::Point2;
@@ -251,6 +251,9 @@ proptest! {
         }
         check_order(&steps)?;
         check_apart(&steps, &geo)?;
+        // And the library's own independent check agrees.
+        let found = overlaps(&steps, &geo.disks(), &OverlapCheck::default()).expect("within its limit");
+        prop_assert!(found.is_empty(), "{found:?}");
     }
 }
 

@@ -235,3 +235,106 @@ pub fn overlaps(
     });
     Ok(found)
 }
+
+#[cfg(test)]
+mod tests {
+    use geo_planner::RobotState;
+    use htn_core::Motion;
+    use htn_core::task::{MethodDef, TaskBody, TaskDef};
+
+    use super::*;
+
+    static DRIVE: TaskDef =
+        TaskDef { name: "drive", params: &[], body: TaskBody::Method(MethodDef { decompositions: &[] }) };
+
+    fn p(x: f64, y: f64) -> Point2<f64> {
+        Point2::new(x, y)
+    }
+
+    /// A step in which `robot` drives straight from `a` to `b` in `duration` s from `start`.
+    fn drive(robot: u32, a: Point2<f64>, b: Point2<f64>, start: f64, duration: f64) -> Step<Trajectory> {
+        let path = Trajectory {
+            robot: Sym(robot),
+            points: vec![a, b],
+            segments: super::super::super::lines(&[a, b]),
+            end: RobotState::at(b, 0.0),
+        };
+        let length = (b - a).norm();
+        Step {
+            def: &DRIVE,
+            name: "drive",
+            args: [Sym(robot)].into_iter().collect(),
+            binding: [Sym(robot)].into_iter().collect(),
+            cost: length,
+            approach: Some(Motion { path, length, duration, cost: length }),
+            behaviour: None,
+            action_duration: 0.0,
+            start,
+            end: start + duration,
+        }
+    }
+
+    fn disk(robot: u32, start: Point2<f64>) -> Disk {
+        Disk { robot: Sym(robot), radius: 0.5, start }
+    }
+
+    /// Disks of 0.5 m at 1 m/s: a sample every 1% of 0.5 m / 1 m/s = 5 ms.
+    const DT: f64 = 0.005;
+
+    /// Asserts `o` is `robots` overlapping from just after `from` to just before `to`
+    /// (the samples inside), deepest at `deepest_at` by `depth`.
+    fn assert_window(
+        o: &Overlap,
+        robots: (u32, u32),
+        (from, to): (f64, f64),
+        (deepest_at, depth): (f64, f64),
+    ) {
+        assert_eq!(o.robots, (Sym(robots.0), Sym(robots.1)), "{o:?}");
+        assert!(o.from >= from && o.from <= from + DT + 1e-9, "{o:?}");
+        assert!(o.to <= to && o.to >= to - DT - 1e-9, "{o:?}");
+        assert!((o.deepest_at - deepest_at).abs() <= DT / 2.0 + 1e-9, "{o:?}");
+        assert!((o.depth - depth).abs() <= DT + 1e-9, "{o:?}");
+    }
+
+    /// Two robots cross in one aisle, y = 0: r0 from x 0 to 10 in 0-10 s, r1 from x 10
+    /// to 0 in 2-12 s; their distance |12 - 2t| is under the 1 m of their radii from
+    /// 5.5 s to 6.5 s, 0 at 6 s. r2 stands at (0, 0.8) for good: r0 leaves it
+    /// (t^2 + 0.64 < 1 until 0.6 s) and r1 comes to stand by it ((12 - t)^2 + 0.64 < 1
+    /// from 11.4 s to the end, 12 s, depth 1 - 0.8).
+    #[test]
+    fn a_crossing_in_an_aisle_and_a_robot_standing_in_the_way_are_found_with_their_times() {
+        let steps =
+            [drive(0, p(0.0, 0.0), p(10.0, 0.0), 0.0, 10.0), drive(1, p(10.0, 0.0), p(0.0, 0.0), 2.0, 10.0)];
+        let disks = [disk(0, p(0.0, 0.0)), disk(1, p(10.0, 0.0)), disk(2, p(0.0, 0.8))];
+        let found = overlaps(&steps, &disks, &OverlapCheck::default()).unwrap();
+        assert_eq!(found.len(), 3, "{found:?}");
+        // r0 and r2 overlap at the first sample already.
+        assert_eq!((found[0].from, found[0].deepest_at), (0.0, 0.0));
+        assert_window(&found[0], (0, 2), (0.0, 0.6), (0.0, 0.2));
+        assert_window(&found[1], (0, 1), (5.5, 6.5), (6.0, 1.0));
+        assert_eq!(found[2].to, 12.0, "seen at the last sample: {:?}", found[2]);
+        assert_window(&found[2], (1, 2), (11.4, 12.0), (12.0, 0.2));
+    }
+
+    /// Two robots passing on lines 1 m apart, the sum of their radii: they touch at 5 s
+    /// and never overlap.
+    #[test]
+    fn robots_that_only_touch_give_no_overlap() {
+        let steps =
+            [drive(0, p(0.0, 0.0), p(10.0, 0.0), 0.0, 10.0), drive(1, p(10.0, 1.0), p(0.0, 1.0), 0.0, 10.0)];
+        let disks = [disk(0, p(0.0, 0.0)), disk(1, p(10.0, 1.0))];
+        assert_eq!(overlaps(&steps, &disks, &OverlapCheck::default()), Ok(Vec::new()));
+    }
+
+    /// A plan too long for the limit is refused, saying how many samples it needed.
+    #[test]
+    fn a_check_over_its_sample_limit_is_refused() {
+        let steps = [drive(0, p(0.0, 0.0), p(10.0, 0.0), 0.0, 10.0)];
+        let disks = [disk(0, p(0.0, 0.0)), disk(1, p(0.0, 5.0))];
+        let check = OverlapCheck { max_samples: 1000, ..OverlapCheck::default() };
+        match overlaps(&steps, &disks, &check) {
+            Err(OverlapError::TooManySamples { samples, limit: 1000, .. }) => assert_eq!(samples, 2001.0),
+            other => panic!("{other:?}"),
+        }
+    }
+}
