@@ -21,31 +21,45 @@ fn aisles() -> file::Mission {
 const DT: f64 = 0.01 * 0.3 / 0.55;
 
 #[test]
-fn the_resolved_aisles_plan_waits_goes_round_and_passes_the_overlap_check() {
+fn the_resolved_aisles_plan_waits_goes_round_takes_other_poses_and_passes_the_overlap_check() {
     let m = aisles();
     let geo = GeometricPlanner::new(m.geo_planner(), &m.problem).unwrap();
     let planned = report::plan_with(&m, geo, SearchConfig::first_plan()).unwrap().expect("a plan");
     assert!(planned.meeting.is_none(), "{:?}", planned.meeting);
-    // Each robot of the east lets the one of the west through its aisle before it enters
-    // (it waits at its start, in the east cross aisle), and west2, bound for the bay from
-    // the east, goes round west1, which stands for good at the middle aisle's east mouth,
-    // by the west.
+    // west1 and east1 stand face to face in aisle 1 (at x 5.5 and 10.5 m), each bound
+    // for where the other stands: no wait helps and no path to the same pose goes round,
+    // so west1 takes another pose for a1_east, from the aisle's east end. east2's goal at
+    // the middle aisle's east end is where west1 stands for good: another pose, 2 m on.
+    // The others wait at their aisles' mouths (west2 three times for east2 in aisle 3),
+    // and west2, bound for the bay, goes round west1 by the west.
     let waits: Vec<(&str, &str, usize, f64)> = planned
         .report
         .waits
         .iter()
         .map(|w| (w.robot.as_str(), w.other.as_str(), w.step, w.seconds))
         .collect();
-    assert_eq!(waits.len(), 2, "{waits:?}");
     let named: Vec<(&str, &str, usize)> = waits.iter().map(|w| (w.0, w.1, w.2)).collect();
-    assert_eq!(named, [("east2", "west2", 4), ("east1", "west1", 2)]);
-    assert!((waits[0].3 - 21.4).abs() < 1e-9 && (waits[1].3 - 16.8).abs() < 1e-9, "{waits:?}");
+    assert_eq!(
+        named,
+        [
+            ("west2", "east2", 5),
+            ("west2", "east2", 5),
+            ("west2", "east2", 5),
+            ("east1", "east2", 8),
+            ("east1", "west2", 8)
+        ]
+    );
+    let seconds: Vec<f64> = waits.iter().map(|w| (w.3 * 10.0).round() / 10.0).collect();
+    assert_eq!(seconds, [21.3, 21.5, 11.0, 21.7, 37.0]);
     let detours: Vec<(&str, &str, usize)> =
         planned.report.detours.iter().map(|d| (d.robot.as_str(), d.other.as_str(), d.step)).collect();
-    assert_eq!(detours, [("west2", "west1", 7)]);
+    assert_eq!(detours, [("west2", "west1", 9)]);
+    let reposed: Vec<(&str, &str, usize)> =
+        planned.reposed.iter().map(|r| (r.robot.as_str(), r.other.as_str(), r.step)).collect();
+    assert_eq!(reposed, [("west1", "east1", 3), ("east2", "west1", 10)]);
     assert_eq!(
-        report::meetings_line(&planned.report, &planned.overlaps),
-        "Meetings: 2 waits (38.2 s), 1 detours (5.2 m longer); overlap check: 0 overlaps."
+        report::meetings_line(&planned),
+        "Meetings: 5 waits (112.5 s), 1 detours (5.2 m longer), 2 goals re-posed; overlap check: 0 overlaps."
     );
     let found = overlaps(&planned.plan.steps, &planned.geo.disks(), &OverlapCheck::default()).unwrap();
     assert!(found.is_empty(), "{found:?}");
@@ -62,7 +76,11 @@ fn without_the_resolution_the_overlap_check_finds_the_robots_crossing_in_the_ais
         overlaps(&solution.plan.steps, &planner.path_planner.disks(), &OverlapCheck::default()).unwrap();
     let name = |s| m.problem.objects.name(s);
     let pairs: Vec<(&str, &str)> = found.iter().map(|o| (name(o.robots.0), name(o.robots.1))).collect();
-    assert_eq!(pairs, [("west2", "east2"), ("west1", "east1"), ("west1", "west2")], "{found:?}");
+    assert_eq!(
+        pairs,
+        [("west2", "east2"), ("west1", "east1"), ("west1", "west2"), ("west1", "east2")],
+        "{found:?}"
+    );
     // Aisle 3, from 0 s: west2 from x 1.5 m east at 0.45 m/s, east2 from 16.5 m west at
     // 0.55 m/s, on its centre line. Their distance 15 - t is less than the 0.6 m of
     // their radii from 14.4 s to 15.6 s, and 0 at 15 s.
@@ -73,11 +91,48 @@ fn without_the_resolution_the_overlap_check_finds_the_robots_crossing_in_the_ais
         assert!(o.depth <= 0.6 && o.depth > 0.6 - 0.55 * DT, "{o:?}");
     };
     window(&found[0], 14.4, 15.6, 15.0);
-    // Aisle 1: west1 from 1.5 m at 0.5 m/s, east1 from 16.5 m at 0.4 m/s: 15 - 0.9 t <
-    // 0.6 from 16 s, they pass at 16.67 s, 0.9 t - 15 >= 0.6 from 17.33 s (west1 stops at
-    // 10.5 m only at 18 s).
+    // Aisle 1: west1 from x 5.5 m at 8 s at 0.5 m/s, east1 from 10.5 m at 15 s at
+    // 0.4 m/s: their distance 15 - 0.9 t is under 0.6 m from 16 s, 0 at 16.67 s, and
+    // 0.9 t - 15 is 0.6 m again at 17.33 s (west1 stops at 10.5 m only at 18 s).
     window(&found[1], 16.0, 52.0 / 3.0, 50.0 / 3.0);
-    // Then west2, bound for the bay by the east, drives through west1, which stands at the
-    // middle aisle's east mouth from 28.8 s on.
-    assert!(found[2].from > 28.7, "{:?}", found[2]);
+    // Then west2, bound for the bay by the east, drives through west1, which stands at
+    // the middle aisle's east mouth from 28.8 s on, and east2 comes to stand where west1
+    // stands.
+    assert!(found[2].from > 28.7 && found[3].from > found[2].to, "{found:?}");
+}
+
+/// West1 and east1 start face to face in aisle 1 (x 5 and 11 m), west1 bound for a1_east
+/// (x 11.5 m, within 1 m: its nearest pose 10.5 m, under east1), east1 for a1_west (its
+/// pose 5.5 m, under west1). No wait helps and no path to the same pose goes round: west1
+/// takes another pose, the nearest clear of east1's disk from the aisle's east end
+/// (x 12.5 m, 1 m past a1_east: 2.0 m from the first), driving out by the west end and
+/// round through another aisle, while east1 drives on to its own.
+#[test]
+fn robots_face_to_face_in_an_aisle_are_kept_apart_by_another_pose() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/mission");
+    let text = std::fs::read_to_string(dir.join("aisles.toml")).unwrap();
+    let text = text
+        .replace("position = [1.5, 2.15]", "position = [5.0, 2.15]")
+        .replace("position = [16.5, 2.15]", "position = [11.0, 2.15]");
+    let head = &text[..text.find("tasks = [").unwrap()];
+    let text = format!(
+        "{head}tasks = [[\"sample\", \"west1\", \"a1_east\"], [\"sample\", \"east1\", \"a1_west\"]]\n"
+    );
+    let m = file::parse_from(&text, &dir.join("face.toml").display().to_string()).expect("a valid mission");
+    let geo = GeometricPlanner::new(m.geo_planner(), &m.problem).unwrap();
+    let planned = report::plan_with(&m, geo, SearchConfig::first_plan()).unwrap().expect("a plan");
+    assert!(planned.meeting.is_none(), "{:?}", planned.meeting);
+    assert!(planned.report.waits.is_empty() && planned.report.detours.is_empty(), "{:?}", planned.report);
+    let reposed: Vec<(&str, &str, usize)> =
+        planned.reposed.iter().map(|r| (r.robot.as_str(), r.other.as_str(), r.step)).collect();
+    assert_eq!(reposed, [("west1", "east1", 1)]);
+    assert!((planned.reposed[0].moved - 2.0).abs() < 0.05, "{:?}", planned.reposed);
+    let end = planned.report.steps[0].end.expect("west1's pose");
+    assert!((end.x - 12.5).abs() < 0.05, "{end:?}");
+    // It leaves by the west end: its first leg heads west.
+    let points = &planned.report.steps[0].approach.as_ref().unwrap().points;
+    assert!(points[1][0] < 5.0, "{points:?}");
+    let east1 = planned.report.steps[1].end.expect("east1's pose");
+    assert!((east1.x - 5.5).abs() < 1e-6, "{east1:?}");
+    assert_eq!(planned.overlaps.as_ref().map(Vec::len), Ok(0));
 }

@@ -139,11 +139,14 @@ fn run(args: &Args, budget: &cli::Budget, console: &mut cli::Console) -> Result<
     for d in &planned.report.detours {
         console.line(report::detour_line(d))?;
     }
+    for r in &planned.reposed {
+        console.line(report::repose_line(r))?;
+    }
     if let Some(e) = &planned.meeting {
-        console.line(format_args!("Warning: {e}; the plan shown lets them meet."))?;
+        console.line(report::meeting_warning(e, &mission))?;
     }
     if mission.world.robots().len() > 1 {
-        console.line(report::meetings_line(&planned.report, &planned.overlaps))?;
+        console.line(report::meetings_line(&planned))?;
         for o in planned.overlaps.iter().flatten() {
             console.line(report::overlap_line(o))?;
         }

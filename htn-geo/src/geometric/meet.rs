@@ -26,6 +26,7 @@
 //! disks apart at every instant, not only at the samples.
 
 mod check;
+mod repose;
 mod resolve;
 
 use geo_planner::vehicle::Segment;
@@ -35,6 +36,7 @@ use nalgebra::Point2;
 
 use super::{GeometricPlanner, Trajectory};
 pub use check::{Overlap, OverlapCheck, OverlapError, overlaps};
+pub use repose::Repose;
 pub use resolve::{Detour, MeetConfig, MeetError, Resolution, Wait, resolve};
 
 /// A robot as the meeting check sees it: a disk that starts somewhere.
@@ -236,6 +238,16 @@ impl Tracks {
             begin <= t && t < begin + m.duration
         });
         moving.map_or_else(|| self.position(d, t), |m| m.end)
+    }
+
+    /// Where disk `d` stood before the motion it is in at `t` began (where it is, when
+    /// it stands).
+    fn stood_before(&self, d: usize, t: f64) -> Point2<f64> {
+        let moving = self.moves[d].iter().find(|m| {
+            let begin = self.steps[m.step].0 + m.offset;
+            begin <= t && t < begin + m.duration
+        });
+        moving.and_then(|m| m.segments.first()).map_or_else(|| self.position(d, t), |s| s.at(0.0).0)
     }
 
     /// The moving step of disk `d` whose time span holds `t`, as the index of its first

@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use geo_planner::vehicle::{Segment, samples};
 use geo_planner::{GeoPlanner, RobotState};
 use htn::geometric::meet::{
-    Detour, MeetConfig, MeetError, OverlapCheck, OverlapError, Wait, overlaps, resolve,
+    Detour, MeetConfig, MeetError, OverlapCheck, OverlapError, Repose, Wait, overlaps, resolve,
 };
 use htn::geometric::{GeometricPlanner, Poses, Trajectory};
 use htn::optimise::swap_adjacent;
@@ -187,6 +187,21 @@ pub struct Planned {
     /// What the independent meeting check ([`overlaps`]) found on the plan as scheduled:
     /// every two robots whose disks overlap, and when (none when the resolution held).
     pub overlaps: Result<Vec<OverlapReport>, OverlapError>,
+    /// The goals given another pose to keep robots apart (already in the steps' motions).
+    pub reposed: Vec<ReposeReport>,
+}
+
+/// A robot's goal given another pose, round another robot.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReposeReport {
+    /// The 1-based step re-posed.
+    pub step: usize,
+    /// The robot that takes another pose.
+    pub robot: String,
+    /// The robot it keeps clear of.
+    pub other: String,
+    /// How far the new pose is from the old one, m.
+    pub moved: f64,
 }
 
 /// Two robots' disks overlapping in the plan, as the independent check saw it.
@@ -252,6 +267,7 @@ pub fn plan_with(
     let mut report = report(mission, &optimised.plan, &geo, start);
     report.waits = done.waits.iter().map(|w| wait_report(w, mission)).collect();
     report.detours = done.detours.iter().map(|d| detour_report(d, mission)).collect();
+    let reposed = done.reposed.iter().map(|r| repose_report(r, mission)).collect();
     Ok(Ok(Planned {
         plan: optimised.plan,
         report,
@@ -261,6 +277,7 @@ pub fn plan_with(
         advice: optimised.advice,
         meeting,
         overlaps,
+        reposed,
     }))
 }
 
@@ -278,6 +295,11 @@ fn wait_report(w: &Wait, mission: &Mission) -> WaitReport {
 fn detour_report(d: &Detour, mission: &Mission) -> DetourReport {
     let (step, robot, other) = giving_way(mission, d.step, d.robot, d.other);
     DetourReport { step, robot, other, longer: d.longer }
+}
+
+fn repose_report(r: &Repose, mission: &Mission) -> ReposeReport {
+    let (step, robot, other) = giving_way(mission, r.step, r.robot, r.other);
+    ReposeReport { step, robot, other, moved: r.moved }
 }
 
 fn motion(t: &htn::Motion<Trajectory>) -> MotionReport {
@@ -412,21 +434,52 @@ pub fn detour_line(d: &DetourReport) -> String {
 }
 
 /// How the robots were kept apart, counted, and what the independent check found:
-/// `Meetings: W waits (S s), D detours (M m longer); overlap check: N overlaps.`
-pub fn meetings_line(report: &PlanReport, check: &Result<Vec<OverlapReport>, OverlapError>) -> String {
+/// `Meetings: W waits (S s), D detours (M m longer), P goals re-posed; overlap check: N
+/// overlaps.`
+pub fn meetings_line(planned: &Planned) -> String {
+    let report = &planned.report;
     let waited: f64 = report.waits.iter().map(|w| w.seconds).sum();
     let longer: f64 = report.detours.iter().map(|d| d.longer).sum();
-    let found = match check {
+    let found = match &planned.overlaps {
         Ok(found) => format!("{} overlaps", found.len()),
         Err(e) => format!("not run ({e})"),
     };
     format!(
-        "Meetings: {} waits ({} s), {} detours ({} m longer); overlap check: {found}.",
+        "Meetings: {} waits ({} s), {} detours ({} m longer), {} goals re-posed; overlap check: {found}.",
         report.waits.len(),
         crate::cli::fixed(waited, 1),
         report.detours.len(),
-        crate::cli::fixed(longer, 1)
+        crate::cli::fixed(longer, 1),
+        planned.reposed.len()
     )
+}
+
+/// The line saying a robot's goal took another pose: `r1 takes another pose in step 3,
+/// clear of r2 (1.5 m from the first).`
+pub fn repose_line(r: &ReposeReport) -> String {
+    format!(
+        "{} takes another pose in step {}, clear of {} ({} m from the first).",
+        r.robot,
+        r.step,
+        r.other,
+        crate::cli::fixed(r.moved, 1)
+    )
+}
+
+/// The warning that robots still meet, the robots named: `Warning: robots r1 and r2
+/// meet at 6.0 s: ...; the plan shown lets them meet.`
+pub fn meeting_warning(e: &MeetError, mission: &Mission) -> String {
+    let objects = &mission.problem.objects;
+    let why = match e {
+        MeetError::Blocked { a, b, time } => format!(
+            "robots {} and {} meet at {} s: neither can wait the other out, go round or take another pose",
+            objects.name(*a),
+            objects.name(*b),
+            crate::cli::fixed(*time, 1)
+        ),
+        other => other.to_string(),
+    };
+    format!("Warning: {why}; the plan shown lets them meet.")
 }
 
 /// The line saying two robots overlap: `r1 and r2 overlap from 3.0 s to 4.5 s (up to

@@ -1,14 +1,15 @@
 //! Resolving the meetings [`Tracks`] finds: waits, detours, and when neither helps,
 //! the error that says which two robots are in each other's way.
 
+use geo_planner::GeoPlanner;
 use geo_planner::vehicle::VehicleModel;
-use geo_planner::{GeoPlanner, Obstacle, World};
 use htn_core::schedule::schedule_after;
 use htn_core::{State, Step, Sym};
 use nalgebra::Point2;
 use thiserror::Error;
 
 use super::super::{GeometricPlanner, Trajectory};
+use super::repose::{Repose, blocked_world, repose};
 use super::{Probe, Tracks};
 
 /// A robot told to wait for another.
@@ -46,16 +47,20 @@ pub struct Resolution {
     pub waits: Vec<Wait>,
     /// The detours, in the order they were made.
     pub detours: Vec<Detour>,
+    /// The goals given another pose, in the order they were made.
+    pub reposed: Vec<Repose>,
 }
 
 /// Two robots' disks cannot be kept apart by waiting or a detour.
 #[derive(Clone, Copy, Debug, PartialEq, Error)]
 #[non_exhaustive]
 pub enum MeetError {
-    /// Neither may wait for the other, and no detour goes round: one stands in the
-    /// other's way for good where no path avoids it (a pose the other must reach, starts
-    /// that already overlap, a vehicle that cannot be replanned).
-    #[error("robots {a:?} and {b:?} meet at {time:.1} s: neither can wait the other out, nor go round")]
+    /// Neither may wait for the other, no detour goes round, and no other pose for
+    /// either's goal avoids the other: one stands in the other's way for good where no
+    /// path avoids it (starts that already overlap, a goal region the other covers).
+    #[error(
+        "robots {a:?} and {b:?} meet at {time:.1} s: neither can wait the other out, go round or take another pose"
+    )]
     Blocked {
         /// One robot.
         a: Sym,
@@ -64,10 +69,11 @@ pub enum MeetError {
         /// When they meet, s.
         time: f64,
     },
-    /// The waits and detours went on past the limit (each may make another meeting).
-    #[error("still meeting after {waits} waits and detours")]
+    /// The waits, detours and other poses went on past the limit (each may make
+    /// another meeting).
+    #[error("still meeting after {waits} waits, detours and other poses")]
     TooManyWaits {
-        /// The waits and detours made.
+        /// The waits, detours and other poses made.
         waits: usize,
     },
 }
@@ -80,7 +86,7 @@ pub struct MeetConfig {
     pub margin: f64,
     /// Waits are multiples of this, s.
     pub quantum: f64,
-    /// The most waits and detours before giving up, per step of the plan.
+    /// The most waits, detours and other poses before giving up, per step of the plan.
     pub waits_per_step: usize,
     /// What separates a step from one it waits for (as the search's).
     pub separation: f64,
@@ -95,7 +101,9 @@ impl Default for MeetConfig {
 /// Keeps the robots of a scheduled plan apart: finds the first meeting, makes one of the
 /// two wait (the one whose wait is shorter: the robot moving then, or the one standing
 /// in the way, held back before it got there), or, when no wait helps, replans the
-/// moving robot's approach around the one standing for good in its way; reschedules the
+/// moving robot's approach around the one standing for good in its way, and when no path
+/// to the same pose goes round, gives the moving robot's goal another pose (its attitude
+/// asked again with the other's disk in the world: [`Repose`]); reschedules the
 /// plan from `state` (the plan's initial state) and goes on until no two disks meet.
 /// `geo` is the planner the plan's motions came from (its robots and world). Returns
 /// what was done; `steps` keep their new motions, starts and ends. On an error the steps
@@ -111,6 +119,8 @@ pub fn resolve(
     let margin = if smallest.is_finite() { config.margin.max(1e-6) * smallest } else { 0.0 };
     let quantum = if config.quantum > 0.0 { config.quantum } else { 0.1 };
     let mut tracks = Tracks::new(steps, &disks);
+    // Another pose replays the plan from its initial state.
+    let initial = state.clone();
     let mut not_before: Vec<f64> = steps.iter().map(|s| s.start).collect();
     let mut done = Resolution::default();
     // Per step, the robots (and where) its approach was replanned around: a detour
@@ -119,8 +129,9 @@ pub fn resolve(
     let limit = config.waits_per_step.max(1) * steps.len().max(1);
     let mut from = 0.0;
     while let Some(c) = tracks.first_conflict(from, tracks.sampling(margin), margin) {
-        if done.waits.len() + done.detours.len() >= limit {
-            return Err(MeetError::TooManyWaits { waits: done.waits.len() + done.detours.len() });
+        let made = done.waits.len() + done.detours.len() + done.reposed.len();
+        if made >= limit {
+            return Err(MeetError::TooManyWaits { waits: made });
         }
         let probe = Probe { dt: tracks.sampling(margin), margin, quantum };
         let (a, b) = c.disks;
@@ -198,6 +209,32 @@ pub fn resolve(
             })
         };
         let wait = best.or(undoing.filter(|_| detour.is_none()));
+        // With no wait and no detour, another pose for one of the two goals, round where
+        // the other stands: two robots face to face in an aisle, each bound for where
+        // the other is, are kept apart only so.
+        let reposed = if wait.is_none() && detour.is_none() {
+            [(a, b), (b, a)].into_iter().find_map(|(d, other)| {
+                let k = tracks.moving_at(d, c.time)?;
+                let step = tracks.moves[d][k].step;
+                let stands = [
+                    tracks.stood_before(other, c.time),
+                    tracks.stop_after(other, c.time),
+                    tracks.position(other, tracks.horizon()),
+                ];
+                stands.into_iter().find_map(|at| {
+                    let blockers: Vec<(Point2<f64>, f64)> = around[step]
+                        .iter()
+                        .chain([&(other, at)])
+                        .map(|&(o, p)| (p, disks[o].radius + 2.0 * margin))
+                        .collect();
+                    let moved = repose(geo, steps, &initial, step, &blockers)?;
+                    around[step].push((other, at));
+                    Some(Repose { step, robot: disks[d].robot, other: disks[other].robot, moved })
+                })
+            })
+        } else {
+            None
+        };
         if let Some((seconds, d, other, k)) = wait {
             let step = tracks.moves[d][k].step;
             not_before[step] = steps[step].start + seconds;
@@ -210,13 +247,15 @@ pub fn resolve(
             });
         } else if let Some(detour) = detour {
             done.detours.push(detour);
+        } else if let Some(r) = reposed {
+            done.reposed.push(r);
         } else {
             return Err(MeetError::Blocked { a: disks[a].robot, b: disks[b].robot, time: c.time });
         }
         schedule_after(steps, state, config.separation, &not_before);
         // Later steps only start later: nothing before the earliest change moved (a
-        // detour changes its step's motion, from its start).
-        let replanned = detour.map(|d| before[d.step]);
+        // detour or another pose changes its step's motion, from its start).
+        let replanned = detour.map(|d| before[d.step]).or(reposed.map(|r| before[r.step]));
         from = before
             .iter()
             .zip(steps.iter())
@@ -251,19 +290,7 @@ fn go_round(
     }
     let from = *motion.path.points.first()?;
     let to = motion.path.end.pose.position;
-    let mut spec = world.spec().clone();
-    for &(c, r) in blockers {
-        // An octagon holding the disk: its sides are r from the centre.
-        let out = r / (std::f64::consts::PI / 8.0).cos();
-        let vertices = (0..8)
-            .map(|i| {
-                let a = std::f64::consts::PI / 8.0 + i as f64 * std::f64::consts::FRAC_PI_4;
-                c + nalgebra::Vector2::new(a.cos(), a.sin()) * out
-            })
-            .collect();
-        spec.obstacles.push(Obstacle { name: Some("a robot standing".to_owned()), vertices });
-    }
-    let planner = GeoPlanner::with_config(World::new(spec).ok()?, geo.geo.config());
+    let planner = GeoPlanner::with_config(blocked_world(geo, (name, from), blockers)?, geo.geo.config());
     let path = planner.shortest_path(name, &from, &to).ok()?;
     let longer = path.length - motion.length;
     // Driven at the speed the motion had (its turns spread along it).
