@@ -8,8 +8,7 @@ has 0.5 m of play) but two cannot pass each other there (they need 1.2 m side by
 the aisles are one robot wide and two-way. The middle aisle has a bay (a notch 1.2 m
 long and 1.5 m deep in the shelf to its north, at x 7.4 to 8.6 m), where a robot
 standing leaves the aisle free. Deterministic: `python3 make_aisles.py`."""
-import struct
-import zlib
+import grey_png
 
 RES = 0.05
 W, H = 360, 200
@@ -41,14 +40,4 @@ for y0, y1 in ((0.2, 1.6), (2.7, 4.1), (5.2, 7.4), (8.5, 9.8)):
 # aisle.
 box(7.4, 5.2, 8.6, 6.7, FREE)
 
-raw = b"".join(b"\x00" + bytes(row) for row in img)
-
-
-def chunk(kind, data):
-    c = kind + data
-    return struct.pack(">I", len(data)) + c + struct.pack(">I", zlib.crc32(c) & 0xFFFFFFFF)
-
-
-png = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", W, H, 8, 0, 0, 0, 0))
-png += chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b"")
-open("aisles.png", "wb").write(png)
+grey_png.write("aisles.png", img)

@@ -5,8 +5,7 @@ A 24 m x 16 m hall at 0.05 m per cell: outer walls with two doors, four rows of
 shelves, pillars, a fenced charging corner, an unmapped office (unknown cells) and
 a sprinkle of SLAM speckles. Deterministic: `python3 make_warehouse.py`."""
 import random
-import struct
-import zlib
+import grey_png
 
 RES = 0.05
 W, H = 480, 320
@@ -63,14 +62,4 @@ rng = random.Random(14)
 for _ in range(60):
     img[rng.randrange(H)][rng.randrange(W)] = OCC
 
-raw = b"".join(b"\x00" + bytes(row) for row in img)
-
-
-def chunk(kind, data):
-    c = kind + data
-    return struct.pack(">I", len(data)) + c + struct.pack(">I", zlib.crc32(c) & 0xFFFFFFFF)
-
-
-png = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", W, H, 8, 0, 0, 0, 0))
-png += chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b"")
-open("warehouse.png", "wb").write(png)
+grey_png.write("warehouse.png", img)
