@@ -58,7 +58,7 @@ fn the_resolved_aisles_plan_waits_goes_round_takes_other_poses_and_passes_the_ov
         planned.reposed.iter().map(|r| (r.robot.as_str(), r.other.as_str(), r.step)).collect();
     assert_eq!(reposed, [("west1", "east1", 3), ("east2", "west1", 10)]);
     assert_eq!(
-        report::meetings_line(&planned),
+        report::meetings_line(&planned, &report::check_overlaps(&planned, &m)),
         "Meetings: 5 waits (112.5 s), 1 detours (5.2 m longer), 2 goals re-posed; overlap check: 0 overlaps."
     );
     let found = overlaps(&planned.plan.steps, &planned.geo.disks(), &OverlapCheck::default()).unwrap();
@@ -134,5 +134,5 @@ fn robots_face_to_face_in_an_aisle_are_kept_apart_by_another_pose() {
     assert!(points[1][0] < 5.0, "{points:?}");
     let east1 = planned.report.steps[1].end.expect("east1's pose");
     assert!((east1.x - 5.5).abs() < 1e-6, "{east1:?}");
-    assert_eq!(planned.overlaps.as_ref().map(Vec::len), Ok(0));
+    assert_eq!(report::check_overlaps(&planned, &m).map(|o| o.len()), Ok(0));
 }

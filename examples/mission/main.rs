@@ -146,8 +146,9 @@ fn run(args: &Args, budget: &cli::Budget, console: &mut cli::Console) -> Result<
         console.line(report::meeting_warning(e, &mission))?;
     }
     if mission.world.robots().len() > 1 {
-        console.line(report::meetings_line(&planned))?;
-        for o in planned.overlaps.iter().flatten() {
+        let check = report::check_overlaps(&planned, &mission);
+        console.line(report::meetings_line(&planned, &check))?;
+        for o in check.iter().flatten() {
             console.line(report::overlap_line(o))?;
         }
     }

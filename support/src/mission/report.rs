@@ -184,9 +184,6 @@ pub struct Planned {
     /// Why robots still meet, if no wait could keep them apart (the plan's times then
     /// hold the waits made so far).
     pub meeting: Option<MeetError>,
-    /// What the independent meeting check ([`overlaps`]) found on the plan as scheduled:
-    /// every two robots whose disks overlap, and when (none when the resolution held).
-    pub overlaps: Result<Vec<OverlapReport>, OverlapError>,
     /// The goals given another pose to keep robots apart (already in the steps' motions).
     pub reposed: Vec<ReposeReport>,
 }
@@ -252,18 +249,6 @@ pub fn plan_with(
         Ok(done) => (done, None),
         Err(e) => (Default::default(), Some(e)),
     };
-    let objects = &mission.problem.objects;
-    let overlaps = overlaps(&optimised.plan.steps, &geo.disks(), &OverlapCheck::default()).map(|found| {
-        let name = |r: htn::Sym| objects.name(r).to_owned();
-        let of = |o: &htn::geometric::meet::Overlap| OverlapReport {
-            a: name(o.robots.0),
-            b: name(o.robots.1),
-            from: o.from,
-            to: o.to,
-            depth: o.depth,
-        };
-        found.iter().map(of).collect()
-    });
     let mut report = report(mission, &optimised.plan, &geo, start);
     report.waits = done.waits.iter().map(|w| wait_report(w, mission)).collect();
     report.detours = done.detours.iter().map(|d| detour_report(d, mission)).collect();
@@ -276,7 +261,6 @@ pub fn plan_with(
         stats: solution.stats,
         advice: optimised.advice,
         meeting,
-        overlaps,
         reposed,
     }))
 }
@@ -295,6 +279,23 @@ fn wait_report(w: &Wait, mission: &Mission) -> WaitReport {
 fn detour_report(d: &Detour, mission: &Mission) -> DetourReport {
     let (step, robot, other) = giving_way(mission, d.step, d.robot, d.other);
     DetourReport { step, robot, other, longer: d.longer }
+}
+
+/// What the independent meeting check ([`overlaps`]) finds on a planned mission as
+/// scheduled: every two robots whose disks overlap, and when (none when the resolution
+/// held). Apart from [`plan_with`], so that planning times leave it out.
+pub fn check_overlaps(planned: &Planned, mission: &Mission) -> Result<Vec<OverlapReport>, OverlapError> {
+    let objects = &mission.problem.objects;
+    let found = overlaps(&planned.plan.steps, &planned.geo.disks(), &OverlapCheck::default())?;
+    let name = |r: htn::Sym| objects.name(r).to_owned();
+    let of = |o: &htn::geometric::meet::Overlap| OverlapReport {
+        a: name(o.robots.0),
+        b: name(o.robots.1),
+        from: o.from,
+        to: o.to,
+        depth: o.depth,
+    };
+    Ok(found.iter().map(of).collect())
 }
 
 fn repose_report(r: &Repose, mission: &Mission) -> ReposeReport {
@@ -436,11 +437,11 @@ pub fn detour_line(d: &DetourReport) -> String {
 /// How the robots were kept apart, counted, and what the independent check found:
 /// `Meetings: W waits (S s), D detours (M m longer), P goals re-posed; overlap check: N
 /// overlaps.`
-pub fn meetings_line(planned: &Planned) -> String {
+pub fn meetings_line(planned: &Planned, check: &Result<Vec<OverlapReport>, OverlapError>) -> String {
     let report = &planned.report;
     let waited: f64 = report.waits.iter().map(|w| w.seconds).sum();
     let longer: f64 = report.detours.iter().map(|d| d.longer).sum();
-    let found = match &planned.overlaps {
+    let found = match check {
         Ok(found) => format!("{} overlaps", found.len()),
         Err(e) => format!("not run ({e})"),
     };
