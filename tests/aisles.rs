@@ -59,7 +59,7 @@ fn the_resolved_aisles_plan_waits_goes_round_takes_other_poses_and_passes_the_ov
     assert_eq!(reposed, [("west1", "east1", 3), ("east2", "west1", 10)]);
     assert_eq!(
         report::meetings_line(&planned, &report::check_overlaps(&planned, &m)),
-        "Meetings: 5 waits (112.5 s), 1 detours (5.2 m longer), 2 goals re-posed; overlap check: 0 overlaps."
+        "Meetings: 5 waits (112.5 s), 1 detour (5.2 m longer), 2 goals re-posed; overlap check: 0 overlaps."
     );
     let found = overlaps(&planned.plan.steps, &planned.geo.disks(), &OverlapCheck::default()).unwrap();
     assert!(found.is_empty(), "{found:?}");

@@ -436,23 +436,28 @@ pub fn detour_line(d: &DetourReport) -> String {
 
 /// How the robots were kept apart, counted, and what the independent check found:
 /// `Meetings: W waits (S s), D detours (M m longer), P goals re-posed; overlap check: N
-/// overlaps.`
+/// overlaps.` (`1 wait`, `1 detour`, `1 goal`, `1 overlap` for one)
 pub fn meetings_line(planned: &Planned, check: &Result<Vec<OverlapReport>, OverlapError>) -> String {
     let report = &planned.report;
     let waited: f64 = report.waits.iter().map(|w| w.seconds).sum();
     let longer: f64 = report.detours.iter().map(|d| d.longer).sum();
     let found = match check {
-        Ok(found) => format!("{} overlaps", found.len()),
+        Ok(found) => plural(found.len(), "overlap", "overlaps"),
         Err(e) => format!("not run ({e})"),
     };
     format!(
-        "Meetings: {} waits ({} s), {} detours ({} m longer), {} goals re-posed; overlap check: {found}.",
-        report.waits.len(),
+        "Meetings: {} ({} s), {} ({} m longer), {} re-posed; overlap check: {found}.",
+        plural(report.waits.len(), "wait", "waits"),
         crate::cli::fixed(waited, 1),
-        report.detours.len(),
+        plural(report.detours.len(), "detour", "detours"),
         crate::cli::fixed(longer, 1),
-        planned.reposed.len()
+        plural(planned.reposed.len(), "goal", "goals")
     )
+}
+
+/// `1 wait`, `2 waits`, `0 waits`.
+fn plural(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
 }
 
 /// The line saying a robot's goal took another pose: `r1 takes another pose in step 3,
