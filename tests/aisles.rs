@@ -136,3 +136,31 @@ fn robots_face_to_face_in_an_aisle_are_kept_apart_by_another_pose() {
     assert!((east1.x - 5.5).abs() < 1e-6, "{east1:?}");
     assert_eq!(report::check_overlaps(&planned, &m).map(|o| o.len()), Ok(0));
 }
+
+/// The mission example's lines name the robots (a `Blocked` error holds symbols) and
+/// count in the singular for one.
+#[test]
+fn the_report_lines_name_the_robots_and_count_in_the_singular_for_one() {
+    let m = aisles();
+    let sym = |n: &str| m.problem.objects.get(n).expect("a robot of the mission");
+    let blocked = htn::geometric::meet::MeetError::Blocked { a: sym("west1"), b: sym("east1"), time: 6.04 };
+    assert_eq!(
+        report::meeting_warning(&blocked, &m),
+        "Warning: robots west1 and east1 meet at 6.0 s: neither can wait the other out, go round or take another pose; the plan shown lets them meet."
+    );
+    let geo = GeometricPlanner::new(m.geo_planner(), &m.problem).unwrap();
+    let mut planned = report::plan_with(&m, geo, SearchConfig::first_plan()).unwrap().expect("a plan");
+    planned.report.waits.truncate(1);
+    planned.reposed.truncate(1);
+    let one =
+        report::OverlapReport { a: "west1".into(), b: "east1".into(), from: 16.0, to: 17.3, depth: 0.6 };
+    assert_eq!(
+        report::meetings_line(&planned, &Ok(vec![one.clone()])),
+        "Meetings: 1 wait (21.3 s), 1 detour (5.2 m longer), 1 goal re-posed; overlap check: 1 overlap."
+    );
+    assert_eq!(report::overlap_line(&one), "west1 and east1 overlap from 16.0 s to 17.3 s (up to 0.60 m).");
+    assert_eq!(
+        report::repose_line(&planned.reposed[0]),
+        "west1 takes another pose in step 3, clear of east1 (2.0 m from the first)."
+    );
+}
