@@ -11,6 +11,24 @@ use htn::{Planner, SearchConfig};
 use htn_support::mission::domain::DOMAIN;
 use htn_support::mission::{file, report};
 
+/// The aisles mission with robots' starts replaced (`from`, `to`) and its own tasks
+/// (robot, place), planned and resolved.
+fn variant(starts: &[(&str, &str)], tasks: &[(&str, &str)]) -> (file::Mission, report::Planned) {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/mission");
+    let mut text = std::fs::read_to_string(dir.join("aisles.toml")).unwrap();
+    for (from, to) in starts {
+        text = text.replace(&format!("position = {from}"), &format!("position = {to}"));
+    }
+    let head = &text[..text.find("tasks = [").unwrap()];
+    let tasks: Vec<String> = tasks.iter().map(|(r, p)| format!("[\"sample\", \"{r}\", \"{p}\"]")).collect();
+    let text = format!("{head}tasks = [{}]\n", tasks.join(", "));
+    let m =
+        file::parse_from(&text, &dir.join("variant.toml").display().to_string()).expect("a valid mission");
+    let geo = GeometricPlanner::new(m.geo_planner(), &m.problem).unwrap();
+    let planned = report::plan_with(&m, geo, SearchConfig::first_plan()).unwrap().expect("a plan");
+    (m, planned)
+}
+
 fn aisles() -> file::Mission {
     file::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/mission/aisles.toml"))
         .expect("a valid mission file")
@@ -163,4 +181,34 @@ fn the_report_lines_name_the_robots_and_count_in_the_singular_for_one() {
         report::repose_line(&planned.reposed[0]),
         "west1 takes another pose in step 3, clear of east1 (2.0 m from the first)."
     );
+}
+
+/// East2 ends at a3_east's pose from the west (x 10.5 m) and stands there for good;
+/// west2, bound for a3_east too, takes another pose from the aisle's east end (12.5 m),
+/// first clear of east1 (in aisle 1 as west2 sets off), then of east1 and east2 both: a
+/// world with two robots' disks in it (which the world refused, two obstacles of one
+/// name, before).
+#[test]
+fn a_goal_where_another_robot_stands_for_good_takes_another_pose_clear_of_two_robots() {
+    let (m, planned) = variant(
+        &[],
+        &[
+            ("east1", "a1_mid_west"),
+            ("east2", "a3_west"),
+            ("west2", "a1_mid_west"),
+            ("west1", "a1_west"),
+            ("east2", "a3_east"),
+            ("east1", "a1_west"),
+            ("west2", "a3_east"),
+        ],
+    );
+    assert!(planned.meeting.is_none(), "{:?}", planned.meeting);
+    let reposed: Vec<(&str, &str, usize)> =
+        planned.reposed.iter().map(|r| (r.robot.as_str(), r.other.as_str(), r.step)).collect();
+    assert_eq!(reposed, [("west2", "east1", 7), ("west2", "east2", 7)]);
+    let end = planned.report.steps[6].end.expect("west2's pose");
+    assert!((end.x - 12.5).abs() < 0.05, "{end:?}");
+    let east2 = planned.report.steps[4].end.expect("east2's pose");
+    assert!((east2.x - 10.5).abs() < 1e-6, "{east2:?}");
+    assert_eq!(report::check_overlaps(&planned, &m).map(|o| o.len()), Ok(0));
 }

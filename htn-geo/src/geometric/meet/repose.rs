@@ -37,7 +37,7 @@ pub(super) fn blocked_world(
     let mut spec = geo.geo.world().spec().clone();
     spec.robots.retain(|r| r.name == name);
     spec.robots.first_mut()?.start.pose.position = from;
-    for &(c, r) in blockers {
+    for (k, &(c, r)) in blockers.iter().enumerate() {
         let out = r / (std::f64::consts::PI / 8.0).cos();
         let vertices = (0..8)
             .map(|i| {
@@ -45,7 +45,8 @@ pub(super) fn blocked_world(
                 c + Vector2::new(a.cos(), a.sin()) * out
             })
             .collect();
-        spec.obstacles.push(Obstacle { name: Some("a robot standing".to_owned()), vertices });
+        // Each its own name: a world refuses two obstacles of one name.
+        spec.obstacles.push(Obstacle { name: Some(format!("a robot standing ({})", k + 1)), vertices });
     }
     World::new(spec).ok()
 }
