@@ -37,7 +37,7 @@ use nalgebra::Point2;
 use super::{GeometricPlanner, Trajectory};
 pub use check::{Overlap, OverlapCheck, OverlapError, overlaps};
 pub use repose::Repose;
-pub use resolve::{Detour, MeetConfig, MeetError, Resolution, Wait, resolve};
+pub use resolve::{Detour, MeetConfig, MeetError, Resolution, Wait, resolve, resolve_into};
 
 /// A robot as the meeting check sees it: a disk that starts somewhere.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -6,7 +6,8 @@ use std::fmt::Write as _;
 use geo_planner::vehicle::{Segment, samples};
 use geo_planner::{GeoPlanner, RobotState};
 use htn::geometric::meet::{
-    Detour, MeetConfig, MeetError, OverlapCheck, OverlapError, Repose, Wait, overlaps, resolve,
+    Detour, MeetConfig, MeetError, OverlapCheck, OverlapError, Repose, Resolution, Wait, overlaps,
+    resolve_into,
 };
 use htn::geometric::{GeometricPlanner, Poses, Trajectory};
 use htn::optimise::swap_adjacent;
@@ -245,10 +246,9 @@ pub fn plan_with(
     // Robots that would meet wait for each other (the schedule ignores where they are).
     let meet = MeetConfig { separation, ..MeetConfig::default() };
     let mut state = mission.problem.state.clone();
-    let (done, meeting) = match resolve(&mut optimised.plan.steps, &geo, &mut state, &meet) {
-        Ok(done) => (done, None),
-        Err(e) => (Default::default(), Some(e)),
-    };
+    // On an error the steps keep the waits made so far, and the report lists them.
+    let mut done = Resolution::default();
+    let meeting = resolve_into(&mut optimised.plan.steps, &geo, &mut state, &meet, &mut done).err();
     let mut report = report(mission, &optimised.plan, &geo, start);
     report.waits = done.waits.iter().map(|w| wait_report(w, mission)).collect();
     report.detours = done.detours.iter().map(|d| detour_report(d, mission)).collect();

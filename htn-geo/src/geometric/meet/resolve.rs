@@ -107,13 +107,27 @@ impl Default for MeetConfig {
 /// plan from `state` (the plan's initial state) and goes on until no two disks meet.
 /// `geo` is the planner the plan's motions came from (its robots and world). Returns
 /// what was done; `steps` keep their new motions, starts and ends. On an error the steps
-/// keep what was done so far.
+/// keep what was done so far ([`resolve_into`] says what that was).
 pub fn resolve(
     steps: &mut [Step<Trajectory>],
     geo: &GeometricPlanner,
     state: &mut State,
     config: &MeetConfig,
 ) -> Result<Resolution, MeetError> {
+    let mut done = Resolution::default();
+    resolve_into(steps, geo, state, config, &mut done)?;
+    Ok(done)
+}
+
+/// [`resolve`], what was done added to `done` (start it empty) as it is done, so that on an error it
+/// says what the steps hold (the waits, detours and other poses made before).
+pub fn resolve_into(
+    steps: &mut [Step<Trajectory>],
+    geo: &GeometricPlanner,
+    state: &mut State,
+    config: &MeetConfig,
+    done: &mut Resolution,
+) -> Result<(), MeetError> {
     let disks = geo.disks();
     let smallest = disks.iter().map(|d| d.radius).fold(f64::INFINITY, f64::min);
     let margin = if smallest.is_finite() { config.margin.max(1e-6) * smallest } else { 0.0 };
@@ -122,7 +136,6 @@ pub fn resolve(
     // Another pose replays the plan from its initial state.
     let initial = state.clone();
     let mut not_before: Vec<f64> = steps.iter().map(|s| s.start).collect();
-    let mut done = Resolution::default();
     // Per step, the robots (and where) its approach was replanned around: a detour
     // avoids them all.
     let mut around: Vec<Vec<(usize, Point2<f64>)>> = vec![Vec::new(); steps.len()];
@@ -221,7 +234,12 @@ pub fn resolve(
                     tracks.stop_after(other, c.time),
                     tracks.position(other, tracks.horizon()),
                 ];
-                stands.into_iter().find_map(|at| {
+                // Round a place already avoided, the same pose comes back: a circle.
+                let fresh: Vec<Point2<f64>> = stands
+                    .into_iter()
+                    .filter(|&at| !around[step].iter().any(|&(o, p)| o == other && (p - at).norm() < 1e-6))
+                    .collect();
+                fresh.into_iter().find_map(|at| {
                     let blockers: Vec<(Point2<f64>, f64)> = around[step]
                         .iter()
                         .chain([&(other, at)])
@@ -269,7 +287,7 @@ pub fn resolve(
             tracks = Tracks::new(steps, &disks);
         }
     }
-    Ok(done)
+    Ok(())
 }
 
 /// Replans `step`'s approach around disks standing at `blockers` (centre, radius): the
