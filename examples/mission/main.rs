@@ -139,8 +139,18 @@ fn run(args: &Args, budget: &cli::Budget, console: &mut cli::Console) -> Result<
     for d in &planned.report.detours {
         console.line(report::detour_line(d))?;
     }
+    for r in &planned.reposed {
+        console.line(report::repose_line(r))?;
+    }
     if let Some(e) = &planned.meeting {
-        console.line(format_args!("Warning: {e}; the plan shown lets them meet."))?;
+        console.line(report::meeting_warning(e, &mission))?;
+    }
+    if mission.world.robots().len() > 1 {
+        let check = report::check_overlaps(&planned, &mission);
+        console.line(report::meetings_line(&planned, &check))?;
+        for o in check.iter().flatten() {
+            console.line(report::overlap_line(o))?;
+        }
     }
     console.line(format_args!("\n{}", report::stats_line(&planned.stats)))?;
     if args.compare_holonomic {
