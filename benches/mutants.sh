@@ -84,9 +84,9 @@ FILES[protocol]="htn-serve/src/protocol/*.rs htn-serve/src/session.rs htn-serve/
 TESTS[protocol]="htn-serve"
 ARGS[protocol]=""
 # Robots meeting along the schedule: waits, detours (tests/meet.rs' properties and cases).
-FILES[meet]="htn-geo/src/geometric/meet.rs htn-geo/src/geometric/meet/resolve.rs"
+FILES[meet]="htn-geo/src/geometric/meet.rs htn-geo/src/geometric/meet/resolve.rs htn-geo/src/geometric/meet/repose.rs htn-geo/src/geometric/meet/check.rs"
 TESTS[meet]="htn-geo htn"
-ARGS[meet]="--lib --test meet --test figures_mission"
+ARGS[meet]="--lib --test meet --test aisles --test figures_mission"
 # Graphs carried over to a changed world (geo-planner's unit tests and doctests).
 FILES[graphs]="geo-planner/src/visibility/extend.rs geo-planner/src/planner/mod.rs"
 TESTS[graphs]="geo-planner"
