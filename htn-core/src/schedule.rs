@@ -540,9 +540,9 @@ pub fn dependents<Path: Clone>(
     let mut out = vec![Vec::new(); n];
     for i in 0..n {
         let (timelines_before, state_before) = (timeline.checkpoint(), state.checkpoint());
-        for k in i..n {
+        for (k, step) in probe.iter_mut().enumerate().skip(i) {
             let at = if k == i { steps[i].start + delay } else { release(k) };
-            scratch.place_applied(&mut timeline, &mut probe[k], &mut effects, state, at);
+            scratch.place_applied(&mut timeline, step, &mut effects, state, at);
         }
         out[i] = (i + 1..n).filter(|&j| probe[j].start > steps[j].start + delay / 2.0).collect();
         timeline.undo_to(timelines_before);
