@@ -3,6 +3,7 @@
 //! between them that stay in free space. Start and goal points are joined per query.
 
 mod extend;
+mod matrix;
 
 use crate::cspace::{CSpace, OnCSpace, built};
 use crate::error::WorldError;

@@ -32,4 +32,4 @@ mod moves;
 mod routes;
 
 pub use instance::{Instance, InstanceError};
-pub use routes::{Limits, Routes, allocate, regret_insertion};
+pub use routes::{Limits, Routes, allocate, improve, regret_insertion};

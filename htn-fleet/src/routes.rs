@@ -156,7 +156,23 @@ pub(crate) fn best_place(instance: &Instance, robot: usize, route: &[usize], v: 
 /// deterministic for a seed when the time limit is not what stops it.
 pub fn allocate(instance: &Instance, limits: &Limits) -> Routes {
     let deadline = Instant::now() + limits.time;
-    let mut best = regret_insertion(instance);
+    improve_until(instance, regret_insertion(instance), limits, deadline)
+}
+
+/// [`allocate`]'s improvement from `routes` (one route per robot, each task once, as
+/// [`regret_insertion`] or an earlier [`improve`] gives): the local search, then rounds
+/// of large neighbourhood search, within `limits`; never worse than `routes` in the
+/// leximax order. An anytime caller plans from a first allocation at once and improves
+/// it while that plan is checked.
+pub fn improve(instance: &Instance, routes: Routes, limits: &Limits) -> Routes {
+    improve_until(instance, routes, limits, Instant::now() + limits.time)
+}
+
+fn improve_until(instance: &Instance, routes: Routes, limits: &Limits, deadline: Instant) -> Routes {
+    let mut best = routes;
+    if best.routes.len() != instance.depots.len() {
+        return best;
+    }
     descend(instance, &mut best, limits, deadline);
     let n = instance.tasks.len();
     if n < 2 || instance.depots.len() < 2 {

@@ -62,6 +62,11 @@ impl<P: PathPlanner> Search<'_, P> {
             candidates.sort_by_key(|route| !primitive(route));
             return;
         }
+        // Following an allocation, the candidates are the heads of robots' routes, in
+        // any order: ranking them would ask every robot's distance to each of them.
+        if self.config.allocation.is_some() {
+            return;
+        }
         // Nearest first among the first `rank_limit` candidates (a window over the list,
         // bounding the information requests per node); the others follow in list order.
         // A candidate's key is the nearest binding of its first applicable decomposition.

@@ -379,9 +379,12 @@ impl<P: PathPlanner> Search<'_, P> {
                     let bindings = &self.lanes.bindings;
                     if by_descent {
                         // Ordered above (an empty order: all of them, in their own).
-                    } else if let Some(order_by) =
-                        d.order_by.filter(|_| bindings.len() > 1 && self.config.order.advice)
+                    } else if let Some(order_by) = d
+                        .order_by
+                        .filter(|_| bindings.len() > 1 && self.config.order.advice && assigned.is_none())
                     {
+                        // (An assigned task's order is the allocation's, below: measuring
+                        // every robot's distance to it would cost a request per robot.)
                         // Nearest first; a binding whose hint is unreachable is pruned.
                         // Minimising makespan, the bindings are then probed for when each
                         // would be done (nearest first breaks ties): the nearest robot may
@@ -400,7 +403,9 @@ impl<P: PathPlanner> Search<'_, P> {
                         nearest_first(&mut keyed);
                         self.lanes.order.extend(keyed.into_iter().map(|(_, i)| i));
                         ordered = true;
-                    } else if let Some(timeline) = self.timeline.as_ref().filter(|_| bindings.len() > 1) {
+                    } else if let Some(timeline) =
+                        self.timeline.as_ref().filter(|_| bindings.len() > 1 && assigned.is_none())
+                    {
                         // Minimising makespan: the least busy robot first (allocation), and,
                         // when the task heads the agenda, each binding probed for when it
                         // would be done before the first is tried.

@@ -25,13 +25,16 @@ htn::domain! {
         sampled(Objective),
         /// The seed's `a_image_synthetique`.
         swept(Rover, Zone),
+        /// A rover that takes point visits (a fleet's tasks).
+        on_duty(Rover),
+        visited(Objective),
     },
     functions: {
         /// A rover's charge: what goal selection budgets (`[mission.budget] energy`);
         /// motions spend `energy_per_metre`, photos and samples their own.
         energy(Rover),
     },
-    tasks: [photo, sample, calibrate, sweep, photo_at, sample_at, sweep_zone, survey_at],
+    tasks: [photo, sample, calibrate, sweep, visit, photo_at, sample_at, sweep_zone, survey_at, visit_at],
 }
 
 htn::operator! {
@@ -75,7 +78,19 @@ htn::operator! {
         behaviour: [duration(10.0 s), constant(r.heading), constant(r.speed)],
         add: [swept(r, z)],
     }
+
+    /// A point visit (a fleet's task): drive onto `o`, then serve it standing there for
+    /// [`SERVICE`] seconds.
+    pub visit(r: Rover, o: Objective) {
+        pre: [on_duty(r)],
+        attitude: [reach(r, o)],
+        add: [visited(o)],
+        duration: 5,
+    }
 }
+
+/// Seconds a [`visit`] serves its place (its operator's `duration:`).
+pub const SERVICE: f64 = 5.0;
 
 htn::method! {
     /// A photograph of `o` by the nearest rover with a camera.
@@ -117,5 +132,15 @@ htn::method! {
     /// so that a plan's tree has a level between its goals and its steps.
     pub survey_at(o: Objective) {
         photo_then_sample: { pre: [], tasks: [photo_at(o), sample_at(o)] },
+    }
+
+    /// A point visit of `o` by the nearest rover on duty.
+    pub visit_at(o: Objective) {
+        done: { pre: [visited(o)], tasks: [] },
+        nearest_on_duty: {
+            pre: [on_duty(r)],
+            order_by: distance(r.pos, o.pos),
+            tasks: [visit(r, o)],
+        },
     }
 }

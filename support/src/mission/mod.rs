@@ -8,6 +8,7 @@ pub mod compare;
 pub mod domain;
 pub mod file;
 pub mod fleet;
+pub mod fleet_export;
 pub mod fleet_mission;
 pub mod gantt;
 pub mod map;

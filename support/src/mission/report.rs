@@ -199,6 +199,18 @@ pub fn plan_with(
     geo: GeometricPlanner,
     config: SearchConfig,
 ) -> anyhow::Result<Result<Planned, Box<Failure>>> {
+    plan_advised(mission, geo, config, true)
+}
+
+/// [`plan_with`], without the optimisation advice after the search when `advice` is
+/// false (a plan that follows an allocation keeps its routes' order; the advice asks
+/// the path planner for every pair of neighbouring steps).
+pub fn plan_advised(
+    mission: &Mission,
+    geo: GeometricPlanner,
+    config: SearchConfig,
+    advice: bool,
+) -> anyhow::Result<Result<Planned, Box<Failure>>> {
     let start = geo.initial();
     let separation = config.output.separation;
     let mut planner =
@@ -208,7 +220,11 @@ pub fn plan_with(
         Err(failure) => return Ok(Err(Box::new(failure))),
     };
     // Optimisation advice: exchanges of neighbouring actions that shorten the motion.
-    let mut optimised = swap_adjacent(&mut planner.path_planner, &mission.problem, &solution.plan, &start, 5);
+    let mut optimised = if advice {
+        swap_adjacent(&mut planner.path_planner, &mission.problem, &solution.plan, &start, 5)
+    } else {
+        htn::optimise::Optimised { plan: solution.plan.clone(), advice: Vec::new() }
+    };
     let Logged { inner: geo, log, .. } = planner.path_planner;
     // Robots that would meet wait for each other (the schedule ignores where they are).
     let meet = MeetConfig { separation, ..MeetConfig::default() };
