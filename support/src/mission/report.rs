@@ -221,7 +221,7 @@ pub fn plan_advised(
     };
     // Optimisation advice: exchanges of neighbouring actions that shorten the motion.
     let mut optimised = if advice {
-        swap_adjacent(&mut planner.path_planner, &mission.problem, &solution.plan, &start, 5)
+        swap_adjacent(&mut planner.path_planner, &mission.problem, &solution.plan, &start, (5, separation))
     } else {
         htn::optimise::Optimised { plan: solution.plan.clone(), advice: Vec::new() }
     };
