@@ -5,7 +5,10 @@ use std::fmt::Write as _;
 
 use geo_planner::vehicle::{Segment, samples};
 use geo_planner::{GeoPlanner, RobotState};
-use htn::geometric::meet::{Detour, MeetConfig, MeetError, Wait, resolve};
+use htn::geometric::meet::{
+    Detour, MeetConfig, MeetError, OverlapCheck, OverlapError, Repose, Resolution, Wait, overlaps,
+    resolve_into,
+};
 use htn::geometric::{GeometricPlanner, Poses, Trajectory};
 use htn::optimise::swap_adjacent;
 use htn::{Failure, Logged, MessageLog, Plan, Planner, SearchConfig};
@@ -182,6 +185,36 @@ pub struct Planned {
     /// Why robots still meet, if no wait could keep them apart (the plan's times then
     /// hold the waits made so far).
     pub meeting: Option<MeetError>,
+    /// The goals given another pose to keep robots apart (already in the steps' motions).
+    pub reposed: Vec<ReposeReport>,
+}
+
+/// A robot's goal given another pose, round another robot.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReposeReport {
+    /// The 1-based step re-posed.
+    pub step: usize,
+    /// The robot that takes another pose.
+    pub robot: String,
+    /// The robot it keeps clear of.
+    pub other: String,
+    /// How far the new pose is from the old one, m.
+    pub moved: f64,
+}
+
+/// Two robots' disks overlapping in the plan, as the independent check saw it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OverlapReport {
+    /// One robot.
+    pub a: String,
+    /// The other.
+    pub b: String,
+    /// From when, s.
+    pub from: f64,
+    /// Until when, s.
+    pub to: f64,
+    /// How deep at most, m.
+    pub depth: f64,
 }
 
 /// Plans a mission: interleaved coupling, nearest tasks first. The outer error says the
@@ -229,13 +262,13 @@ pub fn plan_advised(
     // Robots that would meet wait for each other (the schedule ignores where they are).
     let meet = MeetConfig { separation, ..MeetConfig::default() };
     let mut state = mission.problem.state.clone();
-    let (done, meeting) = match resolve(&mut optimised.plan.steps, &geo, &mut state, &meet) {
-        Ok(done) => (done, None),
-        Err(e) => (Default::default(), Some(e)),
-    };
+    // On an error the steps keep the waits made so far, and the report lists them.
+    let mut done = Resolution::default();
+    let meeting = resolve_into(&mut optimised.plan.steps, &geo, &mut state, &meet, &mut done).err();
     let mut report = report(mission, &optimised.plan, &geo, start);
     report.waits = done.waits.iter().map(|w| wait_report(w, mission)).collect();
     report.detours = done.detours.iter().map(|d| detour_report(d, mission)).collect();
+    let reposed = done.reposed.iter().map(|r| repose_report(r, mission)).collect();
     Ok(Ok(Planned {
         plan: optimised.plan,
         report,
@@ -244,6 +277,7 @@ pub fn plan_advised(
         stats: solution.stats,
         advice: optimised.advice,
         meeting,
+        reposed,
     }))
 }
 
@@ -261,6 +295,28 @@ fn wait_report(w: &Wait, mission: &Mission) -> WaitReport {
 fn detour_report(d: &Detour, mission: &Mission) -> DetourReport {
     let (step, robot, other) = giving_way(mission, d.step, d.robot, d.other);
     DetourReport { step, robot, other, longer: d.longer }
+}
+
+/// What the independent meeting check ([`overlaps`]) finds on a planned mission as
+/// scheduled: every two robots whose disks overlap, and when (none when the resolution
+/// held). Apart from [`plan_with`], so that planning times leave it out.
+pub fn check_overlaps(planned: &Planned, mission: &Mission) -> Result<Vec<OverlapReport>, OverlapError> {
+    let objects = &mission.problem.objects;
+    let found = overlaps(&planned.plan.steps, &planned.geo.disks(), &OverlapCheck::default())?;
+    let name = |r: htn::Sym| objects.name(r).to_owned();
+    let of = |o: &htn::geometric::meet::Overlap| OverlapReport {
+        a: name(o.robots.0),
+        b: name(o.robots.1),
+        from: o.from,
+        to: o.to,
+        depth: o.depth,
+    };
+    Ok(found.iter().map(of).collect())
+}
+
+fn repose_report(r: &Repose, mission: &Mission) -> ReposeReport {
+    let (step, robot, other) = giving_way(mission, r.step, r.robot, r.other);
+    ReposeReport { step, robot, other, moved: r.moved }
 }
 
 fn motion(t: &htn::Motion<Trajectory>) -> MotionReport {
@@ -391,6 +447,73 @@ pub fn detour_line(d: &DetourReport) -> String {
         d.other,
         d.step,
         crate::cli::fixed(d.longer, 1)
+    )
+}
+
+/// How the robots were kept apart, counted, and what the independent check found:
+/// `Meetings: W waits (S s), D detours (M m longer), P goals re-posed; overlap check: N
+/// overlaps.` (`1 wait`, `1 detour`, `1 goal`, `1 overlap` for one)
+pub fn meetings_line(planned: &Planned, check: &Result<Vec<OverlapReport>, OverlapError>) -> String {
+    let report = &planned.report;
+    let waited: f64 = report.waits.iter().map(|w| w.seconds).sum();
+    let longer: f64 = report.detours.iter().map(|d| d.longer).sum();
+    let found = match check {
+        Ok(found) => plural(found.len(), "overlap", "overlaps"),
+        Err(e) => format!("not run ({e})"),
+    };
+    format!(
+        "Meetings: {} ({} s), {} ({} m longer), {} re-posed; overlap check: {found}.",
+        plural(report.waits.len(), "wait", "waits"),
+        crate::cli::fixed(waited, 1),
+        plural(report.detours.len(), "detour", "detours"),
+        crate::cli::fixed(longer, 1),
+        plural(planned.reposed.len(), "goal", "goals")
+    )
+}
+
+/// `1 wait`, `2 waits`, `0 waits`.
+fn plural(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
+/// The line saying a robot's goal took another pose: `r1 takes another pose in step 3,
+/// clear of r2 (1.5 m from the first).`
+pub fn repose_line(r: &ReposeReport) -> String {
+    format!(
+        "{} takes another pose in step {}, clear of {} ({} m from the first).",
+        r.robot,
+        r.step,
+        r.other,
+        crate::cli::fixed(r.moved, 1)
+    )
+}
+
+/// The warning that robots still meet, the robots named: `Warning: robots r1 and r2
+/// meet at 6.0 s: ...; the plan shown lets them meet.`
+pub fn meeting_warning(e: &MeetError, mission: &Mission) -> String {
+    let objects = &mission.problem.objects;
+    let why = match e {
+        MeetError::Blocked { a, b, time } => format!(
+            "robots {} and {} meet at {} s: neither can wait the other out, go round or take another pose",
+            objects.name(*a),
+            objects.name(*b),
+            crate::cli::fixed(*time, 1)
+        ),
+        other => other.to_string(),
+    };
+    format!("Warning: {why}; the plan shown lets them meet.")
+}
+
+/// The line saying two robots overlap: `r1 and r2 overlap from 3.0 s to 4.5 s (up to
+/// 0.20 m).`
+pub fn overlap_line(o: &OverlapReport) -> String {
+    format!(
+        "{} and {} overlap from {} s to {} s (up to {} m).",
+        o.a,
+        o.b,
+        crate::cli::fixed(o.from, 1),
+        crate::cli::fixed(o.to, 1),
+        crate::cli::fixed(o.depth, 2)
     )
 }
 
