@@ -25,14 +25,16 @@
 //!
 //! A Markdown table prints one row per mission (planning time to the final plan), then
 //! one line per mission: `fleet: N robots, M tasks, makespan X s, first plan Y ms,
-//! final Z ms, overlaps K`, where K is the number of robot pairs whose disks overlap at
-//! some time of the final plan, checked by sampling every robot along its motions.
+//! final Z ms, overlaps K`, where K is the number of times two robots' disks overlap in
+//! the final plan, found by the independent meeting check
+//! (`htn_support::mission::report::check_overlaps`: every pair of robots sampled along
+//! time), after the clock.
 //! `--export DIR` (point visits, one mission) writes `DIR/instance.json` and
 //! `DIR/ours.json` (see `htn_support::mission::fleet_export`); `--out DIR` each
 //! mission's plan as `mission-N.json`.
 
 use htn_support::mission::allocate::{self, Measured};
-use htn_support::mission::fleet::{FleetFigures, overlaps};
+use htn_support::mission::fleet::FleetFigures;
 use htn_support::mission::fleet_mission::{self, Tasks};
 use htn_support::mission::report::{self, Planned};
 use htn_support::mission::{file, fleet_export};
@@ -142,9 +144,9 @@ fn main() -> Result<()> {
     for &n in &args.robots {
         let kind = if args.point_visits { Tasks::PointVisits } else { Tasks::Survey };
         let text = fleet_mission::generated_with(n, args.seed, kind)?;
-        let mission = file::parse_from(&text, &format!("<{n} generated robots>"))?;
+        let mut mission = file::parse_from(&text, &format!("<{n} generated robots>"))?;
         let outcome = match args.allocation {
-            Allocator::Fleet => by_fleet(&args, mission, n)?,
+            Allocator::Fleet => by_fleet(&args, &mut mission, n)?,
             Allocator::Search => by_search(&args, &mission, n)?,
         };
         let Outcome { planned, tasks, first, last, measured } = outcome;
@@ -153,12 +155,16 @@ fn main() -> Result<()> {
         }
         let r = &planned.report;
         println!("{}", FleetFigures::of(r).row(n, tasks, last));
+        // The independent meeting check, after the clock: every pair of robots sampled
+        // along time.
+        let met = report::check_overlaps(&planned, &mission)
+            .with_context(|| format!("{n} robots: checking the plan for overlapping robots"))?;
         lines.push(format!(
             "fleet: {n} robots, {tasks} tasks, makespan {} s, first plan {} ms, final {} ms, overlaps {}",
             htn_support::cli::fixed(r.totals.makespan, 1),
             first.as_millis(),
             last.as_millis(),
-            overlaps(&planned.plan.steps, &planned.geo)
+            met.len()
         ));
         if let (Some(dir), Some(measured)) = (&args.export, &measured) {
             fleet_export::write(dir, measured, &planned.plan)?;
@@ -193,16 +199,16 @@ fn follow(
 }
 
 /// `--allocation fleet`: measure, allocate, plan; improve the allocation, plan again.
-fn by_fleet(args: &Args, mut mission: file::Mission, n: usize) -> Result<Outcome> {
+fn by_fleet(args: &Args, mission: &mut file::Mission, n: usize) -> Result<Outcome> {
     let tasks = mission.problem.tasks.tasks().len();
     let started = Instant::now();
     let planner = mission.geo_planner();
-    let measured = allocate::measure(&mission, &planner)?;
+    let measured = allocate::measure(mission, &planner)?;
     let instance = &measured.instance;
     let quick = Limits { time: FIRST_ALLOCATION, rounds: 0, ..Limits::default() };
     let routes = htn::fleet::allocate(instance, &quick);
     let geo = GeometricPlanner::new(planner, &mission.problem)?;
-    let first_plan = follow(&mut mission, &measured, &routes, geo, n)?;
+    let first_plan = follow(mission, &measured, &routes, geo, n)?;
     let first = started.elapsed();
     // What the anytime result is measured against (the benches' script reads it).
     eprintln!("first plan makespan {} s", htn_support::cli::fixed(first_plan.report.totals.makespan, 1));
@@ -220,14 +226,14 @@ fn by_fleet(args: &Args, mut mission: file::Mission, n: usize) -> Result<Outcome
     // The path planner's graphs and answers serve the second plan too.
     let first_makespan = first_plan.report.totals.makespan;
     let Planned { geo, .. } = first_plan;
-    let second = follow(&mut mission, &measured, &better, geo, n)?;
+    let second = follow(mission, &measured, &better, geo, n)?;
     // The better plan of the two (the allocation's times are shortest paths to the
     // places; the plan's are its real motions, to a pose 3 to 8 m away for a
     // photograph, and its waits): the first one planned again when it was better.
     let planned = if second.report.totals.makespan <= first_makespan {
         second
     } else {
-        follow(&mut mission, &measured, &routes, second.geo, n)?
+        follow(mission, &measured, &routes, second.geo, n)?
     };
     Ok(Outcome { planned, tasks, first, last: started.elapsed(), measured: Some(measured) })
 }
