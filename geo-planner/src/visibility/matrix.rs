@@ -4,14 +4,11 @@
 //! vertex); here each point is joined once, and each pair costs a look at the target's
 //! own links plus, when the straight segment could be shorter, one segment cast.
 
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
-
 use nalgebra::Point2;
 
 use super::VisibilityGraph;
 use crate::geom::to_vec;
-use crate::shortest_path::Cost;
+use crate::shortest_path::ShortestPathTree;
 
 impl VisibilityGraph {
     /// `d[i][j]`: the length of the shortest collision-free path from `points[i]` to
@@ -28,7 +25,7 @@ impl VisibilityGraph {
             if !free[i] {
                 return vec![f64::INFINITY; points.len()];
             }
-            let dist = self.dijkstra(&links[i]);
+            let dist = ShortestPathTree::build(points[i], &links[i], &self.adj).dist;
             (0..points.len())
                 .map(|j| {
                     if !free[j] {
@@ -71,32 +68,6 @@ impl VisibilityGraph {
             }
         });
         rows
-    }
-
-    /// Distances from a source joined to the graph by `links` to every vertex
-    /// (`INFINITY` where unreached).
-    fn dijkstra(&self, links: &[(u32, f64)]) -> Vec<f64> {
-        let mut dist = vec![f64::INFINITY; self.node_count()];
-        let mut heap = BinaryHeap::new();
-        for &(v, d) in links {
-            if d < dist[v as usize] {
-                dist[v as usize] = d;
-                heap.push(Reverse((Cost(d), v)));
-            }
-        }
-        while let Some(Reverse((Cost(d), v))) = heap.pop() {
-            if d > dist[v as usize] {
-                continue;
-            }
-            for &(w, e) in &self.adj[v as usize] {
-                let nd = d + e;
-                if nd < dist[w as usize] {
-                    dist[w as usize] = nd;
-                    heap.push(Reverse((Cost(nd), w)));
-                }
-            }
-        }
-        dist
     }
 }
 
