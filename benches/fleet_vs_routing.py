@@ -192,8 +192,8 @@ def svg(rows, path):
         ("OR-Tools 60 s: within 1 % of its best", "ort60_within", "#17becf"),
         ("OR-Tools 60 s: limit", "ort60_s", "#1f77b4"),
     ]
-    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height + 90}" font-family="sans-serif" font-size="12">']
-    out.append(f'<rect width="{width}" height="{height + 90}" fill="white"/>')
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height + 110}" font-family="sans-serif" font-size="12">']
+    out.append(f'<rect width="{width}" height="{height + 110}" fill="white"/>')
 
     def mean(n, key):
         vals = [r[key] for r in rows if r["robots"] == n and not math.isnan(r[key])]
