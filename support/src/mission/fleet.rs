@@ -67,6 +67,24 @@ mod tests {
     use super::*;
     use crate::mission::report::{PlanReport, StepReport, StepTime, Totals, WaitReport};
 
+    fn step(step: usize, robot: &str, start: f64, end: f64) -> StepReport {
+        StepReport {
+            step,
+            action: "photo".into(),
+            args: vec![robot.into()],
+            robot: Some(robot.into()),
+            start: None,
+            approach: None,
+            attitude: None,
+            behaviour: None,
+            end: None,
+            cost: 1.0,
+            time: StepTime { start, end },
+            segments: Vec::new(),
+            samples: Vec::new(),
+        }
+    }
+
     /// Two robots: r0 works 0-10 s and 10-16 s; r1 waits 2 s for r0, then works 2-12 s.
     /// One after the other the steps take 10 + 6 + 10 = 26 s; in parallel the last ends at
     /// 16 s: 26 / 16 = 1.625, printed 1.6.
