@@ -10,11 +10,11 @@ pub const HDDL_REQUIREMENTS: &[&str] = &[
     ":hierarchy",
     ":method-preconditions",
     ":equality",
-    // In method preconditions (actions' stay conjunctions of literals).
     ":universal-preconditions",
     ":existential-preconditions",
     ":quantified-preconditions",
     ":disjunctive-preconditions",
+    ":conditional-effects",
 ];
 
 /// The prefix of the schema's type predicates: `type:rover` holds of every rover (and
@@ -116,6 +116,62 @@ impl Formula {
     }
 }
 
+/// An effect of an action: an atom made true or false, or a block of them that applies
+/// under a condition or for every object of a type.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Effect {
+    /// `(p ?x)`: made true.
+    Add(Atom),
+    /// `(not (p ?x))`: made false.
+    Del(Atom),
+    /// `(when condition effect)`: the condition read in the state before the step.
+    When {
+        /// The condition (a conjunction, compound conditions included).
+        condition: Vec<Condition>,
+        /// What applies when it holds.
+        effects: Vec<Effect>,
+        /// Where the `(when` is.
+        span: Span,
+    },
+    /// `(forall (?x - t ..) effect)`: the body for every object of the types.
+    Forall {
+        /// The quantified variables.
+        vars: Vec<TypedName>,
+        /// The body.
+        effects: Vec<Effect>,
+        /// Where the `(forall` is.
+        span: Span,
+    },
+}
+
+/// What an action has beyond a STRIPS schema, kept beside it (`HddlDomain::extras`, at
+/// the action's index in `pddl.actions`): the STRIPS part holds the precondition's
+/// literals and the plain additions and deletions, so that what reads only those
+/// (the PDDL checks, the problem readers) reads them as before.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct ActionExtra {
+    /// Equalities and compound conditions of the precondition.
+    pub conditions: Vec<Condition>,
+    /// `when` and `forall` effects.
+    pub effects: Vec<Effect>,
+}
+
+impl ActionExtra {
+    /// The atoms of the effect blocks, at any depth, each with whether it is added.
+    pub fn atoms(&self) -> Vec<(bool, &Atom)> {
+        let mut out = Vec::new();
+        let mut todo: Vec<&Effect> = self.effects.iter().collect();
+        while let Some(e) = todo.pop() {
+            match e {
+                Effect::Add(a) => out.push((true, a)),
+                Effect::Del(a) => out.push((false, a)),
+                Effect::When { effects, .. } | Effect::Forall { effects, .. } => todo.extend(effects),
+            }
+        }
+        out
+    }
+}
+
 /// One subtask of a network: `(t1 (navigate ?x ?from ?to))` or `(navigate ?x ?from ?to)`.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Subtask {
@@ -160,6 +216,8 @@ pub struct HddlDomain {
     pub tasks: Vec<TaskDecl>,
     /// The methods.
     pub methods: Vec<MethodDecl>,
+    /// What each action of `pddl.actions` has beyond STRIPS, at the same index.
+    pub extras: Vec<ActionExtra>,
 }
 
 /// An HDDL problem: objects, initial state, goal (the PDDL part) and the initial network.

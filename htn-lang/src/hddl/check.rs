@@ -2,11 +2,16 @@
 
 use std::collections::HashMap;
 
-use super::ast::{Condition, Formula, HddlDomain, HddlProblem, MethodDecl, TaskDecl};
+use super::ast::{Condition, Effect, Formula, HddlDomain, HddlProblem, MethodDecl, TaskDecl};
 use super::parse::hddl_error;
 use crate::pddl::error::closest_name;
 use crate::pddl::parse::{Result, err};
 use crate::pddl::{Domain, Name, OBJECT, PddlErrorKind, Span, TypedName};
+
+/// An effect's atom as a positive literal, to be checked as one.
+fn htn_lang_literal(a: &crate::pddl::Atom) -> crate::pddl::Literal {
+    crate::pddl::Literal { positive: true, atom: a.clone(), span: a.span }
+}
 
 /// The type names of the domain, `object` included.
 fn type_known(d: &Domain, ty: &str) -> bool {
@@ -53,7 +58,7 @@ impl HddlDomain {
                 Some(p) => Ok(&p.ty),
                 None => hddl_error(
                     arg.span,
-                    format!("unknown variable `{}` in method `{method}`: add it to `:parameters`", arg.name),
+                    format!("unknown variable `{}` in {method}: add it to `:parameters`", arg.name),
                 ),
             }
         } else {
@@ -113,21 +118,41 @@ impl HddlDomain {
                 self.check_formula(params, method, b)
             }
             Formula::Forall(vars, body) | Formula::Exists(vars, body) => {
-                for v in vars {
-                    if !type_known(&self.pddl, &v.ty) {
-                        let names = self.pddl.types.iter().map(|t| t.name.as_str());
-                        let hint = closest_name(&v.ty, names)
-                            .map(|s| format!("; did you mean `{s}`?"))
-                            .unwrap_or_default();
-                        return hddl_error(
-                            v.ty_span,
-                            format!("unknown type `{}` of `{}`{hint}", v.ty, v.name),
-                        );
-                    }
-                }
-                // The quantifier's variables first: they hide the method's of the name.
-                let inner: Vec<TypedName> = vars.iter().chain(params).cloned().collect();
+                let inner = self.quantified(vars, params)?;
                 self.check_formula(&inner, method, body)
+            }
+        }
+    }
+
+    /// The variables in scope below a quantifier over `vars` (whose types must be
+    /// known): `vars` first, since they hide the outer ones of the same name.
+    fn quantified(&self, vars: &[TypedName], params: &[TypedName]) -> Result<Vec<TypedName>> {
+        for v in vars {
+            if !type_known(&self.pddl, &v.ty) {
+                let names = self.pddl.types.iter().map(|t| t.name.as_str());
+                let hint =
+                    closest_name(&v.ty, names).map(|s| format!("; did you mean `{s}`?")).unwrap_or_default();
+                return hddl_error(v.ty_span, format!("unknown type `{}` of `{}`{hint}", v.ty, v.name));
+            }
+        }
+        Ok(vars.iter().chain(params).cloned().collect())
+    }
+
+    /// Checks an action's effect block: its atoms and conditions over the action's
+    /// parameters and the variables of the `forall`s around them.
+    fn check_effect(&self, params: &[TypedName], action: &str, e: &Effect) -> Result<()> {
+        match e {
+            Effect::Add(a) | Effect::Del(a) => {
+                let c = Condition::Atom(htn_lang_literal(a));
+                self.check_condition(params, action, &c)
+            }
+            Effect::When { condition, effects, .. } => {
+                condition.iter().try_for_each(|c| self.check_condition(params, action, c))?;
+                effects.iter().try_for_each(|e| self.check_effect(params, action, e))
+            }
+            Effect::Forall { vars, effects, .. } => {
+                let inner = self.quantified(vars, params)?;
+                effects.iter().try_for_each(|e| self.check_effect(&inner, action, e))
             }
         }
     }
@@ -190,6 +215,11 @@ impl HddlDomain {
                 }
             }
         }
+        for (a, x) in self.pddl.actions.iter().zip(&self.extras) {
+            let owner = format!("action `{}`", a.name);
+            x.conditions.iter().try_for_each(|c| self.check_condition(&a.params, &owner, c))?;
+            x.effects.iter().try_for_each(|e| self.check_effect(&a.params, &owner, e))?;
+        }
         let mut seen: HashMap<&str, Span> = HashMap::new();
         for m in &self.methods {
             if let Some(first) = seen.insert(&m.name, m.span) {
@@ -201,6 +231,7 @@ impl HddlDomain {
     }
 
     fn check_method(&self, m: &MethodDecl) -> Result<()> {
+        let owner = format!("method `{}`", m.name);
         let mut seen: HashMap<&str, Span> = HashMap::new();
         for p in &m.params {
             if let Some(first) = seen.insert(&p.name, p.span) {
@@ -231,9 +262,9 @@ impl HddlDomain {
             );
         };
         let types: Vec<&str> = task.params.iter().map(|p| p.ty.as_str()).collect();
-        self.check_args((&m.params, &m.name), (&task.name, &types, task.span), &m.task.args, m.task.span)?;
+        self.check_args((&m.params, &owner), (&task.name, &types, task.span), &m.task.args, m.task.span)?;
         for c in &m.precondition {
-            self.check_condition(&m.params, &m.name, c)?;
+            self.check_condition(&m.params, &owner, c)?;
         }
         for s in &m.network.subtasks {
             let Some((types, declared)) = self.signature(&s.task.predicate) else {
@@ -254,7 +285,7 @@ impl HddlDomain {
                 );
             };
             self.check_args(
-                (&m.params, &m.name),
+                (&m.params, &owner),
                 (&s.task.predicate, &types, declared),
                 &s.task.args,
                 s.task.span,

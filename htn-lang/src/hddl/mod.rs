@@ -8,8 +8,10 @@
 //! `htn::hddl_domain!` compiles a domain with it at build time; `htn_core::pddl::hddl`
 //! reads a problem at run time into the compiled domain and writes plans.
 //!
-//! Every error carries its line and column; what is outside the supported subset
-//! (`forall`, `when`, `exists`, `or`, `:constraints`) is refused at its position.
+//! Actions' preconditions may be compound and their effects conditional or universal
+//! ([`ActionExtra`]); a method's `:constraints` (in)equalities are preconditions. Every
+//! error carries its line and column; what is outside the supported language (numeric
+//! effects, other `:constraints`) is refused at its position.
 
 mod ast;
 mod check;
@@ -17,8 +19,8 @@ mod order;
 mod parse;
 
 pub use ast::{
-    CONST_PREDICATE, Condition, Formula, HDDL_REQUIREMENTS, HddlDomain, HddlProblem, MethodDecl, Subtask,
-    TYPE_PREDICATE, TaskDecl, TaskNetwork,
+    ActionExtra, CONST_PREDICATE, Condition, Effect, Formula, HDDL_REQUIREMENTS, HddlDomain, HddlProblem,
+    MethodDecl, Subtask, TYPE_PREDICATE, TaskDecl, TaskNetwork,
 };
 pub use check::types_meet;
 pub use order::{Order, order_tree, ordering_closure};

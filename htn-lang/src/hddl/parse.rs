@@ -4,15 +4,16 @@
 use std::collections::HashMap;
 
 use super::ast::{
-    Condition, Formula, HDDL_REQUIREMENTS, HddlDomain, HddlProblem, MethodDecl, Subtask, TaskDecl,
-    TaskNetwork,
+    ActionExtra, Condition, Effect, Formula, HDDL_REQUIREMENTS, HddlDomain, HddlProblem, MethodDecl, Subtask,
+    TaskDecl, TaskNetwork,
 };
 use super::order::order_tree;
 use crate::pddl::error::closest_name;
 use crate::pddl::parse::{
     Result, atom, define, domain_section, err, expected, goal, init, list, name, nth, typed_list,
+    typed_variables,
 };
-use crate::pddl::{Atom, Literal, Name, PddlErrorKind, Span, TypedName};
+use crate::pddl::{Action, Atom, Literal, Name, PddlErrorKind, Span, TypedName};
 use crate::sexpr::{SExpr, parse_one};
 
 pub(super) fn hddl_error<T>(span: Span, message: String) -> Result<T> {
@@ -93,7 +94,7 @@ fn keyed<'a>(items: &'a [SExpr], whole: &SExpr, keys: &[&str]) -> Result<Vec<(&'
 
 fn params(value: &SExpr) -> Result<Vec<TypedName>> {
     let ps = list(value, "a parameter list `(?x - type ...)`", "")?;
-    typed_list(ps, true, "a parameter `?name`")
+    typed_variables(ps, "a parameter `?name`")
 }
 
 /// The heads of compound conditions, read in method preconditions.
@@ -129,11 +130,8 @@ fn formula(e: &SExpr) -> Result<Formula> {
         },
         Some(q @ ("forall" | "exists")) => match &items[1..] {
             [vars, body] => {
-                let vars = typed_list(
-                    list(vars, "a variable list `(?x - type ...)`", "")?,
-                    true,
-                    "a variable `?x`",
-                )?;
+                let vars =
+                    typed_variables(list(vars, "a variable list `(?x - type ...)`", "")?, "a variable `?x`")?;
                 let body = Box::new(formula(body)?);
                 Ok(if q == "forall" { Formula::Forall(vars, body) } else { Formula::Exists(vars, body) })
             }
@@ -150,18 +148,26 @@ fn formula(e: &SExpr) -> Result<Formula> {
     }
 }
 
-/// `(and e ...)`, `()` or a single `e`: the conjuncts.
+/// `(and e ...)`, `()` or a single `e`: the conjuncts, nested `and`s flattened.
+/// Iterative: the nesting is bounded by the reader, and the walk needs no frames.
 fn conjuncts(e: &SExpr) -> Result<Vec<&SExpr>> {
-    if is_compound(e) {
-        return Ok(vec![e]);
+    let mut out = Vec::new();
+    let mut todo = vec![e];
+    while let Some(e) = todo.pop() {
+        if is_compound(e) {
+            out.push(e);
+            continue;
+        }
+        refuse_unsupported(e)?;
+        let items = list(e, "a formula such as `(and ...)`", "")?;
+        match e.head() {
+            _ if items.is_empty() => {}
+            // Reversed, so that popping visits the conjuncts in order.
+            Some("and") => todo.extend(items[1..].iter().rev()),
+            _ => out.push(e),
+        }
     }
-    refuse_unsupported(e)?;
-    let items = list(e, "a formula such as `(and ...)`", "")?;
-    Ok(match e.head() {
-        _ if items.is_empty() => Vec::new(),
-        Some("and") => items[1..].iter().collect(),
-        _ => vec![e],
-    })
+    Ok(out)
 }
 
 fn equality(items: &[SExpr], whole: &SExpr, positive: bool, span: Span) -> Result<Condition> {
@@ -257,10 +263,12 @@ fn ordering(e: &SExpr, subs: &[Subtask]) -> Result<Vec<(usize, usize)>> {
     Ok(out)
 }
 
-/// `:ordered-subtasks`/`:ordered-tasks` or `:subtasks`/`:tasks` with `:ordering`.
-fn network(entries: &[(&str, &SExpr, Span)]) -> Result<TaskNetwork> {
+/// `:ordered-subtasks`/`:ordered-tasks` or `:subtasks`/`:tasks` with `:ordering`, and
+/// the (in)equalities of `:constraints`.
+fn network(entries: &[(&str, &SExpr, Span)]) -> Result<(TaskNetwork, Vec<Condition>)> {
     let mut net = TaskNetwork::default();
     let mut order = None;
+    let mut constrained = Vec::new();
     for (k, v, _) in entries {
         match *k {
             ":ordered-subtasks" | ":ordered-tasks" => {
@@ -269,16 +277,21 @@ fn network(entries: &[(&str, &SExpr, Span)]) -> Result<TaskNetwork> {
             }
             ":subtasks" | ":tasks" => net.subtasks = subtasks(v)?,
             ":ordering" => order = Some(*v),
+            // Constraints on the method's variables: (in)equalities, which hold of the
+            // binding as a precondition's do (nothing the subtasks do changes them).
             ":constraints" => {
-                let constraints = conjuncts(v)?;
-                if !constraints.is_empty() {
-                    return err(
-                        v.span(),
-                        PddlErrorKind::Unsupported {
-                            feature: "`:constraints`".into(),
-                            hint: "express them as method preconditions".into(),
-                        },
-                    );
+                for c in precondition(v)? {
+                    match c {
+                        Condition::Equal { .. } => constrained.push(c),
+                        Condition::Atom(Literal { span, .. }) | Condition::Formula { span, .. } => {
+                            return hddl_error(
+                                span,
+                                "a `:constraints` entry is `(= ?a ?b)` or `(not (= ?a ?b))`: move this one \
+                                 to the method's `:precondition`"
+                                    .into(),
+                            );
+                        }
+                    }
                 }
             }
             _ => {}
@@ -305,7 +318,7 @@ fn network(entries: &[(&str, &SExpr, Span)]) -> Result<TaskNetwork> {
             "the `:ordering` has a cycle: no subtask can go first; remove one `<`".into(),
         );
     }
-    Ok(net)
+    Ok((net, constrained))
 }
 
 fn o_span(e: Option<&SExpr>) -> Option<Span> {
@@ -329,12 +342,13 @@ fn method_decl(items: &[SExpr], whole: &SExpr) -> Result<MethodDecl> {
     let mut keys = vec![":parameters", ":task", ":precondition"];
     keys.extend(NETWORK_KEYS);
     let entries = keyed(&items[2..], whole, &keys)?;
+    let (network, constrained) = network(&entries)?;
     let mut m = MethodDecl {
         name: n.name,
         params: Vec::new(),
         task: Atom { predicate: String::new(), args: Vec::new(), span: whole.span() },
         precondition: Vec::new(),
-        network: network(&entries)?,
+        network,
         span: whole.span(),
     };
     let mut has_task = false;
@@ -356,7 +370,112 @@ fn method_decl(items: &[SExpr], whole: &SExpr) -> Result<MethodDecl> {
             format!("method `{}` has no `:task`: name the task it refines", m.name),
         );
     }
+    m.precondition.extend(constrained);
     Ok(m)
+}
+
+/// An action: its STRIPS part (the precondition's literals, plain additions and
+/// deletions) and what it has beyond (equalities, compound conditions, effect blocks).
+fn action_decl(items: &[SExpr], whole: &SExpr) -> Result<(Action, ActionExtra)> {
+    let n = name(nth(items, 1, whole, "the action's name")?, "the action's name", Some(false))?;
+    let mut act = Action {
+        name: n.name,
+        params: Vec::new(),
+        precondition: Vec::new(),
+        add: Vec::new(),
+        del: Vec::new(),
+        span: whole.span(),
+    };
+    let mut extra = ActionExtra::default();
+    for (k, v, _) in keyed(&items[2..], whole, &[":parameters", ":precondition", ":effect"])? {
+        match k {
+            ":parameters" => act.params = params(v)?,
+            ":precondition" => {
+                for c in precondition(v)? {
+                    match c {
+                        Condition::Atom(l) => act.precondition.push(l),
+                        other => extra.conditions.push(other),
+                    }
+                }
+            }
+            _ => {
+                for e in effects(v)? {
+                    match e {
+                        Effect::Add(a) => act.add.push(a),
+                        Effect::Del(a) => act.del.push(a),
+                        block => extra.effects.push(block),
+                    }
+                }
+            }
+        }
+    }
+    Ok((act, extra))
+}
+
+/// Numeric effects, refused by name.
+const NUMERIC_EFFECTS: &[&str] = &["increase", "decrease", "assign", "scale-up", "scale-down"];
+
+/// An effect: `()`, an atom, `(not atom)`, `(and ..)`, `(when c e)`, `(forall (..) e)`.
+/// Recursive, within the reader's nesting limit.
+fn effects(e: &SExpr) -> Result<Vec<Effect>> {
+    let items = list(e, "an effect such as `(p ?x)` or `(and ...)`", "")?;
+    if items.is_empty() {
+        return Ok(Vec::new());
+    }
+    match e.head() {
+        Some("and") => {
+            let mut out = Vec::new();
+            for i in &items[1..] {
+                out.extend(effects(i)?);
+            }
+            Ok(out)
+        }
+        Some("when") => match &items[1..] {
+            [c, body] => Ok(vec![Effect::When {
+                condition: precondition(c)?,
+                effects: effects(body)?,
+                span: e.span(),
+            }]),
+            _ => expected(
+                e.span(),
+                "`(when condition effect)`",
+                e.describe(),
+                "`when` takes a condition and an effect",
+            ),
+        },
+        Some("forall") => match &items[1..] {
+            [vars, body] => {
+                let vars =
+                    typed_variables(list(vars, "a variable list `(?x - type ...)`", "")?, "a variable `?x`")?;
+                Ok(vec![Effect::Forall { vars, effects: effects(body)?, span: e.span() }])
+            }
+            _ => expected(e.span(), "`(forall (?x - type) effect)`", e.describe(), ""),
+        },
+        Some(h) if NUMERIC_EFFECTS.contains(&h) => hddl_error(
+            e.span(),
+            format!(
+                "the numeric effect `({h}` is not supported: HDDL domains are compiled without numeric \
+                 fluents (action costs are not read); remove it"
+            ),
+        ),
+        Some("not") => match &items[1..] {
+            [inner] if !matches!(inner.head(), Some("and" | "not" | "when" | "forall")) => {
+                let (predicate, args, span) = atom(inner, None)?;
+                Ok(vec![Effect::Del(Atom { predicate, args, span })])
+            }
+            _ => expected(
+                e.span(),
+                "`(not (predicate ...))`",
+                e.describe(),
+                "`not` takes one atom in an effect",
+            ),
+        },
+        _ => {
+            refuse_unsupported(e)?;
+            let (predicate, args, span) = atom(e, None)?;
+            Ok(vec![Effect::Add(Atom { predicate, args, span })])
+        }
+    }
 }
 
 /// Parses an HDDL domain (syntax only; see [`HddlDomain::check`]).
@@ -371,8 +490,9 @@ pub fn parse_domain(src: &str) -> Result<HddlDomain> {
             Some(":task") => d.tasks.push(task_decl(list(s, "", "")?, s)?),
             Some(":method") => d.methods.push(method_decl(list(s, "", "")?, s)?),
             Some(":action") => {
-                refuse_below(s)?;
-                domain_section(&mut d.pddl, s, flags)?;
+                let (action, extra) = action_decl(list(s, "", "")?, s)?;
+                d.pddl.actions.push(action);
+                d.extras.push(extra);
             }
             _ => domain_section(&mut d.pddl, s, flags)?,
         }
@@ -416,7 +536,16 @@ pub fn parse_problem(src: &str) -> Result<HddlProblem> {
                         );
                     }
                 }
-                p.network = network(&entries)?;
+                let (net, constrained) = network(&entries)?;
+                if let Some(Condition::Equal { span, .. }) = constrained.first() {
+                    return hddl_error(
+                        *span,
+                        "`:constraints` in the initial task network, which has no variables to \
+                         constrain: remove them"
+                            .into(),
+                    );
+                }
+                p.network = net;
             }
             _ => {
                 return expected(

@@ -241,8 +241,17 @@ impl Domain {
 
 /// Whether `name` is a known type of a hierarchy of `(type, parent)` pairs: [`OBJECT`],
 /// a declared type, or a type named as some declared type's parent.
-pub fn has_type<'a>(mut types: impl Iterator<Item = (&'a str, &'a str)>, name: &str) -> bool {
-    name == OBJECT || types.any(|(t, parent)| t == name || parent == name)
+pub fn has_type<'a>(types: impl Iterator<Item = (&'a str, &'a str)> + Clone, name: &str) -> bool {
+    if let Some(mut members) = either_members(name) {
+        return members.all(|m| has_type(types.clone(), m));
+    }
+    name == OBJECT || types.clone().any(|(t, parent)| t == name || parent == name)
+}
+
+/// The member types of a union type `(either a b ..)` (as the HDDL reader writes a
+/// variable's `either` type); `None` for a plain type name.
+pub fn either_members(ty: &str) -> Option<impl Iterator<Item = &str> + Clone> {
+    ty.strip_prefix("(either ").and_then(|t| t.strip_suffix(')')).map(|t| t.split(' '))
 }
 
 /// Whether `ty` is `ancestor` or descends from it in a hierarchy of `(type, parent)`
@@ -255,6 +264,13 @@ pub fn is_subtype<'a>(
 ) -> bool {
     if ancestor == OBJECT {
         return true;
+    }
+    // A union is below `ancestor` if each member is; below a union is what is below a member.
+    if let Some(mut members) = either_members(ty) {
+        return members.all(|m| is_subtype(types.clone(), m, ancestor));
+    }
+    if let Some(mut members) = either_members(ancestor) {
+        return members.any(|m| is_subtype(types.clone(), ty, m));
     }
     let mut cur = ty;
     for _ in 0..=types.len() {
@@ -296,5 +312,10 @@ mod tests {
         assert!(!d.is_subtype("vehicle", "rover"));
         assert!(!d.is_subtype("a", "rover"));
         assert!(d.has_type("vehicle") && !d.has_type("lander"));
+        assert!(d.is_subtype("rover", "(either lander vehicle)"));
+        assert!(!d.is_subtype("vehicle", "(either lander rover)"));
+        assert!(d.is_subtype("(either rover vehicle)", "vehicle"));
+        assert!(!d.is_subtype("(either rover a)", "vehicle"));
+        assert!(d.has_type("(either rover a)") && !d.has_type("(either rover lander)"));
     }
 }

@@ -271,7 +271,10 @@ impl<'a> Index<'a> {
     }
 
     fn has_type(&self, name: &str) -> bool {
-        self.types.contains(name)
+        match super::ast::either_members(name) {
+            Some(mut members) => members.all(|m| self.types.contains(m)),
+            None => self.types.contains(name),
+        }
     }
 
     /// [`Domain::is_subtype`], remembered.
@@ -281,6 +284,13 @@ impl<'a> Index<'a> {
         }
         if let Some(&known) = self.subtype.get(&(ty, ancestor)) {
             return known;
+        }
+        // Unions (an HDDL variable's `either`): as `Domain::is_subtype` decides them.
+        if let Some(mut members) = super::ast::either_members(ty) {
+            return members.all(|m| self.is_subtype(m, ancestor));
+        }
+        if let Some(mut members) = super::ast::either_members(ancestor) {
+            return members.any(|m| self.is_subtype(ty, m));
         }
         let mut cur = ty;
         let mut found = false;

@@ -35,7 +35,7 @@ pub(crate) mod parse;
 
 pub use ast::{
     Action, Atom, Domain, GroundAtom, GroundLiteral, GroundValue, Literal, Metric, Name, OBJECT,
-    Optimization, PredicateDecl, Problem, Span, TypeDecl, TypedName, has_type, is_subtype,
+    Optimization, PredicateDecl, Problem, Span, TypeDecl, TypedName, either_members, has_type, is_subtype,
 };
 pub use check::SUGGESTED_ERRORS;
 pub use error::{PddlError, PddlErrorKind};

@@ -104,6 +104,16 @@ pub(crate) fn nth<'a>(items: &'a [SExpr], i: usize, parent: &SExpr, what: &str) 
 
 /// Parses a typed list: `a b - t c - u d` (untyped names get [`OBJECT`]).
 pub(crate) fn typed_list(items: &[SExpr], var: bool, what: &str) -> Result<Vec<TypedName>> {
+    typed_list_of(items, var, what, false)
+}
+
+/// [`typed_list`] of variables whose types may be unions, `?x - (either a b)`: the
+/// type is then written `(either a b)` (see [`either_members`](super::either_members)).
+pub(crate) fn typed_variables(items: &[SExpr], what: &str) -> Result<Vec<TypedName>> {
+    typed_list_of(items, true, what, true)
+}
+
+fn typed_list_of(items: &[SExpr], var: bool, what: &str, either: bool) -> Result<Vec<TypedName>> {
     let mut out = Vec::new();
     let mut pending: Vec<Name> = Vec::new();
     let mut i = 0;
@@ -113,6 +123,21 @@ pub(crate) fn typed_list(items: &[SExpr], var: bool, what: &str) -> Result<Vec<T
             let Some(ty) = items.get(i + 1) else {
                 return expected(e.span(), "a type name after `-`", "`)`".into(), "");
             };
+            if ty.head() == Some("either") && either {
+                let members = list(ty, "", "")?[1..]
+                    .iter()
+                    .map(|m| name(m, "a type name in `(either ..)`", Some(false)).map(|n| n.name))
+                    .collect::<Result<Vec<_>>>()?;
+                if pending.is_empty() || members.is_empty() {
+                    return expected(ty.span(), "`(either type ...)` after names", ty.describe(), "");
+                }
+                let union = format!("(either {})", members.join(" "));
+                for n in pending.drain(..) {
+                    out.push(TypedName { name: n.name, ty: union.clone(), span: n.span, ty_span: ty.span() });
+                }
+                i += 2;
+                continue;
+            }
             if ty.head() == Some("either") {
                 return err(
                     ty.span(),

@@ -56,8 +56,7 @@ impl<'a> Lowering<'a> {
                 let (id, known) = pre.known[&v].clone();
                 let want = declared(&v);
                 if !lw.pddl().is_subtype(&known, want) && !checked.contains(&v) {
-                    let p = lw.type_pred(want);
-                    pre.out.push(quote!(#p(#id)));
+                    pre.out.push(lw.type_check(want, &id));
                     pre.known.insert(v.clone(), (id, want.to_string()));
                     checked.push(v);
                 }
@@ -137,8 +136,15 @@ impl<'a> Lowering<'a> {
             }
             let ty = declared(v);
             let id = ident(&format!("v_{}", mangle(v)));
-            let p = self.type_pred(ty);
-            pre.out.push(quote!(#p(#id)));
+            if htn_lang::pddl::either_members(ty).is_some() {
+                // A union has no predicate of its own: every object, then the test.
+                let p = self.type_pred(OBJECT);
+                pre.out.push(quote!(#p(#id)));
+                pre.out.push(self.type_check(ty, &id));
+            } else {
+                let p = self.type_pred(ty);
+                pre.out.push(quote!(#p(#id)));
+            }
             pre.known.insert(v.to_string(), (id, ty.to_string()));
             flush(&mut pre, &mut pending, self);
         }
@@ -148,8 +154,7 @@ impl<'a> Lowering<'a> {
             let key = if a.is_variable() { a.name.clone() } else { format!("'{}", a.name) };
             let known = pre.known.get(&key).map_or(OBJECT.to_string(), |k| k.1.clone());
             if !self.pddl().is_subtype(&known, want) {
-                let p = self.type_pred(want);
-                pre.out.push(quote!(#p(#id)));
+                pre.out.push(self.type_check(want, &id));
                 pre.known.insert(key, (id, want.to_string()));
             }
         }
@@ -158,7 +163,7 @@ impl<'a> Lowering<'a> {
     }
 
     /// A negated atom or an equality whose variables are bound.
-    fn lower_bound(&self, pre: &mut Pre, c: &Condition) -> TokenStream {
+    pub(super) fn lower_bound(&self, pre: &mut Pre, c: &Condition) -> TokenStream {
         match c {
             Condition::Atom(l) => {
                 let args: Vec<Ident> = l.atom.args.iter().map(|a| self.arg(pre, a)).collect();
@@ -209,15 +214,33 @@ impl<'a> Lowering<'a> {
                 for v in vars.iter().rev() {
                     let id = ident(&format!("v_{}", mangle(&v.name)));
                     let typed = v.ty != OBJECT;
-                    let ty = self.type_pred(&v.ty);
+                    let ty = self.type_check(&v.ty, &id);
                     code = match (forall, typed) {
-                        (true, true) => quote!(forall(#id: #obj, imply(#ty(#id), #code))),
-                        (false, true) => quote!(exists(#id: #obj, #ty(#id), #code)),
+                        (true, true) => quote!(forall(#id: #obj, imply(#ty, #code))),
+                        (false, true) => quote!(exists(#id: #obj, #ty, #code)),
                         (true, false) => quote!(forall(#id: #obj, #code)),
                         (false, false) => quote!(exists(#id: #obj, #code)),
                     };
                 }
                 code
+            }
+        }
+    }
+
+    /// The test that `id` is of type `ty`: its `type:` predicate, or for a union
+    /// `(either a b)` an `or` of its members'.
+    pub(super) fn type_check(&self, ty: &str, id: &Ident) -> TokenStream {
+        match htn_lang::pddl::either_members(ty) {
+            Some(members) => {
+                let tests = members.map(|m| {
+                    let p = self.type_pred(m);
+                    quote!(#p(#id))
+                });
+                quote!(or(#(#tests),*))
+            }
+            None => {
+                let p = self.type_pred(ty);
+                quote!(#p(#id))
             }
         }
     }

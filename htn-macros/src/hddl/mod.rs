@@ -181,7 +181,8 @@ impl<'a> Lowering<'a> {
             predicates: { #(#pred_defs),* },
             tasks: [#(#task_ids),*],
         });
-        let ops: TokenStream = self.pddl().actions.iter().map(|a| self.operator(a)).collect();
+        let ops: TokenStream =
+            self.pddl().actions.iter().zip(&self.d.extras).map(|(a, x)| self.operator(a, x)).collect();
         let operators = expand::operators(ops);
         let ms: TokenStream = self.d.tasks.iter().map(|t| self.method(t)).collect();
         let methods = expand::methods(ms);

@@ -3,7 +3,7 @@
 
 use std::collections::{HashMap, HashSet};
 
-use htn_lang::hddl::{Condition, MethodDecl, Order, Subtask, TaskDecl, order_tree};
+use htn_lang::hddl::{ActionExtra, Condition, Effect, MethodDecl, Order, Subtask, TaskDecl, order_tree};
 use htn_lang::pddl::{Action, Name, OBJECT};
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
@@ -13,42 +13,35 @@ use super::names::{ident, mangle, spelled};
 use super::{Lowering, Pre};
 
 impl<'a> Lowering<'a> {
-    pub(super) fn operator(&self, a: &Action) -> TokenStream {
+    pub(super) fn operator(&self, a: &Action, extra: &ActionExtra) -> TokenStream {
         let id = &self.tasks[&a.name];
         let name = spelled(self.src, a.span, &a.name);
-        let mut pre = Pre { out: Vec::new(), known: HashMap::new() };
         let params: Vec<Ident> = a.params.iter().map(|p| ident(&format!("v_{}", mangle(&p.name)))).collect();
-        for (p, i) in a.params.iter().zip(&params) {
-            pre.known.insert(p.name.clone(), (i.clone(), p.ty.clone()));
-        }
-        let conds: Vec<Condition> = a.precondition.iter().cloned().map(Condition::Atom).collect();
-        let effect_args: Vec<&Name> = a.add.iter().chain(&a.del).flat_map(|e| &e.args).collect();
-        let needed: Vec<(&Name, &str)> = effect_args.iter().map(|n| (*n, OBJECT)).collect();
-        let mut lowered = self.conditions(&a.params, pre, &conds, &needed);
-        // Effects name constants through the variables the precondition bound.
-        let mut pre = Pre { out: Vec::new(), known: HashMap::new() };
-        for (p, i) in a.params.iter().zip(&params) {
-            pre.known.insert(p.name.clone(), (i.clone(), p.ty.clone()));
-        }
-        for c in effect_args.iter().filter(|n| !n.is_variable()) {
+        let start = || {
+            let mut pre = Pre { out: Vec::new(), known: HashMap::new() };
+            for (p, i) in a.params.iter().zip(&params) {
+                pre.known.insert(p.name.clone(), (i.clone(), p.ty.clone()));
+            }
+            pre
+        };
+        let mut conds: Vec<Condition> = a.precondition.iter().cloned().map(Condition::Atom).collect();
+        conds.extend(extra.conditions.iter().cloned());
+        // Every constant the effects name is bound by the precondition (through its
+        // `const:` predicate), so that the effects, conditional ones too, name it by a
+        // variable.
+        let mut constants: Vec<&Name> = a.add.iter().chain(&a.del).flat_map(|e| &e.args).collect();
+        effect_constants(&extra.effects, &mut constants);
+        constants.retain(|n| !n.is_variable());
+        let needed: Vec<(&Name, &str)> = constants.iter().map(|n| (*n, OBJECT)).collect();
+        let mut lowered = self.conditions(&a.params, start(), &conds, &needed);
+        let mut pre = start();
+        for c in &constants {
             self.arg(&mut pre, c);
         }
-        let effect = |e: &htn_lang::pddl::Atom| {
-            let p = &self.preds[&e.predicate];
-            let args: Vec<Ident> = e
-                .args
-                .iter()
-                .map(|n| {
-                    pre.known
-                        .get(&n.name)
-                        .or_else(|| pre.known.get(&format!("'{}", n.name)))
-                        .map_or_else(|| ident("_"), |k| k.0.clone())
-                })
-                .collect();
-            quote!(#p(#(#args),*))
-        };
-        let add: Vec<TokenStream> = a.add.iter().map(effect).collect();
-        let del: Vec<TokenStream> = a.del.iter().map(effect).collect();
+        pre.out.clear();
+        let add: Vec<TokenStream> = a.add.iter().map(|e| self.effect_atom(&pre, e)).collect();
+        let del: Vec<TokenStream> = a.del.iter().map(|e| self.effect_atom(&pre, e)).collect();
+        let blocks: Vec<TokenStream> = extra.effects.iter().map(|e| self.effect_block(&mut pre, e)).collect();
         dedup(&mut lowered);
         quote! {
             #[name = #name]
@@ -56,6 +49,76 @@ impl<'a> Lowering<'a> {
                 pre: [#(#lowered),*],
                 del: [#(#del),*],
                 add: [#(#add),*],
+                #(#blocks,)*
+            }
+        }
+    }
+
+    /// An effect's atom over the variables `pre` knows (constants included).
+    fn effect_atom(&self, pre: &Pre, e: &htn_lang::pddl::Atom) -> TokenStream {
+        let p = &self.preds[&e.predicate];
+        let args: Vec<Ident> = e
+            .args
+            .iter()
+            .map(|n| {
+                let key = if n.is_variable() { n.name.clone() } else { format!("'{}", n.name) };
+                pre.known.get(&key).map_or_else(|| ident("_"), |k| k.0.clone())
+            })
+            .collect();
+        quote!(#p(#(#args),*))
+    }
+
+    /// A `when` or `forall` effect as the DSL's block: `when(cond) { .. }`, and
+    /// `forall(x: Object) { when(type:t(x)) { .. } }` (every HDDL object is an `Object`).
+    /// Plain atoms inside a block become its `add` and `del`.
+    fn effect_block(&self, pre: &mut Pre, e: &Effect) -> TokenStream {
+        let body = |lw: &Self, pre: &mut Pre, effects: &[Effect]| {
+            let (mut add, mut del, mut blocks) = (Vec::new(), Vec::new(), Vec::new());
+            for e in effects {
+                match e {
+                    Effect::Add(a) => add.push(lw.effect_atom(pre, a)),
+                    Effect::Del(a) => del.push(lw.effect_atom(pre, a)),
+                    block => blocks.push(lw.effect_block(pre, block)),
+                }
+            }
+            quote!({ del: [#(#del),*], add: [#(#add),*], #(#blocks,)* })
+        };
+        match e {
+            Effect::Add(_) | Effect::Del(_) => body(self, pre, std::slice::from_ref(e)),
+            Effect::When { condition, effects, .. } => {
+                let cond: Vec<TokenStream> = condition.iter().map(|c| self.lower_bound(pre, c)).collect();
+                let inner = body(self, pre, effects);
+                quote!(when(#(#cond),*) #inner)
+            }
+            Effect::Forall { vars, effects, .. } => {
+                let ids: Vec<Ident> = vars.iter().map(|v| ident(&format!("v_{}", mangle(&v.name)))).collect();
+                // The block's variables hide the action's of the same name.
+                let hidden: Vec<(String, (Ident, String))> =
+                    vars.iter().filter_map(|v| pre.known.remove_entry(&v.name)).collect();
+                for (v, id) in vars.iter().zip(&ids) {
+                    pre.known.insert(v.name.clone(), (id.clone(), v.ty.clone()));
+                }
+                let mut code = body(self, pre, effects);
+                for v in vars {
+                    pre.known.remove(&v.name);
+                }
+                pre.known.extend(hidden);
+                let tests: Vec<TokenStream> = vars
+                    .iter()
+                    .zip(&ids)
+                    .filter(|(v, _)| v.ty != OBJECT)
+                    .map(|(v, id)| self.type_check(&v.ty, id))
+                    .collect();
+                if !tests.is_empty() {
+                    code = quote!({ when(#(#tests),*) #code });
+                }
+                for id in ids.iter().rev() {
+                    code = quote!(forall(#id: Object) #code);
+                    if id != &ids[0] {
+                        code = quote!({ #code });
+                    }
+                }
+                code
             }
         }
     }
@@ -245,21 +308,65 @@ impl<'a> Lowering<'a> {
     /// Whether an action of `actions` has an effect on `predicate` whose arguments'
     /// types overlap `types` pairwise.
     fn may_change(&self, actions: &HashSet<&str>, predicate: &str, types: &[String]) -> bool {
-        self.d.pddl.actions.iter().filter(|a| actions.contains(a.name.as_str())).any(|a| {
-            a.add.iter().chain(&a.del).filter(|e| e.predicate == predicate).any(|e| {
-                e.args.iter().zip(types).all(|(x, t)| {
-                    let ty = if x.is_variable() {
-                        a.params
-                            .iter()
-                            .find(|p| p.name == x.name)
-                            .map_or(OBJECT.to_string(), |p| p.ty.clone())
-                    } else {
-                        self.const_type(&x.name)
-                    };
-                    self.is_a(&ty, t) || self.is_a(t, &ty)
+        let extras = self.d.extras.iter();
+        self.d.pddl.actions.iter().zip(extras).filter(|(a, _)| actions.contains(a.name.as_str())).any(
+            |(a, x)| {
+                // An atom of an effect block over a `forall`'s variable is typed `object`
+                // below (not a parameter): it may change anything of the predicate.
+                let blocks = x.atoms().into_iter().map(|(_, e)| e);
+                a.add.iter().chain(&a.del).chain(blocks).filter(|e| e.predicate == predicate).any(|e| {
+                    e.args.iter().zip(types).all(|(x, t)| {
+                        let ty = if x.is_variable() {
+                            a.params
+                                .iter()
+                                .find(|p| p.name == x.name)
+                                .map_or(OBJECT.to_string(), |p| p.ty.clone())
+                        } else {
+                            self.const_type(&x.name)
+                        };
+                        self.is_a(&ty, t) || self.is_a(t, &ty)
+                    })
                 })
-            })
-        })
+            },
+        )
+    }
+}
+
+/// The constants the effect blocks name, their conditions included, into `out`.
+fn effect_constants<'e>(effects: &'e [Effect], out: &mut Vec<&'e Name>) {
+    for e in effects {
+        match e {
+            Effect::Add(a) | Effect::Del(a) => out.extend(&a.args),
+            Effect::When { condition, effects, .. } => {
+                for c in condition {
+                    condition_names(c, out);
+                }
+                effect_constants(effects, out);
+            }
+            Effect::Forall { effects, .. } => effect_constants(effects, out),
+        }
+    }
+}
+
+/// The names (variables and constants) of a condition, into `out`.
+fn condition_names<'e>(c: &'e Condition, out: &mut Vec<&'e Name>) {
+    match c {
+        Condition::Atom(l) => out.extend(&l.atom.args),
+        Condition::Equal { a, b, .. } => out.extend([a, b]),
+        Condition::Formula { formula, .. } => formula_names(formula, out),
+    }
+}
+
+fn formula_names<'e>(f: &'e htn_lang::hddl::Formula, out: &mut Vec<&'e Name>) {
+    use htn_lang::hddl::Formula;
+    match f {
+        Formula::Leaf(c) => condition_names(c, out),
+        Formula::And(fs) | Formula::Or(fs) => fs.iter().for_each(|f| formula_names(f, out)),
+        Formula::Not(f) | Formula::Forall(_, f) | Formula::Exists(_, f) => formula_names(f, out),
+        Formula::Imply(a, b) => {
+            formula_names(a, out);
+            formula_names(b, out);
+        }
     }
 }
 

@@ -1,4 +1,0 @@
-// An HDDL mistake is a compile error naming the file, line and column.
-htn::hddl_domain!("hddl/unsupported_when.hddl");
-
-fn main() {}
