@@ -1,6 +1,7 @@
 //! Generates `$OUT_DIR/hddl_domains.rs` for the `hddl` example: the macro
-//! `compiled_hddl_domains!`, one `hddl_domain!` per
-//! HDDL domain file found under `HTN_HDDL_BENCHMARKS` (default
+//! `compiled_hddl_domains!`, one `hddl_domain!` per distinct HDDL domain file (by
+//! content: Entertainment's 20 `pfileNN-domain.hddl` that are one text compile once)
+//! found under `HTN_HDDL_BENCHMARKS` (default
 //! `../shared/benchmarks/hddl-ipc2020`, relative to the repository's root), so that the
 //! example can plan any domain compiled in. HDDL domains are compiled Rust, so a domain
 //! the example should plan must be present when it is built; with no folder the list is
@@ -40,7 +41,16 @@ fn main() {
          #[macro_export]\nmacro_rules! compiled_hddl_domains {\n    () => {\n",
     );
     let mut table = String::new();
-    for (i, path) in found.iter().enumerate() {
+    // The first file of each distinct text (files sorted, so the choice is stable); the
+    // example finds a domain by its text, so one compiled copy serves all of them.
+    let mut texts: Vec<Vec<u8>> = Vec::new();
+    for path in &found {
+        let Ok(text) = std::fs::read(path) else { continue };
+        if texts.contains(&text) {
+            continue;
+        }
+        let i = texts.len();
+        texts.push(text);
         let label =
             path.strip_prefix(&dir).unwrap_or(path).parent().unwrap_or(Path::new("")).display().to_string();
         let path = path.display().to_string();
@@ -58,7 +68,9 @@ fn main() {
     }
 }
 
-/// The files called `domain*.hddl` below `dir`, at most [`MAX_DEPTH`] folders down.
+/// The domain files below `dir`, at most [`MAX_DEPTH`] folders down: `domain*.hddl`,
+/// and `NAME-domain.hddl`, the domain of problem `NAME.hddl` beside it (Entertainment,
+/// Monroe, PCP keep one per problem).
 fn domains(dir: &Path, depth: usize, out: &mut Vec<PathBuf>) {
     let Ok(entries) = std::fs::read_dir(dir) else { return };
     for e in entries.flatten() {
@@ -66,13 +78,14 @@ fn domains(dir: &Path, depth: usize, out: &mut Vec<PathBuf>) {
         if path.is_dir() && depth < MAX_DEPTH {
             println!("cargo::rerun-if-changed={}", path.display());
             domains(&path, depth + 1, out);
-        } else if path
-            .file_name()
-            .and_then(|n| n.to_str())
-            .is_some_and(|n| n.starts_with("domain") && n.ends_with(".hddl"))
-        {
+        } else if path.file_name().and_then(|n| n.to_str()).is_some_and(is_domain_file) {
             println!("cargo::rerun-if-changed={}", path.display());
             out.push(path);
         }
     }
+}
+
+/// Whether a file name is a domain's: `domain*.hddl` or `*-domain.hddl`.
+fn is_domain_file(name: &str) -> bool {
+    name.ends_with(".hddl") && (name.starts_with("domain") || name.ends_with("-domain.hddl"))
 }
