@@ -9,8 +9,8 @@
 //! problem at run time into the compiled domain, and [`write_plan`] writes the IPC plan
 //! format that `pandaPIparser -V` verifies.
 //!
-//! Every error carries its line and column; what is outside the supported subset
-//! (`forall`, `when`, `exists`, `or`, `:constraints`) is refused at its position.
+//! Every error carries its line and column; what is outside the supported subset is
+//! refused at its position.
 
 //!
 //! The syntax (trees, readers, checks, [`order_tree`]) is `htn_lang::hddl`'s, re-exported
@@ -22,9 +22,9 @@ mod load;
 mod write;
 
 pub use htn_lang::hddl::{
-    CONST_PREDICATE, Condition, HDDL_REQUIREMENTS, HddlDomain, HddlProblem, MethodDecl, Order, Subtask,
-    TYPE_PREDICATE, TaskDecl, TaskNetwork, order_tree, ordering_closure, parse_domain, parse_problem,
-    types_meet,
+    ActionExtra, CONST_PREDICATE, Condition, Effect, HDDL_REQUIREMENTS, HddlDomain, HddlProblem, MethodDecl,
+    Order, Subtask, TYPE_PREDICATE, TaskDecl, TaskNetwork, order_tree, ordering_closure, parse_domain,
+    parse_problem, types_meet,
 };
 pub use load::{Compiled, Loaded, Signatures, load_problem, load_problem_carefully, load_problem_quickly};
-pub use write::write_plan;
+pub use write::{write_plan, write_plan_as_written};
