@@ -181,4 +181,13 @@ param_types! {
     params6: 6 (A, B, C, D, E, F);
     params7: 7 (A, B, C, D, E, F, G);
     params8: 8 (A, B, C, D, E, F, G, H);
+    // HDDL tasks and methods take more (Woodworking's 12, Minecraft's 10).
+    params9: 9 (A, B, C, D, E, F, G, H, I);
+    params10: 10 (A, B, C, D, E, F, G, H, I, J);
+    params11: 11 (A, B, C, D, E, F, G, H, I, J, K);
+    params12: 12 (A, B, C, D, E, F, G, H, I, J, K, L);
+    params13: 13 (A, B, C, D, E, F, G, H, I, J, K, L, M);
+    params14: 14 (A, B, C, D, E, F, G, H, I, J, K, L, M, N);
+    params15: 15 (A, B, C, D, E, F, G, H, I, J, K, L, M, N, O);
+    params16: 16 (A, B, C, D, E, F, G, H, I, J, K, L, M, N, O, P);
 }
