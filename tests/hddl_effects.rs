@@ -54,20 +54,20 @@ fn conditional_and_universal_effects_plan() {
 #[test]
 fn a_lamp_left_on_keeps_the_robot_in() {
     // Without the lights out, `leave`'s `forall .. imply` fails for l1: no plan.
-    let src = P1.replace("(lights-out kitchen)", "");
-    assert_ne!(src, P1);
-    let loaded = load_problem(&house::HDDL, &src).expect("the problem reads");
-    let config = SearchConfig::default().with_node_limit(10_000);
-    assert!(Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ()).is_err());
+    assert!(!plans(&P1.replace("(lights-out kitchen)", "")));
 }
 
 #[test]
 fn sweeping_needs_dust_or_a_device_on() {
     // The fan and the heater off from the start: the second sweep's `or` (not dusty)
     // and `exists` (no device on) both fail.
-    let src = P1.replace("(on h1) (on l1) (on l2) (on f1)", "(on l1) (on l2)");
-    assert_ne!(src, P1);
-    let loaded = load_problem(&house::HDDL, &src).expect("the problem reads");
+    assert!(!plans(&P1.replace("(on h1) (on l1) (on l2) (on f1)", "(on l1) (on l2)")));
+}
+
+/// Whether the problem `src`, a variant of [`P1`], has a plan.
+fn plans(src: &str) -> bool {
+    assert_ne!(src, P1, "the variant differs");
+    let loaded = load_problem(&house::HDDL, src).expect("the problem reads");
     let config = SearchConfig::default().with_node_limit(10_000);
-    assert!(Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ()).is_err());
+    Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ()).is_ok()
 }

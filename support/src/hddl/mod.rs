@@ -5,3 +5,6 @@
 //! macro expands in its caller, so only the example pays for compiling the domains.
 
 include!(concat!(env!("OUT_DIR"), "/hddl_domains.rs"));
+
+pub mod on_demand;
+pub mod run;
