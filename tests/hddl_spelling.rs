@@ -34,11 +34,11 @@ fn plans_spell_objects_as_the_problem_does() {
   (:objects Hall-A b - place)
   (:htn :parameters () :ordered-subtasks (and (t1 (go-to HALL-A))))
   (:init (at b)))";
-    let loaded = load_problem(&spelling::HDDL, &problem).expect("the problem reads");
+    let loaded = load_problem(&spelling::HDDL, problem).expect("the problem reads");
     let config = SearchConfig::default().with_record_tree(true);
     let solution = Planner::new(NoGeometry).with_config(config).plan(&loaded.problem, ()).expect("a plan");
     assert_eq!(
-        write_plan_as_written(&solution.plan, &solution.objects, &[spelling::HDDL.source, &problem]),
+        write_plan_as_written(&solution.plan, &solution.objects, &[spelling::HDDL.source, problem]),
         "==>\n0 Drive b Hall-A\nroot 1\n1 Go-To Hall-A -> m-Go-Drive 0\n<==\n"
     );
     // As read, without the sources.

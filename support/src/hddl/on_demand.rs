@@ -72,7 +72,8 @@ pub fn crate_name(text: &str) -> String {
 /// to build as the example was built.
 fn profiles(root: &Path) -> Result<String> {
     let manifest = root.join("Cargo.toml");
-    let text = std::fs::read_to_string(&manifest).with_context(|| format!("cannot read {}", manifest.display()))?;
+    let text =
+        std::fs::read_to_string(&manifest).with_context(|| format!("cannot read {}", manifest.display()))?;
     let table: toml::Table = text.parse().with_context(|| format!("cannot parse {}", manifest.display()))?;
     let mut out = toml::Table::new();
     if let Some(p) = table.get("profile") {
