@@ -303,6 +303,14 @@ fn a_new_task_that_ran_is_never_dropped() {
     };
     let Revised::Revision(rev) = exec.observe(44.0, &zone).unwrap() else { panic!("mended") };
     assert_eq!(rev.goals_dropped, ["(look r2 F)"], "{}", rev.explanation);
+    let told = &rev.explanation;
+    assert!(told.starts_with("zone `corner` closed at 44 s: (look r2 F): "), "{told}");
+    assert!(
+        told.ends_with(
+            "; the rest re-planned from scratch without the new task (look r2 F), which did not fit"
+        ),
+        "{told}"
+    );
     assert!(rev.valid);
     let e_status = exec.steps().into_iter().find(|s| s.step == e).map(|s| s.status);
     assert_eq!(e_status, Some(Status::Done));
