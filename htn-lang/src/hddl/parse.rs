@@ -378,14 +378,7 @@ fn method_decl(items: &[SExpr], whole: &SExpr) -> Result<MethodDecl> {
 /// deletions) and what it has beyond (equalities, compound conditions, effect blocks).
 fn action_decl(items: &[SExpr], whole: &SExpr) -> Result<(Action, ActionExtra)> {
     let n = name(nth(items, 1, whole, "the action's name")?, "the action's name", Some(false))?;
-    let mut act = Action {
-        name: n.name,
-        params: Vec::new(),
-        precondition: Vec::new(),
-        add: Vec::new(),
-        del: Vec::new(),
-        span: whole.span(),
-    };
+    let mut act = Action::named(n.name, whole.span());
     let mut extra = ActionExtra::default();
     for (k, v, _) in keyed(&items[2..], whole, &[":parameters", ":precondition", ":effect"])? {
         match k {

@@ -110,6 +110,14 @@ pub struct Action {
     pub span: Span,
 }
 
+impl Action {
+    /// The action `name` declared at `span`, with no parameters, precondition or
+    /// effects yet (what a reader fills in as it goes).
+    pub fn named(name: String, span: Span) -> Self {
+        Action { name, params: Vec::new(), precondition: Vec::new(), add: Vec::new(), del: Vec::new(), span }
+    }
+}
+
 /// A domain: `(define (domain NAME) ...)`.
 #[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct Domain {

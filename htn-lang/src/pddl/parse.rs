@@ -412,14 +412,7 @@ fn metric(items: &[SExpr], whole: &SExpr) -> Result<Metric> {
 
 pub(crate) fn action(items: &[SExpr], whole: &SExpr) -> Result<Action> {
     let n = name(nth(items, 0, whole, "the action's name")?, "the action's name", Some(false))?;
-    let mut act = Action {
-        name: n.name,
-        params: Vec::new(),
-        precondition: Vec::new(),
-        add: Vec::new(),
-        del: Vec::new(),
-        span: whole.span(),
-    };
+    let mut act = Action::named(n.name, whole.span());
     let mut i = 1;
     while i < items.len() {
         let key = &items[i];
